@@ -1,0 +1,42 @@
+"""splinepath: smooth, short, collision-free paths for mobile robots.
+
+The paper's method (RRT*, dilution, cubic spline, VCT-PSO) with a continuous
+collision certificate. Start with :func:`plan`.
+"""
+
+from .certificate import Certificate, CertificateStatus, certify
+from .collision import CollisionChecker
+from .errors import GoalInCollision, NoPathFound, ScenarioError, SplinepathError, StartInCollision
+from .io import load_scenario, result_to_dict, write_result
+from .pipeline import PaperSettings, PlanResult, plan
+from .results import OptimizeResult, PlanStatus, RRTStarResult
+from .scenario import Rectangle, Scenario, bundled, bundled_names
+from .spline import PathSpline
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Certificate",
+    "CertificateStatus",
+    "CollisionChecker",
+    "GoalInCollision",
+    "NoPathFound",
+    "OptimizeResult",
+    "PaperSettings",
+    "PathSpline",
+    "PlanResult",
+    "PlanStatus",
+    "RRTStarResult",
+    "Rectangle",
+    "Scenario",
+    "ScenarioError",
+    "SplinepathError",
+    "StartInCollision",
+    "bundled",
+    "bundled_names",
+    "certify",
+    "load_scenario",
+    "plan",
+    "result_to_dict",
+    "write_result",
+]

@@ -1,0 +1,190 @@
+"""A continuous collision certificate for piecewise-cubic curves.
+
+The paper checks its constraints only at the J samples; a curve may leave
+the free space between them. This module decides, for *every* point of the
+curve, whether it keeps the required clearance from the obstacles and the
+domain's border, and bounds the curve's minimum clearance from both sides.
+
+Method (branch and bound on the curve parameter)
+-------------------------------------------------
+Split each cubic piece into parameter intervals ``[a, b]``. On an interval,
+the curve ``c`` differs from its chord ``L`` (the segment from ``c(a)`` to
+``c(b)``) by at most
+
+    e = (b - a)^2 / 8 * || (max |x''|, max |y''|) ||,
+
+the classic linear-interpolation error bound, applied per coordinate; ``c''``
+is linear on a cubic piece, so each ``max |.''|`` is reached at ``a`` or ``b``
+and the bound is exact to compute. The clearance of the chord (distance to
+the nearest obstacle, signed distance to the border) is computed exactly by
+the :class:`~splinepath.collision.CollisionChecker`, and clearance is
+1-Lipschitz in position, so
+
+    clearance(c(s)) >= clearance(chord) - e     for all s in [a, b].
+
+An interval whose lower bound exceeds the required clearance is proven
+safe. An end point that violates the constraint is a witness of collision.
+Every other interval is halved, and intervals are also halved while their
+lower bound is below the smallest clearance seen at a sample minus ``tol``,
+so that the minimum clearance is bracketed to within ``tol``.
+
+Guarantee: ``CertificateStatus.CERTIFIED`` is returned only if every
+interval has a proven lower bound above the required clearance, i.e. the
+whole continuous curve is collision-free (up to floating-point rounding of
+the curve's evaluation, ~1e-15 relative). ``COLLISION`` is returned only with
+a witness point that violates a constraint. A curve that grazes an obstacle
+closer than the resolution is ``UNDECIDED`` and is never called safe.
+
+The method needs only exact clearance of segments, so it serves every
+obstacle shape the checker supports.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .collision import CollisionChecker
+from .spline import PathSpline
+
+FloatArray = NDArray[np.float64]
+
+
+class CertificateStatus(str, enum.Enum):
+    CERTIFIED = "certified"
+    COLLISION = "collision"
+    UNDECIDED = "undecided"
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """Outcome of :func:`certify`.
+
+    Attributes
+    ----------
+    status : CertificateStatus
+    required_clearance : float, metres
+    min_clearance : float, metres
+        Smallest clearance seen at a point of the curve: an upper bound of the
+        true minimum, within ``tol`` of it when ``status`` is CERTIFIED.
+    min_clearance_lower : float, metres
+        Proven lower bound of the curve's clearance.
+    witness : tuple (s, x, y) or None
+        A parameter and point that violates a constraint (COLLISION only).
+    n_intervals : int
+        Intervals examined in all.
+    tol : float, metres
+    """
+
+    status: CertificateStatus
+    required_clearance: float
+    min_clearance: float
+    min_clearance_lower: float
+    witness: tuple[float, float, float] | None
+    n_intervals: int
+    tol: float
+
+    @property
+    def collision_free(self) -> bool:
+        """True only when the whole continuous curve is proven to keep the clearance."""
+        return self.status is CertificateStatus.CERTIFIED
+
+
+def _piece_eval(
+    coef: FloatArray, piece: NDArray[np.intp], d: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Position and second derivative of pieces ``piece`` at local parameters ``d``."""
+    c0, c1, c2, c3 = (coef[k, piece] for k in range(4))  # each (N, 2)
+    dd = d[:, None]
+    pos = ((c0 * dd + c1) * dd + c2) * dd + c3
+    acc = 6.0 * c0 * dd + 2.0 * c1
+    return pos, acc
+
+
+def certify(
+    spline: PathSpline,
+    checker: CollisionChecker,
+    *,
+    tol: float | None = None,
+    initial_splits: int = 32,
+    max_rounds: int = 48,
+) -> Certificate:
+    """Decide whether the whole continuous curve keeps ``checker.clearance``.
+
+    Parameters
+    ----------
+    spline : PathSpline
+    checker : CollisionChecker
+        Its ``clearance`` is the required clearance.
+    tol : float, metres, optional
+        Width of the bracket on the minimum clearance; default 1e-7 x the
+        domain's diagonal.
+    initial_splits : int
+        Intervals per cubic piece to start from.
+    max_rounds : int
+        Halvings at most; what is still open then is UNDECIDED.
+
+    Returns
+    -------
+    Certificate
+    """
+    diag = checker.scenario.diagonal
+    tol = 1e-7 * diag if tol is None else float(tol)
+    required = checker.clearance
+    t = spline.breakpoints
+    coef = spline.coefficients
+    n_pieces = t.size - 1
+    frac = np.linspace(0.0, 1.0, initial_splits + 1)
+    h = np.diff(t)
+    lo = (h[:, None] * frac[None, :-1]).ravel()
+    hi = (h[:, None] * frac[None, 1:]).ravel()
+    piece = np.repeat(np.arange(n_pieces), initial_splits)
+    best = np.inf
+    lower_done = np.inf
+    n_seen = 0
+    witness: tuple[float, float, float] | None = None
+    status = CertificateStatus.CERTIFIED
+    for _ in range(max_rounds):
+        n_seen += lo.size
+        p_lo, a_lo = _piece_eval(coef, piece, lo)
+        p_hi, a_hi = _piece_eval(coef, piece, hi)
+        ends = np.vstack([p_lo, p_hi])
+        end_clear = checker.clearance_of_points(ends)
+        best = min(best, float(end_clear.min()))
+        bad = ~checker.points_valid(ends)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            k = i % lo.size
+            s_local = float(lo[k] if i < lo.size else hi[k])
+            witness = (float(t[piece[k]] + s_local), float(ends[i, 0]), float(ends[i, 1]))
+            status = CertificateStatus.COLLISION
+            lower_done = min(lower_done, float(end_clear.min()))
+            break
+        amax = np.maximum(np.abs(a_lo), np.abs(a_hi))
+        err = (hi - lo) ** 2 / 8.0 * np.hypot(amax[:, 0], amax[:, 1])
+        lower = checker.clearance_of_segments(p_lo, p_hi) - err
+        open_ = (lower <= required) | (lower < best - tol)
+        if (~open_).any():
+            lower_done = min(lower_done, float(lower[~open_].min()))
+        if not open_.any():
+            break
+        lo, hi, piece = lo[open_], hi[open_], piece[open_]
+        mid = 0.5 * (lo + hi)
+        lo, hi, piece = np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.tile(piece, 2)
+    else:
+        # Resolution exhausted: what is still open keeps its last lower bound.
+        lower_done = min(lower_done, float(lower[open_].min()))
+        if (lower[open_] <= required).any():
+            status = CertificateStatus.UNDECIDED
+    return Certificate(
+        status=status,
+        required_clearance=required,
+        min_clearance=best,
+        min_clearance_lower=min(lower_done, best),
+        witness=witness,
+        n_intervals=n_seen,
+        tol=tol,
+    )

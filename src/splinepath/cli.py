@@ -1,0 +1,90 @@
+"""The command line: parse, delegate, exit with a clear message."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated, NoReturn, Optional
+
+import typer
+
+from .errors import SplinepathError
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Smooth, short, collision-free paths for mobile robots (RRT* + cubic spline + VCT-PSO).",
+)
+
+#: exit code when a path was planned but is not certified collision-free
+EXIT_NOT_CERTIFIED = 3
+
+
+def _fail(message: str) -> NoReturn:
+    typer.echo(f"splinepath: error: {message}", err=True)
+    raise typer.Exit(1)
+
+
+@app.command()
+def plan(
+    scenario: Annotated[str, typer.Argument(help="Scenario file (.json/.yaml) or bundled name or number (1-6).")],
+    seed: Annotated[Optional[int], typer.Option(help="Seed of every random choice (drawn and recorded if omitted).")] = None,
+    method: Annotated[str, typer.Option(help="Planning method: 'paper' (the paper's method).")] = "paper",
+    clearance: Annotated[float, typer.Option(help="Clearance kept from obstacles and the border, metres.")] = 0.0,
+    rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget.")] = None,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
+    plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,
+) -> None:
+    """Plan one scenario and print a summary; exit 3 if the path is not certified collision-free."""
+    from .io import load_scenario, write_result
+    from .pipeline import plan as run_plan
+
+    try:
+        sc = load_scenario(scenario)
+        extra = {} if rrt_iterations is None else {"rrt_iterations": rrt_iterations}
+        result = run_plan(sc, method=method, seed=seed, clearance=clearance, **extra)
+    except (SplinepathError, ValueError) as exc:
+        _fail(str(exc))
+    if output is not None:
+        write_result(result, output)
+    if plot is not None:
+        from .plotting import new_figure, plot_result, save_figure
+
+        fig, (ax,) = new_figure(1, 1, panel_size=6.0)
+        plot_result(result, ax)
+        save_figure(fig, plot)
+    lengths = result.lengths
+    typer.echo(
+        f"{sc.name} seed {result.seed} [{result.method}]: {result.status.value} | "
+        f"K {len(result.rrt.path)} U {len(result.diluted_path)} J {len(result.path)} | "
+        f"length rrt {lengths['rrt']:.4f} diluted {lengths['diluted']:.4f} spline {lengths['spline']:.4f} | "
+        f"Cr {result.cr:.4f} | min clearance {result.certificate.min_clearance:.3g} | "
+        f"{result.timings_s['total']:.2f} s"
+    )
+    if not result.collision_free:
+        w = result.certificate.witness
+        where = "" if w is None else f" (e.g. at ({w[1]:.4f}, {w[2]:.4f}))"
+        typer.echo(
+            f"splinepath: warning: the path is NOT collision-free: {result.status.value}{where}, "
+            f"deepest {result.metrics.max_penetration:.4g} m",
+            err=True,
+        )
+        raise typer.Exit(EXIT_NOT_CERTIFIED)
+
+
+@app.command()
+def scenarios() -> None:
+    """List the bundled scenarios."""
+    from .scenario import bundled, bundled_names
+
+    for i, name in enumerate(bundled_names(), start=1):
+        sc = bundled(name)
+        typer.echo(f"{i}  {name:24s} {len(sc.obstacles)} obstacles  {sc.description}")
+
+
+def main() -> None:
+    try:
+        app()
+    except KeyboardInterrupt:
+        sys.exit(130)

@@ -1,0 +1,94 @@
+"""Path metrics: length, curvature, clearance and continuity at the knots."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .collision import CollisionChecker
+from .spline import PathSpline
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class PathMetrics:
+    """Figures of one continuous path.
+
+    Attributes
+    ----------
+    length : float, metres
+    max_curvature : float, 1/metres
+        Largest |kappa| over the curve (dense sampling).
+    integrated_squared_curvature : float, 1/metres
+        Integral of kappa^2 over arc length.
+    min_clearance : float, metres
+        Smallest clearance of the curve (from the certificate when given).
+    max_penetration : float, metres
+        Deepest point of the curve inside an obstacle (dense sampling), 0 if none.
+    max_jump_d1, max_jump_d2 : float
+        Largest jump of the first and second derivatives across an interior
+        knot, relative to the derivative's scale there: ~1e-15 shows C2.
+    """
+
+    length: float
+    max_curvature: float
+    integrated_squared_curvature: float
+    min_clearance: float
+    max_penetration: float
+    max_jump_d1: float
+    max_jump_d2: float
+
+
+def knot_jumps(spline: PathSpline) -> tuple[float, float]:
+    """Largest relative jump of the first and second derivatives at interior knots."""
+    t = spline.breakpoints[1:-1]
+    if t.size == 0:
+        return 0.0, 0.0
+    coef = spline.coefficients
+    h = np.diff(spline.breakpoints)[:-1, None]
+    left, right = coef[:, :-1], coef[:, 1:]  # pieces ending and starting at each knot
+    # Derivatives at the end of the left piece (local parameter h) and start of the right one.
+    d1_left = 3 * left[0] * h**2 + 2 * left[1] * h + left[2]
+    d2_left = 6 * left[0] * h + 2 * left[1]
+    d1_right = right[2]
+    d2_right = 2 * right[1]
+    scale1 = np.maximum(np.abs(d1_right).max(), 1e-300)
+    scale2 = np.maximum(np.abs(d2_right).max(), np.abs(d2_left).max())
+    j1 = float(np.abs(d1_left - d1_right).max() / scale1)
+    j2 = float(np.abs(d2_left - d2_right).max() / max(scale2, 1e-300))
+    return j1, j2
+
+
+def path_metrics(
+    spline: PathSpline,
+    checker: CollisionChecker,
+    *,
+    min_clearance: float | None = None,
+    n_dense: int = 4000,
+) -> PathMetrics:
+    """Compute :class:`PathMetrics` for a spline."""
+    s = np.linspace(0.0, spline.duration, n_dense)
+    kappa = spline.curvature(s)
+    d1 = spline(s, 1)
+    speed = np.hypot(d1[:, 0], d1[:, 1])
+    integrand = kappa**2 * speed
+    isc = float(np.sum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(s)))
+    pts = spline(s)
+    if min_clearance is None:
+        min_clearance = float(checker.clearance_of_points(pts).min())
+    pen = checker.obstacle_penetration(pts)
+    max_pen = float(pen.max()) if pen.size else 0.0
+    max_pen = max(max_pen, float(checker.domain_excess(pts).max()))
+    j1, j2 = knot_jumps(spline)
+    return PathMetrics(
+        length=spline.length(),
+        max_curvature=float(np.abs(kappa).max()),
+        integrated_squared_curvature=isc,
+        min_clearance=float(min_clearance),
+        max_penetration=max_pen,
+        max_jump_d1=j1,
+        max_jump_d2=j2,
+    )

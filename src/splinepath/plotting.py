@@ -1,0 +1,80 @@
+"""Figures drawn from scenarios and results; matplotlib is imported inside each function."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from .scenario import Scenario
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .pipeline import PlanResult
+
+START_COLOR = "tab:orange"
+GOAL_COLOR = "black"
+
+
+def plot_scenario(scenario: Scenario, ax: Axes | None = None, *, title: str | None = None) -> Axes:
+    """Draw the domain, obstacles (grey), start (orange) and goal (black)."""
+    from matplotlib.patches import Rectangle as Patch
+
+    if ax is None:
+        ax = new_figure(1, 1, panel_size=5.0)[1][0]
+    xmin, ymin, xmax, ymax = scenario.domain
+    ax.add_patch(Patch((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=1.2, ec="black"))
+    for ob in scenario.obstacles:
+        ax.add_patch(Patch((ob.x0, ob.y0), ob.x1 - ob.x0, ob.y1 - ob.y0, fc="0.55", ec="0.35", lw=0.6))
+    ax.plot(*scenario.start, "o", color=START_COLOR, ms=8, zorder=5, label="start")
+    ax.plot(*scenario.goal, "o", color=GOAL_COLOR, ms=8, zorder=5, label="goal")
+    pad = 0.02 * scenario.diagonal
+    ax.set_xlim(xmin - pad, xmax + pad)
+    ax.set_ylim(ymin - pad, ymax + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x, m")
+    ax.set_ylabel("y, m")
+    ax.set_title(scenario.name if title is None else title, fontsize=10)
+    return ax
+
+
+def plot_result(result: PlanResult, ax: Axes | None = None, *, legend: bool = True) -> Axes:
+    """Draw a plan as in the paper's Fig. 3: p_RRT* green, diluted red, spline blue, knots blue."""
+    ax = plot_scenario(result.scenario, ax)
+    rrt = result.rrt.path
+    dil = result.diluted_path
+    ax.plot(rrt[:, 0], rrt[:, 1], "-o", color="tab:green", ms=3, lw=1.0, label=f"p_RRT* (K={len(rrt)})")
+    ax.plot(dil[:, 0], dil[:, 1], "-o", color="tab:red", ms=3, lw=1.0, label=f"diluted (U={len(dil)})")
+    d = result.dense_path
+    ax.plot(d[:, 0], d[:, 1], "-", color="tab:blue", lw=1.8, label="spline s(p)")
+    k = result.knots
+    ax.plot(k[:, 0], k[:, 1], "o", color="tab:blue", ms=4, zorder=6, label="knots")
+    w = result.certificate.witness
+    if w is not None:
+        ax.plot(w[1], w[2], "x", color="crimson", ms=9, mew=2, zorder=7, label="collision")
+    verdict = "certified collision-free" if result.collision_free else result.status.value.replace("_", " ")
+    ax.set_title(
+        f"{result.scenario.name} (seed {result.seed})\n"
+        f"L = {result.metrics.length:.4f} m, Cr = {result.cr:.4f}, {verdict}",
+        fontsize=9,
+    )
+    if legend:
+        ax.legend(loc="best", fontsize=7, framealpha=0.85)
+    return ax
+
+
+def new_figure(rows: int, cols: int, *, panel_size: float = 4.0) -> tuple[Figure, list[Axes]]:
+    """A figure of ``rows x cols`` panels, not tied to any GUI backend."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(panel_size * cols, panel_size * rows), layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False)
+    return fig, list(axes.ravel())
+
+
+def save_figure(fig: Figure, path: str | Path) -> None:
+    """Save a figure as PNG, creating folders."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)

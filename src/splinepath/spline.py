@@ -1,0 +1,186 @@
+"""Cubic splines through path knots, eq. (5): C2, chord-length parameterized.
+
+Two views of one curve:
+
+* :func:`sample_splines` builds and samples a whole batch of splines (one per
+  particle of a swarm) in a few numpy calls; each has its own chord-length
+  parameterization, so no single scipy object can hold the batch.
+* :class:`PathSpline` is one curve for everything after optimizing: it wraps
+  :class:`scipy.interpolate.CubicSpline` (the same natural spline; the tests
+  check they agree) and answers positions, derivatives, curvature, length and
+  the polynomial pieces the collision certificate reads.
+
+End conditions are *natural* (zero second derivative at start and goal): the
+robot starts and stops without curvature, and two knots already give a line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.interpolate import CubicSpline
+
+FloatArray = NDArray[np.float64]
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+
+
+def chord_parameters(knots: FloatArray) -> FloatArray:
+    """Cumulative chord length at each knot, shape (..., U); starts at 0.
+
+    Coincident knots get a tiny positive spacing so the spline stays defined.
+    """
+    seg = np.diff(knots, axis=-2)
+    h = np.hypot(seg[..., 0], seg[..., 1])
+    scale = np.maximum(h.sum(axis=-1, keepdims=True), 1e-300)
+    h = np.maximum(h, 1e-12 * scale)
+    zeros = np.zeros(h.shape[:-1] + (1,))
+    return np.concatenate([zeros, np.cumsum(h, axis=-1)], axis=-1)
+
+
+def natural_moments(t: FloatArray, y: FloatArray) -> FloatArray:
+    """Second derivatives at the knots of a batch of natural cubic splines.
+
+    Parameters
+    ----------
+    t : ndarray, shape (S, U)
+        Increasing knot parameters.
+    y : ndarray, shape (S, U, 2)
+        Knot positions.
+
+    Returns
+    -------
+    ndarray, shape (S, U, 2)
+    """
+    s, u = t.shape
+    m = np.zeros((s, u, 2))
+    if u < 3:
+        return m
+    h = np.diff(t, axis=1)  # (S, U-1)
+    slope = np.diff(y, axis=1) / h[..., None]  # (S, U-1, 2)
+    rhs = 6.0 * np.diff(slope, axis=1)  # (S, U-2, 2)
+    n = u - 2
+    a = np.zeros((s, n, n))
+    idx = np.arange(n)
+    a[:, idx, idx] = 2.0 * (h[:, :-1] + h[:, 1:])
+    a[:, idx[1:], idx[:-1]] = h[:, 1:-1]
+    a[:, idx[:-1], idx[1:]] = h[:, 1:-1]
+    m[:, 1:-1] = np.linalg.solve(a, rhs)
+    return m
+
+
+def sample_splines(knots: FloatArray, n_samples: int) -> FloatArray:
+    """Sample a batch of natural cubic splines at equal parameter steps.
+
+    Parameters
+    ----------
+    knots : ndarray, shape (S, U, 2)
+        Knots of S splines (U >= 2 each).
+    n_samples : int
+        J, samples per spline, ends included.
+
+    Returns
+    -------
+    ndarray, shape (S, J, 2)
+        ``s_j`` of eq. (5) for every spline.
+    """
+    knots = np.asarray(knots, dtype=float)
+    s_count, u, _ = knots.shape
+    t = chord_parameters(knots)  # (S, U)
+    m = natural_moments(t, knots)
+    tau = np.linspace(0.0, 1.0, n_samples)[None, :] * t[:, -1:]  # (S, J)
+    # Interval of each sample: number of interior knots at or before it.
+    i = (t[:, None, 1:-1] <= tau[:, :, None]).sum(axis=2)  # (S, J)
+    rows = np.arange(s_count)[:, None]
+    t0 = t[rows, i]
+    t1 = t[rows, i + 1]
+    h = (t1 - t0)[..., None]
+    a = (t1 - tau)[..., None]
+    b = (tau - t0)[..., None]
+    y0 = knots[rows, i]
+    y1 = knots[rows, i + 1]
+    m0 = m[rows, i]
+    m1 = m[rows, i + 1]
+    out: FloatArray = (
+        (m0 * a**3 + m1 * b**3) / (6.0 * h) + (y0 / h - m0 * h / 6.0) * a + (y1 / h - m1 * h / 6.0) * b
+    )
+    return out
+
+
+def polyline_length(points: FloatArray) -> float:
+    """Sum of the chords of a polyline ``points`` (N, 2), metres."""
+    seg = np.diff(np.asarray(points, dtype=float), axis=0)
+    return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
+
+
+@dataclass(frozen=True)
+class PathSpline:
+    """A natural cubic spline through ``knots``, parameterized by chord length.
+
+    Callable like toppra's paths: ``spline(s, order)`` gives positions
+    (order 0) or derivatives (1, 2, 3) at parameters ``s`` in
+    ``[0, spline.duration]``.
+
+    Parameters
+    ----------
+    knots : ndarray, shape (U, 2), metres
+    """
+
+    knots: FloatArray
+    _cs: CubicSpline = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        knots = np.asarray(self.knots, dtype=float)
+        if knots.ndim != 2 or knots.shape[1] != 2 or knots.shape[0] < 2:
+            raise ValueError(f"knots must have shape (U >= 2, 2), got {knots.shape}")
+        knots = knots.copy()
+        knots.setflags(write=False)
+        object.__setattr__(self, "knots", knots)
+        t = chord_parameters(knots)
+        object.__setattr__(self, "_cs", CubicSpline(t, knots, bc_type="natural"))
+
+    @property
+    def breakpoints(self) -> FloatArray:
+        """Knot parameters, shape (U,)."""
+        return np.asarray(self._cs.x)
+
+    @property
+    def duration(self) -> float:
+        """Parameter at the goal (the chord length of the knot polygon)."""
+        return float(self._cs.x[-1])
+
+    @property
+    def coefficients(self) -> FloatArray:
+        """Polynomial pieces, shape (4, U-1, 2): highest power first, local to each piece.
+
+        On piece ``i``, ``c(s) = sum_k coefficients[k, i] * (s - t_i) ** (3 - k)``.
+        """
+        return np.asarray(self._cs.c)
+
+    def __call__(self, s: FloatArray | float, order: int = 0) -> FloatArray:
+        return np.asarray(self._cs(s, order))
+
+    def sample(self, n: int) -> FloatArray:
+        """``n`` points at equal parameter steps, ends included, shape (n, 2)."""
+        return self(np.linspace(0.0, self.duration, n))
+
+    def length(self) -> float:
+        """Arc length of the continuous curve (16-point Gauss-Legendre per piece), metres."""
+        t = self.breakpoints
+        mid = 0.5 * (t[1:] + t[:-1])
+        half = 0.5 * np.diff(t)
+        s = (mid[:, None] + half[:, None] * _GL_X[None, :]).ravel()
+        d = self(s, 1)
+        speed = np.hypot(d[:, 0], d[:, 1]).reshape(-1, _GL_X.size)
+        return float((speed @ _GL_W * half).sum())
+
+    def curvature(self, s: FloatArray) -> FloatArray:
+        """Signed curvature at parameters ``s``, 1/metres."""
+        d1 = self(s, 1)
+        d2 = self(s, 2)
+        cross = d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
+        speed = np.hypot(d1[..., 0], d1[..., 1])
+        out: FloatArray = cross / np.maximum(speed, 1e-300) ** 3
+        return out
