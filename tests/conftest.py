@@ -1,0 +1,137 @@
+"""Small worlds shared by the tests, and an independent exact geometry oracle (shapely)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, settings
+
+from splinepath import CollisionChecker, Rectangle, Scenario
+
+# Bounded, deterministic property tests: a fixed number of examples, no deadline
+# (a 2-core CI machine under load must not turn slowness into failures).
+settings.register_profile(
+    "splinepath",
+    max_examples=60,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.load_profile("splinepath")
+
+UNIT = (0.0, 0.0, 1.0, 1.0)
+
+
+def make_scenario(
+    obstacles: Sequence[tuple[float, float, float, float]] = (),
+    *,
+    start: tuple[float, float] = (0.1, 0.1),
+    goal: tuple[float, float] = (0.9, 0.9),
+    domain: tuple[float, float, float, float] = UNIT,
+    name: str = "test-world",
+) -> Scenario:
+    """A scenario from plain bounds tuples."""
+    return Scenario(
+        name=name,
+        domain=domain,
+        start=start,
+        goal=goal,
+        obstacles=tuple(Rectangle(*b) for b in obstacles),
+    )
+
+
+# -- worlds ---------------------------------------------------------------
+#: one 0.1 m thick wall rising from the bottom border to y = 0.7
+WALL = (0.45, 0.0, 0.55, 0.7)
+
+#: a 0.02 m thick box of four overlapping walls around the goal (0.8, 0.8)
+GOAL_BOX = (
+    (0.7, 0.7, 0.9, 0.72),
+    (0.7, 0.88, 0.9, 0.9),
+    (0.7, 0.7, 0.72, 0.9),
+    (0.88, 0.7, 0.9, 0.9),
+)
+
+
+@pytest.fixture
+def open_world() -> Scenario:
+    """The unit square without obstacles."""
+    return make_scenario(name="open")
+
+
+@pytest.fixture
+def wall_world() -> Scenario:
+    """The unit square with one 0.1 m wall between start (0.1, 0.1) and goal (0.9, 0.1)."""
+    return make_scenario([WALL], start=(0.1, 0.1), goal=(0.9, 0.1), name="wall")
+
+
+@pytest.fixture
+def walled_goal_world() -> Scenario:
+    """The goal is enclosed by four overlapping walls: no path exists."""
+    return make_scenario(GOAL_BOX, start=(0.1, 0.1), goal=(0.8, 0.8), name="walled-goal")
+
+
+@pytest.fixture
+def two_walls_world() -> Scenario:
+    """Two walls from opposite borders (an S-bend), touching the border."""
+    return make_scenario(
+        [(0.3, 0.0, 0.4, 0.6), (0.6, 0.4, 0.7, 1.0)], start=(0.1, 0.1), goal=(0.9, 0.9), name="s-bend"
+    )
+
+
+@pytest.fixture
+def wall_checker(wall_world: Scenario) -> CollisionChecker:
+    return CollisionChecker(wall_world)
+
+
+# -- an independent oracle ---------------------------------------------------
+def shapely_boxes(scenario: Scenario) -> np.ndarray:
+    return np.asarray([shapely.box(*ob.bounds) for ob in scenario.obstacles], dtype=object)
+
+
+def polyline_collides(scenario: Scenario, path: np.ndarray, clearance: float = 0.0) -> bool:
+    """Exact check by shapely: does the polyline leave the domain or come within ``clearance`` of an obstacle?
+
+    With ``clearance = 0`` touching a closed obstacle counts as a collision.
+    """
+    path = np.asarray(path, dtype=float)
+    line = shapely.linestrings(path) if len(path) >= 2 else shapely.points(path[0])
+    xmin, ymin, xmax, ymax = scenario.domain
+    domain = shapely.box(xmin + clearance, ymin + clearance, xmax - clearance, ymax - clearance)
+    if not shapely.covers(domain, line):
+        return True
+    for box in shapely_boxes(scenario):
+        if clearance == 0.0:
+            if shapely.intersects(box, line):
+                return True
+        elif shapely.distance(box, line) <= clearance:
+            return True
+    return False
+
+
+def points_clearance(scenario: Scenario, points: np.ndarray) -> np.ndarray:
+    """Clearance of each point by shapely: distance to the nearest obstacle, and to the border inside."""
+    points = np.asarray(points, dtype=float)
+    xmin, ymin, xmax, ymax = scenario.domain
+    x, y = points[:, 0], points[:, 1]
+    c = np.minimum(np.minimum(x - xmin, xmax - x), np.minimum(y - ymin, ymax - y))
+    geoms = shapely.points(points)
+    for box in shapely_boxes(scenario):
+        c = np.minimum(c, shapely.distance(box, geoms))
+    return np.asarray(c, dtype=float)
+
+
+def points_in_collision(scenario: Scenario, points: np.ndarray, clearance: float = 0.0) -> np.ndarray:
+    """Bool (N,): the point is outside the shrunk domain or within ``clearance`` of a closed obstacle."""
+    points = np.asarray(points, dtype=float)
+    xmin, ymin, xmax, ymax = scenario.domain
+    x, y = points[:, 0], points[:, 1]
+    c = clearance
+    bad = (x < xmin + c) | (x > xmax - c) | (y < ymin + c) | (y > ymax - c)
+    geoms = shapely.points(points)
+    for box in shapely_boxes(scenario):
+        bad |= np.asarray(shapely.distance(box, geoms) <= c)
+    return np.asarray(bad, dtype=bool)
