@@ -8,7 +8,7 @@ from .certificate import Certificate, CertificateStatus, certify
 from .collision import CollisionChecker
 from .errors import GoalInCollision, NoPathFound, ScenarioError, SplinepathError, StartInCollision
 from .io import load_scenario, result_to_dict, write_result
-from .pipeline import PaperSettings, PlanResult, plan
+from .pipeline import METHODS, CertifiedSettings, PaperSettings, PlanResult, plan
 from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import Rectangle, Scenario, bundled, bundled_names
 from .spline import PathSpline
@@ -16,7 +16,9 @@ from .spline import PathSpline
 __version__ = "0.1.0"
 
 __all__ = [
+    "METHODS",
     "Certificate",
+    "CertifiedSettings",
     "CertificateStatus",
     "CollisionChecker",
     "GoalInCollision",

@@ -30,7 +30,7 @@ def _fail(message: str) -> NoReturn:
 def plan(
     scenario: Annotated[str, typer.Argument(help="Scenario file (.json/.yaml) or bundled name or number (1-6).")],
     seed: Annotated[Optional[int], typer.Option(help="Seed of every random choice (drawn and recorded if omitted).")] = None,
-    method: Annotated[str, typer.Option(help="Planning method: 'paper' (the paper's method).")] = "paper",
+    method: Annotated[str, typer.Option(help="'certified' (default: certified collision-free, near-shortest) or 'paper' (the paper's method, honestly checked).")] = "certified",
     clearance: Annotated[float, typer.Option(help="Clearance kept from obstacles and the border, metres.")] = 0.0,
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget.")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,

@@ -7,6 +7,16 @@ Stages of the paper's method (``method="paper"``):
 3. VCT-PSO shifts the U - 2 inner knots to minimize Cr, eq. (8), over the
    spline samples s_j of eq. (5) with the penalties of eqs. (6) and (7);
 4. the continuous spline is certified (or not) by :func:`certify`.
+
+Stages of the certified method (``method="certified"``, the default):
+
+1. RRT* finds p_RRT* (its budget doubles until a path is found);
+2. shortening: shortcuts, then the taut path through the obstacle corners
+   near it (:mod:`splinepath.shortening`);
+3. the knots of a C2 spline seeded from the taut path are fitted by L-BFGS
+   to minimize length under a clearance penalty (:mod:`splinepath.smoothing`);
+4. the same certificate; the fit retries with denser samples and a wider
+   margin until the certificate holds.
 """
 
 from __future__ import annotations
@@ -24,18 +34,21 @@ from numpy.typing import NDArray
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
 from .dilution import dilute
-from .errors import GoalInCollision, StartInCollision
+from .errors import GoalInCollision, NoPathFound, StartInCollision
 from .metrics import PathMetrics, path_metrics
 from .objective import DELTA_DOMAIN, DELTA_OBSTACLE, CrObjective, shift_bounds
 from .optimizers import vct_pso
 from .planners import Problem, rrt_star
 from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import Scenario
+from .shortening import shortcut, taut_path
+from .smoothing import smooth_certified
 from .spline import PathSpline, polyline_length
 
 FloatArray = NDArray[np.float64]
 
-METHODS = ("paper",)
+METHODS = ("certified", "paper")
+DEFAULT_METHOD = "certified"
 
 
 @dataclass(frozen=True)
@@ -79,6 +92,50 @@ class PaperSettings:
 
 
 @dataclass(frozen=True)
+class CertifiedSettings:
+    """Tuning of the certified method; lengths are fractions of the domain's diagonal.
+
+    Attributes
+    ----------
+    rrt_iterations : int
+        First RRT* budget; doubled after each failure up to ``rrt_max_iterations``.
+    rrt_max_iterations : int
+    rrt_time_limit : float or None, seconds
+        Per RRT* attempt.
+    tube : float
+        Obstacle corners within ``tube x diagonal`` of the shortcut RRT* path
+        may become bends of the taut path.
+    margin : float
+        Clearance margin the fit aims for, ``x diagonal`` (doubled on failed
+        certificates).
+    knot_spacing : float
+        Largest knot spacing along a straight stretch, ``x diagonal``.
+    corner_offset : float
+        Distance of the knots that flank each bend, ``x diagonal``.
+    samples_per_piece : int
+        Samples per spline piece in the fit.
+    n_samples : int
+        J: samples of the returned curve in ``path`` and in Cr.
+    max_retries : int
+        Certification rounds after the first.
+    """
+
+    rrt_iterations: int = 1000
+    rrt_max_iterations: int = 32000
+    rrt_time_limit: float | None = None
+    tube: float = 0.1
+    margin: float = 1e-4
+    knot_spacing: float = 0.1
+    corner_offset: float = 0.02
+    samples_per_piece: int = 32
+    n_samples: int = 100
+    max_retries: int = 6
+
+
+Settings = PaperSettings | CertifiedSettings
+
+
+@dataclass(frozen=True)
 class PlanResult:
     """Every stage's output of one :func:`plan` run.
 
@@ -92,6 +149,8 @@ class PlanResult:
     rrt : RRTStarResult
         ``rrt.path`` is p_RRT*, shape (K, 2).
     diluted_path : ndarray, shape (U, 2)
+        Paper: the points eq. (4) keeps. Certified: the taut (shortened) path
+        that seeds the knots.
     knots : ndarray, shape (U, 2)
         Spline knots after optimizing.
     spline : PathSpline
@@ -102,7 +161,8 @@ class PlanResult:
     cr : float
         Objective (8) of the returned knots.
     optimization : OptimizeResult
-        ``history`` is the best Cr after each iteration.
+        ``history``: paper, the best Cr after each VCT-PSO iteration;
+        certified, the fit's objective over the RRT* length after each fit.
     certificate : Certificate
     metrics : PathMetrics
     timings_s : dict of str to float, seconds
@@ -125,7 +185,7 @@ class PlanResult:
     certificate: Certificate
     metrics: PathMetrics
     timings_s: dict[str, float]
-    settings: PaperSettings = field(repr=False)
+    settings: Settings = field(repr=False)
 
     @property
     def collision_free(self) -> bool:
@@ -143,12 +203,19 @@ class PlanResult:
         }
 
 
-def _settings(overrides: dict[str, Any]) -> PaperSettings:
-    names = {f.name for f in dataclasses.fields(PaperSettings)}
+def make_settings(method: str, overrides: dict[str, Any]) -> Settings:
+    """The settings of ``method`` with ``overrides`` applied; unknown names raise ValueError."""
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    cls: type[Settings] = PaperSettings if method == "paper" else CertifiedSettings
+    names = {f.name for f in dataclasses.fields(cls)}
     unknown = sorted(set(overrides) - names)
     if unknown:
-        raise ValueError(f"unknown setting(s) {', '.join(unknown)}; known: {', '.join(sorted(names))}")
-    return PaperSettings(**overrides)
+        raise ValueError(
+            f"unknown setting(s) {', '.join(unknown)} for method {method!r}; "
+            f"known: {', '.join(sorted(names))}"
+        )
+    return cls(**overrides)
 
 
 def _check_endpoints(scenario: Scenario, checker: CollisionChecker) -> None:
@@ -168,63 +235,23 @@ def dense_sample_count(length: float, diagonal: float) -> int:
     return max(2000, math.ceil(length / (1e-3 * diagonal)) + 1)
 
 
-def plan(
-    scenario: Scenario,
-    *,
-    method: str = "paper",
-    seed: int | None = None,
-    clearance: float = 0.0,
-    **settings: Any,
-) -> PlanResult:
-    """Plan a smooth path for ``scenario``.
+@dataclass(frozen=True)
+class _Stages:
+    diluted: FloatArray
+    knots: FloatArray
+    spline: PathSpline
+    certificate: Certificate
+    optimization: OptimizeResult
+    timings: dict[str, float]
 
-    Parameters
-    ----------
-    scenario : Scenario
-    method : {"paper"}
-        ``"paper"``: the paper's method (RRT*, dilution, VCT-PSO over Cr with
-        penalties at the J samples), then an honest continuous certificate.
-    seed : int, optional
-        Seeds every random choice; the same seed gives the same plan. A fresh
-        seed is drawn (and recorded in the result) when None.
-    clearance : float, metres
-        Robot radius / safety margin kept from obstacles and the border.
-    **settings
-        Fields of :class:`PaperSettings`.
 
-    Returns
-    -------
-    PlanResult
-
-    Raises
-    ------
-    StartInCollision, GoalInCollision
-        The start or goal is not valid for the clearance.
-    NoPathFound
-        RRT* found no path within its budget.
-    """
-    if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    cfg = _settings(settings)
-    seed = secrets.randbits(32) if seed is None else int(seed)
-    rng = np.random.default_rng(seed)
-    t_total = time.perf_counter()
-    checker = CollisionChecker(scenario, clearance=clearance)
-    _check_endpoints(scenario, checker)
+def _paper_stages(
+    scenario: Scenario, checker: CollisionChecker, rrt: RRTStarResult, cfg: PaperSettings,
+    rng: np.random.Generator,
+) -> _Stages:
     timings: dict[str, float] = {}
-
     t0 = time.perf_counter()
-    rrt = rrt_star(
-        Problem.from_scenario(scenario),
-        checker,
-        max_iter=cfg.rrt_iterations,
-        time_limit=cfg.rrt_time_limit,
-        rng=rng,
-    )
-    timings["rrt"] = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
-    width, height = scenario.extent
+    width, _ = scenario.extent
     delta = 0.05 * width if cfg.corner_delta is None else cfg.corner_delta
     diluted = dilute(rrt.path, scenario.corners, delta=delta, order=cfg.dilution_order)
     timings["dilution"] = time.perf_counter() - t0
@@ -261,7 +288,113 @@ def plan(
     spline = PathSpline(knots)
     cert = certify(spline, checker)
     timings["verify"] = time.perf_counter() - t0
+    return _Stages(diluted, knots, spline, cert, opt, timings)
 
+
+def _certified_stages(
+    scenario: Scenario, checker: CollisionChecker, rrt: RRTStarResult, cfg: CertifiedSettings
+) -> _Stages:
+    diag = scenario.diagonal
+    timings: dict[str, float] = {}
+    t0 = time.perf_counter()
+    short = shortcut(rrt.path, checker)
+    taut = taut_path(short, checker, tube=cfg.tube * diag, margin=cfg.margin * diag)
+    timings["dilution"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    sm = smooth_certified(
+        taut,
+        checker,
+        spacing=cfg.knot_spacing * diag,
+        corner_offset=cfg.corner_offset * diag,
+        margin=cfg.margin * diag,
+        per_piece=cfg.samples_per_piece,
+        max_retries=cfg.max_retries,
+        timings=timings,
+    )
+    timings["optimize"] = time.perf_counter() - t0 - timings.get("verify", 0.0)
+    knots = np.asarray(sm.spline.knots)
+    opt = OptimizeResult(
+        x=knots[1:-1].ravel(),
+        fun=float(sm.history[-1]) / rrt.length,
+        nit=sm.n_rounds,
+        nfev=sm.nfev,
+        history=sm.history / rrt.length,
+        success=sm.certificate.collision_free,
+        message=f"certificate: {sm.certificate.status.value}, margin {sm.margin:.3g} m",
+    )
+    return _Stages(taut, knots, sm.spline, sm.certificate, opt, timings)
+
+
+def _rrt_with_retries(
+    scenario: Scenario, checker: CollisionChecker, cfg: Settings, rng: np.random.Generator
+) -> RRTStarResult:
+    """RRT* with the method's budget; the certified method doubles it until a path is found."""
+    problem = Problem.from_scenario(scenario)
+    budget = cfg.rrt_iterations
+    ceiling = cfg.rrt_max_iterations if isinstance(cfg, CertifiedSettings) else budget
+    while True:
+        try:
+            return rrt_star(problem, checker, max_iter=budget, time_limit=cfg.rrt_time_limit, rng=rng)
+        except NoPathFound:
+            if budget >= ceiling:
+                raise
+            budget = min(2 * budget, ceiling)
+
+
+def plan(
+    scenario: Scenario,
+    *,
+    method: str = DEFAULT_METHOD,
+    seed: int | None = None,
+    clearance: float = 0.0,
+    **settings: Any,
+) -> PlanResult:
+    """Plan a smooth path for ``scenario``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    method : {"certified", "paper"}
+        ``"certified"`` (default): a C2 spline fitted to the taut RRT* path,
+        certified collision-free on the continuous curve.
+        ``"paper"``: the paper's method (RRT*, dilution, VCT-PSO over Cr with
+        penalties at the J samples), then the same honest certificate, which
+        this method often fails.
+    seed : int, optional
+        Seeds every random choice; the same seed gives the same plan. A fresh
+        seed is drawn (and recorded in the result) when None.
+    clearance : float, metres
+        Robot radius / safety margin kept from obstacles and the border.
+    **settings
+        Fields of :class:`PaperSettings` or :class:`CertifiedSettings`.
+
+    Returns
+    -------
+    PlanResult
+
+    Raises
+    ------
+    StartInCollision, GoalInCollision
+        The start or goal is not valid for the clearance.
+    NoPathFound
+        RRT* found no path within its budget.
+    """
+    cfg = make_settings(method, settings)
+    seed = secrets.randbits(32) if seed is None else int(seed)
+    rng = np.random.default_rng(seed)
+    t_total = time.perf_counter()
+    checker = CollisionChecker(scenario, clearance=clearance)
+    _check_endpoints(scenario, checker)
+
+    t0 = time.perf_counter()
+    rrt = _rrt_with_retries(scenario, checker, cfg, rng)
+    t_rrt = time.perf_counter() - t0
+    if isinstance(cfg, PaperSettings):
+        stages = _paper_stages(scenario, checker, rrt, cfg, rng)
+    else:
+        stages = _certified_stages(scenario, checker, rrt, cfg)
+    spline, cert = stages.spline, stages.certificate
     samples = spline.sample(cfg.n_samples)
     length = spline.length()
     dense = spline.sample(dense_sample_count(length, scenario.diagonal))
@@ -272,6 +405,16 @@ def plan(
         status = PlanStatus.IN_COLLISION
     else:
         status = PlanStatus.UNCERTIFIED
+    if isinstance(cfg, PaperSettings):
+        cr = float(stages.optimization.fun)
+    else:
+        # Cr of eq. (8) for the returned curve, penalties included.
+        seg = np.diff(samples, axis=0)
+        penalty = DELTA_DOMAIN * float(checker.domain_excess(samples).sum())
+        if checker.n_obstacles:
+            penalty += DELTA_OBSTACLE * float(checker.obstacle_penetration(samples).sum())
+        cr = (float(np.hypot(seg[:, 0], seg[:, 1]).sum()) + penalty) / rrt.length
+    timings = {"rrt": t_rrt, **stages.timings}
     timings["total"] = time.perf_counter() - t_total
     return PlanResult(
         scenario=scenario,
@@ -280,13 +423,13 @@ def plan(
         clearance=float(clearance),
         status=status,
         rrt=rrt,
-        diluted_path=diluted,
-        knots=knots,
+        diluted_path=stages.diluted,
+        knots=stages.knots,
         spline=spline,
         path=samples,
         dense_path=dense,
-        cr=float(opt.fun),
-        optimization=opt,
+        cr=cr,
+        optimization=stages.optimization,
         certificate=cert,
         metrics=metrics,
         timings_s=timings,

@@ -126,9 +126,15 @@ class PathSpline:
     Parameters
     ----------
     knots : ndarray, shape (U, 2), metres
+    params : ndarray, shape (U,), optional
+        Increasing knot parameters; default the cumulative chord length of
+        ``knots`` (eq. (5) of the paper). Any increasing parameters give a C2
+        curve through the knots; the certified method keeps the ones it
+        optimized with.
     """
 
     knots: FloatArray
+    params: FloatArray | None = None
     _cs: CubicSpline = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -138,7 +144,14 @@ class PathSpline:
         knots = knots.copy()
         knots.setflags(write=False)
         object.__setattr__(self, "knots", knots)
-        t = chord_parameters(knots)
+        if self.params is None:
+            t = chord_parameters(knots)
+        else:
+            t = np.array(self.params, dtype=float)
+            if t.shape != (knots.shape[0],) or not (np.diff(t) > 0).all():
+                raise ValueError("params must be increasing, one per knot")
+        t.setflags(write=False)
+        object.__setattr__(self, "params", t)
         object.__setattr__(self, "_cs", CubicSpline(t, knots, bc_type="natural"))
 
     @property

@@ -1,0 +1,317 @@
+"""Certified smoothing: the shortest C2 cubic spline that keeps the clearance.
+
+The knots of a natural cubic spline are optimized by L-BFGS with analytic
+gradients. For a fixed parameterization ``t`` of the knots the spline is
+linear in them, ``S = B @ K`` with a basis matrix ``B`` sampled once, so the
+objective
+
+    F(K) = sum_j |S_{j+1} - S_j|  +  mu * sum_{j, i} max(0, target - sd_i(S_j))^2
+
+(length of a dense polyline on the curve plus a quadratic penalty on the
+signed distance ``sd_i`` to each obstacle and to each side of the domain,
+``target = clearance + margin``) and its gradient ``B^T dF/dS`` cost one
+matrix product each. The penalty weight grows by continuation; between
+rounds the knots are re-parameterized by chord length. The final curve is
+handed to :func:`~splinepath.certificate.certify`; if it is not certified,
+the margin doubles and the fit repeats from where it stopped.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.interpolate import CubicSpline
+from scipy.optimize import minimize
+
+from .certificate import Certificate, certify
+from .collision import CollisionChecker
+from .spline import PathSpline, chord_parameters
+
+FloatArray = NDArray[np.float64]
+
+
+def signed_distance_rects(points: FloatArray, rects: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Signed distance to each rectangle (negative inside) and its gradient.
+
+    Returns
+    -------
+    sd : ndarray, shape (N, M)
+    grad : ndarray, shape (N, M, 2)
+    """
+    x = points[:, 0:1]
+    y = points[:, 1:2]
+    lo_x = rects[None, :, 0] - x
+    hi_x = x - rects[None, :, 2]
+    lo_y = rects[None, :, 1] - y
+    hi_y = y - rects[None, :, 3]
+    ex = np.maximum(lo_x, hi_x)
+    ey = np.maximum(lo_y, hi_y)
+    sx = np.where(lo_x > hi_x, -1.0, 1.0)
+    sy = np.where(lo_y > hi_y, -1.0, 1.0)
+    ox = np.maximum(ex, 0.0)
+    oy = np.maximum(ey, 0.0)
+    outside = (ex > 0.0) | (ey > 0.0)
+    dist = np.hypot(ox, oy)
+    safe = np.where(outside, dist, 1.0)
+    sd = np.where(outside, dist, np.maximum(ex, ey))
+    gx = np.where(outside, sx * ox / safe, np.where(ex >= ey, sx, 0.0))
+    gy = np.where(outside, sy * oy / safe, np.where(ex >= ey, 0.0, sy))
+    return sd, np.stack([gx, gy], axis=-1)
+
+
+def sample_parameters(t: FloatArray, per_piece: int) -> FloatArray:
+    """``per_piece`` equal steps on each piece of breakpoints ``t``, ends included."""
+    h = np.diff(t)
+    frac = np.arange(per_piece) / per_piece
+    s = (t[:-1, None] + h[:, None] * frac[None, :]).ravel()
+    return np.append(s, t[-1])
+
+
+def basis_matrix(t: FloatArray, s: FloatArray) -> FloatArray:
+    """``B`` with ``spline(s) = B @ knots`` for the natural spline on breakpoints ``t``, shape (N, U)."""
+    eye = np.eye(t.size)
+    return np.asarray(CubicSpline(t, eye, bc_type="natural")(s))
+
+
+@dataclass(frozen=True)
+class SmoothingResult:
+    """Outcome of :func:`smooth_certified`.
+
+    Attributes
+    ----------
+    spline : PathSpline
+        The final curve (its own breakpoints).
+    certificate : Certificate
+    margin : float, metres
+        Margin over the clearance the last fit aimed for.
+    n_rounds : int
+        Fits run (continuation steps times margin retries).
+    nfev : int
+        Objective evaluations.
+    history : ndarray
+        Objective value after each fit.
+    """
+
+    spline: PathSpline
+    certificate: Certificate
+    margin: float
+    n_rounds: int
+    nfev: int
+    history: FloatArray
+
+
+class _Fit:
+    """Objective and gradient of one fit with a fixed parameterization and sample set."""
+
+    def __init__(
+        self,
+        knots: FloatArray,
+        t: FloatArray,
+        checker: CollisionChecker,
+        *,
+        samples: FloatArray,
+        target: float,
+        mu: float,
+    ) -> None:
+        self.start = knots[0]
+        self.goal = knots[-1]
+        self.b = basis_matrix(t, samples)
+        self.rects = checker.scenario.rects
+        self.domain = checker.domain
+        self.target = target
+        self.mu = mu
+        self.nfev = 0
+
+    def knots(self, z: FloatArray) -> FloatArray:
+        return np.vstack([self.start, z.reshape(-1, 2), self.goal])
+
+    def __call__(self, z: FloatArray) -> tuple[float, FloatArray]:
+        self.nfev += 1
+        k = self.knots(z)
+        s = self.b @ k
+        d = np.diff(s, axis=0)
+        seg = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
+        unit = d / seg[:, None]
+        g = np.zeros_like(s)
+        g[:-1] -= unit
+        g[1:] += unit
+        f = float(seg.sum())
+        if self.rects.size:
+            sd, grad = signed_distance_rects(s, self.rects)
+            v = np.maximum(self.target - sd, 0.0)
+            f += self.mu * float((v * v).sum())
+            g -= 2.0 * self.mu * np.einsum("nm,nmk->nk", v, grad)
+        xmin, ymin, xmax, ymax = self.domain
+        for axis, lo, hi in ((0, xmin, xmax), (1, ymin, ymax)):
+            v_lo = np.maximum(self.target - (s[:, axis] - lo), 0.0)
+            v_hi = np.maximum(self.target - (hi - s[:, axis]), 0.0)
+            f += self.mu * float((v_lo * v_lo + v_hi * v_hi).sum())
+            g[:, axis] += 2.0 * self.mu * (v_hi - v_lo)
+        gk = self.b.T @ g
+        return f, gk[1:-1].ravel()
+
+
+def close_approach_samples(
+    spline: PathSpline, points: FloatArray, *, within: float, n_dense: int = 20000, n_local: int = 64
+) -> FloatArray:
+    """Extra sample parameters where the curve passes closest to each of ``points``.
+
+    Sampled distance misses a corner between two samples by about
+    ``h^2 / (8 d)`` (spacing ``h``, distance ``d``): near a corner the fit
+    needs samples far denser than elsewhere. For each point within
+    ``within`` of the curve, ``n_local`` parameters are returned around its
+    closest dense sample (+- one dense step).
+    """
+    if points.size == 0:
+        return np.zeros(0)
+    s = np.linspace(0.0, spline.duration, n_dense)
+    c = spline(s)
+    d2 = (c[:, None, 0] - points[None, :, 0]) ** 2 + (c[:, None, 1] - points[None, :, 1]) ** 2
+    best = d2.argmin(axis=0)
+    near = np.sqrt(d2[best, np.arange(points.shape[0])]) <= within
+    step = s[1] - s[0]
+    local = np.linspace(-step, step, n_local)
+    out = (s[best[near]][:, None] + local[None, :]).ravel()
+    return np.clip(out, 0.0, spline.duration)
+
+
+def initial_knots(polyline: FloatArray, *, spacing: float, corner_offset: float) -> FloatArray:
+    """Knots for a polyline: each bend flanked by two knots, long segments subdivided.
+
+    Parameters
+    ----------
+    polyline : ndarray, shape (P, 2)
+    spacing : float, metres
+        Largest distance between consecutive knots along a segment.
+    corner_offset : float, metres
+        Distance of the flanking knots from each bend.
+    """
+    pts = [polyline[0]]
+    for i in range(polyline.shape[0] - 1):
+        a, b = polyline[i], polyline[i + 1]
+        seg = b - a
+        length = float(np.hypot(*seg))
+        if length == 0.0:
+            continue
+        off = min(corner_offset, 0.3 * length)
+        inner_a = a + seg * (off / length) if i > 0 else a
+        inner_b = b - seg * (off / length) if i < polyline.shape[0] - 2 else b
+        span = float(np.hypot(*(inner_b - inner_a)))
+        n_mid = max(int(np.ceil(span / spacing)), 1)
+        for f in np.linspace(0.0, 1.0, n_mid + 1):
+            p = inner_a + (inner_b - inner_a) * f
+            if f > 0.0 or i > 0:
+                pts.append(p)
+        if i < polyline.shape[0] - 2:
+            pts.append(b)
+    out = np.asarray(pts)
+    keep = np.ones(out.shape[0], dtype=bool)
+    keep[1:] = np.hypot(*np.diff(out, axis=0).T) > 1e-12
+    return out[keep]
+
+
+def _timed_certify(
+    spline: PathSpline, checker: CollisionChecker, timings: dict[str, float] | None
+) -> Certificate:
+    t0 = time.perf_counter()
+    cert = certify(spline, checker)
+    if timings is not None:
+        timings["verify"] = timings.get("verify", 0.0) + time.perf_counter() - t0
+    return cert
+
+
+def smooth_certified(
+    polyline: FloatArray,
+    checker: CollisionChecker,
+    *,
+    spacing: float,
+    corner_offset: float,
+    margin: float,
+    per_piece: int = 32,
+    mu_schedule: tuple[float, ...] = (1e2, 1e4, 1e6),
+    max_iter: int = 300,
+    max_retries: int = 6,
+    timings: dict[str, float] | None = None,
+) -> SmoothingResult:
+    """Fit the shortest natural cubic spline near ``polyline`` that keeps the clearance.
+
+    Parameters
+    ----------
+    polyline : ndarray, shape (P, 2)
+        A valid polyline (e.g. a taut RRT* path); it seeds the knots.
+    checker : CollisionChecker
+        Its clearance is kept; the result's certificate says whether it was.
+    spacing, corner_offset : float, metres
+        See :func:`initial_knots`.
+    margin : float, metres
+        Extra clearance the fit aims for, doubled on each retry.
+    per_piece : int
+        Samples per spline piece in the objective (more are added where the
+        curve passes obstacle corners).
+    mu_schedule : tuple of float
+        Penalty weights of the continuation, per square metre; the knots are
+        re-parameterized by chord length before each.
+    max_iter : int
+        L-BFGS iterations per fit.
+    max_retries : int
+        Certification rounds at most; each adds samples at the closest
+        approaches and doubles the margin if the certificate failed.
+    timings : dict, optional
+        Receives the seconds spent certifying under ``"verify"``.
+
+    Returns
+    -------
+    SmoothingResult
+    """
+    knots = initial_knots(polyline, spacing=spacing, corner_offset=corner_offset)
+    corners = checker.scenario.corners
+    nfev = 0
+    rounds = 0
+    history: list[float] = []
+    target_margin = margin
+    options = {"maxiter": max_iter, "gtol": 1e-10, "ftol": 1e-14}
+
+    def fit_once(t: FloatArray, samples: FloatArray, mu: float) -> None:
+        nonlocal knots, nfev, rounds
+        fit = _Fit(knots, t, checker, samples=samples, target=checker.clearance + target_margin, mu=mu)
+        res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options)
+        knots = fit.knots(res.x)
+        nfev += fit.nfev
+        rounds += 1
+        history.append(float(res.fun))
+
+    t = chord_parameters(knots)
+    for mu in mu_schedule:
+        t = chord_parameters(knots)
+        fit_once(t, sample_parameters(t, per_piece), mu)
+    spline = PathSpline(knots, t)
+    cert = _timed_certify(spline, checker, timings)
+    base = sample_parameters(t, per_piece)
+    extra = np.zeros(0)
+    for attempt in range(max_retries):
+        if cert.collision_free:
+            break
+        near = close_approach_samples(
+            spline, corners, within=checker.clearance + 20.0 * target_margin + 1e-3 * checker.scenario.diagonal
+        )
+        extra = np.concatenate([extra, near])
+        if cert.witness is not None:
+            w = cert.witness[0]
+            half = 1e-3 * spline.duration
+            extra = np.concatenate([extra, np.clip(np.linspace(w - half, w + half, 64), 0.0, t[-1])])
+        if attempt > 0:
+            target_margin *= 2.0
+        fit_once(t, np.union1d(base, extra), mu_schedule[-1])
+        spline = PathSpline(knots, t)
+        cert = _timed_certify(spline, checker, timings)
+    return SmoothingResult(
+        spline=spline,
+        certificate=cert,
+        margin=target_margin,
+        n_rounds=rounds,
+        nfev=nfev,
+        history=np.asarray(history),
+    )
