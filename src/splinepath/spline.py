@@ -179,15 +179,43 @@ class PathSpline:
         """``n`` points at equal parameter steps, ends included, shape (n, 2)."""
         return self(np.linspace(0.0, self.duration, n))
 
-    def length(self) -> float:
-        """Arc length of the continuous curve (16-point Gauss-Legendre per piece), metres."""
-        t = self.breakpoints
-        mid = 0.5 * (t[1:] + t[:-1])
-        half = 0.5 * np.diff(t)
+    def _arc_lengths(self, a: FloatArray, b: FloatArray) -> FloatArray:
+        """16-point Gauss-Legendre arc length of each parameter interval ``[a[i], b[i]]``."""
+        mid = 0.5 * (a + b)
+        half = 0.5 * (b - a)
         s = (mid[:, None] + half[:, None] * _GL_X[None, :]).ravel()
         d = self(s, 1)
         speed = np.hypot(d[:, 0], d[:, 1]).reshape(-1, _GL_X.size)
-        return float((speed @ _GL_W * half).sum())
+        out: FloatArray = speed @ _GL_W * half
+        return out
+
+    def length(self) -> float:
+        """Arc length of the continuous curve, metres (to ~1e-12 relative).
+
+        16-point Gauss-Legendre per piece, halving a piece until its two halves
+        agree with it: the speed ``|c'|`` is not smooth where it nearly
+        vanishes (a sharp turn), and one rule per piece can then be off by
+        1e-4 relative.
+        """
+        t = self.breakpoints
+        a, b = t[:-1], t[1:]
+        whole = self._arc_lengths(a, b)
+        tol = 1e-13 * max(float(whole.sum()), 1e-300) / max(self.duration, 1e-300)
+        total = 0.0
+        for _ in range(40):
+            mid = 0.5 * (a + b)
+            left, right = self._arc_lengths(a, mid), self._arc_lengths(mid, b)
+            halves = left + right
+            done = np.abs(halves - whole) <= tol * (b - a)
+            total += float(halves[done].sum())
+            if done.all():
+                break
+            a, b, mid = a[~done], b[~done], mid[~done]
+            a, b = np.concatenate([a, mid]), np.concatenate([mid, b])
+            whole = np.concatenate([left[~done], right[~done]])
+        else:
+            total += float(whole.sum())
+        return total
 
     def curvature(self, s: FloatArray) -> FloatArray:
         """Signed curvature at parameters ``s``, 1/metres."""

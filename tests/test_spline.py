@@ -1,0 +1,159 @@
+"""spline.py: eq. (5), a natural C2 cubic spline through the knots, chord-length parameterized."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.interpolate import CubicSpline
+
+from splinepath import PathSpline
+from splinepath.metrics import knot_jumps
+from splinepath.spline import chord_parameters, natural_moments, polyline_length, sample_splines
+
+
+def random_knots(rng: np.random.Generator, u: int) -> np.ndarray:
+    """U knots that wander through the unit square with steps of at least 0.05 m."""
+    steps = rng.uniform(0.05, 0.3, u - 1)[:, None] * np.c_[np.cos(a := rng.uniform(0, 2 * np.pi, u - 1)), np.sin(a)]
+    return np.vstack([rng.uniform(0.2, 0.8, (1, 2)), rng.uniform(0.2, 0.8, (1, 2)) + np.cumsum(steps, axis=0)])
+
+
+KNOTS = np.array([[0.1, 0.1], [0.3, 0.5], [0.5, 0.4], [0.6, 0.8], [0.9, 0.9]])
+
+
+def test_passes_through_its_knots() -> None:
+    sp = PathSpline(KNOTS)
+    np.testing.assert_allclose(sp(sp.breakpoints), KNOTS, rtol=0, atol=1e-14)
+    samples = sp.sample(100)
+    np.testing.assert_array_equal(samples[0], KNOTS[0])
+    np.testing.assert_allclose(samples[-1], KNOTS[-1], atol=1e-14)
+
+
+def test_chord_length_parameterization() -> None:
+    sp = PathSpline(KNOTS)
+    chords = np.hypot(*np.diff(KNOTS, axis=0).T)
+    np.testing.assert_allclose(sp.breakpoints, np.r_[0.0, np.cumsum(chords)], rtol=1e-15)
+    assert sp.duration == pytest.approx(polyline_length(KNOTS), rel=1e-15)
+    np.testing.assert_allclose(chord_parameters(KNOTS[None])[0], sp.breakpoints, rtol=1e-15)
+
+
+def test_natural_end_conditions() -> None:
+    sp = PathSpline(KNOTS)
+    np.testing.assert_allclose(sp(np.array([0.0, sp.duration]), 2), 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_first_and_second_derivatives_are_continuous_at_knots(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    sp = PathSpline(random_knots(rng, int(rng.integers(3, 12))))
+    j1, j2 = knot_jumps(sp)
+    assert j1 < 1e-12 and j2 < 1e-10
+    # direct evaluation just left and right of every interior knot
+    t = sp.breakpoints[1:-1]
+    eps = 1e-7
+    d3 = np.abs(sp(np.r_[t - eps, t + eps], 3)).max()
+    for order in (0, 1, 2):
+        left, right = sp(t - eps, order), sp(t + eps, order)
+        # a C2 spline changes its order-th derivative by at most 2 eps max|next derivative| across a knot
+        nxt = np.abs(sp(np.linspace(0, sp.duration, 5001), order + 1)).max() if order < 2 else d3
+        assert np.abs(right - left).max() <= 2 * eps * nxt * 1.01 + 1e-9
+    # the third derivative does jump (a cubic spline is C2, not C3): the check above can see a jump
+    jump3 = np.abs(sp(t + eps, 3) - sp(t - eps, 3)).max()
+    assert jump3 > 1e-3
+
+
+def test_sample_splines_agrees_with_scipy_natural_cubic_spline() -> None:
+    rng = np.random.default_rng(42)
+    for u in (2, 3, 4, 7, 12):
+        batch = np.stack([random_knots(rng, u) for _ in range(16)])
+        ours = sample_splines(batch, 100)
+        assert ours.shape == (16, 100, 2)
+        for k, knots in enumerate(batch):
+            np.testing.assert_allclose(ours[k], PathSpline(knots).sample(100), rtol=0, atol=1e-12)
+            t = chord_parameters(knots)
+            ref = CubicSpline(t, knots, bc_type="natural")(np.linspace(0, t[-1], 100))
+            np.testing.assert_allclose(ours[k], ref, rtol=0, atol=1e-12)
+
+
+@given(seed=st.integers(0, 2**32 - 1), u=st.integers(2, 10), j=st.integers(2, 300))
+def test_sample_splines_property(seed: int, u: int, j: int) -> None:
+    knots = random_knots(np.random.default_rng(seed), u)
+    np.testing.assert_allclose(sample_splines(knots[None], j)[0], PathSpline(knots).sample(j), rtol=0, atol=1e-12)
+
+
+def test_natural_moments_match_scipy_second_derivatives() -> None:
+    knots = KNOTS
+    t = chord_parameters(knots[None])
+    m = natural_moments(t, knots[None])[0]
+    np.testing.assert_allclose(m, PathSpline(knots)(t[0], 2), atol=1e-10)
+
+
+def test_length_agrees_with_a_dense_polyline() -> None:
+    # seeds 1 and 5 make sharp turns where the speed nearly vanishes (one Gauss rule per piece
+    # was off there by 1e-4 relative)
+    for seed in range(6):
+        sp = PathSpline(random_knots(np.random.default_rng(seed), 8))
+        dense = polyline_length(sp.sample(200_001))
+        assert sp.length() == pytest.approx(dense, rel=1e-9)
+        # the curve is at least as long as the chord polygon through its knots
+        assert sp.length() >= polyline_length(sp.knots) - 1e-12
+
+
+def test_straight_line_has_zero_curvature_and_exact_length() -> None:
+    # collinear, unevenly spaced knots: the natural spline is the segment itself
+    s = np.array([0.0, 0.1, 0.15, 0.5, 0.9, 1.0])
+    knots = np.c_[0.2 + 0.6 * s, 0.1 + 0.8 * s]
+    sp = PathSpline(knots)
+    ss = np.linspace(0, sp.duration, 1001)
+    np.testing.assert_allclose(sp.curvature(ss), 0.0, atol=1e-9)
+    assert sp.length() == pytest.approx(1.0, rel=1e-12)  # |(0.6, 0.8)| = 1
+    # and it stays on the line
+    p = sp(ss)
+    np.testing.assert_allclose(0.8 * (p[:, 0] - 0.2) - 0.6 * (p[:, 1] - 0.1), 0.0, atol=1e-12)
+
+
+def test_two_knots_give_a_segment() -> None:
+    sp = PathSpline(np.array([[0.0, 0.0], [3.0, 4.0]]))
+    assert sp.length() == pytest.approx(5.0, rel=1e-14)
+    np.testing.assert_allclose(sp(np.array([2.5])), [[1.5, 2.0]], atol=1e-14)
+    np.testing.assert_allclose(sample_splines(sp.knots[None], 11)[0], np.linspace([0, 0], [3, 4], 11), atol=1e-14)
+
+
+@pytest.mark.parametrize("radius", [0.25, 2.0])
+def test_curvature_of_a_known_arc(radius: float) -> None:
+    # 61 knots on a counter-clockwise half circle: away from the natural ends, kappa = 1 / R
+    th = np.linspace(0.0, np.pi, 61)
+    sp = PathSpline(radius * np.c_[np.cos(th), np.sin(th)])
+    s = np.linspace(0.3 * sp.duration, 0.7 * sp.duration, 200)
+    np.testing.assert_allclose(sp.curvature(s), 1.0 / radius, rtol=1e-3)
+    # clockwise: the same magnitude, negative sign
+    cw = PathSpline(radius * np.c_[np.cos(th), -np.sin(th)])
+    np.testing.assert_allclose(cw.curvature(s), -1.0 / radius, rtol=1e-3)
+    # the length of a half circle
+    assert sp.length() == pytest.approx(np.pi * radius, rel=1e-5)
+
+
+def test_curvature_matches_the_turning_rate_of_the_tangent() -> None:
+    sp = PathSpline(KNOTS)
+    s = np.linspace(0, sp.duration, 200_001)
+    d1 = sp(s, 1)
+    theta = np.unwrap(np.arctan2(d1[:, 1], d1[:, 0]))
+    arc = np.r_[0.0, np.cumsum(np.hypot(*np.diff(sp(s), axis=0).T))]
+    numeric = np.gradient(theta, arc)
+    np.testing.assert_allclose(sp.curvature(s)[100:-100], numeric[100:-100], rtol=1e-3, atol=1e-3)
+
+
+def test_knots_are_read_only_copies() -> None:
+    knots = KNOTS.copy()
+    sp = PathSpline(knots)
+    knots[1] = [5.0, 5.0]
+    np.testing.assert_array_equal(sp.knots[1], [0.3, 0.5])
+    with pytest.raises(ValueError):
+        sp.knots[0, 0] = 1.0
+
+
+@pytest.mark.parametrize("shape", [(1, 2), (4, 3), (4,)])
+def test_bad_knots_raise(shape: tuple[int, ...]) -> None:
+    with pytest.raises(ValueError, match="knots must have shape"):
+        PathSpline(np.zeros(shape))
