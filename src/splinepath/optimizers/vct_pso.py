@@ -105,6 +105,8 @@ def vct_pso(
         raise ValueError("n_particles must be >= 1 and n_iter >= 0")
     if rc < 0:
         raise ValueError(f"rc must be >= 0, got {rc}")
+    if not np.isfinite([w, c1, c2]).all():
+        raise ValueError(f"w, c1 and c2 must be finite numbers, got {w!r}, {c1!r}, {c2!r}")
     rng = np.random.default_rng(rng)
     low, high = _as_bounds(bounds)
     dim = low.size
