@@ -7,6 +7,8 @@ obstacle list (as OMPL's ``StateValidityChecker``).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -24,6 +26,11 @@ class CollisionChecker:
     and farther than ``clearance`` from every closed obstacle (with
     ``clearance = 0``: outside every closed obstacle).
 
+    The obstacles are indexed in a uniform grid (:func:`geometry.build_grid`),
+    so a query looks only at the obstacles near it: its cost grows with the
+    local density of obstacles, not with their number. Answers are exactly
+    those of the brute-force formulas in :mod:`splinepath.geometry`.
+
     Parameters
     ----------
     scenario : Scenario
@@ -37,38 +44,52 @@ class CollisionChecker:
         self.scenario = scenario
         self.clearance = float(clearance)
         self.domain = scenario.domain
-        self._rects = scenario.rects
+        self._rects = np.ascontiguousarray(scenario.rects, dtype=np.float64)
+        self._box = np.asarray(self.domain, dtype=np.float64)
+        self._grid = geometry.build_grid(self._rects, self.domain, pad=self.clearance)
 
     @property
     def n_obstacles(self) -> int:
         return int(self._rects.shape[0])
 
+    @property
+    def grid(self) -> geometry.RectGrid:
+        """The spatial index over the obstacles."""
+        return self._grid
+
+    def kernel_args(self) -> tuple[Any, ...]:
+        """The world as flat arrays for compiled planners, in the argument order of
+        :func:`geometry.grid_segment_free` after the segment: ``box, clearance,
+        rects, frame, nx, ny, start, items``.
+
+        A compiled planner hands these, unread, to the checker's own kernels:
+        it still sees a validity checker, not obstacles.
+        """
+        g = self._grid
+        return (self._box, self.clearance, self._rects, g.frame, g.nx, g.ny, g.start, g.items)
+
+    def _index(self) -> tuple[FloatArray, FloatArray, int, int, geometry.IntArray, geometry.IntArray]:
+        g = self._grid
+        return (self._rects, g.frame, g.nx, g.ny, g.start, g.items)
+
     # -- validity ---------------------------------------------------------
     def points_valid(self, points: FloatArray) -> BoolArray:
         """Is each point valid? ``points`` shape (N, 2) -> bool (N,)."""
-        points = np.asarray(points, dtype=float).reshape(-1, 2)
-        ok = geometry.box_inner_distance(points, self.domain) >= self.clearance
-        if self.n_obstacles:
-            d = geometry.point_rect_distance(points, self._rects)
-            ok &= (d > self.clearance).all(axis=1)
-        return ok
+        points = _as_points(points)
+        out: BoolArray = geometry.grid_points_valid(points, self._box, self.clearance, *self._index())
+        return out
 
     def segments_valid(self, a: FloatArray, b: FloatArray) -> BoolArray:
-        """Is every point of each segment ``a[i] b[i]`` valid? Exact, shape (N,)."""
-        a = np.asarray(a, dtype=float).reshape(-1, 2)
-        b = np.asarray(b, dtype=float).reshape(-1, 2)
-        # The shrunk domain is convex: a segment is inside when both ends are.
-        ok = (geometry.box_inner_distance(a, self.domain) >= self.clearance) & (
-            geometry.box_inner_distance(b, self.domain) >= self.clearance
-        )
-        if self.n_obstacles:
-            if self.clearance == 0.0:
-                hit = geometry.segment_rect_intersects(a, b, self._rects).any(axis=1)
-            else:
-                d = geometry.segment_rect_distance(a, b, self._rects)
-                hit = (d <= self.clearance).any(axis=1)
-            ok &= ~hit
-        return ok
+        """Is every point of each segment ``a[i] b[i]`` valid? Exact, shape (N,).
+
+        The shrunk domain is convex, so a segment is inside when both ends
+        are; against obstacles the test is exact (Liang-Barsky, or the exact
+        segment-rectangle distance when ``clearance > 0``).
+        """
+        a = _as_points(a)
+        b = _as_points(b)
+        out: BoolArray = geometry.grid_segments_valid(a, b, self._box, self.clearance, *self._index())
+        return out
 
     # -- clearance --------------------------------------------------------
     def clearance_of_points(self, points: FloatArray) -> FloatArray:
@@ -77,41 +98,47 @@ class CollisionChecker:
         The smaller of the distance to the nearest obstacle (0 inside one)
         and the signed distance to the domain's border (negative outside).
         """
-        points = np.asarray(points, dtype=float).reshape(-1, 2)
-        c = geometry.box_inner_distance(points, self.domain)
-        if self.n_obstacles:
-            c = np.minimum(c, geometry.point_rect_distance(points, self._rects).min(axis=1))
-        return c
+        points = _as_points(points)
+        out: FloatArray = geometry.grid_clearance_of_points(points, self._box, *self._index())
+        return out
 
     def clearance_of_segments(self, a: FloatArray, b: FloatArray) -> FloatArray:
-        """Smallest clearance over every point of each segment, exact, shape (N,)."""
-        a = np.asarray(a, dtype=float).reshape(-1, 2)
-        b = np.asarray(b, dtype=float).reshape(-1, 2)
-        # The signed distance to the border is concave along a segment: its
-        # minimum is at an end point.
-        c = np.minimum(
-            geometry.box_inner_distance(a, self.domain), geometry.box_inner_distance(b, self.domain)
-        )
-        if self.n_obstacles:
-            c = np.minimum(c, geometry.segment_rect_distance(a, b, self._rects).min(axis=1))
-        return c
+        """Smallest clearance over every point of each segment, exact, shape (N,).
+
+        The signed distance to the border is concave along a segment: its
+        minimum is at an end point.
+        """
+        a = _as_points(a)
+        b = _as_points(b)
+        out: FloatArray = geometry.grid_clearance_of_segments(a, b, self._box, *self._index())
+        return out
 
     # -- penalties (eq. 6 and 7) ------------------------------------------
     def obstacle_penetration(self, points: FloatArray) -> FloatArray:
         """Depth of each point in each obstacle grown by the clearance, shape (N, M).
 
-        With ``clearance = 0`` this is the paper's eq. (7) term.
+        With ``clearance = 0`` this is the paper's eq. (7) term. The array is
+        dense (N x M); :meth:`obstacle_penetration_sum` gives its row sums
+        without building it.
         """
-        points = np.asarray(points, dtype=float).reshape(-1, 2)
-        if self.clearance == 0.0:
-            return geometry.point_rect_penetration(points, self._rects)
-        c = self.clearance
-        grown = self._rects + np.array([-c, -c, c, c])
-        return geometry.point_rect_penetration(points, grown)
+        points = _as_points(points)
+        out = np.zeros((points.shape[0], self.n_obstacles))
+        geometry.grid_penetration(points, self.clearance, *self._index(), out)
+        return out
+
+    def obstacle_penetration_sum(self, points: FloatArray) -> FloatArray:
+        """``obstacle_penetration(points).sum(axis=1)`` without the (N, M) array, shape (N,)."""
+        points = _as_points(points)
+        out: FloatArray = geometry.grid_penetration_sum(points, self.clearance, *self._index())
+        return out
 
     def domain_excess(self, points: FloatArray) -> FloatArray:
         """How far each point lies outside the domain shrunk by the clearance, shape (N,)."""
-        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        points = _as_points(points)
         xmin, ymin, xmax, ymax = self.domain
         c = self.clearance
         return geometry.box_outside_distance(points, (xmin + c, ymin + c, xmax - c, ymax - c))
+
+
+def _as_points(points: FloatArray) -> FloatArray:
+    return np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
