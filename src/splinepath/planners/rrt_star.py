@@ -1,8 +1,13 @@
-"""RRT* (Karaman & Frazzoli, 2011) over a batched validity checker.
+"""RRT* (Karaman & Frazzoli, 2011) over a validity checker.
 
-The tree lives in flat arrays (positions, parents, costs); every iteration
-asks the checker once for all candidate edges of the new node, and reuses the
-answers for choose-parent and rewiring (edges are symmetric).
+The tree lives in flat arrays (positions, parents, costs, children as linked
+lists); no Python object per node. The loop is compiled with numba and asks
+the :class:`~splinepath.collision.CollisionChecker`'s own compiled kernel
+whether each candidate edge is free, through the arrays the checker hands
+out (:meth:`~splinepath.collision.CollisionChecker.kernel_args`): the planner
+never reads obstacles. Each candidate edge's answer serves both
+choose-parent and rewiring (edges are symmetric). Any other checker gets the
+same algorithm as a numpy loop over its ``segments_valid``.
 """
 
 from __future__ import annotations
@@ -15,12 +20,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..collision import CollisionChecker
+from ..geometry import grid_segment_free, jit
 from ..errors import NoPathFound
 from ..results import RRTStarResult, RRTStatus
 from ..scenario import Scenario
 
 FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.intp]
+IntArray = NDArray[np.int64]
 
 
 @dataclass(frozen=True)
@@ -41,6 +47,170 @@ class Problem:
         return math.hypot(xmax - xmin, ymax - ymin)
 
 
+@jit
+def _grow(
+    samples: FloatArray, it0: int, it1: int, goal: FloatArray, step: float, gamma: float,
+    radius_cap: float, pos: FloatArray, parent: IntArray, cost: FloatArray, to_goal: FloatArray,
+    child: IntArray, sibling: IntArray, prev: IntArray, goal_nodes: IntArray, state: IntArray,
+    history: FloatArray, box: FloatArray, clearance: float, rects: FloatArray, frame: FloatArray,
+    nx: int, ny: int, start: IntArray, items: IntArray,
+) -> None:
+    """Run RRT* iterations ``it0 .. it1 - 1`` on the tree held in the arrays.
+
+    ``state`` is ``[n_nodes, first_solution_iter, n_goal_nodes]``. Children
+    are kept as linked lists (``child`` first child, ``sibling``/``prev`` the
+    next and previous sibling) so that a rewire moves a whole subtree's cost
+    in time proportional to its size.
+    """
+    n = state[0]
+    n_goal = state[2]
+    near = np.empty(pos.shape[0], dtype=np.int64)
+    dn = np.empty(pos.shape[0])
+    stack = np.empty(pos.shape[0], dtype=np.int64)
+    scratch = np.empty((nx, 3), dtype=np.int64)
+    gx = goal[0]
+    gy = goal[1]
+    for it in range(it0, it1):
+        carry = history[it - 1] if it else np.inf
+        qx = samples[it, 0]
+        qy = samples[it, 1]
+        # Nearest node (first of ties).
+        i_near = 0
+        d2_best = np.inf
+        for i in range(n):
+            dx = pos[i, 0] - qx
+            dy = pos[i, 1] - qy
+            d2 = dx * dx + dy * dy
+            if d2 < d2_best:
+                d2_best = d2
+                i_near = i
+        dist = math.sqrt(d2_best)
+        if dist == 0.0:
+            history[it] = carry
+            continue
+        f = min(1.0, step / dist)
+        px = pos[i_near, 0]
+        py = pos[i_near, 1]
+        newx = px + (qx - px) * f
+        newy = py + (qy - py) * f
+
+        # Candidate parents: nodes within the shrinking near radius (and the nearest).
+        radius = min(gamma * math.sqrt(math.log(n + 1) / (n + 1)), radius_cap)
+        for i in range(n):
+            dx = pos[i, 0] - newx
+            dy = pos[i, 1] - newy
+            dn[i] = math.sqrt(dx * dx + dy * dy)
+        r_near = max(radius, dn[i_near] * (1 + 1e-12))
+        n_near = 0
+        for i in range(n):
+            if dn[i] <= r_near and grid_segment_free(
+                pos[i, 0], pos[i, 1], newx, newy, box, clearance, rects, frame, nx, ny,
+                start, items, scratch,
+            ):
+                near[n_near] = i
+                n_near += 1
+        if n_near == 0:
+            history[it] = carry
+            continue
+        k = 0
+        through_best = np.inf
+        for q in range(n_near):
+            t = cost[near[q]] + dn[near[q]]
+            if t < through_best:
+                through_best = t
+                k = q
+        j = n
+        pos[j, 0] = newx
+        pos[j, 1] = newy
+        p = near[k]
+        parent[j] = p
+        cost[j] = through_best
+        child[j] = -1
+        sibling[j] = child[p]
+        prev[j] = -1
+        if child[p] >= 0:
+            prev[child[p]] = j
+        child[p] = j
+        n += 1
+
+        # Rewire: neighbours that are cheaper through the new node. Whether a
+        # neighbour qualifies is decided on the costs before any rewiring (as
+        # a vectorized test would); the gain uses its current cost.
+        n_better = 0
+        for q in range(n_near):
+            m = near[q]
+            if q != k and cost[j] + dn[m] < cost[m] - 1e-12:
+                near[n_better] = m  # compact in place; q >= n_better always
+                n_better += 1
+        for q in range(n_better):
+            m = near[q]
+            delta = cost[j] + dn[m] - cost[m]
+            if delta >= 0:
+                continue
+            # Unlink m from its parent's children, link it under j.
+            if prev[m] >= 0:
+                sibling[prev[m]] = sibling[m]
+            else:
+                child[parent[m]] = sibling[m]
+            if sibling[m] >= 0:
+                prev[sibling[m]] = prev[m]
+            parent[m] = j
+            prev[m] = -1
+            sibling[m] = child[j]
+            if child[j] >= 0:
+                prev[child[j]] = m
+            child[j] = m
+            cost[m] += delta
+            top = 0
+            c = child[m]
+            while c >= 0:
+                stack[top] = c
+                top += 1
+                c = sibling[c]
+            while top:
+                top -= 1
+                d = stack[top]
+                cost[d] += delta
+                c = child[d]
+                while c >= 0:
+                    stack[top] = c
+                    top += 1
+                    c = sibling[c]
+
+        dx = gx - newx
+        dy = gy - newy
+        dg = math.sqrt(dx * dx + dy * dy)
+        if dg <= step and grid_segment_free(
+            newx, newy, gx, gy, box, clearance, rects, frame, nx, ny, start, items, scratch
+        ):
+            to_goal[j] = dg
+            goal_nodes[n_goal] = j
+            n_goal += 1
+        best = np.inf
+        for q in range(n_goal):
+            g = goal_nodes[q]
+            t = cost[g] + to_goal[g]
+            if t < best:
+                best = t
+        history[it] = best
+        if state[1] < 0 and best < np.inf:
+            state[1] = it
+    state[0] = n
+    state[2] = n_goal
+
+
+def _compiled(checker: CollisionChecker) -> bool:
+    """Can the compiled loop stand in for ``checker.segments_valid``?
+
+    Only for the stock :class:`CollisionChecker` (a subclass that overrides
+    ``segments_valid``, e.g. for other obstacle shapes, gets the generic loop).
+    """
+    return (
+        isinstance(checker, CollisionChecker)
+        and type(checker).segments_valid is CollisionChecker.segments_valid
+    )
+
+
 def _descendants(parent: IntArray, n: int, root: int) -> IntArray:
     """Every node below ``root`` in the tree ``parent[:n]`` (not ``root`` itself)."""
     out = []
@@ -53,6 +223,71 @@ def _descendants(parent: IntArray, n: int, root: int) -> IntArray:
         out.append(kids)
         frontier = kids
     return np.concatenate(out) if out else np.empty(0, dtype=np.intp)
+
+
+def _grow_generic(
+    checker: CollisionChecker, samples: FloatArray, goal: FloatArray, step: float, gamma: float,
+    radius_cap: float, pos: FloatArray, parent: IntArray, cost: FloatArray, to_goal: FloatArray,
+    history: FloatArray, n: int, t_start: float, time_limit: float | None,
+) -> tuple[int, int, int, RRTStatus]:
+    """The same iterations as :func:`_grow`, over any checker's ``segments_valid``.
+
+    Slower (numpy calls per iteration); it gives the same tree as the
+    compiled loop, which the tests check.
+    """
+    max_iter = samples.shape[0]
+    first = -1
+    status = RRTStatus.EXACT_SOLUTION
+    it = 0
+    for it in range(max_iter):
+        if time_limit is not None and (it & 63) == 0 and time.perf_counter() - t_start > time_limit:
+            status = RRTStatus.TIMEOUT
+            break
+        carry = history[it - 1] if it else np.inf
+        q = samples[it]
+        diff = pos[:n] - q
+        d2 = np.einsum("ij,ij->i", diff, diff)
+        i_near = int(np.argmin(d2))
+        dist = math.sqrt(d2[i_near])
+        if dist == 0.0:
+            history[it] = carry
+            continue
+        new = pos[i_near] + (q - pos[i_near]) * min(1.0, step / dist)
+        radius = min(gamma * math.sqrt(math.log(n + 1) / (n + 1)), radius_cap)
+        diff = pos[:n] - new
+        dn = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+        near = np.flatnonzero(dn <= max(radius, dn[i_near] * (1 + 1e-12)))
+        free = checker.segments_valid(pos[near], np.broadcast_to(new, (near.size, 2)))
+        if not free.any():
+            history[it] = carry
+            continue
+        near = near[free]
+        dnear = dn[near]
+        through = cost[near] + dnear
+        k = int(np.argmin(through))
+        j = n
+        pos[j] = new
+        parent[j] = near[k]
+        cost[j] = through[k]
+        n += 1
+        better = cost[j] + dnear < cost[near] - 1e-12
+        better[k] = False
+        for m in near[better]:
+            delta = cost[j] + dn[m] - cost[m]
+            if delta >= 0:
+                continue
+            parent[m] = j
+            cost[m] += delta
+            cost[_descendants(parent, n, int(m))] += delta
+        dx, dy = goal - new
+        dg = math.sqrt(dx * dx + dy * dy)
+        if dg <= step and checker.segments_valid(new[None], goal[None])[0]:
+            to_goal[j] = dg
+        history[it] = float((cost[:n] + to_goal[:n]).min())
+        if first < 0 and np.isfinite(history[it]):
+            first = it
+    n_iter = it + 1 if status is RRTStatus.EXACT_SOLUTION else it
+    return n, n_iter, first, status
 
 
 def rrt_star(
@@ -120,77 +355,53 @@ def rrt_star(
 
     cap = max_iter + 1
     pos = np.empty((cap, 2))
-    parent = np.full(cap, -1, dtype=np.intp)
+    parent = np.full(cap, -1, dtype=np.int64)
     cost = np.empty(cap)
     to_goal = np.full(cap, np.inf)  # edge length to the goal when that edge is free
     pos[0] = start
     cost[0] = 0.0
     n = 1
 
+    goal_nodes = np.empty(cap, dtype=np.int64)
+    n_goal = 0
     if checker.segments_valid(start[None], goal[None])[0]:
-        to_goal[0] = float(np.linalg.norm(goal - start))
+        dx, dy = goal - start
+        to_goal[0] = math.sqrt(dx * dx + dy * dy)
+        goal_nodes[0] = 0
+        n_goal = 1
 
     samples = rng.random((max_iter, 2)) * [xmax - xmin, ymax - ymin] + [xmin, ymin]
     use_goal = rng.random(max_iter) < goal_bias
     samples[use_goal] = goal
     history = np.full(max_iter, np.inf)
-    first = -1
     status = RRTStatus.EXACT_SOLUTION
-    it = 0
-    for it in range(max_iter):
-        if time_limit is not None and (it & 63) == 0 and time.perf_counter() - t_start > time_limit:
-            status = RRTStatus.TIMEOUT
-            break
-        q = samples[it]
-        diff = pos[:n] - q
-        d2 = np.einsum("ij,ij->i", diff, diff)
-        i_near = int(np.argmin(d2))
-        dist = math.sqrt(d2[i_near])
-        if dist == 0.0:
-            history[it] = history[it - 1] if it else np.inf
-            continue
-        new = pos[i_near] + (q - pos[i_near]) * min(1.0, step / dist)
 
-        # Candidate parents: nodes within the shrinking near radius (and the nearest).
-        radius = min(gamma * math.sqrt(math.log(n + 1) / (n + 1)), radius_cap)
-        diff = pos[:n] - new
-        dn = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-        near = np.flatnonzero(dn <= max(radius, dn[i_near] * (1 + 1e-12)))
-        free = checker.segments_valid(pos[near], np.broadcast_to(new, (near.size, 2)))
-        if not free.any():
-            history[it] = history[it - 1] if it else np.inf
-            continue
-        near = near[free]
-        dnear = dn[near]
-        through = cost[near] + dnear
-        k = int(np.argmin(through))
-        j = n
-        pos[j] = new
-        parent[j] = near[k]
-        cost[j] = through[k]
-        n += 1
-
-        # Rewire: neighbours that are cheaper through the new node.
-        better = cost[j] + dnear < cost[near] - 1e-12
-        better[k] = False
-        for m in near[better]:
-            # Skip if m is an ancestor of j (cannot happen with positive costs, but be safe).
-            delta = cost[j] + float(np.linalg.norm(pos[m] - new)) - cost[m]
-            if delta >= 0:
-                continue
-            parent[m] = j
-            cost[m] += delta
-            sub = _descendants(parent, n, int(m))
-            cost[sub] += delta
-
-        dg = float(np.linalg.norm(goal - new))
-        if dg <= step and checker.segments_valid(new[None], goal[None])[0]:
-            to_goal[j] = dg
-        best = cost[:n] + to_goal[:n]
-        history[it] = float(best.min())
-        if first < 0 and np.isfinite(history[it]):
-            first = it
-    n_iter = it + 1 if status is RRTStatus.EXACT_SOLUTION else it
+    if _compiled(checker):
+        child = np.full(cap, -1, dtype=np.int64)
+        sibling = np.full(cap, -1, dtype=np.int64)
+        prev = np.full(cap, -1, dtype=np.int64)
+        state = np.array([n, -1, n_goal], dtype=np.int64)
+        world = checker.kernel_args()
+        # Chunks of 64 iterations: the time limit is checked between them.
+        chunk = max_iter if time_limit is None else 64
+        n_iter = 0
+        for it0 in range(0, max_iter, chunk):
+            if time_limit is not None and time.perf_counter() - t_start > time_limit:
+                status = RRTStatus.TIMEOUT
+                break
+            it1 = min(it0 + chunk, max_iter)
+            _grow(
+                samples, it0, it1, goal, step, gamma, radius_cap, pos, parent, cost, to_goal,
+                child, sibling, prev, goal_nodes, state, history, *world,
+            )
+            n_iter = it1
+        n = int(state[0])
+        first = int(state[1])
+    else:
+        n, n_iter, first, status = _grow_generic(
+            checker, samples, goal, step, gamma, radius_cap, pos, parent, cost, to_goal,
+            history, n, t_start, time_limit,
+        )
     total = cost[:n] + to_goal[:n]
     if not np.isfinite(total).any():
         raise NoPathFound(
