@@ -1,0 +1,107 @@
+"""The certified method: shortening, the spline fit and its gradients, certified results."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from splinepath import CollisionChecker, bundled, plan
+from splinepath.optimum import shortest_path
+from splinepath.planners import Problem, rrt_star
+from splinepath.shortening import shortcut, taut_path
+from splinepath.smoothing import _Fit, initial_knots, signed_distance_rects, smooth_certified
+from splinepath.spline import chord_parameters, polyline_length
+
+from .conftest import WALL, make_scenario
+
+
+def _numeric_grad(f, z, eps=1e-7):  # type: ignore[no-untyped-def]
+    g = np.zeros_like(z)
+    for i in range(z.size):
+        e = np.zeros_like(z)
+        e[i] = eps
+        g[i] = (f(z + e)[0] - f(z - e)[0]) / (2 * eps)
+    return g
+
+
+def test_signed_distance_matches_geometry_and_has_the_right_gradient() -> None:
+    rng = np.random.default_rng(3)
+    rects = np.array([[0.2, 0.2, 0.5, 0.4], [0.6, 0.1, 0.7, 0.9]])
+    pts = rng.random((200, 2))
+    sd, grad = signed_distance_rects(pts, rects)
+    inside = (pts[:, None, 0] >= rects[:, 0]) & (pts[:, None, 0] <= rects[:, 2]) & (
+        pts[:, None, 1] >= rects[:, 1]) & (pts[:, None, 1] <= rects[:, 3])
+    assert ((sd <= 0) == inside).all()
+    eps = 1e-7
+    for k in range(2):
+        step = np.zeros(2)
+        step[k] = eps
+        num = (signed_distance_rects(pts + step, rects)[0] - signed_distance_rects(pts - step, rects)[0]) / (2 * eps)
+        # Away from the kinks of the distance field the gradient is exact.
+        smooth = np.abs(num - grad[..., k]) < 1e-4
+        assert smooth.mean() > 0.95
+
+
+def test_fit_gradient_matches_finite_differences() -> None:
+    sc = make_scenario([WALL], start=(0.1, 0.5), goal=(0.9, 0.5))
+    checker = CollisionChecker(sc, clearance=0.01)
+    poly = np.array([[0.1, 0.5], [0.44, 0.72], [0.56, 0.72], [0.9, 0.5]])
+    knots = initial_knots(poly, spacing=0.1, corner_offset=0.03)
+    t = chord_parameters(knots)
+    fit = _Fit(knots, t, checker, samples=np.linspace(0, t[-1], 400), target=0.02, mu=1e3)
+    rng = np.random.default_rng(0)
+    z = knots[1:-1].ravel() + rng.normal(0, 0.01, knots[1:-1].size)
+    f, g = fit(z)
+    assert np.isfinite(f)
+    np.testing.assert_allclose(g, _numeric_grad(fit, z), rtol=1e-4, atol=1e-5)
+
+
+def test_shortcut_and_taut_path_shorten_and_stay_valid() -> None:
+    sc = bundled(1)
+    checker = CollisionChecker(sc)
+    rrt = rrt_star(Problem.from_scenario(sc), checker, rng=2, max_iter=1200)
+    short = shortcut(rrt.path, checker)
+    taut = taut_path(short, checker, tube=0.14, margin=1e-4)
+    for p in (short, taut):
+        assert np.array_equal(p[0], rrt.path[0]) and np.array_equal(p[-1], rrt.path[-1])
+        assert checker.segments_valid(p[:-1], p[1:]).all()
+    assert polyline_length(taut) <= polyline_length(short) <= rrt.length + 1e-12
+    # The taut path bends at obstacle corners: it is the optimum up to the corner margin.
+    assert polyline_length(taut) == pytest.approx(shortest_path(sc).length, rel=1e-3)
+
+
+def test_smooth_certified_is_certified_and_near_the_taut_length() -> None:
+    sc = make_scenario([WALL], start=(0.1, 0.5), goal=(0.9, 0.5))
+    checker = CollisionChecker(sc)
+    taut = np.array([[0.1, 0.5], [0.45 - 1e-4, 0.7 + 1e-4], [0.55 + 1e-4, 0.7 + 1e-4], [0.9, 0.5]])
+    assert checker.segments_valid(taut[:-1], taut[1:]).all()
+    res = smooth_certified(taut, checker, spacing=0.14, corner_offset=0.028, margin=1.4e-4)
+    assert res.certificate.collision_free
+    assert res.certificate.min_clearance_lower > 0
+    assert res.spline.length() <= 1.003 * shortest_path(sc).length
+
+
+def test_plan_certified_is_certified_and_within_three_per_mille() -> None:
+    sc = bundled(6)
+    res = plan(sc, seed=5)
+    assert res.method == "certified"
+    assert res.collision_free and res.certificate.status.value == "certified"
+    assert res.metrics.max_penetration == 0.0
+    assert res.metrics.length <= 1.003 * shortest_path(sc).length
+    assert res.metrics.max_jump_d1 < 1e-9 and res.metrics.max_jump_d2 < 1e-9
+
+
+def test_plan_certified_keeps_the_clearance() -> None:
+    sc = bundled(6)
+    res = plan(sc, seed=1, clearance=0.02)
+    assert res.collision_free
+    assert res.certificate.min_clearance_lower > 0.02
+    opt = shortest_path(sc, clearance=0.02)
+    assert opt.length <= res.metrics.length <= 1.003 * opt.length_upper
+
+
+def test_certified_plan_repeats_for_one_seed() -> None:
+    a = plan(bundled(4), seed=11)
+    b = plan(bundled(4), seed=11)
+    np.testing.assert_array_equal(a.knots, b.knots)
+    np.testing.assert_array_equal(a.dense_path, b.dense_path)
