@@ -74,6 +74,37 @@ def plan(
 
 
 @app.command()
+def reproduce(
+    seeds: Annotated[int, typer.Option(help="Seeds per scenario (1 .. N).")] = 10,
+    out: Annotated[Path, typer.Option(help="Folder for tables, figures and report.md.")] = Path("results"),
+    jobs: Annotated[Optional[int], typer.Option(help="Worker processes (default: all cores).")] = None,
+    method: Annotated[str, typer.Option(help="Planning method passed to plan(): 'paper' reproduces the paper.")] = "paper",
+    scenario: Annotated[Optional[list[str]], typer.Option("--scenario", "-s", help="Scenario file or bundled name/number; repeat for several (default: the six bundled).")] = None,
+    clearance: Annotated[float, typer.Option(help="Clearance kept from obstacles and the border, metres.")] = 0.0,
+    setting: Annotated[Optional[list[str]], typer.Option("--set", help="Override a setting of the method, NAME=VALUE (e.g. rrt_iterations=600); repeatable.")] = None,
+    progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
+) -> None:
+    """Reproduce the paper's Table 2 and Figs. 1-3 over many seeds; write them into OUT."""
+    from .io import load_scenario
+    from .reproduce import parse_settings, reproduce_to_folder
+
+    try:
+        scs = None if not scenario else [load_scenario(s) for s in scenario]
+        rep, written = reproduce_to_folder(
+            out, scs, seeds=seeds, method=method, clearance=clearance, jobs=jobs, progress=progress,
+            **parse_settings(setting or []),
+        )
+    except (SplinepathError, ValueError, OSError) as exc:
+        _fail(str(exc))
+    typer.echo(
+        f"{len(rep.records)} runs ({len(rep.scenarios)} scenarios x {len(rep.seeds)} seeds, "
+        f"{rep.jobs} jobs) in {rep.wall_time_s:.1f} s; wrote {written['report']} and {len(written) - 1} more files"
+    )
+    if rep.n_failed:
+        typer.echo(f"splinepath: warning: {rep.n_failed} run(s) failed; see {written['runs_csv']}", err=True)
+
+
+@app.command()
 def scenarios() -> None:
     """List the bundled scenarios."""
     from .scenario import bundled, bundled_names
