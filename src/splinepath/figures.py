@@ -190,5 +190,5 @@ def figure_path(result: PlanResult, *, optimum: OptimalPath | None = None) -> Fi
         ax.plot(p[:, 0], p[:, 1], "--", color="black", lw=0.9, zorder=4,
                 label=f"exact shortest ({optimum.length:.4f} m)")
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
-    fig.set_size_inches(9.5, 6.5)
+    fig.set_size_inches(8.8, 6.5)
     return fig

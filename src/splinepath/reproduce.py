@@ -27,6 +27,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import enum
+import importlib
 import io
 import math
 import multiprocessing
@@ -52,7 +53,10 @@ from .scenario import Scenario, bundled_all
 
 FloatArray = NDArray[np.float64]
 
-#: the paper's claim (a): the spline is this much shorter than p_RRT*, per cent
+#: the paper's claim (a): the spline is this much shorter than p_RRT*, per cent.
+#: Its Table 2 gives these ends when the difference is taken relative to s_j,
+#: (p_RRT* - s_j) / s_j: 0.77 % (scenario 1) and 4.80 % (scenario 5); relative
+#: to p_RRT* they would read 0.77 % and 4.58 %. :func:`shortening_pct` follows the paper.
 PAPER_SHORTENING_PCT = (0.77, 4.80)
 
 #: claim (c): iterations "enough" when the best Cr improves by less than this
@@ -191,10 +195,10 @@ class RunRecord:
 
     @property
     def shortening_pct(self) -> float | None:
-        """How much shorter the spline is than p_RRT*, per cent of p_RRT* (negative: longer)."""
+        """How much shorter the spline is than p_RRT*, per cent (see :func:`shortening_pct`)."""
         if self.length_rrt is None or self.length_spline is None:
             return None
-        return 100.0 * (self.length_rrt - self.length_spline) / self.length_rrt
+        return shortening_pct(self.length_rrt, self.length_spline)
 
     @property
     def convergence_gain(self) -> float | None:
@@ -202,6 +206,15 @@ class RunRecord:
         if self.cr is None or self.cr_at_80pct is None or self.cr == 0:
             return None
         return (self.cr_at_80pct - self.cr) / abs(self.cr)
+
+
+def shortening_pct(length_rrt: float, length_spline: float) -> float:
+    """``100 (length_rrt - length_spline) / length_spline``: the paper's measure of claim (a).
+
+    Relative to the spline, as the paper's 0.77-4.80 % come out of its Table 2
+    (see :data:`PAPER_SHORTENING_PCT`); negative when the spline is longer.
+    """
+    return 100.0 * (length_rrt - length_spline) / length_spline
 
 
 def diluted_path_violates(result: PlanResult) -> bool:
@@ -420,7 +433,7 @@ def _pct(x: float) -> str:
 
 def _claim_shortening(ok: Sequence[RunRecord], summaries: Sequence[ScenarioSummary]) -> Claim:
     lo, hi = PAPER_SHORTENING_PCT
-    paper = f"The spline s_j is {lo}–{hi} % shorter than p_RRT* (sec. 4.3, conclusions)."
+    paper = f"The spline s_j is {lo:.2f}–{hi:.2f} % shorter than p_RRT* (sec. 4.3, conclusions)."
     red = [r.shortening_pct for r in ok if r.shortening_pct is not None]
     if not red:
         return Claim("shortening", paper, Verdict.NO_DATA, "No successful run to judge this claim.")
@@ -448,8 +461,9 @@ def _claim_shortening(ok: Sequence[RunRecord], summaries: Sequence[ScenarioSumma
     sentence = (
         f"{verdict.value.capitalize()}: the spline is shorter than p_RRT* in {len(shorter)} of "
         f"{len(red)} runs, by a median {_pct(float(np.median(red)))} "
-        f"(from {_pct(min(red))} to {_pct(max(red))}); {within} of {len(red)} runs fall within the "
-        f"paper's {lo}–{hi} % (median per scenario, {per}).{safe}"
+        f"(from {_pct(min(red))} to {_pct(max(red))}, relative to the spline as in the paper); "
+        f"{within} of {len(red)} runs fall within the paper's {lo:.2f}–{hi:.2f} % "
+        f"(median per scenario, {per}).{safe}"
     )
     return Claim("shortening", paper, verdict, sentence)
 
@@ -509,12 +523,12 @@ def _claim_convergence(ok: Sequence[RunRecord]) -> Claim:
         )
     ratios = [r.ratio(r.length_spline) for r, _ in gains]
     ratio_v = [x for x in ratios if x is not None]
-    ratio_text = (
-        f"; stalling is not the minimum, though: the spline stays a median "
-        f"{_pct(100 * (float(np.median(ratio_v)) - 1))} away from the exact optimum"
-        if ratio_v
-        else ""
-    )
+    if ratio_v:
+        gap = 100 * (float(np.median(ratio_v)) - 1)
+        side = "above" if gap >= 0 else "below"
+        ratio_text = f"; for scale, the final spline is a median {_pct(abs(gap))} {side} the exact optimum"
+    else:
+        ratio_text = ""
     sentence = (
         f"{verdict.value.capitalize()}: the best Cr improved by less than "
         f"{_pct(100 * CONVERGENCE_TOLERANCE)} between iteration {at80} and {n_iter} in {settled} of "
@@ -549,6 +563,18 @@ class _Task:
 @dataclass(frozen=True)
 class _Failure:
     error: str
+
+
+_WORKER_LIMITS: list[Any] = []
+
+
+def _init_worker() -> None:
+    """Run BLAS single-threaded in each worker: the pool already uses the cores."""
+    try:
+        threadpoolctl = importlib.import_module("threadpoolctl")  # untyped: Any is fine here
+    except ImportError:  # only a matter of speed
+        return
+    _WORKER_LIMITS.append(threadpoolctl.threadpool_limits(limits=1))
 
 
 def _run_one(task: _Task) -> PlanResult | _Failure:
@@ -720,7 +746,7 @@ def run_reproduction(
     else:
         # "spawn": fresh workers, safe with the threads of a progress bar, same on every OS.
         ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=n_jobs, mp_context=ctx) as pool:
+        with ProcessPoolExecutor(max_workers=n_jobs, mp_context=ctx, initializer=_init_worker) as pool:
             futures: dict[Future[PlanResult | _Failure], _Task] = {
                 pool.submit(_run_one, task): task for task in tasks
             }
@@ -987,6 +1013,17 @@ def report_markdown(rep: Reproduction, figures: Mapping[str, str] | None = None)
     if "fig1" in figs:
         lines.append(f"![Fig. 1: the six scenarios]({figs.pop('fig1')})\n")
     lines.append(table2_markdown(rep.summaries, rep.claims))
+    lo, hi = PAPER_SHORTENING_PCT
+    own = [(p.length_rrt, p.length_spline) for p in (s.paper for s in rep.summaries) if p is not None]
+    if own:
+        by_spline = [shortening_pct(a, b) for a, b in own]
+        by_rrt = [100 * (a - b) / a for a, b in own]
+        lines.append(
+            f"*On claim (a):* the paper's own Table 2 rows give {min(by_spline):.2f}–{max(by_spline):.2f} % "
+            f"when the difference is taken relative to s_j and {min(by_rrt):.2f}–{max(by_rrt):.2f} % "
+            f"relative to p_RRT*; its stated {lo:.2f}–{hi:.2f} % matches the first, so our "
+            "shortening is measured the same way.\n"
+        )
     failed = [r for r in rep.records if not r.ok]
     if failed:
         lines.append("\n## Failed runs\n")
@@ -1040,11 +1077,11 @@ def write_reproduction(rep: Reproduction, out: str | Path, *, figures: bool = Tr
         reps = [r for r in (rep.representative(sc.name) for sc in rep.scenarios) if r is not None]
         if reps:
             made["fig3"] = ("fig3_paths.png", figs.figure_paths(reps))
-        for i, sc in enumerate(rep.scenarios, start=1):
+        for sc in rep.scenarios:
             result = rep.representative(sc.name)
             if result is not None:
                 made[f"{sc.name}"] = (
-                    f"paths/{_path_file(sc.name, i)}",
+                    f"paths/{_path_file(sc.name)}",
                     figs.figure_path(result, optimum=rep.optima.get(sc.name)),
                 )
         for role, (name, fig) in made.items():
@@ -1055,7 +1092,7 @@ def write_reproduction(rep: Reproduction, out: str | Path, *, figures: bool = Tr
     return written
 
 
-def _path_file(name: str, index: int) -> str:
+def _path_file(name: str) -> str:
     """``scenario-3-serpentine`` -> ``scenario-3.png``; other names keep their own."""
     parts = name.split("-")
     if len(parts) >= 2 and parts[0] == "scenario" and parts[1].isdigit():
