@@ -105,3 +105,15 @@ def test_certified_plan_repeats_for_one_seed() -> None:
     b = plan(bundled(4), seed=11)
     np.testing.assert_array_equal(a.knots, b.knots)
     np.testing.assert_array_equal(a.dense_path, b.dense_path)
+
+
+def test_fit_gradient_with_curvature_limit_matches_finite_differences() -> None:
+    sc = make_scenario([WALL], start=(0.1, 0.5), goal=(0.9, 0.5))
+    checker = CollisionChecker(sc)
+    poly = np.array([[0.1, 0.5], [0.44, 0.72], [0.56, 0.72], [0.9, 0.5]])
+    knots = initial_knots(poly, spacing=0.1, corner_offset=0.03)
+    t = chord_parameters(knots)
+    fit = _Fit(knots, t, checker, samples=np.linspace(0, t[-1], 300), target=0.01, mu=1e2, min_turn_radius=0.05)
+    z = knots[1:-1].ravel() + np.random.default_rng(1).normal(0, 0.005, knots[1:-1].size)
+    f, g = fit(z)
+    np.testing.assert_allclose(g, _numeric_grad(fit, z), rtol=1e-4, atol=1e-5)

@@ -118,6 +118,11 @@ class CertifiedSettings:
         J: samples of the returned curve in ``path`` and in Cr.
     max_retries : int
         Certification rounds after the first.
+    min_turn_radius : float
+        Curvature above ``1 / (min_turn_radius x diagonal)`` is penalized in
+        the fit (default 0.005: a 7 mm radius on the paper's 1 m square, which
+        costs under 0.2 % of length there); 0 gives the shortest curve, whose
+        turns at obstacle corners are then as tight as tens of micrometres.
     """
 
     rrt_iterations: int = 1000
@@ -130,6 +135,7 @@ class CertifiedSettings:
     samples_per_piece: int = 32
     n_samples: int = 100
     max_retries: int = 6
+    min_turn_radius: float = 0.005
 
 
 Settings = PaperSettings | CertifiedSettings
@@ -310,6 +316,7 @@ def _certified_stages(
         margin=cfg.margin * diag,
         per_piece=cfg.samples_per_piece,
         max_retries=cfg.max_retries,
+        min_turn_radius=cfg.min_turn_radius * diag,
         timings=timings,
     )
     timings["optimize"] = time.perf_counter() - t0 - timings.get("verify", 0.0)

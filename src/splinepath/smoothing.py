@@ -70,10 +70,15 @@ def sample_parameters(t: FloatArray, per_piece: int) -> FloatArray:
     return np.append(s, t[-1])
 
 
-def basis_matrix(t: FloatArray, s: FloatArray) -> FloatArray:
-    """``B`` with ``spline(s) = B @ knots`` for the natural spline on breakpoints ``t``, shape (N, U)."""
+def basis_matrix(t: FloatArray, s: FloatArray, order: int = 0) -> FloatArray:
+    """``B`` with ``spline(s, order) = B @ knots`` for the natural spline on breakpoints ``t``.
+
+    Returns
+    -------
+    ndarray, shape (N, U)
+    """
     eye = np.eye(t.size)
-    return np.asarray(CubicSpline(t, eye, bc_type="natural")(s))
+    return np.asarray(CubicSpline(t, eye, bc_type="natural")(s, order))
 
 
 @dataclass(frozen=True)
@@ -115,10 +120,15 @@ class _Fit:
         samples: FloatArray,
         target: float,
         mu: float,
+        min_turn_radius: float = 0.0,
     ) -> None:
         self.start = knots[0]
         self.goal = knots[-1]
         self.b = basis_matrix(t, samples)
+        self.radius = float(min_turn_radius)
+        if self.radius > 0.0:
+            self.b1 = basis_matrix(t, samples, order=1)
+            self.b2 = basis_matrix(t, samples, order=2)
         self.rects = checker.scenario.rects
         self.domain = checker.domain
         self.target = target
@@ -151,7 +161,32 @@ class _Fit:
             f += self.mu * float((v_lo * v_lo + v_hi * v_hi).sum())
             g[:, axis] += 2.0 * self.mu * (v_hi - v_lo)
         gk = self.b.T @ g
+        if self.radius > 0.0:
+            f_k, g_k = self._curvature_penalty(k)
+            f += f_k
+            gk += g_k
         return f, gk[1:-1].ravel()
+
+    def _curvature_penalty(self, k: FloatArray) -> tuple[float, FloatArray]:
+        """``mu * sum (r * max(0, |kappa| / kappa_max - 1))^2`` and its gradient in the knots."""
+        d1 = self.b1 @ k
+        d2 = self.b2 @ k
+        q = np.maximum(d1[:, 0] ** 2 + d1[:, 1] ** 2, 1e-300)
+        q15 = q**1.5
+        c = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        kappa = c / q15
+        r = self.radius
+        v = np.maximum(np.abs(kappa) * r - 1.0, 0.0) * r
+        f = self.mu * float((v * v).sum())
+        dk = 2.0 * self.mu * v * np.sign(kappa) * r * r  # dP / dkappa
+        q25 = q15 * q
+        g1 = np.stack(
+            [d2[:, 1] / q15 - 3.0 * c * d1[:, 0] / q25, -d2[:, 0] / q15 - 3.0 * c * d1[:, 1] / q25],
+            axis=1,
+        )
+        g2 = np.stack([-d1[:, 1] / q15, d1[:, 0] / q15], axis=1)
+        grad = self.b1.T @ (dk[:, None] * g1) + self.b2.T @ (dk[:, None] * g2)
+        return f, grad
 
 
 def close_approach_samples(
@@ -234,6 +269,7 @@ def smooth_certified(
     mu_schedule: tuple[float, ...] = (1e2, 1e4, 1e6),
     max_iter: int = 300,
     max_retries: int = 6,
+    min_turn_radius: float = 0.0,
     timings: dict[str, float] | None = None,
 ) -> SmoothingResult:
     """Fit the shortest natural cubic spline near ``polyline`` that keeps the clearance.
@@ -259,6 +295,11 @@ def smooth_certified(
     max_retries : int
         Certification rounds at most; each adds samples at the closest
         approaches and doubles the margin if the certificate failed.
+    min_turn_radius : float, metres
+        Penalize curvature above ``1 / min_turn_radius`` at the samples (0: no
+        limit, the shortest curve, whose turns at corners are very tight). A
+        kinematic target, not a safety constraint: the result's metrics report
+        the curvature reached.
     timings : dict, optional
         Receives the seconds spent certifying under ``"verify"``.
 
@@ -276,7 +317,15 @@ def smooth_certified(
 
     def fit_once(t: FloatArray, samples: FloatArray, mu: float) -> None:
         nonlocal knots, nfev, rounds
-        fit = _Fit(knots, t, checker, samples=samples, target=checker.clearance + target_margin, mu=mu)
+        fit = _Fit(
+            knots,
+            t,
+            checker,
+            samples=samples,
+            target=checker.clearance + target_margin,
+            mu=mu,
+            min_turn_radius=min_turn_radius,
+        )
         res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options)
         knots = fit.knots(res.x)
         nfev += fit.nfev
