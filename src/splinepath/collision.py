@@ -137,7 +137,9 @@ class CollisionChecker:
         points = _as_points(points)
         xmin, ymin, xmax, ymax = self.domain
         c = self.clearance
-        return geometry.box_outside_distance(points, (xmin + c, ymin + c, xmax - c, ymax - c))
+        box = np.array([xmin + c, ymin + c, xmax - c, ymax - c])
+        out: FloatArray = geometry.box_excess(points, box)
+        return out
 
 
 def _as_points(points: FloatArray) -> FloatArray:

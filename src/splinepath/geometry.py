@@ -596,3 +596,17 @@ def grid_penetration_sum(
             s += _point_rect_penetration(x, y, rects, items[q], grow)
         out[i] = s
     return out
+
+
+@jit
+def box_excess(points: FloatArray, box: FloatArray) -> FloatArray:
+    """As :func:`box_outside_distance`: Euclidean distance from each point to ``box`` (4,), shape (N,)."""
+    n = points.shape[0]
+    out = np.empty(n)
+    for i in range(n):
+        x = points[i, 0]
+        y = points[i, 1]
+        dx = max(max(box[0] - x, x - box[2]), 0.0)
+        dy = max(max(box[1] - y, y - box[3]), 0.0)
+        out[i] = math.hypot(dx, dy)
+    return out

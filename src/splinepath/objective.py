@@ -65,8 +65,8 @@ def obstacle_penalty(samples: FloatArray, checker: CollisionChecker) -> FloatArr
     s, j, _ = samples.shape
     if checker.n_obstacles == 0:
         return np.zeros(s)
-    depth = checker.obstacle_penetration(samples.reshape(-1, 2))
-    out: FloatArray = depth.sum(axis=1).reshape(s, j).sum(axis=1)
+    depth = checker.obstacle_penetration_sum(samples.reshape(-1, 2))
+    out: FloatArray = depth.reshape(s, j).sum(axis=1)
     return out
 
 
@@ -97,7 +97,7 @@ class CrObjective:
     @property
     def n_free(self) -> int:
         """Number of movable knots."""
-        return max(self.base_knots.shape[0] - 2, 0)
+        return max(int(self.base_knots.shape[0]) - 2, 0)
 
     @property
     def dimension(self) -> int:

@@ -3,7 +3,7 @@
 Two views of one curve:
 
 * :func:`sample_splines` builds and samples a whole batch of splines (one per
-  particle of a swarm) in a few numpy calls; each has its own chord-length
+  particle of a swarm) in one compiled pass; each has its own chord-length
   parameterization, so no single scipy object can hold the batch.
 * :class:`PathSpline` is one curve for everything after optimizing: it wraps
   :class:`scipy.interpolate.CubicSpline` (the same natural spline; the tests
@@ -16,11 +16,14 @@ robot starts and stops without curvature, and two knots already give a line.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
+
+from .geometry import jit
 
 FloatArray = NDArray[np.float64]
 
@@ -43,6 +46,10 @@ def chord_parameters(knots: FloatArray) -> FloatArray:
 def natural_moments(t: FloatArray, y: FloatArray) -> FloatArray:
     """Second derivatives at the knots of a batch of natural cubic splines.
 
+    Solves each spline's tridiagonal system (diagonally dominant, so without
+    pivoting) by the Thomas algorithm in a compiled loop; agrees with a dense
+    solve to ~1e-16 relative.
+
     Parameters
     ----------
     t : ndarray, shape (S, U)
@@ -54,21 +61,95 @@ def natural_moments(t: FloatArray, y: FloatArray) -> FloatArray:
     -------
     ndarray, shape (S, U, 2)
     """
-    s, u = t.shape
-    m = np.zeros((s, u, 2))
-    if u < 3:
-        return m
-    h = np.diff(t, axis=1)  # (S, U-1)
-    slope = np.diff(y, axis=1) / h[..., None]  # (S, U-1, 2)
-    rhs = 6.0 * np.diff(slope, axis=1)  # (S, U-2, 2)
-    n = u - 2
-    a = np.zeros((s, n, n))
-    idx = np.arange(n)
-    a[:, idx, idx] = 2.0 * (h[:, :-1] + h[:, 1:])
-    a[:, idx[1:], idx[:-1]] = h[:, 1:-1]
-    a[:, idx[:-1], idx[1:]] = h[:, 1:-1]
-    m[:, 1:-1] = np.linalg.solve(a, rhs)
+    t = np.ascontiguousarray(t, dtype=np.float64)
+    y = np.ascontiguousarray(y, dtype=np.float64)
+    m = np.zeros(y.shape)
+    if t.shape[1] >= 3:
+        _natural_moments(t, y, m)
     return m
+
+
+@jit
+def _natural_moments_one(t: FloatArray, y: FloatArray, m: FloatArray, cp: FloatArray, rp: FloatArray) -> None:
+    # Tridiagonal row i (knot i + 1):
+    # h_i m_i + 2 (h_i + h_{i+1}) m_{i+1} + h_{i+1} m_{i+2} = 6 (slope_{i+1} - slope_i).
+    n = t.size - 2
+    for i in range(n):
+        h0 = t[i + 1] - t[i]
+        h1 = t[i + 2] - t[i + 1]
+        diag = 2.0 * (h0 + h1)
+        rhs_x = 6.0 * ((y[i + 2, 0] - y[i + 1, 0]) / h1 - (y[i + 1, 0] - y[i, 0]) / h0)
+        rhs_y = 6.0 * ((y[i + 2, 1] - y[i + 1, 1]) / h1 - (y[i + 1, 1] - y[i, 1]) / h0)
+        if i:
+            w = diag - h0 * cp[i - 1]
+            rp[i, 0] = (rhs_x - h0 * rp[i - 1, 0]) / w
+            rp[i, 1] = (rhs_y - h0 * rp[i - 1, 1]) / w
+        else:
+            w = diag
+            rp[i, 0] = rhs_x / w
+            rp[i, 1] = rhs_y / w
+        cp[i] = h1 / w
+    m[0, 0] = m[0, 1] = 0.0
+    m[n + 1, 0] = m[n + 1, 1] = 0.0
+    if n < 1:
+        return
+    m[n, 0] = rp[n - 1, 0]
+    m[n, 1] = rp[n - 1, 1]
+    for i in range(n - 2, -1, -1):
+        m[i + 1, 0] = rp[i, 0] - cp[i] * m[i + 2, 0]
+        m[i + 1, 1] = rp[i, 1] - cp[i] * m[i + 2, 1]
+
+
+@jit
+def _natural_moments(t: FloatArray, y: FloatArray, m: FloatArray) -> None:
+    n = t.shape[1]
+    cp = np.empty(n)
+    rp = np.empty((n, 2))
+    for s in range(t.shape[0]):
+        _natural_moments_one(t[s], y[s], m[s], cp, rp)
+
+
+@jit
+def _sample_batch(knots: FloatArray, frac: FloatArray, out: FloatArray) -> None:
+    s_count, u, _ = knots.shape
+    t = np.empty(u)
+    m = np.empty((u, 2))
+    cp = np.empty(u)
+    rp = np.empty((u, 2))
+    for s in range(s_count):
+        y = knots[s]
+        # Chord parameters, as chord_parameters().
+        total = 0.0
+        for i in range(u - 1):
+            cp[i] = math.hypot(y[i + 1, 0] - y[i, 0], y[i + 1, 1] - y[i, 1])
+            total += cp[i]
+        floor = 1e-12 * max(total, 1e-300)
+        t[0] = 0.0
+        for i in range(u - 1):
+            t[i + 1] = t[i] + max(cp[i], floor)
+        _natural_moments_one(t, y, m, cp, rp)
+        t_end = t[u - 1]
+        i = -1  # interval: number of interior knots at or before the sample
+        h = six_h = cx0 = cx1 = cy0 = cy1 = 0.0
+        for j in range(frac.size):
+            tau = frac[j] * t_end
+            i_new = max(i, 0)
+            while i_new < u - 2 and t[i_new + 1] <= tau:
+                i_new += 1
+            if i_new != i:
+                i = i_new
+                h = t[i + 1] - t[i]
+                six_h = 6.0 * h
+                cx0 = y[i, 0] / h - m[i, 0] * h / 6.0
+                cx1 = y[i + 1, 0] / h - m[i + 1, 0] * h / 6.0
+                cy0 = y[i, 1] / h - m[i, 1] * h / 6.0
+                cy1 = y[i + 1, 1] / h - m[i + 1, 1] * h / 6.0
+            a = t[i + 1] - tau
+            b = tau - t[i]
+            a3 = a * a * a
+            b3 = b * b * b
+            out[s, j, 0] = (m[i, 0] * a3 + m[i + 1, 0] * b3) / six_h + cx0 * a + cx1 * b
+            out[s, j, 1] = (m[i, 1] * a3 + m[i + 1, 1] * b3) / six_h + cy0 * a + cy1 * b
 
 
 def sample_splines(knots: FloatArray, n_samples: int) -> FloatArray:
@@ -86,26 +167,11 @@ def sample_splines(knots: FloatArray, n_samples: int) -> FloatArray:
     ndarray, shape (S, J, 2)
         ``s_j`` of eq. (5) for every spline.
     """
-    knots = np.asarray(knots, dtype=float)
-    s_count, u, _ = knots.shape
-    t = chord_parameters(knots)  # (S, U)
-    m = natural_moments(t, knots)
-    tau = np.linspace(0.0, 1.0, n_samples)[None, :] * t[:, -1:]  # (S, J)
-    # Interval of each sample: number of interior knots at or before it.
-    i = (t[:, None, 1:-1] <= tau[:, :, None]).sum(axis=2)  # (S, J)
-    rows = np.arange(s_count)[:, None]
-    t0 = t[rows, i]
-    t1 = t[rows, i + 1]
-    h = (t1 - t0)[..., None]
-    a = (t1 - tau)[..., None]
-    b = (tau - t0)[..., None]
-    y0 = knots[rows, i]
-    y1 = knots[rows, i + 1]
-    m0 = m[rows, i]
-    m1 = m[rows, i + 1]
-    out: FloatArray = (
-        (m0 * a**3 + m1 * b**3) / (6.0 * h) + (y0 / h - m0 * h / 6.0) * a + (y1 / h - m1 * h / 6.0) * b
-    )
+    knots = np.ascontiguousarray(knots, dtype=np.float64)
+    if knots.ndim != 3 or knots.shape[1] < 2 or knots.shape[2] != 2:
+        raise ValueError(f"knots must have shape (S, U >= 2, 2), got {knots.shape}")
+    out = np.empty((knots.shape[0], n_samples, 2))
+    _sample_batch(knots, np.linspace(0.0, 1.0, n_samples), out)
     return out
 
 
