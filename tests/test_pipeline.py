@@ -1,0 +1,202 @@
+"""pipeline.py: plan() wires the stages together; results are reproducible, honest and complete."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from splinepath import (
+    CollisionChecker,
+    GoalInCollision,
+    NoPathFound,
+    PlanResult,
+    PlanStatus,
+    Scenario,
+    StartInCollision,
+    bundled,
+    plan,
+    result_to_dict,
+)
+from splinepath.objective import DELTA_DOMAIN, DELTA_OBSTACLE, CrObjective, domain_penalty, obstacle_penalty
+from splinepath.spline import polyline_length
+
+from .conftest import GOAL_BOX, make_scenario, points_in_collision, polyline_collides
+
+FAST = dict(method="paper", rrt_iterations=600, n_iter=20)
+
+S_BEND = make_scenario([(0.3, 0.0, 0.4, 0.6), (0.6, 0.4, 0.7, 1.0)], start=(0.1, 0.1), goal=(0.9, 0.9), name="s-bend")
+
+
+@pytest.fixture(scope="module")
+def paper_runs() -> list[PlanResult]:
+    """The paper's method on bundled scenario 1 and on the S-bend, a few seeds each, small budgets."""
+    return [plan(sc, seed=s, **FAST) for sc in (bundled(1), S_BEND) for s in range(3)]  # type: ignore[arg-type]
+
+
+@pytest.fixture(scope="module")
+def certified_run() -> PlanResult:
+    return plan(S_BEND, seed=1, rrt_iterations=600)
+
+
+# -- reproducibility ------------------------------------------------------------
+def assert_same(a: PlanResult, b: PlanResult) -> None:
+    for name in ("diluted_path", "knots", "path", "dense_path"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+    np.testing.assert_array_equal(a.rrt.path, b.rrt.path)
+    np.testing.assert_array_equal(a.optimization.history, b.optimization.history)
+    assert a.cr == b.cr and a.status is b.status and a.seed == b.seed
+    assert a.certificate == b.certificate
+
+
+def test_same_seed_gives_identical_results(paper_runs: list[PlanResult]) -> None:
+    again = plan(bundled(1), seed=1, **FAST)  # type: ignore[arg-type]
+    assert_same(paper_runs[1], again)
+    d1, d2 = result_to_dict(paper_runs[1]), result_to_dict(again)
+    d1.pop("timings_s"), d2.pop("timings_s")
+    assert d1 == d2
+
+
+def test_different_seeds_differ(paper_runs: list[PlanResult]) -> None:
+    a, b = paper_runs[0], paper_runs[1]
+    assert not (a.knots.shape == b.knots.shape and np.array_equal(a.knots, b.knots))
+
+
+def test_certified_method_same_seed_identical(certified_run: PlanResult) -> None:
+    assert_same(certified_run, plan(S_BEND, seed=1, rrt_iterations=600))
+
+
+def test_a_seed_is_drawn_and_recorded_when_none_is_given() -> None:
+    r = plan(S_BEND, seed=None, **FAST)  # type: ignore[arg-type]
+    assert isinstance(r.seed, int)
+    assert_same(r, plan(S_BEND, seed=r.seed, **FAST))  # type: ignore[arg-type]
+
+
+# -- every stage ------------------------------------------------------------------
+def test_rrt_path_is_always_collision_free(paper_runs: list[PlanResult], certified_run: PlanResult) -> None:
+    for r in [*paper_runs, certified_run]:
+        assert not polyline_collides(r.scenario, r.rrt.path)
+        np.testing.assert_array_equal(r.rrt.path[[0, -1]], [r.scenario.start, r.scenario.goal])
+
+
+def test_diluted_path_and_knots(paper_runs: list[PlanResult]) -> None:
+    for r in paper_runs:
+        # the diluted path is a sub-sequence of p_RRT* with its start and goal
+        rows = [int(np.flatnonzero((r.rrt.path == p).all(axis=1))[0]) for p in r.diluted_path]
+        assert rows == sorted(set(rows)) and rows[0] == 0 and rows[-1] == len(r.rrt.path) - 1
+        # the knots are the diluted points shifted within +-0.1 of the 1 m domain, ends fixed
+        assert r.knots.shape == r.diluted_path.shape
+        np.testing.assert_array_equal(r.knots[[0, -1]], r.diluted_path[[0, -1]])
+        assert np.abs(r.knots - r.diluted_path).max() <= 0.1 + 1e-12
+        # the spline goes through them, J = 100 samples
+        np.testing.assert_allclose(r.spline(r.spline.breakpoints), r.knots, atol=1e-13)
+        assert r.path.shape == (100, 2)
+
+
+def test_cr_is_consistent_with_the_returned_curve(paper_runs: list[PlanResult]) -> None:
+    for r in paper_runs:
+        checker = CollisionChecker(r.scenario)
+        obj = CrObjective(r.diluted_path, r.rrt.length, checker)
+        shifts = (r.knots[1:-1] - r.diluted_path[1:-1]).reshape(1, -1)
+        assert obj(shifts)[0] == pytest.approx(r.cr, rel=1e-9)
+        samples = r.path[None]
+        penalty = DELTA_DOMAIN * domain_penalty(samples, checker)[0] + DELTA_OBSTACLE * obstacle_penalty(samples, checker)[0]
+        assert (polyline_length(r.path) + penalty) / r.rrt.length == pytest.approx(r.cr, rel=1e-6)
+        if penalty == 0.0:
+            assert r.cr == pytest.approx(r.lengths["samples"] / r.lengths["rrt"], rel=1e-12)
+        h = r.optimization.history
+        assert h.shape == (20,) and (np.diff(h) <= 0).all() and h[-1] == r.cr
+
+
+def test_spline_is_no_longer_than_rrt_and_c2(paper_runs: list[PlanResult]) -> None:
+    for r in paper_runs:
+        assert r.lengths["spline"] <= r.lengths["rrt"]
+        assert r.lengths["spline"] == pytest.approx(r.spline.length(), rel=1e-15)
+        assert r.metrics.max_jump_d1 < 1e-12 and r.metrics.max_jump_d2 < 1e-9
+
+
+def test_status_is_honest(paper_runs: list[PlanResult], certified_run: PlanResult) -> None:
+    for r in [*paper_runs, certified_run]:
+        bad = points_in_collision(r.scenario, r.dense_path, r.clearance)
+        assert r.collision_free == (r.status is PlanStatus.COLLISION_FREE) == r.certificate.collision_free
+        if r.collision_free:
+            assert not bad.any()
+        if bad.any():
+            assert r.status is PlanStatus.IN_COLLISION
+        if r.status is PlanStatus.IN_COLLISION:
+            _, x, y = r.certificate.witness  # type: ignore[misc]
+            assert points_in_collision(r.scenario, np.array([[x, y]]), r.clearance + 1e-12)[0]
+    # the paper's method does cut corners in these worlds, and the result says so
+    assert any(r.status is PlanStatus.IN_COLLISION for r in paper_runs)
+
+
+def test_certified_method_is_collision_free(certified_run: PlanResult) -> None:
+    r = certified_run
+    assert r.status is PlanStatus.COLLISION_FREE
+    assert r.certificate.min_clearance_lower > 0
+    assert r.lengths["spline"] <= r.lengths["rrt"]
+
+
+def test_dense_path_runs_from_start_to_goal(paper_runs: list[PlanResult], certified_run: PlanResult) -> None:
+    for r in [*paper_runs, certified_run]:
+        assert r.dense_path.shape[0] >= 2000 and r.dense_path.shape[1] == 2
+        np.testing.assert_allclose(r.dense_path[0], r.scenario.start, atol=1e-12)
+        np.testing.assert_allclose(r.dense_path[-1], r.scenario.goal, atol=1e-12)
+        # neighbouring dense points are close: at most 0.1 % of the diagonal apart
+        step = np.hypot(*np.diff(r.dense_path, axis=0).T).max()
+        assert step <= 1e-3 * r.scenario.diagonal * 1.5
+
+
+CONTRACT = {
+    "scenario": str, "seed": int, "status": str, "rrt_path": list, "diluted_path": list, "knots": list,
+    "path": list, "dense_path": list, "lengths": dict, "cr": float, "collision_free": bool,
+    "convergence": list, "timings_s": dict,
+}
+
+
+def test_json_has_every_key_of_the_contract(paper_runs: list[PlanResult], certified_run: PlanResult) -> None:
+    for r in (paper_runs[0], certified_run):
+        d = json.loads(json.dumps(result_to_dict(r), allow_nan=False))  # strict JSON
+        for key, kind in CONTRACT.items():
+            assert isinstance(d[key], kind), key
+        assert set(d["lengths"]) >= {"rrt", "diluted", "spline"}
+        assert set(d["timings_s"]) >= {"rrt", "dilution", "optimize", "verify", "total"}
+        assert all(isinstance(v, float) and v >= 0 for v in d["timings_s"].values())
+        assert d["timings_s"]["total"] >= d["timings_s"]["rrt"]
+        assert d["scenario"] == r.scenario.name and d["seed"] == r.seed
+        assert d["status"] == r.status.value and d["collision_free"] == r.collision_free
+        for key, arr in (("rrt_path", r.rrt.path), ("diluted_path", r.diluted_path), ("knots", r.knots),
+                         ("path", r.path), ("dense_path", r.dense_path)):
+            assert np.array_equal(np.array(d[key]), arr), key
+        assert len(d["dense_path"]) >= 2000
+        assert d["lengths"]["rrt"] == pytest.approx(polyline_length(r.rrt.path), rel=1e-12)
+        assert d["lengths"]["diluted"] == pytest.approx(polyline_length(r.diluted_path), rel=1e-12)
+        assert d["cr"] == r.cr
+        assert len(d["convergence"]) == len(r.optimization.history)
+        if r.method == "paper":
+            assert d["convergence"][-1] == r.cr
+
+
+# -- failures -------------------------------------------------------------------------
+def test_no_path_within_the_budget_raises() -> None:
+    walled = make_scenario(GOAL_BOX, start=(0.1, 0.1), goal=(0.8, 0.8))
+    with pytest.raises(NoPathFound, match="raise the iteration budget"):
+        plan(walled, seed=0, method="paper", rrt_iterations=200)
+    with pytest.raises(NoPathFound):
+        plan(walled, seed=0, rrt_iterations=100, rrt_max_iterations=400)  # the certified method's doubling stops
+
+
+def test_start_or_goal_within_the_clearance_raise(wall_world: Scenario) -> None:
+    with pytest.raises(StartInCollision, match="start"):
+        plan(wall_world, seed=0, clearance=0.15, **FAST)  # type: ignore[arg-type]
+    near_goal = make_scenario([(0.8, 0.8, 0.86, 0.86)], start=(0.1, 0.1), goal=(0.9, 0.9))
+    with pytest.raises(GoalInCollision, match="goal"):
+        plan(near_goal, seed=0, clearance=0.06, **FAST)  # type: ignore[arg-type]
+
+
+def test_bad_method_and_settings_raise(wall_world: Scenario) -> None:
+    with pytest.raises(ValueError, match="unknown method 'magic'"):
+        plan(wall_world, method="magic")
+    with pytest.raises(ValueError, match="unknown setting.*n_itr"):
+        plan(wall_world, method="paper", n_itr=5)
