@@ -82,15 +82,18 @@ def _plot_convergence(ax: Axes, histories: Sequence[FloatArray], title: str, *, 
     else:
         title += ": median Cr never below 1"
     ax.set_xlim(1, n)
-    ax.set_xlabel("iteration")
     ax.set_title(title, fontsize=9)
     if log:
+        # Both axes logarithmic: the first iterations, where penalties act, spread out.
+        ax.set_xscale("log")
+        ax.set_xlabel("iteration (log scale)")
         ax.set_yscale("log")
         top = max(float(max(h.max() for h in histories)) * 2.0, 10.0)
         bottom = 0.9 * float(min(h.min() for h in histories))
         ax.set_ylim(bottom, top)
         ax.set_ylabel("best Cr (log scale)")
     else:
+        ax.set_xlabel("iteration")
         finals = np.array([h[-1] for h in histories])
         lo = float(min(finals.min(), 1.0))
         hi = 1.0 + 2.5 * (1.0 - lo) if lo < 1.0 else lo * 1.05
@@ -103,9 +106,10 @@ def _plot_convergence(ax: Axes, histories: Sequence[FloatArray], title: str, *, 
 def figure_convergence(histories: Mapping[str, Sequence[FloatArray]]) -> Figure:
     """Fig. 2: best Cr per iteration, every seed thin, the median bold.
 
-    The top row uses a log scale, so that the penalty phase (Cr ~ 1e7 and
-    more while samples lie in obstacles) shows; the bottom row zooms on
-    Cr near 1, where the length is optimized. A dot marks where each seed's
+    The top row uses log scales on both axes, so that the penalty phase
+    (Cr ~ 1e7 and more while samples lie in obstacles), which lasts only the
+    first iterations, shows; the bottom row zooms on Cr near 1, where the
+    length is optimized (linear axes). A dot marks where each seed's
     Cr crosses 1, a dotted line where the median does.
 
     Parameters

@@ -148,6 +148,9 @@ class RunRecord:
     n_iter : int or None
     certified : bool or None
         The continuous spline is proven collision-free.
+    samples_free : bool or None
+        Every one of the J samples s_j is valid: what the paper's penalties
+        (6), (7) can see.
     min_clearance : float or None
         Smallest clearance of the spline (negative or zero: it touches or enters).
     max_penetration : float or None
@@ -178,6 +181,7 @@ class RunRecord:
     penalty_iterations: int | None = None
     n_iter: int | None = None
     certified: bool | None = None
+    samples_free: bool | None = None
     min_clearance: float | None = None
     max_penetration: float | None = None
     optimum: float | None = None
@@ -266,6 +270,9 @@ def record_run(result: PlanResult, optimum: OptimalPath | None) -> RunRecord:
         penalty_iterations=int((history > PENALTY_CR).sum()),
         n_iter=n,
         certified=result.collision_free,
+        samples_free=bool(
+            CollisionChecker(result.scenario, clearance=result.clearance).points_valid(result.path).all()
+        ),
         min_clearance=float(result.certificate.min_clearance),
         max_penetration=float(result.metrics.max_penetration),
         optimum=None if optimum is None else optimum.length,
@@ -334,6 +341,8 @@ class ScenarioSummary:
         Lengths over the exact optimum.
     certified : int
         Runs whose continuous spline is certified collision-free.
+    samples_free : int
+        Runs whose J spline samples are all valid.
     min_clearance : Spread, metres
     max_penetration : Spread, metres
         Deepest point of the spline inside an obstacle.
@@ -360,6 +369,7 @@ class ScenarioSummary:
     ratio_diluted: Spread
     ratio_spline: Spread
     certified: int
+    samples_free: int
     min_clearance: Spread
     max_penetration: Spread
     shortening_pct: Spread
@@ -399,6 +409,7 @@ def summarize(
                 ratio_diluted=Spread.of([r.ratio(r.length_diluted) for r in ok]),
                 ratio_spline=Spread.of([r.ratio(r.length_spline) for r in ok]),
                 certified=sum(bool(r.certified) for r in ok),
+                samples_free=sum(bool(r.samples_free) for r in ok),
                 min_clearance=Spread.of([r.min_clearance for r in ok]),
                 max_penetration=Spread.of([r.max_penetration for r in ok]),
                 shortening_pct=Spread.of([r.shortening_pct for r in ok]),
@@ -452,7 +463,14 @@ def _claim_shortening(ok: Sequence[RunRecord], summaries: Sequence[ScenarioSumma
     if not shorter:
         safe = ""
     elif certified_shorter == 0:
-        safe = f" None of the {len(shorter)} shorter splines is certified collision-free on the continuous curve."
+        blind = sum(bool(r.samples_free) for r in shorter)
+        safe = f" None of the {len(shorter)} shorter splines is certified collision-free on the continuous curve"
+        safe += (
+            f", though all J samples of {blind} of them are free: the curve cuts obstacle corners "
+            "between samples, where the penalties (6), (7) cannot see."
+            if blind
+            else "."
+        )
     else:
         safe = (
             f" {certified_shorter} of the {len(shorter)} shorter splines are certified "
@@ -809,6 +827,7 @@ _RUN_COLUMNS: tuple[tuple[str, str], ...] = (
     ("penalty_iterations", "d"),
     ("n_iter", "d"),
     ("certified", ""),
+    ("samples_free", ""),
     ("min_clearance", ".6g"),
     ("max_penetration", ".6g"),
     ("optimum", ".6f"),
@@ -856,7 +875,7 @@ def table2_csv(summaries: Sequence[ScenarioSummary]) -> str:
     header = ["scenario", "runs", "failed"]
     for name, _ in spreads:
         header += [f"{name}_median", f"{name}_min", f"{name}_max"]
-    header += ["diluted_violations", "certified", "optimum"]
+    header += ["diluted_violations", "certified", "samples_free", "optimum"]
     header += [f"paper_{f.name}" for f in dataclasses.fields(PaperRow)]
     for k in STAGES:
         header += [f"time_{k}_median_s", f"time_{k}_min_s", f"time_{k}_max_s"]
@@ -865,7 +884,7 @@ def table2_csv(summaries: Sequence[ScenarioSummary]) -> str:
         row = [s.scenario, str(s.runs), str(s.failed)]
         for name, fmt in spreads:
             row += _spread_cells(getattr(s, name), fmt)
-        row += [str(s.diluted_violations), str(s.certified), _num(s.optimum, ".6f")]
+        row += [str(s.diluted_violations), str(s.certified), str(s.samples_free), _num(s.optimum, ".6f")]
         p = s.paper
         row += ["" for _ in dataclasses.fields(PaperRow)] if p is None else [
             _num(getattr(p, f.name), "g") for f in dataclasses.fields(PaperRow)
@@ -946,8 +965,9 @@ def table2_markdown(summaries: Sequence[ScenarioSummary], claims: Sequence[Claim
     out.append(
         "Exact optimum: the shortest collision-free length for a point robot (visibility graph); "
         "ratios are each length over it (below 1: the path cuts through an obstacle). "
-        "Certified: runs whose continuous spline is proven collision-free; depth: its deepest "
-        "point inside an obstacle (0: none), and the same for the diluted path.\n"
+        "Certified: runs whose continuous spline is proven collision-free; J samples all free: "
+        "runs whose J samples s_j, all the paper checks, are outside the obstacles; depth: the "
+        "spline's deepest point inside an obstacle (0: none), and the same for the diluted path.\n"
     )
     rows = []
     for s in summaries:
@@ -961,6 +981,7 @@ def table2_markdown(summaries: Sequence[ScenarioSummary], claims: Sequence[Claim
                 s.ratio_spline.format(".4f"),
                 s.shortening_pct.format(".2f"),
                 f"{s.certified}/{s.succeeded}",
+                f"{s.samples_free}/{s.succeeded}",
                 _mm(s.max_penetration),
                 _mm(s.diluted_depth),
             ]
@@ -976,6 +997,7 @@ def table2_markdown(summaries: Sequence[ScenarioSummary], claims: Sequence[Claim
                 "s_j/opt",
                 "s_j shorter than p_RRT*, %",
                 "spline certified",
+                "J samples all free",
                 "spline depth, mm",
                 "diluted depth, mm",
             ],
