@@ -105,7 +105,10 @@ class CrObjective:
 
     def knots(self, shifts: FloatArray) -> FloatArray:
         """Knots for each row of ``shifts`` (S, 2 (U - 2)), shape (S, U, 2)."""
-        shifts = np.asarray(shifts, dtype=float).reshape(-1, self.n_free, 2)
+        shifts = np.asarray(shifts, dtype=float)
+        # Rows counted explicitly: with no movable knot (U = 2) the size is 0 and -1 is ambiguous.
+        rows = shifts.shape[0] if shifts.ndim == 2 else 1
+        shifts = shifts.reshape(rows, self.n_free, 2)
         k = np.repeat(self.base_knots[None], shifts.shape[0], axis=0)
         k[:, 1:-1] += shifts
         return k
