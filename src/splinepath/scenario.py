@@ -30,9 +30,13 @@ def _finite_numbers(value: Any, count: int, what: str) -> tuple[float, ...]:
     for v in value:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise ScenarioError(f"{what} must hold numbers, got {v!r}")
-        if not math.isfinite(v):
+        try:
+            f = float(v)
+        except OverflowError:  # an integer beyond the float range
+            raise ScenarioError(f"{what} holds a number too large for a float") from None
+        if not math.isfinite(f):
             raise ScenarioError(f"{what} holds a non-finite number ({v!r})")
-        out.append(float(v))
+        out.append(f)
     return tuple(out)
 
 
