@@ -151,3 +151,18 @@ def test_penalties_respect_clearance(wall_world: Scenario) -> None:
     near_border = np.array([[[0.5, 0.97]]])
     assert domain_penalty(near_border, CollisionChecker(wall_world))[0] == 0.0
     assert domain_penalty(near_border, CollisionChecker(wall_world, clearance=0.05))[0] == pytest.approx(0.02)
+
+
+def test_two_knots_have_nothing_to_move(wall_checker: CollisionChecker) -> None:
+    # U = 2 (p_RRT* diluted to start and goal): the objective still evaluates, Cr = 1 for a free line
+    line = np.array([[0.1, 0.8], [0.9, 0.8]])
+    obj = CrObjective(line, polyline_length(line), wall_checker)
+    assert obj.n_free == 0 and obj.dimension == 0
+    assert obj.knots(np.zeros((3, 0))).shape == (3, 2, 2)
+    np.testing.assert_allclose(obj(np.zeros((1, 0))), [1.0], rtol=1e-12)
+
+
+def test_one_flat_row_of_shifts_is_one_particle(wall_checker: CollisionChecker) -> None:
+    obj = CrObjective(OVER_WALL, 1.0, wall_checker)
+    flat = np.array([0.01, 0.02, 0.03, 0.04])
+    np.testing.assert_array_equal(obj.knots(flat), obj.knots(flat[None]))

@@ -178,6 +178,15 @@ def test_json_has_every_key_of_the_contract(paper_runs: list[PlanResult], certif
             assert d["convergence"][-1] == r.cr
 
 
+def test_paper_method_when_the_goal_is_in_sight(open_world: Scenario) -> None:
+    # p_RRT* is the straight segment, U = 2: nothing to optimize, and the result is still complete
+    r = plan(open_world, seed=0, **FAST)  # type: ignore[arg-type]
+    assert r.diluted_path.shape == (2, 2) and r.optimization.history.shape == (20,)
+    assert r.status is PlanStatus.COLLISION_FREE
+    assert r.cr == pytest.approx(1.0, rel=1e-12)
+    assert r.lengths["spline"] == pytest.approx(np.hypot(0.8, 0.8), rel=1e-12)
+
+
 # -- failures -------------------------------------------------------------------------
 def test_no_path_within_the_budget_raises() -> None:
     walled = make_scenario(GOAL_BOX, start=(0.1, 0.1), goal=(0.8, 0.8))
