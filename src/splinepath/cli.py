@@ -115,7 +115,12 @@ def scenarios() -> None:
 
 
 def main() -> None:
+    # The work is many small matrix products: BLAS threads only add overhead
+    # (and oversubscribe the cores when seeds run in parallel processes).
+    from threadpoolctl import threadpool_limits
+
     try:
-        app()
+        with threadpool_limits(limits=1):
+            app()
     except KeyboardInterrupt:
         sys.exit(130)

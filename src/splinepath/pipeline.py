@@ -172,7 +172,7 @@ class PlanResult:
     certificate : Certificate
     metrics : PathMetrics
     timings_s : dict of str to float, seconds
-    settings : PaperSettings
+    settings : PaperSettings or CertifiedSettings
     """
 
     scenario: Scenario

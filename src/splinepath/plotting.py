@@ -45,11 +45,12 @@ def plot_result(result: PlanResult, ax: Axes | None = None, *, legend: bool = Tr
     rrt = result.rrt.path
     dil = result.diluted_path
     ax.plot(rrt[:, 0], rrt[:, 1], "-o", color="tab:green", ms=3, lw=1.0, label=f"p_RRT* (K={len(rrt)})")
-    ax.plot(dil[:, 0], dil[:, 1], "-o", color="tab:red", ms=3, lw=1.0, label=f"diluted (U={len(dil)})")
+    second = "diluted" if result.method == "paper" else "taut path"
+    ax.plot(dil[:, 0], dil[:, 1], "-o", color="tab:red", ms=3, lw=1.0, label=f"{second} ({len(dil)} pts)")
     d = result.dense_path
     ax.plot(d[:, 0], d[:, 1], "-", color="tab:blue", lw=1.8, label="spline s(p)")
     k = result.knots
-    ax.plot(k[:, 0], k[:, 1], "o", color="tab:blue", ms=4, zorder=6, label="knots")
+    ax.plot(k[:, 0], k[:, 1], "o", color="tab:blue", ms=4, zorder=6, label=f"knots (U={len(k)})")
     w = result.certificate.witness
     if w is not None:
         ax.plot(w[1], w[2], "x", color="crimson", ms=9, mew=2, zorder=7, label="collision")
@@ -60,7 +61,7 @@ def plot_result(result: PlanResult, ax: Axes | None = None, *, legend: bool = Tr
         fontsize=9,
     )
     if legend:
-        ax.legend(loc="best", fontsize=7, framealpha=0.85)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     return ax
 
 
