@@ -46,14 +46,17 @@ def plan(
         result = run_plan(sc, method=method, seed=seed, clearance=clearance, **extra)
     except (SplinepathError, ValueError) as exc:
         _fail(str(exc))
-    if output is not None:
-        write_result(result, output)
-    if plot is not None:
-        from .plotting import new_figure, plot_result, save_figure
+    try:
+        if output is not None:
+            write_result(result, output)
+        if plot is not None:
+            from .plotting import new_figure, plot_result, save_figure
 
-        fig, (ax,) = new_figure(1, 1, panel_size=6.0)
-        plot_result(result, ax)
-        save_figure(fig, plot)
+            fig, (ax,) = new_figure(1, 1, panel_size=6.0)
+            plot_result(result, ax)
+            save_figure(fig, plot)
+    except OSError as exc:
+        _fail(f"cannot write {exc.filename or output}: {exc.strerror or exc}")
     lengths = result.lengths
     typer.echo(
         f"{sc.name} seed {result.seed} [{result.method}]: {result.status.value} | "
