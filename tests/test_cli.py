@@ -1,0 +1,257 @@
+"""cli.py: bad input gives one clear line and a non-zero exit, never a traceback."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner, Result
+
+from splinepath import bundled_names
+from splinepath.cli import EXIT_NOT_CERTIFIED, app
+
+from .conftest import GOAL_BOX
+
+runner = CliRunner()
+
+GOOD = {
+    "name": "tiny",
+    "domain": [0, 0, 1, 1],
+    "start": [0.1, 0.1],
+    "goal": [0.9, 0.9],
+    "obstacles": [{"type": "rectangle", "bounds": [0.4, 0.4, 0.6, 0.6]}],
+}
+FAST = ["--method", "paper", "--rrt-iterations", "300", "--seed", "1"]
+
+
+def invoke(*args: str) -> Result:
+    return runner.invoke(app, list(args))
+
+
+def assert_clean_error(res: Result, *needles: str) -> str:
+    """Exit 1, exactly one line on stderr starting 'splinepath: error:', no traceback."""
+    assert res.exit_code == 1, (res.exit_code, res.output)
+    assert isinstance(res.exception, SystemExit), res.exception  # not an uncaught exception
+    assert "Traceback" not in res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1, res.stderr
+    assert lines[0].startswith("splinepath: error: ")
+    for n in needles:
+        assert n in lines[0], (n, lines[0])
+    assert res.stdout == ""
+    return lines[0]
+
+
+def write(tmp_path: Path, name: str, text: str) -> str:
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return str(p)
+
+
+def variant(**changes: object) -> str:
+    d = json.loads(json.dumps(GOOD))
+    for k, v in changes.items():
+        if v is None:
+            d.pop(k)
+        else:
+            d[k] = v
+    return json.dumps(d)
+
+
+# -- bad input ------------------------------------------------------------------
+def test_unknown_scenario() -> None:
+    assert_clean_error(invoke("plan", "no-such-scenario"), "no-such-scenario", "splinepath scenarios")
+    assert_clean_error(invoke("plan", "7"), "'7'")
+
+
+def test_malformed_json(tmp_path: Path) -> None:
+    assert_clean_error(invoke("plan", write(tmp_path, "bad.json", '{"domain": [0, 0, 1, 1], "start": ')), "malformed JSON")
+
+
+def test_malformed_yaml(tmp_path: Path) -> None:
+    assert_clean_error(invoke("plan", write(tmp_path, "bad.yaml", "domain: [0, 0, 1\nstart: {")), "malformed YAML")
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        (variant(goal=None), "'goal'"),
+        (variant(domain=None), "'domain'"),
+        (variant(start=[0.1]), "start must have 2 numbers"),
+        (variant(start="0.1, 0.1"), "start must be a list"),
+        (variant(obstacles=[{"type": "rectangle"}]), "no 'bounds'"),
+        (variant(obstacles=[{"type": "circle", "center": [0.5, 0.5], "radius": 0.1}]), "unsupported type 'circle'"),
+        (variant(obstacles="none"), "'obstacles' must be a list"),
+        ("[1, 2, 3]", "must be a mapping"),
+        ("", "malformed JSON"),
+    ],
+)
+def test_incomplete_or_ill_typed_file(tmp_path: Path, text: str, needle: str) -> None:
+    assert_clean_error(invoke("plan", write(tmp_path, "s.json", text)), needle)
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        (variant(goal=["NaN", 0.5]).replace('"NaN"', "NaN"), "non-finite"),
+        (variant(start=[0.1, "Infinity"]).replace('"Infinity"', "Infinity"), "non-finite"),
+        (variant(domain=[0, 0, 1e999, 1]), "non-finite"),
+        (variant(obstacles=[{"type": "rectangle", "bounds": [0.4, 0.4, "-Infinity", 0.6]}]).replace('"-Infinity"', "-Infinity"), "non-finite"),
+    ],
+)
+def test_non_finite_numbers(tmp_path: Path, text: str, needle: str) -> None:
+    assert_clean_error(invoke("plan", write(tmp_path, "s.json", text)), needle)
+
+
+def test_non_finite_numbers_in_yaml(tmp_path: Path) -> None:
+    text = "domain: [0, 0, 1, 1]\nstart: [.nan, 0.1]\ngoal: [0.9, 0.9]\n"
+    assert_clean_error(invoke("plan", write(tmp_path, "s.yaml", text)), "non-finite")
+
+
+def test_integer_too_large_for_a_float(tmp_path: Path) -> None:
+    huge = "1" + "0" * 400
+    text = variant(domain=[0, 0, 1, 1]).replace("[0, 0, 1, 1]", f"[0, 0, {huge}, 1]")
+    assert_clean_error(invoke("plan", write(tmp_path, "s.json", text)), "domain")
+
+
+@pytest.mark.parametrize(
+    "bounds", [[0.4, 0.4, 0.4, 0.6], [0.4, 0.4, 0.6, 0.4], [0.6, 0.4, 0.4, 0.6], [0.4, 0.6, 0.6, 0.4]]
+)
+def test_empty_or_inverted_rectangle(tmp_path: Path, bounds: list[float]) -> None:
+    text = variant(obstacles=[{"type": "rectangle", "bounds": bounds}])
+    assert_clean_error(invoke("plan", write(tmp_path, "s.json", text)), "obstacle 0", "empty or inverted")
+
+
+@pytest.mark.parametrize("domain", [[0, 0, 0, 1], [1, 0, 0, 1]])
+def test_empty_or_inverted_domain(tmp_path: Path, domain: list[float]) -> None:
+    assert_clean_error(invoke("plan", write(tmp_path, "s.json", variant(domain=domain))), "domain", "empty or inverted")
+
+
+@pytest.mark.parametrize(
+    ("change", "needles"),
+    [
+        ({"start": [-0.1, 0.5]}, ("start", "outside the domain")),
+        ({"goal": [0.9, 1.2]}, ("goal", "outside the domain")),
+        ({"start": [0.5, 0.5]}, ("start", "inside obstacle 0")),
+        ({"goal": [0.6, 0.45]}, ("goal", "inside obstacle 0")),  # on its edge: closed obstacles
+    ],
+)
+def test_start_or_goal_outside_the_domain_or_in_an_obstacle(
+    tmp_path: Path, change: dict[str, list[float]], needles: tuple[str, ...]
+) -> None:
+    assert_clean_error(invoke("plan", write(tmp_path, "s.json", variant(**change))), *needles)
+
+
+def test_start_within_the_clearance(tmp_path: Path) -> None:
+    path = write(tmp_path, "s.json", variant())
+    assert_clean_error(invoke("plan", path, "--clearance", "0.2", *FAST), "start", "clearance")
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--clearance", "-1"], "clearance"),
+        (["--clearance", "nan"], "clearance"),
+        (["--method", "magic"], "unknown method"),
+        (["--rrt-iterations", "0"], "max_iter"),
+        (["--seed", "-3"], ""),
+    ],
+)
+def test_bad_options(tmp_path: Path, args: list[str], needle: str) -> None:
+    path = write(tmp_path, "s.json", variant())
+    assert_clean_error(invoke("plan", path, *args), needle)
+
+
+def test_a_folder_or_unreadable_file(tmp_path: Path) -> None:
+    assert_clean_error(invoke("plan", str(tmp_path)), "folder")
+    p = tmp_path / "latin1.json"
+    p.write_bytes(b'{"name": "\xe9"}')
+    assert_clean_error(invoke("plan", str(p)), "cannot read")
+
+
+def walled_off(tmp_path: Path) -> str:
+    d = dict(GOOD, goal=[0.8, 0.8], obstacles=[{"type": "rectangle", "bounds": list(b)} for b in GOAL_BOX])
+    return write(tmp_path, "walled.json", json.dumps(d))
+
+
+def test_no_path_within_the_budget(tmp_path: Path) -> None:
+    line = assert_clean_error(
+        invoke("plan", walled_off(tmp_path), "--method", "paper", "--rrt-iterations", "50"),
+        "no path", "--rrt-iterations",
+    )
+    assert "in 50 iterations" in line
+
+
+def test_no_path_within_the_budget_default_method_respects_the_budget(tmp_path: Path) -> None:
+    # The default (certified) method doubles the RRT* budget on failure up to 32000
+    # iterations; --rrt-iterations must still bound the work the user asked for, and the
+    # message must report it (advising to raise --rrt-iterations after 32000 is wrong).
+    line = assert_clean_error(invoke("plan", walled_off(tmp_path), "--rrt-iterations", "50"), "no path")
+    assert "in 50 iterations" in line
+
+
+@pytest.mark.parametrize("option", ["--output", "--plot"])
+def test_unwritable_output(tmp_path: Path, option: str) -> None:
+    path = write(tmp_path, "s.json", variant(obstacles=[]))
+    folder = tmp_path / "a-folder.png"  # with a suffix, else matplotlib writes a-folder.png beside it
+    folder.mkdir()
+    assert_clean_error(invoke("plan", path, *FAST, option, str(folder)), "cannot write", "a-folder.png")
+
+
+# -- good input -----------------------------------------------------------------
+def test_yaml_scenario_works_and_writes_json(tmp_path: Path) -> None:
+    text = (
+        "name: yaml-world\n"
+        "domain: [0, 0, 1, 1]\n"
+        "start: [0.1, 0.5]\n"
+        "goal: [0.9, 0.5]\n"
+        "obstacles:\n"
+        "  - {type: rectangle, bounds: [0.45, 0.0, 0.55, 0.3]}\n"
+    )
+    out = tmp_path / "nested" / "result.json"
+    res = invoke("plan", write(tmp_path, "world.yaml", text), "--seed", "3", "--rrt-iterations", "300", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    assert res.stdout.startswith("yaml-world seed 3 [certified]: collision_free")
+    d = json.loads(out.read_text())
+    assert d["scenario"] == "yaml-world" and d["seed"] == 3 and d["collision_free"] is True
+    assert d["rrt_path"][0] == [0.1, 0.5] and d["rrt_path"][-1] == [0.9, 0.5]
+
+
+def test_not_collision_free_exits_3_with_a_warning() -> None:
+    # the paper's method on scenario 1 cuts a corner for this seed (see test_pipeline)
+    res = invoke("plan", "1", "--method", "paper", "--seed", "1", "--rrt-iterations", "600")
+    assert res.exit_code == EXIT_NOT_CERTIFIED
+    assert "in_collision" in res.stdout
+    assert res.stderr.startswith("splinepath: warning: the path is NOT collision-free")
+    assert "Traceback" not in res.output
+
+
+def test_bundled_scenario_by_number_and_name() -> None:
+    a = invoke("plan", "4", *FAST)
+    b = invoke("plan", "scenario-4-slit", *FAST)
+    assert a.exit_code in (0, EXIT_NOT_CERTIFIED) and a.stdout.startswith("scenario-4-slit seed 1 [paper]")
+    # the summary ends with the run time; everything before it is the same
+    assert a.stdout.rsplit("|", 1)[0] == b.stdout.rsplit("|", 1)[0]
+
+
+def test_scenarios_lists_six() -> None:
+    res = invoke("scenarios")
+    assert res.exit_code == 0
+    lines = res.stdout.strip().splitlines()
+    assert len(lines) == 6
+    for i, (line, name) in enumerate(zip(lines, bundled_names()), start=1):
+        assert line.split()[:2] == [str(i), name]
+        assert "obstacles" in line
+
+
+def test_installed_command_runs_without_traceback() -> None:
+    exe = Path(sys.executable).with_name("splinepath")
+    ok = subprocess.run([str(exe), "scenarios"], capture_output=True, text=True, timeout=60)
+    assert ok.returncode == 0 and len(ok.stdout.strip().splitlines()) == 6
+    bad = subprocess.run([str(exe), "plan", "no-such"], capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 1
+    assert bad.stderr.startswith("splinepath: error: ") and len(bad.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in bad.stderr
