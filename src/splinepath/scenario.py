@@ -40,6 +40,14 @@ def _finite_numbers(value: Any, count: int, what: str) -> tuple[float, ...]:
     return tuple(out)
 
 
+def _as_floats(values: Iterable[Any], what: str) -> Any:
+    """``values`` as a tuple of Python floats."""
+    try:
+        return tuple(float(v) for v in values)
+    except (TypeError, ValueError, OverflowError):
+        raise ScenarioError(f"{what} must hold numbers, got {values!r}") from None
+
+
 @dataclass(frozen=True)
 class Rectangle:
     """Axis-aligned closed rectangle ``[x0, x1] x [y0, y1]`` (metres)."""
@@ -50,6 +58,9 @@ class Rectangle:
     y1: float
 
     def __post_init__(self) -> None:
+        # Plain floats, so that to_dict() serializes (YAML cannot dump numpy scalars).
+        for name, v in zip(("x0", "y0", "x1", "y1"), _as_floats((self.x0, self.y0, self.x1, self.y1), "rectangle")):
+            object.__setattr__(self, name, v)
         for v in (self.x0, self.y0, self.x1, self.y1):
             if not math.isfinite(v):
                 raise ScenarioError(f"rectangle {self.bounds} holds a non-finite number")
@@ -115,6 +126,11 @@ class Scenario:
     _rects: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        # Plain floats and tuples, so that to_dict() serializes (YAML cannot dump numpy scalars).
+        object.__setattr__(self, "domain", _as_floats(self.domain, "domain"))
+        object.__setattr__(self, "start", _as_floats(self.start, "start"))
+        object.__setattr__(self, "goal", _as_floats(self.goal, "goal"))
+        object.__setattr__(self, "obstacles", tuple(self.obstacles))
         xmin, ymin, xmax, ymax = self.domain
         if not all(math.isfinite(v) for v in self.domain):
             raise ScenarioError(f"domain {list(self.domain)} holds a non-finite number")
