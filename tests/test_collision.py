@@ -8,7 +8,7 @@ import shapely
 
 from splinepath import CollisionChecker, Scenario
 
-from .conftest import WALL, make_scenario, points_clearance, points_in_collision, polyline_collides
+from .conftest import make_scenario, points_clearance, points_in_collision, polyline_collides
 
 
 def test_wall_crossed_between_two_valid_points_is_a_collision(wall_checker: CollisionChecker) -> None:
@@ -175,5 +175,33 @@ def test_bad_clearance_raises(wall_world: Scenario, bad: float) -> None:
         CollisionChecker(wall_world, clearance=bad)
 
 
-def test_wall_constant_is_the_documented_thin_wall() -> None:
-    assert WALL[2] - WALL[0] == pytest.approx(0.1)
+@pytest.mark.parametrize("clearance", [0.0, 0.015])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_many_obstacles_some_beyond_the_border_agree_with_shapely(seed: int, clearance: float) -> None:
+    """Many small, overlapping obstacles, some sticking out of an off-origin, non-square domain."""
+    rng = np.random.default_rng(seed)
+    domain = (-1.0, 2.0, 3.0, 4.0)  # 4 m x 2 m
+    lo = rng.uniform([-1.3, 1.7], [3.0, 4.0], (60, 2))
+    size = rng.uniform(0.02, 0.4, (60, 2))
+    rects = [tuple(float(v) for v in r) for r in np.c_[lo, lo + size]]
+    pts = rng.uniform([-1.0, 2.0], [3.0, 4.0], (2000, 2))
+    # a start and a goal among the random points that are outside every obstacle
+    free = pts[~np.array([any(r[0] <= x <= r[2] and r[1] <= y <= r[3] for r in rects) for x, y in pts])]
+    sc = make_scenario(rects, start=tuple(free[0]), goal=tuple(free[1]), domain=domain)  # type: ignore[arg-type]
+    ck = CollisionChecker(sc, clearance=clearance)
+    a = pts[:300]
+    b = a + rng.normal(0, 0.3, (300, 2))
+    segs = ck.segments_valid(a, b)
+    ref = np.array([not polyline_collides(sc, np.vstack([a[i], b[i]]), clearance) for i in range(300)])
+    assert 20 < segs.sum() < 280
+    np.testing.assert_array_equal(segs, ref)
+    np.testing.assert_array_equal(ck.points_valid(pts), ~points_in_collision(sc, pts, clearance))
+    np.testing.assert_allclose(ck.clearance_of_points(pts), points_clearance(sc, pts), atol=1e-13)
+    lines = shapely.linestrings(np.stack([a, b], axis=1))
+    obst = np.min([shapely.distance(shapely.box(*r), lines) for r in rects], axis=0)
+    xmin, ymin, xmax, ymax = domain
+    border = np.minimum(
+        np.minimum(np.minimum(a[:, 0] - xmin, xmax - a[:, 0]), np.minimum(a[:, 1] - ymin, ymax - a[:, 1])),
+        np.minimum(np.minimum(b[:, 0] - xmin, xmax - b[:, 0]), np.minimum(b[:, 1] - ymin, ymax - b[:, 1])),
+    )
+    np.testing.assert_allclose(ck.clearance_of_segments(a, b), np.minimum(obst, border), atol=1e-13)
