@@ -73,7 +73,7 @@ def test_straight_line_when_nothing_is_in_the_way() -> None:
 
 def test_clearance_grows_the_length_and_matches_the_arc_formula() -> None:
     sc = world((0.45, 0.0, 0.55, 0.7), start=(0.1, 0.5), goal=(0.9, 0.5))
-    lengths = [shortest_path(sc, clearance=c).length for c in (0.0, 0.02, 0.05)]
+    lengths = [shortest_path(sc, clearance=c, shape="disc").length for c in (0.0, 0.02, 0.05)]
     assert lengths[0] < lengths[1] < lengths[2]
 
     # Exact: tangent to the circle of radius c about the corner (0.45, 0.7),
@@ -83,7 +83,7 @@ def test_clearance_grows_the_length_and_matches_the_arc_formula() -> None:
     d = math.hypot(dx, dy)
     turn = math.atan2(dy, dx) + math.asin(c / d)
     exact = 2 * (math.sqrt(d * d - c * c) + c * turn) + 0.1
-    best = shortest_path(sc, clearance=c)
+    best = shortest_path(sc, clearance=c, shape="disc")
     assert best.length <= exact <= best.length_upper + 1e-12
     assert best.length_upper - best.length < 1e-4
     # The documented error bound of the inscribed arcs: c theta (pi / 2q)^2 / 24 (+ rounding).
@@ -92,6 +92,18 @@ def test_clearance_grows_the_length_and_matches_the_arc_formula() -> None:
     sagitta = c * (1 - math.cos(math.pi / (4 * best.quad_segs)))
     assert not enters_an_obstacle(sc, best.path, clearance=c - sagitta)
     assert best.path[:, 1].max() <= 1.0 - c
+
+
+def test_square_clearance_is_the_exact_optimum_of_the_inflated_world() -> None:
+    sc = world((0.45, 0.0, 0.55, 0.7), start=(0.1, 0.5), goal=(0.9, 0.5))
+    c = 0.05
+    square = shortest_path(sc, clearance=c)  # the default shape
+    # Around the grown wall's corners (0.4, 0.75) and (0.6, 0.75).
+    exact = 2 * math.hypot(0.3, 0.25) + 0.2
+    assert square.length == pytest.approx(exact, abs=1e-12)
+    assert square.length_upper == square.length
+    assert square.length > shortest_path(sc, clearance=c, shape="disc").length_upper
+    np.testing.assert_allclose(square.path, [[0.1, 0.5], [0.4, 0.75], [0.6, 0.75], [0.9, 0.5]], atol=1e-12)
 
 
 def test_unreachable_goal_raises_no_path_found() -> None:

@@ -91,12 +91,21 @@ def test_plan_certified_is_certified_and_within_three_per_mille() -> None:
     assert res.metrics.max_jump_d1 < 1e-9 and res.metrics.max_jump_d2 < 1e-9
 
 
-def test_plan_certified_keeps_the_clearance() -> None:
+@pytest.mark.parametrize("shape", ["square", "disc"])
+def test_plan_certified_keeps_the_clearance(shape: str) -> None:
     sc = bundled(6)
-    res = plan(sc, seed=1, clearance=0.02)
+    res = plan(sc, seed=1, clearance=0.02, clearance_shape=shape)
     assert res.collision_free
-    assert res.certificate.min_clearance_lower > 0.02
-    opt = shortest_path(sc, clearance=0.02)
+    if shape == "disc":
+        assert res.certificate.required_clearance == 0.02
+        assert res.certificate.min_clearance_lower > 0.02
+    else:  # certified in the world whose obstacles are grown by 0.02 into rectangles
+        assert res.certificate.min_clearance_lower > 0.0
+        inflated = CollisionChecker(sc.inflated(0.02))
+        assert inflated.points_valid(res.dense_path).all()
+        assert inflated.segments_valid(res.dense_path[:-1], res.dense_path[1:]).all()
+    assert res.metrics.min_clearance > 0.02
+    opt = shortest_path(sc, clearance=0.02, shape=shape)
     assert opt.length <= res.metrics.length <= 1.003 * opt.length_upper
 
 

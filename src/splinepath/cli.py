@@ -32,7 +32,8 @@ def plan(
     seed: Annotated[Optional[int], typer.Option(help="Seed of every random choice (drawn and recorded if omitted).")] = None,
     method: Annotated[str, typer.Option(help="'certified' (default: certified collision-free, near-shortest) or 'paper' (the paper's method, honestly checked).")] = "certified",
     clearance: Annotated[float, typer.Option(help="Clearance kept from obstacles and the border, metres.")] = 0.0,
-    rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget.")] = None,
+    clearance_shape: Annotated[str, typer.Option(help="'square': obstacles grown by the clearance into larger rectangles (default; the independent checker's rule); 'disc': Euclidean distance (a disc robot).")] = "square",
+    rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,
 ) -> None:
@@ -42,8 +43,14 @@ def plan(
 
     try:
         sc = load_scenario(scenario)
-        extra = {} if rrt_iterations is None else {"rrt_iterations": rrt_iterations}
-        result = run_plan(sc, method=method, seed=seed, clearance=clearance, **extra)
+        extra: dict[str, int] = {}
+        if rrt_iterations is not None:
+            extra["rrt_iterations"] = rrt_iterations
+            if method == "certified":
+                extra["rrt_max_iterations"] = rrt_iterations
+        result = run_plan(
+            sc, method=method, seed=seed, clearance=clearance, clearance_shape=clearance_shape, **extra
+        )
     except (SplinepathError, ValueError) as exc:
         _fail(str(exc))
     try:
@@ -62,7 +69,7 @@ def plan(
         f"{sc.name} seed {result.seed} [{result.method}]: {result.status.value} | "
         f"K {len(result.rrt.path)} U {len(result.diluted_path)} J {len(result.path)} | "
         f"length rrt {lengths['rrt']:.4f} diluted {lengths['diluted']:.4f} spline {lengths['spline']:.4f} | "
-        f"Cr {result.cr:.4f} | min clearance {result.certificate.min_clearance:.3g} | "
+        f"Cr {result.cr:.4f} | min clearance {result.metrics.min_clearance:.3g} | "
         f"{result.timings_s['total']:.2f} s"
     )
     if not result.collision_free:

@@ -69,6 +69,7 @@ def result_to_dict(result: PlanResult) -> dict[str, Any]:
         "method": result.method,
         "seed": result.seed,
         "clearance": result.clearance,
+        "clearance_shape": result.clearance_shape,
         "status": result.status.value,
         "collision_free": result.collision_free,
         "rrt_path": _points(result.rrt.path),

@@ -51,6 +51,7 @@ The true shortest length lies in ``[length, length_upper]``; with
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -62,7 +63,7 @@ from scipy.sparse.csgraph import dijkstra
 from shapely.geometry.polygon import orient
 
 from .errors import GoalInCollision, NoPathFound, StartInCollision
-from .scenario import Obstacle, Rectangle, Scenario
+from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Obstacle, Rectangle, Scenario
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -262,7 +263,11 @@ def _solve(
 
 
 def shortest_path(
-    scenario: Scenario, *, clearance: float = 0.0, quad_segs: int = DEFAULT_QUAD_SEGS
+    scenario: Scenario,
+    *,
+    clearance: float = 0.0,
+    shape: str = DEFAULT_CLEARANCE_SHAPE,
+    quad_segs: int = DEFAULT_QUAD_SEGS,
 ) -> OptimalPath:
     """The shortest collision-free path from start to goal (visibility graph).
 
@@ -272,6 +277,10 @@ def shortest_path(
     clearance : float, metres
         Radius of the robot (or safety margin) kept from obstacles and the
         domain's border; 0 for the paper's point robot.
+    shape : {"square", "disc"}
+        ``"square"``: obstacles grown by ``clearance`` into larger rectangles
+        (:meth:`Scenario.inflated`); the optimum is then exact. ``"disc"``:
+        Euclidean clearance, obstacles with rounded corners.
     quad_segs : int
         Segments per quarter circle approximating the rounded corners of the
         grown obstacles (clearance > 0 only); see the module's notes for the
@@ -307,7 +316,12 @@ def shortest_path(
         raise ValueError(f"clearance must be a finite number >= 0, got {clearance!r}")
     if quad_segs < 1:
         raise ValueError(f"quad_segs must be >= 1, got {quad_segs}")
+    if shape not in CLEARANCE_SHAPES:
+        raise ValueError(f"shape must be one of {', '.join(CLEARANCE_SHAPES)}, got {shape!r}")
     clearance = float(clearance)
+    if shape == "square" and clearance > 0:
+        exact = shortest_path(scenario.inflated(clearance), quad_segs=quad_segs)
+        return dataclasses.replace(exact, clearance=clearance)
     tol = RELATIVE_TOLERANCE * scenario.diagonal
     region = free_region(scenario, clearance=clearance, quad_segs=quad_segs)
     path, length, n_nodes = _solve(scenario, region, tol)

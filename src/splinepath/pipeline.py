@@ -40,7 +40,7 @@ from .objective import DELTA_DOMAIN, DELTA_OBSTACLE, CrObjective, shift_bounds
 from .optimizers import vct_pso
 from .planners import Problem, rrt_star
 from .results import OptimizeResult, PlanStatus, RRTStarResult
-from .scenario import Scenario
+from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .shortening import shortcut, taut_path
 from .smoothing import smooth_certified
 from .spline import PathSpline, polyline_length
@@ -151,6 +151,7 @@ class PlanResult:
     method : str
     seed : int
     clearance : float, metres
+    clearance_shape : {"square", "disc"}
     status : PlanStatus
     rrt : RRTStarResult
         ``rrt.path`` is p_RRT*, shape (K, 2).
@@ -179,6 +180,7 @@ class PlanResult:
     method: str
     seed: int
     clearance: float
+    clearance_shape: str
     status: PlanStatus
     rrt: RRTStarResult
     diluted_path: FloatArray
@@ -192,6 +194,13 @@ class PlanResult:
     metrics: PathMetrics
     timings_s: dict[str, float]
     settings: Settings = field(repr=False)
+
+    @property
+    def checker(self) -> CollisionChecker:
+        """The checker of the world the plan kept its clearance in (inflated for ``"square"``)."""
+        if self.clearance_shape == "square" and self.clearance > 0:
+            return CollisionChecker(self.scenario.inflated(self.clearance))
+        return CollisionChecker(self.scenario, clearance=self.clearance)
 
     @property
     def collision_free(self) -> bool:
@@ -234,11 +243,6 @@ def _check_endpoints(scenario: Scenario, checker: CollisionChecker) -> None:
                 f"{label} {list(p)} is within the clearance {checker.clearance} of an obstacle "
                 "or of the domain's border"
             )
-
-
-def dense_sample_count(length: float, diagonal: float) -> int:
-    """Dense samples for a curve: at least 2000, and a gap of at most 0.1 % of the diagonal."""
-    return max(2000, math.ceil(length / (1e-3 * diagonal)) + 1)
 
 
 @dataclass(frozen=True)
@@ -355,6 +359,7 @@ def plan(
     method: str = DEFAULT_METHOD,
     seed: int | None = None,
     clearance: float = 0.0,
+    clearance_shape: str = DEFAULT_CLEARANCE_SHAPE,
     **settings: Any,
 ) -> PlanResult:
     """Plan a smooth path for ``scenario``.
@@ -373,6 +378,12 @@ def plan(
         seed is drawn (and recorded in the result) when None.
     clearance : float, metres
         Robot radius / safety margin kept from obstacles and the border.
+    clearance_shape : {"square", "disc"}
+        ``"square"`` (default): every obstacle grown by ``clearance`` into a
+        larger rectangle and the domain shrunk by it (the rule of the
+        independent checker; it also keeps the Euclidean distance).
+        ``"disc"``: the Euclidean distance to every obstacle and to the border
+        stays above ``clearance`` (a disc robot; shorter around corners).
     **settings
         Fields of :class:`PaperSettings` or :class:`CertifiedSettings`.
 
@@ -391,7 +402,16 @@ def plan(
     seed = secrets.randbits(32) if seed is None else int(seed)
     rng = np.random.default_rng(seed)
     t_total = time.perf_counter()
-    checker = CollisionChecker(scenario, clearance=clearance)
+    if clearance_shape not in CLEARANCE_SHAPES:
+        raise ValueError(
+            f"unknown clearance shape {clearance_shape!r}; choose one of {', '.join(CLEARANCE_SHAPES)}"
+        )
+    if clearance_shape == "square" and clearance > 0:
+        # The planner, the fit and the certificate work in the inflated world.
+        checker = CollisionChecker(scenario.inflated(clearance))
+    else:
+        checker = CollisionChecker(scenario, clearance=clearance)
+    # (PlanResult.checker rebuilds this same checker from the result.)
     _check_endpoints(scenario, checker)
 
     t0 = time.perf_counter()
@@ -403,9 +423,18 @@ def plan(
         stages = _certified_stages(scenario, checker, rrt, cfg)
     spline, cert = stages.spline, stages.certificate
     samples = spline.sample(cfg.n_samples)
-    length = spline.length()
-    dense = spline.sample(dense_sample_count(length, scenario.diagonal))
-    metrics = path_metrics(spline, checker, min_clearance=cert.min_clearance)
+    # Chords of the dense path stay within a small fraction of the certified
+    # clearance of the curve, so that a chord-based check sees what we certified.
+    sag = max(min(0.05 * cert.min_clearance_lower, 1e-6 * scenario.diagonal), 1e-9 * scenario.diagonal)
+    dense = spline.dense(max_gap=1e-3 * scenario.diagonal, max_sag=sag)
+    if checker.scenario is scenario:
+        metrics = path_metrics(spline, checker, min_clearance=cert.min_clearance)
+    else:
+        # Clearance to the real obstacles: the certificate bounds the inflated world's.
+        metrics = path_metrics(spline, CollisionChecker(scenario))
+        metrics = dataclasses.replace(
+            metrics, max_penetration=path_metrics(spline, checker).max_penetration
+        )
     if cert.collision_free:
         status = PlanStatus.COLLISION_FREE
     elif cert.witness is not None:
@@ -417,9 +446,11 @@ def plan(
     else:
         # Cr of eq. (8) for the returned curve, penalties included.
         seg = np.diff(samples, axis=0)
-        penalty = DELTA_DOMAIN * float(checker.domain_excess(samples).sum())
-        if checker.n_obstacles:
-            penalty += DELTA_OBSTACLE * float(checker.obstacle_penetration(samples).sum())
+        penalty = 0.0
+        if not cert.collision_free:  # a certified curve has no sample to penalize
+            penalty = DELTA_DOMAIN * float(checker.domain_excess(samples).sum())
+            if checker.n_obstacles:
+                penalty += DELTA_OBSTACLE * float(checker.obstacle_penetration(samples).sum())
         cr = (float(np.hypot(seg[:, 0], seg[:, 1]).sum()) + penalty) / rrt.length
     timings = {"rrt": t_rrt, **stages.timings}
     timings["total"] = time.perf_counter() - t_total
@@ -428,6 +459,7 @@ def plan(
         method=method,
         seed=seed,
         clearance=float(clearance),
+        clearance_shape=clearance_shape,
         status=status,
         rrt=rrt,
         diluted_path=stages.diluted,

@@ -224,7 +224,7 @@ def shortening_pct(length_rrt: float, length_spline: float) -> float:
 def diluted_path_violates(result: PlanResult) -> bool:
     """Does some segment of the diluted path leave the free space (checked exactly)?"""
     d = result.diluted_path
-    checker = CollisionChecker(result.scenario, clearance=result.clearance)
+    checker = result.checker
     return not bool(checker.segments_valid(d[:-1], d[1:]).all())
 
 
@@ -237,7 +237,7 @@ def diluted_path_depth(result: PlanResult) -> float:
     d = result.diluted_path
     t = np.linspace(0.0, 1.0, DEPTH_SAMPLES)[None, :, None]
     pts = (d[:-1, None, :] + t * (d[1:, None, :] - d[:-1, None, :])).reshape(-1, 2)
-    checker = CollisionChecker(result.scenario, clearance=result.clearance)
+    checker = result.checker
     if checker.n_obstacles == 0:
         return 0.0
     return float(checker.obstacle_penetration(pts).max())
@@ -271,7 +271,7 @@ def record_run(result: PlanResult, optimum: OptimalPath | None) -> RunRecord:
         n_iter=n,
         certified=result.collision_free,
         samples_free=bool(
-            CollisionChecker(result.scenario, clearance=result.clearance).points_valid(result.path).all()
+            result.checker.points_valid(result.path).all()
         ),
         min_clearance=float(result.certificate.min_clearance),
         max_penetration=float(result.metrics.max_penetration),

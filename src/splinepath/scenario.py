@@ -20,6 +20,12 @@ from .errors import GoalInCollision, ScenarioError, StartInCollision
 
 FloatArray = NDArray[np.float64]
 
+#: How a clearance R is kept: "square" grows each rectangle by R into a larger
+#: rectangle (the independent checker's rule; conservative for a disc robot),
+#: "disc" keeps a Euclidean distance R (a disc robot; rounder, shorter turns).
+CLEARANCE_SHAPES = ("square", "disc")
+DEFAULT_CLEARANCE_SHAPE = "square"
+
 
 def _finite_numbers(value: Any, count: int, what: str) -> tuple[float, ...]:
     if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
@@ -177,6 +183,47 @@ class Scenario:
         """Width and height of the domain, metres."""
         xmin, ymin, xmax, ymax = self.domain
         return (xmax - xmin, ymax - ymin)
+
+    def inflated(self, margin: float) -> Scenario:
+        """This scenario with every obstacle grown by ``margin`` on each side and the domain shrunk by it.
+
+        Growing a rectangle by ``margin`` into a larger rectangle is its
+        Minkowski sum with a square of half-side ``margin``: a point keeps the
+        ``"square"`` clearance ``margin`` exactly when it is valid in the
+        inflated scenario (and then it is at least ``margin`` away from every
+        obstacle in the Euclidean sense too).
+
+        Raises
+        ------
+        ScenarioError
+            The domain vanishes, or the start or goal lies within ``margin``
+            of an obstacle or of the border (StartInCollision / GoalInCollision).
+        """
+        m = float(margin)
+        if not math.isfinite(m) or m < 0:
+            raise ValueError(f"clearance must be a finite number >= 0, got {margin!r}")
+        xmin, ymin, xmax, ymax = self.domain
+        if not (xmax - xmin > 2 * m and ymax - ymin > 2 * m):
+            raise ScenarioError(f"clearance {m} leaves no room in the domain {list(self.domain)}")
+        for label, p, err in (
+            ("start", self.start, StartInCollision),
+            ("goal", self.goal, GoalInCollision),
+        ):
+            if not (xmin + m <= p[0] <= xmax - m and ymin + m <= p[1] <= ymax - m):
+                raise err(f"{label} {list(p)} is within the clearance {m} of the domain's border")
+            for i, ob in enumerate(self.obstacles):
+                if ob.x0 - m <= p[0] <= ob.x1 + m and ob.y0 - m <= p[1] <= ob.y1 + m:
+                    raise err(
+                        f"{label} {list(p)} is within the clearance {m} of obstacle {i} {list(ob.bounds)}"
+                    )
+        return Scenario(
+            name=self.name,
+            domain=(xmin + m, ymin + m, xmax - m, ymax - m),
+            start=self.start,
+            goal=self.goal,
+            obstacles=tuple(Rectangle(o.x0 - m, o.y0 - m, o.x1 + m, o.y1 + m) for o in self.obstacles),
+            description=self.description,
+        )
 
     @classmethod
     def from_dict(cls, data: Any, *, default_name: str = "scenario") -> Scenario:

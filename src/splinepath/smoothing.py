@@ -340,8 +340,13 @@ def smooth_certified(
     cert = _timed_certify(spline, checker, timings)
     base = sample_parameters(t, per_piece)
     extra = np.zeros(0)
+    def accepted(c: Certificate) -> bool:
+        # Certified, and not merely grazing: a quarter of the margin is kept,
+        # so that the curve also passes chord-based checks of its samples.
+        return c.collision_free and c.min_clearance_lower - checker.clearance >= 0.25 * margin
+
     for attempt in range(max_retries):
-        if cert.collision_free:
+        if accepted(cert):
             break
         near = close_approach_samples(
             spline, corners, within=checker.clearance + 20.0 * target_margin + 1e-3 * checker.scenario.diagonal

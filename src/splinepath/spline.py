@@ -255,6 +255,33 @@ class PathSpline:
         out: FloatArray = speed @ _GL_W * half
         return out
 
+    def dense(self, *, max_gap: float, max_sag: float, min_points: int = 2000) -> FloatArray:
+        """Samples, ends included, close enough that every chord stays within ``max_sag`` of the curve.
+
+        A chord over a parameter step ``h`` deviates from the curve by about
+        ``h^2 |c''| / 8``; the steps are chosen from the local second
+        derivative so that this stays below ``max_sag`` (dense where the curve
+        turns sharply), and the chord length below ``max_gap``.
+
+        Returns
+        -------
+        ndarray, shape (N, 2), N >= ``min_points``
+        """
+        fine = np.linspace(0.0, self.duration, 20 * min_points + 1)
+        acc = self(fine, 2)
+        speed = np.hypot(*self(fine, 1).T)
+        a = np.hypot(acc[:, 0], acc[:, 1])
+        # Allowed parameter step at each fine point, from the sag and the gap.
+        step = np.minimum(
+            np.sqrt(8.0 * max_sag / np.maximum(a, 1e-300)), max_gap / np.maximum(speed, 1e-300)
+        )
+        density = 1.0 / step
+        cum = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(fine))])
+        n = max(min_points, int(np.ceil(cum[-1])) + 1)
+        s = np.interp(np.linspace(0.0, cum[-1], n), cum, fine)
+        s[0], s[-1] = 0.0, self.duration
+        return self(s)
+
     def length(self) -> float:
         """Arc length of the continuous curve, metres (to ~1e-12 relative).
 
