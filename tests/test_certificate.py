@@ -98,6 +98,15 @@ def test_touching_an_obstacle_is_a_collision() -> None:
     assert cert.status is CertificateStatus.COLLISION
 
 
+def test_witness_at_the_very_end_of_the_curve() -> None:
+    # dyadic numbers: only the goal itself is at exactly the clearance (0.0625) from the obstacle
+    sc = make_scenario([(0.5625, 0.375, 0.75, 0.625)], start=(0.125, 0.5), goal=(0.5, 0.5))
+    line = PathSpline(np.array([[0.125, 0.5], [0.3125, 0.5], [0.5, 0.5]]))
+    cert = certify(line, CollisionChecker(sc, clearance=0.0625))
+    assert cert.status is CertificateStatus.COLLISION
+    assert cert.witness == (line.duration, 0.5, 0.5)
+
+
 def test_out_of_resolution_is_undecided_never_certified() -> None:
     ck = CollisionChecker(thin_wall(0.7 + GAP))
     coarse = certify(PathSpline(ARCH), ck, initial_splits=1, max_rounds=2)

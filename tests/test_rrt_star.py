@@ -105,9 +105,10 @@ def test_more_iterations_give_shorter_paths_on_average(wall_world: Scenario) -> 
     short = np.mean([run(wall_world, s, max_iter=200).length for s in range(8)])
     long = np.mean([run(wall_world, s, max_iter=2000).length for s in range(8)])
     assert long < short
-    # and it approaches the true shortest path over the wall's corners (0.1,0.1)-(0.45,0.7)-(0.55,0.7)-(0.9,0.1)
+    # and it approaches the true shortest path over the wall's corners (0.1,0.1)-(0.45,0.7)-(0.55,0.7)-(0.9,0.1):
+    # 1.1 % longer on average at 2000 iterations (without rewiring, RRT with choose-parent only: 2.4 %)
     best = 2 * np.hypot(0.35, 0.6) + 0.1
-    assert best <= long < 1.1 * best
+    assert best <= long < 1.018 * best
 
 
 def test_defaults_scale_with_the_domain() -> None:
