@@ -1,0 +1,280 @@
+"""splinepath against OMPL's and pathplanning's RRT*, on the same scenarios and seeds.
+
+    python benchmarks/compare.py                      # all methods, all peers found
+    python benchmarks/compare.py --seeds 3 --scenarios 1,4 --peers ompl
+    splinepath benchmark --seeds 3                    # the same, from the CLI
+
+For every scenario it prints, per splinepath method, the median wall time of
+each stage (min-max over seeds), the spline's length over the exact optimum,
+and how many seeds gave a path certified collision-free; then, per peer, the
+time that peer needs to reach the same length ratio as each splinepath method
+and the ratio of splinepath's time to it (< 1: splinepath is faster).
+
+"Time to reach a length" is the smallest wall time at which the median, over
+the seeds, of the peer's best length so far is no longer. For OMPL one run
+per seed records every improvement (stopping at the hardest target or the
+time cap); for pathplanning, whose RRT* only has an iteration budget, the
+budgets double until the median length reaches the target, and the time is
+that budget's median wall time.
+
+A peer that is not installed is skipped, and the output says so
+(``pip install -e '.[compare]'`` installs both). Raw runs (one flat row per
+run, with seed, host and status) and the summary go to CSV files beside the
+table (``--out``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as _dt
+import math
+import platform
+import statistics
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # peers.py beside this file
+
+import peers  # noqa: E402
+
+import splinepath  # noqa: E402
+from splinepath import bundled, plan  # noqa: E402
+from splinepath.pipeline import METHODS  # noqa: E402
+from splinepath.scenario import Scenario, bundled_names  # noqa: E402
+
+#: exact shortest lengths of the bundled scenarios (scenarios/README.md), used
+#: when splinepath.optimum is not there
+FALLBACK_OPTIMUM = {
+    "scenario-1-bent": 2.2885,
+    "scenario-2-spiral": 2.3900,
+    "scenario-3-serpentine": 2.9511,
+    "scenario-4-slit": 1.5256,
+    "scenario-5-zigzag": 1.6896,
+    "scenario-6-gap": 1.3416,
+}
+
+PATHPLANNING_BUDGETS = (250, 500, 1000, 2000, 4000, 8000, 16000, 32000)
+
+
+def optimum_length(scenario: Scenario) -> tuple[float, str]:
+    """Exact shortest length and where it came from."""
+    try:
+        from splinepath.optimum import shortest_path
+    except ImportError:
+        return FALLBACK_OPTIMUM[scenario.name], "table"
+    return float(shortest_path(scenario).length), "optimum.shortest_path"
+
+
+def host() -> str:
+    return f"{platform.node()} ({platform.machine()}, {_cpu_count()} cpu, Python {platform.python_version()})"
+
+
+def _cpu_count() -> int:
+    import os
+
+    return os.cpu_count() or 0
+
+
+def med(values: Sequence[float]) -> float:
+    finite = [v for v in values]
+    return statistics.median(finite) if finite else math.nan
+
+
+def spread(values: Sequence[float], fmt: str = "{:.3f}") -> str:
+    """``median (min-max)``."""
+    if not values:
+        return "-"
+    m, lo, hi = med(values), min(values), max(values)
+    return f"{fmt.format(m)} ({fmt.format(lo)}-{fmt.format(hi)})"
+
+
+def fmt_time(t: float) -> str:
+    if math.isinf(t):
+        return "never"
+    if t < 1.0:
+        return f"{t * 1e3:.0f} ms"
+    return f"{t:.2f} s"
+
+
+@dataclass
+class MethodSummary:
+    method: str
+    runs: list[dict[str, Any]] = field(default_factory=list)
+
+    @property
+    def ratio(self) -> float:
+        return med([r["length_ratio"] for r in self.runs])
+
+    @property
+    def total(self) -> float:
+        return med([r["t_total"] for r in self.runs])
+
+
+def run_splinepath(scenario: Scenario, optimum: float, method: str, seeds: Sequence[int]) -> MethodSummary:
+    out = MethodSummary(method)
+    for seed in seeds:
+        t0 = time.perf_counter()
+        try:
+            result = plan(scenario, method=method, seed=seed)
+        except splinepath.SplinepathError as exc:
+            out.runs.append({"seed": seed, "status": f"error: {exc}", "t_total": time.perf_counter() - t0,
+                             "length": math.inf, "length_ratio": math.inf, "certified": False})
+            continue
+        row: dict[str, Any] = {"seed": seed, "status": result.status.value}
+        for stage, t in result.timings_s.items():
+            row[f"t_{stage}"] = t
+        row["length"] = result.metrics.length
+        row["length_ratio"] = result.metrics.length / optimum
+        row["certified"] = result.collision_free
+        out.runs.append(row)
+    return out
+
+
+def ompl_block(scenario: Scenario, optimum: float, targets: dict[str, float], seeds: Sequence[int],
+               cap: float) -> tuple[list[dict[str, Any]], dict[str, float], list[peers.AnytimeRun]]:
+    """Runs, and for each target ratio the time at which the seeds' median length reaches it."""
+    hardest = min(targets.values())
+    runs = [peers.ompl_rrt_star(scenario, seed=s, target_length=hardest * optimum, time_cap=cap)
+            for s in seeds]
+    reach = {name: med([r.time_to(q * optimum) for r in runs]) for name, q in targets.items()}
+    rows = [{"seed": r.seed, "budget_s": cap, "t_total": r.wall, "length": r.final_length,
+             "length_ratio": r.final_length / optimum, "certified": r.certified,
+             "status": "exact" if r.path.size else "no path",
+             **{f"t_reach_{name}": r.time_to(q * optimum) for name, q in targets.items()}}
+            for r in runs]
+    return rows, reach, runs
+
+
+def pathplanning_block(scenario: Scenario, optimum: float, targets: dict[str, float],
+                       seeds: Sequence[int], budgets: Sequence[int]
+                       ) -> tuple[list[dict[str, Any]], dict[str, float], list[peers.BudgetRun]]:
+    rows: list[dict[str, Any]] = []
+    reach = {name: math.inf for name in targets}
+    last: list[peers.BudgetRun] = []
+    for budget in budgets:
+        runs = [peers.pathplanning_rrt_star(scenario, seed=s, iterations=budget) for s in seeds]
+        last = runs
+        rows += [{"seed": r.seed, "budget_iter": budget, "t_total": r.wall, "length": r.length,
+                  "length_ratio": r.length / optimum, "certified": r.certified,
+                  "status": "exact" if r.path.size else "no path"} for r in runs]
+        median_ratio = med([r.length for r in runs]) / optimum
+        median_wall = med([r.wall for r in runs])
+        for name, q in targets.items():
+            if math.isinf(reach[name]) and median_ratio <= q:
+                reach[name] = median_wall
+        if all(not math.isinf(v) for v in reach.values()):
+            break
+    return rows, reach, last
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--scenarios", default="1,2,3,4,5,6", help="bundled scenarios, e.g. 1,3,6")
+    ap.add_argument("--seeds", type=int, default=5, help="seeds 0 .. N-1 for every tool")
+    ap.add_argument("--methods", default=",".join(METHODS), help="splinepath methods")
+    ap.add_argument("--peers", default=",".join(peers.PEERS), help="peers to run if installed ('' for none)")
+    ap.add_argument("--ompl-cap", type=float, default=5.0, help="OMPL time cap per run, s")
+    ap.add_argument("--pathplanning-max", type=int, default=PATHPLANNING_BUDGETS[-1],
+                    help="largest pathplanning iteration budget")
+    ap.add_argument("--out", type=Path, default=Path("benchmarks/results"), help="folder for the CSV files")
+    args = ap.parse_args(argv)
+
+    names = bundled_names()
+    scenarios = [bundled(k) for k in args.scenarios.split(",") if k]
+    methods = [m for m in args.methods.split(",") if m]
+    for m in methods:
+        if m not in METHODS:
+            ap.error(f"unknown method {m!r}; known: {', '.join(METHODS)}")
+    seeds = list(range(args.seeds))
+    wanted = [p for p in args.peers.split(",") if p]
+    run_peers = []
+    for p in wanted:
+        if p not in peers.PEERS:
+            ap.error(f"unknown peer {p!r}; known: {', '.join(peers.PEERS)}")
+        if peers.available(p):
+            run_peers.append(p)
+        else:
+            print(f"skipped {p}: not installed (pip install -e '.[compare]')")
+    budgets = [b for b in PATHPLANNING_BUDGETS if b <= args.pathplanning_max]
+
+    stamp = _dt.datetime.now().astimezone().isoformat(timespec="seconds")
+    print(f"splinepath {splinepath.__version__} | {stamp} | {host()}")
+    print("peers: " + (", ".join(f"{p} {peers.version(p)}" for p in run_peers) or "none"))
+    print(f"seeds {seeds[0]}..{seeds[-1]}; medians over seeds with (min-max)\n")
+    # Compile and load splinepath's kernels outside the timings.
+    plan(bundled(names[0]), method=methods[0], seed=10**6)
+
+    raw: list[dict[str, Any]] = []
+    summary: list[dict[str, Any]] = []
+    for sc in scenarios:
+        optimum, source = optimum_length(sc)
+        print(f"== {sc.name}: {len(sc.obstacles)} obstacles, optimum {optimum:.4f} m ({source})")
+        sums = [run_splinepath(sc, optimum, m, seeds) for m in methods]
+        stages = sorted({k for s in sums for r in s.runs for k in r if k.startswith("t_") and k != "t_total"})
+        head = f"  {'tool':28s} {'total':>22s} " + " ".join(f"{k[2:]:>9s}" for k in stages)
+        print(head + f" {'length/optimum':>24s} certified")
+        for s in sums:
+            cells = " ".join(f"{fmt_time(med([r.get(k, 0.0) for r in s.runs])):>9s}" for k in stages)
+            tot = [r["t_total"] for r in s.runs]
+            print(f"  {'splinepath ' + s.method:28s} {spread(tot):>22s} {cells} "
+                  f"{spread([r['length_ratio'] for r in s.runs], '{:.4f}'):>24s} "
+                  f"{sum(r['certified'] for r in s.runs)}/{len(s.runs)}")
+            for r in s.runs:
+                raw.append({"scenario": sc.name, "tool": "splinepath", "method": s.method, **r})
+            summary.append({"scenario": sc.name, "tool": "splinepath", "method": s.method,
+                            "t_total_median": s.total, "t_total_min": min(tot), "t_total_max": max(tot),
+                            "length_ratio_median": s.ratio,
+                            "certified": f"{sum(r['certified'] for r in s.runs)}/{len(s.runs)}"})
+        targets = {s.method: s.ratio for s in sums if math.isfinite(s.ratio)}
+        for peer in run_peers:
+            if peer == "ompl":
+                rows, reach, runs = ompl_block(sc, optimum, targets, seeds, args.ompl_cap)
+                final = [r.final_length / optimum for r in runs]
+                cert = sum(r.certified for r in runs)
+                label = f"ompl RRT* (cap {args.ompl_cap:g} s)"
+            else:
+                rows, reach, last = pathplanning_block(sc, optimum, targets, seeds, budgets)
+                final = [r.length / optimum for r in last]
+                cert = sum(r.certified for r in last)
+                label = f"pathplanning RRT* (<= {budgets[-1]} it)"
+            print(f"  {label:28s} final {spread(final, '{:.4f}')}, polyline certified {cert}/{len(seeds)}")
+            for s in sums:
+                if s.method not in reach:
+                    continue
+                t_peer = reach[s.method]
+                ratio = s.total / t_peer if t_peer > 0 else math.nan
+                when = fmt_time(t_peer) if math.isfinite(t_peer) else "not reached"
+                shown = f"{ratio:.3f}" if math.isfinite(t_peer) else "< " + f"{s.total / (args.ompl_cap if peer == 'ompl' else max(r['t_total'] for r in rows)):.3f}"
+                print(f"    to {s.ratio:.4f} x optimum ({s.method:9s}): {when:>11s}   "
+                      f"splinepath/{peer} time = {shown}")
+                summary.append({"scenario": sc.name, "tool": peer, "method": f"RRT* to {s.method} quality",
+                                "target_ratio": s.ratio, "t_reach_median": t_peer,
+                                "splinepath_time_over_peer": ratio if math.isfinite(t_peer) else "",
+                                "certified": f"{cert}/{len(seeds)}"})
+            for r in rows:
+                raw.append({"scenario": sc.name, "tool": peer, "method": "RRT*", **r})
+        print()
+
+    args.out.mkdir(parents=True, exist_ok=True)
+    for name, rows in (("compare_runs.csv", raw), ("compare_summary.csv", summary)):
+        keys: list[str] = []
+        for r in rows:
+            keys += [k for k in r if k not in keys]
+        with open(args.out / name, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=["host", "date", *keys])
+            w.writeheader()
+            for r in rows:
+                w.writerow({"host": platform.node(), "date": stamp, **r})
+    print(f"wrote {args.out / 'compare_runs.csv'} and {args.out / 'compare_summary.csv'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
