@@ -187,6 +187,49 @@ def test_paper_method_when_the_goal_is_in_sight(open_world: Scenario) -> None:
     assert r.lengths["spline"] == pytest.approx(np.hypot(0.8, 0.8), rel=1e-12)
 
 
+def inside_grown(sc: Scenario, pts: np.ndarray, c: float) -> np.ndarray:
+    """Bool (N,): in some obstacle grown by c into a rectangle, or outside the domain shrunk by c."""
+    xmin, ymin, xmax, ymax = sc.domain
+    x, y = pts[:, 0], pts[:, 1]
+    bad = (x < xmin + c) | (x > xmax - c) | (y < ymin + c) | (y > ymax - c)
+    for ob in sc.obstacles:
+        bad |= (x >= ob.x0 - c) & (x <= ob.x1 + c) & (y >= ob.y0 - c) & (y <= ob.y1 + c)
+    return np.asarray(bad)
+
+
+@pytest.mark.parametrize("shape", ["square", "disc"])
+def test_clearance_is_kept_in_the_shape_asked_for(shape: str) -> None:
+    c = 0.02
+    runs = [plan(S_BEND, seed=s, clearance=c, clearance_shape=shape, **FAST) for s in range(3)]  # type: ignore[arg-type]
+    for r in runs:
+        assert r.clearance == c and r.clearance_shape == shape
+        # the RRT* path keeps the clearance exactly (checked segment by segment)
+        if shape == "disc":
+            assert not polyline_collides(S_BEND, r.rrt.path, c)
+        else:
+            grown = make_scenario([(o.x0 - c, o.y0 - c, o.x1 + c, o.y1 + c) for o in S_BEND.obstacles],
+                                  start=S_BEND.start, goal=S_BEND.goal)
+            assert not polyline_collides(grown, r.rrt.path, 0.0) and not polyline_collides(S_BEND, r.rrt.path, c)
+        def bad(pts: np.ndarray) -> np.ndarray:
+            return inside_grown(S_BEND, pts, c) if shape == "square" else points_in_collision(S_BEND, pts, c + 1e-12)
+
+        if r.collision_free:
+            assert not bad(r.dense_path).any()
+        elif r.status is PlanStatus.IN_COLLISION:
+            _, x, y = r.certificate.witness  # type: ignore[misc]
+            assert bad(np.array([[x, y]]))[0]
+    with pytest.raises(ValueError, match="unknown clearance shape"):
+        plan(S_BEND, seed=0, clearance=c, clearance_shape="hexagon", **FAST)  # type: ignore[arg-type]
+
+
+def test_certified_method_keeps_a_square_clearance() -> None:
+    c = 0.02
+    r = plan(S_BEND, seed=1, rrt_iterations=600, clearance=c)
+    assert r.status is PlanStatus.COLLISION_FREE and r.clearance_shape == "square"
+    assert not inside_grown(S_BEND, r.dense_path, c).any()
+    assert r.metrics.min_clearance >= c  # Euclidean clearance to the real obstacles
+
+
 # -- failures -------------------------------------------------------------------------
 def test_no_path_within_the_budget_raises() -> None:
     walled = make_scenario(GOAL_BOX, start=(0.1, 0.1), goal=(0.8, 0.8))
