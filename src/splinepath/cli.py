@@ -115,6 +115,32 @@ def reproduce(
 
 
 @app.command()
+def benchmark(
+    seeds: Annotated[int, typer.Option(help="Seeds 0 .. N-1 for every tool.")] = 5,
+    scenarios: Annotated[str, typer.Option(help="Bundled scenarios, e.g. 1,3,6.")] = "1,2,3,4,5,6",
+    methods: Annotated[Optional[str], typer.Option(help="splinepath methods, comma-separated (default: all).")] = None,
+    peers: Annotated[str, typer.Option(help="Peers to run when installed ('' for none).")] = "ompl,pathplanning",
+    ompl_cap: Annotated[float, typer.Option(help="OMPL time cap per run, s.")] = 5.0,
+    out: Annotated[Path, typer.Option(help="Folder for the CSV files.")] = Path("benchmarks/results"),
+) -> None:
+    """Time every method against OMPL's and pathplanning's RRT* (benchmarks/compare.py)."""
+    import importlib.util
+
+    script = Path(__file__).resolve().parents[2] / "benchmarks" / "compare.py"
+    spec = importlib.util.spec_from_file_location("splinepath_benchmarks_compare", script)
+    if not script.is_file() or spec is None or spec.loader is None:
+        _fail(f"the benchmark harness is not here ({script}): it ships with the source tree, run from a checkout")
+    compare = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = compare
+    spec.loader.exec_module(compare)
+    argv = ["--seeds", str(seeds), "--scenarios", scenarios, "--peers", peers,
+            "--ompl-cap", str(ompl_cap), "--out", str(out)]
+    if methods is not None:
+        argv += ["--methods", methods]
+    raise typer.Exit(compare.main(argv))
+
+
+@app.command()
 def scenarios() -> None:
     """List the bundled scenarios."""
     from .scenario import bundled, bundled_names
