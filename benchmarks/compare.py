@@ -218,7 +218,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"== {sc.name}: {len(sc.obstacles)} obstacles, optimum {optimum:.4f} m ({source})")
         sums = [run_splinepath(sc, optimum, m, seeds) for m in methods]
         stages = sorted({k for s in sums for r in s.runs for k in r if k.startswith("t_") and k != "t_total"})
-        head = f"  {'tool':28s} {'total':>22s} " + " ".join(f"{k[2:]:>9s}" for k in stages)
+        head = f"  {'tool':28s} {'total s':>22s} " + " ".join(f"{k[2:]:>9s}" for k in stages)
         print(head + f" {'length/optimum':>24s} certified")
         for s in sums:
             cells = " ".join(f"{fmt_time(med([r.get(k, 0.0) for r in s.runs])):>9s}" for k in stages)
