@@ -27,7 +27,9 @@ class PathMetrics:
     min_clearance : float, metres
         Smallest clearance of the curve (from the certificate when given).
     max_penetration : float, metres
-        Deepest point of the curve inside an obstacle (dense sampling), 0 if none.
+        Deepest point of the curve inside an obstacle or outside the domain
+        (dense sampling), 0 if none; with a clearance, how far the curve
+        comes inside it.
     max_jump_d1, max_jump_d2 : float
         Largest jump of the first and second derivatives across an interior
         knot, relative to the derivative's scale there: ~1e-15 shows C2.
@@ -79,9 +81,13 @@ def path_metrics(
     pts = spline(s)
     if min_clearance is None:
         min_clearance = float(checker.clearance_of_points(pts).min())
-    pen = checker.obstacle_penetration(pts)
-    max_pen = float(pen.max()) if pen.size else 0.0
-    max_pen = max(max_pen, float(checker.domain_excess(pts).max()))
+    if checker.clearance == 0.0:
+        pen = checker.obstacle_penetration(pts)
+        max_pen = float(pen.max()) if pen.size else 0.0
+        max_pen = max(max_pen, float(checker.domain_excess(pts).max()))
+    else:
+        # How far the curve comes inside the (Euclidean) clearance.
+        max_pen = max(0.0, checker.clearance - float(checker.clearance_of_points(pts).min()))
     j1, j2 = knot_jumps(spline)
     return PathMetrics(
         length=spline.length(),

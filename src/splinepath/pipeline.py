@@ -120,8 +120,8 @@ class CertifiedSettings:
         Certification rounds after the first.
     min_turn_radius : float
         Curvature above ``1 / (min_turn_radius x diagonal)`` is penalized in
-        the fit (default 0.005: a 7 mm radius on the paper's 1 m square, which
-        costs under 0.2 % of length there); 0 gives the shortest curve, whose
+        the fit (default 0.003: a 4 mm radius on the paper's 1 m square, which
+        costs about 0.1 % of length there); 0 gives the shortest curve, whose
         turns at obstacle corners are then as tight as tens of micrometres.
     """
 
@@ -135,7 +135,7 @@ class CertifiedSettings:
     samples_per_piece: int = 32
     n_samples: int = 100
     max_retries: int = 6
-    min_turn_radius: float = 0.005
+    min_turn_radius: float = 0.003
 
 
 Settings = PaperSettings | CertifiedSettings

@@ -51,19 +51,30 @@ def shortcut(path: FloatArray, checker: CollisionChecker) -> FloatArray:
 
 
 def corner_waypoints(checker: CollisionChecker, *, margin: float) -> FloatArray:
-    """Candidate bend points: each obstacle corner moved diagonally outward.
+    """Candidate bend points around each obstacle corner, shape (C, 2); only valid ones.
 
-    A corner of a rectangle grown by ``clearance + margin``; only the valid
-    ones are returned, shape (C, 2).
+    With no clearance: each corner moved diagonally outward by ``margin``.
+    With a (Euclidean) clearance ``R``: three points around each corner, at
+    0, 45 and 90 degrees of its outer quadrant, on the polygon circumscribed
+    about the circle of radius ``R + margin``, so that the segments joining
+    them keep the clearance.
     """
     rects = checker.scenario.rects
     if rects.size == 0:
         return np.zeros((0, 2))
-    g = checker.clearance + margin
-    grown = rects + np.array([-g, -g, g, g])
-    pts = np.stack(
-        [grown[:, [0, 1]], grown[:, [2, 1]], grown[:, [2, 3]], grown[:, [0, 3]]], axis=1
-    ).reshape(-1, 2)
+    corners = np.stack(
+        [rects[:, [0, 1]], rects[:, [2, 1]], rects[:, [2, 3]], rects[:, [0, 3]]], axis=1
+    )  # (M, 4, 2)
+    outward = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+    rho = checker.clearance + margin
+    if checker.clearance == 0.0:
+        pts = (corners + rho * outward[None]).reshape(-1, 2)
+    else:
+        scale = rho / np.cos(np.pi / 8.0)
+        fans = np.stack(
+            [outward * [1.0, 0.0], outward / np.sqrt(2.0), outward * [0.0, 1.0]], axis=1
+        )  # (4, 3, 2): the three directions of each corner's quadrant
+        pts = (corners[:, :, None, :] + scale * fans[None]).reshape(-1, 2)
     result: FloatArray = pts[checker.points_valid(pts)]
     return result
 

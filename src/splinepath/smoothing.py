@@ -18,6 +18,7 @@ the margin doubles and the fit repeats from where it stopped.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -28,6 +29,7 @@ from scipy.optimize import minimize
 
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
+from .geometry import jit
 from .spline import PathSpline, chord_parameters
 
 FloatArray = NDArray[np.float64]
@@ -60,6 +62,64 @@ def signed_distance_rects(points: FloatArray, rects: FloatArray) -> tuple[FloatA
     gx = np.where(outside, sx * ox / safe, np.where(ex >= ey, sx, 0.0))
     gy = np.where(outside, sy * oy / safe, np.where(ex >= ey, 0.0, sy))
     return sd, np.stack([gx, gy], axis=-1)
+
+
+@jit
+def _clearance_penalty(
+    s: FloatArray, rects: FloatArray, domain: FloatArray, target: float, mu: float
+) -> tuple[float, FloatArray]:
+    """``mu * sum max(0, target - sd)^2`` over samples x (rectangles and the 4 sides), and d/ds.
+
+    The compiled form of :func:`signed_distance_rects` plus the domain's sides:
+    only violated pairs cost more than a few comparisons.
+    """
+    n = s.shape[0]
+    g = np.zeros((n, 2))
+    f = 0.0
+    for j in range(n):
+        x = s[j, 0]
+        y = s[j, 1]
+        for r in range(rects.shape[0]):
+            lo_x = rects[r, 0] - x
+            hi_x = x - rects[r, 2]
+            lo_y = rects[r, 1] - y
+            hi_y = y - rects[r, 3]
+            ex = max(lo_x, hi_x)
+            ey = max(lo_y, hi_y)
+            if ex >= target or ey >= target:
+                continue  # farther than the target along one axis: no violation
+            sx = -1.0 if lo_x > hi_x else 1.0
+            sy = -1.0 if lo_y > hi_y else 1.0
+            if ex > 0.0 or ey > 0.0:
+                ox = max(ex, 0.0)
+                oy = max(ey, 0.0)
+                sd = math.hypot(ox, oy)
+                gx = sx * ox / sd
+                gy = sy * oy / sd
+            elif ex >= ey:
+                sd = ex
+                gx = sx
+                gy = 0.0
+            else:
+                sd = ey
+                gx = 0.0
+                gy = sy
+            v = target - sd
+            if v > 0.0:
+                f += mu * v * v
+                g[j, 0] -= 2.0 * mu * v * gx
+                g[j, 1] -= 2.0 * mu * v * gy
+        for axis in range(2):
+            c = s[j, axis]
+            v_lo = target - (c - domain[axis])
+            v_hi = target - (domain[axis + 2] - c)
+            if v_lo > 0.0:
+                f += mu * v_lo * v_lo
+                g[j, axis] -= 2.0 * mu * v_lo
+            if v_hi > 0.0:
+                f += mu * v_hi * v_hi
+                g[j, axis] += 2.0 * mu * v_hi
+    return f, g
 
 
 def sample_parameters(t: FloatArray, per_piece: int) -> FloatArray:
@@ -129,8 +189,8 @@ class _Fit:
         if self.radius > 0.0:
             self.b1 = basis_matrix(t, samples, order=1)
             self.b2 = basis_matrix(t, samples, order=2)
-        self.rects = checker.scenario.rects
-        self.domain = checker.domain
+        self.rects = np.ascontiguousarray(checker.scenario.rects, dtype=np.float64).reshape(-1, 4)
+        self.domain = np.asarray(checker.domain, dtype=np.float64)
         self.target = target
         self.mu = mu
         self.nfev = 0
@@ -148,18 +208,11 @@ class _Fit:
         g = np.zeros_like(s)
         g[:-1] -= unit
         g[1:] += unit
-        f = float(seg.sum())
-        if self.rects.size:
-            sd, grad = signed_distance_rects(s, self.rects)
-            v = np.maximum(self.target - sd, 0.0)
-            f += self.mu * float((v * v).sum())
-            g -= 2.0 * self.mu * np.einsum("nm,nmk->nk", v, grad)
-        xmin, ymin, xmax, ymax = self.domain
-        for axis, lo, hi in ((0, xmin, xmax), (1, ymin, ymax)):
-            v_lo = np.maximum(self.target - (s[:, axis] - lo), 0.0)
-            v_hi = np.maximum(self.target - (hi - s[:, axis]), 0.0)
-            f += self.mu * float((v_lo * v_lo + v_hi * v_hi).sum())
-            g[:, axis] += 2.0 * self.mu * (v_hi - v_lo)
+        f_pen, g_pen = _clearance_penalty(
+            np.ascontiguousarray(s), self.rects, self.domain, self.target, self.mu
+        )
+        f = float(seg.sum()) + f_pen
+        g += g_pen
         gk = self.b.T @ g
         if self.radius > 0.0:
             f_k, g_k = self._curvature_penalty(k)
@@ -266,8 +319,8 @@ def smooth_certified(
     corner_offset: float,
     margin: float,
     per_piece: int = 32,
-    mu_schedule: tuple[float, ...] = (1e2, 1e4, 1e6),
-    max_iter: int = 300,
+    mu_schedule: tuple[float, ...] = (1e3, 1e6),
+    max_iter: int = 150,
     max_retries: int = 6,
     min_turn_radius: float = 0.0,
     timings: dict[str, float] | None = None,
@@ -313,7 +366,7 @@ def smooth_certified(
     rounds = 0
     history: list[float] = []
     target_margin = margin
-    options = {"maxiter": max_iter, "gtol": 1e-10, "ftol": 1e-14}
+    options = {"maxiter": max_iter, "gtol": 1e-8, "ftol": 1e-11}
 
     def fit_once(t: FloatArray, samples: FloatArray, mu: float) -> None:
         nonlocal knots, nfev, rounds
