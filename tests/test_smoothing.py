@@ -126,3 +126,25 @@ def test_fit_gradient_with_curvature_limit_matches_finite_differences() -> None:
     z = knots[1:-1].ravel() + np.random.default_rng(1).normal(0, 0.005, knots[1:-1].size)
     f, g = fit(z)
     np.testing.assert_allclose(g, _numeric_grad(fit, z), rtol=1e-4, atol=1e-5)
+
+
+def test_compiled_penalty_agrees_with_the_numpy_reference() -> None:
+    from splinepath.smoothing import _clearance_penalty
+
+    rng = np.random.default_rng(7)
+    rects = np.array([[0.2, 0.2, 0.5, 0.4], [0.6, 0.1, 0.7, 0.9]])
+    domain = np.array([0.0, 0.0, 1.0, 1.0])
+    s = rng.random((300, 2)) * 1.1 - 0.05
+    target, mu = 0.03, 10.0
+    sd, grad = signed_distance_rects(s, rects)
+    v = np.maximum(target - sd, 0.0)
+    f_ref = mu * (v * v).sum()
+    g_ref = -2.0 * mu * np.einsum("nm,nmk->nk", v, grad)
+    for axis in (0, 1):
+        v_lo = np.maximum(target - (s[:, axis] - domain[axis]), 0.0)
+        v_hi = np.maximum(target - (domain[axis + 2] - s[:, axis]), 0.0)
+        f_ref += mu * (v_lo**2 + v_hi**2).sum()
+        g_ref[:, axis] += 2.0 * mu * (v_hi - v_lo)
+    f, g = _clearance_penalty(s, rects, domain, target, mu)
+    assert f == pytest.approx(f_ref, rel=1e-12)
+    np.testing.assert_allclose(g, g_ref, rtol=1e-12, atol=1e-12)
