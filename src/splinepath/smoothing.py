@@ -262,8 +262,8 @@ def close_approach_samples(
     near = np.sqrt(d2[best, np.arange(points.shape[0])]) <= within
     step = s[1] - s[0]
     local = np.linspace(-step, step, n_local)
-    out = (s[best[near]][:, None] + local[None, :]).ravel()
-    return np.clip(out, 0.0, spline.duration)
+    out: FloatArray = np.clip((s[best[near]][:, None] + local[None, :]).ravel(), 0.0, spline.duration)
+    return out
 
 
 def initial_knots(polyline: FloatArray, *, spacing: float, corner_offset: float) -> FloatArray:
