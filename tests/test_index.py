@@ -112,6 +112,8 @@ def test_every_query_equals_brute_force(m: int, size: float, clearance_frac: flo
     np.testing.assert_allclose(
         checker.obstacle_penetration_sum(pts), ref["obstacle_penetration"].sum(axis=1), rtol=1e-14, atol=0
     )
+    deepest = ref["obstacle_penetration"].max(axis=1) if m else np.zeros(pts.shape[0])
+    np.testing.assert_array_equal(checker.obstacle_penetration_max(pts), deepest)
 
 
 def test_each_rectangle_is_listed_in_every_cell_it_touches() -> None:

@@ -129,7 +129,13 @@ class CollisionChecker:
     def obstacle_penetration_sum(self, points: FloatArray) -> FloatArray:
         """``obstacle_penetration(points).sum(axis=1)`` without the (N, M) array, shape (N,)."""
         points = _as_points(points)
-        out: FloatArray = geometry.grid_penetration_sum(points, self.clearance, *self._index())
+        out: FloatArray = geometry.grid_penetration_reduce(points, self.clearance, *self._index(), False)
+        return out
+
+    def obstacle_penetration_max(self, points: FloatArray) -> FloatArray:
+        """``obstacle_penetration(points).max(axis=1)`` (0 without obstacles) without the (N, M) array, shape (N,)."""
+        points = _as_points(points)
+        out: FloatArray = geometry.grid_penetration_reduce(points, self.clearance, *self._index(), True)
         return out
 
     def domain_excess(self, points: FloatArray) -> FloatArray:

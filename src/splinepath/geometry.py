@@ -582,11 +582,11 @@ def grid_penetration(
 
 
 @jit
-def grid_penetration_sum(
+def grid_penetration_reduce(
     points: FloatArray, grow: float, rects: FloatArray,
-    frame: FloatArray, nx: int, ny: int, start: IntArray, items: IntArray,
+    frame: FloatArray, nx: int, ny: int, start: IntArray, items: IntArray, deepest: bool,
 ) -> FloatArray:
-    """Each point's depth summed over the rectangles grown by ``grow``, in index order, shape (N,)."""
+    """Each point's depth in the rectangles grown by ``grow``: the largest if ``deepest``, else the sum in index order, shape (N,)."""
     n = points.shape[0]
     out = np.zeros(n)
     for i in range(n):
@@ -595,7 +595,8 @@ def grid_penetration_sum(
         c = _cell_y(y, frame, ny) * nx + _cell_x(x, frame, nx)
         s = 0.0
         for q in range(start[c], start[c + 1]):
-            s += _point_rect_penetration(x, y, rects, items[q], grow)
+            d = _point_rect_penetration(x, y, rects, items[q], grow)
+            s = max(s, d) if deepest else s + d
         out[i] = s
     return out
 
