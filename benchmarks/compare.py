@@ -6,7 +6,9 @@
 
 For every scenario it prints, per splinepath method, the median wall time of
 each stage (min-max over seeds), the spline's length over the exact optimum,
-and how many seeds gave a path certified collision-free; then, per peer, the
+how many seeds gave a path certified collision-free and the deepest point of
+any seed's path inside an obstacle; then, per peer, the same for its
+polyline (checked with splinepath's exact segment test), and the
 time that peer needs to reach the same length ratio as each splinepath method
 and the ratio of splinepath's time to it (< 1: splinepath is faster).
 
@@ -17,7 +19,7 @@ time cap); for pathplanning, whose RRT* only has an iteration budget, the
 budgets double until the median length reaches the target, and the time is
 that budget's median wall time.
 
-A peer that is not installed is skipped, and the output says so
+BLAS runs single-threaded, as in the CLI. A peer that is not installed is skipped, and the output says so
 (``pip install -e '.[compare]'`` installs both). Raw runs (one flat row per
 run, with seed, host and status) and the summary go to CSV files beside the
 table (``--out``).
@@ -125,7 +127,8 @@ def run_splinepath(scenario: Scenario, optimum: float, method: str, seeds: Seque
             result = plan(scenario, method=method, seed=seed)
         except splinepath.SplinepathError as exc:
             out.runs.append({"seed": seed, "status": f"error: {exc}", "t_total": time.perf_counter() - t0,
-                             "length": math.inf, "length_ratio": math.inf, "certified": False})
+                             "length": math.inf, "length_ratio": math.inf, "certified": False,
+                             "deepest_cut_m": math.nan})
             continue
         row: dict[str, Any] = {"seed": seed, "status": result.status.value}
         for stage, t in result.timings_s.items():
@@ -133,19 +136,22 @@ def run_splinepath(scenario: Scenario, optimum: float, method: str, seeds: Seque
         row["length"] = result.metrics.length
         row["length_ratio"] = result.metrics.length / optimum
         row["certified"] = result.collision_free
+        row["deepest_cut_m"] = result.metrics.max_penetration
         out.runs.append(row)
     return out
 
 
 def ompl_block(scenario: Scenario, optimum: float, targets: dict[str, float], seeds: Sequence[int],
-               cap: float) -> tuple[list[dict[str, Any]], dict[str, float], list[peers.AnytimeRun]]:
+               cap: float, resolution: float | None
+               ) -> tuple[list[dict[str, Any]], dict[str, float], list[peers.AnytimeRun]]:
     """Runs, and for each target ratio the time at which the seeds' median length reaches it."""
     hardest = min(targets.values())
-    runs = [peers.ompl_rrt_star(scenario, seed=s, target_length=hardest * optimum, time_cap=cap)
+    runs = [peers.ompl_rrt_star(scenario, seed=s, target_length=hardest * optimum, time_cap=cap,
+                                resolution=resolution)
             for s in seeds]
     reach = {name: med([r.time_to(q * optimum) for r in runs]) for name, q in targets.items()}
     rows = [{"seed": r.seed, "budget_s": cap, "t_total": r.wall, "length": r.final_length,
-             "length_ratio": r.final_length / optimum, "certified": r.certified,
+             "length_ratio": r.final_length / optimum, "certified": r.certified, "deepest_cut_m": r.deepest,
              "status": "exact" if r.path.size else "no path",
              **{f"t_reach_{name}": r.time_to(q * optimum) for name, q in targets.items()}}
             for r in runs]
@@ -162,7 +168,7 @@ def pathplanning_block(scenario: Scenario, optimum: float, targets: dict[str, fl
         runs = [peers.pathplanning_rrt_star(scenario, seed=s, iterations=budget) for s in seeds]
         last = runs
         rows += [{"seed": r.seed, "budget_iter": budget, "t_total": r.wall, "length": r.length,
-                  "length_ratio": r.length / optimum, "certified": r.certified,
+                  "length_ratio": r.length / optimum, "certified": r.certified, "deepest_cut_m": r.deepest,
                   "status": "exact" if r.path.size else "no path"} for r in runs]
         median_ratio = med([r.length for r in runs]) / optimum
         median_wall = med([r.wall for r in runs])
@@ -175,12 +181,24 @@ def pathplanning_block(scenario: Scenario, optimum: float, targets: dict[str, fl
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    # As the CLI does: BLAS single-threaded. Its threads only add overhead to
+    # the small products here, and on a busy 2-core machine they spin
+    # (the certified method's L-BFGS runs ~5x slower with two).
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        return _main(argv)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--scenarios", default="1,2,3,4,5,6", help="bundled scenarios, e.g. 1,3,6")
     ap.add_argument("--seeds", type=int, default=5, help="seeds 0 .. N-1 for every tool")
     ap.add_argument("--methods", default=",".join(METHODS), help="splinepath methods")
     ap.add_argument("--peers", default=",".join(peers.PEERS), help="peers to run if installed ('' for none)")
     ap.add_argument("--ompl-cap", type=float, default=5.0, help="OMPL time cap per run, s")
+    ap.add_argument("--ompl-resolution", type=float, default=None,
+                    help="OMPL's motion checking step as a fraction of the extent (default: OMPL's 0.01)")
     ap.add_argument("--pathplanning-max", type=int, default=PATHPLANNING_BUDGETS[-1],
                     help="largest pathplanning iteration budget")
     ap.add_argument("--out", type=Path, default=Path("benchmarks/results"), help="folder for the CSV files")
@@ -219,13 +237,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         sums = [run_splinepath(sc, optimum, m, seeds) for m in methods]
         stages = sorted({k for s in sums for r in s.runs for k in r if k.startswith("t_") and k != "t_total"})
         head = f"  {'tool':28s} {'total s':>22s} " + " ".join(f"{k[2:]:>9s}" for k in stages)
-        print(head + f" {'length/optimum':>24s} certified")
+        print(head + f" {'length/optimum':>24s} certified  deepest")
         for s in sums:
             cells = " ".join(f"{fmt_time(med([r.get(k, 0.0) for r in s.runs])):>9s}" for k in stages)
             tot = [r["t_total"] for r in s.runs]
             print(f"  {'splinepath ' + s.method:28s} {spread(tot):>22s} {cells} "
                   f"{spread([r['length_ratio'] for r in s.runs], '{:.4f}'):>24s} "
-                  f"{sum(r['certified'] for r in s.runs)}/{len(s.runs)}")
+                  f"{sum(r['certified'] for r in s.runs)}/{len(s.runs):<6d} "
+                  f"{max(r['deepest_cut_m'] for r in s.runs) * 1e3:.2f} mm")
             for r in s.runs:
                 raw.append({"scenario": sc.name, "tool": "splinepath", "method": s.method, **r})
             summary.append({"scenario": sc.name, "tool": "splinepath", "method": s.method,
@@ -235,16 +254,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         targets = {s.method: s.ratio for s in sums if math.isfinite(s.ratio)}
         for peer in run_peers:
             if peer == "ompl":
-                rows, reach, runs = ompl_block(sc, optimum, targets, seeds, args.ompl_cap)
+                rows, reach, runs = ompl_block(sc, optimum, targets, seeds, args.ompl_cap, args.ompl_resolution)
                 final = [r.final_length / optimum for r in runs]
                 cert = sum(r.certified for r in runs)
-                label = f"ompl RRT* (cap {args.ompl_cap:g} s)"
+                cut = max((r.deepest for r in runs), default=math.nan)
+                res = "" if args.ompl_resolution is None else f", res {args.ompl_resolution:g}"
+                label = f"ompl RRT* (cap {args.ompl_cap:g} s{res})"
             else:
                 rows, reach, last = pathplanning_block(sc, optimum, targets, seeds, budgets)
                 final = [r.length / optimum for r in last]
                 cert = sum(r.certified for r in last)
+                cut = max((r.deepest for r in last), default=math.nan)
                 label = f"pathplanning RRT* (<= {budgets[-1]} it)"
-            print(f"  {label:28s} final {spread(final, '{:.4f}')}, polyline certified {cert}/{len(seeds)}")
+            print(f"  {label:28s} final {spread(final, '{:.4f}')}, polyline certified {cert}/{len(seeds)}"
+                  f" (deepest point inside an obstacle {cut * 1e3:.2f} mm)")
             for s in sums:
                 if s.method not in reach:
                     continue

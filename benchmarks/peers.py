@@ -65,6 +65,15 @@ def exact_check(scenario: Scenario, path: np.ndarray) -> bool:
     return ok and ends
 
 
+def deepest_cut(scenario: Scenario, path: np.ndarray, *, per_edge: int = 2000) -> float:
+    """Deepest point of ``path`` inside an obstacle, metres (dense sampling of every edge; 0 if none)."""
+    if path.shape[0] < 2:
+        return math.nan
+    t = np.linspace(0.0, 1.0, per_edge)[None, :, None]
+    dense = (path[:-1, None, :] + t * (path[1:, None, :] - path[:-1, None, :])).reshape(-1, 2)
+    return float(CollisionChecker(scenario).obstacle_penetration_max(dense).max(initial=0.0))
+
+
 @dataclass
 class AnytimeRun:
     """One anytime run: the best length after each improvement."""
@@ -75,6 +84,7 @@ class AnytimeRun:
     wall: float = math.nan
     path: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
     certified: bool = False
+    deepest: float = math.nan
 
     def time_to(self, length: float) -> float:
         """First time the best length was <= ``length`` (inf if never)."""
@@ -93,9 +103,15 @@ _OMPL_SEEDED = False
 
 
 def ompl_rrt_star(
-    scenario: Scenario, *, seed: int, target_length: float, time_cap: float
+    scenario: Scenario, *, seed: int, target_length: float, time_cap: float,
+    resolution: float | None = None,
 ) -> AnytimeRun:
     """OMPL RRT* until its path is no longer than ``target_length`` or ``time_cap`` s pass.
+
+    ``resolution`` is OMPL's state validity checking resolution, a fraction of
+    the space's extent (its default, 0.01, when None): motions are checked at
+    states that far apart, so an edge can clip an obstacle's corner between
+    two of them, and a path can even come out shorter than the optimum.
 
     OMPL's random seed is process-wide and can be set only before its first
     random number: the first call sets it to ``seed``; later runs draw fresh
@@ -140,6 +156,8 @@ def ompl_rrt_star(
     goal[0], goal[1] = scenario.goal
     ss.setStartAndGoalStates(start, goal)
     si = ss.getSpaceInformation()
+    if resolution is not None:
+        si.setStateValidityCheckingResolution(float(resolution))
     ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
     planner = og.RRTstar(si)
     ss.setPlanner(planner)
@@ -164,6 +182,7 @@ def ompl_rrt_star(
             [[path.getState(i)[0], path.getState(i)[1]] for i in range(path.getStateCount())]
         )
         run.certified = exact_check(scenario, run.path)
+        run.deepest = deepest_cut(scenario, run.path)
         final = polyline_length(run.path)
         if not run.lengths or final < run.lengths[-1]:
             run.times.append(run.wall)
@@ -183,6 +202,7 @@ class BudgetRun:
     length: float
     certified: bool
     path: np.ndarray
+    deepest: float = math.nan
 
 
 def pathplanning_rrt_star(scenario: Scenario, *, seed: int, iterations: int) -> BudgetRun:
@@ -215,4 +235,5 @@ def pathplanning_rrt_star(scenario: Scenario, *, seed: int, iterations: int) -> 
     if not result.success or result.path is None:
         return BudgetRun(seed, iterations, wall, math.inf, False, np.empty((0, 2)))
     path = np.asarray(result.path, dtype=float)
-    return BudgetRun(seed, iterations, wall, polyline_length(path), exact_check(scenario, path), path)
+    return BudgetRun(seed, iterations, wall, polyline_length(path), exact_check(scenario, path), path,
+                     deepest_cut(scenario, path))
