@@ -10,7 +10,9 @@ how many seeds gave a path certified collision-free and the deepest point of
 any seed's path inside an obstacle; then, per peer, the same for its
 polyline (checked with splinepath's exact segment test), and the
 time that peer needs to reach the same length ratio as each splinepath method
-and the ratio of splinepath's time to it (< 1: splinepath is faster).
+(and the fixed ratios of ``--ratios``, 1.01 and 1.02 by default), and the
+ratio to it of the time of every splinepath method at least that good
+(< 1: splinepath is faster).
 
 "Time to reach a length" is the smallest wall time at which the median, over
 the seeds, of the peer's best length so far is no longer. For OMPL one run
@@ -196,6 +198,8 @@ def _main(argv: Sequence[str] | None) -> int:
     ap.add_argument("--seeds", type=int, default=5, help="seeds 0 .. N-1 for every tool")
     ap.add_argument("--methods", default=",".join(METHODS), help="splinepath methods")
     ap.add_argument("--peers", default=",".join(peers.PEERS), help="peers to run if installed ('' for none)")
+    ap.add_argument("--ratios", default="1.01,1.02",
+                    help="fixed length/optimum targets for the peers, besides each method's own")
     ap.add_argument("--ompl-cap", type=float, default=5.0, help="OMPL time cap per run, s")
     ap.add_argument("--ompl-resolution", type=float, default=None,
                     help="OMPL's motion checking step as a fraction of the extent (default: OMPL's 0.01)")
@@ -221,6 +225,7 @@ def _main(argv: Sequence[str] | None) -> int:
         else:
             print(f"skipped {p}: not installed (pip install -e '.[compare]')")
     budgets = [b for b in PATHPLANNING_BUDGETS if b <= args.pathplanning_max]
+    fixed = [float(q) for q in args.ratios.split(",") if q]
 
     stamp = _dt.datetime.now().astimezone().isoformat(timespec="seconds")
     print(f"splinepath {splinepath.__version__} | {stamp} | {host()}")
@@ -252,6 +257,7 @@ def _main(argv: Sequence[str] | None) -> int:
                             "length_ratio_median": s.ratio,
                             "certified": f"{sum(r['certified'] for r in s.runs)}/{len(s.runs)}"})
         targets = {s.method: s.ratio for s in sums if math.isfinite(s.ratio)}
+        targets.update({f"{q:g} x": q for q in fixed})
         for peer in run_peers:
             if peer == "ompl":
                 rows, reach, runs = ompl_block(sc, optimum, targets, seeds, args.ompl_cap, args.ompl_resolution)
@@ -268,19 +274,23 @@ def _main(argv: Sequence[str] | None) -> int:
                 label = f"pathplanning RRT* (<= {budgets[-1]} it)"
             print(f"  {label:28s} final {spread(final, '{:.4f}')}, polyline certified {cert}/{len(seeds)}"
                   f" (deepest point inside an obstacle {cut * 1e3:.2f} mm)")
-            for s in sums:
-                if s.method not in reach:
-                    continue
-                t_peer = reach[s.method]
-                ratio = s.total / t_peer if t_peer > 0 else math.nan
+            longest = args.ompl_cap if peer == "ompl" else max(r["t_total"] for r in rows)
+            for name, q in targets.items():
+                t_peer = reach[name]
                 when = fmt_time(t_peer) if math.isfinite(t_peer) else "not reached"
-                shown = f"{ratio:.3f}" if math.isfinite(t_peer) else "< " + f"{s.total / (args.ompl_cap if peer == 'ompl' else max(r['t_total'] for r in rows)):.3f}"
-                print(f"    to {s.ratio:.4f} x optimum ({s.method:9s}): {when:>11s}   "
-                      f"splinepath/{peer} time = {shown}")
-                summary.append({"scenario": sc.name, "tool": peer, "method": f"RRT* to {s.method} quality",
-                                "target_ratio": s.ratio, "t_reach_median": t_peer,
-                                "splinepath_time_over_peer": ratio if math.isfinite(t_peer) else "",
-                                "certified": f"{cert}/{len(seeds)}"})
+                # splinepath's methods that reach this quality, and their time over the peer's
+                better = [x for x in sums if x.ratio <= q * (1 + 1e-12)]
+                cells = []
+                for x in better:
+                    r = x.total / t_peer if math.isfinite(t_peer) else x.total / longest
+                    cells.append(f"{x.method} {'' if math.isfinite(t_peer) else '< '}{r:.3f}")
+                    summary.append({"scenario": sc.name, "tool": peer, "target": name, "target_ratio": q,
+                                    "t_reach_median": t_peer, "splinepath_method": x.method,
+                                    "splinepath_t_total_median": x.total,
+                                    "splinepath_time_over_peer": r if math.isfinite(t_peer) else f"< {r:.4g}",
+                                    "peer_certified": f"{cert}/{len(seeds)}"})
+                label = f"to {q:.4f} x optimum ({name})"
+                print(f"    {label:34s} {when:>11s}   splinepath/{peer} time: {', '.join(cells) or '-'}")
             for r in rows:
                 raw.append({"scenario": sc.name, "tool": peer, "method": "RRT*", **r})
         print()

@@ -13,8 +13,9 @@ paper's whole pipeline. "brute" is the numpy all-pairs reference on the same
 queries, as the checker worked before it had an index.
 
 Then the peak memory of planning each bundled scenario: Python allocations
-(tracemalloc, numpy's arrays included) and the process's peak resident set
-(getrusage, which also counts numba's compiler and every import).
+(tracemalloc, numpy's arrays included) and the peak resident set (VmHWM) of
+a fresh process that plans them all, which also counts the interpreter,
+numba's compiler and every import.
 """
 
 from __future__ import annotations
@@ -183,15 +184,20 @@ def planning_process_rss() -> float:
     import subprocess
     import sys
 
+    # VmHWM, not getrusage: ru_maxrss survives fork and exec, so a child would
+    # report this (larger) benchmark's own peak.
     code = (
-        "import resource\n"
+        "from threadpoolctl import threadpool_limits\n"
+        "threadpool_limits(limits=1)\n"
         "from splinepath import bundled, plan\n"
         "from splinepath.pipeline import METHODS\n"
         "from splinepath.scenario import bundled_names\n"
         "for n in bundled_names():\n"
         "    for m in METHODS:\n"
         "        plan(bundled(n), method=m, seed=0)\n"
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)\n"
+        "for line in open('/proc/self/status'):\n"
+        "    if line.startswith('VmHWM'):\n"
+        "        print(int(line.split()[1]) / 1024)\n"
     )
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
     return float(out.stdout.split()[-1])
@@ -256,7 +262,7 @@ def main() -> int:
     print("\nper-query times (us), median of repeated batches of", args.queries)
     print_header(cols)
     for sc in worlds:
-        row = scale_row(sc, n_queries=args.queries, brute_max_pairs=2e6 if args.quick else 2e7,
+        row = scale_row(sc, n_queries=args.queries, brute_max_pairs=1e6 if args.quick else 5e6,
                         quick=args.quick)
         rows.append(row)
         print_row(row, cols)
@@ -286,4 +292,7 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):  # as the CLI does
+        raise SystemExit(main())
