@@ -1,9 +1,10 @@
 """RRT* (Karaman & Frazzoli, 2011) over a validity checker.
 
 The tree lives in flat arrays: positions, parents, costs, children as linked
-lists (a rewire moves a subtree's cost in time proportional to its size) and
-a uniform grid of the nodes for the nearest and near queries; no Python
-object per node. The loop is compiled with numba and asks the
+lists (a rewire moves a subtree's cost in time proportional to its size); no
+Python object per node. Nearest and near nodes come from a scan of all nodes
+(a node grid was tried: ~15 % faster at 20 000 iterations, no faster at the
+default 2000, and 3 s more first-run compilation). The loop is compiled with numba and asks the
 :class:`~splinepath.collision.CollisionChecker`'s own compiled kernel whether
 an edge is free, through the arrays the checker hands out
 (:meth:`~splinepath.collision.CollisionChecker.kernel_args`): the planner
@@ -52,104 +53,22 @@ class Problem:
         return math.hypot(xmax - xmin, ymax - ymin)
 
 
-#: below this many nodes, scanning them all beats the grid
-_BRUTE_NODES = 64
+_GAPS = (701, 301, 132, 57, 23, 10, 4, 1)  # Ciura's shell-sort gaps
 
 
 @jit
-def _node_cell(x: float, y: float, ngrid: FloatArray, gnx: int, gny: int) -> int:
-    fx = math.floor((x - ngrid[0]) / ngrid[2])
-    fy = math.floor((y - ngrid[1]) / ngrid[2])
-    ix = 0 if fx < 0 else (gnx - 1 if fx > gnx - 1 else int(fx))
-    iy = 0 if fy < 0 else (gny - 1 if fy > gny - 1 else int(fy))
-    return iy * gnx + ix
-
-
-@jit
-def _nearest_node(
-    qx: float, qy: float, pos: FloatArray, n: int, ngrid: FloatArray, gnx: int, gny: int,
-    head: IntArray, nxt: IntArray,
-) -> tuple[int, float]:
-    """Index and squared distance of the node nearest ``q``; ties go to the smallest index."""
-    i_near = 0
-    d2_best = np.inf
-    if n < _BRUTE_NODES:
-        for i in range(n):
-            dx = pos[i, 0] - qx
-            dy = pos[i, 1] - qy
-            d2 = dx * dx + dy * dy
-            if d2 < d2_best:
-                d2_best = d2
-                i_near = i
-        return i_near, d2_best
-    # Rings of cells around q's cell, until a ring is surely farther than the best.
-    c = _node_cell(qx, qy, ngrid, gnx, gny)
-    cx = c % gnx
-    cy = c // gnx
-    found = False
-    for k in range(max(gnx, gny)):
-        if found:
-            lb = (k - 1) * ngrid[2] * (1.0 - 1e-9)
-            if lb > 0.0 and lb * lb > d2_best:
-                break
-        for iy in range(max(cy - k, 0), min(cy + k, gny - 1) + 1):
-            edge = iy == cy - k or iy == cy + k
-            ix = cx - k
-            while ix <= cx + k:
-                if 0 <= ix < gnx:
-                    i = head[iy * gnx + ix]
-                    while i >= 0:
-                        dx = pos[i, 0] - qx
-                        dy = pos[i, 1] - qy
-                        d2 = dx * dx + dy * dy
-                        if d2 < d2_best or (d2 == d2_best and i < i_near):
-                            d2_best = d2
-                            i_near = i
-                            found = True
-                        i = nxt[i]
-                if edge:
-                    ix += 1
-                elif k == 0:
-                    break
-                else:
-                    ix += 2 * k
-    return i_near, d2_best
-
-
-@jit
-def _near_nodes(
-    x: float, y: float, r_near: float, pos: FloatArray, n: int, ngrid: FloatArray, gnx: int,
-    gny: int, head: IntArray, nxt: IntArray, dn: FloatArray, out: IntArray,
-) -> int:
-    """Nodes within ``r_near`` of ``(x, y)``, ascending, into ``out``; their distances into ``dn``."""
-    count = 0
-    if n < _BRUTE_NODES:
-        for i in range(n):
-            dx = pos[i, 0] - x
-            dy = pos[i, 1] - y
-            d = math.sqrt(dx * dx + dy * dy)
-            dn[i] = d
-            if d <= r_near:
-                out[count] = i
-                count += 1
-        return count
-    reach = r_near * (1.0 + 1e-9) + 1e-12 * ngrid[2]
-    c0 = _node_cell(x - reach, y - reach, ngrid, gnx, gny)
-    c1 = _node_cell(x + reach, y + reach, ngrid, gnx, gny)
-    for iy in range(c0 // gnx, c1 // gnx + 1):
-        for ix in range(c0 % gnx, c1 % gnx + 1):
-            i = head[iy * gnx + ix]
-            while i >= 0:
-                dx = pos[i, 0] - x
-                dy = pos[i, 1] - y
-                d = math.sqrt(dx * dx + dy * dy)
-                dn[i] = d
-                if d <= r_near:
-                    out[count] = i
-                    count += 1
-                i = nxt[i]
-    out[:count].sort()
-    return count
+def _order_by(key: FloatArray, k: int, out: IntArray) -> None:
+    """``out[:k]``: positions ``0 .. k-1`` ordered by ``(key, position)``, as a stable argsort."""
+    for i in range(k):
+        out[i] = i
+    for gap in _GAPS:
+        for i in range(gap, k):
+            v = out[i]
+            j = i
+            while j >= gap and (key[out[j - gap]] > key[v] or (key[out[j - gap]] == key[v] and out[j - gap] > v)):
+                out[j] = out[j - gap]
+                j -= gap
+            out[j] = v
 
 
 @jit
@@ -157,8 +76,7 @@ def _grow(
     samples: FloatArray, it0: int, it1: int, goal: FloatArray, step: float, gamma: float,
     radius_cap: float, pos: FloatArray, parent: IntArray, cost: FloatArray, to_goal: FloatArray,
     child: IntArray, sibling: IntArray, prev: IntArray, goal_nodes: IntArray, state: IntArray,
-    history: FloatArray, ngrid: FloatArray, gnx: int, gny: int, head: IntArray, nxt: IntArray,
-    box: FloatArray, clearance: float, rects: FloatArray, frame: FloatArray,
+    history: FloatArray, box: FloatArray, clearance: float, rects: FloatArray, frame: FloatArray,
     nx: int, ny: int, start: IntArray, items: IntArray,
 ) -> None:
     """Run RRT* iterations ``it0 .. it1 - 1`` on the tree held in the arrays.
@@ -166,15 +84,14 @@ def _grow(
     ``state`` is ``[n_nodes, first_solution_iter, n_goal_nodes]``. Children
     are kept as linked lists (``child`` first child, ``sibling``/``prev`` the
     next and previous sibling) so that a rewire moves a whole subtree's cost
-    in time proportional to its size. Nodes are also listed in a uniform grid
-    (``head`` per cell, ``nxt`` per node, cells of side ``ngrid[2]``) for the
-    nearest and near queries, which return what a scan of all nodes would.
+    in time proportional to its size.
     """
     n = state[0]
     n_goal = state[2]
     near = np.empty(pos.shape[0], dtype=np.int64)
     cand = np.empty(pos.shape[0], dtype=np.int64)
     through = np.empty(pos.shape[0])
+    order = np.empty(pos.shape[0], dtype=np.int64)
     free = np.empty(pos.shape[0], dtype=np.int8)
     dn = np.empty(pos.shape[0])
     stack = np.empty(pos.shape[0], dtype=np.int64)
@@ -186,7 +103,15 @@ def _grow(
         qx = samples[it, 0]
         qy = samples[it, 1]
         # Nearest node (first of ties).
-        i_near, d2_best = _nearest_node(qx, qy, pos, n, ngrid, gnx, gny, head, nxt)
+        i_near = 0
+        d2_best = np.inf
+        for i in range(n):
+            dx = pos[i, 0] - qx
+            dy = pos[i, 1] - qy
+            d2 = dx * dx + dy * dy
+            if d2 < d2_best:
+                d2_best = d2
+                i_near = i
         dist = math.sqrt(d2_best)
         if dist == 0.0:
             history[it] = carry
@@ -197,12 +122,19 @@ def _grow(
         newx = px + (qx - px) * f
         newy = py + (qy - py) * f
 
-        # Candidate parents: nodes within the shrinking near radius (and the nearest).
+        # Candidate parents: nodes within the shrinking near radius (and the nearest), ascending.
         radius = min(gamma * math.sqrt(math.log(n + 1) / (n + 1)), radius_cap)
-        dx = px - newx
-        dy = py - newy
-        r_near = max(radius, math.sqrt(dx * dx + dy * dy) * (1 + 1e-12))
-        n_cand = _near_nodes(newx, newy, r_near, pos, n, ngrid, gnx, gny, head, nxt, dn, cand)
+        for i in range(n):
+            dx = pos[i, 0] - newx
+            dy = pos[i, 1] - newy
+            dn[i] = math.sqrt(dx * dx + dy * dy)
+        r_near = max(radius, dn[i_near] * (1 + 1e-12))
+        n_cand = 0
+        for i in range(n):
+            if dn[i] <= r_near:
+                cand[n_cand] = i
+                n_cand += 1
+
         # Choose-parent, lazily: candidates in order of cost through them (ties
         # to the smaller index), edges checked until one is free. The same
         # parent as checking every edge first and taking the first minimum.
@@ -227,8 +159,9 @@ def _grow(
             free[pick] = 1 if k >= 0 else 0
             tries += 1
         if k < 0 and tries == 8:  # many blocked: sort what is left
-            order = np.argsort(through[:n_cand], kind="mergesort")
-            for o in order:
+            _order_by(through, n_cand, order)
+            for q in range(n_cand):
+                o = order[q]
                 if free[o] >= 0:
                     continue
                 i = cand[o]
@@ -255,9 +188,6 @@ def _grow(
         if child[p] >= 0:
             prev[child[p]] = j
         child[p] = j
-        c = _node_cell(newx, newy, ngrid, gnx, gny)
-        nxt[j] = head[c]
-        head[c] = j
         n += 1
 
         # Rewire: neighbours that are cheaper through the new node. Whether a
@@ -517,15 +447,6 @@ def rrt_star(
         prev = np.full(cap, -1, dtype=np.int64)
         state = np.array([n, -1, n_goal], dtype=np.int64)
         world = checker.kernel_args()
-        # Node grid: cells about half the final near radius, at most 2^16 of them.
-        r_end = min(gamma * math.sqrt(math.log(cap) / cap), radius_cap)
-        side = max(0.5 * r_end, math.sqrt(area / 65536.0))
-        gnx = max(1, math.ceil((xmax - xmin) / side))
-        gny = max(1, math.ceil((ymax - ymin) / side))
-        ngrid = np.array([xmin, ymin, side])
-        head = np.full(gnx * gny, -1, dtype=np.int64)
-        nxt = np.full(cap, -1, dtype=np.int64)
-        head[_node_cell(start[0], start[1], ngrid, gnx, gny)] = 0
         # Chunks of 64 iterations: the time limit is checked between them.
         chunk = max_iter if time_limit is None else 64
         n_iter = 0
@@ -536,8 +457,7 @@ def rrt_star(
             it1 = min(it0 + chunk, max_iter)
             _grow(
                 samples, it0, it1, goal, step, gamma, radius_cap, pos, parent, cost, to_goal,
-                child, sibling, prev, goal_nodes, state, history, ngrid, gnx, gny, head, nxt,
-                *world,
+                child, sibling, prev, goal_nodes, state, history, *world,
             )
             n_iter = it1
         n = int(state[0])
