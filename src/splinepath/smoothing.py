@@ -168,6 +168,62 @@ class SmoothingResult:
     history: FloatArray
 
 
+@jit
+def _fit_terms(
+    s: FloatArray,
+    d1: FloatArray,
+    d2: FloatArray,
+    rects: FloatArray,
+    domain: FloatArray,
+    target: float,
+    mu: float,
+    radius: float,
+) -> tuple[float, FloatArray, FloatArray, FloatArray]:
+    """The fit's objective at the samples and its gradient in the samples and their derivatives.
+
+    ``F = sum_j |s_{j+1} - s_j|`` (length of the sampled polyline)
+    ``+ mu sum max(0, target - sd)^2`` (:func:`_clearance_penalty`)
+    ``+ mu sum (r max(0, r |kappa_j| - 1))^2`` (curvature above ``1 / r``,
+    with ``kappa = (x' y'' - y' x'') / |s'|^3``; skipped when ``r = 0``).
+
+    Returns
+    -------
+    f, dF/ds, dF/ds', dF/ds'' : float and three arrays of shape (N, 2)
+    """
+    n = s.shape[0]
+    f, g0 = _clearance_penalty(s, rects, domain, target, mu)
+    for j in range(n - 1):
+        dx = s[j + 1, 0] - s[j, 0]
+        dy = s[j + 1, 1] - s[j, 1]
+        seg = max(math.hypot(dx, dy), 1e-300)
+        f += seg
+        g0[j, 0] -= dx / seg
+        g0[j, 1] -= dy / seg
+        g0[j + 1, 0] += dx / seg
+        g0[j + 1, 1] += dy / seg
+    g1 = np.zeros((n, 2))
+    g2 = np.zeros((n, 2))
+    if radius > 0.0:
+        for j in range(n):
+            xp, yp = d1[j, 0], d1[j, 1]
+            xpp, ypp = d2[j, 0], d2[j, 1]
+            q = max(xp * xp + yp * yp, 1e-300)
+            q15 = q**1.5
+            c = xp * ypp - yp * xpp
+            kappa = c / q15
+            v = (abs(kappa) * radius - 1.0) * radius
+            if v <= 0.0:
+                continue
+            f += mu * v * v
+            dk = 2.0 * mu * v * radius * radius * (1.0 if kappa > 0.0 else -1.0)
+            q25 = q15 * q
+            g1[j, 0] = dk * (ypp / q15 - 3.0 * c * xp / q25)
+            g1[j, 1] = dk * (-xpp / q15 - 3.0 * c * yp / q25)
+            g2[j, 0] = dk * (-yp / q15)
+            g2[j, 1] = dk * (xp / q15)
+    return f, g0, g1, g2
+
+
 class _Fit:
     """Objective and gradient of one fit with a fixed parameterization and sample set."""
 
@@ -184,11 +240,12 @@ class _Fit:
     ) -> None:
         self.start = knots[0]
         self.goal = knots[-1]
-        self.b = basis_matrix(t, samples)
+        self.n = samples.size
         self.radius = float(min_turn_radius)
-        if self.radius > 0.0:
-            self.b1 = basis_matrix(t, samples, order=1)
-            self.b2 = basis_matrix(t, samples, order=2)
+        # Positions, first and second derivatives at the samples are all
+        # linear in the knots: one stacked basis answers the three.
+        self.basis = np.vstack([basis_matrix(t, samples, order=k) for k in (0, 1, 2)])
+        self.basis_t = np.ascontiguousarray(self.basis.T)
         self.rects = np.ascontiguousarray(checker.scenario.rects, dtype=np.float64).reshape(-1, 4)
         self.domain = np.asarray(checker.domain, dtype=np.float64)
         self.target = target
@@ -201,45 +258,13 @@ class _Fit:
     def __call__(self, z: FloatArray) -> tuple[float, FloatArray]:
         self.nfev += 1
         k = self.knots(z)
-        s = self.b @ k
-        d = np.diff(s, axis=0)
-        seg = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
-        unit = d / seg[:, None]
-        g = np.zeros_like(s)
-        g[:-1] -= unit
-        g[1:] += unit
-        f_pen, g_pen = _clearance_penalty(
-            np.ascontiguousarray(s), self.rects, self.domain, self.target, self.mu
+        sd = self.basis @ k
+        n = self.n
+        f, g0, g1, g2 = _fit_terms(
+            sd[:n], sd[n : 2 * n], sd[2 * n :], self.rects, self.domain, self.target, self.mu, self.radius
         )
-        f = float(seg.sum()) + f_pen
-        g += g_pen
-        gk = self.b.T @ g
-        if self.radius > 0.0:
-            f_k, g_k = self._curvature_penalty(k)
-            f += f_k
-            gk += g_k
-        return f, gk[1:-1].ravel()
-
-    def _curvature_penalty(self, k: FloatArray) -> tuple[float, FloatArray]:
-        """``mu * sum (r * max(0, |kappa| / kappa_max - 1))^2`` and its gradient in the knots."""
-        d1 = self.b1 @ k
-        d2 = self.b2 @ k
-        q = np.maximum(d1[:, 0] ** 2 + d1[:, 1] ** 2, 1e-300)
-        q15 = q**1.5
-        c = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        kappa = c / q15
-        r = self.radius
-        v = np.maximum(np.abs(kappa) * r - 1.0, 0.0) * r
-        f = self.mu * float((v * v).sum())
-        dk = 2.0 * self.mu * v * np.sign(kappa) * r * r  # dP / dkappa
-        q25 = q15 * q
-        g1 = np.stack(
-            [d2[:, 1] / q15 - 3.0 * c * d1[:, 0] / q25, -d2[:, 0] / q15 - 3.0 * c * d1[:, 1] / q25],
-            axis=1,
-        )
-        g2 = np.stack([-d1[:, 1] / q15, d1[:, 0] / q15], axis=1)
-        grad = self.b1.T @ (dk[:, None] * g1) + self.b2.T @ (dk[:, None] * g2)
-        return f, grad
+        gk = self.basis_t @ np.vstack([g0, g1, g2])
+        return float(f), gk[1:-1].ravel()
 
 
 def close_approach_samples(
