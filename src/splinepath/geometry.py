@@ -260,31 +260,18 @@ def build_grid(
         if total <= 8 * m + nx * ny or nx * ny == 1:
             break
         nx, ny = max(1, nx // 2), max(1, ny // 2)
-    counts = np.zeros(nx * ny + 1, dtype=np.int64)
-    items = np.empty(total, dtype=np.int64)
-    _fill_grid(ix0, ix1, iy0, iy1, nx, counts, items)
+    # Every (rectangle, cell) pair, then grouped by cell; the stable sort keeps
+    # each cell's rectangles in ascending order.
+    rect = np.repeat(np.arange(m, dtype=np.int64), spans)
+    k = np.arange(total, dtype=np.int64) - np.repeat(np.cumsum(spans) - spans, spans)
+    w = (ix1 - ix0 + 1)[rect]
+    cell = (iy0[rect] + k // w) * nx + ix0[rect] + k % w
+    order = np.argsort(cell, kind="stable")
+    items = np.ascontiguousarray(rect[order])
+    start = np.zeros(nx * ny + 1, dtype=np.int64)
+    np.cumsum(np.bincount(cell, minlength=nx * ny), out=start[1:])
     frame = np.array([xmin, ymin, width / nx, height / ny])
-    return RectGrid(frame, nx, ny, counts, items, float(pad))
-
-
-@jit
-def _fill_grid(
-    ix0: IntArray, ix1: IntArray, iy0: IntArray, iy1: IntArray, nx: int,
-    start: IntArray, items: IntArray,
-) -> None:
-    for r in range(ix0.size):
-        for iy in range(iy0[r], iy1[r] + 1):
-            for ix in range(ix0[r], ix1[r] + 1):
-                start[iy * nx + ix + 1] += 1
-    for c in range(1, start.size):
-        start[c] += start[c - 1]
-    fill = start[:-1].copy()
-    for r in range(ix0.size):  # ascending r: each cell's list is sorted
-        for iy in range(iy0[r], iy1[r] + 1):
-            for ix in range(ix0[r], ix1[r] + 1):
-                c = iy * nx + ix
-                items[fill[c]] = r
-                fill[c] += 1
+    return RectGrid(frame, nx, ny, start, items, float(pad))
 
 
 # -- scalar formulas (the same operations as the numpy reference) -----------
@@ -564,21 +551,6 @@ def grid_clearance_of_segments(
                             best = d
         out[i] = best
     return out
-
-
-@jit
-def grid_penetration(
-    points: FloatArray, grow: float, rects: FloatArray,
-    frame: FloatArray, nx: int, ny: int, start: IntArray, items: IntArray, out: FloatArray,
-) -> None:
-    """Fill ``out`` (N, M), zeros on entry, with each point's depth in each rectangle grown by ``grow``."""
-    for i in range(points.shape[0]):
-        x = points[i, 0]
-        y = points[i, 1]
-        c = _cell_y(y, frame, ny) * nx + _cell_x(x, frame, nx)
-        for q in range(start[c], start[c + 1]):
-            r = items[q]
-            out[i, r] = _point_rect_penetration(x, y, rects, r, grow)
 
 
 @jit
