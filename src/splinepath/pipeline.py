@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
 
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
@@ -398,6 +399,20 @@ def plan(
     NoPathFound
         RRT* found no path within its budget.
     """
+    # The work is many small matrix products, for which BLAS threads only
+    # add overhead (5x slower on two cores): run them single-threaded.
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _plan(scenario, method, seed, clearance, clearance_shape, settings)
+
+
+def _plan(
+    scenario: Scenario,
+    method: str,
+    seed: int | None,
+    clearance: float,
+    clearance_shape: str,
+    settings: dict[str, Any],
+) -> PlanResult:
     cfg = make_settings(method, settings)
     seed = secrets.randbits(32) if seed is None else int(seed)
     rng = np.random.default_rng(seed)
