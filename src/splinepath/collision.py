@@ -118,15 +118,14 @@ class CollisionChecker:
         """Depth of each point in each obstacle grown by the clearance, shape (N, M).
 
         With ``clearance = 0`` this is the paper's eq. (7) term. The array is
-        dense (N x M), computed for every pair; :meth:`obstacle_penetration_sum`
-        and :meth:`obstacle_penetration_max` give its row sums and maxima
-        through the index, without building it.
+        dense (N x M) but only the pairs the index lists are computed;
+        :meth:`obstacle_penetration_sum` and :meth:`obstacle_penetration_max`
+        give its row sums and maxima without building it.
         """
         points = _as_points(points)
-        if self.clearance == 0.0:
-            return geometry.point_rect_penetration(points, self._rects)
-        c = self.clearance
-        return geometry.point_rect_penetration(points, self._rects + np.array([-c, -c, c, c]))
+        out = np.zeros((points.shape[0], self.n_obstacles))
+        geometry.grid_penetration(points, self.clearance, *self._index(), out)
+        return out
 
     def obstacle_penetration_sum(self, points: FloatArray) -> FloatArray:
         """``obstacle_penetration(points).sum(axis=1)`` without the (N, M) array, shape (N,)."""

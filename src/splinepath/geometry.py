@@ -554,6 +554,21 @@ def grid_clearance_of_segments(
 
 
 @jit
+def grid_penetration(
+    points: FloatArray, grow: float, rects: FloatArray,
+    frame: FloatArray, nx: int, ny: int, start: IntArray, items: IntArray, out: FloatArray,
+) -> None:
+    """Fill ``out`` (N, M), zeros on entry, with each point's depth in each rectangle grown by ``grow``."""
+    for i in range(points.shape[0]):
+        x = points[i, 0]
+        y = points[i, 1]
+        c = _cell_y(y, frame, ny) * nx + _cell_x(x, frame, nx)
+        for q in range(start[c], start[c + 1]):
+            r = items[q]
+            out[i, r] = _point_rect_penetration(x, y, rects, r, grow)
+
+
+@jit
 def grid_penetration_reduce(
     points: FloatArray, grow: float, rects: FloatArray,
     frame: FloatArray, nx: int, ny: int, start: IntArray, items: IntArray, deepest: bool,
