@@ -21,10 +21,26 @@ time cap); for pathplanning, whose RRT* only has an iteration budget, the
 budgets double until the median length reaches the target, and the time is
 that budget's median wall time.
 
-BLAS runs single-threaded, as in the CLI. A peer that is not installed is skipped, and the output says so
-(``pip install -e '.[compare]'`` installs both). Raw runs (one flat row per
-run, with seed, host and status) and the summary go to CSV files beside the
-table (``--out``).
+BLAS runs single-threaded, as in the CLI. A peer that is not installed is
+skipped, and the output says so (``pip install -e '.[compare]'`` installs
+both). Raw runs (one flat row per run, with seed, host and status) and the
+summary go to CSV files beside the table (``--out``).
+
+The peers:
+
+* ``ompl`` (``pip install ompl``): OMPL's ``geometric::RRTstar`` with its
+  default settings (k-nearest rewiring, range 0.2 x the space's extent,
+  motions checked every 1 % of the extent) and a plain-Python validity
+  checker. One run per seed records every improvement (a termination
+  condition reads ``RRTstar.bestCost()`` before each iteration), so one run
+  gives the whole time-to-length curve; it stops at a target length or a
+  time cap.
+* ``pathplanning`` (``pip install pathplanning``): its C-core RRT* on a
+  ``Grid2DSamplingSpace`` with the scenario's rectangles (exact, analytic
+  motion checks), run at increasing iteration budgets.
+
+Both return polylines; :func:`exact_check` tells whether every edge is free
+by splinepath's exact segment test.
 """
 
 from __future__ import annotations
@@ -32,10 +48,10 @@ from __future__ import annotations
 import argparse
 import csv
 import datetime as _dt
+import importlib.util
 import math
 import platform
 import statistics
-import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -44,14 +60,225 @@ from typing import Any
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))  # peers.py beside this file
+import splinepath
+from splinepath import CollisionChecker, bundled, plan
+from splinepath.pipeline import METHODS
+from splinepath.scenario import Scenario, bundled_names
 
-import peers  # noqa: E402
+# ---------------------------------------------------------------------------
+# The peers. Each adapter takes a splinepath Scenario and returns plain data
+# (seconds, polylines as arrays).
+# ---------------------------------------------------------------------------
+PEERS = ("ompl", "pathplanning")
 
-import splinepath  # noqa: E402
-from splinepath import bundled, plan  # noqa: E402
-from splinepath.pipeline import METHODS  # noqa: E402
-from splinepath.scenario import Scenario, bundled_names  # noqa: E402
+
+def available(name: str) -> bool:
+    """Is the peer's package importable?"""
+    return importlib.util.find_spec(name) is not None
+
+
+def peer_version(name: str) -> str:
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as _version
+
+    try:
+        return _version(name)
+    except PackageNotFoundError:
+        return "?"
+
+
+def polyline_length(path: np.ndarray) -> float:
+    seg = np.diff(path, axis=0)
+    return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
+
+
+def exact_check(scenario: Scenario, path: np.ndarray) -> bool:
+    """Is every edge of ``path`` collision-free (exact segment test)?"""
+    if path.shape[0] < 2:
+        return False
+    checker = CollisionChecker(scenario)
+    ok = bool(checker.segments_valid(path[:-1], path[1:]).all())
+    ends = np.allclose(path[0], scenario.start) and np.allclose(path[-1], scenario.goal)
+    return ok and ends
+
+
+def deepest_cut(scenario: Scenario, path: np.ndarray, *, per_edge: int = 2000) -> float:
+    """Deepest point of ``path`` inside an obstacle, metres (dense sampling of every edge; 0 if none)."""
+    if path.shape[0] < 2:
+        return math.nan
+    t = np.linspace(0.0, 1.0, per_edge)[None, :, None]
+    dense = (path[:-1, None, :] + t * (path[1:, None, :] - path[:-1, None, :])).reshape(-1, 2)
+    return float(CollisionChecker(scenario).obstacle_penetration_max(dense).max(initial=0.0))
+
+
+@dataclass
+class AnytimeRun:
+    """One anytime run: the best length after each improvement."""
+
+    seed: int
+    times: list[float] = field(default_factory=list)
+    lengths: list[float] = field(default_factory=list)
+    wall: float = math.nan
+    path: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
+    certified: bool = False
+    deepest: float = math.nan
+
+    def time_to(self, length: float) -> float:
+        """First time the best length was <= ``length`` (inf if never)."""
+        for t, c in zip(self.times, self.lengths):
+            if c <= length:
+                return t
+        return math.inf
+
+    @property
+    def final_length(self) -> float:
+        return self.lengths[-1] if self.lengths else math.inf
+
+
+# -- OMPL -----------------------------------------------------------------
+_OMPL_SEEDED = False
+
+
+def ompl_rrt_star(
+    scenario: Scenario, *, seed: int, target_length: float, time_cap: float,
+    resolution: float | None = None,
+) -> AnytimeRun:
+    """OMPL RRT* until its path is no longer than ``target_length`` or ``time_cap`` s pass.
+
+    ``resolution`` is OMPL's state validity checking resolution, a fraction of
+    the space's extent (its default, 0.01, when None): motions are checked at
+    states that far apart, so an edge can clip an obstacle's corner between
+    two of them, and a path can even come out shorter than the optimum.
+
+    OMPL's random seed is process-wide and can be set only before its first
+    random number: the first call sets it to ``seed``; later runs draw fresh
+    seeds from it (reproducible for the same sequence of calls).
+    """
+    global _OMPL_SEEDED
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    ou.setLogLevel(ou.LOG_NONE)
+    if not _OMPL_SEEDED:
+        ou.RNG.setSeed(int(seed) + 1)  # OMPL rejects seed 0
+        _OMPL_SEEDED = True
+    xmin, ymin, xmax, ymax = scenario.domain
+    rects = [tuple(map(float, r)) for r in scenario.rects]
+
+    def valid(state: Any) -> bool:
+        x = state[0]
+        y = state[1]
+        if not (xmin <= x <= xmax and ymin <= y <= ymax):
+            return False
+        for x0, y0, x1, y1 in rects:
+            if x0 <= x <= x1 and y0 <= y <= y1:
+                return False
+        return True
+
+    run = AnytimeRun(seed=seed)
+    t0 = time.perf_counter()
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0, xmin)
+    bounds.setLow(1, ymin)
+    bounds.setHigh(0, xmax)
+    bounds.setHigh(1, ymax)
+    space.setBounds(bounds)
+    ss = og.SimpleSetup(space)
+    ss.setStateValidityChecker(valid)
+    start = space.allocState()
+    start[0], start[1] = scenario.start
+    goal = space.allocState()
+    goal[0], goal[1] = scenario.goal
+    ss.setStartAndGoalStates(start, goal)
+    si = ss.getSpaceInformation()
+    if resolution is not None:
+        si.setStateValidityCheckingResolution(float(resolution))
+    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    planner = og.RRTstar(si)
+    ss.setPlanner(planner)
+    deadline = t0 + float(time_cap)
+    target = float(target_length)
+
+    def stop() -> bool:
+        # Called by RRT* before every iteration: records each improvement.
+        now = time.perf_counter()
+        best = float(planner.bestCost().value())
+        if not run.lengths or best < run.lengths[-1]:
+            if math.isfinite(best):
+                run.times.append(now - t0)
+                run.lengths.append(best)
+        return now >= deadline or best <= target
+
+    ss.solve(ob.PlannerTerminationCondition(stop))
+    run.wall = time.perf_counter() - t0
+    if ss.haveExactSolutionPath():
+        path = ss.getSolutionPath()
+        run.path = np.array(
+            [[path.getState(i)[0], path.getState(i)[1]] for i in range(path.getStateCount())]
+        )
+        run.certified = exact_check(scenario, run.path)
+        run.deepest = deepest_cut(scenario, run.path)
+        final = polyline_length(run.path)
+        if not run.lengths or final < run.lengths[-1]:
+            run.times.append(run.wall)
+            run.lengths.append(final)
+    ss.clear()
+    return run
+
+
+# -- pathplanning -----------------------------------------------------------
+@dataclass
+class BudgetRun:
+    """One fixed-budget run."""
+
+    seed: int
+    budget: int
+    wall: float
+    length: float
+    certified: bool
+    path: np.ndarray
+    deepest: float = math.nan
+
+
+def pathplanning_rrt_star(scenario: Scenario, *, seed: int, iterations: int) -> BudgetRun:
+    """pathplanning's native RRT* with ``iterations`` samples.
+
+    Step 0.1 x the domain's diagonal (as splinepath's RRT*), goal bias 0.05,
+    its own near-radius defaults.
+    """
+    from pathplanning.core.contracts import ContinuousProblem, GoalState
+    from pathplanning.core.params import RrtParams
+    from pathplanning.planners.sampling.rrt_star import plan_rrt_star
+    from pathplanning.spaces.grid2d import Grid2DSamplingSpace
+
+    xmin, ymin, xmax, ymax = scenario.domain
+    t0 = time.perf_counter()
+    space = Grid2DSamplingSpace(
+        (xmin, xmax),
+        (ymin, ymax),
+        obs_rectangle=[(r[0], r[1], r[2] - r[0], r[3] - r[1]) for r in scenario.rects],
+        delta=0.0,
+    )
+    problem = ContinuousProblem(
+        space=space, start=np.array(scenario.start), goal=GoalState(np.array(scenario.goal))
+    )
+    params = RrtParams(
+        max_iters=int(iterations), step_size=0.1 * scenario.diagonal, goal_sample_rate=0.05
+    )
+    result = plan_rrt_star(problem, params=params, rng=np.random.default_rng(seed))
+    wall = time.perf_counter() - t0
+    if not result.success or result.path is None:
+        return BudgetRun(seed, iterations, wall, math.inf, False, np.empty((0, 2)))
+    path = np.asarray(result.path, dtype=float)
+    return BudgetRun(seed, iterations, wall, polyline_length(path), exact_check(scenario, path), path,
+                     deepest_cut(scenario, path))
+
+
+# ---------------------------------------------------------------------------
+# The harness
+# ---------------------------------------------------------------------------
 
 #: exact shortest lengths of the bundled scenarios (scenarios/README.md), used
 #: when splinepath.optimum is not there
@@ -145,10 +372,10 @@ def run_splinepath(scenario: Scenario, optimum: float, method: str, seeds: Seque
 
 def ompl_block(scenario: Scenario, optimum: float, targets: dict[str, float], seeds: Sequence[int],
                cap: float, resolution: float | None
-               ) -> tuple[list[dict[str, Any]], dict[str, float], list[peers.AnytimeRun]]:
+               ) -> tuple[list[dict[str, Any]], dict[str, float], list[AnytimeRun]]:
     """Runs, and for each target ratio the time at which the seeds' median length reaches it."""
     hardest = min(targets.values())
-    runs = [peers.ompl_rrt_star(scenario, seed=s, target_length=hardest * optimum, time_cap=cap,
+    runs = [ompl_rrt_star(scenario, seed=s, target_length=hardest * optimum, time_cap=cap,
                                 resolution=resolution)
             for s in seeds]
     reach = {name: med([r.time_to(q * optimum) for r in runs]) for name, q in targets.items()}
@@ -162,12 +389,12 @@ def ompl_block(scenario: Scenario, optimum: float, targets: dict[str, float], se
 
 def pathplanning_block(scenario: Scenario, optimum: float, targets: dict[str, float],
                        seeds: Sequence[int], budgets: Sequence[int]
-                       ) -> tuple[list[dict[str, Any]], dict[str, float], list[peers.BudgetRun]]:
+                       ) -> tuple[list[dict[str, Any]], dict[str, float], list[BudgetRun]]:
     rows: list[dict[str, Any]] = []
     reach = {name: math.inf for name in targets}
-    last: list[peers.BudgetRun] = []
+    last: list[BudgetRun] = []
     for budget in budgets:
-        runs = [peers.pathplanning_rrt_star(scenario, seed=s, iterations=budget) for s in seeds]
+        runs = [pathplanning_rrt_star(scenario, seed=s, iterations=budget) for s in seeds]
         last = runs
         rows += [{"seed": r.seed, "budget_iter": budget, "t_total": r.wall, "length": r.length,
                   "length_ratio": r.length / optimum, "certified": r.certified, "deepest_cut_m": r.deepest,
@@ -197,7 +424,7 @@ def _main(argv: Sequence[str] | None) -> int:
     ap.add_argument("--scenarios", default="1,2,3,4,5,6", help="bundled scenarios, e.g. 1,3,6")
     ap.add_argument("--seeds", type=int, default=5, help="seeds 0 .. N-1 for every tool")
     ap.add_argument("--methods", default=",".join(METHODS), help="splinepath methods")
-    ap.add_argument("--peers", default=",".join(peers.PEERS), help="peers to run if installed ('' for none)")
+    ap.add_argument("--peers", default=",".join(PEERS), help="peers to run if installed ('' for none)")
     ap.add_argument("--ratios", default="1.01,1.02",
                     help="fixed length/optimum targets for the peers, besides each method's own")
     ap.add_argument("--ompl-cap", type=float, default=5.0, help="OMPL time cap per run, s")
@@ -218,9 +445,9 @@ def _main(argv: Sequence[str] | None) -> int:
     wanted = [p for p in args.peers.split(",") if p]
     run_peers = []
     for p in wanted:
-        if p not in peers.PEERS:
-            ap.error(f"unknown peer {p!r}; known: {', '.join(peers.PEERS)}")
-        if peers.available(p):
+        if p not in PEERS:
+            ap.error(f"unknown peer {p!r}; known: {', '.join(PEERS)}")
+        if available(p):
             run_peers.append(p)
         else:
             print(f"skipped {p}: not installed (pip install -e '.[compare]')")
@@ -229,7 +456,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
     stamp = _dt.datetime.now().astimezone().isoformat(timespec="seconds")
     print(f"splinepath {splinepath.__version__} | {stamp} | {host()}")
-    print("peers: " + (", ".join(f"{p} {peers.version(p)}" for p in run_peers) or "none"))
+    print("peers: " + (", ".join(f"{p} {peer_version(p)}" for p in run_peers) or "none"))
     print(f"seeds {seeds[0]}..{seeds[-1]}; medians over seeds with (min-max)\n")
     # Compile and load splinepath's kernels outside the timings.
     plan(bundled(names[0]), method=methods[0], seed=10**6)
