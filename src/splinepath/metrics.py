@@ -82,7 +82,7 @@ def path_metrics(
     if min_clearance is None:
         min_clearance = float(checker.clearance_of_points(pts).min())
     if checker.clearance == 0.0:
-        pen = checker.obstacle_penetration(pts)
+        pen = checker.obstacle_penetration_max(pts)
         max_pen = float(pen.max()) if pen.size else 0.0
         max_pen = max(max_pen, float(checker.domain_excess(pts).max()))
     else:

@@ -465,7 +465,7 @@ def _plan(
         if not cert.collision_free:  # a certified curve has no sample to penalize
             penalty = DELTA_DOMAIN * float(checker.domain_excess(samples).sum())
             if checker.n_obstacles:
-                penalty += DELTA_OBSTACLE * float(checker.obstacle_penetration(samples).sum())
+                penalty += DELTA_OBSTACLE * float(checker.obstacle_penetration_sum(samples).sum())
         cr = (float(np.hypot(seg[:, 0], seg[:, 1]).sum()) + penalty) / rrt.length
     timings = {"rrt": t_rrt, **stages.timings}
     timings["total"] = time.perf_counter() - t_total

@@ -366,8 +366,10 @@ def smooth_certified(
         Samples per spline piece in the objective (more are added where the
         curve passes obstacle corners).
     mu_schedule : tuple of float
-        Penalty weights of the continuation, per square metre; the knots are
-        re-parameterized by chord length before each.
+        Penalty weights of the continuation, scale-free: the fit minimizes
+        ``L + (mu / D) * sum v^2`` with ``D`` the domain's diagonal, so a
+        scenario scaled by any factor gives the same curve scaled. The knots
+        are re-parameterized by chord length before each.
     max_iter : int
         L-BFGS iterations per fit.
     max_retries : int
@@ -401,7 +403,7 @@ def smooth_certified(
             checker,
             samples=samples,
             target=checker.clearance + target_margin,
-            mu=mu,
+            mu=mu / checker.scenario.diagonal,
             min_turn_radius=min_turn_radius,
         )
         res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options)
