@@ -26,10 +26,11 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
+from scipy.spatial import cKDTree
 
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
-from .geometry import jit
+from .geometry import jit, point_rect_distance
 from .spline import PathSpline, chord_parameters
 
 FloatArray = NDArray[np.float64]
@@ -246,7 +247,16 @@ class _Fit:
         # linear in the knots: one stacked basis answers the three.
         self.basis = np.vstack([basis_matrix(t, samples, order=k) for k in (0, 1, 2)])
         self.basis_t = np.ascontiguousarray(self.basis.T)
-        self.rects = np.ascontiguousarray(checker.scenario.rects, dtype=np.float64).reshape(-1, 4)
+        # Only obstacles near the curve can enter the penalty during one fit;
+        # one that the curve reaches anyway is caught by the certificate,
+        # and the next fit, starting from that curve, sees it.
+        rects = np.asarray(checker.scenario.rects, dtype=np.float64).reshape(-1, 4)
+        if rects.shape[0] > 16:
+            pts = basis_matrix(t, sample_parameters(t, 8)) @ knots
+            reach = target + 0.2 * checker.scenario.diagonal
+            near = (point_rect_distance(pts, rects) <= reach).any(axis=0)
+            rects = rects[near]
+        self.rects = np.ascontiguousarray(rects)
         self.domain = np.asarray(checker.domain, dtype=np.float64)
         self.target = target
         self.mu = mu
@@ -281,10 +291,8 @@ def close_approach_samples(
     if points.size == 0:
         return np.zeros(0)
     s = np.linspace(0.0, spline.duration, n_dense)
-    c = spline(s)
-    d2 = (c[:, None, 0] - points[None, :, 0]) ** 2 + (c[:, None, 1] - points[None, :, 1]) ** 2
-    best = d2.argmin(axis=0)
-    near = np.sqrt(d2[best, np.arange(points.shape[0])]) <= within
+    dist, best = cKDTree(spline(s)).query(points, distance_upper_bound=within)
+    near = np.isfinite(dist)
     step = s[1] - s[0]
     local = np.linspace(-step, step, n_local)
     out: FloatArray = np.clip((s[best[near]][:, None] + local[None, :]).ravel(), 0.0, spline.duration)
@@ -429,7 +437,7 @@ def smooth_certified(
         if accepted(cert):
             break
         near = close_approach_samples(
-            spline, corners, within=checker.clearance + 20.0 * target_margin + 1e-3 * checker.scenario.diagonal
+            spline, corners, within=checker.clearance + 10.0 * target_margin
         )
         extra = np.concatenate([extra, near])
         if cert.witness is not None:
