@@ -8,6 +8,7 @@ from .certificate import Certificate, CertificateStatus, certify
 from .collision import CollisionChecker
 from .errors import GoalInCollision, NoPathFound, ScenarioError, SplinepathError, StartInCollision
 from .io import load_scenario, result_to_dict, write_result
+from .optimum import OptimalPath, shortest_path
 from .pipeline import METHODS, CertifiedSettings, PaperSettings, PlanResult, plan
 from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import Rectangle, Scenario, bundled, bundled_names
@@ -23,6 +24,7 @@ __all__ = [
     "CollisionChecker",
     "GoalInCollision",
     "NoPathFound",
+    "OptimalPath",
     "OptimizeResult",
     "PaperSettings",
     "PathSpline",
@@ -40,5 +42,6 @@ __all__ = [
     "load_scenario",
     "plan",
     "result_to_dict",
+    "shortest_path",
     "write_result",
 ]
