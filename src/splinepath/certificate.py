@@ -71,7 +71,8 @@ class Certificate:
         Smallest clearance seen at a point of the curve: an upper bound of the
         true minimum, within ``tol`` of it when ``status`` is CERTIFIED.
     min_clearance_lower : float, metres
-        Proven lower bound of the curve's clearance.
+        Proven lower bound of the curve's clearance when ``status`` is
+        CERTIFIED or UNDECIDED; under COLLISION, the clearance at the witness.
     witness : tuple (s, x, y) or None
         A parameter and point that violates a constraint (COLLISION only).
     n_intervals : int
@@ -111,6 +112,7 @@ def certify(
     tol: float | None = None,
     initial_splits: int = 32,
     max_rounds: int = 48,
+    max_intervals: int = 1 << 18,
 ) -> Certificate:
     """Decide whether the whole continuous curve keeps ``checker.clearance``.
 
@@ -126,6 +128,10 @@ def certify(
         Intervals per cubic piece to start from.
     max_rounds : int
         Halvings at most; what is still open then is UNDECIDED.
+    max_intervals : int
+        Open intervals at most in one round (a curve that runs exactly at the
+        required clearance keeps every interval open); past it, what is still
+        open is UNDECIDED.
 
     Returns
     -------
@@ -147,10 +153,15 @@ def certify(
     n_seen = 0
     witness: tuple[float, float, float] | None = None
     status = CertificateStatus.CERTIFIED
+    last = n_pieces - 1
+    goal = np.asarray(spline.knots[-1], dtype=float)
+    exhausted = True
     for _ in range(max_rounds):
         n_seen += lo.size
         p_lo, a_lo = _piece_eval(coef, piece, lo)
         p_hi, a_hi = _piece_eval(coef, piece, hi)
+        # The curve ends exactly at the goal knot (the polynomial may round it by 1 ulp).
+        p_hi[(piece == last) & (hi == h[last])] = goal
         ends = np.vstack([p_lo, p_hi])
         end_clear = checker.clearance_of_points(ends)
         best = min(best, float(end_clear.min()))
@@ -170,12 +181,15 @@ def certify(
         if (~open_).any():
             lower_done = min(lower_done, float(lower[~open_].min()))
         if not open_.any():
+            exhausted = False
+            break
+        if 2 * int(open_.sum()) > max_intervals:
             break
         lo, hi, piece = lo[open_], hi[open_], piece[open_]
         mid = 0.5 * (lo + hi)
         lo, hi, piece = np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.tile(piece, 2)
-    else:
-        # Resolution exhausted: what is still open keeps its last lower bound.
+    if exhausted and status is CertificateStatus.CERTIFIED:
+        # Resolution or budget exhausted: what is still open keeps its last lower bound.
         lower_done = min(lower_done, float(lower[open_].min()))
         if (lower[open_] <= required).any():
             status = CertificateStatus.UNDECIDED

@@ -54,7 +54,7 @@ def write_json(data: Any, path: str | Path) -> None:
     """Write ``data`` as indented JSON, creating parent folders."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+    path.write_text(json.dumps(data, indent=1, allow_nan=False) + "\n", encoding="utf-8")
 
 
 def _points(a: Any) -> list[list[float]]:
@@ -75,6 +75,7 @@ def result_to_dict(result: PlanResult) -> dict[str, Any]:
         "rrt_path": _points(result.rrt.path),
         "diluted_path": _points(result.diluted_path),
         "knots": _points(result.knots),
+        "knot_params": [float(v) for v in result.spline.breakpoints],
         "path": _points(result.path),
         "dense_path": _points(result.dense_path),
         "lengths": result.lengths,
@@ -96,7 +97,7 @@ def result_to_dict(result: PlanResult) -> dict[str, Any]:
             "nodes": result.rrt.n_nodes,
             "first_solution_iteration": result.rrt.first_solution_iter,
         },
-        "counts": {"K": len(result.rrt.path), "U": len(result.diluted_path), "J": len(result.path)},
+        "counts": {"K": len(result.rrt.path), "U": len(result.knots), "J": len(result.path)},
         "settings": dataclasses.asdict(result.settings),
         "timings_s": result.timings_s,
     }

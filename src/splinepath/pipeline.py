@@ -35,7 +35,7 @@ from threadpoolctl import threadpool_limits
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
 from .dilution import dilute
-from .errors import GoalInCollision, NoPathFound, StartInCollision
+from .errors import GoalInCollision, NoPathFound, ScenarioError, StartInCollision
 from .metrics import PathMetrics, path_metrics
 from .objective import DELTA_DOMAIN, DELTA_OBSTACLE, CrObjective, shift_bounds
 from .optimizers import vct_pso
@@ -175,6 +175,9 @@ class PlanResult:
     metrics : PathMetrics
     timings_s : dict of str to float, seconds
     settings : PaperSettings or CertifiedSettings
+    checker : CollisionChecker
+        The checker of the world the plan kept its clearance in (for the
+        ``"square"`` shape: the inflated scenario with no further clearance).
     """
 
     scenario: Scenario
@@ -195,13 +198,7 @@ class PlanResult:
     metrics: PathMetrics
     timings_s: dict[str, float]
     settings: Settings = field(repr=False)
-
-    @property
-    def checker(self) -> CollisionChecker:
-        """The checker of the world the plan kept its clearance in (inflated for ``"square"``)."""
-        if self.clearance_shape == "square" and self.clearance > 0:
-            return CollisionChecker(self.scenario.inflated(self.clearance))
-        return CollisionChecker(self.scenario, clearance=self.clearance)
+    checker: CollisionChecker = field(repr=False, compare=False)
 
     @property
     def collision_free(self) -> bool:
@@ -234,16 +231,38 @@ def make_settings(method: str, overrides: dict[str, Any]) -> Settings:
     return cls(**overrides)
 
 
-def _check_endpoints(scenario: Scenario, checker: CollisionChecker) -> None:
+def make_checker(scenario: Scenario, clearance: float, shape: str) -> CollisionChecker:
+    """The checker that keeps ``clearance`` of the given shape.
+
+    ``"square"``: the inflated scenario (obstacles grown into larger
+    rectangles, domain shrunk) with no further clearance; ``"disc"``: the
+    scenario with a Euclidean clearance.
+    """
+    if shape not in CLEARANCE_SHAPES:
+        raise ValueError(f"unknown clearance shape {shape!r}; choose one of {', '.join(CLEARANCE_SHAPES)}")
+    if shape == "square" and clearance > 0:
+        return CollisionChecker(scenario.inflated(clearance))
+    return CollisionChecker(scenario, clearance=clearance)
+
+
+def _check_endpoints(scenario: Scenario, checker: CollisionChecker, clearance: float) -> None:
+    if scenario.start == scenario.goal:
+        raise ScenarioError(f"start and goal are the same point {list(scenario.start)}: nothing to plan")
     for label, p, err in (
         ("start", scenario.start, StartInCollision),
         ("goal", scenario.goal, GoalInCollision),
     ):
-        if not checker.points_valid(np.asarray([p]))[0]:
+        point = np.asarray([p], dtype=float)
+        if not checker.points_valid(point)[0]:
             raise err(
-                f"{label} {list(p)} is within the clearance {checker.clearance} of an obstacle "
+                f"{label} {list(p)} is within the clearance {clearance} of an obstacle "
                 "or of the domain's border"
             )
+        # On the border itself a curve cannot be proven to stay inside
+        # (it may leave tangentially): the ends must lie strictly inside.
+        if checker.clearance_of_points(point)[0] <= checker.clearance:
+            where = "on the domain's border" if clearance == 0 else f"exactly {clearance} from the border"
+            raise err(f"{label} {list(p)} lies {where}; move it strictly inside")
 
 
 @dataclass(frozen=True)
@@ -417,17 +436,8 @@ def _plan(
     seed = secrets.randbits(32) if seed is None else int(seed)
     rng = np.random.default_rng(seed)
     t_total = time.perf_counter()
-    if clearance_shape not in CLEARANCE_SHAPES:
-        raise ValueError(
-            f"unknown clearance shape {clearance_shape!r}; choose one of {', '.join(CLEARANCE_SHAPES)}"
-        )
-    if clearance_shape == "square" and clearance > 0:
-        # The planner, the fit and the certificate work in the inflated world.
-        checker = CollisionChecker(scenario.inflated(clearance))
-    else:
-        checker = CollisionChecker(scenario, clearance=clearance)
-    # (PlanResult.checker rebuilds this same checker from the result.)
-    _check_endpoints(scenario, checker)
+    checker = make_checker(scenario, clearance, clearance_shape)
+    _check_endpoints(scenario, checker, clearance)
 
     t0 = time.perf_counter()
     rrt = _rrt_with_retries(scenario, checker, cfg, rng)
@@ -440,7 +450,10 @@ def _plan(
     samples = spline.sample(cfg.n_samples)
     # Chords of the dense path stay within a small fraction of the certified
     # clearance of the curve, so that a chord-based check sees what we certified.
-    sag = max(min(0.05 * cert.min_clearance_lower, 1e-6 * scenario.diagonal), 1e-9 * scenario.diagonal)
+    sag = 1e-6 * scenario.diagonal
+    if cert.collision_free:
+        spare = cert.min_clearance_lower - cert.required_clearance
+        sag = max(min(0.05 * spare, sag), 1e-9 * scenario.diagonal)
     dense = spline.dense(max_gap=1e-3 * scenario.diagonal, max_sag=sag)
     if checker.scenario is scenario:
         metrics = path_metrics(spline, checker, min_clearance=cert.min_clearance)
@@ -488,4 +501,5 @@ def _plan(
         metrics=metrics,
         timings_s=timings,
         settings=cfg,
+        checker=checker,
     )

@@ -1,4 +1,4 @@
-"""Cubic splines through path knots, eq. (5): C2, chord-length parameterized.
+"""Cubic splines through path knots, eq. (5): C2, chord-length parameterized by default.
 
 Two views of one curve:
 
@@ -183,7 +183,7 @@ def polyline_length(points: FloatArray) -> float:
 
 @dataclass(frozen=True)
 class PathSpline:
-    """A natural cubic spline through ``knots``, parameterized by chord length.
+    """A natural cubic spline through ``knots``, by default parameterized by chord length.
 
     Callable like toppra's paths: ``spline(s, order)`` gives positions
     (order 0) or derivatives (1, 2, 3) at parameters ``s`` in
@@ -227,7 +227,7 @@ class PathSpline:
 
     @property
     def duration(self) -> float:
-        """Parameter at the goal (the chord length of the knot polygon)."""
+        """Parameter at the goal (with the default parameters: the chord length of the knot polygon)."""
         return float(self._cs.x[-1])
 
     @property
@@ -316,5 +316,5 @@ class PathSpline:
         d2 = self(s, 2)
         cross = d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
         speed = np.hypot(d1[..., 0], d1[..., 1])
-        out: FloatArray = cross / np.maximum(speed, 1e-300) ** 3
+        out: FloatArray = cross / np.maximum(speed**3, 1e-300)
         return out
