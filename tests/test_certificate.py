@@ -169,3 +169,16 @@ def test_random_curves_cover_both_outcomes() -> None:
         k = rng.uniform(0.02, 0.98, (int(rng.integers(2, 6)), 2))
         outcomes.add(certify(PathSpline(k), CollisionChecker(WORLD)).status)
     assert {CertificateStatus.CERTIFIED, CertificateStatus.COLLISION} <= outcomes
+
+
+def test_a_curve_running_exactly_at_the_clearance_is_undecided_within_the_budget() -> None:
+    # A straight curve along the border: every interval stays open; the
+    # certificate must stop at its interval budget and never call it safe.
+    from splinepath import PathSpline, certify
+    from splinepath.certificate import CertificateStatus
+
+    sc = make_scenario(start=(0.1, 0.2), goal=(0.9, 0.2))
+    line = PathSpline(np.array([[0.1, 0.0], [0.5, 0.0], [0.9, 0.0]]))
+    cert = certify(line, CollisionChecker(sc), max_intervals=1 << 12)
+    assert cert.status is CertificateStatus.UNDECIDED
+    assert not cert.collision_free

@@ -156,8 +156,8 @@ def test_start_within_the_clearance(tmp_path: Path) -> None:
         (["--clearance", "-1"], "clearance"),
         (["--clearance", "nan"], "clearance"),
         (["--method", "magic"], "unknown method"),
-        (["--rrt-iterations", "0"], "max_iter"),
-        (["--seed", "-3"], ""),
+        (["--rrt-iterations", "0"], "rrt_iterations"),
+        (["--seed", "-3"], "--seed"),
     ],
 )
 def test_bad_options(tmp_path: Path, args: list[str], needle: str) -> None:

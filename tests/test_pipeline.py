@@ -252,3 +252,35 @@ def test_bad_method_and_settings_raise(wall_world: Scenario) -> None:
         plan(wall_world, method="magic")
     with pytest.raises(ValueError, match="unknown setting.*n_itr"):
         plan(wall_world, method="paper", n_itr=5)
+
+
+def test_endpoints_on_the_border_or_equal_are_clear_errors() -> None:
+    from splinepath import GoalInCollision, ScenarioError, StartInCollision
+
+    with pytest.raises(StartInCollision, match="border"):
+        plan(make_scenario(start=(0.1, 0.0), goal=(0.9, 0.5)), seed=0)
+    with pytest.raises(GoalInCollision, match="0.02 from the border"):
+        plan(make_scenario(start=(0.1, 0.5), goal=(0.9, 0.02)), seed=0, clearance=0.02, clearance_shape="disc")
+    with pytest.raises(ScenarioError, match="same point"):
+        plan(make_scenario(start=(0.3, 0.3), goal=(0.3, 0.3)), seed=0)
+
+
+def test_the_json_knots_and_knot_params_rebuild_the_certified_curve() -> None:
+    from splinepath import PathSpline, bundled, certify, result_to_dict
+
+    res = plan(bundled(6), seed=2)
+    data = result_to_dict(res)
+    curve = PathSpline(np.array(data["knots"]), np.array(data["knot_params"]))
+    assert certify(curve, res.checker).collision_free
+    np.testing.assert_allclose(curve.sample(len(data["path"])), np.array(data["path"]), atol=1e-12)
+    assert data["counts"]["U"] == len(data["knots"])
+
+
+@pytest.mark.parametrize(
+    ("method", "setting"),
+    [("certified", {"knot_spacing": 0}), ("certified", {"n_samples": 1}), ("paper", {"n_particles": 0}),
+     ("paper", {"w": float("nan")})],
+)
+def test_settings_out_of_range_are_refused(method: str, setting: dict[str, float]) -> None:
+    with pytest.raises(ValueError, match="setting"):
+        plan(make_scenario(), seed=0, method=method, **setting)

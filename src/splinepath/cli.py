@@ -41,6 +41,8 @@ def plan(
     from .io import load_scenario, write_result
     from .pipeline import plan as run_plan
 
+    if seed is not None and seed < 0:
+        _fail(f"--seed must be a whole number >= 0, got {seed}")
     try:
         sc = load_scenario(scenario)
         extra: dict[str, int] = {}

@@ -52,6 +52,27 @@ METHODS = ("certified", "paper")
 DEFAULT_METHOD = "certified"
 
 
+def _require(
+    settings: object,
+    *,
+    positive: tuple[str, ...] = (),
+    non_negative: tuple[str, ...] = (),
+    at_least_two: tuple[str, ...] = (),
+) -> None:
+    """Raise a ValueError naming the first setting out of its range."""
+    for names, low, strict in ((positive, 0.0, True), (non_negative, 0.0, False), (at_least_two, 2.0, False)):
+        for name in names:
+            value = getattr(settings, name)
+            number = isinstance(value, (int, float)) and not isinstance(value, bool)
+            if not number or not math.isfinite(value) or value < low or (strict and value == low):
+                what = f"> {low:g}" if strict else f">= {low:g}"
+                raise ValueError(f"setting {name} must be a finite number {what}, got {value!r}")
+    if getattr(settings, "rrt_time_limit", None) is not None:
+        limit = getattr(settings, "rrt_time_limit")
+        if not isinstance(limit, (int, float)) or not limit > 0:
+            raise ValueError(f"setting rrt_time_limit must be > 0 seconds or None, got {limit!r}")
+
+
 @dataclass(frozen=True)
 class PaperSettings:
     """Tuning of the paper's method; defaults are the paper's values (Table 1, sec. 3).
@@ -90,6 +111,13 @@ class PaperSettings:
     rc: int = 5
     delta_domain: float = DELTA_DOMAIN
     delta_obstacle: float = DELTA_OBSTACLE
+
+    def __post_init__(self) -> None:
+        _require(self, positive=("rrt_iterations", "dilution_order", "n_particles"),
+                 at_least_two=("n_samples",), non_negative=("n_iter", "rc", "shift_fraction",
+                 "w", "c1", "c2", "delta_domain", "delta_obstacle"))
+        if self.corner_delta is not None:
+            _require(self, non_negative=("corner_delta",))
 
 
 @dataclass(frozen=True)
@@ -137,6 +165,11 @@ class CertifiedSettings:
     n_samples: int = 100
     max_retries: int = 6
     min_turn_radius: float = 0.003
+
+    def __post_init__(self) -> None:
+        _require(self, positive=("rrt_iterations", "rrt_max_iterations", "tube", "margin",
+                 "knot_spacing", "corner_offset", "samples_per_piece"), at_least_two=("n_samples",),
+                 non_negative=("max_retries", "min_turn_radius"))
 
 
 Settings = PaperSettings | CertifiedSettings

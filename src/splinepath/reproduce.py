@@ -45,7 +45,6 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from .collision import CollisionChecker
 from .errors import SplinepathError
 from .optimum import OptimalPath, shortest_path
 from .pipeline import PlanResult, make_settings, plan
@@ -240,7 +239,7 @@ def diluted_path_depth(result: PlanResult) -> float:
     checker = result.checker
     if checker.n_obstacles == 0:
         return 0.0
-    return float(checker.obstacle_penetration(pts).max())
+    return float(checker.obstacle_penetration_max(pts).max()) if checker.n_obstacles else 0.0
 
 
 def record_run(result: PlanResult, optimum: OptimalPath | None) -> RunRecord:

@@ -295,10 +295,3 @@ def bundled_all() -> list[Scenario]:
     """All bundled scenarios, in order."""
     return [bundled(n) for n in bundled_names()]
 
-
-def as_points(points: Iterable[Sequence[float]] | FloatArray) -> FloatArray:
-    """Coerce to a float array of shape (N, 2)."""
-    arr = np.asarray(points, dtype=float)
-    if arr.ndim != 2 or arr.shape[1] != 2:
-        raise ValueError(f"points must have shape (N, 2), got {arr.shape}")
-    return arr

@@ -1,19 +1,25 @@
 """Certified smoothing: the shortest C2 cubic spline that keeps the clearance.
 
 The knots of a natural cubic spline are optimized by L-BFGS with analytic
-gradients. For a fixed parameterization ``t`` of the knots the spline is
-linear in them, ``S = B @ K`` with a basis matrix ``B`` sampled once, so the
-objective
+gradients. For a fixed parameterization ``t`` of the knots the spline and
+its first two derivatives are linear in them, ``S = B @ K`` (likewise
+``S'``, ``S''``) with basis matrices sampled once per fit, so the objective
 
-    F(K) = sum_j |S_{j+1} - S_j|  +  mu * sum_{j, i} max(0, target - sd_i(S_j))^2
+    F(K) = sum_j |S_{j+1} - S_j|
+           + (mu / D) * sum_{j, i} max(0, target - sd_i(S_j))^2
+           + (mu / D) * sum_j (r * max(0, r |kappa_j| - 1))^2
 
-(length of a dense polyline on the curve plus a quadratic penalty on the
-signed distance ``sd_i`` to each obstacle and to each side of the domain,
-``target = clearance + margin``) and its gradient ``B^T dF/dS`` cost one
-matrix product each. The penalty weight grows by continuation; between
-rounds the knots are re-parameterized by chord length. The final curve is
-handed to :func:`~splinepath.certificate.certify`; if it is not certified,
-the margin doubles and the fit repeats from where it stopped.
+(length of a dense polyline on the curve; a quadratic penalty on the signed
+distance ``sd_i`` to each obstacle near the curve and to each side of the
+domain, ``target = clearance + margin``; a penalty on curvature above
+``1 / r``; ``D`` the domain's diagonal, so that the fit is scale-free) and
+its gradient cost one compiled kernel and two matrix products. The penalty
+weight grows by continuation, re-parameterizing the knots by chord length
+before each step. The final curve, with the parameters it was fitted with,
+goes to :func:`~splinepath.certificate.certify`. It is accepted when it is
+certified with a quarter of the margin to spare; otherwise the fit repeats
+with extra samples where the curve passes obstacle corners (and, from the
+second retry on, a doubled margin).
 """
 
 from __future__ import annotations
@@ -420,7 +426,6 @@ def smooth_certified(
         rounds += 1
         history.append(float(res.fun))
 
-    t = chord_parameters(knots)
     for mu in mu_schedule:
         t = chord_parameters(knots)
         fit_once(t, sample_parameters(t, per_piece), mu)
