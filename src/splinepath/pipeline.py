@@ -37,7 +37,14 @@ from .collision import CollisionChecker
 from .dilution import dilute
 from .errors import GoalInCollision, NoPathFound, ScenarioError, StartInCollision
 from .metrics import PathMetrics, path_metrics
-from .objective import DELTA_DOMAIN, DELTA_OBSTACLE, CrObjective, shift_bounds
+from .objective import (
+    DELTA_DOMAIN,
+    DELTA_OBSTACLE,
+    CrObjective,
+    domain_penalty,
+    obstacle_penalty,
+    shift_bounds,
+)
 from .optimizers import vct_pso
 from .planners import Problem, rrt_star
 from .results import OptimizeResult, PlanStatus, RRTStarResult
@@ -509,9 +516,10 @@ def _plan(
         seg = np.diff(samples, axis=0)
         penalty = 0.0
         if not cert.collision_free:  # a certified curve has no sample to penalize
-            penalty = DELTA_DOMAIN * float(checker.domain_excess(samples).sum())
-            if checker.n_obstacles:
-                penalty += DELTA_OBSTACLE * float(checker.obstacle_penetration_sum(samples).sum())
+            penalty = float(
+                DELTA_DOMAIN * domain_penalty(samples[None], checker)[0]
+                + DELTA_OBSTACLE * obstacle_penalty(samples[None], checker)[0]
+            )
         cr = (float(np.hypot(seg[:, 0], seg[:, 1]).sum()) + penalty) / rrt.length
     timings = {"rrt": t_rrt, **stages.timings}
     timings["total"] = time.perf_counter() - t_total
