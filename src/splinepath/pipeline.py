@@ -166,8 +166,8 @@ class CertifiedSettings:
     rrt_time_limit: float | None = None
     tube: float = 0.1
     margin: float = 1e-4
-    knot_spacing: float = 0.1
-    corner_offset: float = 0.02
+    knot_spacing: float = 0.2
+    corner_offset: float = 0.01
     samples_per_piece: int = 32
     n_samples: int = 100
     max_retries: int = 6
