@@ -292,34 +292,24 @@ def _point_rect_penetration(x: float, y: float, rects: FloatArray, r: int, c: fl
 
 
 @jit
+def _clip_slab(p: float, lo: float, hi: float, t0: float, t1: float) -> tuple[float, float]:
+    """One axis of Liang-Barsky: narrow ``[t0, t1]`` to where ``lo <= p t <= hi``; empty as (1, 0)."""
+    if p == 0.0:
+        if lo <= 0.0 and hi >= 0.0:
+            return t0, t1
+        return 1.0, 0.0
+    ta = lo / p
+    tb = hi / p
+    return max(t0, min(ta, tb)), min(t1, max(ta, tb))
+
+
+@jit
 def _segment_box_intersects(
     ax: float, ay: float, bx: float, by: float, x0: float, y0: float, x1: float, y1: float
 ) -> bool:
     # Liang-Barsky, as segment_rect_intersects.
-    t0 = 0.0
-    t1 = 1.0
-    p = bx - ax
-    lo = x0 - ax
-    hi = x1 - ax
-    if p == 0.0:
-        if not (lo <= 0.0 and hi >= 0.0):
-            return False
-    else:
-        ta = lo / p
-        tb = hi / p
-        t0 = max(t0, min(ta, tb))
-        t1 = min(t1, max(ta, tb))
-    p = by - ay
-    lo = y0 - ay
-    hi = y1 - ay
-    if p == 0.0:
-        if not (lo <= 0.0 and hi >= 0.0):
-            return False
-    else:
-        ta = lo / p
-        tb = hi / p
-        t0 = max(t0, min(ta, tb))
-        t1 = min(t1, max(ta, tb))
+    t0, t1 = _clip_slab(bx - ax, x0 - ax, x1 - ax, 0.0, 1.0)
+    t0, t1 = _clip_slab(by - ay, y0 - ay, y1 - ay, t0, t1)
     return t0 <= t1
 
 

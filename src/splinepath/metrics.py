@@ -64,14 +64,32 @@ def knot_jumps(spline: PathSpline) -> tuple[float, float]:
     return j1, j2
 
 
+def max_penetration(points: FloatArray, checker: CollisionChecker) -> float:
+    """Deepest of ``points`` inside an obstacle or outside the domain, metres (0 if none).
+
+    With a (Euclidean) clearance: how far the points come inside it.
+    """
+    if checker.clearance > 0.0:
+        return max(0.0, checker.clearance - float(checker.clearance_of_points(points).min()))
+    pen = checker.obstacle_penetration_max(points)
+    deepest = float(pen.max()) if pen.size else 0.0
+    return max(deepest, float(checker.domain_excess(points).max()))
+
+
 def path_metrics(
     spline: PathSpline,
     checker: CollisionChecker,
     *,
     min_clearance: float | None = None,
+    penetration_checker: CollisionChecker | None = None,
     n_dense: int = 4000,
 ) -> PathMetrics:
-    """Compute :class:`PathMetrics` for a spline."""
+    """Compute :class:`PathMetrics` for a spline.
+
+    Clearance is measured with ``checker``; penetration with
+    ``penetration_checker`` when given (e.g. the inflated world a plan kept
+    its clearance in), else with ``checker``.
+    """
     s = np.linspace(0.0, spline.duration, n_dense)
     kappa = spline.curvature(s)
     d1 = spline(s, 1)
@@ -81,13 +99,7 @@ def path_metrics(
     pts = spline(s)
     if min_clearance is None:
         min_clearance = float(checker.clearance_of_points(pts).min())
-    if checker.clearance == 0.0:
-        pen = checker.obstacle_penetration_max(pts)
-        max_pen = float(pen.max()) if pen.size else 0.0
-        max_pen = max(max_pen, float(checker.domain_excess(pts).max()))
-    else:
-        # How far the curve comes inside the (Euclidean) clearance.
-        max_pen = max(0.0, checker.clearance - float(checker.clearance_of_points(pts).min()))
+    max_pen = max_penetration(pts, checker if penetration_checker is None else penetration_checker)
     j1, j2 = knot_jumps(spline)
     return PathMetrics(
         length=spline.length(),

@@ -498,11 +498,9 @@ def _plan(
     if checker.scenario is scenario:
         metrics = path_metrics(spline, checker, min_clearance=cert.min_clearance)
     else:
-        # Clearance to the real obstacles: the certificate bounds the inflated world's.
-        metrics = path_metrics(spline, CollisionChecker(scenario))
-        metrics = dataclasses.replace(
-            metrics, max_penetration=path_metrics(spline, checker).max_penetration
-        )
+        # Square clearance: clearance to the real obstacles (the certificate
+        # bounds the inflated world's), penetration into the inflated ones.
+        metrics = path_metrics(spline, CollisionChecker(scenario), penetration_checker=checker)
     if cert.collision_free:
         status = PlanStatus.COLLISION_FREE
     elif cert.witness is not None:
