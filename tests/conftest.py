@@ -88,8 +88,24 @@ def wall_checker(wall_world: Scenario) -> CollisionChecker:
 
 
 # -- an independent oracle ---------------------------------------------------
-def shapely_boxes(scenario: Scenario) -> np.ndarray:
-    return np.asarray([shapely.box(*ob.bounds) for ob in scenario.obstacles], dtype=object)
+def obstacle_distance(ob: object, geoms: np.ndarray) -> np.ndarray:
+    """Exact Euclidean distance by shapely from each geometry to a closed obstacle (0 inside)."""
+    if getattr(ob, "kind") == "circle":
+        center = shapely.points(ob.center)  # type: ignore[attr-defined]
+        return np.maximum(np.asarray(shapely.distance(center, geoms)) - ob.radius, 0.0)  # type: ignore[attr-defined]
+    return np.asarray(shapely.distance(ob.to_shapely(), geoms))  # type: ignore[attr-defined]
+
+
+def obstacle_signed_distance(ob: object, points: np.ndarray) -> np.ndarray:
+    """Exact signed distance by shapely from each point to a closed obstacle (negative inside)."""
+    geoms = shapely.points(np.asarray(points, dtype=float))
+    if getattr(ob, "kind") == "circle":
+        center = shapely.points(ob.center)  # type: ignore[attr-defined]
+        return np.asarray(shapely.distance(center, geoms)) - ob.radius  # type: ignore[attr-defined]
+    g = ob.to_shapely()  # type: ignore[attr-defined]
+    inside = np.asarray(shapely.covers(g, geoms))
+    to_boundary = np.asarray(shapely.distance(g.boundary, geoms))
+    return np.where(inside, -to_boundary, to_boundary)
 
 
 def polyline_collides(scenario: Scenario, path: np.ndarray, clearance: float = 0.0) -> bool:
@@ -103,11 +119,8 @@ def polyline_collides(scenario: Scenario, path: np.ndarray, clearance: float = 0
     domain = shapely.box(xmin + clearance, ymin + clearance, xmax - clearance, ymax - clearance)
     if not shapely.covers(domain, line):
         return True
-    for box in shapely_boxes(scenario):
-        if clearance == 0.0:
-            if shapely.intersects(box, line):
-                return True
-        elif shapely.distance(box, line) <= clearance:
+    for ob in scenario.obstacles:
+        if obstacle_distance(ob, np.asarray([line]))[0] <= clearance:
             return True
     return False
 
@@ -119,8 +132,8 @@ def points_clearance(scenario: Scenario, points: np.ndarray) -> np.ndarray:
     x, y = points[:, 0], points[:, 1]
     c = np.minimum(np.minimum(x - xmin, xmax - x), np.minimum(y - ymin, ymax - y))
     geoms = shapely.points(points)
-    for box in shapely_boxes(scenario):
-        c = np.minimum(c, shapely.distance(box, geoms))
+    for ob in scenario.obstacles:
+        c = np.minimum(c, obstacle_distance(ob, geoms))
     return np.asarray(c, dtype=float)
 
 
@@ -132,6 +145,45 @@ def points_in_collision(scenario: Scenario, points: np.ndarray, clearance: float
     c = clearance
     bad = (x < xmin + c) | (x > xmax - c) | (y < ymin + c) | (y > ymax - c)
     geoms = shapely.points(points)
-    for box in shapely_boxes(scenario):
-        bad |= np.asarray(shapely.distance(box, geoms) <= c)
+    for ob in scenario.obstacles:
+        bad |= obstacle_distance(ob, geoms) <= c
     return np.asarray(bad, dtype=bool)
+
+
+def random_mixed_world(
+    rng: np.random.Generator, n: int, *, size: float = 1.0, holes: bool = True
+) -> Scenario:
+    """``n`` random obstacles of every kind (rectangles, circles, concave polygons, some with a hole)."""
+    from splinepath import Circle, Polygon
+
+    obstacles: list[object] = []
+    scale = 0.5 / np.sqrt(max(n, 1)) * size
+    for i in range(n):
+        cx, cy = rng.uniform(-0.05, 1.05, 2) * size
+        kind = i % 3
+        if kind == 0:
+            w, h = rng.uniform(0.1, 1.0, 2) * scale
+            obstacles.append(Rectangle(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2))
+        elif kind == 1:
+            obstacles.append(Circle((cx, cy), float(rng.uniform(0.1, 0.6) * scale)))
+        else:
+            k = int(rng.integers(5, 9))
+            ang = np.sort(rng.uniform(0, 2 * np.pi, k))
+            rad = rng.uniform(0.3, 1.0, k) * scale
+            ring = np.column_stack([cx + rad * np.cos(ang), cy + rad * np.sin(ang)])
+            if shapely.LinearRing(ring).is_simple and shapely.Polygon(ring).area > 0:
+                hole: list[np.ndarray] = []
+                if holes and i % 2 == 0:
+                    hole_ring = np.column_stack(
+                        [cx + 0.1 * scale * np.cos(ang[:3] * 0 + [0, 2.1, 4.2]),
+                         cy + 0.1 * scale * np.sin(ang[:3] * 0 + [0, 2.1, 4.2])]
+                    )
+                    if shapely.Polygon(ring).contains(shapely.Polygon(hole_ring)):
+                        hole = [hole_ring]
+                if i % 4 == 2:  # either orientation
+                    ring = ring[::-1]
+                obstacles.append(Polygon(ring, tuple(hole)))
+    world = Scenario((0.0, 0.0, size, size), (0.0, 0.0), (size, size), (), name="random-mixed")
+    free = [tuple(p) for p in rng.uniform(0, size, (400, 2))
+            if not any(ob.contains(tuple(p)) for ob in obstacles)]  # type: ignore[attr-defined]
+    return world.replace(start=free[0], goal=free[1], obstacles=tuple(obstacles))

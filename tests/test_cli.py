@@ -83,7 +83,7 @@ def test_malformed_yaml(tmp_path: Path) -> None:
         (variant(start=[0.1]), "start must have 2 numbers"),
         (variant(start="0.1, 0.1"), "start must be a list"),
         (variant(obstacles=[{"type": "rectangle"}]), "no 'bounds'"),
-        (variant(obstacles=[{"type": "circle", "center": [0.5, 0.5], "radius": 0.1}]), "unsupported type 'circle'"),
+        (variant(obstacles=[{"type": "circle", "center": [0.5, 0.5], "radius": -0.1}]), "radius must be > 0"),
         (variant(obstacles="none"), "'obstacles' must be a list"),
         ("[1, 2, 3]", "must be a mapping"),
         ("", "malformed JSON"),

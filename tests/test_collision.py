@@ -154,9 +154,8 @@ def test_clearance_of_points_and_segments_match_shapely(two_walls_world: Scenari
 
 def test_penetration_and_domain_excess_with_clearance(wall_world: Scenario) -> None:
     ck = CollisionChecker(wall_world, clearance=0.02)
-    pen = ck.obstacle_penetration(np.array([[0.5, 0.3], [0.44, 0.3], [0.42, 0.3], [0.5, 0.71]]))
-    assert pen.shape == (4, 1)
-    np.testing.assert_allclose(pen[:, 0], [0.07, 0.01, 0.0, 0.01], atol=1e-14)
+    pen = ck.obstacle_penetration_sum(np.array([[0.5, 0.3], [0.44, 0.3], [0.42, 0.3], [0.5, 0.71]]))
+    np.testing.assert_allclose(pen, [0.07, 0.01, 0.0, 0.01], atol=1e-14)
     ex = ck.domain_excess(np.array([[0.5, 0.5], [0.01, 0.5], [-0.1, 0.5], [1.1, 1.1]]))
     np.testing.assert_allclose(ex, [0.0, 0.01, 0.12, np.hypot(0.12, 0.12)], atol=1e-14)
 
@@ -165,7 +164,7 @@ def test_world_without_obstacles(open_world: Scenario) -> None:
     ck = CollisionChecker(open_world)
     assert ck.n_obstacles == 0
     assert ck.segments_valid(np.array([[0.0, 0.0]]), np.array([[1.0, 1.0]]))[0]
-    assert ck.obstacle_penetration(np.array([[0.5, 0.5]])).shape == (1, 0)
+    assert ck.obstacle_penetration_sum(np.array([[0.5, 0.5]])).tolist() == [0.0]
     np.testing.assert_allclose(ck.clearance_of_points(np.array([[0.5, 0.2]])), [0.2])
 
 

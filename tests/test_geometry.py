@@ -65,17 +65,6 @@ def test_point_rect_penetration_grows_with_depth() -> None:
     assert (np.diff(depth) > 0).all()
 
 
-def test_box_inner_distance_sign() -> None:
-    box = (0.0, 0.0, 2.0, 1.0)
-    pts = np.array([[1.0, 0.5], [0.1, 0.5], [2.0, 0.5], [-0.3, 0.5], [1.0, 1.2], [3.0, -1.0]])
-    np.testing.assert_allclose(
-        g.box_inner_distance(pts, box), [0.5, 0.1, 0.0, -0.3, -0.2, -1.0], atol=1e-15
-    )
-    np.testing.assert_allclose(
-        g.box_outside_distance(pts, box), [0, 0, 0, 0.3, 0.2, np.hypot(1.0, 1.0)], atol=1e-15
-    )
-
-
 # -- segments -----------------------------------------------------------------
 def test_segment_crossing_a_thin_wall_between_valid_points_is_caught() -> None:
     wall = np.array([[0.45, 0.0, 0.55, 0.7]])  # 0.1 m thick
@@ -178,6 +167,6 @@ def test_point_segment_distance_degenerate_segment() -> None:
     a = np.array([[1.0, 1.0], [0.0, 0.0]])
     b = np.array([[1.0, 1.0], [2.0, 0.0]])
     pts = np.array([[1.0, 2.0], [3.0, 0.0], [1.0, -1.0]])
-    d = g.point_segment_distance(pts, a, b)
+    d = g.point_segment_distances(pts, a, b)
     assert d.shape == (2, 3)
     np.testing.assert_allclose(d, [[1.0, np.hypot(2, 1), 2.0], [2.0, 1.0, 1.0]], atol=1e-15)

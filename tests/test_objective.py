@@ -142,12 +142,15 @@ def test_domain_violation_outweighs_obstacle_violation() -> None:
 def test_penalties_respect_clearance(wall_world: Scenario) -> None:
     line = np.c_[np.linspace(0.3, 0.7, 41), np.full(41, 0.72)][None]  # 2 cm above the wall
     assert obstacle_penalty(line, CollisionChecker(wall_world))[0] == 0.0
+    x = np.linspace(0.3, 0.7, 41)
+    # Euclidean 5 cm (the default): depth 0.05 - distance to the wall [0.45, 0.55] x [0, 0.7]
     pen = obstacle_penalty(line, CollisionChecker(wall_world, clearance=0.05))[0]
-    # inside the wall grown by 5 cm: x in [0.4, 0.6] (21 samples), depth min(..., 0.75 - 0.72 = 0.03)
-    assert pen > 0
-    assert pen == pytest.approx(
-        np.minimum(np.minimum(np.linspace(0.4, 0.6, 21) - 0.4, 0.6 - np.linspace(0.4, 0.6, 21)), 0.03).sum(), rel=1e-9
-    )
+    dist = np.hypot(np.maximum(np.maximum(0.45 - x, x - 0.55), 0.0), 0.02)
+    assert pen == pytest.approx(np.maximum(0.05 - dist, 0.0).sum(), rel=1e-9)
+    # square 5 cm: inside the wall grown into [0.4, 0.6] x [0, 0.75], depth to its nearest side
+    pen = obstacle_penalty(line, CollisionChecker(wall_world, clearance=0.05, clearance_shape="square"))[0]
+    grown = np.minimum(np.minimum(x - 0.4, 0.6 - x), 0.03)
+    assert pen == pytest.approx(np.maximum(grown, 0.0).sum(), rel=1e-9)
     near_border = np.array([[[0.5, 0.97]]])
     assert domain_penalty(near_border, CollisionChecker(wall_world))[0] == 0.0
     assert domain_penalty(near_border, CollisionChecker(wall_world, clearance=0.05))[0] == pytest.approx(0.02)

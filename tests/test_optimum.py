@@ -20,7 +20,7 @@ def world(
     start: tuple[float, float] = (0.1, 0.1),
     goal: tuple[float, float] = (0.9, 0.1),
 ) -> Scenario:
-    return Scenario("user-world", (0.0, 0.0, 1.0, 1.0), start, goal, tuple(Rectangle(*b) for b in bounds))
+    return Scenario((0.0, 0.0, 1.0, 1.0), start, goal, tuple(Rectangle(*b) for b in bounds), name="user-world")
 
 
 def enters_an_obstacle(scenario: Scenario, path: np.ndarray, clearance: float = 0.0) -> bool:
@@ -97,7 +97,7 @@ def test_clearance_grows_the_length_and_matches_the_arc_formula() -> None:
 def test_square_clearance_is_the_exact_optimum_of_the_inflated_world() -> None:
     sc = world((0.45, 0.0, 0.55, 0.7), start=(0.1, 0.5), goal=(0.9, 0.5))
     c = 0.05
-    square = shortest_path(sc, clearance=c)  # the default shape
+    square = shortest_path(sc, clearance=c, shape="square")
     # Around the grown wall's corners (0.4, 0.75) and (0.6, 0.75).
     exact = 2 * math.hypot(0.3, 0.25) + 0.2
     assert square.length == pytest.approx(exact, abs=1e-12)
@@ -126,7 +126,7 @@ def test_start_and_goal_must_keep_the_clearance() -> None:
     sc = bundled(4)  # start (0.05, 0.95) and goal (0.95, 0.95): 0.05 m from the border
     with pytest.raises(StartInCollision):
         shortest_path(sc, clearance=0.06)
-    far_start = Scenario(sc.name, sc.domain, (0.2, 0.8), (0.95, 0.95), sc.obstacles)
+    far_start = sc.replace(start=(0.2, 0.8), goal=(0.95, 0.95))
     with pytest.raises(GoalInCollision):
         shortest_path(far_start, clearance=0.06)
 

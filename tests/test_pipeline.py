@@ -224,7 +224,7 @@ def test_clearance_is_kept_in_the_shape_asked_for(shape: str) -> None:
 
 def test_certified_method_keeps_a_square_clearance() -> None:
     c = 0.02
-    r = plan(S_BEND, seed=1, rrt_iterations=600, clearance=c)
+    r = plan(S_BEND, seed=1, rrt_iterations=600, clearance=c, clearance_shape="square")
     assert r.status is PlanStatus.COLLISION_FREE and r.clearance_shape == "square"
     assert not inside_grown(S_BEND, r.dense_path, c).any()
     assert r.metrics.min_clearance >= c  # Euclidean clearance to the real obstacles

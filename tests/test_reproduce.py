@@ -38,7 +38,7 @@ SMALL = {"rrt_iterations": 600, "n_iter": 20, "n_particles": 20}
 def boxed_goal() -> Scenario:
     """The goal sits in a closed box of four overlapping walls: every run must fail."""
     walls = ((0.7, 0.7, 0.9, 0.72), (0.7, 0.88, 0.9, 0.9), (0.7, 0.7, 0.72, 0.9), (0.88, 0.7, 0.9, 0.9))
-    return Scenario("boxed-goal", (0, 0, 1, 1), (0.1, 0.1), (0.8, 0.8), tuple(Rectangle(*w) for w in walls))
+    return Scenario((0, 0, 1, 1), (0.1, 0.1), (0.8, 0.8), tuple(Rectangle(*w) for w in walls), name="boxed-goal")
 
 
 @pytest.fixture(scope="module")

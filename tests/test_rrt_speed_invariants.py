@@ -84,12 +84,3 @@ def test_batched_splines_match_scipy_natural_splines() -> None:
     # two knots give the straight line
     line = sample_splines(np.array([[[0.0, 0.0], [2.0, 1.0]]]), 5)[0]
     np.testing.assert_allclose(line, np.linspace([0.0, 0.0], [2.0, 1.0], 5), atol=1e-15)
-
-
-def test_penalty_sum_equals_the_dense_penetration_sum() -> None:
-    sc = bundled(2)
-    checker = CollisionChecker(sc, clearance=0.004)
-    pts = np.random.default_rng(0).uniform(0.0, 1.0, (4000, 2))
-    np.testing.assert_array_equal(
-        checker.obstacle_penetration_sum(pts), checker.obstacle_penetration(pts).sum(axis=1)
-    )

@@ -48,7 +48,7 @@ def test_scenario_arrays() -> None:
     assert sc.corners.shape == (8, 2)
     np.testing.assert_array_equal(sc.corners[:4], Rectangle(0.1, 0.2, 0.3, 0.4).corners)
     with pytest.raises(ValueError):
-        sc.rects[0, 0] = 9.0  # read-only
+        sc.bounds[0, 0] = 9.0  # read-only
     assert sc.diagonal == pytest.approx(math.sqrt(2))
     assert make_scenario().rects.shape == (0, 4) and make_scenario().corners.shape == (0, 2)
 
@@ -110,11 +110,20 @@ def test_resolve_bundled() -> None:
 def test_from_dict_rejects_bad_shapes() -> None:
     base = {"domain": [0, 0, 1, 1], "start": [0.1, 0.1], "goal": [0.9, 0.9]}
     for change, match in (
-        ({"start": [0.1, True]}, "must hold numbers"),
-        ({"goal": [0.1, "0.2"]}, "must hold numbers"),
+        ({"start": [0.1, True]}, "start must be a number, got True"),
+        ({"goal": [0.1, "0.2"]}, "goal must be a number, got '0.2'"),
         ({"domain": [0, 0, 1]}, "must have 4 numbers"),
-        ({"obstacles": [[0.1, 0.1, 0.2, 0.2]]}, "must be a mapping"),
-        ({"obstacles": [{"bounds": [0.1, 0.1, 0.2]}]}, "must have 4 numbers"),
+        ({"obstacles": [[0.1, 0.1, 0.2, 0.2]]}, "obstacle 0 must be a mapping"),
+        ({"obstacles": [{"bounds": [0.1, 0.1, 0.2]}]}, r"obstacle 0 \(rectangle\) bounds must have 4 numbers"),
+        ({"obstacles": [{"type": "circle", "center": [0.5, 0.5], "radius": 0}]}, r"obstacle 0 \(circle\).*radius must be > 0"),
+        ({"obstacles": [{"type": "circle", "center": [0.5, 0.5]}]}, r"obstacle 0 \(circle\) has no 'radius'"),
+        ({"obstacles": [{"type": "polygon", "vertices": [[0.2, 0.2], [0.3, 0.3]]}]}, r"obstacle 0 \(polygon\).*at least 3"),
+        ({"obstacles": [{"type": "polygon", "vertices": [[0.2, 0.2], [0.3, 0.3], [0.4, 0.4]]}]}, "zero area"),
+        ({"obstacles": [{"type": "polygon", "vertices": [[0.2, 0.2], [0.4, 0.4], [0.4, 0.2], [0.2, 0.4]]}]}, "self-intersecting"),
+        ({"obstacles": [{"type": "polygon", "vertices": [[0.2, 0.2], [0.4, 0.2], [0.3, 0.4]],
+                         "holes": [[[0.5, 0.5], [0.6, 0.5], [0.55, 0.6]]]}]}, "hole 0 does not lie inside"),
+        ({"obstacles": [{"type": "polygon", "vertices": [[0.2, 0.2], [0.4, 0.2], [float("nan"), 0.4]]}]}, "non-finite"),
+        ({"obstacles": [{"type": "blob"}]}, "unsupported type 'blob'"),
         ({"domain": [0, 0, 10**400, 1]}, "too large"),
     ):
         with pytest.raises(ScenarioError, match=match):

@@ -9,7 +9,7 @@ from splinepath import CollisionChecker, bundled, plan
 from splinepath.optimum import shortest_path
 from splinepath.planners import Problem, rrt_star
 from splinepath.shortening import shortcut, taut_path
-from splinepath.smoothing import _Fit, initial_knots, signed_distance_rects, smooth_certified
+from splinepath.smoothing import _Fit, initial_knots, smooth_certified
 from splinepath.spline import chord_parameters, polyline_length
 
 from .conftest import WALL, make_scenario
@@ -22,24 +22,6 @@ def _numeric_grad(f, z, eps=1e-7):  # type: ignore[no-untyped-def]
         e[i] = eps
         g[i] = (f(z + e)[0] - f(z - e)[0]) / (2 * eps)
     return g
-
-
-def test_signed_distance_matches_geometry_and_has_the_right_gradient() -> None:
-    rng = np.random.default_rng(3)
-    rects = np.array([[0.2, 0.2, 0.5, 0.4], [0.6, 0.1, 0.7, 0.9]])
-    pts = rng.random((200, 2))
-    sd, grad = signed_distance_rects(pts, rects)
-    inside = (pts[:, None, 0] >= rects[:, 0]) & (pts[:, None, 0] <= rects[:, 2]) & (
-        pts[:, None, 1] >= rects[:, 1]) & (pts[:, None, 1] <= rects[:, 3])
-    assert ((sd <= 0) == inside).all()
-    eps = 1e-7
-    for k in range(2):
-        step = np.zeros(2)
-        step[k] = eps
-        num = (signed_distance_rects(pts + step, rects)[0] - signed_distance_rects(pts - step, rects)[0]) / (2 * eps)
-        # Away from the kinks of the distance field the gradient is exact.
-        smooth = np.abs(num - grad[..., k]) < 1e-4
-        assert smooth.mean() > 0.95
 
 
 def test_fit_gradient_matches_finite_differences() -> None:
@@ -101,7 +83,7 @@ def test_plan_certified_keeps_the_clearance(shape: str) -> None:
         assert res.certificate.min_clearance_lower > 0.02
     else:  # certified in the world whose obstacles are grown by 0.02 into rectangles
         assert res.certificate.min_clearance_lower > 0.0
-        inflated = CollisionChecker(sc.inflated(0.02))
+        inflated = CollisionChecker(sc, clearance=0.02, clearance_shape="square")
         assert inflated.points_valid(res.dense_path).all()
         assert inflated.segments_valid(res.dense_path[:-1], res.dense_path[1:]).all()
     assert res.metrics.min_clearance > 0.02
@@ -128,23 +110,26 @@ def test_fit_gradient_with_curvature_limit_matches_finite_differences() -> None:
     np.testing.assert_allclose(g, _numeric_grad(fit, z), rtol=1e-4, atol=1e-5)
 
 
-def test_compiled_penalty_agrees_with_the_numpy_reference() -> None:
-    from splinepath.smoothing import _clearance_penalty
+def test_clearance_penalty_sums_one_term_per_obstacle_and_border_side() -> None:
+    from splinepath.smoothing import clearance_penalty
+
+    from .conftest import obstacle_signed_distance, random_mixed_world
 
     rng = np.random.default_rng(7)
-    rects = np.array([[0.2, 0.2, 0.5, 0.4], [0.6, 0.1, 0.7, 0.9]])
-    domain = np.array([0.0, 0.0, 1.0, 1.0])
+    sc = random_mixed_world(rng, 12)
+    checker = CollisionChecker(sc, clearance=0.01)
     s = rng.random((300, 2)) * 1.1 - 0.05
     target, mu = 0.03, 10.0
-    sd, grad = signed_distance_rects(s, rects)
-    v = np.maximum(target - sd, 0.0)
-    f_ref = mu * (v * v).sum()
-    g_ref = -2.0 * mu * np.einsum("nm,nmk->nk", v, grad)
+    sd = [obstacle_signed_distance(ob, s) for ob in sc.obstacles]
+    sd += [s[:, 0], 1.0 - s[:, 0], s[:, 1], 1.0 - s[:, 1]]
+    v = np.maximum(target - np.stack(sd), 0.0)
+    f, g = clearance_penalty(s, checker, target=target, mu=mu)
+    assert f == pytest.approx(mu * (v * v).sum(), rel=1e-12)
+    h = 1e-7
     for axis in (0, 1):
-        v_lo = np.maximum(target - (s[:, axis] - domain[axis]), 0.0)
-        v_hi = np.maximum(target - (domain[axis + 2] - s[:, axis]), 0.0)
-        f_ref += mu * (v_lo**2 + v_hi**2).sum()
-        g_ref[:, axis] += 2.0 * mu * (v_hi - v_lo)
-    f, g = _clearance_penalty(s, rects, domain, target, mu)
-    assert f == pytest.approx(f_ref, rel=1e-12)
-    np.testing.assert_allclose(g, g_ref, rtol=1e-12, atol=1e-12)
+        step = np.zeros(2)
+        step[axis] = h
+        for j in rng.choice(300, 20, replace=False):
+            fp = clearance_penalty(s[j : j + 1] + step, checker, target=target, mu=mu)[0]
+            fm = clearance_penalty(s[j : j + 1] - step, checker, target=target, mu=mu)[0]
+            assert g[j, axis] == pytest.approx((fp - fm) / (2 * h), rel=1e-4, abs=1e-4)

@@ -5,13 +5,14 @@ collision certificate. Start with :func:`plan`.
 """
 
 from .certificate import Certificate, CertificateStatus, certify
-from .collision import CollisionChecker
+from .collision import CollisionChecker, PreparedWorld, prepare
 from .errors import GoalInCollision, NoPathFound, ScenarioError, SplinepathError, StartInCollision
 from .io import load_scenario, result_to_dict, write_result
 from .optimum import OptimalPath, shortest_path
 from .pipeline import METHODS, CertifiedSettings, PaperSettings, PlanResult, plan
 from .results import OptimizeResult, PlanStatus, RRTStarResult
-from .scenario import Rectangle, Scenario, bundled, bundled_names
+from .scenario import Scenario, bundled, bundled_names
+from .shapes import Circle, Polygon, Rectangle
 from .spline import PathSpline
 
 __version__ = "0.1.0"
@@ -19,6 +20,7 @@ __version__ = "0.1.0"
 __all__ = [
     "METHODS",
     "Certificate",
+    "Circle",
     "CertifiedSettings",
     "CertificateStatus",
     "CollisionChecker",
@@ -30,6 +32,8 @@ __all__ = [
     "PathSpline",
     "PlanResult",
     "PlanStatus",
+    "Polygon",
+    "PreparedWorld",
     "RRTStarResult",
     "Rectangle",
     "Scenario",
@@ -41,6 +45,7 @@ __all__ = [
     "certify",
     "load_scenario",
     "plan",
+    "prepare",
     "result_to_dict",
     "shortest_path",
     "write_result",

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Annotated, NoReturn, Optional
+from typing import Annotated, Any, NoReturn, Optional
 
 import typer
 
@@ -31,8 +31,8 @@ def plan(
     scenario: Annotated[str, typer.Argument(help="Scenario file (.json/.yaml) or bundled name or number (1-6).")],
     seed: Annotated[Optional[int], typer.Option(help="Seed of every random choice (drawn and recorded if omitted).")] = None,
     method: Annotated[str, typer.Option(help="'certified' (default: certified collision-free, near-shortest) or 'paper' (the paper's method, honestly checked).")] = "certified",
-    clearance: Annotated[float, typer.Option(help="Clearance kept from obstacles and the border, metres.")] = 0.0,
-    clearance_shape: Annotated[str, typer.Option(help="'square': obstacles grown by the clearance into larger rectangles (default; the independent checker's rule); 'disc': Euclidean distance (a disc robot).")] = "square",
+    clearance: Annotated[float, typer.Option("--clearance", "--radius", help="Robot radius: the Euclidean distance kept from obstacles and the border, metres.")] = 0.0,
+    clearance_shape: Annotated[str, typer.Option(help="'disc' (default): a Euclidean distance (a disc robot); 'square': rectangles grown by it into larger rectangles, as a grid inflation does.")] = "disc",
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,
@@ -45,7 +45,7 @@ def plan(
         _fail(f"--seed must be a whole number >= 0, got {seed}")
     try:
         sc = load_scenario(scenario)
-        extra: dict[str, int] = {}
+        extra: dict[str, Any] = {}
         if rrt_iterations is not None:
             extra["rrt_iterations"] = rrt_iterations
             if method == "certified":

@@ -1,153 +1,268 @@
-"""The validity checker: the only way planners, objectives and verifiers see the world.
+"""The collision checker: the only door planners, smoothing and verification have to the world.
 
 A planner asks :class:`CollisionChecker` whether points and segments are
-valid, in batches, and how much clearance they have; it never reads the
-obstacle list (as OMPL's ``StateValidityChecker``).
+valid, in batches, how much clearance they have, the signed distance and its
+gradient, and where a shortest path may bend; it never reads the obstacle
+list, nor asks which kinds of shape it holds (as OMPL's
+``StateValidityChecker``, python-fcl's ``distance``). Shapes lower
+themselves into primitive families (:mod:`splinepath.geometry`); one grid
+over all primitives answers every query near its point.
+
+A :class:`PreparedWorld` lowers a scenario's obstacles once and hands out
+checkers for any clearance, so many start/goal queries on one world (a robot
+replanning, a benchmark) reuse its geometry.
 """
 
 from __future__ import annotations
 
-from typing import Any
+import math
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
-from . import geometry
-from .scenario import Scenario
+from .errors import ScenarioError
+from .geometry import queries
+from .geometry.queries import segment_free, scratch_for
+from .geometry.world import World, WorldBuilder, bend_points, corners
+from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.int64]
+
+__all__ = ["CollisionChecker", "PreparedWorld", "Proximity", "prepare", "scratch_for", "segment_free"]
 
 
-class CollisionChecker:
-    """Batched validity and clearance queries for one scenario.
+class Proximity(NamedTuple):
+    """Pairs (point, obstacle) closer than a reach: :meth:`CollisionChecker.proximity`.
 
-    A point is valid when it lies in the closed domain shrunk by ``clearance``
-    and farther than ``clearance`` from every closed obstacle (with
-    ``clearance = 0``: outside every closed obstacle).
+    Attributes
+    ----------
+    point : ndarray of int, shape (K,)
+        Index of the query point.
+    obstacle : ndarray of int, shape (K,)
+        Obstacle index in the scenario, or -1 for a side of the domain's border.
+    distance : ndarray, shape (K,), metres
+        Signed distance (negative inside the obstacle; to a border side, the
+        distance inside the domain).
+    gradient : ndarray, shape (K, 2)
+        Unit gradient of the signed distance in the point.
+    """
 
-    The obstacles are indexed in a uniform grid (:func:`geometry.build_grid`),
-    so a query looks only at the obstacles near it: its cost grows with the
-    local density of obstacles, not with their number. Answers are exactly
-    those of the brute-force formulas in :mod:`splinepath.geometry`.
+    point: IntArray
+    obstacle: IntArray
+    distance: FloatArray
+    gradient: FloatArray
+
+
+def _as_points(points: Any) -> FloatArray:
+    return np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+
+
+class PreparedWorld:
+    """A scenario's obstacles lowered once into primitives; checkers for any clearance from it.
 
     Parameters
     ----------
     scenario : Scenario
-    clearance : float, metres
-        Robot radius or safety margin; 0 (a point robot) as in the paper.
+        Its domain and obstacles; start and goal do not matter here.
     """
 
-    def __init__(self, scenario: Scenario, *, clearance: float = 0.0) -> None:
-        if not np.isfinite(clearance) or clearance < 0.0:
-            raise ValueError(f"clearance must be a finite number >= 0, got {clearance!r}")
+    def __init__(self, scenario: Scenario) -> None:
         self.scenario = scenario
+        builder = WorldBuilder()
+        for i, ob in enumerate(scenario.obstacles):
+            ob.lower(builder, i)
+        self._builder = builder
+        self._checkers: dict[tuple[float, str], CollisionChecker] = {}
+
+    def checker(self, clearance: float = 0.0, shape: str = DEFAULT_CLEARANCE_SHAPE) -> CollisionChecker:
+        """The checker keeping ``clearance`` of the given model (cached)."""
+        key = (float(clearance), shape)
+        if key not in self._checkers:
+            self._checkers[key] = CollisionChecker(self, clearance=clearance, clearance_shape=shape)
+        return self._checkers[key]
+
+    def _world(self, clearance: float, shape: str) -> World:
+        return self._builder.build(
+            self.scenario.domain,
+            len(self.scenario.obstacles),
+            clearance=clearance,
+            box_pad=clearance if shape == "square" else 0.0,
+        )
+
+
+def prepare(scenario: Scenario) -> PreparedWorld:
+    """Lower ``scenario``'s obstacles once, for many queries (see :class:`PreparedWorld`)."""
+    return PreparedWorld(scenario)
+
+
+class CollisionChecker:
+    """Batched validity, clearance and signed-distance queries for one world and clearance.
+
+    A point is valid when it lies in the closed domain shrunk by
+    ``clearance`` and farther than ``clearance`` from every closed obstacle
+    (with ``clearance = 0``: outside every closed obstacle). Every answer is
+    exact up to floating-point rounding.
+
+    Parameters
+    ----------
+    world : Scenario or PreparedWorld
+    clearance : float, metres
+        Robot radius or safety margin; 0 (a point robot) as in the paper.
+    clearance_shape : {"disc", "square"}
+        ``"disc"`` (default): the Euclidean distance ``clearance`` from every
+        obstacle and the border (a disc robot). ``"square"``: rectangles grown
+        by ``clearance`` into larger rectangles (square corners), the
+        Euclidean distance from circles and polygons.
+    """
+
+    def __init__(
+        self,
+        world: Scenario | PreparedWorld,
+        *,
+        clearance: float = 0.0,
+        clearance_shape: str = DEFAULT_CLEARANCE_SHAPE,
+    ) -> None:
+        number = isinstance(clearance, (int, float, np.integer, np.floating)) and not isinstance(clearance, bool)
+        if not number or not math.isfinite(float(clearance)) or clearance < 0.0:
+            raise ScenarioError(f"clearance must be a finite number >= 0, got {clearance!r}")
+        if clearance_shape not in CLEARANCE_SHAPES:
+            raise ScenarioError(
+                f"unknown clearance shape {clearance_shape!r}; choose one of {', '.join(CLEARANCE_SHAPES)}"
+            )
+        prepared = world if isinstance(world, PreparedWorld) else PreparedWorld(world)
+        self.prepared = prepared
+        self.scenario = prepared.scenario
         self.clearance = float(clearance)
-        self.domain = scenario.domain
-        self._rects = np.ascontiguousarray(scenario.rects, dtype=np.float64)
-        self._box = np.asarray(self.domain, dtype=np.float64)
-        self._grid = geometry.build_grid(self._rects, self.domain, pad=self.clearance)
+        self.clearance_shape = clearance_shape
+        self.domain = self.scenario.domain
+        self.diagonal = self.scenario.diagonal
+        xmin, ymin, xmax, ymax = self.domain
+        if not (xmax - xmin > 2 * self.clearance and ymax - ymin > 2 * self.clearance):
+            raise ScenarioError(f"clearance {self.clearance} leaves no room in the domain {list(self.domain)}")
+        self._world = prepared._world(self.clearance, clearance_shape)
 
     @property
     def n_obstacles(self) -> int:
-        return int(self._rects.shape[0])
+        return self._world.n_obstacles
 
-    @property
-    def grid(self) -> geometry.RectGrid:
-        """The spatial index over the obstacles."""
-        return self._grid
+    def with_clearance(self, clearance: float, shape: str | None = None) -> CollisionChecker:
+        """The checker of the same world for another clearance (shares the lowered obstacles)."""
+        return self.prepared.checker(clearance, self.clearance_shape if shape is None else shape)
 
-    def kernel_args(self) -> tuple[Any, ...]:
-        """The world as flat arrays for compiled planners, in the argument order of
-        :func:`geometry.grid_segment_free` after the segment: ``box, clearance,
-        rects, frame, nx, ny, start, items``.
+    def euclidean(self) -> CollisionChecker:
+        """The same world with no clearance: distances to the real obstacles."""
+        return self.prepared.checker(0.0, DEFAULT_CLEARANCE_SHAPE)
 
-        A compiled planner hands these, unread, to the checker's own kernels:
-        it still sees a validity checker, not obstacles.
-        """
-        g = self._grid
-        return (self._box, self.clearance, self._rects, g.frame, g.nx, g.ny, g.start, g.items)
-
-    def _index(self) -> tuple[FloatArray, FloatArray, int, int, geometry.IntArray, geometry.IntArray]:
-        g = self._grid
-        return (self._rects, g.frame, g.nx, g.ny, g.start, g.items)
+    def compiled(self) -> World:
+        """The world for compiled planners: pass it, unread, to :func:`segment_free` (and
+        :func:`scratch_for`), this module's compiled query — a planner sees the checker's
+        answers, never obstacles."""
+        return self._world
 
     # -- validity ---------------------------------------------------------
     def points_valid(self, points: FloatArray) -> BoolArray:
         """Is each point valid? ``points`` shape (N, 2) -> bool (N,)."""
-        points = _as_points(points)
-        out: BoolArray = geometry.grid_points_valid(points, self._box, self.clearance, *self._index())
+        out: BoolArray = queries.points_valid(_as_points(points), self._world)
         return out
 
     def segments_valid(self, a: FloatArray, b: FloatArray) -> BoolArray:
-        """Is every point of each segment ``a[i] b[i]`` valid? Exact, shape (N,).
-
-        The shrunk domain is convex, so a segment is inside when both ends
-        are; against obstacles the test is exact (Liang-Barsky, or the exact
-        segment-rectangle distance when ``clearance > 0``).
-        """
-        a = _as_points(a)
-        b = _as_points(b)
-        out: BoolArray = geometry.grid_segments_valid(a, b, self._box, self.clearance, *self._index())
+        """Is every point of each segment ``a[i] b[i]`` valid? Exact, shape (N,)."""
+        out: BoolArray = queries.segments_valid(_as_points(a), _as_points(b), self._world)
         return out
 
     # -- clearance --------------------------------------------------------
     def clearance_of_points(self, points: FloatArray) -> FloatArray:
-        """Clearance of each point, shape (N,), metres.
-
-        The smaller of the distance to the nearest obstacle (0 inside one)
-        and the signed distance to the domain's border (negative outside).
-        """
-        points = _as_points(points)
-        out: FloatArray = geometry.grid_clearance_of_points(points, self._box, *self._index())
+        """Clearance of each point, shape (N,), metres: the smaller of the distance to the nearest
+        obstacle (0 inside one) and the signed distance to the domain's border (negative outside)."""
+        out: FloatArray = queries.clearance_of_points(_as_points(points), self._world)
         return out
 
     def clearance_of_segments(self, a: FloatArray, b: FloatArray) -> FloatArray:
-        """Smallest clearance over every point of each segment, exact, shape (N,).
-
-        The signed distance to the border is concave along a segment: its
-        minimum is at an end point.
-        """
-        a = _as_points(a)
-        b = _as_points(b)
-        out: FloatArray = geometry.grid_clearance_of_segments(a, b, self._box, *self._index())
+        """Smallest clearance over every point of each segment, exact, shape (N,)."""
+        out: FloatArray = queries.clearance_of_segments(_as_points(a), _as_points(b), self._world)
         return out
+
+    def signed_distance(self, points: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Signed distance to the nearest obstacle or border side (negative inside) and its gradient.
+
+        Returns
+        -------
+        sd : ndarray, shape (N,), metres
+        grad : ndarray, shape (N, 2)
+        """
+        out = queries.signed_distance(_as_points(points), self._world)
+        return out[:, 0], out[:, 1:]
+
+    def proximity(self, points: FloatArray, within: float, *, border: bool = True) -> Proximity:
+        """Every (point, obstacle) pair with signed distance below ``within``, and border sides if ``border``.
+
+        One row per obstacle (a polygon's distance is to its whole outline),
+        so penalties can sum over obstacles as the paper's eq. (7) does.
+        """
+        rows = queries.proximity(_as_points(points), float(within), self._world, bool(border))
+        return Proximity(
+            rows[:, 0].astype(np.int64), rows[:, 1].astype(np.int64), rows[:, 2], rows[:, 3:5]
+        )
 
     # -- penalties (eq. 6 and 7) ------------------------------------------
-    def obstacle_penetration(self, points: FloatArray) -> FloatArray:
-        """Depth of each point in each obstacle grown by the clearance, shape (N, M).
-
-        With ``clearance = 0`` this is the paper's eq. (7) term. The array is
-        dense (N x M) but only the pairs the index lists are computed;
-        :meth:`obstacle_penetration_sum` and :meth:`obstacle_penetration_max`
-        give its row sums and maxima without building it.
-        """
-        points = _as_points(points)
-        out = np.zeros((points.shape[0], self.n_obstacles))
-        geometry.grid_penetration(points, self.clearance, *self._index(), out)
-        return out
-
     def obstacle_penetration_sum(self, points: FloatArray) -> FloatArray:
-        """``obstacle_penetration(points).sum(axis=1)`` without the (N, M) array, shape (N,)."""
-        points = _as_points(points)
-        out: FloatArray = geometry.grid_penetration_reduce(points, self.clearance, *self._index(), False)
+        """Depth of each point in each obstacle grown by the clearance, summed over obstacles, (N,).
+
+        With ``clearance = 0`` this is the paper's eq. (7) term: for a
+        rectangle the distance to its nearest side, for every kind the
+        penetration depth (distance to the outline from inside).
+        """
+        out: FloatArray = queries.penetration(_as_points(points), self._world, False)
         return out
 
     def obstacle_penetration_max(self, points: FloatArray) -> FloatArray:
-        """``obstacle_penetration(points).max(axis=1)`` (0 without obstacles) without the (N, M) array, shape (N,)."""
-        points = _as_points(points)
-        out: FloatArray = geometry.grid_penetration_reduce(points, self.clearance, *self._index(), True)
+        """The deepest of those depths for each point (0 outside every obstacle), shape (N,)."""
+        out: FloatArray = queries.penetration(_as_points(points), self._world, True)
         return out
 
     def domain_excess(self, points: FloatArray) -> FloatArray:
         """How far each point lies outside the domain shrunk by the clearance, shape (N,)."""
-        points = _as_points(points)
-        xmin, ymin, xmax, ymax = self.domain
-        c = self.clearance
-        box = np.array([xmin + c, ymin + c, xmax - c, ymax - c])
-        out: FloatArray = geometry.box_excess(points, box)
+        out: FloatArray = queries.domain_excess(_as_points(points), self._world)
         return out
 
+    # -- where paths bend ---------------------------------------------------
+    def corners(self) -> FloatArray:
+        """Every obstacle corner (eq. (4)'s ``O_{i,r}``), shape (C, 2)."""
+        return corners(self._world, self.prepared._builder.rings)
 
-def _as_points(points: FloatArray) -> FloatArray:
-    return np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+    def bend_points(
+        self, margin: float, *, near: FloatArray | None = None, within: float = math.inf
+    ) -> FloatArray:
+        """Valid points where a shortest path may bend, shape (P, 2).
+
+        Around each convex obstacle corner and each disc, ``clearance +
+        margin`` out (on the polygon circumscribed about the rounded corner
+        when ``clearance > 0``, so that segments joining them keep the
+        clearance). With ``near`` (a polyline (K, 2)), only points within
+        ``within`` of it.
+        """
+        pts = bend_points(self._world, self.prepared._builder.rings, float(margin))
+        if near is not None and pts.size and math.isfinite(within):
+            from .geometry.edge import point_segment_distances
+
+            path = _as_points(near)
+            if path.shape[0] >= 2:
+                d = point_segment_distances(pts, path[:-1], path[1:]).min(axis=0)
+            else:
+                d = np.hypot(*(pts - path[0]).T)
+            pts = pts[d <= within]
+        out: FloatArray = pts[self.points_valid(pts)] if pts.size else pts.reshape(0, 2)
+        return out
+
+    def nearest_obstacles(self, point: tuple[float, float], within: float) -> list[int]:
+        """Indices of the obstacles (-1: the border) within ``within`` of ``point``, nearest first."""
+        prox = self.proximity(np.asarray([point], dtype=float), within)
+        order = np.argsort(prox.distance, kind="stable")
+        seen: list[int] = []
+        for o in prox.obstacle[order]:
+            if int(o) not in seen:
+                seen.append(int(o))
+        return seen

@@ -51,7 +51,6 @@ The true shortest length lies in ``[length, length_upper]``; with
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -63,7 +62,7 @@ from scipy.sparse.csgraph import dijkstra
 from shapely.geometry.polygon import orient
 
 from .errors import GoalInCollision, NoPathFound, StartInCollision
-from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Obstacle, Rectangle, Scenario
+from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -107,14 +106,13 @@ class OptimalPath:
     n_nodes: int
 
 
-def _obstacle_geometry(obstacle: Obstacle) -> shapely.Geometry:
-    if isinstance(obstacle, Rectangle):
-        return shapely.box(obstacle.x0, obstacle.y0, obstacle.x1, obstacle.y1)
-    raise TypeError(f"shortest_path does not support obstacles of type {type(obstacle).__name__}")
-
-
 def free_region(
-    scenario: Scenario, *, clearance: float = 0.0, quad_segs: int = DEFAULT_QUAD_SEGS
+    scenario: Scenario,
+    *,
+    clearance: float = 0.0,
+    shape: str = DEFAULT_CLEARANCE_SHAPE,
+    quad_segs: int = DEFAULT_QUAD_SEGS,
+    outer: bool = False,
 ) -> shapely.Geometry:
     """The free region: the domain shrunk by ``clearance`` minus the obstacles grown by it.
 
@@ -122,8 +120,13 @@ def free_region(
     ----------
     scenario : Scenario
     clearance : float, metres
+    shape : {"disc", "square"}
+        How the clearance grows rectangles (see :func:`splinepath.plan`).
     quad_segs : int
-        Segments per quarter circle of a grown obstacle's rounded corner.
+        Segments per quarter circle of round parts (circles, rounded corners).
+    outer : bool
+        Round parts circumscribed about the true arcs instead of inscribed:
+        a region inside the true one (for an upper bound of the length).
 
     Returns
     -------
@@ -134,14 +137,12 @@ def free_region(
     if xmax - xmin <= 2 * c or ymax - ymin <= 2 * c:
         return shapely.Polygon()
     domain = shapely.box(xmin + c, ymin + c, xmax - c, ymax - c)
-    obstacles = [_obstacle_geometry(ob) for ob in scenario.obstacles]
-    if not obstacles:
+    if not scenario.obstacles:
         return domain
-    if c > 0:
-        obstacles = [
-            shapely.buffer(g, c, quad_segs=quad_segs, join_style="round") for g in obstacles
-        ]
-    return shapely.difference(domain, shapely.union_all(obstacles))
+    grown = [
+        ob.grown_shapely(c, square=shape == "square", quad_segs=quad_segs, outer=outer) for ob in scenario.obstacles
+    ]
+    return shapely.difference(domain, shapely.union_all(grown))
 
 
 def _reflex_vertices(region: shapely.Geometry, tol: float) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -319,16 +320,12 @@ def shortest_path(
     if shape not in CLEARANCE_SHAPES:
         raise ValueError(f"shape must be one of {', '.join(CLEARANCE_SHAPES)}, got {shape!r}")
     clearance = float(clearance)
-    if shape == "square" and clearance > 0:
-        exact = shortest_path(scenario.inflated(clearance), quad_segs=quad_segs)
-        return dataclasses.replace(exact, clearance=clearance)
     tol = RELATIVE_TOLERANCE * scenario.diagonal
-    region = free_region(scenario, clearance=clearance, quad_segs=quad_segs)
+    region = free_region(scenario, clearance=clearance, shape=shape, quad_segs=quad_segs)
     path, length, n_nodes = _solve(scenario, region, tol)
     upper = length
-    if clearance > 0 and scenario.obstacles:
-        outer = clearance / math.cos(math.pi / (4 * quad_segs))
-        region_outer = _outer_region(scenario, clearance, outer, quad_segs)
+    region_outer = free_region(scenario, clearance=clearance, shape=shape, quad_segs=quad_segs, outer=True)
+    if not shapely.equals(region_outer, region):  # round parts: solve on the circumscribed ones too
         try:
             upper = _solve(scenario, region_outer, tol)[1]
         except (NoPathFound, StartInCollision, GoalInCollision):
@@ -342,17 +339,3 @@ def shortest_path(
         quad_segs=int(quad_segs),
         n_nodes=n_nodes,
     )
-
-
-def _outer_region(
-    scenario: Scenario, clearance: float, outer: float, quad_segs: int
-) -> shapely.Geometry:
-    """The domain shrunk by ``clearance`` (exact) minus obstacles grown by ``outer``."""
-    xmin, ymin, xmax, ymax = scenario.domain
-    c = clearance
-    domain = shapely.box(xmin + c, ymin + c, xmax - c, ymax - c)
-    grown = [
-        shapely.buffer(_obstacle_geometry(ob), outer, quad_segs=quad_segs, join_style="round")
-        for ob in scenario.obstacles
-    ]
-    return shapely.difference(domain, shapely.union_all(grown))

@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
 from .certificate import Certificate, certify
-from .collision import CollisionChecker
+from .collision import CollisionChecker, PreparedWorld
 from .dilution import dilute
 from .errors import GoalInCollision, NoPathFound, ScenarioError, StartInCollision
 from .metrics import PathMetrics, path_metrics
@@ -192,7 +192,7 @@ class PlanResult:
     method : str
     seed : int
     clearance : float, metres
-    clearance_shape : {"square", "disc"}
+    clearance_shape : {"disc", "square"}
     status : PlanStatus
     rrt : RRTStarResult
         ``rrt.path`` is p_RRT*, shape (K, 2).
@@ -216,8 +216,7 @@ class PlanResult:
     timings_s : dict of str to float, seconds
     settings : PaperSettings or CertifiedSettings
     checker : CollisionChecker
-        The checker of the world the plan kept its clearance in (for the
-        ``"square"`` shape: the inflated scenario with no further clearance).
+        The checker of the world and clearance the plan kept.
     """
 
     scenario: Scenario
@@ -271,18 +270,19 @@ def make_settings(method: str, overrides: dict[str, Any]) -> Settings:
     return cls(**overrides)
 
 
-def make_checker(scenario: Scenario, clearance: float, shape: str) -> CollisionChecker:
-    """The checker that keeps ``clearance`` of the given shape.
-
-    ``"square"``: the inflated scenario (obstacles grown into larger
-    rectangles, domain shrunk) with no further clearance; ``"disc"``: the
-    scenario with a Euclidean clearance.
-    """
+def make_checker(
+    scenario: Scenario, clearance: float, shape: str, world: PreparedWorld | None = None
+) -> CollisionChecker:
+    """The checker that keeps ``clearance`` of the given model (``"disc"``: Euclidean;
+    ``"square"``: rectangles grown into larger rectangles), from ``world`` when given."""
     if shape not in CLEARANCE_SHAPES:
         raise ValueError(f"unknown clearance shape {shape!r}; choose one of {', '.join(CLEARANCE_SHAPES)}")
-    if shape == "square" and clearance > 0:
-        return CollisionChecker(scenario.inflated(clearance))
-    return CollisionChecker(scenario, clearance=clearance)
+    if world is not None:
+        same = world.scenario.obstacles is scenario.obstacles or world.scenario.obstacles == scenario.obstacles
+        if world.scenario.domain != scenario.domain or not same:
+            raise ValueError("the prepared world was made from another scenario's domain or obstacles")
+        return world.checker(clearance, shape)
+    return CollisionChecker(scenario, clearance=clearance, clearance_shape=shape)
 
 
 def _check_endpoints(scenario: Scenario, checker: CollisionChecker, clearance: float) -> None:
@@ -294,10 +294,12 @@ def _check_endpoints(scenario: Scenario, checker: CollisionChecker, clearance: f
     ):
         point = np.asarray([p], dtype=float)
         if not checker.points_valid(point)[0]:
-            raise err(
-                f"{label} {list(p)} is within the clearance {clearance} of an obstacle "
-                "or of the domain's border"
-            )
+            near = checker.nearest_obstacles(p, clearance * (1 + 1e-12) + 1e-300)
+            what = ", ".join(
+                "the domain's border" if i < 0 else f"obstacle {i} ({scenario.obstacles[i].kind})"
+                for i in near[:3]
+            ) or "an obstacle"
+            raise err(f"{label} {list(p)} is within the clearance {clearance} of {what}")
         # On the border itself a curve cannot be proven to stay inside
         # (it may leave tangentially): the ends must lie strictly inside.
         if checker.clearance_of_points(point)[0] <= checker.clearance:
@@ -323,7 +325,7 @@ def _paper_stages(
     t0 = time.perf_counter()
     width, _ = scenario.extent
     delta = 0.05 * width if cfg.corner_delta is None else cfg.corner_delta
-    diluted = dilute(rrt.path, scenario.corners, delta=delta, order=cfg.dilution_order)
+    diluted = dilute(rrt.path, checker.corners(), delta=delta, order=cfg.dilution_order)
     timings["dilution"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -420,6 +422,7 @@ def plan(
     seed: int | None = None,
     clearance: float = 0.0,
     clearance_shape: str = DEFAULT_CLEARANCE_SHAPE,
+    world: PreparedWorld | None = None,
     **settings: Any,
 ) -> PlanResult:
     """Plan a smooth path for ``scenario``.
@@ -438,12 +441,15 @@ def plan(
         seed is drawn (and recorded in the result) when None.
     clearance : float, metres
         Robot radius / safety margin kept from obstacles and the border.
-    clearance_shape : {"square", "disc"}
-        ``"square"`` (default): every obstacle grown by ``clearance`` into a
-        larger rectangle and the domain shrunk by it (the rule of the
-        independent checker; it also keeps the Euclidean distance).
-        ``"disc"``: the Euclidean distance to every obstacle and to the border
-        stays above ``clearance`` (a disc robot; shorter around corners).
+    clearance_shape : {"disc", "square"}
+        ``"disc"`` (default): the Euclidean distance to every obstacle and to
+        the border stays above ``clearance`` (a disc robot of that radius).
+        ``"square"``: every rectangle grown by ``clearance`` into a larger
+        rectangle (square corners, as a grid inflation does; circles and
+        polygons keep the Euclidean distance) and the domain shrunk by it.
+    world : PreparedWorld, optional
+        The scenario's obstacles already lowered (:func:`splinepath.prepare`),
+        to plan many start/goal pairs on one world without rebuilding it.
     **settings
         Fields of :class:`PaperSettings` or :class:`CertifiedSettings`.
 
@@ -461,7 +467,7 @@ def plan(
     # The work is many small matrix products, for which BLAS threads only
     # add overhead (5x slower on two cores): run them single-threaded.
     with threadpool_limits(limits=1, user_api="blas"):
-        return _plan(scenario, method, seed, clearance, clearance_shape, settings)
+        return _plan(scenario, method, seed, clearance, clearance_shape, world, settings)
 
 
 def _plan(
@@ -470,13 +476,14 @@ def _plan(
     seed: int | None,
     clearance: float,
     clearance_shape: str,
+    world: PreparedWorld | None,
     settings: dict[str, Any],
 ) -> PlanResult:
     cfg = make_settings(method, settings)
     seed = secrets.randbits(32) if seed is None else int(seed)
     rng = np.random.default_rng(seed)
     t_total = time.perf_counter()
-    checker = make_checker(scenario, clearance, clearance_shape)
+    checker = make_checker(scenario, clearance, clearance_shape, world)
     _check_endpoints(scenario, checker, clearance)
 
     t0 = time.perf_counter()
@@ -495,12 +502,12 @@ def _plan(
         spare = cert.min_clearance_lower - cert.required_clearance
         sag = max(min(0.05 * spare, sag), 1e-9 * scenario.diagonal)
     dense = spline.dense(max_gap=1e-3 * scenario.diagonal, max_sag=sag)
-    if checker.scenario is scenario:
+    if checker.clearance_shape == "disc":
         metrics = path_metrics(spline, checker, min_clearance=cert.min_clearance)
     else:
-        # Square clearance: clearance to the real obstacles (the certificate
-        # bounds the inflated world's), penetration into the inflated ones.
-        metrics = path_metrics(spline, CollisionChecker(scenario), penetration_checker=checker)
+        # Square clearance: Euclidean clearance to the real obstacles (the
+        # certificate bounds the square one), penetration into the grown ones.
+        metrics = path_metrics(spline, checker.euclidean(), penetration_checker=checker)
     if cert.collision_free:
         status = PlanStatus.COLLISION_FREE
     elif cert.witness is not None:

@@ -26,7 +26,7 @@ def plot_scenario(scenario: Scenario, ax: Axes | None = None, *, title: str | No
     xmin, ymin, xmax, ymax = scenario.domain
     ax.add_patch(Patch((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=1.2, ec="black"))
     for ob in scenario.obstacles:
-        ax.add_patch(Patch((ob.x0, ob.y0), ob.x1 - ob.x0, ob.y1 - ob.y0, fc="0.55", ec="0.35", lw=0.6))
+        draw_geometry(ax, ob.to_shapely(), fc="0.55", ec="0.35", lw=0.6)
     ax.plot(*scenario.start, "o", color=START_COLOR, ms=8, zorder=5, label="start")
     ax.plot(*scenario.goal, "o", color=GOAL_COLOR, ms=8, zorder=5, label="goal")
     pad = 0.02 * scenario.diagonal
@@ -63,6 +63,24 @@ def plot_result(result: PlanResult, ax: Axes | None = None, *, legend: bool = Tr
     if legend:
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     return ax
+
+
+def draw_geometry(ax: Axes, geom: object, **style: object) -> None:
+    """Draw a shapely (multi)polygon, holes included, as one patch per part."""
+    import numpy as np
+    import shapely
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MplPath
+
+    for part in shapely.get_parts(geom):
+        if part.is_empty or part.geom_type != "Polygon":
+            continue
+        rings = [np.asarray(part.exterior.coords), *(np.asarray(r.coords) for r in part.interiors)]
+        verts = np.vstack(rings)
+        codes = np.concatenate(
+            [[MplPath.MOVETO] + [MplPath.LINETO] * (len(r) - 2) + [MplPath.CLOSEPOLY] for r in rings]
+        )
+        ax.add_patch(PathPatch(MplPath(verts, codes), **style))
 
 
 def new_figure(rows: int, cols: int, *, panel_size: float = 4.0) -> tuple[Figure, list[Axes]]:

@@ -1,8 +1,8 @@
-"""The world: a rectangular domain, rectangular obstacles, a start and a goal.
+"""The world: a rectangular domain, obstacles of any kind (:mod:`splinepath.shapes`), a start and a goal.
 
 A point is in collision when it lies in a closed obstacle or outside the
-closed domain (``../shared/scenarios/README.md``). Obstacles may touch or
-overlap one another and the domain's border.
+closed domain. Obstacles may touch or overlap one another and the domain's
+border.
 """
 
 from __future__ import annotations
@@ -17,160 +17,114 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .errors import GoalInCollision, ScenarioError, StartInCollision
+from .shapes import Circle, Polygon, Rectangle, Shape, as_obstacle, obstacle_from_dict
+from .shapes._numbers import finite_numbers
 
 FloatArray = NDArray[np.float64]
 
-#: How a clearance R is kept: "square" grows each rectangle by R into a larger
-#: rectangle (the independent checker's rule; conservative for a disc robot),
-#: "disc" keeps a Euclidean distance R (a disc robot; rounder, shorter turns).
-CLEARANCE_SHAPES = ("square", "disc")
-DEFAULT_CLEARANCE_SHAPE = "square"
+#: How a clearance R is kept: "disc" (default) keeps a Euclidean distance R
+#: from every obstacle and the border (a disc robot); "square" grows each
+#: rectangle by R into a larger rectangle (the rule of a grid-inflation
+#: checker) and keeps the Euclidean R from circles and polygons.
+CLEARANCE_SHAPES = ("disc", "square")
+DEFAULT_CLEARANCE_SHAPE = "disc"
 
+#: Obstacle, for annotations: any shape
+Obstacle = Shape
 
-def _finite_numbers(value: Any, count: int, what: str) -> tuple[float, ...]:
-    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
-        raise ScenarioError(f"{what} must be a list of {count} numbers, got {value!r}")
-    if len(value) != count:
-        raise ScenarioError(f"{what} must have {count} numbers, got {len(value)}")
-    out = []
-    for v in value:
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ScenarioError(f"{what} must hold numbers, got {v!r}")
-        try:
-            f = float(v)
-        except OverflowError:  # an integer beyond the float range
-            raise ScenarioError(f"{what} holds a number too large for a float") from None
-        if not math.isfinite(f):
-            raise ScenarioError(f"{what} holds a non-finite number ({v!r})")
-        out.append(f)
-    return tuple(out)
-
-
-def _as_floats(values: Iterable[Any], what: str) -> Any:
-    """``values`` as a tuple of Python floats."""
-    try:
-        return tuple(float(v) for v in values)
-    except (TypeError, ValueError, OverflowError):
-        raise ScenarioError(f"{what} must hold numbers, got {values!r}") from None
-
-
-@dataclass(frozen=True)
-class Rectangle:
-    """Axis-aligned closed rectangle ``[x0, x1] x [y0, y1]`` (metres)."""
-
-    x0: float
-    y0: float
-    x1: float
-    y1: float
-
-    def __post_init__(self) -> None:
-        # Plain floats, so that to_dict() serializes (YAML cannot dump numpy scalars).
-        for name, v in zip(("x0", "y0", "x1", "y1"), _as_floats((self.x0, self.y0, self.x1, self.y1), "rectangle")):
-            object.__setattr__(self, name, v)
-        for v in (self.x0, self.y0, self.x1, self.y1):
-            if not math.isfinite(v):
-                raise ScenarioError(f"rectangle {self.bounds} holds a non-finite number")
-        if not (self.x1 > self.x0 and self.y1 > self.y0):
-            raise ScenarioError(
-                f"rectangle {list(self.bounds)} is empty or inverted: need x0 < x1 and y0 < y1"
-            )
-
-    @property
-    def bounds(self) -> tuple[float, float, float, float]:
-        return (self.x0, self.y0, self.x1, self.y1)
-
-    @property
-    def corners(self) -> FloatArray:
-        """The four corners, shape (4, 2)."""
-        return np.array(
-            [[self.x0, self.y0], [self.x1, self.y0], [self.x1, self.y1], [self.x0, self.y1]]
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"type": "rectangle", "bounds": list(self.bounds)}
-
-
-Obstacle = Rectangle
-
-
-def obstacle_from_dict(data: Any, index: int) -> Obstacle:
-    """Build one obstacle from its JSON/YAML mapping."""
-    what = f"obstacle {index}"
-    if not isinstance(data, Mapping):
-        raise ScenarioError(f"{what} must be a mapping with 'type' and 'bounds', got {data!r}")
-    kind = data.get("type", "rectangle")
-    if kind != "rectangle":
-        raise ScenarioError(f"{what} has unsupported type {kind!r} (supported: 'rectangle')")
-    if "bounds" not in data:
-        raise ScenarioError(f"{what} has no 'bounds' [x0, y0, x1, y1]")
-    x0, y0, x1, y1 = _finite_numbers(data["bounds"], 4, f"{what} bounds")
-    try:
-        return Rectangle(x0, y0, x1, y1)
-    except ScenarioError as exc:
-        raise ScenarioError(f"{what}: {exc}") from None
+__all__ = ["CLEARANCE_SHAPES", "Circle", "DEFAULT_CLEARANCE_SHAPE", "Obstacle", "Polygon", "Rectangle",
+           "Scenario", "bundled", "bundled_all", "bundled_names", "resolve_bundled"]
 
 
 @dataclass(frozen=True)
 class Scenario:
     """A planning problem: domain, obstacles, start and goal.
 
+    Every field may be given as plain lists, tuples or numpy arrays, and
+    obstacles as shape objects or their mappings (the JSON form)::
+
+        Scenario([0, 0, 1, 1], [0.1, 0.1], [0.9, 0.9],
+                 [{"type": "circle", "center": [0.5, 0.5], "radius": 0.2}])
+
     Parameters
     ----------
-    name : str
-    domain : tuple (xmin, ymin, xmax, ymax), metres
-    start, goal : tuple (x, y), metres
-    obstacles : tuple of Rectangle
-    description : str
+    domain : (xmin, ymin, xmax, ymax), metres
+    start, goal : (x, y), metres
+    obstacles : sequence of Rectangle, Circle, Polygon or their mappings
+    name : str, optional
+    description : str, optional
+
+    Raises
+    ------
+    ScenarioError
+        A field is malformed (the message names it, and for an obstacle its
+        index and kind); StartInCollision / GoalInCollision when an end lies
+        outside the domain or in an obstacle.
     """
 
-    name: str
     domain: tuple[float, float, float, float]
     start: tuple[float, float]
     goal: tuple[float, float]
-    obstacles: tuple[Obstacle, ...] = ()
-    description: str = ""
-    _rects: FloatArray = field(init=False, repr=False, compare=False)
+    obstacles: tuple[Shape, ...] = ()
+    name: str = field(default="scenario", kw_only=True)
+    description: str = field(default="", kw_only=True)
+    _bounds: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         # Plain floats and tuples, so that to_dict() serializes (YAML cannot dump numpy scalars).
-        object.__setattr__(self, "domain", _as_floats(self.domain, "domain"))
-        object.__setattr__(self, "start", _as_floats(self.start, "start"))
-        object.__setattr__(self, "goal", _as_floats(self.goal, "goal"))
-        object.__setattr__(self, "obstacles", tuple(self.obstacles))
+        object.__setattr__(self, "domain", finite_numbers(self.domain, 4, "domain"))
+        object.__setattr__(self, "start", finite_numbers(self.start, 2, "start"))
+        object.__setattr__(self, "goal", finite_numbers(self.goal, 2, "goal"))
+        obstacles = self.obstacles
+        if isinstance(obstacles, (str, bytes, Mapping)) or not isinstance(obstacles, Iterable):
+            raise ScenarioError(f"obstacles must be a list of shapes or mappings, got {obstacles!r}")
+        object.__setattr__(self, "obstacles", tuple(as_obstacle(o, i) for i, o in enumerate(obstacles)))
+        object.__setattr__(self, "name", str(self.name))
+        object.__setattr__(self, "description", str(self.description))
         xmin, ymin, xmax, ymax = self.domain
-        if not all(math.isfinite(v) for v in self.domain):
-            raise ScenarioError(f"domain {list(self.domain)} holds a non-finite number")
         if not (xmax > xmin and ymax > ymin):
             raise ScenarioError(
                 f"domain {list(self.domain)} is empty or inverted: need xmin < xmax and ymin < ymax"
             )
+        bounds = np.array([ob.bounds for ob in self.obstacles], dtype=float).reshape(-1, 4)
+        bounds.setflags(write=False)
+        object.__setattr__(self, "_bounds", bounds)
         for label, p, err in (
             ("start", self.start, StartInCollision),
             ("goal", self.goal, GoalInCollision),
         ):
-            if not all(math.isfinite(v) for v in p):
-                raise ScenarioError(f"{label} {list(p)} holds a non-finite number")
             if not (xmin <= p[0] <= xmax and ymin <= p[1] <= ymax):
                 raise err(f"{label} {list(p)} lies outside the domain {list(self.domain)}")
-            for i, ob in enumerate(self.obstacles):
-                if ob.x0 <= p[0] <= ob.x1 and ob.y0 <= p[1] <= ob.y1:
-                    raise err(f"{label} {list(p)} lies inside obstacle {i} {list(ob.bounds)}")
-        rects = np.array([ob.bounds for ob in self.obstacles], dtype=float).reshape(-1, 4)
-        rects.setflags(write=False)
-        object.__setattr__(self, "_rects", rects)
+            i = self.obstacle_containing(p)
+            if i is not None:
+                ob = self.obstacles[i]
+                raise err(f"{label} {list(p)} lies inside obstacle {i} ({ob.kind})")
+
+    def obstacle_containing(self, point: Sequence[float]) -> int | None:
+        """Index of the first obstacle whose closed set contains ``point``, or None."""
+        b = self._bounds
+        x, y = float(point[0]), float(point[1])
+        near = np.flatnonzero((b[:, 0] <= x) & (x <= b[:, 2]) & (b[:, 1] <= y) & (y <= b[:, 3]))
+        for i in near:
+            if self.obstacles[int(i)].contains((x, y)):
+                return int(i)
+        return None
 
     @property
     def rects(self) -> FloatArray:
-        """Obstacle bounds, shape (M, 4): x0, y0, x1, y1 (read-only)."""
-        return self._rects
+        """Bounds of the rectangular obstacles, shape (M, 4): x0, y0, x1, y1 (for peers that take only boxes)."""
+        return np.array([ob.bounds for ob in self.obstacles if ob.kind == "rectangle"], dtype=float).reshape(-1, 4)
+
+    @property
+    def bounds(self) -> FloatArray:
+        """Bounding box of every obstacle, shape (M, 4), read-only."""
+        return self._bounds
 
     @property
     def corners(self) -> FloatArray:
-        """All obstacle corners, shape (4 M, 2)."""
-        r = self._rects
-        return np.stack(
-            [r[:, [0, 1]], r[:, [2, 1]], r[:, [2, 3]], r[:, [0, 3]]], axis=1
-        ).reshape(-1, 2)
+        """Every obstacle corner (rectangle corners, polygon vertices), shape (C, 2)."""
+        parts = [ob.corners for ob in self.obstacles]
+        return np.vstack(parts) if parts else np.zeros((0, 2))
 
     @property
     def diagonal(self) -> float:
@@ -184,68 +138,28 @@ class Scenario:
         xmin, ymin, xmax, ymax = self.domain
         return (xmax - xmin, ymax - ymin)
 
-    def inflated(self, margin: float) -> Scenario:
-        """This scenario with every obstacle grown by ``margin`` on each side and the domain shrunk by it.
-
-        Growing a rectangle by ``margin`` into a larger rectangle is its
-        Minkowski sum with a square of half-side ``margin``: a point keeps the
-        ``"square"`` clearance ``margin`` exactly when it is valid in the
-        inflated scenario (and then it is at least ``margin`` away from every
-        obstacle in the Euclidean sense too).
-
-        Raises
-        ------
-        ScenarioError
-            The domain vanishes, or the start or goal lies within ``margin``
-            of an obstacle or of the border (StartInCollision / GoalInCollision).
-        """
-        m = float(margin)
-        if not math.isfinite(m) or m < 0:
-            raise ValueError(f"clearance must be a finite number >= 0, got {margin!r}")
-        xmin, ymin, xmax, ymax = self.domain
-        if not (xmax - xmin > 2 * m and ymax - ymin > 2 * m):
-            raise ScenarioError(f"clearance {m} leaves no room in the domain {list(self.domain)}")
-        for label, p, err in (
-            ("start", self.start, StartInCollision),
-            ("goal", self.goal, GoalInCollision),
-        ):
-            if not (xmin + m <= p[0] <= xmax - m and ymin + m <= p[1] <= ymax - m):
-                raise err(f"{label} {list(p)} is within the clearance {m} of the domain's border")
-            for i, ob in enumerate(self.obstacles):
-                if ob.x0 - m <= p[0] <= ob.x1 + m and ob.y0 - m <= p[1] <= ob.y1 + m:
-                    raise err(
-                        f"{label} {list(p)} is within the clearance {m} of obstacle {i} {list(ob.bounds)}"
-                    )
-        return Scenario(
-            name=self.name,
-            domain=(xmin + m, ymin + m, xmax - m, ymax - m),
-            start=self.start,
-            goal=self.goal,
-            obstacles=tuple(Rectangle(o.x0 - m, o.y0 - m, o.x1 + m, o.y1 + m) for o in self.obstacles),
-            description=self.description,
-        )
-
     @classmethod
     def from_dict(cls, data: Any, *, default_name: str = "scenario") -> Scenario:
-        """Build a scenario from the mapping of the JSON/YAML format."""
+        """Build a scenario from the mapping of the JSON/YAML format.
+
+        Keys: ``domain`` [xmin, ymin, xmax, ymax], ``start`` [x, y], ``goal``
+        [x, y], ``obstacles`` (a list of ``{"type": ..., ...}``, optional),
+        ``name`` and ``description`` (optional).
+        """
         if not isinstance(data, Mapping):
             raise ScenarioError("a scenario must be a mapping with domain, start, goal, obstacles")
         for key in ("domain", "start", "goal"):
             if key not in data:
                 raise ScenarioError(f"scenario has no {key!r}")
-        obstacles = data.get("obstacles", [])
+        obstacles = data.get("obstacles") or []
         if not isinstance(obstacles, Sequence) or isinstance(obstacles, (str, bytes)):
             raise ScenarioError("'obstacles' must be a list")
-        xmin, ymin, xmax, ymax = _finite_numbers(data["domain"], 4, "domain")
-        sx, sy = _finite_numbers(data["start"], 2, "start")
-        gx, gy = _finite_numbers(data["goal"], 2, "goal")
-        name = data.get("name", default_name)
         return cls(
-            name=str(name),
-            domain=(xmin, ymin, xmax, ymax),
-            start=(sx, sy),
-            goal=(gx, gy),
-            obstacles=tuple(obstacle_from_dict(o, i) for i, o in enumerate(obstacles)),
+            data["domain"],
+            data["start"],
+            data["goal"],
+            tuple(obstacle_from_dict(o, i) for i, o in enumerate(obstacles)),
+            name=str(data.get("name", default_name)),
             description=str(data.get("description", "")),
         )
 
@@ -258,6 +172,12 @@ class Scenario:
             "goal": list(self.goal),
             "obstacles": [ob.to_dict() for ob in self.obstacles],
         }
+
+    def replace(self, **changes: Any) -> Scenario:
+        """A copy with some fields changed (e.g. ``start=`` and ``goal=`` for another query)."""
+        import dataclasses
+
+        return dataclasses.replace(self, **changes)
 
 
 def bundled_names() -> list[str]:

@@ -18,7 +18,6 @@ from numpy.typing import NDArray
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from . import geometry
 from .collision import CollisionChecker
 
 FloatArray = NDArray[np.float64]
@@ -50,35 +49,6 @@ def shortcut(path: FloatArray, checker: CollisionChecker) -> FloatArray:
     return path[kept]
 
 
-def corner_waypoints(checker: CollisionChecker, *, margin: float) -> FloatArray:
-    """Candidate bend points around each obstacle corner, shape (C, 2); only valid ones.
-
-    With no clearance: each corner moved diagonally outward by ``margin``.
-    With a (Euclidean) clearance ``R``: three points around each corner, at
-    0, 45 and 90 degrees of its outer quadrant, on the polygon circumscribed
-    about the circle of radius ``R + margin``, so that the segments joining
-    them keep the clearance.
-    """
-    rects = checker.scenario.rects
-    if rects.size == 0:
-        return np.zeros((0, 2))
-    corners = np.stack(
-        [rects[:, [0, 1]], rects[:, [2, 1]], rects[:, [2, 3]], rects[:, [0, 3]]], axis=1
-    )  # (M, 4, 2)
-    outward = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
-    rho = checker.clearance + margin
-    if checker.clearance == 0.0:
-        pts = (corners + rho * outward[None]).reshape(-1, 2)
-    else:
-        scale = rho / np.cos(np.pi / 8.0)
-        fans = np.stack(
-            [outward * [1.0, 0.0], outward / np.sqrt(2.0), outward * [0.0, 1.0]], axis=1
-        )  # (4, 3, 2): the three directions of each corner's quadrant
-        pts = (corners[:, :, None, :] + scale * fans[None]).reshape(-1, 2)
-    result: FloatArray = pts[checker.points_valid(pts)]
-    return result
-
-
 def taut_path(
     path: FloatArray,
     checker: CollisionChecker,
@@ -96,7 +66,8 @@ def taut_path(
     tube : float, metres
         Corners farther than this from ``path`` are not considered.
     margin : float, metres
-        Corners are moved outward by ``clearance + margin``.
+        Bend points lie ``clearance + margin`` out from the obstacles
+        (:meth:`CollisionChecker.bend_points`).
 
     Returns
     -------
@@ -104,10 +75,7 @@ def taut_path(
         Valid, same ends, never longer than ``path``.
     """
     path = np.asarray(path, dtype=float)
-    corners = corner_waypoints(checker, margin=margin)
-    if corners.size:
-        d = geometry.point_segment_distance(corners, path[:-1], path[1:]).min(axis=0)
-        corners = corners[d <= tube]
+    corners = checker.bend_points(margin, near=path, within=tube)
     nodes = np.vstack([path, corners])
     n = nodes.shape[0]
     ii, jj = np.triu_indices(n, k=1)

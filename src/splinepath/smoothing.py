@@ -32,101 +32,13 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
-from scipy.spatial import cKDTree
 
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
-from .geometry import jit, point_rect_distance
+from ._jit import jit
 from .spline import PathSpline, chord_parameters
 
 FloatArray = NDArray[np.float64]
-
-
-def signed_distance_rects(points: FloatArray, rects: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Signed distance to each rectangle (negative inside) and its gradient.
-
-    Returns
-    -------
-    sd : ndarray, shape (N, M)
-    grad : ndarray, shape (N, M, 2)
-    """
-    x = points[:, 0:1]
-    y = points[:, 1:2]
-    lo_x = rects[None, :, 0] - x
-    hi_x = x - rects[None, :, 2]
-    lo_y = rects[None, :, 1] - y
-    hi_y = y - rects[None, :, 3]
-    ex = np.maximum(lo_x, hi_x)
-    ey = np.maximum(lo_y, hi_y)
-    sx = np.where(lo_x > hi_x, -1.0, 1.0)
-    sy = np.where(lo_y > hi_y, -1.0, 1.0)
-    ox = np.maximum(ex, 0.0)
-    oy = np.maximum(ey, 0.0)
-    outside = (ex > 0.0) | (ey > 0.0)
-    dist = np.hypot(ox, oy)
-    safe = np.where(outside, dist, 1.0)
-    sd = np.where(outside, dist, np.maximum(ex, ey))
-    gx = np.where(outside, sx * ox / safe, np.where(ex >= ey, sx, 0.0))
-    gy = np.where(outside, sy * oy / safe, np.where(ex >= ey, 0.0, sy))
-    return sd, np.stack([gx, gy], axis=-1)
-
-
-@jit
-def _clearance_penalty(
-    s: FloatArray, rects: FloatArray, domain: FloatArray, target: float, mu: float
-) -> tuple[float, FloatArray]:
-    """``mu * sum max(0, target - sd)^2`` over samples x (rectangles and the 4 sides), and d/ds.
-
-    The compiled form of :func:`signed_distance_rects` plus the domain's sides:
-    only violated pairs cost more than a few comparisons.
-    """
-    n = s.shape[0]
-    g = np.zeros((n, 2))
-    f = 0.0
-    for j in range(n):
-        x = s[j, 0]
-        y = s[j, 1]
-        for r in range(rects.shape[0]):
-            lo_x = rects[r, 0] - x
-            hi_x = x - rects[r, 2]
-            lo_y = rects[r, 1] - y
-            hi_y = y - rects[r, 3]
-            ex = max(lo_x, hi_x)
-            ey = max(lo_y, hi_y)
-            if ex >= target or ey >= target:
-                continue  # farther than the target along one axis: no violation
-            sx = -1.0 if lo_x > hi_x else 1.0
-            sy = -1.0 if lo_y > hi_y else 1.0
-            if ex > 0.0 or ey > 0.0:
-                ox = max(ex, 0.0)
-                oy = max(ey, 0.0)
-                sd = math.hypot(ox, oy)
-                gx = sx * ox / sd
-                gy = sy * oy / sd
-            elif ex >= ey:
-                sd = ex
-                gx = sx
-                gy = 0.0
-            else:
-                sd = ey
-                gx = 0.0
-                gy = sy
-            v = target - sd
-            if v > 0.0:
-                f += mu * v * v
-                g[j, 0] -= 2.0 * mu * v * gx
-                g[j, 1] -= 2.0 * mu * v * gy
-        for axis in range(2):
-            c = s[j, axis]
-            v_lo = target - (c - domain[axis])
-            v_hi = target - (domain[axis + 2] - c)
-            if v_lo > 0.0:
-                f += mu * v_lo * v_lo
-                g[j, axis] -= 2.0 * mu * v_lo
-            if v_hi > 0.0:
-                f += mu * v_hi * v_hi
-                g[j, axis] += 2.0 * mu * v_hi
-    return f, g
 
 
 def sample_parameters(t: FloatArray, per_piece: int) -> FloatArray:
@@ -177,19 +89,11 @@ class SmoothingResult:
 
 @jit
 def _fit_terms(
-    s: FloatArray,
-    d1: FloatArray,
-    d2: FloatArray,
-    rects: FloatArray,
-    domain: FloatArray,
-    target: float,
-    mu: float,
-    radius: float,
+    s: FloatArray, d1: FloatArray, d2: FloatArray, mu: float, radius: float
 ) -> tuple[float, FloatArray, FloatArray, FloatArray]:
-    """The fit's objective at the samples and its gradient in the samples and their derivatives.
+    """Length and curvature terms of the fit's objective and their gradients.
 
     ``F = sum_j |s_{j+1} - s_j|`` (length of the sampled polyline)
-    ``+ mu sum max(0, target - sd)^2`` (:func:`_clearance_penalty`)
     ``+ mu sum (r max(0, r |kappa_j| - 1))^2`` (curvature above ``1 / r``,
     with ``kappa = (x' y'' - y' x'') / |s'|^3``; skipped when ``r = 0``).
 
@@ -198,7 +102,8 @@ def _fit_terms(
     f, dF/ds, dF/ds', dF/ds'' : float and three arrays of shape (N, 2)
     """
     n = s.shape[0]
-    f, g0 = _clearance_penalty(s, rects, domain, target, mu)
+    f = 0.0
+    g0 = np.zeros((n, 2))
     for j in range(n - 1):
         dx = s[j + 1, 0] - s[j, 0]
         dy = s[j + 1, 1] - s[j, 1]
@@ -231,6 +136,29 @@ def _fit_terms(
     return f, g0, g1, g2
 
 
+def clearance_penalty(
+    points: FloatArray, checker: CollisionChecker, *, target: float, mu: float
+) -> tuple[float, FloatArray]:
+    """``mu * sum max(0, target - sd)^2`` over every (point, obstacle or border side) pair, and d/dpoints.
+
+    ``sd`` is the checker's signed distance to each obstacle and border side
+    near the point (:meth:`CollisionChecker.proximity`): one term per
+    obstacle, so a point between two obstacles is pushed from both.
+
+    Returns
+    -------
+    f : float
+    grad : ndarray, shape (N, 2)
+    """
+    prox = checker.proximity(points, target)
+    v = target - prox.distance
+    grad = np.zeros_like(points)
+    if v.size:
+        w = -2.0 * mu * v
+        np.add.at(grad, prox.point, w[:, None] * prox.gradient)
+    return float(mu * np.dot(v, v)), grad
+
+
 class _Fit:
     """Objective and gradient of one fit with a fixed parameterization and sample set."""
 
@@ -253,17 +181,7 @@ class _Fit:
         # linear in the knots: one stacked basis answers the three.
         self.basis = np.vstack([basis_matrix(t, samples, order=k) for k in (0, 1, 2)])
         self.basis_t = np.ascontiguousarray(self.basis.T)
-        # Only obstacles near the curve can enter the penalty during one fit;
-        # one that the curve reaches anyway is caught by the certificate,
-        # and the next fit, starting from that curve, sees it.
-        rects = np.asarray(checker.scenario.rects, dtype=np.float64).reshape(-1, 4)
-        if rects.shape[0] > 16:
-            pts = basis_matrix(t, sample_parameters(t, 8)) @ knots
-            reach = target + 0.2 * checker.scenario.diagonal
-            near = (point_rect_distance(pts, rects) <= reach).any(axis=0)
-            rects = rects[near]
-        self.rects = np.ascontiguousarray(rects)
-        self.domain = np.asarray(checker.domain, dtype=np.float64)
+        self.checker = checker
         self.target = target
         self.mu = mu
         self.nfev = 0
@@ -276,32 +194,40 @@ class _Fit:
         k = self.knots(z)
         sd = self.basis @ k
         n = self.n
-        f, g0, g1, g2 = _fit_terms(
-            sd[:n], sd[n : 2 * n], sd[2 * n :], self.rects, self.domain, self.target, self.mu, self.radius
-        )
+        f, g0, g1, g2 = _fit_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], self.mu, self.radius)
+        f_pen, g_pen = clearance_penalty(sd[:n], self.checker, target=self.target, mu=self.mu)
+        f += f_pen
+        g0 += g_pen
         gk = self.basis_t @ np.vstack([g0, g1, g2])
         return float(f), gk[1:-1].ravel()
 
 
 def close_approach_samples(
-    spline: PathSpline, points: FloatArray, *, within: float, n_dense: int = 20000, n_local: int = 64
+    spline: PathSpline, checker: CollisionChecker, *, within: float, n_dense: int = 20000, n_local: int = 64
 ) -> FloatArray:
-    """Extra sample parameters where the curve passes closest to each of ``points``.
+    """Extra sample parameters where the curve passes closest to each obstacle near it.
 
     Sampled distance misses a corner between two samples by about
     ``h^2 / (8 d)`` (spacing ``h``, distance ``d``): near a corner the fit
-    needs samples far denser than elsewhere. For each point within
-    ``within`` of the curve, ``n_local`` parameters are returned around its
-    closest dense sample (+- one dense step).
+    needs samples far denser than elsewhere. Wherever the curve comes within
+    ``within`` of an obstacle, ``n_local`` parameters are returned around
+    the closest dense sample of each such approach (+- one dense step).
     """
-    if points.size == 0:
-        return np.zeros(0)
     s = np.linspace(0.0, spline.duration, n_dense)
-    dist, best = cKDTree(spline(s)).query(points, distance_upper_bound=within)
-    near = np.isfinite(dist)
+    prox = checker.proximity(spline(s), within, border=False)
+    if not prox.point.size:
+        return np.zeros(0)
+    order = np.lexsort((prox.point, prox.obstacle))
+    point, owner, dist = prox.point[order], prox.obstacle[order], prox.distance[order]
+    # Runs of consecutive samples near one obstacle: one approach each.
+    new_run = np.r_[True, (owner[1:] != owner[:-1]) | (point[1:] != point[:-1] + 1)]
+    run = np.cumsum(new_run) - 1
+    key = np.lexsort((dist, run))
+    first = np.r_[True, run[key][1:] != run[key][:-1]]
+    best = point[key[first]]
     step = s[1] - s[0]
     local = np.linspace(-step, step, n_local)
-    out: FloatArray = np.clip((s[best[near]][:, None] + local[None, :]).ravel(), 0.0, spline.duration)
+    out: FloatArray = np.clip((s[best][:, None] + local[None, :]).ravel(), 0.0, spline.duration)
     return out
 
 
@@ -402,7 +328,6 @@ def smooth_certified(
     SmoothingResult
     """
     knots = initial_knots(polyline, spacing=spacing, corner_offset=corner_offset)
-    corners = checker.scenario.corners
     nfev = 0
     rounds = 0
     history: list[float] = []
@@ -417,7 +342,7 @@ def smooth_certified(
             checker,
             samples=samples,
             target=checker.clearance + target_margin,
-            mu=mu / checker.scenario.diagonal,
+            mu=mu / checker.diagonal,
             min_turn_radius=min_turn_radius,
         )
         res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options)
@@ -441,9 +366,7 @@ def smooth_certified(
     for attempt in range(max_retries):
         if accepted(cert):
             break
-        near = close_approach_samples(
-            spline, corners, within=checker.clearance + 10.0 * target_margin
-        )
+        near = close_approach_samples(spline, checker, within=checker.clearance + 10.0 * target_margin)
         extra = np.concatenate([extra, near])
         if cert.witness is not None:
             w = cert.witness[0]

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 
-from .geometry import jit
+from ._jit import jit
 
 FloatArray = NDArray[np.float64]
 

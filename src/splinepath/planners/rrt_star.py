@@ -6,9 +6,10 @@ Python object per node. Nearest and near nodes come from a scan of all nodes
 (a node grid was tried: ~15 % faster at 20 000 iterations, no faster at the
 default 2000, and 3 s more first-run compilation). The loop is compiled with numba and asks the
 :class:`~splinepath.collision.CollisionChecker`'s own compiled kernel whether
-an edge is free, through the arrays the checker hands out
-(:meth:`~splinepath.collision.CollisionChecker.kernel_args`): the planner
-never reads obstacles. Edges are checked lazily: choose-parent tries the
+an edge is free through the checker's compiled query
+(:func:`~splinepath.collision.segment_free` on the opaque world that
+:meth:`~splinepath.collision.CollisionChecker.compiled` hands out): the planner
+never reads obstacles, nor knows their kinds. Edges are checked lazily: choose-parent tries the
 candidates in order of cost through them until one is free, rewiring checks
 only the neighbours it would improve, and each answer serves both (edges
 are symmetric). The tree is the one the eager version builds; any other
@@ -21,12 +22,13 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..collision import CollisionChecker
-from ..geometry import grid_segment_free, jit
+from ..collision import CollisionChecker, scratch_for, segment_free
+from .._jit import jit
 from ..errors import NoPathFound
 from ..results import RRTStarResult, RRTStatus
 from ..scenario import Scenario
@@ -76,8 +78,7 @@ def _grow(
     samples: FloatArray, it0: int, it1: int, goal: FloatArray, step: float, gamma: float,
     radius_cap: float, pos: FloatArray, parent: IntArray, cost: FloatArray, to_goal: FloatArray,
     child: IntArray, sibling: IntArray, prev: IntArray, goal_nodes: IntArray, state: IntArray,
-    history: FloatArray, box: FloatArray, clearance: float, rects: FloatArray, frame: FloatArray,
-    nx: int, ny: int, start: IntArray, items: IntArray,
+    history: FloatArray, world: Any,
 ) -> None:
     """Run RRT* iterations ``it0 .. it1 - 1`` on the tree held in the arrays.
 
@@ -95,7 +96,7 @@ def _grow(
     free = np.empty(pos.shape[0], dtype=np.int8)
     dn = np.empty(pos.shape[0])
     stack = np.empty(pos.shape[0], dtype=np.int64)
-    scratch = np.empty((nx, 3), dtype=np.int64)
+    scratch = scratch_for(world)
     gx = goal[0]
     gy = goal[1]
     for it in range(it0, it1):
@@ -151,10 +152,7 @@ def _grow(
             if pick < 0:
                 break
             i = cand[pick]
-            if grid_segment_free(
-                pos[i, 0], pos[i, 1], newx, newy, box, clearance, rects, frame, nx, ny,
-                start, items, scratch,
-            ):
+            if segment_free(pos[i, 0], pos[i, 1], newx, newy, world, scratch):
                 k = pick
             free[pick] = 1 if k >= 0 else 0
             tries += 1
@@ -165,10 +163,7 @@ def _grow(
                 if free[o] >= 0:
                     continue
                 i = cand[o]
-                if grid_segment_free(
-                    pos[i, 0], pos[i, 1], newx, newy, box, clearance, rects, frame, nx, ny,
-                    start, items, scratch,
-                ):
+                if segment_free(pos[i, 0], pos[i, 1], newx, newy, world, scratch):
                     free[o] = 1
                     k = o
                     break
@@ -200,10 +195,7 @@ def _grow(
             if q == k or not cost[j] + dn[m] < cost[m] - 1e-12:
                 continue
             if free[q] < 0:
-                free[q] = grid_segment_free(
-                    pos[m, 0], pos[m, 1], newx, newy, box, clearance, rects, frame, nx, ny,
-                    start, items, scratch,
-                )
+                free[q] = segment_free(pos[m, 0], pos[m, 1], newx, newy, world, scratch)
             if free[q] == 1:
                 near[n_better] = m
                 n_better += 1
@@ -245,9 +237,7 @@ def _grow(
         dx = gx - newx
         dy = gy - newy
         dg = math.sqrt(dx * dx + dy * dy)
-        if dg <= step and grid_segment_free(
-            newx, newy, gx, gy, box, clearance, rects, frame, nx, ny, start, items, scratch
-        ):
+        if dg <= step and segment_free(newx, newy, gx, gy, world, scratch):
             to_goal[j] = dg
             goal_nodes[n_goal] = j
             n_goal += 1
@@ -268,7 +258,7 @@ def _compiled(checker: CollisionChecker) -> bool:
     """Can the compiled loop stand in for ``checker.segments_valid``?
 
     Only for the stock :class:`CollisionChecker` (a subclass that overrides
-    ``segments_valid``, e.g. for other obstacle shapes, gets the generic loop).
+    ``segments_valid`` gets the generic loop over its own answers).
     """
     return (
         isinstance(checker, CollisionChecker)
@@ -446,7 +436,7 @@ def rrt_star(
         sibling = np.full(cap, -1, dtype=np.int64)
         prev = np.full(cap, -1, dtype=np.int64)
         state = np.array([n, -1, n_goal], dtype=np.int64)
-        world = checker.kernel_args()
+        world = checker.compiled()
         # Chunks of 64 iterations: the time limit is checked between them.
         chunk = max_iter if time_limit is None else 64
         n_iter = 0
@@ -457,7 +447,7 @@ def rrt_star(
             it1 = min(it0 + chunk, max_iter)
             _grow(
                 samples, it0, it1, goal, step, gamma, radius_cap, pos, parent, cost, to_goal,
-                child, sibling, prev, goal_nodes, state, history, *world,
+                child, sibling, prev, goal_nodes, state, history, world,
             )
             n_iter = it1
         n = int(state[0])

@@ -1,0 +1,458 @@
+"""Batched compiled queries over a :class:`~.world.World`: the checker's engine.
+
+Each query dispatches per primitive family (:mod:`.box`, :mod:`.disc`,
+:mod:`.edge`) behind the grid of :mod:`.index`, so a query costs about the
+number of primitives near it. Distances are exact (up to rounding);
+"clearance" is the Euclidean distance to the nearest obstacle (0 inside one)
+or to the border, boxes measured as ``distance to the stored box + box_pad``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import box, disc, edge
+from .._jit import jit
+from .index import cell_x, cell_y, segment_columns
+from .world import World
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.int64]
+
+
+# -- one primitive -----------------------------------------------------------
+@jit
+def _point_distance(x: float, y: float, p: int, w: World) -> float:
+    """Distance from (x, y) to primitive ``p`` (triangles: 0 inside, inf outside: edges measure them)."""
+    nb = w.boxes.shape[0]
+    if p < nb:
+        return box.point_distance(x, y, w.boxes, p) + w.box_pad
+    p -= nb
+    nd = w.discs.shape[0]
+    if p < nd:
+        return disc.point_distance(x, y, w.discs, p)
+    p -= nd
+    ne = w.edges.shape[0]
+    if p < ne:
+        return edge.edge_point_distance(x, y, w.edges, p)
+    return 0.0 if edge.triangle_contains(x, y, w.tris, p - ne) else np.inf
+
+
+@jit
+def _segment_distance(ax: float, ay: float, bx: float, by: float, p: int, w: World) -> float:
+    nb = w.boxes.shape[0]
+    if p < nb:
+        return box.segment_distance(ax, ay, bx, by, w.boxes, p) + w.box_pad
+    p -= nb
+    nd = w.discs.shape[0]
+    if p < nd:
+        return disc.segment_distance(ax, ay, bx, by, w.discs, p)
+    p -= nd
+    ne = w.edges.shape[0]
+    if p < ne:
+        return edge.edge_segment_distance(ax, ay, bx, by, w.edges, p)
+    p -= ne
+    if edge.triangle_contains(ax, ay, w.tris, p) or edge.triangle_contains(bx, by, w.tris, p):
+        return 0.0
+    return np.inf
+
+
+@jit
+def _segment_hits(ax: float, ay: float, bx: float, by: float, p: int, w: World) -> bool:
+    """Does segment ``ab`` meet primitive ``p`` (clearance 0)?"""
+    nb = w.boxes.shape[0]
+    if p < nb:
+        return box.segment_hits(ax, ay, bx, by, w.boxes, p)
+    p -= nb
+    nd = w.discs.shape[0]
+    if p < nd:
+        return disc.segment_hits(ax, ay, bx, by, w.discs, p)
+    p -= nd
+    ne = w.edges.shape[0]
+    if p < ne:
+        return edge.edge_segment_hits(ax, ay, bx, by, w.edges, p)
+    p -= ne
+    return edge.triangle_contains(ax, ay, w.tris, p) or edge.triangle_contains(bx, by, w.tris, p)
+
+
+@jit
+def _inner(x: float, y: float, dom: FloatArray) -> float:
+    """Signed distance to the domain's border: > 0 inside."""
+    d: float = min(min(x - dom[0], dom[2] - x), min(y - dom[1], dom[3] - y))
+    return d
+
+
+# -- validity ----------------------------------------------------------------
+@jit
+def point_valid(x: float, y: float, w: World) -> bool:
+    """In the domain shrunk by the clearance and farther than it from every obstacle."""
+    c = w.clearance
+    if not _inner(x, y, w.domain) >= c:
+        return False
+    if w.items.size == 0:
+        return True
+    k = cell_y(y, w.frame, w.ny) * w.nx + cell_x(x, w.frame, w.nx)
+    for q in range(w.start[k], w.start[k + 1]):
+        if not _point_distance(x, y, w.items[q], w) > c:
+            return False
+    return True
+
+
+@jit
+def points_valid(points: FloatArray, w: World) -> BoolArray:
+    out = np.empty(points.shape[0], dtype=np.bool_)
+    for i in range(points.shape[0]):
+        out[i] = point_valid(points[i, 0], points[i, 1], w)
+    return out
+
+
+@jit
+def segment_free(ax: float, ay: float, bx: float, by: float, w: World, scratch: IntArray) -> bool:
+    """Is every point of segment ``ab`` valid? Exact. ``scratch`` has shape (>= nx, 3).
+
+    The compiled query planners call (:meth:`CollisionChecker.compiled`).
+    """
+    c = w.clearance
+    # The shrunk domain is convex: a segment is inside when both ends are.
+    if not (_inner(ax, ay, w.domain) >= c and _inner(bx, by, w.domain) >= c):
+        return False
+    if w.items.size == 0:
+        return True
+    rows = segment_columns(ax, ay, bx, by, w.frame, w.nx, w.ny, scratch)
+    for r in range(rows):
+        ix = scratch[r, 0]
+        for iy in range(scratch[r, 1], scratch[r, 2] + 1):
+            k = iy * w.nx + ix
+            for q in range(w.start[k], w.start[k + 1]):
+                p = w.items[q]
+                if c == 0.0:
+                    if _segment_hits(ax, ay, bx, by, p, w):
+                        return False
+                elif not _segment_distance(ax, ay, bx, by, p, w) > c:
+                    return False
+    return True
+
+
+@jit
+def segments_valid(a: FloatArray, b: FloatArray, w: World) -> BoolArray:
+    out = np.empty(a.shape[0], dtype=np.bool_)
+    scratch = np.empty((w.nx, 3), dtype=np.int64)
+    for i in range(a.shape[0]):
+        out[i] = segment_free(a[i, 0], a[i, 1], b[i, 0], b[i, 1], w, scratch)
+    return out
+
+
+
+
+# -- clearance ---------------------------------------------------------------
+@jit
+def _nearest_distance(px: float, py: float, bound: float, w: World) -> float:
+    """``min(bound, distance from (px, py) to the nearest obstacle)``, exact (ring search)."""
+    best = bound
+    if best <= 0.0 or w.items.size == 0:
+        return best
+    nx, ny, frame = w.nx, w.ny, w.frame
+    cx = cell_x(px, frame, nx)
+    cy = cell_y(py, frame, ny)
+    cmin = min(frame[2], frame[3]) * (1.0 - 1e-9)
+    for k in range(max(nx, ny)):
+        if (k - 1) * cmin > best:
+            break
+        for iy in range(max(cy - k, 0), min(cy + k, ny - 1) + 1):
+            ring = iy == cy - k or iy == cy + k
+            stride = 1 if ring else 2 * k
+            ix = cx - k
+            while ix <= cx + k:
+                if 0 <= ix < nx:
+                    c = iy * nx + ix
+                    for q in range(w.start[c], w.start[c + 1]):
+                        d = _point_distance(px, py, w.items[q], w)
+                        if d < best:
+                            best = d
+                if stride == 0:
+                    break
+                ix += stride
+    return best
+
+
+@jit
+def clearance_of_points(points: FloatArray, w: World) -> FloatArray:
+    """min(signed distance to the border, distance to the nearest obstacle), shape (N,)."""
+    out = np.empty(points.shape[0])
+    for i in range(points.shape[0]):
+        x = points[i, 0]
+        y = points[i, 1]
+        out[i] = _nearest_distance(x, y, _inner(x, y, w.domain), w)
+    return out
+
+
+@jit
+def clearance_of_segments(a: FloatArray, b: FloatArray, w: World) -> FloatArray:
+    """Smallest clearance over every point of each segment, exact, shape (N,)."""
+    out = np.empty(a.shape[0])
+    nx, ny, frame = w.nx, w.ny, w.frame
+    for i in range(a.shape[0]):
+        ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
+        # The signed distance to the border is concave along a segment: its minimum is at an end.
+        best = min(_inner(ax, ay, w.domain), _inner(bx, by, w.domain))
+        if best > 0.0 and w.items.size:
+            # An upper bound from one end, then every cell within it of the segment.
+            best = _nearest_distance(ax, ay, best, w)
+            grow = best * (1.0 + 1e-9)
+            ix0 = cell_x(min(ax, bx) - grow, frame, nx)
+            ix1 = cell_x(max(ax, bx) + grow, frame, nx)
+            iy0 = cell_y(min(ay, by) - grow, frame, ny)
+            iy1 = cell_y(max(ay, by) + grow, frame, ny)
+            for iy in range(iy0, iy1 + 1):
+                for ix in range(ix0, ix1 + 1):
+                    c = iy * nx + ix
+                    for q in range(w.start[c], w.start[c + 1]):
+                        if best <= 0.0:
+                            break
+                        d = _segment_distance(ax, ay, bx, by, w.items[q], w)
+                        if d < best:
+                            best = d
+        out[i] = best
+    return out
+
+
+# -- signed distance, per obstacle --------------------------------------------
+@jit
+def _owner_edge_distance(x: float, y: float, owner: int, w: World) -> tuple[float, float, float]:
+    """Distance from (x, y) to polygon ``owner``'s boundary and the closest boundary point."""
+    best = np.inf
+    qx = x
+    qy = y
+    for e in range(w.poly_edges[owner, 0], w.poly_edges[owner, 1]):
+        cx, cy = edge.closest_on_segment(x, y, w.edges[e, 0], w.edges[e, 1], w.edges[e, 2], w.edges[e, 3])
+        d = math.hypot(cx - x, cy - y)
+        if d < best:
+            best = d
+            qx = cx
+            qy = cy
+    return best, qx, qy
+
+
+@jit
+def _grow(buf: FloatArray, n: int) -> FloatArray:
+    if n < buf.shape[0]:
+        return buf
+    out = np.empty((2 * buf.shape[0] + 16, buf.shape[1]))
+    out[:n] = buf[:n]
+    return out
+
+
+@jit
+def _pairs_of_point(
+    x: float, y: float, j: int, reach: float, w: World, with_domain: bool,
+    buf: FloatArray, n: int, stamp: IntArray, pbest: FloatArray, pq: FloatArray,
+    pin: NDArray[np.bool_], touched: IntArray,
+) -> tuple[FloatArray, int]:
+    """Append ``(j, owner, sd, gx, gy)`` rows for every obstacle (owner >= 0) and border side
+    (owner -1) whose signed distance to (x, y) is below ``reach``; return the buffer and its length.
+
+    Signed distances are negative inside; gradients are unit vectors.
+    """
+    if with_domain:
+        dom = w.domain
+        for side in range(4):
+            if side == 0:
+                sd, gx, gy = x - dom[0], 1.0, 0.0
+            elif side == 1:
+                sd, gx, gy = dom[2] - x, -1.0, 0.0
+            elif side == 2:
+                sd, gx, gy = y - dom[1], 0.0, 1.0
+            else:
+                sd, gx, gy = dom[3] - y, 0.0, -1.0
+            if sd < reach:
+                buf = _grow(buf, n)
+                buf[n, 0] = j
+                buf[n, 1] = -1.0
+                buf[n, 2] = sd
+                buf[n, 3] = gx
+                buf[n, 4] = gy
+                n += 1
+    if w.items.size == 0:
+        return buf, n
+    nx, ny, frame = w.nx, w.ny, w.frame
+    r = min(reach, 1e300)
+    ix0 = cell_x(x - r, frame, nx)
+    ix1 = cell_x(x + r, frame, nx)
+    iy0 = cell_y(y - r, frame, ny)
+    iy1 = cell_y(y + r, frame, ny)
+    nb = w.boxes.shape[0]
+    nd = w.discs.shape[0]
+    ne = w.edges.shape[0]
+    n_touched = 0
+    for iy in range(iy0, iy1 + 1):
+        for ix in range(ix0, ix1 + 1):
+            c = iy * nx + ix
+            for q in range(w.start[c], w.start[c + 1]):
+                p = w.items[q]
+                if stamp[p] == j:
+                    continue
+                stamp[p] = j
+                if p < nb:
+                    # Farther than the reach along one axis: no pair (the common case, cheaply).
+                    lim = reach - w.box_pad
+                    if max(w.boxes[p, 0] - x, x - w.boxes[p, 2]) >= lim or max(w.boxes[p, 1] - y, y - w.boxes[p, 3]) >= lim:
+                        continue
+                    sd, gx, gy = box.signed_distance(x, y, w.boxes, p)
+                    sd += w.box_pad
+                    owner = w.box_owner[p]
+                elif p < nb + nd:
+                    i = p - nb
+                    lim = reach + w.discs[i, 2]
+                    if abs(x - w.discs[i, 0]) >= lim or abs(y - w.discs[i, 1]) >= lim:
+                        continue
+                    sd, gx, gy = disc.signed_distance(x, y, w.discs, i)
+                    owner = w.disc_owner[p - nb]
+                else:
+                    if p < nb + nd + ne:
+                        e = p - nb - nd
+                        owner = w.edge_owner[e]
+                        qx, qy = edge.closest_on_segment(x, y, w.edges[e, 0], w.edges[e, 1], w.edges[e, 2], w.edges[e, 3])
+                        d = math.hypot(qx - x, qy - y)
+                        if d < pbest[owner]:
+                            pbest[owner] = d
+                            pq[owner, 0] = qx
+                            pq[owner, 1] = qy
+                    else:
+                        t = p - nb - nd - ne
+                        owner = w.tri_owner[t]
+                        if edge.triangle_contains(x, y, w.tris, t):
+                            pin[owner] = True
+                    # Polygons are settled once every primitive near the point is seen.
+                    if touched[owner] != j:
+                        touched[owner] = j
+                        touched[w.n_obstacles + n_touched] = owner
+                        n_touched += 1
+                    continue
+                if sd < reach:
+                    buf = _grow(buf, n)
+                    buf[n, 0] = j
+                    buf[n, 1] = owner
+                    buf[n, 2] = sd
+                    buf[n, 3] = gx
+                    buf[n, 4] = gy
+                    n += 1
+    for k in range(n_touched):
+        owner = touched[w.n_obstacles + k]
+        d = pbest[owner]
+        qx = pq[owner, 0]
+        qy = pq[owner, 1]
+        inside = pin[owner]
+        if inside and not d <= reach:
+            # Every edge within the reach was seen; a deeper point needs the whole outline.
+            d, qx, qy = _owner_edge_distance(x, y, owner, w)
+        sd = -d if inside else d
+        if sd < reach and d < np.inf:
+            buf = _grow(buf, n)
+            buf[n, 0] = j
+            buf[n, 1] = owner
+            buf[n, 2] = sd
+            if d > 0.0:
+                s = -1.0 if inside else 1.0
+                buf[n, 3] = s * (x - qx) / d
+                buf[n, 4] = s * (y - qy) / d
+            else:
+                buf[n, 3] = 0.0
+                buf[n, 4] = 0.0
+            n += 1
+        pbest[owner] = np.inf
+        pin[owner] = False
+    return buf, n
+
+
+@jit
+def _scratch(w: World) -> tuple[IntArray, FloatArray, FloatArray, NDArray[np.bool_], IntArray]:
+    m = max(w.n_obstacles, 1)
+    stamp = np.full(w.boxes.shape[0] + w.discs.shape[0] + w.edges.shape[0] + w.tris.shape[0] + 1, -1, dtype=np.int64)
+    pbest = np.full(m, np.inf)
+    pq = np.zeros((m, 2))
+    pin = np.zeros(m, dtype=np.bool_)
+    touched = np.full(2 * m, -1, dtype=np.int64)
+    return stamp, pbest, pq, pin, touched
+
+
+@jit
+def proximity(points: FloatArray, reach: float, w: World, with_domain: bool) -> FloatArray:
+    """Rows ``(point, owner, sd, gx, gy)``: every obstacle (and border side, owner -1, if
+    ``with_domain``) whose signed distance to a point is below ``reach``, shape (K, 5)."""
+    stamp, pbest, pq, pin, touched = _scratch(w)
+    buf = np.empty((max(4 * points.shape[0], 16), 5))
+    n = 0
+    for j in range(points.shape[0]):
+        buf, n = _pairs_of_point(points[j, 0], points[j, 1], j, reach, w, with_domain,
+                                 buf, n, stamp, pbest, pq, pin, touched)
+    return buf[:n].copy()
+
+
+@jit
+def signed_distance(points: FloatArray, w: World) -> FloatArray:
+    """Signed distance to the nearest obstacle or border side (negative inside) and its gradient, (N, 3)."""
+    stamp, pbest, pq, pin, touched = _scratch(w)
+    out = np.empty((points.shape[0], 3))
+    buf = np.empty((64, 5))
+    for j in range(points.shape[0]):
+        x = points[j, 0]
+        y = points[j, 1]
+        d = _nearest_distance(x, y, np.inf, w)
+        reach = max(d, 0.0) * (1.0 + 1e-9) + 1e-300
+        if d == np.inf:
+            reach = np.inf
+        buf, n = _pairs_of_point(x, y, j, reach, w, True, buf, 0, stamp, pbest, pq, pin, touched)
+        best = np.inf
+        out[j, 0] = np.inf
+        out[j, 1] = 0.0
+        out[j, 2] = 0.0
+        for k in range(n):
+            if buf[k, 2] < best:
+                best = buf[k, 2]
+                out[j, 0] = buf[k, 2]
+                out[j, 1] = buf[k, 3]
+                out[j, 2] = buf[k, 4]
+    return out
+
+
+@jit
+def penetration(points: FloatArray, w: World, deepest: bool) -> FloatArray:
+    """Each point's depth in the obstacles grown by the clearance (``clearance - sd`` where positive):
+    the largest if ``deepest``, else the sum over obstacles, shape (N,). The paper's eq. (7) term."""
+    stamp, pbest, pq, pin, touched = _scratch(w)
+    out = np.zeros(points.shape[0])
+    buf = np.empty((16, 5))
+    c = w.clearance
+    for j in range(points.shape[0]):
+        buf, n = _pairs_of_point(points[j, 0], points[j, 1], j, c, w, False, buf, 0, stamp, pbest, pq, pin, touched)
+        s = 0.0
+        for k in range(n):
+            depth = c - buf[k, 2]
+            s = max(s, depth) if deepest else s + depth
+        out[j] = s
+    return out
+
+
+@jit
+def domain_excess(points: FloatArray, w: World) -> FloatArray:
+    """Euclidean distance from each point to the domain shrunk by the clearance, shape (N,)."""
+    c = w.clearance
+    dom = w.domain
+    out = np.empty(points.shape[0])
+    for i in range(points.shape[0]):
+        x = points[i, 0]
+        y = points[i, 1]
+        dx = max(max(dom[0] + c - x, x - (dom[2] - c)), 0.0)
+        dy = max(max(dom[1] + c - y, y - (dom[3] - c)), 0.0)
+        out[i] = math.hypot(dx, dy)
+    return out
+
+
+@jit
+def scratch_for(w: World) -> IntArray:
+    """The scratch array :func:`segment_free` needs for ``w``."""
+    return np.empty((w.nx, 3), dtype=np.int64)
