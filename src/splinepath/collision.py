@@ -24,14 +24,14 @@ from numpy.typing import NDArray
 from .errors import ScenarioError
 from .geometry import queries
 from .geometry.queries import segment_free, scratch_for
-from .geometry.world import World, WorldBuilder, bend_points, corners
+from .geometry.world import Circles, World, WorldBuilder, bend_points, corners, tangent_circles
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int64]
 
-__all__ = ["CollisionChecker", "PreparedWorld", "Proximity", "prepare", "scratch_for", "segment_free"]
+__all__ = ["Circles", "CollisionChecker", "PreparedWorld", "Proximity", "prepare", "scratch_for", "segment_free"]
 
 
 class Proximity(NamedTuple):
@@ -256,6 +256,16 @@ class CollisionChecker:
             pts = pts[d <= within]
         out: FloatArray = pts[self.points_valid(pts)] if pts.size else pts.reshape(0, 2)
         return out
+
+    def tangent_circles(self) -> Circles:
+        """Where a shortest path keeping the clearance may wrap around an obstacle.
+
+        Each convex obstacle corner is a circle of radius ``clearance`` (0 at
+        a sharp corner, and for rectangles under the ``"square"`` model) with
+        the sector of outward normal angles it may be touched along; each disc
+        is a full circle of its radius plus the clearance.
+        """
+        return tangent_circles(self._world, self.prepared._builder.rings)
 
     def nearest_obstacles(self, point: tuple[float, float], within: float) -> list[int]:
         """Indices of the obstacles (-1: the border) within ``within`` of ``point``, nearest first."""

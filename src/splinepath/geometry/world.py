@@ -212,3 +212,61 @@ def bend_points(world: World, rings: Iterable[tuple[int, FloatArray]], margin: f
         sweep = np.mod(a1 - a0, 2 * math.pi)
         pts.append(_arc_points(v, a0, sweep, world.clearance + margin, exact_lines=world.clearance == 0.0))
     return np.vstack(pts) if pts else np.zeros((0, 2))
+
+
+class Circles(NamedTuple):
+    """Where a shortest path may wrap: circles (radius 0 at a sharp corner) with the sector of
+    outward normal angles ``[a0, a0 + sweep]`` along which it may touch them, and their obstacle."""
+
+    center: FloatArray
+    radius: FloatArray
+    a0: FloatArray
+    sweep: FloatArray
+    owner: IntArray
+
+
+def tangent_circles(world: World, rings: Iterable[tuple[int, FloatArray]]) -> Circles:
+    """Every convex corner (with the clearance as radius) and every disc grown by the clearance."""
+    centers: list[FloatArray] = []
+    radius: list[FloatArray] = []
+    a0s: list[FloatArray] = []
+    sweeps: list[FloatArray] = []
+    owners: list[IntArray] = []
+    b = world.boxes
+    if b.shape[0]:
+        corner = np.stack([b[:, [0, 1]], b[:, [2, 1]], b[:, [2, 3]], b[:, [0, 3]]], axis=1).reshape(-1, 2)
+        centers.append(corner)
+        radius.append(np.full(corner.shape[0], world.clearance - world.box_pad))
+        a0s.append(np.tile(np.array([math.pi, 1.5 * math.pi, 0.0, 0.5 * math.pi]), b.shape[0]))
+        sweeps.append(np.full(corner.shape[0], math.pi / 2))
+        owners.append(np.repeat(world.box_owner, 4))
+    d = world.discs
+    if d.shape[0]:
+        centers.append(d[:, :2])
+        radius.append(d[:, 2] + world.clearance)
+        a0s.append(np.zeros(d.shape[0]))
+        sweeps.append(np.full(d.shape[0], 2 * math.pi))
+        owners.append(world.disc_owner)
+    for owner, ring in rings:
+        prev = np.roll(ring, 1, axis=0)
+        nxt = np.roll(ring, -1, axis=0)
+        e1 = ring - prev
+        e2 = nxt - ring
+        convex = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0] > 0.0
+        if not convex.any():
+            continue
+        e1, e2 = e1[convex], e2[convex]
+        a0 = np.arctan2(-e1[:, 0], e1[:, 1])
+        a1 = np.arctan2(-e2[:, 0], e2[:, 1])
+        centers.append(ring[convex])
+        radius.append(np.full(int(convex.sum()), world.clearance))
+        a0s.append(np.mod(a0, 2 * math.pi))
+        sweeps.append(np.mod(a1 - a0, 2 * math.pi))
+        owners.append(np.full(int(convex.sum()), owner, dtype=np.int64))
+    if not centers:
+        z = np.zeros(0)
+        return Circles(np.zeros((0, 2)), z, z, z, np.zeros(0, dtype=np.int64))
+    return Circles(
+        np.vstack(centers), np.concatenate(radius), np.mod(np.concatenate(a0s), 2 * math.pi),
+        np.concatenate(sweeps), np.concatenate(owners).astype(np.int64),
+    )
