@@ -12,6 +12,7 @@ from typer.testing import CliRunner, Result
 
 from splinepath import bundled_names
 from splinepath.cli import EXIT_NOT_CERTIFIED, app
+from splinepath.errors import EXIT_NO_PATH_FOUND
 
 from .conftest import GOAL_BOX
 
@@ -31,9 +32,9 @@ def invoke(*args: str) -> Result:
     return runner.invoke(app, list(args))
 
 
-def assert_clean_error(res: Result, *needles: str) -> str:
-    """Exit 1, exactly one line on stderr starting 'splinepath: error:', no traceback."""
-    assert res.exit_code == 1, (res.exit_code, res.output)
+def assert_clean_error(res: Result, *needles: str, code: int = 1) -> str:
+    """Exit ``code`` (1: bad input), one line on stderr starting 'splinepath: error:', no traceback."""
+    assert res.exit_code == code, (res.exit_code, res.output)
     assert isinstance(res.exception, SystemExit), res.exception  # not an uncaught exception
     assert "Traceback" not in res.output
     lines = res.stderr.strip().splitlines()
@@ -180,7 +181,7 @@ def walled_off(tmp_path: Path) -> str:
 def test_no_path_within_the_budget(tmp_path: Path) -> None:
     line = assert_clean_error(
         invoke("plan", walled_off(tmp_path), "--method", "paper", "--rrt-iterations", "50"),
-        "no path", "--rrt-iterations",
+        "no path", "--rrt-iterations", code=EXIT_NO_PATH_FOUND,
     )
     assert "in 50 iterations" in line
 
@@ -189,7 +190,9 @@ def test_no_path_within_the_budget_default_method_respects_the_budget(tmp_path: 
     # The default (certified) method doubles the RRT* budget on failure up to 32000
     # iterations; --rrt-iterations must still bound the work the user asked for, and the
     # message must report it (advising to raise --rrt-iterations after 32000 is wrong).
-    line = assert_clean_error(invoke("plan", walled_off(tmp_path), "--rrt-iterations", "50"), "no path")
+    line = assert_clean_error(
+        invoke("plan", walled_off(tmp_path), "--rrt-iterations", "50"), "no path", code=EXIT_NO_PATH_FOUND
+    )
     assert "in 50 iterations" in line
 
 

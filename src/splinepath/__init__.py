@@ -2,19 +2,80 @@
 
 The paper's method (RRT*, dilution, cubic spline, VCT-PSO) with a continuous
 collision certificate. Start with :func:`plan`.
+
+Importing the package is cheap: the public names below are loaded on first
+use (PEP 562), so ``import splinepath`` does not import numba, scipy or
+shapely; the errors are imported at once.
 """
 
-from .certificate import Certificate, CertificateStatus, certify
-from .collision import CollisionChecker
-from .errors import GoalInCollision, NoPathFound, ScenarioError, SplinepathError, StartInCollision
-from .io import load_scenario, result_to_dict, write_result
-from .optimum import OptimalPath, shortest_path
-from .pipeline import METHODS, CertifiedSettings, PaperSettings, PlanResult, plan
-from .results import OptimizeResult, PlanStatus, RRTStarResult
-from .scenario import Rectangle, Scenario, bundled, bundled_names
-from .spline import PathSpline
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+from .errors import (
+    GoalInCollision,
+    InputTypeError,
+    NoPathExists,
+    NoPathFound,
+    PrecisionError,
+    ScenarioError,
+    SettingsError,
+    SplinepathError,
+    StartInCollision,
+)
+
+if TYPE_CHECKING:
+    from .certificate import Certificate, CertificateStatus, certify
+    from .collision import CollisionChecker
+    from .io import load_scenario, result_to_dict, write_result
+    from .optimum import OptimalPath, shortest_path
+    from .pipeline import METHODS, CertifiedSettings, PaperSettings, PlanResult, plan
+    from .results import OptimizeResult, PlanStatus, RRTStarResult
+    from .scenario import Rectangle, Scenario, bundled, bundled_names
+    from .spline import PathSpline
 
 __version__ = "0.1.0"
+
+#: public name -> the submodule that defines it (imported on first access)
+_LAZY = {
+    "Certificate": "certificate",
+    "CertificateStatus": "certificate",
+    "certify": "certificate",
+    "CollisionChecker": "collision",
+    "load_scenario": "io",
+    "result_to_dict": "io",
+    "write_result": "io",
+    "OptimalPath": "optimum",
+    "shortest_path": "optimum",
+    "METHODS": "pipeline",
+    "CertifiedSettings": "pipeline",
+    "PaperSettings": "pipeline",
+    "PlanResult": "pipeline",
+    "plan": "pipeline",
+    "OptimizeResult": "results",
+    "PlanStatus": "results",
+    "RRTStarResult": "results",
+    "Rectangle": "scenario",
+    "Scenario": "scenario",
+    "bundled": "scenario",
+    "bundled_names": "scenario",
+    "PathSpline": "spline",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'splinepath' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value  # later lookups skip __getattr__
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "METHODS",
@@ -23,6 +84,8 @@ __all__ = [
     "CertificateStatus",
     "CollisionChecker",
     "GoalInCollision",
+    "InputTypeError",
+    "NoPathExists",
     "NoPathFound",
     "OptimalPath",
     "OptimizeResult",
@@ -30,10 +93,12 @@ __all__ = [
     "PathSpline",
     "PlanResult",
     "PlanStatus",
+    "PrecisionError",
     "RRTStarResult",
     "Rectangle",
     "Scenario",
     "ScenarioError",
+    "SettingsError",
     "SplinepathError",
     "StartInCollision",
     "bundled",

@@ -1,14 +1,35 @@
-"""The command line: parse, delegate, exit with a clear message."""
+"""The command line: parse, delegate, exit with a clear message.
+
+Exit codes (every command): 0 success (``plan``: the path is certified
+collision-free; ``check``: every check passed); 1 bad input or usage, with one
+line ``splinepath: error: ...``; 3 a path, but a requested property not proven
+(``plan``: not certified collision-free; ``check``: a violation or an
+unproven stretch); 4 no path exists (proven); 5 no path found within the budget.
+
+Heavy modules (numpy, numba, scipy, shapely, matplotlib) are imported inside
+the commands, so that ``splinepath --help`` starts fast.
+"""
 
 from __future__ import annotations
 
+import importlib
+import os
 import sys
 from pathlib import Path
-from typing import Annotated, NoReturn, Optional
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn, Optional
 
 import typer
 
-from .errors import SplinepathError
+from .errors import (
+    EXIT_BAD_INPUT,
+    EXIT_NOT_PROVEN,
+    OutputPathError,
+    SplinepathError,
+    exit_code,
+)
+
+if TYPE_CHECKING:
+    from .pipeline import PlanResult
 
 app = typer.Typer(
     add_completion=False,
@@ -18,15 +39,140 @@ app = typer.Typer(
 )
 
 #: exit code when a path was planned but is not certified collision-free
-EXIT_NOT_CERTIFIED = 3
+EXIT_NOT_CERTIFIED = EXIT_NOT_PROVEN
+
+EXIT_TABLE = (
+    "Exit codes: 0 certified collision-free; 1 bad input or usage; 3 a path, but not "
+    "certified collision-free; 4 no path exists (proven); 5 no path found within the budget."
+)
+
+#: what the first run prints while numba compiles (the cache lives in __pycache__)
+COMPILING_MESSAGE = "splinepath: compiling kernels on first use (~10 s, once; 'splinepath warmup' does it ahead)"
 
 
-def _fail(message: str) -> NoReturn:
-    typer.echo(f"splinepath: error: {message}", err=True)
-    raise typer.Exit(1)
+# -- helpers ------------------------------------------------------------------------
+def _fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
+    """Print one line ``splinepath: error: ...`` and exit with ``code``."""
+    one_line = " ".join(str(message).split())
+    typer.echo(f"splinepath: error: {one_line}", err=True)
+    raise typer.Exit(code)
 
 
-@app.command()
+def _fail_with(exc: BaseException) -> NoReturn:
+    """:func:`_fail` with the exit code of the exception (4, 5 for no path; else 1)."""
+    _fail(str(exc) or type(exc).__name__, exit_code(exc))
+
+
+def _check_output_path(path: Path | None, option: str) -> None:
+    """Refuse, before any work, an output path that cannot be written."""
+    if path is None:
+        return
+    if path.is_dir():
+        raise OutputPathError(f"cannot write {option} {path}: it is a folder")
+    if path.exists() and not os.access(path, os.W_OK):
+        raise OutputPathError(f"cannot write {option} {path}: permission denied")
+    folder = path.absolute().parent
+    while not folder.exists():  # missing folders are created; the first existing one must take them
+        folder = folder.parent
+    if not folder.is_dir():
+        raise OutputPathError(f"cannot write {option} {path}: {folder} is not a folder")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputPathError(f"cannot write {option} {path}: folder {folder} is not writable")
+
+
+PLOT_FORMATS = ("png", "pdf", "svg", "svgz", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp", "pgf", "raw", "rgba")
+
+
+def _check_plot_path(path: Path | None) -> None:
+    if path is None:
+        return
+    _check_output_path(path, "--plot")
+    suffix = path.suffix.lower().lstrip(".")
+    if suffix and suffix not in PLOT_FORMATS:
+        raise OutputPathError(f"cannot write --plot {path}: unknown image format {suffix!r} ({', '.join(PLOT_FORMATS)})")
+
+
+def _jit_modules() -> list[Path]:
+    """The package's source files that define numba kernels (decorated ``@jit``)."""
+    root = Path(__file__).resolve().parent
+    out = []
+    for src in root.rglob("*.py"):
+        try:
+            if "\n@jit" in src.read_text(encoding="utf-8"):
+                out.append(src)
+        except OSError:
+            continue
+    return out
+
+
+def numba_cache_is_cold() -> bool:
+    """True when some kernel module has no numba index (``*.nbi``) on disk: the next plan compiles."""
+    custom = os.environ.get("NUMBA_CACHE_DIR")
+    user = Path.home() / ".cache" / "numba"
+    for src in _jit_modules():
+        pattern = f"{src.stem}.*.nbi"
+        if custom:  # numba then caches there only
+            places = [Path(custom)]
+        else:  # beside the source, or per user when that is read-only
+            places = [src.parent / "__pycache__", user]
+        if not any(p.is_dir() and any(p.rglob(pattern)) for p in places):
+            return True
+    return False
+
+
+def _say_if_compiling() -> bool:
+    cold = numba_cache_is_cold()
+    if cold:
+        typer.echo(COMPILING_MESSAGE, err=True)
+    return cold
+
+
+def _not_certified_warning(result: PlanResult) -> str:
+    """What the certificate proves about a path it did not certify, from its witness only."""
+    import numpy as np
+
+    from .collision import CollisionChecker
+    from .metrics import max_penetration
+
+    cert, R = result.certificate, result.clearance
+    head = f"splinepath: warning: the path is NOT collision-free: {result.status.value}"
+    if cert.witness is None:
+        return (
+            f"{head}: the certificate could not decide within its resolution; the curve's clearance "
+            f"lies in [{cert.min_clearance_lower:.4g}, {cert.min_clearance:.4g}] m (required {R:g})"
+        )
+    _, x, y = cert.witness
+    point = np.array([[x, y]])
+    real = CollisionChecker(result.scenario)  # the real obstacles, no clearance
+    depth = max_penetration(point, real)
+    where = f"at ({x:.4f}, {y:.4f})"
+    if depth > 0:
+        return f"{head} {where} the curve is {depth:.3g} m inside an obstacle or outside the domain"
+    distance = float(real.clearance_of_points(point)[0])
+    if R > 0:
+        return f"{head} {where} the curve comes within {distance:.3g} m of an obstacle or the border (required {R:g})"
+    return f"{head} {where} the curve touches an obstacle or the domain's border"
+
+
+def _version_callback(value: bool) -> None:
+    if value:
+        from . import __version__
+
+        typer.echo(f"splinepath {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version_callback, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
+    """Smooth, short, collision-free paths for mobile robots (RRT* + cubic spline + VCT-PSO)."""
+
+
+# -- commands -----------------------------------------------------------------------
+@app.command(epilog=EXIT_TABLE)
 def plan(
     scenario: Annotated[str, typer.Argument(help="Scenario file (.json/.yaml) or bundled name or number (1-6).")],
     seed: Annotated[Optional[int], typer.Option(help="Seed of every random choice (drawn and recorded if omitted).")] = None,
@@ -38,25 +184,31 @@ def plan(
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,
 ) -> None:
     """Plan one scenario and print a summary; exit 3 if the path is not certified collision-free."""
-    from .io import load_scenario, write_result
-    from .pipeline import plan as run_plan
-
     if seed is not None and seed < 0:
         _fail(f"--seed must be a whole number >= 0, got {seed}")
     try:
+        _check_output_path(output, "--output")
+        _check_plot_path(plot)
+        from .io import load_scenario
+
         sc = load_scenario(scenario)
         extra: dict[str, int] = {}
         if rrt_iterations is not None:
             extra["rrt_iterations"] = rrt_iterations
             if method == "certified":
                 extra["rrt_max_iterations"] = rrt_iterations
+        from .pipeline import plan as run_plan
+
+        _say_if_compiling()
         result = run_plan(
             sc, method=method, seed=seed, clearance=clearance, clearance_shape=clearance_shape, **extra
         )
-    except (SplinepathError, ValueError) as exc:
-        _fail(str(exc))
+    except (SplinepathError, ValueError, TypeError) as exc:
+        _fail_with(exc)
     try:
         if output is not None:
+            from .io import write_result
+
             write_result(result, output)
         if plot is not None:
             from .plotting import new_figure, plot_result, save_figure
@@ -75,14 +227,55 @@ def plan(
         f"{result.timings_s['total']:.2f} s"
     )
     if not result.collision_free:
-        w = result.certificate.witness
-        where = "" if w is None else f" (e.g. at ({w[1]:.4f}, {w[2]:.4f}))"
-        typer.echo(
-            f"splinepath: warning: the path is NOT collision-free: {result.status.value}{where}, "
-            f"deepest {result.metrics.max_penetration:.4g} m",
-            err=True,
-        )
+        typer.echo(_not_certified_warning(result), err=True)
         raise typer.Exit(EXIT_NOT_CERTIFIED)
+
+
+@app.command()
+def check(
+    scenario: Annotated[str, typer.Argument(help="Scenario file (.json/.yaml) or bundled name or number.")],
+    result: Annotated[Path, typer.Argument(help="Result JSON written by 'splinepath plan --output'.")],
+    clearance: Annotated[Optional[float], typer.Option(help="Clearance to check, metres (default: the result's).")] = None,
+    disc: Annotated[Optional[bool], typer.Option("--disc/--square", help="Euclidean clearance from every obstacle (--disc), or rectangles grown into larger rectangles (--square); default: the result's clearance_shape.")] = None,
+) -> None:
+    """Check a planned path against its scenario, independently of the planner (shapely + scipy).
+
+    Rebuilds the continuous curve from the result's knots and knot_params and
+    proves it keeps the clearance (chord sag bounds), then checks the
+    dense_path chords. Prints one line; exits 0 when every check passes, 3 on a
+    violation or a stretch it cannot prove, 1 on unreadable input.
+    """
+    from .check import check_files
+
+    try:
+        report = check_files(scenario, result, clearance=clearance, shape=None if disc is None else ("disc" if disc else "square"))
+    except (SplinepathError, ValueError, TypeError) as exc:
+        _fail_with(exc)
+    typer.echo(report.summary())
+    if not report.ok:
+        raise typer.Exit(EXIT_NOT_PROVEN)
+
+
+@app.command()
+def warmup() -> None:
+    """Compile and cache every numba kernel now (plans a tiny scenario with each method)."""
+    import time
+
+    from .pipeline import METHODS, plan as run_plan
+    from .scenario import Rectangle, Scenario
+
+    cold = _say_if_compiling()
+    tiny = Scenario(
+        name="warmup", domain=(0.0, 0.0, 1.0, 1.0), start=(0.1, 0.1), goal=(0.9, 0.9),
+        obstacles=(Rectangle(0.4, 0.4, 0.6, 0.6),),
+    )
+    t0 = time.perf_counter()
+    for method in METHODS:
+        for clearance in (0.0, 0.02):
+            run_plan(tiny, method=method, seed=0, clearance=clearance, rrt_iterations=200)
+    took = time.perf_counter() - t0
+    state = "compiled and cached" if cold else "already cached, loaded"
+    typer.echo(f"splinepath: kernels {state} for {', '.join(METHODS)} in {took:.1f} s")
 
 
 @app.command()
@@ -107,7 +300,7 @@ def reproduce(
             **parse_settings(setting or []),
         )
     except (SplinepathError, ValueError, OSError) as exc:
-        _fail(str(exc))
+        _fail_with(exc)
     typer.echo(
         f"{len(rep.records)} runs ({len(rep.scenarios)} scenarios x {len(rep.seeds)} seeds, "
         f"{rep.jobs} jobs) in {rep.wall_time_s:.1f} s; wrote {written['report']} and {len(written) - 1} more files"
@@ -152,13 +345,44 @@ def scenarios() -> None:
         typer.echo(f"{i}  {name:24s} {len(sc.obstacles)} obstacles  {sc.description}")
 
 
+def _click_exceptions() -> Any:
+    """click's exception classes (typer vendors click as ``typer._click`` from 0.17 on)."""
+    for name in ("typer._click.exceptions", "click.exceptions"):
+        try:
+            return importlib.import_module(name)
+        except ImportError:
+            continue
+    raise ImportError("neither typer._click nor click is installed")  # pragma: no cover
+
+
+def run(argv: list[str] | None = None) -> int:
+    """Run the command line on ``argv`` (default: ``sys.argv[1:]``); return the exit code.
+
+    Usage errors (an unknown option, ``--seed 1e99``) print one line
+    ``splinepath: error: ...`` and return 1, not click's usage box and 2.
+    """
+    errors = _click_exceptions()
+    try:
+        code = app(args=argv, prog_name="splinepath", standalone_mode=False)
+    except errors.NoArgsIsHelpError:  # the help is printed already
+        return EXIT_BAD_INPUT
+    except errors.UsageError as exc:
+        where = f" (see '{exc.ctx.command_path} --help')" if exc.ctx is not None else ""
+        message = " ".join(exc.format_message().split())
+        typer.echo(f"splinepath: error: {message}{where}", err=True)
+        return EXIT_BAD_INPUT
+    except errors.ClickException as exc:
+        typer.echo(f"splinepath: error: {' '.join(exc.format_message().split())}", err=True)
+        return EXIT_BAD_INPUT
+    except (KeyboardInterrupt, typer.Abort):
+        return 130
+    return code if isinstance(code, int) else 0
+
+
 def main() -> None:
     # The work is many small matrix products: BLAS threads only add overhead
     # (and oversubscribe the cores when seeds run in parallel processes).
-    from threadpoolctl import threadpool_limits
-
-    try:
-        with threadpool_limits(limits=1):
-            app()
-    except KeyboardInterrupt:
-        sys.exit(130)
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    os.environ.setdefault("MKL_NUM_THREADS", "1")
+    sys.exit(run())

@@ -2,7 +2,23 @@
 
 All derive from :class:`SplinepathError`, so ``except SplinepathError`` catches
 everything the library raises on purpose; the CLI turns them into one-line
-messages.
+messages and exit codes (:data:`EXIT_CODES`). Errors about a value also
+derive from :class:`ValueError`, errors about a type from :class:`TypeError`,
+so ``except ValueError`` keeps working.
+
+=======================  =====================================  =========
+class                    meaning                                CLI exit
+=======================  =====================================  =========
+ScenarioError            malformed scenario (ValueError)        1
+StartInCollision         start invalid for the clearance        1
+GoalInCollision          goal invalid for the clearance         1
+PrecisionError           coordinates too coarse for the domain  1
+SettingsError            bad method, setting or argument value  1
+InputTypeError           an argument of the wrong type          1
+OutputPathError          an output path that cannot be written  1
+NoPathExists             proven: no path connects start, goal   4
+NoPathFound              no path found within the budget        5
+=======================  =====================================  =========
 """
 
 from __future__ import annotations
@@ -24,5 +40,48 @@ class GoalInCollision(ScenarioError):
     """The goal lies outside the domain or within the clearance of an obstacle."""
 
 
+class PrecisionError(ScenarioError):
+    """The coordinates' magnitude leaves too little floating-point resolution for the domain's size."""
+
+
+class SettingsError(SplinepathError, ValueError):
+    """A method, clearance, seed or setting has a value out of its range (or an unknown name)."""
+
+
+class InputTypeError(SplinepathError, TypeError):
+    """An argument has the wrong type (e.g. a dict where a Scenario is meant)."""
+
+
+class OutputPathError(SplinepathError, OSError):
+    """An output file cannot be written (missing permission, a folder in the way, ...)."""
+
+
+class NoPathExists(SplinepathError):
+    """Proven: no collision-free path joins the start and the goal (they lie in different free components)."""
+
+
 class NoPathFound(SplinepathError):
-    """The planner found no collision-free path within its budget."""
+    """The planner found no collision-free path within its budget (one may still exist)."""
+
+
+#: CLI exit codes: 0 certified; 1 bad input or usage; 3 a path, but a requested
+#: property (collision-free on the continuous curve) not proven; 4 no path exists
+#: (proven); 5 no path found within the budget.
+EXIT_OK = 0
+EXIT_BAD_INPUT = 1
+EXIT_NOT_PROVEN = 3
+EXIT_NO_PATH_EXISTS = 4
+EXIT_NO_PATH_FOUND = 5
+
+EXIT_CODES: dict[type[SplinepathError], int] = {
+    NoPathExists: EXIT_NO_PATH_EXISTS,
+    NoPathFound: EXIT_NO_PATH_FOUND,
+}
+
+
+def exit_code(exc: BaseException) -> int:
+    """The CLI's exit code for ``exc``: 4 or 5 for the no-path errors, 1 for every other."""
+    for cls, code in EXIT_CODES.items():
+        if isinstance(exc, cls):
+            return code
+    return EXIT_BAD_INPUT

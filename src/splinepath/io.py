@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import os
+import stat
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -38,6 +40,8 @@ def load_scenario(source: str | Path) -> Scenario:
         )
     if path.is_dir():
         raise ScenarioError(f"{path} is a folder, not a scenario file")
+    if not stat.S_ISREG(os.stat(path).st_mode):  # a FIFO or a device would block or never end
+        raise ScenarioError(f"{path} is not a regular file (a pipe or a device?): give a scenario file")
     suffix = path.suffix.lower()
     fmt = "yaml" if suffix in (".yaml", ".yml") else "json"
     try:

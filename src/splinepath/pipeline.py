@@ -22,7 +22,6 @@ Stages of the certified method (``method="certified"``, the default):
 from __future__ import annotations
 
 import dataclasses
-import math
 import secrets
 import time
 from dataclasses import dataclass, field
@@ -35,7 +34,7 @@ from threadpoolctl import threadpool_limits
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
 from .dilution import dilute
-from .errors import GoalInCollision, NoPathFound, ScenarioError, StartInCollision
+from .errors import GoalInCollision, NoPathFound, ScenarioError, SettingsError, StartInCollision
 from .metrics import PathMetrics, path_metrics
 from .objective import (
     DELTA_DOMAIN,
@@ -52,32 +51,13 @@ from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .shortening import shortcut, taut_path
 from .smoothing import smooth_certified
 from .spline import PathSpline, polyline_length
+from .validation import require_settings as _require
+from .validation import validate_plan_args
 
 FloatArray = NDArray[np.float64]
 
 METHODS = ("certified", "paper")
 DEFAULT_METHOD = "certified"
-
-
-def _require(
-    settings: object,
-    *,
-    positive: tuple[str, ...] = (),
-    non_negative: tuple[str, ...] = (),
-    at_least_two: tuple[str, ...] = (),
-) -> None:
-    """Raise a ValueError naming the first setting out of its range."""
-    for names, low, strict in ((positive, 0.0, True), (non_negative, 0.0, False), (at_least_two, 2.0, False)):
-        for name in names:
-            value = getattr(settings, name)
-            number = isinstance(value, (int, float)) and not isinstance(value, bool)
-            if not number or not math.isfinite(value) or value < low or (strict and value == low):
-                what = f"> {low:g}" if strict else f">= {low:g}"
-                raise ValueError(f"setting {name} must be a finite number {what}, got {value!r}")
-    if getattr(settings, "rrt_time_limit", None) is not None:
-        limit = getattr(settings, "rrt_time_limit")
-        if not isinstance(limit, (int, float)) or not limit > 0:
-            raise ValueError(f"setting rrt_time_limit must be > 0 seconds or None, got {limit!r}")
 
 
 @dataclass(frozen=True)
@@ -259,12 +239,12 @@ class PlanResult:
 def make_settings(method: str, overrides: dict[str, Any]) -> Settings:
     """The settings of ``method`` with ``overrides`` applied; unknown names raise ValueError."""
     if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+        raise SettingsError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     cls: type[Settings] = PaperSettings if method == "paper" else CertifiedSettings
     names = {f.name for f in dataclasses.fields(cls)}
     unknown = sorted(set(overrides) - names)
     if unknown:
-        raise ValueError(
+        raise SettingsError(
             f"unknown setting(s) {', '.join(unknown)} for method {method!r}; "
             f"known: {', '.join(sorted(names))}"
         )
@@ -279,7 +259,7 @@ def make_checker(scenario: Scenario, clearance: float, shape: str) -> CollisionC
     scenario with a Euclidean clearance.
     """
     if shape not in CLEARANCE_SHAPES:
-        raise ValueError(f"unknown clearance shape {shape!r}; choose one of {', '.join(CLEARANCE_SHAPES)}")
+        raise SettingsError(f"unknown clearance shape {shape!r}; choose one of {', '.join(CLEARANCE_SHAPES)}")
     if shape == "square" and clearance > 0:
         return CollisionChecker(scenario.inflated(clearance))
     return CollisionChecker(scenario, clearance=clearance)
@@ -457,7 +437,12 @@ def plan(
         The start or goal is not valid for the clearance.
     NoPathFound
         RRT* found no path within its budget.
+    InputTypeError, SettingsError, PrecisionError
+        An argument of the wrong type or out of its range, or coordinates too
+        large for the domain's size (:mod:`splinepath.validation`).
     """
+    scenario, method, seed, clearance, clearance_shape, settings = validate_plan_args(
+        scenario, method, seed, clearance, clearance_shape, settings)
     # The work is many small matrix products, for which BLAS threads only
     # add overhead (5x slower on two cores): run them single-threaded.
     with threadpool_limits(limits=1, user_api="blas"):

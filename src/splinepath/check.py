@@ -1,0 +1,507 @@
+"""An independent check of a planned path: ``splinepath check SCENARIO RESULT.json``.
+
+Independent of the planner: the scenario file is parsed here with ``json`` /
+``yaml`` (not through :class:`~splinepath.scenario.Scenario`), the obstacles
+become shapely geometries, the curve is rebuilt with scipy from the result's
+``knots`` and ``knot_params`` (the natural cubic spline through the knots at
+those parameters), and distances come from shapely (GEOS), never from the
+planner's collision kernels.
+
+What is checked
+---------------
+1. The continuous curve, by branch and bound on its parameter: on a
+   parameter interval of width ``h`` inside one cubic piece the curve stays
+   within ``e = h**2 / 8 * |(max |x''|, max |y''|)|`` of its chord (``c''`` is
+   linear on a piece, so its maxima sit at the interval's ends). An interval
+   is proven safe when its chord keeps ``clearance + e`` (minus a tolerance
+   of 1e-9 of the domain's diagonal); otherwise it is halved. A curve point
+   deeper than the tolerance inside the clearance zone is a violation; an
+   interval still unproven after the budget makes the check fail too
+   (undecided is never passed).
+2. The ``dense_path`` polyline, chord by chord, exactly.
+3. Both start at the start and end at the goal (within 1e-6 of the diagonal).
+
+Clearance model (read from the result's ``clearance`` and
+``clearance_shape`` unless given): ``"square"`` grows each rectangle by R into
+a larger rectangle (mitred corners) and keeps the Euclidean distance R from
+circles and polygons; ``"disc"`` (also ``"euclidean"``) keeps the Euclidean
+distance R from every obstacle. The domain is shrunk by R either way.
+Obstacles: ``rectangle {"bounds"}``, ``circle {"center", "radius"}``,
+``polygon {"vertices", "holes"?}``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import ScenarioError, SettingsError
+
+FloatArray = NDArray[np.float64]
+
+#: accepted names of the two clearance models
+SQUARE = "square"
+EUCLIDEAN_NAMES = ("disc", "euclidean")
+
+#: tolerance, x the domain's diagonal (the same as the certificate's resolution)
+TOL = 1e-9
+#: the ends must lie this close to start and goal, x the diagonal
+END_TOL = 1e-6
+
+
+class CheckInputError(ScenarioError):
+    """The scenario or result file cannot be read or is malformed."""
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """Outcome of :func:`check_result`.
+
+    Attributes
+    ----------
+    ok : bool
+        True when every check passed (the curve is proven to keep the clearance).
+    problems : tuple of str
+        One sentence per failed check.
+    clearance : float, metres
+    shape : {"square", "disc"}
+    min_clearance : float, metres
+        Smallest clearance seen at a point of the curve, in the clearance
+        model (distance to the grown rectangles + R for "square"); negative
+        inside an obstacle or outside the domain.
+    min_clearance_lower : float, metres
+        Proven lower bound of the curve's clearance (over the proven
+        intervals; -inf when some interval could not be proven).
+    dense_min_clearance : float, metres
+        The same for the ``dense_path`` polyline, exact per chord (0 where it
+        touches or enters an obstacle).
+    violation : tuple (x, y) or None
+        A point of the curve (or of the dense path) that violates the clearance.
+    length : float, metres
+        Length of the dense path.
+    n_intervals : int
+        Curve intervals examined.
+    """
+
+    ok: bool
+    problems: tuple[str, ...]
+    clearance: float
+    shape: str
+    min_clearance: float
+    min_clearance_lower: float
+    dense_min_clearance: float
+    violation: tuple[float, float] | None
+    length: float
+    n_intervals: int
+
+    def summary(self) -> str:
+        """One line: verdict, figures, and the violation point if any."""
+        head = "ok" if self.ok else "FAIL: " + "; ".join(self.problems)
+        lower = "-inf" if not math.isfinite(self.min_clearance_lower) else f"{self.min_clearance_lower:.4g}"
+        return (
+            f"{head} | clearance {self.clearance:g} ({self.shape}) | curve min clearance "
+            f"{self.min_clearance:.4g} (proven >= {lower}) | dense path min clearance "
+            f"{self.dense_min_clearance:.4g} | length {self.length:.4f} | {self.n_intervals} intervals"
+        )
+
+
+# -- reading ---------------------------------------------------------------------
+def _read_mapping(source: str | Path, what: str) -> dict[str, Any]:
+    import os
+    import stat
+
+    path = Path(source)
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        mode = None
+    if mode is None:
+        if what == "scenario":
+            text = _bundled_text(str(source))
+            if text is not None:
+                return _parse(text, "json", what, str(source))
+        raise CheckInputError(f"no {what} file {str(source)!r}")
+    if not stat.S_ISREG(mode):
+        raise CheckInputError(f"{path} is not a regular file")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CheckInputError(f"cannot read {path}: {exc}") from None
+    fmt = "yaml" if path.suffix.lower() in (".yaml", ".yml") else "json"
+    return _parse(text, fmt, what, str(path))
+
+
+def _bundled_text(key: str) -> str | None:
+    from .scenario import resolve_bundled  # names only: no geometry
+
+    name = resolve_bundled(key)
+    if name is None:
+        return None
+    return (resources.files("splinepath") / "scenarios" / f"{name}.json").read_text(encoding="utf-8")
+
+
+def _parse(text: str, fmt: str, what: str, where: str) -> dict[str, Any]:
+    import yaml
+
+    try:
+        data = json.loads(text) if fmt == "json" else yaml.safe_load(text)
+    except (ValueError, yaml.YAMLError) as exc:
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise CheckInputError(f"{where}: malformed {fmt.upper()}: {first}") from None
+    if not isinstance(data, Mapping):
+        raise CheckInputError(f"{where}: a {what} must be a mapping")
+    return dict(data)
+
+
+def _numbers(value: Any, shape: tuple[int, ...] | None, what: str) -> FloatArray:
+    """``value`` as a finite float array of ``shape`` (None: any (N, 2))."""
+    try:
+        if isinstance(value, (str, bytes)) or isinstance(value, bool):
+            raise TypeError
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise CheckInputError(f"{what} must hold numbers, got {str(value)[:60]}") from None
+    if shape is None:
+        ok = arr.ndim == 2 and arr.shape[1] == 2 and arr.shape[0] >= 2
+    else:
+        ok = arr.shape == shape
+    if not ok:
+        want = "a list of at least 2 [x, y] points" if shape is None else f"shape {shape}"
+        raise CheckInputError(f"{what} must be {want}, got shape {arr.shape}")
+    if not np.isfinite(arr).all():
+        raise CheckInputError(f"{what} holds a non-finite number")
+    return arr
+
+
+@dataclass(frozen=True)
+class _World:
+    domain: tuple[float, float, float, float]
+    start: FloatArray
+    goal: FloatArray
+    geoms: list[Any]  # shapely geometries G
+    offsets: FloatArray  # required distance from each G (before the tolerance)
+    labels: list[str]
+
+    @property
+    def diagonal(self) -> float:
+        x0, y0, x1, y1 = self.domain
+        return math.hypot(x1 - x0, y1 - y0)
+
+
+def _world(sc: Mapping[str, Any], clearance: float, shape: str) -> _World:
+    import shapely
+
+    for key in ("domain", "start", "goal"):
+        if key not in sc:
+            raise CheckInputError(f"scenario has no {key!r}")
+    if "map" in sc:
+        raise CheckInputError("scenarios with a 'map' are not supported by 'splinepath check' yet")
+    d = _numbers(sc["domain"], (4,), "domain")
+    if not (d[2] > d[0] and d[3] > d[1]):
+        raise CheckInputError(f"domain {d.tolist()} is empty or inverted")
+    square = shape == SQUARE
+    geoms: list[Any] = []
+    offsets: list[float] = []
+    labels: list[str] = []
+    obstacles = sc.get("obstacles") or []
+    if not isinstance(obstacles, Sequence) or isinstance(obstacles, (str, bytes)):
+        raise CheckInputError("'obstacles' must be a list")
+    for i, ob in enumerate(obstacles):
+        if not isinstance(ob, Mapping):
+            raise CheckInputError(f"obstacle {i} must be a mapping")
+        kind = ob.get("type", "rectangle")
+        what = f"obstacle {i} ({kind})"
+        if kind == "rectangle":
+            x0, y0, x1, y1 = _numbers(ob.get("bounds"), (4,), f"{what} bounds")
+            if square:
+                r = clearance
+                geoms.append(shapely.box(x0 - r, y0 - r, x1 + r, y1 + r))
+                offsets.append(0.0)
+            else:
+                geoms.append(shapely.box(x0, y0, x1, y1))
+                offsets.append(clearance)
+        elif kind == "circle":
+            cx, cy = _numbers(ob.get("center"), (2,), f"{what} center")
+            radius = _numbers([ob.get("radius")], (1,), f"{what} radius")[0]
+            if radius < 0:
+                raise CheckInputError(f"{what} has a negative radius")
+            geoms.append(shapely.Point(cx, cy))  # exact: distance to the centre - radius
+            offsets.append(radius + clearance)
+        elif kind == "polygon":
+            shell = _numbers(ob.get("vertices"), None, f"{what} vertices")
+            holes = [_numbers(h, None, f"{what} hole") for h in ob.get("holes") or []]
+            poly = shapely.Polygon(shell, holes)
+            if not poly.is_valid:
+                poly = shapely.make_valid(poly)
+            geoms.append(poly)
+            offsets.append(clearance)
+        else:
+            raise CheckInputError(f"obstacle {i} has unknown type {kind!r} (rectangle, circle, polygon)")
+        labels.append(what)
+    return _World(
+        domain=(float(d[0]), float(d[1]), float(d[2]), float(d[3])),
+        start=_numbers(sc["start"], (2,), "start"),
+        goal=_numbers(sc["goal"], (2,), "goal"),
+        geoms=geoms,
+        offsets=np.asarray(offsets, dtype=float),
+        labels=labels,
+    )
+
+
+# -- distances -------------------------------------------------------------------
+class _Distances:
+    """Clearance of points and segments in one world, by shapely (GEOS) only."""
+
+    def __init__(self, world: _World, clearance: float, tol: float) -> None:
+        import shapely
+
+        self.world = world
+        self.clearance = clearance
+        self.tol = tol
+        self.geoms = np.array(world.geoms, dtype=object)
+        self.tree = shapely.STRtree(self.geoms) if len(self.geoms) else None
+        self.offsets = world.offsets
+        self.reach = float(self.offsets.max()) if self.offsets.size else 0.0
+        # for points inside a solid G: the distance to its boundary
+        self.boundaries = shapely.boundary(self.geoms) if len(self.geoms) else self.geoms
+        # solid obstacles (circles are centre points with an offset) and their
+        # shrunk copies: a segment must enter one past the tolerance to fail
+        self.solid = np.array([not isinstance(g, shapely.Point) for g in self.geoms], dtype=bool)
+        self.shrunk = np.array(
+            [g.buffer(-tol, join_style="mitre") if s else g for g, s in zip(self.geoms, self.solid)], dtype=object
+        )
+
+    def _border(self, pts: FloatArray) -> FloatArray:
+        """Signed distance to the domain's border (negative outside), shape (N,)."""
+        x0, y0, x1, y1 = self.world.domain
+        out: FloatArray = np.minimum.reduce(
+            [pts[:, 0] - x0, x1 - pts[:, 0], pts[:, 1] - y0, y1 - pts[:, 1]]
+        )
+        return out
+
+    def _pairs(self, geoms: NDArray[Any], search: float) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        if self.tree is None or len(geoms) == 0:
+            empty = np.zeros(0, dtype=np.intp)
+            return empty, empty
+        i, k = self.tree.query(geoms, predicate="dwithin", distance=search)
+        return np.asarray(i, dtype=np.intp), np.asarray(k, dtype=np.intp)
+
+    def points(self, pts: FloatArray, search: float) -> FloatArray:
+        """Clearance of each point in the model (signed: negative inside), shape (N,).
+
+        Obstacles farther than ``search`` beyond their offset are not looked at:
+        the value is then capped at ``search``.
+        """
+        import shapely
+
+        out = np.minimum(self._border(pts), np.inf)
+        obst = np.full(len(pts), search)
+        geoms = shapely.points(pts)
+        i, k = self._pairs(geoms, search + self.reach)
+        if i.size:
+            dist = shapely.distance(geoms[i], self.geoms[k])
+            inside = dist == 0.0
+            if inside.any():  # depth inside a solid G (points G have no inside)
+                dist[inside] = -shapely.distance(geoms[i[inside]], self.boundaries[k[inside]])
+            np.minimum.at(obst, i, dist - self.offsets[k])
+        value: FloatArray = np.minimum(out - self.clearance, obst) + self.clearance
+        return value
+
+    def segments(self, a: FloatArray, b: FloatArray, search: float) -> FloatArray:
+        """Smallest clearance over each segment in the model, shape (N,); capped at ``search``.
+
+        Exact where the segment stays out of every solid obstacle (GEOS
+        distance); a segment that enters a solid obstacle deeper than the
+        tolerance gets the clearance of its deepest of 33 evenly spaced
+        points (negative), so it is never passed.
+        """
+        import shapely
+
+        border = np.minimum(self._border(a), self._border(b))  # the domain is convex
+        obst = np.full(len(a), search)
+        lines = shapely.linestrings(np.stack([a, b], axis=1))
+        i, k = self._pairs(lines, search + self.reach)
+        if i.size:
+            dist = shapely.distance(lines[i], self.geoms[k])
+            touch = (dist == 0.0) & self.solid[k]
+            if touch.any():
+                enters = shapely.intersects(lines[i[touch]], self.shrunk[k[touch]])
+                rows = i[touch][enters]
+                if rows.size:
+                    s = np.linspace(0.0, 1.0, 33)
+                    pts = (a[rows, None, :] * (1 - s)[None, :, None] + b[rows, None, :] * s[None, :, None])
+                    depth = self.points(pts.reshape(-1, 2), search).reshape(len(rows), -1).min(axis=1)
+                    d = dist[touch]
+                    d[enters] = np.minimum(depth - self.clearance + self.offsets[k[touch][enters]], -self.tol)
+                    dist[touch] = d
+            np.minimum.at(obst, i, dist - self.offsets[k])
+        value: FloatArray = np.minimum(border - self.clearance, obst) + self.clearance
+        return value
+
+
+# -- the curve -------------------------------------------------------------------
+def _curve(result: Mapping[str, Any]) -> tuple[Any, FloatArray]:
+    from scipy.interpolate import CubicSpline
+
+    knots = _numbers(result.get("knots"), None, "result 'knots'")
+    if "knot_params" not in result:
+        raise CheckInputError("the result has no 'knot_params': write it with a newer splinepath")
+    params = _numbers(result.get("knot_params"), (len(knots),), "result 'knot_params'")
+    if not (np.diff(params) > 0).all():
+        raise CheckInputError("result 'knot_params' must increase")
+    return CubicSpline(params, knots, bc_type="natural"), params
+
+
+def _check_curve(
+    spline: Any, params: FloatArray, dist: _Distances, tol: float, *, max_intervals: int = 1 << 20
+) -> tuple[float, float, tuple[float, float] | None, int, bool]:
+    """Branch and bound; returns (min seen, proven lower, violation, intervals, decided)."""
+    diag = dist.world.diagonal
+    search = 0.05 * diag + dist.clearance
+    need = dist.clearance - tol
+    # first split: chord sag at most 1e-3 x diagonal on every interval
+    acc = np.abs(spline(params, 2))  # c'' at the knots; linear in between
+    peak = np.hypot(*np.maximum(acc[:-1], acc[1:]).T)
+    widths = np.diff(params)
+    counts = np.maximum(1, np.ceil(widths * np.sqrt(peak / (8 * 1e-3 * diag)))).astype(int)
+    counts = np.minimum(counts, 4096)
+    ta = np.concatenate([p0 + w * np.arange(n) / n for p0, w, n in zip(params[:-1], widths, counts)])
+    tb = np.concatenate([p0 + w * np.arange(1, n + 1) / n for p0, w, n in zip(params[:-1], widths, counts)])
+    tb[np.cumsum(counts) - 1] = params[1:]
+    seen, lower, n_done = math.inf, math.inf, 0
+    while ta.size:
+        n_done += ta.size
+        a, b = spline(ta), spline(tb)
+        ends = dist.points(np.concatenate([a, b[-1:]]), search)
+        k = int(np.argmin(ends))
+        seen = min(seen, float(ends[k]))
+        if ends[k] < need:
+            where = np.concatenate([a, b[-1:]])[k]
+            return seen, -math.inf, (float(where[0]), float(where[1])), n_done, True
+        acc_a, acc_b = np.abs(spline(ta, 2)), np.abs(spline(tb, 2))
+        sag = (tb - ta) ** 2 / 8 * np.hypot(*np.maximum(acc_a, acc_b).T)
+        low = dist.segments(a, b, search) - sag
+        proven = low >= need
+        if proven.any():
+            lower = min(lower, float(low[proven].min()))
+        ta, tb = ta[~proven], tb[~proven]
+        if ta.size and (n_done + 2 * ta.size > max_intervals or np.any(tb - ta <= 1e-15 * (1 + np.abs(ta)))):
+            return seen, -math.inf, None, n_done, False
+        mid = 0.5 * (ta + tb)
+        ta, tb = np.concatenate([ta, mid]), np.concatenate([mid, tb])
+    return seen, min(lower, seen), None, n_done, True
+
+
+def _check_polyline(pts: FloatArray, dist: _Distances, tol: float) -> tuple[float, tuple[float, float] | None]:
+    """Check of a polyline's chords; returns (min clearance, a violating point or None)."""
+    search = 0.05 * dist.world.diagonal + dist.clearance
+    seg = dist.segments(pts[:-1], pts[1:], search)
+    at_pts = dist.points(pts, search)
+    low = float(min(seg.min(), at_pts.min()))
+    need = dist.clearance - tol
+    if at_pts.min() < need:
+        p = pts[int(np.argmin(at_pts))]
+        return low, (float(p[0]), float(p[1]))
+    j = int(np.argmin(seg))
+    if seg[j] < need:
+        p = 0.5 * (pts[j] + pts[j + 1])
+        return low, (float(p[0]), float(p[1]))
+    return low, None
+
+
+# -- the check ---------------------------------------------------------------------
+def resolve_shape(shape: str) -> str:
+    """``"square"`` or ``"disc"`` (``"euclidean"`` is read as ``"disc"``)."""
+    s = str(shape).lower()
+    if s == SQUARE:
+        return SQUARE
+    if s in EUCLIDEAN_NAMES:
+        return "disc"
+    raise SettingsError(f"unknown clearance shape {shape!r}; choose 'square' or 'disc'")
+
+
+def check_result(
+    scenario: Mapping[str, Any],
+    result: Mapping[str, Any],
+    *,
+    clearance: float | None = None,
+    shape: str | None = None,
+) -> CheckReport:
+    """Check a result mapping (``splinepath plan --output``'s JSON) against a scenario mapping.
+
+    Parameters
+    ----------
+    scenario, result : mapping
+        As read from the files.
+    clearance : float, metres, optional
+        Default: the result's ``"clearance"`` (0 if absent).
+    shape : {"square", "disc"}, optional
+        Default: the result's ``"clearance_shape"`` ("square" if absent).
+
+    Raises
+    ------
+    CheckInputError
+        A malformed scenario or result.
+    """
+    if clearance is None:
+        clearance = float(result.get("clearance", 0.0) or 0.0)
+    if not (isinstance(clearance, (int, float)) and math.isfinite(clearance) and clearance >= 0):
+        raise SettingsError(f"clearance must be a finite number >= 0, got {clearance!r}")
+    shape = resolve_shape(shape if shape is not None else str(result.get("clearance_shape", SQUARE)))
+    world = _world(scenario, float(clearance), shape)
+    diag = world.diagonal
+    tol = TOL * diag
+    dist = _Distances(world, float(clearance), tol)
+    problems: list[str] = []
+
+    spline, params = _curve(result)
+    dense = _numbers(result.get("dense_path"), None, "result 'dense_path'")
+    for label, pts in (("curve", spline(params[[0, -1]])), ("dense path", dense[[0, -1]])):
+        if math.dist(pts[0], world.start) > END_TOL * diag:
+            problems.append(f"the {label} does not start at the start")
+        if math.dist(pts[-1], world.goal) > END_TOL * diag:
+            problems.append(f"the {label} does not end at the goal")
+
+    seen, lower, violation, n_int, decided = _check_curve(spline, params, dist, tol)
+    word = "comes within the clearance of" if clearance > 0 else "enters"
+    if violation is not None:
+        problems.append(
+            f"the curve {word} an obstacle or leaves the domain at ({violation[0]:.6g}, {violation[1]:.6g}) "
+            f"(clearance there {seen:.4g} m, required {clearance:g})"
+        )
+    elif not decided:
+        problems.append("the curve could not be proven to keep the clearance within the interval budget")
+    dense_min, dense_bad = _check_polyline(dense, dist, tol)
+    if dense_bad is not None:
+        problems.append(f"the dense path {word} an obstacle or leaves the domain near ({dense_bad[0]:.6g}, {dense_bad[1]:.6g})")
+        violation = violation or dense_bad
+    seg = np.diff(dense, axis=0)
+    return CheckReport(
+        ok=not problems,
+        problems=tuple(problems),
+        clearance=float(clearance),
+        shape=shape,
+        min_clearance=seen,
+        min_clearance_lower=lower,
+        dense_min_clearance=dense_min,
+        violation=violation,
+        length=float(np.hypot(seg[:, 0], seg[:, 1]).sum()),
+        n_intervals=n_int,
+    )
+
+
+def check_files(
+    scenario: str | Path, result: str | Path, *, clearance: float | None = None, shape: str | None = None
+) -> CheckReport:
+    """:func:`check_result` on a scenario file (or bundled name/number) and a result JSON file."""
+    return check_result(
+        _read_mapping(scenario, "scenario"), _read_mapping(result, "result"), clearance=clearance, shape=shape
+    )

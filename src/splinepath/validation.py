@@ -1,0 +1,299 @@
+"""Argument checks at the library's edge: one sentence for every bad input.
+
+:func:`validate_plan_args` normalizes and checks what :func:`splinepath.plan`
+is given (numpy scalars are accepted where numbers are meant; bools, strings
+and arrays are not); :func:`require_settings` checks the fields of a settings
+dataclass; :func:`check_precision` refuses worlds whose coordinates leave too
+little floating-point resolution for their size.
+
+Errors about a value are :class:`~splinepath.errors.SettingsError` (or
+:class:`~splinepath.errors.PrecisionError`), both ``ValueError``; errors about
+a type are :class:`~splinepath.errors.InputTypeError`, a ``TypeError``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .errors import InputTypeError, PrecisionError, SettingsError
+
+if TYPE_CHECKING:
+    from .scenario import Scenario
+
+#: Seeds are whole numbers in [0, 2**63).
+SEED_LIMIT = 2**63
+
+#: The spacing of floats at the largest coordinate (``|c| * 2**-52``) may be at
+#: most this fraction of the domain's diagonal: the certificate and the
+#: checkers resolve about 1e-9 of the diagonal.
+RESOLUTION = 1e-9
+
+#: The domain's diagonal must lie in this range, metres (a micrometre to a
+#: million kilometres): outside it squared distances and the planner's
+#: relative tolerances lose their meaning.
+DIAGONAL_RANGE = (1e-6, 1e12)
+
+
+def _type_name(value: object) -> str:
+    return type(value).__name__
+
+
+def is_integer(value: object) -> bool:
+    """True for Python and numpy integers, never for bools."""
+    return isinstance(value, (numbers.Integral, np.integer)) and not isinstance(value, (bool, np.bool_))
+
+
+def is_real(value: object) -> bool:
+    """True for Python and numpy real scalars (ints and floats), never for bools or 0-d arrays."""
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    return isinstance(value, (numbers.Real, np.integer, np.floating))
+
+
+def as_seed(seed: object) -> int | None:
+    """``seed`` as a Python int in [0, 2**63), or None.
+
+    Raises
+    ------
+    InputTypeError
+        ``seed`` is not a whole number (a bool, float or str).
+    SettingsError
+        ``seed`` is negative or too large.
+    """
+    if seed is None:
+        return None
+    if not is_integer(seed):
+        raise InputTypeError(
+            f"seed must be a whole number >= 0 (an int), got {seed!r} of type {_type_name(seed)}"
+        )
+    value: int = int(seed)  # type: ignore[call-overload]
+    if not 0 <= value < SEED_LIMIT:
+        raise SettingsError(f"seed must be a whole number >= 0 and < 2**63, got {value}")
+    return value
+
+
+def as_clearance(clearance: object) -> float:
+    """``clearance`` as a finite Python float >= 0, metres.
+
+    Raises
+    ------
+    InputTypeError
+        ``clearance`` is not a real number (a str, None, an array, a bool).
+    SettingsError
+        ``clearance`` is negative, NaN or infinite.
+    """
+    if not is_real(clearance):
+        raise InputTypeError(
+            f"clearance must be a number of metres >= 0, got {clearance!r} of type {_type_name(clearance)}"
+        )
+    try:
+        value = float(clearance)  # type: ignore[arg-type]
+    except OverflowError:
+        value = math.inf
+    if not math.isfinite(value) or value < 0:
+        raise SettingsError(f"clearance must be a finite number of metres >= 0, got {clearance!r}")
+    return value
+
+
+def _as_name(value: object, what: str) -> str:
+    if not isinstance(value, str):
+        raise InputTypeError(f"{what} must be a str, got {value!r} of type {_type_name(value)}")
+    return value
+
+
+def normalize_settings(settings: Mapping[str, Any]) -> dict[str, Any]:
+    """The keyword settings with numpy scalars turned into Python numbers.
+
+    Range and type checks happen in the settings dataclasses
+    (:func:`require_settings`), which name the setting.
+    """
+    out: dict[str, Any] = {}
+    for name, value in settings.items():
+        if isinstance(value, np.generic) and not isinstance(value, np.bool_):
+            value = value.item()
+        out[name] = value
+    return out
+
+
+def validate_plan_args(
+    scenario: object,
+    method: object,
+    seed: object,
+    clearance: object,
+    clearance_shape: object,
+    settings: Mapping[str, Any],
+) -> tuple[Scenario, str, int | None, float, str, dict[str, Any]]:
+    """Check and normalize the arguments of :func:`splinepath.plan`.
+
+    Returns
+    -------
+    scenario : Scenario
+    method : str
+    seed : int or None
+    clearance : float, metres
+    clearance_shape : str
+    settings : dict of str to Python numbers
+
+    Raises
+    ------
+    InputTypeError
+        An argument of the wrong type (a dict or path as the scenario, a
+        float seed, a str clearance, ...).
+    SettingsError
+        A seed or clearance out of its range.
+    PrecisionError
+        The scenario's coordinates are too large for its size (or its size
+        lies outside :data:`DIAGONAL_RANGE`).
+    """
+    from .scenario import Scenario
+
+    if not isinstance(scenario, Scenario):
+        hint = (
+            "build one with Scenario.from_dict(mapping)" if isinstance(scenario, Mapping)
+            else "load one with load_scenario(path or bundled name) or Scenario.from_dict(mapping)"
+        )
+        raise InputTypeError(f"plan() needs a Scenario, got {_type_name(scenario)} {_short(scenario)}: {hint}")
+    checked = (
+        scenario,
+        _as_name(method, "method"),
+        as_seed(seed),
+        as_clearance(clearance),
+        _as_name(clearance_shape, "clearance_shape"),
+        normalize_settings(settings),
+    )
+    check_scenario_precision(scenario)
+    return checked
+
+
+def _short(value: object, limit: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+# -- settings dataclasses --------------------------------------------------------
+def require_settings(
+    settings: object,
+    *,
+    positive: tuple[str, ...] = (),
+    non_negative: tuple[str, ...] = (),
+    at_least_two: tuple[str, ...] = (),
+) -> None:
+    """Check the fields of a frozen settings dataclass; raise a sentence naming the first bad one.
+
+    Every field annotated ``int`` must hold a whole number (numpy integers are
+    turned into Python ints in place; ``1.5`` and bools are refused); fields
+    annotated ``float`` take any real number (turned into a Python float);
+    ``... | None`` fields may be None. Then the names in ``positive``,
+    ``non_negative`` and ``at_least_two`` must be finite and in range, and
+    ``rrt_time_limit`` (when present and not None) > 0.
+
+    Raises
+    ------
+    InputTypeError
+        A field of the wrong type.
+    SettingsError
+        A field out of its range.
+    """
+    if dataclasses.is_dataclass(settings):
+        for f in dataclasses.fields(settings):
+            _check_field_type(settings, f.name, str(f.type))
+    for names, low, strict in ((positive, 0.0, True), (non_negative, 0.0, False), (at_least_two, 2.0, False)):
+        for name in names:
+            value = getattr(settings, name)
+            if value is None:
+                continue
+            if not is_real(value) or not math.isfinite(value) or value < low or (strict and value == low):
+                what = f"> {low:g}" if strict else f">= {low:g}"
+                raise SettingsError(f"setting {name} must be a finite number {what}, got {value!r}")
+    limit = getattr(settings, "rrt_time_limit", None)
+    if limit is not None and not (is_real(limit) and limit > 0):
+        raise SettingsError(f"setting rrt_time_limit must be > 0 seconds or None, got {limit!r}")
+
+
+def _check_field_type(settings: object, name: str, annotation: str) -> None:
+    value = getattr(settings, name)
+    kinds = {part.strip() for part in annotation.split("|")}
+    if value is None and "None" in kinds:
+        return
+    if "int" in kinds and "float" not in kinds:
+        if not is_integer(value):
+            raise InputTypeError(
+                f"setting {name} must be a whole number, got {value!r} of type {_type_name(value)}"
+            )
+        object.__setattr__(settings, name, int(value))
+    elif "float" in kinds:
+        if not is_real(value):
+            raise InputTypeError(
+                f"setting {name} must be a number, got {value!r} of type {_type_name(value)}"
+            )
+        try:
+            object.__setattr__(settings, name, float(value))
+        except OverflowError:
+            raise SettingsError(f"setting {name} is too large for a float") from None
+
+
+# -- precision -------------------------------------------------------------------
+def check_precision(
+    domain: Iterable[float], points: Iterable[Iterable[float]] = ()
+) -> None:
+    """Refuse a world whose coordinates leave too little resolution for its size.
+
+    The rule: the domain's diagonal ``D`` lies in :data:`DIAGONAL_RANGE`, and
+    the spacing of floats at the largest coordinate magnitude ``M`` (over the
+    domain and ``points``) is at most :data:`RESOLUTION` of it:
+    ``M * 2**-52 <= 1e-9 * D``, i.e. ``M <= 4.5e6 * D`` (a 1 m domain may lie
+    up to 4 500 km from the origin; a 1 km one up to 4.5 million km).
+
+    Parameters
+    ----------
+    domain : (xmin, ymin, xmax, ymax), metres
+    points : iterable of (x, y), metres
+        Start, goal, obstacle corners: every coordinate the planner computes with.
+
+    Raises
+    ------
+    PrecisionError
+    """
+    xmin, ymin, xmax, ymax = (float(v) for v in domain)
+    width, height = xmax - xmin, ymax - ymin
+    diag = math.hypot(width, height) if math.isfinite(width) and math.isfinite(height) else math.inf
+    low, high = DIAGONAL_RANGE
+    if not low <= diag <= high:
+        raise PrecisionError(
+            f"the domain {[xmin, ymin, xmax, ymax]} has a diagonal of {diag:.3g} m; splinepath works with "
+            f"domains from {low:g} m to {high:g} m across: rescale the units"
+        )
+    coords = [abs(xmin), abs(ymin), abs(xmax), abs(ymax)]
+    for p in points:
+        coords.extend(abs(float(v)) for v in p)
+    largest = max(coords)
+    spacing = largest * 2.0**-52
+    if spacing > RESOLUTION * diag:
+        raise PrecisionError(
+            f"coordinates as large as {largest:.6g} leave a floating-point resolution of {spacing:.3g} m, "
+            f"too coarse for a domain {diag:.3g} m across (need {RESOLUTION:g} of it): "
+            "shift the coordinates so that the domain lies near the origin"
+        )
+
+
+def scenario_points(scenario: Scenario) -> list[tuple[float, ...]]:
+    """Start, goal and the corners of every obstacle's bounding box (whatever its shape)."""
+    points: list[tuple[float, ...]] = [tuple(scenario.start), tuple(scenario.goal)]
+    for ob in scenario.obstacles:
+        box = getattr(ob, "bounds", None)
+        if box is None:
+            box = getattr(ob, "aabb", None)
+        if box is not None and len(box) == 4:
+            points.extend([(box[0], box[1]), (box[2], box[3])])
+    return points
+
+
+def check_scenario_precision(scenario: Scenario) -> None:
+    """:func:`check_precision` on the scenario's domain, ends and obstacles."""
+    check_precision(scenario.domain, scenario_points(scenario))
