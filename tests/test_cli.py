@@ -258,3 +258,114 @@ def test_installed_command_runs_without_traceback() -> None:
     assert bad.returncode == 1
     assert bad.stderr.startswith("splinepath: error: ") and len(bad.stderr.strip().splitlines()) == 1
     assert "Traceback" not in bad.stderr
+
+
+# -- usage errors, version, paths checked first, first-run notice (issue 15) ------
+from splinepath import cli  # noqa: E402
+
+
+def run_cli(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    code = cli.run(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["plan", "3", "--seed", "1e99"], "--seed"),
+        (["plan", "3", "--bogus"], "--bogus"),
+        (["plan"], "'scenario'"),
+        (["no-such-command"], "no-such-command"),
+        (["check", "3"], "'result'"),
+    ],
+)
+def test_usage_errors_are_one_line_and_exit_1(capsys: pytest.CaptureFixture[str], args: list[str], needle: str) -> None:
+    code, out, err = run_cli(capsys, *args)
+    assert code == 1 and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("splinepath: error: ") and needle in lines[0], err
+
+
+def test_version_and_help(capsys: pytest.CaptureFixture[str]) -> None:
+    from splinepath import __version__
+
+    assert run_cli(capsys, "--version") == (0, f"splinepath {__version__}\n", "")
+    code, out, _ = run_cli(capsys, "plan", "--help")
+    assert code == 0
+    flat = " ".join(out.split())
+    for needle in ("0 certified", "1 bad input or usage", "3 a path", "4 no path exists", "5 no path found"):
+        assert needle in flat, needle
+
+
+def test_a_fifo_is_refused(tmp_path: Path) -> None:
+    import os
+
+    fifo = tmp_path / "world.json"
+    os.mkfifo(fifo)
+    assert_clean_error(invoke("plan", str(fifo)), "not a regular file")
+
+
+@pytest.mark.parametrize("option", ["--output", "--plot"])
+def test_output_paths_are_checked_before_planning(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, option: str
+) -> None:
+    import splinepath.pipeline
+
+    def no_planning(*args: object, **kwargs: object) -> None:
+        raise AssertionError("planned before checking the output path")
+
+    monkeypatch.setattr(splinepath.pipeline, "plan", no_planning)
+    path = write(tmp_path, "s.json", variant())
+    assert_clean_error(invoke("plan", path, option, str(tmp_path)), "cannot write", "folder")
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    assert_clean_error(invoke("plan", path, option, str(blocker / "x.png")), "cannot write", "not a folder")
+    if option == "--plot":
+        assert_clean_error(invoke("plan", path, option, str(tmp_path / "x.docx")), "image format")
+
+
+def test_the_first_run_says_it_compiles(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda: True)
+    res = invoke("plan", write(tmp_path, "s.json", variant(obstacles=[])), *FAST)
+    assert res.exit_code in (0, EXIT_NOT_CERTIFIED)
+    assert res.stderr.startswith(cli.COMPILING_MESSAGE)
+    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda: False)
+    res = invoke("plan", write(tmp_path, "s.json", variant(obstacles=[])), *FAST)
+    assert "compiling" not in res.stderr
+
+
+def test_cold_cache_detection(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))  # an empty cache
+    assert cli.numba_cache_is_cold()
+    monkeypatch.delenv("NUMBA_CACHE_DIR")
+    assert cli._jit_modules(), "no kernel modules found"
+
+
+def test_warmup() -> None:
+    res = invoke("warmup")
+    assert res.exit_code == 0, res.output
+    assert "kernels" in res.stdout and "certified" in res.stdout and "paper" in res.stdout
+
+
+def test_the_warning_reports_what_the_witness_proves() -> None:
+    import re
+
+    res = invoke("plan", "1", "--method", "paper", "--seed", "1", "--rrt-iterations", "600")
+    assert res.exit_code == EXIT_NOT_CERTIFIED
+    assert "deepest 0 m" not in res.stderr
+    m = re.search(r"the curve is ([0-9.e+-]+) m inside an obstacle", res.stderr)
+    assert m and float(m.group(1)) > 0, res.stderr
+    res = invoke("plan", "1", "--method", "paper", "--seed", "2", "--rrt-iterations", "600", "--clearance", "0.02")
+    assert res.exit_code == EXIT_NOT_CERTIFIED
+    m = re.search(r"comes within ([0-9.e+-]+) m of an obstacle or the border \(required 0.02", res.stderr)
+    assert m and float(m.group(1)) < 0.02, res.stderr
+
+
+def test_installed_command_usage_error_and_version() -> None:
+    exe = Path(sys.executable).with_name("splinepath")
+    bad = subprocess.run([str(exe), "plan", "3", "--seed", "1e99"], capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 1 and len(bad.stderr.strip().splitlines()) == 1, bad.stderr
+    assert bad.stderr.startswith("splinepath: error: ")
+    ver = subprocess.run([str(exe), "--version"], capture_output=True, text=True, timeout=60)
+    assert ver.returncode == 0 and ver.stdout.startswith("splinepath ")

@@ -148,9 +148,16 @@ def _not_certified_warning(result: PlanResult) -> str:
     where = f"at ({x:.4f}, {y:.4f})"
     if depth > 0:
         return f"{head} {where} the curve is {depth:.3g} m inside an obstacle or outside the domain"
-    distance = float(real.clearance_of_points(point)[0])
     if R > 0:
-        return f"{head} {where} the curve comes within {distance:.3g} m of an obstacle or the border (required {R:g})"
+        # in the world the plan kept its clearance in (the inflated one for the
+        # square shape): how far inside the clearance zone the witness lies
+        distance = R - max_penetration(point, result.checker)
+        if distance < R:
+            return (
+                f"{head} {where} the curve comes within {distance:.3g} m of an obstacle or the border "
+                f"(required {R:g}, {result.clearance_shape} clearance)"
+            )
+        return f"{head} {where} the curve reaches the clearance {R:g} of an obstacle or the border"
     return f"{head} {where} the curve touches an obstacle or the domain's border"
 
 
