@@ -336,7 +336,16 @@ def test_the_first_run_says_it_compiles(tmp_path: Path, monkeypatch: pytest.Monk
 
 
 def test_cold_cache_detection(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))  # an empty cache
+    assert cli.numba_cache_is_cold()
+    indexes = [tmp_path / "sub" / f"{src.stem}.kernel-1.py311.nbi" for src in cli._jit_modules()]
+    indexes[0].parent.mkdir()
+    for f in indexes:
+        f.write_bytes(b"")
+    assert not cli.numba_cache_is_cold()  # an index newer than every source
+    os.utime(indexes[-1], (0, 0))  # ... but one older than its source: numba recompiles it
     assert cli.numba_cache_is_cold()
     monkeypatch.delenv("NUMBA_CACHE_DIR")
     assert cli._jit_modules(), "no kernel modules found"

@@ -106,7 +106,8 @@ def _jit_modules() -> list[Path]:
 
 
 def numba_cache_is_cold() -> bool:
-    """True when some kernel module has no numba index (``*.nbi``) on disk: the next plan compiles."""
+    """True when the next plan will compile: some kernel module has no numba index
+    (``*.nbi``) on disk, or only indexes older than its source (numba then recompiles)."""
     custom = os.environ.get("NUMBA_CACHE_DIR")
     user = Path.home() / ".cache" / "numba"
     for src in _jit_modules():
@@ -115,7 +116,8 @@ def numba_cache_is_cold() -> bool:
             places = [Path(custom)]
         else:  # beside the source, or per user when that is read-only
             places = [src.parent / "__pycache__", user]
-        if not any(p.is_dir() and any(p.rglob(pattern)) for p in places):
+        stamps = [f.stat().st_mtime for p in places if p.is_dir() for f in p.rglob(pattern)]
+        if not stamps or max(stamps) < src.stat().st_mtime:
             return True
     return False
 
@@ -300,6 +302,7 @@ def reproduce(
     from .io import load_scenario
     from .reproduce import parse_settings, reproduce_to_folder
 
+    _say_if_compiling()
     try:
         scs = None if not scenario else [load_scenario(s) for s in scenario]
         rep, written = reproduce_to_folder(
