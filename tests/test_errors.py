@@ -152,3 +152,27 @@ def test_import_is_lazy_and_complete() -> None:
     assert out.stdout.strip() == "splinepath.pipeline"
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         sp.nope  # noqa: B018
+
+
+@pytest.mark.parametrize(
+    ("change", "error", "needle"),
+    [
+        ({"obstacles": [[0.4, 0.4, 0.6, 0.6]]}, InputTypeError, "obstacle 0 must be an obstacle object"),
+        ({"obstacles": [{"type": "rectangle", "bounds": [0.4, 0.4, 0.6, 0.6]}]}, InputTypeError, "from_dict"),
+        ({"obstacles": None}, InputTypeError, "obstacles"),
+        ({"domain": (0, 0, 1)}, ScenarioError, "domain must have 4 numbers"),
+        ({"domain": "0 0 1 1"}, InputTypeError, "domain"),
+        ({"start": (0.1,)}, ScenarioError, "start must have 2 numbers"),
+        ({"goal": (0.9, "0.9")}, InputTypeError, "goal must hold numbers"),
+        ({"start": (True, 0.1)}, InputTypeError, "start must hold numbers"),
+    ],
+)
+def test_scenario_fields_get_a_sentence(change: dict[str, Any], error: type, needle: str) -> None:
+    fields: dict[str, Any] = {"name": "x", "domain": (0, 0, 1, 1), "start": (0.1, 0.1), "goal": (0.9, 0.9), "obstacles": ()}
+    with pytest.raises(error, match=needle):
+        sp.Scenario(**{**fields, **change})
+
+
+def test_scenario_fields_take_numpy() -> None:
+    sc = sp.Scenario("x", np.array([0, 0, 1, 1.0]), (np.float32(0.1), np.int64(0)), (0.9, 0.9), [sp.Rectangle(0.4, 0.4, 0.6, 0.6)])  # type: ignore[arg-type]
+    assert sc.domain == (0.0, 0.0, 1.0, 1.0) and sc.start == (pytest.approx(0.1), 0.0)

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .errors import GoalInCollision, ScenarioError, StartInCollision
+from .validation import check_scenario_fields
 
 FloatArray = NDArray[np.float64]
 
@@ -132,6 +133,7 @@ class Scenario:
     _rects: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        check_scenario_fields(self.domain, self.start, self.goal, self.obstacles)
         # Plain floats and tuples, so that to_dict() serializes (YAML cannot dump numpy scalars).
         object.__setattr__(self, "domain", _as_floats(self.domain, "domain"))
         object.__setattr__(self, "start", _as_floats(self.start, "start"))

@@ -176,6 +176,46 @@ def _short(value: object, limit: int = 60) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
+# -- scenario fields -------------------------------------------------------------
+def check_scenario_fields(domain: object, start: object, goal: object, obstacles: object) -> None:
+    """Refuse, with a sentence, fields of a :class:`~splinepath.scenario.Scenario` of the wrong shape.
+
+    For direct construction (``Scenario(name, domain, start, goal,
+    obstacles)``): ``domain`` 4 numbers, ``start`` and ``goal`` 2 numbers each
+    (numpy scalars fine, bools and strings not), ``obstacles`` a sequence of
+    obstacle objects (not lists, dicts or numbers: those go through
+    ``Scenario.from_dict``).
+
+    Raises
+    ------
+    ScenarioError
+        A field has the wrong number of values.
+    InputTypeError
+        A field is not a sequence of numbers, or an obstacle is a plain container.
+    """
+    from .errors import ScenarioError
+
+    for what, value, count in (("domain", domain, 4), ("start", start, 2), ("goal", goal, 2)):
+        if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, Iterable):
+            raise InputTypeError(
+                f"{what} must be {count} numbers, got {_short(value)} of type {_type_name(value)}"
+            )
+        values = list(value)
+        if len(values) != count:
+            raise ScenarioError(f"{what} must have {count} numbers, got {len(values)}: {_short(values)}")
+        for v in values:
+            if not is_real(v):
+                raise InputTypeError(f"{what} must hold numbers, got {v!r} of type {_type_name(v)}")
+    if isinstance(obstacles, (str, bytes, Mapping)) or not isinstance(obstacles, Iterable):
+        raise InputTypeError(f"obstacles must be a sequence of obstacles, got {_short(obstacles)}")
+    for i, ob in enumerate(obstacles):
+        if isinstance(ob, (str, bytes, Mapping, Iterable, numbers.Number, np.ndarray)) or ob is None:
+            raise InputTypeError(
+                f"obstacle {i} must be an obstacle object such as Rectangle(x0, y0, x1, y1), got "
+                f"{_type_name(ob)} {_short(ob)}: build the shapes, or use Scenario.from_dict for plain data"
+            )
+
+
 # -- settings dataclasses --------------------------------------------------------
 def require_settings(
     settings: object,
