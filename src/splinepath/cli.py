@@ -280,11 +280,11 @@ def warmup() -> None:
     )
     t0 = time.perf_counter()
     for method in METHODS:
-        for clearance in (0.0, 0.02):
-            run_plan(tiny, method=method, seed=0, clearance=clearance, rrt_iterations=200)
+        for clearance, shape in ((0.0, "square"), (0.02, "square"), (0.02, "disc")):
+            run_plan(tiny, method=method, seed=0, clearance=clearance, clearance_shape=shape, rrt_iterations=200)
     took = time.perf_counter() - t0
-    state = "compiled and cached" if cold else "already cached, loaded"
-    typer.echo(f"splinepath: kernels {state} for {', '.join(METHODS)} in {took:.1f} s")
+    done = "compiled and cached" if cold else "were cached already; loaded"
+    typer.echo(f"splinepath: kernels {done} for {', '.join(METHODS)} in {took:.1f} s")
 
 
 @app.command()
