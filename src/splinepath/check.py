@@ -302,7 +302,7 @@ class _Distances:
         """
         import shapely
 
-        out = np.minimum(self._border(pts), np.inf)
+        out = self._border(pts)
         obst = np.full(len(pts), search)
         geoms = shapely.points(pts)
         i, k = self._pairs(geoms, search + self.reach)
@@ -319,9 +319,10 @@ class _Distances:
         """Smallest clearance over each segment in the model, shape (N,); capped at ``search``.
 
         Exact where the segment stays out of every solid obstacle (GEOS
-        distance); a segment that enters a solid obstacle deeper than the
-        tolerance gets the clearance of its deepest of 33 evenly spaced
-        points (negative), so it is never passed.
+        distance); a segment that touches one counts as inside it by the
+        tolerance, and one that enters it deeper than the tolerance gets the
+        clearance of its deepest of 33 evenly spaced points (negative, and
+        below minus the tolerance), so it is never passed.
         """
         import shapely
 
@@ -333,15 +334,16 @@ class _Distances:
             dist = shapely.distance(lines[i], self.geoms[k])
             touch = (dist == 0.0) & self.solid[k]
             if touch.any():
+                # touching: inside by at most the tolerance, unless it enters the shrunk copy
+                d = np.full(int(touch.sum()), -self.tol)
                 enters = shapely.intersects(lines[i[touch]], self.shrunk[k[touch]])
                 rows = i[touch][enters]
                 if rows.size:
                     s = np.linspace(0.0, 1.0, 33)
                     pts = (a[rows, None, :] * (1 - s)[None, :, None] + b[rows, None, :] * s[None, :, None])
                     depth = self.points(pts.reshape(-1, 2), search).reshape(len(rows), -1).min(axis=1)
-                    d = dist[touch]
                     d[enters] = np.minimum(depth - self.clearance + self.offsets[k[touch][enters]], -self.tol)
-                    dist[touch] = d
+                dist[touch] = d
             np.minimum.at(obst, i, dist - self.offsets[k])
         value: FloatArray = np.minimum(border - self.clearance, obst) + self.clearance
         return value
