@@ -110,10 +110,10 @@ def test_resolve_bundled() -> None:
 def test_from_dict_rejects_bad_shapes() -> None:
     base = {"domain": [0, 0, 1, 1], "start": [0.1, 0.1], "goal": [0.9, 0.9]}
     for change, match in (
-        ({"start": [0.1, True]}, "start must be a number, got True"),
-        ({"goal": [0.1, "0.2"]}, "goal must be a number, got '0.2'"),
+        ({"start": [0.1, True]}, "start must hold numbers, got True"),
+        ({"goal": [0.1, "0.2"]}, "goal must hold numbers, got '0.2'"),
         ({"domain": [0, 0, 1]}, "must have 4 numbers"),
-        ({"obstacles": [[0.1, 0.1, 0.2, 0.2]]}, "obstacle 0 must be a mapping"),
+        ({"obstacles": [[0.1, 0.1, 0.2, 0.2]]}, "obstacle 0 must be a shape"),
         ({"obstacles": [{"bounds": [0.1, 0.1, 0.2]}]}, r"obstacle 0 \(rectangle\) bounds must have 4 numbers"),
         ({"obstacles": [{"type": "circle", "center": [0.5, 0.5], "radius": 0}]}, r"obstacle 0 \(circle\).*radius must be > 0"),
         ({"obstacles": [{"type": "circle", "center": [0.5, 0.5]}]}, r"obstacle 0 \(circle\) has no 'radius'"),
@@ -126,7 +126,7 @@ def test_from_dict_rejects_bad_shapes() -> None:
         ({"obstacles": [{"type": "blob"}]}, "unsupported type 'blob'"),
         ({"domain": [0, 0, 10**400, 1]}, "too large"),
     ):
-        with pytest.raises(ScenarioError, match=match):
+        with pytest.raises(SplinepathError, match=match):
             Scenario.from_dict({**base, **change})
     with pytest.raises(ScenarioError, match="must be a mapping"):
         Scenario.from_dict(None)

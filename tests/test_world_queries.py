@@ -145,6 +145,8 @@ def test_proximity_lists_each_obstacle_once_per_point() -> None:
     clearance=st.sampled_from([0.0, 0.01, 0.05]),
 )
 def test_random_points_and_segments_agree_with_shapely(x: float, y: float, dx: float, dy: float, clearance: float) -> None:
+    if 0.0 < abs(dx) + abs(dy) < 1e-12:  # shapely's own distance divides by the tiny length
+        dx = dy = 0.0
     ch = _HYPOTHESIS_WORLD.checker(clearance)
     sc = _HYPOTHESIS_WORLD.scenario
     p = np.array([[x, y]])

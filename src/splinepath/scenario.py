@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from .errors import GoalInCollision, ScenarioError, StartInCollision
 from .shapes import Circle, Polygon, Rectangle, Shape, as_obstacle, obstacle_from_dict
 from .shapes._numbers import finite_numbers
+from .validation import check_scenario_fields
 
 FloatArray = NDArray[np.float64]
 
@@ -71,6 +72,7 @@ class Scenario:
     _bounds: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        check_scenario_fields(self.domain, self.start, self.goal, self.obstacles)
         # Plain floats and tuples, so that to_dict() serializes (YAML cannot dump numpy scalars).
         object.__setattr__(self, "domain", finite_numbers(self.domain, 4, "domain"))
         object.__setattr__(self, "start", finite_numbers(self.start, 2, "start"))

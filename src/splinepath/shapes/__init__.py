@@ -17,7 +17,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from ..errors import ScenarioError
+from ..errors import InputTypeError, ScenarioError
 from .base import PrimitiveSink, Shape, ShapeReader
 from .circle import Circle
 from .polygon import Polygon
@@ -30,7 +30,9 @@ KINDS: dict[str, type[ShapeReader]] = {cls.kind: cls for cls in (Rectangle, Circ
 def obstacle_from_dict(data: Any, index: int) -> Shape:
     """Build obstacle ``index`` from its JSON/YAML mapping; errors name the index and kind."""
     if not isinstance(data, Mapping):
-        raise ScenarioError(f"obstacle {index} must be a mapping with a 'type', got {data!r}")
+        raise InputTypeError(
+            f"obstacle {index} must be a shape (Rectangle, Circle, Polygon) or a mapping with a 'type', got {data!r}"
+        )
     kind = data.get("type", "rectangle")
     cls = KINDS.get(kind) if isinstance(kind, str) else None
     if cls is None:
@@ -47,9 +49,7 @@ def obstacle_from_dict(data: Any, index: int) -> Shape:
 
 def as_obstacle(obj: Any, index: int) -> Shape:
     """A shape as it is, or one built from its mapping."""
-    if isinstance(obj, (Rectangle, Circle, Polygon)) or (
-        isinstance(obj, Shape) and not isinstance(obj, Mapping)
-    ):
+    if isinstance(obj, Shape) and not isinstance(obj, Mapping):
         return obj
     return obstacle_from_dict(obj, index)
 
