@@ -16,6 +16,10 @@ class ScenarioError(SplinepathError, ValueError):
     """The scenario is malformed: missing fields, bad numbers, bad shapes."""
 
 
+class MapError(ScenarioError):
+    """An occupancy-grid map (ROS map_server YAML + image) cannot be read or is malformed."""
+
+
 class StartInCollision(ScenarioError):
     """The start lies outside the domain or within the clearance of an obstacle."""
 
