@@ -344,14 +344,15 @@ def _read_pillow(path: str) -> tuple[FloatArray, BoolArray | None, int]:
         w, h = im.size
         _check_size(w, h, path)
         try:
+            pic: Any = im
             if im.mode == "P":
-                im = im.convert("RGBA")
+                pic = im.convert("RGBA")
             elif im.mode == "1":
-                im = im.convert("L")
-            a = np.asarray(im)
+                pic = im.convert("L")
+            a = np.asarray(pic)
         except (OSError, ValueError) as exc:
             raise MapError(f"cannot decode image {path}: {exc}") from None
-        mode = im.mode
+        mode = pic.mode
     alpha: BoolArray | None = None
     if mode in ("I;16", "I;16B", "I;16L", "I"):
         maxval = 65535
