@@ -54,7 +54,8 @@ def test_paths_on_a_map_are_valid_and_theta_is_not_longer(clearance: float) -> N
     if clearance == 0.0:
         opt = shortest_path(checker.scenario).length
         assert opt <= t.length + 1e-9
-        assert t.length < 1.05 * opt < a.length
+        # here: Theta* 1.021 x the any-angle optimum, A* 1.044 x
+        assert t.length < 1.03 * opt < a.length
 
 
 def test_same_result_twice() -> None:
