@@ -11,7 +11,7 @@ The start and the goal are extra nodes joined to the valid centres of the
 Every segment the search uses is asked of ``checker.segments_valid``, lazily
 and in batches: the compiled search runs until it needs answers it does not
 have, hands back a batch of segments (the node about to be expanded, plus a
-prefetch of those next in the open list), and resumes when Python has asked
+prefetch: the edges of the cells around it and what the nodes next in the open list need), and resumes when Python has asked
 the checker. So the path returned is valid under the checker, segment by
 segment, exactly as the checker decides (clearance included).
 """
@@ -89,7 +89,8 @@ class GridPlanResult:
 # -- compiled search ----------------------------------------------------------
 NEED, FOUND, NO_PATH, BUDGET, HEAP_FULL = 0, 1, 2, 3, 4
 PREFETCH = 64
-REQUESTS = PREFETCH * 9 + 16
+BLOCK = 4
+REQUESTS = PREFETCH * 9 + 8 * (2 * BLOCK + 1) ** 2 + 16
 _DX = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)
 _DY = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 
@@ -183,15 +184,22 @@ def _request_edges(
     u: int, n: int, nx: int, ny: int, geo: FloatArray, valid: BoolArray, eknown: NDArray[np.uint8],
     req_a: FloatArray, req_b: FloatArray, req_node: IntArray, req_code: IntArray, nreq: int,
 ) -> int:
-    """Queue the unknown edges of grid node u; edges to invalid centres are settled at once."""
+    """Queue the unknown edges of grid node u; edges to invalid centres are settled at once.
+
+    An edge is marked known at both ends as soon as it is queued (its answer
+    is stored before the search resumes), so a batch never asks twice."""
+    if not valid[u]:
+        eknown[u] = np.uint8(255)
+        return nreq
     ux, uy = _xy(u, n, nx, geo)
     for d in range(8):
         if eknown[u] & (1 << d):
             continue
+        eknown[u] |= np.uint8(1 << d)
         t = _neighbour(u, d, nx, ny)
         if t < 0 or not valid[t]:
-            eknown[u] |= np.uint8(1 << d)
             continue
+        eknown[t] |= np.uint8(1 << ((d + 4) % 8))
         tx, ty = _xy(t, n, nx, geo)
         req_a[nreq, 0] = ux
         req_a[nreq, 1] = uy
@@ -215,8 +223,6 @@ def _apply(
         if d < 8:
             t = _neighbour(u, d, nx, ny)
             e = (d + 4) % 8
-            eknown[u] |= np.uint8(1 << d)
-            eknown[t] |= np.uint8(1 << e)
             if ok[k]:
                 eok[u] |= np.uint8(1 << d)
                 eok[t] |= np.uint8(1 << e)
@@ -255,6 +261,16 @@ def _search(
         need_edges = s < n and eknown[s] != 255
         if need_los or need_edges:
             nreq = 0
+            if need_edges:
+                # The edges of a block of cells around s: the search will reach them soon.
+                iy0 = s // nx
+                ix0 = s - iy0 * nx
+                for jy in range(max(iy0 - BLOCK, 0), min(iy0 + BLOCK + 1, ny)):
+                    for jx in range(max(ix0 - BLOCK, 0), min(ix0 + BLOCK + 1, nx)):
+                        u = jy * nx + jx
+                        if eknown[u] != 255:
+                            nreq = _request_edges(u, n, nx, ny, geo, valid, eknown, req_a, req_b, req_node,
+                                                  req_code, nreq)
             for k in range(min(st[0], PREFETCH)):
                 u = hid[k]
                 if closed[u] or hg[k] > g[u]:

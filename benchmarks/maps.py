@@ -1,0 +1,161 @@
+"""Occupancy-grid maps: load time, merged rectangles, grid A* and Theta* times and lengths.
+
+    python benchmarks/maps.py [MAP.yaml ...] [--radius 0.2] [--repeat 3] [--maps-dir DIR]
+
+Without MAP arguments it writes the synthetic depot (600 x 300 cells at
+5 cm) and warehouse (1000 x 1700 at 3 cm) of ``benchmarks/make_maps.py`` into
+``--maps-dir`` (a temporary folder by default) and measures those; name any
+other ROS map_server YAML to add it (e.g. the TurtleBot3 map). For each map:
+
+- load: ``load_map`` + ``rectangles()`` in a fresh map object, best of ``--repeat``;
+- the number of obstacle cells and of merged rectangles;
+- a start and goal picked far apart in the largest region where a disc of
+  ``--radius`` fits (or ``--start X Y --goal X Y`` with a single map);
+- grid A* and Theta* at the map's resolution with the checker's clearance
+  ``--radius`` (Euclidean): length, expansions, segment checks, time (warm:
+  the numba kernels are compiled and cached first, then best of ``--repeat``);
+- peak resident memory of the process.
+
+One row per map and planner goes to ``benchmarks/results/maps.csv``; a
+Markdown table is printed. The certified plan on maps is the lead's
+(``certified_plan`` below is the hook for it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import platform
+import resource
+import sys
+import tempfile
+import time
+from typing import Any
+
+import numpy as np
+from scipy import ndimage
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from make_maps import make_maps  # noqa: E402
+
+from splinepath import CollisionChecker  # noqa: E402
+from splinepath.maps import OccupancyMap, load_map, scenario_from_map  # noqa: E402
+from splinepath.planners import grid_astar, theta_star  # noqa: E402
+from splinepath.scenario import Scenario  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def pick_ends(m: OccupancyMap, radius: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Two cell centres far apart (lowest and highest x + y) in the largest region a disc of ``radius`` fits in."""
+    free = ~m.occupied
+    free[0, :] = free[-1, :] = free[:, 0] = free[:, -1] = False  # keep off the map's border
+    room = ndimage.distance_transform_edt(free) * m.resolution > radius + 1.5 * m.resolution
+    labels, n = ndimage.label(room)
+    if n == 0:
+        raise SystemExit(f"{m.source}: no free region wide enough for radius {radius}")
+    sizes = np.bincount(labels.ravel())[1:]
+    rows, cols = np.nonzero(labels == 1 + int(np.argmax(sizes)))
+    key = rows + cols
+    cells = np.array([[rows[np.argmin(key)], cols[np.argmin(key)]], [rows[np.argmax(key)], cols[np.argmax(key)]]])
+    a, b = m.cell_center(cells)
+    return (float(a[0]), float(a[1])), (float(b[0]), float(b[1]))
+
+
+def certified_plan(scenario: Scenario, radius: float) -> dict[str, Any] | None:
+    """Hook for the certified planner on maps (the lead's, issue 10 part 3): return
+    ``{"length": ..., "time": ..., "certified": ...}`` for the same scenario and
+    radius, or None while it is not wired."""
+    return None
+
+
+def best_time(fn: Any, repeat: int) -> tuple[float, Any]:
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("maps", nargs="*", help="ROS map_server YAML files (default: the synthetic depot and warehouse)")
+    ap.add_argument("--radius", type=float, default=0.2, help="robot radius, metres (checker clearance)")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--maps-dir", default=None, help="where to write the synthetic maps")
+    ap.add_argument("--start", type=float, nargs=2, default=None)
+    ap.add_argument("--goal", type=float, nargs=2, default=None)
+    ap.add_argument("--csv", default=os.path.join(HERE, "results", "maps.csv"))
+    args = ap.parse_args()
+    paths = list(args.maps)
+    tmp = None
+    if not paths or args.maps_dir:
+        folder = args.maps_dir or (tmp := tempfile.mkdtemp(prefix="splinepath-maps-"))
+        synth = make_maps(folder, seed=0)
+        paths = [synth["depot"], synth["warehouse"]] + paths
+    if (args.start or args.goal) and len(paths) != 1:
+        raise SystemExit("--start / --goal need exactly one map")
+
+    # Compile (or load from the cache) the kernels once, outside the timings.
+    warm = paths[0]
+    wm = load_map(warm)
+    ws, wg = pick_ends(wm, args.radius)
+    wc = CollisionChecker(scenario_from_map(wm, ws, wg), clearance=args.radius)
+    grid_astar(wc, ws, wg, resolution=wm.resolution, budget=100)
+    theta_star(wc, ws, wg, resolution=wm.resolution, budget=100)
+
+    rows: list[dict[str, Any]] = []
+    for path in paths:
+        t_load, m = best_time(lambda: _load(path), args.repeat)
+        rects = m.rectangles()
+        start, goal = (tuple(args.start), tuple(args.goal)) if args.start else pick_ends(m, args.radius)
+        t = time.perf_counter()
+        scenario = scenario_from_map(m, start, goal)
+        checker = CollisionChecker(scenario, clearance=args.radius)
+        t_world = time.perf_counter() - t
+        name = os.path.splitext(os.path.basename(path))[0]
+        cert = certified_plan(scenario, args.radius)
+        for planner in (grid_astar, theta_star):
+            t_plan, res = best_time(lambda: planner(checker, start, goal, resolution=m.resolution), args.repeat)
+            rows.append({
+                "map": name, "cells": f"{m.shape[1]}x{m.shape[0]}", "resolution_m": m.resolution,
+                "obstacle_cells": int(m.occupied.sum()), "rectangles": len(rects),
+                "load_s": round(t_load, 4), "world_s": round(t_world, 4),
+                "start": f"{start[0]:.3f} {start[1]:.3f}", "goal": f"{goal[0]:.3f} {goal[1]:.3f}",
+                "radius_m": args.radius, "planner": planner.__name__, "status": res.status.value,
+                "length_m": round(res.length, 4), "expansions": res.expansions,
+                "segment_checks": res.segment_checks, "plan_s": round(t_plan, 4),
+                "certified_length_m": "" if cert is None else cert["length"],
+                "certified_s": "" if cert is None else cert["time"],
+            })
+            print(f"{name} {planner.__name__}: {res.status.value} length {res.length:.3f} m, "
+                  f"{res.expansions} expansions, {t_plan:.3f} s", file=sys.stderr)
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    os.makedirs(os.path.dirname(args.csv), exist_ok=True)
+    with open(args.csv, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]) + ["peak_rss_mb", "host"])
+        w.writeheader()
+        for r in rows:
+            w.writerow({**r, "peak_rss_mb": round(peak_mb), "host": platform.node()})
+    print("| map | cells | obstacle cells | rectangles | load, s | world, s | planner | length, m | expansions | time, s |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['map']} | {r['cells']} at {r['resolution_m']} m | {r['obstacle_cells']} | {r['rectangles']} | "
+              f"{r['load_s']:.3f} | {r['world_s']:.3f} | {r['planner']} | {r['length_m']:.3f} | {r['expansions']} | "
+              f"{r['plan_s']:.3f} |")
+    print(f"\npeak RSS {peak_mb:.0f} MB; radius {args.radius} m; start/goal per map in {args.csv}")
+    if tmp:
+        print(f"synthetic maps in {tmp}")
+
+
+def _load(path: str) -> OccupancyMap:
+    m = load_map(path)
+    m.rectangles()
+    return m
+
+
+if __name__ == "__main__":
+    main()
