@@ -1,11 +1,12 @@
 """Occupancy-grid maps: load time, merged rectangles, grid A* and Theta* times and lengths.
 
-    python benchmarks/maps.py [MAP.yaml ...] [--radius 0.2] [--repeat 3] [--maps-dir DIR]
+    python benchmarks/maps.py [MAP.yaml ...] [--radius 0.2] [--repeat 3] [--maps-dir DIR] [--no-synthetic]
 
-Without MAP arguments it writes the synthetic depot (600 x 300 cells at
-5 cm) and warehouse (1000 x 1700 at 3 cm) of ``benchmarks/make_maps.py`` into
-``--maps-dir`` (a temporary folder by default) and measures those; name any
-other ROS map_server YAML to add it (e.g. the TurtleBot3 map). For each map:
+It writes the synthetic depot (600 x 300 cells at 5 cm) and warehouse
+(1000 x 1700 at 3 cm) of ``benchmarks/make_maps.py`` into ``--maps-dir`` (a
+temporary folder by default) and measures those, then every ROS map_server
+YAML named (e.g. the TurtleBot3 map); ``--no-synthetic`` skips the first two.
+For each map:
 
 - load: ``load_map`` + ``rectangles()`` in a fresh map object, best of ``--repeat``;
 - the number of obstacle cells and of merged rectangles;
@@ -71,13 +72,15 @@ def certified_plan(scenario: Scenario, radius: float) -> dict[str, Any] | None:
     return None
 
 
-def best_time(fn: Any, repeat: int) -> tuple[float, Any]:
-    best, out = float("inf"), None
+def best_time(fn: Any, repeat: int) -> tuple[float, float, Any]:
+    """Best wall time and best CPU time of this process (less sensitive to a shared machine's load)."""
+    best, cpu, out = float("inf"), float("inf"), None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         out = fn()
         best = min(best, time.perf_counter() - t)
-    return best, out
+        cpu = min(cpu, time.process_time() - c)
+    return best, cpu, out
 
 
 def main() -> None:
@@ -86,16 +89,19 @@ def main() -> None:
     ap.add_argument("--radius", type=float, default=0.2, help="robot radius, metres (checker clearance)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--maps-dir", default=None, help="where to write the synthetic maps")
+    ap.add_argument("--no-synthetic", action="store_true", help="measure only the maps named")
     ap.add_argument("--start", type=float, nargs=2, default=None)
     ap.add_argument("--goal", type=float, nargs=2, default=None)
     ap.add_argument("--csv", default=os.path.join(HERE, "results", "maps.csv"))
     args = ap.parse_args()
     paths = list(args.maps)
     tmp = None
-    if not paths or args.maps_dir:
+    if not args.no_synthetic:
         folder = args.maps_dir or (tmp := tempfile.mkdtemp(prefix="splinepath-maps-"))
         synth = make_maps(folder, seed=0)
         paths = [synth["depot"], synth["warehouse"]] + paths
+    if not paths:
+        raise SystemExit("no map to measure")
     if (args.start or args.goal) and len(paths) != 1:
         raise SystemExit("--start / --goal need exactly one map")
 
@@ -109,7 +115,7 @@ def main() -> None:
 
     rows: list[dict[str, Any]] = []
     for path in paths:
-        t_load, m = best_time(lambda: _load(path), args.repeat)
+        t_load, c_load, m = best_time(lambda: _load(path), args.repeat)
         rects = m.rectangles()
         start, goal = (tuple(args.start), tuple(args.goal)) if args.start else pick_ends(m, args.radius)
         t = time.perf_counter()
@@ -119,15 +125,15 @@ def main() -> None:
         name = os.path.splitext(os.path.basename(path))[0]
         cert = certified_plan(scenario, args.radius)
         for planner in (grid_astar, theta_star):
-            t_plan, res = best_time(lambda: planner(checker, start, goal, resolution=m.resolution), args.repeat)
+            t_plan, c_plan, res = best_time(lambda: planner(checker, start, goal, resolution=m.resolution), args.repeat)
             rows.append({
                 "map": name, "cells": f"{m.shape[1]}x{m.shape[0]}", "resolution_m": m.resolution,
                 "obstacle_cells": int(m.occupied.sum()), "rectangles": len(rects),
-                "load_s": round(t_load, 4), "world_s": round(t_world, 4),
+                "load_s": round(t_load, 4), "load_cpu_s": round(c_load, 4), "world_s": round(t_world, 4),
                 "start": f"{start[0]:.3f} {start[1]:.3f}", "goal": f"{goal[0]:.3f} {goal[1]:.3f}",
                 "radius_m": args.radius, "planner": planner.__name__, "status": res.status.value,
                 "length_m": round(res.length, 4), "expansions": res.expansions,
-                "segment_checks": res.segment_checks, "plan_s": round(t_plan, 4),
+                "segment_checks": res.segment_checks, "plan_s": round(t_plan, 4), "plan_cpu_s": round(c_plan, 4),
                 "certified_length_m": "" if cert is None else cert["length"],
                 "certified_s": "" if cert is None else cert["time"],
             })
@@ -140,13 +146,15 @@ def main() -> None:
         w.writeheader()
         for r in rows:
             w.writerow({**r, "peak_rss_mb": round(peak_mb), "host": platform.node()})
-    print("| map | cells | obstacle cells | rectangles | load, s | world, s | planner | length, m | expansions | time, s |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| map | cells | obstacle cells | rectangles | load, s (CPU) | world, s | planner | length, m "
+          "| expansions | segment checks | time, s (CPU) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['map']} | {r['cells']} at {r['resolution_m']} m | {r['obstacle_cells']} | {r['rectangles']} | "
-              f"{r['load_s']:.3f} | {r['world_s']:.3f} | {r['planner']} | {r['length_m']:.3f} | {r['expansions']} | "
-              f"{r['plan_s']:.3f} |")
-    print(f"\npeak RSS {peak_mb:.0f} MB; radius {args.radius} m; start/goal per map in {args.csv}")
+              f"{r['load_s']:.3f} ({r['load_cpu_s']:.3f}) | {r['world_s']:.3f} | {r['planner']} | {r['length_m']:.3f} | "
+              f"{r['expansions']} | {r['segment_checks']} | {r['plan_s']:.3f} ({r['plan_cpu_s']:.3f}) |")
+    print(f"\npeak RSS {peak_mb:.0f} MB; radius {args.radius} m; best of {args.repeat}; "
+          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; start/goal per map in {args.csv}")
     if tmp:
         print(f"synthetic maps in {tmp}")
 
