@@ -281,9 +281,11 @@ def bad_cases(tmp_path: Path) -> list[tuple[Path, str]]:
     (tmp_path / "huge.pgm").write_bytes(b"P5\n20000 20000\n255\n\x00")
     (tmp_path / "list.yaml").write_text("- 1\n- 2\n")
     (tmp_path / "broken.yaml").write_text("image: [unclosed\n")
+    (tmp_path / "folder.pgm").mkdir()
     cases = [
         (write_yaml(tmp_path, "missing.pgm", name="a.yaml"), "does not exist"),
         (write_yaml(tmp_path, "garbage.png", name="b.yaml"), "unsupported format"),
+        (write_yaml(tmp_path, "folder.pgm", name="b2.yaml"), "cannot read image"),
         (write_yaml(tmp_path, "m.jpg", name="c.yaml"), "unsupported format"),
         (write_yaml(tmp_path, "trunc.pgm", name="d.yaml"), "truncated"),
         (write_yaml(tmp_path, "huge.pgm", name="e.yaml"), f"limit of {MAX_CELLS}"),

@@ -435,10 +435,13 @@ def load_map(path: str | os.PathLike[str], *, allow_unknown: bool = False) -> Oc
             f"map {yaml_path}: mode {mode_name!r} is not one of trinary, scale, raw"
         ) from None
     img_path = image if os.path.isabs(image) else os.path.join(os.path.dirname(os.path.abspath(yaml_path)), image)
-    if not os.path.isfile(img_path):
+    if not os.path.exists(img_path):
         raise MapError(f"map {yaml_path}: image {img_path} does not exist")
-    with open(img_path, "rb") as f:
-        magic = f.read(2)
+    try:
+        with open(img_path, "rb") as f:
+            magic = f.read(2)
+    except OSError as exc:
+        raise MapError(f"map {yaml_path}: cannot read image {img_path}: {exc.strerror or exc}") from None
     if magic in (b"P5", b"P2"):
         vals, opaque, maxval = _read_pgm(img_path)
     else:
