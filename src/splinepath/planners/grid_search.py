@@ -328,6 +328,9 @@ def _search(
                     if c < best:
                         best = c
                         bp = S
+            if bp < 0:  # cannot happen (s was reached from an expanded visible neighbour); drop it
+                _heap_pop(hf, hg, hid, st)
+                continue
             g[s] = best
             parent[s] = bp
             losp[s] = bp
