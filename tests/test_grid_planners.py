@@ -142,3 +142,24 @@ def test_astar_is_shortest_on_its_graph() -> None:
     t = theta_star(checker, start, goal, resolution=res_m)
     check_valid(t, checker, start, goal)
     assert t.length <= res.length
+
+
+def test_random_maps_agree_on_reachability() -> None:
+    """Both planners search the same graph: found or not alike, every found path valid."""
+    rng = np.random.default_rng(7)
+    outcomes = set()
+    for _ in range(6):
+        occ = rng.random((24, 24)) < 0.3
+        occ[0, 0] = occ[-1, -1] = False
+        m = OccupancyMap(occupied=occ, unknown=np.zeros_like(occ), resolution=0.25, origin=(0.0, 0.0))
+        start, goal = (0.125, 0.125), (5.875, 5.875)
+        checker = CollisionChecker(scenario_from_map(m, start, goal))
+        a = grid_astar(checker, start, goal, resolution=0.25)
+        t = theta_star(checker, start, goal, resolution=0.25)
+        assert a.status is t.status
+        outcomes.add(a.status)
+        if a.found:
+            check_valid(a, checker, start, goal)
+            check_valid(t, checker, start, goal)
+            assert t.length <= a.length + 1e-9
+    assert outcomes == {GridPlanStatus.FOUND, GridPlanStatus.NO_PATH}
