@@ -11,6 +11,7 @@ import pytest
 from typer.testing import CliRunner, Result
 
 from splinepath import bundled_names
+from splinepath import cli
 from splinepath.cli import EXIT_NOT_CERTIFIED, app
 from splinepath.errors import EXIT_NO_PATH_FOUND
 
@@ -32,12 +33,18 @@ def invoke(*args: str) -> Result:
     return runner.invoke(app, list(args))
 
 
+@pytest.fixture(autouse=True)
+def _warm_cache_notice_off(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The first-run notice depends on what earlier tests compiled; its own test turns it on."""
+    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda: False)
+
+
 def assert_clean_error(res: Result, *needles: str, code: int = 1) -> str:
     """Exit ``code`` (1: bad input), one line on stderr starting 'splinepath: error:', no traceback."""
     assert res.exit_code == code, (res.exit_code, res.output)
     assert isinstance(res.exception, SystemExit), res.exception  # not an uncaught exception
     assert "Traceback" not in res.output
-    lines = res.stderr.strip().splitlines()
+    lines = [ln for ln in res.stderr.strip().splitlines() if ln != cli.COMPILING_MESSAGE]
     assert len(lines) == 1, res.stderr
     assert lines[0].startswith("splinepath: error: ")
     for n in needles:

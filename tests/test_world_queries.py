@@ -185,7 +185,7 @@ def test_prepared_world_hands_out_one_checker_per_clearance() -> None:
 
 
 SHAPE_KINDS = {"Rectangle", "Circle", "Polygon"}
-FAMILY_MODULES = {"shapes", "geometry", "scenario.py", "__init__.py", "plotting.py", "figures.py", "io.py"}
+FAMILY_MODULES = {"shapes", "geometry", "scenario.py", "maps.py", "__init__.py", "plotting.py", "figures.py", "io.py"}
 
 
 def test_no_module_outside_the_world_model_names_a_shape_kind() -> None:

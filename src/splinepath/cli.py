@@ -93,10 +93,16 @@ def _check_plot_path(path: Path | None) -> None:
 
 
 def _jit_modules() -> list[Path]:
-    """The package's source files that define numba kernels (decorated ``@jit``)."""
-    root = Path(__file__).resolve().parent
+    """The source files of the loaded splinepath modules that define numba kernels (``@jit``):
+    those the command about to run compiles (a kernel only compiles where it is used)."""
+    from . import pipeline  # noqa: F401  (what `plan` runs)
+
     out = []
-    for src in root.rglob("*.py"):
+    for name, module in list(sys.modules.items()):
+        file = getattr(module, "__file__", None)
+        if not name.startswith("splinepath.") or file is None:
+            continue
+        src = Path(file)
         try:
             if "\n@jit" in src.read_text(encoding="utf-8"):
                 out.append(src)

@@ -58,7 +58,8 @@ import yaml
 from numpy.typing import NDArray
 
 from .errors import GoalInCollision, MapError, StartInCollision
-from .scenario import Rectangle, Scenario
+from .scenario import Scenario
+from .shapes import Rectangle
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]

@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..collision import CollisionChecker
-from ..geometry import jit
+from .._jit import jit
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
