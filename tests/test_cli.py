@@ -345,6 +345,7 @@ def test_the_first_run_says_it_compiles(tmp_path: Path, monkeypatch: pytest.Monk
 def test_cold_cache_detection(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import os
 
+    monkeypatch.undo()  # the real detection, not the autouse stand-in
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))  # an empty cache
     assert cli.numba_cache_is_cold()
     indexes = [tmp_path / "sub" / f"{src.stem}.kernel-1.py311.nbi" for src in cli._jit_modules()]
