@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -181,26 +182,133 @@ def polyline_length(points: FloatArray) -> float:
     return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
 
 
+def _end_condition(tangent: FloatArray | None) -> tuple[int, FloatArray]:
+    """scipy ``bc_type`` entry: a clamped first derivative, or natural (zero second derivative)."""
+    if tangent is None:
+        return (2, np.zeros(2))
+    return (1, np.asarray(tangent, dtype=float))
+
+
+def heading_tangent(yaw: float, speed: float = 1.0) -> FloatArray:
+    """End tangent ``speed * (cos yaw, sin yaw)`` for a heading ``yaw`` (radians), shape (2,).
+
+    With chord-length parameters the curve's speed ``|c'|`` is close to 1, so
+    the default ``speed=1`` asks for a tangent of natural size.
+    """
+    if not (math.isfinite(yaw) and math.isfinite(speed) and speed > 0):
+        raise ValueError(f"a heading needs a finite yaw and a speed > 0, got yaw {yaw!r}, speed {speed!r}")
+    return np.array([speed * math.cos(yaw), speed * math.sin(yaw)])
+
+
+def basis_matrix(
+    t: FloatArray, s: FloatArray, order: int = 0, *, clamped: tuple[bool, bool] = (False, False)
+) -> FloatArray:
+    """The linear map from knots (and clamped end tangents) to spline samples.
+
+    For the cubic spline on breakpoints ``t`` whose start (end) is clamped to a
+    first derivative when ``clamped[0]`` (``clamped[1]``) is true and natural
+    otherwise,
+
+    ``PathSpline(knots, t, start_tangent=T0, end_tangent=T1)(s, order) == B @ X``
+
+    where ``X = vstack([knots, T0, T1])`` holds the U knots followed by the
+    tangent of each clamped end (in that order; an unclamped end has no row).
+
+    Parameters
+    ----------
+    t : ndarray, shape (U,)
+        Increasing breakpoints.
+    s : ndarray, shape (N,)
+        Parameters in ``[t[0], t[-1]]``.
+    order : int
+        Derivative order, 0 to 3.
+    clamped : (bool, bool)
+        Which ends are clamped.
+
+    Returns
+    -------
+    ndarray, shape (N, U + clamped[0] + clamped[1])
+    """
+    t = np.asarray(t, dtype=float)
+    s = np.asarray(s, dtype=float)
+    u = t.size
+    first = (1, np.zeros(u)) if clamped[0] else (2, np.zeros(u))
+    last = (1, np.zeros(u)) if clamped[1] else (2, np.zeros(u))
+    cols = [np.asarray(CubicSpline(t, np.eye(u), bc_type=(first, last))(s, order))]
+    zeros = np.zeros((u, 1))
+    if clamped[0]:
+        end = (1, np.zeros(1)) if clamped[1] else (2, np.zeros(1))
+        cols.append(np.asarray(CubicSpline(t, zeros, bc_type=((1, np.ones(1)), end))(s, order)))
+    if clamped[1]:
+        begin = (1, np.zeros(1)) if clamped[0] else (2, np.zeros(1))
+        cols.append(np.asarray(CubicSpline(t, zeros, bc_type=(begin, (1, np.ones(1))))(s, order)))
+    return np.concatenate(cols, axis=-1)
+
+
+@dataclass(frozen=True)
+class LengthSamples:
+    """Points of a curve at given arc lengths (see :meth:`PathSpline.sample_by_length`).
+
+    Attributes
+    ----------
+    s : ndarray, shape (N,), metres
+        Arc length from the start.
+    param : ndarray, shape (N,)
+        The spline parameter at each point.
+    xy : ndarray, shape (N, 2), metres
+    yaw : ndarray, shape (N,), radians
+        Heading of the tangent, ``atan2(y', x')``, in (-pi, pi].
+    curvature : ndarray, shape (N,), 1/metres
+        Signed, positive turning left.
+    """
+
+    s: FloatArray
+    param: FloatArray
+    xy: FloatArray
+    yaw: FloatArray
+    curvature: FloatArray
+
+
 @dataclass(frozen=True)
 class PathSpline:
-    """A natural cubic spline through ``knots``, by default parameterized by chord length.
+    """A C2 cubic spline through ``knots``, by default parameterized by chord length.
 
-    Callable like toppra's paths: ``spline(s, order)`` gives positions
-    (order 0) or derivatives (1, 2, 3) at parameters ``s`` in
-    ``[0, spline.duration]``.
+    The parameter is *not* arc length (with chord-length parameters the speed
+    ``|c'|`` stays near 1 but varies); :meth:`at_length` and
+    :meth:`sample_by_length` sample by arc length.
+
+    Each end is natural (zero second derivative) unless a tangent is given for
+    it: ``start_tangent`` / ``end_tangent`` clamp the first derivative
+    ``dc/dparam`` there, which fixes the heading (see :func:`heading_tangent`).
+
+    The spline is a geometric path in toppra's sense, usable as it is by
+    ``toppra.algorithm.TOPPRA`` and its constraints, which read only
+    ``path_interval``, ``dof`` and ``path(s, order)`` (orders 0, 1, 2, with
+    ``s`` a scalar or an array of gridpoints).
+
+    ``spline(s, order)`` gives positions (order 0) or derivatives (1, 2, 3) at
+    parameters ``s`` in ``[0, spline.duration]``: shape ``s.shape + (2,)``.
+    Parameters outside that interval by at most ``1e-9 * max(duration, 1)``
+    (rounding) are clamped onto it; further out the call raises ValueError, it
+    never extrapolates.
 
     Parameters
     ----------
     knots : ndarray, shape (U, 2), metres
     params : ndarray, shape (U,), optional
-        Increasing knot parameters; default the cumulative chord length of
-        ``knots`` (eq. (5) of the paper). Any increasing parameters give a C2
-        curve through the knots; the certified method keeps the ones it
-        optimized with.
+        Increasing knot parameters, starting at 0; default the cumulative chord
+        length of ``knots`` (eq. (5) of the paper). Any increasing parameters
+        give a C2 curve through the knots; the certified method keeps the ones
+        it optimized with.
+    start_tangent, end_tangent : ndarray, shape (2,), optional
+        Clamped first derivative at the start / goal (metres per unit of
+        parameter); None (default) for a natural end.
     """
 
     knots: FloatArray
     params: FloatArray | None = None
+    start_tangent: FloatArray | None = None
+    end_tangent: FloatArray | None = None
     _cs: CubicSpline = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -216,9 +324,30 @@ class PathSpline:
             t = np.array(self.params, dtype=float)
             if t.shape != (knots.shape[0],) or not (np.diff(t) > 0).all():
                 raise ValueError("params must be increasing, one per knot")
+            if t[0] != 0.0:
+                raise ValueError(f"params must start at 0, got {t[0]!r}")
         t.setflags(write=False)
         object.__setattr__(self, "params", t)
-        object.__setattr__(self, "_cs", CubicSpline(t, knots, bc_type="natural"))
+        for name in ("start_tangent", "end_tangent"):
+            value = getattr(self, name)
+            if value is not None:
+                v = np.array(value, dtype=float)
+                if v.shape != (2,) or not np.isfinite(v).all() or not np.hypot(*v) > 0:
+                    raise ValueError(f"{name} must be a finite, non-zero vector of shape (2,), got {value!r}")
+                v.setflags(write=False)
+                object.__setattr__(self, name, v)
+        bc = (_end_condition(self.start_tangent), _end_condition(self.end_tangent))
+        object.__setattr__(self, "_cs", CubicSpline(t, knots, bc_type=bc))
+
+    @property
+    def path_interval(self) -> FloatArray:
+        """``[0, duration]``, shape (2,): the parameter interval (toppra's name)."""
+        return np.array([0.0, self.duration])
+
+    @property
+    def dof(self) -> int:
+        """Dimension of the positions: 2 (toppra's name)."""
+        return 2
 
     @property
     def breakpoints(self) -> FloatArray:
@@ -239,7 +368,28 @@ class PathSpline:
         return np.asarray(self._cs.c)
 
     def __call__(self, s: FloatArray | float, order: int = 0) -> FloatArray:
+        """Positions (``order=0``) or derivatives (1, 2, 3) at parameters ``s``, shape ``s.shape + (2,)``.
+
+        Raises ValueError for a parameter outside ``[0, duration]`` beyond
+        rounding (``1e-9 * max(duration, 1)``); within it, clamps.
+        """
+        s = np.asarray(s, dtype=float)
+        end = self.duration
+        if s.size:
+            lo, hi = float(s.min()), float(s.max())
+            if lo < 0.0 or hi > end:
+                tol = 1e-9 * max(end, 1.0)
+                if not (lo >= -tol and hi <= end + tol):
+                    bad = lo if not lo >= -tol else hi
+                    raise ValueError(f"spline parameter {bad!r} is outside [0, {end!r}]")
+                s = np.clip(s, 0.0, end)
         return np.asarray(self._cs(s, order))
+
+    def yaw(self, s: FloatArray | float) -> FloatArray:
+        """Heading of the tangent at parameters ``s``, radians in (-pi, pi], shape ``s.shape``."""
+        d = self(s, 1)
+        out: FloatArray = np.arctan2(d[..., 1], d[..., 0])
+        return out
 
     def sample(self, n: int) -> FloatArray:
         """``n`` points at equal parameter steps, ends included, shape (n, 2)."""
@@ -290,25 +440,122 @@ class PathSpline:
         vanishes (a sharp turn), and one rule per piece can then be off by
         1e-4 relative.
         """
+        return float(self._arc_table[1][-1])
+
+    @cached_property
+    def _arc_table(self) -> tuple[FloatArray, FloatArray]:
+        """Parameters ``tb`` (M+1,) and the arc length ``Lb`` (M+1,) from the start to each.
+
+        The adaptive Gauss-Legendre subdivision of :meth:`length`: on each
+        sub-interval the 16-point rule has converged to ~1e-13 relative.
+        """
         t = self.breakpoints
         a, b = t[:-1], t[1:]
         whole = self._arc_lengths(a, b)
         tol = 1e-13 * max(float(whole.sum()), 1e-300) / max(self.duration, 1e-300)
-        total = 0.0
+        done_a: list[FloatArray] = []
+        done_b: list[FloatArray] = []
+        done_v: list[FloatArray] = []
         for _ in range(40):
             mid = 0.5 * (a + b)
             left, right = self._arc_lengths(a, mid), self._arc_lengths(mid, b)
-            halves = left + right
-            done = np.abs(halves - whole) <= tol * (b - a)
-            total += float(halves[done].sum())
+            done = np.abs(left + right - whole) <= tol * (b - a)
+            done_a += [a[done], mid[done]]
+            done_b += [mid[done], b[done]]
+            done_v += [left[done], right[done]]
             if done.all():
                 break
             a, b, mid = a[~done], b[~done], mid[~done]
             a, b = np.concatenate([a, mid]), np.concatenate([mid, b])
             whole = np.concatenate([left[~done], right[~done]])
         else:
-            total += float(whole.sum())
-        return total
+            done_a.append(a)
+            done_b.append(b)
+            done_v.append(whole)
+        lo = np.concatenate(done_a)
+        order = np.argsort(lo)
+        tb = np.append(lo[order], np.concatenate(done_b)[order][-1])
+        lb = np.concatenate([[0.0], np.cumsum(np.concatenate(done_v)[order])])
+        return tb, lb
+
+    def param_at_length(self, s: FloatArray | float) -> FloatArray:
+        """Spline parameters at arc lengths ``s`` (metres), shape ``s.shape``.
+
+        Inverts the arc-length table by safeguarded Newton steps (bisection
+        where a step would leave its bracket) to ``1e-12 * length``. Lengths
+        outside ``[0, length]`` beyond rounding (``1e-9 * max(length, 1)``)
+        raise ValueError; within it they are clamped.
+        """
+        tb, lb = self._arc_table
+        total = float(lb[-1])
+        target = np.asarray(s, dtype=float)
+        shape = target.shape
+        target = target.ravel()
+        if target.size and (target.min() < 0.0 or target.max() > total):
+            tol = 1e-9 * max(total, 1.0)
+            lo, hi = float(target.min()), float(target.max())
+            if not (lo >= -tol and hi <= total + tol):
+                bad = lo if not lo >= -tol else hi
+                raise ValueError(f"arc length {bad!r} is outside [0, {total!r}] m")
+            target = np.clip(target, 0.0, total)
+        idx = np.clip(np.searchsorted(lb, target, side="right") - 1, 0, tb.size - 2)
+        ta, tc = tb[idx], tb[idx + 1]
+        la, lc = lb[idx], lb[idx + 1]
+        frac = np.where(lc > la, (target - la) / np.maximum(lc - la, 1e-300), 0.0)
+        param = ta + np.clip(frac, 0.0, 1.0) * (tc - ta)
+        lo_b, hi_b = ta.copy(), tc.copy()
+        eps = 1e-12 * max(total, 1e-300)
+        active = np.arange(target.size)
+        for _ in range(60):
+            if not active.size:
+                break
+            p = param[active]
+            f = la[active] + self._arc_lengths(ta[active], p) - target[active]
+            conv = np.abs(f) <= eps
+            above = f > 0
+            hi_b[active] = np.where(above, p, hi_b[active])
+            lo_b[active] = np.where(above, lo_b[active], p)
+            d = self(p, 1)
+            speed = np.hypot(d[:, 0], d[:, 1])
+            step = p - f / np.maximum(speed, 1e-300)
+            lo_a, hi_a = lo_b[active], hi_b[active]
+            bad = ~((step > lo_a) & (step < hi_a)) | (speed <= 1e-300)
+            step = np.where(bad, 0.5 * (lo_a + hi_a), step)
+            param[active] = np.where(conv, p, step)
+            active = active[~conv]
+        out: FloatArray = param.reshape(shape)
+        return out
+
+    def at_length(self, s: FloatArray | float) -> LengthSamples:
+        """Positions, headings and curvature at arc lengths ``s`` (metres from the start), shape (N,).
+
+        Exact to ~1e-12 of the length (see :meth:`param_at_length`, which also
+        says what happens outside ``[0, length]``: an error, never an
+        extrapolation).
+        """
+        s_arr = np.atleast_1d(np.asarray(s, dtype=float)).ravel()
+        param = self.param_at_length(s_arr)
+        total = self.length()
+        d1 = self(param, 1)
+        d2 = self(param, 2)
+        cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        speed = np.hypot(d1[:, 0], d1[:, 1])
+        return LengthSamples(
+            s=np.clip(s_arr, 0.0, total),
+            param=param,
+            xy=self(param),
+            yaw=np.arctan2(d1[:, 1], d1[:, 0]),
+            curvature=cross / np.maximum(speed**3, 1e-300),
+        )
+
+    def sample_by_length(self, ds: float) -> LengthSamples:
+        """Samples at equal arc-length steps ``length / ceil(length / ds) <= ds`` metres, ends included."""
+        if not (math.isfinite(ds) and ds > 0):
+            raise ValueError(f"ds must be a finite length > 0 m, got {ds!r}")
+        total = self.length()
+        n = max(1, math.ceil(total / ds - 1e-9))
+        s = np.linspace(0.0, total, n + 1)
+        return self.at_length(s)
 
     def curvature(self, s: FloatArray) -> FloatArray:
         """Signed curvature at parameters ``s``, 1/metres."""
