@@ -26,3 +26,11 @@ class GoalInCollision(ScenarioError):
 
 class NoPathFound(SplinepathError):
     """The planner found no collision-free path within its budget."""
+
+
+class MotionError(SplinepathError, ValueError):
+    """The robot model or a motion request is invalid, or no motion can meet its limits."""
+
+
+class TurnTooTight(MotionError):
+    """The path turns tighter than the robot's ``min_turn_radius``."""

@@ -1,0 +1,76 @@
+"""Motion as data to write: JSON poses and trajectory, CSV, a nav_msgs/Path-shaped mapping.
+
+Pure functions from results to plain dicts and text; writing files stays in
+:mod:`splinepath.io` and the CLI.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from typing import Any
+
+import numpy as np
+
+from ..spline import PathSpline
+from .trajectory import Trajectory, TrajectorySamples
+
+CSV_COLUMNS = ("t", "x", "y", "yaw", "v", "omega", "a")
+
+
+def poses_list(spline: PathSpline, *, ds: float = 0.05) -> list[list[float]]:
+    """``[x, y, yaw]`` (metres, radians) every ``<= ds`` metres of arc length, ends included."""
+    smp = spline.sample_by_length(ds)
+    return [[float(x), float(y), float(w)] for (x, y), w in zip(smp.xy, smp.yaw)]
+
+
+def trajectory_dict(traj: Trajectory, *, rate: float = 50.0) -> dict[str, Any]:
+    """The JSON ``"trajectory"``: the robot, duration, length and the fixed-rate stream as columns."""
+    smp = traj.stream(rate)
+    return {
+        "robot": traj.robot.to_dict(),
+        "method": traj.profile.method.value,
+        "duration_s": traj.duration,
+        "length_m": traj.length,
+        "rate_hz": rate,
+        "samples": {k: [float(v) for v in col] for k, col in smp.columns().items()},
+    }
+
+
+def motion_dict(traj: Trajectory, *, rate: float = 50.0, pose_ds: float = 0.05) -> dict[str, Any]:
+    """The keys a plan's JSON gains: ``"poses"`` (see :func:`poses_list`) and ``"trajectory"``."""
+    return {"poses": poses_list(traj.spline, ds=pose_ds), "trajectory": trajectory_dict(traj, rate=rate)}
+
+
+def trajectory_csv(samples: TrajectorySamples) -> str:
+    """CSV text with a header ``t,x,y,yaw,v,omega,a`` (s, m, m, rad, m/s, rad/s, m/s^2), one row a sample."""
+    buf = io.StringIO()
+    buf.write(",".join(CSV_COLUMNS) + "\n")
+    cols = samples.columns()
+    for row in np.column_stack([cols[c] for c in CSV_COLUMNS]):
+        buf.write(",".join(f"{v:.9g}" for v in row) + "\n")
+    return buf.getvalue()
+
+
+def _stamp(t: float) -> dict[str, int]:
+    sec = math.floor(t)
+    return {"sec": int(sec), "nanosec": int(round((t - sec) * 1e9)) % 1_000_000_000}
+
+
+def nav_path_dict(samples: TrajectorySamples, *, frame_id: str = "map") -> dict[str, Any]:
+    """A mapping shaped like ROS 2's ``nav_msgs/msg/Path`` (stamps relative to the start, ``sec``/``nanosec``).
+
+    Each pose is a ``geometry_msgs/PoseStamped`` at ``z = 0`` with the yaw as
+    the quaternion ``(0, 0, sin(yaw/2), cos(yaw/2))``; its stamp is the time
+    the robot is due there.
+    """
+    poses = []
+    for t, (x, y), yaw in zip(samples.t, samples.xy, samples.yaw):
+        poses.append({
+            "header": {"stamp": _stamp(float(t)), "frame_id": frame_id},
+            "pose": {
+                "position": {"x": float(x), "y": float(y), "z": 0.0},
+                "orientation": {"x": 0.0, "y": 0.0, "z": math.sin(0.5 * yaw), "w": math.cos(0.5 * yaw)},
+            },
+        })
+    return {"header": {"stamp": _stamp(0.0), "frame_id": frame_id}, "poses": poses}

@@ -1,0 +1,327 @@
+"""The time-optimal velocity profile along a path, under a :class:`RobotModel`'s limits.
+
+With ``x = v^2`` over arc length ``s``, the tangential acceleration is
+``a_t = dx/ds / 2``. Every limit but ``alpha_max`` and ``wheel_a_max`` is a
+cap on the speed that does not depend on the speed itself:
+
+* ``v <= v_max``, ``v^2 |kappa| <= a_lat_max``, ``v |kappa| <= omega_max``,
+* the wheels of a differential drive: ``v (1 + |kappa| b / 2) <= wheel_v_max``.
+
+For those, the forward-backward pass (:func:`forward_backward`) is the exact
+time-optimal solution on its grid: ``x`` linear between grid points (constant
+acceleration), the pointwise minimum of the forward envelope from the start
+speed (accelerating at ``a_max``) and the backward one from the end speed.
+The caps are taken, conservatively, as the minimum over four sub-samples of
+each grid interval, so the speed keeps them between grid points too.
+
+``alpha_max`` and ``wheel_a_max`` bound ``c_u u + c_x x`` (``u = a_t``),
+which depends on the speed: the profile is then computed by TOPP-RA
+(:func:`toppra_profile`, needs the optional ``toppra`` package) with the same
+caps and these limits as exact linear constraints.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import MotionError, TurnTooTight
+from ..spline import PathSpline
+from .robot import RobotModel
+
+FloatArray = NDArray[np.float64]
+
+#: sub-samples per grid interval at which the speed caps are evaluated
+CAP_SUBSAMPLES = 4
+
+
+class ProfileMethod(str, enum.Enum):
+    """Which algorithm computed a :class:`VelocityProfile`."""
+
+    #: exact forward-backward pass (speed-independent limits)
+    FORWARD_BACKWARD = "forward_backward"
+    #: TOPP-RA via toppra (speed-dependent limits)
+    TOPPRA = "toppra"
+
+
+@dataclass(frozen=True)
+class VelocityProfile:
+    """Speed as a function of arc length, and the time it takes.
+
+    Between grid points the acceleration is constant, so ``v^2`` is linear in
+    ``s`` and ``s`` is quadratic in ``t``.
+
+    Attributes
+    ----------
+    s : ndarray, shape (N,), metres
+        Arc-length grid, from 0 to the length.
+    param : ndarray, shape (N,)
+        Spline parameter at each grid point.
+    v : ndarray, shape (N,), m/s
+        Speed at each grid point.
+    a : ndarray, shape (N - 1,), m/s^2
+        Tangential acceleration on each grid interval.
+    t : ndarray, shape (N,), seconds
+        Time at each grid point; ``t[-1]`` is the duration.
+    v_cap : ndarray, shape (N,), m/s
+        The speed-independent cap at each grid point.
+    curvature : ndarray, shape (N,), 1/metres
+    method : ProfileMethod
+    """
+
+    s: FloatArray
+    param: FloatArray
+    v: FloatArray
+    a: FloatArray
+    t: FloatArray
+    v_cap: FloatArray
+    curvature: FloatArray
+    method: ProfileMethod
+
+    @property
+    def duration(self) -> float:
+        """Time from start to goal, seconds."""
+        return float(self.t[-1])
+
+    @property
+    def length(self) -> float:
+        """Arc length of the path, metres."""
+        return float(self.s[-1])
+
+
+def speed_cap(curvature: FloatArray, robot: RobotModel) -> FloatArray:
+    """The speed-independent speed limit at points of curvature ``curvature`` (1/m), m/s, same shape."""
+    k = np.abs(np.asarray(curvature, dtype=float))
+    cap = np.full(k.shape, robot.v_max)
+    with np.errstate(divide="ignore"):
+        if robot.a_lat_max is not None:
+            cap = np.minimum(cap, np.sqrt(robot.a_lat_max / k))
+        if robot.omega_max is not None:
+            cap = np.minimum(cap, robot.omega_max / k)
+    if robot.wheel_v_max is not None and robot.track_width is not None:
+        cap = np.minimum(cap, robot.wheel_v_max / (1.0 + 0.5 * robot.track_width * k))
+    return cap
+
+
+def forward_backward(
+    h: float, x_cap: FloatArray, *, a_max: float | None, x_start: float, x_end: float
+) -> FloatArray:
+    """Time-optimal ``x = v^2`` on a uniform grid of step ``h`` (m) under caps and ``|a_t| <= a_max``.
+
+    ``x_i = min(cap_i, min_j (x_cap_j + 2 a_max h |i - j|))`` with the ends
+    fixed to ``x_start`` / ``x_end``: both envelopes by one cumulative minimum
+    each, no loop.
+
+    Parameters
+    ----------
+    h : float, metres
+    x_cap : ndarray, shape (N,), m^2/s^2
+    a_max : float or None, m/s^2
+        None: unlimited (the speed may jump).
+    x_start, x_end : float, m^2/s^2
+
+    Returns
+    -------
+    ndarray, shape (N,)
+    """
+    cap = np.array(x_cap, dtype=float)
+    cap[0] = min(cap[0], x_start)
+    cap[-1] = min(cap[-1], x_end)
+    if a_max is None:
+        return cap
+    ramp = 2.0 * a_max * h * np.arange(cap.size)
+    forward = ramp + np.minimum.accumulate(cap - ramp)
+    backward = (ramp + np.minimum.accumulate(cap[::-1] - ramp))[::-1]
+    out: FloatArray = np.minimum(np.minimum(forward, backward), cap)
+    return out
+
+
+def _grid(spline: PathSpline, robot: RobotModel, ds: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, float]:
+    """Arc-length grid, its parameters, curvature, the conservative caps, and the step."""
+    if not (math.isfinite(ds) and ds > 0):
+        raise MotionError(f"the profile's grid step ds must be > 0 m, got {ds!r}")
+    length = spline.length()
+    if not length > 0:
+        raise MotionError("the path has zero length: there is no motion to time")
+    n = max(2, math.ceil(length / ds - 1e-9))
+    fine = spline.at_length(np.linspace(0.0, length, CAP_SUBSAMPLES * n + 1))
+    if robot.min_turn_radius is not None and robot.min_turn_radius > 0:
+        worst = int(np.argmax(np.abs(fine.curvature)))
+        k = abs(float(fine.curvature[worst]))
+        if k * robot.min_turn_radius > 1.0 + 1e-9:
+            raise TurnTooTight(
+                f"the path turns with radius {1.0 / k:.4g} m at s = {fine.s[worst]:.4g} m, "
+                f"tighter than the robot's min_turn_radius {robot.min_turn_radius:g} m"
+            )
+    fine_cap = speed_cap(fine.curvature, robot)
+    interval_min = fine_cap[:-1].reshape(n, CAP_SUBSAMPLES)
+    interval_min = np.minimum(interval_min.min(axis=1), fine_cap[CAP_SUBSAMPLES::CAP_SUBSAMPLES])
+    cap = np.minimum(np.r_[interval_min, np.inf], np.r_[np.inf, interval_min])
+    sl = slice(None, None, CAP_SUBSAMPLES)
+    return fine.s[sl], fine.param[sl], fine.curvature[sl], cap, length / n
+
+
+def _check_ends(cap: FloatArray, robot: RobotModel) -> None:
+    for name, i in (("start_speed", 0), ("end_speed", -1)):
+        speed = getattr(robot, name)
+        if speed > cap[i] * (1.0 + 1e-12):
+            raise MotionError(
+                f"robot {name} {speed:g} m/s is above what the limits allow where the path "
+                f"{'starts' if i == 0 else 'ends'} ({cap[i]:.4g} m/s): no motion can meet them"
+            )
+
+
+def _times(s: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Accelerations per interval and times at the grid points for ``v^2`` linear in ``s``."""
+    ds = np.diff(s)
+    vsum = v[1:] + v[:-1]
+    if (vsum <= 0).any():
+        where = float(s[int(np.argmax(vsum <= 0))])
+        raise MotionError(f"the limits allow no speed near s = {where:.4g} m: the robot cannot move on")
+    a = (v[1:] ** 2 - v[:-1] ** 2) / (2.0 * ds)
+    t = np.concatenate([[0.0], np.cumsum(2.0 * ds / vsum)])
+    return a, t
+
+
+def velocity_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005) -> VelocityProfile:
+    """The time-optimal speed along ``spline`` under every limit of ``robot``.
+
+    Parameters
+    ----------
+    spline : PathSpline
+    robot : RobotModel
+    ds : float, metres
+        Arc-length grid step (the grid's steps are ``length / ceil(length /
+        ds)``). Finer grids approach the continuous optimum from below in
+        speed (the caps are the minimum over each interval).
+
+    Returns
+    -------
+    VelocityProfile
+        By the forward-backward pass; by TOPP-RA when ``robot`` has a
+        speed-dependent limit (``alpha_max``, ``wheel_a_max``).
+
+    Raises
+    ------
+    MotionError
+        When no motion can meet the limits (an end speed above the cap there)
+        or the path has zero length; :class:`~splinepath.errors.TurnTooTight`
+        when the path turns tighter than ``min_turn_radius``.
+    """
+    if robot.speed_dependent:
+        return toppra_profile(spline, robot, ds=ds)
+    s, param, kappa, cap, h = _grid(spline, robot, ds)
+    _check_ends(cap, robot)
+    x = forward_backward(h, cap**2, a_max=robot.a_max, x_start=robot.start_speed**2, x_end=robot.end_speed**2)
+    v = np.sqrt(np.maximum(x, 0.0))
+    a, t = _times(s, v)
+    return VelocityProfile(s, param, v, a, t, cap, kappa, ProfileMethod.FORWARD_BACKWARD)
+
+
+def toppra_constraints(spline: PathSpline, robot: RobotModel, *, speed_cap_of_param: FloatArray | None = None) -> list[object]:
+    """toppra constraints equivalent to ``robot``'s limits on ``spline``'s own parameter.
+
+    With ``u = dds``, ``x = ds^2`` in the spline parameter and ``c' = dc/dparam``:
+
+    * the speed caps become ``x <= cap^2 / |c'|^2`` (an ``xbound``);
+    * ``a_t = |c'| u + (c'.c''/|c'|) x``;
+    * the yaw rate is ``w sqrt(x)`` with ``w = (c' x c'') / |c'|^2``, so
+      ``alpha = w u + w' x``;
+    * a wheel's speed is ``(|c'| -+ w b/2) sqrt(x)``, its acceleration
+      ``(|c'| -+ w b/2) u + (c'.c''/|c'| -+ w' b/2) x``;
+
+    each a row ``a u + b x`` of a canonical linear constraint bounded by
+    ``[-limit, limit]``: exact, not the per-axis boxes of toppra's joint
+    constraints.
+
+    Parameters
+    ----------
+    speed_cap_of_param : ndarray, shape (N,), optional
+        The cap (m/s) at the gridpoints the constraints will be evaluated on;
+        default, from the curvature there.
+    """
+    from toppra.constraint import DiscretizationType, LinearConstraint
+
+    class _Canonical(LinearConstraint):  # type: ignore[misc]
+        def __init__(self) -> None:
+            super().__init__()
+            self.discretization_type = DiscretizationType.Collocation
+            self.identical = True
+
+        def compute_constraint_params(self, path: PathSpline, gridpoints: FloatArray, *args: object, **kwargs: object) -> tuple[object, ...]:
+            d1, d2, d3 = path(gridpoints, 1), path(gridpoints, 2), path(gridpoints, 3)
+            sp = np.hypot(d1[:, 0], d1[:, 1])
+            dot = (d1 * d2).sum(axis=1)
+            cross12 = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+            cross13 = d1[:, 0] * d3[:, 1] - d1[:, 1] * d3[:, 0]
+            w = cross12 / sp**2
+            dw = cross13 / sp**2 - 2.0 * cross12 * dot / sp**4
+            dsp = dot / sp
+            rows_a: list[FloatArray] = []
+            rows_b: list[FloatArray] = []
+            limits: list[float] = []
+            if robot.a_max is not None:
+                rows_a.append(sp)
+                rows_b.append(dsp)
+                limits.append(robot.a_max)
+            if robot.alpha_max is not None:
+                rows_a.append(w)
+                rows_b.append(dw)
+                limits.append(robot.alpha_max)
+            if robot.wheel_a_max is not None and robot.track_width is not None:
+                half = 0.5 * robot.track_width
+                for sign in (-1.0, 1.0):
+                    rows_a.append(sp + sign * half * w)
+                    rows_b.append(dsp + sign * half * dw)
+                    limits.append(robot.wheel_a_max)
+            if speed_cap_of_param is not None and len(speed_cap_of_param) == len(gridpoints):
+                cap = np.asarray(speed_cap_of_param, dtype=float)
+            else:
+                cap = speed_cap(cross12 / sp**3, robot)
+            xbound = np.c_[np.zeros(len(gridpoints)), (cap / sp) ** 2]
+            if not rows_a:
+                return None, None, None, None, None, None, xbound
+            m = len(rows_a)
+            a = np.stack(rows_a, axis=1)
+            b = np.stack(rows_b, axis=1)
+            g = np.array(limits * 2)
+            f = np.vstack([np.eye(m), -np.eye(m)])
+            return a, b, np.zeros_like(a), f, g, None, xbound
+
+    return [_Canonical()]
+
+
+def toppra_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005) -> VelocityProfile:
+    """The time-optimal profile by TOPP-RA (toppra) on the same grid and caps as :func:`velocity_profile`.
+
+    toppra works on ``spline`` as it is (its own parameter), with the exact
+    constraints of :func:`toppra_constraints`; its speeds are mapped back to
+    arc length. Needs the optional ``toppra`` package (``pip install
+    'splinepath[motion]'``).
+    """
+    try:
+        import toppra
+    except ImportError:
+        raise MotionError(
+            "alpha_max and wheel_a_max depend on the speed and need TOPP-RA: pip install 'splinepath[motion]' (toppra)"
+        ) from None
+    s, param, kappa, cap, _ = _grid(spline, robot, ds)
+    _check_ends(cap, robot)
+    param = param.copy()
+    param[0], param[-1] = 0.0, spline.duration
+    speed = np.hypot(*spline(param, 1).T)
+    algo = toppra.algorithm.TOPPRA(
+        toppra_constraints(spline, robot, speed_cap_of_param=cap), spline, gridpoints=param, solver_wrapper="seidel"
+    )
+    sd_start = robot.start_speed / speed[0]
+    sd_end = robot.end_speed / speed[-1]
+    _, sd, _ = algo.compute_parameterization(sd_start, sd_end)
+    if sd is None:
+        raise MotionError(f"TOPP-RA found no motion that meets the limits ({algo.problem_data.return_code.value})")
+    v = np.asarray(sd, dtype=float) * speed
+    a, t = _times(s, v)
+    return VelocityProfile(s, param, v, a, t, cap, kappa, ProfileMethod.TOPPRA)

@@ -1,0 +1,133 @@
+"""A trajectory: the path, the robot and the velocity profile, sampled in time."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import MotionError
+from ..spline import PathSpline
+from .profile import VelocityProfile, velocity_profile
+from .robot import RobotModel
+
+FloatArray = NDArray[np.float64]
+
+
+class _HasSpline(Protocol):
+    @property
+    def spline(self) -> PathSpline: ...
+
+
+@dataclass(frozen=True)
+class TrajectorySamples:
+    """The robot's state at given times.
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,), seconds
+    s : ndarray, shape (N,), metres along the path
+    xy : ndarray, shape (N, 2), metres
+    yaw : ndarray, shape (N,), radians in (-pi, pi]
+    v : ndarray, shape (N,), m/s
+    omega : ndarray, shape (N,), rad/s (``v * curvature``)
+    a : ndarray, shape (N,), m/s^2 (tangential; at a grid point, the next interval's)
+    curvature : ndarray, shape (N,), 1/metres
+    """
+
+    t: FloatArray
+    s: FloatArray
+    xy: FloatArray
+    yaw: FloatArray
+    v: FloatArray
+    omega: FloatArray
+    a: FloatArray
+    curvature: FloatArray
+
+    def columns(self) -> dict[str, FloatArray]:
+        """``t, x, y, yaw, v, omega, a`` as named columns, each shape (N,)."""
+        return {
+            "t": self.t, "x": self.xy[:, 0], "y": self.xy[:, 1], "yaw": self.yaw,
+            "v": self.v, "omega": self.omega, "a": self.a,
+        }
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Positions as a function of time: ``spline`` driven at ``profile``'s speed by ``robot``.
+
+    Attributes
+    ----------
+    spline : PathSpline
+    robot : RobotModel
+    profile : VelocityProfile
+    """
+
+    spline: PathSpline
+    robot: RobotModel
+    profile: VelocityProfile
+
+    @property
+    def duration(self) -> float:
+        """Seconds from start to goal."""
+        return self.profile.duration
+
+    @property
+    def length(self) -> float:
+        """Metres from start to goal."""
+        return self.profile.length
+
+    def at(self, t: FloatArray | float) -> TrajectorySamples:
+        """The state at times ``t`` (seconds in ``[0, duration]``; others raise MotionError), shape (N,).
+
+        Between grid points of the profile the acceleration is constant, so
+        ``s(t)`` is exact there, not interpolated.
+        """
+        p = self.profile
+        times = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        tol = 1e-9 * max(self.duration, 1.0)
+        if times.size and not (times.min() >= -tol and times.max() <= self.duration + tol):
+            raise MotionError(f"times must lie in [0, {self.duration:.6g}] s")
+        times = np.clip(times, 0.0, self.duration)
+        i = np.clip(np.searchsorted(p.t, times, side="right") - 1, 0, p.t.size - 2)
+        tau = times - p.t[i]
+        a = p.a[i]
+        v = np.maximum(p.v[i] + a * tau, 0.0)
+        s = np.clip(p.s[i] + p.v[i] * tau + 0.5 * a * tau**2, p.s[i], p.s[i + 1])
+        geo = self.spline.at_length(s)
+        return TrajectorySamples(
+            t=times, s=s, xy=geo.xy, yaw=geo.yaw, v=v, omega=v * geo.curvature, a=a, curvature=geo.curvature
+        )
+
+    def stream(self, rate: float) -> TrajectorySamples:
+        """States at a fixed rate (Hz) for a controller: times ``k / rate`` up to the duration, then the duration."""
+        if not (math.isfinite(rate) and rate > 0):
+            raise MotionError(f"the rate must be a frequency > 0 Hz, got {rate!r}")
+        n = math.floor(self.duration * rate + 1e-9)
+        times = np.arange(n + 1) / rate
+        if times[-1] < self.duration - 1e-9:
+            times = np.append(times, self.duration)
+        return self.at(np.minimum(times, self.duration))
+
+
+def trajectory_of(result_or_spline: _HasSpline | PathSpline, robot: RobotModel, *, ds: float = 0.005) -> Trajectory:
+    """The time-optimal trajectory of ``robot`` along a plan's curve (or any :class:`PathSpline`).
+
+    Parameters
+    ----------
+    result_or_spline : PlanResult or PathSpline
+        A :class:`~splinepath.pipeline.PlanResult` is driven along its ``spline``.
+    robot : RobotModel
+    ds : float, metres
+        Arc-length grid step of the profile.
+
+    Raises
+    ------
+    MotionError
+        See :func:`~splinepath.motion.profile.velocity_profile`.
+    """
+    spline = result_or_spline if isinstance(result_or_spline, PathSpline) else result_or_spline.spline
+    return Trajectory(spline, robot, velocity_profile(spline, robot, ds=ds))
