@@ -157,3 +157,96 @@ def test_knots_are_read_only_copies() -> None:
 def test_bad_knots_raise(shape: tuple[int, ...]) -> None:
     with pytest.raises(ValueError, match="knots must have shape"):
         PathSpline(np.zeros(shape))
+
+
+# --- arc length, headings, the toppra interface, basis_matrix (issue 11) ---
+
+from scipy.integrate import quad  # noqa: E402
+
+from splinepath.spline import basis_matrix, heading_tangent  # noqa: E402
+
+
+def _quad_length(sp: PathSpline, a: float, b: float) -> float:
+    pieces = [a, *[t for t in sp.breakpoints if a < t < b], b]
+    return sum(
+        quad(lambda u: float(np.hypot(*sp(u, 1))), lo, hi, epsabs=1e-13, epsrel=1e-12, limit=200)[0]
+        for lo, hi in zip(pieces[:-1], pieces[1:])
+    )
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_sample_by_length_is_exact_to_1e_9_of_the_length(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    sp = PathSpline(random_knots(rng, 7), start_tangent=heading_tangent(rng.uniform(-3, 3)) if seed else None)
+    total = sp.length()
+    smp = sp.sample_by_length(0.01)
+    assert smp.s[0] == 0.0 and smp.s[-1] == pytest.approx(total, rel=1e-15)
+    assert np.diff(smp.s).max() <= 0.01 + 1e-15
+    for j in rng.choice(smp.s.size, 6, replace=False):
+        assert abs(_quad_length(sp, 0.0, float(smp.param[j])) - smp.s[j]) <= 1e-9 * total
+    np.testing.assert_allclose(smp.xy, sp(smp.param), atol=0)
+    np.testing.assert_allclose(smp.curvature, sp.curvature(smp.param), rtol=1e-12, atol=1e-12)
+
+
+def test_at_length_on_a_circle_gives_the_angle() -> None:
+    th = np.linspace(0, np.pi, 40)
+    sp = PathSpline(2.0 * np.c_[np.cos(th), np.sin(th)])
+    smp = sp.at_length(np.array([0.0, 0.5 * sp.length(), sp.length()]))
+    np.testing.assert_allclose(smp.xy[1], [0.0, 2.0], atol=1e-6)
+    np.testing.assert_allclose(smp.yaw[1], np.pi, atol=1e-5)
+    assert smp.curvature[1] == pytest.approx(0.5, abs=1e-3)
+
+
+def test_no_silent_extrapolation() -> None:
+    sp = PathSpline(KNOTS)
+    end, total = sp.duration, sp.length()
+    np.testing.assert_array_equal(sp(end * (1 + 1e-13)), KNOTS[-1])
+    np.testing.assert_array_equal(sp(np.array([-1e-13])), KNOTS[:1])
+    for bad in (-1e-3, end + 1e-3):
+        with pytest.raises(ValueError, match="outside"):
+            sp(bad)
+    with pytest.raises(ValueError, match="outside"):
+        sp.at_length(total + 1e-3)
+    np.testing.assert_allclose(sp.at_length(total * (1 + 1e-13)).xy[0], KNOTS[-1], atol=1e-12)
+
+
+def test_clamped_ends_honour_the_headings() -> None:
+    for y0, y1, speed in ((0.3, -2.5, 1.0), (3.0, 1.2, 0.4)):
+        sp = PathSpline(KNOTS, start_tangent=heading_tangent(y0, speed), end_tangent=heading_tangent(y1, speed))
+        np.testing.assert_allclose(sp.yaw(np.array([0.0, sp.duration])), [y0, y1], atol=1e-12)
+        smp = sp.at_length(np.array([0.0, sp.length()]))
+        np.testing.assert_allclose(smp.yaw, [y0, y1], atol=1e-12)
+        np.testing.assert_allclose(sp(sp.breakpoints), KNOTS, atol=1e-14)
+        j1, j2 = knot_jumps(sp)
+        assert j1 < 1e-12 and j2 < 1e-10
+    one = PathSpline(KNOTS, start_tangent=heading_tangent(0.3))
+    assert np.abs(one(one.duration, 2)).max() < 1e-12  # the other end stays natural
+    with pytest.raises(ValueError):
+        PathSpline(KNOTS, start_tangent=np.zeros(2))
+
+
+@pytest.mark.parametrize("clamped", [(False, False), (True, False), (False, True), (True, True)])
+def test_basis_matrix_is_the_linear_map_of_the_clamped_spline(clamped: tuple[bool, bool]) -> None:
+    t = chord_parameters(KNOTS)
+    s = np.linspace(0.0, t[-1], 37)
+    t0, t1 = heading_tangent(-2.0), heading_tangent(1.0, 0.5)
+    sp = PathSpline(KNOTS, t, start_tangent=t0 if clamped[0] else None, end_tangent=t1 if clamped[1] else None)
+    x = np.vstack([KNOTS] + [t0[None]] * clamped[0] + [t1[None]] * clamped[1])
+    for order in range(4):
+        b = basis_matrix(t, s, order, clamped=clamped)
+        assert b.shape == (s.size, KNOTS.shape[0] + sum(clamped))
+        np.testing.assert_allclose(b @ x, sp(s, order), rtol=0, atol=1e-11)
+
+
+def test_usable_by_toppra_as_it_is() -> None:
+    sp = PathSpline(KNOTS)
+    np.testing.assert_array_equal(sp.path_interval, [0.0, sp.duration])
+    assert sp.dof == 2 and sp(0.1, 1).shape == (2,) and sp(np.array([0.1, 0.2]), 2).shape == (2, 2)
+    ta = pytest.importorskip("toppra")
+    vlim = np.array([[-1.0, 1.0], [-1.0, 1.0]])
+    algo = ta.algorithm.TOPPRA(
+        [ta.constraint.JointVelocityConstraint(vlim), ta.constraint.JointAccelerationConstraint(vlim)],
+        sp, gridpoints=np.linspace(0.0, sp.duration, 101), solver_wrapper="seidel",
+    )
+    traj = algo.compute_trajectory(0.0, 0.0)
+    assert traj is not None and traj.duration > 0

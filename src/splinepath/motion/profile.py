@@ -11,8 +11,10 @@ For those, the forward-backward pass (:func:`forward_backward`) is the exact
 time-optimal solution on its grid: ``x`` linear between grid points (constant
 acceleration), the pointwise minimum of the forward envelope from the start
 speed (accelerating at ``a_max``) and the backward one from the end speed.
-The caps are taken, conservatively, as the minimum over four sub-samples of
-each grid interval, so the speed keeps them between grid points too.
+The caps are taken, conservatively, as the minimum over each grid interval
+(from a bound on ``|kappa|`` over four sub-intervals of it: the larger end
+value plus twice the linear-interpolation error estimate), so the speed keeps
+them between grid points too.
 
 ``alpha_max`` and ``wheel_a_max`` bound ``c_u u + c_x x`` (``u = a_t``),
 which depends on the speed: the profile is then computed by TOPP-RA
@@ -157,9 +159,14 @@ def _grid(spline: PathSpline, robot: RobotModel, ds: float) -> tuple[FloatArray,
                 f"the path turns with radius {1.0 / k:.4g} m at s = {fine.s[worst]:.4g} m, "
                 f"tighter than the robot's min_turn_radius {robot.min_turn_radius:g} m"
             )
-    fine_cap = speed_cap(fine.curvature, robot)
-    interval_min = fine_cap[:-1].reshape(n, CAP_SUBSAMPLES)
-    interval_min = np.minimum(interval_min.min(axis=1), fine_cap[CAP_SUBSAMPLES::CAP_SUBSAMPLES])
+    # |kappa| on each fine interval: the larger end plus the linear-interpolation
+    # error bound h^2 max|kappa''| / 8, with h^2 kappa'' from second differences.
+    kf = np.abs(fine.curvature)
+    d2 = np.zeros_like(kf)
+    d2[1:-1] = np.abs(kf[:-2] - 2.0 * kf[1:-1] + kf[2:])
+    d2[0], d2[-1] = d2[1], d2[-2]
+    k_bound = np.maximum(kf[:-1], kf[1:]) + 0.25 * np.maximum(d2[:-1], d2[1:])
+    interval_min = speed_cap(k_bound, robot).reshape(n, CAP_SUBSAMPLES).min(axis=1)
     cap = np.minimum(np.r_[interval_min, np.inf], np.r_[np.inf, interval_min])
     sl = slice(None, None, CAP_SUBSAMPLES)
     return fine.s[sl], fine.param[sl], fine.curvature[sl], cap, length / n

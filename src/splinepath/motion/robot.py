@@ -39,7 +39,8 @@ class RobotModel:
     """A disc robot and the limits its motion must keep.
 
     Every limit but ``v_max`` is optional: None means unlimited. Without
-    ``a_max`` the speed may jump (infinite tangential acceleration).
+    ``a_max`` the speed may jump: on the profile's grid it changes within one
+    grid step (at a constant, large acceleration), e.g. from rest at the start.
 
     Parameters
     ----------
