@@ -36,28 +36,74 @@ def plan(
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,
+    # --- motion (issue 11): a robot's limits time the path; a scenario's robot: section gives defaults ---
+    v_max: Annotated[Optional[float], typer.Option(help="Robot speed limit, m/s (asks for a trajectory).", rich_help_panel="Motion")] = None,
+    a_max: Annotated[Optional[float], typer.Option(help="Tangential acceleration limit, m/s^2.", rich_help_panel="Motion")] = None,
+    a_lat_max: Annotated[Optional[float], typer.Option(help="Centripetal acceleration limit, m/s^2.", rich_help_panel="Motion")] = None,
+    omega_max: Annotated[Optional[float], typer.Option(help="Yaw rate limit, rad/s.", rich_help_panel="Motion")] = None,
+    start_yaw: Annotated[Optional[float], typer.Option(help="Heading at the start, radians.", rich_help_panel="Motion")] = None,
+    goal_yaw: Annotated[Optional[float], typer.Option(help="Heading at the goal, radians.", rich_help_panel="Motion")] = None,
+    rate: Annotated[float, typer.Option(help="Rate of the trajectory stream, Hz.", rich_help_panel="Motion")] = 50.0,
+    trajectory_csv: Annotated[Optional[Path], typer.Option(help="Write the trajectory stream (t,x,y,yaw,v,omega,a) as CSV here.", rich_help_panel="Motion")] = None,
+    nav_path: Annotated[Optional[Path], typer.Option(help="Write the trajectory as nav_msgs/Path-shaped JSON here.", rich_help_panel="Motion")] = None,
+    animate: Annotated[Optional[Path], typer.Option(help="Write a GIF of the robot driving the trajectory here.", rich_help_panel="Motion")] = None,
 ) -> None:
     """Plan one scenario and print a summary; exit 3 if the path is not certified collision-free."""
-    from .io import load_scenario, write_result
+    from .io import load_scenario, result_to_dict, write_json
+    from .motion.request import motion_request, plan_arguments
     from .pipeline import plan as run_plan
 
     if seed is not None and seed < 0:
         _fail(f"--seed must be a whole number >= 0, got {seed}")
     try:
         sc = load_scenario(scenario)
-        extra: dict[str, int] = {}
+        request = motion_request(scenario, v_max=v_max, a_max=a_max, a_lat_max=a_lat_max, omega_max=omega_max,
+                                 start_yaw=start_yaw, goal_yaw=goal_yaw)
+        if request.robot is None and (trajectory_csv or nav_path or animate):
+            _fail("--trajectory-csv, --nav-path and --animate need a robot: --v-max or a robot: section")
+        extra: dict[str, object] = plan_arguments(
+            request, sc, method=method, clearance=clearance, clearance_shape=clearance_shape
+        )
         if rrt_iterations is not None:
             extra["rrt_iterations"] = rrt_iterations
             if method == "certified":
                 extra["rrt_max_iterations"] = rrt_iterations
-        result = run_plan(
-            sc, method=method, seed=seed, clearance=clearance, clearance_shape=clearance_shape, **extra
-        )
+        result = run_plan(sc, method=method, seed=seed, **extra)  # type: ignore[arg-type]
     except (SplinepathError, ValueError) as exc:
         _fail(str(exc))
+    traj, motion_warning = None, None
+    if request.robot is not None:
+        from .errors import TurnTooTight
+        from .motion import trajectory_of
+
+        try:
+            traj = trajectory_of(result, request.robot)
+        except TurnTooTight as exc:
+            motion_warning = str(exc)
+        except SplinepathError as exc:
+            _fail(str(exc))
     try:
         if output is not None:
-            write_result(result, output)
+            data = result_to_dict(result)
+            if traj is not None:
+                from .motion import motion_dict
+
+                data.update(motion_dict(traj, rate=rate))
+            write_json(data, output)
+        if traj is not None:
+            from .motion import nav_path_dict
+            from .motion import trajectory_csv as csv_text
+
+            stream = traj.stream(rate)
+            if trajectory_csv is not None:
+                trajectory_csv.parent.mkdir(parents=True, exist_ok=True)
+                trajectory_csv.write_text(csv_text(stream), encoding="utf-8")
+            if nav_path is not None:
+                write_json(nav_path_dict(stream), nav_path)
+            if animate is not None:
+                from .motion.plots import animate as write_gif
+
+                write_gif(traj, animate, scenario=sc)
         if plot is not None:
             from .plotting import new_figure, plot_result, save_figure
 
@@ -73,7 +119,10 @@ def plan(
         f"length rrt {lengths['rrt']:.4f} diluted {lengths['diluted']:.4f} spline {lengths['spline']:.4f} | "
         f"Cr {result.cr:.4f} | min clearance {result.metrics.min_clearance:.3g} | "
         f"{result.timings_s['total']:.2f} s"
+        + ("" if traj is None else f" | drive {traj.duration:.3f} s at <= {traj.robot.v_max:g} m/s")
     )
+    if motion_warning is not None:
+        typer.echo(f"splinepath: warning: no trajectory: {motion_warning}", err=True)
     if not result.collision_free:
         w = result.certificate.witness
         where = "" if w is None else f" (e.g. at ({w[1]:.4f}, {w[2]:.4f}))"
@@ -82,6 +131,8 @@ def plan(
             f"deepest {result.metrics.max_penetration:.4g} m",
             err=True,
         )
+        raise typer.Exit(EXIT_NOT_CERTIFIED)
+    if motion_warning is not None:
         raise typer.Exit(EXIT_NOT_CERTIFIED)
 
 

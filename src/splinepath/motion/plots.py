@@ -1,7 +1,7 @@
 """Figures of motion: speed over arc length, the path coloured by speed, a GIF of the robot driving.
 
-matplotlib (and, for the GIF, pillow through matplotlib's ``PillowWriter``)
-is imported inside each function.
+matplotlib (and, for the GIF, pillow) is imported inside each function. The
+GIF's frames are blitted: the scene is drawn once, then only the robot.
 """
 
 from __future__ import annotations
@@ -77,9 +77,9 @@ def animate(
     would exceed ``max_frames``), the last one at the goal. Returns the
     number of frames written.
     """
-    from matplotlib.animation import PillowWriter
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.patches import Circle
+    from PIL import Image
 
     from ..plotting import new_figure
 
@@ -107,12 +107,24 @@ def animate(
     label = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=8)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    writer = PillowWriter(fps=fps)
-    with writer.saving(fig, str(path), dpi):
-        for k in range(n):
-            x, y, w = float(states.xy[k, 0]), float(states.xy[k, 1]), float(states.yaw[k])
-            body.center = (x, y)
-            heading.set_data([x, x + 1.5 * size * math.cos(w)], [y, y + 1.5 * size * math.sin(w)])
-            label.set_text(f"t = {states.t[k]:.2f} s   v = {states.v[k]:.2f} m/s")
-            writer.grab_frame()
+    fig.set_dpi(dpi)
+    canvas = fig.canvas
+    body.set_animated(True)
+    heading.set_animated(True)
+    label.set_animated(True)
+    canvas.draw()
+    fig.set_layout_engine("none")  # keep the layout of the first draw
+    background = canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]
+    frames = []
+    for k in range(n):
+        x, y, w = float(states.xy[k, 0]), float(states.xy[k, 1]), float(states.yaw[k])
+        body.center = (x, y)
+        heading.set_data([x, x + 1.5 * size * math.cos(w)], [y, y + 1.5 * size * math.sin(w)])
+        label.set_text(f"t = {states.t[k]:.2f} s   v = {states.v[k]:.2f} m/s")
+        canvas.restore_region(background)  # type: ignore[attr-defined]
+        for artist in (body, heading, label):
+            ax.draw_artist(artist)
+        rgba = np.asarray(canvas.buffer_rgba())  # type: ignore[attr-defined]
+        frames.append(Image.fromarray(rgba[..., :3].copy()).quantize(colors=64, method=Image.Quantize.MEDIANCUT))
+    frames[0].save(path, save_all=True, append_images=frames[1:], duration=round(1000 / fps), loop=0)
     return n
