@@ -39,8 +39,8 @@ def test_straight_line_durations_are_the_textbook_ones() -> None:
     assert trajectory_of(line, RobotModel(v_max=0.5, a_max=1.0)).duration == pytest.approx(2.5, rel=1e-12)
     # triangle: never reaches v_max; 2 sqrt(L / a)
     assert trajectory_of(line, RobotModel(v_max=5.0, a_max=1.0)).duration == pytest.approx(2.0, rel=1e-3)
-    # no acceleration limit: L / v_max
-    assert trajectory_of(line, RobotModel(v_max=0.25)).duration == pytest.approx(4.0, rel=1e-2)
+    # no acceleration limit: L / v_max, plus one grid step ds / v_max to leave rest and one to reach it
+    assert trajectory_of(line, RobotModel(v_max=0.25), ds=0.005).duration == pytest.approx(1.01 / 0.25, rel=1e-9)
     # a start speed
     tr = trajectory_of(line, RobotModel(v_max=0.5, a_max=1.0, start_speed=0.5, end_speed=0.5))
     assert tr.duration == pytest.approx(2.0, rel=1e-12)
@@ -49,8 +49,11 @@ def test_straight_line_durations_are_the_textbook_ones() -> None:
 
 def test_forward_backward_is_the_pointwise_min_of_both_envelopes() -> None:
     cap = np.array([9.0, 9.0, 0.5, 9.0, 9.0, 9.0])
-    x = forward_backward(0.5, cap, a_max=1.0, x_start=0.0, x_end=0.0)
+    x = forward_backward(0.5 * np.arange(6), cap, a_max=1.0, x_start=0.0, x_end=0.0)
     np.testing.assert_allclose(x, [0.0, 1.0, 0.5, 1.5, 1.0, 0.0])
+    # on a non-uniform grid, the same envelopes
+    y = forward_backward(np.array([0.0, 0.1, 1.0, 1.2]), np.full(4, 9.0), a_max=1.0, x_start=0.0, x_end=0.0)
+    np.testing.assert_allclose(y, [0.0, 0.2, 0.4, 0.0])
 
 
 @pytest.mark.parametrize("robot", [FULL, RobotModel(v_max=0.22, omega_max=2.84), RobotModel(v_max=2.0, a_max=3.0, a_lat_max=1.0)])

@@ -29,6 +29,11 @@ from .geometry import jit
 FloatArray = NDArray[np.float64]
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+#: parts of each converged arc-length sub-interval in the table that at_length inverts (1: the
+#: degree-15 interpolant of the speed is already exact to ~1e-14 of the length)
+_ARC_SPLIT = 1
+#: Legendre coefficients from values at the 16 Gauss nodes
+_GL_TO_LEGENDRE = np.linalg.inv(np.polynomial.legendre.legvander(_GL_X, _GL_X.size - 1))
 
 
 def chord_parameters(knots: FloatArray) -> FloatArray:
@@ -174,6 +179,49 @@ def sample_splines(knots: FloatArray, n_samples: int) -> FloatArray:
     out = np.empty((knots.shape[0], n_samples, 2))
     _sample_batch(knots, np.linspace(0.0, 1.0, n_samples), out)
     return out
+
+
+@jit
+def _legendre_sum(c: FloatArray, j: int, x: float) -> float:
+    """``sum_n c[n, j] P_n(x)`` by the (stable) forward recurrence."""
+    p0, p1 = 1.0, x
+    total: float = c[0, j] + c[1, j] * x
+    for n in range(1, c.shape[0] - 1):
+        p0, p1 = p1, ((2 * n + 1) * x * p1 - n * p0) / (n + 1)
+        total += c[n + 1, j] * p1
+    return total
+
+
+@jit
+def _invert_arc_length(
+    x: FloatArray, rest: FloatArray, idx: NDArray[np.int64], integral: FloatArray, speed: FloatArray, eps: float
+) -> None:
+    """Solve ``L_part(x) = rest`` on each target's part, in place, by safeguarded Newton steps."""
+    for i in range(x.size):
+        j = idx[i]
+        lo, hi, xi = -1.0, 1.0, x[i]
+        for _ in range(60):
+            f = _legendre_sum(integral, j, xi) - rest[i]
+            if abs(f) <= eps:
+                break
+            if f > 0:
+                hi = xi
+            else:
+                lo = xi
+            df = _legendre_sum(speed, j, xi)
+            step = xi - f / df if df > 0 else 0.5 * (lo + hi)
+            xi = step if lo < step < hi else 0.5 * (lo + hi)
+        x[i] = xi
+
+
+@jit
+def _arc_length_at(
+    t: FloatArray, idx: NDArray[np.int64], tb: FloatArray, lb: FloatArray, integral: FloatArray, out: FloatArray
+) -> None:
+    for i in range(t.size):
+        j = idx[i]
+        x = 2.0 * (t[i] - tb[j]) / (tb[j + 1] - tb[j]) - 1.0
+        out[i] = lb[j] + _legendre_sum(integral, j, min(max(x, -1.0), 1.0))
 
 
 def polyline_length(points: FloatArray) -> float:
@@ -443,11 +491,27 @@ class PathSpline:
         return float(self._arc_table[1][-1])
 
     @cached_property
-    def _arc_table(self) -> tuple[FloatArray, FloatArray]:
-        """Parameters ``tb`` (M+1,) and the arc length ``Lb`` (M+1,) from the start to each.
+    def _arc_table(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """The arc length as a piecewise polynomial of the parameter.
 
-        The adaptive Gauss-Legendre subdivision of :meth:`length`: on each
-        sub-interval the 16-point rule has converged to ~1e-13 relative.
+        The adaptive Gauss-Legendre subdivision of :meth:`length` (on each
+        sub-interval the 16-point rule has converged to ~1e-13 relative),
+        each sub-interval cut into ``_ARC_SPLIT`` equal parts; on each part
+        the speed ``|c'|`` is the degree-15 Legendre interpolant of its
+        16 Gauss nodes, whose integral is the Gauss-Legendre sum.
+
+        Returns
+        -------
+        tb : ndarray, shape (M + 1,)
+            Part boundaries (parameters).
+        lb : ndarray, shape (M + 1,)
+            Arc length from the start to each boundary, metres.
+        speed : ndarray, shape (16, M)
+            Legendre coefficients of the speed on each part, in the local
+            variable ``x in [-1, 1]``, times the half-width of the part
+            (so they give ``dL/dx``).
+        integral : ndarray, shape (17, M)
+            Coefficients of ``L(x) - L(-1)`` on each part.
         """
         t = self.breakpoints
         a, b = t[:-1], t[1:]
@@ -455,14 +519,12 @@ class PathSpline:
         tol = 1e-13 * max(float(whole.sum()), 1e-300) / max(self.duration, 1e-300)
         done_a: list[FloatArray] = []
         done_b: list[FloatArray] = []
-        done_v: list[FloatArray] = []
         for _ in range(40):
             mid = 0.5 * (a + b)
             left, right = self._arc_lengths(a, mid), self._arc_lengths(mid, b)
             done = np.abs(left + right - whole) <= tol * (b - a)
             done_a += [a[done], mid[done]]
             done_b += [mid[done], b[done]]
-            done_v += [left[done], right[done]]
             if done.all():
                 break
             a, b, mid = a[~done], b[~done], mid[~done]
@@ -471,22 +533,52 @@ class PathSpline:
         else:
             done_a.append(a)
             done_b.append(b)
-            done_v.append(whole)
         lo = np.concatenate(done_a)
         order = np.argsort(lo)
-        tb = np.append(lo[order], np.concatenate(done_b)[order][-1])
-        lb = np.concatenate([[0.0], np.cumsum(np.concatenate(done_v)[order])])
-        return tb, lb
+        lo, hi = lo[order], np.concatenate(done_b)[order]
+        frac = np.arange(_ARC_SPLIT + 1) / _ARC_SPLIT
+        edges = lo[:, None] + (hi - lo)[:, None] * frac[None, :]
+        pa, pb = edges[:, :-1].ravel(), edges[:, 1:].ravel()
+        half = 0.5 * (pb - pa)
+        nodes = (0.5 * (pa + pb))[:, None] + half[:, None] * _GL_X[None, :]
+        d = self(nodes.ravel(), 1)
+        f = np.hypot(d[:, 0], d[:, 1]).reshape(-1, _GL_X.size)
+        speed = _GL_TO_LEGENDRE @ (f * half[:, None]).T
+        integral = np.polynomial.legendre.legint(speed, lbnd=-1.0, axis=0)
+        parts = np.polynomial.legendre.legval(1.0, integral)
+        tb = np.append(pa, hi[-1])
+        lb = np.concatenate([[0.0], np.cumsum(parts)])
+        return tb, lb, np.ascontiguousarray(speed), np.ascontiguousarray(integral)
+
+    def length_at_param(self, t: FloatArray | float) -> FloatArray:
+        """Arc length (metres) from the start to parameters ``t``, shape ``t.shape``; exact to ~1e-14 of the length.
+
+        Parameters outside ``[0, duration]`` are treated as :meth:`__call__` does.
+        """
+        tb, lb, _, integral = self._arc_table
+        t_arr = np.asarray(t, dtype=float)
+        shape = t_arr.shape
+        flat = t_arr.ravel()
+        if flat.size and (flat.min() < 0.0 or flat.max() > self.duration):
+            self(flat[:1] * 0.0 + flat.min())  # raises beyond rounding
+            self(flat[:1] * 0.0 + flat.max())
+            flat = np.clip(flat, 0.0, self.duration)
+        idx = np.clip(np.searchsorted(tb, flat, side="right") - 1, 0, tb.size - 2).astype(np.int64)
+        out = np.empty(flat.size)
+        _arc_length_at(np.ascontiguousarray(flat), idx, tb, lb, integral, out)
+        result: FloatArray = out.reshape(shape)
+        return result
 
     def param_at_length(self, s: FloatArray | float) -> FloatArray:
         """Spline parameters at arc lengths ``s`` (metres), shape ``s.shape``.
 
-        Inverts the arc-length table by safeguarded Newton steps (bisection
-        where a step would leave its bracket) to ``1e-12 * length``. Lengths
-        outside ``[0, length]`` beyond rounding (``1e-9 * max(length, 1)``)
-        raise ValueError; within it they are clamped.
+        Inverts the piecewise-polynomial arc length (see ``_arc_table``) by
+        safeguarded Newton steps (bisection where a step would leave its
+        bracket) to ``1e-13 * length``. Lengths outside ``[0, length]``
+        beyond rounding (``1e-9 * max(length, 1)``) raise ValueError; within
+        it they are clamped.
         """
-        tb, lb = self._arc_table
+        tb, lb, speed, integral = self._arc_table
         total = float(lb[-1])
         target = np.asarray(s, dtype=float)
         shape = target.shape
@@ -499,30 +591,14 @@ class PathSpline:
                 raise ValueError(f"arc length {bad!r} is outside [0, {total!r}] m")
             target = np.clip(target, 0.0, total)
         idx = np.clip(np.searchsorted(lb, target, side="right") - 1, 0, tb.size - 2)
-        ta, tc = tb[idx], tb[idx + 1]
         la, lc = lb[idx], lb[idx + 1]
-        frac = np.where(lc > la, (target - la) / np.maximum(lc - la, 1e-300), 0.0)
-        param = ta + np.clip(frac, 0.0, 1.0) * (tc - ta)
-        lo_b, hi_b = ta.copy(), tc.copy()
-        eps = 1e-12 * max(total, 1e-300)
-        active = np.arange(target.size)
-        for _ in range(60):
-            if not active.size:
-                break
-            p = param[active]
-            f = la[active] + self._arc_lengths(ta[active], p) - target[active]
-            conv = np.abs(f) <= eps
-            above = f > 0
-            hi_b[active] = np.where(above, p, hi_b[active])
-            lo_b[active] = np.where(above, lo_b[active], p)
-            d = self(p, 1)
-            speed = np.hypot(d[:, 0], d[:, 1])
-            step = p - f / np.maximum(speed, 1e-300)
-            lo_a, hi_a = lo_b[active], hi_b[active]
-            bad = ~((step > lo_a) & (step < hi_a)) | (speed <= 1e-300)
-            step = np.where(bad, 0.5 * (lo_a + hi_a), step)
-            param[active] = np.where(conv, p, step)
-            active = active[~conv]
+        rest = target - la
+        frac = np.where(lc > la, rest / np.maximum(lc - la, 1e-300), 0.0)
+        x = np.ascontiguousarray(np.clip(2.0 * frac - 1.0, -1.0, 1.0))
+        eps = 1e-13 * max(total, 1e-300)
+        _invert_arc_length(x, np.ascontiguousarray(rest), idx.astype(np.int64), integral, speed, eps)
+        ta, tc = tb[idx], tb[idx + 1]
+        param = np.clip(ta + 0.5 * (x + 1.0) * (tc - ta), 0.0, self.duration)
         out: FloatArray = param.reshape(shape)
         return out
 

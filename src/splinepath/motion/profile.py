@@ -11,10 +11,12 @@ For those, the forward-backward pass (:func:`forward_backward`) is the exact
 time-optimal solution on its grid: ``x`` linear between grid points (constant
 acceleration), the pointwise minimum of the forward envelope from the start
 speed (accelerating at ``a_max``) and the backward one from the end speed.
-The caps are taken, conservatively, as the minimum over each grid interval
-(from a bound on ``|kappa|`` over four sub-intervals of it: the larger end
-value plus twice the linear-interpolation error estimate), so the speed keeps
-them between grid points too.
+The caps hold between grid points too: ``|kappa|`` is bounded on four
+sub-intervals of each grid interval (the larger end value plus twice the
+linear-interpolation error estimate), and since ``|x_{i+1} - x_i| <= 2 a_max
+h``, grid point ``i`` is capped by ``cap(s)^2 - 2 a_max |s - s_i|`` over the
+half-intervals around it (without ``a_max``: by the minimum over both
+intervals).
 
 ``alpha_max`` and ``wheel_a_max`` bound ``c_u u + c_x x`` (``u = a_t``),
 which depends on the speed: the profile is then computed by TOPP-RA
@@ -24,6 +26,7 @@ caps and these limits as exact linear constraints.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 import math
 from dataclasses import dataclass
@@ -37,8 +40,14 @@ from .robot import RobotModel
 
 FloatArray = NDArray[np.float64]
 
-#: sub-samples per grid interval at which the speed caps are evaluated
+#: sub-samples per grid interval at which the speed caps are evaluated (even)
 CAP_SUBSAMPLES = 4
+#: grid intervals are split where 2 a_max h exceeds this fraction of their smallest cap^2 ...
+REFINE_RATIO = 0.05
+#: ... in at most this many rounds, pieces per round, and down to this step (fraction of the length)
+REFINE_ROUNDS = 2
+REFINE_MAX_SPLIT = 64
+REFINE_MIN_STEP = 1e-7
 
 
 class ProfileMethod(str, enum.Enum):
@@ -110,17 +119,18 @@ def speed_cap(curvature: FloatArray, robot: RobotModel) -> FloatArray:
 
 
 def forward_backward(
-    h: float, x_cap: FloatArray, *, a_max: float | None, x_start: float, x_end: float
+    s: FloatArray, x_cap: FloatArray, *, a_max: float | None, x_start: float, x_end: float
 ) -> FloatArray:
-    """Time-optimal ``x = v^2`` on a uniform grid of step ``h`` (m) under caps and ``|a_t| <= a_max``.
+    """Time-optimal ``x = v^2`` on a grid ``s`` (m) under caps and ``|a_t| <= a_max``.
 
-    ``x_i = min(cap_i, min_j (x_cap_j + 2 a_max h |i - j|))`` with the ends
+    ``x_i = min(cap_i, min_j (x_cap_j + 2 a_max |s_i - s_j|))`` with the ends
     fixed to ``x_start`` / ``x_end``: both envelopes by one cumulative minimum
     each, no loop.
 
     Parameters
     ----------
-    h : float, metres
+    s : ndarray, shape (N,), metres
+        Increasing grid.
     x_cap : ndarray, shape (N,), m^2/s^2
     a_max : float or None, m/s^2
         None: unlimited (the speed may jump).
@@ -135,41 +145,123 @@ def forward_backward(
     cap[-1] = min(cap[-1], x_end)
     if a_max is None:
         return cap
-    ramp = 2.0 * a_max * h * np.arange(cap.size)
+    ramp = 2.0 * a_max * (np.asarray(s, dtype=float) - s[0])
     forward = ramp + np.minimum.accumulate(cap - ramp)
-    backward = (ramp + np.minimum.accumulate(cap[::-1] - ramp))[::-1]
+    backward = np.minimum.accumulate((cap + ramp)[::-1])[::-1] - ramp
     out: FloatArray = np.minimum(np.minimum(forward, backward), cap)
     return out
 
 
-def _grid(spline: PathSpline, robot: RobotModel, ds: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, float]:
-    """Arc-length grid, its parameters, curvature, the conservative caps, and the step."""
+@dataclass(frozen=True)
+class _Grid:
+    s: FloatArray
+    param: FloatArray
+    curvature: FloatArray
+    caps: _Caps
+
+
+@dataclass(frozen=True)
+class _Caps:
+    """Caps on ``x = v^2`` (m^2/s^2): at the grid points (rules A and B), per sub-interval, per interval."""
+
+    a: FloatArray
+    b: FloatArray
+    fine: FloatArray
+    interval_min: FloatArray
+
+
+def _caps(spline: PathSpline, robot: RobotModel, s: FloatArray, param: FloatArray, kappa: FloatArray) -> _Caps:
+    """The caps of a grid (see :class:`_Caps`), from a bound on ``|kappa|`` over each sub-interval."""
+    n = s.size - 1
+    frac = np.arange(CAP_SUBSAMPLES) / CAP_SUBSAMPLES
+    fine_param = np.append((param[:-1, None] + np.diff(param)[:, None] * frac).ravel(), param[-1])
+    fine_k = spline.curvature(fine_param)
+    fine_k[::CAP_SUBSAMPLES] = kappa
+    if robot.min_turn_radius is not None and robot.min_turn_radius > 0:
+        worst = int(np.argmax(np.abs(fine_k)))
+        k = abs(float(fine_k[worst]))
+        if k * robot.min_turn_radius > 1.0 + 1e-9:
+            raise TurnTooTight(
+                f"the path turns with radius {1.0 / k:.4g} m at s = {s[worst // CAP_SUBSAMPLES]:.4g} m, "
+                f"tighter than the robot's min_turn_radius {robot.min_turn_radius:g} m"
+            )
+    # |kappa| on each sub-interval: the larger end plus the linear-interpolation
+    # error bound h^2 max|kappa''| / 8, with h^2 kappa'' from second differences.
+    kf = np.abs(fine_k)
+    d2 = np.zeros_like(kf)
+    if kf.size >= 3:
+        d2[1:-1] = np.abs(kf[:-2] - 2.0 * kf[1:-1] + kf[2:])
+        d2[0], d2[-1] = d2[1], d2[-2]
+    k_bound = np.maximum(kf[:-1], kf[1:]) + 0.25 * np.maximum(d2[:-1], d2[1:])
+    x_fine = speed_cap(k_bound, robot).reshape(n, CAP_SUBSAMPLES) ** 2
+    interval_min = x_fine.min(axis=1)
+    # A: both ends of an interval under its smallest cap keep it (x is linear in s)
+    x_a = np.minimum(np.append(interval_min, np.inf), np.insert(interval_min, 0, np.inf))
+    if robot.a_max is None:
+        return _Caps(x_a, x_a, x_fine, interval_min)
+    # B: |x_{i+1} - x_i| <= 2 a h, so within h/2 of grid point i, x(s) <= x_i + 2 a |s - s_i|;
+    # x_i <= cap(s)^2 - 2 a |s - s_i| there keeps the cap whatever the neighbours do.
+    half = CAP_SUBSAMPLES // 2
+    far = 2.0 * robot.a_max * np.diff(s)[:, None] * (np.arange(1, half + 1) / CAP_SUBSAMPLES)[None, :]
+    right = (x_fine[:, :half] - far).min(axis=1)  # first half of interval i, for point i
+    left = (x_fine[:, half:] - far[:, ::-1]).min(axis=1)  # second half of interval i, for point i + 1
+    x_b = np.maximum(np.minimum(np.append(right, np.inf), np.insert(left, 0, np.inf)), 0.0)
+    return _Caps(x_a, x_b, x_fine, interval_min)
+
+
+def _profile_x(caps: _Caps, s: FloatArray, robot: RobotModel) -> tuple[FloatArray, FloatArray]:
+    """Time-optimal ``x`` whose linear interpolation keeps every sub-interval's cap, and the caps used.
+
+    Starts from the larger of the caps A and B at each grid point; an
+    interval whose interpolation then crosses a cap gets the always-safe cap
+    B at both ends, and the pass is run again. Lower caps only lower ``x``,
+    so this ends (in practice after one or two passes).
+    """
+    x_start, x_end = robot.start_speed**2, robot.end_speed**2
+    x_cap = np.maximum(caps.a, caps.b)
+    lam = np.arange(CAP_SUBSAMPLES + 1) / CAP_SUBSAMPLES
+    for _ in range(s.size + 1):
+        x = forward_backward(s, x_cap, a_max=robot.a_max, x_start=x_start, x_end=x_end)
+        lin = (1.0 - lam)[None, :] * x[:-1, None] + lam[None, :] * x[1:, None]
+        worst = np.maximum(lin[:, :-1], lin[:, 1:])  # x is linear: its largest on a sub-interval is at an end
+        bad = (worst > caps.fine * (1.0 + 1e-12)).any(axis=1)
+        if not bad.any():
+            break
+        switch = np.zeros(x.size, dtype=bool)
+        switch[:-1] |= bad
+        switch[1:] |= bad
+        x_cap = np.where(switch, np.minimum(x_cap, caps.b), x_cap)
+    return x, x_cap
+
+
+def _grid(spline: PathSpline, robot: RobotModel, ds: float) -> _Grid:
+    """Arc-length grid (step ``<= ds``, refined where the acceleration term would eat the cap) and its caps."""
     if not (math.isfinite(ds) and ds > 0):
         raise MotionError(f"the profile's grid step ds must be > 0 m, got {ds!r}")
     length = spline.length()
     if not length > 0:
         raise MotionError("the path has zero length: there is no motion to time")
     n = max(2, math.ceil(length / ds - 1e-9))
-    fine = spline.at_length(np.linspace(0.0, length, CAP_SUBSAMPLES * n + 1))
-    if robot.min_turn_radius is not None and robot.min_turn_radius > 0:
-        worst = int(np.argmax(np.abs(fine.curvature)))
-        k = abs(float(fine.curvature[worst]))
-        if k * robot.min_turn_radius > 1.0 + 1e-9:
-            raise TurnTooTight(
-                f"the path turns with radius {1.0 / k:.4g} m at s = {fine.s[worst]:.4g} m, "
-                f"tighter than the robot's min_turn_radius {robot.min_turn_radius:g} m"
-            )
-    # |kappa| on each fine interval: the larger end plus the linear-interpolation
-    # error bound h^2 max|kappa''| / 8, with h^2 kappa'' from second differences.
-    kf = np.abs(fine.curvature)
-    d2 = np.zeros_like(kf)
-    d2[1:-1] = np.abs(kf[:-2] - 2.0 * kf[1:-1] + kf[2:])
-    d2[0], d2[-1] = d2[1], d2[-2]
-    k_bound = np.maximum(kf[:-1], kf[1:]) + 0.25 * np.maximum(d2[:-1], d2[1:])
-    interval_min = speed_cap(k_bound, robot).reshape(n, CAP_SUBSAMPLES).min(axis=1)
-    cap = np.minimum(np.r_[interval_min, np.inf], np.r_[np.inf, interval_min])
-    sl = slice(None, None, CAP_SUBSAMPLES)
-    return fine.s[sl], fine.param[sl], fine.curvature[sl], cap, length / n
+    geo = spline.at_length(np.linspace(0.0, length, n + 1))
+    s, param, kappa = geo.s, geo.param, geo.curvature
+    for round_ in range(REFINE_ROUNDS + 1):
+        caps = _caps(spline, robot, s, param, kappa)
+        if robot.a_max is None or round_ == REFINE_ROUNDS:
+            break
+        # split an interval (in equal parameter steps) where 2 a h exceeds REFINE_RATIO of its smallest cap^2
+        h = np.diff(s)
+        pieces = np.ceil(2.0 * robot.a_max * h / np.maximum(REFINE_RATIO * caps.interval_min, 1e-300))
+        pieces = np.clip(pieces, 1, np.maximum(1, np.floor(h / (REFINE_MIN_STEP * length)))).astype(int)
+        pieces = np.minimum(pieces, REFINE_MAX_SPLIT)
+        if (pieces <= 1).all():
+            break
+        start = np.repeat(np.cumsum(pieces) - pieces, pieces)
+        j = np.arange(int(pieces.sum())) - start
+        param = np.append(np.repeat(param[:-1], pieces) + np.repeat(np.diff(param) / pieces, pieces) * j, param[-1])
+        s = spline.length_at_param(param)
+        s[-1] = length
+        kappa = spline.curvature(param)
+    return _Grid(s, param, kappa, caps)
 
 
 def _check_ends(cap: FloatArray, robot: RobotModel) -> None:
@@ -202,9 +294,12 @@ def velocity_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005
     spline : PathSpline
     robot : RobotModel
     ds : float, metres
-        Arc-length grid step (the grid's steps are ``length / ceil(length /
-        ds)``). Finer grids approach the continuous optimum from below in
-        speed (the caps are the minimum over each interval).
+        Arc-length grid step: equal steps ``length / ceil(length / ds)``,
+        split further (in equal parameter steps) where the robot is slow
+        (where ``2 a_max h`` exceeds 5 % of the smallest ``cap^2`` of an
+        interval). The profile keeps every
+        limit between grid points too, so finer grids are faster, towards
+        the continuous optimum.
 
     Returns
     -------
@@ -221,12 +316,12 @@ def velocity_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005
     """
     if robot.speed_dependent:
         return toppra_profile(spline, robot, ds=ds)
-    s, param, kappa, cap, h = _grid(spline, robot, ds)
-    _check_ends(cap, robot)
-    x = forward_backward(h, cap**2, a_max=robot.a_max, x_start=robot.start_speed**2, x_end=robot.end_speed**2)
+    g = _grid(spline, robot, ds)
+    _check_ends(np.sqrt(np.maximum(g.caps.a, g.caps.b)), robot)
+    x, x_cap = _profile_x(g.caps, g.s, robot)
     v = np.sqrt(np.maximum(x, 0.0))
-    a, t = _times(s, v)
-    return VelocityProfile(s, param, v, a, t, cap, kappa, ProfileMethod.FORWARD_BACKWARD)
+    a, t = _times(g.s, v)
+    return VelocityProfile(g.s, g.param, v, a, t, np.sqrt(x_cap), g.curvature, ProfileMethod.FORWARD_BACKWARD)
 
 
 def toppra_constraints(spline: PathSpline, robot: RobotModel, *, speed_cap_of_param: FloatArray | None = None) -> list[object]:
@@ -316,8 +411,10 @@ def toppra_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005) 
         raise MotionError(
             "alpha_max and wheel_a_max depend on the speed and need TOPP-RA: pip install 'splinepath[motion]' (toppra)"
         ) from None
-    s, param, kappa, cap, _ = _grid(spline, robot, ds)
-    _check_ends(cap, robot)
+    g = _grid(spline, robot, ds)
+    s, param, kappa = g.s, g.param, g.curvature
+    _check_ends(np.sqrt(np.maximum(g.caps.a, g.caps.b)), robot)
+    cap = np.sqrt(_profile_x(g.caps, s, dataclasses.replace(robot, alpha_max=None, wheel_a_max=None))[1])
     param = param.copy()
     param[0], param[-1] = 0.0, spline.duration
     speed = np.hypot(*spline(param, 1).T)
