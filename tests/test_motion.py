@@ -108,8 +108,22 @@ def test_speed_dependent_limits_go_to_toppra_and_slow_the_motion() -> None:
     slow = RobotModel(v_max=1.0, a_max=0.5, a_lat_max=0.3, omega_max=0.8, alpha_max=0.2)
     p = velocity_profile(sp, slow, ds=0.02)
     assert p.method is ProfileMethod.TOPPRA and p.duration > base.duration
+    # alpha = a kappa + v^2 dkappa/ds at both ends of every interval: TOPP-RA keeps it in the spline's
+    # parameter; in the arc-length profile it holds to the grid's resolution
+    par = p.param
+    d1, d2, d3 = sp(par, 1), sp(par, 2), sp(par, 3)
+    speed = np.hypot(*d1.T)
+    c12 = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    c13 = d1[:, 0] * d3[:, 1] - d1[:, 1] * d3[:, 0]
+    kappa = c12 / speed**3
+    dkappa = (c13 / speed**3 - 3 * c12 * (d1 * d2).sum(axis=1) / speed**5) / speed
+    for end in (slice(None, -1), slice(1, None)):
+        alpha = p.a * kappa[end] + p.v[end] ** 2 * dkappa[end]
+        assert np.abs(alpha).max() <= 0.2 * 1.1
+    assert np.abs(alpha).max() >= 0.2 * 0.95  # and it binds
     wheels = RobotModel(v_max=1.0, a_max=0.5, track_width=0.3, wheel_v_max=0.9, wheel_a_max=0.3)
-    assert velocity_profile(sp, wheels, ds=0.02).duration > 0
+    pw = velocity_profile(sp, wheels, ds=0.02)
+    assert pw.method is ProfileMethod.TOPPRA and pw.duration > base.duration
 
 
 def test_stream_is_at_a_fixed_rate_and_ends_at_the_goal() -> None:

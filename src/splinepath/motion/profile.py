@@ -21,7 +21,10 @@ intervals).
 ``alpha_max`` and ``wheel_a_max`` bound ``c_u u + c_x x`` (``u = a_t``),
 which depends on the speed: the profile is then computed by TOPP-RA
 (:func:`toppra_profile`, needs the optional ``toppra`` package) with the same
-caps and these limits as exact linear constraints.
+caps and these limits as exact linear constraints. TOPP-RA keeps them at both
+ends of every grid interval in the spline's own parameter; the arc-length
+profile it is mapped back to keeps them to the grid's resolution (a test
+path: within 6 % at ``ds`` = 2 cm, 2 % at 5 mm).
 """
 
 from __future__ import annotations
@@ -338,7 +341,9 @@ def toppra_constraints(spline: PathSpline, robot: RobotModel, *, speed_cap_of_pa
 
     each a row ``a u + b x`` of a canonical linear constraint bounded by
     ``[-limit, limit]``: exact, not the per-axis boxes of toppra's joint
-    constraints.
+    constraints. The caps hold at the gridpoints (collocation), the
+    acceleration rows at both ends of every interval (toppra's
+    interpolation scheme).
 
     Parameters
     ----------
@@ -347,11 +352,32 @@ def toppra_constraints(spline: PathSpline, robot: RobotModel, *, speed_cap_of_pa
         default, from the curvature there.
     """
     from toppra.constraint import DiscretizationType, LinearConstraint
+    from toppra.constraint.linear_constraint import canlinear_colloc_to_interpolate
 
-    class _Canonical(LinearConstraint):  # type: ignore[misc]
+    class _SpeedCaps(LinearConstraint):  # type: ignore[misc]
+        """``x <= cap^2 / |c'|^2`` at the gridpoints."""
+
         def __init__(self) -> None:
             super().__init__()
             self.discretization_type = DiscretizationType.Collocation
+
+        def compute_constraint_params(self, path: PathSpline, gridpoints: FloatArray, *args: object, **kwargs: object) -> tuple[object, ...]:
+            d1, d2 = path(gridpoints, 1), path(gridpoints, 2)
+            sp = np.hypot(d1[:, 0], d1[:, 1])
+            if speed_cap_of_param is not None and len(speed_cap_of_param) == len(gridpoints):
+                cap = np.asarray(speed_cap_of_param, dtype=float)
+            else:
+                cross12 = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+                cap = speed_cap(cross12 / sp**3, robot)
+            xbound = np.c_[np.zeros(len(gridpoints)), (cap / sp) ** 2]
+            return None, None, None, None, None, None, xbound
+
+    class _Accelerations(LinearConstraint):  # type: ignore[misc]
+        """``|a u + b x| <= limit`` rows, at both ends of every interval (toppra's interpolation scheme)."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.discretization_type = DiscretizationType.Interpolation
             self.identical = True
 
         def compute_constraint_params(self, path: PathSpline, gridpoints: FloatArray, *args: object, **kwargs: object) -> tuple[object, ...]:
@@ -380,21 +406,20 @@ def toppra_constraints(spline: PathSpline, robot: RobotModel, *, speed_cap_of_pa
                     rows_a.append(sp + sign * half * w)
                     rows_b.append(dsp + sign * half * dw)
                     limits.append(robot.wheel_a_max)
-            if speed_cap_of_param is not None and len(speed_cap_of_param) == len(gridpoints):
-                cap = np.asarray(speed_cap_of_param, dtype=float)
-            else:
-                cap = speed_cap(cross12 / sp**3, robot)
-            xbound = np.c_[np.zeros(len(gridpoints)), (cap / sp) ** 2]
-            if not rows_a:
-                return None, None, None, None, None, None, xbound
             m = len(rows_a)
             a = np.stack(rows_a, axis=1)
             b = np.stack(rows_b, axis=1)
             g = np.array(limits * 2)
             f = np.vstack([np.eye(m), -np.eye(m)])
-            return a, b, np.zeros_like(a), f, g, None, xbound
+            out: tuple[object, ...] = canlinear_colloc_to_interpolate(
+                a, b, np.zeros_like(a), f, g, None, None, gridpoints, identical=True
+            )
+            return out
 
-    return [_Canonical()]
+    constraints: list[object] = [_SpeedCaps()]
+    if robot.a_max is not None or robot.alpha_max is not None or robot.wheel_a_max is not None:
+        constraints.append(_Accelerations())
+    return constraints
 
 
 def toppra_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005) -> VelocityProfile:
