@@ -79,12 +79,26 @@ def test_the_profile_never_exceeds_a_limit_at_dense_samples(robot: RobotModel) -
     assert st.v[0] == robot.start_speed and st.v[-1] == pytest.approx(robot.end_speed, abs=1e-9)
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_random_paths_keep_every_limit(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    knots = np.cumsum(rng.uniform(-1.0, 1.0, (8, 2)), axis=0)
+    tr = trajectory_of(PathSpline(knots), FULL, ds=0.01)
+    st = tr.at(np.linspace(0.0, tr.duration, 20001))
+    k = np.abs(st.curvature)
+    tol = 1 + 1e-9
+    assert st.v.max() <= FULL.v_max * tol and np.abs(st.a).max() <= FULL.a_max * tol
+    assert (st.v**2 * k).max() <= FULL.a_lat_max * tol
+    assert np.abs(st.omega).max() <= FULL.omega_max * tol
+    assert (st.v * (1 + 0.5 * FULL.track_width * k)).max() <= FULL.wheel_v_max * tol
+
+
 def test_the_profile_is_tight_somewhere() -> None:
     """Time-optimal: at every sample one limit binds (the speed cap or the acceleration)."""
     tr = trajectory_of(PathSpline(WAVE), FULL, ds=0.02)
     p = tr.profile
     on_cap = p.v >= p.v_cap * (1 - 1e-9)
-    accel = np.abs(p.a) >= FULL.a_max * (1 - 1e-9)  # type: ignore[operator]
+    accel = np.abs(p.a) >= FULL.a_max * (1 - 1e-9)
     binding = on_cap.copy()
     binding[:-1] |= accel
     binding[1:] |= accel
