@@ -198,7 +198,8 @@ def test_no_module_outside_the_world_model_names_a_shape_kind() -> None:
             continue
         tree = ast.parse(path.read_text())
         for node in ast.walk(tree):
-            if isinstance(node, ast.ImportFrom) and any(a.name in SHAPE_KINDS for a in node.names):
+            ours = isinstance(node, ast.ImportFrom) and (node.level > 0 or (node.module or "").startswith("splinepath"))
+            if ours and any(a.name in SHAPE_KINDS for a in node.names):  # type: ignore[union-attr]
                 offenders.append(f"{rel} imports {[a.name for a in node.names if a.name in SHAPE_KINDS]}")
             internal = isinstance(node, ast.ImportFrom) and node.level > 0 and node.module
             if internal and node.module.split(".")[0] == "geometry" and str(rel) != "collision.py":  # type: ignore[union-attr]

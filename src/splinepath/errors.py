@@ -68,6 +68,15 @@ class NoPathFound(SplinepathError):
     """The planner found no collision-free path within its budget (one may still exist)."""
 
 
+
+class MotionError(SplinepathError, ValueError):
+    """The robot model or a motion request is invalid, or no motion can meet its limits."""
+
+
+class TurnTooTight(MotionError):
+    """The path turns tighter than the robot's ``min_turn_radius``."""
+
+
 #: CLI exit codes: 0 certified; 1 bad input or usage; 3 a path, but a requested
 #: property (collision-free on the continuous curve) not proven; 4 no path exists
 #: (proven); 5 no path found within the budget.
