@@ -198,9 +198,15 @@ def test_no_path_within_the_budget_default_method_respects_the_budget(tmp_path: 
     # iterations; --rrt-iterations must still bound the work the user asked for, and the
     # message must report it (advising to raise --rrt-iterations after 32000 is wrong).
     line = assert_clean_error(
-        invoke("plan", walled_off(tmp_path), "--rrt-iterations", "50"), "no path", code=EXIT_NO_PATH_FOUND
+        invoke("plan", walled_off(tmp_path), "--planner", "rrt_star", "--rrt-iterations", "50"), "no path",
+        code=EXIT_NO_PATH_FOUND,
     )
     assert "in 50 iterations" in line
+
+
+def test_a_sealed_goal_is_proven_unreachable_exit_4(tmp_path: Path) -> None:
+    line = assert_clean_error(invoke("plan", walled_off(tmp_path)), "no path exists", "sealed", code=4)
+    assert "proven" in line
 
 
 @pytest.mark.parametrize("option", ["--output", "--plot"])
@@ -227,7 +233,7 @@ def test_yaml_scenario_works_and_writes_json(tmp_path: Path) -> None:
     assert res.stdout.startswith("yaml-world seed 3 [certified]: collision_free")
     d = json.loads(out.read_text())
     assert d["scenario"] == "yaml-world" and d["seed"] == 3 and d["collision_free"] is True
-    assert d["rrt_path"][0] == [0.1, 0.5] and d["rrt_path"][-1] == [0.9, 0.5]
+    assert d["front_end"]["path"][0] == [0.1, 0.5] and d["front_end"]["path"][-1] == [0.9, 0.5]
 
 
 def test_not_collision_free_exits_3_with_a_warning() -> None:

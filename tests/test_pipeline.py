@@ -20,6 +20,8 @@ from splinepath import (
     result_to_dict,
 )
 from splinepath.objective import DELTA_DOMAIN, DELTA_OBSTACLE, CrObjective, domain_penalty, obstacle_penalty
+from splinepath.errors import NoPathExists
+from splinepath.optimum import shortest_path
 from splinepath.spline import polyline_length
 
 from .conftest import GOAL_BOX, make_scenario, points_in_collision, polyline_collides
@@ -44,7 +46,10 @@ def certified_run() -> PlanResult:
 def assert_same(a: PlanResult, b: PlanResult) -> None:
     for name in ("diluted_path", "knots", "path", "dense_path"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
-    np.testing.assert_array_equal(a.rrt.path, b.rrt.path)
+    np.testing.assert_array_equal(a.front_end.path, b.front_end.path)
+    if a.rrt is not None or b.rrt is not None:
+        assert a.rrt is not None and b.rrt is not None
+        np.testing.assert_array_equal(a.rrt.path, b.rrt.path)
     np.testing.assert_array_equal(a.optimization.history, b.optimization.history)
     assert a.cr == b.cr and a.status is b.status and a.seed == b.seed
     assert a.certificate == b.certificate
@@ -74,10 +79,17 @@ def test_a_seed_is_drawn_and_recorded_when_none_is_given() -> None:
 
 
 # -- every stage ------------------------------------------------------------------
-def test_rrt_path_is_always_collision_free(paper_runs: list[PlanResult], certified_run: PlanResult) -> None:
-    for r in [*paper_runs, certified_run]:
+def test_front_end_paths_are_collision_free(paper_runs: list[PlanResult], certified_run: PlanResult) -> None:
+    rrt_run = plan(S_BEND, seed=1, rrt_iterations=600, planner="rrt_star")
+    for r in [*paper_runs, rrt_run]:
+        assert r.rrt is not None and r.front_end.planner == "rrt_star"
         assert not polyline_collides(r.scenario, r.rrt.path)
         np.testing.assert_array_equal(r.rrt.path[[0, -1]], [r.scenario.start, r.scenario.goal])
+    fe = certified_run.front_end
+    assert certified_run.rrt is None and fe.planner == "visibility"
+    assert fe.length == pytest.approx(shortest_path(S_BEND).length, rel=1e-8)
+    assert not polyline_collides(S_BEND, certified_run.diluted_path)  # the seed polyline
+    np.testing.assert_array_equal(fe.path[[0, -1]], [S_BEND.start, S_BEND.goal])
 
 
 def test_diluted_path_and_knots(paper_runs: list[PlanResult]) -> None:
@@ -135,7 +147,7 @@ def test_certified_method_is_collision_free(certified_run: PlanResult) -> None:
     r = certified_run
     assert r.status is PlanStatus.COLLISION_FREE
     assert r.certificate.min_clearance_lower > 0
-    assert r.lengths["spline"] <= r.lengths["rrt"]
+    assert r.lengths["front_end"] <= r.lengths["spline"] <= 1.003 * r.lengths["front_end"]
 
 
 def test_dense_path_runs_from_start_to_goal(paper_runs: list[PlanResult], certified_run: PlanResult) -> None:
@@ -149,9 +161,9 @@ def test_dense_path_runs_from_start_to_goal(paper_runs: list[PlanResult], certif
 
 
 CONTRACT = {
-    "scenario": str, "seed": int, "status": str, "rrt_path": list, "diluted_path": list, "knots": list,
+    "scenario": str, "seed": int, "status": str, "front_end": dict, "diluted_path": list, "knots": list,
     "path": list, "dense_path": list, "lengths": dict, "cr": float, "collision_free": bool,
-    "convergence": list, "timings_s": dict,
+    "convergence": list, "timings_s": dict, "clearance_model": dict,
 }
 
 
@@ -160,9 +172,14 @@ def test_json_has_every_key_of_the_contract(paper_runs: list[PlanResult], certif
         d = json.loads(json.dumps(result_to_dict(r), allow_nan=False))  # strict JSON
         for key, kind in CONTRACT.items():
             assert isinstance(d[key], kind), key
-        assert set(d["lengths"]) >= {"rrt", "diluted", "spline"}
-        assert set(d["timings_s"]) >= {"rrt", "dilution", "optimize", "verify", "total"}
+        assert set(d["lengths"]) >= {"front_end", "diluted", "spline"}
+        assert set(d["front_end"]) >= {"planner", "path", "length"}
         assert all(isinstance(v, float) and v >= 0 for v in d["timings_s"].values())
+        if r.rrt is None:  # RRT*'s keys only when it ran
+            assert not {"rrt_path", "rrt"} & set(d) and "K" not in d["counts"] and "rrt" not in d["lengths"]
+            assert set(d["timings_s"]) >= {"front_end", "optimize", "verify", "total"}
+            continue
+        assert set(d["timings_s"]) >= {"rrt", "dilution", "optimize", "verify", "total"}
         assert d["timings_s"]["total"] >= d["timings_s"]["rrt"]
         assert d["scenario"] == r.scenario.name and d["seed"] == r.seed
         assert d["status"] == r.status.value and d["collision_free"] == r.collision_free
@@ -235,8 +252,18 @@ def test_no_path_within_the_budget_raises() -> None:
     walled = make_scenario(GOAL_BOX, start=(0.1, 0.1), goal=(0.8, 0.8))
     with pytest.raises(NoPathFound, match="raise the iteration budget"):
         plan(walled, seed=0, method="paper", rrt_iterations=200)
-    with pytest.raises(NoPathFound):
-        plan(walled, seed=0, rrt_iterations=100, rrt_max_iterations=400)  # the certified method's doubling stops
+    with pytest.raises(NoPathFound):  # the certified method's doubling stops
+        plan(walled, seed=0, rrt_iterations=100, rrt_max_iterations=400, planner="rrt_star")
+
+
+def test_a_sealed_goal_is_proven_unreachable_with_its_witness() -> None:
+    walled = make_scenario(GOAL_BOX, start=(0.1, 0.1), goal=(0.8, 0.8))
+    with pytest.raises(NoPathExists, match="goal lies in a pocket sealed by obstacles 0, 1, 2, 3") as info:
+        plan(walled, seed=0)
+    assert info.value.witness == (0, 1, 2, 3) and info.value.sealed == "goal"
+    inside_out = make_scenario(GOAL_BOX, start=(0.8, 0.8), goal=(0.1, 0.1))
+    with pytest.raises(NoPathExists, match="start lies in a pocket"):
+        plan(inside_out, seed=0, clearance=0.01)
 
 
 def test_start_or_goal_within_the_clearance_raise(wall_world: Scenario) -> None:

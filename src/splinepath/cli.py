@@ -194,7 +194,8 @@ def plan(
     method: Annotated[str, typer.Option(help="'certified' (default: certified collision-free, near-shortest) or 'paper' (the paper's method, honestly checked).")] = "certified",
     clearance: Annotated[float, typer.Option("--clearance", "--radius", help="Robot radius: the Euclidean distance kept from obstacles and the border, metres.")] = 0.0,
     clearance_shape: Annotated[str, typer.Option(help="'disc' (default): a Euclidean distance (a disc robot); 'square': rectangles grown by it into larger rectangles, as a grid inflation does.")] = "disc",
-    rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
+    planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists) or 'rrt_star' (RRT*, shortcut, taut).")] = None,
+    rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method's rrt_star front-end otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,
     # --- motion (issue 11): a robot's limits time the path; a scenario's robot: section gives defaults ---
@@ -227,6 +228,10 @@ def plan(
         extra: dict[str, object] = plan_arguments(
             request, sc, method=method, clearance=clearance, clearance_shape=clearance_shape
         )
+        if planner is not None:
+            if method != "certified":
+                _fail("--planner chooses the certified method's front-end; the paper's method always runs RRT*")
+            extra["planner"] = planner
         if rrt_iterations is not None:
             extra["rrt_iterations"] = rrt_iterations
             if method == "certified":
@@ -281,13 +286,10 @@ def plan(
             save_figure(fig, plot)
     except OSError as exc:
         _fail(f"cannot write {exc.filename or output}: {exc.strerror or exc}")
-    lengths = result.lengths
+    from .summary import plan_summary
+
     typer.echo(
-        f"{sc.name} seed {result.seed} [{result.method}]: {result.status.value} | "
-        f"K {len(result.rrt.path)} U {len(result.diluted_path)} J {len(result.path)} | "
-        f"length rrt {lengths['rrt']:.4f} diluted {lengths['diluted']:.4f} spline {lengths['spline']:.4f} | "
-        f"Cr {result.cr:.4f} | min clearance {result.metrics.min_clearance:.3g} | "
-        f"{result.timings_s['total']:.2f} s"
+        plan_summary(result)
         + ("" if traj is None else f" | drive {traj.duration:.3f} s at <= {traj.robot.v_max:g} m/s")
     )
     if motion_warning is not None:

@@ -61,7 +61,20 @@ class OutputPathError(SplinepathError, OSError):
 
 
 class NoPathExists(SplinepathError):
-    """Proven: no collision-free path joins the start and the goal (they lie in different free components)."""
+    """Proven: no collision-free path joins the start and the goal (they lie in different free components).
+
+    Attributes
+    ----------
+    witness : tuple of int
+        Obstacles (scenario indices; -1 the border) that seal the pocket.
+    sealed : str
+        ``"start"`` or ``"goal"``: which end lies in the pocket.
+    """
+
+    def __init__(self, message: str, *, witness: tuple[int, ...] = (), sealed: str = "") -> None:
+        super().__init__(message)
+        self.witness = tuple(witness)
+        self.sealed = sealed
 
 
 class NoPathFound(SplinepathError):

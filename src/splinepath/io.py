@@ -68,7 +68,8 @@ def _points(a: Any) -> list[list[float]]:
 def result_to_dict(result: PlanResult) -> dict[str, Any]:
     """The JSON form of a :class:`~splinepath.pipeline.PlanResult` (the CLI's contract)."""
     cert = result.certificate
-    return {
+    fe = result.front_end
+    out: dict[str, Any] = {
         "scenario": result.scenario.name,
         "method": result.method,
         "seed": result.seed,
@@ -76,7 +77,22 @@ def result_to_dict(result: PlanResult) -> dict[str, Any]:
         "clearance_shape": result.clearance_shape,
         "status": result.status.value,
         "collision_free": result.collision_free,
-        "rrt_path": _points(result.rrt.path),
+        "clearance_model": {
+            "radius": result.clearance,
+            "shape": result.clearance_shape,
+            "rule": (
+                "Euclidean distance from every obstacle and the border (a disc robot)"
+                if result.clearance_shape == "disc"
+                else "rectangles grown into larger rectangles; Euclidean from circles, polygons and the border"
+            ),
+        },
+        "front_end": {
+            "planner": fe.planner,
+            "path": _points(fe.path),
+            "length": fe.length,
+            "seed_margin": fe.margin,
+            **{k: v for k, v in fe.info.items()},
+        },
         "diluted_path": _points(result.diluted_path),
         "knots": _points(result.knots),
         "knot_params": [float(v) for v in result.spline.breakpoints],
@@ -95,16 +111,20 @@ def result_to_dict(result: PlanResult) -> dict[str, Any]:
             "tol": cert.tol,
         },
         "metrics": dataclasses.asdict(result.metrics),
-        "rrt": {
+        "counts": {"U": len(result.knots), "J": len(result.path)},
+        "settings": dataclasses.asdict(result.settings),
+        "timings_s": result.timings_s,
+    }
+    if result.rrt is not None:  # RRT*'s keys only when it ran
+        out["rrt_path"] = _points(result.rrt.path)
+        out["rrt"] = {
             "status": result.rrt.status.value,
             "iterations": result.rrt.n_iter,
             "nodes": result.rrt.n_nodes,
             "first_solution_iteration": result.rrt.first_solution_iter,
-        },
-        "counts": {"K": len(result.rrt.path), "U": len(result.knots), "J": len(result.path)},
-        "settings": dataclasses.asdict(result.settings),
-        "timings_s": result.timings_s,
-    }
+        }
+        out["counts"] = {"K": len(result.rrt.path), **out["counts"]}
+    return out
 
 
 def write_result(result: PlanResult, path: str | Path) -> None:

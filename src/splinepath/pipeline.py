@@ -34,6 +34,7 @@ from threadpoolctl import threadpool_limits
 from .certificate import Certificate, certify
 from .collision import CollisionChecker, PreparedWorld
 from .dilution import dilute
+from .frontend import FRONT_ENDS, FrontEnd, polyline_front_end, visibility_front_end
 from .errors import GoalInCollision, NoPathFound, ScenarioError, SettingsError, StartInCollision
 from .metrics import PathMetrics, path_metrics
 from .objective import (
@@ -139,6 +140,11 @@ class CertifiedSettings:
         the fit (default 0.003: a 4 mm radius on the paper's 1 m square, which
         costs about 0.1 % of length there); 0 gives the shortest curve, whose
         turns at obstacle corners are then as tight as tens of micrometres.
+    planner : {"visibility", "rrt_star"}
+        The front-end (:mod:`splinepath.frontend`): ``"visibility"`` (default)
+        the exact shortest path keeping the clearance, or a proof that none
+        exists; ``"rrt_star"`` RRT* (the ``rrt_*`` settings), shortcut and
+        pulled taut.
     """
 
     rrt_iterations: int = 1000
@@ -152,8 +158,13 @@ class CertifiedSettings:
     n_samples: int = 100
     max_retries: int = 6
     min_turn_radius: float = 0.003
+    planner: str = "visibility"
 
     def __post_init__(self) -> None:
+        if self.planner not in FRONT_ENDS:
+            raise SettingsError(
+                f"unknown planner {self.planner!r} for the certified method; choose one of {', '.join(FRONT_ENDS)}"
+            )
         _require(self, positive=("rrt_iterations", "rrt_max_iterations", "tube", "margin",
                  "knot_spacing", "corner_offset", "samples_per_piece"), at_least_two=("n_samples",),
                  non_negative=("max_retries", "min_turn_radius"))
@@ -174,11 +185,15 @@ class PlanResult:
     clearance : float, metres
     clearance_shape : {"disc", "square"}
     status : PlanStatus
-    rrt : RRTStarResult
-        ``rrt.path`` is p_RRT*, shape (K, 2).
+    front_end : FrontEnd
+        The corridor found first: the paper's method and the certified
+        method's ``planner="rrt_star"`` use RRT*; the certified default the
+        exact shortest path (:mod:`splinepath.frontend`).
+    rrt : RRTStarResult or None
+        ``rrt.path`` is p_RRT*, shape (K, 2); None when RRT* did not run.
     diluted_path : ndarray, shape (U, 2)
-        Paper: the points eq. (4) keeps. Certified: the taut (shortened) path
-        that seeds the knots.
+        Paper: the points eq. (4) keeps. Certified: the seed polyline of the
+        knots (the front-end's path, a margin off the corners).
     knots : ndarray, shape (U, 2)
         Spline knots after optimizing.
     spline : PathSpline
@@ -205,7 +220,8 @@ class PlanResult:
     clearance: float
     clearance_shape: str
     status: PlanStatus
-    rrt: RRTStarResult
+    front_end: FrontEnd
+    rrt: RRTStarResult | None
     diluted_path: FloatArray
     knots: FloatArray
     spline: PathSpline
@@ -226,13 +242,14 @@ class PlanResult:
 
     @property
     def lengths(self) -> dict[str, float]:
-        """Lengths in metres: p_RRT*, diluted path, continuous spline, and the J-sample chord sum."""
-        return {
-            "rrt": self.rrt.length,
-            "diluted": polyline_length(self.diluted_path),
-            "spline": self.metrics.length,
-            "samples": polyline_length(self.path),
-        }
+        """Lengths in metres: the front-end's path (and p_RRT* when RRT* ran), the diluted (seed)
+        path, the continuous spline, and the J-sample chord sum."""
+        out = {"front_end": self.front_end.length}
+        if self.rrt is not None:
+            out["rrt"] = self.rrt.length
+        out.update(diluted=polyline_length(self.diluted_path), spline=self.metrics.length,
+                   samples=polyline_length(self.path))
+        return out
 
 
 def make_settings(method: str, overrides: dict[str, Any]) -> Settings:
@@ -343,19 +360,34 @@ def _paper_stages(
     return _Stages(diluted, knots, spline, cert, opt, timings)
 
 
-def _certified_stages(
-    scenario: Scenario, checker: CollisionChecker, rrt: RRTStarResult, cfg: CertifiedSettings
-) -> _Stages:
+def _certified_front_end(
+    scenario: Scenario, checker: CollisionChecker, cfg: CertifiedSettings, rng: np.random.Generator,
+    timings: dict[str, float],
+) -> tuple[FrontEnd, RRTStarResult | None]:
     diag = scenario.diagonal
-    timings: dict[str, float] = {}
     t0 = time.perf_counter()
+    if cfg.planner == "visibility":
+        fe = visibility_front_end(checker, scenario.start, scenario.goal, margin=cfg.margin * diag)
+        timings["front_end"] = time.perf_counter() - t0
+        return fe, None
+    rrt = _rrt_with_retries(scenario, checker, cfg, rng)
+    timings["rrt"] = time.perf_counter() - t0
+    t1 = time.perf_counter()
     short = shortcut(rrt.path, checker)
     taut = taut_path(short, checker, tube=cfg.tube * diag, margin=cfg.margin * diag)
-    timings["dilution"] = time.perf_counter() - t0
+    timings["shortening"] = time.perf_counter() - t1
+    timings["front_end"] = time.perf_counter() - t0
+    return polyline_front_end("rrt_star", rrt.path, taut, cfg.margin * diag, timings["front_end"]), rrt
 
+
+def _certified_stages(
+    scenario: Scenario, checker: CollisionChecker, fe: FrontEnd, cfg: CertifiedSettings,
+    timings: dict[str, float],
+) -> _Stages:
+    diag = scenario.diagonal
     t0 = time.perf_counter()
     sm = smooth_certified(
-        taut,
+        fe.seed,
         checker,
         spacing=cfg.knot_spacing * diag,
         corner_offset=cfg.corner_offset * diag,
@@ -369,14 +401,14 @@ def _certified_stages(
     knots = np.asarray(sm.spline.knots)
     opt = OptimizeResult(
         x=knots[1:-1].ravel(),
-        fun=float(sm.history[-1]) / rrt.length,
+        fun=float(sm.history[-1]) / fe.length,
         nit=sm.n_rounds,
         nfev=sm.nfev,
-        history=sm.history / rrt.length,
+        history=sm.history / fe.length,
         success=sm.certificate.collision_free,
         message=f"certificate: {sm.certificate.status.value}, margin {sm.margin:.3g} m",
     )
-    return _Stages(taut, knots, sm.spline, sm.certificate, opt, timings)
+    return _Stages(fe.seed, knots, sm.spline, sm.certificate, opt, timings)
 
 
 def _rrt_with_retries(
@@ -471,13 +503,17 @@ def _plan(
     checker = make_checker(scenario, clearance, clearance_shape, world)
     _check_endpoints(scenario, checker, clearance)
 
-    t0 = time.perf_counter()
-    rrt = _rrt_with_retries(scenario, checker, cfg, rng)
-    t_rrt = time.perf_counter() - t0
+    timings: dict[str, float] = {}
+    rrt: RRTStarResult | None
     if isinstance(cfg, PaperSettings):
+        t0 = time.perf_counter()
+        rrt = _rrt_with_retries(scenario, checker, cfg, rng)
+        timings["rrt"] = time.perf_counter() - t0
+        fe = polyline_front_end("rrt_star", rrt.path, rrt.path, 0.0, timings["rrt"])
         stages = _paper_stages(scenario, checker, rrt, cfg, rng)
     else:
-        stages = _certified_stages(scenario, checker, rrt, cfg)
+        fe, rrt = _certified_front_end(scenario, checker, cfg, rng, timings)
+        stages = _certified_stages(scenario, checker, fe, cfg, timings)
     spline, cert = stages.spline, stages.certificate
     samples = spline.sample(cfg.n_samples)
     # Chords of the dense path stay within a small fraction of the certified
@@ -510,8 +546,8 @@ def _plan(
                 DELTA_DOMAIN * domain_penalty(samples[None], checker)[0]
                 + DELTA_OBSTACLE * obstacle_penalty(samples[None], checker)[0]
             )
-        cr = (float(np.hypot(seg[:, 0], seg[:, 1]).sum()) + penalty) / rrt.length
-    timings = {"rrt": t_rrt, **stages.timings}
+        cr = (float(np.hypot(seg[:, 0], seg[:, 1]).sum()) + penalty) / fe.length
+    timings.update(stages.timings)
     timings["total"] = time.perf_counter() - t_total
     return PlanResult(
         scenario=scenario,
@@ -520,6 +556,7 @@ def _plan(
         clearance=float(clearance),
         clearance_shape=clearance_shape,
         status=status,
+        front_end=fe,
         rrt=rrt,
         diluted_path=stages.diluted,
         knots=stages.knots,

@@ -40,12 +40,18 @@ def plot_scenario(scenario: Scenario, ax: Axes | None = None, *, title: str | No
 
 
 def plot_result(result: PlanResult, ax: Axes | None = None, *, legend: bool = True) -> Axes:
-    """Draw a plan as in the paper's Fig. 3: p_RRT* green, diluted red, spline blue, knots blue."""
+    """Draw a plan as in the paper's Fig. 3: p_RRT* green, diluted red, spline blue, knots blue
+    (the certified method: its front-end's path green, the seed polyline red)."""
     ax = plot_scenario(result.scenario, ax)
-    rrt = result.rrt.path
     dil = result.diluted_path
-    ax.plot(rrt[:, 0], rrt[:, 1], "-o", color="tab:green", ms=3, lw=1.0, label=f"p_RRT* (K={len(rrt)})")
-    second = "diluted" if result.method == "paper" else "taut path"
+    if result.rrt is not None:
+        rrt = result.rrt.path
+        ax.plot(rrt[:, 0], rrt[:, 1], "-o", color="tab:green", ms=3, lw=1.0, label=f"p_RRT* (K={len(rrt)})")
+    else:
+        fe = result.front_end.path
+        ax.plot(fe[:, 0], fe[:, 1], "-", color="tab:green", lw=2.4, alpha=0.6,
+                label=f"shortest path ({result.front_end.length:.4f} m)")
+    second = "diluted" if result.method == "paper" else "seed polyline"
     ax.plot(dil[:, 0], dil[:, 1], "-o", color="tab:red", ms=3, lw=1.0, label=f"{second} ({len(dil)} pts)")
     d = result.dense_path
     ax.plot(d[:, 0], d[:, 1], "-", color="tab:blue", lw=1.8, label="spline s(p)")
