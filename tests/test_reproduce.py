@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from splinepath import Rectangle, Scenario, bundled
+from splinepath import Rectangle, Scenario, bundled, plan
 from splinepath.cli import app
 from splinepath.optimum import shortest_path
 from splinepath.reproduce import (
@@ -62,7 +62,7 @@ def test_records_one_per_scenario_and_seed_in_order(small: Reproduction) -> None
     ]
     for r in small.records:
         assert r.ok and r.status is not RunStatus.FAILED
-        result = small.results[(r.scenario, r.seed)]
+        result = plan(bundled(r.scenario), method="paper", seed=r.seed, **SMALL)
         assert r.K == len(result.rrt.path) and r.U == len(result.diluted_path) and r.J == 100
         assert r.length_spline == pytest.approx(result.metrics.length)
         assert r.n_iter == SMALL["n_iter"]
@@ -110,6 +110,23 @@ def test_a_failed_run_is_reported_not_dropped(with_failure: Reproduction) -> Non
     agg = list(csv.DictReader(io.StringIO(table2_csv(with_failure.summaries))))
     assert agg[1]["failed"] == "1" and agg[1]["length_spline_median"] == ""
     assert "0/1 (1 failed)" in table2_markdown(with_failure.summaries)
+
+
+DATA = Path(__file__).parent / "data"
+
+
+def strip_times(text: str) -> str:
+    rows = list(csv.reader(io.StringIO(text)))
+    keep = [i for i, h in enumerate(rows[0]) if not h.startswith("time_")]
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerows([[r[i] for i in keep] for r in rows])
+    return buf.getvalue()
+
+
+def test_table2_from_the_engine_equals_the_table_before_it(small: Reproduction) -> None:
+    # Written by reproduce.run_reproduction before the engine existed (same scenarios, seeds, settings).
+    assert strip_times(table2_csv(small.summaries)) == (DATA / "table2_paper_s1s6_seeds12.csv").read_text()
+    assert strip_times(runs_csv(small.records)) == (DATA / "runs_paper_s1s6_seeds12.csv").read_text()
 
 
 def test_same_seeds_give_the_same_tables_also_on_a_process_pool(small: Reproduction) -> None:

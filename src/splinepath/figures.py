@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .plotting import new_figure, plot_result, plot_scenario
+from .plotting import PlanDrawing, new_figure, plot_result, plot_scenario
 from .scenario import Scenario
 
 if TYPE_CHECKING:
@@ -61,56 +61,79 @@ def figure_scenarios(scenarios: Sequence[Scenario]) -> Figure:
     return fig
 
 
-def _plot_convergence(ax: Axes, histories: Sequence[FloatArray], title: str, *, log: bool) -> None:
+#: Cr above this is a penalty (a sample inside an obstacle); the whole-run panel clips there
+_PENALTY_CLIP = 10.0
+
+
+def _median_curve(histories: Sequence[FloatArray]) -> tuple[FloatArray, int]:
+    n = max(h.size for h in histories)
+    same = [h for h in histories if h.size == n]
+    return np.median(np.vstack(same), axis=0), len(same)
+
+
+def _plot_convergence(ax: Axes, histories: Sequence[FloatArray], title: str, *, whole: bool) -> None:
+    """One panel of Fig. 2: the whole run (log iterations, Cr clipped above the penalties) or the end."""
     n = max(h.size for h in histories)
     it = np.arange(1, n + 1)
+    median, n_same = _median_curve(histories)
+    first = 1 if whole else max(n // 5, 1)
     for h in histories:
-        ax.plot(np.arange(1, h.size + 1), h, "-", color="tab:blue", lw=0.7, alpha=0.45)
+        x = np.arange(1, h.size + 1)
+        ax.plot(x[first - 1:], h[first - 1:], "-", color="tab:blue", lw=0.7, alpha=0.45)
         below = np.flatnonzero(h < 1.0)
-        if below.size:
+        if below.size and below[0] + 1 >= first:
             k = int(below[0])
             ax.plot(k + 1, h[k], "o", color="tab:blue", ms=3.5, alpha=0.8, zorder=3)
-    same = [h for h in histories if h.size == n]
-    median = np.median(np.vstack(same), axis=0)
-    ax.plot(it, median, "-", color="black", lw=2.2, label=f"median of {len(same)} seeds", zorder=4)
+    ax.plot(it[first - 1:], median[first - 1:], "-", color="black", lw=2.2,
+            label=f"median of {n_same} seeds", zorder=4)
     ax.axhline(1.0, color="tab:red", lw=1.0, ls="--", label="Cr = 1 (as long as p_RRT*)")
     below = np.flatnonzero(median < 1.0)
     if below.size:
         k = int(below[0])
-        ax.axvline(k + 1, color="0.35", lw=1.0, ls=":", label="median first below 1")
+        if k + 1 >= first:
+            ax.axvline(k + 1, color="0.35", lw=1.0, ls=":", label="median first below 1")
         title += f": median Cr < 1 from iteration {k + 1}"
     else:
         title += ": median Cr never below 1"
-    ax.set_xlim(1, n)
     ax.set_title(title, fontsize=9)
-    if log:
-        # Both axes logarithmic: the first iterations, where penalties act, spread out.
+    if whole:
+        # The penalty phase (Cr up to ~1e6 while samples lie in obstacles) is
+        # clipped: the panel shows the descent towards 1, not the penalty's scale.
         ax.set_xscale("log")
+        ax.set_xlim(1, n)
         ax.set_xlabel("iteration (log scale)")
-        ax.set_yscale("log")
-        top = max(float(max(h.max() for h in histories)) * 2.0, 10.0)
-        bottom = 0.9 * float(min(h.min() for h in histories))
-        ax.set_ylim(bottom, top)
-        ax.set_ylabel("best Cr (log scale)")
+        peak = float(max(h.max() for h in histories))
+        low = float(min(h.min() for h in histories))
+        top = min(peak * 1.05, _PENALTY_CLIP)
+        ax.set_ylim(0.995 * min(low, 1.0), max(top, 1.02))
+        clipped = sum(bool(h.max() > _PENALTY_CLIP) for h in histories)
+        if clipped:
+            ax.text(0.98, 0.97, f"{clipped} seed(s) start above Cr = {_PENALTY_CLIP:g}\n"
+                    f"(penalties, up to {peak:.0e}): clipped", transform=ax.transAxes,
+                    ha="right", va="top", fontsize=7, color="0.3")
+        ax.set_ylabel("best Cr")
     else:
+        ax.set_xlim(first, n)
         ax.set_xlabel("iteration")
-        finals = np.array([h[-1] for h in histories])
-        lo = float(min(finals.min(), 1.0))
-        hi = 1.0 + 2.5 * (1.0 - lo) if lo < 1.0 else lo * 1.05
-        pad = 0.1 * (hi - lo)
+        tail = np.concatenate([h[first - 1:] for h in histories])
+        tail = tail[tail <= _PENALTY_CLIP]
+        lo = float(min(tail.min(), 1.0)) if tail.size else 0.9
+        hi = float(max(tail.max(), 1.0)) if tail.size else 1.1
+        pad = 0.06 * max(hi - lo, 1e-6)
         ax.set_ylim(lo - pad, hi + pad)
-        ax.set_ylabel("best Cr (zoom near 1, linear)")
+        ax.set_ylabel(f"best Cr (iterations {first}–{n}, linear)")
     ax.grid(True, which="major", alpha=0.3)
 
 
 def figure_convergence(histories: Mapping[str, Sequence[FloatArray]]) -> Figure:
     """Fig. 2: best Cr per iteration, every seed thin, the median bold.
 
-    The top row uses log scales on both axes, so that the penalty phase
-    (Cr ~ 1e7 and more while samples lie in obstacles), which lasts only the
-    first iterations, shows; the bottom row zooms on Cr near 1, where the
-    length is optimized (linear axes). A dot marks where each seed's
-    Cr crosses 1, a dotted line where the median does.
+    The top row shows the whole run on a log scale of iterations, with Cr
+    clipped at 10 (a note says how many seeds start above it, in the penalty
+    phase while samples lie in obstacles); the bottom row zooms on the last
+    80 % of the iterations, its Cr axis fitted to them. A dot marks where
+    each seed's Cr crosses 1, a dotted line where the median does. Panels are
+    lettered a), b), ... once each.
 
     Parameters
     ----------
@@ -124,9 +147,8 @@ def figure_convergence(histories: Mapping[str, Sequence[FloatArray]]) -> Figure:
         axes[0].text(0.5, 0.5, "no successful run", ha="center", va="center")
         return fig
     for i, (name, hs) in enumerate(items):
-        letter = _PANEL_LETTERS[i]
-        _plot_convergence(axes[i], hs, f"{letter}) {_number(name)}", log=True)
-        _plot_convergence(axes[cols + i], hs, f"{letter}) {_number(name)}, zoom", log=False)
+        _plot_convergence(axes[i], hs, f"{_PANEL_LETTERS[i]}) {_number(name)}", whole=True)
+        _plot_convergence(axes[cols + i], hs, f"{_PANEL_LETTERS[cols + i]}) {_number(name)}, end", whole=False)
     from matplotlib.lines import Line2D
 
     seed = Line2D([], [], color="tab:blue", lw=0.7, alpha=0.6, marker="o", ms=3.5, markevery=[1])
@@ -158,41 +180,129 @@ def _figure_legend(
                ncols=min(len(entries), 4), fontsize=9, frameon=False)
 
 
-def figure_paths(results: Sequence[PlanResult]) -> Figure:
+def witness_inset(ax: Axes, drawing: PlanDrawing, *, size: float = 0.4) -> Axes | None:
+    """An inset zoomed on the collision witness (None when there is none).
+
+    The inset shows about 12 times the depth of the cut around the witness
+    (at least 1 % of the domain's diagonal), in the corner of the panel
+    farthest from it, linked to it by zoom lines.
+    """
+    w = drawing.witness
+    if w is None:
+        return None
+    from .plotting import plot_result as _draw
+
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    fx, fy = (w[0] - x0) / (x1 - x0), (w[1] - y0) / (y1 - y0)
+    left = 0.02 if fx > 0.5 else 0.98 - size
+    bottom = 0.02 if fy > 0.5 else 0.98 - size
+    inset = ax.inset_axes((left, bottom, size, size))
+    _draw(drawing, inset, legend=False)
+    half = max(12.0 * drawing.max_penetration, 0.01 * drawing.scenario.diagonal)
+    inset.set_xlim(w[0] - half, w[0] + half)
+    inset.set_ylim(w[1] - half, w[1] + half)
+    inset.set_title(f"±{1000 * half:.0f} mm, {1000 * drawing.max_penetration:.1f} mm deep", fontsize=6, pad=2)
+    inset.set_xlabel("")
+    inset.set_ylabel("")
+    inset.tick_params(labelbottom=False, labelleft=False, length=0)
+    for line in inset.get_lines():
+        line.set_label("_inset")
+    ax.indicate_inset_zoom(inset, edgecolor="crimson", alpha=0.8)
+    return inset
+
+
+def figure_paths(results: Sequence[PlanResult | PlanDrawing]) -> Figure:
     """Fig. 3: one panel per plan, p_RRT* green, diluted red, spline blue, knots blue points.
+
+    A panel whose curve is in collision gets an inset zoomed on the witness.
 
     Parameters
     ----------
-    results : sequence of PlanResult
+    results : sequence of PlanResult or PlanDrawing
         One representative run per scenario.
     """
     rows, cols = _grid(len(results))
     fig, axes = new_figure(rows, cols, panel_size=3.9)
     for i, (res, ax) in enumerate(zip(results, axes)):
-        plot_result(res, ax, legend=False)
+        drawing = PlanDrawing.of(res)
+        plot_result(drawing, ax, legend=False)
         ax.set_title(f"{_PANEL_LETTERS[i % 26]}) {ax.get_title()}", fontsize=8)
+        witness_inset(ax, drawing)
     for ax in axes[len(results):]:
         ax.set_visible(False)
-    _figure_legend(fig, axes, skip=("start", "goal"), strip_counts=True)
+    _figure_legend(fig, axes, strip_counts=True)
     fig.suptitle("Fig. 3: paths (a representative seed per scenario)", fontsize=11)
     return fig
 
 
-def figure_path(result: PlanResult, *, optimum: OptimalPath | None = None) -> Figure:
+def figure_path(result: PlanResult | PlanDrawing, *, optimum: OptimalPath | FloatArray | None = None) -> Figure:
     """One plan, larger, with the exact shortest path (dashed) and the legend beside the map.
 
     Parameters
     ----------
-    result : PlanResult
-    optimum : OptimalPath, optional
+    result : PlanResult or PlanDrawing
+    optimum : OptimalPath or ndarray of shape (M, 2), optional
         Drawn as a dashed black polyline when given.
     """
-    fig, (ax,) = new_figure(1, 1, panel_size=6.5)
-    plot_result(result, ax, legend=False)
+    from .plotting import result_figure
+
+    drawing = PlanDrawing.of(result)
+    fig = result_figure(drawing.scenario, height=6.5)
+    ax = fig.axes[0]
+    plot_result(drawing, ax, legend=False)
     if optimum is not None:
-        p = optimum.path
+        p = np.asarray(getattr(optimum, "path", optimum), dtype=float)
+        length = float(np.hypot(*np.diff(p, axis=0).T).sum())
         ax.plot(p[:, 0], p[:, 1], "--", color="black", lw=0.9, zorder=4,
-                label=f"exact shortest ({optimum.length:.4f} m)")
+                label=f"exact shortest ({length:.4f} m)")
+    witness_inset(ax, drawing, size=0.34)
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
-    fig.set_size_inches(8.8, 6.5)
+    return fig
+
+
+def figure_boxplots(
+    groups: Mapping[str, Mapping[str, Sequence[float]]], *, ylabel: str, title: str, log: bool = False,
+    reference: float | None = None,
+) -> Figure:
+    """Box plots like Planner Arena's: one group of boxes per world family, one box per planner.
+
+    Parameters
+    ----------
+    groups : mapping of family to mapping of planner to values
+    ylabel, title : str
+    log : bool
+        Log scale for the values (times).
+    reference : float, optional
+        A dashed horizontal line (1 for length ratios).
+    """
+    families = list(groups)
+    planners = list(dict.fromkeys(p for g in groups.values() for p in g))
+    width = 0.8 / max(len(planners), 1)
+    fig, (ax,) = new_figure(1, 1, panel_size=4.0)
+    fig.set_size_inches(max(6.0, 1.1 * len(families) * max(len(planners), 1) + 2.0), 4.2)
+    colors = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
+    for j, planner in enumerate(planners):
+        data, pos = [], []
+        for i, fam in enumerate(families):
+            values = [v for v in groups[fam].get(planner, []) if v is not None and np.isfinite(v)]
+            if values:
+                data.append(values)
+                pos.append(i + (j - (len(planners) - 1) / 2) * width)
+        if not data:
+            continue
+        color = colors[j % len(colors)]
+        ax.boxplot(data, positions=pos, widths=0.9 * width, patch_artist=True, manage_ticks=False,
+                   boxprops={"facecolor": color, "alpha": 0.55}, medianprops={"color": "black"},
+                   flierprops={"marker": ".", "markersize": 3})
+        ax.plot([], [], "s", color=color, alpha=0.55, ms=9, label=planner)
+    ax.set_xticks(range(len(families)), [_number(f) for f in families], rotation=20, fontsize=8)
+    if log:
+        ax.set_yscale("log")
+    if reference is not None:
+        ax.axhline(reference, color="0.4", lw=0.8, ls="--")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize=8, frameon=False)
     return fig
