@@ -348,25 +348,47 @@ class MethodSummary:
         return med([r["t_total"] for r in self.runs])
 
 
-def run_splinepath(scenario: Scenario, optimum: float, method: str, seeds: Sequence[int]) -> MethodSummary:
-    out = MethodSummary(method)
-    for seed in seeds:
-        t0 = time.perf_counter()
-        try:
-            result = plan(scenario, method=method, seed=seed)
-        except splinepath.SplinepathError as exc:
-            out.runs.append({"seed": seed, "status": f"error: {exc}", "t_total": time.perf_counter() - t0,
-                             "length": math.inf, "length_ratio": math.inf, "certified": False,
-                             "deepest_cut_m": math.nan})
+def run_splinepath(scenarios: Sequence[Scenario], methods: Sequence[str], seeds: Sequence[int], *,
+                   store: Path | None, jobs: int, dask: str | None) -> dict[tuple[str, str], MethodSummary]:
+    """Every (scenario, method, seed) through the experiment engine; rows as the tables below read them.
+
+    The seeds go to ``plan`` as they are (0 .. N-1, as for the peers). The
+    engine warms its workers first (no numba compile in a timing), writes
+    every run to an SQLite store (``--store``, resumable; default a temporary
+    file) and gives back the lengths over the exact optimum it computed once
+    per world.
+    """
+    import tempfile
+
+    from splinepath.experiments import Grid, PlannerSpec, Store, run_grid
+
+    grid = Grid(tuple(scenarios), tuple(PlannerSpec.splinepath(m) for m in methods), tuple(seeds),
+                seed_policy="as_given")
+    tasks = grid.tasks()
+    with tempfile.TemporaryDirectory(prefix="splinepath-compare-") as tmp:
+        with Store(store or Path(tmp) / "compare.sqlite") as db:
+            run = run_grid(grid, db, jobs=jobs, dask=dask)
+            stored = db.runs([t.key for t in tasks])
+    if len(stored) != len(tasks):
+        why = run.lost[0][1] if run.lost else "?"
+        raise SystemExit(f"{len(tasks) - len(stored)} splinepath runs did not finish ({why}); run again to resume")
+    out: dict[tuple[str, str], MethodSummary] = {}
+    for task, r in zip(tasks, stored):
+        summary = out.setdefault((task.world.name, task.planner.name), MethodSummary(task.planner.name))
+        if not r.ok:
+            summary.runs.append({"seed": r.seed, "status": f"error: {r.error}",
+                                 "t_total": r.time_total if r.time_total is not None else math.nan,
+                                 "length": math.inf, "length_ratio": math.inf, "certified": False,
+                                 "deepest_cut_m": math.nan})
             continue
-        row: dict[str, Any] = {"seed": seed, "status": result.status.value}
-        for stage, t in result.timings_s.items():
+        row: dict[str, Any] = {"seed": r.seed, "status": r.status}
+        for stage, t in r.times.items():
             row[f"t_{stage}"] = t
-        row["length"] = result.metrics.length
-        row["length_ratio"] = result.metrics.length / optimum
-        row["certified"] = result.collision_free
-        row["deepest_cut_m"] = result.metrics.max_penetration
-        out.runs.append(row)
+        row["length"] = r.length
+        row["length_ratio"] = r.ratio if r.ratio is not None else math.nan
+        row["certified"] = bool(r.certified)
+        row["deepest_cut_m"] = r.details.get("max_penetration", math.nan)
+        summary.runs.append(row)
     return out
 
 
@@ -433,6 +455,11 @@ def _main(argv: Sequence[str] | None) -> int:
     ap.add_argument("--pathplanning-max", type=int, default=PATHPLANNING_BUDGETS[-1],
                     help="largest pathplanning iteration budget")
     ap.add_argument("--out", type=Path, default=Path("benchmarks/results"), help="folder for the CSV files")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="worker processes for splinepath's runs (default 1: serial, as the peers run)")
+    ap.add_argument("--dask", default=None, help="run splinepath's runs on Dask: 'local' or tcp://HOST:8786")
+    ap.add_argument("--store", type=Path, default=None,
+                    help="SQLite store of splinepath's runs (resumed when it exists; default a temporary file)")
     args = ap.parse_args(argv)
 
     names = bundled_names()
@@ -458,15 +485,15 @@ def _main(argv: Sequence[str] | None) -> int:
     print(f"splinepath {splinepath.__version__} | {stamp} | {host()}")
     print("peers: " + (", ".join(f"{p} {peer_version(p)}" for p in run_peers) or "none"))
     print(f"seeds {seeds[0]}..{seeds[-1]}; medians over seeds with (min-max)\n")
-    # Compile and load splinepath's kernels outside the timings.
-    plan(bundled(names[0]), method=methods[0], seed=10**6)
+    # The engine warms its workers (numba kernels loaded) before any timed run.
+    spline_runs = run_splinepath(scenarios, methods, seeds, store=args.store, jobs=args.jobs, dask=args.dask)
 
     raw: list[dict[str, Any]] = []
     summary: list[dict[str, Any]] = []
     for sc in scenarios:
         optimum, source = optimum_length(sc)
         print(f"== {sc.name}: {len(sc.obstacles)} obstacles, optimum {optimum:.4f} m ({source})")
-        sums = [run_splinepath(sc, optimum, m, seeds) for m in methods]
+        sums = [spline_runs[(sc.name, m)] for m in methods]
         stages = sorted({k for s in sums for r in s.runs for k in r if k.startswith("t_") and k != "t_total"})
         head = f"  {'tool':28s} {'total s':>22s} " + " ".join(f"{k[2:]:>9s}" for k in stages)
         print(head + f" {'length/optimum':>24s} certified  deepest")

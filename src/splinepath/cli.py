@@ -88,15 +88,16 @@ def plan(
 @app.command()
 def reproduce(
     seeds: Annotated[int, typer.Option(help="Seeds per scenario (1 .. N).")] = 10,
-    out: Annotated[Path, typer.Option(help="Folder for tables, figures and report.md.")] = Path("results"),
+    out: Annotated[Path, typer.Option(help="Folder for tables, figures, report.md and the store runs.sqlite.")] = Path("results"),
     jobs: Annotated[Optional[int], typer.Option(help="Worker processes (default: all cores).")] = None,
     method: Annotated[str, typer.Option(help="Planning method passed to plan(): 'paper' reproduces the paper.")] = "paper",
     scenario: Annotated[Optional[list[str]], typer.Option("--scenario", "-s", help="Scenario file or bundled name/number; repeat for several (default: the six bundled).")] = None,
     clearance: Annotated[float, typer.Option(help="Clearance kept from obstacles and the border, metres.")] = 0.0,
     setting: Annotated[Optional[list[str]], typer.Option("--set", help="Override a setting of the method, NAME=VALUE (e.g. rrt_iterations=600); repeatable.")] = None,
     progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
+    dask: Annotated[Optional[str], typer.Option(help="Run on Dask: 'local' (a LocalCluster of --jobs workers) or a scheduler address tcp://HOST:8786.")] = None,
 ) -> None:
-    """Reproduce the paper's Table 2 and Figs. 1-3 over many seeds; write them into OUT."""
+    """Reproduce the paper's Table 2 and Figs. 1-3 over many seeds; write them into OUT (resumes OUT/runs.sqlite)."""
     from .io import load_scenario
     from .reproduce import parse_settings, reproduce_to_folder
 
@@ -104,16 +105,33 @@ def reproduce(
         scs = None if not scenario else [load_scenario(s) for s in scenario]
         rep, written = reproduce_to_folder(
             out, scs, seeds=seeds, method=method, clearance=clearance, jobs=jobs, progress=progress,
-            **parse_settings(setting or []),
+            dask=dask, **parse_settings(setting or []),
         )
     except (SplinepathError, ValueError, OSError) as exc:
         _fail(str(exc))
+    resumed = f", {rep.resumed} resumed from {written['store']}" if rep.resumed else ""
     typer.echo(
         f"{len(rep.records)} runs ({len(rep.scenarios)} scenarios x {len(rep.seeds)} seeds, "
-        f"{rep.jobs} jobs) in {rep.wall_time_s:.1f} s; wrote {written['report']} and {len(written) - 1} more files"
+        f"{rep.where}{resumed}) in {rep.wall_time_s:.1f} s; wrote {written['report']} and {len(written) - 1} more files"
     )
     if rep.n_failed:
         typer.echo(f"splinepath: warning: {rep.n_failed} run(s) failed; see {written['runs_csv']}", err=True)
+
+
+@app.command()
+def report(
+    store: Annotated[Path, typer.Argument(help="A store written by reproduce, benchmark or benchmarks/engine.py (.sqlite).")],
+    out: Annotated[Optional[Path], typer.Option(help="Folder for the report (default: the store's folder).")] = None,
+) -> None:
+    """Redraw the report (tables, box plots, figures) from a store, without running anything."""
+    from .experiments.reproduction import report_from_store
+
+    try:
+        written = report_from_store(store, out)
+    except (SplinepathError, ValueError, OSError) as exc:
+        _fail(str(exc))
+    main_report = written.get("report", written.get("store_report"))
+    typer.echo(f"wrote {main_report} and {len(written) - 1} more files")
 
 
 @app.command()
@@ -123,9 +141,11 @@ def benchmark(
     methods: Annotated[Optional[str], typer.Option(help="splinepath methods, comma-separated (default: all).")] = None,
     peers: Annotated[str, typer.Option(help="Peers to run when installed ('' for none).")] = "ompl,pathplanning",
     ompl_cap: Annotated[float, typer.Option(help="OMPL time cap per run, s.")] = 5.0,
-    out: Annotated[Path, typer.Option(help="Folder for the CSV files.")] = Path("benchmarks/results"),
+    out: Annotated[Path, typer.Option(help="Folder for the CSV files and the store compare.sqlite.")] = Path("benchmarks/results"),
+    jobs: Annotated[int, typer.Option(help="Worker processes for splinepath's runs (1: serial, as the peers run).")] = 1,
+    dask: Annotated[Optional[str], typer.Option(help="Run splinepath's runs on Dask: 'local' or tcp://HOST:8786.")] = None,
 ) -> None:
-    """Time every method against OMPL's and pathplanning's RRT* (benchmarks/compare.py)."""
+    """Time every method against OMPL's and pathplanning's RRT* (benchmarks/compare.py, through the engine)."""
     import importlib.util
 
     script = Path(__file__).resolve().parents[2] / "benchmarks" / "compare.py"
@@ -136,9 +156,11 @@ def benchmark(
     sys.modules[spec.name] = compare
     spec.loader.exec_module(compare)
     argv = ["--seeds", str(seeds), "--scenarios", scenarios, "--peers", peers,
-            "--ompl-cap", str(ompl_cap), "--out", str(out)]
+            "--ompl-cap", str(ompl_cap), "--out", str(out), "--jobs", str(jobs)]
     if methods is not None:
         argv += ["--methods", methods]
+    if dask is not None:
+        argv += ["--dask", dask]
     raise typer.Exit(compare.main(argv))
 
 

@@ -364,3 +364,90 @@ def _convergence_inputs(rep: Reproduction) -> dict[str, list[FloatArray]]:
     if len(wanted) < 2:
         wanted = list(dict.fromkeys([names[0], names[-1]]))
     return {n: rep.histories(n) for n in wanted}
+
+
+# -- the engine's report of any store -------------------------------------------------
+def _median_range(values: Sequence[float], fmt: str) -> str:
+    v = [x for x in values if x is not None and np.isfinite(x)]
+    if not v:
+        return "—"
+    return Spread(float(statistics.median(v)), min(v), max(v)).format(fmt)
+
+
+def store_summary_markdown(runs: Sequence[StoredRun]) -> str:
+    """One row per (world family, planner): runs, failed, certified, length / optimum, time."""
+    cells: dict[tuple[str, str], list[StoredRun]] = {}
+    for r in runs:
+        cells.setdefault((r.family, r.planner), []).append(r)
+    rows = []
+    for (family, planner), rs in cells.items():
+        ok = [r for r in rs if r.ok]
+        rows.append([
+            family, planner, str(len(rs)), str(len(rs) - len(ok)),
+            f"{sum(bool(r.certified) for r in ok)}/{len(ok)}",
+            _median_range([r.ratio for r in ok if r.ratio is not None], ".4f"),
+            _median_range([r.time_total for r in ok if r.time_total is not None], ".3f"),
+        ])
+    return _md_table(
+        ["world family", "planner", "runs", "failed", "certified", "length / optimum", "time, s"], rows
+    )
+
+
+def store_report(store: Store, out: str | Path, *, name: str = "report.md") -> dict[str, Path]:
+    """The report of any store, with box plots of length ratio and time per planner per world family.
+
+    Writes ``name``, ``box_ratio.png`` and ``box_time.png`` into ``out``
+    (the runs are not run again: everything comes from the store).
+    """
+    from .. import figures as figs
+    from ..plotting import save_figure
+
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    runs = store.runs()
+    ratio: dict[str, dict[str, list[float]]] = {}
+    times: dict[str, dict[str, list[float]]] = {}
+    for r in runs:
+        if not r.ok:
+            continue
+        if r.ratio is not None:
+            ratio.setdefault(r.family, {}).setdefault(r.planner, []).append(r.ratio)
+        if r.time_total is not None:
+            times.setdefault(r.family, {}).setdefault(r.planner, []).append(r.time_total)
+    written: dict[str, Path] = {}
+    if ratio:
+        save_figure(figs.figure_boxplots(ratio, ylabel="length / exact optimum", reference=1.0,
+                                         title="Length over the exact optimum"), folder / "box_ratio.png")
+        written["box_ratio"] = folder / "box_ratio.png"
+    if times:
+        save_figure(figs.figure_boxplots(times, ylabel="time per run, s (log)", log=True,
+                                         title="Planning time (workers warmed, no compile)"), folder / "box_time.png")
+        written["box_time"] = folder / "box_time.png"
+    hosts = sorted({r.host for r in runs})
+    versions = sorted({r.version for r in runs})
+    lines = [
+        "# Experiment report\n",
+        f"Store `{store.path.name}` (schema version {store.meta('schema_version')}): {len(runs)} runs of "
+        f"{len({r.world for r in runs})} worlds × {len({r.planner for r in runs})} planners, "
+        f"{sum(not r.ok for r in runs)} failed; splinepath {', '.join(versions) or '—'} on "
+        f"{', '.join(hosts) or '—'}.\n",
+        "Medians [min–max] over the successful runs; length / optimum is the returned path's length over "
+        "the exact shortest path (visibility graph, same clearance); certified: proven collision-free on "
+        "the continuous curve.\n",
+        store_summary_markdown(runs),
+    ]
+    if "box_ratio" in written:
+        lines.append("![Length over the exact optimum per planner and world family](box_ratio.png)\n")
+    if "box_time" in written:
+        lines.append("![Time per run per planner and world family](box_time.png)\n")
+    failed = [r for r in runs if not r.ok]
+    if failed:
+        lines.append("## Failed runs\n")
+        lines += [f"- {r.world} {r.planner} seed {r.seed}: {r.error}" for r in failed[:50]]
+        if len(failed) > 50:
+            lines.append(f"- … and {len(failed) - 50} more (see the store)")
+        lines.append("")
+    path = folder / name
+    path.write_text("\n".join(lines), encoding="utf-8")
+    written["store_report"] = path
+    return written

@@ -202,7 +202,7 @@ def read_reproduction(store: Store, grid: Grid, *, run: GridRun | None = None) -
         optimum_paths=optimum_paths,
         jobs=run.workers if run is not None else 0,
         wall_time_s=run.wall_time_s if run is not None else 0.0,
-        where=run.where if run is not None else "read from the store",
+        where=run.where if run is not None else "earlier runs (read back from the store)",
         resumed=run.skipped if run is not None else len(tasks),
         store=store.path,
     )
@@ -310,7 +310,7 @@ def reproduce_to_folder(
 ) -> tuple[Reproduction, dict[str, Path]]:
     """Run the reproduction into ``out/runs.sqlite`` (resuming it) with a progress bar, then write every file."""
     from .progress import progress_bar
-    from .report import write_reproduction
+    from .report import store_report, write_reproduction
 
     scs = tuple(bundled_all() if scenarios is None else scenarios)
     folder = Path(out)
@@ -327,4 +327,29 @@ def reproduce_to_folder(
             scs, seeds=seeds, method=method, clearance=clearance, jobs=jobs, callback=tick,
             store=store, dask=dask, **settings,
         )
-    return rep, {"store": store, **write_reproduction(rep, folder)}
+    written = write_reproduction(rep, folder)
+    with Store(store) as db:
+        written.update(store_report(db, folder, name="store_report.md"))
+    return rep, {"store": store, **written}
+
+
+def report_from_store(store_path: str | Path, out: str | Path | None = None) -> dict[str, Path]:
+    """Redraw every report of a store without running anything.
+
+    A reproduction's store gets its Table 2, figures and ``report.md`` back,
+    and ``store_report.md``; any other store gets ``report.md``. ``out``
+    defaults to the store's folder.
+    """
+    from .report import store_report, write_reproduction
+
+    path = Path(store_path)
+    if not path.is_file():
+        raise StoreError(f"no store at {path}")
+    folder = path.parent if out is None else Path(out)
+    with Store(path) as db:
+        rep = reproduction_from_store(db)
+        if rep is None:
+            return store_report(db, folder)
+        written = write_reproduction(rep, folder)
+        written.update(store_report(db, folder, name="store_report.md"))
+    return written
