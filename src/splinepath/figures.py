@@ -104,13 +104,15 @@ def _plot_convergence(ax: Axes, histories: Sequence[FloatArray], title: str, *, 
         ax.set_xlabel("iteration (log scale)")
         peak = float(max(h.max() for h in histories))
         low = float(min(h.min() for h in histories))
-        top = min(peak * 1.05, _PENALTY_CLIP)
-        ax.set_ylim(0.995 * min(low, 1.0), max(top, 1.02))
+        calm = np.concatenate([h[h <= _PENALTY_CLIP] for h in histories])
+        top = float(calm.max()) if calm.size else _PENALTY_CLIP
+        span = max(top - min(low, 1.0), 1e-3)
+        ax.set_ylim(min(low, 1.0) - 0.05 * span, top + 0.05 * span)
         clipped = sum(bool(h.max() > _PENALTY_CLIP) for h in histories)
         if clipped:
-            ax.text(0.98, 0.97, f"{clipped} seed(s) start above Cr = {_PENALTY_CLIP:g}\n"
-                    f"(penalties, up to {peak:.0e}): clipped", transform=ax.transAxes,
-                    ha="right", va="top", fontsize=7, color="0.3")
+            ax.text(0.98, 0.97, f"{clipped} of {len(histories)} seed(s) start in the penalty phase\n"
+                    f"(a sample inside an obstacle: Cr up to {peak:.0e}), off the scale",
+                    transform=ax.transAxes, ha="right", va="top", fontsize=7, color="0.3")
         ax.set_ylabel("best Cr")
     else:
         ax.set_xlim(first, n)
@@ -128,9 +130,9 @@ def _plot_convergence(ax: Axes, histories: Sequence[FloatArray], title: str, *, 
 def figure_convergence(histories: Mapping[str, Sequence[FloatArray]]) -> Figure:
     """Fig. 2: best Cr per iteration, every seed thin, the median bold.
 
-    The top row shows the whole run on a log scale of iterations, with Cr
-    clipped at 10 (a note says how many seeds start above it, in the penalty
-    phase while samples lie in obstacles); the bottom row zooms on the last
+    The top row shows the whole run on a log scale of iterations, its Cr axis
+    fitted to the values below 10 (a note says how many seeds start above, in
+    the penalty phase while samples lie in obstacles); the bottom row zooms on the last
     80 % of the iterations, its Cr axis fitted to them. A dot marks where
     each seed's Cr crosses 1, a dotted line where the median does. Panels are
     lettered a), b), ... once each.
@@ -183,8 +185,8 @@ def _figure_legend(
 def witness_inset(ax: Axes, drawing: PlanDrawing, *, size: float = 0.4) -> Axes | None:
     """An inset zoomed on the collision witness (None when there is none).
 
-    The inset shows about 12 times the depth of the cut around the witness
-    (at least 1 % of the domain's diagonal), in the corner of the panel
+    The inset shows about 4 times the depth of the cut around the witness
+    (at least 0.4 % of the domain's diagonal), in the corner of the panel
     farthest from it, linked to it by zoom lines.
     """
     w = drawing.witness
@@ -199,10 +201,13 @@ def witness_inset(ax: Axes, drawing: PlanDrawing, *, size: float = 0.4) -> Axes 
     bottom = 0.02 if fy > 0.5 else 0.98 - size
     inset = ax.inset_axes((left, bottom, size, size))
     _draw(drawing, inset, legend=False)
-    half = max(12.0 * drawing.max_penetration, 0.01 * drawing.scenario.diagonal)
+    half = max(4.0 * drawing.max_penetration, 0.004 * drawing.scenario.diagonal)
     inset.set_xlim(w[0] - half, w[0] + half)
     inset.set_ylim(w[1] - half, w[1] + half)
-    inset.set_title(f"±{1000 * half:.0f} mm, {1000 * drawing.max_penetration:.1f} mm deep", fontsize=6, pad=2)
+    inset.set_title("")
+    inset.text(0.03, 0.03, f"zoom ±{1000 * half:.0f} mm: cut {1000 * drawing.max_penetration:.1f} mm deep",
+               transform=inset.transAxes, fontsize=6, ha="left", va="bottom",
+               bbox={"fc": "white", "ec": "none", "alpha": 0.8, "pad": 1})
     inset.set_xlabel("")
     inset.set_ylabel("")
     inset.tick_params(labelbottom=False, labelleft=False, length=0)
