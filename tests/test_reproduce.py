@@ -211,6 +211,12 @@ def test_cli_reproduce(tmp_path: Path) -> None:
     args += ["--set", "rrt_iterations=600", "--set", "n_iter=5", "--set", "n_particles=10"]
     res = runner.invoke(app, args)
     assert res.exit_code == 0, res.output
-    assert "1 runs" in res.output and (tmp_path / "table2.md").is_file()
+    table2_csv_before = (tmp_path / "table2.csv").read_text()
+    assert "1 runs" in res.output and (tmp_path / "table2.md").is_file() and (tmp_path / "runs.sqlite").is_file()
+    again = runner.invoke(app, args)
+    assert again.exit_code == 0 and "1 resumed from" in again.output  # the store is resumed
+    fresh = runner.invoke(app, [*args, "--fresh"])
+    assert fresh.exit_code == 0 and "resumed" not in fresh.output
+    assert strip_times((tmp_path / "table2.csv").read_text()) == strip_times(table2_csv_before)
     res = runner.invoke(app, ["reproduce", "--out", str(tmp_path), "--set", "bogus=1"])
     assert res.exit_code == 1 and "unknown setting" in res.output

@@ -96,6 +96,7 @@ def reproduce(
     setting: Annotated[Optional[list[str]], typer.Option("--set", help="Override a setting of the method, NAME=VALUE (e.g. rrt_iterations=600); repeatable.")] = None,
     progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
     dask: Annotated[Optional[str], typer.Option(help="Run on Dask: 'local' (a LocalCluster of --jobs workers) or a scheduler address tcp://HOST:8786.")] = None,
+    fresh: Annotated[bool, typer.Option(help="Start OUT/runs.sqlite anew instead of resuming it.")] = False,
 ) -> None:
     """Reproduce the paper's Table 2 and Figs. 1-3 over many seeds; write them into OUT (resumes OUT/runs.sqlite)."""
     from .io import load_scenario
@@ -105,7 +106,7 @@ def reproduce(
         scs = None if not scenario else [load_scenario(s) for s in scenario]
         rep, written = reproduce_to_folder(
             out, scs, seeds=seeds, method=method, clearance=clearance, jobs=jobs, progress=progress,
-            dask=dask, **parse_settings(setting or []),
+            dask=dask, fresh=fresh, **parse_settings(setting or []),
         )
     except (SplinepathError, ValueError, OSError) as exc:
         _fail(str(exc))

@@ -259,9 +259,14 @@ def report_markdown(rep: Reproduction, figures: Mapping[str, str] | None = None)
         "# Reproduction of the paper's Table 2 and Figs. 1–3\n",
         f"Method `{rep.method}`, clearance {rep.clearance:g} m, settings: {settings}; "
         f"{len(rep.scenarios)} scenarios × {len(seeds)} seeds ({seed_text}) = {len(rep.records)} runs, "
-        f"{rep.n_failed} failed; ran on {rep.where}"
-        + (f" ({rep.resumed} runs resumed from the store)" if rep.resumed else "")
-        + f", {rep.wall_time_s:.1f} s wall time ({os.cpu_count()} cores, Python {platform.python_version()}).\n",
+        f"{rep.n_failed} failed; "
+        + (
+            "every run read back from the store"
+            if rep.resumed >= len(rep.records)
+            else f"ran on {rep.where}" + (f" ({rep.resumed} runs resumed from the store)" if rep.resumed else "")
+            + f", {rep.wall_time_s:.1f} s wall time"
+        )
+        + f" ({os.cpu_count()} cores, Python {platform.python_version()}).\n",
         "Per-seed rows: `runs.csv`; the aggregate: `table2.csv`; every run with its paths: "
         f"`{rep.store.name if rep.store is not None else 'runs.sqlite'}` (`splinepath report` redraws "
         "this report from it). Every value but the times repeats exactly for the same seeds; the "
@@ -428,7 +433,7 @@ def store_report(store: Store, out: str | Path, *, name: str = "report.md") -> d
     lines = [
         "# Experiment report\n",
         f"Store `{store.path.name}` (schema version {store.meta('schema_version')}): {len(runs)} runs of "
-        f"{len({r.world for r in runs})} worlds × {len({r.planner for r in runs})} planners, "
+        f"{len({r.world for r in runs})} world(s) × {len({r.planner for r in runs})} planner(s), "
         f"{sum(not r.ok for r in runs)} failed; splinepath {', '.join(versions) or '—'} on "
         f"{', '.join(hosts) or '—'}.\n",
         "Medians [min–max] over the successful runs; length / optimum is the returned path's length over "

@@ -227,7 +227,15 @@ def reproduction_from_store(store: Store) -> Reproduction | None:
     p = data["planner"]
     spec = PlannerSpec(p["name"], p["kind"], p["settings"], p["budget"])
     grid = Grid(tuple(store.world(sha) for sha in data["worlds"]), (spec,), tuple(data["seeds"]), data["seed_policy"])
-    return read_reproduction(store, grid)
+    rep = read_reproduction(store, grid)
+    last = json.loads(store.meta("reproduction_run") or "{}")  # how the last reproduce ran, for the header
+    return Reproduction(**{
+        **rep.__dict__,
+        "where": str(last.get("where", rep.where)),
+        "jobs": int(last.get("jobs", rep.jobs)),
+        "wall_time_s": float(last.get("wall_time_s", 0.0)),
+        "resumed": int(last.get("resumed", 0)),
+    })
 
 
 def seed_tuple(seeds: int | Sequence[int]) -> tuple[int, ...]:
@@ -292,8 +300,12 @@ def run_reproduction(
             db.set_meta("reproduction", _grid_to_meta(grid))
             run = run_grid(grid, db, jobs=n_jobs, dask=dask, callback=callback)
             rep = read_reproduction(db, grid, run=run)
+            rep = Reproduction(**{**rep.__dict__, "wall_time_s": time.perf_counter() - t0})
+            db.set_meta("reproduction_run", json.dumps(
+                {"where": rep.where, "jobs": rep.jobs, "wall_time_s": rep.wall_time_s, "resumed": rep.resumed}
+            ))
     keep = None if store is None else Path(store)
-    return Reproduction(**{**rep.__dict__, "store": keep, "wall_time_s": time.perf_counter() - t0})
+    return Reproduction(**{**rep.__dict__, "store": keep})
 
 
 def reproduce_to_folder(
@@ -306,9 +318,14 @@ def reproduce_to_folder(
     jobs: int | None = None,
     progress: bool = True,
     dask: str | None = None,
+    fresh: bool = False,
     **settings: Any,
 ) -> tuple[Reproduction, dict[str, Path]]:
-    """Run the reproduction into ``out/runs.sqlite`` (resuming it) with a progress bar, then write every file."""
+    """Run the reproduction into ``out/runs.sqlite`` with a progress bar, then write every file.
+
+    The store is resumed (runs already in it are not run again), or started
+    anew with ``fresh``.
+    """
     from .progress import progress_bar
     from .report import store_report, write_reproduction
 
@@ -319,6 +336,9 @@ def reproduce_to_folder(
         raise ValueError(f"--out {folder} exists and is not a folder")
     grid = reproduction_grid(scs, seed_tuple(seeds), method, clearance, settings)
     todo = len(grid)
+    if fresh:
+        for stale in (store, store.with_name(store.name + "-wal"), store.with_name(store.name + "-shm")):
+            stale.unlink(missing_ok=True)
     if store.is_file():
         with Store(store) as db:
             todo -= len(db.finished_keys() & {t.key for t in grid.tasks()})
