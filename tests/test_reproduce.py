@@ -213,6 +213,7 @@ def test_cli_reproduce(tmp_path: Path) -> None:
     assert res.exit_code == 0, res.output
     table2_csv_before = (tmp_path / "table2.csv").read_text()
     assert "1 runs" in res.output and (tmp_path / "table2.md").is_file() and (tmp_path / "runs.sqlite").is_file()
+    assert "](box_ratio.png)" in (tmp_path / "store_report.md").read_text()
     again = runner.invoke(app, args)
     assert again.exit_code == 0 and "1 resumed from" in again.output  # the store is resumed
     fresh = runner.invoke(app, [*args, "--fresh"])

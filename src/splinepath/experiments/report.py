@@ -269,7 +269,7 @@ def report_markdown(rep: Reproduction, figures: Mapping[str, str] | None = None)
         + f" ({os.cpu_count()} cores, Python {platform.python_version()}).\n",
         "Per-seed rows: `runs.csv`; the aggregate: `table2.csv`; every run with its paths: "
         f"`{rep.store.name if rep.store is not None else 'runs.sqlite'}` (`splinepath report` redraws "
-        "this report from it). Every value but the times repeats exactly for the same seeds; the "
+        "this report from it; `store_report.md` has box plots of length and time per scenario). Every value but the times repeats exactly for the same seeds; the "
         "times are measured after each worker planned a warm-up world, so no numba compile is in them.\n",
     ]
     if "fig1" in figs:
