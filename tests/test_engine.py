@@ -179,3 +179,23 @@ def test_cli_report_redraws_from_the_store(uninterrupted: Path, tmp_path: Path) 
         assert (tmp_path / name).stat().st_size > 10_000
     res = CliRunner().invoke(app, ["report", str(tmp_path / "missing.sqlite")])
     assert res.exit_code == 1 and "no store at" in res.output
+
+
+def straight_line(scenario: Any, *, seed: int, settings: Any, budget: Any) -> RunOutcome:
+    """A stand-in for a comparison planner: the straight segment, never certified."""
+    path = np.linspace(scenario.start, scenario.goal, 3)
+    return RunOutcome(status="uncertified", times={"total": 0.0}, length=float(np.hypot(*(path[-1] - path[0]))),
+                      certified=False, details={"note": settings.get("note", "")}, arrays={"path": path})
+
+
+def test_a_planner_from_elsewhere_fills_the_same_store(tmp_path: Path) -> None:
+    line = PlannerSpec("line", kind="tests.test_engine:straight_line", settings={"note": "peer"})
+    grid = Grid((bundled(6),), (line, PAPER), (0,))
+    with Store(tmp_path / "mixed.sqlite") as db:
+        assert run_grid(grid, db, jobs=1).ran == 2
+        r = next(r for r in db.runs() if r.planner == "line")
+        assert (r.status, r.kind, r.details, r.certified) == ("uncertified", line.kind, {"note": "peer"}, False)
+        assert r.ratio is not None and r.ratio < 1  # the straight line cuts through: shorter than the optimum
+        assert db.arrays(r.id)["path"].shape == (3, 2)
+    with pytest.raises(ValueError, match="cannot load planner"):
+        Grid((bundled(6),), (PlannerSpec("x", kind="tests.test_engine:nope"),), (0,))

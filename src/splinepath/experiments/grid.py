@@ -11,7 +11,9 @@ A planner of the registry is a callable ``(scenario, *, seed, settings,
 budget) -> RunOutcome``. The only one today is ``"splinepath"``
 (:func:`splinepath_planner`, the ``method`` setting picks ``"paper"`` or
 ``"certified"``); a comparison planner (OMPL, ...) is one more entry, and the
-store does not change.
+store does not change. A kind may also name a callable by import path,
+``"package.module:function"``: it is imported where the task runs, so a
+planner outside this package reaches local processes and Dask workers alike.
 
 Seeds: each task's ``plan_seed`` (the int the planner gets) is a function of
 (world, planner name, seed) alone — with :data:`SEED_DERIVED` it is drawn from
@@ -116,8 +118,7 @@ class PlannerSpec:
 
     def check(self) -> None:
         """Raise ValueError now, before any run, on an unknown kind or setting."""
-        if self.kind not in PLANNERS:
-            raise ValueError(f"unknown planner kind {self.kind!r}; known: {', '.join(sorted(PLANNERS))}")
+        resolve_planner(self.kind)
         for label, data in (("settings", self.settings), ("budget", self.budget)):
             try:
                 canonical(data)
@@ -355,6 +356,25 @@ PLANNERS: dict[str, Planner] = {"splinepath": splinepath_planner}
 CHECKS: dict[str, Callable[[PlannerSpec], None]] = {"splinepath": _check_splinepath}
 
 
+def resolve_planner(kind: str) -> Planner:
+    """The planner callable of ``kind``: a key of :data:`PLANNERS` or ``"module:function"``."""
+    if kind in PLANNERS:
+        return PLANNERS[kind]
+    module, sep, name = kind.partition(":")
+    if sep and module and name:
+        import importlib
+
+        try:
+            found = getattr(importlib.import_module(module), name)
+        except (ImportError, AttributeError) as exc:
+            raise ValueError(f"cannot load planner {kind!r}: {exc}") from None
+        if callable(found):
+            return found  # type: ignore[no-any-return]
+    raise ValueError(
+        f"unknown planner kind {kind!r}; known: {', '.join(sorted(PLANNERS))}, or 'package.module:function'"
+    )
+
+
 def host_name() -> str:
     return platform.node() or "?"
 
@@ -363,9 +383,9 @@ def execute(task: Task) -> RunOutcome:
     """Run one task (in whatever process it lands) and stamp host, version and date."""
     from .. import __version__
 
-    planner = PLANNERS[task.planner.kind]
     t0 = time.perf_counter()
     try:
+        planner = resolve_planner(task.planner.kind)
         out = planner(task.world, seed=task.plan_seed, settings=task.planner.settings, budget=task.planner.budget)
     except Exception as exc:  # noqa: BLE001 - a planner that raises anyway is still a row
         out = RunOutcome(status="failed", error=f"{type(exc).__name__}: {exc}",

@@ -78,7 +78,7 @@ CREATE TABLE IF NOT EXISTS arrays (
 """
 
 #: columns of ``runs`` that vary between two executions of the same task
-VOLATILE_COLUMNS = ("id", "host", "date", "times", "time_total", "version")
+VOLATILE_COLUMNS = ("id", "host", "date", "times", "time_total")
 
 
 class StoreError(SplinepathError, ValueError):
