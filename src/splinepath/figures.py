@@ -285,7 +285,7 @@ def figure_boxplots(
     planners = list(dict.fromkeys(p for g in groups.values() for p in g))
     width = 0.8 / max(len(planners), 1)
     fig, (ax,) = new_figure(1, 1, panel_size=4.0)
-    fig.set_size_inches(max(6.0, 1.1 * len(families) * max(len(planners), 1) + 2.0), 4.2)
+    fig.set_size_inches(min(max(6.0, 0.75 * len(families) * max(len(planners), 1) + 2.0), 14.0), 4.2)
     colors = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
     for j, planner in enumerate(planners):
         data, pos = [], []
@@ -303,7 +303,13 @@ def figure_boxplots(
         ax.plot([], [], "s", color=color, alpha=0.55, ms=9, label=planner)
     ax.set_xticks(range(len(families)), [_number(f) for f in families], rotation=20, fontsize=8)
     if log:
+        from matplotlib.ticker import FuncFormatter
+
         ax.set_yscale("log")
+        plain = FuncFormatter(lambda v, _pos: f"{v:g}")
+        ax.yaxis.set_major_formatter(plain)
+        ax.yaxis.set_minor_formatter(plain)
+        ax.tick_params(axis="y", which="minor", labelsize=7)
     if reference is not None:
         ax.axhline(reference, color="0.4", lw=0.8, ls="--")
     ax.set_ylabel(ylabel)

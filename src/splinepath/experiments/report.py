@@ -298,7 +298,9 @@ def report_markdown(rep: Reproduction, figures: Mapping[str, str] | None = None)
         lines.append("\n## Paths (Fig. 3)\n")
         lines.append(
             "One representative seed per scenario (spline length nearest the median); "
-            "p_RRT* green, diluted path red, spline blue with its knots.\n"
+            "p_RRT* green (wide, beneath), diluted path red (dashed), spline blue with its knots; "
+            "where the spline is proven in collision, a red cross marks the witness and an inset "
+            "zooms on it, so the millimetre-deep cut shows.\n"
         )
         lines.append(f"![Fig. 3: paths]({figs.pop('fig3')})\n")
     if figs:
