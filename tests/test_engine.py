@@ -199,3 +199,14 @@ def test_a_planner_from_elsewhere_fills_the_same_store(tmp_path: Path) -> None:
         assert db.arrays(r.id)["path"].shape == (3, 2)
     with pytest.raises(ValueError, match="cannot load planner"):
         Grid((bundled(6),), (PlannerSpec("x", kind="tests.test_engine:nope"),), (0,))
+
+
+def test_cli_benchmark_runs_through_the_engine(tmp_path: Path) -> None:
+    store = tmp_path / "compare.sqlite"
+    res = CliRunner().invoke(app, ["benchmark", "--seeds", "1", "--scenarios", "6", "--methods", "certified",
+                                   "--peers", "", "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    assert "splinepath certified" in res.output and "1/1" in res.output
+    rows = (tmp_path / "compare_runs.csv").read_text().splitlines()
+    assert len(rows) == 2 and ",splinepath,certified,0,collision_free," in rows[1]
+    assert not store.exists()  # the store is a temporary file unless --store is given

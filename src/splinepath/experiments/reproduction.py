@@ -178,7 +178,7 @@ def read_reproduction(store: Store, grid: Grid, *, run: GridRun | None = None) -
         hs = []
         for rec, s in runs:
             if rec.ok:
-                hs.append(store.arrays(s.id)["history"])
+                hs.append(store.arrays(s.id, ["history"])["history"])
         histories[w.name] = tuple(hs)
         best = _representative([r for r, _ in runs])
         if best is not None:

@@ -288,9 +288,14 @@ class Store:
         by_key = {r.key: r for r in rows}
         return [by_key[k] for k in keys if k in by_key]
 
-    def arrays(self, run_id: int) -> dict[str, FloatArray]:
-        """The arrays of one run, by role."""
-        cur = self._db.execute("SELECT role, rows, cols, data FROM arrays WHERE run_id = ?", (run_id,))
+    def arrays(self, run_id: int, roles: Sequence[str] | None = None) -> dict[str, FloatArray]:
+        """The arrays of one run, by role (only ``roles`` when given)."""
+        query = "SELECT role, rows, cols, data FROM arrays WHERE run_id = ?"
+        args: list[Any] = [run_id]
+        if roles is not None:
+            query += " AND role IN (" + ", ".join("?" * len(roles)) + ")"
+            args += list(roles)
+        cur = self._db.execute(query, args)
         return {role: _unblob(int(r), int(c), data) for role, r, c, data in cur}
 
     def __len__(self) -> int:
