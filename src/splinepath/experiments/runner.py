@@ -178,9 +178,23 @@ def dask_client(address: str, jobs: int) -> Iterator[Any]:
             client.close()
 
 
+def _warm_up_plugin(distributed: Any, planners: Sequence[PlannerSpec]) -> Any:
+    """A ``distributed.WorkerPlugin`` that runs :func:`prepare_worker` as each worker starts."""
+
+    class WarmUp(distributed.WorkerPlugin):  # type: ignore[misc]
+        def __init__(self, planners: tuple[PlannerSpec, ...]) -> None:
+            self.planners = planners
+
+        def setup(self, worker: Any) -> None:
+            prepare_worker(self.planners)
+
+    return WarmUp(tuple(planners))
+
+
 def _on_dask(client: Any, tasks: Sequence[Task], planners: Sequence[PlannerSpec]) -> Iterator[tuple[Task, RunOutcome | str]]:
     distributed = importlib.import_module("distributed")
-    client.run(prepare_worker, tuple(planners))  # every worker warms before any timed task
+    # Every worker warms before its first timed task, also one that joins later.
+    client.register_plugin(_warm_up_plugin(distributed, planners), name="splinepath-warm-up")
     futures = {client.submit(execute, t, key=f"splinepath-run-{t.key}", pure=False): t for t in tasks}
     try:
         for fut in distributed.as_completed(list(futures)):
