@@ -305,8 +305,7 @@ def shortest_path(
     Examples
     --------
     >>> from splinepath import Rectangle, Scenario
-    >>> wall = Scenario("wall", (0, 0, 1, 1), (0.1, 0.5), (0.9, 0.5),
-    ...                 (Rectangle(0.4, 0.0, 0.6, 0.8),))
+    >>> wall = Scenario((0, 0, 1, 1), (0.1, 0.5), (0.9, 0.5), (Rectangle(0.4, 0.0, 0.6, 0.8),))
     >>> best = shortest_path(wall)
     >>> best.path.tolist()
     [[0.1, 0.5], [0.4, 0.8], [0.6, 0.8], [0.9, 0.5]]
