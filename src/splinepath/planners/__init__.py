@@ -1,5 +1,61 @@
-"""Planners that find a collision-free polyline; each sees only a checker."""
+"""Planners that find a collision-free polyline; each sees only a checker.
 
+:data:`PLANNERS` maps a name to a planner with the one interface of
+:mod:`splinepath.planners.base`::
+
+    fn(checker, start, goal, *, rng=None, budget=None, **settings) -> PlannerResult
+"""
+
+from __future__ import annotations
+
+from ..errors import SplinepathError
+from .base import Planner, PlannerResult, PlannerStatus
+from .chomp import chomp
+from .potential_field import potential_field
+from .prm_star import prm_star
+from .rrt import rrt
 from .rrt_star import Problem, rrt_star
+from .rrt_star_entry import rrt_star_planner
+from .trajopt import trajopt
 
-__all__ = ["Problem", "rrt_star"]
+#: every planner of the common interface, by name
+PLANNERS: dict[str, Planner] = {
+    "rrt_star": rrt_star_planner,
+    "rrt": rrt,
+    "prm_star": prm_star,
+    "potential_field": potential_field,
+    "chomp": chomp,
+    "trajopt": trajopt,
+}
+
+
+class UnknownPlanner(SplinepathError, ValueError):
+    """No planner of that name is registered."""
+
+
+def get_planner(name: str) -> Planner:
+    """The planner registered as ``name``; :class:`UnknownPlanner` names the known ones otherwise."""
+    try:
+        return PLANNERS[name]
+    except (KeyError, TypeError):
+        raise UnknownPlanner(
+            f"unknown planner {name!r}; choose one of {', '.join(sorted(PLANNERS))}"
+        ) from None
+
+
+__all__ = [
+    "PLANNERS",
+    "Planner",
+    "PlannerResult",
+    "PlannerStatus",
+    "Problem",
+    "UnknownPlanner",
+    "chomp",
+    "get_planner",
+    "potential_field",
+    "prm_star",
+    "rrt",
+    "rrt_star",
+    "rrt_star_planner",
+    "trajopt",
+]

@@ -1,0 +1,229 @@
+"""The one interface every comparison planner has: a checker, start, goal, rng and budget in; a
+:class:`PlannerResult` out.
+
+Every planner is a function ::
+
+    fn(checker, start, goal, *, rng=None, budget=None, **settings) -> PlannerResult
+
+``budget`` is the planner's own iteration or sample budget (each documents
+its default), ``rng`` is None, an int or a Generator (normalized once with
+``np.random.default_rng``). A result is ``FOUND`` only when its polyline
+starts exactly at ``start``, ends exactly at ``goal`` and every segment is
+valid per ``checker.segments_valid`` (exact, with the clearance); every other
+outcome is a status with a sentence saying why. A found polyline is valid
+segment by segment; only the certified fit (:func:`splinepath.plan`) proves a
+smooth curve collision-free.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..collision import CollisionChecker
+from ..errors import ScenarioError
+
+FloatArray = NDArray[np.float64]
+
+__all__ = [
+    "Planner",
+    "PlannerResult",
+    "PlannerStatus",
+    "as_point",
+    "endpoint_failure",
+    "finish",
+    "polyline_valid",
+]
+
+
+class PlannerStatus(str, enum.Enum):
+    """Outcome of a comparison planner."""
+
+    #: a polyline from start to goal whose every segment is valid per the checker
+    FOUND = "found"
+    #: proven that no path exists (e.g. the goal's free component is sealed)
+    NO_PATH = "no_path"
+    #: the iteration or sample budget ran out before a path was found
+    BUDGET_EXHAUSTED = "budget_exhausted"
+    #: a potential field's descent stopped away from the goal
+    LOCAL_MINIMUM = "local_minimum"
+    INVALID_START = "invalid_start"
+    INVALID_GOAL = "invalid_goal"
+    #: an optimizer ended with a trajectory that is not valid per the checker
+    DIVERGED = "diverged"
+
+
+@dataclass(frozen=True)
+class PlannerResult:
+    """What one planner run returned.
+
+    Attributes
+    ----------
+    planner : str
+        Registry name of the planner.
+    status : PlannerStatus
+    reason : str
+        One sentence: why this status.
+    path : ndarray, shape (K, 2), metres
+        Start to goal exactly when ``FOUND`` (every segment valid per the
+        checker); the last iterate of an optimizer that ``DIVERGED`` or of a
+        potential field at its ``LOCAL_MINIMUM``; empty ``(0, 2)`` otherwise.
+    length : float, metres
+        Length of ``path`` (``inf`` when it is empty).
+    iterations : int
+        Iterations, samples or steps spent (the unit of the planner's budget).
+    time_s : float, seconds
+        Wall time of the run.
+    settings : dict
+        Every setting the run used, budget included.
+    cost_history : ndarray, shape (iterations,)
+        Optimizers: the objective after each iteration; empty for others.
+    """
+
+    planner: str
+    status: PlannerStatus
+    reason: str
+    path: FloatArray
+    length: float
+    iterations: int
+    time_s: float
+    settings: dict[str, Any] = field(default_factory=dict)
+    cost_history: FloatArray = field(default_factory=lambda: np.zeros(0), repr=False)
+
+    @property
+    def found(self) -> bool:
+        """True only for a polyline whose every segment the checker accepted."""
+        return self.status is PlannerStatus.FOUND
+
+
+#: every registered planner: ``fn(checker, start, goal, *, rng=None, budget=None, **settings)``
+#: returning a :class:`PlannerResult` (its settings are its own keyword-only parameters)
+Planner = Callable[..., PlannerResult]
+
+
+def as_point(p: Any, label: str) -> FloatArray:
+    """``p`` as a finite float array of shape (2,), or a :class:`ScenarioError` naming ``label``."""
+    try:
+        a = np.asarray(p, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise ScenarioError(f"{label} must be a point (x, y), got {p!r}") from None
+    if a.shape != (2,) or not np.isfinite(a).all():
+        raise ScenarioError(f"{label} must be a finite point (x, y), got {p!r}")
+    return a
+
+
+def positive_budget(budget: int | None, default: int, what: str) -> int:
+    """The budget as an int >= 1 (``default`` when None), or a sentence saying what is wrong."""
+    if budget is None:
+        return default
+    if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)) or budget < 1:
+        raise ScenarioError(f"budget ({what}) must be an integer >= 1, got {budget!r}")
+    return int(budget)
+
+
+def polyline_length(path: FloatArray) -> float:
+    if path.shape[0] == 0:
+        return math.inf
+    seg = np.diff(path, axis=0)
+    return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
+
+
+def polyline_valid(checker: CollisionChecker, path: FloatArray) -> bool:
+    """Is every segment of ``path`` (K, 2) valid per the checker (every point, for one point)?"""
+    if path.shape[0] == 0:
+        return False
+    if path.shape[0] == 1:
+        return bool(checker.points_valid(path)[0])
+    return bool(checker.segments_valid(path[:-1], path[1:]).all())
+
+
+def finish(
+    planner: str,
+    status: PlannerStatus,
+    reason: str,
+    path: FloatArray | None,
+    iterations: int,
+    t0: float,
+    settings: Mapping[str, Any],
+    cost_history: FloatArray | None = None,
+) -> PlannerResult:
+    """The result of a run that started at ``time.perf_counter() == t0``."""
+    p = np.zeros((0, 2)) if path is None else np.ascontiguousarray(path, dtype=np.float64).reshape(-1, 2)
+    return PlannerResult(
+        planner=planner,
+        status=status,
+        reason=reason,
+        path=p,
+        length=polyline_length(p),
+        iterations=int(iterations),
+        time_s=time.perf_counter() - t0,
+        settings=dict(settings),
+        cost_history=np.zeros(0) if cost_history is None else np.asarray(cost_history, dtype=np.float64),
+    )
+
+
+def endpoint_failure(
+    planner: str,
+    checker: CollisionChecker,
+    start: FloatArray,
+    goal: FloatArray,
+    t0: float,
+    settings: Mapping[str, Any],
+) -> PlannerResult | None:
+    """``INVALID_START`` / ``INVALID_GOAL`` when an end is not valid for the checker, else None."""
+    ok = checker.points_valid(np.vstack([start, goal]))
+    if not ok[0]:
+        return finish(
+            planner, PlannerStatus.INVALID_START,
+            f"the start {start.tolist()} is not valid (outside the domain or within the clearance "
+            f"{checker.clearance} of an obstacle)", None, 0, t0, settings,
+        )
+    if not ok[1]:
+        return finish(
+            planner, PlannerStatus.INVALID_GOAL,
+            f"the goal {goal.tolist()} is not valid (outside the domain or within the clearance "
+            f"{checker.clearance} of an obstacle)", None, 0, t0, settings,
+        )
+    return None
+
+
+def found_or_diverged(
+    planner: str,
+    checker: CollisionChecker,
+    path: FloatArray,
+    iterations: int,
+    t0: float,
+    settings: Mapping[str, Any],
+    cost_history: FloatArray,
+    what: str,
+) -> PlannerResult:
+    """An optimizer's end: ``FOUND`` if every segment of ``path`` is valid, else ``DIVERGED``."""
+    valid = checker.segments_valid(path[:-1], path[1:])
+    if valid.all():
+        return finish(planner, PlannerStatus.FOUND, f"{what}; every segment is valid per the checker",
+                      path, iterations, t0, settings, cost_history)
+    bad = int((~valid).sum())
+    return finish(
+        planner, PlannerStatus.DIVERGED,
+        f"{what}, but {bad} of its {valid.size} segments are not valid per the checker",
+        path, iterations, t0, settings, cost_history,
+    )
+
+
+def resample_polyline(path: FloatArray, n: int) -> FloatArray:
+    """``n`` points evenly spaced by arc length along ``path`` (K, 2), ends kept exactly."""
+    seg = np.hypot(*np.diff(path, axis=0).T)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    if s[-1] == 0.0:
+        return np.repeat(path[:1], n, axis=0)
+    t = np.linspace(0.0, s[-1], n)
+    out = np.column_stack([np.interp(t, s, path[:, 0]), np.interp(t, s, path[:, 1])])
+    out[0], out[-1] = path[0], path[-1]
+    return out

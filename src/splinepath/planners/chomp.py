@@ -1,0 +1,220 @@
+"""CHOMP (Ratliff, Zucker, Bagnell & Srinivasa, 2009): covariant functional gradient descent.
+
+The trajectory ``xi`` is ``N`` waypoints between the fixed start and goal,
+uniform in time ``t`` on ``[0, 1]`` (``dt = 1 / (N + 1)``). Lengths are in
+units of the domain's diagonal ``D``. The objective is
+``U = f_prior + lam * f_obs`` with
+
+* ``f_prior = 1/2 sum_t |xi'_t|^2 dt``, velocities from finite differences
+  ``K xi + e`` (``e`` the fixed ends), so ``f_prior = 1/2 xi^T A xi + b^T xi
+  + c`` with the smoothness metric ``A = dt K^T K`` (tridiagonal);
+* ``f_obs = sum_t c(x_t) |x'_t| dt``, the obstacle cost integrated over arc
+  length, with the paper's cost of the distance ``d`` beyond the clearance
+  (from the checker's signed distance, border included)::
+
+      c(d) = -d + eps/2            d < 0
+           = (d - eps)^2 / (2 eps)  0 <= d <= eps
+           = 0                      d > eps
+
+  and its functional gradient ``|x'| [(I - x^ x^T) grad c - c kappa]``,
+  ``kappa = (I - x^ x^T) x'' / |x'|^2`` (the curvature term; ``x^`` the
+  unit velocity).
+
+Each iteration takes the covariant step ``xi -= (1/eta) A^-1 grad U`` (one
+banded solve), every waypoint through one ``signed_distance`` call. The run
+stops when ``U`` changes by less than ``tol`` (relative) over ``patience``
+iterations, or at the budget. The result is ``FOUND`` only when every
+segment of the final polyline is valid per ``checker.segments_valid``;
+otherwise ``DIVERGED`` with the last trajectory (waypoints that cut a corner
+between samples, or a local minimum of ``U`` inside an obstacle, as CHOMP
+has). Deterministic (``rng`` is accepted for the interface and unused).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.linalg import solve_banded
+
+from ..collision import CollisionChecker
+from .base import (
+    PlannerResult,
+    as_point,
+    endpoint_failure,
+    found_or_diverged,
+    positive_budget,
+    resample_polyline,
+)
+
+FloatArray = NDArray[np.float64]
+
+NAME = "chomp"
+DEFAULT_BUDGET = 500
+
+
+def obstacle_cost(d: FloatArray, eps: float) -> tuple[FloatArray, FloatArray]:
+    """The paper's ``c(d)`` and ``dc/dd`` for distances ``d`` beyond the clearance (diagonal units)."""
+    inside = d < 0
+    near = (d >= 0) & (d <= eps)
+    c = np.where(inside, -d + 0.5 * eps, np.where(near, (d - eps) ** 2 / (2 * eps), 0.0))
+    dc = np.where(inside, -1.0, np.where(near, (d - eps) / eps, 0.0))
+    return c, dc
+
+
+class _Chomp:
+    """The objective and its pieces for one problem (diagonal units)."""
+
+    def __init__(self, checker: CollisionChecker, a: FloatArray, b: FloatArray, n: int, eps: float,
+                 lam: float) -> None:
+        self.checker = checker
+        self.origin = np.asarray(checker.domain[:2], dtype=float)
+        self.diag = checker.diagonal
+        self.q0 = (a - self.origin) / self.diag
+        self.qg = (b - self.origin) / self.diag
+        self.n = n
+        self.dt = 1.0 / (n + 1)
+        self.eps = eps
+        self.lam = lam
+        # A = dt K^T K = (1/dt) tridiag(-1, 2, -1), banded for solve_banded.
+        ab = np.zeros((3, n))
+        ab[0, 1:] = -1.0
+        ab[1, :] = 2.0
+        ab[2, :-1] = -1.0
+        self.ab = ab / self.dt
+
+    def full(self, xi: FloatArray) -> FloatArray:
+        return np.vstack([self.q0, xi, self.qg])
+
+    def to_world(self, u: FloatArray) -> FloatArray:
+        out: FloatArray = u * self.diag + self.origin
+        return out
+
+    def evaluate(self, xi: FloatArray) -> tuple[float, FloatArray]:
+        """``U`` and ``grad U`` (N, 2) at the waypoints ``xi`` (N, 2)."""
+        q = self.full(xi)
+        dt = self.dt
+        vel_fd = np.diff(q, axis=0) / dt  # K xi + e, (N+1, 2)
+        f_prior = 0.5 * dt * float((vel_fd**2).sum())
+        g_prior = -(vel_fd[1:] - vel_fd[:-1])  # dt K^T (K xi + e)
+        sd, grad = self.checker.signed_distance(self.to_world(xi))
+        d = (sd - self.checker.clearance) / self.diag
+        c, dc = obstacle_cost(d, self.eps)
+        gc = dc[:, None] * grad
+        vel = (q[2:] - q[:-2]) / (2 * dt)  # central x'
+        acc = (q[2:] - 2 * q[1:-1] + q[:-2]) / dt**2
+        speed = np.maximum(np.hypot(vel[:, 0], vel[:, 1]), 1e-12)
+        unit = vel / speed[:, None]
+        proj_gc = gc - unit * (unit * gc).sum(axis=1, keepdims=True)
+        proj_acc = acc - unit * (unit * acc).sum(axis=1, keepdims=True)
+        kappa = proj_acc / speed[:, None] ** 2
+        g_obs = dt * speed[:, None] * (proj_gc - c[:, None] * kappa)
+        f_obs = float((c * speed).sum() * dt)
+        return f_prior + self.lam * f_obs, g_prior + self.lam * g_obs
+
+    def step(self, grad: FloatArray, eta: float) -> FloatArray:
+        """``(1/eta) A^-1 grad``."""
+        out: FloatArray = solve_banded((1, 1), self.ab, grad) / eta
+        return out
+
+
+def chomp(
+    checker: CollisionChecker,
+    start: Any,
+    goal: Any,
+    *,
+    rng: np.random.Generator | int | None = None,
+    budget: int | None = None,
+    n_waypoints: int = 64,
+    eps: float = 0.05,
+    lam: float = 50.0,
+    eta: float = 20.0,
+    max_step: float = 0.05,
+    tol: float = 1e-6,
+    patience: int = 10,
+    init: Any = None,
+) -> PlannerResult:
+    """Optimize a trajectory from ``start`` to ``goal`` by CHOMP's covariant gradient.
+
+    Parameters
+    ----------
+    checker : CollisionChecker
+    start, goal : (x, y), metres
+    rng : ignored (CHOMP is deterministic)
+    budget : int, optional
+        Iterations (gradient steps); default 500.
+    n_waypoints : int
+        ``N``: free waypoints between the fixed ends.
+    eps : float
+        Obstacle cost's reach beyond the clearance, x the domain's diagonal.
+    lam : float
+        Weight of ``f_obs`` against ``f_prior``.
+    eta : float
+        Step regularization: the step is ``(1/eta) A^-1 grad U``.
+    max_step : float
+        A step moving any waypoint farther than this (x diagonal) is scaled
+        down to it (a safeguard against the first steps out of deep
+        penetration; the paper's fixed ``eta`` otherwise).
+    tol : float
+        Relative change of ``U`` below which an iteration counts as converged.
+    patience : int
+        Converged iterations in a row that stop the run.
+    init : array_like, shape (M, 2), metres, optional
+        Initial polyline from start to goal (resampled to ``N + 2`` points by
+        arc length); default the straight segment.
+
+    Returns
+    -------
+    PlannerResult
+        ``FOUND`` or ``DIVERGED``; ``cost_history`` holds ``U`` before each
+        iteration and after the last.
+    """
+    t0 = time.perf_counter()
+    n_iter = positive_budget(budget, DEFAULT_BUDGET, "CHOMP iterations")
+    a = as_point(start, "start")
+    b = as_point(goal, "goal")
+    if isinstance(n_waypoints, bool) or not isinstance(n_waypoints, (int, np.integer)) or n_waypoints < 1:
+        raise ValueError(f"n_waypoints must be an integer >= 1, got {n_waypoints!r}")
+    for label, v in (("eps", eps), ("lam", lam), ("eta", eta), ("max_step", max_step), ("tol", tol)):
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"{label} must be a finite number > 0, got {v!r}")
+    settings: dict[str, Any] = {"budget": n_iter, "n_waypoints": n_waypoints, "eps": eps, "lam": lam,
+                                "eta": eta, "max_step": max_step, "tol": tol, "patience": patience,
+                                "init": "straight" if init is None else "polyline"}
+    bad = endpoint_failure(NAME, checker, a, b, t0, settings)
+    if bad is not None:
+        return bad
+    prob = _Chomp(checker, a, b, int(n_waypoints), eps, lam)
+    seed = np.vstack([a, b]) if init is None else np.asarray(init, dtype=float).reshape(-1, 2)
+    if seed.shape[0] < 2 or not np.isfinite(seed).all():
+        raise ValueError("init must be a finite polyline of at least 2 points, shape (M, 2)")
+    seed = np.vstack([a, seed[1:-1], b])
+    xi = (resample_polyline(seed, n_waypoints + 2)[1:-1] - prob.origin) / prob.diag
+    history = []
+    calm = 0
+    it = 0
+    u_prev = math.inf
+    for it in range(1, n_iter + 1):
+        u, g = prob.evaluate(xi)
+        history.append(u)
+        if abs(u_prev - u) <= tol * max(abs(u), 1e-12):
+            calm += 1
+            if calm >= patience:
+                break
+        else:
+            calm = 0
+        u_prev = u
+        delta = prob.step(g, eta)
+        far = float(np.hypot(delta[:, 0], delta[:, 1]).max())
+        if far > max_step:
+            delta *= max_step / far
+        xi = xi - delta
+    else:
+        history.append(prob.evaluate(xi)[0])
+    path = prob.to_world(prob.full(xi))
+    path[0], path[-1] = a, b
+    return found_or_diverged(NAME, checker, path, it, t0, settings, np.asarray(history),
+                             f"CHOMP ran {it} iterations, U {history[0]:.4g} -> {history[-1]:.4g}")

@@ -1,0 +1,177 @@
+"""Plain RRT (LaValle, 1998) with goal bias: the tree stops growing at the first path.
+
+The loop is compiled with numba and asks the checker's compiled query
+(:func:`~splinepath.collision.segment_free` on the opaque world of
+:meth:`~splinepath.collision.CollisionChecker.compiled`) whether an edge is
+free, as :mod:`splinepath.planners.rrt_star` does; a checker subclass that
+overrides ``segments_valid`` gets a numpy loop over its own answers.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._jit import jit
+from ..collision import CollisionChecker, scratch_for, segment_free
+from .base import (
+    PlannerResult,
+    PlannerStatus,
+    as_point,
+    endpoint_failure,
+    finish,
+    positive_budget,
+)
+from .rrt_star import _compiled
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+NAME = "rrt"
+DEFAULT_BUDGET = 5000
+
+
+@jit
+def _grow(samples: FloatArray, goal: FloatArray, step: float, pos: FloatArray, parent: IntArray,
+          state: IntArray, world: Any) -> None:
+    """RRT iterations over ``samples``; ``state`` is ``[n_nodes, iterations, goal_parent]``."""
+    n = state[0]
+    scratch = scratch_for(world)
+    gx = goal[0]
+    gy = goal[1]
+    for it in range(samples.shape[0]):
+        qx = samples[it, 0]
+        qy = samples[it, 1]
+        i_near = 0
+        d2_best = np.inf
+        for i in range(n):
+            dx = pos[i, 0] - qx
+            dy = pos[i, 1] - qy
+            d2 = dx * dx + dy * dy
+            if d2 < d2_best:
+                d2_best = d2
+                i_near = i
+        dist = math.sqrt(d2_best)
+        if dist == 0.0:
+            continue
+        f = min(1.0, step / dist)
+        px = pos[i_near, 0]
+        py = pos[i_near, 1]
+        nx = px + (qx - px) * f
+        ny = py + (qy - py) * f
+        if not segment_free(px, py, nx, ny, world, scratch):
+            continue
+        pos[n, 0] = nx
+        pos[n, 1] = ny
+        parent[n] = i_near
+        n += 1
+        dgx = gx - nx
+        dgy = gy - ny
+        if dgx * dgx + dgy * dgy <= step * step and segment_free(nx, ny, gx, gy, world, scratch):
+            state[0] = n
+            state[1] = it + 1
+            state[2] = n - 1
+            return
+    state[0] = n
+    state[1] = samples.shape[0]
+    state[2] = -1
+
+
+def _grow_generic(checker: CollisionChecker, samples: FloatArray, goal: FloatArray, step: float,
+                  pos: FloatArray, parent: IntArray, state: IntArray) -> None:
+    """The same iterations as :func:`_grow` over any checker's ``segments_valid``."""
+    n = int(state[0])
+    for it in range(samples.shape[0]):
+        q = samples[it]
+        d2 = ((pos[:n] - q) ** 2).sum(axis=1)
+        i_near = int(np.argmin(d2))
+        dist = math.sqrt(float(d2[i_near]))
+        if dist == 0.0:
+            continue
+        new = pos[i_near] + (q - pos[i_near]) * min(1.0, step / dist)
+        if not checker.segments_valid(pos[i_near][None], new[None])[0]:
+            continue
+        pos[n] = new
+        parent[n] = i_near
+        n += 1
+        if ((goal - new) ** 2).sum() <= step * step and checker.segments_valid(new[None], goal[None])[0]:
+            state[:] = (n, it + 1, n - 1)
+            return
+    state[:] = (n, samples.shape[0], -1)
+
+
+def rrt(
+    checker: CollisionChecker,
+    start: Any,
+    goal: Any,
+    *,
+    rng: np.random.Generator | int | None = None,
+    budget: int | None = None,
+    step: float | None = None,
+    goal_bias: float = 0.05,
+) -> PlannerResult:
+    """Grow a random tree from ``start`` until an edge reaches ``goal``.
+
+    Parameters
+    ----------
+    checker : CollisionChecker
+    start, goal : (x, y), metres
+    rng : numpy.random.Generator or int or None
+    budget : int, optional
+        Samples drawn (iterations); default 5000.
+    step : float, metres, optional
+        Steering step; default 0.05 x the domain's diagonal. The goal is
+        joined from any new node within one step whose edge to it is valid.
+    goal_bias : float
+        Probability that a sample is the goal.
+
+    Returns
+    -------
+    PlannerResult
+        ``FOUND`` with the tree's branch, or ``BUDGET_EXHAUSTED``.
+    """
+    t0 = time.perf_counter()
+    n_iter = positive_budget(budget, DEFAULT_BUDGET, "RRT samples")
+    a = as_point(start, "start")
+    b = as_point(goal, "goal")
+    if not 0.0 <= goal_bias < 1.0:
+        raise ValueError(f"goal_bias must be in [0, 1), got {goal_bias}")
+    step = 0.05 * checker.diagonal if step is None else float(step)
+    if not step > 0:
+        raise ValueError(f"step must be > 0, got {step}")
+    settings = {"budget": n_iter, "step": step, "goal_bias": goal_bias}
+    bad = endpoint_failure(NAME, checker, a, b, t0, settings)
+    if bad is not None:
+        return bad
+    if checker.segments_valid(a[None], b[None])[0]:
+        return finish(NAME, PlannerStatus.FOUND, "the straight segment from start to goal is valid",
+                      np.vstack([a, b]), 0, t0, settings)
+    gen = np.random.default_rng(rng)
+    xmin, ymin, xmax, ymax = checker.domain
+    samples = gen.random((n_iter, 2)) * [xmax - xmin, ymax - ymin] + [xmin, ymin]
+    samples[gen.random(n_iter) < goal_bias] = b
+    pos = np.empty((n_iter + 1, 2))
+    parent = np.full(n_iter + 1, -1, dtype=np.int64)
+    pos[0] = a
+    state = np.array([1, 0, -1], dtype=np.int64)
+    if _compiled(checker):
+        _grow(samples, b, step, pos, parent, state, checker.compiled())
+    else:
+        _grow_generic(checker, samples, b, step, pos, parent, state)
+    n, iters, last = (int(v) for v in state)
+    if last < 0:
+        return finish(NAME, PlannerStatus.BUDGET_EXHAUSTED,
+                      f"RRT reached no path to the goal in {iters} samples ({n} nodes)",
+                      None, iters, t0, settings)
+    chain = [last]
+    while parent[chain[-1]] >= 0:
+        chain.append(int(parent[chain[-1]]))
+    path = np.vstack([pos[chain[::-1]], b[None]])
+    if np.array_equal(path[-2], path[-1]):
+        path = path[:-1]
+    return finish(NAME, PlannerStatus.FOUND, f"RRT reached the goal after {iters} samples ({n} nodes)",
+                  path, iters, t0, settings)

@@ -1,0 +1,156 @@
+"""The comparison planners behind one interface: honest statuses, seeded, valid when found."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from splinepath import CollisionChecker, Scenario, SplinepathError
+from splinepath.planners import PLANNERS, PlannerStatus, get_planner
+
+from .conftest import GOAL_BOX, make_scenario, polyline_collides
+
+ALL = sorted(PLANNERS)
+SAMPLING = ("rrt", "rrt_star", "prm_star")
+#: budgets that keep every test quick
+QUICK = {"rrt": 3000, "rrt_star": 800, "prm_star": 400, "potential_field": 2000, "chomp": 300, "trajopt": 60}
+
+
+def mixed_world() -> Scenario:
+    """A rectangle, a disc and a triangle between start and goal."""
+    return Scenario(
+        [0, 0, 1, 1], [0.1, 0.5], [0.9, 0.5],
+        [
+            {"type": "rectangle", "bounds": [0.25, 0.3, 0.32, 0.56]},
+            {"type": "circle", "center": [0.5, 0.46], "radius": 0.08},
+            {"type": "polygon", "vertices": [[0.65, 0.42], [0.78, 0.5], [0.66, 0.58]]},
+        ],
+        name="mixed",
+    )
+
+
+def corridor() -> Scenario:
+    """A straight corridor 0.2 m wide between two walls."""
+    return make_scenario([(0.2, 0.0, 0.8, 0.4), (0.2, 0.6, 0.8, 1.0)], start=(0.1, 0.5), goal=(0.9, 0.5),
+                         name="corridor")
+
+
+#: a zig-zag start inside the corridor, valid but long
+ZIGZAG = np.array([[0.1, 0.5], [0.3, 0.43], [0.45, 0.57], [0.6, 0.43], [0.75, 0.57], [0.9, 0.5]])
+
+
+def run(name: str, scenario: Scenario, seed: int = 3, **settings: object):  # type: ignore[no-untyped-def]
+    checker = CollisionChecker(scenario)
+    return checker, get_planner(name)(checker, scenario.start, scenario.goal, rng=seed, budget=QUICK[name],
+                                      **settings)
+
+
+def test_registry_names_the_known_planners() -> None:
+    assert {"rrt", "rrt_star", "prm_star", "potential_field", "chomp", "trajopt"} <= set(PLANNERS)
+    with pytest.raises(SplinepathError, match="unknown planner 'astar'.*prm_star"):
+        get_planner("astar")
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_sealed_goal_is_never_found(name: str) -> None:
+    sealed = make_scenario(GOAL_BOX, start=(0.1, 0.1), goal=(0.8, 0.8))
+    _, res = run(name, sealed)
+    assert res.status is not PlannerStatus.FOUND
+    assert res.reason
+    if name in SAMPLING:
+        assert res.status is PlannerStatus.BUDGET_EXHAUSTED and res.path.shape == (0, 2)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_found_paths_are_valid_and_end_exactly(name: str) -> None:
+    world = make_scenario([(0.4, 0.3, 0.6, 0.55)], start=(0.1, 0.5), goal=(0.9, 0.5))
+    checker, res = run(name, world)
+    if name == "potential_field":  # the box in front of the goal traps the descent
+        assert res.status is PlannerStatus.LOCAL_MINIMUM
+        return
+    assert res.status is PlannerStatus.FOUND, res.reason
+    assert np.array_equal(res.path[0], world.start) and np.array_equal(res.path[-1], world.goal)
+    assert checker.segments_valid(res.path[:-1], res.path[1:]).all()
+    assert not polyline_collides(world, res.path)
+    assert res.length == pytest.approx(float(np.hypot(*np.diff(res.path, axis=0).T).sum()))
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_mixed_shapes(name: str) -> None:
+    world = mixed_world()
+    checker, res = run(name, world)
+    assert res.status in (PlannerStatus.FOUND, PlannerStatus.LOCAL_MINIMUM, PlannerStatus.DIVERGED)
+    if res.found:
+        assert np.array_equal(res.path[[0, -1]], np.array([world.start, world.goal]))
+        assert not polyline_collides(world, res.path)
+    else:
+        assert polyline_collides(world, res.path) or name == "potential_field"
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_same_seed_same_path(name: str) -> None:
+    world = mixed_world()
+    _, a = run(name, world, seed=11)
+    _, b = run(name, world, seed=11)
+    assert a.status is b.status
+    assert np.array_equal(a.path, b.path)
+
+
+@pytest.mark.parametrize("name", SAMPLING)
+def test_sampling_planners_depend_on_the_seed(name: str) -> None:
+    world = mixed_world()
+    _, a = run(name, world, seed=1)
+    _, b = run(name, world, seed=2)
+    assert not np.array_equal(a.path, b.path)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_invalid_ends(name: str) -> None:
+    world = make_scenario([(0.4, 0.4, 0.6, 0.6)], start=(0.1, 0.1), goal=(0.9, 0.9))
+    checker = CollisionChecker(world)
+    fn = get_planner(name)
+    assert fn(checker, (0.5, 0.5), (0.9, 0.9), budget=10).status is PlannerStatus.INVALID_START
+    assert fn(checker, (0.1, 0.1), (0.5, 0.5), budget=10).status is PlannerStatus.INVALID_GOAL
+    with pytest.raises(SplinepathError, match="budget"):
+        fn(checker, (0.1, 0.1), (0.9, 0.9), budget=0)
+    with pytest.raises(SplinepathError, match="start"):
+        fn(checker, (0.1,), (0.9, 0.9))
+
+
+def test_potential_field_reports_the_u_trap() -> None:
+    # A U open towards the start, right in front of the goal.
+    trap = [(0.6, 0.3, 0.62, 0.7), (0.45, 0.3, 0.62, 0.32), (0.45, 0.68, 0.62, 0.7)]
+    _, res = run("potential_field", make_scenario(trap, start=(0.1, 0.5), goal=(0.9, 0.5)))
+    assert res.status is PlannerStatus.LOCAL_MINIMUM
+    assert "local minimum" in res.reason or "force vanishes" in res.reason or "blocked" in res.reason
+    end = res.path[-1]
+    assert 0.45 < end[0] < 0.6 and 0.32 < end[1] < 0.68  # stuck inside the U
+    # With nothing in the way it reaches the goal.
+    _, free = run("potential_field", make_scenario([], start=(0.1, 0.5), goal=(0.9, 0.5)))
+    assert free.found and np.array_equal(free.path[-1], (0.9, 0.5))
+
+
+@pytest.mark.parametrize("name", ["chomp", "trajopt"])
+def test_optimizers_reduce_their_cost_in_a_corridor(name: str) -> None:
+    world = corridor()
+    checker, res = run(name, world, init=ZIGZAG)
+    h = res.cost_history
+    assert h.size >= 2 and h[-1] < 0.8 * h[0]
+    if name == "trajopt":  # accepted steps only: the merit decreases at every step of one round
+        assert np.all(np.diff(h) < 0)
+    else:
+        assert np.all(np.diff(h) <= 1e-9 * h[0])
+    assert res.status is PlannerStatus.FOUND, res.reason
+    zig = float(np.hypot(*np.diff(ZIGZAG, axis=0).T).sum())
+    assert res.length < zig
+    assert checker.segments_valid(res.path[:-1], res.path[1:]).all()
+
+
+@pytest.mark.parametrize("name", ["chomp", "trajopt"])
+def test_optimizers_report_divergence(name: str) -> None:
+    # A wall across the whole domain but for a slit far from the straight line.
+    world = make_scenario([(0.45, 0.0, 0.55, 0.9)], start=(0.1, 0.5), goal=(0.9, 0.5))
+    checker, res = run(name, world)
+    assert res.status is PlannerStatus.DIVERGED
+    assert "not valid" in res.reason
+    assert not checker.segments_valid(res.path[:-1], res.path[1:]).all()
