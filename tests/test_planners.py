@@ -154,3 +154,21 @@ def test_optimizers_report_divergence(name: str) -> None:
     assert res.status is PlannerStatus.DIVERGED
     assert "not valid" in res.reason
     assert not checker.segments_valid(res.path[:-1], res.path[1:]).all()
+
+
+def test_any_planner_seeds_the_certified_fit() -> None:
+    from splinepath import NoPathFound, plan
+
+    world = make_scenario([(0.4, 0.3, 0.6, 0.55)], start=(0.1, 0.5), goal=(0.9, 0.5))
+    res = plan(world, seed=2, planner="prm_star", planner_budget=300)
+    assert res.collision_free
+    assert np.array_equal(res.rrt.path[[0, -1]], np.array([world.start, world.goal]))
+    direct = get_planner("prm_star")(CollisionChecker(world), world.start, world.goal,
+                                     rng=np.random.default_rng(2), budget=300)
+    assert np.array_equal(res.rrt.path, direct.path)  # the seed is the planner's own polyline
+    with pytest.raises(NoPathFound, match="potential_field.*local_minimum"):
+        plan(world, seed=2, planner="potential_field")
+    with pytest.raises(SplinepathError, match="unknown planner"):
+        plan(world, seed=2, planner="nope")
+    with pytest.raises(ValueError, match="certified method only"):
+        plan(world, seed=2, method="paper", planner="rrt")

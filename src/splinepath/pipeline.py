@@ -46,8 +46,8 @@ from .objective import (
     shift_bounds,
 )
 from .optimizers import vct_pso
-from .planners import Problem, rrt_star
-from .results import OptimizeResult, PlanStatus, RRTStarResult
+from .planners import PlannerStatus, Problem, get_planner, rrt_star
+from .results import OptimizeResult, PlanStatus, RRTStarResult, RRTStatus
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .shortening import shortcut, taut_path
 from .smoothing import smooth_certified
@@ -415,6 +415,21 @@ def _rrt_with_retries(
             budget = min(2 * budget, ceiling)
 
 
+# -- seeding the certified fit from any registered planner (issue 14) ---------
+def _seed_from_planner(
+    name: str, budget: int | None, scenario: Scenario, checker: CollisionChecker, rng: np.random.Generator
+) -> RRTStarResult:
+    """Planner ``name``'s polyline, in the place of RRT*'s; :class:`NoPathFound` unless it is FOUND."""
+    res = get_planner(name)(checker, scenario.start, scenario.goal, rng=rng, budget=budget)
+    if res.status is not PlannerStatus.FOUND:
+        raise NoPathFound(f"planner {name} gave no path ({res.status.value}): {res.reason}")
+    return RRTStarResult(
+        path=res.path, length=res.length, status=RRTStatus.EXACT_SOLUTION, n_iter=res.iterations,
+        n_nodes=res.path.shape[0], first_solution_iter=res.iterations, cost_history=res.cost_history,
+    )
+# -- end of the planner seed ----------------------------------------------------
+
+
 def plan(
     scenario: Scenario,
     *,
@@ -423,6 +438,8 @@ def plan(
     clearance: float = 0.0,
     clearance_shape: str = DEFAULT_CLEARANCE_SHAPE,
     world: PreparedWorld | None = None,
+    planner: str = "rrt_star",
+    planner_budget: int | None = None,
     **settings: Any,
 ) -> PlanResult:
     """Plan a smooth path for ``scenario``.
@@ -450,6 +467,12 @@ def plan(
     world : PreparedWorld, optional
         The scenario's obstacles already lowered (:func:`splinepath.prepare`),
         to plan many start/goal pairs on one world without rebuilding it.
+    planner : str
+        Certified method: the planner of :data:`splinepath.planners.PLANNERS`
+        whose polyline seeds the shortening and the fit (``result.rrt`` then
+        holds that polyline); default RRT* with the method's doubling budget.
+    planner_budget : int, optional
+        That planner's ``budget`` (its documented default when None).
     **settings
         Fields of :class:`PaperSettings` or :class:`CertifiedSettings`.
 
@@ -467,7 +490,8 @@ def plan(
     # The work is many small matrix products, for which BLAS threads only
     # add overhead (5x slower on two cores): run them single-threaded.
     with threadpool_limits(limits=1, user_api="blas"):
-        return _plan(scenario, method, seed, clearance, clearance_shape, world, settings)
+        return _plan(scenario, method, seed, clearance, clearance_shape, world, settings, planner,
+                     planner_budget)
 
 
 def _plan(
@@ -478,8 +502,13 @@ def _plan(
     clearance_shape: str,
     world: PreparedWorld | None,
     settings: dict[str, Any],
+    planner: str = "rrt_star",
+    planner_budget: int | None = None,
 ) -> PlanResult:
     cfg = make_settings(method, settings)
+    if planner != "rrt_star" and method != "certified":
+        raise ValueError(f"planner {planner!r} seeds the certified method only, not method {method!r}")
+    get_planner(planner)  # an unknown name fails before any work
     seed = secrets.randbits(32) if seed is None else int(seed)
     rng = np.random.default_rng(seed)
     t_total = time.perf_counter()
@@ -487,7 +516,10 @@ def _plan(
     _check_endpoints(scenario, checker, clearance)
 
     t0 = time.perf_counter()
-    rrt = _rrt_with_retries(scenario, checker, cfg, rng)
+    if planner == "rrt_star":
+        rrt = _rrt_with_retries(scenario, checker, cfg, rng)
+    else:
+        rrt = _seed_from_planner(planner, planner_budget, scenario, checker, rng)
     t_rrt = time.perf_counter() - t0
     if isinstance(cfg, PaperSettings):
         stages = _paper_stages(scenario, checker, rrt, cfg, rng)

@@ -83,7 +83,7 @@ class _TrajOpt:
         self.lo = (np.array([xmin, ymin]) - self.origin) / self.diag
         # Hessian of length_cost: 2 (N + 1) times the path graph's Laplacian, per coordinate.
         lap = 2.0 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
-        self.hessian: FloatArray = 2.0 * (n + 1) * np.kron(lap, np.eye(2))
+        self.hessian: FloatArray = np.asarray(2.0 * (n + 1) * np.kron(lap, np.eye(2)), dtype=np.float64)
         self.hi = (np.array([xmax, ymax]) - self.origin) / self.diag
 
     def full(self, x: FloatArray) -> FloatArray:
