@@ -8,13 +8,16 @@ polyline's length over the exact optimum (``splinepath.shortest_path``), its
 time, and (when the planner found a path) ``splinepath.plan(...,
 planner=NAME)``: whether the certified fit's curve is certified and its
 length over the optimum. Each planner runs with its documented default
-budget. Writes every run to ``planners_runs.csv`` and prints a Markdown
+budget. ``chomp+prm_star`` and ``trajopt+prm_star`` start the optimizer from
+PRM*'s polyline of the same seed (their time includes PRM*'s; no smoothed
+column: the fit's hook runs a planner with its defaults). Writes every run to ``planners_runs.csv`` and prints a Markdown
 table per planner and one per world.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import csv
 import platform
 import time
@@ -27,7 +30,7 @@ import numpy as np
 import splinepath
 from splinepath import CollisionChecker, Scenario, bundled, plan, shortest_path
 from splinepath.errors import SplinepathError
-from splinepath.planners import PLANNERS, PlannerStatus
+from splinepath.planners import PLANNERS, PlannerResult, PlannerStatus
 
 
 def mixed_worlds() -> list[Scenario]:
@@ -66,6 +69,21 @@ def worlds() -> list[Scenario]:
     return [bundled(n) for n in range(1, 7)] + mixed_worlds()
 
 
+#: optimizers started from another planner's polyline (same seed): "optimizer+seed planner"
+SEEDED = ("chomp+prm_star", "trajopt+prm_star")
+
+
+def run_planner(name: str, checker: CollisionChecker, sc: Scenario, seed: int) -> PlannerResult:
+    if "+" not in name:
+        return PLANNERS[name](checker, sc.start, sc.goal, rng=seed)
+    opt, first = name.split("+")
+    seed_res = PLANNERS[first](checker, sc.start, sc.goal, rng=seed)
+    if not seed_res.found:
+        return seed_res
+    res = PLANNERS[opt](checker, sc.start, sc.goal, rng=seed, init=seed_res.path)
+    return dataclasses.replace(res, time_s=res.time_s + seed_res.time_s)
+
+
 def run(planners: list[str], seeds: list[int]) -> list[dict[str, Any]]:
     rows: list[dict[str, Any]] = []
     for sc in worlds():
@@ -73,14 +91,14 @@ def run(planners: list[str], seeds: list[int]) -> list[dict[str, Any]]:
         optimum = shortest_path(sc).length
         for name in planners:
             for seed in seeds:
-                res = PLANNERS[name](checker, sc.start, sc.goal, rng=seed)
+                res = run_planner(name, checker, sc, seed)
                 row: dict[str, Any] = {
                     "planner": name, "world": sc.name, "seed": seed, "status": res.status.value,
                     "raw_ratio": res.length / optimum if res.found else float("nan"),
                     "raw_time_s": res.time_s, "iterations": res.iterations, "reason": res.reason,
                     "certified": "", "smoothed_ratio": float("nan"), "smoothed_time_s": float("nan"),
                 }
-                if res.found:
+                if res.found and "+" not in name:
                     t0 = time.perf_counter()
                     try:
                         p = plan(sc, seed=seed, planner=name)
@@ -119,7 +137,7 @@ def summarize(rows: list[dict[str, Any]], planners: list[str]) -> str:
         statuses = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
         lines.append(
             f"| {name} | {found}/{len(rs)} | {statuses} | {_median([r['raw_ratio'] for r in rs])} | "
-            f"{_mtime([r['raw_time_s'] for r in rs])} | {cert}/{found} | "
+            f"{_mtime([r['raw_time_s'] for r in rs])} | {'-' if '+' in name else f'{cert}/{found}'} | "
             f"{_median([r['smoothed_ratio'] for r in rs])} | {_mtime([r['smoothed_time_s'] for r in rs])} |"
         )
     names = list(dict.fromkeys(r["world"] for r in rows))
@@ -138,7 +156,7 @@ def summarize(rows: list[dict[str, Any]], planners: list[str]) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--planners", nargs="+", default=list(PLANNERS), choices=list(PLANNERS))
+    ap.add_argument("--planners", nargs="+", default=[*PLANNERS, *SEEDED], choices=[*PLANNERS, *SEEDED])
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
     args = ap.parse_args()
     seeds = list(range(args.seeds))

@@ -27,7 +27,11 @@ iterations, or at the budget. The result is ``FOUND`` only when every
 segment of the final polyline is valid per ``checker.segments_valid``;
 otherwise ``DIVERGED`` with the last trajectory (waypoints that cut a corner
 between samples, or a local minimum of ``U`` inside an obstacle, as CHOMP
-has). Deterministic (``rng`` is accepted for the interface and unused).
+has). ``U`` need not fall at every iteration: the paper's functional
+gradient of the arc-length weighted cost is not the exact gradient of its
+discretization, and near obstacle boundaries the iterates can settle into a
+small cycle (the run then ends at the budget). Deterministic (``rng`` is
+accepted for the interface and unused).
 """
 
 from __future__ import annotations
@@ -53,7 +57,7 @@ from .base import (
 FloatArray = NDArray[np.float64]
 
 NAME = "chomp"
-DEFAULT_BUDGET = 500
+DEFAULT_BUDGET = 1000
 
 
 def obstacle_cost(d: FloatArray, eps: float) -> tuple[FloatArray, FloatArray]:
@@ -131,7 +135,7 @@ def chomp(
     n_waypoints: int = 64,
     eps: float = 0.05,
     lam: float = 50.0,
-    eta: float = 20.0,
+    eta: float = 100.0,
     max_step: float = 0.05,
     tol: float = 1e-6,
     patience: int = 10,
@@ -145,7 +149,7 @@ def chomp(
     start, goal : (x, y), metres
     rng : ignored (CHOMP is deterministic)
     budget : int, optional
-        Iterations (gradient steps); default 500.
+        Iterations (gradient steps); default 1000.
     n_waypoints : int
         ``N``: free waypoints between the fixed ends.
     eps : float
@@ -153,7 +157,9 @@ def chomp(
     lam : float
         Weight of ``f_obs`` against ``f_prior``.
     eta : float
-        Step regularization: the step is ``(1/eta) A^-1 grad U``.
+        Step regularization: the step is ``(1/eta) A^-1 grad U``. Smaller
+        steps (eta = 20) made the iterates cycle near obstacle boundaries
+        on the mixed worlds of ``benchmarks/planners.py``.
     max_step : float
         A step moving any waypoint farther than this (x diagonal) is scaled
         down to it (a safeguard against the first steps out of deep
