@@ -172,3 +172,44 @@ def test_any_planner_seeds_the_certified_fit() -> None:
         plan(world, seed=2, planner="nope")
     with pytest.raises(ValueError, match="certified method only"):
         plan(world, seed=2, method="paper", planner="rrt")
+
+
+def test_rrt_generic_loop_matches_the_compiled_one() -> None:
+    class Counting(CollisionChecker):
+        def segments_valid(self, a, b):  # type: ignore[no-untyped-def]
+            return super().segments_valid(a, b)
+
+    world = mixed_world()
+    compiled = get_planner("rrt")(CollisionChecker(world), world.start, world.goal, rng=5, budget=2000)
+    generic = get_planner("rrt")(Counting(world), world.start, world.goal, rng=5, budget=2000)
+    assert compiled.found and np.array_equal(compiled.path, generic.path)
+
+
+def test_trajopt_subproblem_solver_matches_slsqp() -> None:
+    import sys
+
+    from scipy.optimize import minimize
+
+    hinge_qp = sys.modules["splinepath.planners.trajopt"].hinge_qp
+    rng = np.random.default_rng(0)
+    n, m, mu = 12, 20, 10.0
+    lap = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
+    h = 2 * (n + 1) * np.kron(lap, np.eye(2))
+    c, jac, rhs = rng.normal(size=2 * n), rng.normal(size=(m, 2 * n)), rng.normal(size=m)
+    x0 = np.zeros(2 * n)
+    lo, hi = x0 - 0.3, x0 + 0.3
+
+    def merit(x: np.ndarray) -> float:
+        return float(0.5 * x @ h @ x + c @ x + mu * np.maximum(rhs - jac @ x, 0).sum())
+
+    x = hinge_qp(h, c, jac, rhs, mu, lo, hi, x0)
+    a = np.hstack([jac, np.eye(m)])
+    ref = minimize(
+        lambda z: 0.5 * z[:2 * n] @ h @ z[:2 * n] + c @ z[:2 * n] + mu * z[2 * n:].sum(),
+        np.concatenate([x0, np.maximum(rhs, 0)]), method="SLSQP",
+        bounds=list(zip(lo, hi)) + [(0, None)] * m,
+        constraints=[{"type": "ineq", "fun": lambda z: a @ z - rhs, "jac": lambda z: a}],
+        options={"maxiter": 500, "ftol": 1e-14},
+    )
+    assert np.all((x >= lo) & (x <= hi))
+    assert merit(x) == pytest.approx(merit(ref.x[:2 * n]), rel=1e-6)

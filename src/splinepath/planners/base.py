@@ -48,7 +48,8 @@ class PlannerStatus(str, enum.Enum):
 
     #: a polyline from start to goal whose every segment is valid per the checker
     FOUND = "found"
-    #: proven that no path exists (e.g. the goal's free component is sealed)
+    #: proven that no path exists (e.g. the goal's free component is sealed); only a complete
+    #: planner can say it: the sampling planners and optimizers here never do
     NO_PATH = "no_path"
     #: the iteration or sample budget ran out before a path was found
     BUDGET_EXHAUSTED = "budget_exhausted"
@@ -73,8 +74,10 @@ class PlannerResult:
         One sentence: why this status.
     path : ndarray, shape (K, 2), metres
         Start to goal exactly when ``FOUND`` (every segment valid per the
-        checker); the last iterate of an optimizer that ``DIVERGED`` or of a
-        potential field at its ``LOCAL_MINIMUM``; empty ``(0, 2)`` otherwise.
+        checker). Otherwise, for inspection only: the last iterate of an
+        optimizer that ``DIVERGED``, a potential field's descent up to where
+        it stopped (``LOCAL_MINIMUM``, ``BUDGET_EXHAUSTED``); empty ``(0, 2)``
+        for the sampling planners and invalid ends.
     length : float, metres
         Length of ``path`` (``inf`` when it is empty).
     iterations : int

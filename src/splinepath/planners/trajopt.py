@@ -159,7 +159,7 @@ class _TrajOpt:
 
 def hinge_qp(
     h: FloatArray, c: FloatArray, jac: FloatArray, rhs: FloatArray, mu: float, lo: FloatArray,
-    hi: FloatArray, x0: FloatArray, *, max_iter: int = 4000, eps: float = 1e-9,
+    hi: FloatArray, x0: FloatArray, *, max_iter: int = 1000, eps: float = 1e-7,
 ) -> FloatArray:
     """``argmin 1/2 x^T h x + c^T x + mu sum max(0, rhs - jac x)`` over the box ``lo <= x <= hi``.
 
@@ -167,7 +167,10 @@ def hinge_qp(
     step ``rho`` adapted to balance the residuals) on ``z = [jac x; x]``;
     the hinge's proximal map and the box's projection are closed-form, so
     the only linear algebra is one Cholesky factor of ``h + sigma I + rho
-    A^T A`` (size 2N) per ``rho``. Returns a point of the box.
+    A^T A`` (size 2N) per ``rho``. At most ``max_iter`` iterations: the
+    caller evaluates the model at the returned point exactly, so a loose
+    solve makes a step less good, never the ratio test wrong. Returns a
+    point of the box.
     """
     from scipy.linalg import cho_factor, cho_solve
 
