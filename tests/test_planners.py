@@ -213,3 +213,16 @@ def test_trajopt_subproblem_solver_matches_slsqp() -> None:
     )
     assert np.all((x >= lo) & (x <= hi))
     assert merit(x) == pytest.approx(merit(ref.x[:2 * n]), rel=1e-6)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_found_paths_keep_the_clearance(name: str) -> None:
+    world = Scenario([0, 0, 1, 1], [0.1, 0.5], [0.9, 0.5],
+                     [{"type": "circle", "center": [0.5, 0.42], "radius": 0.12}])
+    checker = CollisionChecker(world, clearance=0.03)
+    res = get_planner(name)(checker, world.start, world.goal, rng=4, budget=QUICK[name])
+    if name == "potential_field" and not res.found:
+        assert res.status is PlannerStatus.LOCAL_MINIMUM
+        return
+    assert res.status is PlannerStatus.FOUND, res.reason
+    assert not polyline_collides(world, res.path, clearance=0.03)
