@@ -172,6 +172,8 @@ def test_any_planner_seeds_the_certified_fit() -> None:
         plan(world, seed=2, planner="nope")
     with pytest.raises(ValueError, match="certified method only"):
         plan(world, seed=2, method="paper", planner="rrt")
+    with pytest.raises(ValueError, match="rrt_iterations"):
+        plan(world, seed=2, planner_budget=100)
 
 
 def test_rrt_generic_loop_matches_the_compiled_one() -> None:

@@ -472,7 +472,8 @@ def plan(
         whose polyline seeds the shortening and the fit (``result.rrt`` then
         holds that polyline); default RRT* with the method's doubling budget.
     planner_budget : int, optional
-        That planner's ``budget`` (its documented default when None).
+        That planner's ``budget`` (its documented default when None); not
+        for RRT*, whose budget is the ``rrt_iterations`` setting.
     **settings
         Fields of :class:`PaperSettings` or :class:`CertifiedSettings`.
 
@@ -509,6 +510,8 @@ def _plan(
     if planner != "rrt_star" and method != "certified":
         raise ValueError(f"planner {planner!r} seeds the certified method only, not method {method!r}")
     get_planner(planner)  # an unknown name fails before any work
+    if planner == "rrt_star" and planner_budget is not None:
+        raise ValueError("planner_budget is for the other planners; RRT*'s budget is the rrt_iterations setting")
     seed = secrets.randbits(32) if seed is None else int(seed)
     rng = np.random.default_rng(seed)
     t_total = time.perf_counter()
