@@ -35,7 +35,7 @@ from .certificate import Certificate, certify
 from .collision import CollisionChecker, PreparedWorld
 from .dilution import dilute
 from .frontend import FRONT_ENDS, FrontEnd, polyline_front_end, visibility_front_end
-from .errors import GoalInCollision, NoPathFound, ScenarioError, SettingsError, StartInCollision
+from .errors import GoalInCollision, NoPathExists, NoPathFound, ScenarioError, SettingsError, StartInCollision
 from .metrics import PathMetrics, path_metrics
 from .objective import (
     DELTA_DOMAIN,
@@ -46,7 +46,7 @@ from .objective import (
     shift_bounds,
 )
 from .optimizers import vct_pso
-from .planners import Problem, rrt_star
+from .planners import PLANNERS, PlannerStatus, Problem, get_planner, rrt_star
 from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .shortening import shortcut, taut_path
@@ -140,11 +140,17 @@ class CertifiedSettings:
         the fit (default 0.003: a 4 mm radius on the paper's 1 m square, which
         costs about 0.1 % of length there); 0 gives the shortest curve, whose
         turns at obstacle corners are then as tight as tens of micrometres.
-    planner : {"visibility", "rrt_star"}
+    planner : str
         The front-end (:mod:`splinepath.frontend`): ``"visibility"`` (default)
         the exact shortest path keeping the clearance, or a proof that none
-        exists; ``"rrt_star"`` RRT* (the ``rrt_*`` settings), shortcut and
-        pulled taut.
+        exists; ``"rrt_star"`` RRT* (the ``rrt_*`` settings, its budget
+        doubled until it finds a path); or any other planner of
+        :data:`splinepath.planners.PLANNERS` (``astar``, ``theta_star``,
+        ``prm_star``, ``rrt``, ``potential_field``, ``chomp``, ``trajopt``).
+        A planner's polyline is shortcut and pulled taut before the fit.
+    planner_budget : int, optional
+        That planner's ``budget`` (its documented default when None); RRT*'s
+        is the ``rrt_iterations`` setting.
     """
 
     rrt_iterations: int = 1000
@@ -159,11 +165,13 @@ class CertifiedSettings:
     max_retries: int = 6
     min_turn_radius: float = 0.003
     planner: str = "visibility"
+    planner_budget: int | None = None
 
     def __post_init__(self) -> None:
-        if self.planner not in FRONT_ENDS:
+        if self.planner not in FRONT_ENDS and self.planner not in PLANNERS:
             raise SettingsError(
-                f"unknown planner {self.planner!r} for the certified method; choose one of {', '.join(FRONT_ENDS)}"
+                f"unknown planner {self.planner!r} for the certified method; choose one of "
+                f"{', '.join(sorted({*FRONT_ENDS, *PLANNERS}))}"
             )
         _require(self, positive=("rrt_iterations", "rrt_max_iterations", "tube", "margin",
                  "knot_spacing", "corner_offset", "samples_per_piece"), at_least_two=("n_samples",),
@@ -370,14 +378,25 @@ def _certified_front_end(
         fe = visibility_front_end(checker, scenario.start, scenario.goal, margin=cfg.margin * diag)
         timings["front_end"] = time.perf_counter() - t0
         return fe, None
-    rrt = _rrt_with_retries(scenario, checker, cfg, rng)
-    timings["rrt"] = time.perf_counter() - t0
+    rrt: RRTStarResult | None = None
+    if cfg.planner == "rrt_star":
+        rrt = _rrt_with_retries(scenario, checker, cfg, rng)
+        timings["rrt"] = time.perf_counter() - t0
+        path, info = rrt.path, {"iterations": rrt.n_iter, "nodes": rrt.n_nodes}
+    else:  # any planner of the registry (splinepath.planners.PLANNERS)
+        res = get_planner(cfg.planner)(checker, scenario.start, scenario.goal, rng=rng, budget=cfg.planner_budget)
+        timings["planner"] = time.perf_counter() - t0
+        if res.status is PlannerStatus.NO_PATH:
+            raise NoPathExists(f"planner {cfg.planner} proved there is no path: {res.reason}")
+        if res.status is not PlannerStatus.FOUND:
+            raise NoPathFound(f"planner {cfg.planner} gave no path ({res.status.value}): {res.reason}")
+        path, info = res.path, {"iterations": res.iterations, "status": res.status.value}
     t1 = time.perf_counter()
-    short = shortcut(rrt.path, checker)
+    short = shortcut(path, checker)
     taut = taut_path(short, checker, tube=cfg.tube * diag, margin=cfg.margin * diag)
     timings["shortening"] = time.perf_counter() - t1
     timings["front_end"] = time.perf_counter() - t0
-    return polyline_front_end("rrt_star", rrt.path, taut, cfg.margin * diag, timings["front_end"]), rrt
+    return polyline_front_end(cfg.planner, path, taut, cfg.margin * diag, timings["front_end"], info), rrt
 
 
 def _certified_stages(
@@ -425,6 +444,8 @@ def _rrt_with_retries(
             if budget >= ceiling:
                 raise
             budget = min(2 * budget, ceiling)
+
+
 
 
 def plan(

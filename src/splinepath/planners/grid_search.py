@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..collision import CollisionChecker
+from ..errors import SettingsError
 from .._jit import jit
 
 FloatArray = NDArray[np.float64]
@@ -393,7 +394,7 @@ def grid_search(
     if not (math.isfinite(res) and res > 0.0):
         raise ValueError(f"resolution must be a finite number > 0 (metres), got {resolution!r}")
     if budget is not None and budget < 1:
-        raise ValueError(f"budget must be >= 1 expansion, got {budget!r}")
+        raise SettingsError(f"budget must be >= 1 expansion, got {budget!r}")
     nx = max(1, int(math.floor(w / res + 1e-9)))
     ny = max(1, int(math.floor(h / res + 1e-9)))
     if nx * ny > 50_000_000:

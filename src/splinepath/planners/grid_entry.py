@@ -1,0 +1,59 @@
+"""Grid A* and Theta* behind the planners' one interface (:mod:`.base`)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..collision import CollisionChecker
+import time
+
+from .base import PlannerResult, PlannerStatus, as_point, endpoint_failure
+from .grid_astar import grid_astar
+from .grid_search import GridPlanResult, GridPlanStatus
+from .theta_star import theta_star
+
+
+def _as_result(name: str, res: GridPlanResult, settings: dict[str, Any]) -> PlannerResult:
+    if res.status is GridPlanStatus.FOUND:
+        status = PlannerStatus.FOUND
+    else:
+        # No path on this grid is no proof: a finer grid may find one.
+        status = PlannerStatus.BUDGET_EXHAUSTED
+    return PlannerResult(
+        planner=name,
+        status=status,
+        reason=res.reason,
+        path=np.asarray(res.polyline, dtype=float).reshape(-1, 2),
+        length=float(res.length),
+        iterations=int(res.expansions),
+        time_s=float(res.time),
+        settings={**settings, "resolution": res.resolution},
+    )
+
+
+def astar_planner(
+    checker: CollisionChecker, start: Any, goal: Any, *, rng: Any = None, budget: int | None = None,
+    resolution: float | None = None,
+) -> PlannerResult:
+    """8-connected grid A* (:func:`~splinepath.planners.grid_astar`); ``budget``: expansions."""
+    bad = endpoint_failure("astar", checker, as_point(start, "start"), as_point(goal, "goal"), time.perf_counter(),
+                           {"resolution": resolution})
+    if bad is not None:
+        return bad
+    res = grid_astar(checker, start, goal, resolution=resolution, rng=rng, budget=budget)
+    return _as_result("astar", res, {"resolution": resolution})
+
+
+def theta_star_planner(
+    checker: CollisionChecker, start: Any, goal: Any, *, rng: Any = None, budget: int | None = None,
+    resolution: float | None = None,
+) -> PlannerResult:
+    """Any-angle Lazy Theta* (:func:`~splinepath.planners.theta_star`); ``budget``: expansions."""
+    bad = endpoint_failure("theta_star", checker, as_point(start, "start"), as_point(goal, "goal"),
+                           time.perf_counter(), {"resolution": resolution})
+    if bad is not None:
+        return bad
+    res = theta_star(checker, start, goal, resolution=resolution, rng=rng, budget=budget)
+    return _as_result("theta_star", res, {"resolution": resolution})
