@@ -143,6 +143,38 @@ def benchmark(
 
 
 @app.command()
+def generate(
+    kind: Annotated[str, typer.Argument(help="World family: balls_and_walls, narrow_tunnels, branching_corridors, forest, maze or office.")],
+    seed: Annotated[int, typer.Option(help="Seed of every random choice: the same seed writes the same world.")],
+    output: Annotated[Path, typer.Option("--output", "-o", help="Write the scenario here (.json, or .yaml/.yml).")],
+    size: Annotated[Optional[float], typer.Option(help="Side of the square domain, metres (default 1 for the paper's families, 10 for forest, maze, office).")] = None,
+    n: Annotated[Optional[int], typer.Option("--n", help="The family's count: obstacles (balls_and_walls, forest), walls (narrow_tunnels), corridor segments, cells a side (maze) or rooms (office).")] = None,
+    clearance: Annotated[float, typer.Option(help="Robot radius the start, goal and their connection are checked for, metres.")] = 0.0,
+) -> None:
+    """Generate a seeded random world of one family and write it as a scenario file."""
+    from .generate import generate as make_world
+    from .io import write_json
+
+    if seed < 0:
+        _fail(f"--seed must be a whole number >= 0, got {seed}")
+    try:
+        sc = make_world(kind, seed=seed, size=size, n=n, clearance=clearance)
+    except SplinepathError as exc:
+        _fail(str(exc))
+    try:
+        if output.suffix.lower() in (".yaml", ".yml"):
+            import yaml
+
+            output.parent.mkdir(parents=True, exist_ok=True)
+            output.write_text(yaml.safe_dump(sc.to_dict(), sort_keys=False), encoding="utf-8")
+        else:
+            write_json(sc.to_dict(), output)
+    except OSError as exc:
+        _fail(f"cannot write {exc.filename or output}: {exc.strerror or exc}")
+    typer.echo(f"{sc.name}: {sc.description} -> {output}")
+
+
+@app.command()
 def scenarios() -> None:
     """List the bundled scenarios."""
     from .scenario import bundled, bundled_names

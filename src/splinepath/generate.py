@@ -34,7 +34,7 @@ the clearance minus the obstacles grown by it, with round parts
 has a path). A world that fails is drawn again from the same Generator,
 deterministically, at most :data:`MAX_ATTEMPTS` times, then a
 :class:`~splinepath.errors.ScenarioError` says so. The test unions every grown
-obstacle (shapely), which costs about 0.1 s a thousand obstacles; above
+obstacle (shapely), which costs about 0.1-0.2 s a thousand obstacles; above
 :data:`CONNECTIVITY_LIMIT` obstacles it is skipped (the description then says
 ``connectivity not checked``). The structured families (tunnels, corridors,
 maze, office) are connected by construction and stay far below that limit.
@@ -248,17 +248,51 @@ def ends_connected(scenario: Scenario, *, clearance: float = 0.0) -> bool:
     -------
     bool
     """
-    xmin, ymin, xmax, ymax = scenario.domain
-    c = float(clearance)
+    return _connected(scenario.domain, scenario.start, scenario.goal, scenario.obstacles, float(clearance))
+
+
+def _connected(
+    domain: Sequence[float], start: Sequence[float], goal: Sequence[float], obstacles: Sequence[Shape], c: float
+) -> bool:
+    xmin, ymin, xmax, ymax = domain
     region = shapely.box(xmin + c, ymin + c, xmax - c, ymax - c)
-    if scenario.obstacles:
-        region = shapely.difference(region, shapely.union_all(_grown_outer(scenario.obstacles, c)))
+    if obstacles:
+        region = shapely.difference(region, shapely.union_all(_grown_outer(obstacles, c)))
     parts = shapely.get_parts(region)
     if len(parts) == 0:
         return False
-    s = shapely.contains_xy(parts, *scenario.start)
-    g = shapely.contains_xy(parts, *scenario.goal)
+    s = shapely.contains_xy(parts, *start)
+    g = shapely.contains_xy(parts, *goal)
     return bool(np.any(s & g))
+
+
+def _ends_clear(obstacles: Sequence[Shape], size: float, ends: FloatArray, clearance: float) -> bool:
+    """Are both ``ends`` (2, 2) farther than ``clearance`` (plus 1e-9 of the side) from every obstacle
+    and the border? Exact distances (boxes, discs, polygons through shapely) after a box prefilter, so
+    the checker at this clearance finds them valid; cheap on 10 000 obstacles."""
+    need = clearance + 1e-9 * size
+    if np.any(ends < need) or np.any(ends > size - need):
+        return False
+    if not obstacles:
+        return True
+    bounds = np.empty((len(obstacles), 4))
+    poly = np.array([isinstance(ob, Polygon) for ob in obstacles], dtype=bool)
+    if not poly.all():
+        bounds[~poly] = [ob.bounds for ob, q in zip(obstacles, poly) if not q]
+    if poly.any():  # one vectorized call (Polygon.bounds is a numpy reduction per polygon)
+        bounds[poly] = shapely.bounds(np.array([ob.to_shapely() for ob, q in zip(obstacles, poly) if q]))
+    for p in ends:
+        for k in np.flatnonzero(_box_point_distance(bounds, p) <= need):
+            ob = obstacles[int(k)]
+            if isinstance(ob, Rectangle):
+                d = float(_box_point_distance(bounds[k : k + 1], p)[0])
+            elif isinstance(ob, Circle):
+                d = math.hypot(p[0] - ob.center[0], p[1] - ob.center[1]) - ob.radius
+            else:
+                d = float(shapely.distance(ob.to_shapely(), shapely.Point(p)))
+            if d <= need:
+                return False
+    return True
 
 
 def _finish(
@@ -272,38 +306,31 @@ def _finish(
     connected: bool,
 ) -> Scenario:
     """Draw until start and goal are valid (and connected), at most MAX_ATTEMPTS times."""
-    from .collision import CollisionChecker
-    from .errors import GoalInCollision, StartInCollision
-
     rng = _rng(seed)
     label = ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in params.items())
+    domain = (0.0, 0.0, size, size)
     why = "start or goal not valid"
     for attempt in range(MAX_ATTEMPTS):
         d = draw(rng)
-        try:
-            sc = Scenario((0.0, 0.0, size, size), d.start, d.goal, tuple(d.obstacles))
-        except (StartInCollision, GoalInCollision):
-            why = "start or goal inside an obstacle"
+        if not _ends_clear(d.obstacles, size, np.array([d.start, d.goal]), clearance):
+            why = f"start or goal within the clearance {clearance:g} of an obstacle or the border"
             continue
-        ends = np.array([sc.start, sc.goal])
-        if not CollisionChecker(sc, clearance=clearance).points_valid(ends).all():
-            why = f"start or goal within the clearance {clearance:g} of an obstacle"
-            continue
-        note = ""
-        if connected:
-            if len(sc.obstacles) > CONNECTIVITY_LIMIT:
-                note = f"; connectivity not checked (over {CONNECTIVITY_LIMIT} obstacles)"
-            elif not ends_connected(sc, clearance=clearance):
-                why = "start and goal not connected"
-                continue
-            else:
-                note = "; start and goal connected"
+        if not connected:
+            note = "connectivity not required"
+        elif len(d.obstacles) > CONNECTIVITY_LIMIT:
+            note = f"connectivity not checked (over {CONNECTIVITY_LIMIT} obstacles)"
+        elif _connected(domain, d.start, d.goal, d.obstacles, clearance):
+            note = "start and goal connected"
         else:
-            note = "; connectivity not required"
+            why = "start and goal not connected"
+            continue
         redraw = f", draw {attempt + 1}" if attempt else ""
-        description = f"{kind}(seed={_seed_label(seed)}, size={size:g}, {label}, clearance={clearance:g}{redraw}): " \
-            f"{len(sc.obstacles)} obstacles{note}"
-        return sc.replace(name=f"{kind}-seed{_seed_label(seed)}", description=description)
+        description = (
+            f"{kind}(seed={_seed_label(seed)}, size={size:g}, {label}, clearance={clearance:g}{redraw}): "
+            f"{len(d.obstacles)} obstacles; {note}"
+        )
+        name = f"{kind}-seed{_seed_label(seed)}"
+        return Scenario(domain, d.start, d.goal, tuple(d.obstacles), name=name, description=description)
     raise ScenarioError(
         f"{kind}: no valid world in {MAX_ATTEMPTS} draws from seed {_seed_label(seed)} ({why}); "
         "lower the density or the clearance"
@@ -525,8 +552,8 @@ def branching_corridors(
     existing one or turns at its free end, and keeps at least half a width of
     wall from every other corridor, so the free space is the tree and nothing
     else. The solid is the domain minus the corridors, cut along a 3 x 3 grid
-    into polygons. Start is the root's open end, goal the end of the
-    corridor farthest from it along the tree; every other leaf is a dead end.
+    into polygons. Start is the root's open end, goal the corridor end
+    farthest from it; every other leaf is a dead end.
 
     Parameters
     ----------
@@ -556,13 +583,11 @@ def branching_corridors(
     lo_lim, hi_lim = margin, size - margin
 
     def draw(rng: np.random.Generator) -> _Draft:
-        # segment: a (start point), direction (unit axis vector), length, distance from the root
+        # segment: a (start point), direction (unit axis vector), length
         seg_a: list[FloatArray] = []
         seg_d: list[FloatArray] = []
         seg_len: list[float] = []
-        seg_dist: list[float] = []
         end_used: list[bool] = []
-        boxes = np.zeros((0, 4))
 
         def box_of(a: FloatArray, b: FloatArray) -> FloatArray:
             out: FloatArray = np.r_[np.minimum(a, b) - w / 2, np.maximum(a, b) + w / 2]
@@ -574,7 +599,6 @@ def branching_corridors(
         seg_a.append(a0)
         seg_d.append(d0)
         seg_len.append(l0)
-        seg_dist.append(0.0)
         end_used.append(False)
         boxes = box_of(a0, a0 + d0 * l0)[None, :]
         for _ in range(60 * n):
@@ -601,13 +625,12 @@ def branching_corridors(
             seg_a.append(a)
             seg_d.append(perp)
             seg_len.append(length)
-            seg_dist.append(seg_dist[p] + t)
             end_used.append(False)
             if turn_at_end:
                 end_used[p] = True
             boxes = np.vstack([boxes, box_of(a, b)])
-        far = int(np.argmax(np.asarray(seg_dist) + np.asarray(seg_len)))
-        goal_pt = seg_a[far] + seg_d[far] * seg_len[far]
+        ends = np.array([a + d * length for a, d, length in zip(seg_a, seg_d, seg_len)])
+        goal_pt = ends[int(np.argmax(np.hypot(*(ends - a0).T)))]  # the corridor end farthest from the start
         free = shapely.union_all(shapely.box(boxes[:, 0], boxes[:, 1], boxes[:, 2], boxes[:, 3]))
         solid = shapely.difference(shapely.box(0.0, 0.0, size, size), free)
         cuts = np.linspace(0.0, size, 4)
