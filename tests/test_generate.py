@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 
 from splinepath import CollisionChecker, NoPathFound, ScenarioError, shortest_path
 from splinepath.cli import app
-from splinepath.generate import CONNECTIVITY_LIMIT, GENERATORS, ends_connected, generate, narrow_tunnels
+from splinepath.generate import GENERATORS, _bounds_of, _grid_connected, ends_connected, generate, narrow_tunnels
 from splinepath.io import load_scenario
 from splinepath.shapes import Circle, Polygon, Rectangle
 
@@ -151,14 +151,14 @@ def test_unknown_kind_and_bad_parameters_are_one_sentence() -> None:
 
 
 def test_too_dense_to_connect_raises_after_bounded_redraws() -> None:
-    with pytest.raises(ScenarioError, match="no valid world in 20 draws"):
+    with pytest.raises(ScenarioError, match="no valid world in 10 draws"):
         generate("balls_and_walls", seed=0, n=20, coverage=0.6, wall_fraction=0.0, clearance=0.05)
 
 
 def test_ten_thousand_obstacle_forest() -> None:
     sc = generate("forest", seed=0, n=10_000)
-    assert len(sc.obstacles) > 9_000 > CONNECTIVITY_LIMIT
-    assert "connectivity not checked" in sc.description
+    assert len(sc.obstacles) > 9_000
+    assert "start and goal connected" in sc.description
     assert CollisionChecker(sc).points_valid(np.array([sc.start, sc.goal])).all()
 
 
@@ -177,3 +177,49 @@ def test_cli_unknown_kind_is_one_line() -> None:
     result = CliRunner().invoke(app, ["generate", "cave", "--seed", "0", "-o", "x.json"])
     assert result.exit_code == 1
     assert result.output.strip().count("\n") == 0 and "unknown generator 'cave'" in result.output
+
+
+def test_grid_test_proves_only_real_connections() -> None:
+    # a sealed world: the grid never claims a path the exact optimum denies
+    for seed in range(12):
+        world = narrow_tunnels(seed=seed, n=3, closed=1.0, connected=False)
+        grid = _grid_connected(world.domain, world.start, world.goal, _bounds_of(world.obstacles), 0.0)
+        try:
+            shortest_path(world)
+        except NoPathFound:
+            assert not grid
+    # a wide-open world: it proves the path, also with a clearance, but not with one too large
+    sc = generate("forest", seed=0, n=1000, coverage=0.1)
+    bounds = _bounds_of(sc.obstacles)
+    assert _grid_connected(sc.domain, sc.start, sc.goal, bounds, 0.0)
+    assert _grid_connected(sc.domain, sc.start, sc.goal, bounds, 0.02)
+    assert not _grid_connected(sc.domain, sc.start, sc.goal, bounds, 0.5)
+
+
+def _naive_connected(sc: Any, c: float) -> bool:
+    """Start and goal in one part of the domain minus the union of *every* grown obstacle."""
+    import shapely
+
+    from splinepath.generate import _grown_outer
+
+    x0, y0, x1, y1 = sc.domain
+    region = shapely.difference(shapely.box(x0 + c, y0 + c, x1 - c, y1 - c),
+                                shapely.union_all(_grown_outer(sc.obstacles, c)))
+    parts = shapely.get_parts(region)
+    return bool(np.any(shapely.contains_xy(parts, *sc.start) & shapely.contains_xy(parts, *sc.goal)))
+
+
+@pytest.mark.parametrize("kind", ["balls_and_walls", "forest", "office"])
+def test_exact_test_unions_only_what_can_separate(kind: str) -> None:
+    # dense worlds, many sealed: the pruned union must agree with the full one
+    size = 1.0 if kind == "balls_and_walls" else 10.0
+    answers = []
+    for seed in range(8):
+        params: dict[str, Any] = {"furniture": 6} if kind == "office" else {
+            "n": 60 if kind == "balls_and_walls" else 200, "coverage": 0.45 if kind == "balls_and_walls" else 0.5}
+        sc = generate(kind, seed=seed, connected=False, clearance=0.01 * size, **params)
+        mine = ends_connected(sc, clearance=0.01 * size)
+        assert mine == _naive_connected(sc, 0.01 * size)
+        answers.append(mine)
+    if kind != "office":
+        assert not all(answers)

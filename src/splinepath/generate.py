@@ -22,22 +22,33 @@ The first three are the paper's families (its conclusions: "randomly set balls
 and walls, multiple narrow tunnels, multiple branching corridors").
 
 Every random choice goes through one :func:`numpy.random.default_rng` made
-from ``seed``, so a seed gives the same scenario, obstacle for obstacle, on
-every machine (``generate(k, seed=s).to_dict()`` repeats exactly).
+from ``seed`` (or the Generator passed), so a seed gives the same scenario,
+obstacle for obstacle (``generate(k, seed=s).to_dict()`` repeats exactly), for
+a given numpy version (numpy keeps a Generator's streams stable only within
+its compatibility policy, NEP 19).
 
 Start and goal lie far apart (opposite corners or ends) and are valid for
-:class:`~splinepath.collision.CollisionChecker` at ``clearance``. Unless
-``connected=False``, start and goal are also connected: the generator tests
-that they lie in one connected part of the free region (the domain shrunk by
-the clearance minus the obstacles grown by it, with round parts
-*circumscribed*, so the test may only err on the safe side: a world it accepts
-has a path). A world that fails is drawn again from the same Generator,
-deterministically, at most :data:`MAX_ATTEMPTS` times, then a
-:class:`~splinepath.errors.ScenarioError` says so. The test unions every grown
-obstacle (shapely), which costs about 0.1-0.2 s a thousand obstacles; above
-:data:`CONNECTIVITY_LIMIT` obstacles it is skipped (the description then says
-``connectivity not checked``). The structured families (tunnels, corridors,
-maze, office) are connected by construction and stay far below that limit.
+:class:`~splinepath.collision.CollisionChecker` at ``clearance`` (checked with
+exact distances). Unless ``connected=False``, start and goal are also proven
+connected, in two steps:
+
+1. above 300 obstacles, a cheap grid test (1024 x 1024 cells; a cell is free
+   when no obstacle's bounding box grown by the clearance touches it): free
+   cells joining start and goal prove a path (about 20-40 ms on 10 000
+   obstacles);
+2. otherwise the exact test: start and goal in one connected part of the free
+   region (the domain shrunk by the clearance minus the obstacles grown by
+   it, round parts *circumscribed*, so it errs only towards "not connected").
+   It unions only the obstacles that touch another one, the border, or have a
+   hole (a lone hole-free obstacle cannot separate anything): from ~10 ms for
+   a sparse world to ~1.5 s for 10 000 obstacles that overlap a lot. Above
+   :data:`CONNECTIVITY_LIMIT` obstacles it is not run.
+
+A world that fails is drawn again from the same Generator, deterministically,
+at most :data:`MAX_ATTEMPTS` times, then a :class:`~splinepath.errors.ScenarioError`
+says why. The structured families (tunnels, corridors, maze, office) are
+connected by construction (except a tunnel plugged on request), and checked
+all the same.
 
 Examples
 --------
@@ -68,10 +79,16 @@ FloatArray = NDArray[np.float64]
 Seed = int | np.random.Generator
 
 #: draws of one world before a generator gives up on connecting start and goal
-MAX_ATTEMPTS = 20
+MAX_ATTEMPTS = 10
 
-#: above this many obstacles the connectivity test is skipped (documented in the description)
-CONNECTIVITY_LIMIT = 3000
+#: above this many obstacles the exact connectivity test is not run (only the grid test)
+CONNECTIVITY_LIMIT = 20_000
+
+#: above this many obstacles the cheap grid test runs first
+_GRID_FIRST = 300
+
+#: cells a side of the grid test
+_GRID_CELLS = 1024
 
 #: segments per quarter circle of the grown round parts in the connectivity test
 _TEST_QUAD_SEGS = 8
@@ -238,6 +255,9 @@ def ends_connected(scenario: Scenario, *, clearance: float = 0.0) -> bool:
     (8 segments a quarter): it lies inside the true free region, so ``True``
     proves a path exists; ``False`` may, rarely, miss a passage narrower than
     about 0.5 % of ``clearance`` plus the radii of the circles beside it.
+    Above 300 obstacles a grid test of bounding boxes may answer ``True``
+    first (see the module's notes); above :data:`CONNECTIVITY_LIMIT` obstacles
+    a world it cannot prove connected gets ``False``.
 
     Parameters
     ----------
@@ -248,16 +268,90 @@ def ends_connected(scenario: Scenario, *, clearance: float = 0.0) -> bool:
     -------
     bool
     """
-    return _connected(scenario.domain, scenario.start, scenario.goal, scenario.obstacles, float(clearance))
+    return _connected(scenario.domain, scenario.start, scenario.goal, scenario.obstacles, float(clearance)) is True
+
+
+def _bounds_of(obstacles: Sequence[Shape]) -> FloatArray:
+    """Bounding boxes (M, 4) of the obstacles; polygons' in one vectorized shapely call."""
+    bounds = np.empty((len(obstacles), 4))
+    poly = np.array([isinstance(ob, Polygon) for ob in obstacles], dtype=bool)
+    if not poly.all():
+        bounds[~poly] = [ob.bounds for ob, q in zip(obstacles, poly) if not q]
+    if poly.any():  # Polygon.bounds is a numpy reduction per polygon
+        bounds[poly] = shapely.bounds(np.array([ob.to_shapely() for ob, q in zip(obstacles, poly) if q]))
+    return bounds
+
+
+def _grid_connected(
+    domain: Sequence[float], start: Sequence[float], goal: Sequence[float], bounds: FloatArray, c: float,
+    cells: int = _GRID_CELLS,
+) -> bool:
+    """A cheap sufficient test: start and goal joined through grid cells that no grown bounding box touches.
+
+    The domain is cut into ``cells x cells`` closed cells; a cell is blocked when it touches
+    (closed) the bounding box of an obstacle grown by ``c`` (that box is the obstacle's box
+    plus ``c`` on every side) or reaches within ``c`` of the border. Edge-adjacent free cells
+    form a connected set that keeps ``c`` from every obstacle, so ``True`` proves a path;
+    ``False`` proves nothing. Vectorized: a summed-area table and one labelling.
+    """
+    from scipy import ndimage
+
+    xmin, ymin, xmax, ymax = domain
+    hx, hy = (xmax - xmin) / cells, (ymax - ymin) / cells
+    # cell i spans [xmin + i hx, xmin + (i + 1) hx]; it meets [a, b] iff a/hx - 1 <= i <= b/hx
+    i0 = np.clip(np.ceil((bounds[:, 0] - c - xmin) / hx - 1), 0, cells).astype(np.intp)
+    i1 = np.clip(np.floor((bounds[:, 2] + c - xmin) / hx), -1, cells - 1).astype(np.intp)
+    j0 = np.clip(np.ceil((bounds[:, 1] - c - ymin) / hy - 1), 0, cells).astype(np.intp)
+    j1 = np.clip(np.floor((bounds[:, 3] + c - ymin) / hy), -1, cells - 1).astype(np.intp)
+    ok = (i0 <= i1) & (j0 <= j1)
+    i0, i1, j0, j1 = i0[ok], i1[ok] + 1, j0[ok], j1[ok] + 1
+    mark = np.zeros((cells + 1, cells + 1), dtype=np.int32)
+    np.add.at(mark, (i0, j0), 1)
+    np.add.at(mark, (i1, j0), -1)
+    np.add.at(mark, (i0, j1), -1)
+    np.add.at(mark, (i1, j1), 1)
+    blocked = np.cumsum(np.cumsum(mark, axis=0), axis=1)[:cells, :cells] > 0
+    # cells reaching within c of the border
+    k = int(math.floor(c / min(hx, hy))) + 1 if c > 0 else 0
+    if k:
+        blocked[:k, :] = blocked[-k:, :] = True
+        blocked[:, :k] = blocked[:, -k:] = True
+    labels, _ = ndimage.label(~blocked)
+    si = min(int((start[0] - xmin) / hx), cells - 1), min(int((start[1] - ymin) / hy), cells - 1)
+    gi = min(int((goal[0] - xmin) / hx), cells - 1), min(int((goal[1] - ymin) / hy), cells - 1)
+    ls, lg = labels[si], labels[gi]
+    return bool(ls != 0 and ls == lg)
 
 
 def _connected(
     domain: Sequence[float], start: Sequence[float], goal: Sequence[float], obstacles: Sequence[Shape], c: float
-) -> bool:
+) -> bool | None:
+    """True: proven connected; False: proven not (up to the circumscribed arcs); None: not decided
+    (the cheap grid test failed and there are more than CONNECTIVITY_LIMIT obstacles)."""
+    if len(obstacles) > _GRID_FIRST and _grid_connected(domain, start, goal, _bounds_of(obstacles), c):
+        return True
+    if len(obstacles) > CONNECTIVITY_LIMIT:
+        return None
     xmin, ymin, xmax, ymax = domain
     region = shapely.box(xmin + c, ymin + c, xmax - c, ymax - c)
     if obstacles:
-        region = shapely.difference(region, shapely.union_all(_grown_outer(obstacles, c)))
+        grown = np.array(_grown_outer(obstacles, c), dtype=object)
+        tree = shapely.STRtree(grown)
+        ends = shapely.points(np.array([start, goal], dtype=float))
+        if tree.query(ends, predicate="intersects").size:
+            return False
+        # An obstacle that touches no other one nor the border and has no hole is a compact set
+        # whose complement is connected: taking it out of a connected open region leaves the
+        # region connected. So only clusters of touching obstacles, those at the border and
+        # those with holes can separate start from goal: union only them.
+        pairs = tree.query(grown, predicate="intersects")
+        n = grown.size
+        degree = np.bincount(pairs[0], minlength=n)  # counts the obstacle itself once
+        alone = (degree <= 1) & shapely.contains_properly(region, grown)
+        alone &= shapely.get_num_interior_rings(grown) == 0
+        blocking = grown[~alone]
+        if blocking.size:
+            region = shapely.difference(region, shapely.union_all(blocking))
     parts = shapely.get_parts(region)
     if len(parts) == 0:
         return False
@@ -275,12 +369,7 @@ def _ends_clear(obstacles: Sequence[Shape], size: float, ends: FloatArray, clear
         return False
     if not obstacles:
         return True
-    bounds = np.empty((len(obstacles), 4))
-    poly = np.array([isinstance(ob, Polygon) for ob in obstacles], dtype=bool)
-    if not poly.all():
-        bounds[~poly] = [ob.bounds for ob, q in zip(obstacles, poly) if not q]
-    if poly.any():  # one vectorized call (Polygon.bounds is a numpy reduction per polygon)
-        bounds[poly] = shapely.bounds(np.array([ob.to_shapely() for ob, q in zip(obstacles, poly) if q]))
+    bounds = _bounds_of(obstacles)
     for p in ends:
         for k in np.flatnonzero(_box_point_distance(bounds, p) <= need):
             ob = obstacles[int(k)]
@@ -317,13 +406,15 @@ def _finish(
             continue
         if not connected:
             note = "connectivity not required"
-        elif len(d.obstacles) > CONNECTIVITY_LIMIT:
-            note = f"connectivity not checked (over {CONNECTIVITY_LIMIT} obstacles)"
-        elif _connected(domain, d.start, d.goal, d.obstacles, clearance):
-            note = "start and goal connected"
         else:
-            why = "start and goal not connected"
-            continue
+            verdict = _connected(domain, d.start, d.goal, d.obstacles, clearance)
+            if verdict is None:
+                why = f"connection not proven by the grid test, and over {CONNECTIVITY_LIMIT} obstacles for the exact one"
+                continue
+            if not verdict:
+                why = "start and goal not connected"
+                continue
+            note = "start and goal connected"
         redraw = f", draw {attempt + 1}" if attempt else ""
         description = (
             f"{kind}(seed={_seed_label(seed)}, size={size:g}, {label}, clearance={clearance:g}{redraw}): "
@@ -669,8 +760,8 @@ def forest(
     rectangles, 15 % convex polygons (5-8 vertices), 10 % concave star
     polygons (4-6 points). Sizes are scaled so the obstacles cover
     ``coverage`` of the domain (summed before overlaps). Shapes near start
-    and goal are dropped. Vectorized: 10 000 obstacles take a fraction of a
-    second (the connectivity test is skipped above :data:`CONNECTIVITY_LIMIT`).
+    and goal are dropped. Vectorized: 10 000 obstacles, proven connected,
+    take a few tenths of a second.
 
     Parameters
     ----------
