@@ -450,8 +450,8 @@ def balls_and_walls(
     *,
     seed: Seed,
     size: float = 1.0,
-    n: int = 40,
-    coverage: float = 0.15,
+    n: int = 60,
+    coverage: float = 0.25,
     wall_fraction: float = 0.35,
     touching: float = 0.4,
     clearance: float = 0.0,
@@ -596,18 +596,16 @@ def narrow_tunnels(
             m = int(rng.integers(1, max_tunnels + 1))
             width = 2 * clearance + size * np.exp(rng.uniform(math.log(min_width), math.log(max_width), m))
             # heights apart by at least the widths plus a wall piece
-            ys: list[float] = []
-            for w in width:
+            placed: list[tuple[float, float]] = []  # (centre y, width); a tunnel with no room is dropped
+            for w in width.tolist():
                 for _ in range(50):
                     y = float(rng.uniform(0.08 * size + w / 2, 0.92 * size - w / 2))
-                    if all(abs(y - yo) > (w + wo) / 2 + 0.04 * size for yo, wo in zip(ys, width)):
-                        ys.append(y)
+                    if all(abs(y - yo) > (w + wo) / 2 + 0.04 * size for yo, wo in placed):
+                        placed.append((y, w))
                         break
-            order = np.argsort(ys)
             x0, x1 = float(xs[k] - thick[k] / 2), float(xs[k] + thick[k] / 2)
             bottom = 0.0
-            for j in order:
-                y, w = ys[j], float(width[j])
+            for y, w in sorted(placed):
                 rects.append([x0, bottom, x1, y - w / 2])
                 tunnels.append((k, y, w))
                 bottom = y + w / 2
@@ -750,7 +748,7 @@ def forest(
     seed: Seed,
     size: float = 10.0,
     n: int = 200,
-    coverage: float = 0.2,
+    coverage: float = 0.25,
     clearance: float = 0.0,
     connected: bool = True,
 ) -> Scenario:
@@ -976,6 +974,13 @@ def office(
     dw = max(door * size, 2 * clearance + 0.03 * size)
     n_top = (n + 1) // 2
     n_bottom = n - n_top
+    # the narrowest room the widths below can draw must hold its door and a valid start/goal
+    narrowest = size * 0.7 / (0.7 + 1.3 * (n_top - 1))
+    if narrowest < max(dw + 2 * t, 2 * (t + clearance + 0.01 * size)) + 0.01 * size:
+        raise ScenarioError(
+            f"{n} rooms do not fit a {size:g} m office with doors {dw:g} m wide and clearance {clearance:g}: "
+            "lower n or the clearance, or raise size"
+        )
 
     def room_widths(rng: np.random.Generator, k: int) -> FloatArray:
         w = rng.uniform(0.7, 1.3, k)
@@ -1058,7 +1063,7 @@ def office(
 
         def free_point(room: tuple[float, float, float, float, float, bool]) -> tuple[float, float]:
             x0, y0, x1, y1 = room[:4]
-            m = t + 2 * clearance + 0.02 * size
+            m = t + clearance + 0.01 * size
             obstacles_b = np.asarray(desks + [[x - r, y - r, x + r, y + r] for x, y, r in discs]).reshape(-1, 4)
             for _ in range(100):
                 p = (float(rng.uniform(x0 + m, x1 - m)), float(rng.uniform(y0 + m, y1 - m)))
