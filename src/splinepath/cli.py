@@ -166,7 +166,8 @@ def generate(
             import yaml
 
             output.parent.mkdir(parents=True, exist_ok=True)
-            output.write_text(yaml.safe_dump(sc.to_dict(), sort_keys=False), encoding="utf-8")
+            dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml's is ~3x faster when present
+            output.write_text(yaml.dump(sc.to_dict(), Dumper=dumper, sort_keys=False), encoding="utf-8")
         else:
             write_json(sc.to_dict(), output)
     except OSError as exc:
