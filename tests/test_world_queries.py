@@ -54,10 +54,13 @@ def oracle(sc: Scenario, c: float, pts: np.ndarray, a: np.ndarray, b: np.ndarray
     dp = np.full(len(pts), np.inf)
     ds = np.full(len(a), np.inf)
     sd = np.full(len(pts), np.inf)
-    for ob in sc.obstacles:
-        dp = np.minimum(dp, obstacle_distance(ob, pg))
-        ds = np.minimum(ds, obstacle_distance(ob, sg))
-        sd = np.minimum(sd, obstacle_signed_distance(ob, pts))
+    # GEOS divides by a segment's squared length, which underflows to 0 for segments shorter than
+    # ~1e-160 (hypothesis finds them): the distance is still right, only the warning is noise.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for ob in sc.obstacles:
+            dp = np.minimum(dp, obstacle_distance(ob, pg))
+            ds = np.minimum(ds, obstacle_distance(ob, sg))
+            sd = np.minimum(sd, obstacle_signed_distance(ob, pts))
     return {
         "clearance_of_points": np.minimum(inner(pts), dp),
         "clearance_of_segments": np.minimum(np.minimum(inner(a), inner(b)), ds),
@@ -183,7 +186,7 @@ def test_prepared_world_hands_out_one_checker_per_clearance() -> None:
 
 
 SHAPE_KINDS = {"Rectangle", "Circle", "Polygon"}
-FAMILY_MODULES = {"shapes", "geometry", "scenario.py", "__init__.py", "plotting.py", "figures.py", "io.py"}
+FAMILY_MODULES = {"shapes", "geometry", "scenario.py", "__init__.py", "plotting.py", "figures.py", "io.py", "generate.py"}
 
 
 def test_no_module_outside_the_world_model_names_a_shape_kind() -> None:

@@ -1025,8 +1025,8 @@ def office(
         gap = max(0.04 * size, 2 * clearance + 0.02 * size)
         desks: list[list[float]] = []
         discs: list[tuple[float, float, float]] = []
-        for x0, y0, x1, y1, _, top in rooms:
-            ix0, iy0, ix1, iy1 = x0 + t / 2 + gap, (y0 + gap if top else y0 + gap), x1 - t / 2 - gap, y1 - gap
+        for x0, y0, x1, y1, _, _ in rooms:
+            ix0, iy0, ix1, iy1 = x0 + t / 2 + gap, y0 + gap, x1 - t / 2 - gap, y1 - gap
             if ix1 - ix0 < 0.1 * size or iy1 - iy0 < 0.1 * size:
                 continue
             placed: list[list[float]] = []
