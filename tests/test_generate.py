@@ -68,7 +68,9 @@ def test_clearance_is_kept_by_the_ends_and_the_connection(kind: str) -> None:
     checker = CollisionChecker(sc, clearance=r)
     assert checker.points_valid(np.array([sc.start, sc.goal])).all()
     assert ends_connected(sc, clearance=r)
-    assert "clearance=0.01" in sc.description or f"clearance={r:g}" in sc.description
+    assert f"clearance={r:g}" in sc.description
+    # the exact optimum agrees: a path keeping r exists (proven by its circumscribed upper bound)
+    assert math.isfinite(shortest_path(sc, clearance=r, quad_segs=2).length_upper)
 
 
 def test_families_use_their_shapes() -> None:
@@ -223,3 +225,13 @@ def test_exact_test_unions_only_what_can_separate(kind: str) -> None:
         answers.append(mine)
     if kind != "office":
         assert not all(answers)
+
+
+@pytest.mark.parametrize("size", [1e-3, 1e3])
+def test_worlds_scale_with_size(size: float) -> None:
+    for kind in SMALL:
+        sc = generate(kind, seed=1, size=size, **SMALL[kind])
+        assert sc.domain == (0.0, 0.0, size, size)
+        assert ends_connected(sc)
+    with pytest.raises(ScenarioError, match="size must be between"):
+        generate("maze", seed=0, size=1e308)

@@ -141,6 +141,13 @@ def _positive(value: Any, what: str) -> float:
     return float(value)
 
 
+def _size(value: Any) -> float:
+    size = _positive(value, "size")
+    if not 1e-6 <= size <= 1e6:
+        raise ScenarioError(f"size must be between 1e-6 and 1e6 metres, got {size:g}")
+    return size
+
+
 def _fraction(value: Any, what: str, *, upper: float = 1.0) -> float:
     ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
     if not ok or not (0.0 <= float(value) <= upper):
@@ -482,7 +489,7 @@ def balls_and_walls(
     -------
     Scenario
     """
-    size = _positive(size, "size")
+    size = _size(size)
     n = _count(n, "n")
     coverage = _fraction(coverage, "coverage", upper=0.6)
     wall_fraction = _fraction(wall_fraction, "wall_fraction")
@@ -573,7 +580,7 @@ def narrow_tunnels(
     -------
     Scenario
     """
-    size = _positive(size, "size")
+    size = _size(size)
     n = _count(n, "n")
     max_tunnels = _count(max_tunnels, "max_tunnels")
     min_width = _positive(min_width, "min_width")
@@ -661,7 +668,7 @@ def branching_corridors(
     -------
     Scenario
     """
-    size = _positive(size, "size")
+    size = _size(size)
     n = _count(n, "n")
     width = _positive(width, "width")
     if width > 0.2:
@@ -776,7 +783,7 @@ def forest(
     -------
     Scenario
     """
-    size = _positive(size, "size")
+    size = _size(size)
     n = _count(n, "n")
     coverage = _fraction(coverage, "coverage", upper=0.6)
     clearance = _clearance(clearance, size)
@@ -872,7 +879,7 @@ def maze(
     -------
     Scenario
     """
-    size = _positive(size, "size")
+    size = _size(size)
     n = _count(n, "n", at_least=2)
     wall = _positive(wall, "wall")
     if wall > 0.5:
@@ -961,7 +968,7 @@ def office(
     -------
     Scenario
     """
-    size = _positive(size, "size")
+    size = _size(size)
     n = _count(n, "n", at_least=2)
     if n > 40:
         raise ScenarioError(f"n must be at most 40 rooms, got {n}")
@@ -1020,7 +1027,7 @@ def office(
                 else:
                     rects.append([e - t / 2, ry0, e + t / 2, ry1])
         walls = np.asarray(rects)
-        walls = walls[(walls[:, 2] - walls[:, 0] > 1e-9) & (walls[:, 3] - walls[:, 1] > 1e-9)]
+        walls = walls[(walls[:, 2] - walls[:, 0] > 1e-9 * size) & (walls[:, 3] - walls[:, 1] > 1e-9 * size)]
         # furniture, kept `gap` off the walls and out of the squares in front of the doors
         gap = max(0.04 * size, 2 * clearance + 0.02 * size)
         desks: list[list[float]] = []
