@@ -235,3 +235,14 @@ def test_worlds_scale_with_size(size: float) -> None:
         assert ends_connected(sc)
     with pytest.raises(ScenarioError, match="size must be between"):
         generate("maze", seed=0, size=1e308)
+
+
+def test_grid_test_never_contradicts_the_exact_region() -> None:
+    proven = 0
+    for seed in range(6):
+        sc = generate("balls_and_walls", seed=seed, n=400, coverage=0.35, connected=False)
+        for c in (0.0, 0.004):
+            if _grid_connected(sc.domain, sc.start, sc.goal, _bounds_of(sc.obstacles), c):
+                proven += 1
+                assert _naive_connected(sc, c)
+    assert proven  # the test saw the grid prove something

@@ -306,10 +306,12 @@ def _grid_connected(
     xmin, ymin, xmax, ymax = domain
     hx, hy = (xmax - xmin) / cells, (ymax - ymin) / cells
     # cell i spans [xmin + i hx, xmin + (i + 1) hx]; it meets [a, b] iff a/hx - 1 <= i <= b/hx
-    i0 = np.clip(np.ceil((bounds[:, 0] - c - xmin) / hx - 1), 0, cells).astype(np.intp)
-    i1 = np.clip(np.floor((bounds[:, 2] + c - xmin) / hx), -1, cells - 1).astype(np.intp)
-    j0 = np.clip(np.ceil((bounds[:, 1] - c - ymin) / hy - 1), 0, cells).astype(np.intp)
-    j1 = np.clip(np.floor((bounds[:, 3] + c - ymin) / hy), -1, cells - 1).astype(np.intp)
+    # (a cell more on each side when rounding lands on a cell boundary: err towards blocked)
+    eps = 1e-9
+    i0 = np.clip(np.ceil((bounds[:, 0] - c - xmin) / hx - 1 - eps), 0, cells).astype(np.intp)
+    i1 = np.clip(np.floor((bounds[:, 2] + c - xmin) / hx + eps), -1, cells - 1).astype(np.intp)
+    j0 = np.clip(np.ceil((bounds[:, 1] - c - ymin) / hy - 1 - eps), 0, cells).astype(np.intp)
+    j1 = np.clip(np.floor((bounds[:, 3] + c - ymin) / hy + eps), -1, cells - 1).astype(np.intp)
     ok = (i0 <= i1) & (j0 <= j1)
     i0, i1, j0, j1 = i0[ok], i1[ok] + 1, j0[ok], j1[ok] + 1
     mark = np.zeros((cells + 1, cells + 1), dtype=np.int32)
