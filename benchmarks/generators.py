@@ -28,7 +28,7 @@ def draw_figure(path: Path, seed: int) -> None:
         sc = generate(kind, seed=seed)
         plot_scenario(sc, ax, title=f"{kind}\n(seed {seed}, {len(sc.obstacles)} obstacles)")
         try:  # circles as 16-gons keep the visibility graph small; the drawing only
-            best = shortest_path(sc, quad_segs=4)
+            best = shortest_path(sc)
         except NoPathFound:
             continue
         ax.plot(best.path[:, 0], best.path[:, 1], "-", color="tab:blue", lw=1.4, label="shortest path")

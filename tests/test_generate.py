@@ -53,7 +53,7 @@ def test_valid_and_connected_by_the_exact_optimum(kind: str, seed: int) -> None:
     assert CollisionChecker(sc).points_valid(np.array([sc.start, sc.goal])).all()
     # raises NoPathFound if the ends were not connected; a finite upper bound is a path around
     # circles drawn circumscribed (few segments a quarter keep the visibility graph small)
-    best = shortest_path(sc, quad_segs=2)
+    best = shortest_path(sc)
     assert math.isfinite(best.length_upper)
     # far apart: the straight line is at least half the domain's side
     assert np.hypot(*np.subtract(sc.goal, sc.start)) > 0.5 * sc.extent[0]
@@ -70,7 +70,7 @@ def test_clearance_is_kept_by_the_ends_and_the_connection(kind: str) -> None:
     assert ends_connected(sc, clearance=r)
     assert f"clearance={r:g}" in sc.description
     # the exact optimum agrees: a path keeping r exists (proven by its circumscribed upper bound)
-    assert math.isfinite(shortest_path(sc, clearance=r, quad_segs=2).length_upper)
+    assert math.isfinite(shortest_path(sc, clearance=r).length_upper)
 
 
 def test_families_use_their_shapes() -> None:

@@ -60,7 +60,12 @@ class OutputPathError(SplinepathError, OSError):
     """An output file cannot be written (missing permission, a folder in the way, ...)."""
 
 
-class NoPathExists(SplinepathError):
+class NoPathFound(SplinepathError):
+    """The planner found no collision-free path within its budget (one may still exist)."""
+
+
+
+class NoPathExists(NoPathFound):
     """Proven: no collision-free path joins the start and the goal (they lie in different free components).
 
     Attributes
@@ -75,11 +80,6 @@ class NoPathExists(SplinepathError):
         super().__init__(message)
         self.witness = tuple(witness)
         self.sealed = sealed
-
-
-class NoPathFound(SplinepathError):
-    """The planner found no collision-free path within its budget (one may still exist)."""
-
 
 
 class MotionError(SplinepathError, ValueError):

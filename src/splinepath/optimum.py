@@ -1,6 +1,11 @@
 """The exact shortest collision-free path of a disc robot: the lower bound of every planner.
 
-:func:`shortest_path` finds the shortest path from start to goal through the
+:func:`shortest_path` is exact for every obstacle kind and clearance: it runs
+the tangent-visibility search of :mod:`splinepath.visibility` (true arcs)
+through the collision checker. :func:`polygonal_bracket`, below, is the
+independent reference it is tested against (shapely, polygonized arcs).
+
+:func:`polygonal_bracket` finds the shortest path from start to goal through the
 free region, on the *visibility graph* (Lozano-Pérez & Wesley, 1979): the
 shortest path in a polygonal region is a polyline that bends only at reflex
 corners of the region (corners that point into the free space), so it is a
@@ -61,7 +66,8 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 from shapely.geometry.polygon import orient
 
-from .errors import GoalInCollision, NoPathFound, StartInCollision
+from .collision import PreparedWorld
+from .errors import GoalInCollision, NoPathExists, NoPathFound, StartInCollision
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 
 FloatArray = NDArray[np.float64]
@@ -263,14 +269,20 @@ def _solve(
     return path, float(dist[1]), n
 
 
-def shortest_path(
+def polygonal_bracket(
     scenario: Scenario,
     *,
     clearance: float = 0.0,
     shape: str = DEFAULT_CLEARANCE_SHAPE,
     quad_segs: int = DEFAULT_QUAD_SEGS,
 ) -> OptimalPath:
-    """The shortest collision-free path from start to goal (visibility graph).
+    """The shortest path on polygonized obstacles (shapely visibility graph): an independent bracket.
+
+    The reference :func:`shortest_path` is checked against: exact for
+    rectangles and polygons with no clearance; with round parts (circles, a
+    Euclidean clearance) ``[length, length_upper]`` brackets the true
+    shortest length (inscribed and circumscribed polygons, see the module's
+    notes).
 
     Parameters
     ----------
@@ -306,7 +318,7 @@ def shortest_path(
     --------
     >>> from splinepath import Rectangle, Scenario
     >>> wall = Scenario((0, 0, 1, 1), (0.1, 0.5), (0.9, 0.5), (Rectangle(0.4, 0.0, 0.6, 0.8),))
-    >>> best = shortest_path(wall)
+    >>> best = polygonal_bracket(wall)
     >>> best.path.tolist()
     [[0.1, 0.5], [0.4, 0.8], [0.6, 0.8], [0.9, 0.5]]
     >>> round(best.length, 6)
@@ -337,4 +349,76 @@ def shortest_path(
         clearance=clearance,
         quad_segs=int(quad_segs),
         n_nodes=n_nodes,
+    )
+
+
+def shortest_path(
+    scenario: Scenario,
+    *,
+    clearance: float = 0.0,
+    shape: str = DEFAULT_CLEARANCE_SHAPE,
+    world: PreparedWorld | None = None,
+) -> OptimalPath:
+    """The exact shortest collision-free path from start to goal: the bound every planner is measured by.
+
+    The same algorithm as the certified method's front-end: A* on the
+    tangent-visibility graph through the collision checker
+    (:func:`splinepath.visibility.tangent_search`), exact with a Euclidean
+    clearance (true arcs around corners and circles, no polygons), to within
+    ``1e-9 x diagonal`` times the turning angle.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    clearance : float, metres
+        Robot radius kept from obstacles and the border; 0 for the paper's point robot.
+    shape : {"disc", "square"}
+        ``"disc"`` (default) a Euclidean clearance; ``"square"`` rectangles grown into rectangles.
+    world : PreparedWorld, optional
+        The scenario's geometry, already prepared.
+
+    Returns
+    -------
+    OptimalPath
+        ``length`` exact; ``length_upper`` equals it (the old polygonal bracket
+        is :func:`polygonal_bracket`).
+
+    Raises
+    ------
+    StartInCollision, GoalInCollision
+        The start or goal is not valid for this clearance.
+    NoPathExists
+        Proven: the goal cannot be reached (a subclass of NoPathFound).
+
+    Examples
+    --------
+    >>> from splinepath import Rectangle, Scenario
+    >>> wall = Scenario((0, 0, 1, 1), (0.1, 0.5), (0.9, 0.5), (Rectangle(0.4, 0.0, 0.6, 0.8),))
+    >>> round(shortest_path(wall).length, 6)
+    1.048528
+    """
+    from .collision import CollisionChecker
+    from .visibility import tangent_search
+
+    if world is not None:
+        checker = world.checker(float(clearance), shape)
+    else:
+        checker = CollisionChecker(scenario, clearance=clearance, clearance_shape=shape)
+    ends = checker.points_valid(np.array([scenario.start, scenario.goal], dtype=float))
+    for ok, label, err in ((ends[0], "start", StartInCollision), (ends[1], "goal", GoalInCollision)):
+        if not ok:
+            raise err(f"{label} is not in the free region for the clearance {clearance:g}")
+    t = tangent_search(checker, scenario.start, scenario.goal)
+    if not t.found:
+        raise NoPathExists(
+            f"the goal {list(scenario.goal)} cannot be reached from the start {list(scenario.start)}: "
+            f"the {t.sealed} lies in a pocket sealed by obstacles {', '.join(map(str, t.witness))} "
+            "(grown by the clearance)",
+            witness=t.witness, sealed=t.sealed,
+        )
+    path = np.array(t.points, dtype=float)
+    path.setflags(write=False)
+    return OptimalPath(
+        path=path, length=t.length, length_upper=t.length, clearance=float(clearance), quad_segs=0,
+        n_nodes=t.n_circles + 2,
     )

@@ -399,6 +399,12 @@ def tangent_search(
         else:
             pts.append(np.asarray(piece[1])[None])
     points = np.vstack(pts)
+    # Arcs about sharp corners have the resolution's radius: one point each.
+    keep = np.r_[True, np.hypot(*np.diff(points, axis=0).T) > 16 * eps]
+    keep[-1] = True
+    points = points[keep]
+    if points.shape[0] >= 3 and np.hypot(*(points[-1] - points[-2])) <= 16 * eps:
+        points = np.delete(points, -2, axis=0)
     points[-1] = g_arr
     return TangentPath(
         SearchStatus.FOUND, float(length), points, tuple(pieces),
