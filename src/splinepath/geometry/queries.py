@@ -247,175 +247,162 @@ def _grow(buf: FloatArray, n: int) -> FloatArray:
 
 
 @jit
-def _pairs_of_point(
-    x: float, y: float, j: int, reach: float, w: World, with_domain: bool,
-    buf: FloatArray, n: int, stamp: IntArray, pbest: FloatArray, pq: FloatArray,
-    pin: NDArray[np.bool_], touched: IntArray,
-) -> tuple[FloatArray, int]:
-    """Append ``(j, owner, sd, gx, gy)`` rows for every obstacle (owner >= 0) and border side
-    (owner -1) whose signed distance to (x, y) is below ``reach``; return the buffer and its length.
+def _pairs(points: FloatArray, reaches: FloatArray, w: World, with_domain: bool) -> FloatArray:
+    """Rows ``(point, owner, sd, gx, gy)``: for each point ``j``, every obstacle (owner >= 0) and
+    border side (owner -1, if ``with_domain``) whose signed distance is below ``reaches[j]``.
 
-    Signed distances are negative inside; gradients are unit vectors.
+    Signed distances are negative inside; gradients are unit vectors. One loop over the points
+    (a call per point would cost more than the work: its array arguments are reference-counted).
     """
-    if with_domain:
-        dom = w.domain
-        for side in range(4):
-            if side == 0:
-                sd, gx, gy = x - dom[0], 1.0, 0.0
-            elif side == 1:
-                sd, gx, gy = dom[2] - x, -1.0, 0.0
-            elif side == 2:
-                sd, gx, gy = y - dom[1], 0.0, 1.0
-            else:
-                sd, gx, gy = dom[3] - y, 0.0, -1.0
-            if sd < reach:
-                buf = _grow(buf, n)
-                buf[n, 0] = j
-                buf[n, 1] = -1.0
-                buf[n, 2] = sd
-                buf[n, 3] = gx
-                buf[n, 4] = gy
-                n += 1
-    if w.items.size == 0:
-        return buf, n
-    nx, ny, frame = w.nx, w.ny, w.frame
-    r = min(reach, 1e300)
-    ix0 = cell_x(x - r, frame, nx)
-    ix1 = cell_x(x + r, frame, nx)
-    iy0 = cell_y(y - r, frame, ny)
-    iy1 = cell_y(y + r, frame, ny)
-    nb = w.boxes.shape[0]
-    nd = w.discs.shape[0]
-    ne = w.edges.shape[0]
-    n_touched = 0
-    for iy in range(iy0, iy1 + 1):
-        for ix in range(ix0, ix1 + 1):
-            c = iy * nx + ix
-            for q in range(w.start[c], w.start[c + 1]):
-                p = w.items[q]
-                if stamp[p] == j:
-                    continue
-                stamp[p] = j
-                if p < nb:
-                    # Farther than the reach along one axis: no pair (the common case, cheaply).
-                    lim = reach - w.box_pad
-                    if max(w.boxes[p, 0] - x, x - w.boxes[p, 2]) >= lim or max(w.boxes[p, 1] - y, y - w.boxes[p, 3]) >= lim:
-                        continue
-                    sd, gx, gy = box.signed_distance(x, y, w.boxes, p)
-                    sd += w.box_pad
-                    owner = w.box_owner[p]
-                elif p < nb + nd:
-                    i = p - nb
-                    lim = reach + w.discs[i, 2]
-                    if abs(x - w.discs[i, 0]) >= lim or abs(y - w.discs[i, 1]) >= lim:
-                        continue
-                    sd, gx, gy = disc.signed_distance(x, y, w.discs, i)
-                    owner = w.disc_owner[p - nb]
-                else:
-                    if p < nb + nd + ne:
-                        e = p - nb - nd
-                        owner = w.edge_owner[e]
-                        qx, qy = edge.closest_on_segment(x, y, w.edges[e, 0], w.edges[e, 1], w.edges[e, 2], w.edges[e, 3])
-                        d = math.hypot(qx - x, qy - y)
-                        if d < pbest[owner]:
-                            pbest[owner] = d
-                            pq[owner, 0] = qx
-                            pq[owner, 1] = qy
-                    else:
-                        t = p - nb - nd - ne
-                        owner = w.tri_owner[t]
-                        if edge.triangle_contains(x, y, w.tris, t):
-                            pin[owner] = True
-                    # Polygons are settled once every primitive near the point is seen.
-                    if touched[owner] != j:
-                        touched[owner] = j
-                        touched[w.n_obstacles + n_touched] = owner
-                        n_touched += 1
-                    continue
-                if sd < reach:
-                    buf = _grow(buf, n)
-                    buf[n, 0] = j
-                    buf[n, 1] = owner
-                    buf[n, 2] = sd
-                    buf[n, 3] = gx
-                    buf[n, 4] = gy
-                    n += 1
-    for k in range(n_touched):
-        owner = touched[w.n_obstacles + k]
-        d = pbest[owner]
-        qx = pq[owner, 0]
-        qy = pq[owner, 1]
-        inside = pin[owner]
-        if inside and not d <= reach:
-            # Every edge within the reach was seen; a deeper point needs the whole outline.
-            d, qx, qy = _owner_edge_distance(x, y, owner, w)
-        sd = -d if inside else d
-        if sd < reach and d < np.inf:
-            buf = _grow(buf, n)
-            buf[n, 0] = j
-            buf[n, 1] = owner
-            buf[n, 2] = sd
-            if d > 0.0:
-                s = -1.0 if inside else 1.0
-                buf[n, 3] = s * (x - qx) / d
-                buf[n, 4] = s * (y - qy) / d
-            else:
-                buf[n, 3] = 0.0
-                buf[n, 4] = 0.0
-            n += 1
-        pbest[owner] = np.inf
-        pin[owner] = False
-    return buf, n
-
-
-@jit
-def _scratch(w: World) -> tuple[IntArray, FloatArray, FloatArray, NDArray[np.bool_], IntArray]:
     m = max(w.n_obstacles, 1)
     stamp = np.full(w.boxes.shape[0] + w.discs.shape[0] + w.edges.shape[0] + w.tris.shape[0] + 1, -1, dtype=np.int64)
     pbest = np.full(m, np.inf)
     pq = np.zeros((m, 2))
     pin = np.zeros(m, dtype=np.bool_)
     touched = np.full(2 * m, -1, dtype=np.int64)
-    return stamp, pbest, pq, pin, touched
+    buf = np.empty((max(4 * points.shape[0], 16), 5))
+    n = 0
+    for j in range(points.shape[0]):
+        x = points[j, 0]
+        y = points[j, 1]
+        reach = reaches[j]
+        if with_domain:
+            dom = w.domain
+            for side in range(4):
+                if side == 0:
+                    sd, gx, gy = x - dom[0], 1.0, 0.0
+                elif side == 1:
+                    sd, gx, gy = dom[2] - x, -1.0, 0.0
+                elif side == 2:
+                    sd, gx, gy = y - dom[1], 0.0, 1.0
+                else:
+                    sd, gx, gy = dom[3] - y, 0.0, -1.0
+                if sd < reach:
+                    buf = _grow(buf, n)
+                    buf[n, 0] = j
+                    buf[n, 1] = -1.0
+                    buf[n, 2] = sd
+                    buf[n, 3] = gx
+                    buf[n, 4] = gy
+                    n += 1
+        if w.items.size == 0:
+            continue
+        nx, ny, frame = w.nx, w.ny, w.frame
+        r = min(reach, 1e300)
+        ix0 = cell_x(x - r, frame, nx)
+        ix1 = cell_x(x + r, frame, nx)
+        iy0 = cell_y(y - r, frame, ny)
+        iy1 = cell_y(y + r, frame, ny)
+        nb = w.boxes.shape[0]
+        nd = w.discs.shape[0]
+        ne = w.edges.shape[0]
+        n_touched = 0
+        for iy in range(iy0, iy1 + 1):
+            for ix in range(ix0, ix1 + 1):
+                c = iy * nx + ix
+                for q in range(w.start[c], w.start[c + 1]):
+                    p = w.items[q]
+                    if stamp[p] == j:
+                        continue
+                    stamp[p] = j
+                    if p < nb:
+                        # Farther than the reach along one axis: no pair (the common case, cheaply).
+                        lim = reach - w.box_pad
+                        if max(w.boxes[p, 0] - x, x - w.boxes[p, 2]) >= lim or max(w.boxes[p, 1] - y, y - w.boxes[p, 3]) >= lim:
+                            continue
+                        sd, gx, gy = box.signed_distance(x, y, w.boxes, p)
+                        sd += w.box_pad
+                        owner = w.box_owner[p]
+                    elif p < nb + nd:
+                        i = p - nb
+                        lim = reach + w.discs[i, 2]
+                        if abs(x - w.discs[i, 0]) >= lim or abs(y - w.discs[i, 1]) >= lim:
+                            continue
+                        sd, gx, gy = disc.signed_distance(x, y, w.discs, i)
+                        owner = w.disc_owner[p - nb]
+                    else:
+                        if p < nb + nd + ne:
+                            e = p - nb - nd
+                            owner = w.edge_owner[e]
+                            qx, qy = edge.closest_on_segment(x, y, w.edges[e, 0], w.edges[e, 1], w.edges[e, 2], w.edges[e, 3])
+                            d = math.hypot(qx - x, qy - y)
+                            if d < pbest[owner]:
+                                pbest[owner] = d
+                                pq[owner, 0] = qx
+                                pq[owner, 1] = qy
+                        else:
+                            t = p - nb - nd - ne
+                            owner = w.tri_owner[t]
+                            if edge.triangle_contains(x, y, w.tris, t):
+                                pin[owner] = True
+                        # Polygons are settled once every primitive near the point is seen.
+                        if touched[owner] != j:
+                            touched[owner] = j
+                            touched[w.n_obstacles + n_touched] = owner
+                            n_touched += 1
+                        continue
+                    if sd < reach:
+                        buf = _grow(buf, n)
+                        buf[n, 0] = j
+                        buf[n, 1] = owner
+                        buf[n, 2] = sd
+                        buf[n, 3] = gx
+                        buf[n, 4] = gy
+                        n += 1
+        for k in range(n_touched):
+            owner = touched[w.n_obstacles + k]
+            d = pbest[owner]
+            qx = pq[owner, 0]
+            qy = pq[owner, 1]
+            inside = pin[owner]
+            if inside and not d <= reach:
+                # Every edge within the reach was seen; a deeper point needs the whole outline.
+                d, qx, qy = _owner_edge_distance(x, y, owner, w)
+            sd = -d if inside else d
+            if sd < reach and d < np.inf:
+                buf = _grow(buf, n)
+                buf[n, 0] = j
+                buf[n, 1] = owner
+                buf[n, 2] = sd
+                if d > 0.0:
+                    s = -1.0 if inside else 1.0
+                    buf[n, 3] = s * (x - qx) / d
+                    buf[n, 4] = s * (y - qy) / d
+                else:
+                    buf[n, 3] = 0.0
+                    buf[n, 4] = 0.0
+                n += 1
+            pbest[owner] = np.inf
+            pin[owner] = False
+    return buf[:n].copy()
 
 
 @jit
 def proximity(points: FloatArray, reach: float, w: World, with_domain: bool) -> FloatArray:
     """Rows ``(point, owner, sd, gx, gy)``: every obstacle (and border side, owner -1, if
     ``with_domain``) whose signed distance to a point is below ``reach``, shape (K, 5)."""
-    stamp, pbest, pq, pin, touched = _scratch(w)
-    buf = np.empty((max(4 * points.shape[0], 16), 5))
-    n = 0
-    for j in range(points.shape[0]):
-        buf, n = _pairs_of_point(points[j, 0], points[j, 1], j, reach, w, with_domain,
-                                 buf, n, stamp, pbest, pq, pin, touched)
-    return buf[:n].copy()
+    return _pairs(points, np.full(points.shape[0], reach), w, with_domain)
 
 
 @jit
 def signed_distance(points: FloatArray, w: World) -> FloatArray:
     """Signed distance to the nearest obstacle or border side (negative inside) and its gradient, (N, 3)."""
-    stamp, pbest, pq, pin, touched = _scratch(w)
-    out = np.empty((points.shape[0], 3))
-    buf = np.empty((64, 5))
-    for j in range(points.shape[0]):
-        x = points[j, 0]
-        y = points[j, 1]
-        d = _nearest_distance(x, y, np.inf, w)
-        reach = max(d, 0.0) * (1.0 + 1e-9) + 1e-300
-        if d == np.inf:
-            reach = np.inf
-        buf, n = _pairs_of_point(x, y, j, reach, w, True, buf, 0, stamp, pbest, pq, pin, touched)
-        best = np.inf
-        out[j, 0] = np.inf
-        out[j, 1] = 0.0
-        out[j, 2] = 0.0
-        for k in range(n):
-            if buf[k, 2] < best:
-                best = buf[k, 2]
-                out[j, 0] = buf[k, 2]
-                out[j, 1] = buf[k, 3]
-                out[j, 2] = buf[k, 4]
+    n_pts = points.shape[0]
+    reaches = np.empty(n_pts)
+    for j in range(n_pts):
+        d = _nearest_distance(points[j, 0], points[j, 1], np.inf, w)
+        reaches[j] = np.inf if d == np.inf else max(d, 0.0) * (1.0 + 1e-9) + 1e-300
+    rows = _pairs(points, reaches, w, True)
+    out = np.empty((n_pts, 3))
+    out[:, 0] = np.inf
+    out[:, 1] = 0.0
+    out[:, 2] = 0.0
+    for k in range(rows.shape[0]):
+        j = int(rows[k, 0])
+        if rows[k, 2] < out[j, 0]:
+            out[j, 0] = rows[k, 2]
+            out[j, 1] = rows[k, 3]
+            out[j, 2] = rows[k, 4]
     return out
 
 
@@ -423,17 +410,13 @@ def signed_distance(points: FloatArray, w: World) -> FloatArray:
 def penetration(points: FloatArray, w: World, deepest: bool) -> FloatArray:
     """Each point's depth in the obstacles grown by the clearance (``clearance - sd`` where positive):
     the largest if ``deepest``, else the sum over obstacles, shape (N,). The paper's eq. (7) term."""
-    stamp, pbest, pq, pin, touched = _scratch(w)
-    out = np.zeros(points.shape[0])
-    buf = np.empty((16, 5))
     c = w.clearance
-    for j in range(points.shape[0]):
-        buf, n = _pairs_of_point(points[j, 0], points[j, 1], j, c, w, False, buf, 0, stamp, pbest, pq, pin, touched)
-        s = 0.0
-        for k in range(n):
-            depth = c - buf[k, 2]
-            s = max(s, depth) if deepest else s + depth
-        out[j] = s
+    rows = _pairs(points, np.full(points.shape[0], c), w, False)
+    out = np.zeros(points.shape[0])
+    for k in range(rows.shape[0]):
+        j = int(rows[k, 0])
+        depth = c - rows[k, 2]
+        out[j] = max(out[j], depth) if deepest else out[j] + depth
     return out
 
 
