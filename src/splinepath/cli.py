@@ -194,6 +194,10 @@ def plan(
     method: Annotated[str, typer.Option(help="'certified' (default: certified collision-free, near-shortest) or 'paper' (the paper's method, honestly checked).")] = "certified",
     clearance: Annotated[float, typer.Option("--clearance", "--radius", help="Robot radius: the Euclidean distance kept from obstacles and the border, metres.")] = 0.0,
     clearance_shape: Annotated[str, typer.Option(help="'disc' (default): a Euclidean distance (a disc robot); 'square': rectangles grown by it into larger rectangles, as a grid inflation does.")] = "disc",
+    margin: Annotated[float, typer.Option(help="Safety margin added to the radius, metres (as Nav2's inflation).")] = 0.0,
+    start: Annotated[Optional[tuple[float, float]], typer.Option(help="Start X Y, metres (overrides the file's; needed on a bare map).")] = None,
+    goal: Annotated[Optional[tuple[float, float]], typer.Option(help="Goal X Y, metres (overrides the file's; needed on a bare map).")] = None,
+    allow_unknown: Annotated[bool, typer.Option(help="On a map: unknown cells are free (default: obstacles).")] = False,
     planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists) or 'rrt_star' (RRT*, shortcut, taut).")] = None,
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method's rrt_star front-end otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
@@ -220,7 +224,10 @@ def plan(
         _check_plot_path(plot)
         from .io import load_scenario
 
-        sc = load_scenario(scenario)
+        sc = load_scenario(scenario, start=start, goal=goal, allow_unknown=allow_unknown or None)
+        if not (margin >= 0.0 and margin < float("inf")):
+            _fail(f"--margin must be a finite number >= 0, got {margin}")
+        clearance = clearance + margin
         request = motion_request(scenario, v_max=v_max, a_max=a_max, a_lat_max=a_lat_max, omega_max=omega_max,
                                  start_yaw=start_yaw, goal_yaw=goal_yaw)
         if request.robot is None and (trajectory_csv or nav_path or animate):
@@ -279,10 +286,10 @@ def plan(
 
                 write_gif(traj, animate, scenario=sc)
         if plot is not None:
-            from .plotting import new_figure, plot_result, save_figure
+            from .plotting import plot_result, result_figure, save_figure
 
-            fig, (ax,) = new_figure(1, 1, panel_size=6.0)
-            plot_result(result, ax)
+            fig = result_figure(result.scenario)
+            plot_result(result, fig.axes[0])
             save_figure(fig, plot)
     except OSError as exc:
         _fail(f"cannot write {exc.filename or output}: {exc.strerror or exc}")

@@ -143,6 +143,7 @@ class CollisionChecker:
         if not (xmax - xmin > 2 * self.clearance and ymax - ymin > 2 * self.clearance):
             raise ScenarioError(f"clearance {self.clearance} leaves no room in the domain {list(self.domain)}")
         self._world = prepared._world(self.clearance, clearance_shape)
+        self._circles: Circles | None = None
 
     @property
     def n_obstacles(self) -> int:
@@ -263,9 +264,23 @@ class CollisionChecker:
         Each convex obstacle corner is a circle of radius ``clearance`` (0 at
         a sharp corner, and for rectangles under the ``"square"`` model) with
         the sector of outward normal angles it may be touched along; each disc
-        is a full circle of its radius plus the clearance.
+        is a full circle of its radius plus the clearance. A corner covered by
+        another obstacle's interior (overlapping shapes) is no circle: a path
+        cannot wrap it.
         """
-        return tangent_circles(self._world, self.prepared._builder.rings)
+        if self._circles is None:
+            circ = tangent_circles(self._world, self.prepared._builder.rings)
+            if circ.center.shape[0]:
+                # strictly inside another obstacle (on its outline the union may still turn there)
+                prox = self.euclidean().proximity(circ.center, -1e-12 * self.diagonal, border=False)
+                covered = np.zeros(circ.center.shape[0], dtype=bool)
+                other = prox.obstacle != circ.owner[prox.point]
+                covered[prox.point[other]] = True
+                if covered.any():
+                    keep = ~covered
+                    circ = Circles(circ.center[keep], circ.radius[keep], circ.a0[keep], circ.sweep[keep], circ.owner[keep])
+            self._circles = circ
+        return self._circles
 
     def nearest_obstacles(self, point: tuple[float, float], within: float) -> list[int]:
         """Indices of the obstacles (-1: the border) within ``within`` of ``point``, nearest first."""

@@ -20,20 +20,31 @@ if TYPE_CHECKING:
 
 def load_scenario_text(text: str, *, fmt: str, default_name: str = "scenario") -> Scenario:
     """Parse a scenario from JSON or YAML text (``fmt`` is ``"json"`` or ``"yaml"``)."""
-    try:
-        data = json.loads(text) if fmt == "json" else yaml.safe_load(text)
-    except (json.JSONDecodeError, yaml.YAMLError) as exc:
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise ScenarioError(f"malformed {fmt.upper()}: {first}") from None
-    return Scenario.from_dict(data, default_name=default_name)
+    return Scenario.from_dict(_parse(text, fmt), default_name=default_name)
 
 
-def load_scenario(source: str | Path) -> Scenario:
-    """Load a scenario from a ``.json``/``.yaml``/``.yml`` file, or a bundled one by name or number."""
+def load_scenario(
+    source: str | Path,
+    *,
+    start: tuple[float, float] | None = None,
+    goal: tuple[float, float] | None = None,
+    allow_unknown: bool | None = None,
+) -> Scenario:
+    """Load a scenario from a ``.json``/``.yaml``/``.yml`` file, or a bundled one by name or number.
+
+    The file may also be a ROS map_server map (its YAML: ``image``,
+    ``resolution``, ...), or a scenario that names one with ``"map"`` (a path
+    relative to the scenario file) and may add ``obstacles``; the map's
+    occupied (and, unless ``allow_unknown``, unknown) cells become
+    rectangles, and the domain is the map's extent unless given. ``start`` and
+    ``goal`` override the file's (a bare map has none, so it needs both).
+    """
     path = Path(source)
     if not path.exists():
         if resolve_bundled(str(source)) is not None:
-            return bundled(str(source))
+            sc = bundled(str(source))
+            return sc if start is None and goal is None else sc.replace(
+                start=sc.start if start is None else start, goal=sc.goal if goal is None else goal)
         raise ScenarioError(
             f"no scenario {str(source)!r}: not a file, nor a bundled name or number "
             "(see 'splinepath scenarios')"
@@ -49,9 +60,52 @@ def load_scenario(source: str | Path) -> Scenario:
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"cannot read {path}: {exc}") from None
     try:
-        return load_scenario_text(text, fmt=fmt, default_name=path.stem)
+        data = _parse(text, fmt)
+        if isinstance(data, dict) and ("image" in data or "map" in data):
+            return _map_scenario(path, data, start, goal, allow_unknown)
+        if isinstance(data, dict) and (start is not None or goal is not None):
+            data = {**data, **({"start": list(start)} if start is not None else {}),
+                    **({"goal": list(goal)} if goal is not None else {})}
+        return Scenario.from_dict(data, default_name=path.stem)
     except ScenarioError as exc:
-        raise ScenarioError(f"{path}: {exc}") from None
+        message = str(exc)
+        raise ScenarioError(message if message.startswith(str(path)) else f"{path}: {message}") from None
+
+
+def _parse(text: str, fmt: str) -> Any:
+    try:
+        return json.loads(text) if fmt == "json" else yaml.safe_load(text)
+    except (json.JSONDecodeError, yaml.YAMLError) as exc:
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ScenarioError(f"malformed {fmt.upper()}: {first}") from None
+
+
+def _map_scenario(
+    path: Path, data: dict[str, Any], start: tuple[float, float] | None, goal: tuple[float, float] | None,
+    allow_unknown: bool | None,
+) -> Scenario:
+    """A scenario on a ROS map: the map's YAML itself, or a scenario naming one with ``"map"``."""
+    from .maps import load_map, scenario_from_map
+    from .shapes import obstacle_from_dict
+
+    if "image" in data:  # the map's own YAML
+        map_path, extra, domain = path, [], None
+    else:
+        if not isinstance(data["map"], str):
+            raise ScenarioError("'map' must be the path of a map_server YAML, relative to the scenario file")
+        map_path = path.parent / data["map"]
+        extra = [obstacle_from_dict(o, i) for i, o in enumerate(data.get("obstacles") or [])]
+        domain = data.get("domain")
+        start = start if start is not None else data.get("start")
+        goal = goal if goal is not None else data.get("goal")
+    unknown_free = bool(data.get("allow_unknown", False)) if allow_unknown is None else allow_unknown
+    if start is None or goal is None:
+        raise ScenarioError("a map needs a start and a goal: give --start X Y --goal X Y (or them in the scenario)")
+    occupancy = load_map(map_path, allow_unknown=unknown_free)
+    return scenario_from_map(
+        occupancy, start, goal, obstacles=extra,  # type: ignore[arg-type]
+        domain=None if domain is None else tuple(domain), name=str(data.get("name", path.stem)),
+    )
 
 
 def write_json(data: Any, path: str | Path) -> None:

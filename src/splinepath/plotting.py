@@ -107,8 +107,9 @@ def plot_scenario(scenario: Scenario, ax: Axes | None = None, *, title: str | No
         ax = new_figure(1, 1, panel_size=5.0)[1][0]
     xmin, ymin, xmax, ymax = scenario.domain
     ax.add_patch(Patch((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=1.2, ec="black"))
+    many = len(scenario.obstacles) > 200  # a map's cells: outlines would only stripe the picture
     for ob in scenario.obstacles:
-        draw_geometry(ax, ob.to_shapely(), fc="0.55", ec="0.35", lw=0.6)
+        draw_geometry(ax, ob.to_shapely(), fc="0.55", ec="0.55" if many else "0.35", lw=0.3 if many else 0.6)
     ax.plot(*scenario.start, "o", color=START_COLOR, ms=8, zorder=5, label="start")
     ax.plot(*scenario.goal, "o", color=GOAL_COLOR, ms=8, zorder=5, label="goal")
     pad = 0.02 * scenario.diagonal
