@@ -133,3 +133,17 @@ def test_clearance_penalty_sums_one_term_per_obstacle_and_border_side() -> None:
             fp = clearance_penalty(s[j : j + 1] + step, checker, target=target, mu=mu)[0]
             fm = clearance_penalty(s[j : j + 1] - step, checker, target=target, mu=mu)[0]
             assert g[j, axis] == pytest.approx((fp - fm) / (2 * h), rel=1e-4, abs=1e-4)
+
+
+@pytest.mark.parametrize(("start_yaw", "goal_yaw"), [(np.pi / 2, 0.0), (None, -np.pi / 4), (0.3, None)])
+def test_headings_are_honoured_and_the_curve_still_certified(start_yaw: float | None, goal_yaw: float | None) -> None:
+    sc = bundled(1)
+    res = plan(sc, seed=1, start_yaw=start_yaw, goal_yaw=goal_yaw)
+    assert res.collision_free
+    d1 = res.spline(np.array([0.0, res.spline.duration]), 1)
+    yaw = np.arctan2(d1[:, 1], d1[:, 0])
+    for got, want in zip(yaw, (start_yaw, goal_yaw)):
+        if want is not None:
+            assert abs(np.angle(np.exp(1j * (got - want)))) < 1e-9
+    free = plan(sc, seed=1)
+    assert res.metrics.length >= free.metrics.length - 1e-9  # a constraint never shortens it

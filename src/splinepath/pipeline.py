@@ -51,7 +51,7 @@ from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .shortening import shortcut, taut_path
 from .smoothing import smooth_certified
-from .spline import PathSpline, polyline_length
+from .spline import PathSpline, heading_tangent, polyline_length
 from .validation import require_settings as _require
 from .validation import validate_plan_args
 
@@ -151,6 +151,9 @@ class CertifiedSettings:
     planner_budget : int, optional
         That planner's ``budget`` (its documented default when None); RRT*'s
         is the ``rrt_iterations`` setting.
+    start_yaw, goal_yaw : float or None, radians
+        Headings the curve leaves the start and reaches the goal with (its end
+        tangents clamped to them); free (natural ends) when None.
     """
 
     rrt_iterations: int = 1000
@@ -166,6 +169,8 @@ class CertifiedSettings:
     min_turn_radius: float = 0.003
     planner: str = "visibility"
     planner_budget: int | None = None
+    start_yaw: float | None = None
+    goal_yaw: float | None = None
 
     def __post_init__(self) -> None:
         if self.planner not in FRONT_ENDS and self.planner not in PLANNERS:
@@ -415,6 +420,8 @@ def _certified_stages(
         max_retries=cfg.max_retries,
         min_turn_radius=cfg.min_turn_radius * diag,
         timings=timings,
+        start_tangent=None if cfg.start_yaw is None else heading_tangent(cfg.start_yaw),
+        end_tangent=None if cfg.goal_yaw is None else heading_tangent(cfg.goal_yaw),
     )
     timings["optimize"] = time.perf_counter() - t0 - timings.get("verify", 0.0)
     knots = np.asarray(sm.spline.knots)

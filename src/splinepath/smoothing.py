@@ -37,6 +37,7 @@ from .certificate import Certificate, certify
 from .collision import CollisionChecker
 from ._jit import jit
 from .spline import PathSpline, chord_parameters
+from .spline import basis_matrix as spline_basis
 
 FloatArray = NDArray[np.float64]
 
@@ -172,15 +173,22 @@ class _Fit:
         target: float,
         mu: float,
         min_turn_radius: float = 0.0,
+        start_tangent: FloatArray | None = None,
+        end_tangent: FloatArray | None = None,
     ) -> None:
         self.start = knots[0]
         self.goal = knots[-1]
         self.n = samples.size
+        self.n_knots = knots.shape[0]
         self.radius = float(min_turn_radius)
         # Positions, first and second derivatives at the samples are all
-        # linear in the knots: one stacked basis answers the three.
-        self.basis = np.vstack([basis_matrix(t, samples, order=k) for k in (0, 1, 2)])
-        self.basis_t = np.ascontiguousarray(self.basis.T)
+        # linear in the knots (and the clamped end tangents): one stacked basis answers the three.
+        clamped = (start_tangent is not None, end_tangent is not None)
+        self.tangents = np.asarray(
+            [v for v in (start_tangent, end_tangent) if v is not None], dtype=float
+        ).reshape(-1, 2)
+        self.basis = np.vstack([spline_basis(t, samples, order=k, clamped=clamped) for k in (0, 1, 2)])
+        self.basis_t = np.ascontiguousarray(self.basis[:, : self.n_knots].T)
         self.checker = checker
         self.target = target
         self.mu = mu
@@ -192,7 +200,7 @@ class _Fit:
     def __call__(self, z: FloatArray) -> tuple[float, FloatArray]:
         self.nfev += 1
         k = self.knots(z)
-        sd = self.basis @ k
+        sd = self.basis @ np.vstack([k, self.tangents])
         n = self.n
         f, g0, g1, g2 = _fit_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], self.mu, self.radius)
         f_pen, g_pen = clearance_penalty(sd[:n], self.checker, target=self.target, mu=self.mu)
@@ -289,6 +297,8 @@ def smooth_certified(
     max_retries: int = 6,
     min_turn_radius: float = 0.0,
     timings: dict[str, float] | None = None,
+    start_tangent: FloatArray | None = None,
+    end_tangent: FloatArray | None = None,
 ) -> SmoothingResult:
     """Fit the shortest natural cubic spline near ``polyline`` that keeps the clearance.
 
@@ -322,6 +332,9 @@ def smooth_certified(
         the curvature reached.
     timings : dict, optional
         Receives the seconds spent certifying under ``"verify"``.
+    start_tangent, end_tangent : ndarray, shape (2,), optional
+        Clamp the curve's first derivative at the start (end) to it: a heading
+        (:func:`splinepath.spline.heading_tangent`); natural ends otherwise.
 
     Returns
     -------
@@ -344,6 +357,8 @@ def smooth_certified(
             target=checker.clearance + target_margin,
             mu=mu / checker.diagonal,
             min_turn_radius=min_turn_radius,
+            start_tangent=start_tangent,
+            end_tangent=end_tangent,
         )
         res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options)
         knots = fit.knots(res.x)
@@ -354,7 +369,7 @@ def smooth_certified(
     for mu in mu_schedule:
         t = chord_parameters(knots)
         fit_once(t, sample_parameters(t, per_piece), mu)
-    spline = PathSpline(knots, t)
+    spline = PathSpline(knots, t, start_tangent=start_tangent, end_tangent=end_tangent)
     cert = _timed_certify(spline, checker, timings)
     base = sample_parameters(t, per_piece)
     extra = np.zeros(0)
@@ -375,7 +390,7 @@ def smooth_certified(
         if attempt > 0:
             target_margin *= 2.0
         fit_once(t, np.union1d(base, extra), mu_schedule[-1])
-        spline = PathSpline(knots, t)
+        spline = PathSpline(knots, t, start_tangent=start_tangent, end_tangent=end_tangent)
         cert = _timed_certify(spline, checker, timings)
     return SmoothingResult(
         spline=spline,
