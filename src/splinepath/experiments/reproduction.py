@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..plotting import PlanDrawing
+from ..errors import SplinepathError
 from ..scenario import DEFAULT_CLEARANCE_SHAPE, Scenario, bundled_all
 from .claims import Claim, assess_claims
 from .grid import SEED_AS_GIVEN, Grid, PlannerSpec, world_sha256
@@ -350,7 +351,39 @@ def reproduce_to_folder(
     written = write_reproduction(rep, folder)
     with Store(store) as db:
         written.update(store_report(db, folder, name="store_report.md"))
+    written.update(write_durations(scs, seed_tuple(seeds)[0], folder, report=written.get("report")))
     return rep, {"store": store, **written}
+
+
+def write_durations(
+    scenarios: Sequence[Scenario], seed: int, folder: Path, *, report: Path | None = None
+) -> dict[str, Path]:
+    """The paper's next step, timed: each scenario planned by the paper's method and the certified
+    one (``seed``), driven at TurtleBot3 Burger limits (0.22 m/s, 2.84 rad/s, radius 0).
+
+    Writes ``durations.md`` and ``durations.csv``, and appends the table to ``report``.
+    """
+    from ..motion.robot import TURTLEBOT3_BURGER
+    from ..motion.tables import durations_table
+    from ..pipeline import plan
+
+    results = []
+    for sc in scenarios:
+        for method in ("paper", "certified"):
+            try:
+                results.append(plan(sc, method=method, seed=seed))
+            except SplinepathError:
+                continue  # a failed plan has no duration; the table shows "-"
+    table = durations_table(results, TURTLEBOT3_BURGER)
+    md, csv = folder / "durations.md", folder / "durations.csv"
+    title = (f"Driving time at TurtleBot3 Burger limits (v <= 0.22 m/s, omega <= 2.84 rad/s, radius 0), "
+             f"seed {seed}: the time-optimal velocity profile along each method's curve")
+    md.write_text(f"{title}\n\n{table}\n", encoding="utf-8")
+    csv.write_text(durations_table(results, TURTLEBOT3_BURGER, fmt="csv"), encoding="utf-8")
+    if report is not None and report.is_file():
+        with report.open("a", encoding="utf-8") as fh:
+            fh.write(f"\n## Driving time\n\n{title}.\n\n{table}\n")
+    return {"durations_md": md, "durations_csv": csv}
 
 
 def report_from_store(store_path: str | Path, out: str | Path | None = None) -> dict[str, Path]:
