@@ -239,17 +239,20 @@ def close_approach_samples(
     return out
 
 
-def initial_knots(polyline: FloatArray, *, spacing: float, corner_offset: float) -> FloatArray:
+def initial_knots(
+    polyline: FloatArray, *, spacing: float | FloatArray, corner_offset: float
+) -> FloatArray:
     """Knots for a polyline: each bend flanked by two knots, long segments subdivided.
 
     Parameters
     ----------
     polyline : ndarray, shape (P, 2)
-    spacing : float, metres
-        Largest distance between consecutive knots along a segment.
+    spacing : float or ndarray of shape (P - 1,), metres
+        Largest distance between consecutive knots along each segment.
     corner_offset : float, metres
         Distance of the flanking knots from each bend.
     """
+    spacings = np.broadcast_to(np.asarray(spacing, dtype=float), (max(polyline.shape[0] - 1, 0),))
     pts = [polyline[0]]
     for i in range(polyline.shape[0] - 1):
         a, b = polyline[i], polyline[i + 1]
@@ -261,7 +264,7 @@ def initial_knots(polyline: FloatArray, *, spacing: float, corner_offset: float)
         inner_a = a + seg * (off / length) if i > 0 else a
         inner_b = b - seg * (off / length) if i < polyline.shape[0] - 2 else b
         span = float(np.hypot(*(inner_b - inner_a)))
-        n_mid = max(int(np.ceil(span / spacing)), 1)
+        n_mid = max(int(np.ceil(span / spacings[i])), 1)
         for f in np.linspace(0.0, 1.0, n_mid + 1):
             p = inner_a + (inner_b - inner_a) * f
             if f > 0.0 or i > 0:
@@ -340,7 +343,13 @@ def smooth_certified(
     -------
     SmoothingResult
     """
-    knots = initial_knots(polyline, spacing=spacing, corner_offset=corner_offset)
+    # A segment that runs along an obstacle (a wall's face, between two of its
+    # corners) needs stiffer knots than one across open space, or the spline's
+    # overshoot at its bends reaches the wall in between.
+    poly = np.asarray(polyline, dtype=float)
+    grazing = checker.clearance_of_segments(poly[:-1], poly[1:]) - checker.clearance < 0.05 * checker.diagonal
+    knots = initial_knots(poly, spacing=np.where(grazing, min(spacing, 0.05 * checker.diagonal), spacing),
+                          corner_offset=corner_offset)
     nfev = 0
     rounds = 0
     history: list[float] = []
