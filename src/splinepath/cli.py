@@ -35,7 +35,7 @@ app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
-    help="Smooth, short, collision-free paths for mobile robots (RRT* + cubic spline + VCT-PSO).",
+    help="Smooth, short, collision-free paths for mobile robots: certified C2 splines near the exact shortest path (and the paper's RRT* + spline + VCT-PSO).",
 )
 
 #: exit code when a path was planned but is not certified collision-free
@@ -92,17 +92,20 @@ def _check_plot_path(path: Path | None) -> None:
         raise OutputPathError(f"cannot write --plot {path}: unknown image format {suffix!r} ({', '.join(PLOT_FORMATS)})")
 
 
-def _jit_modules() -> list[Path]:
-    """The source files of the loaded splinepath modules that define numba kernels (``@jit``):
-    those the command about to run compiles (a kernel only compiles where it is used)."""
-    from . import pipeline  # noqa: F401  (what `plan` runs)
+#: the kernel modules a default ``plan`` (and ``warmup``) compiles; other planners' kernels
+#: compile when first used (and are not announced)
+PLAN_KERNELS = (
+    "geometry/box.py", "geometry/disc.py", "geometry/edge.py", "geometry/index.py", "geometry/queries.py",
+    "spline.py", "smoothing.py", "planners/rrt_star.py",
+)
 
+
+def _jit_modules() -> list[Path]:
+    """The source files of the kernels a plan compiles (:data:`PLAN_KERNELS`) that define ``@jit`` kernels."""
+    root = Path(__file__).resolve().parent
     out = []
-    for name, module in list(sys.modules.items()):
-        file = getattr(module, "__file__", None)
-        if not name.startswith("splinepath.") or file is None:
-            continue
-        src = Path(file)
+    for rel in PLAN_KERNELS:
+        src = root / rel
         try:
             if "\n@jit" in src.read_text(encoding="utf-8"):
                 out.append(src)
@@ -183,7 +186,8 @@ def _root(
         bool, typer.Option("--version", callback=_version_callback, is_eager=True, help="Print the version and exit.")
     ] = False,
 ) -> None:
-    """Smooth, short, collision-free paths for mobile robots (RRT* + cubic spline + VCT-PSO)."""
+    """Smooth, short, collision-free paths for mobile robots: certified C2 splines near the exact
+    shortest path (and the paper's RRT* + spline + VCT-PSO)."""
 
 
 # -- commands -----------------------------------------------------------------------
@@ -198,7 +202,7 @@ def plan(
     start: Annotated[Optional[tuple[float, float]], typer.Option(help="Start X Y, metres (overrides the file's; needed on a bare map).")] = None,
     goal: Annotated[Optional[tuple[float, float]], typer.Option(help="Goal X Y, metres (overrides the file's; needed on a bare map).")] = None,
     allow_unknown: Annotated[bool, typer.Option(help="On a map: unknown cells are free (default: obstacles).")] = False,
-    planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists) or 'rrt_star' (RRT*, shortcut, taut).")] = None,
+    planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists), 'rrt_star' (RRT*, shortcut, taut), or any planner of splinepath.planners: astar, theta_star, prm_star, rrt, potential_field, chomp, trajopt.")] = None,
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method's rrt_star front-end otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,

@@ -10,12 +10,15 @@ Stages of the paper's method (``method="paper"``):
 
 Stages of the certified method (``method="certified"``, the default):
 
-1. RRT* finds p_RRT* (its budget doubles until a path is found);
-2. shortening: shortcuts, then the taut path through the obstacle corners
-   near it (:mod:`splinepath.shortening`);
-3. the knots of a C2 spline seeded from the taut path are fitted by L-BFGS
-   to minimize length under a clearance penalty (:mod:`splinepath.smoothing`);
-4. the same certificate; the fit retries with denser samples and a wider
+1. the front-end (:mod:`splinepath.frontend`): by default the exact shortest
+   path keeping the clearance, or a proof that none exists
+   (:class:`~splinepath.errors.NoPathExists`); with ``planner="rrt_star"``
+   (or any registered planner) that planner's polyline, shortcut and pulled
+   taut through the bend points near it (:mod:`splinepath.shortening`);
+2. the knots of a C2 spline seeded from it (a margin off the corners) are
+   fitted by L-BFGS to minimize length under a clearance penalty
+   (:mod:`splinepath.smoothing`);
+3. the same certificate; the fit retries with denser samples and a wider
    margin until the certificate holds.
 """
 
@@ -471,8 +474,9 @@ def plan(
     ----------
     scenario : Scenario
     method : {"certified", "paper"}
-        ``"certified"`` (default): a C2 spline fitted to the taut RRT* path,
-        certified collision-free on the continuous curve.
+        ``"certified"`` (default): a C2 spline fitted along the exact shortest
+        path (or another front-end, the ``planner`` setting), certified
+        collision-free on the continuous curve.
         ``"paper"``: the paper's method (RRT*, dilution, VCT-PSO over Cr with
         penalties at the J samples), then the same honest certificate, which
         this method often fails.
@@ -501,8 +505,10 @@ def plan(
     ------
     StartInCollision, GoalInCollision
         The start or goal is not valid for the clearance.
+    NoPathExists
+        Proven: the start and the goal lie in different free regions (exit 4).
     NoPathFound
-        RRT* found no path within its budget.
+        A sampling front-end (RRT*, ...) found no path within its budget (exit 5).
     InputTypeError, SettingsError, PrecisionError
         An argument of the wrong type or out of its range, or coordinates too
         large for the domain's size (:mod:`splinepath.validation`).
