@@ -264,18 +264,20 @@ class CollisionChecker:
         Each convex obstacle corner is a circle of radius ``clearance`` (0 at
         a sharp corner, and for rectangles under the ``"square"`` model) with
         the sector of outward normal angles it may be touched along; each disc
-        is a full circle of its radius plus the clearance. A corner covered by
-        another obstacle's interior (overlapping shapes) is no circle: a path
-        cannot wrap it.
+        is a full circle of its radius plus the clearance. A corner with another
+        obstacle just outside it (merged map cells, overlapping shapes) is no
+        corner of their union and no circle: a path cannot wrap it.
         """
         if self._circles is None:
             circ = tangent_circles(self._world, self.prepared._builder.rings)
             if circ.center.shape[0]:
-                # strictly inside another obstacle (on its outline the union may still turn there)
-                prox = self.euclidean().proximity(circ.center, -1e-12 * self.diagonal, border=False)
-                covered = np.zeros(circ.center.shape[0], dtype=bool)
-                other = prox.obstacle != circ.owner[prox.point]
-                covered[prox.point[other]] = True
+                # A corner the union of the obstacles does not turn at: just outside it, along
+                # its outward bisector, lies another obstacle (merged map cells, overlaps).
+                # (Discs are full circles about their centre: never dropped.)
+                mid = circ.a0 + 0.5 * np.minimum(circ.sweep, np.pi)
+                probe = circ.center + 1e-7 * self.diagonal * np.column_stack([np.cos(mid), np.sin(mid)])
+                real = self.euclidean()
+                covered = (real.obstacle_penetration_max(probe) > 0.0) & (circ.sweep < 2 * np.pi - 1e-12)
                 if covered.any():
                     keep = ~covered
                     circ = Circles(circ.center[keep], circ.radius[keep], circ.a0[keep], circ.sweep[keep], circ.owner[keep])

@@ -152,7 +152,8 @@ class _Side:
         self.heuristic = heuristic
         self.states: list[_State] = [_State(-1, 1.0, 0.0, (float(root[0]), float(root[1])), 0.0, -1, None, None)]
         self.heap: list[tuple[float, int, int]] = []  # (f, batch, cursor)
-        self.batches: list[tuple[int, FloatArray, FloatArray, list[int]]] = []
+        # per expansion: parent state, candidate payload, f values, target ids, validity (-1 unknown)
+        self.batches: list[tuple[int, FloatArray, FloatArray, list[int], NDArray[np.int8]]] = []
         self.settled: dict[tuple[int, float], list[tuple[float, float]]] = {}
         self.expansions = 0
         self.exhausted = False
@@ -248,17 +249,14 @@ def tangent_search(
     checks = 0
     best: tuple[float, int] | None = None  # (length, state) reaching the goal from the start side
 
+    # Validity at the threshold: the same world kept at the clearance req (exact tests, early exits).
+    strict = checker.with_clearance(req)
+
     def seg_ok(a: FloatArray, b: FloatArray) -> NDArray[np.bool_]:
         nonlocal checks
         checks += a.shape[0]
-        ok: NDArray[np.bool_] = checker.clearance_of_segments(a, b) >= req
+        ok: NDArray[np.bool_] = strict.segments_valid(a, b)
         return ok
-
-    def arc_ok(arc: Arc) -> bool:
-        if arc.radius == 0.0 or arc.sweep == 0.0:
-            return True
-        pts = arc.points(max_step=math.pi / 90)
-        return bool((checker.clearance_of_points(pts) >= req).all())
 
     def expand(side: _Side, k: int) -> None:
         st = side.states[k]
@@ -292,7 +290,7 @@ def tangent_search(
         order = idx[np.argsort(f[idx], kind="stable")]
         payload = np.column_stack([g, dep, arr, p1, p2, delta])[order]
         b = len(side.batches)
-        side.batches.append((k, payload, f[order], [int(x) for x in order]))
+        side.batches.append((k, payload, f[order], [int(x) for x in order], np.full(order.size, -1, dtype=np.int8)))
         heapq.heappush(side.heap, (float(f[order[0]]), b, 0))
 
     def dominated(side: _Side, circle: int, wind: float, angle: float, g: float) -> bool:
@@ -304,12 +302,38 @@ def tangent_search(
                 return True
         return False
 
+    block = 64  # candidates of one expansion checked together (one checker call each kind)
+
+    def validate(side: _Side, b: int, cur: int) -> None:
+        """Check the segments and arcs of candidates ``cur .. cur + block`` of batch ``b`` at once.
+
+        They are still taken in order of cost; checking a few ahead only saves calls."""
+        k, payload, _, _, valid = side.batches[b]
+        parent = side.states[k]
+        idx = np.arange(cur, min(cur + block, valid.size))
+        idx = idx[valid[idx] < 0]
+        rows = payload[idx]
+        ok = seg_ok(rows[:, 3:5], rows[:, 5:7])
+        if parent.circle >= 0 and radii[parent.circle] > 0.0:
+            sweep = parent.wind * rows[:, 7]
+            n = np.maximum(np.ceil(np.abs(sweep) / (math.pi / 90)), 1).astype(int) + 1
+            arc_id = np.repeat(np.arange(idx.size), n)
+            frac = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(n - 1, n)
+            ang = parent.angle + frac * np.repeat(sweep, n)
+            c, r = centers[parent.circle], radii[parent.circle]
+            pts = np.column_stack([c[0] + r * np.cos(ang), c[1] + r * np.sin(ang)])
+            clear = strict.points_valid(pts)
+            arc_free = np.ones(idx.size, dtype=bool)
+            np.logical_and.at(arc_free, arc_id, clear)
+            ok &= arc_free
+        valid[idx] = ok.astype(np.int8)
+
     def step(side: _Side) -> int | None:
         """Pop one candidate; return the state index reaching the target, if this one does."""
         nonlocal best
         while side.heap:
             f, b, cur = heapq.heappop(side.heap)
-            k, payload, fs, order = side.batches[b]
+            k, payload, fs, order, valid = side.batches[b]
             if cur + 1 < len(order):
                 heapq.heappush(side.heap, (float(fs[cur + 1]), b, cur + 1))
             if side is sides[0] and best is not None and f >= best[0] - eps:
@@ -323,18 +347,16 @@ def tangent_search(
             wind = 1.0 if to_target else float(cand_s[t])
             if not to_target and dominated(side, circle, wind, float(arr), float(g)):
                 continue
+            if valid[cur] < 0:
+                validate(side, b, cur)
+            if not valid[cur]:
+                continue
             arc = None
             if parent.circle >= 0:
                 arc = Arc(
                     (float(centers[parent.circle, 0]), float(centers[parent.circle, 1])),
                     float(radii[parent.circle]), float(parent.angle), float(parent.wind * delta),
                 )
-                if not arc_ok(arc):
-                    continue
-            a = np.array([[p1x, p1y]])
-            bq = np.array([[p2x, p2y]])
-            if not seg_ok(a, bq)[0]:
-                continue
             side.states.append(
                 _State(circle, wind, float(arr), (float(p2x), float(p2y)), float(g), k, arc,
                        ((float(p1x), float(p1y)), (float(p2x), float(p2y))))
