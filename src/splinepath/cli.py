@@ -202,6 +202,7 @@ def plan(
     start: Annotated[Optional[tuple[float, float]], typer.Option(help="Start X Y, metres (overrides the file's; needed on a bare map).")] = None,
     goal: Annotated[Optional[tuple[float, float]], typer.Option(help="Goal X Y, metres (overrides the file's; needed on a bare map).")] = None,
     allow_unknown: Annotated[bool, typer.Option(help="On a map: unknown cells are free (default: obstacles).")] = False,
+    min_turn_radius: Annotated[Optional[float], typer.Option(help="Minimum turning radius, metres: curvature <= 1/R proven on the whole curve (certified method); exit 3 if not achieved.")] = None,
     planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists), 'rrt_star' (RRT*, shortcut, taut), or any planner of splinepath.planners: astar, theta_star, prm_star, rrt, potential_field, chomp, trajopt.")] = None,
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method's rrt_star front-end otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
@@ -239,6 +240,10 @@ def plan(
         extra: dict[str, object] = plan_arguments(
             request, sc, method=method, clearance=clearance, clearance_shape=clearance_shape
         )
+        if min_turn_radius is not None:
+            if method != "certified":
+                _fail("--min-turn-radius is proven by the certified method only")
+            extra["turn_radius"] = min_turn_radius
         if planner is not None:
             if method != "certified":
                 _fail("--planner chooses the certified method's front-end; the paper's method always runs RRT*")
@@ -307,6 +312,15 @@ def plan(
         typer.echo(f"splinepath: warning: no trajectory: {motion_warning}", err=True)
     if not result.collision_free:
         typer.echo(_not_certified_warning(result), err=True)
+        raise typer.Exit(EXIT_NOT_CERTIFIED)
+    if result.curvature is not None and not result.curvature.met:
+        cc = result.curvature
+        typer.echo(
+            f"splinepath: warning: curvature bound not achieved ({cc.status.value}): the curve turns at "
+            f"curvature {cc.max_curvature:.4g} 1/m (radius {1 / cc.max_curvature:.4g} m) against the "
+            f"--min-turn-radius {cc.min_turn_radius:g} m; it is certified collision-free",
+            err=True,
+        )
         raise typer.Exit(EXIT_NOT_CERTIFIED)
     if motion_warning is not None:
         raise typer.Exit(EXIT_NOT_CERTIFIED)

@@ -169,6 +169,15 @@ def result_to_dict(result: PlanResult) -> dict[str, Any]:
         "settings": dataclasses.asdict(result.settings),
         "timings_s": result.timings_s,
     }
+    if result.curvature is not None:
+        cc = result.curvature
+        out["curvature"] = {
+            "status": cc.status.value,
+            "min_turn_radius": cc.min_turn_radius,
+            "max_curvature": cc.max_curvature,
+            "witness": None if cc.witness is None else dict(zip(("s", "x", "y"), cc.witness)),
+            "n_intervals": cc.n_intervals,
+        }
     if result.rrt is not None:  # RRT*'s keys only when it ran
         out["rrt_path"] = _points(result.rrt.path)
         out["rrt"] = {

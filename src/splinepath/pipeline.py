@@ -36,6 +36,7 @@ from threadpoolctl import threadpool_limits
 
 from .certificate import Certificate, certify
 from .collision import CollisionChecker, PreparedWorld
+from .curvature import CurvatureCertificate, certify_curvature
 from .dilution import dilute
 from .frontend import FRONT_ENDS, FrontEnd, polyline_front_end, visibility_front_end
 from .errors import GoalInCollision, NoPathExists, NoPathFound, ScenarioError, SettingsError, StartInCollision
@@ -154,6 +155,11 @@ class CertifiedSettings:
     planner_budget : int, optional
         That planner's ``budget`` (its documented default when None); RRT*'s
         is the ``rrt_iterations`` setting.
+    turn_radius : float or None, metres
+        A minimum turning radius to prove on the whole curve (curvature at most
+        ``1 / turn_radius``, :mod:`splinepath.curvature`); the fit aims 5 %
+        above it. When the bound is not proven the status says so
+        (``curvature_bound_not_achieved``, exit 3). None: no bound proven.
     start_yaw, goal_yaw : float or None, radians
         Headings the curve leaves the start and reaches the goal with (its end
         tangents clamped to them); free (natural ends) when None.
@@ -174,6 +180,7 @@ class CertifiedSettings:
     planner_budget: int | None = None
     start_yaw: float | None = None
     goal_yaw: float | None = None
+    turn_radius: float | None = None
 
     def __post_init__(self) -> None:
         if self.planner not in FRONT_ENDS and self.planner not in PLANNERS:
@@ -250,10 +257,16 @@ class PlanResult:
     timings_s: dict[str, float]
     settings: Settings = field(repr=False)
     checker: CollisionChecker = field(repr=False, compare=False)
+    curvature: CurvatureCertificate | None = None
 
     @property
     def collision_free(self) -> bool:
-        """True only when the continuous curve is certified (never from samples alone)."""
+        """True only when the continuous curve is certified to keep the clearance (never from samples alone)."""
+        return self.certificate.collision_free
+
+    @property
+    def certified(self) -> bool:
+        """Every property asked for is proven: the clearance and, when asked, the curvature bound."""
         return self.status is PlanStatus.COLLISION_FREE
 
     @property
@@ -328,6 +341,7 @@ class _Stages:
     certificate: Certificate
     optimization: OptimizeResult
     timings: dict[str, float]
+    curvature: CurvatureCertificate | None = None
 
 
 def _paper_stages(
@@ -413,20 +427,37 @@ def _certified_stages(
 ) -> _Stages:
     diag = scenario.diagonal
     t0 = time.perf_counter()
-    sm = smooth_certified(
-        fe.seed,
-        checker,
-        spacing=cfg.knot_spacing * diag,
-        corner_offset=cfg.corner_offset * diag,
-        margin=cfg.margin * diag,
-        per_piece=cfg.samples_per_piece,
-        max_retries=cfg.max_retries,
-        min_turn_radius=cfg.min_turn_radius * diag,
-        timings=timings,
-        start_tangent=None if cfg.start_yaw is None else heading_tangent(cfg.start_yaw),
-        end_tangent=None if cfg.goal_yaw is None else heading_tangent(cfg.goal_yaw),
+    radius = cfg.min_turn_radius * diag
+    aim = 1.05
+    curvature: CurvatureCertificate | None = None
+    # With a turning radius to prove, the fit aims a little above it, and higher while the
+    # proof fails on a curve that keeps the clearance (three tries).
+    for _ in range(3 if cfg.turn_radius is not None else 1):
+        fit_radius = radius if cfg.turn_radius is None else max(radius, aim * cfg.turn_radius)
+        sm = smooth_certified(
+            fe.seed,
+            checker,
+            spacing=cfg.knot_spacing * diag,
+            corner_offset=cfg.corner_offset * diag,
+            margin=cfg.margin * diag,
+            per_piece=cfg.samples_per_piece,
+            max_retries=cfg.max_retries,
+            min_turn_radius=fit_radius,
+            timings=timings,
+            start_tangent=None if cfg.start_yaw is None else heading_tangent(cfg.start_yaw),
+            end_tangent=None if cfg.goal_yaw is None else heading_tangent(cfg.goal_yaw),
+        )
+        if cfg.turn_radius is None:
+            break
+        t1 = time.perf_counter()
+        curvature = certify_curvature(sm.spline, cfg.turn_radius)
+        timings["verify_curvature"] = timings.get("verify_curvature", 0.0) + time.perf_counter() - t1
+        if curvature.met or not sm.certificate.collision_free:
+            break
+        aim *= 1.2
+    timings["optimize"] = (
+        time.perf_counter() - t0 - timings.get("verify", 0.0) - timings.get("verify_curvature", 0.0)
     )
-    timings["optimize"] = time.perf_counter() - t0 - timings.get("verify", 0.0)
     knots = np.asarray(sm.spline.knots)
     opt = OptimizeResult(
         x=knots[1:-1].ravel(),
@@ -437,7 +468,7 @@ def _certified_stages(
         success=sm.certificate.collision_free,
         message=f"certificate: {sm.certificate.status.value}, margin {sm.margin:.3g} m",
     )
-    return _Stages(fe.seed, knots, sm.spline, sm.certificate, opt, timings)
+    return _Stages(fe.seed, knots, sm.spline, sm.certificate, opt, timings, curvature)
 
 
 def _rrt_with_retries(
@@ -563,8 +594,9 @@ def _plan(
         # Square clearance: Euclidean clearance to the real obstacles (the
         # certificate bounds the square one), penetration into the grown ones.
         metrics = path_metrics(spline, checker.euclidean(), penetration_checker=checker)
+    curvature = stages.curvature
     if cert.collision_free:
-        status = PlanStatus.COLLISION_FREE
+        status = PlanStatus.COLLISION_FREE if curvature is None or curvature.met else PlanStatus.CURVATURE_NOT_MET
     elif cert.witness is not None:
         status = PlanStatus.IN_COLLISION
     else:
@@ -604,4 +636,5 @@ def _plan(
         timings_s=timings,
         settings=cfg,
         checker=checker,
+        curvature=curvature,
     )

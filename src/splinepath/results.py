@@ -20,6 +20,8 @@ class PlanStatus(str, enum.Enum):
     IN_COLLISION = "in_collision"
     #: the certificate could not decide within its resolution (treated as unsafe)
     UNCERTIFIED = "uncertified"
+    #: certified collision-free, but the curvature bound asked for is not proven (turn_radius)
+    CURVATURE_NOT_MET = "curvature_bound_not_achieved"
 
 
 class RRTStatus(str, enum.Enum):

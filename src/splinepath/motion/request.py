@@ -92,8 +92,8 @@ def plan_arguments(
 
     * ``robot.radius`` becomes a Euclidean (``"disc"``) clearance unless a
       clearance > 0 was given explicitly, which wins;
-    * ``robot.min_turn_radius`` (metres) raises the certified fit's
-      ``min_turn_radius`` setting (a fraction of the diagonal) to it;
+    * ``robot.min_turn_radius`` (metres) becomes the certified method's
+      ``turn_radius``: a curvature bound proven on the whole curve;
     * ``start_yaw`` / ``goal_yaw`` are passed as settings of the same names,
       refused with a sentence while the method's settings do not have them.
     """
@@ -105,9 +105,8 @@ def plan_arguments(
         out["clearance"] = robot.radius
         out["clearance_shape"] = "disc"
     known = {f.name for f in dataclasses.fields(CertifiedSettings if method == "certified" else PaperSettings)}
-    if robot is not None and robot.min_turn_radius and "min_turn_radius" in known:
-        default = float(getattr(CertifiedSettings(), "min_turn_radius"))
-        out["min_turn_radius"] = max(default, robot.min_turn_radius / scenario.diagonal)
+    if robot is not None and robot.min_turn_radius and "turn_radius" in known:
+        out["turn_radius"] = robot.min_turn_radius
     for name in ("start_yaw", "goal_yaw"):
         value = getattr(request, name)
         if value is None:

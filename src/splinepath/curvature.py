@@ -1,0 +1,163 @@
+"""A certificate that a piecewise-cubic curve never turns tighter than a radius.
+
+On a cubic piece ``c(u) = (x(u), y(u))`` the curvature bound
+``|kappa| <= 1 / rho`` is the polynomial inequality
+
+    f(u) = (x'^2 + y'^2)^3 - rho^2 (x' y'' - y' x'')^2 >= 0,
+
+of degree 12 in the piece's parameter. On an interval, ``f`` is a convex
+combination of its Bernstein coefficients, so if they are all >= 0 the
+bound holds on the whole interval; if ``f`` is negative at a point the bound
+is violated there (a witness); otherwise the interval is halved. Intervals
+still open after ``max_depth`` halvings leave the bound UNDECIDED, never
+called met.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.polynomial import polynomial as P
+from numpy.typing import NDArray
+
+from .spline import PathSpline
+
+FloatArray = NDArray[np.float64]
+
+
+class CurvatureStatus(str, enum.Enum):
+    #: curvature <= 1 / radius proven on the whole curve
+    MET = "met"
+    #: a point of the curve turns tighter (witness)
+    VIOLATED = "violated"
+    #: not decided within the subdivision budget (treated as not met)
+    UNDECIDED = "undecided"
+
+
+@dataclass(frozen=True)
+class CurvatureCertificate:
+    """Outcome of :func:`certify_curvature`.
+
+    Attributes
+    ----------
+    status : CurvatureStatus
+    min_turn_radius : float, metres
+        The radius asked for: curvature at most ``1 / min_turn_radius``.
+    max_curvature : float, 1/metres
+        The largest curvature found (at the witness, or over dense samples).
+    witness : tuple (s, x, y) or None
+        A parameter and point turning tighter (VIOLATED only).
+    n_intervals : int
+    """
+
+    status: CurvatureStatus
+    min_turn_radius: float
+    max_curvature: float
+    witness: tuple[float, float, float] | None
+    n_intervals: int
+
+    @property
+    def met(self) -> bool:
+        return self.status is CurvatureStatus.MET
+
+
+DEGREE = 12
+
+
+def _bernstein_matrix(n: int) -> FloatArray:
+    """``M`` with Bernstein coefficients on [0, 1] ``= M @`` power coefficients (lowest power first)."""
+    m = np.zeros((n + 1, n + 1))
+    for j in range(n + 1):
+        for i in range(j + 1):
+            m[j, i] = math.comb(j, i) / math.comb(n, i)
+    return m
+
+
+def _halving_matrices(n: int) -> tuple[FloatArray, FloatArray]:
+    """de Casteljau at 1/2: the Bernstein coefficients of the left and right halves are ``L @ b`` and ``R @ b``."""
+    left = np.zeros((n + 1, n + 1))
+    for j in range(n + 1):
+        for i in range(j + 1):
+            left[j, i] = math.comb(j, i) / 2.0**j
+    right = left[::-1, ::-1].copy()
+    return left, right
+
+
+_M = _bernstein_matrix(DEGREE)
+_L, _R = _halving_matrices(DEGREE)
+
+
+def certify_curvature(
+    spline: PathSpline, min_turn_radius: float, *, max_depth: int = 30, max_intervals: int = 50_000
+) -> CurvatureCertificate:
+    """Decide whether the whole curve keeps its curvature at most ``1 / min_turn_radius``.
+
+    Parameters
+    ----------
+    spline : PathSpline
+    min_turn_radius : float, metres, > 0
+    max_depth : int
+        Halvings of an interval at most.
+    max_intervals : int
+        Intervals examined at most (a curve whose curvature touches the bound
+        keeps intervals open); past it what is open is UNDECIDED.
+
+    Returns
+    -------
+    CurvatureCertificate
+    """
+    rho = float(min_turn_radius)
+    if not (math.isfinite(rho) and rho > 0):
+        raise ValueError(f"min_turn_radius must be a finite number > 0, got {min_turn_radius!r}")
+    t = spline.breakpoints
+    coef = spline.coefficients  # (4, pieces, 2): highest power first, local parameter
+    n_seen = 0
+    status = CurvatureStatus.MET
+    witness: tuple[float, float, float] | None = None
+    # A witness first, cheaply: the inequality at dense samples of every piece.
+    dense = np.linspace(0.0, spline.duration, 64 * (t.size - 1) + 1)
+    kappa = np.abs(spline.curvature(dense))
+    worst = int(np.argmax(kappa))
+    if kappa[worst] * rho > 1.0 + 1e-12:
+        p = spline(np.array([dense[worst]]))[0]
+        return CurvatureCertificate(CurvatureStatus.VIOLATED, rho, float(kappa[worst]),
+                                    (float(dense[worst]), float(p[0]), float(p[1])), 0)
+    for i in range(t.size - 1):
+        h = float(t[i + 1] - t[i])
+        fx = [P.polyder(coef[::-1, i, d]) for d in (0, 1)]  # x', y' (lowest power first)
+        fxx = [P.polyder(f) for f in fx]
+        speed2 = P.polyadd(P.polymul(fx[0], fx[0]), P.polymul(fx[1], fx[1]))
+        cross = P.polysub(P.polymul(fx[0], fxx[1]), P.polymul(fx[1], fxx[0]))
+        cube = P.polymul(P.polymul(speed2, speed2), speed2)
+        f = P.polysub(cube, rho * rho * P.polymul(cross, cross))
+        power = np.zeros(DEGREE + 1)
+        power[: f.size] = f[: DEGREE + 1] * h ** np.arange(min(f.size, DEGREE + 1))  # in t = u / h
+        scale = max(float(np.max(np.abs(cube))) * max(h, 1.0) ** DEGREE, 1e-300)
+        stack = [(_M @ power, 0.0, 1.0, 0)]
+        while stack:
+            bern, a, b, depth = stack.pop()
+            n_seen += 1
+            if (bern >= 0.0).all():
+                continue
+            if min(bern[0], bern[-1]) < -1e-12 * scale:
+                u = (a if bern[0] <= bern[-1] else b) * h
+                s = float(t[i] + u)
+                p = spline(np.array([s]))[0]
+                witness = (s, float(p[0]), float(p[1]))
+                status = CurvatureStatus.VIOLATED
+                break
+            if depth >= max_depth or n_seen >= max_intervals:
+                status = CurvatureStatus.UNDECIDED
+                continue
+            mid = 0.5 * (a + b)
+            stack.extend([(_L @ bern, a, mid, depth + 1), (_R @ bern, mid, b, depth + 1)])
+        if status is CurvatureStatus.VIOLATED:
+            break
+    samples = np.linspace(0.0, spline.duration, 4000)
+    kmax = float(np.abs(spline.curvature(samples)).max())
+    if witness is not None:
+        kmax = max(kmax, float(abs(spline.curvature(np.array([witness[0]]))[0])))
+    return CurvatureCertificate(status, rho, kmax, witness, n_seen)
