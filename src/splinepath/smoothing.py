@@ -347,7 +347,9 @@ def smooth_certified(
     # corners) needs stiffer knots than one across open space, or the spline's
     # overshoot at its bends reaches the wall in between.
     poly = np.asarray(polyline, dtype=float)
-    grazing = checker.clearance_of_segments(poly[:-1], poly[1:]) - checker.clearance < 0.05 * checker.diagonal
+    inner_a = 0.9 * poly[:-1] + 0.1 * poly[1:]  # its middle: the ends are bends beside corners anyway
+    inner_b = 0.1 * poly[:-1] + 0.9 * poly[1:]
+    grazing = checker.clearance_of_segments(inner_a, inner_b) - checker.clearance < 0.05 * checker.diagonal
     knots = initial_knots(poly, spacing=np.where(grazing, min(spacing, 0.05 * checker.diagonal), spacing),
                           corner_offset=corner_offset)
     nfev = 0
