@@ -301,7 +301,10 @@ def tangent_search(
         for ang_i, g_i in side.settled.get(key, []):
             d = _arc_delta(ang_i, np.array([angle]), wind, float(a0s[circle]), float(sweeps[circle]), ang_tol)[0]
             if np.isfinite(d) and g_i + r * d <= g + eps:
-                return True
+                # Only when the arc between the two arrivals is free: another obstacle
+                # overlapping the circle may block it (then both arrivals are needed).
+                if arc_ok(Arc((float(centers[circle, 0]), float(centers[circle, 1])), r, ang_i, wind * float(d))):
+                    return True
         return False
 
     def step(side: _Side) -> int | None:
