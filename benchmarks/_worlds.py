@@ -1,0 +1,190 @@
+"""Seeded random worlds for benchmarks/frontend.py and benchmarks/fuzz.py, and the curvature
+allowance of issue 9 (an estimate; see :func:`allowance`).
+
+Every world is a function of its seed only (``numpy.random.default_rng(seed)``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+import splinepath as sp
+from splinepath.collision import CollisionChecker
+from splinepath.visibility import Arc, TangentPath
+
+FAMILIES = ("mixed", "narrow", "corner", "thin_walls", "sealed")
+CLEARANCES = (0.0, 0.0, 0.005, 0.01)
+
+
+def _polygon(rng: np.random.Generator, x: float, y: float, size: float) -> sp.Polygon:
+    """A star-shaped (often non-convex) polygon about (x, y)."""
+    while True:
+        n = int(rng.integers(3, 8))
+        ang = np.sort(rng.uniform(0.0, 2 * math.pi, n))
+        gaps = np.diff(np.r_[ang, ang[0] + 2 * math.pi])
+        if gaps.min() < 0.05 or gaps.max() > 0.9 * math.pi:
+            continue
+        rad = rng.uniform(0.3, 1.0, n) * size
+        try:
+            return sp.Polygon([(x + r * math.cos(a), y + r * math.sin(a)) for a, r in zip(ang, rad)])
+        except sp.SplinepathError:
+            continue
+
+
+def mixed_obstacles(rng: np.random.Generator, count: int, side: float, size: float) -> list[Any]:
+    """``count`` rectangles, circles and polygons in a ``side`` square, typical size ``size``."""
+    out: list[Any] = []
+    for _ in range(count):
+        kind = int(rng.integers(3))
+        x, y = rng.uniform(0.0, side, 2)
+        s = size * rng.uniform(0.3, 1.0)
+        if kind == 0:
+            w, h = s * rng.uniform(0.4, 1.6, 2)
+            out.append(sp.Rectangle(x, y, min(x + w, side), min(y + h, side)) if x + w > x and y + h > y else None)
+        elif kind == 1:
+            out.append(sp.Circle((x, y), 0.5 * s))
+        else:
+            out.append(_polygon(rng, x, y, 0.6 * s))
+    return [o for o in out if o is not None and _inside(o, side)]
+
+
+def _inside(o: Any, side: float) -> bool:
+    x0, y0, x1, y1 = o.bounds
+    return x1 > x0 and y1 > y0 and x0 < side and y0 < side and x1 > 0 and y1 > 0
+
+
+def _ends(rng: np.random.Generator, checker: CollisionChecker, side: float, tries: int = 200
+          ) -> tuple[tuple[float, float], tuple[float, float]] | None:
+    """A valid start near the left and a valid goal near the right (or None)."""
+    for _ in range(tries):
+        s = (float(rng.uniform(0.02, 0.3) * side), float(rng.uniform(0.02, 0.98) * side))
+        g = (float(rng.uniform(0.7, 0.98) * side), float(rng.uniform(0.02, 0.98) * side))
+        if checker.points_valid(np.array([s, g])).all():
+            return s, g
+    return None
+
+
+def fuzz_world(seed: int) -> tuple[str, sp.Scenario, float]:
+    """(family, scenario, clearance) for fuzz seed ``seed``; always valid ends."""
+    rng = np.random.default_rng(seed)
+    family = FAMILIES[seed % len(FAMILIES)]
+    clearance = float(rng.choice(CLEARANCES))
+    unit = (0.0, 0.0, 1.0, 1.0)
+    diag = math.sqrt(2.0)
+    while True:
+        obs: list[Any] = mixed_obstacles(rng, int(rng.integers(1, 13)), 1.0, 0.2)
+        fixed_ends: tuple[tuple[float, float], tuple[float, float]] | None = None
+        if family == "narrow":
+            # A wall across the domain with one slit of free width 1e-4 .. 1e-2 of the diagonal.
+            free = diag * 10 ** rng.uniform(-4, -2)
+            x = float(rng.uniform(0.4, 0.6))
+            t = float(rng.uniform(0.005, 0.05))
+            y = float(rng.uniform(0.2, 0.8))
+            half = clearance + free / 2
+            obs = [o for o in obs if o.bounds[2] < x - 0.05 or o.bounds[0] > x + t + 0.05]
+            obs += [sp.Rectangle(x, 0.0, x + t, y - half), sp.Rectangle(x, y + half, x + t, 1.0)]
+        elif family == "corner":
+            # A box; the start 1e-4 .. 1e-3 of the diagonal off one of its corners, outside.
+            x0, y0 = rng.uniform(0.2, 0.45, 2)
+            w, h = rng.uniform(0.1, 0.3, 2)
+            box = sp.Rectangle(x0, y0, x0 + w, y0 + h)
+            obs = [o for o in obs if not _overlap(o.bounds, (x0 - 0.05, y0 - 0.05, x0 + w + 0.05, y0 + h + 0.05))]
+            obs.append(box)
+            cx, cy = (x0, x0 + w)[int(rng.integers(2))], (y0, y0 + h)[int(rng.integers(2))]
+            d = clearance + diag * 10 ** rng.uniform(-4, -3)
+            sx, sy = np.sign(cx - (x0 + w / 2)), np.sign(cy - (y0 + h / 2))
+            a = rng.uniform(0.1, 1.47)
+            start = (float(cx + sx * d * math.cos(a)), float(cy + sy * d * math.sin(a)))
+            goal = (float(rng.uniform(0.75, 0.98)), float(rng.uniform(0.02, 0.98)))
+            fixed_ends = (start, goal)
+        elif family == "thin_walls":
+            # Walls of thickness 1e-4 .. 1e-2 of the diagonal, alternating from bottom and top.
+            k = int(rng.integers(1, 5))
+            t = diag * 10 ** rng.uniform(-4, -2)
+            xs = np.linspace(0.2, 0.8, k)
+            obs = [o for o in obs if all(o.bounds[2] < x - 0.03 or o.bounds[0] > x + t + 0.03 for x in xs)]
+            for i, x in enumerate(xs):
+                reach = float(rng.uniform(0.5, 0.85))
+                obs.append(sp.Rectangle(x, 0.0, x + t, reach) if i % 2 == 0 else sp.Rectangle(x, 1 - reach, x + t, 1.0))
+        elif family == "sealed":
+            # The goal in a box of walls, closed or with a gap (open, or closed by the clearance).
+            x0, y0 = rng.uniform(0.55, 0.65, 2)
+            t = float(rng.uniform(0.005, 0.03))
+            gap = float(rng.choice([0.0, 0.0, 2 * clearance + 1e-3, max(2 * clearance - 1e-3, 0.0), 0.05]))
+            x1 = y1 = 0.95
+            obs = [o for o in obs if not _overlap(o.bounds, (x0 - 0.02, y0 - 0.02, 1.0, 1.0))]
+            obs += [sp.Rectangle(x0, y0, x1, y0 + t), sp.Rectangle(x0, y1 - t, x1, y1),
+                    sp.Rectangle(x0, y0, x0 + t, y1)]
+            if gap > 0:
+                mid = (y0 + y1) / 2
+                obs += [sp.Rectangle(x1 - t, y0, x1, mid - gap / 2), sp.Rectangle(x1 - t, mid + gap / 2, x1, y1)]
+            else:
+                obs.append(sp.Rectangle(x1 - t, y0, x1, y1))
+            start = (float(rng.uniform(0.05, 0.4)), float(rng.uniform(0.05, 0.95)))
+            fixed_ends = (start, ((x0 + x1) / 2, (y0 + y1) / 2))
+        try:
+            probe = sp.Scenario(unit, (0.5, 0.5), (0.5, 0.5), obs) if fixed_ends is None else sp.Scenario(
+                unit, fixed_ends[0], fixed_ends[1], obs)
+        except sp.SplinepathError:
+            continue
+        checker = CollisionChecker(probe, clearance=clearance)
+        ends = fixed_ends if fixed_ends is not None else _ends(rng, checker, 1.0)
+        if ends is None or not checker.points_valid(np.array(ends)).all():
+            continue
+        return family, sp.Scenario(unit, ends[0], ends[1], obs, name=f"fuzz-{seed}"), clearance
+
+
+def _overlap(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def random_world(seed: int, count: int, side: float = 10.0, coverage: float = 0.12) -> sp.Scenario:
+    """``count`` mixed obstacles covering about ``coverage`` of a ``side`` square; valid ends near
+    opposite corners."""
+    rng = np.random.default_rng(seed)
+    size = math.sqrt(coverage * side * side / count / 0.55)
+    while True:
+        obs = mixed_obstacles(rng, count, side, size)
+        probe = sp.Scenario((0.0, 0.0, side, side), (0.0, 0.0), (side, side), [])
+        sc = sp.Scenario((0.0, 0.0, side, side), probe.start, probe.goal, obs)
+        checker = CollisionChecker(sc)
+        for _ in range(200):
+            s = tuple(float(v) for v in rng.uniform(0.02, 0.12, 2) * side)
+            g = tuple(float(v) for v in rng.uniform(0.88, 0.98, 2) * side)
+            if checker.points_valid(np.array([s, g])).all():
+                return sp.Scenario((0.0, 0.0, side, side), s, g, obs, name=f"random-{count}-{seed}")
+
+
+def allowance(path: TangentPath, turn_radius: float) -> float:
+    """Estimated curvature allowance: the length the taut path gains when its bends are rounded at
+    ``turn_radius`` (metres).
+
+    Bends joined by a segment shorter than ``2 turn_radius`` are merged (a hairpin around a thin
+    wall is one 180-degree bend); a bend of total turning ``theta`` on a circle of radius ``r``
+    rounded at ``rho > r`` gains ``(rho - r) (theta - 2 sin(theta / 2))`` (the exact gain for far
+    neighbours: the integral of the support function's change over the turning).
+    """
+    rho = float(turn_radius)
+    if rho <= 0.0:
+        return 0.0
+    groups: list[list[float]] = []  # [theta, r]
+    gap = math.inf
+    for piece in path.pieces:
+        if isinstance(piece, Arc):
+            if abs(piece.sweep) < 1e-12:
+                continue
+            if groups and gap < 2 * rho:
+                groups[-1][0] += abs(piece.sweep)
+                groups[-1][1] = min(groups[-1][1], piece.radius)
+            else:
+                groups.append([abs(piece.sweep), piece.radius])
+        else:
+            gap = math.dist(piece[0], piece[1])
+    total = 0.0
+    for theta, r in groups:
+        if rho > r:
+            total += (rho - r) * (theta - 2.0 * math.sin(min(theta, 2 * math.pi) / 2.0))
+    return total
