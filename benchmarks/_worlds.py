@@ -146,16 +146,16 @@ def random_world(seed: int, count: int, side: float = 10.0, coverage: float = 0.
     opposite corners."""
     rng = np.random.default_rng(seed)
     size = math.sqrt(coverage * side * side / count / 0.55)
+    obs = mixed_obstacles(rng, count, side, size)
     while True:
-        obs = mixed_obstacles(rng, count, side, size)
-        probe = sp.Scenario((0.0, 0.0, side, side), (0.0, 0.0), (side, side), [])
-        sc = sp.Scenario((0.0, 0.0, side, side), probe.start, probe.goal, obs)
-        checker = CollisionChecker(sc)
-        for _ in range(200):
-            s = tuple(float(v) for v in rng.uniform(0.02, 0.12, 2) * side)
-            g = tuple(float(v) for v in rng.uniform(0.88, 0.98, 2) * side)
-            if checker.points_valid(np.array([s, g])).all():
-                return sp.Scenario((0.0, 0.0, side, side), s, g, obs, name=f"random-{count}-{seed}")
+        s = tuple(float(v) for v in rng.uniform(0.02, 0.12, 2) * side)
+        g = tuple(float(v) for v in rng.uniform(0.88, 0.98, 2) * side)
+        try:
+            sc = sp.Scenario((0.0, 0.0, side, side), s, g, obs, name=f"random-{count}-{seed}")
+        except sp.SplinepathError:  # an end inside an obstacle
+            continue
+        if CollisionChecker(sc).points_valid(np.array([s, g])).all():
+            return sc
 
 
 def allowance(path: TangentPath, turn_radius: float) -> float:

@@ -189,35 +189,70 @@ def _flood(passable: np.ndarray, seed: tuple[int, int]) -> np.ndarray:
 
 
 @st.composite
-def sealing_worlds(draw: st.DrawFn) -> list[Any]:
-    """Random obstacles, often with a (possibly leaky) box of walls around the goal's area."""
-    obs: list[Any] = draw(obstacles())
-    if draw(st.booleans()):
+def sealing_worlds(draw: st.DrawFn, *, box: bool) -> list[Any]:
+    """Random obstacles away from the goal (0.8, 0.8) and, with ``box``, a box of walls around it,
+    closed or with a gap."""
+    obs = [o for o in draw(obstacles()) if not _near_goal(o)]
+    if box:
         x0, y0 = draw(st.floats(0.5, 0.6)), draw(st.floats(0.5, 0.6))
-        t = draw(st.floats(0.02, 0.06))
-        gap = draw(st.sampled_from([0.0, 0.0, 0.05, 0.15]))
+        t = draw(st.floats(0.05, 0.08))  # thick enough for a ring of proven-blocked cells
+        gap = draw(st.sampled_from([0.0, 0.0, 0.15, 0.3]))
         obs += [sp.Rectangle(x0, y0, 0.95, y0 + t), sp.Rectangle(x0, 0.95 - t, 0.95, 0.95),
                 sp.Rectangle(x0, y0, x0 + t, 0.95), sp.Rectangle(0.95 - t, y0 + gap, 0.95, 0.95)]
     return obs
 
 
-@settings(max_examples=60)
-@given(obs=sealing_worlds(), start=st.tuples(coord, coord), clearance=st.sampled_from([0.0, 0.01, 0.02]))
-def test_no_path_agrees_with_one_sided_grid_proofs(
-    obs: list[Any], start: tuple[float, float], clearance: float
-) -> None:
+def _near_goal(o: Any) -> bool:
+    x0, y0, x1, y1 = o.bounds
+    return x1 > 0.7 and y1 > 0.7 and x0 < 0.9 and y0 < 0.9
+
+
+def _grid_agrees(obs: list[Any], start: tuple[float, float], clearance: float) -> str:
+    """Check the search against the grid proofs; returns which proof applied ("" for none)."""
     goal = (0.8, 0.8)
     made = _world(obs, start, goal, clearance)
     if made is None:
-        return
+        return ""
     _, checker = made
     path = tangent_search(checker, start, goal)
     free, blocked = _grid(checker)
     if free[_cell(start)] and free[_cell(goal)] and _flood(free, _cell(goal))[_cell(start)]:
         assert path.found, "proven-free cells join start and goal"
+        return "free"
     if not _flood(~blocked, _cell(goal))[_cell(start)]:
         assert path.status is SearchStatus.NO_PATH, "proven-blocked cells seal the goal"
         assert path.witness
+        return "blocked"
+    return ""
+
+
+PROOFS: dict[str, int] = {"free": 0, "blocked": 0}
+
+
+@settings(max_examples=40)
+@given(obs=sealing_worlds(box=False), start=st.tuples(coord, coord), clearance=st.sampled_from([0.0, 0.01, 0.02]))
+def test_proven_free_cells_joining_the_ends_mean_a_path_is_found(
+    obs: list[Any], start: tuple[float, float], clearance: float
+) -> None:
+    kind = _grid_agrees(obs, start, clearance) or "none"
+    PROOFS[kind] = PROOFS.get(kind, 0) + 1
+
+
+@settings(max_examples=40)
+@given(obs=sealing_worlds(box=True), start=st.tuples(st.floats(0.0, 0.45), coord),
+       clearance=st.sampled_from([0.0, 0.01, 0.02]))
+def test_proven_blocked_cells_sealing_the_goal_mean_no_path(
+    obs: list[Any], start: tuple[float, float], clearance: float
+) -> None:
+    kind = _grid_agrees(obs, start, clearance) or "none"
+    PROOFS[kind] = PROOFS.get(kind, 0) + 1
+
+
+def test_the_grid_proofs_were_exercised() -> None:
+    # Runs after the two property tests (file order): both one-sided proofs must have applied.
+    if PROOFS["free"] + PROOFS["blocked"] == 0:
+        pytest.skip("run with the two grid tests")
+    assert PROOFS["free"] >= 5 and PROOFS["blocked"] >= 5, PROOFS
 
 
 # -- regressions: issue 9's failures -----------------------------------------------------------
