@@ -358,6 +358,13 @@ def smooth_certified(
     target_margin = margin
     options = {"maxiter": max_iter, "gtol": 1e-8, "ftol": 1e-11}
 
+    # Each knot stays in a box about its seed position: the shortest curve lies close to
+    # the seed polyline (a margin off the optimal path), and a penalty deep inside an
+    # obstacle (a start on a corner) must not fling knots across the world.
+    reach = max(0.02 * checker.diagonal, 2.0 * min_turn_radius, 10.0 * margin)
+    seed_inner = knots[1:-1].ravel()
+    box = list(zip(seed_inner - reach, seed_inner + reach))
+
     def fit_once(t: FloatArray, samples: FloatArray, mu: float) -> None:
         nonlocal knots, nfev, rounds
         fit = _Fit(
@@ -371,7 +378,7 @@ def smooth_certified(
             start_tangent=start_tangent,
             end_tangent=end_tangent,
         )
-        res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options)
+        res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options, bounds=box)
         knots = fit.knots(res.x)
         nfev += fit.nfev
         rounds += 1
