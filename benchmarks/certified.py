@@ -5,7 +5,7 @@
 For each method, clearance, scenario and seed: the continuous spline's
 length over the exact shortest length with that clearance
 (``splinepath.optimum.shortest_path``), whether the certificate holds, whether
-the independent checker ``../shared/tools/check_path.py`` (if present) passes
+the independent checker ``splinepath check`` (splinepath.check) passes
 the written result, and the wall time. Prints medians with min-max per
 scenario and writes every run to a CSV.
 """
@@ -15,9 +15,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import subprocess
 import sys
-import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -26,10 +24,10 @@ from typing import Any
 import numpy as np
 
 from splinepath import bundled, bundled_names, plan, result_to_dict
+from splinepath.check import check_result
 from splinepath.errors import SplinepathError
 from splinepath.optimum import shortest_path
 
-CHECKER = Path(__file__).resolve().parents[1].parent / "shared" / "tools" / "check_path.py"
 
 
 def run_one(task: tuple[str, str, float, int]) -> dict[str, Any]:
@@ -52,18 +50,9 @@ def run_one(task: tuple[str, str, float, int]) -> dict[str, Any]:
         time_s=res.timings_s["total"],
         **{f"t_{k}": v for k, v in res.timings_s.items() if k != "total"},
     )
-    if CHECKER.exists():
-        with tempfile.TemporaryDirectory() as tmp:
-            sc_file, res_file = Path(tmp, "sc.json"), Path(tmp, "res.json")
-            sc_file.write_text(json.dumps(sc.to_dict()))
-            res_file.write_text(json.dumps(result_to_dict(res)))
-            out = subprocess.run(
-                [sys.executable, str(CHECKER), str(sc_file), str(res_file), "--clearance", str(clearance)],
-                capture_output=True, text=True,
-            )
-            row["check_path"] = "ok" if out.returncode == 0 else "FAIL"
-    else:
-        row["check_path"] = "-"
+    # The independent checker shipped in the package (shapely + scipy, not the planner's kernels).
+    report = check_result(json.loads(json.dumps(sc.to_dict())), json.loads(json.dumps(result_to_dict(res))))
+    row["check_path"] = "ok" if report.ok else "FAIL"
     return row
 
 
