@@ -207,6 +207,9 @@ def test_no_path_within_the_budget_default_method_respects_the_budget(tmp_path: 
 def test_a_sealed_goal_is_proven_unreachable_exit_4(tmp_path: Path) -> None:
     line = assert_clean_error(invoke("plan", walled_off(tmp_path)), "no path exists", "sealed", code=4)
     assert "proven" in line
+    png = tmp_path / "proof.png"  # the proof, drawn: the sealing obstacles highlighted
+    assert_clean_error(invoke("plan", walled_off(tmp_path), "--plot", str(png)), "no path exists", code=4)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 @pytest.mark.parametrize("option", ["--output", "--plot"])

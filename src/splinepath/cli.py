@@ -257,6 +257,12 @@ def plan(
         _say_if_compiling()
         result = run_plan(sc, method=method, seed=seed, **extra)  # type: ignore[arg-type]
     except (SplinepathError, ValueError, TypeError) as exc:
+        from .errors import NoPathExists
+
+        if isinstance(exc, NoPathExists) and plot is not None:  # the proof, drawn: the sealing obstacles
+            from .plotting import plot_no_path, save_figure
+
+            save_figure(plot_no_path(sc, exc.witness, exc.sealed).figure, plot)
         _fail_with(exc)
     traj, motion_warning = None, None
     if request.robot is not None:

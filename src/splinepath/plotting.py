@@ -192,6 +192,24 @@ def plot_result(result: PlanResult | PlanDrawing, ax: Axes | None = None, *, leg
     return ax
 
 
+def plot_no_path(scenario: Scenario, witness: tuple[int, ...], sealed: str, ax: Axes | None = None) -> Axes:
+    """Draw the proof that no path exists: the obstacles (and the border, -1) that seal the pocket."""
+    if ax is None:
+        ax = result_figure(scenario).axes[0]
+    ax = plot_scenario(scenario, ax)
+    for i in witness:
+        if i < 0:
+            xmin, ymin, xmax, ymax = scenario.domain
+            ax.plot([xmin, xmax, xmax, xmin, xmin], [ymin, ymin, ymax, ymax, ymin], "-", color="crimson", lw=2.5)
+        else:
+            draw_geometry(ax, scenario.obstacles[i].to_shapely(), fc="crimson", ec="darkred", lw=0.8, alpha=0.8)
+    ax.plot([], [], "s", color="crimson", ms=8, label=f"sealing the {sealed}")
+    ax.set_title(f"{scenario.name}: no path exists (proven)\nthe {sealed} lies in a pocket sealed by "
+                 f"{len(witness)} obstacle(s)", fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
+    return ax
+
+
 def draw_geometry(ax: Axes, geom: object, **style: object) -> None:
     """Draw a shapely (multi)polygon, holes included, as one patch per part."""
     import numpy as np
