@@ -260,9 +260,11 @@ def plan(
         from .errors import NoPathExists
 
         if isinstance(exc, NoPathExists) and plot is not None:  # the proof, drawn: the sealing obstacles
-            from .plotting import plot_no_path, save_figure
+            from .plotting import plot_no_path, result_figure, save_figure
 
-            save_figure(plot_no_path(sc, exc.witness, exc.sealed).figure, plot)
+            fig = result_figure(sc)
+            plot_no_path(sc, exc.witness, exc.sealed, fig.axes[0])
+            save_figure(fig, plot)
         _fail_with(exc)
     traj, motion_warning = None, None
     if request.robot is not None:
