@@ -147,3 +147,30 @@ def test_headings_are_honoured_and_the_curve_still_certified(start_yaw: float | 
             assert abs(np.angle(np.exp(1j * (got - want)))) < 1e-9
     free = plan(sc, seed=1)
     assert res.metrics.length >= free.metrics.length * (1 - 1e-4)  # a constraint shortens it by no more than the fit's tolerance
+
+
+def test_time_objective_gradient_matches_finite_differences() -> None:
+    sc = make_scenario([WALL], start=(0.1, 0.5), goal=(0.9, 0.5))
+    checker = CollisionChecker(sc, clearance=0.01)
+    poly = np.array([[0.1, 0.5], [0.44, 0.72], [0.56, 0.72], [0.9, 0.5]])
+    knots = initial_knots(poly, spacing=0.1, corner_offset=0.03)
+    t = chord_parameters(knots)
+    fit = _Fit(knots, t, checker, samples=np.linspace(0, t[-1], 300), target=0.02, mu=1e2,
+               time_limits=(0.22, 0.5, 2.84))
+    z = knots[1:-1].ravel() + np.random.default_rng(2).normal(0, 0.005, knots[1:-1].size)
+    f, g = fit(z)
+    np.testing.assert_allclose(g, _numeric_grad(fit, z), rtol=1e-4, atol=1e-5)
+
+
+def test_the_time_objective_drives_faster_and_stays_certified() -> None:
+    from splinepath.motion import trajectory_of
+    from splinepath.motion.robot import TURTLEBOT3_BURGER as tb
+
+    sc = bundled(1)
+    short = plan(sc, seed=1)
+    fast = plan(sc, seed=1, objective="time", v_max=tb.v_max, omega_max=tb.omega_max)
+    assert fast.collision_free and short.collision_free
+    assert trajectory_of(fast, tb).duration < 0.9 * trajectory_of(short, tb).duration  # wider, faster turns
+    assert fast.metrics.length > short.metrics.length  # at the price of a little length
+    with pytest.raises(ValueError, match="needs v_max"):
+        plan(sc, seed=1, objective="time")

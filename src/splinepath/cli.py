@@ -202,6 +202,7 @@ def plan(
     start: Annotated[Optional[tuple[float, float]], typer.Option(help="Start X Y, metres (overrides the file's; needed on a bare map).")] = None,
     goal: Annotated[Optional[tuple[float, float]], typer.Option(help="Goal X Y, metres (overrides the file's; needed on a bare map).")] = None,
     allow_unknown: Annotated[bool, typer.Option(help="On a map: unknown cells are free (default: obstacles).")] = False,
+    objective: Annotated[str, typer.Option(help="What the certified fit minimizes: 'length' (default) or 'time' (a surrogate of the driving time under --v-max, --a-lat-max, --omega-max: wider, faster turns).")] = "length",
     min_turn_radius: Annotated[Optional[float], typer.Option(help="Minimum turning radius, metres: curvature <= 1/R proven on the whole curve (certified method); exit 3 if not achieved.")] = None,
     planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists), 'rrt_star' (RRT*, shortcut, taut), or any planner of splinepath.planners: astar, theta_star, prm_star, rrt, potential_field, chomp, trajopt.")] = None,
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method's rrt_star front-end otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
@@ -240,6 +241,12 @@ def plan(
         extra: dict[str, object] = plan_arguments(
             request, sc, method=method, clearance=clearance, clearance_shape=clearance_shape
         )
+        if objective != "length":
+            if method != "certified":
+                _fail("--objective is the certified method's")
+            if v_max is None:
+                _fail("--objective time needs --v-max (and optionally --a-lat-max, --omega-max)")
+            extra.update(objective=objective, v_max=v_max, a_lat_max=a_lat_max, omega_max=omega_max)
         if min_turn_radius is not None:
             if method != "certified":
                 _fail("--min-turn-radius is proven by the certified method only")

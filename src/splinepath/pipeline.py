@@ -160,6 +160,14 @@ class CertifiedSettings:
         ``1 / turn_radius``, :mod:`splinepath.curvature`); the fit aims 5 %
         above it. When the bound is not proven the status says so
         (``curvature_bound_not_achieved``, exit 3). None: no bound proven.
+    objective : {"length", "time"}
+        What the fit minimizes: the length (default), or a smooth surrogate of
+        the driving time under ``v_max``, ``a_lat_max``, ``omega_max`` (m/s,
+        m/s^2, rad/s; the speed a curvature allows, integrated along the
+        curve): wider, faster turns. The exact time-optimal profile is then
+        computed on the result (:mod:`splinepath.motion`).
+    v_max, a_lat_max, omega_max : float or None
+        The limits of the ``"time"`` objective.
     start_yaw, goal_yaw : float or None, radians
         Headings the curve leaves the start and reaches the goal with (its end
         tangents clamped to them); free (natural ends) when None.
@@ -181,8 +189,16 @@ class CertifiedSettings:
     start_yaw: float | None = None
     goal_yaw: float | None = None
     turn_radius: float | None = None
+    objective: str = "length"
+    v_max: float | None = None
+    a_lat_max: float | None = None
+    omega_max: float | None = None
 
     def __post_init__(self) -> None:
+        if self.objective not in ("length", "time"):
+            raise SettingsError(f"objective must be 'length' or 'time', got {self.objective!r}")
+        if self.objective == "time" and not (isinstance(self.v_max, (int, float)) and self.v_max > 0):
+            raise SettingsError("the 'time' objective needs v_max > 0 (and optionally a_lat_max, omega_max)")
         if self.planner not in FRONT_ENDS and self.planner not in PLANNERS:
             raise SettingsError(
                 f"unknown planner {self.planner!r} for the certified method; choose one of "
@@ -446,6 +462,8 @@ def _certified_stages(
             timings=timings,
             start_tangent=None if cfg.start_yaw is None else heading_tangent(cfg.start_yaw),
             end_tangent=None if cfg.goal_yaw is None else heading_tangent(cfg.goal_yaw),
+            time_limits=None if cfg.objective != "time" else (
+                float(cfg.v_max or 0.0), float(cfg.a_lat_max or 0.0), float(cfg.omega_max or 0.0)),
         )
         if cfg.turn_radius is None:
             break

@@ -137,6 +137,65 @@ def _fit_terms(
     return f, g0, g1, g2
 
 
+@jit
+def _time_terms(
+    s: FloatArray, d1: FloatArray, d2: FloatArray, v_max: float, a_lat: float, omega: float, eps: float
+) -> tuple[float, FloatArray, FloatArray, FloatArray]:
+    """A smooth surrogate of the driving time, times ``v_max`` (metres, like the length):
+    ``sum_j |s_{j+1} - s_j| v_max W_j`` with ``W = 1 / v_lim(kappa)`` the inverse of the
+    speed the curvature allows, ``v_lim = min(v_max, sqrt(a_lat / |kappa|), omega / |kappa|)``,
+    taken as a smooth maximum (an 8-norm) of ``1 / v_max``, ``sqrt(|kappa| / a_lat)`` and
+    ``|kappa| / omega`` (a limit <= 0 is left out). On straight stretches it is the length.
+
+    Returns
+    -------
+    f, dF/ds, dF/ds', dF/ds'' : float and three arrays of shape (N, 2)
+    """
+    n = s.shape[0]
+    p = 8.0
+    g0 = np.zeros((n, 2))
+    g1 = np.zeros((n, 2))
+    g2 = np.zeros((n, 2))
+    f = 0.0
+    for j in range(n - 1):
+        xp, yp = d1[j, 0], d1[j, 1]
+        xpp, ypp = d2[j, 0], d2[j, 1]
+        q = max(xp * xp + yp * yp, 1e-300)
+        q15 = q**1.5
+        c = xp * ypp - yp * xpp
+        kappa = c / q15
+        k = math.sqrt(kappa * kappa + eps * eps)
+        u0 = 1.0 / v_max
+        acc = u0**p
+        dacc = 0.0  # d(acc)/dk
+        if a_lat > 0.0:
+            u1 = math.sqrt(k / a_lat)
+            acc += u1**p
+            dacc += p * u1 ** (p - 1.0) * 0.5 / math.sqrt(k * a_lat)
+        if omega > 0.0:
+            u2 = k / omega
+            acc += u2**p
+            dacc += p * u2 ** (p - 1.0) / omega
+        w = acc ** (1.0 / p)
+        dw_dk = w ** (1.0 - p) / p * dacc
+        dx = s[j + 1, 0] - s[j, 0]
+        dy = s[j + 1, 1] - s[j, 1]
+        seg = max(math.hypot(dx, dy), 1e-300)
+        scale = v_max * w
+        f += seg * scale
+        g0[j, 0] -= scale * dx / seg
+        g0[j, 1] -= scale * dy / seg
+        g0[j + 1, 0] += scale * dx / seg
+        g0[j + 1, 1] += scale * dy / seg
+        dk = seg * v_max * dw_dk * kappa / k  # d f / d kappa
+        q25 = q15 * q
+        g1[j, 0] += dk * (ypp / q15 - 3.0 * c * xp / q25)
+        g1[j, 1] += dk * (-xpp / q15 - 3.0 * c * yp / q25)
+        g2[j, 0] += dk * (-yp / q15)
+        g2[j, 1] += dk * (xp / q15)
+    return f, g0, g1, g2
+
+
 def clearance_penalty(
     points: FloatArray, checker: CollisionChecker, *, target: float, mu: float
 ) -> tuple[float, FloatArray]:
@@ -175,7 +234,10 @@ class _Fit:
         min_turn_radius: float = 0.0,
         start_tangent: FloatArray | None = None,
         end_tangent: FloatArray | None = None,
+        time_limits: tuple[float, float, float] | None = None,
     ) -> None:
+        self.time_limits = time_limits
+        self.eps_kappa = 1e-6 / checker.diagonal
         self.start = knots[0]
         self.goal = knots[-1]
         self.n = samples.size
@@ -203,6 +265,13 @@ class _Fit:
         sd = self.basis @ np.vstack([k, self.tangents])
         n = self.n
         f, g0, g1, g2 = _fit_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], self.mu, self.radius)
+        if self.time_limits is not None:  # the time surrogate replaces the length
+            length, l0, _, _ = _fit_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], 0.0, 0.0)
+            ft, h0, h1, h2 = _time_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], *self.time_limits, self.eps_kappa)
+            f += ft - length
+            g0 += h0 - l0
+            g1 += h1
+            g2 += h2
         f_pen, g_pen = clearance_penalty(sd[:n], self.checker, target=self.target, mu=self.mu)
         f += f_pen
         g0 += g_pen
@@ -302,6 +371,7 @@ def smooth_certified(
     timings: dict[str, float] | None = None,
     start_tangent: FloatArray | None = None,
     end_tangent: FloatArray | None = None,
+    time_limits: tuple[float, float, float] | None = None,
 ) -> SmoothingResult:
     """Fit the shortest natural cubic spline near ``polyline`` that keeps the clearance.
 
@@ -335,6 +405,9 @@ def smooth_certified(
         the curvature reached.
     timings : dict, optional
         Receives the seconds spent certifying under ``"verify"``.
+    time_limits : (v_max, a_lat_max, omega_max), optional
+        Minimize a smooth surrogate of the driving time under these limits
+        (:func:`_time_terms`; 0 leaves a limit out) instead of the length.
     start_tangent, end_tangent : ndarray, shape (2,), optional
         Clamp the curve's first derivative at the start (end) to it: a heading
         (:func:`splinepath.spline.heading_tangent`); natural ends otherwise.
@@ -377,6 +450,7 @@ def smooth_certified(
             min_turn_radius=min_turn_radius,
             start_tangent=start_tangent,
             end_tangent=end_tangent,
+            time_limits=time_limits,
         )
         res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options, bounds=box)
         knots = fit.knots(res.x)
