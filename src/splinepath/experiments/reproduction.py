@@ -378,12 +378,47 @@ def write_durations(
     md, csv = folder / "durations.md", folder / "durations.csv"
     title = (f"Driving time at TurtleBot3 Burger limits (v <= 0.22 m/s, omega <= 2.84 rad/s, radius 0), "
              f"seed {seed}: the time-optimal velocity profile along each method's curve")
-    md.write_text(f"{title}\n\n{table}\n", encoding="utf-8")
+    criterion = criterion_table(scenarios, seed)
+    md.write_text(f"{title}\n\n{table}\n\n{criterion}\n", encoding="utf-8")
     csv.write_text(durations_table(results, TURTLEBOT3_BURGER, fmt="csv"), encoding="utf-8")
     if report is not None and report.is_file():
         with report.open("a", encoding="utf-8") as fh:
-            fh.write(f"\n## Driving time\n\n{title}.\n\n{table}\n")
+            fh.write(f"\n## Driving time\n\n{title}.\n\n{table}\n\n{criterion}\n")
     return {"durations_md": md, "durations_csv": csv}
+
+
+#: a TurtleBot3 Burger's drives for the energy column: 1 kg, hard wheels, 80 % efficient, no regeneration
+BURGER_DRIVE = dict(mass=1.0, rolling_resistance=0.01, efficiency=0.8, regeneration=False)
+
+
+def criterion_table(scenarios: Sequence[Scenario], seed: int) -> str:
+    """The paper's criterion (duration and drive energy) of the length-optimal certified curve beside
+    the time-objective one, at TurtleBot3 Burger limits, as Markdown."""
+    from ..motion import trajectory_of
+    from ..motion.energy import DriveModel, drive_energy
+    from ..motion.robot import TURTLEBOT3_BURGER as tb
+    from ..pipeline import plan
+
+    drive = DriveModel(**BURGER_DRIVE)  # type: ignore[arg-type]
+    rows = ["| scenario | objective length: duration, s | energy, J | length, m | objective time: duration, s "
+            "| energy, J | length, m | certified |", "|---|---|---|---|---|---|---|---|"]
+    for sc in scenarios:
+        cells = []
+        ok = []
+        for extra in ({}, {"objective": "time", "v_max": tb.v_max, "omega_max": tb.omega_max}):
+            try:
+                res = plan(sc, seed=seed, **extra)
+                traj = trajectory_of(res, tb, ds=0.001)  # the grid of the table above
+                cells += [f"{traj.duration:.3f}", f"{drive_energy(traj.profile, drive).total:.4f}",
+                          f"{res.metrics.length:.4f}"]
+                ok.append("yes" if res.collision_free else "no")
+            except SplinepathError:
+                cells += ["-", "-", "-"]
+                ok.append("-")
+        rows.append(f"| {sc.name} | " + " | ".join(cells) + f" | {' / '.join(ok)} |")
+    head = ("The paper's criterion, duration and drive energy (1 kg, rolling resistance 0.01, 80 % efficient, "
+            "no regeneration), of the length-optimal certified curve beside the time objective's:")
+    return head + "\n\n" + "\n".join(rows)
 
 
 def report_from_store(store_path: str | Path, out: str | Path | None = None) -> dict[str, Path]:
