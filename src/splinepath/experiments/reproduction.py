@@ -405,7 +405,8 @@ def criterion_table(scenarios: Sequence[Scenario], seed: int) -> str:
     for sc in scenarios:
         cells = []
         ok = []
-        for extra in ({}, {"objective": "time", "v_max": tb.v_max, "omega_max": tb.omega_max}):
+        time_objective: dict[str, Any] = {"objective": "time", "v_max": tb.v_max, "omega_max": tb.omega_max}
+        for extra in ({}, time_objective):
             try:
                 res = plan(sc, seed=seed, **extra)
                 traj = trajectory_of(res, tb, ds=0.001)  # the grid of the table above
