@@ -30,7 +30,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
 
 from .certificate import Certificate, certify
@@ -48,17 +47,6 @@ def sample_parameters(t: FloatArray, per_piece: int) -> FloatArray:
     frac = np.arange(per_piece) / per_piece
     s = (t[:-1, None] + h[:, None] * frac[None, :]).ravel()
     return np.append(s, t[-1])
-
-
-def basis_matrix(t: FloatArray, s: FloatArray, order: int = 0) -> FloatArray:
-    """``B`` with ``spline(s, order) = B @ knots`` for the natural spline on breakpoints ``t``.
-
-    Returns
-    -------
-    ndarray, shape (N, U)
-    """
-    eye = np.eye(t.size)
-    return np.asarray(CubicSpline(t, eye, bc_type="natural")(s, order))
 
 
 @dataclass(frozen=True)

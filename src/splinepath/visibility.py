@@ -146,7 +146,7 @@ class _State:
 class _Side:
     """One A* search: from ``root`` toward ``target`` (the other side only proves pockets)."""
 
-    def __init__(self, root: FloatArray, target: FloatArray, circles: object, *, heuristic: bool) -> None:
+    def __init__(self, root: FloatArray, target: FloatArray, *, heuristic: bool) -> None:
         self.root = root
         self.target = target
         self.heuristic = heuristic
@@ -157,7 +157,6 @@ class _Side:
         self.settled: dict[tuple[int, float], list[tuple[float, float]]] = {}
         self.expansions = 0
         self.exhausted = False
-        self.touched: set[int] = set()
 
 
 def _bitangents(
@@ -230,7 +229,7 @@ def tangent_search(
     eps = RELATIVE_TOLERANCE * checker.diagonal
     # Circles one resolution step wider than the clearance; free means clearance >= R + eps / 2:
     # touching obstacles and gaps under eps of free width are closed, tangents clear their own circles.
-    centers, a0s, sweeps, owners = circ.center, circ.a0, circ.sweep, circ.owner
+    centers, a0s, sweeps = circ.center, circ.a0, circ.sweep
     radii = circ.radius + eps
     n_c = centers.shape[0]
     req = checker.clearance + 0.5 * eps
@@ -243,8 +242,8 @@ def tangent_search(
     cand_s = np.concatenate([np.ones(n_c), -np.ones(n_c)])
     cand_circle = np.concatenate([np.arange(n_c), np.arange(n_c)])
     sides = [
-        _Side(s_arr, g_arr, circ, heuristic=True),
-        _Side(g_arr, s_arr, circ, heuristic=False),
+        _Side(s_arr, g_arr, heuristic=True),
+        _Side(g_arr, s_arr, heuristic=False),
     ]
     checks = 0
     best: tuple[float, int] | None = None  # (length, state) reaching the goal from the start side
@@ -374,7 +373,6 @@ def tangent_search(
             if to_target:
                 return j
             side.settled.setdefault((circle, wind), []).append((float(arr), float(g)))
-            side.touched.add(int(owners[circle]))
             expand(side, j)
             return None
         side.exhausted = True
