@@ -159,32 +159,7 @@ def random_world(seed: int, count: int, side: float = 10.0, coverage: float = 0.
 
 
 def allowance(path: TangentPath, turn_radius: float) -> float:
-    """Estimated curvature allowance: the length the taut path gains when its bends are rounded at
-    ``turn_radius`` (metres).
+    """The curvature allowance of ``path`` at ``turn_radius`` (:func:`splinepath.frontend.curvature_allowance`)."""
+    from splinepath.frontend import curvature_allowance
 
-    Bends joined by a segment shorter than ``2 turn_radius`` are merged (a hairpin around a thin
-    wall is one 180-degree bend); a bend of total turning ``theta`` on a circle of radius ``r``
-    rounded at ``rho > r`` gains ``(rho - r) (theta - 2 sin(theta / 2))`` (the exact gain for far
-    neighbours: the integral of the support function's change over the turning).
-    """
-    rho = float(turn_radius)
-    if rho <= 0.0:
-        return 0.0
-    groups: list[list[float]] = []  # [theta, r]
-    gap = math.inf
-    for piece in path.pieces:
-        if isinstance(piece, Arc):
-            if abs(piece.sweep) < 1e-12:
-                continue
-            if groups and gap < 2 * rho:
-                groups[-1][0] += abs(piece.sweep)
-                groups[-1][1] = min(groups[-1][1], piece.radius)
-            else:
-                groups.append([abs(piece.sweep), piece.radius])
-        else:
-            gap = math.dist(piece[0], piece[1])
-    total = 0.0
-    for theta, r in groups:
-        if rho > r:
-            total += (rho - r) * (theta - 2.0 * math.sin(min(theta, 2 * math.pi) / 2.0))
-    return total
+    return curvature_allowance(path, turn_radius)

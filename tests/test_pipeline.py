@@ -148,6 +148,8 @@ def test_certified_method_is_collision_free(certified_run: PlanResult) -> None:
     assert r.status is PlanStatus.COLLISION_FREE
     assert r.certificate.min_clearance_lower > 0
     assert r.lengths["front_end"] <= r.lengths["spline"] <= 1.003 * r.lengths["front_end"]
+    allowance = r.front_end.info["allowance"]  # what rounding the bends at the turn radius must add
+    assert allowance > 0 and r.lengths["spline"] <= 1.001 * (r.lengths["front_end"] + allowance)
 
 
 def test_dense_path_runs_from_start_to_goal(paper_runs: list[PlanResult], certified_run: PlanResult) -> None:

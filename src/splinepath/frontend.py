@@ -116,10 +116,43 @@ def seed_polyline(tangent: TangentPath, checker: CollisionChecker, margin: float
     return poly, 0.0
 
 
+def curvature_allowance(path: TangentPath, turn_radius: float) -> float:
+    """The length the shortest path gains when its bends are rounded at ``turn_radius`` (metres).
+
+    What a curve that turns no tighter than ``turn_radius`` must add to the
+    shortest length: bends joined by a segment shorter than ``2 turn_radius``
+    are merged (a hairpin round a thin wall is one 180-degree bend); a bend of
+    total turning ``theta`` on a circle of radius ``r < turn_radius`` gains
+    ``(turn_radius - r) (theta - 2 sin(theta / 2))`` — exact for a bend whose
+    neighbours are far, an estimate where rounded bends interact.
+    """
+    rho = float(turn_radius)
+    if rho <= 0.0:
+        return 0.0
+    groups: list[list[float]] = []  # [theta, r]
+    gap = math.inf
+    for piece in path.pieces:
+        if isinstance(piece, Arc):
+            if abs(piece.sweep) < 1e-12:
+                continue
+            if groups and gap < 2 * rho:
+                groups[-1][0] += abs(piece.sweep)
+                groups[-1][1] = min(groups[-1][1], piece.radius)
+            else:
+                groups.append([abs(piece.sweep), piece.radius])
+        else:
+            gap = math.dist(piece[0], piece[1])
+    return sum(
+        (rho - r) * (theta - 2.0 * math.sin(min(theta, 2 * math.pi) / 2.0)) for theta, r in groups if rho > r
+    )
+
+
 def visibility_front_end(
-    checker: CollisionChecker, start: tuple[float, float], goal: tuple[float, float], *, margin: float
+    checker: CollisionChecker, start: tuple[float, float], goal: tuple[float, float], *, margin: float,
+    turn_radius: float = 0.0,
 ) -> FrontEnd:
-    """The exact shortest path and its seed polyline.
+    """The exact shortest path and its seed polyline; ``info["allowance"]`` is the
+    :func:`curvature_allowance` at ``turn_radius`` (what the fit may add to the length).
 
     Raises
     ------
@@ -144,7 +177,8 @@ def visibility_front_end(
         length=tangent.length,
         seed=seed,
         margin=kept,
-        info={"expansions": tangent.expansions, "checks": tangent.checks, "circles": tangent.n_circles},
+        info={"expansions": tangent.expansions, "checks": tangent.checks, "circles": tangent.n_circles,
+              "allowance": curvature_allowance(tangent, turn_radius), "turn_radius": float(turn_radius)},
         time_s=time.perf_counter() - t0,
     )
 

@@ -413,7 +413,8 @@ def _certified_front_end(
     diag = scenario.diagonal
     t0 = time.perf_counter()
     if cfg.planner == "visibility":
-        fe = visibility_front_end(checker, scenario.start, scenario.goal, margin=cfg.margin * diag)
+        radius = max(cfg.min_turn_radius * diag, cfg.turn_radius or 0.0)
+        fe = visibility_front_end(checker, scenario.start, scenario.goal, margin=cfg.margin * diag, turn_radius=radius)
         timings["front_end"] = time.perf_counter() - t0
         return fe, None
     rrt: RRTStarResult | None = None

@@ -28,6 +28,9 @@ def plan_summary(result: PlanResult) -> str:
     fe = result.front_end
     if fe.planner == "visibility":
         ratio = f" = {lengths['spline'] / fe.length:.5f} x the shortest path ({fe.length:.4f} m)"
+        allow = float(fe.info.get("allowance", 0.0))
+        if allow > 0.0:
+            ratio += f", {lengths['spline'] / (fe.length + allow):.5f} x it plus the curvature allowance"
     else:
         ratio = f" ({fe.planner} path {fe.length:.4f} m)"
     return f"{head} | length {lengths['spline']:.4f} m{ratio} | {clearance} | {time}"
