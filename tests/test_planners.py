@@ -10,7 +10,7 @@ from splinepath.planners import PLANNERS, PlannerStatus, get_planner
 
 from .conftest import GOAL_BOX, make_scenario, polyline_collides
 
-ALL = sorted(PLANNERS)
+ALL = sorted(n for n in PLANNERS if not n.startswith("ompl_"))  # OMPL's: the compare extra, below
 SAMPLING = ("rrt", "rrt_star", "prm_star")
 #: budgets that keep every test quick
 QUICK = {"rrt": 3000, "rrt_star": 800, "prm_star": 400, "potential_field": 2000, "chomp": 300, "trajopt": 60,
@@ -228,3 +228,25 @@ def test_found_paths_keep_the_clearance(name: str) -> None:
         return
     assert res.status is PlannerStatus.FOUND, res.reason
     assert not polyline_collides(world, res.path, clearance=0.03)
+
+
+@pytest.mark.parametrize("name", ["ompl_prm_star", "ompl_informed_rrt_star", "ompl_bit_star"])
+def test_ompl_adapters_are_judged_by_the_exact_check(name: str) -> None:
+    pytest.importorskip("ompl")
+    world = make_scenario([(0.4, 0.3, 0.6, 0.55)], start=(0.1, 0.5), goal=(0.9, 0.5))
+    checker = CollisionChecker(world)
+    res = get_planner(name)(checker, world.start, world.goal, rng=1, budget=0.2)
+    assert res.status in (PlannerStatus.FOUND, PlannerStatus.DIVERGED, PlannerStatus.BUDGET_EXHAUSTED)
+    if res.status is PlannerStatus.FOUND:  # FOUND only when the exact check passes
+        assert checker.segments_valid(res.path[:-1], res.path[1:]).all()
+    sealed = make_scenario(GOAL_BOX, start=(0.1, 0.1), goal=(0.8, 0.8))
+    assert get_planner(name)(CollisionChecker(sealed), sealed.start, sealed.goal, budget=0.1).status is not PlannerStatus.FOUND
+
+
+def test_ompl_needs_its_extra_or_says_so(monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    monkeypatch.setitem(sys.modules, "ompl", None)  # as if not installed
+    world = make_scenario([], start=(0.1, 0.5), goal=(0.9, 0.5))
+    with pytest.raises(SplinepathError, match="needs OMPL"):
+        get_planner("ompl_bit_star")(CollisionChecker(world), world.start, world.goal)

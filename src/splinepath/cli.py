@@ -204,7 +204,7 @@ def plan(
     allow_unknown: Annotated[bool, typer.Option(help="On a map: unknown cells are free (default: obstacles).")] = False,
     objective: Annotated[str, typer.Option(help="What the certified fit minimizes: 'length' (default) or 'time' (a surrogate of the driving time under --v-max, --a-lat-max, --omega-max: wider, faster turns).")] = "length",
     min_turn_radius: Annotated[Optional[float], typer.Option(help="Minimum turning radius, metres: curvature <= 1/R proven on the whole curve (certified method); exit 3 if not achieved.")] = None,
-    planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists), 'rrt_star' (RRT*, shortcut, taut), or any planner of splinepath.planners: astar, theta_star, prm_star, rrt, potential_field, chomp, trajopt.")] = None,
+    planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists), 'rrt_star' (RRT*, shortcut, taut), or any planner of splinepath.planners: astar, theta_star, prm_star, rrt, potential_field, chomp, trajopt, and OMPL's ompl_prm_star, ompl_informed_rrt_star, ompl_bit_star (the compare extra).")] = None,
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method's rrt_star front-end otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,

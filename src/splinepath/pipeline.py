@@ -152,9 +152,10 @@ class CertifiedSettings:
         :data:`splinepath.planners.PLANNERS` (``astar``, ``theta_star``,
         ``prm_star``, ``rrt``, ``potential_field``, ``chomp``, ``trajopt``).
         A planner's polyline is shortcut and pulled taut before the fit.
-    planner_budget : int, optional
-        That planner's ``budget`` (its documented default when None); RRT*'s
-        is the ``rrt_iterations`` setting.
+    planner_budget : int or float, optional
+        That planner's ``budget`` (its documented default when None): an
+        iteration or sample count, or for OMPL's planners a time cap in
+        seconds; RRT*'s is the ``rrt_iterations`` setting.
     turn_radius : float or None, metres
         A minimum turning radius to prove on the whole curve (curvature at most
         ``1 / turn_radius``, :mod:`splinepath.curvature`); the fit aims 5 %
@@ -185,7 +186,7 @@ class CertifiedSettings:
     max_retries: int = 6
     min_turn_radius: float = 0.003
     planner: str = "visibility"
-    planner_budget: int | None = None
+    planner_budget: float | None = None
     start_yaw: float | None = None
     goal_yaw: float | None = None
     turn_radius: float | None = None
@@ -423,7 +424,10 @@ def _certified_front_end(
         timings["rrt"] = time.perf_counter() - t0
         path, info = rrt.path, {"iterations": rrt.n_iter, "nodes": rrt.n_nodes}
     else:  # any planner of the registry (splinepath.planners.PLANNERS)
-        res = get_planner(cfg.planner)(checker, scenario.start, scenario.goal, rng=rng, budget=cfg.planner_budget)
+        budget: float | None = cfg.planner_budget
+        if budget is not None and float(budget).is_integer() and not cfg.planner.startswith("ompl_"):
+            budget = int(budget)  # an iteration or sample count (OMPL's is seconds)
+        res = get_planner(cfg.planner)(checker, scenario.start, scenario.goal, rng=rng, budget=budget)
         timings["planner"] = time.perf_counter() - t0
         if res.status is PlannerStatus.NO_PATH:
             raise NoPathExists(f"planner {cfg.planner} proved there is no path: {res.reason}")

@@ -14,6 +14,7 @@ from .chomp import chomp
 from .grid_astar import grid_astar
 from .grid_entry import astar_planner, theta_star_planner
 from .grid_search import GridPlanResult, GridPlanStatus
+from .ompl_peers import ompl_bit_star, ompl_informed_rrt_star, ompl_prm_star
 from .potential_field import potential_field
 from .prm_star import prm_star
 from .rrt import rrt
@@ -32,6 +33,10 @@ PLANNERS: dict[str, Planner] = {
     "trajopt": trajopt,
     "astar": astar_planner,
     "theta_star": theta_star_planner,
+    # OMPL's (the compare extra; budget: a time cap in seconds)
+    "ompl_prm_star": ompl_prm_star,
+    "ompl_informed_rrt_star": ompl_informed_rrt_star,
+    "ompl_bit_star": ompl_bit_star,
 }
 
 

@@ -1,0 +1,108 @@
+"""OMPL's PRM*, Informed RRT* and BIT* behind the planners' one interface (the ``compare`` extra).
+
+OMPL (``pip install ompl``, its Python bindings) asks our checker whether a
+state is valid (one Python call a state) and checks a motion at states
+``resolution`` apart (OMPL's own discrete motion check, a fraction of the
+space's extent): a motion can clip an obstacle's corner between two of them.
+So every returned path is checked again, exactly, by
+``checker.segments_valid``: FOUND only when it passes, DIVERGED (with the
+reason) otherwise. ``budget`` is a time cap in seconds (anytime planners run
+until it; default 1 s). OMPL's random seed is process-wide and can be set
+only before its first random number: the first call here sets it from
+``rng``; later calls continue its stream.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from ..collision import CollisionChecker
+from ..errors import SettingsError
+from .base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, found_or_diverged
+
+_SEEDED = False
+
+
+def _ompl_plan(
+    name: str, make: str, checker: CollisionChecker, start: Any, goal: Any, rng: Any, budget: float | None,
+    resolution: float | None,
+) -> PlannerResult:
+    global _SEEDED
+    try:
+        from ompl import base as ob
+        from ompl import geometric as og
+        from ompl import util as ou
+    except ImportError:
+        raise SettingsError(f"planner {name} needs OMPL: pip install 'splinepath[compare]' (or ompl)") from None
+    t0 = time.perf_counter()
+    s, g = as_point(start, "start"), as_point(goal, "goal")
+    cap = 1.0 if budget is None else float(budget)
+    settings = {"time_cap_s": cap, "resolution": resolution}
+    bad = endpoint_failure(name, checker, s, g, t0, settings)
+    if bad is not None:
+        return bad
+    if not cap > 0:
+        raise SettingsError(f"budget of {name} is a time cap > 0 s, got {budget!r}")
+    ou.setLogLevel(ou.LOG_NONE)
+    if not _SEEDED:
+        ou.RNG.setSeed(int(np.random.default_rng(rng).integers(1, 2**31 - 1)))
+        _SEEDED = True
+    xmin, ymin, xmax, ymax = checker.domain
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0, xmin)
+    bounds.setLow(1, ymin)
+    bounds.setHigh(0, xmax)
+    bounds.setHigh(1, ymax)
+    space.setBounds(bounds)
+    ss = og.SimpleSetup(space)
+    probe = np.zeros((1, 2))
+
+    def valid(state: Any) -> bool:
+        probe[0, 0] = state[0]
+        probe[0, 1] = state[1]
+        return bool(checker.points_valid(probe)[0])
+
+    ss.setStateValidityChecker(valid)
+    a = space.allocState()
+    a[0], a[1] = float(s[0]), float(s[1])
+    b = space.allocState()
+    b[0], b[1] = float(g[0]), float(g[1])
+    ss.setStartAndGoalStates(a, b)
+    si = ss.getSpaceInformation()
+    if resolution is not None:
+        si.setStateValidityCheckingResolution(float(resolution))
+    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    ss.setPlanner(getattr(og, make)(si))
+    ss.solve(cap)
+    if not ss.haveExactSolutionPath():
+        ss.clear()
+        return finish(name, PlannerStatus.BUDGET_EXHAUSTED,
+                      f"OMPL {make} found no path in {cap:g} s", None, 0, t0, settings)
+    sol = ss.getSolutionPath()
+    path = np.array([[sol.getState(i)[0], sol.getState(i)[1]] for i in range(sol.getStateCount())])
+    ss.clear()
+    path[0], path[-1] = s, g
+    return found_or_diverged(name, checker, path, 0, t0, settings, np.zeros(0),
+                             f"OMPL {make} ran {cap:g} s")
+
+
+def ompl_prm_star(checker: CollisionChecker, start: Any, goal: Any, *, rng: Any = None,
+                  budget: float | None = None, resolution: float | None = None) -> PlannerResult:
+    """OMPL's PRM* (``budget``: seconds)."""
+    return _ompl_plan("ompl_prm_star", "PRMstar", checker, start, goal, rng, budget, resolution)
+
+
+def ompl_informed_rrt_star(checker: CollisionChecker, start: Any, goal: Any, *, rng: Any = None,
+                           budget: float | None = None, resolution: float | None = None) -> PlannerResult:
+    """OMPL's Informed RRT* (``budget``: seconds)."""
+    return _ompl_plan("ompl_informed_rrt_star", "InformedRRTstar", checker, start, goal, rng, budget, resolution)
+
+
+def ompl_bit_star(checker: CollisionChecker, start: Any, goal: Any, *, rng: Any = None,
+                  budget: float | None = None, resolution: float | None = None) -> PlannerResult:
+    """OMPL's BIT* (``budget``: seconds)."""
+    return _ompl_plan("ompl_bit_star", "BITstar", checker, start, goal, rng, budget, resolution)
