@@ -57,7 +57,7 @@ from .shortening import shortcut, taut_path
 from .smoothing import smooth_certified
 from .spline import PathSpline, heading_tangent, polyline_length
 from .validation import require_settings as _require
-from .validation import validate_plan_args
+from .validation import require_scenario, validate_plan_args
 
 FloatArray = NDArray[np.float64]
 
@@ -567,6 +567,7 @@ def plan(
         An argument of the wrong type or out of its range, or coordinates too
         large for the domain's size (:mod:`splinepath.validation`).
     """
+    require_scenario(scenario, Scenario)
     scenario, method, seed, clearance, clearance_shape, settings = validate_plan_args(
         scenario, method, seed, clearance, clearance_shape, settings)
     # The work is many small matrix products, for which BLAS threads only

@@ -202,7 +202,7 @@ def resolve_bundled(key: str) -> str | None:
 
 def bundled(key: str | int) -> Scenario:
     """Load a bundled scenario by name (``scenario-3-serpentine``) or number (``3``)."""
-    from .io import load_scenario_text
+    import json
 
     name = resolve_bundled(str(key))
     if name is None:
@@ -210,7 +210,7 @@ def bundled(key: str | int) -> Scenario:
             f"unknown scenario {str(key)!r}: use a file path or one of {', '.join(bundled_names())}"
         )
     text = (resources.files("splinepath") / "scenarios" / f"{name}.json").read_text()
-    return load_scenario_text(text, fmt="json", default_name=name)
+    return Scenario.from_dict(json.loads(text), default_name=name)  # package data: well-formed JSON
 
 
 def bundled_all() -> list[Scenario]:

@@ -122,7 +122,7 @@ def normalize_settings(settings: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def validate_plan_args(
-    scenario: object,
+    scenario: Scenario,
     method: object,
     seed: object,
     clearance: object,
@@ -151,14 +151,6 @@ def validate_plan_args(
         The scenario's coordinates are too large for its size (or its size
         lies outside :data:`DIAGONAL_RANGE`).
     """
-    from .scenario import Scenario
-
-    if not isinstance(scenario, Scenario):
-        hint = (
-            "build one with Scenario.from_dict(mapping)" if isinstance(scenario, Mapping)
-            else "load one with load_scenario(path or bundled name) or Scenario.from_dict(mapping)"
-        )
-        raise InputTypeError(f"plan() needs a Scenario, got {_type_name(scenario)} {_short(scenario)}: {hint}")
     checked = (
         scenario,
         _as_name(method, "method"),
@@ -169,6 +161,16 @@ def validate_plan_args(
     )
     check_scenario_precision(scenario)
     return checked
+
+
+def require_scenario(scenario: object, scenario_type: type) -> None:
+    """An InputTypeError with a hint unless ``scenario`` is a ``scenario_type`` (the caller's Scenario)."""
+    if not isinstance(scenario, scenario_type):
+        hint = (
+            "build one with Scenario.from_dict(mapping)" if isinstance(scenario, Mapping)
+            else "load one with load_scenario(path or bundled name) or Scenario.from_dict(mapping)"
+        )
+        raise InputTypeError(f"plan() needs a Scenario, got {_type_name(scenario)} {_short(scenario)}: {hint}")
 
 
 def _short(value: object, limit: int = 60) -> str:
