@@ -78,11 +78,12 @@ class SmoothingResult:
 
 @jit
 def _fit_terms(
-    s: FloatArray, d1: FloatArray, d2: FloatArray, mu: float, radius: float
+    s: FloatArray, d1: FloatArray, d2: FloatArray, mu: float, radius: float, with_length: bool = True
 ) -> tuple[float, FloatArray, FloatArray, FloatArray]:
     """Length and curvature terms of the fit's objective and their gradients.
 
-    ``F = sum_j |s_{j+1} - s_j|`` (length of the sampled polyline)
+    ``F = sum_j |s_{j+1} - s_j|`` (length of the sampled polyline; left out
+    without ``with_length``, when another term stands in for it)
     ``+ mu sum (r max(0, r |kappa_j| - 1))^2`` (curvature above ``1 / r``,
     with ``kappa = (x' y'' - y' x'') / |s'|^3``; skipped when ``r = 0``).
 
@@ -93,7 +94,7 @@ def _fit_terms(
     n = s.shape[0]
     f = 0.0
     g0 = np.zeros((n, 2))
-    for j in range(n - 1):
+    for j in range(n - 1 if with_length else 0):
         dx = s[j + 1, 0] - s[j, 0]
         dy = s[j + 1, 1] - s[j, 1]
         seg = max(math.hypot(dx, dy), 1e-300)
@@ -252,12 +253,12 @@ class _Fit:
         k = self.knots(z)
         sd = self.basis @ np.vstack([k, self.tangents])
         n = self.n
-        f, g0, g1, g2 = _fit_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], self.mu, self.radius)
-        if self.time_limits is not None:  # the time surrogate replaces the length
-            length, l0, _, _ = _fit_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], 0.0, 0.0)
+        timed = self.time_limits is not None  # the time surrogate replaces the length
+        f, g0, g1, g2 = _fit_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], self.mu, self.radius, not timed)
+        if self.time_limits is not None:
             ft, h0, h1, h2 = _time_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], *self.time_limits, self.eps_kappa)
-            f += ft - length
-            g0 += h0 - l0
+            f += ft
+            g0 += h0
             g1 += h1
             g2 += h2
         f_pen, g_pen = clearance_penalty(sd[:n], self.checker, target=self.target, mu=self.mu)

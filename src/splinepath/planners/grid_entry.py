@@ -33,17 +33,24 @@ def _as_result(name: str, res: GridPlanResult, settings: dict[str, Any]) -> Plan
     )
 
 
+def _grid_planner(
+    name: str, search: Any, checker: CollisionChecker, start: Any, goal: Any, rng: Any, budget: int | None,
+    resolution: float | None,
+) -> PlannerResult:
+    bad = endpoint_failure(name, checker, as_point(start, "start"), as_point(goal, "goal"), time.perf_counter(),
+                           {"resolution": resolution})
+    if bad is not None:
+        return bad
+    res = search(checker, start, goal, resolution=resolution, rng=rng, budget=budget)
+    return _as_result(name, res, {"resolution": resolution})
+
+
 def astar_planner(
     checker: CollisionChecker, start: Any, goal: Any, *, rng: Any = None, budget: int | None = None,
     resolution: float | None = None,
 ) -> PlannerResult:
     """8-connected grid A* (:func:`~splinepath.planners.grid_astar`); ``budget``: expansions."""
-    bad = endpoint_failure("astar", checker, as_point(start, "start"), as_point(goal, "goal"), time.perf_counter(),
-                           {"resolution": resolution})
-    if bad is not None:
-        return bad
-    res = grid_astar(checker, start, goal, resolution=resolution, rng=rng, budget=budget)
-    return _as_result("astar", res, {"resolution": resolution})
+    return _grid_planner("astar", grid_astar, checker, start, goal, rng, budget, resolution)
 
 
 def theta_star_planner(
@@ -51,9 +58,4 @@ def theta_star_planner(
     resolution: float | None = None,
 ) -> PlannerResult:
     """Any-angle Lazy Theta* (:func:`~splinepath.planners.theta_star`); ``budget``: expansions."""
-    bad = endpoint_failure("theta_star", checker, as_point(start, "start"), as_point(goal, "goal"),
-                           time.perf_counter(), {"resolution": resolution})
-    if bad is not None:
-        return bad
-    res = theta_star(checker, start, goal, resolution=resolution, rng=rng, budget=budget)
-    return _as_result("theta_star", res, {"resolution": resolution})
+    return _grid_planner("theta_star", theta_star, checker, start, goal, rng, budget, resolution)
