@@ -96,7 +96,7 @@ def _check_plot_path(path: Path | None) -> None:
 #: compile when first used (and are not announced)
 PLAN_KERNELS = (
     "geometry/box.py", "geometry/disc.py", "geometry/edge.py", "geometry/index.py", "geometry/queries.py",
-    "spline.py", "smoothing.py", "planners/rrt_star.py",
+    "spline.py", "smoothing.py", "visibility.py", "planners/rrt_star.py",
 )
 
 

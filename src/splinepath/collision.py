@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 from .errors import ScenarioError
 from .geometry import queries
 from .geometry.queries import segment_free, scratch_for
+from .geometry.regions import Regions, Separation
 from .geometry.world import Circles, World, WorldBuilder, bend_points, corners, tangent_circles
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 
@@ -98,6 +99,33 @@ def prepare(scenario: Scenario) -> PreparedWorld:
     return PreparedWorld(scenario)
 
 
+#: angle between the samples that prove a tangent circle buried in other grown obstacles
+BURIED_STEP = math.pi / 32
+
+
+def _buried(real: CollisionChecker, circ: Circles, clearance: float) -> BoolArray:
+    """Circles whose whole sector lies inside other obstacles grown by ``clearance``.
+
+    A point of a circle's sector lies ``clearance`` from the circle's own obstacle (a corner's
+    circle has that radius; a disc's, the disc's radius plus it)."""
+    out = np.zeros(circ.center.shape[0], dtype=bool)
+    cand = np.flatnonzero((circ.radius > 0.0) & (clearance > 0.0))
+    if not cand.size:
+        return out
+    n = np.ceil(circ.sweep[cand] / BURIED_STEP).astype(np.int64) + 1
+    arc = np.repeat(np.arange(cand.size), n)
+    frac = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(np.maximum(n - 1, 1), n)
+    ang = np.repeat(circ.a0[cand], n) + frac * np.repeat(circ.sweep[cand], n)
+    r = np.repeat(circ.radius[cand], n)
+    pts = np.repeat(circ.center[cand], n, axis=0) + r[:, None] * np.column_stack([np.cos(ang), np.sin(ang)])
+    step = circ.sweep[cand] / np.maximum(n - 1, 1)  # radians between samples
+    inside = real.clearance_of_points(pts) < clearance - 0.5 * r * np.repeat(step, n)
+    all_in = np.ones(cand.size, dtype=bool)
+    np.logical_and.at(all_in, arc, inside)
+    out[cand] = all_in
+    return out
+
+
 class CollisionChecker:
     """Batched validity, clearance and signed-distance queries for one world and clearance.
 
@@ -144,6 +172,7 @@ class CollisionChecker:
             raise ScenarioError(f"clearance {self.clearance} leaves no room in the domain {list(self.domain)}")
         self._world = prepared._world(self.clearance, clearance_shape)
         self._circles: Circles | None = None
+        self._regions: dict[float, Regions] = {}
 
     @property
     def n_obstacles(self) -> int:
@@ -278,11 +307,26 @@ class CollisionChecker:
                 probe = circ.center + 1e-7 * self.diagonal * np.column_stack([np.cos(mid), np.sin(mid)])
                 real = self.euclidean()
                 covered = (real.obstacle_penetration_max(probe) > 0.0) & (circ.sweep < 2 * np.pi - 1e-12)
+                # A circle no part of which bounds the grown union: every sample of its sector lies
+                # inside another grown obstacle by half the samples' spacing, so the points between
+                # the samples do too (distances are 1-Lipschitz). Ragged map walls lose most corners.
+                covered |= _buried(real, circ, self.clearance)
                 if covered.any():
                     keep = ~covered
                     circ = Circles(circ.center[keep], circ.radius[keep], circ.a0[keep], circ.sweep[keep], circ.owner[keep])
             self._circles = circ
         return self._circles
+
+    def separation(self, start: FloatArray, goal: FloatArray, eps: float) -> Separation:
+        """Do the obstacles grown by the clearance separate two valid points? ``"separated"``,
+        ``"connected"`` (also when grown ``eps`` more) or ``"undecided"``; never wrong
+        (:mod:`splinepath.geometry.regions`). The components are computed once per checker."""
+        if eps not in self._regions:
+            self._regions[eps] = Regions(
+                self.scenario.obstacles, self.domain, self.clearance,
+                square=self.clearance_shape == "square", eps=eps,
+            )
+        return self._regions[eps].separation(np.asarray(start, dtype=float), np.asarray(goal, dtype=float))
 
     def nearest_obstacles(self, point: tuple[float, float], within: float) -> list[int]:
         """Indices of the obstacles (-1: the border) within ``within`` of ``point``, nearest first."""

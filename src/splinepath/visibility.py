@@ -17,19 +17,32 @@ windings, and to the goal; a candidate's cost adds the arc from the arrival
 point to the segment's departure point (it must stay inside the corner's
 outward sector) and the segment's length. Candidates are ranked by cost plus
 the straight-line distance to the goal (A*, admissible and consistent) and
-checked only when they come first (lazily): the segment's exact clearance
-from the checker, and the arc's clearance at samples. Each expansion's
-candidates are sorted once and enter the heap through a cursor, so the heap
-holds one entry per expansion. A state dominated by an earlier arrival on the
-same circle (cheaper once the arc between them is added) is not expanded.
+checked only when they come first (lazily), several at a time: the
+segments' exact clearance from the checker, and the arcs' at samples of each
+circle taken once. A state dominated by an earlier arrival on the same
+circle (cheaper once the free arc between them is added) is not expanded.
+
+Broad phase: an expansion's candidates are generated in shells of cost
+(compiled, :func:`_shell`): the first holds those with ``f`` up to 2 % of
+the diagonal above the state's own, each next one twice as wide, and a
+shell is generated only when the search's frontier reaches it. A grid of
+the circles' centres skips whole cells whose lower bound on ``f`` (segment
+at least the gap between the circles, heuristic at least the gap to the
+goal) lies beyond the shell, so a state sees the circles inside an ellipse
+about it and the goal, not the whole world.
 
 Complete, and proven
 --------------------
-The graph contains a shortest path whenever one exists, so a search that
-runs out of states proves that none does. A search from the goal runs beside
-the one from the start: a sealed goal (or start) is proven in the few
-expansions its pocket holds, and the witness is the obstacles that stop rays
-cast from it.
+Connectivity is decided first (:meth:`CollisionChecker.separation`, from
+the components of the grown obstacles, see :mod:`splinepath.geometry.regions`):
+ends that a component separates are answered "no path" before any
+expansion, with the obstacles that bound the sealed region as the witness.
+Otherwise the graph contains a shortest path whenever one exists, so a
+search that runs out of states proves that none does. When connectivity is
+undecided (a gap within the polygonization's error) a search from the goal
+runs beside the one from the start, so a sealed goal (or start) is still
+proven in the few expansions its pocket holds, the witness then being the
+obstacles that stop rays cast from it.
 
 Resolution: the circles are grown by ``eps = 1e-9 x diagonal`` beyond the
 clearance and a segment or arc is free when its clearance is at least
@@ -50,6 +63,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from ._jit import jit, jit_inline
 from .collision import CollisionChecker
 
 FloatArray = NDArray[np.float64]
@@ -59,6 +73,15 @@ TWO_PI = 2.0 * math.pi
 
 #: validity tolerance, relative to the domain's diagonal
 RELATIVE_TOLERANCE = 1e-9
+#: arcs are checked at points this many radians apart
+ARC_STEP = math.pi / 90
+#: candidates of an expansion checked together at first, and at most (each validation doubles it)
+VALIDATE_FIRST, VALIDATE_MAX = 16, 512
+#: up to this many circles every expansion takes all its candidates at once
+SHELL_MIN_CIRCLES = 512
+#: beyond, the first shell of an expansion's candidates spans this much cost past its lower bound,
+#: relative to the diagonal (each next shell twice the last)
+SHELL_FIRST_SPAN = 0.02
 
 
 class SearchStatus(str, enum.Enum):
@@ -143,62 +166,184 @@ class _State:
     segment: tuple[tuple[float, float], tuple[float, float]] | None
 
 
+class _Batch:
+    """The candidates of one expansion, generated in shells of cost: shell ``i`` holds, sorted, those
+    with ``f`` in ``(lo, hi]``; the next shell is generated when the search's frontier reaches ``hi``."""
+
+    __slots__ = ("parent", "payload", "f", "target", "valid", "lo", "hi", "span", "final", "block")
+
+    def __init__(self, parent: int, lo: float, span: float) -> None:
+        self.parent = parent
+        self.payload = np.zeros((0, 8))
+        self.f = np.zeros(0)
+        self.target: list[int] = []
+        self.valid = np.zeros(0, dtype=np.int8)
+        self.lo = -math.inf
+        self.hi = lo + span
+        self.span = span
+        self.final = False
+        self.block = VALIDATE_FIRST  # candidates the next validation checks together
+
+
 class _Side:
     """One A* search: from ``root`` toward ``target`` (the other side only proves pockets)."""
 
-    def __init__(self, root: FloatArray, target: FloatArray, *, heuristic: bool) -> None:
+    def __init__(self, root: FloatArray, target: FloatArray, *, heuristic: bool, centers: FloatArray) -> None:
         self.root = root
         self.target = target
         self.heuristic = heuristic
         self.states: list[_State] = [_State(-1, 1.0, 0.0, (float(root[0]), float(root[1])), 0.0, -1, None, None)]
-        self.heap: list[tuple[float, int, int]] = []  # (f, batch, cursor)
-        # per expansion: parent state, candidate payload, f values, target ids, validity (-1 unknown)
-        self.batches: list[tuple[int, FloatArray, FloatArray, list[int], NDArray[np.int8]]] = []
+        self.heap: list[tuple[float, int, int]] = []  # (f, batch, cursor); cursor -1: the next shell
+        self.batches: list[_Batch] = []
         self.settled: dict[tuple[int, float], list[tuple[float, float]]] = {}
         self.expansions = 0
         self.exhausted = False
+        # distance of every circle's centre to the target (the heuristic's lower bound per circle)
+        self.to_target = np.hypot(centers[:, 0] - target[0], centers[:, 1] - target[1]) if heuristic else None
 
 
-def _bitangents(
-    c1: FloatArray, r1: float, s1: float, c2: FloatArray, r2: FloatArray, s2: FloatArray
-) -> tuple[NDArray[np.bool_], FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Segments leaving circle 1 (winding s1) tangent to each circle 2 (winding s2).
-
-    Returns ok, L (segment lengths), departure angle on circle 1, arrival
-    angle on circle 2, departure points and arrival points (K, 2).
-    """
-    d = c2 - c1[None, :]
-    dist2 = d[:, 0] ** 2 + d[:, 1] ** 2
-    delta = s1 * r1 - s2 * r2
-    l2 = dist2 - delta * delta
-    ok = l2 > 1e-24 * np.maximum(dist2, 1e-300)
-    length = np.sqrt(np.maximum(l2, 0.0))
-    phi = np.arctan2(d[:, 1], d[:, 0]) + np.arctan2(delta, length)
-    dep = phi - s1 * (math.pi / 2)
-    arr = phi - s2 * (math.pi / 2)
-    p1 = c1[None, :] + r1 * np.column_stack([np.cos(dep), np.sin(dep)])
-    p2 = c2 + r2[:, None] * np.column_stack([np.cos(arr), np.sin(arr)])
-    return ok, length, dep, arr, p1, p2
-
-
-def _in_sector(angle: FloatArray, a0: FloatArray, sweep: FloatArray, tol: float) -> NDArray[np.bool_]:
-    u = np.mod(angle - a0, TWO_PI)
-    full = sweep >= TWO_PI - 1e-12
-    return full | (u <= sweep + tol) | (u >= TWO_PI - tol)
-
-
-def _arc_delta(theta_in: float, alpha: FloatArray, wind: float, a0: float, sweep: float, tol: float) -> FloatArray:
-    """Arc angle from arrival ``theta_in`` to departures ``alpha`` in the winding; NaN where it leaves the sector."""
+@jit_inline
+def _arc_delta_one(theta_in: float, alpha: float, wind: float, a0: float, sweep: float, tol: float) -> float:
+    """:func:`_arc_delta` of one departure angle, in plain floats."""
     if sweep >= TWO_PI - 1e-12:
-        return np.mod(wind * (alpha - theta_in), TWO_PI)
-    u_in = float(np.mod(theta_in - a0, TWO_PI))
+        return (wind * (alpha - theta_in)) % TWO_PI
+    u_in = (theta_in - a0) % TWO_PI
     if u_in > TWO_PI - tol:
         u_in -= TWO_PI
-    u_out = np.mod(alpha - a0, TWO_PI)
-    u_out = np.where(u_out > TWO_PI - tol, u_out - TWO_PI, u_out)
+    u_out = (alpha - a0) % TWO_PI
+    if u_out > TWO_PI - tol:
+        u_out -= TWO_PI
     delta = wind * (u_out - u_in)
-    bad = (u_out > sweep + tol) | (delta < -tol)
-    return np.where(bad, np.nan, np.maximum(delta, 0.0))
+    if u_out > sweep + tol or delta < -tol:
+        return math.nan
+    return max(delta, 0.0)
+
+
+@jit
+def _shell(
+    c1: FloatArray, r1: float, wind: float, g0: float, circle_in: int, theta_in: float, a0_in: float,
+    sweep_in: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
+    to_target: FloatArray, use_h: bool, target: FloatArray, lo: float, hi: float, cap: float, ang_tol: float,
+    cell_box: FloatArray, cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray,
+) -> tuple[FloatArray, FloatArray, IntArray, bool]:
+    """The candidates of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``.
+
+    The state arrived on circle ``circle_in`` (-1: a root point, ``r1`` 0) at ``theta_in`` with
+    winding ``wind`` and cost ``g0``. Candidates are the segments tangent to every circle in both
+    windings (ids ``k`` and ``k + n``), leaving the state's circle inside its sector in its winding
+    and arriving inside the other's sector, and the segment to ``target`` (id ``2 n``). A circle is
+    skipped when a lower bound on its candidates' ``f`` exceeds ``hi`` (the segment is at least the
+    gap between the circles; the heuristic, when ``use_h``, at least the gap from it to the target),
+    and so is a whole cell of circles (``cell_box`` rows ``x0, y0, x1, y1`` bound the centres of
+    ``cell_items[cell_start[i]:cell_start[i + 1]]``, ``cell_rmax`` their radii) by the same bound.
+
+    Returns rows ``(g, departure angle, arrival angle, departure x, y, arrival x, y, arc angle)``,
+    their ``f`` and ids, and whether no circle was skipped.
+    """
+    n = centers.shape[0]
+    pick = np.empty(n, dtype=np.int64)
+    m = 0
+    for i in range(cell_rmax.shape[0]):
+        a = cell_start[i]
+        b = cell_start[i + 1]
+        if a == b:
+            continue
+        if hi < math.inf:
+            bx = max(cell_box[i, 0] - c1[0], 0.0, c1[0] - cell_box[i, 2])
+            by = max(cell_box[i, 1] - c1[1], 0.0, c1[1] - cell_box[i, 3])
+            lb = g0 + max(math.sqrt(bx * bx + by * by) - r1 - cell_rmax[i], 0.0)
+            if use_h:
+                tx = max(cell_box[i, 0] - target[0], 0.0, target[0] - cell_box[i, 2])
+                ty = max(cell_box[i, 1] - target[1], 0.0, target[1] - cell_box[i, 3])
+                lb += max(math.sqrt(tx * tx + ty * ty) - cell_rmax[i], 0.0)
+            if lb > hi:
+                continue
+        for q in range(a, b):
+            c = cell_items[q]
+            gap = math.hypot(centers[c, 0] - c1[0], centers[c, 1] - c1[1]) - r1 - radii[c]
+            lb = g0 + max(gap, 0.0)
+            if use_h:
+                lb += max(to_target[c] - radii[c], 0.0)
+            if lb <= hi:
+                pick[m] = c
+                m += 1
+    rows = np.empty((2 * m + 1, 8))
+    fs = np.empty(2 * m + 1)
+    ids = np.empty(2 * m + 1, dtype=np.int64)
+    k = 0
+    half = 0.5 * math.pi
+    for w in range(2):
+        s2 = 1.0 if w == 0 else -1.0
+        for j in range(m + (1 if w == 1 else 0)):
+            is_target = w == 1 and j == m
+            if is_target:
+                cx, cy, r2, s2 = target[0], target[1], 0.0, 1.0
+            else:
+                c = pick[j]
+                if c == circle_in:
+                    continue
+                cx, cy, r2 = centers[c, 0], centers[c, 1], radii[c]
+            dx, dy = cx - c1[0], cy - c1[1]
+            dist2 = dx * dx + dy * dy
+            delta = wind * r1 - s2 * r2
+            l2 = dist2 - delta * delta
+            if not l2 > 1e-24 * max(dist2, 1e-300):
+                continue
+            length = math.sqrt(l2)
+            phi = math.atan2(dy, dx) + math.atan2(delta, length)
+            dep = phi - wind * half
+            arr = phi - s2 * half
+            if not is_target and sweeps[c] < TWO_PI - 1e-12:
+                u = (arr - a0s[c]) % TWO_PI
+                if not (u <= sweeps[c] + ang_tol or u >= TWO_PI - ang_tol):
+                    continue
+            d_arc = 0.0
+            if circle_in >= 0:
+                d_arc = _arc_delta_one(theta_in, dep, wind, a0_in, sweep_in, ang_tol)
+                if d_arc != d_arc:
+                    continue
+            p2x, p2y = cx + r2 * math.cos(arr), cy + r2 * math.sin(arr)
+            g = g0 + r1 * d_arc + length
+            f = g + (math.hypot(target[0] - p2x, target[1] - p2y) if use_h else 0.0)
+            if not (f > lo and f <= hi and f < cap):
+                continue
+            rows[k, 0] = g
+            rows[k, 1] = dep
+            rows[k, 2] = arr
+            rows[k, 3] = c1[0] + r1 * math.cos(dep)
+            rows[k, 4] = c1[1] + r1 * math.sin(dep)
+            rows[k, 5] = p2x
+            rows[k, 6] = p2y
+            rows[k, 7] = d_arc
+            fs[k] = f
+            ids[k] = 2 * n if is_target else (c if w == 0 else c + n)
+            k += 1
+    order = np.argsort(fs[:k], kind="mergesort")
+    return rows[order], fs[order], ids[order], m == n
+
+
+def _circle_cells(centers: FloatArray, radii: FloatArray) -> tuple[FloatArray, FloatArray, IntArray, IntArray]:
+    """A uniform grid over the circles' centres, about four per cell, for :func:`_shell`'s broad
+    phase: each cell's bounding box of centres, largest radius, and its circles (CSR)."""
+    n = centers.shape[0]
+    if n == 0:
+        return np.zeros((0, 4)), np.zeros(0), np.zeros(1, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    side = max(1, int(math.sqrt(n / 4.0)))
+    lo, hi = centers.min(axis=0), centers.max(axis=0)
+    ij = np.minimum(((centers - lo) / np.maximum(hi - lo, 1e-300) * side).astype(np.int64), side - 1)
+    cell = ij[:, 0] * side + ij[:, 1]
+    items = np.argsort(cell, kind="stable").astype(np.int64)
+    counts = np.bincount(cell, minlength=side * side)
+    start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    box = np.empty((side * side, 4))
+    box[:, :2], box[:, 2:] = np.inf, -np.inf
+    np.minimum.at(box[:, 0], cell, centers[:, 0])
+    np.minimum.at(box[:, 1], cell, centers[:, 1])
+    np.maximum.at(box[:, 2], cell, centers[:, 0])
+    np.maximum.at(box[:, 3], cell, centers[:, 1])
+    rmax = np.zeros(side * side)
+    np.maximum.at(rmax, cell, radii)
+    return box, rmax, start, items
 
 
 def tangent_search(
@@ -236,17 +381,18 @@ def tangent_search(
     ang_tol = 1e-9
     s_arr = np.asarray(start, dtype=float)
     g_arr = np.asarray(goal, dtype=float)
-    # Candidates: every circle in both windings (index k: circle k % n_c, winding + for k < n_c).
-    cand_c = np.vstack([centers, centers])
-    cand_r = np.concatenate([radii, radii])
-    cand_s = np.concatenate([np.ones(n_c), -np.ones(n_c)])
-    cand_circle = np.concatenate([np.arange(n_c), np.arange(n_c)])
+    # Candidates: every circle in both windings (id k: circle k % n_c, winding + for k < n_c), and
+    # the target (id 2 n_c).
     sides = [
-        _Side(s_arr, g_arr, heuristic=True),
-        _Side(g_arr, s_arr, heuristic=False),
+        _Side(s_arr, g_arr, heuristic=True, centers=centers),
+        _Side(g_arr, s_arr, heuristic=False, centers=centers),
     ]
     checks = 0
     best: tuple[float, int] | None = None  # (length, state) reaching the goal from the start side
+    no_bound = np.zeros(0)
+    cells = _circle_cells(centers, radii)
+    # Worlds of few circles take every candidate at once; larger ones in shells of cost.
+    first_span = math.inf if n_c <= SHELL_MIN_CIRCLES else SHELL_FIRST_SPAN * checker.diagonal
 
     # Validity at the threshold: the same world kept at the clearance req (exact tests, early exits).
     strict = checker.with_clearance(req)
@@ -257,83 +403,117 @@ def tangent_search(
         ok: NDArray[np.bool_] = strict.segments_valid(a, b)
         return ok
 
+    # Each circle's sector sampled once, lazily, every ARC_STEP at most: an arc is free when no
+    # sample inside it is blocked (prefix sums of the blocked samples; a full circle's over two
+    # turns, for arcs across its start angle).
+    arc_grids: dict[int, tuple[float, IntArray, bool]] = {}
+
+    def arc_grid(c: int) -> tuple[float, IntArray, bool]:
+        got = arc_grids.get(c)
+        if got is None:
+            sweep = float(sweeps[c])
+            full = sweep >= TWO_PI - 1e-12
+            k = max(int(math.ceil(sweep / ARC_STEP)), 1)
+            step_c = sweep / k
+            ang = float(a0s[c]) + step_c * np.arange(k if full else k + 1)
+            pts = centers[c] + float(radii[c]) * np.column_stack([np.cos(ang), np.sin(ang)])
+            blocked = ~strict.points_valid(pts)
+            if full:
+                blocked = np.concatenate([blocked, blocked])
+            got = (step_c, np.concatenate([[0], np.cumsum(blocked)]).astype(np.int64), full)
+            arc_grids[c] = got
+        return got
+
+    def arcs_free(c: int, theta: float, wind: float, delta: FloatArray) -> NDArray[np.bool_]:
+        """Are the arcs of circle ``c`` from ``theta`` turning ``delta`` (>= 0) in ``wind`` free?"""
+        if radii[c] == 0.0:
+            return np.ones(delta.shape, dtype=bool)
+        step_c, prefix, full = arc_grid(c)
+        if prefix[-1] == 0:
+            return np.ones(delta.shape, dtype=bool)
+        u = (theta - float(a0s[c])) % TWO_PI
+        if not full and u > TWO_PI - ang_tol:
+            u -= TWO_PI
+        lo = u - delta if wind < 0 else np.full(delta.shape, u)
+        if full:
+            lo = lo % TWO_PI
+        hi = lo + delta
+        k1 = np.maximum(np.ceil(lo / step_c - 1e-9), 0).astype(np.int64)
+        k2 = np.minimum(np.floor(hi / step_c + 1e-9), prefix.size - 2).astype(np.int64)
+        n_blocked = np.where(k2 >= k1, prefix[np.maximum(k2, k1 - 1) + 1] - prefix[k1], 0)
+        return np.asarray(n_blocked == 0)
+
     def expand(side: _Side, k: int) -> None:
         st = side.states[k]
         side.expansions += 1
+        f_min = st.g + (float(np.hypot(*(side.target - np.asarray(st.point)))) if side.heuristic else 0.0)
+        b = len(side.batches)
+        side.batches.append(_Batch(k, f_min, first_span))
+        generate(side, b)
+
+    def generate(side: _Side, b: int) -> None:
+        """Shell ``(lo, hi]`` of batch ``b``'s candidates: sorted into the batch, its head on the heap."""
+        batch = side.batches[b]
+        st = side.states[batch.parent]
         c1 = np.asarray(st.point) if st.circle < 0 else centers[st.circle]
         r1 = 0.0 if st.circle < 0 else float(radii[st.circle])
-        targets_c = np.vstack([cand_c, side.target[None]])
-        targets_r = np.append(cand_r, 0.0)
-        targets_s = np.append(cand_s, 1.0)
-        ok, length, dep, arr, p1, p2 = _bitangents(c1, r1, st.wind, targets_c, targets_r, targets_s)
-        n_t = targets_c.shape[0]
-        tgt_circle = np.append(cand_circle, -2)
-        ok[:-1] &= _in_sector(arr[:-1], np.tile(a0s, 2), np.tile(sweeps, 2), ang_tol)
-        if st.circle >= 0:
-            ok &= tgt_circle != st.circle
-            delta = _arc_delta(st.angle, dep, st.wind, float(a0s[st.circle]), float(sweeps[st.circle]), ang_tol)
-            ok &= np.isfinite(delta)
-            arc_len = r1 * np.nan_to_num(delta)
-        else:
-            delta = np.zeros(n_t)
-            arc_len = np.zeros(n_t)
-            # From the root point every direction is open: one winding suffices for a zero radius.
-        g = st.g + arc_len + length
-        h = np.hypot(side.target[0] - p2[:, 0], side.target[1] - p2[:, 1]) if side.heuristic else np.zeros(n_t)
-        f = g + h
+        hi = batch.hi
         if side is sides[0] and best is not None:
-            ok &= f < best[0] - eps
-        idx = np.flatnonzero(ok)
-        if not idx.size:
-            return
-        order = idx[np.argsort(f[idx], kind="stable")]
-        payload = np.column_stack([g, dep, arr, p1, p2, delta])[order]
-        b = len(side.batches)
-        side.batches.append((k, payload, f[order], [int(x) for x in order], np.full(order.size, -1, dtype=np.int8)))
-        heapq.heappush(side.heap, (float(f[order[0]]), b, 0))
+            hi = min(hi, best[0] - eps)
+        cap = best[0] - eps if side is sides[0] and best is not None else math.inf
+        on = st.circle
+        rows, f, ids, everything = _shell(
+            c1, r1, st.wind, st.g, on, st.angle, float(a0s[on]) if on >= 0 else 0.0,
+            float(sweeps[on]) if on >= 0 else 0.0, centers, radii, a0s, sweeps,
+            side.to_target if side.to_target is not None else no_bound, side.to_target is not None,
+            side.target, batch.lo, hi, cap, ang_tol, *cells,
+        )
+        to_goal = st.g + max(float(np.hypot(*(side.target - c1))) - r1, 0.0)
+        batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi
+        batch.payload = rows
+        batch.f = f
+        batch.target = ids.tolist()
+        batch.valid = np.full(ids.size, -1, dtype=np.int8)
+        if ids.size:
+            heapq.heappush(side.heap, (float(batch.f[0]), b, 0))
+        else:
+            next_shell(side, b)
+
+    def next_shell(side: _Side, b: int) -> None:
+        batch = side.batches[b]
+        if not batch.final:
+            heapq.heappush(side.heap, (batch.hi, b, -1))
 
     def dominated(side: _Side, circle: int, wind: float, angle: float, g: float) -> bool:
-        key = (circle, wind)
-        r = float(radii[circle])
-        for ang_i, g_i in side.settled.get(key, []):
-            d = _arc_delta(ang_i, np.array([angle]), wind, float(a0s[circle]), float(sweeps[circle]), ang_tol)[0]
-            if np.isfinite(d) and g_i + r * d <= g + eps:
+        settled = side.settled.get((circle, wind))
+        if not settled:
+            return False
+        r, a0, sweep = float(radii[circle]), float(a0s[circle]), float(sweeps[circle])
+        for ang_i, g_i in settled:
+            d = _arc_delta_one(ang_i, angle, wind, a0, sweep, ang_tol)
+            if d == d and g_i + r * d <= g + eps:
                 # Only when the arc between the two arrivals is free: another obstacle
                 # overlapping the circle may block it (then both arrivals are needed).
-                if arc_ok(Arc((float(centers[circle, 0]), float(centers[circle, 1])), r, ang_i, wind * float(d))):
+                if arcs_free(circle, ang_i, wind, np.array([d]))[0]:
                     return True
         return False
 
-    def arc_ok(arc: Arc) -> bool:
-        """Does the arc keep the clearance (at samples every 2 degrees)?"""
-        if arc.radius == 0.0 or arc.sweep == 0.0:
-            return True
-        return bool(strict.points_valid(arc.points(max_step=math.pi / 90)).all())
-
-    block = 64  # candidates of one expansion checked together (one checker call each kind)
-
     def validate(side: _Side, b: int, cur: int) -> None:
-        """Check the segments and arcs of candidates ``cur .. cur + block`` of batch ``b`` at once.
+        """Check the segments and arcs of the next candidates of batch ``b``, from ``cur``, at once.
 
-        They are still taken in order of cost; checking a few ahead only saves calls."""
-        k, payload, _, _, valid = side.batches[b]
-        parent = side.states[k]
-        idx = np.arange(cur, min(cur + block, valid.size))
+        They are still taken in order of cost; checking a few ahead only saves calls, and each
+        validation of a batch checks twice as many as the last (a pocket's states meet mostly
+        blocked candidates, and need them all checked)."""
+        batch = side.batches[b]
+        payload, valid = batch.payload, batch.valid
+        parent = side.states[batch.parent]
+        idx = np.arange(cur, min(cur + batch.block, valid.size))
+        batch.block = min(2 * batch.block, VALIDATE_MAX)
         idx = idx[valid[idx] < 0]
         rows = payload[idx]
         ok = seg_ok(rows[:, 3:5], rows[:, 5:7])
-        if parent.circle >= 0 and radii[parent.circle] > 0.0:
-            sweep = parent.wind * rows[:, 7]
-            n = np.maximum(np.ceil(np.abs(sweep) / (math.pi / 90)), 1).astype(int) + 1
-            arc_id = np.repeat(np.arange(idx.size), n)
-            frac = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(n - 1, n)
-            ang = parent.angle + frac * np.repeat(sweep, n)
-            c, r = centers[parent.circle], radii[parent.circle]
-            pts = np.column_stack([c[0] + r * np.cos(ang), c[1] + r * np.sin(ang)])
-            clear = strict.points_valid(pts)
-            arc_free = np.ones(idx.size, dtype=bool)
-            np.logical_and.at(arc_free, arc_id, clear)
-            ok &= arc_free
+        if parent.circle >= 0:
+            ok &= arcs_free(parent.circle, parent.angle, parent.wind, rows[:, 7])
         valid[idx] = ok.astype(np.int8)
 
     def step(side: _Side) -> int | None:
@@ -341,48 +521,61 @@ def tangent_search(
         nonlocal best
         while side.heap:
             f, b, cur = heapq.heappop(side.heap)
-            k, payload, fs, order, valid = side.batches[b]
-            if cur + 1 < len(order):
-                heapq.heappush(side.heap, (float(fs[cur + 1]), b, cur + 1))
             if side is sides[0] and best is not None and f >= best[0] - eps:
                 side.heap.clear()
                 return None
-            g, dep, arr, p1x, p1y, p2x, p2y, delta = payload[cur]
-            t = order[cur]
-            parent = side.states[k]
-            to_target = t == len(cand_circle)
-            circle = -2 if to_target else int(cand_circle[t])
-            wind = 1.0 if to_target else float(cand_s[t])
-            if not to_target and dominated(side, circle, wind, float(arr), float(g)):
+            batch = side.batches[b]
+            if cur < 0:  # the frontier reached the end of this batch's shell: generate the next
+                batch.lo, batch.span = batch.hi, 2.0 * batch.span
+                batch.hi = batch.lo + batch.span
+                generate(side, b)
                 continue
-            if valid[cur] < 0:
+            if cur + 1 < len(batch.target):
+                heapq.heappush(side.heap, (float(batch.f[cur + 1]), b, cur + 1))
+            else:
+                next_shell(side, b)
+            g, dep, arr, p1x, p1y, p2x, p2y, delta = batch.payload[cur].tolist()
+            t = batch.target[cur]
+            k = batch.parent
+            parent = side.states[k]
+            to_target = t == 2 * n_c
+            circle = -2 if to_target else t % n_c
+            wind = 1.0 if to_target or t < n_c else -1.0
+            if not to_target and dominated(side, circle, wind, arr, g):
+                continue
+            if batch.valid[cur] < 0:
                 validate(side, b, cur)
-            if not valid[cur]:
+            if not batch.valid[cur]:
                 continue
             arc = None
             if parent.circle >= 0:
                 arc = Arc(
                     (float(centers[parent.circle, 0]), float(centers[parent.circle, 1])),
-                    float(radii[parent.circle]), float(parent.angle), float(parent.wind * delta),
+                    float(radii[parent.circle]), parent.angle, parent.wind * delta,
                 )
-            side.states.append(
-                _State(circle, wind, float(arr), (float(p2x), float(p2y)), float(g), k, arc,
-                       ((float(p1x), float(p1y)), (float(p2x), float(p2y))))
-            )
+            side.states.append(_State(circle, wind, arr, (p2x, p2y), g, k, arc, ((p1x, p1y), (p2x, p2y))))
             j = len(side.states) - 1
             if to_target:
                 return j
-            side.settled.setdefault((circle, wind), []).append((float(arr), float(g)))
+            side.settled.setdefault((circle, wind), []).append((arr, g))
             expand(side, j)
             return None
         side.exhausted = True
         return None
 
     if not seg_ok(s_arr[None], g_arr[None])[0]:
-        for side in sides:
+        # Connectivity first: the grown obstacles' components decide most worlds at once.
+        sep = checker.separation(s_arr, g_arr, eps)
+        if sep.verdict == "separated":
+            return TangentPath(
+                SearchStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=sep.witness, sealed=sep.sealed,
+                checks=checks, n_circles=n_c, time_s=time.perf_counter() - t0,
+            )
+        # connected: no pocket to prove, the search from the start alone finds the path
+        connected = sep.verdict == "connected"
+        for side in sides[: 1 if connected else 2]:
             expand(side, 0)
         turn = 0
-        connected = False  # the goal side reached the start: no pocket to prove
         while True:
             main = sides[0]
             if main.exhausted:
@@ -400,7 +593,7 @@ def tangent_search(
                     best = (main.states[hit].g, hit)
                     break
             else:
-                connected = step(back) is not None
+                connected = step(back) is not None  # the goal side reached the start
             turn += 1
         assert best is not None
         chain = []
