@@ -12,6 +12,7 @@ the commands, so that ``splinepath --help`` starts fast.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import os
 import sys
@@ -30,6 +31,7 @@ from .errors import (
 
 if TYPE_CHECKING:
     from .pipeline import PlanResult
+    from .motion.energy import DriveModel
 
 app = typer.Typer(
     add_completion=False,
@@ -131,6 +133,20 @@ def numba_cache_is_cold() -> bool:
     return False
 
 
+def _drive_model(options: dict[str, Any]) -> DriveModel:
+    """The drive model of the ``--mass`` ... ``--regeneration`` options, the settings' defaults for the rest."""
+    from .motion.energy import DriveModel
+    from .pipeline import CertifiedSettings
+
+    d = CertifiedSettings()
+    return DriveModel(
+        mass=options.get("drive_mass", d.drive_mass),
+        rolling_resistance=options.get("drive_rolling_resistance", d.drive_rolling_resistance),
+        efficiency=options.get("drive_efficiency", d.drive_efficiency),
+        regeneration=bool(options.get("drive_regeneration", d.drive_regeneration)),
+    )
+
+
 def _say_if_compiling() -> bool:
     cold = numba_cache_is_cold()
     if cold:
@@ -202,7 +218,8 @@ def plan(
     start: Annotated[Optional[tuple[float, float]], typer.Option(help="Start X Y, metres (overrides the file's; needed on a bare map).")] = None,
     goal: Annotated[Optional[tuple[float, float]], typer.Option(help="Goal X Y, metres (overrides the file's; needed on a bare map).")] = None,
     allow_unknown: Annotated[bool, typer.Option(help="On a map: unknown cells are free (default: obstacles).")] = False,
-    objective: Annotated[str, typer.Option(help="What the certified fit minimizes: 'length' (default) or 'time' (a surrogate of the driving time under --v-max, --a-lat-max, --omega-max: wider, faster turns).")] = "length",
+    objective: Annotated[str, typer.Option(help="What the certified fit minimizes: 'length' (default), 'time' (a surrogate of the driving time under --v-max, --a-lat-max, --omega-max: wider, faster turns), 'energy' (a surrogate of the drive energy under those limits and the drive options), or 'weighted' (time + --energy-weight x energy).")] = "length",
+    energy_weight: Annotated[Optional[float], typer.Option(help="lambda of --objective weighted: seconds per joule, >= 0 (0 is the time objective).")] = None,
     min_turn_radius: Annotated[Optional[float], typer.Option(help="Minimum turning radius, metres: curvature <= 1/R proven on the whole curve (certified method); exit 3 if not achieved.")] = None,
     planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists), 'rrt_star' (RRT*, shortcut, taut), or any planner of splinepath.planners: astar, theta_star, prm_star, rrt, potential_field, chomp, trajopt, and OMPL's ompl_prm_star, ompl_informed_rrt_star, ompl_bit_star (the compare extra).")] = None,
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method's rrt_star front-end otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
@@ -217,6 +234,10 @@ def plan(
     goal_yaw: Annotated[Optional[float], typer.Option(help="Heading at the goal, radians.", rich_help_panel="Motion")] = None,
     rate: Annotated[float, typer.Option(help="Rate of the trajectory stream, Hz.", rich_help_panel="Motion")] = 50.0,
     trajectory_csv: Annotated[Optional[Path], typer.Option(help="Write the trajectory stream (t,x,y,yaw,v,omega,a) as CSV here.", rich_help_panel="Motion")] = None,
+    mass: Annotated[Optional[float], typer.Option(help="Drive model: the robot's mass, kg (default 1; prints the drive energy).", rich_help_panel="Drive energy")] = None,
+    rolling_resistance: Annotated[Optional[float], typer.Option(help="Drive model: rolling-resistance coefficient (default 0.01).", rich_help_panel="Drive energy")] = None,
+    efficiency: Annotated[Optional[float], typer.Option(help="Drive model: drive efficiency in (0, 1] (default 0.8).", rich_help_panel="Drive energy")] = None,
+    regeneration: Annotated[Optional[bool], typer.Option("--regeneration/--no-regeneration", help="Drive model: braking returns energy (default no).", rich_help_panel="Drive energy")] = None,
     nav_path: Annotated[Optional[Path], typer.Option(help="Write the trajectory as nav_msgs/Path-shaped JSON here.", rich_help_panel="Motion")] = None,
     animate: Annotated[Optional[Path], typer.Option(help="Write a GIF of the robot driving the trajectory here.", rich_help_panel="Motion")] = None,
 ) -> None:
@@ -241,12 +262,23 @@ def plan(
         extra: dict[str, object] = plan_arguments(
             request, sc, method=method, clearance=clearance, clearance_shape=clearance_shape
         )
+        drive_options = {"drive_mass": mass, "drive_rolling_resistance": rolling_resistance,
+                         "drive_efficiency": efficiency, "drive_regeneration": regeneration}
+        drive_options = {k: v for k, v in drive_options.items() if v is not None}
+        if energy_weight is not None and objective != "weighted":
+            _fail("--energy-weight is lambda of --objective weighted")
         if objective != "length":
             if method != "certified":
                 _fail("--objective is the certified method's")
             if v_max is None:
-                _fail("--objective time needs --v-max (and optionally --a-lat-max, --omega-max)")
+                _fail(f"--objective {objective} needs --v-max (and optionally --a-lat-max, --omega-max)")
             extra.update(objective=objective, v_max=v_max, a_lat_max=a_lat_max, omega_max=omega_max)
+            if objective == "weighted":
+                extra["energy_weight"] = energy_weight
+            if objective in ("energy", "weighted") and method == "certified":
+                extra.update(drive_options)
+        show_energy = objective in ("energy", "weighted") or bool(drive_options)
+        drive = _drive_model(drive_options) if show_energy else None
         if min_turn_radius is not None:
             if method != "certified":
                 _fail("--min-turn-radius is proven by the certified method only")
@@ -273,13 +305,17 @@ def plan(
             plot_no_path(sc, exc.witness, exc.sealed, fig.axes[0])
             save_figure(fig, plot)
         _fail_with(exc)
-    traj, motion_warning = None, None
+    traj, motion_warning, energy = None, None, None
     if request.robot is not None:
         from .errors import TurnTooTight
         from .motion import trajectory_of
 
         try:
             traj = trajectory_of(result, request.robot)
+            if drive is not None:
+                from .motion.energy import drive_energy
+
+                energy = drive_energy(traj.profile, drive)
         except TurnTooTight as exc:
             motion_warning = str(exc)
         except SplinepathError as exc:
@@ -293,6 +329,8 @@ def plan(
                 from .motion import motion_dict
 
                 data.update(motion_dict(traj, rate=rate))
+                if energy is not None:
+                    data["energy"] = {"drive": dataclasses.asdict(drive) if drive is not None else None, **dataclasses.asdict(energy)}
             write_json(data, output)
         if traj is not None:
             from .io import write_json
@@ -322,6 +360,7 @@ def plan(
     typer.echo(
         plan_summary(result)
         + ("" if traj is None else f" | drive {traj.duration:.3f} s at <= {traj.robot.v_max:g} m/s")
+        + ("" if energy is None else f", {energy.total:.4g} J")
     )
     if motion_warning is not None:
         typer.echo(f"splinepath: warning: no trajectory: {motion_warning}", err=True)
@@ -385,6 +424,8 @@ def warmup() -> None:
     for method in METHODS:
         for clearance, shape in ((0.0, "square"), (0.02, "square"), (0.02, "disc")):
             run_plan(tiny, method=method, seed=0, clearance=clearance, clearance_shape=shape, rrt_iterations=200)
+    # the fit's time and energy terms (the weighted objective uses both)
+    run_plan(tiny, seed=0, objective="weighted", energy_weight=1.0, v_max=1.0, omega_max=2.0)
     took = time.perf_counter() - t0
     done = "compiled and cached" if cold else "were cached already; loaded"
     typer.echo(f"splinepath: kernels {done} for {', '.join(METHODS)} in {took:.1f} s")

@@ -25,10 +25,11 @@ Stages of the certified method (``method="certified"``, the default):
 from __future__ import annotations
 
 import dataclasses
+import math
 import secrets
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -54,10 +55,13 @@ from .planners import PLANNERS, PlannerStatus, Problem, get_planner, rrt_star
 from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .shortening import shortcut, taut_path
-from .smoothing import smooth_certified
+from .smoothing import EnergyTerm, smooth_certified
 from .spline import PathSpline, heading_tangent, polyline_length
 from .validation import require_settings as _require
 from .validation import require_scenario, validate_plan_args
+
+if TYPE_CHECKING:
+    from .motion.energy import DriveModel
 
 FloatArray = NDArray[np.float64]
 
@@ -161,14 +165,26 @@ class CertifiedSettings:
         ``1 / turn_radius``, :mod:`splinepath.curvature`); the fit aims 5 %
         above it. When the bound is not proven the status says so
         (``curvature_bound_not_achieved``, exit 3). None: no bound proven.
-    objective : {"length", "time"}
+    objective : {"length", "time", "energy", "weighted"}
         What the fit minimizes: the length (default), or a smooth surrogate of
         the driving time under ``v_max``, ``a_lat_max``, ``omega_max`` (m/s,
         m/s^2, rad/s; the speed a curvature allows, integrated along the
         curve): wider, faster turns. The exact time-optimal profile is then
-        computed on the result (:mod:`splinepath.motion`).
+        computed on the result (:mod:`splinepath.motion`). ``"energy"``: a
+        smooth surrogate of the drive energy of that profile under the
+        ``drive_*`` model (rolling resistance along the length, plus the
+        kinetic energy braked away into the curvature-limited speeds;
+        :mod:`splinepath.smoothing`). ``"weighted"``: the paper's criterion,
+        duration + ``energy_weight`` x energy (both surrogates).
     v_max, a_lat_max, omega_max : float or None
-        The limits of the ``"time"`` objective.
+        The limits of the ``"time"``, ``"energy"`` and ``"weighted"`` objectives.
+    energy_weight : float or None, seconds per joule
+        lambda of the ``"weighted"`` objective, finite and >= 0 (0 is the
+        ``"time"`` objective); only that objective takes it.
+    drive_mass, drive_rolling_resistance, drive_efficiency, drive_regeneration :
+        The drive of the ``"energy"`` and ``"weighted"`` objectives
+        (:class:`~splinepath.motion.energy.DriveModel`: kg, C_rr, in (0, 1],
+        bool); default a TurtleBot3-sized 1 kg, 0.01, 80 %, no regeneration.
     start_yaw, goal_yaw : float or None, radians
         Headings the curve leaves the start and reaches the goal with (its end
         tangents clamped to them); free (natural ends) when None.
@@ -194,12 +210,21 @@ class CertifiedSettings:
     v_max: float | None = None
     a_lat_max: float | None = None
     omega_max: float | None = None
+    energy_weight: float | None = None
+    drive_mass: float = 1.0
+    drive_rolling_resistance: float = 0.01
+    drive_efficiency: float = 0.8
+    drive_regeneration: bool = False
 
     def __post_init__(self) -> None:
-        if self.objective not in ("length", "time"):
-            raise SettingsError(f"objective must be 'length' or 'time', got {self.objective!r}")
-        if self.objective == "time" and not (isinstance(self.v_max, (int, float)) and self.v_max > 0):
-            raise SettingsError("the 'time' objective needs v_max > 0 (and optionally a_lat_max, omega_max)")
+        if self.objective not in OBJECTIVES:
+            raise SettingsError(f"objective must be one of {', '.join(map(repr, OBJECTIVES))}, got {self.objective!r}")
+        if self.objective != "length" and not (
+            isinstance(self.v_max, (int, float)) and not isinstance(self.v_max, bool) and self.v_max > 0
+        ):
+            raise SettingsError(
+                f"the {self.objective!r} objective needs v_max > 0 (and optionally a_lat_max, omega_max)")
+        _check_criterion(self)
         if self.planner not in FRONT_ENDS and self.planner not in PLANNERS:
             raise SettingsError(
                 f"unknown planner {self.planner!r} for the certified method; choose one of "
@@ -208,6 +233,58 @@ class CertifiedSettings:
         _require(self, positive=("rrt_iterations", "rrt_max_iterations", "tube", "margin",
                  "knot_spacing", "corner_offset", "samples_per_piece"), at_least_two=("n_samples",),
                  non_negative=("max_retries", "min_turn_radius"))
+
+    @property
+    def drive(self) -> DriveModel:
+        """The drive model of the energy objectives (``drive_*`` settings)."""
+        from .motion.energy import DriveModel
+
+        return DriveModel(mass=self.drive_mass, rolling_resistance=self.drive_rolling_resistance,
+                          efficiency=self.drive_efficiency, regeneration=bool(self.drive_regeneration))
+
+
+#: what the certified fit may minimize (:attr:`CertifiedSettings.objective`)
+OBJECTIVES = ("length", "time", "energy", "weighted")
+
+
+def _check_criterion(cfg: CertifiedSettings) -> None:
+    """The energy weight and the drive model of ``cfg``, or a SettingsError naming the bad one."""
+    lam = cfg.energy_weight
+    if cfg.objective == "weighted":
+        if lam is None:
+            raise SettingsError("the 'weighted' objective needs energy_weight (lambda, s/J), a finite number >= 0")
+        if isinstance(lam, bool) or not isinstance(lam, (int, float)) or not math.isfinite(lam) or lam < 0:
+            raise SettingsError(f"setting energy_weight must be a finite number >= 0 s/J, got {lam!r}")
+    elif lam is not None:
+        raise SettingsError(f"energy_weight is the 'weighted' objective's; the objective is {cfg.objective!r}")
+    if not isinstance(cfg.drive_regeneration, (bool, np.bool_)):
+        raise SettingsError(f"setting drive_regeneration must be True or False, got {cfg.drive_regeneration!r}")
+    _require(cfg, positive=("drive_mass", "drive_efficiency"), non_negative=("drive_rolling_resistance",))
+    if cfg.drive_efficiency > 1:
+        raise SettingsError(f"setting drive_efficiency must be at most 1, got {cfg.drive_efficiency!r}")
+
+
+def energy_term(cfg: CertifiedSettings, diagonal: float) -> EnergyTerm | None:
+    """The energy surrogate's part of the fit's objective for ``cfg`` (None for length and time).
+
+    ``"weighted"``: lambda ``v_max`` metres per joule (the time surrogate is in
+    metres, time ``v_max``). ``"energy"``: one over the energy of a metre of
+    straight driving plus that of one stop from ``v_max`` over the diagonal,
+    so that the objective is in metres and the penalties keep their weight.
+    """
+    if cfg.objective not in ("energy", "weighted"):
+        return None
+    from .motion.energy import G
+
+    d = cfg.drive
+    v_max = float(cfg.v_max or 0.0)
+    if cfg.objective == "weighted":
+        weight = float(cfg.energy_weight or 0.0) * v_max
+    else:
+        per_metre = (d.mass * G * d.rolling_resistance + 0.5 * d.mass * v_max**2 / diagonal) / d.efficiency
+        weight = 1.0 / per_metre
+    return EnergyTerm(v_max, float(cfg.a_lat_max or 0.0), float(cfg.omega_max or 0.0), d.mass,
+                      d.rolling_resistance, d.efficiency, bool(d.regeneration), weight)
 
 
 Settings = PaperSettings | CertifiedSettings
@@ -467,8 +544,9 @@ def _certified_stages(
             timings=timings,
             start_tangent=None if cfg.start_yaw is None else heading_tangent(cfg.start_yaw),
             end_tangent=None if cfg.goal_yaw is None else heading_tangent(cfg.goal_yaw),
-            time_limits=None if cfg.objective != "time" else (
+            time_limits=None if cfg.objective not in ("time", "weighted") else (
                 float(cfg.v_max or 0.0), float(cfg.a_lat_max or 0.0), float(cfg.omega_max or 0.0)),
+            energy=energy_term(cfg, diag),
         )
         if cfg.turn_radius is None:
             break

@@ -20,6 +20,38 @@ goes to :func:`~splinepath.certificate.certify`. It is accepted when it is
 certified with a quarter of the margin to spare; otherwise the fit repeats
 with extra samples where the curve passes obstacle corners (and, from the
 second retry on, a doubled margin).
+
+Other objectives replace the length term (``objective`` in
+:class:`~splinepath.pipeline.CertifiedSettings`); the penalties and the
+certificate stay as they are, so every objective's curve is certified the
+same way.
+
+* **time** (:func:`_time_terms`): ``sum_j ds_j v_max / v_lim(kappa_j)``.
+* **energy** (:func:`_energy_terms`): the drive model of
+  :mod:`splinepath.motion.energy` on the time-optimal profile, made smooth.
+  From rest to rest the net work at the wheels is ``m g C_rr L``; what the
+  drives must supply beyond it is the braking work ``B`` (where the profile
+  decelerates harder than rolling resistance does, the brakes take kinetic
+  energy; the drives had paid for it), so the battery gives
+  ``E = m g C_rr L / eta + (1 / eta - r) B`` with ``r = eta`` under
+  regeneration, 0 without. The surrogate takes for the profile the speed
+  cap itself, ``x_j = v_lim(kappa_j)^2`` at the fit's samples with
+  ``v_lim`` a smooth minimum (a 32-norm of the inverse speeds; the time
+  surrogate's 8-norm lowers the speed so gradually that the fit learned to
+  brake "within rolling resistance" in a way the real, sharp cap does not),
+  and from rest at the start to rest at the goal:
+  ``B ~ sum_i smax(0, -(m/2)(x_i - x_{i-1}) - m g C_rr ds_i)`` with
+  ``smax(0, y) = (y + sqrt(y^2 + delta^2)) / 2`` and ``delta`` a tenth of
+  the rolling work between two samples. What it leaves out: ``a_max`` (the
+  cap's profile brakes as late as the cap asks; with ``a_max`` the real one
+  brakes earlier and rolling resistance takes a fraction ``g C_rr / a_max``
+  more of it) and stretches too short to reach the cap again between two
+  bends. How well it tracks: on the six bundled scenarios at TurtleBot3
+  limits (no ``a_max``), within 0.1-0.6 % of the exact energy of the
+  result's profile (``benchmarks/objectives.py`` reports it per run).
+* **weighted**: time + ``lambda`` energy (s/J), both surrogates, in the
+  fit's units (metres: the time surrogate is time x ``v_max``, so the
+  energy counts ``lambda v_max`` per joule).
 """
 
 from __future__ import annotations
@@ -185,6 +217,139 @@ def _time_terms(
     return f, g0, g1, g2
 
 
+@jit
+def _energy_terms(
+    s: FloatArray, d1: FloatArray, d2: FloatArray, v_max: float, a_lat: float, omega: float, eps: float,
+    mass: float, rolling_g: float, efficiency: float, recovery: float, soft: float, p: float,
+) -> tuple[float, FloatArray, FloatArray, FloatArray]:
+    """A smooth surrogate of the drive energy of the time-optimal profile, joules (the module's
+    docstring derives it): ``(m g C_rr / eta) L + (1 / eta - recovery) B``, with ``B`` the braking
+    work of the speed cap's profile ``x_j = v_lim(kappa_j)^2`` (the time surrogate's smooth
+    ``v_lim``) from rest to rest: ``sum smax(0, -(m / 2) dx - m g C_rr ds)`` over the intervals
+    between samples, and the jumps from rest at the start and to rest at the goal, with
+    ``smax(0, y) = (y + sqrt(y^2 + soft^2)) / 2``. ``rolling_g = g C_rr``; ``recovery`` is ``eta``
+    with regeneration, 0 without.
+
+    Returns
+    -------
+    f, dF/ds, dF/ds', dF/ds'' : float and three arrays of shape (N, 2)
+    """
+    n = s.shape[0]
+    g0 = np.zeros((n, 2))
+    g1 = np.zeros((n, 2))
+    g2 = np.zeros((n, 2))
+    x = np.zeros(n)
+    dx_dkappa = np.zeros(n)
+    for j in range(n):
+        xp, yp = d1[j, 0], d1[j, 1]
+        xpp, ypp = d2[j, 0], d2[j, 1]
+        q = max(xp * xp + yp * yp, 1e-300)
+        kappa = (xp * ypp - yp * xpp) / q**1.5
+        k = math.sqrt(kappa * kappa + eps * eps)
+        # w = (u0^p + u1^p + u2^p)^(1/p), scaled by the largest term (p is large)
+        u0 = 1.0 / v_max
+        u1 = math.sqrt(k / a_lat) if a_lat > 0.0 else 0.0
+        u2 = k / omega if omega > 0.0 else 0.0
+        top = max(u0, u1, u2)
+        r0, r1, r2 = u0 / top, u1 / top, u2 / top
+        w = top * (r0**p + r1**p + r2**p) ** (1.0 / p)
+        # dw/du_i = (u_i / w)^(p - 1); du1/dk = u1 / (2 k), du2/dk = 1 / omega
+        dw_dk = 0.0
+        if a_lat > 0.0:
+            dw_dk += (u1 / w) ** (p - 1.0) * 0.5 * u1 / k
+        if omega > 0.0:
+            dw_dk += (u2 / w) ** (p - 1.0) / omega
+        x[j] = 1.0 / (w * w)
+        dx_dkappa[j] = -2.0 / (w * w * w) * dw_dk * kappa / k
+    c_len = mass * rolling_g / efficiency
+    c_brake = 1.0 / efficiency - recovery
+    half_m = 0.5 * mass
+    # interval i runs from x[i - 1] to x[i] (x[-1] = 0: rest at the start, x[n] = 0: rest at the goal)
+    f = 0.0
+    dfdx = np.zeros(n)
+    for i in range(n + 1):
+        x0 = x[i - 1] if i > 0 else 0.0
+        x1 = x[i] if i < n else 0.0
+        ds = 0.0
+        dx = 0.0
+        dy = 0.0
+        if 0 < i < n:
+            dx = s[i, 0] - s[i - 1, 0]
+            dy = s[i, 1] - s[i - 1, 1]
+            ds = max(math.hypot(dx, dy), 1e-300)
+        y = -half_m * (x1 - x0) - mass * rolling_g * ds
+        r = math.sqrt(y * y + soft * soft)
+        f += c_len * ds + c_brake * 0.5 * (y + r)
+        sigma = c_brake * 0.5 * (1.0 + y / r)  # d f / d y
+        if i > 0:
+            dfdx[i - 1] += sigma * half_m
+        if i < n:
+            dfdx[i] -= sigma * half_m
+        if 0 < i < n:
+            dseg = c_len - sigma * mass * rolling_g
+            g0[i - 1, 0] -= dseg * dx / ds
+            g0[i - 1, 1] -= dseg * dy / ds
+            g0[i, 0] += dseg * dx / ds
+            g0[i, 1] += dseg * dy / ds
+    for j in range(n):
+        dk = dfdx[j] * dx_dkappa[j]  # d f / d kappa
+        xp, yp = d1[j, 0], d1[j, 1]
+        xpp, ypp = d2[j, 0], d2[j, 1]
+        q = max(xp * xp + yp * yp, 1e-300)
+        q15 = q**1.5
+        c = xp * ypp - yp * xpp
+        q25 = q15 * q
+        g1[j, 0] += dk * (ypp / q15 - 3.0 * c * xp / q25)
+        g1[j, 1] += dk * (-xpp / q15 - 3.0 * c * yp / q25)
+        g2[j, 0] += dk * (-yp / q15)
+        g2[j, 1] += dk * (xp / q15)
+    return f, g0, g1, g2
+
+
+@dataclass(frozen=True)
+class EnergyTerm:
+    """The energy surrogate's part of the fit's objective (:func:`_energy_terms`).
+
+    Attributes
+    ----------
+    v_max, a_lat_max, omega_max : float
+        The limits of the speed cap (m/s, m/s^2, rad/s; 0 leaves the last two out).
+    mass, rolling_resistance, efficiency, regeneration :
+        The drive (:class:`~splinepath.motion.energy.DriveModel`).
+    weight : float
+        What a joule counts in the fit's objective (metres per joule).
+    """
+
+    v_max: float
+    a_lat_max: float
+    omega_max: float
+    mass: float
+    rolling_resistance: float
+    efficiency: float
+    regeneration: bool
+    weight: float
+
+    #: exponent of the smooth minimum of the speed limits (the time surrogate's is 8)
+    sharpness: float = 32.0
+
+    def soft(self, spacing: float) -> float:
+        """Smoothing of the braking's soft max, joules, for samples ``spacing`` metres apart: a tenth
+        of the rolling work over that spacing, plus 1e-6 of the kinetic energy at ``v_max``."""
+        from .motion.energy import G
+
+        return 0.1 * self.mass * G * self.rolling_resistance * spacing + 1e-6 * 0.5 * self.mass * self.v_max**2
+
+    def terms(
+        self, s: FloatArray, d1: FloatArray, d2: FloatArray, eps: float, spacing: float
+    ) -> tuple[float, FloatArray, FloatArray, FloatArray]:
+        """The surrogate in joules and its gradients (unweighted), for samples about ``spacing`` apart."""
+        from .motion.energy import G
+
+        return _energy_terms(s, d1, d2, self.v_max, self.a_lat_max, self.omega_max, eps, self.mass,
+                             G * self.rolling_resistance, self.efficiency,
+                             self.efficiency if self.regeneration else 0.0, self.soft(spacing), self.sharpness)
+
+
 def clearance_penalty(
     points: FloatArray, checker: CollisionChecker, *, target: float, mu: float
 ) -> tuple[float, FloatArray]:
@@ -224,8 +389,10 @@ class _Fit:
         start_tangent: FloatArray | None = None,
         end_tangent: FloatArray | None = None,
         time_limits: tuple[float, float, float] | None = None,
+        energy: EnergyTerm | None = None,
     ) -> None:
         self.time_limits = time_limits
+        self.energy = energy
         self.eps_kappa = 1e-6 / checker.diagonal
         self.start = knots[0]
         self.goal = knots[-1]
@@ -242,6 +409,11 @@ class _Fit:
         self.basis_t = np.ascontiguousarray(self.basis[:, : self.n_knots].T)
         self.checker = checker
         self.target = target
+        # the samples' mean spacing on the seed curve: the energy surrogate's smoothing scale
+        self.spacing = 0.0
+        if energy is not None:
+            seed = self.basis[: self.n] @ np.vstack([knots, self.tangents])
+            self.spacing = float(np.hypot(*np.diff(seed, axis=0).T).sum()) / max(self.n - 1, 1)
         self.mu = mu
         self.nfev = 0
 
@@ -253,7 +425,7 @@ class _Fit:
         k = self.knots(z)
         sd = self.basis @ np.vstack([k, self.tangents])
         n = self.n
-        timed = self.time_limits is not None  # the time surrogate replaces the length
+        timed = self.time_limits is not None or self.energy is not None  # a surrogate replaces the length
         f, g0, g1, g2 = _fit_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], self.mu, self.radius, not timed)
         if self.time_limits is not None:
             ft, h0, h1, h2 = _time_terms(sd[:n], sd[n : 2 * n], sd[2 * n :], *self.time_limits, self.eps_kappa)
@@ -261,6 +433,13 @@ class _Fit:
             g0 += h0
             g1 += h1
             g2 += h2
+        if self.energy is not None and self.energy.weight != 0.0:
+            fe, e0, e1, e2 = self.energy.terms(sd[:n], sd[n : 2 * n], sd[2 * n :], self.eps_kappa, self.spacing)
+            w = self.energy.weight
+            f += w * fe
+            g0 += w * e0
+            g1 += w * e1
+            g2 += w * e2
         f_pen, g_pen = clearance_penalty(sd[:n], self.checker, target=self.target, mu=self.mu)
         f += f_pen
         g0 += g_pen
@@ -361,6 +540,7 @@ def smooth_certified(
     start_tangent: FloatArray | None = None,
     end_tangent: FloatArray | None = None,
     time_limits: tuple[float, float, float] | None = None,
+    energy: EnergyTerm | None = None,
 ) -> SmoothingResult:
     """Fit the shortest natural cubic spline near ``polyline`` that keeps the clearance.
 
@@ -397,6 +577,10 @@ def smooth_certified(
     time_limits : (v_max, a_lat_max, omega_max), optional
         Minimize a smooth surrogate of the driving time under these limits
         (:func:`_time_terms`; 0 leaves a limit out) instead of the length.
+    energy : EnergyTerm, optional
+        Add ``energy.weight`` times the smooth surrogate of the drive energy
+        (:func:`_energy_terms`, joules) to the objective, instead of the length;
+        with ``time_limits`` too, the fit minimizes time + weight x energy.
     start_tangent, end_tangent : ndarray, shape (2,), optional
         Clamp the curve's first derivative at the start (end) to it: a heading
         (:func:`splinepath.spline.heading_tangent`); natural ends otherwise.
@@ -440,6 +624,7 @@ def smooth_certified(
             start_tangent=start_tangent,
             end_tangent=end_tangent,
             time_limits=time_limits,
+            energy=energy,
         )
         res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options, bounds=box)
         knots = fit.knots(res.x)
