@@ -55,7 +55,7 @@ from .planners import PLANNERS, PlannerStatus, Problem, get_planner, rrt_star
 from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .shortening import shortcut, taut_path
-from .smoothing import EnergyTerm, smooth_certified
+from .smoothing import EnergyTerm, SmoothingResult, smooth_certified, surrogate_value
 from .spline import PathSpline, heading_tangent, polyline_length
 from .validation import require_settings as _require
 from .validation import require_scenario, validate_plan_args
@@ -532,22 +532,7 @@ def _certified_stages(
     # proof fails on a curve that keeps the clearance (three tries).
     for _ in range(3 if cfg.turn_radius is not None else 1):
         fit_radius = radius if cfg.turn_radius is None else max(radius, aim * cfg.turn_radius)
-        sm = smooth_certified(
-            fe.seed,
-            checker,
-            spacing=cfg.knot_spacing * diag,
-            corner_offset=cfg.corner_offset * diag,
-            margin=cfg.margin * diag,
-            per_piece=cfg.samples_per_piece,
-            max_retries=cfg.max_retries,
-            min_turn_radius=fit_radius,
-            timings=timings,
-            start_tangent=None if cfg.start_yaw is None else heading_tangent(cfg.start_yaw),
-            end_tangent=None if cfg.goal_yaw is None else heading_tangent(cfg.goal_yaw),
-            time_limits=None if cfg.objective not in ("time", "weighted") else (
-                float(cfg.v_max or 0.0), float(cfg.a_lat_max or 0.0), float(cfg.omega_max or 0.0)),
-            energy=energy_term(cfg, diag),
-        )
+        sm = _fit_objective(fe, checker, cfg, fit_radius, timings)
         if cfg.turn_radius is None:
             break
         t1 = time.perf_counter()
@@ -570,6 +555,63 @@ def _certified_stages(
         message=f"certificate: {sm.certificate.status.value}, margin {sm.margin:.3g} m",
     )
     return _Stages(fe.seed, knots, sm.spline, sm.certificate, opt, timings, curvature)
+
+
+def _fit_objective(
+    fe: FrontEnd, checker: CollisionChecker, cfg: CertifiedSettings, fit_radius: float,
+    timings: dict[str, float],
+) -> SmoothingResult:
+    """The certified fit of ``cfg.objective``.
+
+    The energy surrogate saturates in a tight turn (once the robot nearly stops
+    there, widening it a little saves almost nothing), so from the shortest
+    curve's tight corners its gradient would only tighten them further. The
+    ``"energy"`` and ``"weighted"`` objectives therefore start from the time
+    objective's curve (wider turns) and minimize their own objective from
+    there; of the two curves the one with the lower objective that keeps the
+    clearance is returned (its certificate as it is).
+    """
+    diag = checker.diagonal
+    limits = None if cfg.objective == "length" else (
+        float(cfg.v_max or 0.0), float(cfg.a_lat_max or 0.0), float(cfg.omega_max or 0.0))
+    energy = energy_term(cfg, diag)
+    if energy is not None and energy.weight == 0.0:  # weighted with lambda = 0: the time objective
+        energy = None
+
+    def fit(time_limits: tuple[float, float, float] | None, term: EnergyTerm | None,
+            seed_knots: FloatArray | None = None) -> SmoothingResult:
+        return smooth_certified(
+            fe.seed,
+            checker,
+            spacing=cfg.knot_spacing * diag,
+            corner_offset=cfg.corner_offset * diag,
+            margin=cfg.margin * diag,
+            per_piece=cfg.samples_per_piece,
+            max_retries=cfg.max_retries,
+            min_turn_radius=fit_radius,
+            timings=timings,
+            start_tangent=None if cfg.start_yaw is None else heading_tangent(cfg.start_yaw),
+            end_tangent=None if cfg.goal_yaw is None else heading_tangent(cfg.goal_yaw),
+            time_limits=time_limits,
+            energy=term,
+            seed_knots=seed_knots,
+        )
+
+    if energy is None:
+        return fit(limits, None)
+    own_limits = limits if cfg.objective == "weighted" else None
+    warm = fit(limits, None)
+    polished = fit(own_limits, energy, seed_knots=np.asarray(warm.spline.knots))
+
+    def value(sm: SmoothingResult) -> float:
+        return surrogate_value(sm.spline, per_piece=cfg.samples_per_piece, eps_kappa=1e-6 / diag,
+                               time_limits=own_limits, energy=energy)
+
+    best = polished
+    if warm.certificate.collision_free and (not polished.certificate.collision_free or value(warm) < value(polished)):
+        best = warm
+    return dataclasses.replace(best, n_rounds=warm.n_rounds + polished.n_rounds, nfev=warm.nfev + polished.nfev,
+                               history=np.concatenate([warm.history, polished.history]))
 
 
 def _rrt_with_retries(

@@ -350,6 +350,31 @@ class EnergyTerm:
                              self.efficiency if self.regeneration else 0.0, self.soft(spacing), self.sharpness)
 
 
+def surrogate_value(
+    spline: PathSpline,
+    *,
+    per_piece: int,
+    eps_kappa: float,
+    time_limits: tuple[float, float, float] | None = None,
+    energy: EnergyTerm | None = None,
+) -> float:
+    """The fit's objective on ``spline`` without its penalties: the time surrogate (or the
+    length without one) plus ``energy.weight`` times the energy surrogate, sampled as the fit
+    samples (``per_piece`` a piece)."""
+    u = sample_parameters(np.asarray(spline.breakpoints), per_piece)
+    s, d1, d2 = spline(u), spline(u, 1), spline(u, 2)
+    if time_limits is not None:
+        f = _time_terms(s, d1, d2, *time_limits, eps_kappa)[0]
+    elif energy is None:
+        f = float(np.hypot(*np.diff(s, axis=0).T).sum())
+    else:
+        f = 0.0
+    if energy is not None and energy.weight != 0.0:
+        spacing = float(np.hypot(*np.diff(s, axis=0).T).sum()) / max(u.size - 1, 1)
+        f += energy.weight * energy.terms(s, d1, d2, eps_kappa, spacing)[0]
+    return float(f)
+
+
 def clearance_penalty(
     points: FloatArray, checker: CollisionChecker, *, target: float, mu: float
 ) -> tuple[float, FloatArray]:
@@ -541,6 +566,7 @@ def smooth_certified(
     end_tangent: FloatArray | None = None,
     time_limits: tuple[float, float, float] | None = None,
     energy: EnergyTerm | None = None,
+    seed_knots: FloatArray | None = None,
 ) -> SmoothingResult:
     """Fit the shortest natural cubic spline near ``polyline`` that keeps the clearance.
 
@@ -581,6 +607,9 @@ def smooth_certified(
         Add ``energy.weight`` times the smooth surrogate of the drive energy
         (:func:`_energy_terms`, joules) to the objective, instead of the length;
         with ``time_limits`` too, the fit minimizes time + weight x energy.
+    seed_knots : ndarray, shape (U, 2), optional
+        Start from these knots (e.g. another objective's result, whose ends
+        are the polyline's) instead of knots seeded from ``polyline``.
     start_tangent, end_tangent : ndarray, shape (2,), optional
         Clamp the curve's first derivative at the start (end) to it: a heading
         (:func:`splinepath.spline.heading_tangent`); natural ends otherwise.
@@ -598,6 +627,8 @@ def smooth_certified(
     grazing = checker.clearance_of_segments(inner_a, inner_b) - checker.clearance < 0.05 * checker.diagonal
     knots = initial_knots(poly, spacing=np.where(grazing, min(spacing, 0.05 * checker.diagonal), spacing),
                           corner_offset=corner_offset)
+    if seed_knots is not None:  # a warm start: another fit's knots (same ends)
+        knots = np.array(seed_knots, dtype=float)
     nfev = 0
     rounds = 0
     history: list[float] = []
