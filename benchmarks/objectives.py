@@ -15,7 +15,7 @@ by the certified method (seed 1, a point robot) with each objective:
 * ``weighted``: duration + ``--energy-weight`` (s/J) x energy.
 
 Every result is then driven exactly: the time-optimal profile at those
-limits (``ds`` = 1 mm) gives the duration, :func:`drive_energy` on it the
+limits (``ds`` = 0.2 mm) gives the duration, :func:`drive_energy` on it the
 energy (and the braking part of it: what the brakes took). The turn columns
 measure "wider, faster turns": the tightest radius of curvature on the curve
 and the slowest speed the profile drives away from the ends. A run counts
@@ -52,6 +52,9 @@ from splinepath.smoothing import EnergyTerm, sample_parameters
 
 OBJECTIVES = ("length", "time", "energy", "weighted")
 DRIVE = DriveModel(**BURGER_DRIVE)  # type: ignore[arg-type]
+#: the profile's grid step, metres: fine enough that its curvature bound between grid points does not
+#: slow the robot where the curvature merely changes fast (a 1 mm grid did, once, on balls_and_walls 2)
+DS = 0.0002
 
 
 def _settings(objective: str, weight: float) -> dict[str, Any]:
@@ -81,7 +84,7 @@ def run_one(world: str, group: str, sc: Scenario, objective: str, weight: float)
     row["plan_s"] = time.perf_counter() - t0
     row["status"] = res.status.value
     row["certified"] = res.certified
-    traj = trajectory_of(res, TB, ds=0.001)
+    traj = trajectory_of(res, TB, ds=DS)
     prof = traj.profile
     energy = drive_energy(prof, DRIVE)
     # braking work at the wheels: where the drives' work is negative

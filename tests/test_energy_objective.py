@@ -146,3 +146,15 @@ def test_cli_weighted_objective_prints_the_energy_and_refuses_a_bad_weight() -> 
     assert bad.exit_code == 1 and "energy_weight" in bad.stderr
     stray = runner.invoke(app, [*base, "--energy-weight", "1"])
     assert stray.exit_code == 1 and "--objective weighted" in stray.stderr
+
+
+def test_reproduce_criterion_table_has_the_energy_objective() -> None:
+    from splinepath.experiments.reproduction import criterion_table
+
+    table = criterion_table([bundled(6)], 1)
+    head, _, row = table.splitlines()[-3:]
+    assert "objective energy: duration, s" in head
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert len(cells) == 11 and cells[-1] == "yes / yes / yes"
+    e_length, e_energy = float(cells[2]), float(cells[8])
+    assert e_energy < e_length

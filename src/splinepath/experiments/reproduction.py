@@ -393,7 +393,7 @@ BURGER_DRIVE = dict(mass=1.0, rolling_resistance=0.01, efficiency=0.8, regenerat
 
 def criterion_table(scenarios: Sequence[Scenario], seed: int) -> str:
     """The paper's criterion (duration and drive energy) of the length-optimal certified curve beside
-    the time-objective one, at TurtleBot3 Burger limits, as Markdown."""
+    the time- and energy-objective ones, at TurtleBot3 Burger limits, as Markdown."""
     from ..motion import trajectory_of
     from ..motion.energy import DriveModel, drive_energy
     from ..motion.robot import TURTLEBOT3_BURGER as tb
@@ -401,12 +401,14 @@ def criterion_table(scenarios: Sequence[Scenario], seed: int) -> str:
 
     drive = DriveModel(**BURGER_DRIVE)  # type: ignore[arg-type]
     rows = ["| scenario | objective length: duration, s | energy, J | length, m | objective time: duration, s "
-            "| energy, J | length, m | certified |", "|---|---|---|---|---|---|---|---|"]
+            "| energy, J | length, m | objective energy: duration, s | energy, J | length, m | certified |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
+    limits: dict[str, Any] = {"v_max": tb.v_max, "omega_max": tb.omega_max}
+    drive_settings = {f"drive_{k}": v for k, v in BURGER_DRIVE.items()}
     for sc in scenarios:
         cells = []
         ok = []
-        time_objective: dict[str, Any] = {"objective": "time", "v_max": tb.v_max, "omega_max": tb.omega_max}
-        for extra in ({}, time_objective):
+        for extra in ({}, {"objective": "time", **limits}, {"objective": "energy", **limits, **drive_settings}):
             try:
                 res = plan(sc, seed=seed, **extra)
                 traj = trajectory_of(res, tb, ds=0.001)  # the grid of the table above
@@ -418,7 +420,7 @@ def criterion_table(scenarios: Sequence[Scenario], seed: int) -> str:
                 ok.append("-")
         rows.append(f"| {sc.name} | " + " | ".join(cells) + f" | {' / '.join(ok)} |")
     head = ("The paper's criterion, duration and drive energy (1 kg, rolling resistance 0.01, 80 % efficient, "
-            "no regeneration), of the length-optimal certified curve beside the time objective's:")
+            "no regeneration), of the length-optimal certified curve beside the time and energy objectives':")
     return head + "\n\n" + "\n".join(rows)
 
 
