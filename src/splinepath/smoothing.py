@@ -46,9 +46,13 @@ same way.
   cap's profile brakes as late as the cap asks; with ``a_max`` the real one
   brakes earlier and rolling resistance takes a fraction ``g C_rr / a_max``
   more of it) and stretches too short to reach the cap again between two
-  bends. How well it tracks: on the six bundled scenarios at TurtleBot3
-  limits (no ``a_max``), within 0.1-0.6 % of the exact energy of the
-  result's profile (``benchmarks/objectives.py`` reports it per run).
+  bends. How well it tracks: on the energy-optimal curves of the six
+  bundled scenarios and nine generated worlds at TurtleBot3 limits (no
+  ``a_max``), within 0.59 % of the exact energy of the result's profile
+  (median 0.29 %; ``benchmarks/objectives.py``). It saturates in a tight
+  turn (a robot nearly stopped there saves almost nothing by widening it a
+  little), so :func:`~splinepath.pipeline.plan` starts the energy fit from
+  the time objective's curve.
 * **weighted**: time + ``lambda`` energy (s/J), both surrogates, in the
   fit's units (metres: the time surrogate is time x ``v_max``, so the
   energy counts ``lambda v_max`` per joule).
