@@ -1,6 +1,6 @@
 """The paper's criterion: duration and drive energy of the length-, time-, energy- and weighted-optimal paths.
 
-    python benchmarks/objectives.py [--seeds 3] [--energy-weight 10] [--csv benchmarks/results/objectives.csv]
+    python benchmarks/objectives.py [--seeds 3] [--energy-weight 10] [--regeneration] [--csv benchmarks/results/objectives.csv]
 
 Worlds: the six bundled scenarios, and ``--seeds`` seeds (1 ..) of each
 generated family in ``--families`` (default branching_corridors,
@@ -11,7 +11,8 @@ by the certified method (seed 1, a point robot) with each objective:
 * ``time``: the time surrogate under TurtleBot3 Burger limits (0.22 m/s,
   2.84 rad/s);
 * ``energy``: the drive-energy surrogate under those limits and the drive of
-  ``splinepath reproduce`` (1 kg, C_rr 0.01, 80 % efficient, no regeneration);
+  ``splinepath reproduce`` (1 kg, C_rr 0.01, 80 % efficient, no regeneration;
+  ``--regeneration``: braking returns 80 % of its work);
 * ``weighted``: duration + ``--energy-weight`` (s/J) x energy.
 
 Every result is then driven exactly: the time-optimal profile at those
@@ -57,28 +58,32 @@ DRIVE = DriveModel(**BURGER_DRIVE)  # type: ignore[arg-type]
 DS = 0.0002
 
 
-def _settings(objective: str, weight: float) -> dict[str, Any]:
+def _settings(objective: str, weight: float, drive: DriveModel) -> dict[str, Any]:
     if objective == "length":
         return {}
     out: dict[str, Any] = {"objective": objective, "v_max": TB.v_max, "omega_max": TB.omega_max}
     if objective == "weighted":
         out["energy_weight"] = weight
+    if objective in ("energy", "weighted"):
+        out.update(drive_mass=drive.mass, drive_rolling_resistance=drive.rolling_resistance,
+                   drive_efficiency=drive.efficiency, drive_regeneration=drive.regeneration)
     return out
 
 
-def _surrogate(res: Any) -> float:
+def _surrogate(res: Any, drive: DriveModel) -> float:
     sp = res.spline
     u = sample_parameters(sp.breakpoints, 32)
-    term = EnergyTerm(TB.v_max, 0.0, TB.omega_max, DRIVE.mass, DRIVE.rolling_resistance, DRIVE.efficiency,
-                      DRIVE.regeneration, 1.0)
+    term = EnergyTerm(TB.v_max, 0.0, TB.omega_max, drive.mass, drive.rolling_resistance, drive.efficiency,
+                      drive.regeneration, 1.0)
     return float(term.terms(sp(u), sp(u, 1), sp(u, 2), 1e-9, res.metrics.length / u.size)[0])
 
 
-def run_one(world: str, group: str, sc: Scenario, objective: str, weight: float) -> dict[str, Any]:
+def run_one(world: str, group: str, sc: Scenario, objective: str, weight: float,
+            drive: DriveModel = DRIVE) -> dict[str, Any]:
     row: dict[str, Any] = {"world": world, "group": group, "objective": objective}
     t0 = time.perf_counter()
     try:
-        res = plan(sc, seed=1, **_settings(objective, weight))
+        res = plan(sc, seed=1, **_settings(objective, weight, drive))
     except SplinepathError as exc:
         return {**row, "status": type(exc).__name__, "certified": False}
     row["plan_s"] = time.perf_counter() - t0
@@ -86,9 +91,9 @@ def run_one(world: str, group: str, sc: Scenario, objective: str, weight: float)
     row["certified"] = res.certified
     traj = trajectory_of(res, TB, ds=DS)
     prof = traj.profile
-    energy = drive_energy(prof, DRIVE)
+    energy = drive_energy(prof, drive)
     # braking work at the wheels: where the drives' work is negative
-    work = DRIVE.mass * (prof.a + G * DRIVE.rolling_resistance) * np.diff(prof.s)
+    work = drive.mass * (prof.a + G * drive.rolling_resistance) * np.diff(prof.s)
     inner = (prof.s > 0.02 * prof.length) & (prof.s < 0.98 * prof.length)
     row.update(
         duration_s=traj.duration,
@@ -99,7 +104,7 @@ def run_one(world: str, group: str, sc: Scenario, objective: str, weight: float)
         slowest_speed=float(prof.v[inner].min()) if inner.any() else float("nan"),
     )
     if objective == "energy":
-        row["surrogate_error"] = _surrogate(res) / energy.total - 1.0
+        row["surrogate_error"] = _surrogate(res, drive) / energy.total - 1.0
     return row
 
 
@@ -160,24 +165,28 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--families", nargs="+", default=["branching_corridors", "balls_and_walls", "office"])
     ap.add_argument("--energy-weight", type=float, default=10.0, help="lambda of the weighted objective, s/J")
-    ap.add_argument("--csv", type=Path, default=Path("benchmarks/results/objectives.csv"))
+    ap.add_argument("--regeneration", action="store_true", help="the drive returns braking energy")
+    ap.add_argument("--csv", type=Path, default=None,
+                    help="default benchmarks/results/objectives.csv (objectives_regen.csv with --regeneration)")
     args = ap.parse_args()
+    drive = DriveModel(**{**BURGER_DRIVE, "regeneration": args.regeneration})  # type: ignore[arg-type]
+    out = args.csv or Path(f"benchmarks/results/objectives{'_regen' if args.regeneration else ''}.csv")
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"# commit {commit}, {platform.node()} {platform.machine()}, {os.cpu_count()} cores, load {load:.2f}; "
-          f"TurtleBot3 limits (v <= {TB.v_max} m/s, omega <= {TB.omega_max} rad/s), drive {BURGER_DRIVE}, "
+          f"TurtleBot3 limits (v <= {TB.v_max} m/s, omega <= {TB.omega_max} rad/s), drive {drive}, "
           f"lambda {args.energy_weight} s/J")
     rows: list[dict[str, Any]] = []
     t0 = time.perf_counter()
     for name, group, sc in worlds(args.seeds, args.families):
         for o in OBJECTIVES:
-            row = run_one(name, group, sc, o, args.energy_weight)
+            row = run_one(name, group, sc, o, args.energy_weight, drive)
             rows.append(row)
             print(f"#   {name} {o}: {row.get('status')} {row.get('duration_s', float('nan')):.3f} s "
                   f"{row.get('energy_j', float('nan')):.4f} J", flush=True)
-    args.csv.parent.mkdir(parents=True, exist_ok=True)
+    out.parent.mkdir(parents=True, exist_ok=True)
     keys = list(dict.fromkeys(k for r in rows for k in r))
-    with args.csv.open("w", newline="") as fh:
+    with out.open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys)
         w.writeheader()
         w.writerows(rows)

@@ -158,3 +158,8 @@ def test_reproduce_criterion_table_has_the_energy_objective() -> None:
     assert len(cells) == 11 and cells[-1] == "yes / yes / yes"
     e_length, e_energy = float(cells[2]), float(cells[8])
     assert e_energy < e_length
+
+
+def test_cli_drive_options_need_a_robot() -> None:
+    res = CliRunner().invoke(app, ["plan", "6", "--seed", "1", "--mass", "2"])
+    assert res.exit_code == 1 and "need a robot" in res.stderr

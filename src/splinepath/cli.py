@@ -277,6 +277,9 @@ def plan(
                 extra["energy_weight"] = energy_weight
             if objective in ("energy", "weighted") and method == "certified":
                 extra.update(drive_options)
+        if drive_options and request.robot is None:
+            _fail("--mass, --rolling-resistance, --efficiency and --regeneration price a trajectory: "
+                  "they need a robot (--v-max or a robot: section)")
         show_energy = objective in ("energy", "weighted") or bool(drive_options)
         drive = _drive_model(drive_options) if show_energy else None
         if min_turn_radius is not None:

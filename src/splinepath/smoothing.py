@@ -228,8 +228,8 @@ def _energy_terms(
 ) -> tuple[float, FloatArray, FloatArray, FloatArray]:
     """A smooth surrogate of the drive energy of the time-optimal profile, joules (the module's
     docstring derives it): ``(m g C_rr / eta) L + (1 / eta - recovery) B``, with ``B`` the braking
-    work of the speed cap's profile ``x_j = v_lim(kappa_j)^2`` (the time surrogate's smooth
-    ``v_lim``) from rest to rest: ``sum smax(0, -(m / 2) dx - m g C_rr ds)`` over the intervals
+    work of the speed cap's profile ``x_j = v_lim(kappa_j)^2`` (``1 / v_lim`` the ``p``-norm of
+    ``1 / v_max``, ``sqrt(|kappa| / a_lat)``, ``|kappa| / omega``; a limit <= 0 is left out) from rest to rest: ``sum smax(0, -(m / 2) dx - m g C_rr ds)`` over the intervals
     between samples, and the jumps from rest at the start and to rest at the goal, with
     ``smax(0, y) = (y + sqrt(y^2 + soft^2)) / 2``. ``rolling_g = g C_rr``; ``recovery`` is ``eta``
     with regeneration, 0 without.
