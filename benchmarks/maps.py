@@ -13,13 +13,19 @@ For each map:
 - a start and goal picked far apart in the largest region where a disc of
   ``--radius`` fits (or ``--start X Y --goal X Y`` with a single map);
 - grid A* and Theta* at the map's resolution with the checker's clearance
-  ``--radius`` (Euclidean): length, expansions, segment checks, time (warm:
-  the numba kernels are compiled and cached first, then best of ``--repeat``);
+  ``--radius`` (Euclidean): length (and over the exact optimum), expansions,
+  segment checks, time (warm: the numba kernels are compiled and cached
+  first, then best of ``--repeat``);
+
+- the certified plan (``splinepath.plan``, default method, the same
+  clearance), warm: time, length over the exact optimum (the front-end's
+  tangent search, exact with the disc clearance), circles of the tangent
+  graph, nodes expanded and edges checked; cut after ``--certified-cap``
+  seconds (the row says so);
 - peak resident memory of the process.
 
 One row per map and planner goes to ``benchmarks/results/maps.csv``; a
-Markdown table is printed. The certified plan on maps is the lead's
-(``certified_plan`` below is the hook for it).
+Markdown table is printed.
 """
 
 from __future__ import annotations
@@ -65,11 +71,43 @@ def pick_ends(m: OccupancyMap, radius: float) -> tuple[tuple[float, float], tupl
     return (float(a[0]), float(a[1])), (float(b[0]), float(b[1]))
 
 
-def certified_plan(scenario: Scenario, radius: float) -> dict[str, Any] | None:
-    """Hook for the certified planner on maps (the lead's, issue 10 part 3): return
-    ``{"length": ..., "time": ..., "certified": ...}`` for the same scenario and
-    radius, or None while it is not wired."""
-    return None
+class _Timeout(Exception):
+    pass
+
+
+def certified_plan(scenario: Scenario, radius: float, cap_s: float) -> dict[str, Any]:
+    """The certified plan with a ``radius`` disc clearance, warm (second plan on the prepared
+    world), and the exact optimum from the same front-end; a cap of ``cap_s`` seconds on each
+    (SIGALRM), past which the row says so. Node and edge counts are the front-end's."""
+    import signal
+
+    import splinepath as sp
+    from splinepath.collision import prepare
+
+    def alarm(*_: Any) -> None:
+        raise _Timeout
+
+    old = signal.signal(signal.SIGALRM, alarm)
+    world = prepare(scenario)
+    out: dict[str, Any] = {}
+    try:
+        signal.setitimer(signal.ITIMER_REAL, cap_s)
+        t, c = time.perf_counter(), time.process_time()
+        sp.plan(scenario, seed=0, clearance=radius, world=world)  # cold: builds the circles and components
+        out["first_s"] = time.perf_counter() - t
+        t, c = time.perf_counter(), time.process_time()
+        res = sp.plan(scenario, seed=0, clearance=radius, world=world)
+        out.update(time=time.perf_counter() - t, cpu=time.process_time() - c, length=res.metrics.length,
+                   certified=res.collision_free, optimum=res.front_end.length,
+                   front_end_s=res.timings_s.get("front_end", float("nan")),
+                   nodes=res.front_end.info.get("expansions"), edges=res.front_end.info.get("checks"),
+                   circles=res.front_end.info.get("circles"))
+    except _Timeout:
+        out["timeout"] = cap_s
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    return out
 
 
 def best_time(fn: Any, repeat: int) -> tuple[float, float, Any]:
@@ -93,6 +131,8 @@ def main() -> None:
     ap.add_argument("--start", type=float, nargs=2, default=None)
     ap.add_argument("--goal", type=float, nargs=2, default=None)
     ap.add_argument("--csv", default=os.path.join(HERE, "results", "maps.csv"))
+    ap.add_argument("--certified-cap", type=float, default=120.0,
+                    help="seconds allowed to each certified plan (the row says when it was cut)")
     args = ap.parse_args()
     paths = list(args.maps)
     tmp = None
@@ -123,7 +163,16 @@ def main() -> None:
         checker = CollisionChecker(scenario, clearance=args.radius)
         t_world = time.perf_counter() - t
         name = os.path.splitext(os.path.basename(path))[0]
-        cert = certified_plan(scenario, args.radius)
+        cert = certified_plan(scenario, args.radius, args.certified_cap)
+        if "timeout" in cert:
+            print(f"{os.path.basename(path)} certified: cut after {cert['timeout']:.0f} s", file=sys.stderr)
+        else:
+            print(f"{os.path.basename(path)} certified: {cert['length']:.4f} m (optimum {cert['optimum']:.4f} m, "
+                  f"{cert['length'] / cert['optimum']:.5f} x), {cert['time']:.3f} s warm ({cert['cpu']:.3f} s CPU; "
+                  f"first {cert['first_s']:.2f} s), front-end {cert['front_end_s']:.3f} s, {cert['circles']} circles, "
+                  f"{cert['nodes']} nodes expanded, {cert['edges']} edges checked, certified {cert['certified']}",
+                  file=sys.stderr)
+        optimum = cert.get("optimum", float("nan"))
         for planner in (grid_astar, theta_star):
             t_plan, c_plan, res = best_time(lambda: planner(checker, start, goal, resolution=m.resolution), args.repeat)
             rows.append({
@@ -134,8 +183,17 @@ def main() -> None:
                 "radius_m": args.radius, "planner": planner.__name__, "status": res.status.value,
                 "length_m": round(res.length, 4), "expansions": res.expansions,
                 "segment_checks": res.segment_checks, "plan_s": round(t_plan, 4), "plan_cpu_s": round(c_plan, 4),
-                "certified_length_m": "" if cert is None else cert["length"],
-                "certified_s": "" if cert is None else cert["time"],
+                "length_over_optimum": round(res.length / optimum, 5),
+                "optimum_m": round(optimum, 5),
+                "certified_length_m": round(cert.get("length", float("nan")), 5),
+                "certified_over_optimum": round(cert.get("length", float("nan")) / optimum, 6),
+                "certified": cert.get("certified", ""),
+                "certified_s": round(cert.get("time", float("nan")), 4),
+                "certified_cpu_s": round(cert.get("cpu", float("nan")), 4),
+                "certified_first_s": round(cert.get("first_s", float("nan")), 3),
+                "front_end_s": round(cert.get("front_end_s", float("nan")), 4),
+                "circles": cert.get("circles", ""), "nodes_expanded": cert.get("nodes", ""),
+                "edges_checked": cert.get("edges", ""), "certified_cut_s": cert.get("timeout", ""),
             })
             print(f"{name} {planner.__name__}: {res.status.value} length {res.length:.3f} m, "
                   f"{res.expansions} expansions, {t_plan:.3f} s", file=sys.stderr)
@@ -147,12 +205,23 @@ def main() -> None:
         for r in rows:
             w.writerow({**r, "peak_rss_mb": round(peak_mb), "host": platform.node()})
     print("| map | cells | obstacle cells | rectangles | load, s (CPU) | world, s | planner | length, m "
-          "| expansions | segment checks | time, s (CPU) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "| / optimum | expansions | segment checks | time, s (CPU) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['map']} | {r['cells']} at {r['resolution_m']} m | {r['obstacle_cells']} | {r['rectangles']} | "
               f"{r['load_s']:.3f} ({r['load_cpu_s']:.3f}) | {r['world_s']:.3f} | {r['planner']} | {r['length_m']:.3f} | "
-              f"{r['expansions']} | {r['segment_checks']} | {r['plan_s']:.3f} ({r['plan_cpu_s']:.3f}) |")
+              f"{r['length_over_optimum']} | {r['expansions']} | {r['segment_checks']} | "
+              f"{r['plan_s']:.3f} ({r['plan_cpu_s']:.3f}) |")
+    print("\n| map | certified plan, s warm (CPU) | first plan, s | front-end, s | circles | nodes expanded "
+          "| edges checked | length / optimum | certified |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in rows[::2]:
+        if r["certified_cut_s"] != "":
+            print(f"| {r['map']} | cut after {r['certified_cut_s']:.0f} s | | | | | | | |")
+            continue
+        print(f"| {r['map']} | {r['certified_s']:.3f} ({r['certified_cpu_s']:.3f}) | {r['certified_first_s']:.2f} | "
+              f"{r['front_end_s']:.3f} | {r['circles']} | {r['nodes_expanded']} | {r['edges_checked']} | "
+              f"{r['certified_over_optimum']} | {r['certified']} |")
     print(f"\npeak RSS {peak_mb:.0f} MB; radius {args.radius} m; best of {args.repeat}; "
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; start/goal per map in {args.csv}")
     if tmp:

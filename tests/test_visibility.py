@@ -229,7 +229,7 @@ def _grid_agrees(obs: list[Any], start: tuple[float, float], clearance: float) -
 PROOFS: dict[str, int] = {"free": 0, "blocked": 0}
 
 
-@settings(max_examples=40)
+@settings(max_examples=80)
 @given(obs=sealing_worlds(box=False), start=st.tuples(coord, coord), clearance=st.sampled_from([0.0, 0.01, 0.02]))
 def test_proven_free_cells_joining_the_ends_mean_a_path_is_found(
     obs: list[Any], start: tuple[float, float], clearance: float

@@ -131,6 +131,9 @@ class TangentPath:
         border) that seal the side proven closed.
     sealed : str
         ``"goal"`` or ``"start"``: which end lies in the closed pocket.
+    proof : str
+        When ``status`` is NO_PATH: ``"components"`` (a component of the grown obstacles
+        separates the ends, decided before any search) or ``"search"`` (a side's graph exhausted).
     expansions, checks : int
         States expanded, and candidate segments checked.
     n_circles : int
@@ -144,6 +147,7 @@ class TangentPath:
     pieces: tuple[Arc | tuple[tuple[float, float], tuple[float, float]], ...]
     witness: tuple[int, ...] = ()
     sealed: str = ""
+    proof: str = ""
     expansions: int = 0
     checks: int = 0
     n_circles: int = 0
@@ -569,7 +573,7 @@ def tangent_search(
         if sep.verdict == "separated":
             return TangentPath(
                 SearchStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=sep.witness, sealed=sep.sealed,
-                checks=checks, n_circles=n_c, time_s=time.perf_counter() - t0,
+                proof="components", checks=checks, n_circles=n_c, time_s=time.perf_counter() - t0,
             )
         # connected: no pocket to prove, the search from the start alone finds the path
         connected = sep.verdict == "connected"
@@ -658,5 +662,6 @@ def _no_path(
             witness.append(int(o))
     return TangentPath(
         SearchStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=tuple(sorted(witness)), sealed=sealed,
+        proof="search",
         expansions=side.expansions, checks=checks, n_circles=n_c, time_s=time.perf_counter() - t0,
     )
