@@ -10,7 +10,7 @@ from splinepath.planners import PLANNERS, PlannerStatus, get_planner
 
 from .conftest import GOAL_BOX, make_scenario, polyline_collides
 
-ALL = sorted(n for n in PLANNERS if not n.startswith("ompl_"))  # OMPL's: the compare extra, below
+ALL = sorted(n for n in PLANNERS if not n.startswith("ompl_") and n != "gcs")  # extras: OMPL below, gcs in test_gcs.py
 SAMPLING = ("rrt", "rrt_star", "prm_star")
 #: budgets that keep every test quick
 QUICK = {"rrt": 3000, "rrt_star": 800, "prm_star": 400, "potential_field": 2000, "chomp": 300, "trajopt": 60,

@@ -43,14 +43,37 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .collision import CollisionChecker
-from .spline import PathSpline
 
 FloatArray = NDArray[np.float64]
+
+
+class CubicCurve(Protocol):
+    """What the certificate reads of a curve: cubic pieces on breakpoints and the goal knot.
+
+    :class:`~splinepath.spline.PathSpline` (our fit) and
+    :class:`~splinepath.piecewise.PiecewiseCubic` (a peer planner's pieces) both are one.
+    """
+
+    @property
+    def breakpoints(self) -> FloatArray:
+        """Piece boundaries, shape (N + 1,)."""
+        ...
+
+    @property
+    def coefficients(self) -> FloatArray:
+        """Local polynomial coefficients, highest power first, shape (4, N, 2)."""
+        ...
+
+    @property
+    def knots(self) -> FloatArray:
+        """Points at the breakpoints; the last is the goal, shape (N + 1, 2)."""
+        ...
 
 
 class CertificateStatus(str, enum.Enum):
@@ -106,7 +129,7 @@ def _piece_eval(
 
 
 def certify(
-    spline: PathSpline,
+    spline: CubicCurve,
     checker: CollisionChecker,
     *,
     tol: float | None = None,
@@ -118,7 +141,8 @@ def certify(
 
     Parameters
     ----------
-    spline : PathSpline
+    spline : PathSpline or any CubicCurve (e.g. :class:`~splinepath.piecewise.PiecewiseCubic`)
+        Continuous cubic pieces.
     checker : CollisionChecker
         Its ``clearance`` is the required clearance.
     tol : float, metres, optional

@@ -25,14 +25,23 @@ from .errors import ScenarioError
 from .geometry import queries
 from .geometry.queries import segment_free, scratch_for
 from .geometry.regions import Regions, Separation
-from .geometry.world import Circles, World, WorldBuilder, bend_points, corners, tangent_circles
+from .geometry.world import (
+    Circles,
+    ConvexPieces,
+    World,
+    WorldBuilder,
+    bend_points,
+    convex_pieces,
+    corners,
+    tangent_circles,
+)
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int64]
 
-__all__ = ["Circles", "CollisionChecker", "PreparedWorld", "Proximity", "prepare", "scratch_for", "segment_free"]
+__all__ = ["Circles", "CollisionChecker", "ConvexPieces", "PreparedWorld", "Proximity", "prepare", "scratch_for", "segment_free"]
 
 
 class Proximity(NamedTuple):
@@ -327,6 +336,15 @@ class CollisionChecker:
                 square=self.clearance_shape == "square", eps=eps,
             )
         return self._regions[eps].separation(np.asarray(start, dtype=float), np.asarray(goal, dtype=float))
+
+    def convex_pieces(self) -> ConvexPieces:
+        """The world as convex pieces and the distances to keep from them (see :class:`ConvexPieces`).
+
+        For planners that build convex sets of free space (Drake's IRIS and
+        GCS): boxes (grown by the square clearance), discs and convex polygons
+        (a concave one as its triangles), never which shape they came from.
+        """
+        return convex_pieces(self._world, self.prepared._builder.rings)
 
     def nearest_obstacles(self, point: tuple[float, float], within: float) -> list[int]:
         """Indices of the obstacles (-1: the border) within ``within`` of ``point``, nearest first."""

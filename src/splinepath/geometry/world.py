@@ -270,3 +270,71 @@ def tangent_circles(world: World, rings: Iterable[tuple[int, FloatArray]]) -> Ci
         np.vstack(centers), np.concatenate(radius), np.mod(np.concatenate(a0s), 2 * math.pi),
         np.concatenate(sweeps), np.concatenate(owners).astype(np.int64),
     )
+
+
+class ConvexPieces(NamedTuple):
+    """The world as convex pieces, for planners that build convex sets (Drake's IRIS and GCS).
+
+    A point is valid exactly when it lies in the closed box ``domain`` and
+    farther than ``box_grow`` from every box of ``boxes`` and farther than
+    ``grow`` from every disc and convex polygon (their union is the obstacles).
+
+    Attributes
+    ----------
+    domain : ndarray, shape (4,)
+        ``x0, y0, x1, y1``: the domain shrunk by the clearance.
+    boxes : ndarray, shape (B, 4)
+        Axis-aligned boxes ``x0, y0, x1, y1``, already grown by the square
+        part of the clearance (the ``"square"`` model), so ``box_grow`` is 0
+        with that model or no clearance.
+    box_grow : float
+        Euclidean distance still to keep from every box.
+    discs : ndarray, shape (D, 3)
+        Centre ``x, y`` and radius, not grown.
+    polygons : tuple of ndarray, each shape (k, 2)
+        Convex polygons (counter-clockwise vertices), not grown: a convex
+        polygon whole, any other (concave, with holes) as its triangles.
+    grow : float
+        Euclidean distance to keep from every disc and polygon: the clearance.
+    """
+
+    domain: FloatArray
+    boxes: FloatArray
+    box_grow: float
+    discs: FloatArray
+    polygons: tuple[FloatArray, ...]
+    grow: float
+
+
+def convex_pieces(world: World, rings: Sequence[tuple[int, FloatArray]]) -> ConvexPieces:
+    """The obstacles of ``world`` as boxes, discs and convex polygons (see :class:`ConvexPieces`)."""
+    c = world.clearance
+    dom = world.domain + np.array([c, c, -c, -c])
+    by_owner: dict[int, list[FloatArray]] = {}
+    for owner, ring in rings:
+        by_owner.setdefault(owner, []).append(np.asarray(ring, dtype=float))
+    polys: list[FloatArray] = []
+    tri_owner = world.tri_owner
+    for owner in sorted(by_owner):
+        own = by_owner[owner]
+        if len(own) == 1:
+            ring = own[0]
+            e1 = ring - np.roll(ring, 1, axis=0)
+            e2 = np.roll(ring, -1, axis=0) - ring
+            if (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0] >= 0.0).all():
+                polys.append(ring.copy())
+                continue
+        for t in world.tris[tri_owner == owner]:
+            tri = t.reshape(3, 2).copy()
+            a, b, d = tri
+            if (b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]) < 0.0:
+                tri = tri[::-1].copy()
+            polys.append(tri)
+    return ConvexPieces(
+        domain=dom,
+        boxes=np.array(world.boxes, dtype=float).reshape(-1, 4),
+        box_grow=float(c - world.box_pad),
+        discs=np.array(world.discs, dtype=float).reshape(-1, 3),
+        polygons=tuple(polys),
+        grow=float(c),
+    )

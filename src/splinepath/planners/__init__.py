@@ -11,6 +11,7 @@ from __future__ import annotations
 from ..errors import SplinepathError
 from .base import Planner, PlannerResult, PlannerStatus
 from .chomp import chomp
+from .gcs import gcs
 from .grid_astar import grid_astar
 from .grid_entry import astar_planner, theta_star_planner
 from .grid_search import GridPlanResult, GridPlanStatus
@@ -37,6 +38,8 @@ PLANNERS: dict[str, Planner] = {
     "ompl_prm_star": ompl_prm_star,
     "ompl_informed_rrt_star": ompl_informed_rrt_star,
     "ompl_bit_star": ompl_bit_star,
+    # Drake's Graph of Convex Sets (the gcs extra; budget: the most IRIS regions)
+    "gcs": gcs,
 }
 
 
@@ -64,6 +67,7 @@ __all__ = [
     "Problem",
     "UnknownPlanner",
     "chomp",
+    "gcs",
     "get_planner",
     "grid_astar",
     "potential_field",

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..certificate import Certificate, CubicCurve
 from ..collision import CollisionChecker
 from ..errors import ScenarioError
 
@@ -88,6 +89,15 @@ class PlannerResult:
         Every setting the run used, budget included.
     cost_history : ndarray, shape (iterations,)
         Optimizers: the objective after each iteration; empty for others.
+    curve : CubicCurve or None
+        A planner whose answer is a continuous curve (Drake's GCS: cubic
+        pieces), that curve; ``path`` is then dense points on it. None for the others.
+    certificate : Certificate or None
+        ``certify(curve, checker)`` when there is a curve: a curve planner is
+        ``FOUND`` only when it is CERTIFIED.
+    info : dict
+        What the planner reports beside its path (e.g. GCS: its regions, their
+        coverage, the solver that ran).
     """
 
     planner: str
@@ -99,6 +109,9 @@ class PlannerResult:
     time_s: float
     settings: dict[str, Any] = field(default_factory=dict)
     cost_history: FloatArray = field(default_factory=lambda: np.zeros(0), repr=False)
+    curve: CubicCurve | None = field(default=None, repr=False, compare=False)
+    certificate: Certificate | None = field(default=None, repr=False, compare=False)
+    info: dict[str, Any] = field(default_factory=dict)
 
     @property
     def found(self) -> bool:

@@ -1,0 +1,506 @@
+"""Drake's Graph of Convex Sets (``GcsTrajectoryOptimization``) behind the planners' one interface.
+
+The ``gcs`` extra (``pip install -e '.[gcs]'``, drake 1.51). GCS plans a
+piecewise Bézier curve through a graph of convex regions of free space,
+by a convex relaxation of the shortest-path problem and rounding
+(Marcucci et al., "Motion planning around obstacles with convex
+optimization", 2023). Its regions come from our checker
+(:meth:`~splinepath.collision.CollisionChecker.convex_pieces`), never from
+the shapes:
+
+* **Boxes** (a world of axis-aligned boxes, with no clearance or the
+  ``"square"`` clearance): the free space is cut *exactly* into boxes
+  (:func:`free_boxes`, a sweep over the obstacles' coordinates, merged along
+  the sweep); boxes that share a face of positive length are joined. This
+  decomposition is complete: when start and goal lie in different
+  components of it, no path exists (``NO_PATH``).
+* **IRIS** elsewhere (discs, polygons, a Euclidean clearance): Drake's
+  ``Iris`` grows a convex polygon around a seed among the obstacles as
+  convex sets (boxes, discs and polygons grown by the clearance as
+  Minkowski sums with a disc). Seeds: the start, the goal, then points of
+  the free space not yet covered, in an order drawn from ``rng``, until the
+  regions cover ``coverage`` of the free area or ``budget`` regions exist.
+  The regions cover only part of the free space, so a failure is never
+  ``NO_PATH``; ``info["coverage"]`` is the covered share of the free area,
+  estimated from points sampled through the checker.
+
+Regions are built in the world grown by a small ``margin`` (default
+``1e-4`` of the domain's diagonal), so that a curve GCS keeps inside them
+(the convex hull of each piece's control points is in its region) also
+keeps the clearance with the solver's tolerance to spare.
+
+GCS then runs with cubic pieces (``order=3``), Drake's path-length cost
+(the control polygon's length), velocity bounds, continuity of the first
+derivative where pieces meet, the convex relaxation and rounding, solved by
+Clarabel (Drake's default open conic solver; ``info["solver"]`` names the
+one that ran). Its curve becomes a
+:class:`~splinepath.piecewise.PiecewiseCubic` (pieces joined exactly at
+their shared end points) and is judged by our certificate,
+:func:`~splinepath.certificate.certify`: the result is ``FOUND`` only when the
+continuous curve is CERTIFIED and its dense polyline (chords within the
+certified spare clearance of the curve) passes ``segments_valid``;
+otherwise ``DIVERGED`` with the certificate's verdict.
+
+``budget``: the most IRIS regions (default 40); the box decomposition has
+no budget (it is exact).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import time
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..certificate import CertificateStatus, certify
+from ..collision import CollisionChecker, ConvexPieces
+from ..errors import SettingsError, SplinepathError
+from ..piecewise import PiecewiseCubic
+from .base import FloatArray, PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+
+IntArray = NDArray[np.int64]
+
+__all__ = ["GcsUnavailable", "box_adjacency", "free_boxes", "gcs", "is_box_world", "world_boxes"]
+
+
+class GcsUnavailable(SplinepathError, ImportError):
+    """Drake (pydrake) is not installed: the ``gcs`` extra."""
+
+
+# -- the exact box decomposition ---------------------------------------------
+def _slab_boxes(domain: FloatArray, obstacles: FloatArray) -> FloatArray:
+    """The free part of ``domain`` cut into boxes by vertical lines at every obstacle x, merged along x."""
+    x0, y0, x1, y1 = (float(v) for v in domain)
+    ob = obstacles[(obstacles[:, 2] > x0) & (obstacles[:, 0] < x1) & (obstacles[:, 3] > y0) & (obstacles[:, 1] < y1)]
+    xs = np.unique(np.clip(np.concatenate([[x0, x1], ob[:, 0], ob[:, 2]]), x0, x1))
+    out: list[tuple[float, float, float, float]] = []
+    open_: dict[tuple[float, float], float] = {}  # free y-interval -> x where its box started
+    for k in range(xs.size - 1):
+        mid = 0.5 * (xs[k] + xs[k + 1])
+        cover = ob[(ob[:, 0] < mid) & (ob[:, 2] > mid)]
+        cover = cover[np.argsort(cover[:, 1], kind="stable")]
+        free: list[tuple[float, float]] = []
+        y = y0
+        for lo, hi in zip(cover[:, 1], cover[:, 3]):
+            if lo > y:
+                free.append((y, float(min(lo, y1))))
+            y = max(y, float(hi))
+            if y >= y1:
+                break
+        if y < y1:
+            free.append((y, y1))
+        now = set(free)
+        for iv in [iv for iv in open_ if iv not in now]:
+            out.append((open_.pop(iv), iv[0], float(xs[k]), iv[1]))
+        for iv in free:
+            open_.setdefault(iv, float(xs[k]))
+    for iv, xa in open_.items():
+        out.append((xa, iv[0], x1, iv[1]))
+    boxes = np.array(sorted(out), dtype=float).reshape(-1, 4)
+    keep = (boxes[:, 2] > boxes[:, 0]) & (boxes[:, 3] > boxes[:, 1])
+    return boxes[keep]
+
+
+def free_boxes(domain: FloatArray, obstacles: FloatArray) -> FloatArray:
+    """The free part of a box cut exactly into boxes, shape (K, 4) rows ``x0, y0, x1, y1``.
+
+    Free means in the closed box ``domain`` and outside the interior of every
+    box of ``obstacles`` (B, 4). The boxes' interiors are disjoint, miss every
+    obstacle, and their union is the closure of the free space, so their areas
+    sum to the domain's area minus the obstacles' (union, within the domain).
+    A sweep cuts the domain at every obstacle coordinate across one axis and
+    merges runs of equal free intervals along it; of the two axes, the one
+    giving fewer boxes is kept.
+    """
+    dom = np.asarray(domain, dtype=float).reshape(4)
+    ob = np.asarray(obstacles, dtype=float).reshape(-1, 4)
+    along_x = _slab_boxes(dom, ob)
+    swap = [1, 0, 3, 2]
+    along_y = _slab_boxes(dom[swap], ob[:, swap])[:, swap]
+    if along_y.shape[0] < along_x.shape[0]:
+        return along_y[np.lexsort((along_y[:, 1], along_y[:, 0]))]
+    return along_x
+
+
+def box_adjacency(boxes: FloatArray) -> IntArray:
+    """Pairs ``(i, j)``, ``i < j``, of boxes that share a face of positive length, shape (E, 2).
+
+    (Boxes that touch only at a corner are not joined: at no clearance that
+    corner is where two obstacles meet.)
+    """
+    b = np.asarray(boxes, dtype=float).reshape(-1, 4)
+    x0, y0, x1, y1 = (b[:, k] for k in range(4))
+    y_over = np.minimum(y1[:, None], y1[None, :]) - np.maximum(y0[:, None], y0[None, :]) > 0
+    x_over = np.minimum(x1[:, None], x1[None, :]) - np.maximum(x0[:, None], x0[None, :]) > 0
+    side = ((x1[:, None] == x0[None, :]) | (x0[:, None] == x1[None, :])) & y_over
+    top = ((y1[:, None] == y0[None, :]) | (y0[:, None] == y1[None, :])) & x_over
+    i, j = np.nonzero(np.triu(side | top, 1))
+    return np.column_stack([i, j]).astype(np.int64)
+
+
+def is_box_world(pieces: ConvexPieces) -> bool:
+    """Is every obstacle a box, with nothing of a Euclidean clearance left to keep from them?"""
+    return not pieces.polygons and pieces.discs.shape[0] == 0 and pieces.box_grow == 0.0
+
+
+def world_boxes(checker: CollisionChecker, margin: float = 0.0) -> FloatArray | None:
+    """The exact box decomposition of the free space of ``checker``, or None if it is no box world.
+
+    With ``margin`` > 0, of the world whose boxes are grown by ``margin`` more
+    (into boxes) and whose domain is shrunk by it.
+    """
+    pieces = checker.convex_pieces()
+    if not is_box_world(pieces):
+        return None
+    m = float(margin)
+    return free_boxes(pieces.domain + np.array([m, m, -m, -m]), pieces.boxes + np.array([-m, -m, m, m]))
+
+
+def _components(n: int, pairs: IntArray) -> IntArray:
+    """Connected component label of each of ``n`` nodes joined by ``pairs``."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    g = coo_matrix((np.ones(pairs.shape[0]), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    _, labels = connected_components(g, directed=False)
+    return np.asarray(labels, dtype=np.int64)
+
+
+def _boxes_containing(boxes: FloatArray, p: FloatArray) -> IntArray:
+    inside = (boxes[:, 0] <= p[0]) & (p[0] <= boxes[:, 2]) & (boxes[:, 1] <= p[1]) & (p[1] <= boxes[:, 3])
+    return np.flatnonzero(inside).astype(np.int64)
+
+
+# -- Drake ----------------------------------------------------------------------
+def _pydrake() -> Any:
+    try:
+        from pydrake.geometry import optimization as geo
+        from pydrake import planning, solvers
+    except ImportError:
+        raise GcsUnavailable(
+            "planner gcs needs Drake (pydrake): pip install -e '.[gcs]' (or pip install 'drake>=1.51,<1.52')"
+        ) from None
+    return geo, planning, solvers
+
+
+@contextlib.contextmanager
+def _quiet_drake() -> Iterator[None]:
+    """Drake's INFO lines (GCS's rounding, the solver's retries) off while it runs."""
+    log = logging.getLogger("drake")
+    level = log.level
+    log.setLevel(max(level, logging.WARNING))
+    try:
+        yield
+    finally:
+        log.setLevel(level)
+
+
+def _drake_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("drake")
+    except PackageNotFoundError:  # a source build of pydrake
+        return "unknown"
+
+
+def _iris_obstacles(geo: Any, pieces: ConvexPieces, margin: float) -> list[Any]:
+    """Drake convex sets whose union is every point closer than allowed (plus ``margin``) to an obstacle."""
+    out: list[Any] = []
+    ball_box = pieces.box_grow + margin
+    grow = pieces.grow + margin
+    for b in pieces.boxes:
+        if pieces.box_grow == 0.0:
+            out.append(geo.HPolyhedron.MakeBox(b[:2] - margin, b[2:] + margin))
+        else:
+            out.append(geo.MinkowskiSum(geo.HPolyhedron.MakeBox(b[:2], b[2:]),
+                                        geo.Hyperellipsoid.MakeHypersphere(ball_box, np.zeros(2))))
+    for cx, cy, r in pieces.discs:
+        out.append(geo.Hyperellipsoid.MakeHypersphere(r + grow, np.array([cx, cy])))
+    for poly in pieces.polygons:
+        out.append(geo.MinkowskiSum(geo.VPolytope(np.ascontiguousarray(poly.T)),
+                                    geo.Hyperellipsoid.MakeHypersphere(grow, np.zeros(2))))
+    return out
+
+
+def _in_regions(regions: list[tuple[FloatArray, FloatArray]], pts: FloatArray, tol: float) -> NDArray[np.bool_]:
+    covered = np.zeros(pts.shape[0], dtype=bool)
+    for a, b in regions:
+        covered |= (pts @ a.T <= b + tol).all(axis=1)
+    return covered
+
+
+def _iris_regions(
+    geo: Any, checker: CollisionChecker, pieces: ConvexPieces, s: FloatArray, g: FloatArray,
+    rng: np.random.Generator, max_regions: int, coverage: float, samples: int, margin: float,
+) -> tuple[list[Any], float, int, bool]:
+    """IRIS regions seeded at start, goal, then uncovered free points.
+
+    Adds regions until they cover ``coverage`` of the free samples *and*
+    join start and goal (regions that intersect are joined), or until
+    ``max_regions``. Returns (regions, covered share, free samples, joined).
+    """
+    m = margin
+    dom = pieces.domain + np.array([m, m, -m, -m])
+    domain = geo.HPolyhedron.MakeBox(dom[:2], dom[2:])
+    obstacles = _iris_obstacles(geo, pieces, m)
+    x0, y0, x1, y1 = checker.domain
+    pts = np.column_stack([rng.uniform(x0, x1, samples), rng.uniform(y0, y1, samples)])
+    free = pts[checker.points_valid(pts)]
+    tol = 1e-9 * checker.diagonal
+    options = geo.IrisOptions()
+    options.random_seed = int(rng.integers(0, 2**31 - 1))
+    regions: list[Any] = []
+    halfspaces: list[tuple[FloatArray, FloatArray]] = []
+    pairs: list[tuple[int, int]] = []
+    covered = np.zeros(free.shape[0], dtype=bool)
+    ends = np.vstack([s, g])
+    holds = np.zeros((0, 2), dtype=bool)  # region k holds start / goal
+
+    def add(seed: FloatArray) -> NDArray[np.bool_]:
+        nonlocal holds
+        r = geo.Iris(obstacles, seed, domain, options)
+        a, b = np.asarray(r.A()), np.asarray(r.b())
+        pairs.extend((k, len(regions)) for k in range(len(regions)) if r.IntersectsWith(regions[k]))
+        regions.append(r)
+        halfspaces.append((a, b))
+        holds = np.vstack([holds, (ends @ a.T <= b + tol).all(axis=1)])
+        out: NDArray[np.bool_] = (free @ a.T <= b + tol).all(axis=1)
+        return out
+
+    def joined() -> bool:
+        if not (holds[:, 0].any() and holds[:, 1].any()):
+            return False
+        lab = _components(len(regions), np.array(pairs, dtype=np.int64).reshape(-1, 2))
+        return bool(set(lab[holds[:, 0]]) & set(lab[holds[:, 1]]))
+
+    for col, seed in enumerate((s, g)):
+        if len(regions) < max_regions and not holds[:, col].any():
+            covered |= add(seed)
+    while len(regions) < max_regions and free.shape[0] and not (covered.mean() >= coverage and joined()):
+        if covered.all():
+            break
+        first = int(np.flatnonzero(~covered)[0])
+        now = add(free[first])
+        if not now[first]:  # the region missed its own seed (no progress there): drop that point
+            covered[first] = True
+        covered |= now
+    share = float(_in_regions(halfspaces, free, tol).mean()) if free.shape[0] else 0.0
+    return regions, share, int(free.shape[0]), joined() if regions else False
+
+
+def gcs(
+    checker: CollisionChecker,
+    start: Any,
+    goal: Any,
+    *,
+    rng: Any = None,
+    budget: int | None = None,
+    margin: float | None = None,
+    max_speed: float = 1.0,
+    continuity: int = 1,
+    coverage: float = 0.95,
+    samples: int = 4000,
+    max_rounded_paths: int = 5,
+) -> PlannerResult:
+    """Drake's GCS through exact free boxes (box worlds) or IRIS regions (elsewhere), certified.
+
+    Parameters
+    ----------
+    checker, start, goal, rng
+        As every planner (``rng`` draws the IRIS seeds' order, the coverage
+        samples and GCS's rounding seed).
+    budget : int, optional
+        The most IRIS regions (default 40); unused by the box decomposition.
+    margin : float, metres, optional
+        How much farther than the clearance the regions stay from the
+        obstacles and the border; default ``1e-4 x`` the domain's diagonal.
+        (Divided by 10, up to three times, when the start or goal, or a
+        passage, is narrower than it.)
+    max_speed : float, metres per second
+        Velocity bound per axis (GCS's curves are timed; the cost is the length).
+    continuity : int
+        Order of the derivative made continuous where pieces meet (0: none).
+    coverage : float
+        Share of the free area (estimated from ``samples`` points) at which IRIS stops adding regions.
+    samples : int
+        Random points for the IRIS seeds and the coverage estimate.
+    max_rounded_paths : int
+        Paths GCS rounds from its convex relaxation.
+
+    Returns
+    -------
+    PlannerResult
+        ``curve`` the GCS curve (:class:`~splinepath.piecewise.PiecewiseCubic`),
+        ``certificate`` its certificate, ``path`` dense points on it, ``length``
+        that polyline's length; ``info``: ``regions`` (kind and count),
+        ``coverage``, ``solver``, ``drake``, ``solve_s`` (GCS alone),
+        ``regions_s``, ``curve_length``, ``margin``.
+    """
+    t0 = time.perf_counter()
+    geo, planning, solvers = _pydrake()
+    s, g = as_point(start, "start"), as_point(goal, "goal")
+    max_regions = positive_budget(budget, 40, "the most IRIS regions")
+    diag = checker.diagonal
+    m0 = 1e-4 * diag if margin is None else float(margin)
+    if not (m0 > 0 and np.isfinite(m0)):
+        raise SettingsError(f"margin of gcs must be a finite number > 0, got {margin!r}")
+    if not (max_speed > 0 and np.isfinite(max_speed)):
+        raise SettingsError(f"max_speed of gcs must be > 0, got {max_speed!r}")
+    if continuity not in (0, 1, 2):
+        raise SettingsError(f"continuity of gcs must be 0, 1 or 2, got {continuity!r}")
+    if not 0.0 < coverage <= 1.0:
+        raise SettingsError(f"coverage of gcs must be in (0, 1], got {coverage!r}")
+    settings: dict[str, Any] = {
+        "budget": max_regions, "margin": m0, "order": 3, "max_speed": float(max_speed),
+        "continuity": int(continuity), "coverage": float(coverage), "samples": int(samples),
+        "max_rounded_paths": int(max_rounded_paths),
+    }
+    bad = endpoint_failure("gcs", checker, s, g, t0, settings)
+    if bad is not None:
+        return bad
+    gen = np.random.default_rng(rng)
+    pieces = checker.convex_pieces()
+    info: dict[str, Any] = {"drake": _drake_version()}
+
+    def result(status: PlannerStatus, reason: str, **extra: Any) -> PlannerResult:
+        info["time_s"] = time.perf_counter() - t0
+        res = finish("gcs", status, reason, extra.pop("path", None), 0, t0, settings)
+        return PlannerResult(**{**res.__dict__, "info": dict(info), **extra})
+
+    # -- regions
+    t_reg = time.perf_counter()
+    edges: IntArray | None = None
+    if is_box_world(pieces):
+        exact = world_boxes(checker, 0.0)
+        assert exact is not None
+        labels = _components(exact.shape[0], box_adjacency(exact))
+        ls, lg = set(labels[_boxes_containing(exact, s)]), set(labels[_boxes_containing(exact, g)])
+        info.update(regions="boxes", exact_boxes=int(exact.shape[0]), coverage=1.0)
+        if not ls & lg:
+            info["regions_s"] = time.perf_counter() - t_reg
+            return result(
+                PlannerStatus.NO_PATH,
+                f"start and goal lie in different components of the exact decomposition of the free space "
+                f"into {exact.shape[0]} boxes: no path exists")
+        m = m0
+        for _ in range(4):
+            boxes = world_boxes(checker, m)
+            assert boxes is not None
+            pairs = box_adjacency(boxes)
+            labels = _components(boxes.shape[0], pairs)
+            ls, lg = set(labels[_boxes_containing(boxes, s)]), set(labels[_boxes_containing(boxes, g)])
+            if ls & lg:
+                break
+            m /= 10.0
+        else:
+            info["regions_s"] = time.perf_counter() - t_reg
+            return result(
+                PlannerStatus.BUDGET_EXHAUSTED,
+                f"a path exists, but the start, the goal or a passage is narrower than the margin {m * 10:g} "
+                f"(the least tried) the regions keep")
+        regions = [geo.HPolyhedron.MakeBox(b[:2], b[2:]) for b in boxes]
+        edges = np.vstack([pairs, pairs[:, ::-1]]) if pairs.size else pairs
+        info.update(n_regions=len(regions), margin=m)
+    else:
+        m = m0
+        with _quiet_drake():
+            regions, share, n_free, linked = _iris_regions(
+                geo, checker, pieces, s, g, gen, max_regions, coverage, samples, m)
+        info.update(regions="iris", n_regions=len(regions), coverage=share, coverage_samples=n_free,
+                    joined=linked, margin=m)
+        if not linked:
+            info["regions_s"] = time.perf_counter() - t_reg
+            return result(
+                PlannerStatus.BUDGET_EXHAUSTED,
+                f"{len(regions)} IRIS regions{' (the budget)' if len(regions) >= max_regions else ''} cover "
+                f"{100 * share:.1f} % of the free area but do not join start and goal")
+    info["regions_s"] = time.perf_counter() - t_reg
+
+    # -- GCS
+    t_gcs = time.perf_counter()
+    opt = planning.GcsTrajectoryOptimization(2)
+    if edges is None:
+        main = opt.AddRegions(regions, order=3)
+    else:
+        main = opt.AddRegions(regions, [(int(i), int(j)) for i, j in edges], order=3)
+    source = opt.AddRegions([geo.Point(s)], order=0)
+    target = opt.AddRegions([geo.Point(g)], order=0)
+    opt.AddEdges(source, main)
+    opt.AddEdges(main, target)
+    opt.AddPathLengthCost()
+    opt.AddVelocityBounds(-max_speed * np.ones(2), max_speed * np.ones(2))
+    if continuity:
+        opt.AddPathContinuityConstraints(int(continuity))
+    options = geo.GraphOfConvexSetsOptions()
+    options.convex_relaxation = True
+    options.preprocessing = True
+    options.max_rounded_paths = int(max_rounded_paths)
+    options.rounding_seed = int(gen.integers(0, 2**31 - 1))
+    options.solver = solvers.ClarabelSolver()
+    with _quiet_drake():
+        traj, sol = opt.SolvePath(source, target, options)
+    info["solve_s"] = time.perf_counter() - t_gcs
+    info["solver"] = sol.get_solver_id().name()
+    if not sol.is_success():
+        why = f"GCS found no path through the {len(regions)} {info['regions']} regions ({sol.get_solution_result()})"
+        if info["regions"] == "iris":
+            why += f"; they cover {100 * info['coverage']:.1f} % of the free area"
+        return result(PlannerStatus.BUDGET_EXHAUSTED, why)
+
+    curve = _curve(traj, s, g)
+    info["curve_length"] = curve.length()
+    info["n_pieces"] = curve.n_pieces
+    cert = certify(curve, checker)
+    info["certificate"] = cert.status.value
+    if cert.status is not CertificateStatus.CERTIFIED:
+        path = curve.polyline(1e-3 * diag)
+        path[0], path[-1] = s, g
+        where = "" if cert.witness is None else f" at ({cert.witness[1]:.6g}, {cert.witness[2]:.6g})"
+        return result(PlannerStatus.DIVERGED,
+                      f"GCS's curve is not certified ({cert.status.value}{where}, clearance lower bound "
+                      f"{cert.min_clearance_lower:.3g} m, required {checker.clearance:g})",
+                      path=path, curve=curve, certificate=cert)
+    spare = cert.min_clearance_lower - checker.clearance
+    path = curve.polyline(max(0.5 * spare, 1e-9 * diag))
+    path[0], path[-1] = s, g
+    valid = checker.segments_valid(path[:-1], path[1:])
+    if not valid.all():
+        return result(PlannerStatus.DIVERGED,
+                      f"GCS's curve is certified, but {int((~valid).sum())} chords of its polyline are not valid",
+                      path=path, curve=curve, certificate=cert)
+    return result(
+        PlannerStatus.FOUND,
+        f"GCS ({info['solver']}) through {len(regions)} {info['regions']} regions; its continuous curve "
+        f"({curve.n_pieces} cubic pieces) is certified (clearance >= {cert.min_clearance_lower:.3g} m)",
+        path=path, curve=curve, certificate=cert)
+
+
+def _curve(traj: Any, s: FloatArray, g: FloatArray) -> PiecewiseCubic:
+    """GCS's piecewise Bézier trajectory as cubic pieces meeting exactly, from ``s`` to ``g`` exactly."""
+    ctrl: list[FloatArray] = []
+    times: list[float] = []
+    for k in range(traj.get_number_of_segments()):
+        seg = traj.segment(k)
+        if seg.end_time() <= seg.start_time():
+            continue
+        p = np.asarray(seg.control_points(), dtype=float).T  # (order + 1, 2)
+        if p.shape[0] == 1:
+            continue
+        if p.shape[0] != 4:
+            raise SplinepathError(f"GCS returned a Bézier piece of order {p.shape[0] - 1}, expected 3")
+        ctrl.append(p)
+        times.append(float(seg.start_time()))
+        end = float(seg.end_time())
+    cp = np.array(ctrl)
+    # Join the pieces exactly where they meet (the solver leaves ~1e-9 gaps) and at the ends.
+    joint = 0.5 * (cp[:-1, 3] + cp[1:, 0])
+    cp[:-1, 3] = joint
+    cp[1:, 0] = joint
+    cp[0, 0] = s
+    cp[-1, 3] = g
+    return PiecewiseCubic.from_bezier(cp, np.array(times + [end]))
