@@ -187,3 +187,14 @@ def test_without_drake_it_says_which_extra(monkeypatch: pytest.MonkeyPatch) -> N
     sc = make_scenario([])
     with pytest.raises(SplinepathError, match=r"pip install -e '\.\[gcs\]'"):
         get_planner("gcs")(CollisionChecker(sc), sc.start, sc.goal)
+
+
+def test_grown_polygons_hold_the_exact_grown_set_and_little_more() -> None:
+    from splinepath.planners.gcs import grown_polygon
+
+    tri = np.array([[0.0, 0.0], [1.0, 0.0], [0.2, 0.6]])
+    for d in (0.01, 0.3):
+        exact = shapely.Polygon(tri).buffer(d, quad_segs=256)
+        outer = shapely.Polygon(grown_polygon(tri, d)).convex_hull
+        assert outer.buffer(1e-12).contains(exact)
+        assert shapely.hausdorff_distance(outer.exterior, exact.exterior) <= 0.02 * d + 1e-9

@@ -16,13 +16,19 @@ the shapes:
   components of it, no path exists (``NO_PATH``).
 * **IRIS** elsewhere (discs, polygons, a Euclidean clearance): Drake's
   ``Iris`` grows a convex polygon around a seed among the obstacles as
-  convex sets (boxes, discs and polygons grown by the clearance as
-  Minkowski sums with a disc). Seeds: the start, the goal, then points of
-  the free space not yet covered, in an order drawn from ``rng``, until the
-  regions cover ``coverage`` of the free area or ``budget`` regions exist.
-  The regions cover only part of the free space, so a failure is never
+  convex sets (discs grown by the clearance exactly; boxes and polygons
+  grown as circumscribed polygons, at most 2 % of the clearance farther
+  out, :func:`grown_polygon`). Seeds: the start, the goal, then the
+  uncovered free sample farthest from the obstacles until the regions cover
+  ``coverage`` of the free area, then, while they do not join start and
+  goal, the uncovered sample nearest to both ends' regions; at most
+  ``budget`` regions. With many obstacle pieces each region grows in a
+  window about its seed (among the pieces reaching into it). Every region
+  is checked by our checker (outline valid, no obstacle inside) and dropped
+  if Drake's solver let an obstacle in (``info["iris_failures"]``). The
+  regions cover only part of the free space, so a failure is never
   ``NO_PATH``; ``info["coverage"]`` is the covered share of the free area,
-  estimated from points sampled through the checker.
+  estimated from points sampled (from ``rng``) through the checker.
 
 Regions are built in the world grown by a small ``margin`` (default
 ``1e-4`` of the domain's diagonal), so that a curve GCS keeps inside them
@@ -48,6 +54,7 @@ no budget (it is exact).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import logging
 import time
 from collections.abc import Iterator
@@ -130,16 +137,26 @@ def box_adjacency(boxes: FloatArray) -> IntArray:
     """Pairs ``(i, j)``, ``i < j``, of boxes that share a face of positive length, shape (E, 2).
 
     (Boxes that touch only at a corner are not joined: at no clearance that
-    corner is where two obstacles meet.)
+    corner is where two obstacles meet.) Faces are matched by their exact
+    coordinate, so the work grows with the pairs that touch, not with all pairs.
     """
     b = np.asarray(boxes, dtype=float).reshape(-1, 4)
-    x0, y0, x1, y1 = (b[:, k] for k in range(4))
-    y_over = np.minimum(y1[:, None], y1[None, :]) - np.maximum(y0[:, None], y0[None, :]) > 0
-    x_over = np.minimum(x1[:, None], x1[None, :]) - np.maximum(x0[:, None], x0[None, :]) > 0
-    side = ((x1[:, None] == x0[None, :]) | (x0[:, None] == x1[None, :])) & y_over
-    top = ((y1[:, None] == y0[None, :]) | (y0[:, None] == y1[None, :])) & x_over
-    i, j = np.nonzero(np.triu(side | top, 1))
-    return np.column_stack([i, j]).astype(np.int64)
+    out: list[IntArray] = []
+    for lo_col, hi_col, a_lo, a_hi in ((0, 2, 1, 3), (1, 3, 0, 2)):
+        # box i's high side touches box j's low side along the other axis
+        order_hi = np.argsort(b[:, hi_col], kind="stable")
+        order_lo = np.argsort(b[:, lo_col], kind="stable")
+        keys_hi, keys_lo = b[order_hi, hi_col], b[order_lo, lo_col]
+        for v in np.intersect1d(keys_hi, keys_lo):
+            ii = order_hi[np.searchsorted(keys_hi, v, "left"):np.searchsorted(keys_hi, v, "right")]
+            jj = order_lo[np.searchsorted(keys_lo, v, "left"):np.searchsorted(keys_lo, v, "right")]
+            over = np.minimum(b[ii, a_hi][:, None], b[jj, a_hi][None, :]) - np.maximum(
+                b[ii, a_lo][:, None], b[jj, a_lo][None, :])
+            pi, pj = np.nonzero(over > 0)
+            out.append(np.column_stack([ii[pi], jj[pj]]))
+    pairs = np.vstack(out) if out else np.zeros((0, 2), dtype=np.int64)
+    pairs = np.sort(pairs, axis=1)
+    return np.unique(pairs, axis=0).astype(np.int64).reshape(-1, 2)
 
 
 def is_box_world(pieces: ConvexPieces) -> bool:
@@ -208,89 +225,181 @@ def _drake_version() -> str:
         return "unknown"
 
 
-def _iris_obstacles(geo: Any, pieces: ConvexPieces, margin: float) -> list[Any]:
-    """Drake convex sets whose union is every point closer than allowed (plus ``margin``) to an obstacle."""
+def grown_polygon(poly: FloatArray, distance: float, *, max_step: float = np.pi / 8) -> FloatArray:
+    """Vertices of a convex polygon containing the convex ``poly`` (k, 2) grown by ``distance``.
+
+    Around each corner, the arc of the grown outline is replaced by the
+    polygon circumscribed about it (sub-arcs of at most ``max_step``), so the
+    result contains the exact grown set and lies at most
+    ``distance * (1 / cos(max_step / 2) - 1)`` (2 % with the default) outside it.
+    """
+    p = np.asarray(poly, dtype=float)
+    if distance <= 0.0:
+        return p.copy()
+    e_in = p - np.roll(p, 1, axis=0)
+    e_out = np.roll(p, -1, axis=0) - p
+    a0 = np.arctan2(-e_in[:, 0], e_in[:, 1])  # outward (right) normal of each incoming edge, CCW ring
+    a1 = np.arctan2(-e_out[:, 0], e_out[:, 1])
+    sweep = np.mod(a1 - a0, 2 * np.pi)
+    out: list[FloatArray] = []
+    for v, start, turn in zip(p, a0, sweep):
+        k = max(int(np.ceil(turn / max_step - 1e-12)), 1)
+        step = turn / k
+        ang = start + step * np.arange(k + 1)
+        rad = distance / np.cos(step / 2.0)
+        out.append(v + rad * np.column_stack([np.cos(ang), np.sin(ang)]))
+    return np.vstack(out)
+
+
+def _iris_obstacles(geo: Any, pieces: ConvexPieces, margin: float) -> tuple[list[Any], FloatArray]:
+    """Drake convex sets covering every point closer than allowed (plus ``margin``) to an obstacle,
+    and the bounding box of each, shape (P, 4): discs exactly, boxes and polygons grown as
+    circumscribed polygons (:func:`grown_polygon`)."""
     out: list[Any] = []
-    ball_box = pieces.box_grow + margin
-    grow = pieces.grow + margin
+    aabb: list[FloatArray] = []
+    polys: list[FloatArray] = []
     for b in pieces.boxes:
+        ring = np.array([[b[0], b[1]], [b[2], b[1]], [b[2], b[3]], [b[0], b[3]]])
         if pieces.box_grow == 0.0:
-            out.append(geo.HPolyhedron.MakeBox(b[:2] - margin, b[2:] + margin))
+            polys.append(ring + margin * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]]))
         else:
-            out.append(geo.MinkowskiSum(geo.HPolyhedron.MakeBox(b[:2], b[2:]),
-                                        geo.Hyperellipsoid.MakeHypersphere(ball_box, np.zeros(2))))
+            polys.append(grown_polygon(ring, pieces.box_grow + margin))
+    polys.extend(grown_polygon(q, pieces.grow + margin) for q in pieces.polygons)
+    for q in polys:
+        out.append(geo.VPolytope(np.ascontiguousarray(q.T)))
+        aabb.append(np.concatenate([q.min(axis=0), q.max(axis=0)]))
+    grow = pieces.grow + margin
     for cx, cy, r in pieces.discs:
         out.append(geo.Hyperellipsoid.MakeHypersphere(r + grow, np.array([cx, cy])))
-    for poly in pieces.polygons:
-        out.append(geo.MinkowskiSum(geo.VPolytope(np.ascontiguousarray(poly.T)),
-                                    geo.Hyperellipsoid.MakeHypersphere(grow, np.zeros(2))))
-    return out
+        aabb.append(np.array([cx - r - grow, cy - r - grow, cx + r + grow, cy + r + grow]))
+    return out, np.array(aabb, dtype=float).reshape(-1, 4)
 
 
-def _in_regions(regions: list[tuple[FloatArray, FloatArray]], pts: FloatArray, tol: float) -> NDArray[np.bool_]:
-    covered = np.zeros(pts.shape[0], dtype=bool)
-    for a, b in regions:
-        covered |= (pts @ a.T <= b + tol).all(axis=1)
-    return covered
+def _region_clear(geo: Any, region: Any, a: FloatArray, b: FloatArray, checker: CollisionChecker,
+                  inner: FloatArray) -> bool:
+    """Is the convex polygon ``region`` free, by our checker: its outline valid, no obstacle inside?
+
+    ``inner`` holds a point of every obstacle piece: a piece wholly inside
+    the polygon would leave the outline valid.
+    """
+    v = np.asarray(geo.VPolytope(region).vertices(), dtype=float).T
+    if v.shape[0] < 3:
+        return False
+    c = v.mean(axis=0)
+    v = v[np.argsort(np.arctan2(v[:, 1] - c[1], v[:, 0] - c[0]), kind="stable")]
+    if not checker.segments_valid(v, np.roll(v, -1, axis=0)).all():
+        return False
+    return not (inner @ a.T <= b).all(axis=1).any()
 
 
 def _iris_regions(
     geo: Any, checker: CollisionChecker, pieces: ConvexPieces, s: FloatArray, g: FloatArray,
-    rng: np.random.Generator, max_regions: int, coverage: float, samples: int, margin: float,
-) -> tuple[list[Any], float, int, bool]:
-    """IRIS regions seeded at start, goal, then uncovered free points.
+    rng: np.random.Generator, max_regions: int, coverage: float, samples: int, margin: float, window: int,
+) -> tuple[list[Any], dict[str, Any]]:
+    """IRIS regions seeded at start, goal, then free points not yet covered.
 
-    Adds regions until they cover ``coverage`` of the free samples *and*
-    join start and goal (regions that intersect are joined), or until
-    ``max_regions``. Returns (regions, covered share, free samples, joined).
+    Until the regions cover ``coverage`` of the free samples, each new seed is
+    the uncovered sample farthest from the obstacles (large regions first).
+    Then, while they do not join start and goal (regions that intersect are
+    joined), each seed is the uncovered sample nearest to both what the
+    start's and what the goal's regions cover (the gap between them). At
+    most ``max_regions``. With more than ``window`` convex pieces,
+    each region grows in a square window about its seed sized to hold about
+    ``window`` of them on average (with the pieces that reach into it). A seed at which IRIS fails (Drake's
+    solver reports a numerical error) is skipped and counted.
+    Returns the regions and what to report: ``coverage``, ``coverage_samples``,
+    ``joined``, ``iris_failures``.
     """
+    from scipy.spatial import cKDTree
+
     m = margin
     dom = pieces.domain + np.array([m, m, -m, -m])
     domain = geo.HPolyhedron.MakeBox(dom[:2], dom[2:])
-    obstacles = _iris_obstacles(geo, pieces, m)
+    obstacles, aabb = _iris_obstacles(geo, pieces, m)
+    inner = np.vstack([(pieces.boxes[:, :2] + pieces.boxes[:, 2:]) / 2, pieces.discs[:, :2].reshape(-1, 2),
+                       *[q.mean(axis=0, keepdims=True) for q in pieces.polygons]])  # a point in each piece
+    # Many pieces: each region grows inside a window about its seed, among the pieces that reach
+    # into it (exact: the region lies in the window, and every piece meeting the window is there).
+    half = 0.5 * float(max(dom[2] - dom[0], dom[3] - dom[1])) * min(1.0, float(np.sqrt(window / max(len(obstacles), 1))))
     x0, y0, x1, y1 = checker.domain
     pts = np.column_stack([rng.uniform(x0, x1, samples), rng.uniform(y0, y1, samples)])
     free = pts[checker.points_valid(pts)]
+    room = checker.clearance_of_points(free)
     tol = 1e-9 * checker.diagonal
     options = geo.IrisOptions()
     options.random_seed = int(rng.integers(0, 2**31 - 1))
     regions: list[Any] = []
-    halfspaces: list[tuple[FloatArray, FloatArray]] = []
+    member: list[NDArray[np.bool_]] = []  # free samples in each region
     pairs: list[tuple[int, int]] = []
-    covered = np.zeros(free.shape[0], dtype=bool)
     ends = np.vstack([s, g])
     holds = np.zeros((0, 2), dtype=bool)  # region k holds start / goal
+    tried = np.zeros(free.shape[0], dtype=bool)  # seeds that gave nothing
+    failures = 0
 
-    def add(seed: FloatArray) -> NDArray[np.bool_]:
-        nonlocal holds
-        r = geo.Iris(obstacles, seed, domain, options)
+    def add(seed: FloatArray) -> bool:
+        nonlocal holds, failures
+        if 2 * half < max(dom[2] - dom[0], dom[3] - dom[1]):
+            lo, hi = np.maximum(seed - half, dom[:2]), np.minimum(seed + half, dom[2:])
+            near = (aabb[:, 0] <= hi[0]) & (aabb[:, 2] >= lo[0]) & (aabb[:, 1] <= hi[1]) & (aabb[:, 3] >= lo[1])
+            where, among = geo.HPolyhedron.MakeBox(lo, hi), [obstacles[k] for k in np.flatnonzero(near)]
+        else:
+            where, among = domain, obstacles
+        try:
+            r = geo.Iris(among, seed, where, options)
+        except RuntimeError:
+            failures += 1
+            return False
         a, b = np.asarray(r.A()), np.asarray(r.b())
+        if not (seed @ a.T <= b + tol).all():
+            return False
+        if not _region_clear(geo, r, a, b, checker, inner):  # Drake's solver slipped: never use it
+            failures += 1
+            return False
         pairs.extend((k, len(regions)) for k in range(len(regions)) if r.IntersectsWith(regions[k]))
         regions.append(r)
-        halfspaces.append((a, b))
+        member.append((free @ a.T <= b + tol).all(axis=1))
         holds = np.vstack([holds, (ends @ a.T <= b + tol).all(axis=1)])
-        out: NDArray[np.bool_] = (free @ a.T <= b + tol).all(axis=1)
-        return out
+        return True
+
+    def labels() -> IntArray:
+        return _components(len(regions), np.array(pairs, dtype=np.int64).reshape(-1, 2))
 
     def joined() -> bool:
-        if not (holds[:, 0].any() and holds[:, 1].any()):
+        if not regions or not (holds[:, 0].any() and holds[:, 1].any()):
             return False
-        lab = _components(len(regions), np.array(pairs, dtype=np.int64).reshape(-1, 2))
+        lab = labels()
         return bool(set(lab[holds[:, 0]]) & set(lab[holds[:, 1]]))
 
-    for col, seed in enumerate((s, g)):
+    def covered() -> NDArray[np.bool_]:
+        return np.any(member, axis=0) if member else np.zeros(free.shape[0], dtype=bool)
+
+    for col in (0, 1):  # the start's region, then the goal's unless it holds the goal too
         if len(regions) < max_regions and not holds[:, col].any():
-            covered |= add(seed)
-    while len(regions) < max_regions and free.shape[0] and not (covered.mean() >= coverage and joined()):
-        if covered.all():
+            add(ends[col])
+    while len(regions) < max_regions and free.shape[0]:
+        cov = covered()
+        link = joined()
+        if link and cov.mean() >= coverage:
             break
-        first = int(np.flatnonzero(~covered)[0])
-        now = add(free[first])
-        if not now[first]:  # the region missed its own seed (no progress there): drop that point
-            covered[first] = True
-        covered |= now
-    share = float(_in_regions(halfspaces, free, tol).mean()) if free.shape[0] else 0.0
-    return regions, share, int(free.shape[0]), joined() if regions else False
+        cand = np.flatnonzero(~cov & ~tried)
+        if cand.size == 0:
+            break
+        if link or cov.mean() < coverage:  # cover: the free sample farthest from the obstacles
+            pick = int(cand[int(np.argmax(room[cand]))])
+        else:  # bridge: the uncovered sample nearest to both the start's and the goal's regions
+            lab = labels()
+            gap = np.zeros(cand.size)
+            for col in (0, 1):
+                mine = np.flatnonzero(np.isin(lab, lab[holds[:, col]]))  # regions joined to this end
+                near = free[np.any([member[k] for k in mine], axis=0)] if mine.size else np.zeros((0, 2))
+                d, _ = cKDTree(near if near.shape[0] else ends[col : col + 1]).query(free[cand])
+                gap += d
+            pick = int(cand[int(np.argmin(gap))])
+        if not add(free[pick]):
+            tried[pick] = True
+    share = float(covered().mean()) if free.shape[0] else 0.0
+    return regions, {"coverage": share, "coverage_samples": int(free.shape[0]), "joined": joined(),
+                     "iris_failures": failures, "iris_window": 2 * half, "pieces": len(obstacles)}
 
 
 def gcs(
@@ -306,6 +415,7 @@ def gcs(
     coverage: float = 0.95,
     samples: int = 4000,
     max_rounded_paths: int = 5,
+    window: int = 40,
 ) -> PlannerResult:
     """Drake's GCS through exact free boxes (box worlds) or IRIS regions (elsewhere), certified.
 
@@ -331,6 +441,10 @@ def gcs(
         Random points for the IRIS seeds and the coverage estimate.
     max_rounded_paths : int
         Paths GCS rounds from its convex relaxation.
+    window : int
+        IRIS: with more convex pieces than this, each region grows in a window
+        about its seed holding about this many on average (IRIS's time grows with
+        the pieces it separates from).
 
     Returns
     -------
@@ -358,7 +472,7 @@ def gcs(
     settings: dict[str, Any] = {
         "budget": max_regions, "margin": m0, "order": 3, "max_speed": float(max_speed),
         "continuity": int(continuity), "coverage": float(coverage), "samples": int(samples),
-        "max_rounded_paths": int(max_rounded_paths),
+        "max_rounded_paths": int(max_rounded_paths), "window": int(window),
     }
     bad = endpoint_failure("gcs", checker, s, g, t0, settings)
     if bad is not None:
@@ -370,7 +484,7 @@ def gcs(
     def result(status: PlannerStatus, reason: str, **extra: Any) -> PlannerResult:
         info["time_s"] = time.perf_counter() - t0
         res = finish("gcs", status, reason, extra.pop("path", None), 0, t0, settings)
-        return PlannerResult(**{**res.__dict__, "info": dict(info), **extra})
+        return dataclasses.replace(res, info=dict(info), **extra)
 
     # -- regions
     t_reg = time.perf_counter()
@@ -409,11 +523,11 @@ def gcs(
     else:
         m = m0
         with _quiet_drake():
-            regions, share, n_free, linked = _iris_regions(
-                geo, checker, pieces, s, g, gen, max_regions, coverage, samples, m)
-        info.update(regions="iris", n_regions=len(regions), coverage=share, coverage_samples=n_free,
-                    joined=linked, margin=m)
-        if not linked:
+            regions, found = _iris_regions(geo, checker, pieces, s, g, gen, max_regions, coverage, samples, m,
+                                           window)
+        info.update(regions="iris", n_regions=len(regions), margin=m, **found)
+        share = found["coverage"]
+        if not found["joined"]:
             info["regions_s"] = time.perf_counter() - t_reg
             return result(
                 PlannerStatus.BUDGET_EXHAUSTED,
@@ -442,8 +556,12 @@ def gcs(
     options.max_rounded_paths = int(max_rounded_paths)
     options.rounding_seed = int(gen.integers(0, 2**31 - 1))
     options.solver = solvers.ClarabelSolver()
-    with _quiet_drake():
-        traj, sol = opt.SolvePath(source, target, options)
+    try:
+        with _quiet_drake():
+            traj, sol = opt.SolvePath(source, target, options)
+    except RuntimeError as exc:
+        info["solve_s"] = time.perf_counter() - t_gcs
+        return result(PlannerStatus.DIVERGED, f"GCS's solve failed: {exc}")
     info["solve_s"] = time.perf_counter() - t_gcs
     info["solver"] = sol.get_solver_id().name()
     if not sol.is_success():
