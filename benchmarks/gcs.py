@@ -23,6 +23,17 @@ medians):
 
 Prints one Markdown table, Drake's version, the solver that ran and the load
 average before and after; writes every row to a CSV.
+
+    python benchmarks/gcs.py --coverage 0.99
+
+GCS alone (lengths over the optimum) on the six at the Euclidean
+clearance 0.02 m, with IRIS asked for that coverage.
+
+    python benchmarks/gcs.py --generated [--seeds 3]
+
+GCS alone (one run each, default settings, clearance 0) on the generated
+families (``splinepath.generate``, seeds 0..N-1): status, regions, coverage,
+time, length over the optimum.
 """
 
 from __future__ import annotations
@@ -92,6 +103,37 @@ def run(name: str, clearance: float, shape: str, repeats: int) -> dict[str, Any]
     return row
 
 
+def generated(seeds: int) -> int:
+    from splinepath.generate import GENERATORS, generate
+
+    print("| family | seed | obstacles | GCS status | regions | coverage | regions s | solve s | total s "
+          "| length / opt | certified |")
+    print("|" + "---|" * 11)
+    gcs = get_planner("gcs")
+    for kind in sorted(GENERATORS):
+        for seed in range(seeds):
+            sc = generate(kind, seed=seed)
+            res = gcs(CollisionChecker(sc), sc.start, sc.goal, rng=0)
+            ratio = res.info.get("curve_length", np.inf) / shortest_path(sc).length
+            cert = res.certificate is not None and res.certificate.collision_free
+            print(f"| {kind} | {seed} | {len(sc.obstacles)} | {res.status.value} | {res.info.get('n_regions')} "
+                  f"{res.info.get('regions')} | {res.info.get('coverage', 0):.3f} | {res.info.get('regions_s', 0):.2f} "
+                  f"| {res.info.get('solve_s', 0):.2f} | {res.time_s:.2f} | {ratio:.4f} | {yes(cert)} |", flush=True)
+    return 0
+
+
+def coverage_only(coverage: float) -> int:
+    gcs = get_planner("gcs")
+    print(f"| scenario (0.02 m disc) | regions | coverage | length / opt (coverage {coverage:g}) |")
+    print("|---|---|---|---|")
+    for name in bundled_names():
+        sc = bundled(name)
+        res = gcs(CollisionChecker(sc, clearance=0.02), sc.start, sc.goal, rng=0, coverage=coverage)
+        ratio = res.info.get("curve_length", np.inf) / shortest_path(sc, clearance=0.02).length
+        print(f"| {name} | {res.info.get('n_regions')} | {res.info.get('coverage', 0):.3f} | {ratio:.4f} |", flush=True)
+    return 0
+
+
 def yes(v: Any) -> str:
     return "yes" if v else "no"
 
@@ -101,7 +143,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--scenarios", nargs="+", default=None)
     ap.add_argument("--csv", type=Path, default=Path("benchmarks/results/gcs.csv"))
+    ap.add_argument("--generated", action="store_true", help="GCS alone on the generated families")
+    ap.add_argument("--seeds", type=int, default=3, help="seeds per family (with --generated)")
+    ap.add_argument("--coverage", type=float, default=None, help="GCS alone, IRIS asked for this coverage")
     args = ap.parse_args(argv)
+    if args.coverage is not None:
+        return coverage_only(args.coverage)
+    if args.generated:
+        load = os.getloadavg()
+        code = generated(args.seeds)
+        print(f"\nload average {tuple(round(x, 2) for x in load)} before, "
+              f"{tuple(round(x, 2) for x in os.getloadavg())} after")
+        return code
     load0 = os.getloadavg()
     t0 = time.perf_counter()
     rows = [run(n, c, s, args.repeats) for c, s in CONFIGS for n in (args.scenarios or bundled_names())]
