@@ -29,7 +29,7 @@ average before and after; writes every row to a CSV.
 GCS alone (lengths over the optimum) on the six at the Euclidean
 clearance 0.02 m, with IRIS asked for that coverage.
 
-    python benchmarks/gcs.py --generated [--seeds 3]
+    python benchmarks/gcs.py --generated [--seeds 3] [--budget 40] [--families maze ...]
 
 GCS alone (one run each, default settings, clearance 0) on the generated
 families (``splinepath.generate``, seeds 0..N-1): status, regions, coverage,
@@ -103,17 +103,17 @@ def run(name: str, clearance: float, shape: str, repeats: int) -> dict[str, Any]
     return row
 
 
-def generated(seeds: int) -> int:
+def generated(seeds: int, budget: int | None, kinds: list[str] | None) -> int:
     from splinepath.generate import GENERATORS, generate
 
     print("| family | seed | obstacles | GCS status | regions | coverage | regions s | solve s | total s "
           "| length / opt | certified |")
     print("|" + "---|" * 11)
     gcs = get_planner("gcs")
-    for kind in sorted(GENERATORS):
+    for kind in kinds or sorted(GENERATORS):
         for seed in range(seeds):
             sc = generate(kind, seed=seed)
-            res = gcs(CollisionChecker(sc), sc.start, sc.goal, rng=0)
+            res = gcs(CollisionChecker(sc), sc.start, sc.goal, rng=0, budget=budget)
             ratio = res.info.get("curve_length", np.inf) / shortest_path(sc).length
             cert = res.certificate is not None and res.certificate.collision_free
             print(f"| {kind} | {seed} | {len(sc.obstacles)} | {res.status.value} | {res.info.get('n_regions')} "
@@ -145,13 +145,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--csv", type=Path, default=Path("benchmarks/results/gcs.csv"))
     ap.add_argument("--generated", action="store_true", help="GCS alone on the generated families")
     ap.add_argument("--seeds", type=int, default=3, help="seeds per family (with --generated)")
+    ap.add_argument("--budget", type=int, default=None, help="the most IRIS regions (with --generated)")
+    ap.add_argument("--families", nargs="+", default=None, help="generated families (with --generated)")
     ap.add_argument("--coverage", type=float, default=None, help="GCS alone, IRIS asked for this coverage")
     args = ap.parse_args(argv)
     if args.coverage is not None:
         return coverage_only(args.coverage)
     if args.generated:
         load = os.getloadavg()
-        code = generated(args.seeds)
+        code = generated(args.seeds, args.budget, args.families)
         print(f"\nload average {tuple(round(x, 2) for x in load)} before, "
               f"{tuple(round(x, 2) for x in os.getloadavg())} after")
         return code
