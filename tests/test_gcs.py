@@ -198,3 +198,10 @@ def test_grown_polygons_hold_the_exact_grown_set_and_little_more() -> None:
         outer = shapely.Polygon(grown_polygon(tri, d)).convex_hull
         assert outer.buffer(1e-12).contains(exact)
         assert shapely.hausdorff_distance(outer.exterior, exact.exterior) <= 0.02 * d + 1e-9
+
+
+def test_its_polyline_seeds_the_certified_fit(drake: None) -> None:
+    from splinepath import bundled, plan
+
+    res = plan(bundled(4), seed=0, planner="gcs")
+    assert res.collision_free

@@ -453,7 +453,7 @@ def gcs(
         ``certificate`` its certificate, ``path`` dense points on it, ``length``
         that polyline's length; ``info``: ``regions`` (kind and count),
         ``coverage``, ``solver``, ``drake``, ``solve_s`` (GCS alone),
-        ``regions_s``, ``curve_length``, ``margin``.
+        ``regions_s``, ``curve_length``, ``margin``; ``iterations`` the regions used.
     """
     t0 = time.perf_counter()
     geo, planning, solvers = _pydrake()
@@ -483,7 +483,7 @@ def gcs(
 
     def result(status: PlannerStatus, reason: str, **extra: Any) -> PlannerResult:
         info["time_s"] = time.perf_counter() - t0
-        res = finish("gcs", status, reason, extra.pop("path", None), 0, t0, settings)
+        res = finish("gcs", status, reason, extra.pop("path", None), int(info.get("n_regions", 0)), t0, settings)
         return dataclasses.replace(res, info=dict(info), **extra)
 
     # -- regions
@@ -583,8 +583,15 @@ def gcs(
                       f"GCS's curve is not certified ({cert.status.value}{where}, clearance lower bound "
                       f"{cert.min_clearance_lower:.3g} m, required {checker.clearance:g})",
                       path=path, curve=curve, certificate=cert)
-    spare = cert.min_clearance_lower - checker.clearance
-    path = curve.polyline(max(0.5 * spare, 1e-9 * diag))
+    # Chords within half the certified spare clearance of the curve keep the clearance; a curve
+    # that grazes it would need too many points, so the sag is raised until they fit (and checked).
+    sag = max(0.5 * (cert.min_clearance_lower - checker.clearance), 1e-9 * diag)
+    while True:
+        try:
+            path = curve.polyline(sag)
+            break
+        except ValueError:
+            sag *= 4.0
     path[0], path[-1] = s, g
     valid = checker.segments_valid(path[:-1], path[1:])
     if not valid.all():
