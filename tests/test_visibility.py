@@ -311,17 +311,19 @@ def test_walls_1_mm_thick_in_a_1_m_world_plan_certified() -> None:
     walls = [sp.Rectangle(0.25, 0.0, 0.251, 0.7), sp.Rectangle(0.5, 0.3, 0.501, 1.0),
              sp.Rectangle(0.75, 0.0, 0.751, 0.7)]
     sc = sp.Scenario(UNIT, (0.1, 0.1), (0.9, 0.1), walls)
-    # The default turn radius (4.2 mm) rounds three hairpins: 1.0122 x the optimum.
-    _certified_and_close(sc, 1.02)
+    # The default turn radius (4.2 mm) rounds three hairpins: 1.0027 x the optimum, within 1e-4
+    # of the optimum plus the curvature allowance (the fit alone gave 1.0122 x).
+    result = _certified_and_close(sc, 1.005)
+    allowance = result.front_end.info["allowance"]
+    assert result.metrics.length <= 1.001 * (result.front_end.length + allowance)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: with min_turn_radius 0 the fit around 1 mm walls blows up "
-                   "(8.23 m curve for a 2.18 m optimum, certificate: collision); see benchmarks/README.md")
 def test_walls_1_mm_thick_plan_certified_with_no_turn_radius() -> None:
     walls = [sp.Rectangle(0.25, 0.0, 0.251, 0.7), sp.Rectangle(0.5, 0.3, 0.501, 1.0),
              sp.Rectangle(0.75, 0.0, 0.751, 0.7)]
     sc = sp.Scenario(UNIT, (0.1, 0.1), (0.9, 0.1), walls)
-    _certified_and_close(sc, 1.01, min_turn_radius=0.0)
+    # The fit alone blew up here (an 8.23 m curve for a 2.18 m optimum, in collision).
+    _certified_and_close(sc, 1.001, min_turn_radius=0.0)
 
 
 def test_the_visibility_front_end_is_not_blind_to_the_best_corridor() -> None:

@@ -51,6 +51,9 @@ class FrontEnd:
     info : dict
         Search figures (expansions, checks, circles).
     time_s : float
+    tangent : TangentPath or None
+        For ``"visibility"``: the exact path as arcs and segments (the fit
+        starts from it, :mod:`splinepath.rounding`); None otherwise.
     """
 
     planner: str
@@ -60,6 +63,7 @@ class FrontEnd:
     margin: float
     info: dict[str, Any] = field(default_factory=dict)
     time_s: float = 0.0
+    tangent: TangentPath | None = field(default=None, repr=False, compare=False)
 
 
 def seed_polyline(tangent: TangentPath, checker: CollisionChecker, margin: float) -> tuple[FloatArray, float]:
@@ -181,6 +185,7 @@ def visibility_front_end(
         info={"expansions": tangent.expansions, "checks": tangent.checks, "circles": tangent.n_circles,
               "allowance": curvature_allowance(tangent, turn_radius), "turn_radius": float(turn_radius)},
         time_s=time.perf_counter() - t0,
+        tangent=tangent,
     )
 
 

@@ -595,6 +595,9 @@ def _fit_objective(
             time_limits=time_limits,
             energy=term,
             seed_knots=seed_knots,
+            tangent=fe.tangent,
+            seed_margin=fe.margin,
+            curvature_strict=cfg.turn_radius is not None,
         )
 
     if energy is None:

@@ -60,6 +60,7 @@ same way.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -71,8 +72,10 @@ from scipy.optimize import minimize
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
 from ._jit import jit
+from .rounding import RoundedPath, _rounded, bends, rounded_knots
 from .spline import PathSpline, chord_parameters
 from .spline import basis_matrix as spline_basis
+from .visibility import TangentPath
 
 FloatArray = NDArray[np.float64]
 
@@ -544,10 +547,10 @@ def initial_knots(
 
 
 def _timed_certify(
-    spline: PathSpline, checker: CollisionChecker, timings: dict[str, float] | None
+    spline: PathSpline, checker: CollisionChecker, timings: dict[str, float] | None, initial_splits: int = 32
 ) -> Certificate:
     t0 = time.perf_counter()
-    cert = certify(spline, checker)
+    cert = certify(spline, checker, initial_splits=initial_splits)
     if timings is not None:
         timings["verify"] = timings.get("verify", 0.0) + time.perf_counter() - t0
     return cert
@@ -571,8 +574,17 @@ def smooth_certified(
     time_limits: tuple[float, float, float] | None = None,
     energy: EnergyTerm | None = None,
     seed_knots: FloatArray | None = None,
+    tangent: TangentPath | None = None,
+    seed_margin: float | None = None,
+    curvature_strict: bool = False,
 ) -> SmoothingResult:
     """Fit the shortest natural cubic spline near ``polyline`` that keeps the clearance.
+
+    With the front-end's exact path (``tangent``), the spline through it a
+    margin off the obstacles with its bends rounded (:func:`rounded_start`)
+    is tried first, and returned without any fit when it certifies; the fit
+    below runs only when it does not (nor with another objective, seed knots
+    or clamped end tangents, which that start does not know).
 
     Parameters
     ----------
@@ -618,10 +630,25 @@ def smooth_certified(
         Clamp the curve's first derivative at the start (end) to it: a heading
         (:func:`splinepath.spline.heading_tangent`); natural ends otherwise.
 
+    tangent : TangentPath, optional
+        The exact path the polyline was seeded from (the ``"visibility"`` front-end).
+    seed_margin : float, metres, optional
+        The margin the front-end's seed kept (default ``margin``).
+    curvature_strict : bool
+        The turn radius is to be proven: the rounded start must keep it everywhere.
+
     Returns
     -------
     SmoothingResult
     """
+    rescue: SmoothingResult | None = None
+    if (tangent is not None and time_limits is None and energy is None and seed_knots is None
+            and start_tangent is None and end_tangent is None):
+        m0 = margin if seed_margin is None or not seed_margin > 0 else min(seed_margin, margin)
+        rescue, full = rounded_start(tangent, checker, margin=m0, spacing=spacing, min_turn_radius=min_turn_radius,
+                                     timings=timings)
+        if rescue is not None and full:
+            return rescue
     # A segment that runs along an obstacle (a wall's face, between two of its
     # corners) needs stiffer knots than one across open space, or the spline's
     # overshoot at its bends reaches the wall in between.
@@ -693,6 +720,12 @@ def smooth_certified(
         fit_once(t, np.union1d(base, extra), mu_schedule[-1])
         spline = PathSpline(knots, t, start_tangent=start_tangent, end_tangent=end_tangent)
         cert = _timed_certify(spline, checker, timings)
+    if rescue is not None:
+        # The rounded start certified only with some bends turning tighter than the radius: the
+        # fit's curve is kept when it is certified and (unless the radius is to be proven) no
+        # more than 0.2 % longer.
+        if not cert.collision_free or (not curvature_strict and spline.length() > 1.002 * rescue.spline.length()):
+            return dataclasses.replace(rescue, n_rounds=rounds, nfev=nfev)
     return SmoothingResult(
         spline=spline,
         certificate=cert,
@@ -701,3 +734,76 @@ def smooth_certified(
         nfev=nfev,
         history=np.asarray(history),
     )
+
+
+#: The rounded start turns its bends at this many times the turn radius: a C2 spline through a
+#: line-arc junction overshoots the arc's curvature by about 14 %.
+ROUNDING_OVERSHOOT = 1.15
+
+
+def rounded_start(
+    tangent: TangentPath,
+    checker: CollisionChecker,
+    *,
+    margin: float,
+    spacing: float,
+    min_turn_radius: float = 0.0,
+    timings: dict[str, float] | None = None,
+    tries: int = 6,
+) -> tuple[SmoothingResult | None, bool]:
+    """The spline through the exact path a margin off the obstacles, bends rounded
+    (:mod:`splinepath.rounding`), when it needs no fit.
+
+    Bends are rounded at ``ROUNDING_OVERSHOOT x min_turn_radius``. The spline is
+    kept only when it is certified with a quarter of its margin to spare and
+    its length is that of the rounded path (to 5e-4 relative). Otherwise it is
+    rebuilt (``tries`` in all): where the certificate found a collision (or the
+    construction does not exist) the nearest bend's margin is quartered and
+    its rounding radius halved; where the curve is certified too close, every
+    margin is quartered.
+
+    Returns
+    -------
+    result : SmoothingResult or None
+        The curve (certified), or None when no try certified.
+    full : bool
+        Every bend was rounded at the full radius and the sampled curvature
+        stays under ``1 / min_turn_radius`` (always true without a radius).
+    """
+    arcs = bends(tangent)
+    ms = np.full(len(arcs), float(margin))
+    rhos = np.full(len(arcs), ROUNDING_OVERSHOOT * float(min_turn_radius))
+    centers = np.array([a.center for a in arcs], dtype=float).reshape(-1, 2)
+    radii = np.array([a.radius for a in arcs], dtype=float)
+    for _ in range(tries):
+        built = _rounded(tangent, ms, rhos)
+        if not isinstance(built, RoundedPath):
+            if built < 0:
+                return None, False
+            ms[built] *= 0.25  # no such path: that bend keeps less margin and turns tighter
+            rhos[built] *= 0.5
+            continue
+        knots = rounded_knots(built, spacing=spacing, growth=2.0)
+        if knots.shape[0] < 2:
+            return None, False
+        spline = PathSpline(knots)
+        cert = _timed_certify(spline, checker, timings, initial_splits=2)
+        if cert.collision_free and cert.min_clearance_lower - checker.clearance >= 0.25 * built.margin:
+            length = spline.length()
+            if length > built.length * (1.0 + 5e-4):
+                return None, False
+            full = True
+            if min_turn_radius > 0.0:
+                s = sample_parameters(spline.breakpoints, 16)
+                full = bool((rhos >= ROUNDING_OVERSHOOT * min_turn_radius).all()) and bool(
+                    float(np.abs(spline.curvature(s)).max()) * min_turn_radius <= 1.0)
+            return SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
+                                   history=np.array([length])), full
+        if cert.witness is not None and centers.shape[0]:
+            w = np.array(cert.witness[1:])
+            k = int(np.argmin(np.abs(np.hypot(*(centers - w).T) - radii)))
+            ms[k] *= 0.25
+            rhos[k] *= 0.5
+        else:
+            ms *= 0.25
+    return None, False
