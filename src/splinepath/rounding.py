@@ -67,12 +67,33 @@ class RoundedPath:
     margin : float, metres
         The smallest margin kept from the front-end's circles.
     length : float, metres
+    groups : list of tuple of int
+        The front-end's bends (:func:`bends` indices) each arc replaces.
     """
 
     arcs: list[tuple[FloatArray, float, float, float]]
     segments: list[tuple[FloatArray, FloatArray]]
     margin: float
     length: float
+    groups: list[tuple[int, ...]]
+
+    def near(self, point: FloatArray) -> tuple[int, ...]:
+        """The bends whose rounding shapes the piece of the path nearest ``point``: an arc's own,
+        or both ends' of a segment."""
+        best, out = math.inf, ()
+        n = len(self.arcs)
+        for k, (a, b) in enumerate(self.segments):
+            ab = b - a
+            f = float(np.clip((point - a) @ ab / max(float(ab @ ab), 1e-300), 0.0, 1.0))
+            d = math.dist(point, a + f * ab)
+            if d < best:
+                best = d
+                out = (self.groups[k - 1] if k > 0 else ()) + (self.groups[k] if k < n else ())
+        for k, (c, r, _, _) in enumerate(self.arcs):
+            d = abs(math.dist(point, c) - r)
+            if d < best:
+                best, out = d, self.groups[k]
+        return out
 
 
 def _tangent(d1: _Disc, d2: _Disc) -> tuple[FloatArray, FloatArray] | None:
@@ -166,6 +187,7 @@ def _rounded(tangent: TangentPath, margin: float | FloatArray, radius: float | F
 
     discs = [_Disc(start, 0.0, 0.0, 0.0, float(ms.max(initial=0.0)))]
     owner = [-1]  # the first bend of each disc
+    groups: list[tuple[int, ...]] = []
     i = 0
     while i < len(arcs):
         a = arcs[i]
@@ -177,6 +199,7 @@ def _rounded(tangent: TangentPath, margin: float | FloatArray, radius: float | F
         if a.radius + mi >= rho:
             discs.append(_Disc(np.asarray(a.center, dtype=float), a.radius + mi, wind, abs(a.sweep), mi))
             owner.append(i)
+            groups.append((i,))
             i += 1
             continue
         # A group: following arcs of the same winding, small, joined by segments under 2 rho.
@@ -200,6 +223,7 @@ def _rounded(tangent: TangentPath, margin: float | FloatArray, radius: float | F
             return i  # the group does not fit in one circle of the radius
         discs.append(_Disc(c, rho, wind, abs(total), float(margins.min())))
         owner.append(i)
+        groups.append(tuple(group))
         i = j
     discs.append(_Disc(goal, 0.0, 0.0, 0.0, discs[0].margin))
     owner.append(len(arcs) - 1)
@@ -223,7 +247,7 @@ def _rounded(tangent: TangentPath, margin: float | FloatArray, radius: float | F
         out_arcs.append((d.center, d.radius, a_in, d.wind * sweep))
         length += d.radius * sweep
     return RoundedPath(out_arcs, segments, min(d.margin for d in discs[1:-1]) if len(discs) > 2 else
-                       discs[0].margin, float(length))
+                       discs[0].margin, float(length), groups)
 
 
 def _graded(a: FloatArray, b: FloatArray, h_a: float, h_b: float, h_max: float, growth: float) -> FloatArray:

@@ -75,7 +75,7 @@ from ._jit import jit
 from .rounding import RoundedPath, _rounded, bends, rounded_knots
 from .spline import PathSpline, chord_parameters
 from .spline import basis_matrix as spline_basis
-from .visibility import TangentPath
+from .visibility import Arc, TangentPath
 
 FloatArray = NDArray[np.float64]
 
@@ -722,9 +722,9 @@ def smooth_certified(
         cert = _timed_certify(spline, checker, timings)
     if rescue is not None:
         # The rounded start certified only with some bends turning tighter than the radius: the
-        # fit's curve is kept when it is certified and (unless the radius is to be proven) no
-        # more than 0.2 % longer.
-        if not cert.collision_free or (not curvature_strict and spline.length() > 1.002 * rescue.spline.length()):
+        # fit's curve (which keeps to it better) is kept when it is certified and, unless the
+        # radius is to be proven, no more than 0.4 % longer.
+        if not cert.collision_free or (not curvature_strict and spline.length() > 1.004 * rescue.spline.length()):
             return dataclasses.replace(rescue, n_rounds=rounds, nfev=nfev)
     return SmoothingResult(
         spline=spline,
@@ -734,6 +734,24 @@ def smooth_certified(
         nfev=nfev,
         history=np.asarray(history),
     )
+
+
+def _spare_width(arcs: list[Arc], checker: CollisionChecker, reach: float) -> FloatArray:
+    """Free room beyond the clearance at each bend's apex, to the nearest obstacle (or border
+    side) other than the bend's own (the nearest); ``inf`` when none is within ``reach``."""
+    spare = np.full(len(arcs), np.inf)
+    if not arcs:
+        return spare
+    mid = np.array([a.start + 0.5 * a.sweep for a in arcs])
+    apex = np.array([a.center for a in arcs], dtype=float) + np.array([a.radius for a in arcs])[:, None] * (
+        np.column_stack([np.cos(mid), np.sin(mid)]))
+    prox = checker.proximity(apex, checker.clearance + reach)
+    order = np.lexsort((prox.distance, prox.point))
+    point, dist = prox.point[order], prox.distance[order]
+    first = np.r_[True, point[1:] != point[:-1]]
+    second = np.flatnonzero(~first & np.r_[False, first[:-1]])  # the second row of each point
+    spare[point[second]] = np.maximum(dist[second] - checker.clearance, 0.0)
+    return spare
 
 
 #: The rounded start turns its bends at this many times the turn radius: a C2 spline through a
@@ -754,12 +772,14 @@ def rounded_start(
     """The spline through the exact path a margin off the obstacles, bends rounded
     (:mod:`splinepath.rounding`), when it needs no fit.
 
-    Bends are rounded at ``ROUNDING_OVERSHOOT x min_turn_radius``. The spline is
+    Bends are rounded at ``ROUNDING_OVERSHOOT x min_turn_radius``; each keeps
+    ``margin``, or 0.3 x the free room beside it where that is less (a slit). The spline is
     kept only when it is certified with a quarter of its margin to spare and
     its length is that of the rounded path (to 5e-4 relative). Otherwise it is
-    rebuilt (``tries`` in all): where the certificate found a collision (or the
-    construction does not exist) the nearest bend's margin is quartered and
-    its rounding radius halved; where the curve is certified too close, every
+    rebuilt (``tries`` in all): where the certificate found a collision, the
+    bends that shape the piece of the path nearest it (where the construction
+    does not exist, the bend at fault) keep a quarter of their margin and half
+    their rounding radius; where the curve is certified too close, every
     margin is quartered.
 
     Returns
@@ -771,10 +791,8 @@ def rounded_start(
         stays under ``1 / min_turn_radius`` (always true without a radius).
     """
     arcs = bends(tangent)
-    ms = np.full(len(arcs), float(margin))
     rhos = np.full(len(arcs), ROUNDING_OVERSHOOT * float(min_turn_radius))
-    centers = np.array([a.center for a in arcs], dtype=float).reshape(-1, 2)
-    radii = np.array([a.radius for a in arcs], dtype=float)
+    ms = np.minimum(float(margin), 0.3 * _spare_width(arcs, checker, 8.0 * float(margin)))
     for _ in range(tries):
         built = _rounded(tangent, ms, rhos)
         if not isinstance(built, RoundedPath):
@@ -799,11 +817,10 @@ def rounded_start(
                     float(np.abs(spline.curvature(s)).max()) * min_turn_radius <= 1.0)
             return SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
                                    history=np.array([length])), full
-        if cert.witness is not None and centers.shape[0]:
-            w = np.array(cert.witness[1:])
-            k = int(np.argmin(np.abs(np.hypot(*(centers - w).T) - radii)))
-            ms[k] *= 0.25
-            rhos[k] *= 0.5
+        if cert.witness is not None and arcs:
+            near = list(built.near(np.array(cert.witness[1:])))
+            ms[near] *= 0.25
+            rhos[near] *= 0.5
         else:
             ms *= 0.25
     return None, False
