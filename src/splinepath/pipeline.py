@@ -27,13 +27,14 @@ from __future__ import annotations
 import dataclasses
 import math
 import secrets
+import sys
 import time
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from .certificate import Certificate, certify
 from .collision import CollisionChecker, PreparedWorld
@@ -635,6 +636,17 @@ def _rrt_with_retries(
 
 
 
+_BLAS: list[tuple[int, ThreadpoolController]] = []
+
+
+def _blas_controller() -> ThreadpoolController:
+    """threadpoolctl's view of the loaded BLAS libraries, found once (scanning them costs ~1 ms a
+    plan) and again whenever modules were imported since (a library may have come with them)."""
+    if not _BLAS or _BLAS[0][0] != len(sys.modules):
+        _BLAS[:] = [(len(sys.modules), ThreadpoolController())]
+    return _BLAS[0][1]
+
+
 def plan(
     scenario: Scenario,
     *,
@@ -695,7 +707,7 @@ def plan(
         scenario, method, seed, clearance, clearance_shape, settings)
     # The work is many small matrix products, for which BLAS threads only
     # add overhead (5x slower on two cores): run them single-threaded.
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _blas_controller().limit(limits=1, user_api="blas"):
         return _plan(scenario, method, seed, clearance, clearance_shape, world, settings)
 
 

@@ -80,7 +80,8 @@ class RoundedPath:
     def near(self, point: FloatArray) -> tuple[int, ...]:
         """The bends whose rounding shapes the piece of the path nearest ``point``: an arc's own,
         or both ends' of a segment."""
-        best, out = math.inf, ()
+        best = math.inf
+        out: tuple[int, ...] = ()
         n = len(self.arcs)
         for k, (a, b) in enumerate(self.segments):
             ab = b - a

@@ -736,22 +736,26 @@ def smooth_certified(
     )
 
 
-def _spare_width(arcs: list[Arc], checker: CollisionChecker, reach: float) -> FloatArray:
-    """Free room beyond the clearance at each bend's apex, to the nearest obstacle (or border
-    side) other than the bend's own (the nearest); ``inf`` when none is within ``reach``."""
-    spare = np.full(len(arcs), np.inf)
+def _spare_width(arcs: list[Arc], checker: CollisionChecker, reach: float, steps: int = 12) -> FloatArray:
+    """Free room beyond the clearance at each bend: how far, up to ``reach``, a segment from the
+    bend's apex along its outward normal stays valid (bisection to ``reach / 2^steps``); ``inf``
+    when the whole reach is free."""
     if not arcs:
-        return spare
+        return np.zeros(0)
     mid = np.array([a.start + 0.5 * a.sweep for a in arcs])
-    apex = np.array([a.center for a in arcs], dtype=float) + np.array([a.radius for a in arcs])[:, None] * (
-        np.column_stack([np.cos(mid), np.sin(mid)]))
-    prox = checker.proximity(apex, checker.clearance + reach)
-    order = np.lexsort((prox.distance, prox.point))
-    point, dist = prox.point[order], prox.distance[order]
-    first = np.r_[True, point[1:] != point[:-1]]
-    second = np.flatnonzero(~first & np.r_[False, first[:-1]])  # the second row of each point
-    spare[point[second]] = np.maximum(dist[second] - checker.clearance, 0.0)
-    return spare
+    u = np.column_stack([np.cos(mid), np.sin(mid)])
+    apex = np.array([a.center for a in arcs], dtype=float) + np.array([a.radius for a in arcs])[:, None] * u
+    far = checker.segments_valid(apex, apex + reach * u)
+    lo = np.zeros(len(arcs))
+    hi = np.full(len(arcs), reach)
+    open_ = np.flatnonzero(~far)
+    for _ in range(steps if open_.size else 0):
+        half = 0.5 * (lo[open_] + hi[open_])
+        ok = checker.segments_valid(apex[open_], apex[open_] + half[:, None] * u[open_])
+        lo[open_] = np.where(ok, half, lo[open_])
+        hi[open_] = np.where(ok, hi[open_], half)
+    out: FloatArray = np.where(far, np.inf, lo)
+    return out
 
 
 #: The rounded start turns its bends at this many times the turn radius: a C2 spline through a
