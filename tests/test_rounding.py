@@ -1,0 +1,101 @@
+"""The rounded start of the certified fit: the exact path a margin off the obstacles, bends rounded."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import splinepath as sp
+from splinepath.certificate import certify
+from splinepath.check import check_result
+from splinepath.collision import CollisionChecker
+from splinepath.frontend import curvature_allowance
+from splinepath.io import result_to_dict
+from splinepath.rounding import _farthest_center, bends, rounded_knots, rounded_path
+from splinepath.spline import PathSpline
+from splinepath.visibility import tangent_search
+
+UNIT = (0.0, 0.0, 1.0, 1.0)
+DIAG = math.sqrt(2.0)
+
+
+def _corner_world() -> sp.Scenario:
+    return sp.Scenario(UNIT, (0.1, 0.1), (0.9, 0.3), [sp.Rectangle(0.4, 0.0, 0.6, 0.5)])
+
+
+def test_an_isolated_bend_gains_the_curvature_allowance() -> None:
+    sc = _corner_world()
+    path = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
+    for rho in (0.0, 0.004, 0.02):
+        rounded = rounded_path(path, margin=1e-12, radius=rho)
+        assert rounded is not None
+        # The allowance is exact for far neighbours; here they are 0.2-0.45 m away (1.2 % off at 0.02 m).
+        allowance = curvature_allowance(path, rho)
+        assert abs(rounded.length - path.length - allowance) <= 0.02 * allowance + 1e-9
+    # The margin keeps the path off the corners: longer by about margin x turning.
+    turning = sum(abs(a.sweep) for a in bends(path))
+    off = rounded_path(path, margin=1e-3, radius=0.0)
+    assert off is not None and path.length + 0.99e-3 * turning < off.length < path.length + 1.01e-3 * turning
+
+
+@pytest.mark.parametrize("clearance", [0.0, 0.01])
+def test_the_spline_through_the_knots_follows_the_rounded_path_and_certifies(clearance: float) -> None:
+    sc = _corner_world()
+    checker = CollisionChecker(sc, clearance=clearance)
+    path = tangent_search(checker, sc.start, sc.goal)
+    m = 1e-4 * DIAG
+    for rho in (0.0, 0.003 * DIAG):
+        rounded = rounded_path(path, margin=m, radius=rho)
+        assert rounded is not None
+        spline = PathSpline(rounded_knots(rounded, spacing=0.2 * DIAG, growth=2.0))
+        cert = certify(spline, checker)
+        assert cert.collision_free
+        # Within a tenth of the margin of the rounded path, which keeps the margin exactly.
+        assert cert.min_clearance_lower - checker.clearance > 0.9 * m
+        assert spline.length() == pytest.approx(rounded.length, rel=1e-5)
+        # The spline overshoots the curvature of the tightest arc by about 14 %.
+        kmax = float(np.abs(spline.curvature(np.linspace(0.0, spline.duration, 100_001))).max())
+        assert 1.0 < kmax * min(arc[1] for arc in rounded.arcs) < 1.2
+
+
+def test_the_circle_holding_a_group_reaches_least_far_out() -> None:
+    centers = np.array([[0.0, 0.0], [1.0, 0.0]])
+    room = np.array([1.0, 1.0])  # radius minus each disc's radius
+    c = _farthest_center(centers, room, np.array([0.0, 1.0]))
+    assert c is not None
+    np.testing.assert_allclose(c, [0.5, math.sqrt(0.75)], atol=1e-12)
+    assert _farthest_center(centers, np.array([0.4, 0.4]), np.array([0.0, 1.0])) is None
+
+
+@pytest.mark.parametrize("name", [1, 3, 5])
+def test_bundled_plans_need_no_fit_and_keep_the_length_targets(name: int) -> None:
+    sc = sp.bundled(name)
+    best = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
+    zero = sp.plan(sc, seed=0, min_turn_radius=0.0)
+    assert zero.collision_free and zero.optimization.nfev == 0
+    assert zero.metrics.length <= 1.0005 * best.length
+    default = sp.plan(sc, seed=0)
+    assert default.collision_free and default.optimization.nfev == 0
+    allowance = default.front_end.info["allowance"]
+    assert allowance == pytest.approx(curvature_allowance(best, 0.003 * sc.diagonal))
+    assert default.metrics.length <= 1.001 * (best.length + allowance)
+    assert default.metrics.max_curvature * 0.003 * sc.diagonal <= 1.0
+
+
+def test_a_slit_narrower_than_the_margin_certifies_close_to_the_optimum() -> None:
+    # A slit of free width 1e-4 x diagonal entered and left at an angle: the margin shrinks with the
+    # free room beside each bend (the fuzz's worst worlds were such slits, up to 1.296 x).
+    w = 1e-4 * DIAG
+    sc = sp.Scenario(UNIT, (0.1, 0.2), (0.9, 0.8), [
+        sp.Rectangle(0.45, 0.0, 0.55, 0.5 - w / 2), sp.Rectangle(0.45, 0.5 + w / 2, 0.55, 1.0)])
+    result = sp.plan(sc, seed=0)
+    assert result.collision_free
+    report = check_result(json.loads(json.dumps(sc.to_dict())), json.loads(json.dumps(result_to_dict(result))))
+    assert report.ok, report.problems
+    best = tangent_search(result.checker, sc.start, sc.goal)
+    assert result.metrics.length <= 1.005 * (best.length + result.front_end.info["allowance"])
+    zero = sp.plan(sc, seed=0, min_turn_radius=0.0)
+    assert zero.collision_free and zero.metrics.length <= 1.0005 * best.length
