@@ -5,7 +5,10 @@
     python benchmarks/frontend.py --parts a,c    # only some parts
 
 (a) The six bundled scenarios, certified and warm (one plan first, untimed): median over N plans
-    of the plan time and of its stages (``timings_s``: front_end, optimize, verify); the curve's
+    of the plan time (its minimum, and the median of its CPU time, ``time.process_time``, which
+    waiting for a core under load does not inflate) and of its stages (``timings_s``: front_end, optimize,
+    verify; "rest" is the plan's time outside them: checker, dense path, metrics), the fit's
+    objective evaluations (0: the rounded start certified, no fit ran); the curve's
     length over the exact optimum (``tangent_search``) with ``min_turn_radius=0`` and with the
     default, and with the default over the optimum plus the estimated curvature allowance
     (``_worlds.allowance``).
@@ -62,8 +65,8 @@ def _write(name: str, rows: list[dict[str, Any]]) -> None:
 
 def part_a(n: int) -> None:
     print(f"\n(a) bundled scenarios, certified, warm, median of {n} plans")
-    print(f"{'scenario':<24} {'plan ms':>8} {'front ms':>8} {'opt ms':>8} {'verify ms':>9} "
-          f"{'r=0 ratio':>10} {'def ratio':>10} {'def/(opt+allow)':>15} certified")
+    print(f"{'scenario':<24} {'plan ms':>8} {'min ms':>7} {'cpu ms':>7} {'front ms':>8} {'opt ms':>8} {'verify ms':>9} {'rest ms':>8} "
+          f"{'nfev':>5} {'r=0 ratio':>10} {'def ratio':>10} {'def/(opt+allow)':>15} certified")
     rows = []
     radius_frac = CertifiedSettings().min_turn_radius
     for name in bundled_names():
@@ -71,30 +74,38 @@ def part_a(n: int) -> None:
         world = prepare(sc)
         best = tangent_search(world.checker(0.0), sc.start, sc.goal)
         sp.plan(sc, seed=0, world=world)  # warm
-        t_plan, t_fe, t_opt, t_ver, cert = [], [], [], [], True
+        t_plan, t_cpu, t_fe, t_opt, t_ver, t_rest, cert = [], [], [], [], [], [], True
         result = None
         for i in range(n):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             result = sp.plan(sc, seed=i, world=world)
             t_plan.append(time.perf_counter() - t0)
+            t_cpu.append(time.process_time() - c0)
             t_fe.append(result.timings_s.get("front_end", math.nan))
             t_opt.append(result.timings_s.get("optimize", math.nan))
             t_ver.append(result.timings_s.get("verify", math.nan))
+            # The rest: checker, end checks, the dense path, metrics, samples (plan() outside its stages).
+            t_rest.append(t_plan[-1] - t_fe[-1] - t_opt[-1] - t_ver[-1])
             cert &= result.collision_free
         assert result is not None
         zero = sp.plan(sc, seed=0, world=world, min_turn_radius=0.0)
         allow = allowance(best, radius_frac * sc.diagonal)
         row = {
-            "scenario": name, "plan_ms": 1e3 * statistics.median(t_plan), "front_end_ms": 1e3 * statistics.median(t_fe),
+            "scenario": name, "plan_ms": 1e3 * statistics.median(t_plan), "plan_min_ms": 1e3 * min(t_plan),
+            "plan_cpu_ms": 1e3 * statistics.median(t_cpu),
+            "front_end_ms": 1e3 * statistics.median(t_fe),
             "optimize_ms": 1e3 * statistics.median(t_opt), "verify_ms": 1e3 * statistics.median(t_ver),
+            "rest_ms": 1e3 * statistics.median(t_rest), "nfev": result.optimization.nfev,
             "optimum_m": best.length, "allowance_m": allow,
             "ratio_r0": zero.metrics.length / best.length, "certified_r0": zero.collision_free,
             "ratio_default": result.metrics.length / best.length,
             "ratio_default_allowance": result.metrics.length / (best.length + allow), "certified": cert,
         }
         rows.append(row)
-        print(f"{name:<24} {row['plan_ms']:8.1f} {row['front_end_ms']:8.2f} {row['optimize_ms']:8.1f} "
-              f"{row['verify_ms']:9.2f} {row['ratio_r0']:10.6f} {row['ratio_default']:10.6f} "
+        print(f"{name:<24} {row['plan_ms']:8.1f} {row['plan_min_ms']:7.1f} {row['plan_cpu_ms']:7.1f} "
+              f"{row['front_end_ms']:8.2f} "
+              f"{row['optimize_ms']:8.2f} {row['verify_ms']:9.2f} {row['rest_ms']:8.2f} {row['nfev']:5d} "
+              f"{row['ratio_r0']:10.6f} {row['ratio_default']:10.6f} "
               f"{row['ratio_default_allowance']:15.6f} {cert and zero.collision_free}")
     _write("frontend_bundled.csv", rows)
 
