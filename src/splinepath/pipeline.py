@@ -15,8 +15,11 @@ Stages of the certified method (``method="certified"``, the default):
    (:class:`~splinepath.errors.NoPathExists`); with ``planner="rrt_star"``
    (or any registered planner) that planner's polyline, shortcut and pulled
    taut through the bend points near it (:mod:`splinepath.shortening`);
-2. the knots of a C2 spline seeded from it (a margin off the corners) are
-   fitted by L-BFGS to minimize length under a clearance penalty
+2. with the exact path, the C2 spline through it a margin off the obstacles,
+   its bends rounded at the turn radius (:mod:`splinepath.rounding`), when
+   the certificate accepts it; otherwise (and for the other front-ends) the
+   knots of a C2 spline seeded from the front-end's polyline (a margin off the
+   corners) are fitted by L-BFGS to minimize length under a clearance penalty
    (:mod:`splinepath.smoothing`);
 3. the same certificate; the fit retries with denser samples and a wider
    margin until the certificate holds.

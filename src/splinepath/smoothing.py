@@ -21,6 +21,12 @@ certified with a quarter of the margin to spare; otherwise the fit repeats
 with extra samples where the curve passes obstacle corners (and, from the
 second retry on, a doubled margin).
 
+With the exact front-end's path, none of this usually runs for the length objective:
+:func:`rounded_start` builds the spline through that path a margin off the
+obstacles with its bends rounded at the turn radius
+(:mod:`splinepath.rounding`), and when the same certificate accepts it, it is
+the result, with no optimization.
+
 Other objectives replace the length term (``objective`` in
 :class:`~splinepath.pipeline.CertifiedSettings`); the penalties and the
 certificate stay as they are, so every objective's curve is certified the
