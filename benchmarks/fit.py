@@ -1,0 +1,119 @@
+"""The certified fit's stages: the rounded start on the six bundled scenarios, and random worlds.
+
+    python benchmarks/fit.py                 # both parts
+    python benchmarks/fit.py --parts a       # only the stages of the rounded start
+
+(a) The six bundled scenarios (clearance 0, default settings): each step of
+    ``smoothing.rounded_start`` on its own (the spare width at the bends, the
+    rounded path, its knots, the spline, the certificate, the arc length, the
+    sampled curvature) and the whole stage, minimum over ``--repeat`` calls in ms
+    (the minimum, because the machine is shared).
+(b) Random mixed worlds (``_worlds.random_world``) of 100 and 1 000 obstacles, seeds 0 and 1:
+    a warm plan on the prepared world, its wall and CPU time, its fit stage
+    (``timings_s["optimize"]``), the fit's objective evaluations and length / (optimum + allowance).
+
+Run it with ``PYTHONPATH`` pointing at another checkout's ``src`` to compare (part (a) needs
+``splinepath.rounding``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import splinepath as sp  # noqa: E402
+from _worlds import allowance, random_world  # noqa: E402
+from splinepath.collision import prepare  # noqa: E402
+from splinepath.scenario import bundled_names  # noqa: E402
+from splinepath.visibility import tangent_search  # noqa: E402
+
+
+def _best(f: Callable[[], Any], repeat: int) -> float:
+    f()
+    out = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        f()
+        out.append(time.perf_counter() - t0)
+    return 1e3 * min(out)
+
+
+def part_a(repeat: int) -> None:
+    from splinepath import rounding
+    from splinepath import smoothing as sm
+    from splinepath.certificate import certify
+    from splinepath.frontend import visibility_front_end
+    from splinepath.spline import PathSpline
+
+    print(f"\n(a) the rounded start's steps, ms (minimum of {repeat})")
+    cols = ("spare", "path", "knots", "spline", "certify", "length", "curvature", "stage")
+    print(f"{'scenario':<24} " + " ".join(f"{c:>9}" for c in cols))
+    for name in bundled_names():
+        sc = sp.bundled(name)
+        checker = prepare(sc).checker(0.0)
+        d = sc.diagonal
+        rho, m = 0.003 * d, 1e-4 * d
+        fe = visibility_front_end(checker, sc.start, sc.goal, margin=m, turn_radius=rho)
+        assert fe.tangent is not None
+        tangent = fe.tangent
+        arcs = rounding.bends(tangent)
+        ms = np.full(len(arcs), m)
+        rhos = np.full(len(arcs), sm.ROUNDING_OVERSHOOT * rho)
+        path = rounding.rounded_path(tangent, margin=ms, radius=rhos)
+        assert path is not None
+        knots = rounding.rounded_knots(path, spacing=0.2 * d, growth=2.0)
+        spline = PathSpline(knots)
+        t = {
+            "spare": _best(lambda: sm._spare_width(arcs, checker, 8.0 * m), repeat),
+            "path": _best(lambda: rounding.rounded_path(tangent, margin=ms, radius=rhos), repeat),
+            "knots": _best(lambda: rounding.rounded_knots(path, spacing=0.2 * d, growth=2.0), repeat),
+            "spline": _best(lambda: PathSpline(knots), repeat),
+            "certify": _best(lambda: certify(spline, checker, initial_splits=2), repeat),
+            "length": _best(lambda: PathSpline(knots).length(), repeat),  # includes building the spline
+            "curvature": _best(lambda: spline.curvature(sm.sample_parameters(spline.breakpoints, 16)), repeat),
+            "stage": _best(lambda: sm.rounded_start(tangent, checker, margin=m, spacing=0.2 * d,
+                                                    min_turn_radius=rho), repeat),
+        }
+        print(f"{name:<24} " + " ".join(f"{t[c]:9.3f}" for c in cols) + f"   ({knots.shape[0]} knots)")
+
+
+def part_b() -> None:
+    print("\n(b) random mixed worlds, warm plan on the prepared world")
+    print(f"{'obstacles':>9} {'seed':>4} {'wall s':>7} {'cpu s':>7} {'fit s':>7} {'nfev':>5} {'/(opt+allow)':>12}")
+    for count in (100, 1000):
+        for seed in (0, 1):
+            sc = random_world(seed, count)
+            world = prepare(sc)
+            best = tangent_search(world.checker(0.0), sc.start, sc.goal)
+            sp.plan(sc, seed=seed, world=world)
+            t0, c0 = time.perf_counter(), time.process_time()
+            r = sp.plan(sc, seed=seed, world=world)
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            ratio = r.metrics.length / (best.length + allowance(best, 0.003 * sc.diagonal))
+            print(f"{count:9d} {seed:4d} {wall:7.3f} {cpu:7.3f} {r.timings_s['optimize']:7.3f} "
+                  f"{r.optimization.nfev:5d} {ratio:12.6f}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--parts", default="a,b")
+    ap.add_argument("--repeat", type=int, default=30)
+    args = ap.parse_args(argv)
+    parts = set(args.parts.split(","))
+    if "a" in parts:
+        part_a(args.repeat)
+    if "b" in parts:
+        part_b()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
