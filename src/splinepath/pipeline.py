@@ -15,8 +15,11 @@ Stages of the certified method (``method="certified"``, the default):
    (:class:`~splinepath.errors.NoPathExists`); with ``planner="rrt_star"``
    (or any registered planner) that planner's polyline, shortcut and pulled
    taut through the bend points near it (:mod:`splinepath.shortening`);
-2. the knots of a C2 spline seeded from it (a margin off the corners) are
-   fitted by L-BFGS to minimize length under a clearance penalty
+2. with the exact path, the C2 spline through it a margin off the obstacles,
+   its bends rounded at the turn radius (:mod:`splinepath.rounding`), when
+   the certificate accepts it; otherwise (and for the other front-ends) the
+   knots of a C2 spline seeded from the front-end's polyline (a margin off the
+   corners) are fitted by L-BFGS to minimize length under a clearance penalty
    (:mod:`splinepath.smoothing`);
 3. the same certificate; the fit retries with denser samples and a wider
    margin until the certificate holds.
@@ -27,13 +30,14 @@ from __future__ import annotations
 import dataclasses
 import math
 import secrets
+import sys
 import time
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from .certificate import Certificate, certify
 from .collision import CollisionChecker, PreparedWorld
@@ -595,6 +599,9 @@ def _fit_objective(
             time_limits=time_limits,
             energy=term,
             seed_knots=seed_knots,
+            tangent=fe.tangent,
+            seed_margin=fe.margin,
+            curvature_strict=cfg.turn_radius is not None,
         )
 
     if energy is None:
@@ -630,6 +637,17 @@ def _rrt_with_retries(
             budget = min(2 * budget, ceiling)
 
 
+
+
+_BLAS: list[tuple[int, ThreadpoolController]] = []
+
+
+def _blas_controller() -> ThreadpoolController:
+    """threadpoolctl's view of the loaded BLAS libraries, found once (scanning them costs ~1 ms a
+    plan) and again whenever modules were imported since (a library may have come with them)."""
+    if not _BLAS or _BLAS[0][0] != len(sys.modules):
+        _BLAS[:] = [(len(sys.modules), ThreadpoolController())]
+    return _BLAS[0][1]
 
 
 def plan(
@@ -692,7 +710,7 @@ def plan(
         scenario, method, seed, clearance, clearance_shape, settings)
     # The work is many small matrix products, for which BLAS threads only
     # add overhead (5x slower on two cores): run them single-threaded.
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _blas_controller().limit(limits=1, user_api="blas"):
         return _plan(scenario, method, seed, clearance, clearance_shape, world, settings)
 
 

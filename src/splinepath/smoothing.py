@@ -21,6 +21,12 @@ certified with a quarter of the margin to spare; otherwise the fit repeats
 with extra samples where the curve passes obstacle corners (and, from the
 second retry on, a doubled margin).
 
+With the exact front-end's path, none of this usually runs for the length objective:
+:func:`rounded_start` builds the spline through that path a margin off the
+obstacles with its bends rounded at the turn radius
+(:mod:`splinepath.rounding`), and when the same certificate accepts it, it is
+the result, with no optimization.
+
 Other objectives replace the length term (``objective`` in
 :class:`~splinepath.pipeline.CertifiedSettings`); the penalties and the
 certificate stay as they are, so every objective's curve is certified the
@@ -60,6 +66,7 @@ same way.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -71,8 +78,10 @@ from scipy.optimize import minimize
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
 from ._jit import jit
+from .rounding import RoundedPath, _rounded, bends, rounded_knots
 from .spline import PathSpline, chord_parameters
 from .spline import basis_matrix as spline_basis
+from .visibility import Arc, TangentPath
 
 FloatArray = NDArray[np.float64]
 
@@ -544,10 +553,10 @@ def initial_knots(
 
 
 def _timed_certify(
-    spline: PathSpline, checker: CollisionChecker, timings: dict[str, float] | None
+    spline: PathSpline, checker: CollisionChecker, timings: dict[str, float] | None, initial_splits: int = 32
 ) -> Certificate:
     t0 = time.perf_counter()
-    cert = certify(spline, checker)
+    cert = certify(spline, checker, initial_splits=initial_splits)
     if timings is not None:
         timings["verify"] = timings.get("verify", 0.0) + time.perf_counter() - t0
     return cert
@@ -571,8 +580,17 @@ def smooth_certified(
     time_limits: tuple[float, float, float] | None = None,
     energy: EnergyTerm | None = None,
     seed_knots: FloatArray | None = None,
+    tangent: TangentPath | None = None,
+    seed_margin: float | None = None,
+    curvature_strict: bool = False,
 ) -> SmoothingResult:
     """Fit the shortest natural cubic spline near ``polyline`` that keeps the clearance.
+
+    With the front-end's exact path (``tangent``), the spline through it a
+    margin off the obstacles with its bends rounded (:func:`rounded_start`)
+    is tried first, and returned without any fit when it certifies; the fit
+    below runs only when it does not (nor with another objective, seed knots
+    or clamped end tangents, which that start does not know).
 
     Parameters
     ----------
@@ -618,10 +636,25 @@ def smooth_certified(
         Clamp the curve's first derivative at the start (end) to it: a heading
         (:func:`splinepath.spline.heading_tangent`); natural ends otherwise.
 
+    tangent : TangentPath, optional
+        The exact path the polyline was seeded from (the ``"visibility"`` front-end).
+    seed_margin : float, metres, optional
+        The margin the front-end's seed kept (default ``margin``).
+    curvature_strict : bool
+        The turn radius is to be proven: the rounded start must keep it everywhere.
+
     Returns
     -------
     SmoothingResult
     """
+    rescue: SmoothingResult | None = None
+    if (tangent is not None and time_limits is None and energy is None and seed_knots is None
+            and start_tangent is None and end_tangent is None):
+        m0 = margin if seed_margin is None or not seed_margin > 0 else min(seed_margin, margin)
+        rescue, full = rounded_start(tangent, checker, margin=m0, spacing=spacing, min_turn_radius=min_turn_radius,
+                                     timings=timings)
+        if rescue is not None and full:
+            return rescue
     # A segment that runs along an obstacle (a wall's face, between two of its
     # corners) needs stiffer knots than one across open space, or the spline's
     # overshoot at its bends reaches the wall in between.
@@ -693,6 +726,12 @@ def smooth_certified(
         fit_once(t, np.union1d(base, extra), mu_schedule[-1])
         spline = PathSpline(knots, t, start_tangent=start_tangent, end_tangent=end_tangent)
         cert = _timed_certify(spline, checker, timings)
+    if rescue is not None:
+        # The rounded start certified only with some bends turning tighter than the radius: the
+        # fit's curve (which keeps to it better) is kept when it is certified and, unless the
+        # radius is to be proven, no more than 0.4 % longer.
+        if not cert.collision_free or (not curvature_strict and spline.length() > 1.004 * rescue.spline.length()):
+            return dataclasses.replace(rescue, n_rounds=rounds, nfev=nfev)
     return SmoothingResult(
         spline=spline,
         certificate=cert,
@@ -701,3 +740,97 @@ def smooth_certified(
         nfev=nfev,
         history=np.asarray(history),
     )
+
+
+def _spare_width(arcs: list[Arc], checker: CollisionChecker, reach: float, steps: int = 12) -> FloatArray:
+    """Free room beyond the clearance at each bend: how far, up to ``reach``, a segment from the
+    bend's apex along its outward normal stays valid (bisection to ``reach / 2^steps``); ``inf``
+    when the whole reach is free."""
+    if not arcs:
+        return np.zeros(0)
+    mid = np.array([a.start + 0.5 * a.sweep for a in arcs])
+    u = np.column_stack([np.cos(mid), np.sin(mid)])
+    apex = np.array([a.center for a in arcs], dtype=float) + np.array([a.radius for a in arcs])[:, None] * u
+    far = checker.segments_valid(apex, apex + reach * u)
+    lo = np.zeros(len(arcs))
+    hi = np.full(len(arcs), reach)
+    open_ = np.flatnonzero(~far)
+    for _ in range(steps if open_.size else 0):
+        half = 0.5 * (lo[open_] + hi[open_])
+        ok = checker.segments_valid(apex[open_], apex[open_] + half[:, None] * u[open_])
+        lo[open_] = np.where(ok, half, lo[open_])
+        hi[open_] = np.where(ok, hi[open_], half)
+    out: FloatArray = np.where(far, np.inf, lo)
+    return out
+
+
+#: The rounded start turns its bends at this many times the turn radius: a C2 spline through a
+#: line-arc junction overshoots the arc's curvature by about 14 %.
+ROUNDING_OVERSHOOT = 1.15
+
+
+def rounded_start(
+    tangent: TangentPath,
+    checker: CollisionChecker,
+    *,
+    margin: float,
+    spacing: float,
+    min_turn_radius: float = 0.0,
+    timings: dict[str, float] | None = None,
+    tries: int = 6,
+) -> tuple[SmoothingResult | None, bool]:
+    """The spline through the exact path a margin off the obstacles, bends rounded
+    (:mod:`splinepath.rounding`), when it needs no fit.
+
+    Bends are rounded at ``ROUNDING_OVERSHOOT x min_turn_radius``; each keeps
+    ``margin``, or 0.3 x the free room beside it where that is less (a slit). The spline is
+    kept only when it is certified with a quarter of its margin to spare and
+    its length is that of the rounded path (to 5e-4 relative). Otherwise it is
+    rebuilt (``tries`` in all): where the certificate found a collision, the
+    bends that shape the piece of the path nearest it (where the construction
+    does not exist, the bend at fault) keep a quarter of their margin and half
+    their rounding radius; where the curve is certified too close, every
+    margin is quartered.
+
+    Returns
+    -------
+    result : SmoothingResult or None
+        The curve (certified), or None when no try certified.
+    full : bool
+        Every bend was rounded at the full radius and the sampled curvature
+        stays under ``1 / min_turn_radius`` (always true without a radius).
+    """
+    arcs = bends(tangent)
+    rhos = np.full(len(arcs), ROUNDING_OVERSHOOT * float(min_turn_radius))
+    ms = np.minimum(float(margin), 0.3 * _spare_width(arcs, checker, 8.0 * float(margin)))
+    for _ in range(tries):
+        built = _rounded(tangent, ms, rhos)
+        if not isinstance(built, RoundedPath):
+            if built < 0:
+                return None, False
+            ms[built] *= 0.25  # no such path: that bend keeps less margin and turns tighter
+            rhos[built] *= 0.5
+            continue
+        knots = rounded_knots(built, spacing=spacing, growth=2.0)
+        if knots.shape[0] < 2:
+            return None, False
+        spline = PathSpline(knots)
+        cert = _timed_certify(spline, checker, timings, initial_splits=2)
+        if cert.collision_free and cert.min_clearance_lower - checker.clearance >= 0.25 * built.margin:
+            length = spline.length()
+            if length > built.length * (1.0 + 5e-4):
+                return None, False
+            full = True
+            if min_turn_radius > 0.0:
+                s = sample_parameters(spline.breakpoints, 16)
+                full = bool((rhos >= ROUNDING_OVERSHOOT * min_turn_radius).all()) and bool(
+                    float(np.abs(spline.curvature(s)).max()) * min_turn_radius <= 1.0)
+            return SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
+                                   history=np.array([length])), full
+        if cert.witness is not None and arcs:
+            near = list(built.near(np.array(cert.witness[1:])))
+            ms[near] *= 0.25
+            rhos[near] *= 0.5
+        else:
+            ms *= 0.25
+    return None, False
