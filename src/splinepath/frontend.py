@@ -168,7 +168,7 @@ def visibility_front_end(
     tangent = tangent_search(checker, start, goal)
     if not tangent.found:
         what = ", ".join("the border" if i < 0 else str(i) for i in tangent.witness)
-        how = "they separate the ends" if tangent.proof == "components" else "proven on the tangent-visibility graph"
+        how = "proven: they separate the ends" if tangent.proof == "components" else "proven on the tangent-visibility graph"
         raise NoPathExists(
             f"no path exists: the {tangent.sealed} lies in a pocket sealed by obstacles {what} "
             f"(grown by the clearance {checker.clearance:g}; {how})",
