@@ -156,16 +156,18 @@ def part_c(seeds: int) -> None:
         if not checker.points_valid(np.array([sc.start, sc.goal])).all():
             continue
         tangent_search(checker, sc.start, sc.goal)  # warm
-        times = []
+        times, cpus = [], []
         for _ in range(5):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             path = tangent_search(checker, sc.start, sc.goal)
             times.append(time.perf_counter() - t0)
-        row = {"seed": seed, "search_ms": 1e3 * statistics.median(times), "expansions": path.expansions,
+            cpus.append(time.process_time() - c0)
+        row = {"seed": seed, "search_ms": 1e3 * statistics.median(times), "cpu_ms": 1e3 * statistics.median(cpus),
+               "expansions": path.expansions,
                "checks": path.checks, "length_m": path.length, "status": path.status.value}
         rows.append(row)
-        print(f"{seed:4d} {row['search_ms']:10.1f} {path.expansions:7d} {path.checks:7d} {path.length:10.4f} "
-              f"{path.status.value}")
+        print(f"{seed:4d} {row['search_ms']:10.1f} ({row['cpu_ms']:.1f} CPU) {path.expansions:7d} {path.checks:7d} "
+              f"{path.length:10.4f} {path.status.value}")
     _write("frontend_exact_clearance.csv", rows)
 
 
@@ -214,13 +216,15 @@ def part_d(seeds: int, clearances: tuple[float, ...]) -> None:
             if not checker.points_valid(np.array([sc.start, sc.goal])).all():
                 continue
             verdict = _grid_verdict(checker, sc.start, sc.goal, 400)
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             path = tangent_search(checker, sc.start, sc.goal)
-            t = time.perf_counter() - t0
+            t, cpu = time.perf_counter() - t0, time.process_time() - c0
             agree = verdict == "?" or (verdict == "path") == path.found
             rows.append({"seed": seed, "world": "random", "clearance": clearance, "grid": verdict,
-                         "search": path.status.value, "search_s": t, "expansions": path.expansions, "agree": agree})
-            print(f"{seed:4d} {'random':>7} {clearance:9.2f} {verdict:>5} {path.status.value:>8} {t:8.3f} {agree}")
+                         "search": path.status.value, "search_s": t, "cpu_s": cpu, "expansions": path.expansions,
+                         "proof": path.proof, "agree": agree})
+            print(f"{seed:4d} {'random':>7} {clearance:9.2f} {verdict:>5} {path.status.value:>8} {t:8.3f} ({cpu:.3f} CPU) "
+                  f"{path.expansions} {agree}")
         # The same world with the goal sealed in a box of walls 0.1 m thick: proven "no path".
         gx, gy = sc.goal
         box = [sp.Rectangle(gx - 0.4, gy - 0.4, gx + 0.4, gy - 0.3), sp.Rectangle(gx - 0.4, gy + 0.3, gx + 0.4, gy + 0.4),
@@ -229,13 +233,14 @@ def part_d(seeds: int, clearances: tuple[float, ...]) -> None:
         sealed = sp.Scenario(sc.domain, sc.start, sc.goal, inner + box, name=sc.name + "-sealed")
         checker = CollisionChecker(sealed)
         verdict = _grid_verdict(checker, sealed.start, sealed.goal, 400)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         path = tangent_search(checker, sealed.start, sealed.goal)
-        t = time.perf_counter() - t0
+        t, cpu = time.perf_counter() - t0, time.process_time() - c0
         agree = verdict == "?" or (verdict == "path") == path.found
         rows.append({"seed": seed, "world": "sealed", "clearance": 0.0, "grid": verdict, "search": path.status.value,
-                     "search_s": t, "expansions": path.expansions, "agree": agree})
-        print(f"{seed:4d} {'sealed':>7} {0.0:9.2f} {verdict:>5} {path.status.value:>8} {t:8.3f} {agree}")
+                     "search_s": t, "cpu_s": cpu, "expansions": path.expansions, "proof": path.proof, "agree": agree})
+        print(f"{seed:4d} {'sealed':>7} {0.0:9.2f} {verdict:>5} {path.status.value:>8} {t:8.3f} ({cpu:.3f} CPU) "
+              f"{path.proof} {agree}")
     _write("frontend_10k_complete.csv", rows)
 
 
