@@ -238,6 +238,79 @@ def test_basis_matrix_is_the_linear_map_of_the_clamped_spline(clamped: tuple[boo
         np.testing.assert_allclose(b @ x, sp(s, order), rtol=0, atol=1e-11)
 
 
+def _scipy_spline(t: np.ndarray, knots: np.ndarray, start: np.ndarray | None, end: np.ndarray | None) -> CubicSpline:
+    """The oracle: scipy's CubicSpline with the end conditions PathSpline documents."""
+    bc = ((2, np.zeros(2)) if start is None else (1, start), (2, np.zeros(2)) if end is None else (1, end))
+    return CubicSpline(t, knots, bc_type=bc)
+
+
+@pytest.mark.parametrize("clamped", [(False, False), (True, False), (False, True), (True, True)])
+@pytest.mark.parametrize("u", [2, 3, 5, 17])
+def test_pieces_and_values_are_scipys_cubic_spline(clamped: tuple[bool, bool], u: int) -> None:
+    # PathSpline solves and evaluates its own pieces (planning imports no scipy.interpolate);
+    # they are scipy's to the last bit, so a seed plans the same path as when it wrapped scipy
+    rng = np.random.default_rng(100 * u + 2 * clamped[0] + clamped[1])
+    for trial in range(4):
+        knots = random_knots(rng, u)
+        t = chord_parameters(knots) if trial % 2 else np.r_[0.0, np.cumsum(rng.uniform(0.01, 2.0, u - 1))]
+        t0 = heading_tangent(rng.uniform(-3, 3), rng.uniform(0.1, 3)) if clamped[0] else None
+        t1 = heading_tangent(rng.uniform(-3, 3), rng.uniform(0.1, 3)) if clamped[1] else None
+        sp = PathSpline(knots, t, start_tangent=t0, end_tangent=t1)
+        ref = _scipy_spline(t, knots, t0, t1)
+        np.testing.assert_array_equal(sp.breakpoints, ref.x)
+        np.testing.assert_array_equal(sp.coefficients, ref.c)
+        s = np.r_[t, rng.uniform(0.0, t[-1], 200), np.linspace(0.0, t[-1], 57)]
+        for order in range(5):
+            np.testing.assert_array_equal(sp(s, order), ref(s, order))
+            np.testing.assert_array_equal(sp(float(s[3]), order), ref(float(s[3]), order))
+        grid = s[: s.size // 5 * 5].reshape(-1, 5)
+        np.testing.assert_array_equal(sp(grid, 1), ref(grid, 1))
+        assert sp(grid, 1).shape == grid.shape + (2,)
+        if t0 is not None:
+            np.testing.assert_allclose(sp(0.0, 1), t0, rtol=1e-14, atol=1e-15)
+        if t1 is not None:
+            np.testing.assert_allclose(sp(sp.duration, 1), t1, rtol=1e-14, atol=1e-15)
+
+
+@pytest.mark.parametrize("clamped", [(False, False), (True, False), (False, True), (True, True)])
+def test_basis_matrix_columns_are_scipys_splines_of_unit_inputs(clamped: tuple[bool, bool]) -> None:
+    t = np.r_[0.0, np.cumsum(np.random.default_rng(7).uniform(0.05, 0.5, 8))]
+    u = t.size
+    s = np.r_[t, np.linspace(0.0, t[-1], 41)]
+
+    def bc(is_clamped: bool, value: float, n: int) -> tuple[int, np.ndarray]:
+        return (1, np.full(n, value)) if is_clamped else (2, np.zeros(n))
+
+    for order in range(4):
+        cols = [CubicSpline(t, np.eye(u), bc_type=(bc(clamped[0], 0.0, u), bc(clamped[1], 0.0, u)))(s, order)]
+        zeros = np.zeros((u, 1))
+        if clamped[0]:
+            cols.append(CubicSpline(t, zeros, bc_type=((1, np.ones(1)), bc(clamped[1], 0.0, 1)))(s, order))
+        if clamped[1]:
+            cols.append(CubicSpline(t, zeros, bc_type=(bc(clamped[0], 0.0, 1), (1, np.ones(1))))(s, order))
+        np.testing.assert_array_equal(basis_matrix(t, s, order, clamped=clamped), np.concatenate(cols, axis=-1))
+
+
+def test_the_plan_path_imports_no_scipy_interpolate_matplotlib_or_shapely() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "import numpy as np\n"
+        "import splinepath.cli, splinepath.pipeline, splinepath.motion.request, splinepath.summary, splinepath.io\n"
+        "from splinepath.spline import PathSpline, basis_matrix, heading_tangent\n"
+        "k = np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]])\n"
+        "sp = PathSpline(k, start_tangent=heading_tangent(0.3))\n"
+        "sp(np.linspace(0, sp.duration, 9), 2); sp.dense(max_gap=0.1, max_sag=1e-3)\n"
+        "basis_matrix(sp.breakpoints, np.linspace(0, sp.duration, 9), 1, clamped=(True, False))\n"
+        "bad = [m for m in ('scipy.interpolate', 'matplotlib', 'shapely') if m in sys.modules]\n"
+        "assert not bad, bad\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+
+
 def test_usable_by_toppra_as_it_is() -> None:
     sp = PathSpline(KNOTS)
     np.testing.assert_array_equal(sp.path_interval, [0.0, sp.duration])

@@ -5,10 +5,13 @@ Two views of one curve:
 * :func:`sample_splines` builds and samples a whole batch of splines (one per
   particle of a swarm) in one compiled pass; each has its own chord-length
   parameterization, so no single scipy object can hold the batch.
-* :class:`PathSpline` is one curve for everything after optimizing: it wraps
-  :class:`scipy.interpolate.CubicSpline` (the same natural spline; the tests
-  check they agree) and answers positions, derivatives, curvature, length and
-  the polynomial pieces the collision certificate reads.
+* :class:`PathSpline` is one curve for everything after optimizing: it holds
+  its own piecewise cubic coefficients, solved and evaluated as
+  :class:`scipy.interpolate.CubicSpline` solves and evaluates them (the same
+  tridiagonal system for the slopes, the same power sums; the tests check
+  they agree with scipy, natural and clamped), so that planning never imports
+  scipy.interpolate, and answers positions, derivatives, curvature, length
+  and the polynomial pieces the collision certificate reads.
 
 End conditions are *natural* (zero second derivative at start and goal): the
 robot starts and stops without curvature, and two knots already give a line.
@@ -22,7 +25,6 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import CubicSpline
 
 from ._jit import jit
 
@@ -230,11 +232,88 @@ def polyline_length(points: FloatArray) -> float:
     return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
 
 
-def _end_condition(tangent: FloatArray | None) -> tuple[int, FloatArray]:
-    """scipy ``bc_type`` entry: a clamped first derivative, or natural (zero second derivative)."""
-    if tangent is None:
-        return (2, np.zeros(2))
-    return (1, np.asarray(tangent, dtype=float))
+def cubic_coefficients(
+    t: FloatArray, y: FloatArray, start: FloatArray | None = None, end: FloatArray | None = None
+) -> FloatArray:
+    """Pieces of the C2 cubic spline through ``y`` at breakpoints ``t``, natural or clamped at each end.
+
+    Exactly :class:`scipy.interpolate.CubicSpline` with ``bc_type`` ``(2, 0)``
+    (natural) or ``(1, start)`` / ``(1, end)`` (clamped): the first derivatives
+    at the knots solve scipy's tridiagonal system with the same LAPACK banded
+    solver (:func:`scipy.linalg.solve_banded`, loaded with scipy.optimize on
+    the plan path anyway), then the pieces are scipy's cubic Hermite ones, so
+    the coefficients agree with scipy's to the last bit (the tests check it).
+
+    Parameters
+    ----------
+    t : ndarray, shape (U,)
+        Strictly increasing breakpoints, U >= 2.
+    y : ndarray, shape (U, M)
+        Values at the breakpoints (M independent curves or coordinates).
+    start, end : ndarray, shape (M,), optional
+        Clamped first derivative at that end; None: natural (zero second derivative).
+
+    Returns
+    -------
+    ndarray, shape (4, U-1, M)
+        Highest power first, local to each piece (scipy's ``PPoly.c``).
+    """
+    from scipy.linalg import solve_banded
+
+    dx = np.diff(t)
+    dxr = dx[:, None]
+    slope = np.diff(y, axis=0) / dxr
+    # scipy's banded layout: row 0 the upper diagonal, row 1 the diagonal, row 2 the lower one
+    a = np.zeros((3, t.size))
+    b = np.empty(y.shape)
+    a[1, 1:-1] = 2 * (dx[:-1] + dx[1:])
+    a[0, 2:] = dx[:-1]
+    a[-1, :-2] = dx[1:]
+    b[1:-1] = 3 * (dxr[1:] * slope[:-1] + dxr[:-1] * slope[1:])
+    if start is None:  # zero second derivative
+        a[1, 0] = 2 * dx[0]
+        a[0, 1] = dx[0]
+        b[0] = 3 * (y[1] - y[0])
+    else:
+        a[1, 0] = 1
+        a[0, 1] = 0
+        b[0] = start
+    if end is None:
+        a[1, -1] = 2 * dx[-1]
+        a[-1, -2] = dx[-1]
+        b[-1] = 0.0 + 3 * (y[-1] - y[-2])  # scipy adds 0.5 * 0 * dx^2: +0.0, never -0.0
+    else:
+        a[1, -1] = 1
+        a[-1, -2] = 0
+        b[-1] = end
+    s: FloatArray = solve_banded((1, 1), a, b, overwrite_ab=True, overwrite_b=True, check_finite=False)
+    tt = (s[:-1] + s[1:] - 2 * slope) / dxr
+    return np.stack((tt / dxr, (slope - s[:-1]) / dxr - tt, s[:-1], y[:-1]))
+
+
+def evaluate_pieces(t: FloatArray, c: FloatArray, s: FloatArray, order: int = 0) -> FloatArray:
+    """The ``order``-th derivative at ``s`` (shape (N,), within ``[t[0], t[-1]]``) of the piecewise
+    cubic ``c`` (4, U-1, M) on breakpoints ``t``, shape (N, M); each point in the piece
+    ``t[i] <= s < t[i+1]`` (the last piece closed), summed in increasing powers as scipy's
+    ``PPoly`` does."""
+    if order < 0:
+        raise ValueError(f"derivative order must be >= 0, got {order}")
+    idx = np.searchsorted(t, s, side="right")
+    idx -= 1
+    np.clip(idx, 0, t.size - 2, out=idx)
+    ds = (s - t.take(idx))[:, None]
+    res = np.zeros((s.size, c.shape[2]))
+    z: FloatArray | None = None  # ds ** (kp - order), built by products as scipy builds it
+    for kp in range(order, 4):
+        term = c[3 - kp].take(idx, axis=0)
+        if z is not None:
+            term *= z
+        if order:
+            term *= float(math.prod(range(kp, kp - order, -1)))
+        res += term
+        if kp < 3:
+            z = ds if z is None else z * ds
+    return res
 
 
 def heading_tangent(yaw: float, speed: float = 1.0) -> FloatArray:
@@ -280,17 +359,18 @@ def basis_matrix(
     t = np.asarray(t, dtype=float)
     s = np.asarray(s, dtype=float)
     u = t.size
-    first = (1, np.zeros(u)) if clamped[0] else (2, np.zeros(u))
-    last = (1, np.zeros(u)) if clamped[1] else (2, np.zeros(u))
-    cols = [np.asarray(CubicSpline(t, np.eye(u), bc_type=(first, last))(s, order))]
+    s_flat = s.ravel()
+    # one spline per unit input: the knots (clamped ends held at zero tangent), then each
+    # clamped end's tangent (knots at zero), each solved as scipy solved them before
+    start = np.zeros(u) if clamped[0] else None
+    end = np.zeros(u) if clamped[1] else None
+    cols = [evaluate_pieces(t, cubic_coefficients(t, np.eye(u), start, end), s_flat, order)]
     zeros = np.zeros((u, 1))
     if clamped[0]:
-        end = (1, np.zeros(1)) if clamped[1] else (2, np.zeros(1))
-        cols.append(np.asarray(CubicSpline(t, zeros, bc_type=((1, np.ones(1)), end))(s, order)))
+        cols.append(evaluate_pieces(t, cubic_coefficients(t, zeros, np.ones(1), np.zeros(1) if clamped[1] else None), s_flat, order))
     if clamped[1]:
-        begin = (1, np.zeros(1)) if clamped[0] else (2, np.zeros(1))
-        cols.append(np.asarray(CubicSpline(t, zeros, bc_type=(begin, (1, np.ones(1))))(s, order)))
-    return np.concatenate(cols, axis=-1)
+        cols.append(evaluate_pieces(t, cubic_coefficients(t, zeros, np.zeros(1) if clamped[0] else None, np.ones(1)), s_flat, order))
+    return np.concatenate(cols, axis=-1).reshape(s.shape + (u + clamped[0] + clamped[1],))
 
 
 @dataclass(frozen=True)
@@ -357,7 +437,7 @@ class PathSpline:
     params: FloatArray | None = None
     start_tangent: FloatArray | None = None
     end_tangent: FloatArray | None = None
-    _cs: CubicSpline = field(init=False, repr=False, compare=False)
+    _c: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         knots = np.asarray(self.knots, dtype=float)
@@ -384,8 +464,9 @@ class PathSpline:
                     raise ValueError(f"{name} must be a finite, non-zero vector of shape (2,), got {value!r}")
                 v.setflags(write=False)
                 object.__setattr__(self, name, v)
-        bc = (_end_condition(self.start_tangent), _end_condition(self.end_tangent))
-        object.__setattr__(self, "_cs", CubicSpline(t, knots, bc_type=bc))
+        c = cubic_coefficients(t, knots, self.start_tangent, self.end_tangent)
+        c.setflags(write=False)
+        object.__setattr__(self, "_c", c)
 
     @property
     def path_interval(self) -> FloatArray:
@@ -400,12 +481,13 @@ class PathSpline:
     @property
     def breakpoints(self) -> FloatArray:
         """Knot parameters, shape (U,)."""
-        return np.asarray(self._cs.x)
+        params: FloatArray = self.params  # type: ignore[assignment]  # set in __post_init__
+        return params
 
     @property
     def duration(self) -> float:
         """Parameter at the goal (with the default parameters: the chord length of the knot polygon)."""
-        return float(self._cs.x[-1])
+        return float(self.breakpoints[-1])
 
     @property
     def coefficients(self) -> FloatArray:
@@ -413,7 +495,7 @@ class PathSpline:
 
         On piece ``i``, ``c(s) = sum_k coefficients[k, i] * (s - t_i) ** (3 - k)``.
         """
-        return np.asarray(self._cs.c)
+        return self._c
 
     def __call__(self, s: FloatArray | float, order: int = 0) -> FloatArray:
         """Positions (``order=0``) or derivatives (1, 2, 3) at parameters ``s``, shape ``s.shape + (2,)``.
@@ -431,7 +513,7 @@ class PathSpline:
                     bad = lo if not lo >= -tol else hi
                     raise ValueError(f"spline parameter {bad!r} is outside [0, {end!r}]")
                 s = np.clip(s, 0.0, end)
-        return np.asarray(self._cs(s, order))
+        return evaluate_pieces(self.breakpoints, self._c, s.ravel(), order).reshape(s.shape + (2,))
 
     def yaw(self, s: FloatArray | float) -> FloatArray:
         """Heading of the tangent at parameters ``s``, radians in (-pi, pi], shape ``s.shape``."""
