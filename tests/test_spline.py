@@ -291,26 +291,6 @@ def test_basis_matrix_columns_are_scipys_splines_of_unit_inputs(clamped: tuple[b
         np.testing.assert_array_equal(basis_matrix(t, s, order, clamped=clamped), np.concatenate(cols, axis=-1))
 
 
-def test_the_plan_path_imports_no_scipy_interpolate_matplotlib_or_shapely() -> None:
-    import subprocess
-    import sys
-
-    code = (
-        "import sys\n"
-        "import numpy as np\n"
-        "import splinepath.cli, splinepath.pipeline, splinepath.motion.request, splinepath.summary, splinepath.io\n"
-        "from splinepath.spline import PathSpline, basis_matrix, heading_tangent\n"
-        "k = np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]])\n"
-        "sp = PathSpline(k, start_tangent=heading_tangent(0.3))\n"
-        "sp(np.linspace(0, sp.duration, 9), 2); sp.dense(max_gap=0.1, max_sag=1e-3)\n"
-        "basis_matrix(sp.breakpoints, np.linspace(0, sp.duration, 9), 1, clamped=(True, False))\n"
-        "bad = [m for m in ('scipy.interpolate', 'matplotlib', 'shapely') if m in sys.modules]\n"
-        "assert not bad, bad\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0, out.stderr
-
-
 def test_usable_by_toppra_as_it_is() -> None:
     sp = PathSpline(KNOTS)
     np.testing.assert_array_equal(sp.path_interval, [0.0, sp.duration])

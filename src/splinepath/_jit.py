@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from typing import Any, TypeVar, cast
 
 import numba
 
 _F = TypeVar("_F", bound=Callable[..., Any])
+
+#: set to "0" to load splinepath's cached kernels as numba itself does (see :func:`_lean_cache_loading`)
+LEAN_CACHE_ENV = "SPLINEPATH_LEAN_NUMBA_CACHE"
 
 
 def jit(fn: _F) -> _F:
@@ -21,3 +25,53 @@ def jit_inline(fn: _F) -> _F:
     """As :func:`jit`, and inlined into its callers at numba's IR level (for small per-item
     kernels called in hot loops with many array arguments, whose call overhead dominates)."""
     return cast(_F, numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")(fn))
+
+
+def _lean_cache_loading() -> bool:
+    """Load splinepath's kernels from numba's disk cache without numba's full context refresh.
+
+    Before loading *any* cached kernel, numba refreshes its whole typing and
+    lowering registries (``BaseContext.refresh``): it imports much of numba
+    (typed containers, jitclass, the random generators, ...) and installs
+    every implementation, 0.15-0.3 s on the project's machine, the largest
+    single cost of a warm ``splinepath plan`` after the imports. Rebuilding
+    cached machine code needs none of it, only numba's runtime (NRT), which
+    is initialized here. Compiling does need the registries, and numba's
+    compiler refreshes them itself (``compile_extra``), so a cache miss
+    compiles as before.
+
+    Only splinepath's own kernels take this path; any other function, and
+    any failure, goes through numba's own ``load_overload``. Returns whether
+    the lean path is installed (not when :data:`LEAN_CACHE_ENV` is ``"0"``,
+    or when numba's cache lacks the methods it relies on).
+    """
+    if os.environ.get(LEAN_CACHE_ENV, "1") == "0":
+        return False
+    try:
+        from numba.core.caching import FunctionCache
+        from numba.core.runtime.nrt import rtsys
+    except ImportError:  # pragma: no cover - another numba layout
+        return False
+    original: Callable[[Any, Any, Any], Any] = FunctionCache.load_overload
+    if getattr(original, "_splinepath_lean", False):
+        return True
+    if not all(hasattr(FunctionCache, name) for name in ("_load_overload", "_guard_against_spurious_io_errors")):
+        return False  # pragma: no cover - another numba version
+
+    def load_overload(self: Any, sig: Any, target_context: Any) -> Any:
+        py_func = getattr(self, "_py_func", None)
+        if not getattr(py_func, "__module__", "").startswith(__package__ + "."):
+            return original(self, sig, target_context)
+        try:
+            rtsys.initialize(target_context)
+            with self._guard_against_spurious_io_errors():
+                return self._load_overload(sig, target_context)
+        except Exception:
+            return original(self, sig, target_context)
+
+    load_overload._splinepath_lean = True  # type: ignore[attr-defined]
+    FunctionCache.load_overload = load_overload  # type: ignore[method-assign]
+    return True
+
+
+LEAN_CACHE = _lean_cache_loading()

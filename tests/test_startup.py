@@ -1,0 +1,83 @@
+"""Start-up (issue 15): what a plan imports, and how its kernels come from numba's cache.
+
+Speed figures are in benchmarks/startup.py; these tests hold the mechanisms.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+
+def _run(code: str, **env: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env={**os.environ, **env}
+    )
+
+
+def test_the_plan_path_imports_no_scipy_interpolate_matplotlib_or_shapely() -> None:
+    code = (
+        "import sys\n"
+        "import numpy as np\n"
+        "import splinepath.cli, splinepath.pipeline, splinepath.motion.request, splinepath.summary, splinepath.io\n"
+        "from splinepath.spline import PathSpline, basis_matrix, heading_tangent\n"
+        "k = np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]])\n"
+        "sp = PathSpline(k, start_tangent=heading_tangent(0.3))\n"
+        "sp(np.linspace(0, sp.duration, 9), 2); sp.dense(max_gap=0.1, max_sag=1e-3)\n"
+        "basis_matrix(sp.breakpoints, np.linspace(0, sp.duration, 9), 1, clamped=(True, False))\n"
+        "bad = [m for m in ('scipy.interpolate', 'matplotlib', 'shapely') if m in sys.modules]\n"
+        "assert not bad, bad\n"
+    )
+    out = _run(code)
+    assert out.returncode == 0, out.stderr
+
+
+#: loads a small kernel (compiling and caching it the first time), checks it against numpy, and
+#: prints whether it came from the cache and whether numba refreshed its registries
+_KERNEL = (
+    "import sys\n"
+    "import numpy as np\n"
+    "from splinepath.spline import _natural_moments, natural_moments\n"
+    "t = np.cumsum(np.full((3, 6), 0.2), axis=1)\n"
+    "y = np.random.default_rng(0).uniform(0, 1, (3, 6, 2))\n"
+    "m = natural_moments(t, y)\n"
+    "for s in range(3):\n"
+    "    h = np.diff(t[s]); a = np.zeros((6, 6)); r = np.zeros((6, 2)); a[0, 0] = a[5, 5] = 1\n"
+    "    for i in range(1, 5):\n"
+    "        a[i, i - 1:i + 2] = h[i - 1], 2 * (h[i - 1] + h[i]), h[i]\n"
+    "        r[i] = 6 * ((y[s, i + 1] - y[s, i]) / h[i] - (y[s, i] - y[s, i - 1]) / h[i - 1])\n"
+    "    assert np.allclose(m[s], np.linalg.solve(a, r), rtol=0, atol=1e-12)\n"
+    "hits = sum(_natural_moments.stats.cache_hits.values())\n"
+    "print(hits, 'numba.np.random.generator_methods' in sys.modules)\n"
+)
+
+
+def test_cached_kernels_load_without_numba_refreshing_its_registries() -> None:
+    first = _run(_KERNEL)  # compiles on a cold cache, loads otherwise
+    assert first.returncode == 0, first.stderr
+    lean = _run(_KERNEL)
+    assert lean.returncode == 0, lean.stderr
+    assert lean.stdout.split() == ["1", "False"]  # from the cache, and numba's registries untouched
+    full = _run(_KERNEL, SPLINEPATH_LEAN_NUMBA_CACHE="0")  # numba's own loading refreshes them
+    assert full.returncode == 0, full.stderr
+    assert full.stdout.split() == ["1", "True"]
+
+
+def test_other_packages_kernels_load_as_numba_loads_them(tmp_path: Path) -> None:
+    (tmp_path / "foreign.py").write_text(
+        "import numba\n\n@numba.njit(cache=True)\ndef twice(x):\n    return 2.0 * x\n", encoding="utf-8"
+    )
+    code = (
+        "import sys\n"
+        f"sys.path.insert(0, {str(tmp_path)!r})\n"
+        "import splinepath._jit as jit\n"
+        "import foreign\n"
+        "assert jit.LEAN_CACHE and foreign.twice(1.5) == 3.0\n"
+        "print(sum(foreign.twice.stats.cache_hits.values()), 'numba.np.random.generator_methods' in sys.modules)\n"
+    )
+    assert _run(code).returncode == 0
+    again = _run(code)
+    assert again.returncode == 0, again.stderr
+    assert again.stdout.split() == ["1", "True"]  # from the cache, through numba's own refresh
