@@ -36,7 +36,7 @@ def invoke(*args: str) -> Result:
 @pytest.fixture(autouse=True)
 def _warm_cache_notice_off(monkeypatch: pytest.MonkeyPatch) -> None:
     """The first-run notice depends on what earlier tests compiled; its own test turns it on."""
-    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda: False)
+    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda method=None: False)
 
 
 def assert_clean_error(res: Result, *needles: str, code: int = 1) -> str:
@@ -342,11 +342,11 @@ def test_output_paths_are_checked_before_planning(
 
 
 def test_the_first_run_says_it_compiles(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda: True)
+    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda method=None: True)
     res = invoke("plan", write(tmp_path, "s.json", variant(obstacles=[])), *FAST)
     assert res.exit_code in (0, EXIT_NOT_CERTIFIED)
     assert res.stderr.startswith(cli.COMPILING_MESSAGE)
-    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda: False)
+    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda method=None: False)
     res = invoke("plan", write(tmp_path, "s.json", variant(obstacles=[])), *FAST)
     assert "compiling" not in res.stderr
 
@@ -366,6 +366,20 @@ def test_cold_cache_detection(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -
     assert cli.numba_cache_is_cold()
     monkeypatch.delenv("NUMBA_CACHE_DIR")
     assert cli._jit_modules(), "no kernel modules found"
+
+
+def test_cold_cache_detection_asks_for_the_methods_own_kernels(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # a cache holding only what certified plans compiled is warm for them: no notice on every
+    # later certified plan because the paper's spline kernels were never compiled
+    monkeypatch.undo()
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    (tmp_path / "sub").mkdir()
+    for src in cli._jit_modules("certified"):
+        (tmp_path / "sub" / f"{src.stem}.kernel-1.py311.nbi").write_bytes(b"")
+    names = {src.name for src in cli._jit_modules("paper")} - {src.name for src in cli._jit_modules("certified")}
+    assert names, "the paper's method compiles kernels of its own"
+    assert not cli.numba_cache_is_cold("certified")
+    assert cli.numba_cache_is_cold("paper") and cli.numba_cache_is_cold()
 
 
 def test_warmup() -> None:

@@ -94,19 +94,24 @@ def _check_plot_path(path: Path | None) -> None:
         raise OutputPathError(f"cannot write --plot {path}: unknown image format {suffix!r} ({', '.join(PLOT_FORMATS)})")
 
 
-#: the kernel modules a default ``plan`` (and ``warmup``) compiles; other planners' kernels
-#: compile when first used (and are not announced)
-PLAN_KERNELS = (
+_GEOMETRY_KERNELS = (
     "geometry/box.py", "geometry/disc.py", "geometry/edge.py", "geometry/index.py", "geometry/queries.py",
-    "spline.py", "smoothing.py", "visibility.py", "planners/rrt_star.py",
 )
+#: the kernel modules each method's default ``plan`` compiles (``warmup`` compiles them all);
+#: other planners' kernels compile when first used (and are not announced)
+PLAN_KERNELS = {
+    "certified": (*_GEOMETRY_KERNELS, "smoothing.py", "visibility.py"),
+    "paper": (*_GEOMETRY_KERNELS, "spline.py", "planners/rrt_star.py"),
+}
 
 
-def _jit_modules() -> list[Path]:
-    """The source files of the kernels a plan compiles (:data:`PLAN_KERNELS`) that define ``@jit`` kernels."""
+def _jit_modules(method: str | None = None) -> list[Path]:
+    """The source files of the kernels a plan of ``method`` compiles (:data:`PLAN_KERNELS`; every
+    method's when None or unknown) that define ``@jit`` kernels."""
     root = Path(__file__).resolve().parent
+    every = sorted({rel for rels in PLAN_KERNELS.values() for rel in rels})
     out = []
-    for rel in PLAN_KERNELS:
+    for rel in PLAN_KERNELS.get(method or "", every):
         src = root / rel
         try:
             if "\n@jit" in src.read_text(encoding="utf-8"):
@@ -116,12 +121,13 @@ def _jit_modules() -> list[Path]:
     return out
 
 
-def numba_cache_is_cold() -> bool:
-    """True when the next plan will compile: some kernel module has no numba index
-    (``*.nbi``) on disk, or only indexes older than its source (numba then recompiles)."""
+def numba_cache_is_cold(method: str | None = None) -> bool:
+    """True when the next plan of ``method`` (every method's when None) will compile: some of
+    its kernel modules has no numba index (``*.nbi``) on disk, or only indexes older than its
+    source (numba then recompiles)."""
     custom = os.environ.get("NUMBA_CACHE_DIR")
     user = Path.home() / ".cache" / "numba"
-    for src in _jit_modules():
+    for src in _jit_modules(method):
         pattern = f"{src.stem}.*.nbi"
         if custom:  # numba then caches there only
             places = [Path(custom)]
@@ -147,8 +153,8 @@ def _drive_model(options: dict[str, Any]) -> DriveModel:
     )
 
 
-def _say_if_compiling() -> bool:
-    cold = numba_cache_is_cold()
+def _say_if_compiling(method: str | None = None) -> bool:
+    cold = numba_cache_is_cold(method)
     if cold:
         typer.echo(COMPILING_MESSAGE, err=True)
     return cold
@@ -296,7 +302,7 @@ def plan(
                 extra["rrt_max_iterations"] = rrt_iterations
         from .pipeline import plan as run_plan
 
-        _say_if_compiling()
+        _say_if_compiling(method)
         result = run_plan(sc, method=method, seed=seed, **extra)  # type: ignore[arg-type]
     except (SplinepathError, ValueError, TypeError) as exc:
         from .errors import NoPathExists
