@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import pathlib
+
 import numpy as np
 
 from splinepath import bundled
 from splinepath.figures import figure_convergence, figure_path, figure_paths
-from splinepath.plotting import PlanDrawing, plot_result, result_figure
+from splinepath.plotting import MAP_OCCUPIED, MAP_UNKNOWN, MAP_UNKNOWN_FREE, PlanDrawing, plot_result, result_figure
 
 
 def drawing(*, clearance: float = 0.0, witness: bool = True) -> PlanDrawing:
@@ -65,3 +67,109 @@ def test_fig2_letters_once_each_and_axes_not_scaled_by_the_penalty() -> None:
     assert top[1] < 1.5  # the 2e6 penalty start is off the scale, not the scale
     low, high = fig.axes[2].get_ylim()
     assert 0.97 < low < 0.98 and 1.077 < high < 1.09  # the end zoom fits the last 80 % of the iterations
+
+
+def _map_drawing(*, allow_unknown: bool = False, clearance: float = 0.1) -> PlanDrawing:
+    """A 6 x 10 map at 0.5 m (origin (-1, 2)): an unknown ring, a wall, a corner pixel at the top
+    left of the free part, and a circle added to the map."""
+    from splinepath.maps import OccupancyMap, scenario_from_map
+    from splinepath.shapes import Circle
+
+    image = np.zeros((6, 10), dtype=np.int8)  # image orientation, row 0 at the top: 0 free
+    image[0, :] = image[-1, :] = image[:, 0] = image[:, -1] = 2  # unknown ring
+    image[1, 1] = 1  # an occupied pixel at the top left of the free part
+    image[2:5, 5] = 1  # a wall
+    grid = np.flipud(image)  # stored orientation: row 0 at the bottom
+    unknown = grid == 2
+    m = OccupancyMap(occupied=(grid == 1) | (unknown & (not allow_unknown)), unknown=unknown,
+                     resolution=0.5, origin=(-1.0, 2.0), allow_unknown=allow_unknown)
+    sc = scenario_from_map(m, (0.0, 3.0), (3.25, 3.0), obstacles=(Circle((1.25, 3.75), 0.2),))
+    line = np.linspace(sc.start, sc.goal, 20)
+    return PlanDrawing(
+        scenario=sc, method="certified", seed=0, rrt_path=line[::5], diluted_path=line[::5], dense_path=line,
+        knots=line[::5], witness=None, collision_free=True, status="collision_free", length=3.25, cr=1.0,
+        clearance=clearance, front_end="visibility",
+    )
+
+
+def test_a_map_scenario_is_drawn_as_its_image_under_the_path() -> None:
+    from matplotlib.image import AxesImage
+    from matplotlib.patches import PathPatch
+
+    d = _map_drawing()
+    ax = plot_result(d, result_figure(d.scenario).axes[0])
+    images = [im for im in ax.get_images() if isinstance(im, AxesImage)]
+    assert len(images) == 1
+    image = images[0]
+    # the map's extent from origin and resolution; row 0 of the raster is the map's top
+    assert image.get_extent() == [-1.0, 4.0, 2.0, 5.0]
+    assert image.origin == "upper"
+    px = np.asarray(image.get_array())
+    assert px.shape == (6, 10, 4)
+    assert tuple(px[1, 1, :3]) == MAP_OCCUPIED and px[1, 1, 3] == 255  # the top-left pixel, at the top
+    assert tuple(px[4, 1, :3]) != MAP_OCCUPIED
+    assert tuple(px[0, 4, :3]) == MAP_UNKNOWN
+    assert px[3, 3, 3] == 0  # free cells are transparent: the band beneath shows through
+    # under the path, above the band: the band is shaded where the grown cells reach free space
+    band = [p for p in ax.patches if isinstance(p, PathPatch) and p.get_zorder() == 0.5]
+    assert band and all(p.get_zorder() < image.get_zorder() for p in band)
+    assert all(line.get_zorder() > image.get_zorder() for line in ax.get_lines() if len(line.get_xdata()))
+    # the map's cells are pixels, not shapes: only the added circle is drawn as a shape
+    shapes = [p for p in ax.patches if isinstance(p, PathPatch) and p.get_zorder() != 0.5]
+    assert len(shapes) == 1
+    np.testing.assert_allclose(shapes[0].get_path().vertices.mean(axis=0), [1.25, 3.75], atol=0.02)
+    labels = ax.get_legend_handles_labels()[1]
+    for needle in ("occupied", "unknown (an obstacle)", "start", "goal", "clearance band (0.1 m"):
+        assert any(t.startswith(needle) for t in labels), (needle, labels)
+    # no margin: the view is the map's free part (the unknown ring cut to a sliver), within the domain
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    assert -1.0 <= x0 < -0.5 and 3.5 < x1 <= 4.0 and 2.0 <= y0 < 2.5 and 4.5 < y1 <= 5.0
+
+
+def test_unknown_cells_made_free_are_drawn_apart_and_keep_the_whole_map_in_view() -> None:
+    d = _map_drawing(allow_unknown=True, clearance=0.0)
+    ax = plot_result(d, result_figure(d.scenario).axes[0])
+    px = np.asarray(ax.get_images()[0].get_array())
+    assert tuple(px[0, 4, :3]) == MAP_UNKNOWN_FREE
+    assert "unknown (free)" in ax.get_legend_handles_labels()[1]
+    assert ax.get_xlim() == (-1.0, 4.0) and ax.get_ylim() == (2.0, 5.0)  # free up to the edge: all of it
+
+
+def test_a_wide_map_is_saved_without_white_margins(tmp_path: pathlib.Path) -> None:
+    from matplotlib.image import imread
+
+    from splinepath.maps import OccupancyMap, scenario_from_map
+    from splinepath.plotting import plot_scenario, save_figure
+
+    occ = np.zeros((20, 120), dtype=bool)
+    occ[:, 0] = occ[:, -1] = occ[0] = occ[-1] = True
+    m = OccupancyMap(occupied=occ, unknown=np.zeros_like(occ), resolution=0.1, origin=(0.0, 0.0))
+    sc = scenario_from_map(m, (1.0, 1.0), (11.0, 1.0))
+    fig = result_figure(sc)
+    ax = plot_scenario(sc, fig.axes[0])
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
+    save_figure(fig, tmp_path / "wide.png")
+    png = imread(tmp_path / "wide.png")[..., :3]
+    ink_rows = np.flatnonzero((png < 0.9).any(axis=(1, 2)))
+    ink_cols = np.flatnonzero((png < 0.9).any(axis=(0, 2)))
+    # at most the thin saving margin (0.05 in at 160 dpi = 8 px, and the anti-aliased edge of the
+    # title's glyphs) is blank on every side
+    assert ink_rows[0] <= 16 and ink_rows[-1] >= png.shape[0] - 17
+    assert ink_cols[0] <= 16 and ink_cols[-1] >= png.shape[1] - 17
+    assert ax.get_xlim() == (0.0, 12.0) and ax.get_ylim() == (0.0, 2.0)  # the map itself, no pad
+
+
+def test_the_view_is_cut_to_the_free_part_when_only_obstacle_cells_lie_outside() -> None:
+    from splinepath.maps import OccupancyMap, scenario_from_map
+    from splinepath.plotting import view_box
+
+    unknown = np.ones((40, 40), dtype=bool)
+    unknown[15:25, 10:30] = False  # a free room in unknown surroundings, as a scanned building
+    m = OccupancyMap(occupied=unknown, unknown=unknown, resolution=0.1, origin=(0.0, 0.0))
+    sc = scenario_from_map(m, (1.5, 2.0), (2.5, 2.0))
+    pad = 0.03 * 2.0 + 2 * 0.1  # 3 % of the room's longer side and two cells
+    np.testing.assert_allclose(view_box(sc), (1.0 - pad, 1.5 - pad, 3.0 + pad, 2.5 + pad))
+    free = OccupancyMap(occupied=np.zeros((40, 40), dtype=bool), unknown=unknown, resolution=0.1,
+                        origin=(0.0, 0.0), allow_unknown=True)
+    assert view_box(scenario_from_map(free, (1.5, 2.0), (2.5, 2.0))) == (0.0, 0.0, 4.0, 4.0)

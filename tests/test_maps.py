@@ -272,6 +272,34 @@ def test_scenario_from_map(tmp_path: Path) -> None:
     assert ok.start == (0.05, 0.05)
 
 
+def test_a_map_scenario_carries_its_grid(tmp_path: Path) -> None:
+    write_pgm(tmp_path / "w.pgm", PIXELS)
+    m = load_map(write_yaml(tmp_path, "w.pgm"))
+    sc = scenario_from_map(m, (1.25, -1.75), (2.25, -0.75))
+    assert sc.occupancy is m  # the raster for figures, no file read again
+    assert sc.replace(goal=(1.75, -1.75)).occupancy is m
+    assert sc == sc.replace(occupancy=None)  # not part of the world's identity
+    assert "occupancy" not in sc.to_dict() and sc.to_dict()["obstacles"]  # files keep the shapes only
+    with pytest.raises(TypeError, match="occupancy must be an OccupancyMap"):
+        sc.replace(occupancy=np.zeros((3, 4), dtype=bool))
+
+
+def test_covers_tells_the_maps_own_blocks_from_added_obstacles() -> None:
+    occ = np.zeros((4, 6), dtype=bool)
+    occ[1:3, 2:5] = True  # stored orientation: row 0 at the bottom
+    m = OccupancyMap(occupied=occ, unknown=np.zeros_like(occ), resolution=0.5, origin=(-1.0, 2.0))
+    assert m.covers(m.rectangles()).all()
+    boxes = np.array([
+        [0.0, 2.5, 1.5, 3.5],  # exactly the block
+        [0.0, 2.5, 1.0, 3.0],  # part of it, on cell borders
+        [0.0, 2.5, 2.0, 3.5],  # one column too far: free cells
+        [0.1, 2.5, 1.5, 3.5],  # not on cell borders
+        [-2.0, 2.0, 0.0, 3.0],  # off the map
+        [0.0, 2.5, 0.0, 3.5],  # empty
+    ])
+    np.testing.assert_array_equal(m.covers(boxes), [True, True, False, False, False, False])
+
+
 # -- bad input ---------------------------------------------------------------
 def bad_cases(tmp_path: Path) -> list[tuple[Path, str]]:
     write_pgm(tmp_path / "ok.pgm", PIXELS)

@@ -199,6 +199,34 @@ class OccupancyMap:
         """:meth:`rectangles` as scenario obstacles."""
         return tuple(Rectangle(*(float(v) for v in r)) for r in self.rectangles())
 
+    def covers(self, bounds: FloatArray) -> BoolArray:
+        """Whether each box is exactly a block of obstacle cells, shape (M,).
+
+        True when the box's sides lie on cell borders (to 1e-6 of a cell)
+        and every cell inside it is an obstacle cell: the map's own merged
+        rectangles are, an obstacle added to a map scenario is not (unless it
+        only repeats obstacle cells). Figures draw the map's pixels and, as
+        shapes, only the obstacles the pixels do not show.
+
+        Parameters
+        ----------
+        bounds : array_like, shape (M, 4)
+            x0, y0, x1, y1 of each box, metres.
+        """
+        b = np.asarray(bounds, dtype=np.float64).reshape(-1, 4)
+        ox, oy = self.origin
+        f = (b - np.array([ox, oy, ox, oy])) / self.resolution
+        idx = np.rint(f)
+        rows, cols = self.shape
+        c0, r0, c1, r1 = (np.clip(v, 0, n).astype(np.int64) for v, n in zip(idx.T, (cols, rows, cols, rows)))
+        ok = np.all(np.abs(f - idx) <= 1e-6, axis=1) & (c0 == idx[:, 0]) & (r0 == idx[:, 1])
+        ok &= (c1 == idx[:, 2]) & (r1 == idx[:, 3]) & (c1 > c0) & (r1 > r0)
+        table = np.zeros((rows + 1, cols + 1), dtype=np.int64)  # summed-area table of obstacle cells
+        table[1:, 1:] = self.occupied.cumsum(axis=0, dtype=np.int64).cumsum(axis=1)
+        count = table[r1, c1] - table[r0, c1] - table[r1, c0] + table[r0, c0]
+        out: BoolArray = ok & (count == (r1 - r0) * (c1 - c0))
+        return out
+
 
 def _merge_cells(occ: BoolArray, res: float, origin: tuple[float, float]) -> FloatArray:
     rows, cols = occ.shape
@@ -550,6 +578,7 @@ def scenario_from_map(
         goal=(float(goal[0]), float(goal[1])),
         obstacles=occupancy.obstacles() + tuple(obstacles),
         description=f"occupancy map {occupancy.source}" if occupancy.source else "occupancy map",
+        occupancy=occupancy,
     )
 
 

@@ -14,7 +14,9 @@ from .scenario import DEFAULT_CLEARANCE_SHAPE, Scenario
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from matplotlib.image import AxesImage
 
+    from .maps import OccupancyMap
     from .pipeline import PlanResult
 
 FloatArray = NDArray[np.float64]
@@ -22,6 +24,14 @@ FloatArray = NDArray[np.float64]
 START_COLOR = "tab:orange"
 GOAL_COLOR = "black"
 BAND_COLOR = "#f2c6c6"
+#: segments per quarter circle of the band's round corners: 8 keeps them within 0.5 % of the
+#: clearance of the true arcs (far below a pixel) and unites a map's 10 000 grown cells in ~1 s
+BAND_QUAD_SEGS = 8
+#: a map's cells (RGB 0-255): obstacle cells near black, unknown ones map_saver's grey (205),
+#: unknown cells made free (``allow_unknown``) a lighter grey; free cells are not painted
+MAP_OCCUPIED = (40, 40, 40)
+MAP_UNKNOWN = (160, 160, 160)
+MAP_UNKNOWN_FREE = (222, 222, 222)
 
 #: resolution of saved figures, dots per inch
 DPI = 160
@@ -100,26 +110,105 @@ class PlanDrawing:
 
 
 def plot_scenario(scenario: Scenario, ax: Axes | None = None, *, title: str | None = None) -> Axes:
-    """Draw the domain, obstacles (grey), start (orange) and goal (black)."""
+    """Draw the domain, obstacles (grey), start (orange) and goal (black).
+
+    A scenario on an occupancy map (``scenario.occupancy``) is drawn as the
+    map's pixels (:func:`plot_occupancy`), with only the obstacles that the
+    pixels do not show (those added to the map) drawn as shapes, and the axes
+    end at :func:`view_box`: no margin around the map, and none of the band of
+    obstacle cells (often unknown ones) around its free part.
+    """
     from matplotlib.patches import Rectangle as Patch
 
     if ax is None:
         ax = new_figure(1, 1, panel_size=5.0)[1][0]
     xmin, ymin, xmax, ymax = scenario.domain
-    ax.add_patch(Patch((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=1.2, ec="black"))
-    many = len(scenario.obstacles) > 200  # a map's cells: outlines would only stripe the picture
-    for ob in scenario.obstacles:
+    grid = scenario.occupancy
+    shapes = list(scenario.obstacles)
+    if grid is not None:
+        plot_occupancy(grid, ax)
+        in_pixels = grid.covers(scenario.bounds)  # an obstacle within the map's obstacle cells is drawn there
+        shapes = [ob for ob, shown in zip(shapes, in_pixels) if not shown]
+    ax.add_patch(Patch((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=1.2, ec="black", zorder=1.5))
+    many = len(shapes) > 200  # a map's cells: outlines would only stripe the picture
+    for ob in shapes:
         draw_geometry(ax, ob.to_shapely(), fc="0.55", ec="0.55" if many else "0.35", lw=0.3 if many else 0.6)
     ax.plot(*scenario.start, "o", color=START_COLOR, ms=8, zorder=5, label="start")
     ax.plot(*scenario.goal, "o", color=GOAL_COLOR, ms=8, zorder=5, label="goal")
-    pad = 0.02 * scenario.diagonal
-    ax.set_xlim(xmin - pad, xmax + pad)
-    ax.set_ylim(ymin - pad, ymax + pad)
+    x0, y0, x1, y1 = view_box(scenario)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
     ax.set_xlabel("x, m")
     ax.set_ylabel("y, m")
     ax.set_title(scenario.name if title is None else title, fontsize=10)
     return ax
+
+
+def view_box(scenario: Scenario) -> tuple[float, float, float, float]:
+    """The part of the plane a figure of ``scenario`` shows: (xmin, ymin, xmax, ymax), metres.
+
+    A world of shapes: the domain and a margin of 2 % of its diagonal. A map
+    scenario: the domain without a margin, cut down to the box of the map's
+    free cells, start, goal and the obstacles added to the map (padded by 3 %
+    of its size and two cells, within the domain) when everything outside
+    that box is obstacle cells, as the unknown surroundings of a scanned
+    building are: nothing a path could use is left out.
+    """
+    xmin, ymin, xmax, ymax = scenario.domain
+    grid = scenario.occupancy
+    if grid is None:
+        pad = 0.02 * scenario.diagonal
+        return (xmin - pad, ymin - pad, xmax + pad, ymax + pad)
+    gx0, gy0, gx1, gy1 = grid.extent
+    if not (gx0 <= xmin and gy0 <= ymin and xmax <= gx1 and ymax <= gy1):
+        return (xmin, ymin, xmax, ymax)  # free space beyond the map: show the whole domain
+    free = ~grid.occupied
+    rows, cols = np.flatnonzero(free.any(axis=1)), np.flatnonzero(free.any(axis=0))
+    r = grid.resolution
+    pts = np.array([scenario.start, scenario.goal], dtype=float)
+    if rows.size:
+        pts = np.vstack([pts, [[gx0 + cols[0] * r, gy0 + rows[0] * r], [gx0 + (cols[-1] + 1) * r, gy0 + (rows[-1] + 1) * r]]])
+    added = ~grid.covers(scenario.bounds) if len(scenario.obstacles) else np.zeros(0, dtype=bool)
+    if added.any():
+        b = scenario.bounds[added]
+        pts = np.vstack([pts, b[:, :2], b[:, 2:]])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.03 * float((hi - lo).max()) + 2 * r
+    return (max(xmin, float(lo[0]) - pad), max(ymin, float(lo[1]) - pad),
+            min(xmax, float(hi[0]) + pad), min(ymax, float(hi[1]) + pad))
+
+
+def plot_occupancy(occupancy: OccupancyMap, ax: Axes) -> AxesImage:
+    """Draw an occupancy map's cells as an image in the plane, and name them in the legend.
+
+    The image is the map's own raster, row 0 at the top (as in its image
+    file), placed on the map's extent (``origin`` and ``resolution``), one
+    pixel per cell: obstacle cells :data:`MAP_OCCUPIED`, unknown ones
+    :data:`MAP_UNKNOWN` (:data:`MAP_UNKNOWN_FREE` when the map made them
+    free), free cells transparent, so that a clearance band drawn beneath
+    shows through them only.
+    """
+    occupied = np.flipud(occupancy.occupied)  # stored row 0 at the bottom; images run top down
+    unknown = np.flipud(occupancy.unknown)
+    rgba = np.zeros(occupied.shape + (4,), dtype=np.uint8)
+    rgba[occupied] = (*MAP_OCCUPIED, 255)
+    rgba[unknown & occupied] = (*MAP_UNKNOWN, 255)
+    rgba[unknown & ~occupied] = (*MAP_UNKNOWN_FREE, 255)
+    xmin, ymin, xmax, ymax = occupancy.extent
+    # nearest keeps cells crisp where they are larger than a screen pixel; a large map shrunk
+    # below one pixel a cell is filtered instead, so that thin walls do not drop out
+    interpolation = "nearest" if max(occupied.shape) <= 800 else "antialiased"
+    image = ax.imshow(rgba, origin="upper", extent=(xmin, xmax, ymin, ymax), interpolation=interpolation,
+                      zorder=1, aspect="equal")
+    occ_known = bool((occupied & ~unknown).any())
+    if occ_known:
+        ax.plot([], [], "s", color=np.array(MAP_OCCUPIED) / 255, ms=8, label="occupied")
+    if (unknown & occupied).any():
+        ax.plot([], [], "s", color=np.array(MAP_UNKNOWN) / 255, ms=8, label="unknown (an obstacle)")
+    if (unknown & ~occupied).any():
+        ax.plot([], [], "s", color=np.array(MAP_UNKNOWN_FREE) / 255, ms=8, label="unknown (free)")
+    return image
 
 
 def plot_clearance_band(
@@ -139,7 +228,7 @@ def plot_clearance_band(
     join = "mitre" if shape == "square" else "round"
     xmin, ymin, xmax, ymax = scenario.domain
     domain = shapely.box(xmin, ymin, xmax, ymax)
-    grown = [ob.grown_shapely(clearance, square=shape == "square") for ob in scenario.obstacles]
+    grown = [ob.grown_shapely(clearance, square=shape == "square", quad_segs=BAND_QUAD_SEGS) for ob in scenario.obstacles]
     border = domain.difference(domain.buffer(-clearance, join_style=join))
     band = shapely.union_all([*grown, border]).intersection(domain)
     polygons = getattr(band, "geoms", [band])
@@ -229,10 +318,11 @@ def draw_geometry(ax: Axes, geom: object, **style: object) -> None:
 
 
 def result_figure(scenario: Scenario, *, height: float = 6.0, legend_width: float = 2.4) -> Figure:
-    """A one-panel figure shaped to the domain (no wide margins), with room for a legend beside it."""
+    """A one-panel figure shaped to what it shows (:func:`view_box`; no wide margins), with room
+    for a legend beside it."""
     from matplotlib.figure import Figure
 
-    xmin, ymin, xmax, ymax = scenario.domain
+    xmin, ymin, xmax, ymax = view_box(scenario)
     aspect = float(np.clip((xmax - xmin) / (ymax - ymin), 0.25, 4.0))
     map_w = height * aspect if aspect <= 1.6 else 9.6
     map_h = height if aspect <= 1.6 else map_w / aspect + 0.8
@@ -251,7 +341,8 @@ def new_figure(rows: int, cols: int, *, panel_size: float = 4.0) -> tuple[Figure
 
 
 def save_figure(fig: Figure, path: str | Path) -> None:
-    """Save a figure as PNG (:data:`DPI` dots per inch), creating folders."""
+    """Save a figure as PNG (:data:`DPI` dots per inch), creating folders; the white border
+    around what is drawn is cut to a thin margin."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight", pad_inches=0.05)

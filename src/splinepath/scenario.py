@@ -11,15 +11,18 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import GoalInCollision, ScenarioError, StartInCollision
+from .errors import GoalInCollision, InputTypeError, ScenarioError, StartInCollision
 from .shapes import Circle, Polygon, Rectangle, Shape, as_obstacle, obstacle_from_dict
 from .shapes._numbers import finite_numbers
 from .validation import check_scenario_fields
+
+if TYPE_CHECKING:
+    from .maps import OccupancyMap
 
 FloatArray = NDArray[np.float64]
 
@@ -54,6 +57,11 @@ class Scenario:
     obstacles : sequence of Rectangle, Circle, Polygon or their mappings
     name : str, optional
     description : str, optional
+    occupancy : OccupancyMap, optional
+        The occupancy grid that the map's obstacles were merged from
+        (:func:`splinepath.maps.scenario_from_map` sets it), so that figures
+        draw the map's pixels without reading any file; None for a world of
+        shapes. Not part of equality, nor of :meth:`to_dict`.
 
     Raises
     ------
@@ -69,6 +77,7 @@ class Scenario:
     obstacles: tuple[Shape, ...] = ()
     name: str = field(default="scenario", kw_only=True)
     description: str = field(default="", kw_only=True)
+    occupancy: OccupancyMap | None = field(default=None, kw_only=True, repr=False, compare=False)
     _bounds: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -83,6 +92,11 @@ class Scenario:
         object.__setattr__(self, "obstacles", tuple(as_obstacle(o, i) for i, o in enumerate(obstacles)))
         object.__setattr__(self, "name", str(self.name))
         object.__setattr__(self, "description", str(self.description))
+        if self.occupancy is not None:
+            from .maps import OccupancyMap  # loaded already: whoever made the map imported it
+
+            if not isinstance(self.occupancy, OccupancyMap):
+                raise InputTypeError(f"occupancy must be an OccupancyMap or None, got {type(self.occupancy).__name__}")
         xmin, ymin, xmax, ymax = self.domain
         if not (xmax > xmin and ymax > ymin):
             raise ScenarioError(
