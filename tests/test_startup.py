@@ -54,13 +54,15 @@ _KERNEL = (
 )
 
 
-def test_cached_kernels_load_without_numba_refreshing_its_registries() -> None:
-    first = _run(_KERNEL)  # compiles on a cold cache, loads otherwise
+def test_cached_kernels_load_without_numba_refreshing_its_registries(tmp_path: Path) -> None:
+    cache = str(tmp_path / "numba-cache")
+    first = _run(_KERNEL, NUMBA_CACHE_DIR=cache)  # an empty cache: compiles, and saves it there
     assert first.returncode == 0, first.stderr
-    lean = _run(_KERNEL)
+    assert first.stdout.split() == ["0", "True"]  # compiling refreshes numba's registries
+    lean = _run(_KERNEL, NUMBA_CACHE_DIR=cache)
     assert lean.returncode == 0, lean.stderr
     assert lean.stdout.split() == ["1", "False"]  # from the cache, and numba's registries untouched
-    full = _run(_KERNEL, SPLINEPATH_LEAN_NUMBA_CACHE="0")  # numba's own loading refreshes them
+    full = _run(_KERNEL, NUMBA_CACHE_DIR=cache, SPLINEPATH_LEAN_NUMBA_CACHE="0")  # numba's own loading
     assert full.returncode == 0, full.stderr
     assert full.stdout.split() == ["1", "True"]
 

@@ -18,13 +18,59 @@ def jit(fn: _F) -> _F:
     """Compile ``fn`` with numba: nopython mode, machine code cached on disk
     (``__pycache__`` beside the source, or ``NUMBA_CACHE_DIR``), and numpy's
     floating-point rules (division by zero gives inf, not an exception)."""
-    return cast(_F, numba.njit(cache=True, nogil=True, error_model="numpy")(fn))
+    return cast(_F, _cached(numba.njit(nogil=True, error_model="numpy")(fn)))
 
 
 def jit_inline(fn: _F) -> _F:
     """As :func:`jit`, and inlined into its callers at numba's IR level (for small per-item
     kernels called in hot loops with many array arguments, whose call overhead dominates)."""
-    return cast(_F, numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")(fn))
+    return cast(_F, _cached(numba.njit(nogil=True, error_model="numpy", inline="always")(fn)))
+
+
+class _LazyCache:
+    """numba's disk cache of one kernel (``cache=True``), set up when the kernel is first compiled
+    or loaded rather than when its module is imported.
+
+    Setting it up finds and probes the cache folder (a test file is written
+    there) and stamps the source, ~0.5 ms a kernel: 60 kernels cost ~30 ms
+    at every import of the package, though a plan uses a dozen.
+    """
+
+    def __init__(self, py_func: Callable[..., Any]) -> None:
+        self._py_func = py_func
+        self._cache: Any = None
+
+    def _real(self) -> Any:
+        if self._cache is None:
+            from numba.core.caching import FunctionCache
+
+            self._cache = FunctionCache(self._py_func)  # type: ignore[no-untyped-call]
+        return self._cache
+
+    def load_overload(self, sig: Any, target_context: Any) -> Any:
+        return self._real().load_overload(sig, target_context)
+
+    def save_overload(self, sig: Any, data: Any) -> None:
+        self._real().save_overload(sig, data)
+
+    def enable(self) -> None:
+        self._real().enable()
+
+    def disable(self) -> None:
+        self._real().disable()
+
+    def flush(self) -> None:
+        self._real().flush()
+
+    @property
+    def cache_path(self) -> str:
+        return str(self._real().cache_path)
+
+
+def _cached(dispatcher: Any) -> Any:
+    """``dispatcher`` with numba's disk cache (as ``cache=True``), made lazily (:class:`_LazyCache`)."""
+    dispatcher._cache = _LazyCache(dispatcher.py_func)
+    return dispatcher
 
 
 def _lean_cache_loading() -> bool:
