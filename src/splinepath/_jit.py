@@ -69,7 +69,9 @@ class _LazyCache:
 
 def _cached(dispatcher: Any) -> Any:
     """``dispatcher`` with numba's disk cache (as ``cache=True``), made lazily (:class:`_LazyCache`)."""
-    dispatcher._cache = _LazyCache(dispatcher.py_func)
+    if not isinstance(dispatcher, numba.core.dispatcher.Dispatcher):  # NUMBA_DISABLE_JIT: the function itself
+        return dispatcher
+    dispatcher._cache = _LazyCache(dispatcher.py_func)  # type: ignore[attr-defined]
     return dispatcher
 
 
