@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from .collision import CollisionChecker
 
@@ -82,6 +80,9 @@ def taut_path(
     ok = checker.segments_valid(nodes[ii], nodes[jj])
     ii, jj = ii[ok], jj[ok]
     w = np.hypot(*(nodes[ii] - nodes[jj]).T)
+    from scipy.sparse import csr_matrix  # imported when a path is shortened, not with the pipeline
+    from scipy.sparse.csgraph import dijkstra
+
     graph = csr_matrix((np.concatenate([w, w]), (np.concatenate([ii, jj]), np.concatenate([jj, ii]))), shape=(n, n))
     goal = path.shape[0] - 1
     dist, pred = dijkstra(graph, directed=False, indices=0, return_predecessors=True)

@@ -73,7 +73,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import minimize
 
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
@@ -694,6 +693,8 @@ def smooth_certified(
             time_limits=time_limits,
             energy=energy,
         )
+        from scipy.optimize import minimize  # 0.3 s to import: only when a fit runs
+
         res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options, bounds=box)
         knots = fit.knots(res.x)
         nfev += fit.nfev

@@ -42,7 +42,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import solve_banded
 
 from ..collision import CollisionChecker
 from .base import (
@@ -121,6 +120,8 @@ class _Chomp:
 
     def step(self, grad: FloatArray, eta: float) -> FloatArray:
         """``(1/eta) A^-1 grad``."""
+        from scipy.linalg import solve_banded  # imported when CHOMP runs, not with the registry
+
         out: FloatArray = solve_banded((1, 1), self.ab, grad) / eta
         return out
 

@@ -16,9 +16,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import dijkstra
-from scipy.spatial import cKDTree
 
 from ..collision import CollisionChecker
 from .base import (
@@ -89,6 +86,10 @@ def prm_star(
     n = nodes.shape[0]
     kk = min(k_prm_star(n) if k is None else int(k), n - 1)
     settings["k"] = kk
+    from scipy.sparse import coo_matrix  # imported when PRM* runs, not with the registry
+    from scipy.sparse.csgraph import dijkstra
+    from scipy.spatial import cKDTree
+
     _, nbr = cKDTree(nodes).query(nodes, k=kk + 1)
     i = np.repeat(np.arange(n), kk)
     j = np.asarray(nbr)[:, 1:].reshape(-1)
