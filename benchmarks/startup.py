@@ -55,7 +55,6 @@ _STAGES = r"""
 import json, time
 t = [time.perf_counter()]
 import numpy; t.append(time.perf_counter())
-import scipy.optimize; t.append(time.perf_counter())
 import numba; t.append(time.perf_counter())
 import typer, typer.main, typer.core
 try:
@@ -65,6 +64,7 @@ except ImportError:
 t.append(time.perf_counter())
 import splinepath.cli, splinepath.motion.request, splinepath.pipeline, splinepath.io, splinepath.summary
 t.append(time.perf_counter())
+import scipy.linalg, scipy.sparse.csgraph; t.append(time.perf_counter())
 import numpy as np
 from splinepath.collision import CollisionChecker
 from splinepath.pipeline import plan
@@ -76,8 +76,9 @@ plan(sc, seed=1); t.append(time.perf_counter())
 print(json.dumps([b - a for a, b in zip(t, t[1:])]))
 """
 STAGE_NAMES = (
-    "numpy", "scipy.optimize (the fit's L-BFGS-B)", "numba", "typer (and pydantic)",
-    "splinepath's modules", "numba runtime + first kernel from the cache", "first plan (loads its other kernels)",
+    "numpy", "numba", "typer (and pydantic)", "splinepath's modules",
+    "scipy.linalg, scipy.sparse (the spline's banded solve, the shortcut's Dijkstra; imported when first used)",
+    "numba runtime + first kernel from the cache", "first plan (loads its other kernels)",
     "the same plan again (planning alone)",
 )
 
