@@ -435,6 +435,11 @@ def warmup() -> None:
             run_plan(tiny, method=method, seed=0, clearance=clearance, clearance_shape=shape, rrt_iterations=200)
     # the fit's time and energy terms (the weighted objective uses both)
     run_plan(tiny, seed=0, objective="weighted", energy_weight=1.0, v_max=1.0, omega_max=2.0)
+    # a bundled world: the visibility front-end meets cases the tiny one does not (its _shell kernel
+    # for another signature compiled ~3 s into the first 'plan 3' after a warmup)
+    from .scenario import bundled
+
+    run_plan(bundled(3), seed=0)
     took = time.perf_counter() - t0
     done = "compiled and cached" if cold else "were cached already; loaded"
     typer.echo(f"splinepath: kernels {done} for {', '.join(METHODS)} in {took:.1f} s")
