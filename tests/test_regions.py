@@ -57,11 +57,12 @@ def test_the_verdict_agrees_with_the_whole_free_region(
 def test_a_wall_of_overlapping_discs_across_the_domain_separates_at_once() -> None:
     wall = [sp.Circle((0.5, y), 0.06) for y in np.linspace(0.0, 1.0, 11)]
     rng = np.random.default_rng(0)
-    others = [sp.Circle((float(x), float(y)), 0.01) for x, y in rng.uniform(0.05, 0.95, (200, 2))
+    # enough obstacles for the search to decide connectivity first (more than SHELL_MIN_CIRCLES circles)
+    others = [sp.Circle((float(x), float(y)), 0.004) for x, y in rng.uniform(0.05, 0.95, (700, 2))
               if abs(x - 0.5) > 0.1 and math.dist((x, y), (0.1, 0.5)) > 0.05 and math.dist((x, y), (0.9, 0.5)) > 0.05]
     sc = sp.Scenario(UNIT, (0.1, 0.5), (0.9, 0.5), others + wall)
     path = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
-    assert path.status is SearchStatus.NO_PATH and path.expansions == 0
+    assert path.status is SearchStatus.NO_PATH and path.expansions == 0 and path.proof == "components"
     n = len(others)
     assert -1 in path.witness and set(path.witness) - {-1} == set(range(n, n + 11))
     with pytest.raises(NoPathExists):

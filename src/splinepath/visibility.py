@@ -33,8 +33,9 @@ about it and the goal, not the whole world.
 
 Complete, and proven
 --------------------
-Connectivity is decided first (:meth:`CollisionChecker.separation`, from
-the components of the grown obstacles, see :mod:`splinepath.geometry.regions`):
+In worlds of more than ``SHELL_MIN_CIRCLES`` circles, connectivity is decided
+first (:meth:`CollisionChecker.separation`, from the components of the
+grown obstacles, see :mod:`splinepath.geometry.regions`):
 ends that a component separates are answered "no path" before any
 expansion, with the obstacles that bound the sealed region as the witness.
 Otherwise the graph contains a shortest path whenever one exists, so a
@@ -65,6 +66,7 @@ from numpy.typing import NDArray
 
 from ._jit import jit, jit_inline
 from .collision import CollisionChecker
+from .geometry.regions import Separation
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -568,8 +570,9 @@ def tangent_search(
         return None
 
     if not seg_ok(s_arr[None], g_arr[None])[0]:
-        # Connectivity first: the grown obstacles' components decide most worlds at once.
-        sep = checker.separation(s_arr, g_arr, eps)
+        # Connectivity first, in worlds large enough for it to pay (it loads shapely and scipy's
+        # graphs): the grown obstacles' components decide most of them at once.
+        sep = checker.separation(s_arr, g_arr, eps) if n_c > SHELL_MIN_CIRCLES else Separation("undecided")
         if sep.verdict == "separated":
             return TangentPath(
                 SearchStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=sep.witness, sealed=sep.sealed,
