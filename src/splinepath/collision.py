@@ -41,7 +41,10 @@ FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int64]
 
-__all__ = ["Circles", "CollisionChecker", "ConvexPieces", "PreparedWorld", "Proximity", "prepare", "scratch_for", "segment_free"]
+__all__ = [
+    "Circles", "CollisionChecker", "ConvexPieces", "PreparedWorld", "Proximity", "Separation", "prepare", "scratch_for",
+    "segment_free",
+]
 
 
 class Proximity(NamedTuple):

@@ -65,8 +65,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._jit import jit, jit_inline
-from .collision import CollisionChecker
-from .geometry.regions import Separation
+from .collision import CollisionChecker, Separation
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
