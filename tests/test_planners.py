@@ -250,3 +250,22 @@ def test_ompl_needs_its_extra_or_says_so(monkeypatch: pytest.MonkeyPatch) -> Non
     world = make_scenario([], start=(0.1, 0.5), goal=(0.9, 0.5))
     with pytest.raises(SplinepathError, match="needs OMPL"):
         get_planner("ompl_bit_star")(CollisionChecker(world), world.start, world.goal)
+
+
+def test_ompl_exact_motions_do_not_step_over_a_thin_wall() -> None:
+    # A wall 1 mm thick with a door far off the straight line: OMPL's discrete motion check
+    # (every 1 % of the extent, ~14 mm) steps over it; the exact motion validator never does.
+    pytest.importorskip("ompl")
+    world = make_scenario([(0.5, 0.0, 0.501, 0.8)], start=(0.1, 0.5), goal=(0.9, 0.5))
+    checker = CollisionChecker(world)
+    exact = get_planner("ompl_bit_star")(checker, world.start, world.goal, rng=3, budget=0.2)
+    assert exact.settings["motions"] == "exact"
+    assert exact.status is PlannerStatus.FOUND, exact.reason
+    assert checker.segments_valid(exact.path[:-1], exact.path[1:]).all()
+    assert exact.length > 1.0  # round the wall's end, not through it
+    discrete = get_planner("ompl_bit_star")(checker, world.start, world.goal, budget=0.2, motions="discrete")
+    assert discrete.status in (PlannerStatus.DIVERGED, PlannerStatus.FOUND)
+    if discrete.status is PlannerStatus.DIVERGED:
+        assert "not valid" in discrete.reason
+    with pytest.raises(SplinepathError, match="motions='discrete'"):
+        get_planner("ompl_bit_star")(checker, world.start, world.goal, budget=0.1, resolution=0.01)

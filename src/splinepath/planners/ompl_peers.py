@@ -1,10 +1,17 @@
 """OMPL's PRM*, Informed RRT* and BIT* behind the planners' one interface (the ``compare`` extra).
 
 OMPL (``pip install ompl``, its Python bindings) asks our checker whether a
-state is valid (one Python call a state) and checks a motion at states
-``resolution`` apart (OMPL's own discrete motion check, a fraction of the
-space's extent): a motion can clip an obstacle's corner between two of them.
-So every returned path is checked again, exactly, by
+state is valid (one Python call a state). How it checks a motion is the
+``motions`` setting:
+
+* ``"exact"`` (default): a ``MotionValidator`` that asks our checker's exact
+  segment test, ``checker.segments_valid`` (one Python call a motion), the
+  same test every planner of this package uses for its edges;
+* ``"discrete"``: OMPL's own check, at states ``resolution`` apart (a
+  fraction of the space's extent, OMPL's default 0.01): a motion can clip an
+  obstacle's corner or step over a thin wall between two of them.
+
+Either way every returned path is checked again, exactly, by
 ``checker.segments_valid``: FOUND only when it passes, DIVERGED (with the
 reason) otherwise. ``budget`` is a time cap in seconds (anytime planners run
 until it; default 1 s). OMPL's random seed is process-wide and can be set
@@ -26,9 +33,29 @@ from .base import PlannerResult, PlannerStatus, as_point, endpoint_failure, fini
 _SEEDED = False
 
 
+MOTIONS = ("exact", "discrete")
+
+
+def _exact_motions(ob: Any, si: Any, checker: CollisionChecker) -> Any:
+    """A ``MotionValidator`` of ``si`` that asks ``checker.segments_valid`` (exact)."""
+
+    class ExactMotions(ob.MotionValidator):  # type: ignore[misc]
+        def __init__(self) -> None:
+            super().__init__(si)
+            self.a = np.zeros((1, 2))
+            self.b = np.zeros((1, 2))
+
+        def checkMotion(self, s1: Any, s2: Any) -> bool:  # noqa: N802 - OMPL's name
+            self.a[0, 0], self.a[0, 1] = s1[0], s1[1]
+            self.b[0, 0], self.b[0, 1] = s2[0], s2[1]
+            return bool(checker.segments_valid(self.a, self.b)[0])
+
+    return ExactMotions()
+
+
 def _ompl_plan(
     name: str, make: str, checker: CollisionChecker, start: Any, goal: Any, rng: Any, budget: float | None,
-    resolution: float | None,
+    resolution: float | None, motions: str,
 ) -> PlannerResult:
     global _SEEDED
     try:
@@ -40,7 +67,11 @@ def _ompl_plan(
     t0 = time.perf_counter()
     s, g = as_point(start, "start"), as_point(goal, "goal")
     cap = 1.0 if budget is None else float(budget)
-    settings = {"time_cap_s": cap, "resolution": resolution}
+    settings = {"time_cap_s": cap, "motions": motions, "resolution": resolution}
+    if motions not in MOTIONS:
+        raise SettingsError(f"motions of {name} must be one of {', '.join(MOTIONS)}, got {motions!r}")
+    if motions == "exact" and resolution is not None:
+        raise SettingsError(f"{name}: resolution is OMPL's discrete motion check's; it needs motions='discrete'")
     bad = endpoint_failure(name, checker, s, g, t0, settings)
     if bad is not None:
         return bad
@@ -73,7 +104,11 @@ def _ompl_plan(
     b[0], b[1] = float(g[0]), float(g[1])
     ss.setStartAndGoalStates(a, b)
     si = ss.getSpaceInformation()
-    if resolution is not None:
+    validator = None
+    if motions == "exact":
+        validator = _exact_motions(ob, si, checker)
+        si.setMotionValidator(validator)
+    elif resolution is not None:
         si.setStateValidityCheckingResolution(float(resolution))
     ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
     ss.setPlanner(getattr(og, make)(si))
@@ -81,28 +116,33 @@ def _ompl_plan(
     if not ss.haveExactSolutionPath():
         ss.clear()
         return finish(name, PlannerStatus.BUDGET_EXHAUSTED,
-                      f"OMPL {make} found no path in {cap:g} s", None, 0, t0, settings)
+                      f"OMPL {make} found no path in {cap:g} s ({motions} motion checks)", None, 0, t0, settings)
     sol = ss.getSolutionPath()
     path = np.array([[sol.getState(i)[0], sol.getState(i)[1]] for i in range(sol.getStateCount())])
     ss.clear()
     path[0], path[-1] = s, g
+    how = "exact motion checks" if validator is not None else "OMPL's discrete motion checks"
     return found_or_diverged(name, checker, path, 0, t0, settings, np.zeros(0),
-                             f"OMPL {make} ran {cap:g} s")
+                             f"OMPL {make} ran {cap:g} s with {how}")
 
 
 def ompl_prm_star(checker: CollisionChecker, start: Any, goal: Any, *, rng: Any = None,
-                  budget: float | None = None, resolution: float | None = None) -> PlannerResult:
+                  budget: float | None = None, resolution: float | None = None,
+                  motions: str = "exact") -> PlannerResult:
     """OMPL's PRM* (``budget``: seconds)."""
-    return _ompl_plan("ompl_prm_star", "PRMstar", checker, start, goal, rng, budget, resolution)
+    return _ompl_plan("ompl_prm_star", "PRMstar", checker, start, goal, rng, budget, resolution, motions)
 
 
 def ompl_informed_rrt_star(checker: CollisionChecker, start: Any, goal: Any, *, rng: Any = None,
-                           budget: float | None = None, resolution: float | None = None) -> PlannerResult:
+                           budget: float | None = None, resolution: float | None = None,
+                           motions: str = "exact") -> PlannerResult:
     """OMPL's Informed RRT* (``budget``: seconds)."""
-    return _ompl_plan("ompl_informed_rrt_star", "InformedRRTstar", checker, start, goal, rng, budget, resolution)
+    return _ompl_plan("ompl_informed_rrt_star", "InformedRRTstar", checker, start, goal, rng, budget,
+                      resolution, motions)
 
 
 def ompl_bit_star(checker: CollisionChecker, start: Any, goal: Any, *, rng: Any = None,
-                  budget: float | None = None, resolution: float | None = None) -> PlannerResult:
+                  budget: float | None = None, resolution: float | None = None,
+                  motions: str = "exact") -> PlannerResult:
     """OMPL's BIT* (``budget``: seconds)."""
-    return _ompl_plan("ompl_bit_star", "BITstar", checker, start, goal, rng, budget, resolution)
+    return _ompl_plan("ompl_bit_star", "BITstar", checker, start, goal, rng, budget, resolution, motions)
