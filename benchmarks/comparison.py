@@ -55,6 +55,7 @@ from splinepath.experiments.comparison import (  # noqa: E402
     comparison_grid,
     comparison_markdown,
     comparison_worlds,
+    status_markdown,
     summarize_comparison,
     versions_line,
 )
@@ -133,6 +134,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                   f"after {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
         runs = db.runs([t.key for t in grid.tasks()])
     fams = [PAPER_FAMILY, *FAMILIES, "depot"]
+    per_planner = summarize_comparison(runs, by_family=False, planners=planners)
     text = "\n".join([
         f"# Issue 14's comparison: {len(runs)} of {len(grid)} runs",
         "",
@@ -141,7 +143,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         "",
         "Per planner, every world:",
         "",
-        comparison_markdown(summarize_comparison(runs, by_family=False, planners=planners), family_column=False),
+        comparison_markdown(per_planner, family_column=False),
+        "",
+        "Statuses (raw) per planner:",
+        "",
+        status_markdown(per_planner),
         "",
         "Per family and planner:",
         "",

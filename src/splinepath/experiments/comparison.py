@@ -9,8 +9,10 @@ of the world:
    again here, not taken on the planner's word: it reaches the goal when it
    starts and ends exactly at start and goal, and it is *certified* when
    moreover every segment passes ``checker.segments_valid`` (the exact
-   segment test; a polyline is its own continuous curve). Its exact smallest
-   clearance (``checker.clearance_of_segments``) is kept;
+   segment test; a polyline is its own continuous curve). A planner that
+   answers with a curve (``PlannerResult.certificate`` set, as GCS's) is
+   certified when that certificate is. The exact smallest clearance of the
+   polyline (``checker.clearance_of_segments``) is kept;
 2. **smoothed**: :func:`splinepath.plan` with ``planner=NAME`` and the same
    budget and seed: the planner runs again inside ``plan`` (with the same
    seed its polyline is the raw one, except OMPL's, whose random stream is
@@ -240,7 +242,12 @@ def _raw_and_smoothed(
     reaches = bool(path.shape[0] >= 2 and np.array_equal(path[0], start) and np.array_equal(path[-1], goal))
     seg_valid = bool(path.shape[0] >= 2 and checker.segments_valid(path[:-1], path[1:]).all())
     raw_clear = float(checker.clearance_of_segments(path[:-1], path[1:]).min()) if path.shape[0] >= 2 else None
-    raw_certified = reaches and seg_valid
+    cert = getattr(res, "certificate", None)
+    if cert is not None:  # a planner whose answer is a curve (GCS): judged by the certificate
+        raw_certified = reaches and bool(cert.collision_free)
+        details["raw_curve_certified"] = bool(cert.collision_free)
+    else:
+        raw_certified = reaches and seg_valid
     details.update(
         raw_status=res.status.value, raw_reason=res.reason, raw_points=int(path.shape[0]),
         raw_length=_finite(res.length), raw_reaches_goal=reaches, raw_segments_valid=seg_valid,
@@ -416,6 +423,16 @@ def comparison_markdown(rows: Sequence[CompareRow], *, family_column: bool = Tru
     return "\n".join(lines)
 
 
+def status_markdown(rows: Sequence[CompareRow]) -> str:
+    """Per row: the raw planners' statuses (counts) and runs whose smoothed curve is certified."""
+    lines = ["| planner | runs | raw statuses | claimed found | certified raw | certified smoothed |",
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        st = ", ".join(f"{k} {v}" for k, v in r.statuses.items())
+        lines.append(f"| {r.planner} | {r.runs} | {st} | {r.claimed_found} | {r.found} | {r.smoothed} |")
+    return "\n".join(lines)
+
+
 def versions_line(runs: Sequence[StoredRun]) -> str:
     """The peer versions found in the rows, e.g. ``splinepath 0.1.0, numpy 2.4.6, ompl 2.0.1, drake absent``."""
     seen: dict[str, set[str]] = {}
@@ -441,6 +458,7 @@ __all__ = [
     "generated_worlds",
     "peer_versions",
     "planner_spec",
+    "status_markdown",
     "summarize_comparison",
     "versions_line",
 ]
