@@ -46,7 +46,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from make_maps import FREE, depot  # noqa: E402
 
 import splinepath  # noqa: E402
-from splinepath.experiments import Store, run_grid  # noqa: E402
+from splinepath.experiments import Store, StoredRun, run_grid  # noqa: E402
 from splinepath.experiments.comparison import (  # noqa: E402
     FAMILIES,
     PAPER_FAMILY,
@@ -97,6 +97,26 @@ def depot_worlds(count: int) -> list[Scenario]:
         sc = scenario_from_map(m, tuple(a), tuple(b), name=f"depot-{i}")
         out.append(replace(sc, description=f"{m.source}, ends drawn with seed {i}"))
     return out
+
+
+def checks(runs: Sequence[StoredRun]) -> list[str]:
+    """What the rows say about honesty and the fit, in sentences."""
+    dishonest = [r for r in runs if not r.details.get("raw_status_honest", True)]
+    fitted = [r for r in runs if r.details.get("smoothed_status") not in (None, "no_seed")]
+    reran_empty = [r for r in runs if r.details.get("raw_certified") and r.details.get("smoothed_status") == "no_seed"]
+    same = [r for r in fitted if r.details.get("smoothed_same_seed")]
+    core = sum(r.time_total or 0.0 for r in runs)
+    return [
+        f"Checks: {len(dishonest)} of {len(runs)} raw statuses disagree with the exact re-check "
+        "(FOUND without a certified polyline, or the reverse).",
+        f"{len(fitted)} runs reached the fit; {sum(bool(r.certified) for r in fitted)} of them certified, "
+        f"{sum(not r.certified for r in fitted)} not ({', '.join(sorted({str(r.details['smoothed_status']) for r in fitted if not r.certified})) or 'none'}); "
+        f"{len(same)} fitted exactly the raw polyline (same seed), {len(fitted) - len(same)} a new run of the planner "
+        "(OMPL: process-wide random stream).",
+        f"{len(reran_empty)} runs had a certified raw polyline but plan()'s own run of the planner found none "
+        "(OMPL's second run in its time cap).",
+        f"Time in the runs (planner + plan(), summed over rows): {core:.0f} s.",
+    ]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -152,6 +172,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         "Per family and planner:",
         "",
         comparison_markdown(summarize_comparison(runs, families=fams, planners=planners)),
+        "",
+        *checks(runs),
         "",
         "Budgets: " + "; ".join(f"{p} {budget_note(p)}" for p in planners) + ".",
         *([f"Left out: {'; '.join(f'{k} ({v})' for k, v in skipped.items())}."] if skipped else []),
