@@ -4,6 +4,7 @@
     python benchmarks/comparison.py --seeds 10 --store ... --dask local            # a Dask LocalCluster
     python benchmarks/comparison.py --seeds 10 --store ... --dask tcp://HOST:8786  # spread on a cluster
     python benchmarks/comparison.py --store ... --report-only                      # the tables, nothing run
+    python benchmarks/comparison.py --seeds 1 --ompl-discrete      # OMPL with its own motion check, statuses
 
 Worlds (clearance 0): the six bundled scenarios; ``--per-family`` (4) seeded
 worlds of each generated family (``balls_and_walls``, ``narrow_tunnels``,
@@ -119,6 +120,30 @@ def checks(runs: Sequence[StoredRun]) -> list[str]:
     ]
 
 
+def ompl_discrete(worlds: Sequence[Scenario], planners: Sequence[str], seeds: int) -> str:
+    """OMPL's planners raw with OMPL's own discrete motion check (``motions="discrete"``, its default
+    resolution): status counts and how many "diverged" paths are shorter than the exact optimum."""
+    from splinepath import CollisionChecker, shortest_path
+    from splinepath.experiments.comparison import budget_of
+    from splinepath.planners import get_planner
+
+    lines = ["| planner | runs | found | diverged | budget_exhausted | diverged shorter than the optimum |",
+             "|---|---|---|---|---|---|"]
+    optima = {w.name: shortest_path(w).length for w in worlds}
+    for name in (p for p in planners if p.startswith("ompl_")):
+        counts = {"found": 0, "diverged": 0, "budget_exhausted": 0}
+        shorter = 0
+        for w in worlds:
+            checker = CollisionChecker(w)
+            for seed in range(seeds):
+                res = get_planner(name)(checker, w.start, w.goal, rng=seed, budget=budget_of(name), motions="discrete")
+                counts[res.status.value] = counts.get(res.status.value, 0) + 1
+                shorter += res.status.value == "diverged" and res.length < optima[w.name]
+        n = len(worlds) * seeds
+        lines.append(f"| {name} | {n} | {counts['found']} | {counts['diverged']} | {counts['budget_exhausted']} | {shorter} |")
+    return "\n".join(lines)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seeds", type=int, default=10, help="seeds 0 .. N-1 for every (world, planner)")
@@ -130,6 +155,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--dask", default=None, help="'local' or a scheduler address tcp://HOST:8786")
     ap.add_argument("--report-only", action="store_true", help="summarize the store's rows of this grid, run nothing")
     ap.add_argument("--no-progress", action="store_true")
+    ap.add_argument("--ompl-discrete", action="store_true",
+                    help="only: OMPL's planners raw with OMPL's own discrete motion check, status counts (no store)")
     args = ap.parse_args(argv)
 
     names = None if args.planners is None else [p for p in args.planners.split(",") if p]
@@ -137,6 +164,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     for name, why in skipped.items():
         print(f"skipped {name}: {why}")
     worlds = comparison_worlds(args.per_family, depot_worlds(args.maps))
+    if args.ompl_discrete:
+        print(ompl_discrete(worlds, planners, args.seeds))
+        return 0
     grid = comparison_grid(worlds, planners, range(args.seeds))
     print(f"grid: {len(worlds)} worlds x {len(planners)} planners x {args.seeds} seeds = {len(grid)} runs")
     for p in planners:
