@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import splinepath as sp
 from splinepath import CollisionChecker, Scenario, SplinepathError
 from splinepath.planners import PLANNERS, PlannerStatus, get_planner
 
@@ -14,7 +15,7 @@ ALL = sorted(n for n in PLANNERS if not n.startswith("ompl_") and n != "gcs")  #
 SAMPLING = ("rrt", "rrt_star", "prm_star")
 #: budgets that keep every test quick
 QUICK = {"rrt": 3000, "rrt_star": 800, "prm_star": 400, "potential_field": 2000, "chomp": 300, "trajopt": 60,
-         "astar": None, "theta_star": None}
+         "astar": None, "theta_star": None, "visibility": None}
 
 
 def mixed_world() -> Scenario:
@@ -269,3 +270,29 @@ def test_ompl_exact_motions_do_not_step_over_a_thin_wall() -> None:
         assert "not valid" in discrete.reason
     with pytest.raises(SplinepathError, match="motions='discrete'"):
         get_planner("ompl_bit_star")(checker, world.start, world.goal, budget=0.1, resolution=0.01)
+
+
+# -- the exact front-end as a registry planner ---------------------------------------------------
+
+def test_the_visibility_planner_gives_a_valid_polyline_within_a_thousandth_of_the_optimum() -> None:
+    from splinepath.planners import get_planner
+    from splinepath.visibility import tangent_search
+
+    sc = sp.bundled("scenario-2-spiral")
+    for clearance in (0.0, 0.02):
+        checker = CollisionChecker(sc, clearance=clearance)
+        res = get_planner("visibility")(checker, sc.start, sc.goal)
+        assert res.found and checker.segments_valid(res.path[:-1], res.path[1:]).all()
+        assert np.array_equal(res.path[0], sc.start) and np.array_equal(res.path[-1], sc.goal)
+        best = tangent_search(checker, sc.start, sc.goal).length
+        assert best <= res.length <= 1.001 * best
+
+
+def test_the_visibility_planner_proves_a_sealed_goal() -> None:
+    from splinepath.planners import PlannerStatus, get_planner
+
+    walls = [sp.Rectangle(0.6, 0.6, 0.9, 0.62), sp.Rectangle(0.6, 0.88, 0.9, 0.9),
+             sp.Rectangle(0.6, 0.6, 0.62, 0.9), sp.Rectangle(0.88, 0.6, 0.9, 0.9)]
+    sc = sp.Scenario((0, 0, 1, 1), (0.1, 0.1), (0.75, 0.75), walls)
+    res = get_planner("visibility")(CollisionChecker(sc), sc.start, sc.goal)
+    assert res.status is PlannerStatus.NO_PATH and "goal" in res.reason and not res.path.size

@@ -23,9 +23,12 @@ from .rrt_star import Problem, rrt_star
 from .rrt_star_entry import rrt_star_planner
 from .theta_star import theta_star
 from .trajopt import trajopt
+from .visibility_entry import visibility
 
 #: every planner of the common interface, by name
 PLANNERS: dict[str, Planner] = {
+    # the exact front-end of the certified method (complete: proves "no path")
+    "visibility": visibility,
     "rrt_star": rrt_star_planner,
     "rrt": rrt,
     "prm_star": prm_star,
@@ -77,4 +80,5 @@ __all__ = [
     "rrt_star_planner",
     "theta_star",
     "trajopt",
+    "visibility",
 ]
