@@ -429,6 +429,25 @@ def tangent_search(
             arc_grids[c] = got
         return got
 
+    radii_l, a0s_l = radii.tolist(), a0s.tolist()
+
+    def arc_free(c: int, theta: float, wind: float, delta: float) -> bool:
+        """:func:`arcs_free` of one arc, in plain floats (the dominance test's, once per arrival)."""
+        if radii_l[c] == 0.0:
+            return True
+        step_c, prefix, full = arc_grid(c)
+        if prefix[-1] == 0:
+            return True
+        u = (theta - a0s_l[c]) % TWO_PI
+        if not full and u > TWO_PI - ang_tol:
+            u -= TWO_PI
+        lo = u - delta if wind < 0 else u
+        if full:
+            lo %= TWO_PI
+        k1 = max(math.ceil(lo / step_c - 1e-9), 0)
+        k2 = min(math.floor((lo + delta) / step_c + 1e-9), prefix.size - 2)
+        return k2 < k1 or int(prefix[k2 + 1] - prefix[k1]) == 0
+
     def arcs_free(c: int, theta: float, wind: float, delta: FloatArray) -> NDArray[np.bool_]:
         """Are the arcs of circle ``c`` from ``theta`` turning ``delta`` (>= 0) in ``wind`` free?"""
         if radii[c] == 0.0:
@@ -499,7 +518,7 @@ def tangent_search(
             if d == d and g_i + r * d <= g + eps:
                 # Only when the arc between the two arrivals is free: another obstacle
                 # overlapping the circle may block it (then both arrivals are needed).
-                if arcs_free(circle, ang_i, wind, np.array([d]))[0]:
+                if arc_free(circle, ang_i, wind, d):
                     return True
         return False
 
