@@ -76,7 +76,7 @@ from numpy.typing import NDArray
 
 from .certificate import Certificate, certify
 from .collision import CollisionChecker
-from ._jit import jit
+from ._jit import jit, jit_inline
 from .rounding import RoundedPath, _rounded, bends, rounded_knots
 from .spline import PathSpline, chord_parameters
 from .spline import basis_matrix as spline_basis
@@ -170,6 +170,24 @@ def _fit_terms(
     return f, g0, g1, g2
 
 
+@jit_inline
+def _add_curvature_gradient(
+    g1: FloatArray, g2: FloatArray, j: int, dk: float, d1: FloatArray, d2: FloatArray
+) -> None:
+    """Add ``dk`` (d f / d kappa at sample ``j``) times d kappa / d s' and d kappa / d s''
+    (``kappa = (x' y'' - y' x'') / |s'|^3``) to the gradients ``g1``, ``g2``."""
+    xp, yp = d1[j, 0], d1[j, 1]
+    xpp, ypp = d2[j, 0], d2[j, 1]
+    q = max(xp * xp + yp * yp, 1e-300)
+    q15 = q**1.5
+    c = xp * ypp - yp * xpp
+    q25 = q15 * q
+    g1[j, 0] += dk * (ypp / q15 - 3.0 * c * xp / q25)
+    g1[j, 1] += dk * (-xpp / q15 - 3.0 * c * yp / q25)
+    g2[j, 0] += dk * (-yp / q15)
+    g2[j, 1] += dk * (xp / q15)
+
+
 @jit
 def _time_terms(
     s: FloatArray, d1: FloatArray, d2: FloatArray, v_max: float, a_lat: float, omega: float, eps: float
@@ -220,12 +238,7 @@ def _time_terms(
         g0[j, 1] -= scale * dy / seg
         g0[j + 1, 0] += scale * dx / seg
         g0[j + 1, 1] += scale * dy / seg
-        dk = seg * v_max * dw_dk * kappa / k  # d f / d kappa
-        q25 = q15 * q
-        g1[j, 0] += dk * (ypp / q15 - 3.0 * c * xp / q25)
-        g1[j, 1] += dk * (-xpp / q15 - 3.0 * c * yp / q25)
-        g2[j, 0] += dk * (-yp / q15)
-        g2[j, 1] += dk * (xp / q15)
+        _add_curvature_gradient(g1, g2, j, seg * v_max * dw_dk * kappa / k, d1, d2)
     return f, g0, g1, g2
 
 
@@ -304,17 +317,7 @@ def _energy_terms(
             g0[i, 0] += dseg * dx / ds
             g0[i, 1] += dseg * dy / ds
     for j in range(n):
-        dk = dfdx[j] * dx_dkappa[j]  # d f / d kappa
-        xp, yp = d1[j, 0], d1[j, 1]
-        xpp, ypp = d2[j, 0], d2[j, 1]
-        q = max(xp * xp + yp * yp, 1e-300)
-        q15 = q**1.5
-        c = xp * ypp - yp * xpp
-        q25 = q15 * q
-        g1[j, 0] += dk * (ypp / q15 - 3.0 * c * xp / q25)
-        g1[j, 1] += dk * (-xpp / q15 - 3.0 * c * yp / q25)
-        g2[j, 0] += dk * (-yp / q15)
-        g2[j, 1] += dk * (xp / q15)
+        _add_curvature_gradient(g1, g2, j, dfdx[j] * dx_dkappa[j], d1, d2)
     return f, g0, g1, g2
 
 
