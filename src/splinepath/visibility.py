@@ -431,16 +431,25 @@ def tangent_search(
 
     radii_l, a0s_l = radii.tolist(), a0s.tolist()
 
-    def arc_free(c: int, theta: float, wind: float, delta: float) -> bool:
-        """:func:`arcs_free` of one arc, in plain floats (the dominance test's, once per arrival)."""
+    def arc_origin(c: int, theta: float) -> tuple[float, IntArray, bool, float] | None:
+        """Circle ``c``'s sample grid and the position of ``theta`` on its sector, or None when
+        every arc of it is free (radius 0, or no blocked sample)."""
         if radii_l[c] == 0.0:
-            return True
+            return None
         step_c, prefix, full = arc_grid(c)
         if prefix[-1] == 0:
-            return True
+            return None
         u = (theta - a0s_l[c]) % TWO_PI
         if not full and u > TWO_PI - ang_tol:
             u -= TWO_PI
+        return step_c, prefix, full, u
+
+    def arc_free(c: int, theta: float, wind: float, delta: float) -> bool:
+        """:func:`arcs_free` of one arc, in plain floats (the dominance test's, once per arrival)."""
+        origin = arc_origin(c, theta)
+        if origin is None:
+            return True
+        step_c, prefix, full, u = origin
         lo = u - delta if wind < 0 else u
         if full:
             lo %= TWO_PI
@@ -449,21 +458,17 @@ def tangent_search(
         return k2 < k1 or int(prefix[k2 + 1] - prefix[k1]) == 0
 
     def arcs_free(c: int, theta: float, wind: float, delta: FloatArray) -> NDArray[np.bool_]:
-        """Are the arcs of circle ``c`` from ``theta`` turning ``delta`` (>= 0) in ``wind`` free?"""
-        if radii[c] == 0.0:
+        """Are the arcs of circle ``c`` from ``theta`` turning ``delta`` (>= 0) in ``wind`` free?
+        (No sample inside the arc is blocked.)"""
+        origin = arc_origin(c, theta)
+        if origin is None:
             return np.ones(delta.shape, dtype=bool)
-        step_c, prefix, full = arc_grid(c)
-        if prefix[-1] == 0:
-            return np.ones(delta.shape, dtype=bool)
-        u = (theta - float(a0s[c])) % TWO_PI
-        if not full and u > TWO_PI - ang_tol:
-            u -= TWO_PI
+        step_c, prefix, full, u = origin
         lo = u - delta if wind < 0 else np.full(delta.shape, u)
         if full:
             lo = lo % TWO_PI
-        hi = lo + delta
         k1 = np.maximum(np.ceil(lo / step_c - 1e-9), 0).astype(np.int64)
-        k2 = np.minimum(np.floor(hi / step_c + 1e-9), prefix.size - 2).astype(np.int64)
+        k2 = np.minimum(np.floor((lo + delta) / step_c + 1e-9), prefix.size - 2).astype(np.int64)
         n_blocked = np.where(k2 >= k1, prefix[np.maximum(k2, k1 - 1) + 1] - prefix[k1], 0)
         return np.asarray(n_blocked == 0)
 
