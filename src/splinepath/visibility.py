@@ -209,7 +209,9 @@ class _Side:
 
 @jit_inline
 def _arc_delta_one(theta_in: float, alpha: float, wind: float, a0: float, sweep: float, tol: float) -> float:
-    """:func:`_arc_delta` of one departure angle, in plain floats."""
+    """The arc angle from the arrival angle ``theta_in`` to the departure angle ``alpha`` turning in
+    ``wind``; NaN when the departure leaves the sector ``[a0, a0 + sweep]`` or lies behind the
+    arrival (``tol``: angular tolerance)."""
     if sweep >= TWO_PI - 1e-12:
         return (wind * (alpha - theta_in)) % TWO_PI
     u_in = (theta_in - a0) % TWO_PI
