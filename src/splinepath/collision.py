@@ -329,6 +329,25 @@ class CollisionChecker:
             self._circles = circ
         return self._circles
 
+    def blocked_cells(self, origin: tuple[float, float], side: float, shape: tuple[int, int]) -> BoolArray:
+        """Which cells of a square lattice are wholly invalid, shape ``shape`` (nx, ny): cell
+        ``(i, j)`` is the closed square of ``side`` with lower-left corner ``origin + side (i, j)``.
+
+        A cell is reported only when its centre lies deeper than its half diagonal inside an
+        obstacle grown by the clearance (as a disc), or farther than that off the domain shrunk
+        by it: depth and distance are 1-Lipschitz, so every point of the cell is invalid. No
+        valid point lies in a reported cell (the converse need not hold).
+        """
+        nx, ny = shape
+        xs = origin[0] + side * (np.arange(nx) + 0.5)
+        ys = origin[1] + side * (np.arange(ny) + 0.5)
+        centres = np.column_stack([np.repeat(xs, ny), np.tile(ys, nx)])
+        disc = self if self.clearance_shape == "disc" else self.with_clearance(self.clearance, "disc")
+        half = 0.5 * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
+        deep = (disc.obstacle_penetration_max(centres) > half) | (disc.domain_excess(centres) > half)
+        out: BoolArray = deep.reshape(nx, ny)
+        return out
+
     def separation(self, start: FloatArray, goal: FloatArray, eps: float) -> Separation:
         """Do the obstacles grown by the clearance separate two valid points? ``"separated"``,
         ``"connected"`` (also when grown ``eps`` more) or ``"undecided"``; never wrong

@@ -66,6 +66,7 @@ from numpy.typing import NDArray
 
 from ._jit import jit, jit_inline
 from .collision import CollisionChecker, Separation
+from .lattice_bound import DistanceBound, bound_in_boxes, bound_one, crosses_blocked, distance_bound, lattice
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -83,6 +84,8 @@ SHELL_MIN_CIRCLES = 512
 #: beyond, the first shell of an expansion's candidates spans this much cost past its lower bound,
 #: relative to the diagonal (each next shell twice the last)
 SHELL_FIRST_SPAN = 0.02
+#: beyond this many circles the heuristic adds the lattice's bound (:mod:`splinepath.lattice_bound`)
+LATTICE_MIN_CIRCLES = SHELL_MIN_CIRCLES
 
 
 class SearchStatus(str, enum.Enum):
@@ -193,7 +196,10 @@ class _Batch:
 class _Side:
     """One A* search: from ``root`` toward ``target`` (the other side only proves pockets)."""
 
-    def __init__(self, root: FloatArray, target: FloatArray, *, heuristic: bool, centers: FloatArray) -> None:
+    def __init__(
+        self, root: FloatArray, target: FloatArray, *, heuristic: bool, centers: FloatArray, radii: FloatArray,
+        bound: DistanceBound | None, cells: tuple[FloatArray, FloatArray, IntArray, IntArray],
+    ) -> None:
         self.root = root
         self.target = target
         self.heuristic = heuristic
@@ -203,8 +209,34 @@ class _Side:
         self.settled: dict[tuple[int, float], list[tuple[float, float]]] = {}
         self.expansions = 0
         self.exhausted = False
-        # distance of every circle's centre to the target (the heuristic's lower bound per circle)
-        self.to_target = np.hypot(centers[:, 0] - target[0], centers[:, 1] - target[1]) if heuristic else None
+        self.bound = bound if heuristic else None
+        # the heuristic's lower bound over each circle: the gap to the target, and the lattice's
+        self.to_target: FloatArray | None = None
+        self.cell_h: FloatArray | None = None
+        if heuristic:
+            gap = np.maximum(np.hypot(centers[:, 0] - target[0], centers[:, 1] - target[1]) - radii, 0.0)
+            if bound is not None and centers.shape[0]:
+                boxes = np.column_stack([centers - radii[:, None], centers + radii[:, None]])
+                gap = np.maximum(gap, bound_in_boxes(boxes, bound.origin[0], bound.origin[1], bound.side, bound.dist))
+            self.to_target = gap
+            # and over each cell of the circles' grid, the least of its circles'
+            _, rmax, start, items = cells
+            self.cell_h = np.zeros(rmax.shape[0])
+            if items.size:
+                counts = np.diff(start)
+                nz = np.flatnonzero(counts)
+                self.cell_h[nz] = np.minimum.reduceat(gap[items], start[nz])
+
+    def h(self, point: tuple[float, float] | FloatArray) -> float:
+        """The heuristic at ``point``: the straight line to the target, or the lattice's bound."""
+        if not self.heuristic:
+            return 0.0
+        x, y = float(point[0]), float(point[1])
+        d = math.hypot(float(self.target[0]) - x, float(self.target[1]) - y)
+        if self.bound is not None:
+            b = self.bound
+            d = max(d, bound_one(x, y, b.origin[0], b.origin[1], b.side, b.dist))
+        return d
 
 
 @jit_inline
@@ -232,6 +264,8 @@ def _shell(
     sweep_in: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
     to_target: FloatArray, use_h: bool, target: FloatArray, lo: float, hi: float, cap: float, ang_tol: float,
     cell_box: FloatArray, cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray,
+    bound_dist: FloatArray, bound_ox: float, bound_oy: float, bound_side: float, blocked: NDArray[np.bool_],
+    cell_h: FloatArray,
 ) -> tuple[FloatArray, FloatArray, IntArray, bool]:
     """The candidates of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``.
 
@@ -240,14 +274,20 @@ def _shell(
     windings (ids ``k`` and ``k + n``), leaving the state's circle inside its sector in its winding
     and arriving inside the other's sector, and the segment to ``target`` (id ``2 n``). A circle is
     skipped when a lower bound on its candidates' ``f`` exceeds ``hi`` (the segment is at least the
-    gap between the circles; the heuristic, when ``use_h``, at least the gap from it to the target),
+    gap between the circles; the heuristic, when ``use_h``, at least ``to_target`` for the circle),
     and so is a whole cell of circles (``cell_box`` rows ``x0, y0, x1, y1`` bound the centres of
-    ``cell_items[cell_start[i]:cell_start[i + 1]]``, ``cell_rmax`` their radii) by the same bound.
+    ``cell_items[cell_start[i]:cell_start[i + 1]]``, ``cell_rmax`` their radii, ``cell_h`` the
+    least ``to_target`` of its circles) by the same bound.
+
+    The heuristic is the straight line to the target, or the lattice's bound
+    (:mod:`splinepath.lattice_bound`) when ``bound_dist`` is not empty; then a candidate whose
+    segment has a point inside a ``blocked`` cell of that lattice is invalid, and dropped.
 
     Returns rows ``(g, departure angle, arrival angle, departure x, y, arrival x, y, arc angle)``,
     their ``f`` and ids, and whether no circle was skipped.
     """
     n = centers.shape[0]
+    lattice_h = bound_dist.size > 0
     pick = np.empty(n, dtype=np.int64)
     m = 0
     for i in range(cell_rmax.shape[0]):
@@ -262,7 +302,7 @@ def _shell(
             if use_h:
                 tx = max(cell_box[i, 0] - target[0], 0.0, target[0] - cell_box[i, 2])
                 ty = max(cell_box[i, 1] - target[1], 0.0, target[1] - cell_box[i, 3])
-                lb += max(math.sqrt(tx * tx + ty * ty) - cell_rmax[i], 0.0)
+                lb += max(math.sqrt(tx * tx + ty * ty) - cell_rmax[i], cell_h[i])
             if lb > hi:
                 continue
         for q in range(a, b):
@@ -270,7 +310,7 @@ def _shell(
             gap = math.hypot(centers[c, 0] - c1[0], centers[c, 1] - c1[1]) - r1 - radii[c]
             lb = g0 + max(gap, 0.0)
             if use_h:
-                lb += max(to_target[c] - radii[c], 0.0)
+                lb += to_target[c]
             if lb <= hi:
                 pick[m] = c
                 m += 1
@@ -311,8 +351,18 @@ def _shell(
                     continue
             p2x, p2y = cx + r2 * math.cos(arr), cy + r2 * math.sin(arr)
             g = g0 + r1 * d_arc + length
-            f = g + (math.hypot(target[0] - p2x, target[1] - p2y) if use_h else 0.0)
+            f = g
+            if use_h:
+                hd = math.hypot(target[0] - p2x, target[1] - p2y)
+                if lattice_h and not is_target:
+                    hd = max(hd, bound_one(p2x, p2y, bound_ox, bound_oy, bound_side, bound_dist))
+                f += hd
             if not (f > lo and f <= hi and f < cap):
+                continue
+            if lattice_h and crosses_blocked(
+                c1[0] + r1 * math.cos(dep), c1[1] + r1 * math.sin(dep), p2x, p2y, bound_ox, bound_oy, bound_side,
+                blocked,
+            ):
                 continue
             rows[k, 0] = g
             rows[k, 1] = dep
@@ -390,14 +440,20 @@ def tangent_search(
     g_arr = np.asarray(goal, dtype=float)
     # Candidates: every circle in both windings (id k: circle k % n_c, winding + for k < n_c), and
     # the target (id 2 n_c).
+    # Large worlds: the lattice's bound on the distance to the goal through the free space.
+    lat = lattice(checker) if n_c > LATTICE_MIN_CIRCLES else None
+    bound = distance_bound(lat, g_arr) if lat is not None else None
+    blocked = lat.blocked if lat is not None else np.zeros((0, 0), dtype=bool)
+    cells = _circle_cells(centers, radii)
     sides = [
-        _Side(s_arr, g_arr, heuristic=True, centers=centers),
-        _Side(g_arr, s_arr, heuristic=False, centers=centers),
+        _Side(s_arr, g_arr, heuristic=True, centers=centers, radii=radii, bound=bound, cells=cells),
+        _Side(g_arr, s_arr, heuristic=False, centers=centers, radii=radii, bound=None, cells=cells),
     ]
     checks = 0
     best: tuple[float, int] | None = None  # (length, state) reaching the goal from the start side
     no_bound = np.zeros(0)
-    cells = _circle_cells(centers, radii)
+    no_grid = np.zeros((0, 0))
+    cell_zero = np.zeros(cells[1].shape[0])
     # Worlds of few circles take every candidate at once; larger ones in shells of cost.
     first_span = math.inf if n_c <= SHELL_MIN_CIRCLES else SHELL_FIRST_SPAN * checker.diagonal
 
@@ -477,7 +533,7 @@ def tangent_search(
     def expand(side: _Side, k: int) -> None:
         st = side.states[k]
         side.expansions += 1
-        f_min = st.g + (float(np.hypot(*(side.target - np.asarray(st.point)))) if side.heuristic else 0.0)
+        f_min = st.g + side.h(st.point)
         b = len(side.batches)
         side.batches.append(_Batch(k, f_min, first_span))
         generate(side, b)
@@ -498,6 +554,9 @@ def tangent_search(
             float(sweeps[on]) if on >= 0 else 0.0, centers, radii, a0s, sweeps,
             side.to_target if side.to_target is not None else no_bound, side.to_target is not None,
             side.target, batch.lo, hi, cap, ang_tol, *cells,
+            *((side.bound.dist, side.bound.origin[0], side.bound.origin[1], side.bound.side)
+              if side.bound is not None else (no_grid, 0.0, 0.0, 1.0)), blocked,
+            side.cell_h if side.cell_h is not None else cell_zero,
         )
         to_goal = st.g + max(float(np.hypot(*(side.target - c1))) - r1, 0.0)
         batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi

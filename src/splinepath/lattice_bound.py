@@ -1,0 +1,233 @@
+"""A lower bound on the free-space distance to a goal, from a lattice: the exact search's heuristic
+in large worlds, where the straight line to the goal ignores the walls between.
+
+The bound
+---------
+Cover the domain with square cells of side ``h`` and drop the cells the
+checker proves wholly invalid (:meth:`~splinepath.collision.CollisionChecker.blocked_cells`).
+The kept closed cells form a region ``F'`` that contains the free space
+``F``, so a shortest path in ``F`` is no shorter than one in ``F'``; and a
+shortest path in ``F'`` is a polyline bending at lattice points (the reflex
+corners of a union of cells).
+
+On the lattice points, take the 8-connected graph whose moves stay in ``F'``:
+a move along a cell side when a cell on either side is kept, a diagonal when
+the cell it crosses is kept. A segment of ``F'`` between two lattice points
+``(a, b)`` cells apart (``a >= b >= 0``) is followed by the staircase of
+lattice points just below it, every move of which stays in cells the segment
+crosses: ``a - b`` side moves and ``b`` diagonals, the octile length
+``a + (sqrt 2 - 1) b``, at most ``ALPHA = sqrt(4 - 2 sqrt 2)`` (1.0824) times
+the segment's. A segment from a point inside a cell adds at most ``(sqrt 2 - 1) h``
+to its staircase and ``(1 + sqrt 2) h`` to reach it from the nearest corner of
+the point's cell. So with ``D(v)`` the graph's distance from lattice point
+``v`` to the corners of the goal's cell (Dijkstra, once per goal),
+
+    d_F(x, goal) >= (min over the corners v of x's cell of D(v) - SLACK h) / ALPHA,
+
+``SLACK = 2 (2 sqrt 2)`` (5.66) for the two ends, taken as 8 (rounding, points on cell sides). Cells unreachable from the goal's
+have ``D = inf``: the bound proves them cut off. Paths along axes get
+``1 / ALPHA`` (92 %) of their length, paths at 22.5 degrees all of it; the
+straight line to the goal gets a corridor's length only when the corridor is
+straight. The heuristic is the larger of the two.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._jit import jit
+from .collision import CollisionChecker
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+#: the largest ratio of the 16-connected lattice length to the Euclidean one (slopes 0 to 1/2:
+#: knight and side moves, ``(1 + k s) / sqrt(1 + s^2)`` largest at ``s = k = sqrt 5 - 2``)
+ALPHA = math.sqrt(1.0 + (math.sqrt(5.0) - 2.0) ** 2)
+#: cells of slack, for a path's two ends (see the module's notes)
+SLACK = 8.0
+#: the lattice's number of cells, at most
+MAX_CELLS = 1 << 17
+
+
+@dataclass(frozen=True)
+class Lattice:
+    """The cells of side ``side`` from ``origin`` over the domain, ``blocked[i, j]`` when proven
+    wholly invalid (shape (nx, ny))."""
+
+    origin: tuple[float, float]
+    side: float
+    blocked: BoolArray
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        nx, ny = self.blocked.shape
+        return int(nx), int(ny)
+
+
+_LATTICES: weakref.WeakKeyDictionary[CollisionChecker, dict[int, Lattice]] = weakref.WeakKeyDictionary()
+
+
+def lattice(checker: CollisionChecker, max_cells: int = MAX_CELLS) -> Lattice:
+    """The lattice of about ``max_cells`` square cells over ``checker``'s domain, and its blocked
+    cells (computed once per checker: a prepared world's queries share it)."""
+    cached = _LATTICES.setdefault(checker, {})
+    if max_cells not in cached:
+        x0, y0, x1, y1 = checker.domain
+        w, h = x1 - x0, y1 - y0
+        side = math.sqrt(w * h / max_cells)
+        nx, ny = max(int(math.ceil(w / side)), 1), max(int(math.ceil(h / side)), 1)
+        cached[max_cells] = Lattice((x0, y0), side, checker.blocked_cells((x0, y0), side, (nx, ny)))
+    return cached[max_cells]
+
+
+@dataclass(frozen=True)
+class DistanceBound:
+    """:func:`distance_bound`'s result: ``D`` on the lattice points, shape (nx + 1, ny + 1) (inf:
+    cut off from the goal), to evaluate the bound anywhere."""
+
+    origin: tuple[float, float]
+    side: float
+    dist: FloatArray
+
+    def at(self, points: FloatArray) -> FloatArray:
+        """The lower bound on the free-space distance from each point to the goal, shape (N,)
+        (the lattice part only; the heuristic adds the straight line)."""
+        out: FloatArray = _bound_at(np.ascontiguousarray(points, dtype=float).reshape(-1, 2), self.origin[0],
+                                    self.origin[1], self.side, self.dist)
+        return out
+
+
+def distance_bound(lat: Lattice, goal: FloatArray) -> DistanceBound:
+    """Dijkstra on ``lat``'s lattice points from the corners of the goal's cell."""
+    nx, ny = lat.shape
+    i = min(max(int(math.floor((goal[0] - lat.origin[0]) / lat.side)), 0), nx - 1)
+    j = min(max(int(math.floor((goal[1] - lat.origin[1]) / lat.side)), 0), ny - 1)
+    return DistanceBound(lat.origin, lat.side, _dijkstra(lat.blocked, i, j, lat.side))
+
+
+@jit
+def _free(blocked: BoolArray, i: int, j: int) -> bool:
+    return 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1] and not blocked[i, j]
+
+
+@jit
+def _dijkstra(blocked: BoolArray, ci: int, cj: int, side: float) -> FloatArray:
+    """Distances on the lattice points from the corners of cell ``(ci, cj)``: 16-connected (side,
+    diagonal and knight moves), each move only through kept cells (see the module's notes)."""
+    nx, ny = blocked.shape
+    dist = np.full((nx + 1, ny + 1), np.inf)
+    diag = side * math.sqrt(2.0)
+    knight = side * math.sqrt(5.0)
+    heap = [(0.0, np.int64(0))]
+    heap.pop()
+    for di in range(2):
+        for dj in range(2):
+            dist[ci + di, cj + dj] = 0.0
+            heap.append((0.0, np.int64((ci + di) * (ny + 1) + cj + dj)))
+    heapq.heapify(heap)
+    while heap:
+        d, v = heapq.heappop(heap)
+        i = v // (ny + 1)
+        j = v % (ny + 1)
+        if d > dist[i, j]:
+            continue
+        for di in range(-2, 3):
+            for dj in range(-2, 3):
+                adi, adj = abs(di), abs(dj)
+                if (adi == 0 and adj == 0) or (adi == 2 and adj != 1) or (adj == 2 and adi != 1):
+                    continue
+                a, b = i + di, j + dj
+                if a < 0 or a > nx or b < 0 or b > ny:
+                    continue
+                ci0, cj0 = min(i, a), min(j, b)
+                if adi == 1 and adj == 1:  # the diagonal crosses one cell
+                    ok = _free(blocked, ci0, cj0)
+                    step = diag
+                elif adj == 0:  # along a horizontal side: a cell above or below it
+                    ok = _free(blocked, ci0, j) or _free(blocked, ci0, j - 1)
+                    step = side
+                elif adi == 0:
+                    ok = _free(blocked, i, cj0) or _free(blocked, i - 1, cj0)
+                    step = side
+                else:  # a knight's move crosses both cells of its 2 x 1 box
+                    ok = _free(blocked, ci0, cj0) and _free(blocked, ci0 + adi - 1, cj0 + adj - 1)
+                    step = knight
+                if ok and d + step < dist[a, b]:
+                    dist[a, b] = d + step
+                    heapq.heappush(heap, (d + step, np.int64(a * (ny + 1) + b)))
+    return dist
+
+
+@jit
+def bound_one(x: float, y: float, ox: float, oy: float, side: float, dist: FloatArray) -> float:
+    """The lattice bound at one point (see the module's notes); 0 off the lattice."""
+    nx, ny = dist.shape[0] - 1, dist.shape[1] - 1
+    fi = math.floor((x - ox) / side)
+    fj = math.floor((y - oy) / side)
+    if not (0 <= fi < nx and 0 <= fj < ny):
+        return 0.0
+    i, j = int(fi), int(fj)
+    d: float = min(min(dist[i, j], dist[i + 1, j]), min(dist[i, j + 1], dist[i + 1, j + 1]))
+    return max((d - SLACK * side) / ALPHA, 0.0)
+
+
+@jit
+def _bound_at(points: FloatArray, ox: float, oy: float, side: float, dist: FloatArray) -> FloatArray:
+    out = np.empty(points.shape[0])
+    for k in range(points.shape[0]):
+        out[k] = bound_one(points[k, 0], points[k, 1], ox, oy, side, dist)
+    return out
+
+
+@jit
+def bound_in_boxes(boxes: FloatArray, ox: float, oy: float, side: float, dist: FloatArray) -> FloatArray:
+    """The smallest lattice bound over each box ``(x0, y0, x1, y1)`` (a lower bound for every point
+    in it), shape (N,)."""
+    nx, ny = dist.shape[0] - 1, dist.shape[1] - 1
+    out = np.empty(boxes.shape[0])
+    for k in range(boxes.shape[0]):
+        i0 = int(min(max(math.floor((boxes[k, 0] - ox) / side), 0), nx - 1))
+        j0 = int(min(max(math.floor((boxes[k, 1] - oy) / side), 0), ny - 1))
+        i1 = int(min(max(math.floor((boxes[k, 2] - ox) / side), 0), nx - 1))
+        j1 = int(min(max(math.floor((boxes[k, 3] - oy) / side), 0), ny - 1))
+        outside = (boxes[k, 0] < ox or boxes[k, 1] < oy or boxes[k, 2] >= ox + nx * side
+                   or boxes[k, 3] >= oy + ny * side)
+        d = np.inf
+        for i in range(i0, i1 + 2):
+            for j in range(j0, j1 + 2):
+                d = min(d, dist[i, j])
+        out[k] = 0.0 if outside else max((d - SLACK * side) / ALPHA, 0.0)
+    return out
+
+
+@jit
+def crosses_blocked(ax: float, ay: float, bx: float, by: float, ox: float, oy: float, side: float,
+                    blocked: BoolArray) -> bool:
+    """Does the segment ``a b`` hold a point inside a blocked cell (so that it is invalid)?
+
+    Points every half cell along it are looked up; a point counts only when it lies inside its
+    cell by 1e-6 of the side, so rounding never makes a valid segment look blocked (a blocked
+    segment may be missed: the exact check still runs on what passes).
+    """
+    nx, ny = blocked.shape
+    n = int(math.ceil(2.0 * math.hypot(bx - ax, by - ay) / side)) + 1
+    for k in range(n + 1):
+        t = k / n
+        u = (ax + t * (bx - ax) - ox) / side
+        v = (ay + t * (by - ay) - oy) / side
+        fi = math.floor(u)
+        fj = math.floor(v)
+        if not (0 <= fi < nx and 0 <= fj < ny):
+            continue
+        if min(u - fi, fi + 1.0 - u, v - fj, fj + 1.0 - v) < 1e-6:
+            continue
+        if blocked[int(fi), int(fj)]:
+            return True
+    return False

@@ -1,0 +1,119 @@
+"""lattice_bound.py: blocked cells hold no valid point, the bound never exceeds the exact distance,
+the segment pre-filter never drops a valid segment, and the search finds the same length with it."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+import splinepath as sp
+from splinepath import lattice_bound as lb
+from splinepath import visibility
+from splinepath.collision import CollisionChecker
+from splinepath.errors import SplinepathError
+from splinepath.generate import generate
+from splinepath.visibility import tangent_search
+
+from .test_visibility import obstacles
+
+WORLDS = [("maze", 0), ("office", 1), ("forest", 2), ("balls_and_walls", 3), ("branching_corridors", 4)]
+
+
+def _checker(kind: str, seed: int, clearance_frac: float, shape: str = "disc") -> CollisionChecker:
+    sc = generate(kind, seed=seed)
+    return CollisionChecker(sc, clearance=clearance_frac * sc.diagonal, clearance_shape=shape)
+
+
+def _cell_points(lat: lb.Lattice, rng: np.random.Generator, per_cell: int) -> tuple[np.ndarray, np.ndarray]:
+    """Points in every blocked cell: its four corners, its centre and random ones; and their cells."""
+    ij = np.argwhere(lat.blocked)
+    offs = np.vstack([[[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0.5]], rng.uniform(0, 1, (per_cell, 2))])
+    pts = (ij[:, None, :] + offs[None]) * lat.side + np.asarray(lat.origin)
+    return pts.reshape(-1, 2), np.repeat(np.arange(ij.shape[0]), offs.shape[0])
+
+
+@pytest.mark.parametrize("kind,seed", WORLDS)
+@pytest.mark.parametrize("clearance_frac,shape", [(0.0, "disc"), (0.004, "disc"), (0.004, "square")])
+def test_blocked_cells_hold_no_valid_point(kind: str, seed: int, clearance_frac: float, shape: str) -> None:
+    checker = _checker(kind, seed, clearance_frac, shape)
+    lat = lb.lattice(checker, 1 << 16)
+    assert lat.blocked.any(), "the test needs blocked cells"
+    pts, _ = _cell_points(lat, np.random.default_rng(seed), 6)
+    assert not checker.points_valid(pts).any()
+
+
+@pytest.mark.parametrize("kind,seed", WORLDS)
+def test_the_bound_never_exceeds_the_exact_distance(kind: str, seed: int) -> None:
+    checker = _checker(kind, seed, 0.003)
+    sc = checker.scenario
+    goal = np.asarray(sc.goal, dtype=float)
+    bound = lb.distance_bound(lb.lattice(checker, 1 << 16), goal)
+    rng = np.random.default_rng(seed)
+    x0, y0, x1, y1 = sc.domain
+    pts = np.column_stack([rng.uniform(x0, x1, 400), rng.uniform(y0, y1, 400)])
+    pts = pts[checker.points_valid(pts)][:25]
+    values = bound.at(pts)
+    informative = 0
+    for p, b in zip(pts, values):
+        exact = tangent_search(checker, p, goal)
+        if exact.found:
+            assert b <= exact.length * (1 + 1e-12), (p, b, exact.length)
+            informative += b > math.hypot(*(p - goal))
+        else:
+            assert True  # cut off: any bound is admissible
+    assert informative > 0, "the bound never beat the straight line: the test shows nothing"
+
+
+@given(obstacles(), st.floats(0.0, 0.03), st.integers(0, 10**6))
+@settings(max_examples=40, deadline=None, derandomize=True)
+def test_the_bound_is_admissible_on_random_worlds(obs: list, clearance: float, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    try:
+        sc = sp.Scenario((0.0, 0.0, 1.0, 1.0), (0.02, 0.02), (0.98, 0.98), obs)
+        checker = CollisionChecker(sc, clearance=clearance)
+    except SplinepathError:
+        assume(False)
+        return
+    pts = rng.uniform(0.0, 1.0, (60, 2))
+    pts = pts[checker.points_valid(pts)]
+    assume(pts.shape[0] >= 2)
+    goal, starts = pts[0], pts[1:6]
+    bound = lb.distance_bound(lb.lattice(checker, 1024), goal)
+    for p, b in zip(starts, bound.at(starts)):
+        exact = tangent_search(checker, p, goal)
+        if exact.found:
+            assert b <= exact.length * (1 + 1e-12) + 1e-12
+
+
+@pytest.mark.parametrize("kind,seed", WORLDS)
+def test_the_segment_filter_never_drops_a_valid_segment(kind: str, seed: int) -> None:
+    checker = _checker(kind, seed, 0.003)
+    lat = lb.lattice(checker, 1 << 16)
+    rng = np.random.default_rng(seed)
+    x0, y0, x1, y1 = checker.domain
+    a = np.column_stack([rng.uniform(x0, x1, 3000), rng.uniform(y0, y1, 3000)])
+    b = a + rng.normal(0.0, 0.1 * checker.diagonal, a.shape)
+    flagged = np.array([
+        lb.crosses_blocked(p[0], p[1], q[0], q[1], lat.origin[0], lat.origin[1], lat.side, lat.blocked)
+        for p, q in zip(a, b)
+    ])
+    assert flagged.sum() > 100
+    assert not checker.segments_valid(a[flagged], b[flagged]).any()
+
+
+@pytest.mark.parametrize("kind,seed", WORLDS)
+def test_the_search_with_the_lattice_finds_the_same_length(kind: str, seed: int, monkeypatch: pytest.MonkeyPatch
+                                                          ) -> None:
+    checker = _checker(kind, seed, 0.002)
+    sc = checker.scenario
+    monkeypatch.setattr(visibility, "LATTICE_MIN_CIRCLES", 10**9)
+    plain = tangent_search(checker, sc.start, sc.goal)
+    monkeypatch.setattr(visibility, "LATTICE_MIN_CIRCLES", 0)
+    with_bound = tangent_search(checker, sc.start, sc.goal)
+    assert with_bound.status == plain.status
+    if plain.found:
+        assert with_bound.length == pytest.approx(plain.length, rel=1e-9)
