@@ -113,6 +113,7 @@ def test_the_search_with_the_lattice_finds_the_same_length(kind: str, seed: int,
     monkeypatch.setattr(visibility, "LATTICE_MIN_CIRCLES", 10**9)
     plain = tangent_search(checker, sc.start, sc.goal)
     monkeypatch.setattr(visibility, "LATTICE_MIN_CIRCLES", 0)
+    monkeypatch.setattr(visibility, "LATTICE_MIN_BLOCKED", 0.0)
     with_bound = tangent_search(checker, sc.start, sc.goal)
     assert with_bound.status == plain.status
     if plain.found:

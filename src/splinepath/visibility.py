@@ -86,6 +86,11 @@ SHELL_MIN_CIRCLES = 512
 SHELL_FIRST_SPAN = 0.02
 #: beyond this many circles the heuristic adds the lattice's bound (:mod:`splinepath.lattice_bound`)
 LATTICE_MIN_CIRCLES = SHELL_MIN_CIRCLES
+#: cells of the lattice whose blocked cells filter candidates, and of the one of the bound
+FILTER_CELLS, BOUND_CELLS = 1 << 17, 1 << 17
+#: both are used when at least this fraction of the lattice's cells is blocked (maps, mazes:
+#: walls); in open worlds they cost more than they save
+LATTICE_MIN_BLOCKED = 0.1
 
 
 class SearchStatus(str, enum.Enum):
@@ -209,23 +214,31 @@ class _Side:
         self.settled: dict[tuple[int, float], list[tuple[float, float]]] = {}
         self.expansions = 0
         self.exhausted = False
-        self.bound = bound if heuristic else None
-        # the heuristic's lower bound over each circle: the gap to the target, and the lattice's
+        self.bound: DistanceBound | None = None
+        # the heuristic's lower bound over each circle (the gap to the target), and over each cell
+        # of the circles' grid (the least of its circles')
         self.to_target: FloatArray | None = None
         self.cell_h: FloatArray | None = None
         if heuristic:
-            gap = np.maximum(np.hypot(centers[:, 0] - target[0], centers[:, 1] - target[1]) - radii, 0.0)
-            if bound is not None and centers.shape[0]:
-                boxes = np.column_stack([centers - radii[:, None], centers + radii[:, None]])
-                gap = np.maximum(gap, bound_in_boxes(boxes, bound.origin[0], bound.origin[1], bound.side, bound.dist))
-            self.to_target = gap
-            # and over each cell of the circles' grid, the least of its circles'
-            _, rmax, start, items = cells
-            self.cell_h = np.zeros(rmax.shape[0])
-            if items.size:
-                counts = np.diff(start)
-                nz = np.flatnonzero(counts)
-                self.cell_h[nz] = np.minimum.reduceat(gap[items], start[nz])
+            self.use_bound(bound, centers, radii, cells)
+
+    def use_bound(
+        self, bound: DistanceBound | None, centers: FloatArray, radii: FloatArray,
+        cells: tuple[FloatArray, FloatArray, IntArray, IntArray],
+    ) -> None:
+        """Take the lattice's ``bound`` (or none) into the heuristic from now on. Keys already on
+        the heap stay lower bounds (the heuristic only grows), so the search stays exact."""
+        self.bound = bound
+        gap = np.maximum(np.hypot(centers[:, 0] - self.target[0], centers[:, 1] - self.target[1]) - radii, 0.0)
+        if bound is not None and centers.shape[0]:
+            boxes = np.column_stack([centers - radii[:, None], centers + radii[:, None]])
+            gap = np.maximum(gap, bound_in_boxes(boxes, bound.origin[0], bound.origin[1], bound.side, bound.dist))
+        self.to_target = gap
+        _, rmax, start, items = cells
+        self.cell_h = np.zeros(rmax.shape[0])
+        if items.size:
+            nz = np.flatnonzero(np.diff(start))
+            self.cell_h[nz] = np.minimum.reduceat(gap[items], start[nz])
 
     def h(self, point: tuple[float, float] | FloatArray) -> float:
         """The heuristic at ``point``: the straight line to the target, or the lattice's bound."""
@@ -265,7 +278,7 @@ def _shell(
     to_target: FloatArray, use_h: bool, target: FloatArray, lo: float, hi: float, cap: float, ang_tol: float,
     cell_box: FloatArray, cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray,
     bound_dist: FloatArray, bound_ox: float, bound_oy: float, bound_side: float, blocked: NDArray[np.bool_],
-    cell_h: FloatArray,
+    blocked_ox: float, blocked_oy: float, blocked_side: float, cell_h: FloatArray,
 ) -> tuple[FloatArray, FloatArray, IntArray, bool]:
     """The candidates of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``.
 
@@ -280,14 +293,15 @@ def _shell(
     least ``to_target`` of its circles) by the same bound.
 
     The heuristic is the straight line to the target, or the lattice's bound
-    (:mod:`splinepath.lattice_bound`) when ``bound_dist`` is not empty; then a candidate whose
-    segment has a point inside a ``blocked`` cell of that lattice is invalid, and dropped.
+    (:mod:`splinepath.lattice_bound`) when ``bound_dist`` is not empty. A candidate whose segment
+    has a point inside a ``blocked`` cell of a lattice (when not empty) is invalid, and dropped.
 
     Returns rows ``(g, departure angle, arrival angle, departure x, y, arrival x, y, arc angle)``,
     their ``f`` and ids, and whether no circle was skipped.
     """
     n = centers.shape[0]
     lattice_h = bound_dist.size > 0
+    filtered = blocked.size > 0
     pick = np.empty(n, dtype=np.int64)
     m = 0
     for i in range(cell_rmax.shape[0]):
@@ -359,9 +373,9 @@ def _shell(
                 f += hd
             if not (f > lo and f <= hi and f < cap):
                 continue
-            if lattice_h and crosses_blocked(
-                c1[0] + r1 * math.cos(dep), c1[1] + r1 * math.sin(dep), p2x, p2y, bound_ox, bound_oy, bound_side,
-                blocked,
+            if filtered and crosses_blocked(
+                c1[0] + r1 * math.cos(dep), c1[1] + r1 * math.sin(dep), p2x, p2y, blocked_ox, blocked_oy,
+                blocked_side, blocked,
             ):
                 continue
             rows[k, 0] = g
@@ -441,12 +455,17 @@ def tangent_search(
     # Candidates: every circle in both windings (id k: circle k % n_c, winding + for k < n_c), and
     # the target (id 2 n_c).
     # Large worlds: the lattice's bound on the distance to the goal through the free space.
-    lat = lattice(checker) if n_c > LATTICE_MIN_CIRCLES else None
-    bound = distance_bound(lat, g_arr) if lat is not None else None
-    blocked = lat.blocked if lat is not None else np.zeros((0, 0), dtype=bool)
+    # Large worlds: cells proven blocked drop candidates before they are checked, and (a coarser
+    # lattice) bound the distance to the goal through the free space, for the heuristic.
+    fine = lattice(checker, FILTER_CELLS) if n_c > LATTICE_MIN_CIRCLES else None
+    if fine is not None and fine.blocked.mean() < LATTICE_MIN_BLOCKED:
+        fine = None  # open worlds: the filter and the bound would cost more than they save
+    bound = distance_bound(lattice(checker, BOUND_CELLS), g_arr) if fine is not None else None
+    no_cells = np.zeros((0, 0), dtype=bool)
     cells = _circle_cells(centers, radii)
     sides = [
-        _Side(s_arr, g_arr, heuristic=True, centers=centers, radii=radii, bound=bound, cells=cells),
+        _Side(s_arr, g_arr, heuristic=True, centers=centers, radii=radii, bound=bound,
+              cells=cells),
         _Side(g_arr, s_arr, heuristic=False, centers=centers, radii=radii, bound=None, cells=cells),
     ]
     checks = 0
@@ -549,13 +568,16 @@ def tangent_search(
             hi = min(hi, best[0] - eps)
         cap = best[0] - eps if side is sides[0] and best is not None else math.inf
         on = st.circle
+        sb = side.bound
         rows, f, ids, everything = _shell(
             c1, r1, st.wind, st.g, on, st.angle, float(a0s[on]) if on >= 0 else 0.0,
             float(sweeps[on]) if on >= 0 else 0.0, centers, radii, a0s, sweeps,
             side.to_target if side.to_target is not None else no_bound, side.to_target is not None,
             side.target, batch.lo, hi, cap, ang_tol, *cells,
-            *((side.bound.dist, side.bound.origin[0], side.bound.origin[1], side.bound.side)
-              if side.bound is not None else (no_grid, 0.0, 0.0, 1.0)), blocked,
+            sb.dist if sb is not None else no_grid, *(sb.origin if sb is not None else (0.0, 0.0)),
+            sb.side if sb is not None else 1.0,
+            fine.blocked if fine is not None else no_cells, *(fine.origin if fine is not None else (0.0, 0.0)),
+            fine.side if fine is not None else 1.0,
             side.cell_h if side.cell_h is not None else cell_zero,
         )
         to_goal = st.g + max(float(np.hypot(*(side.target - c1))) - r1, 0.0)
