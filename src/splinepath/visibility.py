@@ -31,6 +31,18 @@ at least the gap between the circles, heuristic at least the gap to the
 goal) lies beyond the shell, so a state sees the circles inside an ellipse
 about it and the goal, not the whole world.
 
+Walls: a lattice
+----------------
+In worlds of more than ``LATTICE_MIN_CIRCLES`` circles where walls block at
+least ``LATTICE_MIN_BLOCKED`` of a lattice's cells (maps, mazes), the
+lattice of :mod:`splinepath.lattice_bound` serves twice: its cells proven
+blocked drop every candidate segment with a point inside one before it is
+generated (most candidates in a cluttered map), and its Dijkstra from the
+goal bounds the distance through the free space from below, so the heuristic
+is the larger of that bound and the straight line (still admissible: the
+search stays exact). On the depot map this cut the expansions from 844 to 379
+and the segment checks from 95 764 to 1 615.
+
 Complete, and proven
 --------------------
 In worlds of more than ``SHELL_MIN_CIRCLES`` circles, connectivity is decided
