@@ -118,3 +118,30 @@ def test_the_search_with_the_lattice_finds_the_same_length(kind: str, seed: int,
     assert with_bound.status == plain.status
     if plain.found:
         assert with_bound.length == pytest.approx(plain.length, rel=1e-9)
+
+
+def test_the_direction_cones_skip_only_candidates_the_exact_tests_reject() -> None:
+    """_shell with and without its cones: the same candidates, from states on corners and discs."""
+    checker = _checker("forest", 5, 0.003)
+    circ = checker.tangent_circles()
+    eps = visibility.RELATIVE_TOLERANCE * checker.diagonal
+    centers, radii, a0s, sweeps = circ.center, circ.radius + eps, circ.a0, circ.sweep
+    cells = visibility._circle_cells(centers, radii)
+    cones = visibility._arrival_cones(a0s, sweeps)
+    target = np.asarray(checker.scenario.goal, dtype=float)
+    to_target = np.maximum(np.hypot(*(centers - target).T) - radii, 0.0)
+    rng = np.random.default_rng(0)
+    compared = 0
+    for c in rng.choice(centers.shape[0], 60, replace=False):
+        for wind in (1.0, -1.0):
+            theta = a0s[c] + rng.uniform(0.0, 1.0) * sweeps[c]
+            args = (centers[c], float(radii[c]), wind, 0.0, int(c), float(theta), float(a0s[c]), float(sweeps[c]),
+                    centers, radii, a0s, sweeps, to_target, True, target, -math.inf, math.inf, math.inf, 1e-9, *cells,
+                    np.zeros((0, 0)), 0.0, 0.0, 1.0, np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0,
+                    np.zeros(cells[1].shape[0]), cones)
+            plain = visibility._shell(*args, False)
+            pruned = visibility._shell(*args, True)
+            assert np.array_equal(plain[2], pruned[2]) and np.allclose(plain[0], pruned[0])
+            compared += plain[2].size
+    assert compared > 1000
+    assert (cones[:, 2] > 0.0).sum() > centers.shape[0] // 2, "most circles are corners, with an arrival cone"

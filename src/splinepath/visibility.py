@@ -290,7 +290,8 @@ def _shell(
     to_target: FloatArray, use_h: bool, target: FloatArray, lo: float, hi: float, cap: float, ang_tol: float,
     cell_box: FloatArray, cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray,
     bound_dist: FloatArray, bound_ox: float, bound_oy: float, bound_side: float, blocked: NDArray[np.bool_],
-    blocked_ox: float, blocked_oy: float, blocked_side: float, cell_h: FloatArray,
+    blocked_ox: float, blocked_oy: float, blocked_side: float, cell_h: FloatArray, cones: FloatArray,
+    prune: bool,
 ) -> tuple[FloatArray, FloatArray, IntArray, bool]:
     """The candidates of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``.
 
@@ -307,15 +308,35 @@ def _shell(
     The heuristic is the straight line to the target, or the lattice's bound
     (:mod:`splinepath.lattice_bound`) when ``bound_dist`` is not empty. A candidate whose segment
     has a point inside a ``blocked`` cell of a lattice (when not empty) is invalid, and dropped.
+    With ``prune``, circles outside the cones of directions the departure (the state's sector
+    left) and the arrival (the other's sector, see :func:`_arrival_cones`) allow are skipped
+    before their tangents are computed: the same candidates, sooner.
 
     Returns rows ``(g, departure angle, arrival angle, departure x, y, arrival x, y, arc angle)``,
-    their ``f`` and ids, and whether no circle was skipped.
+    their ``f`` and ids, and whether no circle was left out by the bound on ``f`` (none is left for a later shell).
     """
     n = centers.shape[0]
+    half = 0.5 * math.pi
     lattice_h = bound_dist.size > 0
+    # The departures left to the state, as a cone of travel directions (mid (mx, my), half-angle
+    # dep_a): a segment's direction differs from the centres' by asin(|delta| / dist) at most,
+    # so a circle outside the cone widened by that is skipped before any trigonometry.
+    dep_cone = prune and circle_in >= 0 and sweep_in < TWO_PI - 1e-12
+    mx = my = dep_cos = dep_sin = 0.0
+    if dep_cone:
+        u_in = (theta_in - a0_in) % TWO_PI
+        if u_in > TWO_PI - ang_tol:
+            u_in -= TWO_PI
+        d_lo, d_hi = (a0_in + u_in, a0_in + sweep_in) if wind > 0 else (a0_in, a0_in + u_in)
+        dep_a = 0.5 * max(d_hi - d_lo, 0.0) + CONE_TOLERANCE
+        mid = 0.5 * (d_lo + d_hi) + wind * half
+        mx, my = math.cos(mid), math.sin(mid)
+        dep_cos, dep_sin = math.cos(dep_a), math.sin(dep_a)
+        dep_cone = dep_a <= half
     filtered = blocked.size > 0
     pick = np.empty(n, dtype=np.int64)
     m = 0
+    everything = True  # no circle left for a later shell
     for i in range(cell_rmax.shape[0]):
         a = cell_start[i]
         b = cell_start[i + 1]
@@ -330,16 +351,24 @@ def _shell(
                 ty = max(cell_box[i, 1] - target[1], 0.0, target[1] - cell_box[i, 3])
                 lb += max(math.sqrt(tx * tx + ty * ty) - cell_rmax[i], cell_h[i])
             if lb > hi:
+                everything = False
                 continue
         for q in range(a, b):
             c = cell_items[q]
-            gap = math.hypot(centers[c, 0] - c1[0], centers[c, 1] - c1[1]) - r1 - radii[c]
-            lb = g0 + max(gap, 0.0)
+            dx, dy = centers[c, 0] - c1[0], centers[c, 1] - c1[1]
+            dist = math.hypot(dx, dy)
+            lb = g0 + max(dist - r1 - radii[c], 0.0)
             if use_h:
                 lb += to_target[c]
-            if lb <= hi:
-                pick[m] = c
-                m += 1
+            if lb > hi:
+                everything = False
+                continue
+            if dep_cone and dist > 0.0:
+                sn = min((r1 + radii[c]) / dist, 1.0)
+                if (dx * mx + dy * my) / dist < dep_cos * math.sqrt(1.0 - sn * sn) - dep_sin * sn:
+                    continue
+            pick[m] = c
+            m += 1
     rows = np.empty((2 * m + 1, 8))
     fs = np.empty(2 * m + 1)
     ids = np.empty(2 * m + 1, dtype=np.int64)
@@ -362,6 +391,13 @@ def _shell(
             l2 = dist2 - delta * delta
             if not l2 > 1e-24 * max(dist2, 1e-300):
                 continue
+            if not is_target:
+                dist = math.sqrt(dist2)
+                ux, uy = dx / dist, dy / dist
+                if prune and cones[c, 2] > 0.0:  # the arrival's cone: the target circle's sector, turned by the winding
+                    sn = min(abs(delta) / dist, 1.0)
+                    if s2 * (uy * cones[c, 0] - ux * cones[c, 1]) < cones[c, 2] * math.sqrt(1.0 - sn * sn) - cones[c, 3] * sn:
+                        continue
             length = math.sqrt(l2)
             phi = math.atan2(dy, dx) + math.atan2(delta, length)
             dep = phi - wind * half
@@ -402,7 +438,26 @@ def _shell(
             ids[k] = 2 * n if is_target else (c if w == 0 else c + n)
             k += 1
     order = np.argsort(fs[:k], kind="mergesort")
-    return rows[order], fs[order], ids[order], m == n
+    return rows[order], fs[order], ids[order], everything
+
+
+#: radians the cones of :func:`_shell` are widened by (far above rounding: they only skip circles
+#: the exact tests would reject)
+CONE_TOLERANCE = 1e-6
+
+
+def _arrival_cones(a0s: FloatArray, sweeps: FloatArray) -> FloatArray:
+    """Per circle: its sector's mid direction (cos, sin) and the cosine and sine of its half-width
+    widened by CONE_TOLERANCE; zeros where no cone applies (full circles, half-widths over 90
+    degrees)."""
+    out = np.zeros((a0s.shape[0], 4))
+    a = 0.5 * sweeps + CONE_TOLERANCE
+    use = (sweeps < TWO_PI - 1e-12) & (a <= 0.5 * math.pi)
+    mid = a0s + 0.5 * sweeps
+    out[use, 0], out[use, 1] = np.cos(mid[use]), np.sin(mid[use])
+    out[use, 2], out[use, 3] = np.cos(a[use]), np.sin(a[use])
+    out[use, 2] = np.maximum(out[use, 2], 1e-300)  # > 0 marks a cone
+    return out
 
 
 def _circle_cells(centers: FloatArray, radii: FloatArray) -> tuple[FloatArray, FloatArray, IntArray, IntArray]:
@@ -485,6 +540,7 @@ def tangent_search(
     no_bound = np.zeros(0)
     no_grid = np.zeros((0, 0))
     cell_zero = np.zeros(cells[1].shape[0])
+    cones = _arrival_cones(a0s, sweeps)
     # Worlds of few circles take every candidate at once; larger ones in shells of cost.
     first_span = math.inf if n_c <= SHELL_MIN_CIRCLES else SHELL_FIRST_SPAN * checker.diagonal
 
@@ -590,7 +646,7 @@ def tangent_search(
             sb.side if sb is not None else 1.0,
             fine.blocked if fine is not None else no_cells, *(fine.origin if fine is not None else (0.0, 0.0)),
             fine.side if fine is not None else 1.0,
-            side.cell_h if side.cell_h is not None else cell_zero,
+            side.cell_h if side.cell_h is not None else cell_zero, cones, True,
         )
         to_goal = st.g + max(float(np.hypot(*(side.target - c1))) - r1, 0.0)
         batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi
