@@ -333,6 +333,18 @@ def _shell(
         mx, my = math.cos(mid), math.sin(mid)
         dep_cos, dep_sin = math.cos(dep_a), math.sin(dep_a)
         dep_cone = dep_a <= half
+    # Whole cells of centres at least 8 (r1 + the largest radius) away are tested against the cone
+    # widened by asin(1 / 8): outside one of its two sides, none of their circles is a candidate.
+    far = 8.0 * (r1 + (cell_rmax.max() if cell_rmax.size else 0.0))
+    cell_cone = False
+    e1x = e1y = e2x = e2y = 0.0
+    if dep_cone:
+        wide = dep_a + math.asin(0.125)
+        if wide <= half:
+            cell_cone = True
+            mid_a = math.atan2(my, mx)
+            e1x, e1y = math.cos(mid_a - wide), math.sin(mid_a - wide)
+            e2x, e2y = math.cos(mid_a + wide), math.sin(mid_a + wide)
     filtered = blocked.size > 0
     pick = np.empty(n, dtype=np.int64)
     m = 0
@@ -352,6 +364,18 @@ def _shell(
                 lb += max(math.sqrt(tx * tx + ty * ty) - cell_rmax[i], cell_h[i])
             if lb > hi:
                 everything = False
+                continue
+        if cell_cone and math.hypot(
+            max(cell_box[i, 0] - c1[0], 0.0, c1[0] - cell_box[i, 2]),
+            max(cell_box[i, 1] - c1[1], 0.0, c1[1] - cell_box[i, 3]),
+        ) >= far:
+            out1 = out2 = True
+            for corner in range(4):
+                vx = cell_box[i, 0 if corner % 2 == 0 else 2] - c1[0]
+                vy = cell_box[i, 1 if corner < 2 else 3] - c1[1]
+                out1 = out1 and e1x * vy - e1y * vx < 0.0
+                out2 = out2 and vx * e2y - vy * e2x < 0.0
+            if out1 or out2:
                 continue
         for q in range(a, b):
             c = cell_items[q]
