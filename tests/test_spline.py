@@ -10,7 +10,13 @@ from scipy.interpolate import CubicSpline
 
 from splinepath import PathSpline
 from splinepath.metrics import knot_jumps
-from splinepath.spline import chord_parameters, natural_moments, polyline_length, sample_splines
+from splinepath.spline import (
+    chord_parameters,
+    natural_moments,
+    polyline_length,
+    sample_splines,
+    solve_tridiagonal,
+)
 
 
 def random_knots(rng: np.random.Generator, u: int) -> np.ndarray:
@@ -289,6 +295,42 @@ def test_basis_matrix_columns_are_scipys_splines_of_unit_inputs(clamped: tuple[b
         if clamped[1]:
             cols.append(CubicSpline(t, zeros, bc_type=(bc(clamped[0], 0.0, 1), (1, np.ones(1))))(s, order))
         np.testing.assert_array_equal(basis_matrix(t, s, order, clamped=clamped), np.concatenate(cols, axis=-1))
+
+
+@pytest.mark.parametrize("kind", ["random", "spline", "scaled"])
+def test_tridiagonal_solve_is_lapacks_gtsv_to_the_last_bit(kind: str) -> None:
+    # the spline's own solve (planning imports no scipy.linalg) against the routine it
+    # transcribes, scipy.linalg.solve_banded with (1, 1): random systems pivot (rows swapped)
+    # in about half of their rows, the spline's own systems when neighbouring pieces differ a lot
+    from scipy.linalg import solve_banded
+
+    rng = np.random.default_rng({"random": 1, "spline": 2, "scaled": 3}[kind])
+    swapped = 0
+    for _ in range(300):
+        n = int(rng.integers(2, 40))
+        if kind == "random":
+            a = rng.normal(size=(3, n))
+        elif kind == "scaled":
+            a = rng.uniform(0.01, 1.0, (3, n)) * 10.0 ** rng.uniform(-4, 4, (3, n))
+        else:  # rows of a natural spline's system, pieces of very different lengths
+            dx = rng.uniform(1e-3, 1.0, n) ** 3
+            a = np.zeros((3, n))
+            a[1] = 2 * (dx + np.roll(dx, 1))
+            a[0, 1:], a[2, :-1] = dx[:-1], dx[1:]
+        b = rng.normal(size=(n, int(rng.choice([1, 2, 5]))))
+        swapped += int(np.sum(np.abs(a[1, :-1]) < np.abs(a[2, :-1])))  # a first-step swap, at least
+        want = solve_banded((1, 1), a.copy(), b.copy())
+        got = solve_tridiagonal(a[2, :-1], a[1], a[0, 1:], b)
+        np.testing.assert_array_equal(got.view(np.int64), want.view(np.int64))
+        np.testing.assert_array_equal(solve_tridiagonal(a[2, :-1], a[1], a[0, 1:], b[:, 0]), want[:, 0])
+    assert swapped > 100
+
+
+def test_tridiagonal_solve_refuses_a_singular_system() -> None:
+    with pytest.raises(np.linalg.LinAlgError, match="singular"):
+        solve_tridiagonal(np.array([1.0]), np.array([0.0, 1.0]), np.array([0.0]), np.ones(2))
+    with pytest.raises(np.linalg.LinAlgError, match="singular"):
+        solve_tridiagonal(np.array([1.0]), np.array([1.0, 1.0]), np.array([1.0]), np.ones(2))
 
 
 def test_usable_by_toppra_as_it_is() -> None:

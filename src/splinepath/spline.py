@@ -232,6 +232,64 @@ def polyline_length(points: FloatArray) -> float:
     return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
 
 
+def solve_tridiagonal(lower: FloatArray, diag: FloatArray, upper: FloatArray, b: FloatArray) -> FloatArray:
+    """``x`` with ``A x = b`` for the tridiagonal ``A`` of diagonals ``lower`` (n-1,), ``diag`` (n,),
+    ``upper`` (n-1,); ``b`` (n,) or (n, M), one system per column.
+
+    LAPACK's ``dgtsv`` (Gaussian elimination with partial pivoting, the
+    routine :func:`scipy.linalg.solve_banded` calls for one lower and one upper
+    diagonal) transcribed operation for operation, in the same order, so the
+    solution is the one scipy returns to the last bit (the tests check it on
+    systems that pivot and systems that do not).
+
+    Written out rather than imported: importing any of scipy.linalg imports
+    all of it, ~0.1 s, the largest single import of a warm ``splinepath plan``
+    that would otherwise need no scipy.linalg. The loop runs over the n rows
+    in Python (the columns of ``b`` in numpy), ~3.5 us a row: ~0.6 ms for the
+    170 knots of a bundled scenario's curve.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        ``A`` is singular (a zero pivot), as scipy does.
+    """
+    dl, d, du = (np.asarray(v, dtype=float).tolist() for v in (lower, diag, upper))
+    x = np.array(b, dtype=float)
+    n = len(d)
+    if len(dl) != n - 1 or len(du) != n - 1 or x.shape[0] != n:
+        raise ValueError(f"diagonals of sizes {len(dl)}, {n}, {len(du)} do not fit b of shape {x.shape}")
+    # elimination; dl[i] ends as the fill-in of the second upper diagonal
+    for i in range(n - 1):
+        if abs(d[i]) >= abs(dl[i]):  # no row interchange
+            if d[i] == 0.0:
+                raise np.linalg.LinAlgError("singular matrix")
+            fact = dl[i] / d[i]
+            d[i + 1] = d[i + 1] - fact * du[i]
+            x[i + 1] = x[i + 1] - fact * x[i]
+            dl[i] = 0.0
+        else:  # interchange rows i and i + 1
+            fact = d[i] / dl[i]
+            d[i] = dl[i]
+            temp = d[i + 1]
+            d[i + 1] = du[i] - fact * temp
+            if i < n - 2:
+                dl[i] = du[i + 1]
+                du[i + 1] = -fact * dl[i]
+            du[i] = temp
+            row = x[i].copy()
+            x[i] = x[i + 1]
+            x[i + 1] = row - fact * x[i + 1]
+    if d[n - 1] == 0.0:
+        raise np.linalg.LinAlgError("singular matrix")
+    # back substitution
+    x[n - 1] = x[n - 1] / d[n - 1]
+    if n > 1:
+        x[n - 2] = (x[n - 2] - du[n - 2] * x[n - 1]) / d[n - 2]
+    for i in range(n - 3, -1, -1):
+        x[i] = (x[i] - du[i] * x[i + 1] - dl[i] * x[i + 2]) / d[i]
+    return x
+
+
 def cubic_coefficients(
     t: FloatArray, y: FloatArray, start: FloatArray | None = None, end: FloatArray | None = None
 ) -> FloatArray:
@@ -239,10 +297,10 @@ def cubic_coefficients(
 
     Exactly :class:`scipy.interpolate.CubicSpline` with ``bc_type`` ``(2, 0)``
     (natural) or ``(1, start)`` / ``(1, end)`` (clamped): the first derivatives
-    at the knots solve scipy's tridiagonal system with the same LAPACK banded
-    solver (:func:`scipy.linalg.solve_banded`, loaded with scipy.optimize on
-    the plan path anyway), then the pieces are scipy's cubic Hermite ones, so
-    the coefficients agree with scipy's to the last bit (the tests check it).
+    at the knots solve scipy's tridiagonal system by the same elimination as
+    the LAPACK routine scipy calls for it (:func:`solve_tridiagonal`), then the
+    pieces are scipy's cubic Hermite ones, so the coefficients agree with
+    scipy's to the last bit (the tests check it).
 
     Parameters
     ----------
@@ -258,12 +316,11 @@ def cubic_coefficients(
     ndarray, shape (4, U-1, M)
         Highest power first, local to each piece (scipy's ``PPoly.c``).
     """
-    from scipy.linalg import solve_banded
-
     dx = np.diff(t)
     dxr = dx[:, None]
     slope = np.diff(y, axis=0) / dxr
-    # scipy's banded layout: row 0 the upper diagonal, row 1 the diagonal, row 2 the lower one
+    # the banded layout of scipy.linalg.solve_banded: row 0 the upper diagonal, row 1 the
+    # diagonal, row 2 the lower one
     a = np.zeros((3, t.size))
     b = np.empty(y.shape)
     a[1, 1:-1] = 2 * (dx[:-1] + dx[1:])
@@ -286,7 +343,7 @@ def cubic_coefficients(
         a[1, -1] = 1
         a[-1, -2] = 0
         b[-1] = end
-    s: FloatArray = solve_banded((1, 1), a, b, overwrite_ab=True, overwrite_b=True, check_finite=False)
+    s = solve_tridiagonal(a[2, :-1], a[1], a[0, 1:], b)
     tt = (s[:-1] + s[1:] - 2 * slope) / dxr
     return np.stack((tt / dxr, (slope - s[:-1]) / dxr - tt, s[:-1], y[:-1]))
 
