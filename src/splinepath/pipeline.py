@@ -55,7 +55,6 @@ from .objective import (
     shift_bounds,
 )
 from .optimizers import vct_pso
-from .planners import PLANNERS, PlannerStatus, Problem, get_planner, rrt_star
 from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .shortening import shortcut, taut_path
@@ -229,11 +228,14 @@ class CertifiedSettings:
             raise SettingsError(
                 f"the {self.objective!r} objective needs v_max > 0 (and optionally a_lat_max, omega_max)")
         _check_criterion(self)
-        if self.planner not in FRONT_ENDS and self.planner not in PLANNERS:
-            raise SettingsError(
-                f"unknown planner {self.planner!r} for the certified method; choose one of "
-                f"{', '.join(sorted({*FRONT_ENDS, *PLANNERS}))}"
-            )
+        if self.planner not in FRONT_ENDS:
+            from .planners import PLANNERS  # the registry imports every planner: only when one is asked for
+
+            if self.planner not in PLANNERS:
+                raise SettingsError(
+                    f"unknown planner {self.planner!r} for the certified method; choose one of "
+                    f"{', '.join(sorted({*FRONT_ENDS, *PLANNERS}))}"
+                )
         _require(self, positive=("rrt_iterations", "rrt_max_iterations", "tube", "margin",
                  "knot_spacing", "corner_offset", "samples_per_piece"), at_least_two=("n_samples",),
                  non_negative=("max_retries", "min_turn_radius"))
@@ -505,6 +507,8 @@ def _certified_front_end(
         timings["rrt"] = time.perf_counter() - t0
         path, info = rrt.path, {"iterations": rrt.n_iter, "nodes": rrt.n_nodes}
     else:  # any planner of the registry (splinepath.planners.PLANNERS)
+        from .planners import PlannerStatus, get_planner
+
         budget: float | None = cfg.planner_budget
         if budget is not None and float(budget).is_integer() and not cfg.planner.startswith("ompl_"):
             budget = int(budget)  # an iteration or sample count (OMPL's is seconds)
@@ -625,6 +629,8 @@ def _rrt_with_retries(
     scenario: Scenario, checker: CollisionChecker, cfg: Settings, rng: np.random.Generator
 ) -> RRTStarResult:
     """RRT* with the method's budget; the certified method doubles it until a path is found."""
+    from .planners import Problem, rrt_star
+
     problem = Problem.from_scenario(scenario)
     budget = cfg.rrt_iterations
     ceiling = cfg.rrt_max_iterations if isinstance(cfg, CertifiedSettings) else budget
