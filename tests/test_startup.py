@@ -20,7 +20,8 @@ def _run(code: str, **env: str) -> subprocess.CompletedProcess[str]:
 def test_the_plan_path_imports_no_scipy_interpolate_matplotlib_or_shapely() -> None:
     # nor, until a fit or a shortcut runs, scipy.optimize (0.3 s) and scipy.sparse; nor, for a
     # spline, scipy.linalg (0.1 s: the spline solves its tridiagonal system itself); nor the
-    # planners of the registry (the default front-end is none of them)
+    # planners of the registry (the default front-end is none of them), nor, without a robot,
+    # the trajectory's modules
     code = (
         "import sys\n"
         "import numpy as np\n"
@@ -31,7 +32,8 @@ def test_the_plan_path_imports_no_scipy_interpolate_matplotlib_or_shapely() -> N
         "sp(np.linspace(0, sp.duration, 9), 2); sp.dense(max_gap=0.1, max_sag=1e-3)\n"
         "basis_matrix(sp.breakpoints, np.linspace(0, sp.duration, 9), 1, clamped=(True, False))\n"
         "bad = [m for m in ('scipy.interpolate', 'matplotlib', 'shapely', 'scipy.optimize', 'scipy.sparse',\n"
-        "                   'scipy.linalg', 'splinepath.planners') if m in sys.modules]\n"
+        "                   'scipy.linalg', 'splinepath.planners', 'splinepath.motion.profile',\n"
+        "                   'splinepath.motion.export') if m in sys.modules]\n"
         "assert not bad, bad\n"
     )
     out = _run(code)

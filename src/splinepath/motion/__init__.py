@@ -10,11 +10,60 @@
 
 from __future__ import annotations
 
-from .export import motion_dict, nav_path_dict, poses_list, trajectory_csv, trajectory_dict
-from .profile import ProfileMethod, VelocityProfile, forward_backward, speed_cap, toppra_profile, velocity_profile
-from .robot import ROBOT_FIELDS, TURTLEBOT3_BURGER, RobotModel, robot_from_dict
-from .tables import durations_table
-from .trajectory import Trajectory, TrajectorySamples, trajectory_of
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .export import motion_dict, nav_path_dict, poses_list, trajectory_csv, trajectory_dict
+    from .profile import (
+        ProfileMethod,
+        VelocityProfile,
+        forward_backward,
+        speed_cap,
+        toppra_profile,
+        velocity_profile,
+    )
+    from .robot import ROBOT_FIELDS, TURTLEBOT3_BURGER, RobotModel, robot_from_dict
+    from .tables import durations_table
+    from .trajectory import Trajectory, TrajectorySamples, trajectory_of
+
+#: public name -> the submodule that defines it, imported on first access (PEP 562): a plan
+#: that asks for no motion reads only :mod:`.request` and :mod:`.robot` of this package
+_LAZY = {
+    "motion_dict": "export",
+    "nav_path_dict": "export",
+    "poses_list": "export",
+    "trajectory_csv": "export",
+    "trajectory_dict": "export",
+    "ProfileMethod": "profile",
+    "VelocityProfile": "profile",
+    "forward_backward": "profile",
+    "speed_cap": "profile",
+    "toppra_profile": "profile",
+    "velocity_profile": "profile",
+    "ROBOT_FIELDS": "robot",
+    "TURTLEBOT3_BURGER": "robot",
+    "RobotModel": "robot",
+    "robot_from_dict": "robot",
+    "durations_table": "tables",
+    "Trajectory": "trajectory",
+    "TrajectorySamples": "trajectory",
+    "trajectory_of": "trajectory",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value  # later lookups skip __getattr__
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "ROBOT_FIELDS",
