@@ -431,7 +431,10 @@ def tangent_search(
     eps = RELATIVE_TOLERANCE * checker.diagonal
     # Circles one resolution step wider than the clearance; free means clearance >= R + eps / 2:
     # touching obstacles and gaps under eps of free width are closed, tangents clear their own circles.
-    centers, a0s, sweeps = circ.center, circ.a0, circ.sweep
+    # the centres C-contiguous whatever order the world's arrays came in, so that a centre's row is
+    # contiguous as a root point is: _shell then has one signature to load from numba's cache, not
+    # one more for strided rows (~8 ms at every start-up)
+    centers, a0s, sweeps = np.ascontiguousarray(circ.center), circ.a0, circ.sweep
     radii = circ.radius + eps
     n_c = centers.shape[0]
     req = checker.clearance + 0.5 * eps
