@@ -89,3 +89,25 @@ def test_other_packages_kernels_load_as_numba_loads_them(tmp_path: Path) -> None
     again = _run(code)
     assert again.returncode == 0, again.stderr
     assert again.stdout.split() == ["1", "True"]  # from the cache, through numba's own refresh
+
+
+def test_a_warm_plan_3_imports_and_loads_only_what_it_uses(tmp_path: Path) -> None:
+    # the whole command, as `splinepath plan 3` runs it (its kernels compile here if the cache is cold)
+    out = tmp_path / "plan.json"
+    code = (
+        "import sys\n"
+        "import numba\n"
+        "from splinepath.cli import run\n"
+        f"assert run(['plan', '3', '--seed', '1', '-o', {str(out)!r}]) == 0\n"
+        "bad = [m for m in ('scipy.linalg', 'scipy.sparse', 'scipy.optimize', 'scipy.interpolate', 'shapely',\n"
+        "                   'matplotlib', 'rich', 'splinepath.planners', 'splinepath.motion.profile',\n"
+        "                   'splinepath.optimizers') if m in sys.modules]\n"
+        "assert not bad, bad\n"
+        "twice = [f'{m}.{n}' for m, mod in list(sys.modules.items()) if m.startswith('splinepath')\n"
+        "         for n, d in vars(mod).items()\n"
+        "         if isinstance(d, numba.core.dispatcher.Dispatcher) and len(d.signatures) > 1]\n"
+        "assert not twice, twice  # each kernel in one signature: loading one costs ~5-10 ms\n"
+    )
+    res = _run(code)
+    assert res.returncode == 0, res.stderr
+    assert out.is_file()

@@ -42,7 +42,6 @@ from threadpoolctl import ThreadpoolController
 from .certificate import Certificate, certify
 from .collision import CollisionChecker, PreparedWorld
 from .curvature import CurvatureCertificate, certify_curvature
-from .dilution import dilute
 from .frontend import FRONT_ENDS, FrontEnd, polyline_front_end, visibility_front_end
 from .errors import GoalInCollision, NoPathExists, NoPathFound, ScenarioError, SettingsError, StartInCollision
 from .metrics import PathMetrics, path_metrics
@@ -54,10 +53,8 @@ from .objective import (
     obstacle_penalty,
     shift_bounds,
 )
-from .optimizers import vct_pso
 from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
-from .shortening import shortcut, taut_path
 from .smoothing import EnergyTerm, SmoothingResult, smooth_certified, surrogate_value
 from .spline import PathSpline, heading_tangent, polyline_length
 from .validation import require_settings as _require
@@ -448,6 +445,9 @@ def _paper_stages(
     scenario: Scenario, checker: CollisionChecker, rrt: RRTStarResult, cfg: PaperSettings,
     rng: np.random.Generator,
 ) -> _Stages:
+    from .dilution import dilute  # the paper's method's own stages, imported when it runs
+    from .optimizers import vct_pso
+
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     width, _ = scenario.extent
@@ -519,6 +519,8 @@ def _certified_front_end(
         if res.status is not PlannerStatus.FOUND:
             raise NoPathFound(f"planner {cfg.planner} gave no path ({res.status.value}): {res.reason}")
         path, info = res.path, {"iterations": res.iterations, "status": res.status.value}
+    from .shortening import shortcut, taut_path  # a polyline front-end's, not the exact one's
+
     t1 = time.perf_counter()
     short = shortcut(path, checker)
     taut = taut_path(short, checker, tube=cfg.tube * diag, margin=cfg.margin * diag)
