@@ -64,7 +64,6 @@ except ImportError:
 t.append(time.perf_counter())
 import splinepath.cli, splinepath.motion.request, splinepath.pipeline, splinepath.io, splinepath.summary
 t.append(time.perf_counter())
-import scipy.linalg, scipy.sparse.csgraph; t.append(time.perf_counter())
 import numpy as np
 from splinepath.collision import CollisionChecker
 from splinepath.pipeline import plan
@@ -76,8 +75,7 @@ plan(sc, seed=1); t.append(time.perf_counter())
 print(json.dumps([b - a for a, b in zip(t, t[1:])]))
 """
 STAGE_NAMES = (
-    "numpy", "numba", "typer (and pydantic)", "splinepath's modules",
-    "scipy.linalg, scipy.sparse (the spline's banded solve, the shortcut's Dijkstra; imported when first used)",
+    "numpy", "numba", "typer (and pydantic)", "splinepath's modules (a plan needs no scipy.linalg, no planner)",
     "numba runtime + first kernel from the cache", "first plan (loads its other kernels)",
     "the same plan again (planning alone)",
 )
@@ -106,6 +104,21 @@ def importtime(top: int = 12) -> list[tuple[int, str]]:
     return sorted(rows, reverse=True)[:top]
 
 
+def bytecode_cache() -> str:
+    """Whether the runs can read splinepath's compiled bytecode (``.pyc``): without it every
+    process compiles the ~370 kB of source a plan imports (~0.06 s on the project's machine)."""
+    import splinepath
+
+    src = Path(splinepath.__file__).parent
+    if sys.pycache_prefix:
+        return f"under {sys.pycache_prefix} (PYTHONPYCACHEPREFIX)"
+    if any((src / "__pycache__").glob("*.pyc")):
+        return "on (.pyc beside the sources)"
+    if sys.dont_write_bytecode:
+        return "off (PYTHONDONTWRITEBYTECODE is set and no .pyc exists: every run compiles the sources)"
+    return "written by the first run"
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=7)
@@ -113,6 +126,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--breakdown", action="store_true")
     args = ap.parse_args(argv)
     print(f"load average (1 min) before: {os.getloadavg()[0]:.2f}")
+    print(f"bytecode cache: {bytecode_cache()}")
     print("| command | wall median s | wall min s | wall max s | CPU median s | target s |")
     print("|---|---|---|---|---|---|")
     for label, cmd in COMMANDS.items():
