@@ -300,8 +300,9 @@ def test_basis_matrix_columns_are_scipys_splines_of_unit_inputs(clamped: tuple[b
 @pytest.mark.parametrize("kind", ["random", "spline", "scaled"])
 def test_tridiagonal_solve_is_lapacks_gtsv_to_the_last_bit(kind: str) -> None:
     # the spline's own solve (planning imports no scipy.linalg) against the routine it
-    # transcribes, scipy.linalg.solve_banded with (1, 1): random systems pivot (rows swapped)
-    # in about half of their rows, the spline's own systems when neighbouring pieces differ a lot
+    # transcribes, scipy.linalg.solve_banded with (1, 1): the elimination swaps rows in about half
+    # of the random and scaled systems' rows, in a quarter of the spline-like ones' (pieces of very
+    # different lengths), and in nearly every system at least once
     from scipy.linalg import solve_banded
 
     rng = np.random.default_rng({"random": 1, "spline": 2, "scaled": 3}[kind])
