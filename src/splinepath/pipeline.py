@@ -42,7 +42,6 @@ from threadpoolctl import ThreadpoolController
 from .certificate import Certificate, certify
 from .collision import CollisionChecker, PreparedWorld
 from .curvature import CurvatureCertificate, certify_curvature
-from .dilution import dilute
 from .frontend import FRONT_ENDS, FrontEnd, polyline_front_end, visibility_front_end
 from .errors import GoalInCollision, NoPathExists, NoPathFound, ScenarioError, SettingsError, StartInCollision
 from .metrics import PathMetrics, path_metrics
@@ -54,11 +53,8 @@ from .objective import (
     obstacle_penalty,
     shift_bounds,
 )
-from .optimizers import vct_pso
-from .planners import PLANNERS, PlannerStatus, Problem, get_planner, rrt_star
 from .results import OptimizeResult, PlanStatus, RRTStarResult
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
-from .shortening import shortcut, taut_path
 from .smoothing import EnergyTerm, SmoothingResult, smooth_certified, surrogate_value
 from .spline import PathSpline, heading_tangent, polyline_length
 from .validation import require_settings as _require
@@ -229,11 +225,14 @@ class CertifiedSettings:
             raise SettingsError(
                 f"the {self.objective!r} objective needs v_max > 0 (and optionally a_lat_max, omega_max)")
         _check_criterion(self)
-        if self.planner not in FRONT_ENDS and self.planner not in PLANNERS:
-            raise SettingsError(
-                f"unknown planner {self.planner!r} for the certified method; choose one of "
-                f"{', '.join(sorted({*FRONT_ENDS, *PLANNERS}))}"
-            )
+        if self.planner not in FRONT_ENDS:
+            from .planners import PLANNERS  # the registry imports every planner: only when one is asked for
+
+            if self.planner not in PLANNERS:
+                raise SettingsError(
+                    f"unknown planner {self.planner!r} for the certified method; choose one of "
+                    f"{', '.join(sorted({*FRONT_ENDS, *PLANNERS}))}"
+                )
         _require(self, positive=("rrt_iterations", "rrt_max_iterations", "tube", "margin",
                  "knot_spacing", "corner_offset", "samples_per_piece"), at_least_two=("n_samples",),
                  non_negative=("max_retries", "min_turn_radius"))
@@ -446,6 +445,9 @@ def _paper_stages(
     scenario: Scenario, checker: CollisionChecker, rrt: RRTStarResult, cfg: PaperSettings,
     rng: np.random.Generator,
 ) -> _Stages:
+    from .dilution import dilute  # the paper's method's own stages, imported when it runs
+    from .optimizers import vct_pso
+
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     width, _ = scenario.extent
@@ -505,6 +507,8 @@ def _certified_front_end(
         timings["rrt"] = time.perf_counter() - t0
         path, info = rrt.path, {"iterations": rrt.n_iter, "nodes": rrt.n_nodes}
     else:  # any planner of the registry (splinepath.planners.PLANNERS)
+        from .planners import PlannerStatus, get_planner
+
         budget: float | None = cfg.planner_budget
         if budget is not None and float(budget).is_integer() and not cfg.planner.startswith("ompl_"):
             budget = int(budget)  # an iteration or sample count (OMPL's is seconds)
@@ -515,6 +519,8 @@ def _certified_front_end(
         if res.status is not PlannerStatus.FOUND:
             raise NoPathFound(f"planner {cfg.planner} gave no path ({res.status.value}): {res.reason}")
         path, info = res.path, {"iterations": res.iterations, "status": res.status.value}
+    from .shortening import shortcut, taut_path  # a polyline front-end's, not the exact one's
+
     t1 = time.perf_counter()
     short = shortcut(path, checker)
     taut = taut_path(short, checker, tube=cfg.tube * diag, margin=cfg.margin * diag)
@@ -625,6 +631,8 @@ def _rrt_with_retries(
     scenario: Scenario, checker: CollisionChecker, cfg: Settings, rng: np.random.Generator
 ) -> RRTStarResult:
     """RRT* with the method's budget; the certified method doubles it until a path is found."""
+    from .planners import Problem, rrt_star
+
     problem = Problem.from_scenario(scenario)
     budget = cfg.rrt_iterations
     ceiling = cfg.rrt_max_iterations if isinstance(cfg, CertifiedSettings) else budget
