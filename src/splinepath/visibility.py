@@ -335,7 +335,10 @@ def _shell(
         dep_cone = dep_a <= half
     # Whole cells of centres at least 8 (r1 + the largest radius) away are tested against the cone
     # widened by asin(1 / 8): outside one of its two sides, none of their circles is a candidate.
-    far = 8.0 * (r1 + (cell_rmax.max() if cell_rmax.size else 0.0))
+    rmax_all = 0.0
+    for i in range(cell_rmax.shape[0]):  # (not .max(): it would load numba's linear algebra, and scipy.linalg)
+        rmax_all = max(rmax_all, cell_rmax[i])
+    far = 8.0 * (r1 + rmax_all)
     cell_cone = False
     e1x = e1y = e2x = e2y = 0.0
     if dep_cone:
