@@ -99,3 +99,38 @@ def test_a_slit_narrower_than_the_margin_certifies_close_to_the_optimum() -> Non
     assert result.metrics.length <= 1.005 * (best.length + result.front_end.info["allowance"])
     zero = sp.plan(sc, seed=0, min_turn_radius=0.0)
     assert zero.collision_free and zero.metrics.length <= 1.0005 * best.length
+
+
+def _assert_rounded_start_alone(sc: sp.Scenario) -> None:
+    """The plan is the rounded start at the full radius: no fit, curvature under 1 / radius, short."""
+    result = sp.plan(sc, seed=0)
+    assert result.collision_free and result.optimization.nfev == 0
+    radius = 0.003 * sc.diagonal
+    assert result.metrics.max_curvature * radius <= 1.0
+    best = tangent_search(result.checker, sc.start, sc.goal)
+    assert result.metrics.length <= 1.001 * (best.length + result.front_end.info["allowance"])
+    report = check_result(json.loads(json.dumps(sc.to_dict())), json.loads(json.dumps(result_to_dict(result))))
+    assert report.ok, report.problems
+
+
+def test_an_s_bend_tighter_than_two_radii_rounds_at_the_full_radius() -> None:
+    # Under one corner and over the next, 1 mm apart (10 000-obstacle world 4's bends 22-23): rounded
+    # at their apexes the two circles overlap, so each touches its corner off the apex, toward the other.
+    sc = sp.Scenario(UNIT, (0.1, 0.7), (0.9, 0.3), [
+        sp.Polygon([(0.4995, 0.5), (0.6, 1.0), (0.2, 1.0)]), sp.Polygon([(0.5005, 0.5), (0.4, 0.0), (0.8, 0.0)])])
+    path = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
+    assert [a.sweep > 0 for a in bends(path)] == [True, False]
+    rho = 1.15 * 0.003 * DIAG
+    rounded = rounded_path(path, margin=1e-6, radius=rho)
+    assert rounded is not None and all(arc[1] == rho for arc in rounded.arcs)
+    _assert_rounded_start_alone(sc)
+
+
+def test_a_path_a_margin_from_an_obstacle_it_passes_keeps_the_full_radius() -> None:
+    # The path runs along a wall's face under a disc 8e-5 m above it (10 000-obstacle world 1 passes
+    # one 5e-5 m off): the margin pushes the rounded path into the disc. Less margin there is the
+    # repair; a tighter turn (and the fit, 4.9 s there) is not needed.
+    gap = 8e-5
+    sc = sp.Scenario(UNIT, (0.05, 0.45), (0.95, 0.45), [
+        sp.Rectangle(0.3, 0.0, 0.7, 0.5), sp.Circle((0.5, 0.5 + gap + 0.01), 0.01)])
+    _assert_rounded_start_alone(sc)

@@ -15,7 +15,12 @@ margin ``m`` off them and with its bends rounded at a turn radius ``rho``:
   turns half its angle — the rounding that adds ``(rho - r)(theta - 2 sin(theta / 2))``
   to an isolated bend;
 * consecutive circles are joined by their tangent segments in the same
-  windings.
+  windings. Where two rounded circles overlap so that no such segment exists
+  (an S-bend whose turns are less than about two radii apart, or a rounded
+  circle over an end), each touches its bend off the apex, toward the other
+  (toward its arrival or departure point, where its circle is tangent to the
+  exact path's segment), by the least tilt (bisection, plus 5 % of it) that
+  makes the segment exist.
 
 :func:`rounded_knots` samples that path into knots: dense on each arc (an
 angle step small against ``sqrt(m / R)``), geometrically graded along each
@@ -24,9 +29,9 @@ parameters) stays within a small fraction of ``m`` of the path. That spline
 goes to the certificate like any fitted curve; :mod:`splinepath.smoothing`
 returns it without optimizing when it is certified and short enough.
 
-The construction may not exist (the enlarged circles overlap an end, a
-winding reverses); then :func:`rounded_path` returns None and the fit starts
-from the seed polyline as before.
+The construction may not exist (the enlarged circles overlap even fully
+tilted, a winding reverses); then :func:`rounded_path` returns None and the
+fit starts from the seed polyline as before.
 """
 
 from __future__ import annotations
@@ -160,10 +165,12 @@ def bends(tangent: TangentPath) -> list[Arc]:
     return [p for p in tangent.pieces if isinstance(p, Arc) and abs(p.sweep) >= 1e-12]
 
 
-def _rounded(tangent: TangentPath, margin: float | FloatArray, radius: float | FloatArray) -> RoundedPath | int:
-    """:func:`rounded_path`, or the index of the bend where the construction failed (-1: none)."""
+def _rounded(
+    tangent: TangentPath, margin: float | FloatArray, radius: float | FloatArray
+) -> RoundedPath | tuple[int, ...]:
+    """:func:`rounded_path`, or the bends at fault where the construction failed (none: no path to round)."""
     if not tangent.found or not tangent.pieces:
-        return -1
+        return ()
     start = np.asarray(tangent.points[0], dtype=float)
     goal = np.asarray(tangent.points[-1], dtype=float)
     arcs = bends(tangent)
@@ -186,21 +193,18 @@ def _rounded(tangent: TangentPath, margin: float | FloatArray, radius: float | F
             mk = min(mk, 0.5 * (math.dist(end, a.center) - a.radius))
         return mk
 
-    discs = [_Disc(start, 0.0, 0.0, 0.0, float(ms.max(initial=0.0)))]
-    owner = [-1]  # the first bend of each disc
-    groups: list[tuple[int, ...]] = []
+    # Each disc is built from its group of bends and a tilt f in [0, 1]: it touches the group's
+    # circles at the direction the turn reaches after the fraction f of its turning (0.5: the apex).
+    specs: list[tuple[list[int], NDArray[np.float64], float]] = []  # group, its margins, rho
     i = 0
     while i < len(arcs):
         a = arcs[i]
         mi = own_margin(i)
         if not mi > 0.0:
-            return i
-        wind = 1.0 if a.sweep > 0 else -1.0
+            return (i,)
         rho = float(rhos[i])
         if a.radius + mi >= rho:
-            discs.append(_Disc(np.asarray(a.center, dtype=float), a.radius + mi, wind, abs(a.sweep), mi))
-            owner.append(i)
-            groups.append((i,))
+            specs.append(([i], np.array([mi]), 0.0))
             i += 1
             continue
         # A group: following arcs of the same winding, small, joined by segments under 2 rho.
@@ -212,27 +216,95 @@ def _rounded(tangent: TangentPath, margin: float | FloatArray, radius: float | F
             j += 1
         margins = np.array([own_margin(k) for k in group])
         if not (margins > 0.0).all():
-            return group[int(np.argmin(margins))]
-        total = sum(arcs[k].sweep for k in group)
-        mid = a.start + 0.5 * total  # radial direction halfway through the turn
-        u = np.array([math.cos(mid), math.sin(mid)])
-        cs = np.array([arcs[k].center for k in group], dtype=float)
-        rs = np.array([arcs[k].radius for k in group]) + margins
+            return (group[int(np.argmin(margins))],)
+        specs.append((group, margins, rho))
+        i = j
+
+    def disc(k: int, f: float) -> _Disc | None:
+        group, margins, rho = specs[k]
+        a = arcs[group[0]]
+        wind = 1.0 if a.sweep > 0 else -1.0
+        if rho == 0.0:  # the bend's own circle, grown by the margin
+            return _Disc(np.asarray(a.center, dtype=float), a.radius + float(margins[0]), wind, abs(a.sweep),
+                         float(margins[0]))
+        total = sum(arcs[g].sweep for g in group)
+        ang = a.start + f * total
+        u = np.array([math.cos(ang), math.sin(ang)])
+        cs = np.array([arcs[g].center for g in group], dtype=float)
+        rs = np.array([arcs[g].radius for g in group]) + margins
         # The circle of the radius that holds the group's circles and bulges out least along u.
         c = _farthest_center(cs, rho - rs, -u)
-        if c is None:
-            return i  # the group does not fit in one circle of the radius
-        discs.append(_Disc(c, rho, wind, abs(total), float(margins.min())))
-        owner.append(i)
-        groups.append(tuple(group))
-        i = j
-    discs.append(_Disc(goal, 0.0, 0.0, 0.0, discs[0].margin))
-    owner.append(len(arcs) - 1)
+        return None if c is None else _Disc(c, rho, wind, abs(total), float(margins.min()))
+
+    end_margin = float(ms.max(initial=0.0))
+    tilts = [0.5] * len(specs)
+    inner: list[_Disc] = []
+    for k in range(len(specs)):
+        d = disc(k, 0.5)
+        if d is None:
+            return tuple(specs[k][0])  # the group does not fit in one circle of the radius
+        inner.append(d)
+    discs = [_Disc(start, 0.0, 0.0, 0.0, end_margin), *inner, _Disc(goal, 0.0, 0.0, 0.0, end_margin)]
+    groups = [tuple(spec[0]) for spec in specs]
+    owner: list[tuple[int, ...]] = [(), *groups, ()]  # the bends of each disc
+
+    def tilt(k: int) -> tuple[FloatArray, FloatArray] | None:
+        """Segment ``k`` (from ``discs[k]`` to ``discs[k + 1]``) with those of the two discs that are
+        rounded and not tilted yet turned toward each other, by the least tilt (bisection) that makes
+        it exist; None if even the full tilt does not."""
+        moving = [(j - 1, sign) for j, sign in ((k, 1.0), (k + 1, -1.0))
+                  if 1 <= j <= len(specs) and specs[j - 1][2] > 0.0 and tilts[j - 1] == 0.5]
+        if not moving:
+            return None
+
+        def build(tau: float) -> tuple[list[_Disc], tuple[FloatArray, FloatArray] | None] | None:
+            new = [disc(q, 0.5 + 0.5 * sign * tau) for q, sign in moving]
+            if any(d is None for d in new):
+                return None
+            pair = [discs[k], discs[k + 1]]
+            for (q, _), d in zip(moving, new):
+                assert d is not None
+                pair[q + 1 - k] = d
+            return [d for d in new if d is not None], _tangent(pair[0], pair[1])
+
+        full = build(1.0)
+        if full is None or full[1] is None:
+            return None
+        lo, hi = 0.0, 1.0
+        for _ in range(30):
+            mid = 0.5 * (lo + hi)
+            got = build(mid)
+            if got is not None and got[1] is not None:
+                hi = mid
+            else:
+                lo = mid
+            if hi - lo < 1e-3:
+                break
+        # A little past the least tilt, so the segment is not a point where the curvature flips.
+        tau = min(1.0, hi + 0.05)
+        got = build(tau) or full
+        if got[1] is None:
+            tau, got = 1.0, full
+        for (q, sign), d in zip(moving, got[0]):
+            tilts[q] = 0.5 + 0.5 * sign * tau
+            discs[q + 1] = d
+        return got[1]
+
     segments: list[tuple[FloatArray, FloatArray]] = []
-    for k, (d1, d2) in enumerate(zip(discs[:-1], discs[1:])):
-        seg = _tangent(d1, d2)
+    for k in range(len(discs) - 1):  # (tilting may replace the discs as it goes)
+        seg = _tangent(discs[k], discs[k + 1])
         if seg is None:
-            return max(owner[k], owner[k + 1] if k + 1 < len(discs) - 1 else owner[k])
+            # Rounded circles in an S-bend (or a rounded circle and an end) that overlap: each
+            # touches its bends off the apex, toward the other, as little as makes the segment exist.
+            before = tilts[k - 1] if k >= 1 else 0.5
+            seg = tilt(k)
+            if seg is None:
+                return owner[k] + owner[k + 1]
+            if k >= 1 and tilts[k - 1] != before:  # disc k moved: the segment reaching it again
+                prev = _tangent(discs[k - 1], discs[k])
+                if prev is None:
+                    return owner[k - 1] + owner[k]
+                segments[-1] = prev
         segments.append(seg)
     out_arcs: list[tuple[FloatArray, float, float, float]] = []
     length = sum(math.dist(a, b) for a, b in segments)

@@ -781,7 +781,7 @@ def rounded_start(
     spacing: float,
     min_turn_radius: float = 0.0,
     timings: dict[str, float] | None = None,
-    tries: int = 6,
+    tries: int = 10,
 ) -> tuple[SmoothingResult | None, bool]:
     """The spline through the exact path a margin off the obstacles, bends rounded
     (:mod:`splinepath.rounding`), when it needs no fit.
@@ -792,9 +792,10 @@ def rounded_start(
     its length is that of the rounded path (to 5e-4 relative). Otherwise it is
     rebuilt (``tries`` in all): where the certificate found a collision, the
     bends that shape the piece of the path nearest it (where the construction
-    does not exist, the bend at fault) keep a quarter of their margin and half
-    their rounding radius; where the curve is certified too close, every
-    margin is quartered.
+    does not exist, the bends at fault) keep a quarter of their margin, twice
+    at most, and only then turn at half their rounding radius (in a dense world
+    the margin alone pushes the path into obstacles it passes within a margin
+    of); where the curve is certified too close, every margin is quartered.
 
     Returns
     -------
@@ -807,13 +808,23 @@ def rounded_start(
     arcs = bends(tangent)
     rhos = np.full(len(arcs), ROUNDING_OVERSHOOT * float(min_turn_radius))
     ms = np.minimum(float(margin), 0.3 * _spare_width(arcs, checker, 8.0 * float(margin)))
+    quartered = np.zeros(len(arcs), dtype=np.int64)
+
+    def relax(at_fault: list[int]) -> None:
+        # A bend at fault first keeps less margin (twice a quarter), and only then turns tighter:
+        # in a dense world the margin alone often pushes the path into an obstacle it passes by.
+        idx = np.unique(np.asarray(at_fault, dtype=np.int64))
+        done = quartered[idx] >= 2
+        rhos[idx[done]] *= 0.5
+        ms[idx[~done]] *= 0.25
+        quartered[idx[~done]] += 1
+
     for _ in range(tries):
         built = _rounded(tangent, ms, rhos)
         if not isinstance(built, RoundedPath):
-            if built < 0:
+            if not built:
                 return None, False
-            ms[built] *= 0.25  # no such path: that bend keeps less margin and turns tighter
-            rhos[built] *= 0.5
+            relax(list(built))  # no such path: the bends at fault keep less margin, then turn tighter
             continue
         knots = rounded_knots(built, spacing=spacing, growth=2.0)
         if knots.shape[0] < 2:
@@ -832,9 +843,7 @@ def rounded_start(
             return SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
                                    history=np.array([length])), full
         if cert.witness is not None and arcs:
-            near = list(built.near(np.array(cert.witness[1:])))
-            ms[near] *= 0.25
-            rhos[near] *= 0.5
+            relax(list(built.near(np.array(cert.witness[1:]))))
         else:
             ms *= 0.25
     return None, False
