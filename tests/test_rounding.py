@@ -134,3 +134,17 @@ def test_a_path_a_margin_from_an_obstacle_it_passes_keeps_the_full_radius() -> N
     sc = sp.Scenario(UNIT, (0.05, 0.45), (0.95, 0.45), [
         sp.Rectangle(0.3, 0.0, 0.7, 0.5), sp.Circle((0.5, 0.5 + gap + 0.01), 0.01)])
     _assert_rounded_start_alone(sc)
+
+
+def test_close_bends_of_small_turns_are_rounded_apart() -> None:
+    # Two corners 8 mm apart turning 0.05 and 0.18 rad: rounded at 4.9 mm each, their roundings do not
+    # meet. One circle holding both (the grouping of bends under two radii apart) bulged 2 mm out and
+    # added 0.4 mm, 180 x the allowance (10 000-obstacle world 12: 2 cm off the path, into an obstacle).
+    sc = sp.Scenario(UNIT, (0.05, 0.45), (0.95, 0.45), [sp.Polygon([(0.4, 0.0), (0.5, 0.5), (0.508, 0.5005), (0.6, 0.0)])])
+    path = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
+    assert len(bends(path)) == 2
+    rho = 1.15 * 0.003 * DIAG
+    rounded = rounded_path(path, margin=1e-9, radius=rho)
+    assert rounded is not None and len(rounded.arcs) == 2
+    assert rounded.length - path.length <= curvature_allowance(path, rho) + 1e-8
+    _assert_rounded_start_alone(sc)

@@ -8,19 +8,26 @@ margin ``m`` off them and with its bends rounded at a turn radius ``rho``:
 * every arc's circle grows by the margin (radius ``r + m``), where the
   margin shrinks near an end of the path that lies closer than ``2 m`` to
   the circle (a start beside a corner);
-* a bend whose radius ``r + m`` is under ``rho`` (bends joined by segments
-  shorter than ``2 rho`` form one bend, as in
-  :func:`splinepath.frontend.curvature_allowance`) is replaced by a circle of
-  radius ``rho`` that contains its circles and touches them where the bend
+* a bend whose radius ``r + m`` is under ``rho`` is replaced by a circle of
+  radius ``rho`` that contains its circle and touches it where the bend
   turns half its angle — the rounding that adds ``(rho - r)(theta - 2 sin(theta / 2))``
-  to an isolated bend;
+  to an isolated bend. Bends of one winding whose roundings would overlap
+  (joined by a segment shorter than their tangent lengths
+  ``rho tan(theta / 2)``, e.g. a hairpin round a thin wall) form one bend,
+  rounded by the circle of radius ``rho`` that holds their circles and
+  bulges out least at the middle of their turn, as long as one such circle
+  exists (:func:`splinepath.frontend.curvature_allowance` merges every bend
+  under ``2 rho`` apart; for small turns that one circle bulged out up to
+  ``rho`` between them);
 * consecutive circles are joined by their tangent segments in the same
   windings. Where two rounded circles overlap so that no such segment exists
   (an S-bend whose turns are less than about two radii apart, or a rounded
   circle over an end), each touches its bend off the apex, toward the other
   (toward its arrival or departure point, where its circle is tangent to the
   exact path's segment), by the least tilt (bisection, plus 5 % of it) that
-  makes the segment exist.
+  makes the segment exist. A bend of small turn whose neighbours' roundings
+  now pass it by (the path would turn the other way about it, by less than a
+  quarter turn) is dropped; the certificate judges the segment that replaces it.
 
 :func:`rounded_knots` samples that path into knots: dense on each arc (an
 angle step small against ``sqrt(m / R)``), geometrically graded along each
@@ -37,6 +44,7 @@ fit starts from the seed polyline as before.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -100,6 +108,11 @@ class RoundedPath:
             if d < best:
                 best, out = d, self.groups[k]
         return out
+
+
+def _half_tan(sweep: float) -> float:
+    """tan(|sweep| / 2), capped at 1 (a quarter turn) for bends that turn further."""
+    return math.tan(min(abs(sweep), 0.5 * math.pi) / 2.0)
 
 
 def _tangent(d1: _Disc, d2: _Disc) -> tuple[FloatArray, FloatArray] | None:
@@ -207,16 +220,23 @@ def _rounded(
             specs.append(([i], np.array([mi]), 0.0))
             i += 1
             continue
-        # A group: following arcs of the same winding, small, joined by segments under 2 rho.
+        # A group: following arcs of the same winding, small, whose roundings would overlap (the
+        # segment between them shorter than the two tangent lengths rho tan(theta / 2) at their
+        # apexes: a hairpin round a thin wall), as long as one circle of the radius holds them all.
         group = [i]
         j = i + 1
-        while (j < len(arcs) and gaps[j] < 2.0 * rho and arcs[j].radius + own_margin(j) < rho
-               and (arcs[j].sweep > 0) == (a.sweep > 0)):
+        while (j < len(arcs) and arcs[j].radius + own_margin(j) < rho
+               and (arcs[j].sweep > 0) == (a.sweep > 0)
+               and gaps[j] < rho * (_half_tan(arcs[j - 1].sweep) + _half_tan(arcs[j].sweep))):
+            if not own_margin(j) > 0.0:
+                return (j,)
+            cs = np.array([arcs[g].center for g in (*group, j)], dtype=float)
+            room = rho - np.array([arcs[g].radius + own_margin(g) for g in (*group, j)])
+            if _farthest_center(cs, room, np.array([1.0, 0.0])) is None:
+                break  # no circle of the radius holds them: the next disc starts here
             group.append(j)
             j += 1
         margins = np.array([own_margin(k) for k in group])
-        if not (margins > 0.0).all():
-            return (group[int(np.argmin(margins))],)
         specs.append((group, margins, rho))
         i = j
 
@@ -238,89 +258,124 @@ def _rounded(
 
     end_margin = float(ms.max(initial=0.0))
     tilts = [0.5] * len(specs)
-    inner: list[_Disc] = []
+    made: list[_Disc] = []
     for k in range(len(specs)):
         d = disc(k, 0.5)
         if d is None:
             return tuple(specs[k][0])  # the group does not fit in one circle of the radius
-        inner.append(d)
+        made.append(d)
+    alive = list(range(len(specs)))  # the specs whose disc the path wraps
+    while True:
+        out = _joined(start, goal, end_margin, [made[q] for q in alive], [tilts[q] for q in alive],
+                      [specs[q][2] > 0.0 for q in alive], lambda j, f: disc(alive[j], f))
+        if isinstance(out, int):  # a disc the path no longer wraps: that bend's corner is passed by
+            del alive[out]
+            continue
+        if isinstance(out, list):
+            return tuple(b for j in out for b in specs[alive[j]][0])
+        discs, segments, new_tilts = out
+        for j, q in enumerate(alive):
+            made[q], tilts[q] = discs[j + 1], new_tilts[j]
+        break
+    groups = [tuple(specs[q][0]) for q in alive]
+    out_arcs: list[tuple[FloatArray, float, float, float]] = []
+    length = sum(math.dist(a, b) for a, b in segments)
+    for k, d in enumerate(discs[1:-1], start=1):
+        p_in, p_out = segments[k - 1][1], segments[k][0]
+        a_in = math.atan2(p_in[1] - d.center[1], p_in[0] - d.center[0])
+        sweep = _wrap(d, p_in, p_out)
+        out_arcs.append((d.center, d.radius, a_in, d.wind * sweep))
+        length += d.radius * sweep
+    return RoundedPath(out_arcs, segments, min(d.margin for d in discs[1:-1]) if len(discs) > 2 else
+                       discs[0].margin, float(length), groups)
+
+
+def _wrap(d: _Disc, p_in: FloatArray, p_out: FloatArray) -> float:
+    """How far the path turns about disc ``d`` from ``p_in`` to ``p_out`` in its winding, in [0, 2 pi)."""
+    a_in = math.atan2(p_in[1] - d.center[1], p_in[0] - d.center[0])
+    a_out = math.atan2(p_out[1] - d.center[1], p_out[0] - d.center[0])
+    sweep = (d.wind * (a_out - a_in)) % TWO_PI
+    return 0.0 if sweep > TWO_PI - 1e-9 else sweep
+
+
+def _joined(
+    start: FloatArray, goal: FloatArray, end_margin: float, inner: list[_Disc], tilts: list[float],
+    movable: list[bool], rebuild: Callable[[int, float], _Disc | None],
+) -> tuple[list[_Disc], list[tuple[FloatArray, FloatArray]], list[float]] | list[int] | int:
+    """The tangent segments joining the ends through the discs ``inner`` in order.
+
+    Where two consecutive discs (or a disc and an end) overlap so that no segment exists, the
+    movable ones (rounded, not tilted yet) are rebuilt tilted toward each other (``rebuild(j, f)``:
+    disc ``j`` touching its bends at the fraction ``f`` of their turn). Returns the discs (ends
+    included), segments and tilts; or the list of the discs at fault when no segment exists; or
+    the index of a disc the path turns the wrong way about by less than a quarter turn (its bend is
+    passed by: the caller drops it).
+    """
     discs = [_Disc(start, 0.0, 0.0, 0.0, end_margin), *inner, _Disc(goal, 0.0, 0.0, 0.0, end_margin)]
-    groups = [tuple(spec[0]) for spec in specs]
-    owner: list[tuple[int, ...]] = [(), *groups, ()]  # the bends of each disc
+    tilts = list(tilts)
+    n = len(inner)
 
     def tilt(k: int) -> tuple[FloatArray, FloatArray] | None:
-        """Segment ``k`` (from ``discs[k]`` to ``discs[k + 1]``) with those of the two discs that are
-        rounded and not tilted yet turned toward each other, by the least tilt (bisection) that makes
-        it exist; None if even the full tilt does not."""
+        # Segment k (from discs[k] to discs[k + 1]) with the movable of the two discs turned toward
+        # each other by the least tilt (bisection) that makes it exist; None if the full tilt does not.
         moving = [(j - 1, sign) for j, sign in ((k, 1.0), (k + 1, -1.0))
-                  if 1 <= j <= len(specs) and specs[j - 1][2] > 0.0 and tilts[j - 1] == 0.5]
+                  if 1 <= j <= n and movable[j - 1] and tilts[j - 1] == 0.5]
         if not moving:
             return None
 
         def build(tau: float) -> tuple[list[_Disc], tuple[FloatArray, FloatArray] | None] | None:
-            new = [disc(q, 0.5 + 0.5 * sign * tau) for q, sign in moving]
-            if any(d is None for d in new):
-                return None
             pair = [discs[k], discs[k + 1]]
-            for (q, _), d in zip(moving, new):
-                assert d is not None
+            new: list[_Disc] = []
+            for q, sign in moving:
+                d = rebuild(q, 0.5 + 0.5 * sign * tau)
+                if d is None:
+                    return None
+                new.append(d)
                 pair[q + 1 - k] = d
-            return [d for d in new if d is not None], _tangent(pair[0], pair[1])
+            return new, _tangent(pair[0], pair[1])
 
         full = build(1.0)
         if full is None or full[1] is None:
             return None
         lo, hi = 0.0, 1.0
-        for _ in range(30):
+        while hi - lo > 1e-3:
             mid = 0.5 * (lo + hi)
             got = build(mid)
             if got is not None and got[1] is not None:
                 hi = mid
             else:
                 lo = mid
-            if hi - lo < 1e-3:
-                break
-        # A little past the least tilt, so the segment is not a point where the curvature flips.
-        tau = min(1.0, hi + 0.05)
-        got = build(tau) or full
-        if got[1] is None:
-            tau, got = 1.0, full
-        for (q, sign), d in zip(moving, got[0]):
+        # A little past the least tilt, so that the segment is not a point where the curvature flips.
+        tau = min(1.0, 1.05 * hi)
+        chosen = build(tau)
+        if chosen is None or chosen[1] is None:
+            tau, chosen = 1.0, full
+        for (q, sign), d in zip(moving, chosen[0]):
             tilts[q] = 0.5 + 0.5 * sign * tau
             discs[q + 1] = d
-        return got[1]
+        return chosen[1]
 
     segments: list[tuple[FloatArray, FloatArray]] = []
-    for k in range(len(discs) - 1):  # (tilting may replace the discs as it goes)
+    for k in range(n + 1):  # (tilting may replace the discs as it goes)
         seg = _tangent(discs[k], discs[k + 1])
         if seg is None:
-            # Rounded circles in an S-bend (or a rounded circle and an end) that overlap: each
-            # touches its bends off the apex, toward the other, as little as makes the segment exist.
             before = tilts[k - 1] if k >= 1 else 0.5
             seg = tilt(k)
             if seg is None:
-                return owner[k] + owner[k + 1]
+                return [j for j in (k - 1, k) if 0 <= j < n]
             if k >= 1 and tilts[k - 1] != before:  # disc k moved: the segment reaching it again
                 prev = _tangent(discs[k - 1], discs[k])
                 if prev is None:
-                    return owner[k - 1] + owner[k]
+                    return [j for j in (k - 2, k - 1) if 0 <= j < n]
                 segments[-1] = prev
         segments.append(seg)
-    out_arcs: list[tuple[FloatArray, float, float, float]] = []
-    length = sum(math.dist(a, b) for a, b in segments)
-    for k, d in enumerate(discs[1:-1], start=1):
-        p_in, p_out = segments[k - 1][1], segments[k][0]
-        a_in = math.atan2(p_in[1] - d.center[1], p_in[0] - d.center[0])
-        a_out = math.atan2(p_out[1] - d.center[1], p_out[0] - d.center[0])
-        sweep = (d.wind * (a_out - a_in)) % TWO_PI
-        if sweep > TWO_PI - 1e-9:
-            sweep = 0.0
+    for k in range(1, n + 1):
+        d = discs[k]
+        sweep = _wrap(d, segments[k - 1][1], segments[k][0])
         if sweep > d.sweep + 0.5 * math.pi:
-            return owner[k]  # the winding reversed: the circle is no longer wrapped as the bend was
-        out_arcs.append((d.center, d.radius, a_in, d.wind * sweep))
-        length += d.radius * sweep
-    return RoundedPath(out_arcs, segments, min(d.margin for d in discs[1:-1]) if len(discs) > 2 else
-                       discs[0].margin, float(length), groups)
+            # The winding reversed: the circle is no longer wrapped as the bend was.
+            return k - 1 if TWO_PI - sweep < 0.5 * math.pi else [k - 1]
+    return discs, segments, tilts
 
 
 def _graded(a: FloatArray, b: FloatArray, h_a: float, h_b: float, h_max: float, growth: float) -> FloatArray:

@@ -796,6 +796,9 @@ def rounded_start(
     at most, and only then turn at half their rounding radius (in a dense world
     the margin alone pushes the path into obstacles it passes within a margin
     of); where the curve is certified too close, every margin is quartered.
+    Where it is certified with every bend at the radius but the spline's
+    sampled curvature overshoots ``1 / min_turn_radius`` (a short segment
+    between two roundings), the bends there are rounded wider by the excess.
 
     Returns
     -------
@@ -819,6 +822,7 @@ def rounded_start(
         ms[idx[~done]] *= 0.25
         quartered[idx[~done]] += 1
 
+    kept: SmoothingResult | None = None  # certified, but turning tighter than the radius somewhere
     for _ in range(tries):
         built = _rounded(tangent, ms, rhos)
         if not isinstance(built, RoundedPath):
@@ -835,15 +839,29 @@ def rounded_start(
             length = spline.length()
             if length > built.length * (1.0 + 5e-4):
                 return None, False
-            full = True
-            if min_turn_radius > 0.0:
-                s = sample_parameters(spline.breakpoints, 16)
-                full = bool((rhos >= ROUNDING_OVERSHOOT * min_turn_radius).all()) and bool(
-                    float(np.abs(spline.curvature(s)).max()) * min_turn_radius <= 1.0)
-            return SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
-                                   history=np.array([length])), full
+            result = SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
+                                     history=np.array([length]))
+            if min_turn_radius <= 0.0:
+                return result, True
+            s = sample_parameters(spline.breakpoints, 16)
+            excess = np.abs(spline.curvature(s)) * min_turn_radius
+            at_radius = bool((rhos >= ROUNDING_OVERSHOOT * min_turn_radius).all())
+            if at_radius and float(excess.max()) <= 1.0:
+                return result, True
+            kept = kept or result
+            if not at_radius:
+                return kept, False
+            # Every bend at the radius, yet the spline overshoots it (a short segment between two
+            # roundings): those bends are rounded wider, by the excess.
+            over = np.flatnonzero(excess > 1.0)
+            piece = np.searchsorted(spline.breakpoints, s[over], side="right") - 1
+            for p in np.unique(piece):
+                worst = over[piece == p][int(np.argmax(excess[over[piece == p]]))]
+                near = list(built.near(spline(s[worst:worst + 1])[0]))
+                rhos[near] *= 1.02 * float(excess[worst])
+            continue
         if cert.witness is not None and arcs:
             relax(list(built.near(np.array(cert.witness[1:]))))
         else:
             ms *= 0.25
-    return None, False
+    return kept, False
