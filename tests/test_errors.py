@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 from typing import Any
@@ -176,3 +177,19 @@ def test_scenario_fields_get_a_sentence(change: dict[str, Any], error: type, nee
 def test_scenario_fields_take_numpy() -> None:
     sc = sp.Scenario(np.array([0, 0, 1, 1.0]), (np.float32(0.1), np.int64(0)), (0.9, 0.9), [sp.Rectangle(0.4, 0.4, 0.6, 0.6)], name="x")  # type: ignore[arg-type]
     assert sc.domain == (0.0, 0.0, 1.0, 1.0) and sc.start == (pytest.approx(0.1), 0.0)
+
+
+def test_a_prepared_world_is_checked_for_precision_once_and_its_ends_every_time() -> None:
+    from splinepath.collision import prepare
+
+    far = sp.Scenario((0, 0, 1, 1), (0.1, 0.1), (0.9, 0.9), [sp.Rectangle(1e10, 0.4, 1e10 + 0.1, 0.6)])
+    world = prepare(far)
+    for _ in range(2):  # an obstacle too far out: refused, and again on the next call
+        with pytest.raises(PrecisionError):
+            sp.plan(far, world=world, **FAST)
+    assert not world.precision_checked
+    sc = sp.Scenario((0, 0, 1, 1), (0.1, 0.1), (0.9, 0.9), [sp.Rectangle(0.4, 0.4, 0.6, 0.6)])
+    world = prepare(sc)
+    sp.plan(sc, world=world, **FAST)
+    assert world.precision_checked  # later plans on it skip its obstacles
+    assert sp.plan(dataclasses.replace(sc, goal=(0.8, 0.9)), world=world, **FAST).scenario.goal == (0.8, 0.9)

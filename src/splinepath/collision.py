@@ -89,6 +89,8 @@ class PreparedWorld:
             ob.lower(builder, i)
         self._builder = builder
         self._checkers: dict[tuple[float, str], CollisionChecker] = {}
+        #: set by :func:`splinepath.plan` once the obstacles passed its precision check in this domain
+        self.precision_checked = False
 
     def checker(self, clearance: float = 0.0, shape: str = DEFAULT_CLEARANCE_SHAPE) -> CollisionChecker:
         """The checker keeping ``clearance`` of the given model (cached)."""

@@ -706,8 +706,13 @@ def plan(
         large for the domain's size (:mod:`splinepath.validation`).
     """
     require_scenario(scenario, Scenario)
+    # A prepared world made from these very obstacles and domain has had them checked by an earlier plan.
+    own = world is not None and world.scenario.obstacles is scenario.obstacles and world.scenario.domain == scenario.domain
     scenario, method, seed, clearance, clearance_shape, settings = validate_plan_args(
-        scenario, method, seed, clearance, clearance_shape, settings)
+        scenario, method, seed, clearance, clearance_shape, settings,
+        obstacles_checked=own and world is not None and world.precision_checked)
+    if own and world is not None:
+        world.precision_checked = True
     # The work is many small matrix products, for which BLAS threads only
     # add overhead (5x slower on two cores): run them single-threaded.
     with _blas_controller().limit(limits=1, user_api="blas"):

@@ -128,8 +128,14 @@ def validate_plan_args(
     clearance: object,
     clearance_shape: object,
     settings: Mapping[str, Any],
+    *,
+    obstacles_checked: bool = False,
 ) -> tuple[Scenario, str, int | None, float, str, dict[str, Any]]:
     """Check and normalize the arguments of :func:`splinepath.plan`.
+
+    ``obstacles_checked``: the scenario's obstacles already passed the precision
+    check in its domain (a prepared world's, planned before), so only the domain
+    and the ends are checked again (the obstacles cost ~25 ms at 10 000).
 
     Returns
     -------
@@ -159,7 +165,7 @@ def validate_plan_args(
         _as_name(clearance_shape, "clearance_shape"),
         normalize_settings(settings),
     )
-    check_scenario_precision(scenario)
+    check_scenario_precision(scenario, obstacles=not obstacles_checked)
     return checked
 
 
@@ -317,10 +323,10 @@ def check_precision(
         )
 
 
-def scenario_points(scenario: Scenario) -> list[tuple[float, ...]]:
-    """Start, goal and the corners of every obstacle's bounding box (whatever its shape)."""
+def scenario_points(scenario: Scenario, *, obstacles: bool = True) -> list[tuple[float, ...]]:
+    """Start, goal and (``obstacles``) the corners of every obstacle's bounding box (whatever its shape)."""
     points: list[tuple[float, ...]] = [tuple(scenario.start), tuple(scenario.goal)]
-    for ob in scenario.obstacles:
+    for ob in scenario.obstacles if obstacles else ():
         box = getattr(ob, "bounds", None)
         if box is None:
             box = getattr(ob, "aabb", None)
@@ -329,6 +335,6 @@ def scenario_points(scenario: Scenario) -> list[tuple[float, ...]]:
     return points
 
 
-def check_scenario_precision(scenario: Scenario) -> None:
-    """:func:`check_precision` on the scenario's domain, ends and obstacles."""
-    check_precision(scenario.domain, scenario_points(scenario))
+def check_scenario_precision(scenario: Scenario, *, obstacles: bool = True) -> None:
+    """:func:`check_precision` on the scenario's domain, ends and (``obstacles``) obstacles."""
+    check_precision(scenario.domain, scenario_points(scenario, obstacles=obstacles))
