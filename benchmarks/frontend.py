@@ -14,8 +14,9 @@
     (``_worlds.allowance``).
 (b) Random mixed worlds (rectangles, circles, star polygons; ``_worlds.random_world``) of 100,
     1 000 and 10 000 obstacles in a 10 m square, about 12 % covered: the checker's build, the
-    front-end's time and expansions, the plan's time (warm, on the prepared world), certified?,
-    and length / optimum.
+    front-end's time and expansions, the plan's time (warm, on the prepared world; wall and CPU),
+    its fit stage (``timings_s["optimize"]``) and objective evaluations (0: the rounded start
+    certified), certified?, and length / optimum (``--b-seeds``, ``--b-counts``).
 (c) The exact optimum (``tangent_search``) with a Euclidean clearance of 0.02 m on 1 000
     obstacles: time (median of 5 searches, the checker built beforehand).
 (d) 10 000 obstacles: is a path found whenever one exists? One-sided grid proofs (400 x 400
@@ -110,12 +111,12 @@ def part_a(n: int) -> None:
     _write("frontend_bundled.csv", rows)
 
 
-def part_b(seeds: int) -> None:
+def part_b(seeds: int, counts: tuple[int, ...] = (100, 1000, 10000)) -> None:
     print("\n(b) random mixed worlds, 10 m square, ~12 % covered (warm: prepared world, second plan)")
     print(f"{'obstacles':>9} {'seed':>4} {'build s':>8} {'front s':>8} {'expans':>7} {'circles':>7} "
-          f"{'plan s':>7} {'certified':>9} {'ratio':>9} {'ratio/allow':>11}")
+          f"{'plan s':>7} {'cpu s':>7} {'fit s':>7} {'nfev':>5} {'certified':>9} {'ratio':>9} {'ratio/allow':>11}")
     rows = []
-    for count in (100, 1000, 10000):
+    for count in counts:
         for seed in range(seeds):
             sc = random_world(seed, count)
             t0 = time.perf_counter()
@@ -126,22 +127,26 @@ def part_b(seeds: int) -> None:
             row: dict[str, Any] = {"obstacles": count, "seed": seed, "build_s": build}
             try:
                 sp.plan(sc, seed=seed, world=world)  # warm (the front-end's own caches, numba)
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 result = sp.plan(sc, seed=seed, world=world)
-                t_plan = time.perf_counter() - t0
+                t_plan, t_cpu = time.perf_counter() - t0, time.process_time() - c0
                 allow = allowance(best, CertifiedSettings().min_turn_radius * sc.diagonal)
                 row.update(front_end_s=result.timings_s["front_end"], expansions=result.front_end.info["expansions"],
-                           circles=result.front_end.info["circles"], plan_s=t_plan, certified=result.collision_free,
+                           circles=result.front_end.info["circles"], plan_s=t_plan, plan_cpu_s=t_cpu,
+                           fit_s=result.timings_s["optimize"], nfev=result.optimization.nfev,
+                           certified=result.collision_free,
                            ratio=result.metrics.length / best.length,
                            ratio_allowance=result.metrics.length / (best.length + allow))
             except NoPathExists:
                 t0 = time.perf_counter()
                 again = tangent_search(checker, sc.start, sc.goal)
                 row.update(front_end_s=time.perf_counter() - t0, expansions=again.expansions, circles=again.n_circles,
-                           plan_s=math.nan, certified="no path", ratio=math.nan, ratio_allowance=math.nan)
+                           plan_s=math.nan, plan_cpu_s=math.nan, fit_s=math.nan, nfev=0, certified="no path",
+                           ratio=math.nan, ratio_allowance=math.nan)
             rows.append(row)
             print(f"{count:9d} {seed:4d} {build:8.3f} {row['front_end_s']:8.4f} {row['expansions']:7d} "
-                  f"{row['circles']:7d} {row['plan_s']:7.3f} {str(row['certified']):>9} {row['ratio']:9.6f} "
+                  f"{row['circles']:7d} {row['plan_s']:7.3f} {row['plan_cpu_s']:7.3f} {row['fit_s']:7.3f} {row['nfev']:5d} "
+                  f"{str(row['certified']):>9} {row['ratio']:9.6f} "
                   f"{row['ratio_allowance']:11.6f}")
     _write("frontend_random.csv", rows)
 
@@ -248,6 +253,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--parts", default="a,b,c,d")
+    ap.add_argument("--b-seeds", type=int, help="seeds of part b (default 3, --quick 1)")
+    ap.add_argument("--b-counts", default="100,1000,10000", help="obstacle counts of part b, comma-separated")
     ap.add_argument("--d-clearances", default="0", help="clearances of part d, comma-separated (a clearance "
                     "makes the 10 000-obstacle search minutes long: 259 s for 0.01 m)")
     args = ap.parse_args()
@@ -256,7 +263,7 @@ def main() -> None:
     if "a" in parts:
         part_a(5 if args.quick else 20)
     if "b" in parts:
-        part_b(1 if args.quick else 3)
+        part_b(args.b_seeds or (1 if args.quick else 3), tuple(int(c) for c in args.b_counts.split(",")))
     if "c" in parts:
         part_c(2 if args.quick else 5)
     if "d" in parts:
