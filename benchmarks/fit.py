@@ -1,6 +1,7 @@
 """The certified fit's stages: the rounded start on the six bundled scenarios, and random worlds.
 
-    python benchmarks/fit.py                 # both parts
+    python benchmarks/fit.py                 # parts a and b
+    python benchmarks/fit.py --parts c       # 10 000 obstacles: the fit stage alone
     python benchmarks/fit.py --parts a       # only the stages of the rounded start
 
 (a) The six bundled scenarios (clearance 0, default settings): each step of
@@ -11,6 +12,12 @@
 (b) Random mixed worlds (``_worlds.random_world``) of 100 and 1 000 obstacles, seeds 0 and 1:
     a warm plan on the prepared world, its wall and CPU time, its fit stage
     (``timings_s["optimize"]``), the fit's objective evaluations and length / (optimum + allowance).
+
+(c) Random mixed worlds of ``--c-count`` obstacles (default 10 000), seeds 0 .. ``--c-seeds`` - 1:
+    the front-end once (its time), then the fit stage alone as ``plan`` runs it
+    (``pipeline._fit_objective``, one call after a warm-up plan on a small world): its wall and
+    CPU time, evaluations (0: the rounded start certified), certified?, length / (optimum +
+    allowance) and the sampled curvature x turn radius.
 
 Run it with ``PYTHONPATH`` pointing at another checkout's ``src`` to compare (part (a) needs
 ``splinepath.rounding``).
@@ -102,16 +109,48 @@ def part_b() -> None:
                   f"{r.optimization.nfev:5d} {ratio:12.6f}")
 
 
+def part_c(count: int, seeds: int) -> None:
+    from splinepath.frontend import visibility_front_end
+    from splinepath.pipeline import CertifiedSettings, _fit_objective
+    from splinepath.smoothing import sample_parameters
+
+    print(f"\n(c) random mixed worlds of {count} obstacles: the fit stage alone (front-end computed once)")
+    print(f"{'seed':>4} {'front s':>8} {'fit s':>8} {'cpu s':>8} {'nfev':>5} {'certified':>9} {'/(opt+allow)':>12} "
+          f"{'kappa*rho':>9}")
+    warm = random_world(0, 100)
+    sp.plan(warm, seed=0)  # numba's kernels, once
+    cfg = CertifiedSettings()
+    for seed in range(seeds):
+        sc = random_world(seed, count)
+        checker = prepare(sc).checker(0.0)
+        d = sc.diagonal
+        radius = cfg.min_turn_radius * d
+        t0 = time.perf_counter()
+        fe = visibility_front_end(checker, sc.start, sc.goal, margin=cfg.margin * d, turn_radius=radius)
+        t_fe = time.perf_counter() - t0
+        t0, c0 = time.perf_counter(), time.process_time()
+        fit = _fit_objective(fe, checker, cfg, radius, {})
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        kappa = float(np.abs(fit.spline.curvature(sample_parameters(fit.spline.breakpoints, 16))).max()) * radius
+        ratio = fit.spline.length() / (fe.length + fe.info["allowance"])
+        print(f"{seed:4d} {t_fe:8.3f} {wall:8.3f} {cpu:8.3f} {fit.nfev:5d} {str(fit.certificate.collision_free):>9} "
+              f"{ratio:12.6f} {kappa:9.3f}", flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--parts", default="a,b")
+    ap.add_argument("--parts", default="a,b")  # c: run on its own (minutes)
     ap.add_argument("--repeat", type=int, default=30)
+    ap.add_argument("--c-count", type=int, default=10000)
+    ap.add_argument("--c-seeds", type=int, default=6)
     args = ap.parse_args(argv)
     parts = set(args.parts.split(","))
     if "a" in parts:
         part_a(args.repeat)
     if "b" in parts:
         part_b()
+    if "c" in parts:
+        part_c(args.c_count, args.c_seeds)
     return 0
 
 
