@@ -15,7 +15,7 @@
 
 (c) Random mixed worlds of ``--c-count`` obstacles (default 10 000), seeds 0 .. ``--c-seeds`` - 1:
     the front-end once (its time), then the fit stage alone as ``plan`` runs it
-    (``pipeline._fit_objective``, one call after a warm-up plan on a small world): its wall and
+    (``pipeline._fit_objective``, BLAS single-threaded, one call after a warm-up plan on a small world): its wall and
     CPU time, evaluations (0: the rounded start certified), certified?, length / (optimum +
     allowance) and the sampled curvature x turn radius.
 
@@ -110,6 +110,8 @@ def part_b() -> None:
 
 
 def part_c(count: int, seeds: int) -> None:
+    from threadpoolctl import threadpool_limits
+
     from splinepath.frontend import visibility_front_end
     from splinepath.pipeline import CertifiedSettings, _fit_objective
     from splinepath.smoothing import sample_parameters
@@ -129,7 +131,8 @@ def part_c(count: int, seeds: int) -> None:
         fe = visibility_front_end(checker, sc.start, sc.goal, margin=cfg.margin * d, turn_radius=radius)
         t_fe = time.perf_counter() - t0
         t0, c0 = time.perf_counter(), time.process_time()
-        fit = _fit_objective(fe, checker, cfg, radius, {})
+        with threadpool_limits(limits=1, user_api="blas"):  # as plan() runs it
+            fit = _fit_objective(fe, checker, cfg, radius, {})
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         kappa = float(np.abs(fit.spline.curvature(sample_parameters(fit.spline.breakpoints, 16))).max()) * radius
         ratio = fit.spline.length() / (fe.length + fe.info["allowance"])
