@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from scipy.interpolate import CubicSpline
+from shapely import STRtree, linestrings, points
 
 from splinepath import PathSpline
 from splinepath.metrics import knot_jumps
@@ -303,3 +304,23 @@ def test_usable_by_toppra_as_it_is() -> None:
     )
     traj = algo.compute_trajectory(0.0, 0.0)
     assert traj is not None and traj.duration > 0
+
+
+def test_dense_samples_keep_their_chords_close_to_the_curve() -> None:
+    rng = np.random.default_rng(3)
+    for knots in (rng.uniform(0.0, 1.0, size=(12, 2)), np.array([[0.0, 0.0], [0.5, 0.001], [1.0, 0.0]]),
+                  np.cumsum(rng.normal(size=(60, 2)) * 0.01, axis=0)):
+        spline = PathSpline(knots)
+        for max_sag, max_gap in ((1e-5, 1e-3), (1e-4, 1e-2)):
+            pts = spline.dense(max_gap=max_gap, max_sag=max_sag)
+            assert pts.shape[0] >= 2000
+            np.testing.assert_array_equal(pts[0], knots[0])
+            np.testing.assert_allclose(pts[-1], knots[-1], atol=1e-12)
+            gaps = np.hypot(*np.diff(pts, axis=0).T)
+            assert gaps.max() <= 1.05 * max_gap
+            # The curve lies within about max_sag of the polyline of the samples (the density is
+            # integrated, not bounded: 1.10 x at most on the bundled scenarios' curves).
+            curve = spline(np.linspace(0.0, spline.duration, 20_001))
+            chords = STRtree(linestrings(np.stack([pts[:-1], pts[1:]], axis=1)))
+            far = float(chords.query_nearest(points(curve), return_distance=True)[1].max())
+            assert far <= 1.25 * max_sag
