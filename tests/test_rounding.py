@@ -99,3 +99,60 @@ def test_a_slit_narrower_than_the_margin_certifies_close_to_the_optimum() -> Non
     assert result.metrics.length <= 1.005 * (best.length + result.front_end.info["allowance"])
     zero = sp.plan(sc, seed=0, min_turn_radius=0.0)
     assert zero.collision_free and zero.metrics.length <= 1.0005 * best.length
+
+
+def _assert_rounded_start_alone(sc: sp.Scenario) -> None:
+    """The plan is the rounded start at the full radius: no fit, curvature under 1 / radius, short."""
+    result = sp.plan(sc, seed=0)
+    assert result.collision_free and result.optimization.nfev == 0
+    radius = 0.003 * sc.diagonal
+    assert result.metrics.max_curvature * radius <= 1.0
+    best = tangent_search(result.checker, sc.start, sc.goal)
+    assert result.metrics.length <= 1.001 * (best.length + result.front_end.info["allowance"])
+    report = check_result(json.loads(json.dumps(sc.to_dict())), json.loads(json.dumps(result_to_dict(result))))
+    assert report.ok, report.problems
+
+
+def test_an_s_bend_tighter_than_two_radii_rounds_at_the_full_radius() -> None:
+    # Under one corner and over the next, 1 mm apart (10 000-obstacle world 4's bends 22-23): rounded
+    # at their apexes the two circles overlap, so each touches its corner off the apex, toward the other.
+    sc = sp.Scenario(UNIT, (0.1, 0.7), (0.9, 0.3), [
+        sp.Polygon([(0.4995, 0.5), (0.6, 1.0), (0.2, 1.0)]), sp.Polygon([(0.5005, 0.5), (0.4, 0.0), (0.8, 0.0)])])
+    path = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
+    assert [a.sweep > 0 for a in bends(path)] == [True, False]
+    rho = 1.15 * 0.003 * DIAG
+    rounded = rounded_path(path, margin=1e-6, radius=rho)
+    assert rounded is not None and all(arc[1] == rho for arc in rounded.arcs)
+    _assert_rounded_start_alone(sc)
+
+
+def test_a_path_a_margin_from_an_obstacle_it_passes_keeps_the_full_radius() -> None:
+    # The path runs along a wall's face under a disc 8e-5 m above it (10 000-obstacle world 1 passes
+    # one 5e-5 m off): the margin pushes the rounded path into the disc. Less margin there is the
+    # repair; a tighter turn (and the fit, 4.9 s there) is not needed.
+    gap = 8e-5
+    sc = sp.Scenario(UNIT, (0.05, 0.45), (0.95, 0.45), [
+        sp.Rectangle(0.3, 0.0, 0.7, 0.5), sp.Circle((0.5, 0.5 + gap + 0.01), 0.01)])
+    _assert_rounded_start_alone(sc)
+
+
+def test_close_bends_of_small_turns_are_rounded_apart() -> None:
+    # Two corners 8 mm apart turning 0.05 and 0.18 rad: rounded at 4.9 mm each, their roundings do not
+    # meet. One circle holding both (the grouping of bends under two radii apart) bulged 2 mm out and
+    # added 0.4 mm, 180 x the allowance (10 000-obstacle world 12: 2 cm off the path, into an obstacle).
+    sc = sp.Scenario(UNIT, (0.05, 0.45), (0.95, 0.45), [sp.Polygon([(0.4, 0.0), (0.5, 0.5), (0.508, 0.5005), (0.6, 0.0)])])
+    path = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
+    assert len(bends(path)) == 2
+    rho = 1.15 * 0.003 * DIAG
+    rounded = rounded_path(path, margin=1e-9, radius=rho)
+    assert rounded is not None and len(rounded.arcs) == 2
+    assert rounded.length - path.length <= curvature_allowance(path, rho) + 1e-8
+    _assert_rounded_start_alone(sc)
+
+
+@pytest.mark.parametrize("seed", [22, 24])
+def test_dense_forests_certify_from_the_rounded_start(seed: int) -> None:
+    # 1 000 mixed shapes in a 10 m square: the fit ran on 5 of seeds 0-24 (0.7-3.5 s), here on none.
+    from splinepath.generate import forest
+
+    _assert_rounded_start_alone(forest(seed=seed, n=1000, coverage=0.12))
