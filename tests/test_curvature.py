@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from splinepath import bundled, plan
@@ -21,6 +21,9 @@ def dense_max_curvature(spline: PathSpline, n: int = 200_001) -> float:
     pts=st.lists(st.tuples(st.floats(0, 1), st.floats(0, 1)), min_size=3, max_size=7, unique=True),
     factor=st.floats(0.5, 1.5),
 )
+# a near-cusp (the curve runs down to y = 0 and back): its Bernstein coefficients, all tiny,
+# rounded to >= 0 where the curvature broke the bound, and "met" was claimed (found by this test)
+@example(pts=[(0.0, 0.6875), (0.017578125, 0.0), (0.0, 0.5)], factor=1.5)
 def test_against_dense_sampling(pts: list[tuple[float, float]], factor: float) -> None:
     knots = np.asarray(pts)
     if (np.hypot(*np.diff(knots, axis=0).T) < 1e-3).any():

@@ -7,7 +7,8 @@ On a cubic piece ``c(u) = (x(u), y(u))`` the curvature bound
 
 of degree 12 in the piece's parameter. On an interval, ``f`` is a convex
 combination of its Bernstein coefficients, so if they are all >= 0 the
-bound holds on the whole interval; if ``f`` is negative at a point the bound
+bound holds on the whole interval (they must exceed 1e-12 of the terms' size,
+a margin far above their rounding errors, or the interval stays open); if ``f`` is negative at a point the bound
 is violated there (a witness); otherwise the interval is halved. Intervals
 still open after ``max_depth`` halvings leave the bound UNDECIDED, never
 called met.
@@ -135,14 +136,20 @@ def certify_curvature(
         f = P.polysub(cube, rho * rho * P.polymul(cross, cross))
         power = np.zeros(DEGREE + 1)
         power[: f.size] = f[: DEGREE + 1] * h ** np.arange(min(f.size, DEGREE + 1))  # in t = u / h
-        scale = max(float(np.max(np.abs(cube))) * max(h, 1.0) ** DEGREE, 1e-300)
+        # Rounding: the coefficients of f carry errors of ~1e-16 of its terms' size, so a sign is
+        # trusted only beyond 1e-12 of it (a near-cusp, where both terms vanish, stays open: not met).
+        def in_t(poly: FloatArray) -> FloatArray:  # coefficients in t = u / h
+            return poly[: DEGREE + 1] * h ** np.arange(min(poly.size, DEGREE + 1))
+
+        size = max(float(np.max(np.abs(in_t(cube)))), rho * rho * float(np.max(np.abs(in_t(P.polymul(cross, cross))))))
+        tol = 1e-12 * max(size, 1e-300)
         stack = [(_M @ power, 0.0, 1.0, 0)]
         while stack:
             bern, a, b, depth = stack.pop()
             n_seen += 1
-            if (bern >= 0.0).all():
+            if (bern >= tol).all():
                 continue
-            if min(bern[0], bern[-1]) < -1e-12 * scale:
+            if min(bern[0], bern[-1]) < -tol:
                 u = (a if bern[0] <= bern[-1] else b) * h
                 s = float(t[i] + u)
                 p = spline(np.array([s]))[0]
