@@ -37,6 +37,7 @@ def invoke(*args: str) -> Result:
 def _warm_cache_notice_off(monkeypatch: pytest.MonkeyPatch) -> None:
     """The first-run notice depends on what earlier tests compiled; its own test turns it on."""
     monkeypatch.setattr(cli, "numba_cache_is_cold", lambda method=None: False)
+    monkeypatch.setattr(cli, "ANNOUNCE_COMPILING", False)
 
 
 def assert_clean_error(res: Result, *needles: str, code: int = 1) -> str:
@@ -341,13 +342,28 @@ def test_output_paths_are_checked_before_planning(
         assert_clean_error(invoke("plan", path, option, str(tmp_path / "x.docx")), "image format")
 
 
-def test_the_first_run_says_it_compiles(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda method=None: True)
-    res = invoke("plan", write(tmp_path, "s.json", variant(obstacles=[])), *FAST)
+def test_the_first_run_says_it_compiles(capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    """The notice comes when a kernel really compiles (numba's compile event), once."""
+    import numba
+
+    monkeypatch.setattr(cli, "ANNOUNCE_COMPILING", True)
+    with cli._announce_compiling() as notice:
+        numba.njit(lambda x: x + 1)(1)  # a new function: it compiles
+        numba.njit(lambda x: x + 2)(1)
+    err = capsys.readouterr().err
+    assert notice.compiled and err.count(cli.COMPILING_MESSAGE) == 1
+    with cli._announce_compiling() as notice:
+        pass
+    numba.njit(lambda x: x + 3)(1)  # after the block: not announced
+    assert not notice.compiled and cli.COMPILING_MESSAGE not in capsys.readouterr().err
+
+
+def test_a_warm_plan_says_nothing_of_compiling(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    path = write(tmp_path, "s.json", variant(obstacles=[]))
+    invoke("plan", path, *FAST)  # whatever this process had still to compile
+    monkeypatch.setattr(cli, "ANNOUNCE_COMPILING", True)
+    res = invoke("plan", path, *FAST)
     assert res.exit_code in (0, EXIT_NOT_CERTIFIED)
-    assert res.stderr.startswith(cli.COMPILING_MESSAGE)
-    monkeypatch.setattr(cli, "numba_cache_is_cold", lambda method=None: False)
-    res = invoke("plan", write(tmp_path, "s.json", variant(obstacles=[])), *FAST)
     assert "compiling" not in res.stderr
 
 

@@ -106,15 +106,11 @@ def test_the_segment_filter_never_drops_a_valid_segment(kind: str, seed: int) ->
 
 
 @pytest.mark.parametrize("kind,seed", WORLDS)
-def test_the_search_with_the_lattice_finds_the_same_length(kind: str, seed: int, monkeypatch: pytest.MonkeyPatch
-                                                          ) -> None:
+def test_the_search_with_the_lattice_finds_the_same_length(kind: str, seed: int) -> None:
     checker = _checker(kind, seed, 0.002)
     sc = checker.scenario
-    monkeypatch.setattr(visibility, "LATTICE_MIN_CIRCLES", 10**9)
-    plain = tangent_search(checker, sc.start, sc.goal)
-    monkeypatch.setattr(visibility, "LATTICE_MIN_CIRCLES", 0)
-    monkeypatch.setattr(visibility, "LATTICE_MIN_BLOCKED", 0.0)
-    with_bound = tangent_search(checker, sc.start, sc.goal)
+    plain = tangent_search(checker, sc.start, sc.goal, use_lattice=False)
+    with_bound = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
     assert with_bound.status == plain.status
     if plain.found:
         assert with_bound.length == pytest.approx(plain.length, rel=1e-9)

@@ -154,10 +154,54 @@ def _drive_model(options: dict[str, Any]) -> DriveModel:
 
 
 def _say_if_compiling(method: str | None = None) -> bool:
+    """Say so now when the cache looks cold for ``method`` (for work done in other processes:
+    ``reproduce``'s workers); in this process :func:`_announce_compiling` knows for sure."""
     cold = numba_cache_is_cold(method)
     if cold:
         typer.echo(COMPILING_MESSAGE, err=True)
     return cold
+
+
+#: whether :func:`_announce_compiling` prints (the tests turn it off: what compiles in a test
+#: depends on the tests before it)
+ANNOUNCE_COMPILING = True
+
+
+class _CompileNotice:
+    """A listener of numba's ``"numba:compile"`` events (a cache miss, a kernel compiling now):
+    prints :data:`COMPILING_MESSAGE` at the first, and records whether any came."""
+
+    def __init__(self) -> None:
+        self.compiled = False
+
+    def __enter__(self) -> _CompileNotice:
+        from numba.core import event
+
+        notice = self
+
+        class _Listener(event.Listener):
+            def on_start(self, ev: Any) -> None:
+                if not notice.compiled and ANNOUNCE_COMPILING:
+                    typer.echo(COMPILING_MESSAGE, err=True)
+                notice.compiled = True
+
+            def on_end(self, ev: Any) -> None:
+                pass
+
+        self._listener = _Listener()
+        event.register("numba:compile", self._listener)  # type: ignore[no-untyped-call]
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        from numba.core import event
+
+        event.unregister("numba:compile", self._listener)  # type: ignore[no-untyped-call]
+
+
+def _announce_compiling() -> _CompileNotice:
+    """``with _announce_compiling() as notice:`` the first kernel that compiles in the block says
+    so on stderr (the first run after an install compiles for ~10 s: not a hang)."""
+    return _CompileNotice()
 
 
 def _not_certified_warning(result: PlanResult) -> str:
@@ -302,8 +346,8 @@ def plan(
                 extra["rrt_max_iterations"] = rrt_iterations
         from .pipeline import plan as run_plan
 
-        _say_if_compiling(method)
-        result = run_plan(sc, method=method, seed=seed, **extra)  # type: ignore[arg-type]
+        with _announce_compiling():
+            result = run_plan(sc, method=method, seed=seed, **extra)  # type: ignore[arg-type]
     except (SplinepathError, ValueError, TypeError) as exc:
         from .errors import NoPathExists
 
@@ -422,26 +466,31 @@ def warmup() -> None:
     from .pipeline import METHODS, plan as run_plan
     from .scenario import Scenario
 
-    cold = _say_if_compiling()
     tiny = Scenario.from_dict({
         "name": "warmup", "domain": [0.0, 0.0, 1.0, 1.0], "start": [0.1, 0.1], "goal": [0.9, 0.9],
         "obstacles": [{"type": "rectangle", "bounds": [0.4, 0.4, 0.6, 0.6]},
                       {"type": "circle", "center": [0.7, 0.3], "radius": 0.05},
                       {"type": "polygon", "vertices": [[0.2, 0.6], [0.35, 0.6], [0.3, 0.75]]}],
     })
-    t0 = time.perf_counter()
-    for method in METHODS:
-        for clearance, shape in ((0.0, "square"), (0.02, "square"), (0.02, "disc")):
-            run_plan(tiny, method=method, seed=0, clearance=clearance, clearance_shape=shape, rrt_iterations=200)
-    # the fit's time and energy terms (the weighted objective uses both)
-    run_plan(tiny, seed=0, objective="weighted", energy_weight=1.0, v_max=1.0, omega_max=2.0)
-    # a bundled world: the visibility front-end meets cases the tiny one does not (its _shell kernel
-    # for another signature compiled ~3 s into the first 'plan 3' after a warmup)
     from .scenario import bundled
 
-    run_plan(bundled(3), seed=0)
+    t0 = time.perf_counter()
+    with _announce_compiling() as notice:
+        for method in METHODS:
+            for clearance, shape in ((0.0, "square"), (0.02, "square"), (0.02, "disc")):
+                run_plan(tiny, method=method, seed=0, clearance=clearance, clearance_shape=shape, rrt_iterations=200)
+        # the fit's time and energy terms (the weighted objective uses both)
+        run_plan(tiny, seed=0, objective="weighted", energy_weight=1.0, v_max=1.0, omega_max=2.0)
+        # a bundled world: the visibility front-end meets cases the tiny one does not (its _shell
+        # kernel for another signature compiled ~3 s into the first 'plan 3' after a warmup)
+        run_plan(bundled(3), seed=0)
+        # the front-end's lattice (maps and mazes of many circles use it)
+        from .collision import CollisionChecker
+        from .visibility import tangent_search
+
+        tangent_search(CollisionChecker(tiny, clearance=0.02), tiny.start, tiny.goal, use_lattice=True)
     took = time.perf_counter() - t0
-    done = "compiled and cached" if cold else "were cached already; loaded"
+    done = "compiled and cached" if notice.compiled else "were cached already; loaded"
     typer.echo(f"splinepath: kernels {done} for {', '.join(METHODS)} in {took:.1f} s")
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.polynomial import polynomial as P
@@ -138,7 +139,7 @@ def certify_curvature(
         power[: f.size] = f[: DEGREE + 1] * h ** np.arange(min(f.size, DEGREE + 1))  # in t = u / h
         # Rounding: the coefficients of f carry errors of ~1e-16 of its terms' size, so a sign is
         # trusted only beyond 1e-12 of it (a near-cusp, where both terms vanish, stays open: not met).
-        def in_t(poly: FloatArray) -> FloatArray:  # coefficients in t = u / h
+        def in_t(poly: NDArray[np.floating[Any]]) -> FloatArray:  # coefficients in t = u / h
             return poly[: DEGREE + 1] * h ** np.arange(min(poly.size, DEGREE + 1))
 
         size = max(float(np.max(np.abs(in_t(cube)))), rho * rho * float(np.max(np.abs(in_t(P.polymul(cross, cross))))))

@@ -517,6 +517,7 @@ def tangent_search(
     goal: tuple[float, float] | FloatArray,
     *,
     max_expansions: int = 1_000_000,
+    use_lattice: bool | None = None,
 ) -> TangentPath:
     """The exact shortest path from ``start`` to ``goal`` keeping ``checker.clearance``, or a proof
     that none exists (see the module's notes).
@@ -529,6 +530,9 @@ def tangent_search(
     max_expansions : int
         A safety cap on expanded states; past it a RuntimeError is raised (no
         answer is guessed).
+    use_lattice : bool or None
+        Whether the lattice's filter and bound serve the search (see "Walls:
+        a lattice"); None: where they pay. The path is the same either way.
 
     Returns
     -------
@@ -554,8 +558,9 @@ def tangent_search(
     # Large worlds: the lattice's bound on the distance to the goal through the free space.
     # Large worlds: cells proven blocked drop candidates before they are checked, and (a coarser
     # lattice) bound the distance to the goal through the free space, for the heuristic.
-    fine = lattice(checker, FILTER_CELLS) if n_c > LATTICE_MIN_CIRCLES else None
-    if fine is not None and fine.blocked.mean() < LATTICE_MIN_BLOCKED:
+    wanted = n_c > LATTICE_MIN_CIRCLES if use_lattice is None else use_lattice
+    fine = lattice(checker, FILTER_CELLS) if wanted else None
+    if use_lattice is None and fine is not None and fine.blocked.mean() < LATTICE_MIN_BLOCKED:
         fine = None  # open worlds: the filter and the bound would cost more than they save
     bound = distance_bound(lattice(checker, BOUND_CELLS), g_arr) if fine is not None else None
     no_cells = np.zeros((0, 0), dtype=bool)
