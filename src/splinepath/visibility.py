@@ -33,12 +33,12 @@ about it and the goal, not the whole world.
 
 Walls: a lattice
 ----------------
-In worlds of more than ``LATTICE_MIN_CIRCLES`` circles where walls block at
-least ``LATTICE_MIN_BLOCKED`` of a lattice's cells (maps, mazes), the
-lattice of :mod:`splinepath.lattice_bound` serves twice: its cells proven
-blocked drop every candidate segment with a point inside one before it is
-generated (most candidates in a cluttered map), and its Dijkstra from the
-goal bounds the distance through the free space from below, so the heuristic
+In worlds of more than ``LATTICE_MIN_CIRCLES`` circles, the lattice of
+:mod:`splinepath.lattice_bound` serves twice: where obstacles block at least
+``FILTER_MIN_BLOCKED`` of its cells, its cells proven blocked drop every
+candidate segment with a point inside one before it is generated (most
+candidates in a cluttered map); where walls block ``BOUND_MIN_BLOCKED``
+(maps, mazes), its Dijkstra from the goal bounds the distance through the free space from below, so the heuristic
 is the larger of that bound and the straight line (still admissible: the
 search stays exact). On the depot map this cut the expansions from 844 to 379
 and the segment checks from 95 764 to 1 615.
@@ -100,9 +100,9 @@ SHELL_FIRST_SPAN = 0.02
 LATTICE_MIN_CIRCLES = SHELL_MIN_CIRCLES
 #: cells of the lattice whose blocked cells filter candidates, and of the one of the bound
 FILTER_CELLS, BOUND_CELLS = 1 << 17, 1 << 17
-#: both are used when at least this fraction of the lattice's cells is blocked (maps, mazes:
-#: walls); in open worlds they cost more than they save
-LATTICE_MIN_BLOCKED = 0.1
+#: the filter is used when at least this fraction of the lattice's cells is blocked, the bound
+#: when at least that (maps, mazes: walls); in open worlds they cost more than they save
+FILTER_MIN_BLOCKED, BOUND_MIN_BLOCKED = 0.05, 0.1
 
 
 class SearchStatus(str, enum.Enum):
@@ -560,9 +560,12 @@ def tangent_search(
     # lattice) bound the distance to the goal through the free space, for the heuristic.
     wanted = n_c > LATTICE_MIN_CIRCLES if use_lattice is None else use_lattice
     fine = lattice(checker, FILTER_CELLS) if wanted else None
-    if use_lattice is None and fine is not None and fine.blocked.mean() < LATTICE_MIN_BLOCKED:
-        fine = None  # open worlds: the filter and the bound would cost more than they save
-    bound = distance_bound(lattice(checker, BOUND_CELLS), g_arr) if fine is not None else None
+    blocked_share = float(fine.blocked.mean()) if fine is not None else 0.0
+    # open worlds: the filter and the bound would cost more than they save
+    with_bound = fine is not None and (use_lattice is True or blocked_share >= BOUND_MIN_BLOCKED)
+    if use_lattice is None and blocked_share < FILTER_MIN_BLOCKED:
+        fine = None
+    bound = distance_bound(lattice(checker, BOUND_CELLS), g_arr) if with_bound else None
     no_cells = np.zeros((0, 0), dtype=bool)
     cells = _circle_cells(centers, radii)
     sides = [
