@@ -71,6 +71,7 @@ import enum
 import heapq
 import math
 import time
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -473,6 +474,12 @@ def _shell(
 CONE_TOLERANCE = 1e-6
 
 
+#: each checker's arc sample grids (circle -> step, prefix sums of blocked samples, full circle)
+_ARC_GRIDS: weakref.WeakKeyDictionary[CollisionChecker, dict[int, tuple[float, IntArray, bool]]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
 def _arrival_cones(a0s: FloatArray, sweeps: FloatArray) -> FloatArray:
     """Per circle: its sector's mid direction (cos, sin) and the cosine and sine of its half-width
     widened by CONE_TOLERANCE; zeros where no cone applies (full circles, half-widths over 90
@@ -593,8 +600,8 @@ def tangent_search(
 
     # Each circle's sector sampled once, lazily, every ARC_STEP at most: an arc is free when no
     # sample inside it is blocked (prefix sums of the blocked samples; a full circle's over two
-    # turns, for arcs across its start angle).
-    arc_grids: dict[int, tuple[float, IntArray, bool]] = {}
+    # turns, for arcs across its start angle). Kept with the checker: they do not depend on the ends.
+    arc_grids = _ARC_GRIDS.setdefault(checker, {})
 
     def arc_grid(c: int) -> tuple[float, IntArray, bool]:
         got = arc_grids.get(c)
