@@ -38,10 +38,17 @@ In worlds of more than ``LATTICE_MIN_CIRCLES`` circles, the lattice of
 ``FILTER_MIN_BLOCKED`` of its cells, its cells proven blocked drop every
 candidate segment with a point inside one before it is generated (most
 candidates in a cluttered map); where walls block ``BOUND_MIN_BLOCKED``
-(maps, mazes), its Dijkstra from the goal bounds the distance through the free space from below, so the heuristic
-is the larger of that bound and the straight line (still admissible: the
-search stays exact). On the depot map this cut the expansions from 844 to 379
-and the segment checks from 95 764 to 1 615.
+(maps, mazes), its Dijkstra from the goal bounds the distance through the
+free space from below, and the heuristic is the larger of that bound and the
+straight line (still admissible: the search stays exact). On the depot map
+this cut the expansions from 844 to 379 and the segment checks from 95 764
+to 1 615.
+
+Cones: a candidate segment's direction differs from its circles' centre line
+by at most ``asin(|delta| / dist)``, so circles (and whole far cells of them)
+outside the directions the state's remaining sector allows for departure, or
+the other circle's sector for arrival, are skipped before their tangents are
+computed; the candidates are the same.
 
 Complete, and proven
 --------------------
@@ -239,8 +246,8 @@ class _Side:
         self, bound: DistanceBound | None, centers: FloatArray, radii: FloatArray,
         cells: tuple[FloatArray, FloatArray, IntArray, IntArray],
     ) -> None:
-        """Take the lattice's ``bound`` (or none) into the heuristic from now on. Keys already on
-        the heap stay lower bounds (the heuristic only grows), so the search stays exact."""
+        """The heuristic's lower bounds over each circle and each cell of circles, with the
+        lattice's ``bound`` (or the straight line alone when None)."""
         self.bound = bound
         gap = np.maximum(np.hypot(centers[:, 0] - self.target[0], centers[:, 1] - self.target[1]) - radii, 0.0)
         if bound is not None and centers.shape[0]:
@@ -314,7 +321,8 @@ def _shell(
     before their tangents are computed: the same candidates, sooner.
 
     Returns rows ``(g, departure angle, arrival angle, departure x, y, arrival x, y, arc angle)``,
-    their ``f`` and ids, and whether no circle was left out by the bound on ``f`` (none is left for a later shell).
+    their ``f`` and ids, and whether no circle was left out by the bound on ``f`` (so that none
+    is left for a later shell).
     """
     n = centers.shape[0]
     half = 0.5 * math.pi
