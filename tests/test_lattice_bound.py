@@ -135,8 +135,10 @@ def test_the_direction_cones_skip_only_candidates_the_exact_tests_reject() -> No
                     centers, radii, a0s, sweeps, to_target, True, target, -math.inf, math.inf, math.inf, 1e-9, *cells,
                     np.zeros((0, 0)), 0.0, 0.0, 1.0, np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0,
                     np.zeros(cells[1].shape[0]), cones)
-            plain = visibility._shell(*args, False)
-            pruned = visibility._shell(*args, True)
+            none_settled = (np.full(2 * centers.shape[0], np.inf), np.zeros(2 * centers.shape[0]),
+                            np.full(centers.shape[0], -1, dtype=np.int8), eps)
+            plain = visibility._shell(*args, False, *none_settled)
+            pruned = visibility._shell(*args, True, *none_settled)
             assert np.array_equal(plain[2], pruned[2]) and np.allclose(plain[0], pruned[0])
             compared += plain[2].size
     assert compared > 1000

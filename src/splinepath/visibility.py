@@ -232,6 +232,9 @@ class _Side:
         self.heap: list[tuple[float, int, int]] = []  # (f, batch, cursor); cursor -1: the next shell
         self.batches: list[_Batch] = []
         self.settled: dict[tuple[int, float], list[tuple[float, float]]] = {}
+        # the first arrival settled per candidate id (circle, + n when clockwise): g (inf: none), angle
+        self.dom_g = np.full(2 * centers.shape[0], np.inf)
+        self.dom_angle = np.zeros(2 * centers.shape[0])
         self.expansions = 0
         self.exhausted = False
         self.bound: DistanceBound | None = None
@@ -299,7 +302,7 @@ def _shell(
     cell_box: FloatArray, cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray,
     bound_dist: FloatArray, bound_ox: float, bound_oy: float, bound_side: float, blocked: NDArray[np.bool_],
     blocked_ox: float, blocked_oy: float, blocked_side: float, cell_h: FloatArray, cones: FloatArray,
-    prune: bool,
+    prune: bool, dom_g: FloatArray, dom_angle: FloatArray, arc_clear: NDArray[np.int8], eps: float,
 ) -> tuple[FloatArray, FloatArray, IntArray, bool]:
     """The candidates of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``.
 
@@ -318,7 +321,10 @@ def _shell(
     has a point inside a ``blocked`` cell of a lattice (when not empty) is invalid, and dropped.
     With ``prune``, circles outside the cones of directions the departure (the state's sector
     left) and the arrival (the other's sector, see :func:`_arrival_cones`) allow are skipped
-    before their tangents are computed: the same candidates, sooner.
+    before their tangents are computed: the same candidates, sooner. A candidate already
+    dominated by the first arrival settled on its circle and winding (``dom_g``, ``dom_angle``
+    per id; inf: none) is dropped where that circle's arcs are all free (``arc_clear`` 1), the
+    test the search makes when it pops one (arrivals only accumulate: it stays dominated).
 
     Returns rows ``(g, departure angle, arrival angle, departure x, y, arrival x, y, arc angle)``,
     their ``f`` and ids, and whether no circle was left out by the bound on ``f`` (so that none
@@ -447,8 +453,14 @@ def _shell(
                 d_arc = _arc_delta_one(theta_in, dep, wind, a0_in, sweep_in, ang_tol)
                 if d_arc != d_arc:
                     continue
-            p2x, p2y = cx + r2 * math.cos(arr), cy + r2 * math.sin(arr)
             g = g0 + r1 * d_arc + length
+            if not is_target:
+                k_id = c if w == 0 else c + n
+                if dom_g[k_id] < math.inf and arc_clear[c] == 1:
+                    d_dom = _arc_delta_one(dom_angle[k_id], arr, s2, a0s[c], sweeps[c], ang_tol)
+                    if d_dom == d_dom and dom_g[k_id] + r2 * d_dom <= g + eps:
+                        continue
+            p2x, p2y = cx + r2 * math.cos(arr), cy + r2 * math.sin(arr)
             f = g
             if use_h:
                 hd = math.hypot(target[0] - p2x, target[1] - p2y)
@@ -610,6 +622,11 @@ def tangent_search(
     # sample inside it is blocked (prefix sums of the blocked samples; a full circle's over two
     # turns, for arcs across its start angle). Kept with the checker: they do not depend on the ends.
     arc_grids = _ARC_GRIDS.setdefault(checker, {})
+    # per circle: 1 when no sample of its sector is blocked (every arc of it free), 0 when one is,
+    # -1 not sampled yet
+    arc_clear = np.full(n_c, -1, dtype=np.int8)
+    for c_known, grid in arc_grids.items():
+        arc_clear[c_known] = 1 if grid[1][-1] == 0 else 0
 
     def arc_grid(c: int) -> tuple[float, IntArray, bool]:
         got = arc_grids.get(c)
@@ -625,6 +642,7 @@ def tangent_search(
                 blocked = np.concatenate([blocked, blocked])
             got = (step_c, np.concatenate([[0], np.cumsum(blocked)]).astype(np.int64), full)
             arc_grids[c] = got
+            arc_clear[c] = 1 if got[1][-1] == 0 else 0
         return got
 
     radii_l, a0s_l = radii.tolist(), a0s.tolist()
@@ -700,6 +718,7 @@ def tangent_search(
             fine.blocked if fine is not None else no_cells, *(fine.origin if fine is not None else (0.0, 0.0)),
             fine.side if fine is not None else 1.0,
             side.cell_h if side.cell_h is not None else cell_zero, cones, True,
+            side.dom_g, side.dom_angle, arc_clear, eps,
         )
         to_goal = st.g + max(float(np.hypot(*(side.target - c1))) - r1, 0.0)
         batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi
@@ -791,6 +810,9 @@ def tangent_search(
             if to_target:
                 return j
             side.settled.setdefault((circle, wind), []).append((arr, g))
+            k_id = circle if wind > 0 else circle + n_c
+            if side.dom_g[k_id] == math.inf:
+                side.dom_g[k_id], side.dom_angle[k_id] = g, arr
             expand(side, j)
             return None
         side.exhausted = True
