@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 from typer.testing import CliRunner
 
 from splinepath import CollisionChecker
@@ -55,3 +56,58 @@ def test_a_scenario_names_a_map_and_adds_obstacles(tmp_path: Path) -> None:
     assert res.exit_code == 4 and "no path exists" in res.stderr  # the circle plugs the gap
     moved = load_scenario(scen, start=(1.2, 0.3))
     assert moved.start == (1.2, 0.3) and moved.goal == (1.7, 0.3)
+
+
+def test_splinepath_check_reads_maps(tmp_path: Path) -> None:
+    """`splinepath check` on a bare map (with --start/--goal) and on a scenario naming one; a
+    path through the wall is refused; unknown cells are obstacles unless allowed."""
+    yaml_path = write_map(tmp_path)
+    runner = CliRunner()
+    out = tmp_path / "r.json"
+    ends = ["--start", "0.3", "0.3", "--goal", "1.7", "0.3"]
+    res = runner.invoke(app, ["plan", str(yaml_path), *ends, "--radius", "0.05", "--seed", "1", "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    res = runner.invoke(app, ["check", str(yaml_path), str(out), *ends])
+    assert res.exit_code == 0 and res.stdout.startswith("ok"), res.output
+    res = runner.invoke(app, ["check", str(yaml_path), str(out)])
+    assert res.exit_code == 1 and "needs a start and a goal" in res.stderr
+    scen = tmp_path / "task.json"
+    scen.write_text(json.dumps({"map": "room.yaml", "start": [0.3, 0.3], "goal": [1.7, 0.3]}))
+    res = runner.invoke(app, ["check", str(scen), str(out)])
+    assert res.exit_code == 0, res.output
+    # the same result through the wall: a straight curve from start to goal
+    d = json.loads(out.read_text())
+    line = np.linspace([0.3, 0.3], [1.7, 0.3], 9)
+    d.update(knots=line.tolist(), knot_params=np.linspace(0.0, 1.0, 9).tolist(), dense_path=line.tolist(), path=line.tolist())
+    bad = tmp_path / "through.json"
+    bad.write_text(json.dumps(d))
+    res = runner.invoke(app, ["check", str(scen), str(bad)])
+    assert res.exit_code == 3, res.output
+    # an unknown strip across the gap: an obstacle by default
+    img = np.full((20, 40), 254, dtype=np.uint8)
+    img[6:, 19:21] = 0
+    img[:6, 19:21] = 205  # unknown
+    (tmp_path / "room.pgm").write_bytes(b"P5\n40 20\n255\n" + img.tobytes())
+    res = runner.invoke(app, ["check", str(scen), str(out)])
+    assert res.exit_code == 3, res.output
+    res = runner.invoke(app, ["check", str(scen), str(out), "--allow-unknown"])
+    assert res.exit_code == 0, res.output
+
+
+def test_the_check_verifies_the_merged_cells() -> None:
+    from splinepath.check import CheckInputError, _verify_cover
+    from splinepath.maps import OccupancyMap
+
+    rng = np.random.default_rng(0)
+    cells = rng.random((30, 50)) < 0.3
+    m = OccupancyMap(cells, np.zeros_like(cells), 0.05, (1.0, -2.0))
+    rects = m.rectangles()
+    _verify_cover(m.occupied, rects, m.resolution, m.origin)  # exact: no error
+    with pytest.raises(CheckInputError, match="exactly once"):
+        _verify_cover(m.occupied, rects[1:], m.resolution, m.origin)
+    with pytest.raises(CheckInputError, match="exactly once"):
+        _verify_cover(m.occupied, np.vstack([rects, rects[:1]]), m.resolution, m.origin)
+    shifted = rects.copy()
+    shifted[0] += 0.01
+    with pytest.raises(CheckInputError, match="grid"):
+        _verify_cover(m.occupied, shifted, m.resolution, m.origin)

@@ -202,8 +202,6 @@ def _world(sc: Mapping[str, Any], clearance: float, shape: str) -> _World:
     for key in ("domain", "start", "goal"):
         if key not in sc:
             raise CheckInputError(f"scenario has no {key!r}")
-    if "map" in sc:
-        raise CheckInputError("scenarios with a 'map' are not supported by 'splinepath check' yet")
     d = _numbers(sc["domain"], (4,), "domain")
     if not (d[2] > d[0] and d[3] > d[1]):
         raise CheckInputError(f"domain {d.tolist()} is empty or inverted")
@@ -501,9 +499,68 @@ def check_result(
 
 
 def check_files(
-    scenario: str | Path, result: str | Path, *, clearance: float | None = None, shape: str | None = None
+    scenario: str | Path, result: str | Path, *, clearance: float | None = None, shape: str | None = None,
+    start: Sequence[float] | None = None, goal: Sequence[float] | None = None, allow_unknown: bool | None = None,
 ) -> CheckReport:
-    """:func:`check_result` on a scenario file (or bundled name/number) and a result JSON file."""
-    return check_result(
-        _read_mapping(scenario, "scenario"), _read_mapping(result, "result"), clearance=clearance, shape=shape
-    )
+    """:func:`check_result` on a scenario file (or bundled name/number) and a result JSON file.
+
+    The scenario may be a ROS map's YAML (then ``start`` and ``goal`` are needed) or a scenario
+    naming one with ``"map"`` (see :func:`map_scenario`); ``start``, ``goal`` and ``allow_unknown``
+    override the file's.
+    """
+    sc = _read_mapping(scenario, "scenario")
+    if "image" in sc or "map" in sc:
+        sc = map_scenario(Path(scenario), sc, start=start, goal=goal, allow_unknown=allow_unknown)
+    elif start is not None or goal is not None:
+        sc = {**sc, **({"start": list(start)} if start is not None else {}),
+              **({"goal": list(goal)} if goal is not None else {})}
+    return check_result(sc, _read_mapping(result, "result"), clearance=clearance, shape=shape)
+
+
+def map_scenario(
+    path: Path, data: Mapping[str, Any], *, start: Sequence[float] | None = None,
+    goal: Sequence[float] | None = None, allow_unknown: bool | None = None,
+) -> dict[str, Any]:
+    """A map scenario as the plain scenario this module checks: the map's obstacle cells as
+    rectangles, plus the scenario's own obstacles; the domain the map's extent unless given.
+
+    The map is read by :func:`splinepath.maps.load_map` (the planner's reader: the conventions
+    are one), and its merged rectangles are verified here, independently of the merge, to cover
+    exactly the obstacle cells, each once.
+    """
+    from .maps import load_map
+
+    if "image" in data:  # the map's own YAML
+        map_path, extra, domain = path, [], None
+    else:
+        if not isinstance(data["map"], str):
+            raise CheckInputError("'map' must be the path of a map_server YAML, relative to the scenario file")
+        map_path, extra, domain = path.parent / data["map"], list(data.get("obstacles") or []), data.get("domain")
+        start = start if start is not None else data.get("start")
+        goal = goal if goal is not None else data.get("goal")
+    if start is None or goal is None:
+        raise CheckInputError("a map needs a start and a goal: give --start X Y --goal X Y (or them in the scenario)")
+    unknown_free = bool(data.get("allow_unknown", False)) if allow_unknown is None else allow_unknown
+    occupancy = load_map(map_path, allow_unknown=unknown_free)
+    rects = occupancy.rectangles()
+    _verify_cover(occupancy.occupied, rects, occupancy.resolution, occupancy.origin)
+    return {
+        "domain": list(occupancy.extent if domain is None else domain),
+        "start": list(start), "goal": list(goal),
+        "obstacles": [{"type": "rectangle", "bounds": [float(v) for v in r]} for r in rects] + extra,
+    }
+
+
+def _verify_cover(cells: NDArray[np.bool_], rects: FloatArray, resolution: float, origin: tuple[float, float]) -> None:
+    """Raise unless the rectangles lie on the cell grid and cover every obstacle cell exactly once
+    and no other (so that checking them is checking the cells)."""
+    rows, cols = cells.shape
+    count = np.zeros(cells.shape, dtype=np.int64)
+    grid = (np.asarray(rects, dtype=float).reshape(-1, 4) - np.array([*origin, *origin])) / resolution
+    idx = np.rint(grid).astype(np.int64)
+    if rects.size and (np.abs(grid - idx).max() > 1e-6 or idx.min() < 0 or idx[:, [2, 3]].max(initial=0) > max(rows, cols)):
+        raise CheckInputError("the map's merged rectangles do not lie on its cell grid")
+    for c0, r0, c1, r1 in idx:
+        count[r0:r1, c0:c1] += 1
+    if not np.array_equal(count, cells.astype(np.int64)):
+        raise CheckInputError("the map's merged rectangles do not cover its obstacle cells exactly once")

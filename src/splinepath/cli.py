@@ -439,6 +439,9 @@ def check(
     result: Annotated[Path, typer.Argument(help="Result JSON written by 'splinepath plan --output'.")],
     clearance: Annotated[Optional[float], typer.Option(help="Clearance to check, metres (default: the result's).")] = None,
     disc: Annotated[Optional[bool], typer.Option("--disc/--square", help="Euclidean clearance from every obstacle (--disc), or rectangles grown into larger rectangles (--square); default: the result's clearance_shape.")] = None,
+    start: Annotated[Optional[tuple[float, float]], typer.Option(help="Start X Y, metres (a map's YAML as the scenario needs it).")] = None,
+    goal: Annotated[Optional[tuple[float, float]], typer.Option(help="Goal X Y, metres.")] = None,
+    allow_unknown: Annotated[Optional[bool], typer.Option("--allow-unknown/--unknown-is-obstacle", help="A map's unknown cells free, as the plan had them (default: the scenario's allow_unknown, else obstacles).")] = None,
 ) -> None:
     """Check a planned path against its scenario, independently of the planner (shapely + scipy).
 
@@ -450,7 +453,10 @@ def check(
     from .check import check_files
 
     try:
-        report = check_files(scenario, result, clearance=clearance, shape=None if disc is None else ("disc" if disc else "square"))
+        report = check_files(
+            scenario, result, clearance=clearance, shape=None if disc is None else ("disc" if disc else "square"),
+            start=start, goal=goal, allow_unknown=allow_unknown,
+        )
     except (SplinepathError, ValueError, TypeError) as exc:
         _fail_with(exc)
     typer.echo(report.summary())
