@@ -645,7 +645,7 @@ def tangent_search(
             arc_clear[c] = 1 if got[1][-1] == 0 else 0
         return got
 
-    radii_l, a0s_l = radii.tolist(), a0s.tolist()
+    radii_l, a0s_l, sweeps_l = radii.tolist(), a0s.tolist(), sweeps.tolist()
 
     def arc_origin(c: int, theta: float) -> tuple[float, IntArray, bool, float] | None:
         """Circle ``c``'s sample grid and the position of ``theta`` on its sector, or None when
@@ -740,7 +740,7 @@ def tangent_search(
         settled = side.settled.get((circle, wind))
         if not settled:
             return False
-        r, a0, sweep = float(radii[circle]), float(a0s[circle]), float(sweeps[circle])
+        r, a0, sweep = radii_l[circle], a0s_l[circle], sweeps_l[circle]
         for ang_i, g_i in settled:
             d = _arc_delta_one(ang_i, angle, wind, a0, sweep, ang_tol)
             if d == d and g_i + r * d <= g + eps:
