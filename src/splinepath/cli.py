@@ -49,7 +49,7 @@ EXIT_TABLE = (
 )
 
 #: what the first run prints while numba compiles (the cache lives in __pycache__)
-COMPILING_MESSAGE = "splinepath: compiling kernels on first use (~10 s, once; 'splinepath warmup' does it ahead)"
+COMPILING_MESSAGE = "splinepath: compiling kernels on first use (10-30 s, once; 'splinepath warmup' does it ahead)"
 
 
 # -- helpers ------------------------------------------------------------------------
@@ -200,7 +200,7 @@ class _CompileNotice:
 
 def _announce_compiling() -> _CompileNotice:
     """``with _announce_compiling() as notice:`` the first kernel that compiles in the block says
-    so on stderr (the first run after an install compiles for ~10 s: not a hang)."""
+    so on stderr (the first run after an install compiles for 10-30 s: not a hang)."""
     return _CompileNotice()
 
 
