@@ -203,12 +203,13 @@ class _Batch:
     """The candidates of one expansion, generated in shells of cost: shell ``i`` holds, sorted, those
     with ``f`` in ``(lo, hi]``; the next shell is generated when the search's frontier reaches ``hi``."""
 
-    __slots__ = ("parent", "payload", "f", "target", "valid", "lo", "hi", "span", "final", "block")
+    __slots__ = ("parent", "payload", "f", "ids", "target", "valid", "lo", "hi", "span", "final", "block")
 
     def __init__(self, parent: int, lo: float, span: float) -> None:
         self.parent = parent
         self.payload = np.zeros((0, 8))
         self.f = np.zeros(0)
+        self.ids = np.zeros(0, dtype=np.int64)
         self.target: list[int] = []
         self.valid = np.zeros(0, dtype=np.int8)
         self.lo = -math.inf
@@ -489,6 +490,36 @@ def _shell(
     return rows[order], fs[order], ids[order], everything
 
 
+@jit
+def _first_live(
+    ids: IntArray, payload: FloatArray, valid: NDArray[np.int8], cur: int, n: int, dom_g: FloatArray,
+    dom_angle: FloatArray, arc_clear: NDArray[np.int8], a0s: FloatArray, sweeps: FloatArray, radii: FloatArray,
+    eps: float, ang_tol: float,
+) -> int:
+    """The first candidate of a batch from ``cur`` on (``ids``, ``payload`` as :func:`_shell`
+    returns them, ``valid`` as validated: 0 invalid) not known to be invalid, nor dominated by
+    the first arrival settled on its circle and winding by :func:`_shell`'s test (``ids.size``
+    when none): those before it would be popped only to be dropped (arrivals only accumulate,
+    so they stay dominated)."""
+    k = cur
+    while k < ids.size:
+        if valid[k] == 0:
+            k += 1
+            continue
+        t = ids[k]
+        if t >= 2 * n:
+            return k
+        c = t % n
+        if dom_g[t] == math.inf or arc_clear[c] != 1:
+            return k
+        wind = 1.0 if t < n else -1.0
+        d_dom = _arc_delta_one(dom_angle[t], payload[k, 2], wind, a0s[c], sweeps[c], ang_tol)
+        if not (d_dom == d_dom and dom_g[t] + radii[c] * d_dom <= payload[k, 0] + eps):
+            return k
+        k += 1
+    return k
+
+
 #: radians the cones of :func:`_shell` are widened by (far above rounding: they only skip circles
 #: the exact tests would reject)
 CONE_TOLERANCE = 1e-6
@@ -724,6 +755,7 @@ def tangent_search(
         batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi
         batch.payload = rows
         batch.f = f
+        batch.ids = ids
         batch.target = ids.tolist()
         batch.valid = np.full(ids.size, -1, dtype=np.int8)
         if ids.size:
@@ -781,6 +813,16 @@ def tangent_search(
                 batch.lo, batch.span = batch.hi, 2.0 * batch.span
                 batch.hi = batch.lo + batch.span
                 generate(side, b)
+                continue
+            # candidates found invalid by a validation of several, or dominated since they were
+            # generated, are passed over at once (each would be popped only to be dropped)
+            live = _first_live(batch.ids, batch.payload, batch.valid, cur, n_c, side.dom_g, side.dom_angle,
+                               arc_clear, a0s, sweeps, radii, eps, ang_tol)
+            if live > cur:
+                if live < len(batch.target):
+                    heapq.heappush(side.heap, (float(batch.f[live]), b, live))
+                else:
+                    next_shell(side, b)
                 continue
             if cur + 1 < len(batch.target):
                 heapq.heappush(side.heap, (float(batch.f[cur + 1]), b, cur + 1))
