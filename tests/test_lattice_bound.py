@@ -143,3 +143,55 @@ def test_the_direction_cones_skip_only_candidates_the_exact_tests_reject() -> No
             compared += plain[2].size
     assert compared > 1000
     assert (cones[:, 2] > 0.0).sum() > centers.shape[0] // 2, "most circles are corners, with an arrival cone"
+
+
+def test_the_lattice_ratio_is_alpha_in_the_open() -> None:
+    """With no cell blocked, the lattice distance from a corner is at most ALPHA times the straight
+    line everywhere, and reaches it (the constant is neither too small nor loose)."""
+    n = 60
+    dist = lb._dijkstra(np.zeros((n, n), dtype=bool), 0, 0, 1.0, lb._MOVE_TABLE, lb._MOVE_LENGTH)
+    i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+    # from the nearest of the four seeded corners of cell (0, 0)
+    straight = np.min([np.hypot(i - a, j - b) for a in (0, 1) for b in (0, 1)], axis=0)
+    far = straight > 20
+    ratio = dist[far] / straight[far]
+    assert ratio.max() <= lb.ALPHA * (1 + 1e-12)
+    assert ratio.max() > lb.ALPHA - 2e-3
+
+
+@given(st.integers(0, 10**6), st.floats(0.1, 0.45))
+@settings(max_examples=12, deadline=None, derandomize=True)
+def test_the_lattice_distance_is_within_alpha_of_the_kept_cells_geodesic(seed: int, share: float) -> None:
+    """The module's claim on its own: between lattice points, the lattice distance is at most ALPHA
+    times the shortest path through the kept closed cells (exact: a visibility graph of every lattice
+    point, a segment allowed when it meets no blocked cell's interior)."""
+    shapely = pytest.importorskip("shapely")
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+    from shapely.geometry import LineString, box
+    from shapely.ops import unary_union
+
+    rng = np.random.default_rng(seed)
+    n = 9
+    blocked = rng.uniform(size=(n, n)) < share
+    gi, gj = (int(v) for v in rng.integers(0, n, 2))
+    blocked[gi, gj] = False
+    dist = lb._dijkstra(blocked, gi, gj, 1.0, lb._MOVE_TABLE, lb._MOVE_LENGTH)
+    pts = np.array([(a, b) for a in range(n + 1) for b in range(n + 1)], dtype=float)
+    # the blocked cells and all outside the lattice (a side on the border belongs to one cell only)
+    outside = box(-1, -1, n + 1, n + 1).difference(box(0, 0, n, n))
+    walls = unary_union([outside] + [box(a, b, a + 1, b + 1) for a, b in np.argwhere(blocked)])
+    rows, cols, w = [], [], []
+    for p in range(len(pts)):
+        for q in range(p + 1, len(pts)):
+            seg = LineString([pts[p], pts[q]])
+            if not seg.relate_pattern(walls, "T********"):
+                rows.append(p), cols.append(q), w.append(float(np.hypot(*(pts[q] - pts[p]))))
+    graph = csr_matrix((w, (rows, cols)), shape=(len(pts), len(pts)))
+    seeds = [(gi + a) * (n + 1) + gj + b for a in (0, 1) for b in (0, 1)]
+    exact = dijkstra(graph, directed=False, indices=seeds).min(axis=0)
+    lattice_d = dist.reshape(-1)
+    reach = np.isfinite(exact)
+    assert np.all(lattice_d[reach] <= lb.ALPHA * exact[reach] + 1e-9), "a lattice distance beyond ALPHA x the geodesic"
+    assert np.all(np.isinf(lattice_d[~reach])), "the lattice reached a point the kept cells do not"
+    del shapely

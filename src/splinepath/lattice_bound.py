@@ -10,23 +10,30 @@ The kept closed cells form a region ``F'`` that contains the free space
 shortest path in ``F'`` is a polyline bending at lattice points (the reflex
 corners of a union of cells).
 
-On the lattice points, take the 8-connected graph whose moves stay in ``F'``:
+On the lattice points, take the 24-connected graph whose moves stay in ``F'``:
 a move along a cell side when a cell on either side is kept, a diagonal when
-the cell it crosses is kept. A segment of ``F'`` between two lattice points
-``(a, b)`` cells apart (``a >= b >= 0``) is followed by the staircase of
-lattice points just below it, every move of which stays in cells the segment
-crosses: ``a - b`` side moves and ``b`` diagonals, the octile length
-``a + (sqrt 2 - 1) b``, at most ``ALPHA = sqrt(4 - 2 sqrt 2)`` (1.0824) times
-the segment's. A segment from a point inside a cell adds at most ``(sqrt 2 - 1) h``
-to its staircase and ``(1 + sqrt 2) h`` to reach it from the nearest corner of
-the point's cell. So with ``D(v)`` the graph's distance from lattice point
-``v`` to the corners of the goal's cell (Dijkstra, once per goal),
+the cell it crosses is kept, a knight's move ``(2, 1)`` when both cells of its
+2 x 1 box are kept and a move ``(3, 1)`` when the three cells of its 3 x 1 box
+are (and their turns and mirror images). A segment of ``F'`` between two
+lattice points, of slope ``m`` in ``[0, 1]`` say, is followed by the lattice
+path just below it: from a point ``delta`` (in ``[0, 1)``) below the segment,
+the segment crosses ``k = ceil((1 - delta) / m)`` cells of the row above the
+point; the path takes the move ``(k, 1)`` through exactly those cells when
+``k <= 3``, and a side move (under a crossed cell) otherwise. It ends on the
+segment's far end, and its moves are the two of ``(1, 0), (3, 1), (2, 1),
+(1, 1)`` whose directions bracket the segment's, so it is at most ``ALPHA =
+1 / cos(atan(1/3) / 2)`` (1.0131: the gaps from ``(1, 0)`` to ``(3, 1)`` and
+from ``(2, 1)`` to ``(1, 1)`` are both ``atan(1/3)``) times the segment's
+length. A segment from a point inside a cell adds at most ``(sqrt 2 - 1) h``
+to its path and ``(1 + sqrt 2) h`` to reach it from the nearest corner of the
+point's cell. So with ``D(v)`` the graph's distance from lattice point ``v``
+to the corners of the goal's cell (Dijkstra, once per goal),
 
     d_F(x, goal) >= (min over the corners v of x's cell of D(v) - SLACK h) / ALPHA,
 
 ``SLACK = 2 (2 sqrt 2)`` (5.66) for the two ends, taken as 8 (rounding, points on cell sides). Cells unreachable from the goal's
 have ``D = inf``: the bound proves them cut off. Paths along axes get
-``1 / ALPHA`` (92 %) of their length, paths at 22.5 degrees all of it; the
+``1 / ALPHA`` (98.7 %) of their length at least; the
 straight line to the goal gets a corridor's length only when the corridor is
 straight. The heuristic is the larger of the two.
 """
@@ -47,9 +54,11 @@ from .collision import CollisionChecker
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
-#: the largest ratio of the 16-connected lattice length to the Euclidean one (slopes 0 to 1/2:
-#: knight and side moves, ``(1 + k s) / sqrt(1 + s^2)`` largest at ``s = k = sqrt 5 - 2``)
-ALPHA = math.sqrt(1.0 + (math.sqrt(5.0) - 2.0) ** 2)
+#: the largest ratio of the 24-connected lattice length to the Euclidean one: between two moves
+#: ``gamma`` apart it is ``1 / cos(gamma / 2)``, and the widest gaps are ``atan(1/3)``
+ALPHA = 1.0 / math.cos(0.5 * math.atan(1.0 / 3.0))
+#: the moves of the lattice: (di, dj) with 0 <= dj <= di (the others by symmetry)
+MOVES = ((1, 0), (1, 1), (2, 1), (3, 1))
 #: cells of slack, for a path's two ends (see the module's notes)
 SLACK = 8.0
 #: the lattice's number of cells, at most
@@ -109,7 +118,7 @@ def distance_bound(lat: Lattice, goal: FloatArray) -> DistanceBound:
     nx, ny = lat.shape
     i = min(max(int(math.floor((goal[0] - lat.origin[0]) / lat.side)), 0), nx - 1)
     j = min(max(int(math.floor((goal[1] - lat.origin[1]) / lat.side)), 0), ny - 1)
-    return DistanceBound(lat.origin, lat.side, _dijkstra(lat.blocked, i, j, lat.side))
+    return DistanceBound(lat.origin, lat.side, _dijkstra(lat.blocked, i, j, lat.side, _MOVE_TABLE, _MOVE_LENGTH))
 
 
 @jit
@@ -117,14 +126,30 @@ def _free(blocked: BoolArray, i: int, j: int) -> bool:
     return 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1] and not blocked[i, j]
 
 
+def _move_table() -> tuple[NDArray[np.int64], FloatArray]:
+    """Every move (di, dj) of :data:`MOVES` with its turns and mirror images, and its length in cells."""
+    moves: list[tuple[int, int]] = []
+    for a0, b0 in MOVES:
+        for sa in (1, -1):
+            for sb in (1, -1):
+                for da, db in ((a0, b0), (b0, a0)):
+                    if (sa * da, sb * db) not in moves:
+                        moves.append((sa * da, sb * db))
+    table = np.array(moves, dtype=np.int64)
+    return table, np.hypot(table[:, 0], table[:, 1]).astype(float)
+
+
+_MOVE_TABLE, _MOVE_LENGTH = _move_table()
+
+
 @jit
-def _dijkstra(blocked: BoolArray, ci: int, cj: int, side: float) -> FloatArray:
-    """Distances on the lattice points from the corners of cell ``(ci, cj)``: 16-connected (side,
-    diagonal and knight moves), each move only through kept cells (see the module's notes)."""
+def _dijkstra(blocked: BoolArray, ci: int, cj: int, side: float, moves: NDArray[np.int64],
+              lengths: FloatArray) -> FloatArray:
+    """Distances on the lattice points from the corners of cell ``(ci, cj)``: 24-connected (side,
+    diagonal, knight and ``(3, 1)`` moves, ``moves`` and their ``lengths`` in cells), each move only
+    through kept cells (see the module's notes)."""
     nx, ny = blocked.shape
     dist = np.full((nx + 1, ny + 1), np.inf)
-    diag = side * math.sqrt(2.0)
-    knight = side * math.sqrt(5.0)
     heap = [(0.0, np.int64(0))]
     heap.pop()
     for di in range(2):
@@ -138,30 +163,29 @@ def _dijkstra(blocked: BoolArray, ci: int, cj: int, side: float) -> FloatArray:
         j = v % (ny + 1)
         if d > dist[i, j]:
             continue
-        for di in range(-2, 3):
-            for dj in range(-2, 3):
-                adi, adj = abs(di), abs(dj)
-                if (adi == 0 and adj == 0) or (adi == 2 and adj != 1) or (adj == 2 and adi != 1):
-                    continue
-                a, b = i + di, j + dj
-                if a < 0 or a > nx or b < 0 or b > ny:
-                    continue
-                ci0, cj0 = min(i, a), min(j, b)
-                if adi == 1 and adj == 1:  # the diagonal crosses one cell
-                    ok = _free(blocked, ci0, cj0)
-                    step = diag
-                elif adj == 0:  # along a horizontal side: a cell above or below it
-                    ok = _free(blocked, ci0, j) or _free(blocked, ci0, j - 1)
-                    step = side
-                elif adi == 0:
-                    ok = _free(blocked, i, cj0) or _free(blocked, i - 1, cj0)
-                    step = side
-                else:  # a knight's move crosses both cells of its 2 x 1 box
-                    ok = _free(blocked, ci0, cj0) and _free(blocked, ci0 + adi - 1, cj0 + adj - 1)
-                    step = knight
-                if ok and d + step < dist[a, b]:
-                    dist[a, b] = d + step
-                    heapq.heappush(heap, (d + step, np.int64(a * (ny + 1) + b)))
+        for m in range(moves.shape[0]):
+            di = moves[m, 0]
+            dj = moves[m, 1]
+            a, b = i + di, j + dj
+            if a < 0 or a > nx or b < 0 or b > ny:
+                continue
+            nd = d + side * lengths[m]
+            if not nd < dist[a, b]:
+                continue
+            ci0, cj0 = min(i, a), min(j, b)
+            if dj == 0:  # along a horizontal side: a cell above or below it
+                ok = _free(blocked, ci0, j) or _free(blocked, ci0, j - 1)
+            elif di == 0:
+                ok = _free(blocked, i, cj0) or _free(blocked, i - 1, cj0)
+            else:  # the cells of its box: it crosses each (a row or column of them)
+                ok = True
+                for p in range(abs(di)):
+                    for q in range(abs(dj)):
+                        if not _free(blocked, ci0 + p, cj0 + q):
+                            ok = False
+            if ok:
+                dist[a, b] = nd
+                heapq.heappush(heap, (nd, np.int64(a * (ny + 1) + b)))
     return dist
 
 
