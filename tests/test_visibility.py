@@ -355,3 +355,43 @@ def test_an_arrival_on_a_disc_is_not_dominated_through_an_arc_another_obstacle_b
     best = shortest_path(sc)
     path = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
     assert best.length - 1e-9 <= path.length <= best.length_upper + 1e-9  # was 0.7468 against 0.5808
+
+
+def _shell_of(centers: np.ndarray, radii: np.ndarray, target: np.ndarray, state: tuple[int, float, float],
+              lo: float, hi: float) -> tuple[set[tuple[int, float]], bool]:
+    """The candidates (id, rounded g) of ``_shell`` for a state on circle ``state[0]`` (winding
+    ``state[1]``, arrival angle ``state[2]``, g 0) with ``f`` in ``(lo, hi]``, and its "everything"."""
+    from splinepath import visibility as vis
+
+    n = centers.shape[0]
+    a0s, sweeps = np.zeros(n), np.full(n, 2 * math.pi)
+    cells = vis._circle_cells(centers, radii)
+    to_target = np.maximum(np.hypot(*(centers - target).T) - radii, 0.0)
+    c, wind, angle = state
+    rows, _, ids, everything = vis._shell(
+        centers[c], float(radii[c]), wind, 0.0, c, angle, 0.0, 2 * math.pi, centers, radii, a0s, sweeps,
+        to_target, True, target, lo, hi, math.inf, 1e-9, *cells, np.zeros((0, 0)), 0.0, 0.0, 1.0,
+        np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0, np.zeros(cells[1].shape[0]), vis._arrival_cones(a0s, sweeps),
+        True, np.full(2 * n, np.inf), np.zeros(2 * n), np.full(n, -1, dtype=np.int8), 1e-12,
+    )
+    return {(int(i), round(float(g), 9)) for i, g in zip(ids, rows[:, 0])}, bool(everything)
+
+
+@given(st.integers(0, 10**6), st.floats(0.05, 3.0))
+@settings(max_examples=60, deadline=None, derandomize=True)
+def test_a_shell_that_says_everything_left_no_candidate_beyond_it(seed: int, span: float) -> None:
+    """Regression: a batch was closed when every circle passed the shell's bound, though candidates
+    of those circles (a long arc around a large disc) lay beyond it; they were never generated."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 9))
+    centers = rng.uniform(0.0, 10.0, (n, 2))
+    radii = rng.uniform(0.0, 1.5, n)
+    target = rng.uniform(0.0, 10.0, 2)
+    state = (0, float(rng.choice([1.0, -1.0])), float(rng.uniform(0, 2 * math.pi)))
+    f0 = float(np.hypot(*(centers[0] - target)))  # about the state's own f
+    first, everything = _shell_of(centers, radii, target, state, -math.inf, f0 + span)
+    rest, _ = _shell_of(centers, radii, target, state, f0 + span, math.inf)
+    every, _ = _shell_of(centers, radii, target, state, -math.inf, math.inf)
+    assert first | rest == every and not first & rest
+    if everything:
+        assert not rest, "the shell said nothing was left beyond it"

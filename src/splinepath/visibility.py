@@ -29,7 +29,12 @@ shell is generated only when the search's frontier reaches it. A grid of
 the circles' centres skips whole cells whose lower bound on ``f`` (segment
 at least the gap between the circles, heuristic at least the gap to the
 goal) lies beyond the shell, so a state sees the circles inside an ellipse
-about it and the goal, not the whole world.
+about it and the goal, not the whole world. A batch is done only when no
+candidate was left beyond its last shell (neither a circle by that bound nor
+a candidate by its own ``f``). A popped candidate that a validation of
+several found invalid, or that its circle's first arrival dominates by now,
+is passed over with the others like it in one compiled scan
+(:func:`_first_live`), not popped one by one.
 
 Walls: a lattice
 ----------------
@@ -40,9 +45,12 @@ candidate segment with a point inside one before it is generated (most
 candidates in a cluttered map); where walls block ``BOUND_MIN_BLOCKED``
 (maps, mazes), its Dijkstra from the goal bounds the distance through the
 free space from below, and the heuristic is the larger of that bound and the
-straight line (still admissible: the search stays exact). On the depot map
-this cut the expansions from 844 to 379 and the segment checks from 95 764
-to 1 615.
+straight line (still admissible: the search stays exact). The bound's lattice
+has ``BOUND_CELLS_PER_CIRCLE`` cells per circle (between ``BOUND_CELLS_MIN``
+and ``BOUND_CELLS_MAX``): the finer it is, the closer the bound, and its
+Dijkstra (once per goal) stays a fraction of the search. On the warehouse
+map (17 813 circles), 2^17 cells left 6 331 expansions and 570 000 cells
+2 000; on the depot map the bound cut them from 844 (straight line) to 344.
 
 Cones: a candidate segment's direction differs from its circles' centre line
 by at most ``asin(|delta| / dist)``, so circles (and whole far cells of them)
@@ -106,8 +114,12 @@ SHELL_MIN_CIRCLES = 512
 SHELL_FIRST_SPAN = 0.02
 #: beyond this many circles the heuristic adds the lattice's bound (:mod:`splinepath.lattice_bound`)
 LATTICE_MIN_CIRCLES = SHELL_MIN_CIRCLES
-#: cells of the lattice whose blocked cells filter candidates, and of the one of the bound
-FILTER_CELLS, BOUND_CELLS = 1 << 17, 1 << 17
+#: cells of the lattice whose blocked cells filter candidates
+FILTER_CELLS = 1 << 17
+#: cells of the lattice of the bound: this many per circle, within these limits (its Dijkstra, once
+#: per goal, then costs a fraction of the search; the finer it is, the closer the bound: on the
+#: warehouse map, 2^17 cells left 6 331 expansions, 2^19 2 098)
+BOUND_CELLS_PER_CIRCLE, BOUND_CELLS_MIN, BOUND_CELLS_MAX = 32, 1 << 17, 1 << 20
 #: the filter is used when at least this fraction of the lattice's cells is blocked, the bound
 #: when at least that (maps, mazes: walls); in open worlds they cost more than they save
 FILTER_MIN_BLOCKED, BOUND_MIN_BLOCKED = 0.05, 0.1
@@ -442,7 +454,23 @@ def _shell(
                     if s2 * (uy * cones[c, 0] - ux * cones[c, 1]) < cones[c, 2] * math.sqrt(1.0 - sn * sn) - cones[c, 3] * sn:
                         continue
             length = math.sqrt(l2)
-            phi = math.atan2(dy, dx) + math.atan2(delta, length)
+            # The segment's direction phi, the centre line turned by atan2(delta, length), as its
+            # cosine and sine (no trigonometry yet): the arrival point, at phi - s2 pi / 2, and the
+            # heuristic there bound f from below before any angle is computed.
+            cph = (dx * length - dy * delta) / dist2
+            sph = (dy * length + dx * delta) / dist2
+            p2x, p2y = cx + r2 * s2 * sph, cy - r2 * s2 * cph
+            hd = 0.0
+            if use_h:
+                hd = math.hypot(target[0] - p2x, target[1] - p2y)
+                if lattice_h and not is_target:
+                    hd = max(hd, bound_one(p2x, p2y, bound_ox, bound_oy, bound_side, bound_dist))
+            if g0 + length + hd >= cap:
+                continue
+            if g0 + length + hd > hi:  # left for a later shell
+                everything = False
+                continue
+            phi = math.atan2(sph, cph)
             dep = phi - wind * half
             arr = phi - s2 * half
             if not is_target and sweeps[c] < TWO_PI - 1e-12:
@@ -461,25 +489,21 @@ def _shell(
                     d_dom = _arc_delta_one(dom_angle[k_id], arr, s2, a0s[c], sweeps[c], ang_tol)
                     if d_dom == d_dom and dom_g[k_id] + r2 * d_dom <= g + eps:
                         continue
-            p2x, p2y = cx + r2 * math.cos(arr), cy + r2 * math.sin(arr)
-            f = g
-            if use_h:
-                hd = math.hypot(target[0] - p2x, target[1] - p2y)
-                if lattice_h and not is_target:
-                    hd = max(hd, bound_one(p2x, p2y, bound_ox, bound_oy, bound_side, bound_dist))
-                f += hd
-            if not (f > lo and f <= hi and f < cap):
+            f = g + hd
+            if not (f > lo and f < cap):
                 continue
-            if filtered and crosses_blocked(
-                c1[0] + r1 * math.cos(dep), c1[1] + r1 * math.sin(dep), p2x, p2y, blocked_ox, blocked_oy,
-                blocked_side, blocked,
-            ):
+            if f > hi:  # left for a later shell
+                everything = False
+                continue
+            # the departure point, at phi - wind pi / 2
+            p1x, p1y = c1[0] + r1 * wind * sph, c1[1] - r1 * wind * cph
+            if filtered and crosses_blocked(p1x, p1y, p2x, p2y, blocked_ox, blocked_oy, blocked_side, blocked):
                 continue
             rows[k, 0] = g
             rows[k, 1] = dep
             rows[k, 2] = arr
-            rows[k, 3] = c1[0] + r1 * math.cos(dep)
-            rows[k, 4] = c1[1] + r1 * math.sin(dep)
+            rows[k, 3] = p1x
+            rows[k, 4] = p1y
             rows[k, 5] = p2x
             rows[k, 6] = p2y
             rows[k, 7] = d_arc
@@ -623,7 +647,8 @@ def tangent_search(
     with_bound = fine is not None and (use_lattice is True or blocked_share >= BOUND_MIN_BLOCKED)
     if use_lattice is None and blocked_share < FILTER_MIN_BLOCKED:
         fine = None
-    bound = distance_bound(lattice(checker, BOUND_CELLS), g_arr) if with_bound else None
+    bound_cells = min(max(BOUND_CELLS_PER_CIRCLE * n_c, BOUND_CELLS_MIN), BOUND_CELLS_MAX)
+    bound = distance_bound(lattice(checker, bound_cells), g_arr) if with_bound else None
     no_cells = np.zeros((0, 0), dtype=bool)
     cells = _circle_cells(centers, radii)
     sides = [
