@@ -111,3 +111,19 @@ def test_a_warm_plan_3_imports_and_loads_only_what_it_uses(tmp_path: Path) -> No
     res = _run(code)
     assert res.returncode == 0, res.stderr
     assert out.is_file()
+
+
+def test_the_kernel_modules_list_names_every_module_with_compiled_kernels() -> None:
+    """A kernel's cache is keyed by every kernel module's stamp (``_jit.KERNEL_MODULES``): a module
+    left out would let an edit to its kernels leave stale machine code in its callers' caches."""
+    from pathlib import Path
+
+    from splinepath import _jit
+
+    root = Path(_jit.__file__).parent
+    using = {
+        p.relative_to(root).as_posix() for p in root.rglob("*.py")
+        if p.name != "_jit.py" and "_jit import" in p.read_text(encoding="utf-8")
+    }
+    assert using == set(_jit.KERNEL_MODULES)
+    assert len(_jit._kernel_sources_stamp()) == 64

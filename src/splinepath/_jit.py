@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import os
 from collections.abc import Callable
 from typing import Any, TypeVar, cast
@@ -12,6 +14,36 @@ _F = TypeVar("_F", bound=Callable[..., Any])
 
 #: set to "0" to load splinepath's cached kernels as numba itself does (see :func:`_lean_cache_loading`)
 LEAN_CACHE_ENV = "SPLINEPATH_LEAN_NUMBA_CACHE"
+
+#: the package's modules that define compiled kernels (a test holds the list to the sources): a kernel
+#: compiles the kernels it calls into its own machine code, globals included, so its cache entry is
+#: keyed by all of them (:func:`_kernel_sources_stamp`)
+KERNEL_MODULES = (
+    "geometry/__init__.py", "geometry/box.py", "geometry/disc.py", "geometry/edge.py", "geometry/index.py",
+    "geometry/queries.py", "lattice_bound.py", "planners/grid_search.py", "planners/rrt.py",
+    "planners/rrt_star.py", "smoothing.py", "spline.py", "visibility.py",
+)
+
+
+@functools.cache
+def _kernel_sources_stamp() -> str:
+    """A digest of the kernel modules' modification times and sizes.
+
+    numba keys a kernel's cache entry by its own bytecode and checks its own
+    file's stamp only: after an edit to a kernel it calls (another module's,
+    or a constant there), the cached machine code still ran the old callee
+    (seen: a changed ``lattice_bound.SLACK`` ignored by ``visibility._shell``).
+    With this digest in every key, any edit to a kernel module recompiles.
+    """
+    here = os.path.dirname(os.path.abspath(__file__))
+    parts = []
+    for name in KERNEL_MODULES:
+        try:
+            st = os.stat(os.path.join(here, name))
+            parts.append(f"{name}:{st.st_mtime_ns}:{st.st_size}")
+        except OSError:
+            parts.append(f"{name}:-")
+    return hashlib.sha256("|".join(parts).encode()).hexdigest()
 
 
 def jit(fn: _F) -> _F:
@@ -44,7 +76,14 @@ class _LazyCache:
         if self._cache is None:
             from numba.core.caching import FunctionCache
 
-            self._cache = FunctionCache(self._py_func)  # type: ignore[no-untyped-call]
+            cache = FunctionCache(self._py_func)  # type: ignore[no-untyped-call]
+            own_key = cache._index_key
+
+            def index_key(sig: Any, codegen: Any) -> Any:
+                return (*own_key(sig, codegen), _kernel_sources_stamp())
+
+            cache._index_key = index_key
+            self._cache = cache
         return self._cache
 
     def load_overload(self, sig: Any, target_context: Any) -> Any:
