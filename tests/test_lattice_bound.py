@@ -136,7 +136,7 @@ def test_the_direction_cones_skip_only_candidates_the_exact_tests_reject() -> No
                     np.zeros((0, 0)), 0.0, 0.0, 1.0, np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0,
                     np.zeros(cells[1].shape[0]), cones)
             none_settled = (np.full(2 * centers.shape[0], np.inf), np.zeros(2 * centers.shape[0]),
-                            np.full(centers.shape[0], -1, dtype=np.int8), eps)
+                            np.full(centers.shape[0], -1, dtype=np.int8), eps, np.zeros((0, 0)), 0.0, 0.0, 1.0)
             plain = visibility._shell(*args, False, *none_settled)
             pruned = visibility._shell(*args, True, *none_settled)
             assert np.array_equal(plain[2], pruned[2]) and np.allclose(plain[0], pruned[0])
@@ -195,3 +195,87 @@ def test_the_lattice_distance_is_within_alpha_of_the_kept_cells_geodesic(seed: i
     assert np.all(lattice_d[reach] <= lb.ALPHA * exact[reach] + 1e-9), "a lattice distance beyond ALPHA x the geodesic"
     assert np.all(np.isinf(lattice_d[~reach])), "the lattice reached a point the kept cells do not"
     del shapely
+
+
+@pytest.mark.parametrize("kind,seed", [("maze", 0), ("office", 1), ("forest", 2)])
+def test_a_fan_proven_blocked_is_blocked_on_every_ray(kind: str, seed: int) -> None:
+    """ray_blocked_at: where it proves a fan of departures blocked at t, the point at t on every ray of
+    the fan (tangent to the circle in its winding, any direction in the bin) is invalid."""
+    from splinepath.lattice_bound import fan_of_bin, ray_blocked_at, ray_field
+
+    checker = _checker(kind, seed, 0.004)
+    circles = checker.tangent_circles()
+    lat = lb.lattice(checker, 1 << 16)
+    rho = ray_field(checker, 1 << 16)
+    rng = np.random.default_rng(seed)
+    bins, proven = 256, 0
+    for c in rng.choice(circles.center.shape[0], 40, replace=False):
+        c1, r1 = circles.center[c], float(circles.radius[c])
+        for wind in (1.0, -1.0):
+            for k in rng.choice(bins, 24, replace=False):
+                mid, half = fan_of_bin(int(k), bins)
+                ux, uy = math.cos(mid), math.sin(mid)
+                t, _ = ray_blocked_at(c1[0] + r1 * wind * uy, c1[1] - r1 * wind * ux, ux, uy, half * r1, half, 0.0,
+                                      math.inf, rho, lat.origin[0], lat.origin[1], lat.side)
+                if not math.isfinite(t):
+                    continue
+                proven += 1
+                phi = mid + half * rng.uniform(-1.0, 1.0, 16)
+                pts = np.column_stack([c1[0] + r1 * wind * np.sin(phi) + t * np.cos(phi),
+                                       c1[1] - r1 * wind * np.cos(phi) + t * np.sin(phi)])
+                assert not checker.points_valid(pts).any(), (c, wind, k, t)
+    assert proven > 50, "few fans proven blocked: the test shows little"
+
+
+def _shelves_and_speckles(seed: int) -> sp.Scenario:
+    """A warehouse in small: rows of thick shelves with gaps, and speckle squares between them
+    (over 512 circles once grown, so that the search works in shells)."""
+    rng = np.random.default_rng(seed)
+    obs: list[sp.Rectangle] = []
+    for row in range(6):
+        y = 1.0 + 1.4 * row
+        for x0 in (0.6, 3.8, 7.0):
+            obs.append(sp.Rectangle(x0, y, x0 + 2.6, y + 0.35))
+    while len(obs) < 18 + 220:
+        x, y = rng.uniform(0.2, 9.7, 2)
+        obs.append(sp.Rectangle(x, y, x + 0.04, y + 0.04))
+    return sp.Scenario((0.0, 0.0, 10.0, 10.0), (0.3, 0.3), (9.6, 9.6), obs)
+
+
+def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every candidate _shell drops by its fans (alone, and with its blocked-cell filter) is invalid by
+    the exact check, and the search's length is the same without them."""
+    sc = _shelves_and_speckles(3)
+    checker = CollisionChecker(sc, clearance=0.06)
+    assume_valid = checker.points_valid(np.array([sc.start, sc.goal]))
+    assert assume_valid.all()
+    strict = checker.with_clearance(checker.clearance + 0.5 * visibility.RELATIVE_TOLERANCE * checker.diagonal)
+    monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 0)
+    shell = visibility._shell
+    by_fans = kept = 0
+    no_rays = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
+
+    def both(*args: object) -> tuple:
+        nonlocal by_fans, kept
+        out = shell(*args)
+        no_filter = list(args)
+        no_filter[27] = np.zeros((0, 0), dtype=bool)
+        fans_only = shell(*no_filter)
+        every = shell(*no_filter[:-4], *no_rays)
+        for got in (out, fans_only):
+            ids = set(got[2].tolist())
+            lost = np.array([i not in ids for i in every[2].tolist()], dtype=bool)
+            rows = every[0][lost]
+            if rows.size:
+                assert not strict.segments_valid(rows[:, 3:5], rows[:, 5:7]).any()
+        by_fans += every[2].size - fans_only[2].size
+        kept += out[2].size
+        return out
+
+    monkeypatch.setattr(visibility, "_shell", both)
+    with_fans = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
+    monkeypatch.setattr(visibility, "_shell", shell)
+    monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 10**9)
+    without = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
+    assert with_fans.found and with_fans.length == pytest.approx(without.length, rel=1e-12)
+    assert by_fans > 0 and kept > 0, (by_fans, kept)

@@ -48,7 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ._jit import jit
+from ._jit import jit, jit_inline
 from .collision import CollisionChecker
 
 FloatArray = NDArray[np.float64]
@@ -255,3 +255,98 @@ def crosses_blocked(ax: float, ay: float, bx: float, by: float, ox: float, oy: f
         if blocked[int(fi), int(fj)]:
             return True
     return False
+
+
+_RAY_FIELDS: weakref.WeakKeyDictionary[CollisionChecker, dict[int, FloatArray]] = weakref.WeakKeyDictionary()
+
+
+def ray_field(checker: CollisionChecker, max_cells: int) -> FloatArray:
+    """Per cell of ``lattice(checker, max_cells)``, shape (nx, ny): for a blocked cell, a radius about
+    its centre inside which every point lies in blocked cells or off the lattice (both invalid),
+    > 0 where there is one; for a kept cell, minus a distance from any of its points to the nearest
+    blocked cell (0 when it touches one). For :func:`ray_blocked_at`; computed once per checker.
+
+    From Euclidean distance transforms of the cells (scipy.ndimage): a blocked cell whose centre is
+    ``e`` cells from the nearest kept centre holds every point within ``(e - sqrt 2 / 2) h`` of its
+    centre (a kept cell's points are within ``h / sqrt 2`` of its centre); a kept cell ``e`` cells
+    from the nearest blocked centre is ``(e - sqrt 2) h`` from every blocked point.
+    """
+    cached = _RAY_FIELDS.setdefault(checker, {})
+    if max_cells not in cached:
+        from scipy import ndimage
+
+        lat = lattice(checker, max_cells)
+        blocked = np.pad(lat.blocked, 1, constant_values=True)  # off the lattice: off the domain
+        inside = ndimage.distance_transform_edt(blocked)[1:-1, 1:-1]
+        outside = ndimage.distance_transform_edt(~blocked)[1:-1, 1:-1]
+        h = lat.side
+        rho = np.where(
+            lat.blocked,
+            np.maximum((inside - 0.5 * math.sqrt(2.0)) * h * (1.0 - 1e-9) - 1e-9 * h, 0.0),
+            -np.maximum((outside - math.sqrt(2.0)) * h * (1.0 - 1e-9), 0.0),
+        )
+        cached[max_cells] = np.ascontiguousarray(rho, dtype=float)
+    return cached[max_cells]
+
+
+@jit_inline
+def ray_blocked_at(
+    px: float, py: float, ux: float, uy: float, s0: float, s1: float, t0: float, t_max: float,
+    rho: FloatArray, ox: float, oy: float, side: float,
+) -> tuple[float, float]:
+    """The first ``t`` in ``[t0, t_max]`` found at which every ray of a fan is invalid (inf: none, so
+    nothing is claimed), and how far the search went: at each ``t``, the point at ``t`` on each ray
+    lies within ``s0 + s1 t`` of ``p + t u`` (``p`` and ``u`` the central ray's start and unit
+    direction); ``rho`` is :func:`ray_field`'s.
+
+    A sample ``q`` in a blocked cell of centre ``z`` proves the fan blocked at ``t`` when
+    ``|q - z| + s0 + s1 t <= rho`` there; kept cells are crossed in steps of their distance to the
+    blocked cells, at least half a cell (a step may pass a blocked corner: a proof missed, never a
+    false one). Off the lattice, the search ends (reach inf).
+    """
+    nx, ny = rho.shape
+    half = 0.5 * side
+    t = t0
+    while t <= t_max:
+        qx, qy = px + t * ux, py + t * uy
+        fi = math.floor((qx - ox) / side)
+        fj = math.floor((qy - oy) / side)
+        if not (0 <= fi < nx and 0 <= fj < ny):
+            return math.inf, math.inf
+        v = rho[int(fi), int(fj)]
+        if v > 0.0:
+            zx, zy = ox + (fi + 0.5) * side, oy + (fj + 0.5) * side
+            if math.hypot(qx - zx, qy - zy) + s0 + s1 * t <= v:
+                return t, t
+            t += half
+        else:
+            t += max(half, -v)
+    return math.inf, t
+
+
+@jit_inline
+def pseudo_angle(x: float, y: float) -> float:
+    """A monotone stand-in for the angle of ``(x, y)`` (not both 0), in ``[0, 4)``: a quarter turn per
+    unit, ``y / (|x| + |y|)`` within each quadrant; no trigonometry."""
+    if y >= 0.0:
+        p = y / (x + y) if x >= 0.0 else 1.0 - x / (y - x)
+    else:
+        p = 2.0 - y / (-x - y) if x < 0.0 else 3.0 + x / (x - y)
+    return p if p < 4.0 else 0.0
+
+
+@jit_inline
+def fan_of_bin(k: int, bins: int) -> tuple[float, float]:
+    """Bin ``k`` of ``bins`` of directions by pseudo-angle (:func:`pseudo_angle`): its middle
+    direction and half-width (radians, widened for rounding)."""
+    e0 = pseudo_angle_inverse(k * (4.0 / bins))
+    e1 = pseudo_angle_inverse((k + 1) * (4.0 / bins))
+    return 0.5 * (e0 + e1), 0.5 * (e1 - e0) * (1.0 + 1e-9) + 1e-12
+
+
+@jit_inline
+def pseudo_angle_inverse(p: float) -> float:
+    """The angle (radians) of the direction of pseudo-angle ``p`` (:func:`pseudo_angle`)."""
+    q = math.floor(p)
+    r = p - q
+    return q * 0.5 * math.pi + math.atan2(r, 1.0 - r)

@@ -94,7 +94,10 @@ from numpy.typing import NDArray
 
 from ._jit import jit, jit_inline
 from .collision import CollisionChecker, Separation
-from .lattice_bound import DistanceBound, bound_in_boxes, bound_one, crosses_blocked, distance_bound, lattice
+from .lattice_bound import (
+    DistanceBound, bound_in_boxes, bound_one, crosses_blocked, distance_bound, lattice, fan_of_bin,
+    pseudo_angle, ray_blocked_at, ray_field,
+)
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -120,6 +123,10 @@ FILTER_CELLS = 1 << 17
 #: per goal, then costs a fraction of the search; the finer it is, the closer the bound: on the
 #: warehouse map, 2^17 cells left 6 331 expansions, 2^19 2 098)
 BOUND_CELLS_PER_CIRCLE, BOUND_CELLS_MIN, BOUND_CELLS_MAX = 32, 1 << 17, 1 << 20
+#: bins of departure directions whose fans :func:`_shell` proves blocked, in worlds of more than
+#: RAY_MIN_CIRCLES circles (fewer: the casts cost more than they save; the depot map, 1 651 circles,
+#: planned in 0.12 s with them, 0.10 s without; the warehouse, 17 813, in 0.9 s, 1.2 s without)
+RAY_BINS, RAY_MIN_CIRCLES = 2048, 4096
 #: the filter is used when at least this fraction of the lattice's cells is blocked, the bound
 #: when at least that (maps, mazes: walls); in open worlds they cost more than they save
 FILTER_MIN_BLOCKED, BOUND_MIN_BLOCKED = 0.05, 0.1
@@ -316,6 +323,7 @@ def _shell(
     bound_dist: FloatArray, bound_ox: float, bound_oy: float, bound_side: float, blocked: NDArray[np.bool_],
     blocked_ox: float, blocked_oy: float, blocked_side: float, cell_h: FloatArray, cones: FloatArray,
     prune: bool, dom_g: FloatArray, dom_angle: FloatArray, arc_clear: NDArray[np.int8], eps: float,
+    ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float,
 ) -> tuple[FloatArray, FloatArray, IntArray, bool]:
     """The candidates of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``.
 
@@ -377,6 +385,17 @@ def _shell(
             e1x, e1y = math.cos(mid_a - wide), math.sin(mid_a - wide)
             e2x, e2y = math.cos(mid_a + wide), math.sin(mid_a + wide)
     filtered = blocked.size > 0
+    # Fans of departures: bin k of RAY_BINS holds the departures (rays tangent to the state's circle
+    # in its winding) of directions of pseudo-angle in [4 k, 4 (k + 1)) / RAY_BINS; fan_t[k] the
+    # first t at which all its rays are proven invalid (ray_blocked_at, cast as far as a circle
+    # needs it, when it first does). A circle whose two candidates' fans are blocked before their
+    # lengths is skipped: both segments hold an invalid point.
+    cull = ray_rho.size > 0
+    nb = RAY_BINS if cull else 0
+    fan_t = np.full(nb, math.inf)  # where the fan is proven blocked (inf: not yet)
+    fan_reach = np.full(nb, np.nan)  # how far it was searched (NaN: not cast)
+    fan_dir = np.zeros(nb)
+    fan_half = np.zeros(nb)
     pick = np.empty(n, dtype=np.int64)
     m = 0
     everything = True  # no circle left for a later shell
@@ -421,6 +440,32 @@ def _shell(
             if dep_cone and dist > 0.0:
                 sn = min((r1 + radii[c]) / dist, 1.0)
                 if (dx * mx + dy * my) / dist < dep_cos * math.sqrt(1.0 - sn * sn) - dep_sin * sn:
+                    continue
+            if cull and dist > r1 + radii[c]:
+                # the state's two candidates to this circle (arriving in either winding): lengths
+                # sqrt(dist^2 - delta^2), directions the centre line turned by atan2(delta, length);
+                # skipped when both fans are proven blocked before
+                open_fan = False
+                for s_arr in (1.0, -1.0):
+                    dl = wind * r1 - s_arr * radii[c]
+                    l2c = dist * dist - dl * dl
+                    lc = math.sqrt(l2c)
+                    kb = min(int(pseudo_angle(dx * lc - dy * dl, dy * lc + dx * dl) * (0.25 * RAY_BINS)),
+                             RAY_BINS - 1)
+                    if fan_t[kb] == math.inf and not fan_reach[kb] >= lc:  # (NaN: not cast)
+                        if fan_reach[kb] != fan_reach[kb]:  # not cast yet: the bin's middle ray and half-width
+                            fan_dir[kb], fan_half[kb] = fan_of_bin(kb, RAY_BINS)
+                            fan_reach[kb] = 0.0
+                        ux, uy = math.cos(fan_dir[kb]), math.sin(fan_dir[kb])
+                        fan_t[kb], fan_reach[kb] = ray_blocked_at(
+                            c1[0] + r1 * wind * uy, c1[1] - r1 * wind * ux, ux, uy, fan_half[kb] * r1,
+                            fan_half[kb], fan_reach[kb], max(lc, 2.0 * fan_reach[kb]), ray_rho, ray_ox, ray_oy,
+                            ray_side,
+                        )
+                    if not fan_t[kb] < lc:
+                        open_fan = True
+                        break
+                if not open_fan:
                     continue
             pick[m] = c
             m += 1
@@ -650,6 +695,13 @@ def tangent_search(
     bound_cells = min(max(BOUND_CELLS_PER_CIRCLE * n_c, BOUND_CELLS_MIN), BOUND_CELLS_MAX)
     bound = distance_bound(lattice(checker, bound_cells), g_arr) if with_bound else None
     no_cells = np.zeros((0, 0), dtype=bool)
+    # the finer of the lattices in use proves fans of departures blocked (see _shell)
+    ray_cells = (bound_cells if with_bound else FILTER_CELLS if fine is not None else 0) if n_c > RAY_MIN_CIRCLES else 0
+    if ray_cells:
+        ray_lat = lattice(checker, ray_cells)
+        ray_args = (ray_field(checker, ray_cells), ray_lat.origin[0], ray_lat.origin[1], ray_lat.side)
+    else:
+        ray_args = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
     cells = _circle_cells(centers, radii)
     sides = [
         _Side(s_arr, g_arr, heuristic=True, centers=centers, radii=radii, bound=bound,
@@ -774,7 +826,7 @@ def tangent_search(
             fine.blocked if fine is not None else no_cells, *(fine.origin if fine is not None else (0.0, 0.0)),
             fine.side if fine is not None else 1.0,
             side.cell_h if side.cell_h is not None else cell_zero, cones, True,
-            side.dom_g, side.dom_angle, arc_clear, eps,
+            side.dom_g, side.dom_angle, arc_clear, eps, *ray_args,
         )
         to_goal = st.g + max(float(np.hypot(*(side.target - c1))) - r1, 0.0)
         batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi
