@@ -36,11 +36,18 @@ have ``D = inf``: the bound proves them cut off. Paths along axes get
 ``1 / ALPHA`` (98.7 %) of their length at least; the
 straight line to the goal gets a corridor's length only when the corridor is
 straight. The heuristic is the larger of the two.
+
+Fans
+----
+:func:`ray_field` holds, per cell, how deep inside the blocked cells its
+centre lies (or how far a kept cell is from them), from distance transforms;
+:func:`ray_blocked_at` walks a ray on it and proves a whole fan of rays (each
+within a known distance of the walked one) invalid at a distance. The exact
+search skips circles its departures cannot reach (:mod:`splinepath.visibility`).
 """
 
 from __future__ import annotations
 
-import heapq
 import math
 import weakref
 from dataclasses import dataclass
@@ -147,30 +154,54 @@ def _dijkstra(blocked: BoolArray, ci: int, cj: int, side: float, moves: NDArray[
               lengths: FloatArray) -> FloatArray:
     """Distances on the lattice points from the corners of cell ``(ci, cj)``: 24-connected (side,
     diagonal, knight and ``(3, 1)`` moves, ``moves`` and their ``lengths`` in cells), each move only
-    through kept cells (see the module's notes)."""
+    through kept cells (see the module's notes). An indexed binary heap: each point at most once in
+    it, its key lowered in place."""
     nx, ny = blocked.shape
-    dist = np.full((nx + 1, ny + 1), np.inf)
-    heap = [(0.0, np.int64(0))]
-    heap.pop()
+    stride = ny + 1
+    total = (nx + 1) * stride
+    dist = np.full(total, np.inf)
+    key = np.empty(total)
+    node = np.empty(total, dtype=np.int64)
+    where = np.full(total, -1, dtype=np.int64)  # position in the heap; -1: never in it; -2: settled
+    size = 0
     for di in range(2):
         for dj in range(2):
-            dist[ci + di, cj + dj] = 0.0
-            heap.append((0.0, np.int64((ci + di) * (ny + 1) + cj + dj)))
-    heapq.heapify(heap)
-    while heap:
-        d, v = heapq.heappop(heap)
-        i = v // (ny + 1)
-        j = v % (ny + 1)
-        if d > dist[i, j]:
-            continue
+            v = (ci + di) * stride + cj + dj
+            dist[v] = 0.0
+            key[size], node[size], where[v] = 0.0, v, size
+            size += 1
+    while size > 0:
+        v = node[0]
+        d = key[0]
+        where[v] = -2
+        size -= 1
+        if size > 0:  # the last entry sifted down from the root
+            lk, lv = key[size], node[size]
+            i = 0
+            while True:
+                c = 2 * i + 1
+                if c >= size:
+                    break
+                if c + 1 < size and key[c + 1] < key[c]:
+                    c += 1
+                if key[c] >= lk:
+                    break
+                key[i], node[i] = key[c], node[c]
+                where[node[i]] = i
+                i = c
+            key[i], node[i] = lk, lv
+            where[lv] = i
+        i = v // stride
+        j = v - i * stride
         for m in range(moves.shape[0]):
             di = moves[m, 0]
             dj = moves[m, 1]
             a, b = i + di, j + dj
             if a < 0 or a > nx or b < 0 or b > ny:
                 continue
+            u = a * stride + b
             nd = d + side * lengths[m]
-            if not nd < dist[a, b]:
+            if not nd < dist[u]:
                 continue
             ci0, cj0 = min(i, a), min(j, b)
             if dj == 0:  # along a horizontal side: a cell above or below it
@@ -183,10 +214,23 @@ def _dijkstra(blocked: BoolArray, ci: int, cj: int, side: float, moves: NDArray[
                     for q in range(abs(dj)):
                         if not _free(blocked, ci0 + p, cj0 + q):
                             ok = False
-            if ok:
-                dist[a, b] = nd
-                heapq.heappush(heap, (nd, np.int64(a * (ny + 1) + b)))
-    return dist
+            if not ok:
+                continue
+            dist[u] = nd
+            pos = where[u]
+            if pos < 0:  # new: at the end
+                pos = size
+                size += 1
+            while pos > 0:  # sift up
+                parent = (pos - 1) // 2
+                if key[parent] <= nd:
+                    break
+                key[pos], node[pos] = key[parent], node[parent]
+                where[node[pos]] = pos
+                pos = parent
+            key[pos], node[pos] = nd, u
+            where[u] = pos
+    return dist.reshape(nx + 1, ny + 1)
 
 
 @jit

@@ -52,6 +52,16 @@ Dijkstra (once per goal) stays a fraction of the search. On the warehouse
 map (17 813 circles), 2^17 cells left 6 331 expansions and 570 000 cells
 2 000; on the depot map the bound cut them from 844 (straight line) to 344.
 
+Fans: in worlds of more than ``RAY_MIN_CIRCLES`` circles, the departures
+of a state (rays tangent to its circle, in its winding) are binned by
+direction; a bin's fan is proven blocked at the first ``t`` where a sample
+of its middle ray lies deep enough inside the blocked cells (by the distance
+transforms of :func:`~splinepath.lattice_bound.ray_field`) that every ray of
+the bin is invalid there. A circle whose two candidates (a state's winding
+fixes their directions) leave in fans blocked before their lengths is
+skipped before any tangent is computed: on the warehouse map that is all but
+2 % of the circles a state's shell reaches.
+
 Cones: a candidate segment's direction differs from its circles' centre line
 by at most ``asin(|delta| / dist)``, so circles (and whole far cells of them)
 outside the directions the state's remaining sector allows for departure, or
@@ -796,10 +806,13 @@ def tangent_search(
         n_blocked = np.where(k2 >= k1, prefix[np.maximum(k2, k1 - 1) + 1] - prefix[k1], 0)
         return np.asarray(n_blocked == 0)
 
-    def expand(side: _Side, k: int) -> None:
+    def expand(side: _Side, k: int, f_min: float | None = None) -> None:
+        """Expand state ``k``, whose ``f`` is ``f_min`` (its candidate's, as _shell computed it), or
+        computed here (the root)."""
         st = side.states[k]
         side.expansions += 1
-        f_min = st.g + side.h(st.point)
+        if f_min is None:
+            f_min = st.g + side.h(st.point)
         b = len(side.batches)
         side.batches.append(_Batch(k, f_min, first_span))
         generate(side, b)
@@ -932,7 +945,7 @@ def tangent_search(
             k_id = circle if wind > 0 else circle + n_c
             if side.dom_g[k_id] == math.inf:
                 side.dom_g[k_id], side.dom_angle[k_id] = g, arr
-            expand(side, j)
+            expand(side, j, f)
             return None
         side.exhausted = True
         return None
