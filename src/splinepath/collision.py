@@ -343,11 +343,15 @@ class CollisionChecker:
         nx, ny = shape
         xs = origin[0] + side * (np.arange(nx) + 0.5)
         ys = origin[1] + side * (np.arange(ny) + 0.5)
-        centres = np.column_stack([np.repeat(xs, ny), np.tile(ys, nx)])
         disc = self if self.clearance_shape == "disc" else self.with_clearance(self.clearance, "disc")
         half = 0.5 * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
-        deep = (disc.obstacle_penetration_max(centres) > half) | (disc.domain_excess(centres) > half)
-        out: BoolArray = deep.reshape(nx, ny)
+        out: BoolArray = np.empty((nx, ny), dtype=bool)
+        rows = max(1, (1 << 16) // max(ny, 1))  # a few columns at a time: the queries' memory stays small
+        for i in range(0, nx, rows):
+            block = xs[i:i + rows]
+            centres = np.column_stack([np.repeat(block, ny), np.tile(ys, block.size)])
+            deep = (disc.obstacle_penetration_max(centres) > half) | (disc.domain_excess(centres) > half)
+            out[i:i + block.size] = deep.reshape(block.size, ny)
         return out
 
     def separation(self, start: FloatArray, goal: FloatArray, eps: float) -> Separation:
