@@ -21,7 +21,10 @@ For each map:
   clearance), warm: time, length over the exact optimum (the front-end's
   tangent search, exact with the disc clearance), circles of the tangent
   graph, nodes expanded and edges checked; cut after ``--certified-cap``
-  seconds (the row says so);
+  seconds (the row says so). "Warm" is the second plan of the same query
+  on the prepared map (a robot replanning to its goal: the goal's lattice
+  bound is kept); "new goal" the query with its ends swapped, next, on the
+  same prepared map (the bound for that goal computed);
 - peak resident memory of the process.
 
 One row per map and planner goes to ``benchmarks/results/maps.csv``; a
@@ -32,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import os
 import platform
 import resource
@@ -97,7 +101,14 @@ def certified_plan(scenario: Scenario, radius: float, cap_s: float) -> dict[str,
         out["first_s"] = time.perf_counter() - t
         t, c = time.perf_counter(), time.process_time()
         res = sp.plan(scenario, seed=0, clearance=radius, world=world)
-        out.update(time=time.perf_counter() - t, cpu=time.process_time() - c, length=res.metrics.length,
+        out.update(time=time.perf_counter() - t, cpu=time.process_time() - c)
+        # a new query on the prepared map: the ends swapped (a new goal: its lattice bound is computed)
+        swapped = dataclasses.replace(scenario, start=scenario.goal, goal=scenario.start)
+        t, c = time.perf_counter(), time.process_time()
+        back = sp.plan(swapped, seed=0, clearance=radius, world=world)
+        out.update(new_goal_s=time.perf_counter() - t, new_goal_cpu=time.process_time() - c,
+                   new_goal_certified=back.collision_free, new_goal_ratio=back.metrics.length / back.front_end.length)
+        out.update(length=res.metrics.length,
                    certified=res.collision_free, optimum=res.front_end.length,
                    front_end_s=res.timings_s.get("front_end", float("nan")),
                    nodes=res.front_end.info.get("expansions"), edges=res.front_end.info.get("checks"),
@@ -169,7 +180,7 @@ def main() -> None:
         else:
             print(f"{os.path.basename(path)} certified: {cert['length']:.4f} m (optimum {cert['optimum']:.4f} m, "
                   f"{cert['length'] / cert['optimum']:.5f} x), {cert['time']:.3f} s warm ({cert['cpu']:.3f} s CPU; "
-                  f"first {cert['first_s']:.2f} s), front-end {cert['front_end_s']:.3f} s, {cert['circles']} circles, "
+                  f"first {cert['first_s']:.2f} s; new goal {cert['new_goal_s']:.3f} s), front-end {cert['front_end_s']:.3f} s, {cert['circles']} circles, "
                   f"{cert['nodes']} nodes expanded, {cert['edges']} edges checked, certified {cert['certified']}",
                   file=sys.stderr)
         optimum = cert.get("optimum", float("nan"))
@@ -191,6 +202,10 @@ def main() -> None:
                 "certified_s": round(cert.get("time", float("nan")), 4),
                 "certified_cpu_s": round(cert.get("cpu", float("nan")), 4),
                 "certified_first_s": round(cert.get("first_s", float("nan")), 3),
+                "new_goal_s": round(cert.get("new_goal_s", float("nan")), 4),
+                "new_goal_cpu_s": round(cert.get("new_goal_cpu", float("nan")), 4),
+                "new_goal_certified": cert.get("new_goal_certified", ""),
+                "new_goal_over_optimum": round(cert.get("new_goal_ratio", float("nan")), 6),
                 "front_end_s": round(cert.get("front_end_s", float("nan")), 4),
                 "circles": cert.get("circles", ""), "nodes_expanded": cert.get("nodes", ""),
                 "edges_checked": cert.get("edges", ""), "certified_cut_s": cert.get("timeout", ""),
@@ -212,16 +227,17 @@ def main() -> None:
               f"{r['load_s']:.3f} ({r['load_cpu_s']:.3f}) | {r['world_s']:.3f} | {r['planner']} | {r['length_m']:.3f} | "
               f"{r['length_over_optimum']} | {r['expansions']} | {r['segment_checks']} | "
               f"{r['plan_s']:.3f} ({r['plan_cpu_s']:.3f}) |")
-    print("\n| map | certified plan, s warm (CPU) | first plan, s | front-end, s | circles | nodes expanded "
-          "| edges checked | length / optimum | certified |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("\n| map | certified plan, s warm (CPU) | new goal, s (CPU) | first plan, s | front-end, s | circles "
+          "| nodes expanded | edges checked | length / optimum | certified |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows[::2]:
         if r["certified_cut_s"] != "":
-            print(f"| {r['map']} | cut after {r['certified_cut_s']:.0f} s | | | | | | | |")
+            print(f"| {r['map']} | cut after {r['certified_cut_s']:.0f} s | | | | | | | | |")
             continue
-        print(f"| {r['map']} | {r['certified_s']:.3f} ({r['certified_cpu_s']:.3f}) | {r['certified_first_s']:.2f} | "
+        print(f"| {r['map']} | {r['certified_s']:.3f} ({r['certified_cpu_s']:.3f}) | {r['new_goal_s']:.3f} "
+              f"({r['new_goal_cpu_s']:.3f}) | {r['certified_first_s']:.2f} | "
               f"{r['front_end_s']:.3f} | {r['circles']} | {r['nodes_expanded']} | {r['edges_checked']} | "
-              f"{r['certified_over_optimum']} | {r['certified']} |")
+              f"{r['certified_over_optimum']} | {r['certified']} and {r['new_goal_certified']} |")
     print(f"\npeak RSS {peak_mb:.0f} MB; radius {args.radius} m; best of {args.repeat}; "
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; start/goal per map in {args.csv}")
     if tmp:

@@ -279,3 +279,17 @@ def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPa
     without = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
     assert with_fans.found and with_fans.length == pytest.approx(without.length, rel=1e-12)
     assert by_fans > 0 and kept > 0, (by_fans, kept)
+
+
+def test_a_goals_bound_is_kept_for_the_next_plans_to_it() -> None:
+    """goal_bound: a second query to a goal in the same cell reuses the Dijkstra (a robot replanning
+    as it moves); past KEPT_GOALS other goals it is computed again, to the same values."""
+    checker = _checker("maze", 0, 0.003)
+    goal = np.asarray(checker.scenario.goal, dtype=float)
+    first = lb.goal_bound(checker, 1 << 12, goal)
+    assert lb.goal_bound(checker, 1 << 12, goal + 1e-9) is first
+    x0, y0, x1, y1 = checker.domain
+    for k in range(lb.KEPT_GOALS):
+        lb.goal_bound(checker, 1 << 12, np.array([x0 + (k + 0.5) * (x1 - x0) / 8, y0 + 0.37 * (y1 - y0)]))
+    again = lb.goal_bound(checker, 1 << 12, goal)
+    assert again is not first and np.array_equal(again.dist, first.dist)

@@ -122,10 +122,36 @@ class DistanceBound:
 
 def distance_bound(lat: Lattice, goal: FloatArray) -> DistanceBound:
     """Dijkstra on ``lat``'s lattice points from the corners of the goal's cell."""
+    i, j = goal_cell(lat, goal)
+    return DistanceBound(lat.origin, lat.side, _dijkstra(lat.blocked, i, j, lat.side, _MOVE_TABLE, _MOVE_LENGTH))
+
+
+def goal_cell(lat: Lattice, goal: FloatArray) -> tuple[int, int]:
+    """The cell of ``lat`` holding ``goal`` (the bound depends on nothing else of it)."""
     nx, ny = lat.shape
     i = min(max(int(math.floor((goal[0] - lat.origin[0]) / lat.side)), 0), nx - 1)
     j = min(max(int(math.floor((goal[1] - lat.origin[1]) / lat.side)), 0), ny - 1)
-    return DistanceBound(lat.origin, lat.side, _dijkstra(lat.blocked, i, j, lat.side, _MOVE_TABLE, _MOVE_LENGTH))
+    return i, j
+
+
+_BOUNDS: weakref.WeakKeyDictionary[CollisionChecker, dict[tuple[int, int, int], DistanceBound]] = (
+    weakref.WeakKeyDictionary()
+)
+#: goals whose bounds each checker keeps (a robot replanning to its goal as it moves reuses one)
+KEPT_GOALS = 4
+
+
+def goal_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray) -> DistanceBound:
+    """:func:`distance_bound` on ``lattice(checker, max_cells)``, kept for the last
+    :data:`KEPT_GOALS` goal cells of the checker."""
+    lat = lattice(checker, max_cells)
+    kept = _BOUNDS.setdefault(checker, {})
+    key = (max_cells, *goal_cell(lat, goal))
+    bound = kept.pop(key, None) or distance_bound(lat, goal)
+    kept[key] = bound  # the most recent last
+    while len(kept) > KEPT_GOALS:
+        kept.pop(next(iter(kept)))
+    return bound
 
 
 @jit

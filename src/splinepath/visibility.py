@@ -106,7 +106,7 @@ from numpy.typing import NDArray
 from ._jit import jit, jit_inline
 from .collision import CollisionChecker, Separation
 from .lattice_bound import (
-    DistanceBound, bound_in_boxes, bound_one, crosses_blocked, distance_bound, lattice, fan_of_bin,
+    DistanceBound, bound_in_boxes, bound_one, crosses_blocked, fan_of_bin, goal_bound, lattice,
     pseudo_angle, ray_blocked_at, ray_field,
 )
 
@@ -704,7 +704,7 @@ def tangent_search(
     if use_lattice is None and blocked_share < FILTER_MIN_BLOCKED:
         fine = None
     bound_cells = min(max(BOUND_CELLS_PER_CIRCLE * n_c, BOUND_CELLS_MIN), BOUND_CELLS_MAX)
-    bound = distance_bound(lattice(checker, bound_cells), g_arr) if with_bound else None
+    bound = goal_bound(checker, bound_cells, g_arr) if with_bound else None
     no_cells = np.zeros((0, 0), dtype=bool)
     # the finer of the lattices in use proves fans of departures blocked (see _shell)
     ray_cells = (bound_cells if with_bound else FILTER_CELLS if fine is not None else 0) if n_c > RAY_MIN_CIRCLES else 0
