@@ -76,7 +76,7 @@ class _LazyCache:
         if self._cache is None:
             from numba.core.caching import FunctionCache
 
-            cache = FunctionCache(self._py_func)  # type: ignore[no-untyped-call]
+            cache: Any = FunctionCache(self._py_func)  # type: ignore[no-untyped-call]
             own_key = cache._index_key
 
             def index_key(sig: Any, codegen: Any) -> Any:

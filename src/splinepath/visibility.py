@@ -710,9 +710,9 @@ def tangent_search(
     ray_cells = (bound_cells if with_bound else FILTER_CELLS if fine is not None else 0) if n_c > RAY_MIN_CIRCLES else 0
     if ray_cells:
         ray_lat = lattice(checker, ray_cells)
-        ray_args = (ray_field(checker, ray_cells), ray_lat.origin[0], ray_lat.origin[1], ray_lat.side)
+        ray_rho, ray_ox, ray_oy, ray_side = ray_field(checker, ray_cells), *ray_lat.origin, ray_lat.side
     else:
-        ray_args = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
+        ray_rho, ray_ox, ray_oy, ray_side = np.zeros((0, 0)), 0.0, 0.0, 1.0
     cells = _circle_cells(centers, radii)
     sides = [
         _Side(s_arr, g_arr, heuristic=True, centers=centers, radii=radii, bound=bound,
@@ -840,7 +840,7 @@ def tangent_search(
             fine.blocked if fine is not None else no_cells, *(fine.origin if fine is not None else (0.0, 0.0)),
             fine.side if fine is not None else 1.0,
             side.cell_h if side.cell_h is not None else cell_zero, cones, True,
-            side.dom_g, side.dom_angle, arc_clear, eps, *ray_args,
+            side.dom_g, side.dom_angle, arc_clear, eps, ray_rho, ray_ox, ray_oy, ray_side,
         )
         to_goal = st.g + max(float(np.hypot(*(side.target - c1))) - r1, 0.0)
         batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi
