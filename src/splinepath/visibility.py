@@ -135,8 +135,8 @@ FILTER_CELLS = 1 << 17
 #: warehouse map, 2^17 cells left 6 331 expansions, 2^19 2 098, 2^20 1 290)
 BOUND_CELLS_PER_CIRCLE, BOUND_CELLS_MIN, BOUND_CELLS_MAX = 64, 1 << 17, 1 << 20
 #: bins of departure directions whose fans :func:`_shell` proves blocked, in worlds of more than
-#: RAY_MIN_CIRCLES circles (fewer: the casts cost more than they save; the depot map, 1 651 circles,
-#: planned in 0.12 s with them, 0.10 s without; the warehouse, 17 813, in 0.9 s, 1.2 s without)
+#: RAY_MIN_CIRCLES circles (fewer: the casts cost more than they save; A/B of the search, CPU: the
+#: depot map, 1 651 circles, 0.154 s with them, 0.146 s without; the warehouse, 17 813, 0.84 s, 1.30 s)
 RAY_BINS, RAY_MIN_CIRCLES = 2048, 4096
 #: the filter is used when at least this fraction of the lattice's cells is blocked, the bound
 #: when at least that (maps, mazes: walls); in open worlds they cost more than they save
@@ -459,8 +459,7 @@ def _shell(
                 open_fan = False
                 for s_arr in (1.0, -1.0):
                     dl = wind * r1 - s_arr * radii[c]
-                    l2c = dist * dist - dl * dl
-                    lc = math.sqrt(l2c)
+                    lc = math.sqrt(dist * dist - dl * dl)
                     kb = min(int(pseudo_angle(dx * lc - dy * dl, dy * lc + dx * dl) * (0.25 * RAY_BINS)),
                              RAY_BINS - 1)
                     if fan_t[kb] == math.inf and not fan_reach[kb] >= lc:  # (NaN: not cast)
