@@ -145,11 +145,17 @@ def test_the_direction_cones_skip_only_candidates_the_exact_tests_reject() -> No
     assert (cones[:, 2] > 0.0).sum() > centers.shape[0] // 2, "most circles are corners, with an arrival cone"
 
 
+def _lattice_distances(blocked: np.ndarray, i: int, j: int) -> np.ndarray:
+    """The lattice's Dijkstra on unit cells from the corners of cell (i, j)."""
+    masks = lb._move_masks(blocked, lb._MOVE_TABLE)
+    return lb._dijkstra(blocked.shape[0], blocked.shape[1], i, j, 1.0, lb._MOVE_TABLE, lb._MOVE_LENGTH, masks)
+
+
 def test_the_lattice_ratio_is_alpha_in_the_open() -> None:
     """With no cell blocked, the lattice distance from a corner is at most ALPHA times the straight
     line everywhere, and reaches it (the constant is neither too small nor loose)."""
     n = 60
-    dist = lb._dijkstra(np.zeros((n, n), dtype=bool), 0, 0, 1.0, lb._MOVE_TABLE, lb._MOVE_LENGTH)
+    dist = _lattice_distances(np.zeros((n, n), dtype=bool), 0, 0)
     i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
     # from the nearest of the four seeded corners of cell (0, 0)
     straight = np.min([np.hypot(i - a, j - b) for a in (0, 1) for b in (0, 1)], axis=0)
@@ -176,7 +182,7 @@ def test_the_lattice_distance_is_within_alpha_of_the_kept_cells_geodesic(seed: i
     blocked = rng.uniform(size=(n, n)) < share
     gi, gj = (int(v) for v in rng.integers(0, n, 2))
     blocked[gi, gj] = False
-    dist = lb._dijkstra(blocked, gi, gj, 1.0, lb._MOVE_TABLE, lb._MOVE_LENGTH)
+    dist = _lattice_distances(blocked, gi, gj)
     pts = np.array([(a, b) for a in range(n + 1) for b in range(n + 1)], dtype=float)
     # the blocked cells and all outside the lattice (a side on the border belongs to one cell only)
     outside = box(-1, -1, n + 1, n + 1).difference(box(0, 0, n, n))

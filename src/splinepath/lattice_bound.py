@@ -120,10 +120,26 @@ class DistanceBound:
         return out
 
 
-def distance_bound(lat: Lattice, goal: FloatArray) -> DistanceBound:
-    """Dijkstra on ``lat``'s lattice points from the corners of the goal's cell."""
+def distance_bound(lat: Lattice, goal: FloatArray, masks: NDArray[np.uint32] | None = None) -> DistanceBound:
+    """Dijkstra on ``lat``'s lattice points from the corners of the goal's cell (``masks``: its
+    :func:`move_masks`, computed here when not given)."""
     i, j = goal_cell(lat, goal)
-    return DistanceBound(lat.origin, lat.side, _dijkstra(lat.blocked, i, j, lat.side, _MOVE_TABLE, _MOVE_LENGTH))
+    if masks is None:
+        masks = _move_masks(lat.blocked, _MOVE_TABLE)
+    return DistanceBound(lat.origin, lat.side, _dijkstra(lat.shape[0], lat.shape[1], i, j, lat.side, _MOVE_TABLE,
+                                                         _MOVE_LENGTH, masks))
+
+
+_MASKS: weakref.WeakKeyDictionary[CollisionChecker, dict[int, NDArray[np.uint32]]] = weakref.WeakKeyDictionary()
+
+
+def move_masks(checker: CollisionChecker, max_cells: int) -> NDArray[np.uint32]:
+    """Per lattice point of ``lattice(checker, max_cells)``, the moves that stay in kept cells (bit
+    ``m`` for move ``m`` of the table), once per checker: every goal's Dijkstra reads them."""
+    cached = _MASKS.setdefault(checker, {})
+    if max_cells not in cached:
+        cached[max_cells] = _move_masks(lattice(checker, max_cells).blocked, _MOVE_TABLE)
+    return cached[max_cells]
 
 
 def goal_cell(lat: Lattice, goal: FloatArray) -> tuple[int, int]:
@@ -147,7 +163,7 @@ def goal_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray) -> D
     lat = lattice(checker, max_cells)
     kept = _BOUNDS.setdefault(checker, {})
     key = (max_cells, *goal_cell(lat, goal))
-    bound = kept.pop(key, None) or distance_bound(lat, goal)
+    bound = kept.pop(key, None) or distance_bound(lat, goal, move_masks(checker, max_cells))
     kept[key] = bound  # the most recent last
     while len(kept) > KEPT_GOALS:
         kept.pop(next(iter(kept)))
@@ -176,19 +192,54 @@ _MOVE_TABLE, _MOVE_LENGTH = _move_table()
 
 
 @jit
-def _dijkstra(blocked: BoolArray, ci: int, cj: int, side: float, moves: NDArray[np.int64],
-              lengths: FloatArray) -> FloatArray:
-    """Distances on the lattice points from the corners of cell ``(ci, cj)``: 24-connected (side,
-    diagonal, knight and ``(3, 1)`` moves, ``moves`` and their ``lengths`` in cells), each move only
-    through kept cells (see the module's notes). An indexed binary heap: each point at most once in
-    it, its key lowered in place."""
+def _move_masks(blocked: BoolArray, moves: NDArray[np.int64]) -> NDArray[np.uint32]:
+    """Which moves leave each lattice point through kept cells only (see the module's notes): bit
+    ``m`` of entry ``i (ny + 1) + j`` for move ``m``; a side move needs a kept cell on either side,
+    any other the cells of its box (it crosses each, a row or column of them)."""
     nx, ny = blocked.shape
+    out = np.zeros((nx + 1) * (ny + 1), dtype=np.uint32)
+    for i in range(nx + 1):
+        for j in range(ny + 1):
+            bits = 0
+            for m in range(moves.shape[0]):
+                di = moves[m, 0]
+                dj = moves[m, 1]
+                a, b = i + di, j + dj
+                if a < 0 or a > nx or b < 0 or b > ny:
+                    continue
+                ci0, cj0 = min(i, a), min(j, b)
+                if dj == 0:
+                    ok = _free(blocked, ci0, j) or _free(blocked, ci0, j - 1)
+                elif di == 0:
+                    ok = _free(blocked, i, cj0) or _free(blocked, i - 1, cj0)
+                else:
+                    ok = True
+                    for p in range(abs(di)):
+                        for q in range(abs(dj)):
+                            if not _free(blocked, ci0 + p, cj0 + q):
+                                ok = False
+                if ok:
+                    bits |= 1 << m
+            out[i * (ny + 1) + j] = bits
+    return out
+
+
+@jit
+def _dijkstra(nx: int, ny: int, ci: int, cj: int, side: float, moves: NDArray[np.int64], lengths: FloatArray,
+              masks: NDArray[np.uint32]) -> FloatArray:
+    """Distances on the lattice points of an ``nx`` x ``ny``-cell lattice from the corners of cell
+    ``(ci, cj)``, by the moves each point's ``masks`` allows (:func:`_move_masks`: 24-connected,
+    each move only through kept cells). An indexed binary heap: each point at most once in it, its
+    key lowered in place."""
     stride = ny + 1
     total = (nx + 1) * stride
     dist = np.full(total, np.inf)
     key = np.empty(total)
     node = np.empty(total, dtype=np.int64)
     where = np.full(total, -1, dtype=np.int64)  # position in the heap; -1: never in it; -2: settled
+    steps = np.empty(moves.shape[0], dtype=np.int64)
+    for m in range(moves.shape[0]):
+        steps[m] = moves[m, 0] * stride + moves[m, 1]
     size = 0
     for di in range(2):
         for dj in range(2):
@@ -217,30 +268,13 @@ def _dijkstra(blocked: BoolArray, ci: int, cj: int, side: float, moves: NDArray[
                 i = c
             key[i], node[i] = lk, lv
             where[lv] = i
-        i = v // stride
-        j = v - i * stride
+        bits = masks[v]
         for m in range(moves.shape[0]):
-            di = moves[m, 0]
-            dj = moves[m, 1]
-            a, b = i + di, j + dj
-            if a < 0 or a > nx or b < 0 or b > ny:
+            if not (bits >> m) & 1:
                 continue
-            u = a * stride + b
+            u = v + steps[m]
             nd = d + side * lengths[m]
             if not nd < dist[u]:
-                continue
-            ci0, cj0 = min(i, a), min(j, b)
-            if dj == 0:  # along a horizontal side: a cell above or below it
-                ok = _free(blocked, ci0, j) or _free(blocked, ci0, j - 1)
-            elif di == 0:
-                ok = _free(blocked, i, cj0) or _free(blocked, i - 1, cj0)
-            else:  # the cells of its box: it crosses each (a row or column of them)
-                ok = True
-                for p in range(abs(di)):
-                    for q in range(abs(dj)):
-                        if not _free(blocked, ci0 + p, cj0 + q):
-                            ok = False
-            if not ok:
                 continue
             dist[u] = nd
             pos = where[u]
