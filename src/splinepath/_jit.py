@@ -27,7 +27,8 @@ KERNEL_MODULES = (
 
 @functools.cache
 def _kernel_sources_stamp() -> str:
-    """A digest of the kernel modules' modification times and sizes.
+    """A digest of the kernel modules' sources (their bytes: a checkout that rewrites a file
+    unchanged keeps every cache entry).
 
     numba keys a kernel's cache entry by its own bytecode and checks its own
     file's stamp only: after an edit to a kernel it calls (another module's,
@@ -36,14 +37,15 @@ def _kernel_sources_stamp() -> str:
     With this digest in every key, any edit to a kernel module recompiles.
     """
     here = os.path.dirname(os.path.abspath(__file__))
-    parts = []
+    digest = hashlib.sha256()
     for name in KERNEL_MODULES:
+        digest.update(name.encode())
         try:
-            st = os.stat(os.path.join(here, name))
-            parts.append(f"{name}:{st.st_mtime_ns}:{st.st_size}")
+            with open(os.path.join(here, name), "rb") as fh:
+                digest.update(fh.read())
         except OSError:
-            parts.append(f"{name}:-")
-    return hashlib.sha256("|".join(parts).encode()).hexdigest()
+            digest.update(b"-")
+    return digest.hexdigest()
 
 
 def jit(fn: _F) -> _F:
