@@ -15,8 +15,8 @@ from splinepath.motion import trajectory_of
 from splinepath.motion.energy import DriveModel, drive_energy
 from splinepath.motion.robot import TURTLEBOT3_BURGER as TB
 from splinepath.results import PlanStatus
-from splinepath.smoothing import EnergyTerm, _Fit, initial_knots, sample_parameters
-from splinepath.spline import chord_parameters
+from splinepath.methods.certified.fit import EnergyTerm, _Fit, initial_knots, sample_parameters
+from splinepath.curves.spline import chord_parameters
 
 from .conftest import WALL, make_scenario
 
@@ -97,8 +97,12 @@ def test_weighted_with_zero_weight_is_the_time_objective() -> None:
     fast = plan(sc, seed=1, objective="time", **LIMITS)
     zero = plan(sc, seed=1, objective="weighted", energy_weight=0.0, **LIMITS)
     np.testing.assert_array_equal(zero.knots, fast.knots)
-    heavy = plan(sc, seed=1, objective="weighted", energy_weight=100.0, **LIMITS)
-    assert heavy.certified and not np.array_equal(heavy.knots, fast.knots)
+    # A heavy weight changes the curve where energy matters: scenario 1's long bends. (On scenario 6's
+    # short gap the polished curve can end a hair worse than the time curve on some CPUs, numba's code
+    # differing in the last bits, and the time curve is then kept, rightly.)
+    fast1 = plan(bundled(1), seed=1, objective="time", **LIMITS)
+    heavy = plan(bundled(1), seed=1, objective="weighted", energy_weight=100.0, **LIMITS)
+    assert heavy.certified and not np.array_equal(heavy.knots, fast1.knots)
 
 
 def test_the_weighted_objective_keeps_both_certificates() -> None:
