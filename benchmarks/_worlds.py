@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 import splinepath as sp
-from splinepath.collision import CollisionChecker
-from splinepath.visibility import Arc, TangentPath
+from splinepath.world.collision import CollisionChecker
+from splinepath.planners.exact.visibility import Arc, TangentPath
 
 FAMILIES = ("mixed", "narrow", "corner", "thin_walls", "sealed")
 CLEARANCES = (0.0, 0.0, 0.005, 0.01)
@@ -159,7 +159,7 @@ def random_world(seed: int, count: int, side: float = 10.0, coverage: float = 0.
 
 
 def allowance(path: TangentPath, turn_radius: float) -> float:
-    """The curvature allowance of ``path`` at ``turn_radius`` (:func:`splinepath.frontend.curvature_allowance`)."""
-    from splinepath.frontend import curvature_allowance
+    """The curvature allowance of ``path`` at ``turn_radius`` (:func:`splinepath.methods.certified.front_end.curvature_allowance`)."""
+    from splinepath.methods.certified.front_end import curvature_allowance
 
     return curvature_allowance(path, turn_radius)

@@ -4,8 +4,8 @@
 
 For each method, clearance, scenario and seed: the continuous spline's
 length over the exact shortest length with that clearance
-(``splinepath.optimum.shortest_path``), whether the certificate holds, whether
-the independent checker ``splinepath check`` (splinepath.check) passes
+(``splinepath.planners.exact.optimum.shortest_path``), whether the certificate holds, whether
+the independent checker ``splinepath check`` (splinepath.verify.check) passes
 the written result, and the wall time. Prints medians with min-max per
 scenario and writes every run to a CSV.
 """
@@ -24,9 +24,9 @@ from typing import Any
 import numpy as np
 
 from splinepath import bundled, bundled_names, plan, result_to_dict
-from splinepath.check import check_result
+from splinepath.verify.check import check_result
 from splinepath.errors import SplinepathError
-from splinepath.optimum import shortest_path
+from splinepath.planners.exact.optimum import shortest_path
 
 
 

@@ -63,7 +63,7 @@ import numpy as np
 import splinepath
 from splinepath import CollisionChecker, bundled, plan
 from splinepath.pipeline import METHODS
-from splinepath.scenario import Scenario, bundled_names
+from splinepath.world.scenario import Scenario, bundled_names
 
 # ---------------------------------------------------------------------------
 # The peers. Each adapter takes a splinepath Scenario and returns plain data
@@ -281,7 +281,7 @@ def pathplanning_rrt_star(scenario: Scenario, *, seed: int, iterations: int) -> 
 # ---------------------------------------------------------------------------
 
 #: exact shortest lengths of the bundled scenarios (scenarios/README.md), used
-#: when splinepath.optimum is not there
+#: when splinepath.planners.exact.optimum is not there
 FALLBACK_OPTIMUM = {
     "scenario-1-bent": 2.2885,
     "scenario-2-spiral": 2.3900,
@@ -297,7 +297,7 @@ PATHPLANNING_BUDGETS = (250, 500, 1000, 2000, 4000, 8000, 16000, 32000)
 def optimum_length(scenario: Scenario) -> tuple[float, str]:
     """Exact shortest length and where it came from."""
     try:
-        from splinepath.optimum import shortest_path
+        from splinepath.planners.exact.optimum import shortest_path
     except ImportError:
         return FALLBACK_OPTIMUM[scenario.name], "table"
     return float(shortest_path(scenario).length), "optimum.shortest_path"

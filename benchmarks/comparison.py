@@ -61,8 +61,8 @@ from splinepath.experiments.comparison import (  # noqa: E402
     versions_line,
 )
 from splinepath.experiments.progress import progress_bar  # noqa: E402
-from splinepath.maps import OccupancyMap, scenario_from_map  # noqa: E402
-from splinepath.scenario import Scenario  # noqa: E402
+from splinepath.world.maps import OccupancyMap, scenario_from_map  # noqa: E402
+from splinepath.world.scenario import Scenario  # noqa: E402
 
 #: pooled cell of the depot maps, metres (5 x 5 of make_maps' 5 cm cells)
 MAP_CELL = 0.25

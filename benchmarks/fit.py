@@ -20,7 +20,7 @@
     allowance) and the sampled curvature x turn radius.
 
 Run it with ``PYTHONPATH`` pointing at another checkout's ``src`` to compare (part (a) needs
-``splinepath.rounding``).
+``splinepath.methods.certified.rounding``).
 """
 
 from __future__ import annotations
@@ -38,9 +38,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import splinepath as sp  # noqa: E402
 from _worlds import allowance, random_world  # noqa: E402
-from splinepath.collision import prepare  # noqa: E402
-from splinepath.scenario import bundled_names  # noqa: E402
-from splinepath.visibility import tangent_search  # noqa: E402
+from splinepath.world.collision import prepare  # noqa: E402
+from splinepath.world.scenario import bundled_names  # noqa: E402
+from splinepath.planners.exact.visibility import tangent_search  # noqa: E402
 
 
 def _best(f: Callable[[], Any], repeat: int) -> float:
@@ -54,11 +54,11 @@ def _best(f: Callable[[], Any], repeat: int) -> float:
 
 
 def part_a(repeat: int) -> None:
-    from splinepath import rounding
-    from splinepath import smoothing as sm
-    from splinepath.certificate import certify
-    from splinepath.frontend import visibility_front_end
-    from splinepath.spline import PathSpline
+    from splinepath.methods.certified import rounding
+    from splinepath.methods.certified import fit as sm
+    from splinepath.verify.certificate import certify
+    from splinepath.methods.certified.front_end import visibility_front_end
+    from splinepath.curves.spline import PathSpline
 
     print(f"\n(a) the rounded start's steps, ms (minimum of {repeat})")
     cols = ("spare", "path", "knots", "spline", "certify", "length", "curvature", "stage")
@@ -112,9 +112,9 @@ def part_b() -> None:
 def part_c(count: int, seeds: int) -> None:
     from threadpoolctl import threadpool_limits
 
-    from splinepath.frontend import visibility_front_end
+    from splinepath.methods.certified.front_end import visibility_front_end
     from splinepath.pipeline import CertifiedSettings, _fit_objective
-    from splinepath.smoothing import sample_parameters
+    from splinepath.methods.certified.fit import sample_parameters
 
     print(f"\n(c) random mixed worlds of {count} obstacles: the fit stage alone (front-end computed once)")
     print(f"{'seed':>4} {'front s':>8} {'fit s':>8} {'cpu s':>8} {'nfev':>5} {'certified':>9} {'/(opt+allow)':>12} "

@@ -45,11 +45,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import splinepath as sp  # noqa: E402
 from _worlds import allowance, random_world  # noqa: E402
-from splinepath.collision import CollisionChecker, prepare  # noqa: E402
+from splinepath.world.collision import CollisionChecker, prepare  # noqa: E402
 from splinepath.errors import NoPathExists  # noqa: E402
 from splinepath.pipeline import CertifiedSettings  # noqa: E402
-from splinepath.scenario import bundled_names  # noqa: E402
-from splinepath.visibility import tangent_search  # noqa: E402
+from splinepath.world.scenario import bundled_names  # noqa: E402
+from splinepath.planners.exact.visibility import tangent_search  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
 

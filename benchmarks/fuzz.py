@@ -11,8 +11,8 @@ sealed (the goal in a box, closed or with a gap); clearance 0, 0.005 or 0.01 m (
 
 For each world: ``splinepath.plan`` (certified, default settings, ``seed``), then
 
-* a certified result is checked with ``splinepath.check.check_result`` (shapely, independent);
-* NoPathExists is compared with the shapely visibility graph (``splinepath.optimum``);
+* a certified result is checked with ``splinepath.verify.check.check_result`` (shapely, independent);
+* NoPathExists is compared with the shapely visibility graph (``splinepath.planners.exact.optimum``);
 * length / optimum: the curve's length over the shapely lower bound of the optimum, and over
   the exact optimum (tangent search) plus the estimated curvature allowance
   (``_worlds.allowance`` at the default turn radius).
@@ -49,10 +49,10 @@ def run_one(seed: int) -> dict[str, Any]:
 
     import splinepath as sp
     from _worlds import allowance, fuzz_world
-    from splinepath.check import check_result
+    from splinepath.verify.check import check_result
     from splinepath.errors import NoPathExists, NoPathFound, SplinepathError
     from splinepath.io import result_to_dict
-    from splinepath.optimum import shortest_path
+    from splinepath.planners.exact.optimum import shortest_path
     from splinepath.pipeline import CertifiedSettings
 
     family, sc, clearance = fuzz_world(seed)
@@ -86,7 +86,7 @@ def run_one(seed: int) -> dict[str, Any]:
         row["check_ok"] = report.ok
         if not report.ok:
             row["problem"] = "; ".join(report.problems)[:200]
-    from splinepath.visibility import tangent_search
+    from splinepath.planners.exact.visibility import tangent_search
 
     tangent = tangent_search(result.checker, sc.start, sc.goal)
     radius = CertifiedSettings().min_turn_radius * sc.diagonal
@@ -141,7 +141,7 @@ def summary(rows: list[dict[str, str]]) -> str:
         fams[r["family"]] = fams.get(r["family"], 0) + 1
     out.append("families: " + ", ".join(f"{k} {v}" for k, v in sorted(fams.items())))
     colliding = [r for r in rows if r["outcome"] == "certified" and r["check_ok"] != "True"]
-    out.append(f"certified but failing splinepath.check: {len(colliding)}"
+    out.append(f"certified but failing splinepath.verify.check: {len(colliding)}"
                + ("" if not colliding else " (seeds " + ", ".join(r["seed"] for r in colliding) + ")"))
     wrong = [r for r in rows if r["outcome"] == "no_path_exists" and r["oracle"] == "path"]
     wrong_nd = [r for r in wrong if r["degenerate"] != "True"]

@@ -7,12 +7,12 @@ clearance (0; 0.02 m square, where rectangles grow into rectangles; 0.02 m
 Euclidean), warm (one untimed run first, then ``--repeats`` timed runs,
 medians):
 
-* **GCS** (``splinepath.planners.gcs``, default settings): the regions (exact
+* **GCS** (``splinepath.planners.peers.gcs``, default settings): the regions (exact
   free boxes, or IRIS regions with the share of the free area they cover),
   the time of building them, GCS's solve time (``SolvePath``: convex
   relaxation + rounding) and the planner's whole time (regions, solve, our
   certificate, its polyline); its continuous curve's length over the exact
-  optimum (``splinepath.optimum.shortest_path``), whether our certificate
+  optimum (``splinepath.planners.exact.optimum.shortest_path``), whether our certificate
   proves it collision-free, its largest curvature (sampled).
 * **Ours**: ``plan()`` with its defaults (the certified method, default
   ``min_turn_radius`` 0.003 x diagonal) and with ``min_turn_radius=0``
@@ -32,7 +32,7 @@ clearance 0.02 m, with IRIS asked for that coverage.
     python benchmarks/gcs.py --generated [--seeds 3] [--budget 40] [--families maze ...]
 
 GCS alone (one run each, default settings, clearance 0) on the generated
-families (``splinepath.generate``, seeds 0..N-1): status, regions, coverage,
+families (``splinepath.world.generate``, seeds 0..N-1): status, regions, coverage,
 time, length over the optimum.
 """
 
@@ -50,7 +50,7 @@ from typing import Any
 import numpy as np
 
 from splinepath import CollisionChecker, bundled, bundled_names, plan, shortest_path
-from splinepath.piecewise import PiecewiseCubic
+from splinepath.curves.piecewise import PiecewiseCubic
 from splinepath.planners import get_planner
 
 CONFIGS = ((0.0, "disc"), (0.02, "square"), (0.02, "disc"))
@@ -104,7 +104,7 @@ def run(name: str, clearance: float, shape: str, repeats: int) -> dict[str, Any]
 
 
 def generated(seeds: int, budget: int | None, kinds: list[str] | None) -> int:
-    from splinepath.generate import GENERATORS, generate
+    from splinepath.world.generate import GENERATORS, generate
 
     print("| family | seed | obstacles | GCS status | regions | coverage | regions s | solve s | total s "
           "| length / opt | certified |")

@@ -18,8 +18,8 @@ from pathlib import Path
 
 from splinepath import shortest_path
 from splinepath.errors import NoPathFound
-from splinepath.generate import GENERATORS, generate
-from splinepath.plotting import new_figure, plot_scenario, save_figure
+from splinepath.world.generate import GENERATORS, generate
+from splinepath.io.plotting import new_figure, plot_scenario, save_figure
 
 
 def draw_figure(path: Path, seed: int) -> None:

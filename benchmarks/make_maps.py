@@ -149,7 +149,7 @@ def main() -> None:
     ap.add_argument("out_dir")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
-    from splinepath.maps import load_map
+    from splinepath.world.maps import load_map
 
     for name, path in make_maps(args.out_dir, seed=args.seed).items():
         m = load_map(path)

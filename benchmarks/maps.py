@@ -57,9 +57,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from make_maps import make_maps  # noqa: E402
 
 from splinepath import CollisionChecker  # noqa: E402
-from splinepath.maps import OccupancyMap, load_map, scenario_from_map  # noqa: E402
+from splinepath.world.maps import OccupancyMap, load_map, scenario_from_map  # noqa: E402
 from splinepath.planners import grid_astar, theta_star  # noqa: E402
-from splinepath.scenario import Scenario  # noqa: E402
+from splinepath.world.scenario import Scenario  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -112,7 +112,7 @@ def certified_plan(scenario: Scenario, radius: float, cap_s: float,
     import signal
 
     import splinepath as sp
-    from splinepath.collision import prepare
+    from splinepath.world.collision import prepare
 
     def alarm(*_: Any) -> None:
         raise _Timeout

@@ -4,7 +4,7 @@
 
 Worlds: the six bundled scenarios, and ``--seeds`` seeds (1 ..) of each
 generated family in ``--families`` (default branching_corridors,
-balls_and_walls, office; :func:`splinepath.generate`). Each world is planned
+balls_and_walls, office; :func:`splinepath.world.generate`). Each world is planned
 by the certified method (seed 1, a point robot) with each objective:
 
 * ``length``: the default, the shortest certified curve;
@@ -44,12 +44,12 @@ import numpy as np
 
 from splinepath import SplinepathError, bundled, plan
 from splinepath.experiments.reproduction import BURGER_DRIVE
-from splinepath.generate import generate
+from splinepath.world.generate import generate
 from splinepath.motion import trajectory_of
 from splinepath.motion.energy import G, DriveModel, drive_energy
 from splinepath.motion.robot import TURTLEBOT3_BURGER as TB
-from splinepath.scenario import Scenario
-from splinepath.smoothing import EnergyTerm, sample_parameters
+from splinepath.world.scenario import Scenario
+from splinepath.methods.certified.fit import EnergyTerm, sample_parameters
 
 OBJECTIVES = ("length", "time", "energy", "weighted")
 DRIVE = DriveModel(**BURGER_DRIVE)  # type: ignore[arg-type]

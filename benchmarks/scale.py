@@ -37,7 +37,7 @@ from splinepath import CollisionChecker, NoPathFound, bundled, plan
 from splinepath import geometry as g
 from splinepath.pipeline import METHODS
 from splinepath.planners import Problem, rrt_star
-from splinepath.scenario import Rectangle, Scenario, bundled_names
+from splinepath.world.scenario import Rectangle, Scenario, bundled_names
 
 
 def random_world(n_obstacles: int, size: float, *, seed: int = 0, coverage: float = 0.15) -> Scenario:
@@ -143,7 +143,7 @@ def scaled(scenario: Scenario, factor: float) -> Scenario:
 
 def scaled_rows(names: list[str], factors: list[float], methods: list[str], seeds: int) -> list[dict[str, Any]]:
     """The bundled scenarios blown up: length over optimum should not depend on the scale."""
-    from splinepath.optimum import shortest_path
+    from splinepath.planners.exact.optimum import shortest_path
 
     rows = []
     for name in names:
@@ -191,7 +191,7 @@ def planning_process_rss() -> float:
         "threadpool_limits(limits=1)\n"
         "from splinepath import bundled, plan\n"
         "from splinepath.pipeline import METHODS\n"
-        "from splinepath.scenario import bundled_names\n"
+        "from splinepath.world.scenario import bundled_names\n"
         "for n in bundled_names():\n"
         "    for m in METHODS:\n"
         "        plan(bundled(n), method=m, seed=0)\n"

@@ -62,12 +62,12 @@ try:
 except ImportError:
     pass
 t.append(time.perf_counter())
-import splinepath.cli, splinepath.motion.request, splinepath.pipeline, splinepath.io, splinepath.summary
+import splinepath.cli, splinepath.motion.request, splinepath.pipeline, splinepath.io, splinepath.io.summary
 t.append(time.perf_counter())
 import numpy as np
-from splinepath.collision import CollisionChecker
+from splinepath.world.collision import CollisionChecker
 from splinepath.pipeline import plan
-from splinepath.scenario import bundled
+from splinepath.world.scenario import bundled
 sc = bundled(3)
 CollisionChecker(sc).points_valid(np.array([[0.5, 0.5]])); t.append(time.perf_counter())
 plan(sc, seed=1); t.append(time.perf_counter())

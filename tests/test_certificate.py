@@ -175,7 +175,7 @@ def test_a_curve_running_exactly_at_the_clearance_is_undecided_within_the_budget
     # A straight curve along the border: every interval stays open; the
     # certificate must stop at its interval budget and never call it safe.
     from splinepath import PathSpline, certify
-    from splinepath.certificate import CertificateStatus
+    from splinepath.verify.certificate import CertificateStatus
 
     sc = make_scenario(start=(0.1, 0.2), goal=(0.9, 0.2))
     line = PathSpline(np.array([[0.1, 0.0], [0.5, 0.0], [0.9, 0.0]]))

@@ -12,7 +12,7 @@ from scipy.interpolate import CubicSpline
 from typer.testing import CliRunner
 
 import splinepath as sp
-from splinepath.check import CheckInputError, check_files, check_result
+from splinepath.verify.check import CheckInputError, check_files, check_result
 from splinepath.cli import app
 from splinepath.errors import EXIT_NOT_PROVEN
 from splinepath.io import result_to_dict

@@ -8,9 +8,9 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 from splinepath import bundled, plan
-from splinepath.curvature import CurvatureStatus, certify_curvature
+from splinepath.verify.curvature import CurvatureStatus, certify_curvature
 from splinepath.results import PlanStatus
-from splinepath.spline import PathSpline
+from splinepath.curves.spline import PathSpline
 
 
 def dense_max_curvature(spline: PathSpline, n: int = 200_001) -> float:

@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from splinepath.dilution import dilute, dilution_indices
+from splinepath.methods.paper.dilution import dilute, dilution_indices
 
 from .conftest import make_scenario
 

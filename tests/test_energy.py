@@ -9,7 +9,7 @@ from splinepath.errors import MotionError
 from splinepath.motion.energy import G, DriveModel, drive_energy
 from splinepath.motion.profile import velocity_profile
 from splinepath.motion.robot import RobotModel
-from splinepath.spline import PathSpline
+from splinepath.curves.spline import PathSpline
 
 
 def test_a_straight_line_at_constant_speed_costs_rolling_resistance_over_efficiency() -> None:

@@ -24,7 +24,7 @@ from splinepath.errors import (
     SplinepathError,
     exit_code,
 )
-from splinepath.validation import check_precision
+from splinepath.world.validation import check_precision
 
 from .conftest import WALL, make_scenario
 
@@ -180,7 +180,7 @@ def test_scenario_fields_take_numpy() -> None:
 
 
 def test_a_prepared_world_is_checked_for_precision_once_and_its_ends_every_time() -> None:
-    from splinepath.collision import prepare
+    from splinepath.world.collision import prepare
 
     far = sp.Scenario((0, 0, 1, 1), (0.1, 0.1), (0.9, 0.9), [sp.Rectangle(1e10, 0.4, 1e10 + 0.1, 0.6)])
     world = prepare(far)

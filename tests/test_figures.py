@@ -7,8 +7,8 @@ import pathlib
 import numpy as np
 
 from splinepath import bundled
-from splinepath.figures import figure_convergence, figure_path, figure_paths
-from splinepath.plotting import MAP_OCCUPIED, MAP_UNKNOWN, MAP_UNKNOWN_FREE, PlanDrawing, plot_result, result_figure
+from splinepath.io.figures import figure_convergence, figure_path, figure_paths
+from splinepath.io.plotting import MAP_OCCUPIED, MAP_UNKNOWN, MAP_UNKNOWN_FREE, PlanDrawing, plot_result, result_figure
 
 
 def drawing(*, clearance: float = 0.0, witness: bool = True) -> PlanDrawing:
@@ -72,8 +72,8 @@ def test_fig2_letters_once_each_and_axes_not_scaled_by_the_penalty() -> None:
 def _map_drawing(*, allow_unknown: bool = False, clearance: float = 0.1) -> PlanDrawing:
     """A 6 x 10 map at 0.5 m (origin (-1, 2)): an unknown ring, a wall, a corner pixel at the top
     left of the free part, and a circle added to the map."""
-    from splinepath.maps import OccupancyMap, scenario_from_map
-    from splinepath.shapes import Circle
+    from splinepath.world.maps import OccupancyMap, scenario_from_map
+    from splinepath.world.shapes import Circle
 
     image = np.zeros((6, 10), dtype=np.int8)  # image orientation, row 0 at the top: 0 free
     image[0, :] = image[-1, :] = image[:, 0] = image[:, -1] = 2  # unknown ring
@@ -139,8 +139,8 @@ def test_unknown_cells_made_free_are_drawn_apart_and_keep_the_whole_map_in_view(
 def test_a_wide_map_is_saved_without_white_margins(tmp_path: pathlib.Path) -> None:
     from matplotlib.image import imread
 
-    from splinepath.maps import OccupancyMap, scenario_from_map
-    from splinepath.plotting import plot_scenario, save_figure
+    from splinepath.world.maps import OccupancyMap, scenario_from_map
+    from splinepath.io.plotting import plot_scenario, save_figure
 
     occ = np.zeros((20, 120), dtype=bool)
     occ[:, 0] = occ[:, -1] = occ[0] = occ[-1] = True
@@ -161,8 +161,8 @@ def test_a_wide_map_is_saved_without_white_margins(tmp_path: pathlib.Path) -> No
 
 
 def test_the_view_is_cut_to_the_free_part_when_only_obstacle_cells_lie_outside() -> None:
-    from splinepath.maps import OccupancyMap, scenario_from_map
-    from splinepath.plotting import view_box
+    from splinepath.world.maps import OccupancyMap, scenario_from_map
+    from splinepath.io.plotting import view_box
 
     unknown = np.ones((40, 40), dtype=bool)
     unknown[15:25, 10:30] = False  # a free room in unknown surroundings, as a scanned building

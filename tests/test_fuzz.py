@@ -15,11 +15,11 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 import splinepath as sp
-from splinepath.check import check_result
+from splinepath.verify.check import check_result
 from splinepath.cli import _not_certified_warning, app
 from splinepath.errors import SplinepathError
 from splinepath.io import result_to_dict
-from splinepath.validation import check_precision
+from splinepath.world.validation import check_precision
 
 from .conftest import WALL, make_scenario
 

@@ -13,10 +13,10 @@ import pytest
 import shapely
 
 from splinepath import CollisionChecker, Scenario, SplinepathError
-from splinepath.certificate import CertificateStatus, certify
-from splinepath.piecewise import PiecewiseCubic
+from splinepath.verify.certificate import CertificateStatus, certify
+from splinepath.curves.piecewise import PiecewiseCubic
 from splinepath.planners import PlannerStatus, get_planner
-from splinepath.planners.gcs import box_adjacency, free_boxes, world_boxes
+from splinepath.planners.peers.gcs import box_adjacency, free_boxes, world_boxes
 
 from .conftest import GOAL_BOX, make_scenario
 
@@ -190,7 +190,7 @@ def test_without_drake_it_says_which_extra(monkeypatch: pytest.MonkeyPatch) -> N
 
 
 def test_grown_polygons_hold_the_exact_grown_set_and_little_more() -> None:
-    from splinepath.planners.gcs import grown_polygon
+    from splinepath.planners.peers.gcs import grown_polygon
 
     tri = np.array([[0.0, 0.0], [1.0, 0.0], [0.2, 0.6]])
     for d in (0.01, 0.3):

@@ -13,9 +13,9 @@ from typer.testing import CliRunner
 
 from splinepath import CollisionChecker, NoPathFound, ScenarioError, shortest_path
 from splinepath.cli import app
-from splinepath.generate import GENERATORS, _bounds_of, _grid_connected, ends_connected, generate, narrow_tunnels
+from splinepath.world.generate import GENERATORS, _bounds_of, _grid_connected, ends_connected, generate, narrow_tunnels
 from splinepath.io import load_scenario
-from splinepath.shapes import Circle, Polygon, Rectangle
+from splinepath.world.shapes import Circle, Polygon, Rectangle
 
 #: small instances, so that the exact optimum answers in milliseconds
 SMALL: dict[str, dict[str, Any]] = {
@@ -202,7 +202,7 @@ def _naive_connected(sc: Any, c: float) -> bool:
     """Start and goal in one part of the domain minus the union of *every* grown obstacle."""
     import shapely
 
-    from splinepath.generate import _grown_outer
+    from splinepath.world.generate import _grown_outer
 
     x0, y0, x1, y1 = sc.domain
     region = shapely.difference(shapely.box(x0 + c, y0 + c, x1 - c, y1 - c),

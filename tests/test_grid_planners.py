@@ -10,8 +10,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from splinepath import CollisionChecker
-from splinepath.maps import OccupancyMap, scenario_from_map
-from splinepath.optimum import shortest_path
+from splinepath.world.maps import OccupancyMap, scenario_from_map
+from splinepath.planners.exact.optimum import shortest_path
 from splinepath.planners import GridPlanResult, GridPlanStatus, grid_astar, theta_star
 
 from .conftest import make_scenario

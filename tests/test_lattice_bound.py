@@ -12,12 +12,12 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import splinepath as sp
-from splinepath import lattice_bound as lb
-from splinepath import visibility
-from splinepath.collision import CollisionChecker
+from splinepath.planners.exact import lattice_bound as lb
+from splinepath.planners.exact import visibility
+from splinepath.world.collision import CollisionChecker
 from splinepath.errors import SplinepathError
-from splinepath.generate import generate
-from splinepath.visibility import tangent_search
+from splinepath.world.generate import generate
+from splinepath.planners.exact.visibility import tangent_search
 
 from .test_visibility import obstacles
 
@@ -278,7 +278,7 @@ def test_a_fan_proven_blocked_is_blocked_on_every_ray(kind: str, seed: int) -> N
     """ray_blocked_at: where it proves a fan of departures blocked at t, the point at t on every ray of
     the fan (tangent to the circle in its winding, any direction in the bin) is invalid; and so where
     ray_proven_at proves the next fans blocked at that t (as _shell tries first)."""
-    from splinepath.lattice_bound import fan_of_bin, ray_blocked_at, ray_field, ray_proven_at
+    from splinepath.planners.exact.lattice_bound import fan_of_bin, ray_blocked_at, ray_field, ray_proven_at
 
     checker = _checker(kind, seed, 0.004)
     circles = checker.tangent_circles()

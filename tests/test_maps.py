@@ -11,8 +11,8 @@ from PIL import Image
 
 from splinepath import CollisionChecker
 from splinepath.errors import GoalInCollision, MapError, ScenarioError, StartInCollision
-from splinepath.maps import MAX_CELLS, MapMode, OccupancyMap, classify, load_map, scenario_from_map
-from splinepath.scenario import Rectangle
+from splinepath.world.maps import MAX_CELLS, MapMode, OccupancyMap, classify, load_map, scenario_from_map
+from splinepath.world.scenario import Rectangle
 
 #: A 3 x 4 image (row 0 at the top): 0 occupied, 254 free, 205 unknown.
 PIXELS = np.array(

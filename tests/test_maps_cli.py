@@ -95,8 +95,8 @@ def test_splinepath_check_reads_maps(tmp_path: Path) -> None:
 
 
 def test_the_check_verifies_the_merged_cells() -> None:
-    from splinepath.check import CheckInputError, _verify_cover
-    from splinepath.maps import OccupancyMap
+    from splinepath.verify.check import CheckInputError, _verify_cover
+    from splinepath.world.maps import OccupancyMap
 
     rng = np.random.default_rng(0)
     cells = rng.random((30, 50)) < 0.3

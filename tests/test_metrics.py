@@ -9,7 +9,7 @@ import pytest
 from scipy.interpolate import PchipInterpolator
 
 from splinepath import CollisionChecker, PathSpline, Scenario
-from splinepath.metrics import knot_jumps, path_metrics
+from splinepath.verify.metrics import knot_jumps, path_metrics
 
 KNOTS = np.array([[0.1, 0.1], [0.3, 0.5], [0.5, 0.4], [0.6, 0.8], [0.9, 0.9]])
 

@@ -26,7 +26,7 @@ from splinepath.motion import (
     trajectory_of,
     velocity_profile,
 )
-from splinepath.spline import heading_tangent
+from splinepath.curves.spline import heading_tangent
 
 WAVE = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, -1.0], [6.0, 2.0], [8.0, 0.0]])
 LINE = np.array([[0.0, 0.0], [1.0, 0.0]])
@@ -232,8 +232,8 @@ def test_durations_table() -> None:
 
 
 def test_plots_and_animation(tmp_path: Path) -> None:
-    from splinepath.motion.plots import animate, plot_path_by_speed, plot_speed
-    from splinepath.plotting import new_figure
+    from splinepath.io.motion_plots import animate, plot_path_by_speed, plot_speed
+    from splinepath.io.plotting import new_figure
 
     tr = trajectory_of(PathSpline(WAVE), RobotModel(v_max=1.0, a_max=0.5, radius=0.3), ds=0.05)
     _, (a, b) = new_figure(1, 2)

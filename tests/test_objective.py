@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from splinepath import CollisionChecker, PathSpline, Scenario
-from splinepath.objective import (
+from splinepath.methods.paper.objective import (
     DELTA_DOMAIN,
     DELTA_OBSTACLE,
     CrObjective,
@@ -14,7 +14,7 @@ from splinepath.objective import (
     obstacle_penalty,
     shift_bounds,
 )
-from splinepath.spline import polyline_length
+from splinepath.curves.spline import polyline_length
 
 from .conftest import make_scenario
 

@@ -9,7 +9,7 @@ import pytest
 import shapely
 
 from splinepath import GoalInCollision, NoPathFound, Rectangle, Scenario, StartInCollision, bundled
-from splinepath.optimum import polygonal_bracket, OptimalPath, shortest_path
+from splinepath.planners.exact.optimum import polygonal_bracket, OptimalPath, shortest_path
 
 #: ../shared/scenarios/README.md, "exact shortest length"
 README_LENGTHS = {1: 2.2885, 2: 2.3900, 3: 2.9511, 4: 1.5256, 5: 1.6896, 6: 1.3416}

@@ -19,10 +19,10 @@ from splinepath import (
     plan,
     result_to_dict,
 )
-from splinepath.objective import DELTA_DOMAIN, DELTA_OBSTACLE, CrObjective, domain_penalty, obstacle_penalty
+from splinepath.methods.paper.objective import DELTA_DOMAIN, DELTA_OBSTACLE, CrObjective, domain_penalty, obstacle_penalty
 from splinepath.errors import NoPathExists
-from splinepath.optimum import shortest_path
-from splinepath.spline import polyline_length
+from splinepath.planners.exact.optimum import shortest_path
+from splinepath.curves.spline import polyline_length
 
 from .conftest import GOAL_BOX, make_scenario, points_in_collision, polyline_collides
 

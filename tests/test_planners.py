@@ -193,7 +193,7 @@ def test_trajopt_subproblem_solver_matches_slsqp() -> None:
 
     from scipy.optimize import minimize
 
-    hinge_qp = sys.modules["splinepath.planners.trajopt"].hinge_qp
+    hinge_qp = sys.modules["splinepath.planners.optimizing.trajopt"].hinge_qp
     rng = np.random.default_rng(0)
     n, m, mu = 12, 20, 10.0
     lap = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
@@ -276,7 +276,7 @@ def test_ompl_exact_motions_do_not_step_over_a_thin_wall() -> None:
 
 def test_the_visibility_planner_gives_a_valid_polyline_within_a_thousandth_of_the_optimum() -> None:
     from splinepath.planners import get_planner
-    from splinepath.visibility import tangent_search
+    from splinepath.planners.exact.visibility import tangent_search
 
     sc = sp.bundled("scenario-2-spiral")
     for clearance in (0.0, 0.02):

@@ -12,10 +12,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import splinepath as sp
-from splinepath.collision import CollisionChecker
+from splinepath.world.collision import CollisionChecker
 from splinepath.errors import NoPathExists
-from splinepath.optimum import free_region
-from splinepath.visibility import RELATIVE_TOLERANCE, SearchStatus, tangent_search
+from splinepath.planners.exact.optimum import free_region
+from splinepath.planners.exact.visibility import RELATIVE_TOLERANCE, SearchStatus, tangent_search
 
 from .test_visibility import UNIT, _world, coord, obstacles
 

@@ -15,8 +15,8 @@ from typer.testing import CliRunner
 
 from splinepath import Rectangle, Scenario, bundled, plan
 from splinepath.cli import app
-from splinepath.optimum import shortest_path
-from splinepath.reproduce import (
+from splinepath.planners.exact.optimum import shortest_path
+from splinepath.experiments.reproduce import (
     PAPER_TABLE2,
     Reproduction,
     RunRecord,

@@ -9,14 +9,14 @@ import numpy as np
 import pytest
 
 import splinepath as sp
-from splinepath.certificate import certify
-from splinepath.check import check_result
-from splinepath.collision import CollisionChecker
-from splinepath.frontend import curvature_allowance
+from splinepath.verify.certificate import certify
+from splinepath.verify.check import check_result
+from splinepath.world.collision import CollisionChecker
+from splinepath.methods.certified.front_end import curvature_allowance
 from splinepath.io import result_to_dict
-from splinepath.rounding import _farthest_center, bends, rounded_knots, rounded_path
-from splinepath.spline import PathSpline
-from splinepath.visibility import tangent_search
+from splinepath.methods.certified.rounding import _farthest_center, bends, rounded_knots, rounded_path
+from splinepath.curves.spline import PathSpline
+from splinepath.planners.exact.visibility import tangent_search
 
 UNIT = (0.0, 0.0, 1.0, 1.0)
 DIAG = math.sqrt(2.0)
@@ -153,6 +153,6 @@ def test_close_bends_of_small_turns_are_rounded_apart() -> None:
 @pytest.mark.parametrize("seed", [22, 24])
 def test_dense_forests_certify_from_the_rounded_start(seed: int) -> None:
     # 1 000 mixed shapes in a 10 m square: the fit ran on 5 of seeds 0-24 (0.7-3.5 s), here on none.
-    from splinepath.generate import forest
+    from splinepath.world.generate import forest
 
     _assert_rounded_start_alone(forest(seed=seed, n=1000, coverage=0.12))

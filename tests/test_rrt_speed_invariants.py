@@ -12,7 +12,7 @@ from scipy.interpolate import CubicSpline
 from splinepath import CollisionChecker, bundled
 from splinepath.planners import Problem, rrt_star
 from splinepath.results import RRTStatus
-from splinepath.spline import chord_parameters, natural_moments, sample_splines
+from splinepath.curves.spline import chord_parameters, natural_moments, sample_splines
 
 #: exact shortest lengths of the bundled scenarios (scenarios/README.md)
 OPTIMUM = {1: 2.2885, 2: 2.3900, 3: 2.9511, 4: 1.5256, 5: 1.6896, 6: 1.3416}

@@ -8,7 +8,7 @@ import pytest
 from splinepath import CollisionChecker, NoPathFound, Scenario, bundled
 from splinepath.planners import Problem, rrt_star
 from splinepath.results import RRTStatus
-from splinepath.spline import polyline_length
+from splinepath.curves.spline import polyline_length
 
 from .conftest import make_scenario, polyline_collides
 

@@ -17,7 +17,7 @@ from splinepath import (
     bundled,
     bundled_names,
 )
-from splinepath.scenario import resolve_bundled
+from splinepath.world.scenario import resolve_bundled
 
 from .conftest import make_scenario
 

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from splinepath import CollisionChecker, bundled, plan
-from splinepath.optimum import shortest_path
+from splinepath.planners.exact.optimum import shortest_path
 from splinepath.planners import Problem, rrt_star
-from splinepath.shortening import shortcut, taut_path
-from splinepath.smoothing import _Fit, initial_knots, smooth_certified
-from splinepath.spline import chord_parameters, polyline_length
+from splinepath.methods.certified.shortening import shortcut, taut_path
+from splinepath.methods.certified.fit import _Fit, initial_knots, smooth_certified
+from splinepath.curves.spline import chord_parameters, polyline_length
 
 from .conftest import WALL, make_scenario
 
@@ -111,7 +111,7 @@ def test_fit_gradient_with_curvature_limit_matches_finite_differences() -> None:
 
 
 def test_clearance_penalty_sums_one_term_per_obstacle_and_border_side() -> None:
-    from splinepath.smoothing import clearance_penalty
+    from splinepath.methods.certified.fit import clearance_penalty
 
     from .conftest import obstacle_signed_distance, random_mixed_world
 

@@ -10,8 +10,8 @@ from scipy.interpolate import CubicSpline
 from shapely import STRtree, linestrings, points
 
 from splinepath import PathSpline
-from splinepath.metrics import knot_jumps
-from splinepath.spline import (
+from splinepath.verify.metrics import knot_jumps
+from splinepath.curves.spline import (
     chord_parameters,
     natural_moments,
     polyline_length,
@@ -170,7 +170,7 @@ def test_bad_knots_raise(shape: tuple[int, ...]) -> None:
 
 from scipy.integrate import quad  # noqa: E402
 
-from splinepath.spline import basis_matrix, heading_tangent  # noqa: E402
+from splinepath.curves.spline import basis_matrix, heading_tangent  # noqa: E402
 
 
 def _quad_length(sp: PathSpline, a: float, b: float) -> float:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from splinepath.optimizers import vct_pso
-from splinepath.optimizers.vct_pso import clamp_to_bounds, velocity_update
+from splinepath.methods.paper.vct_pso import clamp_to_bounds, velocity_update
 from splinepath.results import OptimizeResult
 
 

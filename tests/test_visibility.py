@@ -13,12 +13,12 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import splinepath as sp
-from splinepath.check import check_result
-from splinepath.collision import CollisionChecker
+from splinepath.verify.check import check_result
+from splinepath.world.collision import CollisionChecker
 from splinepath.errors import NoPathExists, NoPathFound, SplinepathError
 from splinepath.io import result_to_dict
-from splinepath.optimum import shortest_path
-from splinepath.visibility import RELATIVE_TOLERANCE, Arc, SearchStatus, tangent_search
+from splinepath.planners.exact.optimum import shortest_path
+from splinepath.planners.exact.visibility import RELATIVE_TOLERANCE, Arc, SearchStatus, tangent_search
 
 UNIT = (0.0, 0.0, 1.0, 1.0)
 DIAG = math.sqrt(2.0)
@@ -361,7 +361,7 @@ def _shell_of(centers: np.ndarray, radii: np.ndarray, target: np.ndarray, state:
               lo: float, hi: float) -> tuple[set[tuple[int, float]], bool]:
     """The candidates (id, rounded g) of ``_shell`` for a state on circle ``state[0]`` (winding
     ``state[1]``, arrival angle ``state[2]``, g 0) with ``f`` in ``(lo, hi]``, and its "everything"."""
-    from splinepath import visibility as vis
+    from splinepath.planners.exact import visibility as vis
 
     n = centers.shape[0]
     a0s, sweeps = np.zeros(n), np.full(n, 2 * math.pi)

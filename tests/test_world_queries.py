@@ -18,7 +18,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from splinepath import CollisionChecker, Scenario
-from splinepath.collision import PreparedWorld
+from splinepath.world.collision import PreparedWorld
 
 from .conftest import obstacle_distance, obstacle_signed_distance, random_mixed_world
 
@@ -188,7 +188,8 @@ def test_prepared_world_hands_out_one_checker_per_clearance() -> None:
 
 
 SHAPE_KINDS = {"Rectangle", "Circle", "Polygon"}
-FAMILY_MODULES = {"shapes", "geometry", "scenario.py", "maps.py", "generate.py", "__init__.py", "plotting.py", "figures.py", "io.py"}
+#: the world model (its folder), the kernels behind the checker, the package's face, and the figures that draw shapes
+FAMILY_MODULES = {"world", "geometry", "__init__.py", "io/plotting.py", "io/figures.py", "io/files.py"}
 
 
 def test_no_module_outside_the_world_model_names_a_shape_kind() -> None:
@@ -205,7 +206,7 @@ def test_no_module_outside_the_world_model_names_a_shape_kind() -> None:
             if ours and any(a.name in SHAPE_KINDS for a in node.names):  # type: ignore[union-attr]
                 offenders.append(f"{rel} imports {[a.name for a in node.names if a.name in SHAPE_KINDS]}")
             internal = isinstance(node, ast.ImportFrom) and node.level > 0 and node.module
-            if internal and node.module.split(".")[0] == "geometry" and str(rel) != "collision.py":  # type: ignore[union-attr]
+            if internal and node.module.split(".")[0] == "geometry" and rel.parts[0] != "world":  # type: ignore[union-attr]
                 offenders.append(f"{rel} imports {node.module}")  # type: ignore[union-attr]
             if isinstance(node, ast.Attribute) and node.attr == "rects":
                 offenders.append(f"{rel} reads .rects")

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from ._lazy import lazy_names
+from ._lazy import lazy_names, legacy_modules
 
 from .errors import (
     GoalInCollision,
@@ -27,33 +27,33 @@ from .errors import (
 )
 
 if TYPE_CHECKING:
-    from .certificate import Certificate, CertificateStatus, certify
-    from .collision import CollisionChecker, PreparedWorld, prepare
-    from .io import load_scenario, result_to_dict, write_result
-    from .optimum import OptimalPath, shortest_path
+    from .verify.certificate import Certificate, CertificateStatus, certify
+    from .world.collision import CollisionChecker, PreparedWorld, prepare
+    from .io.files import load_scenario, result_to_dict, write_result
+    from .planners.exact.optimum import OptimalPath, shortest_path
     from .pipeline import METHODS, CertifiedSettings, PaperSettings, PlanResult, plan
     from .results import OptimizeResult, PlanStatus, RRTStarResult
-    from .scenario import Scenario, bundled, bundled_names
-    from .shapes import Circle, Polygon, Rectangle
-    from .spline import PathSpline
+    from .world.scenario import Scenario, bundled, bundled_names
+    from .world.shapes import Circle, Polygon, Rectangle
+    from .curves.spline import PathSpline
 
 __version__ = "0.1.0"
 
 #: public name -> the submodule that defines it (imported on first access)
 _LAZY = {
-    "Certificate": "certificate",
-    "CertificateStatus": "certificate",
-    "certify": "certificate",
-    "CollisionChecker": "collision",
-    "PreparedWorld": "collision",
-    "prepare": "collision",
-    "Circle": "shapes",
-    "Polygon": "shapes",
-    "load_scenario": "io",
-    "result_to_dict": "io",
-    "write_result": "io",
-    "OptimalPath": "optimum",
-    "shortest_path": "optimum",
+    "Certificate": "verify.certificate",
+    "CertificateStatus": "verify.certificate",
+    "certify": "verify.certificate",
+    "CollisionChecker": "world.collision",
+    "PreparedWorld": "world.collision",
+    "prepare": "world.collision",
+    "Circle": "world.shapes",
+    "Polygon": "world.shapes",
+    "load_scenario": "io.files",
+    "result_to_dict": "io.files",
+    "write_result": "io.files",
+    "OptimalPath": "planners.exact.optimum",
+    "shortest_path": "planners.exact.optimum",
     "METHODS": "pipeline",
     "CertifiedSettings": "pipeline",
     "PaperSettings": "pipeline",
@@ -62,15 +62,61 @@ _LAZY = {
     "OptimizeResult": "results",
     "PlanStatus": "results",
     "RRTStarResult": "results",
-    "Rectangle": "shapes",
-    "Scenario": "scenario",
-    "bundled": "scenario",
-    "bundled_names": "scenario",
-    "PathSpline": "spline",
+    "Rectangle": "world.shapes",
+    "Scenario": "world.scenario",
+    "bundled": "world.scenario",
+    "bundled_names": "world.scenario",
+    "PathSpline": "curves.spline",
 }
 
 
 __getattr__, __dir__ = lazy_names(__name__, globals(), _LAZY)
+
+#: module paths of the flat layout before 0.2 -> the modules that hold their names now (kept
+#: importable; new code imports the new paths). ``planners.<name>`` paths whose name is also a
+#: planner function of ``splinepath.planners`` (``rrt_star``, ``gcs``, ...) are not kept: importing
+#: one would replace that function on the package.
+LEGACY_MODULES: dict[str, tuple[str, ...]] = {
+    "scenario": ("world.scenario",),
+    "shapes": ("world.shapes",),
+    "shapes.base": ("world.shapes.base",),
+    "shapes.circle": ("world.shapes.circle",),
+    "shapes.polygon": ("world.shapes.polygon",),
+    "shapes.rectangle": ("world.shapes.rectangle",),
+    "validation": ("world.validation",),
+    "maps": ("world.maps",),
+    "generate": ("world.generate",),
+    "collision": ("world.collision",),
+    "spline": ("curves.spline",),
+    "piecewise": ("curves.piecewise",),
+    "certificate": ("verify.certificate",),
+    "curvature": ("verify.curvature",),
+    "metrics": ("verify.metrics",),
+    "check": ("verify.check",),
+    "optimum": ("planners.exact.optimum",),
+    "visibility": ("planners.exact.visibility",),
+    "lattice_bound": ("planners.exact.lattice_bound",),
+    "frontend": ("methods.certified.front_end",),
+    "shortening": ("methods.certified.shortening",),
+    "rounding": ("methods.certified.rounding",),
+    "smoothing": ("methods.certified.fit",),
+    "dilution": ("methods.paper.dilution",),
+    "objective": ("methods.paper.objective",),
+    "optimizers": ("methods.paper.vct_pso",),
+    "optimizers.vct_pso": ("methods.paper.vct_pso",),
+    "summary": ("io.summary",),
+    "plotting": ("io.plotting",),
+    "figures": ("io.figures",),
+    "reproduce": ("experiments.reproduce",),
+    "motion.plots": ("io.motion_plots",),
+    "planners.visibility_entry": ("planners.exact.visibility_entry",),
+    "planners.rrt_star_entry": ("planners.sampling.rrt_star_entry",),
+    "planners.grid_search": ("planners.grid.search",),
+    "planners.grid_astar": ("planners.grid.astar",),
+    "planners.grid_entry": ("planners.grid.entry",),
+    "planners.ompl_peers": ("planners.peers.ompl",),
+}
+legacy_modules(__name__, LEGACY_MODULES)
 
 
 __all__ = [

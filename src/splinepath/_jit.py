@@ -20,8 +20,9 @@ LEAN_CACHE_ENV = "SPLINEPATH_LEAN_NUMBA_CACHE"
 #: keyed by all of them (:func:`_kernel_sources_stamp`)
 KERNEL_MODULES = (
     "geometry/__init__.py", "geometry/box.py", "geometry/disc.py", "geometry/edge.py", "geometry/index.py",
-    "geometry/queries.py", "lattice_bound.py", "planners/grid_search.py", "planners/rrt.py",
-    "planners/rrt_star.py", "smoothing.py", "spline.py", "visibility.py",
+    "geometry/queries.py", "planners/exact/lattice_bound.py", "planners/grid/search.py",
+    "planners/sampling/rrt.py", "planners/sampling/rrt_star.py", "methods/certified/fit.py", "curves/spline.py",
+    "planners/exact/visibility.py",
 )
 
 

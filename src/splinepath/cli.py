@@ -100,8 +100,8 @@ _GEOMETRY_KERNELS = (
 #: the kernel modules each method's default ``plan`` compiles (``warmup`` compiles them all);
 #: other planners' kernels compile when first used (and are not announced)
 PLAN_KERNELS = {
-    "certified": (*_GEOMETRY_KERNELS, "smoothing.py", "visibility.py"),
-    "paper": (*_GEOMETRY_KERNELS, "spline.py", "planners/rrt_star.py"),
+    "certified": (*_GEOMETRY_KERNELS, "methods/certified/fit.py", "planners/exact/visibility.py"),
+    "paper": (*_GEOMETRY_KERNELS, "curves/spline.py", "planners/sampling/rrt_star.py"),
 }
 
 
@@ -208,8 +208,8 @@ def _not_certified_warning(result: PlanResult) -> str:
     """What the certificate proves about a path it did not certify, from its witness only."""
     import numpy as np
 
-    from .collision import CollisionChecker
-    from .metrics import max_penetration
+    from .world.collision import CollisionChecker
+    from .verify.metrics import max_penetration
 
     cert, R = result.certificate, result.clearance
     head = f"splinepath: warning: the path is NOT collision-free: {result.status.value}"
@@ -299,7 +299,7 @@ def plan(
     try:
         _check_output_path(output, "--output")
         _check_plot_path(plot)
-        from .io import load_scenario
+        from .io.files import load_scenario
 
         sc = load_scenario(scenario, start=start, goal=goal, allow_unknown=allow_unknown or None)
         if not (margin >= 0.0 and margin < float("inf")):
@@ -352,7 +352,7 @@ def plan(
         from .errors import NoPathExists
 
         if isinstance(exc, NoPathExists) and plot is not None:  # the proof, drawn: the sealing obstacles
-            from .plotting import plot_no_path, result_figure, save_figure
+            from .io.plotting import plot_no_path, result_figure, save_figure
 
             fig = result_figure(sc)
             plot_no_path(sc, exc.witness, exc.sealed, fig.axes[0])
@@ -375,7 +375,7 @@ def plan(
             _fail_with(exc)
     try:
         if output is not None:
-            from .io import result_to_dict, write_json
+            from .io.files import result_to_dict, write_json
 
             data = result_to_dict(result)
             if traj is not None:
@@ -386,7 +386,7 @@ def plan(
                     data["energy"] = {"drive": dataclasses.asdict(drive) if drive is not None else None, **dataclasses.asdict(energy)}
             write_json(data, output)
         if traj is not None:
-            from .io import write_json
+            from .io.files import write_json
             from .motion import nav_path_dict
             from .motion import trajectory_csv as csv_text
 
@@ -397,18 +397,18 @@ def plan(
             if nav_path is not None:
                 write_json(nav_path_dict(stream), nav_path)
             if animate is not None:
-                from .motion.plots import animate as write_gif
+                from .io.motion_plots import animate as write_gif
 
                 write_gif(traj, animate, scenario=sc)
         if plot is not None:
-            from .plotting import plot_result, result_figure, save_figure
+            from .io.plotting import plot_result, result_figure, save_figure
 
             fig = result_figure(result.scenario)
             plot_result(result, fig.axes[0])
             save_figure(fig, plot)
     except OSError as exc:
         _fail(f"cannot write {exc.filename or output}: {exc.strerror or exc}")
-    from .summary import plan_summary
+    from .io.summary import plan_summary
 
     typer.echo(
         plan_summary(result)
@@ -450,7 +450,7 @@ def check(
     dense_path chords. Prints one line; exits 0 when every check passes, 3 on a
     violation or a stretch it cannot prove, 1 on unreadable input.
     """
-    from .check import check_files
+    from .verify.check import check_files
 
     try:
         report = check_files(
@@ -470,7 +470,7 @@ def warmup() -> None:
     import time
 
     from .pipeline import METHODS, plan as run_plan
-    from .scenario import Scenario
+    from .world.scenario import Scenario
 
     tiny = Scenario.from_dict({
         "name": "warmup", "domain": [0.0, 0.0, 1.0, 1.0], "start": [0.1, 0.1], "goal": [0.9, 0.9],
@@ -478,7 +478,7 @@ def warmup() -> None:
                       {"type": "circle", "center": [0.7, 0.3], "radius": 0.05},
                       {"type": "polygon", "vertices": [[0.2, 0.6], [0.35, 0.6], [0.3, 0.75]]}],
     })
-    from .scenario import bundled
+    from .world.scenario import bundled
 
     t0 = time.perf_counter()
     with _announce_compiling() as notice:
@@ -491,8 +491,8 @@ def warmup() -> None:
         # kernel for another signature compiled ~3 s into the first 'plan 3' after a warmup)
         run_plan(bundled(3), seed=0)
         # the front-end's lattice (maps and mazes of many circles use it)
-        from .collision import CollisionChecker
-        from .visibility import tangent_search
+        from .world.collision import CollisionChecker
+        from .planners.exact.visibility import tangent_search
 
         tangent_search(CollisionChecker(tiny, clearance=0.02), tiny.start, tiny.goal, use_lattice=True)
     took = time.perf_counter() - t0
@@ -514,8 +514,8 @@ def reproduce(
     fresh: Annotated[bool, typer.Option(help="Start OUT/runs.sqlite anew instead of resuming it.")] = False,
 ) -> None:
     """Reproduce the paper's Table 2 and Figs. 1-3 over many seeds; write them into OUT (resumes OUT/runs.sqlite)."""
-    from .io import load_scenario
-    from .reproduce import parse_settings, reproduce_to_folder
+    from .io.files import load_scenario
+    from .experiments.reproduce import parse_settings, reproduce_to_folder
 
     _say_if_compiling()
     try:
@@ -591,8 +591,8 @@ def generate(
     clearance: Annotated[float, typer.Option(help="Robot radius the start, goal and their connection are checked for, metres.")] = 0.0,
 ) -> None:
     """Generate a seeded random world of one family and write it as a scenario file."""
-    from .generate import generate as make_world
-    from .io import write_json
+    from .world.generate import generate as make_world
+    from .io.files import write_json
 
     if seed < 0:
         _fail(f"--seed must be a whole number >= 0, got {seed}")
@@ -617,7 +617,7 @@ def generate(
 @app.command()
 def scenarios() -> None:
     """List the bundled scenarios."""
-    from .scenario import bundled, bundled_names
+    from .world.scenario import bundled, bundled_names
 
     for i, name in enumerate(bundled_names(), start=1):
         sc = bundled(name)

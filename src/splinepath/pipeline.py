@@ -39,13 +39,13 @@ import numpy as np
 from numpy.typing import NDArray
 from threadpoolctl import ThreadpoolController
 
-from .certificate import Certificate, certify
-from .collision import CollisionChecker, PreparedWorld
-from .curvature import CurvatureCertificate, certify_curvature
-from .frontend import FRONT_ENDS, FrontEnd, polyline_front_end, visibility_front_end
+from .verify.certificate import Certificate, certify
+from .world.collision import CollisionChecker, PreparedWorld
+from .verify.curvature import CurvatureCertificate, certify_curvature
+from .methods.certified.front_end import FRONT_ENDS, FrontEnd, polyline_front_end, visibility_front_end
 from .errors import GoalInCollision, NoPathExists, NoPathFound, ScenarioError, SettingsError, StartInCollision
-from .metrics import PathMetrics, path_metrics
-from .objective import (
+from .verify.metrics import PathMetrics, path_metrics
+from .methods.paper.objective import (
     DELTA_DOMAIN,
     DELTA_OBSTACLE,
     CrObjective,
@@ -54,11 +54,11 @@ from .objective import (
     shift_bounds,
 )
 from .results import OptimizeResult, PlanStatus, RRTStarResult
-from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
-from .smoothing import EnergyTerm, SmoothingResult, smooth_certified, surrogate_value
-from .spline import PathSpline, heading_tangent, polyline_length
-from .validation import require_settings as _require
-from .validation import require_scenario, validate_plan_args
+from .world.scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
+from .methods.certified.fit import EnergyTerm, SmoothingResult, smooth_certified, surrogate_value
+from .curves.spline import PathSpline, heading_tangent, polyline_length
+from .world.validation import require_settings as _require
+from .world.validation import require_scenario, validate_plan_args
 
 if TYPE_CHECKING:
     from .motion.energy import DriveModel
@@ -461,8 +461,8 @@ def _paper_stages(
     scenario: Scenario, checker: CollisionChecker, rrt: RRTStarResult, cfg: PaperSettings,
     rng: np.random.Generator,
 ) -> _Stages:
-    from .dilution import dilute  # the paper's method's own stages, imported when it runs
-    from .optimizers import vct_pso
+    from .methods.paper.dilution import dilute  # the paper's method's own stages, imported when it runs
+    from .methods.paper.vct_pso import vct_pso
 
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
@@ -535,7 +535,7 @@ def _certified_front_end(
         if res.status is not PlannerStatus.FOUND:
             raise NoPathFound(f"planner {cfg.planner} gave no path ({res.status.value}): {res.reason}")
         path, info = res.path, {"iterations": res.iterations, "status": res.status.value}
-    from .shortening import shortcut, taut_path  # a polyline front-end's, not the exact one's
+    from .methods.certified.shortening import shortcut, taut_path  # a polyline front-end's, not the exact one's
 
     t1 = time.perf_counter()
     short = shortcut(path, checker)

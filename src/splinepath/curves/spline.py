@@ -26,7 +26,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import NDArray
 
-from ._jit import jit
+from .._jit import jit
 
 FloatArray = NDArray[np.float64]
 

@@ -52,7 +52,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import NoPathExists, NoPathFound, SettingsError
-from ..scenario import DEFAULT_CLEARANCE_SHAPE, Scenario, bundled_all
+from ..world.scenario import DEFAULT_CLEARANCE_SHAPE, Scenario, bundled_all
 from .grid import WARM_UP_WORLD, Grid, PlannerSpec, RunOutcome
 from .store import StoredRun
 
@@ -139,7 +139,7 @@ def available_planners(names: Iterable[str] | None = None) -> tuple[list[str], d
     :class:`~splinepath.errors.SettingsError` (or an ImportError) and is left
     out with that sentence; any other outcome keeps it.
     """
-    from ..collision import CollisionChecker
+    from ..world.collision import CollisionChecker
     from ..planners import PLANNERS, get_planner
 
     checker = CollisionChecker(PROBE_WORLD)
@@ -175,7 +175,7 @@ def planner_spec(name: str, *, clearance: float = 0.0, budget: float | int | Non
 
 def generated_worlds(per_family: int, families: Mapping[str, Mapping[str, Any]] = FAMILIES) -> list[Scenario]:
     """``per_family`` worlds of each family (seeds 0 .. per_family - 1), named ``<family>-<seed>``."""
-    from ..generate import generate
+    from ..world.generate import generate
 
     return [replace(generate(kind, seed=s, **params), name=f"{kind}-{s}")
             for kind, params in families.items() for s in range(per_family)]
@@ -221,7 +221,7 @@ def _finite(x: float) -> float | None:
 def _raw_and_smoothed(
     world: Scenario, name: str, seed: int, budget: float | int | None, clearance: float, shape: str,
 ) -> RunOutcome:
-    from ..collision import CollisionChecker
+    from ..world.collision import CollisionChecker
     from ..pipeline import plan
     from ..planners import PlannerStatus, get_planner
 

@@ -39,7 +39,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from ..scenario import Scenario
+from ..world.scenario import Scenario
 
 FloatArray = NDArray[np.float64]
 
@@ -337,7 +337,7 @@ def record_details(rec: Any) -> dict[str, Any]:
 
 def _check_splinepath(spec: PlannerSpec) -> None:
     from ..pipeline import make_settings
-    from ..scenario import CLEARANCE_SHAPES
+    from ..world.scenario import CLEARANCE_SHAPES
 
     kwargs = {**dict(spec.settings), **dict(spec.budget)}
     method = str(kwargs.pop("method", "certified"))

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..optimum import OptimalPath
+from ..planners.exact.optimum import OptimalPath
 from ..pipeline import PlanResult
 
 #: best Cr above this means a penalty term (6) or (7) is active: the length

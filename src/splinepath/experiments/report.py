@@ -317,8 +317,8 @@ def write_reproduction(rep: Reproduction, out: str | Path, *, figures: bool = Tr
     dict of str to Path
         What was written, by role.
     """
-    from .. import figures as figs
-    from ..plotting import save_figure
+    from ..io import figures as figs
+    from ..io.plotting import save_figure
 
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
@@ -406,8 +406,8 @@ def store_report(store: Store, out: str | Path, *, name: str = "report.md") -> d
     Writes ``name``, ``box_ratio.png`` and ``box_time.png`` into ``out``
     (the runs are not run again: everything comes from the store).
     """
-    from .. import figures as figs
-    from ..plotting import save_figure
+    from ..io import figures as figs
+    from ..io.plotting import save_figure
 
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)

@@ -6,10 +6,10 @@ this module keeps the names that scripts and tests import from here.
 
 from __future__ import annotations
 
-from .experiments.claims import CONVERGENCE_QUORUM, CONVERGENCE_TOLERANCE, Claim, Verdict, assess_claims
-from .experiments.grid import parse_settings
-from .experiments.progress import progress_bar
-from .experiments.records import (
+from .claims import CONVERGENCE_QUORUM, CONVERGENCE_TOLERANCE, Claim, Verdict, assess_claims
+from .grid import parse_settings
+from .progress import progress_bar
+from .records import (
     DEPTH_SAMPLES,
     PENALTY_CR,
     STAGES,
@@ -21,16 +21,16 @@ from .experiments.records import (
     record_run,
     shortening_pct,
 )
-from .experiments.report import report_markdown, runs_csv, table2_csv, table2_markdown, write_reproduction
-from .experiments.reproduction import (
+from .report import report_markdown, runs_csv, table2_csv, table2_markdown, write_reproduction
+from .reproduction import (
     STORE_NAME,
     Reproduction,
     reproduce_to_folder,
     reproduction_from_store,
     run_reproduction,
 )
-from .experiments.runner import default_jobs
-from .experiments.summaries import PAPER_SHORTENING_PCT, PAPER_TABLE2, PaperRow, ScenarioSummary, Spread, summarize
+from .runner import default_jobs
+from .summaries import PAPER_SHORTENING_PCT, PAPER_TABLE2, PaperRow, ScenarioSummary, Spread, summarize
 
 __all__ = [
     "CONVERGENCE_QUORUM",

@@ -23,9 +23,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..plotting import PlanDrawing
+from ..io.plotting import PlanDrawing
 from ..errors import SplinepathError
-from ..scenario import DEFAULT_CLEARANCE_SHAPE, Scenario, bundled_all
+from ..world.scenario import DEFAULT_CLEARANCE_SHAPE, Scenario, bundled_all
 from .claims import Claim, assess_claims
 from .grid import SEED_AS_GIVEN, Grid, PlannerSpec, world_sha256
 from .records import RunRecord, RunStatus

@@ -96,8 +96,8 @@ def prepare_worker(planners: Sequence[PlannerSpec]) -> float:
 
 def ensure_optima(store: Store, grid: Grid) -> dict[tuple[str, float, str], float | None]:
     """The exact optimum of every (world, clearance) of the grid, from the store or computed once."""
-    from ..optimum import shortest_path
-    from ..scenario import DEFAULT_CLEARANCE_SHAPE
+    from ..planners.exact.optimum import shortest_path
+    from ..world.scenario import DEFAULT_CLEARANCE_SHAPE
 
     out: dict[tuple[str, float, str], float | None] = {}
     for task in grid.tasks():
@@ -120,7 +120,7 @@ def ensure_optima(store: Store, grid: Grid) -> dict[tuple[str, float, str], floa
 
 
 def optimum_key(task: Task) -> tuple[str, float, str]:
-    from ..scenario import DEFAULT_CLEARANCE_SHAPE
+    from ..world.scenario import DEFAULT_CLEARANCE_SHAPE
 
     p = task.planner
     return (task.world_sha256, p.clearance, p.clearance_shape or DEFAULT_CLEARANCE_SHAPE)

@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import SplinepathError
-from ..scenario import Scenario
+from ..world.scenario import Scenario
 from .grid import RunOutcome, Task, canonical, world_family, world_json
 
 FloatArray = NDArray[np.float64]

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..optimum import OptimalPath
+from ..planners.exact.optimum import OptimalPath
 from .records import STAGES, RunRecord
 
 

@@ -15,14 +15,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .plotting import PlanDrawing, new_figure, plot_result, plot_scenario
-from .scenario import Scenario
+from ..world.scenario import Scenario
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from .optimum import OptimalPath
-    from .pipeline import PlanResult
+    from ..planners.exact.optimum import OptimalPath
+    from ..pipeline import PlanResult
 
 FloatArray = NDArray[np.float64]
 

@@ -11,11 +11,11 @@ from typing import TYPE_CHECKING, Any
 
 import yaml
 
-from .errors import ScenarioError
-from .scenario import Scenario, bundled, resolve_bundled
+from ..errors import ScenarioError
+from ..world.scenario import Scenario, bundled, resolve_bundled
 
 if TYPE_CHECKING:
-    from .pipeline import PlanResult
+    from ..pipeline import PlanResult
 
 
 def load_scenario_text(text: str, *, fmt: str, default_name: str = "scenario") -> Scenario:
@@ -85,8 +85,8 @@ def _map_scenario(
     allow_unknown: bool | None,
 ) -> Scenario:
     """A scenario on a ROS map: the map's YAML itself, or a scenario naming one with ``"map"``."""
-    from .maps import load_map, scenario_from_map
-    from .shapes import obstacle_from_dict
+    from ..world.maps import load_map, scenario_from_map
+    from ..world.shapes import obstacle_from_dict
 
     if "image" in data:  # the map's own YAML
         map_path, extra, domain = path, [], None

@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..scenario import Scenario
-from .trajectory import Trajectory
+from ..world.scenario import Scenario
+from ..motion.trajectory import Trajectory
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -22,7 +22,7 @@ if TYPE_CHECKING:
 def plot_speed(traj: Trajectory, ax: Axes | None = None) -> Axes:
     """Speed (m/s) over arc length (m), with the speed-independent cap dashed."""
     if ax is None:
-        from ..plotting import new_figure
+        from .plotting import new_figure
 
         ax = new_figure(1, 1, panel_size=5.0)[1][0]
     p = traj.profile
@@ -40,11 +40,11 @@ def plot_path_by_speed(traj: Trajectory, ax: Axes | None = None, *, scenario: Sc
     from matplotlib.collections import LineCollection
 
     if ax is None:
-        from ..plotting import new_figure
+        from .plotting import new_figure
 
         ax = new_figure(1, 1, panel_size=6.0)[1][0]
     if scenario is not None:
-        from ..plotting import plot_scenario
+        from .plotting import plot_scenario
 
         plot_scenario(scenario, ax)
     p = traj.profile
@@ -81,7 +81,7 @@ def animate(
     from matplotlib.patches import Circle
     from PIL import Image
 
-    from ..plotting import new_figure
+    from .plotting import new_figure
 
     if not (fps > 0 and speedup > 0 and max_frames >= 2):
         raise ValueError("animate needs fps > 0, speedup > 0 and max_frames >= 2")
@@ -90,7 +90,7 @@ def animate(
     fig, (ax,) = new_figure(1, 1, panel_size=5.0)
     FigureCanvasAgg(fig)
     if scenario is not None:
-        from ..plotting import plot_scenario
+        from .plotting import plot_scenario
 
         plot_scenario(scenario, ax)
     xy = traj.spline.at_length(traj.profile.s).xy

@@ -10,15 +10,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from .scenario import DEFAULT_CLEARANCE_SHAPE, Scenario
+from ..world.scenario import DEFAULT_CLEARANCE_SHAPE, Scenario
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
     from matplotlib.image import AxesImage
 
-    from .maps import OccupancyMap
-    from .pipeline import PlanResult
+    from ..world.maps import OccupancyMap
+    from ..pipeline import PlanResult
 
 FloatArray = NDArray[np.float64]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from .pipeline import PlanResult
+    from ..pipeline import PlanResult
 
 
 def plan_summary(result: PlanResult) -> str:

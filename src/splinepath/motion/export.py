@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from ..spline import PathSpline
+from ..curves.spline import PathSpline
 from .trajectory import Trajectory, TrajectorySamples
 
 CSV_COLUMNS = ("t", "x", "y", "yaw", "v", "omega", "a")

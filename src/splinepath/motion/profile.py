@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import MotionError, TurnTooTight
-from ..spline import PathSpline
+from ..curves.spline import PathSpline
 from .robot import RobotModel
 
 FloatArray = NDArray[np.float64]

@@ -18,7 +18,7 @@ from typing import Any
 import yaml
 
 from ..errors import MotionError
-from ..scenario import Scenario
+from ..world.scenario import Scenario
 from .robot import RobotModel, robot_from_dict
 
 

@@ -8,7 +8,7 @@ from typing import Protocol
 import numpy as np
 
 from ..errors import MotionError
-from ..spline import PathSpline
+from ..curves.spline import PathSpline
 from .robot import RobotModel
 from .trajectory import trajectory_of
 

@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import MotionError
-from ..spline import PathSpline
+from ..curves.spline import PathSpline
 from .profile import VelocityProfile, velocity_profile
 from .robot import RobotModel
 

@@ -1,84 +1,56 @@
-"""Planners that find a collision-free polyline; each sees only a checker.
+"""Planners that find a collision-free path; each sees only a checker.
 
-:data:`PLANNERS` maps a name to a planner with the one interface of
-:mod:`splinepath.planners.base`::
+:data:`PLANNERS` maps a name to a planner's record (:class:`PlannerInfo`: its
+family, budget, completeness) and runs it when called, with the one interface
+of :mod:`splinepath.planners.base`::
 
     fn(checker, start, goal, *, rng=None, budget=None, **settings) -> PlannerResult
+
+The families are folders: ``exact/``, ``sampling/``, ``grid/``,
+``optimizing/`` and ``peers/`` (OMPL's and Drake's). The names below are
+loaded on first use (PEP 562): the registry itself imports no planner.
 """
 
 from __future__ import annotations
 
-from ..errors import SplinepathError
-from .base import Planner, PlannerResult, PlannerStatus
-from .chomp import chomp
-from .gcs import gcs
-from .grid_astar import grid_astar
-from .grid_entry import astar_planner, theta_star_planner
-from .grid_search import GridPlanResult, GridPlanStatus
-from .ompl_peers import ompl_bit_star, ompl_informed_rrt_star, ompl_prm_star
-from .potential_field import potential_field
-from .prm_star import prm_star
-from .rrt import rrt
-from .rrt_star import Problem, rrt_star
-from .rrt_star_entry import rrt_star_planner
-from .theta_star import theta_star
-from .trajopt import trajopt
-from .visibility_entry import visibility
+from typing import TYPE_CHECKING
 
-#: every planner of the common interface, by name
-PLANNERS: dict[str, Planner] = {
-    # the exact front-end of the certified method (complete: proves "no path")
-    "visibility": visibility,
-    "rrt_star": rrt_star_planner,
-    "rrt": rrt,
-    "prm_star": prm_star,
-    "potential_field": potential_field,
-    "chomp": chomp,
-    "trajopt": trajopt,
-    "astar": astar_planner,
-    "theta_star": theta_star_planner,
-    # OMPL's (the compare extra; budget: a time cap in seconds)
-    "ompl_prm_star": ompl_prm_star,
-    "ompl_informed_rrt_star": ompl_informed_rrt_star,
-    "ompl_bit_star": ompl_bit_star,
-    # Drake's Graph of Convex Sets (the gcs extra; budget: the most IRIS regions)
-    "gcs": gcs,
+from .._lazy import lazy_names
+
+if TYPE_CHECKING:
+    from .base import Planner, PlannerInfo, PlannerResult, PlannerStatus
+    from .exact.visibility_entry import visibility
+    from .grid.astar import grid_astar
+    from .grid.search import GridPlanResult, GridPlanStatus
+    from .grid.theta_star import theta_star
+    from .optimizing.chomp import chomp
+    from .optimizing.potential_field import potential_field
+    from .optimizing.trajopt import trajopt
+    from .peers.gcs import gcs
+    from .registry import PLANNERS, UnknownPlanner, get_planner, planner_info
+    from .sampling.prm_star import prm_star
+    from .sampling.rrt import rrt
+    from .sampling.rrt_star import Problem, rrt_star
+    from .sampling.rrt_star_entry import rrt_star_planner
+
+
+#: public name -> the module of this package that defines it
+_LAZY = {
+    "PLANNERS": "registry", "UnknownPlanner": "registry", "get_planner": "registry", "planner_info": "registry",
+    "Planner": "base", "PlannerInfo": "base", "PlannerResult": "base", "PlannerStatus": "base",
+    "visibility": "exact.visibility_entry",
+    "Problem": "sampling.rrt_star", "rrt_star": "sampling.rrt_star", "rrt_star_planner": "sampling.rrt_star_entry",
+    "rrt": "sampling.rrt", "prm_star": "sampling.prm_star",
+    "GridPlanResult": "grid.search", "GridPlanStatus": "grid.search", "grid_astar": "grid.astar",
+    "theta_star": "grid.theta_star",
+    "chomp": "optimizing.chomp", "potential_field": "optimizing.potential_field", "trajopt": "optimizing.trajopt",
+    "gcs": "peers.gcs",
 }
 
-
-class UnknownPlanner(SplinepathError, ValueError):
-    """No planner of that name is registered."""
-
-
-def get_planner(name: str) -> Planner:
-    """The planner registered as ``name``; :class:`UnknownPlanner` names the known ones otherwise."""
-    try:
-        return PLANNERS[name]
-    except (KeyError, TypeError):
-        raise UnknownPlanner(
-            f"unknown planner {name!r}; choose one of {', '.join(sorted(PLANNERS))}"
-        ) from None
-
-
+__getattr__, __dir__ = lazy_names(__name__, globals(), _LAZY)
 __all__ = [
-    "GridPlanResult",
-    "GridPlanStatus",
-    "PLANNERS",
-    "Planner",
-    "PlannerResult",
-    "PlannerStatus",
-    "Problem",
-    "UnknownPlanner",
-    "chomp",
-    "gcs",
-    "get_planner",
-    "grid_astar",
-    "potential_field",
-    "prm_star",
-    "rrt",
-    "rrt_star",
-    "rrt_star_planner",
-    "theta_star",
-    "trajopt",
+    "GridPlanResult", "GridPlanStatus", "PLANNERS", "Planner", "PlannerInfo", "PlannerResult",
+    "PlannerStatus", "Problem", "UnknownPlanner", "chomp", "gcs", "get_planner", "grid_astar", "planner_info",
+    "potential_field", "prm_star", "rrt", "rrt_star", "rrt_star_planner", "theta_star", "trajopt",
     "visibility",
 ]

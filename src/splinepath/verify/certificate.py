@@ -48,7 +48,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from .collision import CollisionChecker
+from ..world.collision import CollisionChecker
 
 FloatArray = NDArray[np.float64]
 

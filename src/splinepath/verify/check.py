@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import ScenarioError, SettingsError
+from ..errors import ScenarioError, SettingsError
 
 FloatArray = NDArray[np.float64]
 
@@ -140,12 +140,12 @@ def _read_mapping(source: str | Path, what: str) -> dict[str, Any]:
 
 
 def _bundled_text(key: str) -> str | None:
-    from .scenario import resolve_bundled  # names only: no geometry
+    from ..world.scenario import resolve_bundled  # names only: no geometry
 
     name = resolve_bundled(key)
     if name is None:
         return None
-    return (resources.files("splinepath") / "scenarios" / f"{name}.json").read_text(encoding="utf-8")
+    return (resources.files("splinepath.world") / "scenarios" / f"{name}.json").read_text(encoding="utf-8")
 
 
 def _parse(text: str, fmt: str, what: str, where: str) -> dict[str, Any]:
@@ -528,7 +528,7 @@ def map_scenario(
     are one), and its merged rectangles are verified here, independently of the merge, to cover
     exactly the obstacle cells, each once.
     """
-    from .maps import load_map
+    from ..world.maps import load_map
 
     if "image" in data:  # the map's own YAML
         map_path, extra, domain = path, [], None

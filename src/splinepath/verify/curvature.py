@@ -25,7 +25,7 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 from numpy.typing import NDArray
 
-from .spline import PathSpline
+from ..curves.spline import PathSpline
 
 FloatArray = NDArray[np.float64]
 

@@ -21,11 +21,11 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import ScenarioError
-from .geometry import queries
-from .geometry.queries import segment_free, scratch_for
-from .geometry.regions import Regions, Separation
-from .geometry.world import (
+from ..errors import ScenarioError
+from ..geometry import queries
+from ..geometry.queries import segment_free, scratch_for
+from ..geometry.regions import Regions, Separation
+from ..geometry.world import (
     Circles,
     ConvexPieces,
     World,
@@ -290,7 +290,7 @@ class CollisionChecker:
         """
         pts = bend_points(self._world, self.prepared._builder.rings, float(margin))
         if near is not None and pts.size and math.isfinite(within):
-            from .geometry.edge import point_segment_distances
+            from ..geometry.edge import point_segment_distances
 
             path = _as_points(near)
             if path.shape[0] >= 2:

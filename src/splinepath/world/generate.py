@@ -71,7 +71,7 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
-from .errors import ScenarioError
+from ..errors import ScenarioError
 from .scenario import Scenario
 from .shapes import Circle, Polygon, Rectangle, Shape
 

@@ -57,7 +57,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from .errors import GoalInCollision, MapError, StartInCollision
+from ..errors import GoalInCollision, MapError, StartInCollision
 from .scenario import Scenario
 from .shapes import Rectangle
 

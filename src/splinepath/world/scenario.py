@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import GoalInCollision, InputTypeError, ScenarioError, StartInCollision
+from ..errors import GoalInCollision, InputTypeError, ScenarioError, StartInCollision
 from .shapes import Circle, Polygon, Rectangle, Shape, as_obstacle, obstacle_from_dict
 from .shapes._numbers import finite_numbers
 from .validation import check_scenario_fields
@@ -198,7 +198,7 @@ class Scenario:
 
 def bundled_names() -> list[str]:
     """Names of the scenarios that ship with splinepath, in order."""
-    files = resources.files("splinepath") / "scenarios"
+    files = resources.files("splinepath.world") / "scenarios"
     return sorted(p.name.removesuffix(".json") for p in files.iterdir() if p.name.endswith(".json"))
 
 
@@ -223,7 +223,7 @@ def bundled(key: str | int) -> Scenario:
         raise ScenarioError(
             f"unknown scenario {str(key)!r}: use a file path or one of {', '.join(bundled_names())}"
         )
-    text = (resources.files("splinepath") / "scenarios" / f"{name}.json").read_text()
+    text = (resources.files("splinepath.world") / "scenarios" / f"{name}.json").read_text()
     return Scenario.from_dict(json.loads(text), default_name=name)  # package data: well-formed JSON
 
 

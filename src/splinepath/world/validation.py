@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .errors import InputTypeError, PrecisionError, SettingsError
+from ..errors import InputTypeError, PrecisionError, SettingsError
 
 if TYPE_CHECKING:
     from .scenario import Scenario
@@ -200,7 +200,7 @@ def check_scenario_fields(domain: object, start: object, goal: object, obstacles
     InputTypeError
         A field is not a sequence of numbers, or an obstacle is a plain container.
     """
-    from .errors import ScenarioError
+    from ..errors import ScenarioError
 
     for what, value, count in (("domain", domain, 4), ("start", start, 2), ("goal", goal, 2)):
         if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, Iterable):

@@ -74,13 +74,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .certificate import Certificate, certify
-from .collision import CollisionChecker
-from ._jit import jit, jit_inline
+from ...verify.certificate import Certificate, certify
+from ...world.collision import CollisionChecker
+from ..._jit import jit, jit_inline
 from .rounding import RoundedPath, _rounded, bends, rounded_knots
-from .spline import PathSpline, chord_parameters
-from .spline import basis_matrix as spline_basis
-from .visibility import Arc, TangentPath
+from ...curves.spline import PathSpline, chord_parameters
+from ...curves.spline import basis_matrix as spline_basis
+from ...planners.exact.visibility import Arc, TangentPath
 
 FloatArray = NDArray[np.float64]
 
@@ -350,7 +350,7 @@ class EnergyTerm:
     def soft(self, spacing: float) -> float:
         """Smoothing of the braking's soft max, joules, for samples ``spacing`` metres apart: a tenth
         of the rolling work over that spacing, plus 1e-6 of the kinetic energy at ``v_max``."""
-        from .motion.energy import G
+        from ...motion.energy import G
 
         return 0.1 * self.mass * G * self.rolling_resistance * spacing + 1e-6 * 0.5 * self.mass * self.v_max**2
 
@@ -358,7 +358,7 @@ class EnergyTerm:
         self, s: FloatArray, d1: FloatArray, d2: FloatArray, eps: float, spacing: float
     ) -> tuple[float, FloatArray, FloatArray, FloatArray]:
         """The surrogate in joules and its gradients (unweighted), for samples about ``spacing`` apart."""
-        from .motion.energy import G
+        from ...motion.energy import G
 
         return _energy_terms(s, d1, d2, self.v_max, self.a_lat_max, self.omega_max, eps, self.mass,
                              G * self.rolling_resistance, self.efficiency,

@@ -21,10 +21,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .collision import CollisionChecker
-from .errors import NoPathExists
-from .spline import polyline_length
-from .visibility import Arc, TangentPath, tangent_search
+from ...world.collision import CollisionChecker
+from ...errors import NoPathExists
+from ...curves.spline import polyline_length
+from ...planners.exact.visibility import Arc, TangentPath, tangent_search
 
 FloatArray = NDArray[np.float64]
 
@@ -108,7 +108,8 @@ def seed_polyline(tangent: TangentPath, checker: CollisionChecker, margin: float
         pts.append(goal[None])
         out = np.vstack(pts)
         keep = np.r_[True, np.hypot(*np.diff(out, axis=0).T) > 1e-12 * checker.diagonal]
-        return out[keep]
+        kept: FloatArray = out[keep]
+        return kept
 
     m = float(margin)
     for _ in range(40):

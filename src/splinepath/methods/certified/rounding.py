@@ -50,7 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .visibility import Arc, TangentPath
+from ...planners.exact.visibility import Arc, TangentPath
 
 FloatArray = NDArray[np.float64]
 
@@ -405,7 +405,8 @@ def _graded(a: FloatArray, b: FloatArray, h_a: float, h_b: float, h_max: float, 
         # Too short a middle step: drop the cut nearest the middle.
         cuts.pop(len(steps_a) - 1 if steps_a else 0)
     f = np.asarray(cuts) / length
-    return a[None, :] + f[:, None] * (b - a)[None, :]
+    out: FloatArray = a[None, :] + f[:, None] * (b - a)[None, :]
+    return out
 
 
 def rounded_knots(path: RoundedPath, *, spacing: float, growth: float = 1.6) -> FloatArray:

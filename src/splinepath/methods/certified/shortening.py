@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .collision import CollisionChecker
+from ...world.collision import CollisionChecker
 
 FloatArray = NDArray[np.float64]
 

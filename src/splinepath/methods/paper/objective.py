@@ -7,8 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .collision import CollisionChecker
-from .spline import sample_splines
+from ...world.collision import CollisionChecker
+from ...curves.spline import sample_splines
 
 FloatArray = NDArray[np.float64]
 

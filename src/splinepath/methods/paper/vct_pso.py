@@ -14,7 +14,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..results import OptimizeResult
+from ...results import OptimizeResult
 
 FloatArray = NDArray[np.float64]
 

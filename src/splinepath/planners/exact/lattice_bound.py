@@ -77,8 +77,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ._jit import jit, jit_inline
-from .collision import CollisionChecker
+from ..._jit import jit, jit_inline
+from ...world.collision import CollisionChecker
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]

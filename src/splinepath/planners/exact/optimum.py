@@ -66,9 +66,9 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 from shapely.geometry.polygon import orient
 
-from .collision import PreparedWorld
-from .errors import GoalInCollision, NoPathExists, NoPathFound, StartInCollision
-from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
+from ...world.collision import PreparedWorld
+from ...errors import GoalInCollision, NoPathExists, NoPathFound, StartInCollision
+from ...world.scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -397,7 +397,7 @@ def shortest_path(
     >>> round(shortest_path(wall).length, 6)
     1.048528
     """
-    from .collision import CollisionChecker
+    from ...world.collision import CollisionChecker
     from .visibility import tangent_search
 
     if world is not None:

@@ -105,8 +105,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ._jit import jit, jit_inline
-from .collision import CollisionChecker, Separation
+from ..._jit import jit, jit_inline
+from ...world.collision import CollisionChecker, Separation
 from .lattice_bound import (
     DistanceBound, bound_in_boxes, bound_one, crosses_blocked, fan_of_bin, goal_bound, lattice,
     pseudo_angle, ray_blocked_at, ray_field, ray_proven_at,

@@ -19,9 +19,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..collision import CollisionChecker
-from ..visibility import Arc, SearchStatus, TangentPath, tangent_search
-from .base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ...world.collision import CollisionChecker
+from .visibility import Arc, SearchStatus, TangentPath, tangent_search
+from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
 
 NAME = "visibility"
 #: radians between the tangents of an arc's circumscribed polygon

@@ -6,12 +6,12 @@ from typing import Any
 
 import numpy as np
 
-from ..collision import CollisionChecker
+from ...world.collision import CollisionChecker
 import time
 
-from .base import PlannerResult, PlannerStatus, as_point, endpoint_failure
-from .grid_astar import grid_astar
-from .grid_search import GridPlanResult, GridPlanStatus
+from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure
+from .astar import grid_astar
+from .search import GridPlanResult, GridPlanStatus
 from .theta_star import theta_star
 
 

@@ -26,9 +26,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..collision import CollisionChecker
-from ..errors import SettingsError
-from .._jit import jit
+from ...world.collision import CollisionChecker
+from ...errors import SettingsError
+from ..._jit import jit
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]

@@ -15,8 +15,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..collision import CollisionChecker
-from .grid_search import GridPlanResult, grid_search
+from ...world.collision import CollisionChecker
+from .search import GridPlanResult, grid_search
 
 
 def theta_star(

@@ -43,8 +43,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..collision import CollisionChecker
-from .base import (
+from ...world.collision import CollisionChecker
+from ..base import (
     PlannerResult,
     as_point,
     endpoint_failure,

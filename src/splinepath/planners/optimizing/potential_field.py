@@ -30,8 +30,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..collision import CollisionChecker
-from .base import (
+from ...world.collision import CollisionChecker
+from ..base import (
     PlannerResult,
     PlannerStatus,
     as_point,

@@ -63,11 +63,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..certificate import CertificateStatus, certify
-from ..collision import CollisionChecker, ConvexPieces
-from ..errors import SettingsError, SplinepathError
-from ..piecewise import PiecewiseCubic
-from .base import FloatArray, PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ...verify.certificate import CertificateStatus, certify
+from ...world.collision import CollisionChecker, ConvexPieces
+from ...errors import SettingsError, SplinepathError
+from ...curves.piecewise import PiecewiseCubic
+from ..base import FloatArray, PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
 
 IntArray = NDArray[np.int64]
 

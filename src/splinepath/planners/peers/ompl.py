@@ -26,9 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from ..collision import CollisionChecker
-from ..errors import SettingsError
-from .base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, found_or_diverged
+from ...world.collision import CollisionChecker
+from ...errors import SettingsError
+from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, found_or_diverged
 
 _SEEDED = False
 

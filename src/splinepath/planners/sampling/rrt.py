@@ -16,9 +16,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._jit import jit
-from ..collision import CollisionChecker, scratch_for, segment_free
-from .base import (
+from ..._jit import jit
+from ...world.collision import CollisionChecker, scratch_for, segment_free
+from ..base import (
     PlannerResult,
     PlannerStatus,
     as_point,

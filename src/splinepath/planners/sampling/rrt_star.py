@@ -27,11 +27,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..collision import CollisionChecker, scratch_for, segment_free
-from .._jit import jit
-from ..errors import NoPathFound
-from ..results import RRTStarResult, RRTStatus
-from ..scenario import Scenario
+from ...world.collision import CollisionChecker, scratch_for, segment_free
+from ..._jit import jit
+from ...errors import NoPathFound
+from ...results import RRTStarResult, RRTStatus
+from ...world.scenario import Scenario
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]

@@ -7,9 +7,9 @@ from typing import Any
 
 import numpy as np
 
-from ..collision import CollisionChecker
-from ..errors import NoPathFound
-from .base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ...world.collision import CollisionChecker
+from ...errors import NoPathFound
+from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
 from .rrt_star import Problem, rrt_star
 
 NAME = "rrt_star"

@@ -17,7 +17,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from ..errors import InputTypeError, ScenarioError
+from ...errors import InputTypeError, ScenarioError
 from .base import PrimitiveSink, Shape, ShapeReader
 from .circle import Circle
 from .polygon import Polygon

@@ -9,7 +9,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..errors import ScenarioError
+from ...errors import ScenarioError
 from ._numbers import finite_number, finite_numbers
 from .base import FloatArray, PrimitiveSink
 

@@ -12,7 +12,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..errors import ScenarioError
+from ...errors import ScenarioError
 from ._numbers import point_list
 from .base import FloatArray, PrimitiveSink
 

@@ -1,0 +1,1 @@
+"""Grid planners: 8-connected A* and any-angle Theta* on one grid search."""

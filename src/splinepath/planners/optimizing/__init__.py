@@ -1,0 +1,1 @@
+"""Trajectory optimizers and potential fields: CHOMP, TrajOpt, a potential field."""

@@ -1,0 +1,1 @@
+"""Sampling-based planners: RRT, RRT* and PRM*."""
