@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from splinepath import SplinepathError, bundled, plan
-from splinepath.experiments.reproduction import BURGER_DRIVE
+from splinepath.experiments.reproduce import BURGER_DRIVE
 from splinepath.world.generate import generate
 from splinepath.motion import trajectory_of
 from splinepath.motion.energy import G, DriveModel, drive_energy

@@ -153,7 +153,7 @@ def test_cli_weighted_objective_prints_the_energy_and_refuses_a_bad_weight() -> 
 
 
 def test_reproduce_criterion_table_has_the_energy_objective() -> None:
-    from splinepath.experiments.reproduction import criterion_table
+    from splinepath.experiments.reproduce import criterion_table
 
     table = criterion_table([bundled(6)], 1)
     head, _, row = table.splitlines()[-3:]

@@ -83,7 +83,7 @@ LEGACY_MODULES: dict[str, tuple[str, ...]] = {
     "shapes.circle": ("world.shapes.circle",),
     "shapes.polygon": ("world.shapes.polygon",),
     "shapes.rectangle": ("world.shapes.rectangle",),
-    "validation": ("world.validation",),
+    "validation": ("world.validation", "request", "world.scenario"),
     "maps": ("world.maps",),
     "generate": ("world.generate",),
     "collision": ("world.collision",),

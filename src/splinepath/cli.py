@@ -541,7 +541,7 @@ def report(
     out: Annotated[Optional[Path], typer.Option(help="Folder for the report (default: the store's folder).")] = None,
 ) -> None:
     """Redraw the report (tables, box plots, figures) from a store, without running anything."""
-    from .experiments.reproduction import report_from_store
+    from .experiments.reproduce import report_from_store
 
     try:
         written = report_from_store(store, out)

@@ -58,7 +58,7 @@ from .world.scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .methods.certified.fit import EnergyTerm, SmoothingResult, smooth_certified, surrogate_value
 from .curves.spline import PathSpline, heading_tangent, polyline_length
 from .world.validation import require_settings as _require
-from .world.validation import require_scenario, validate_plan_args
+from .request import require_scenario, validate_plan_args
 
 if TYPE_CHECKING:
     from .motion.energy import DriveModel
@@ -739,7 +739,7 @@ def plan(
         An argument of the wrong type or out of its range, or coordinates too
         large for the domain's size (:mod:`splinepath.validation`).
     """
-    require_scenario(scenario, Scenario)
+    require_scenario(scenario)
     # A prepared world made from these very obstacles and domain has had them checked by an earlier plan.
     own = world is not None and world.scenario.obstacles is scenario.obstacles and world.scenario.domain == scenario.domain
     scenario, method, seed, clearance, clearance_shape, settings = validate_plan_args(

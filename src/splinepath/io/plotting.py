@@ -10,14 +10,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from ..world.scenario import DEFAULT_CLEARANCE_SHAPE, Scenario
+from ..world.scenario import DEFAULT_CLEARANCE_SHAPE, Raster, Scenario
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
     from matplotlib.image import AxesImage
 
-    from ..world.maps import OccupancyMap
+
     from ..pipeline import PlanResult
 
 FloatArray = NDArray[np.float64]
@@ -182,7 +182,7 @@ def view_box(scenario: Scenario) -> tuple[float, float, float, float]:
             min(xmax, float(hi[0]) + pad), min(ymax, float(hi[1]) + pad))
 
 
-def plot_occupancy(occupancy: OccupancyMap, ax: Axes) -> AxesImage:
+def plot_occupancy(occupancy: Raster, ax: Axes) -> AxesImage:
     """Draw an occupancy map's cells as an image in the plane, and name them in the legend.
 
     The image is the map's own raster, row 0 at the top (as in its image

@@ -11,7 +11,7 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,10 +19,37 @@ from numpy.typing import NDArray
 from ..errors import GoalInCollision, InputTypeError, ScenarioError, StartInCollision
 from .shapes import Circle, Polygon, Rectangle, Shape, as_obstacle, obstacle_from_dict
 from .shapes._numbers import finite_numbers
-from .validation import check_scenario_fields
+from .validation import check_precision, check_scenario_fields
 
-if TYPE_CHECKING:
-    from .maps import OccupancyMap
+
+
+@runtime_checkable
+class Raster(Protocol):
+    """An occupancy grid in the plane, as a map's scenario keeps it for its figures
+    (:class:`~splinepath.world.maps.OccupancyMap` is one)."""
+
+    @property
+    def occupied(self) -> NDArray[np.bool_]:
+        """Obstacle cells, shape (rows, cols), row 0 at the bottom."""
+
+    @property
+    def unknown(self) -> NDArray[np.bool_]:
+        """Cells unknown in the map, same shape."""
+
+    @property
+    def resolution(self) -> float:
+        """Side of a cell, metres."""
+
+    @property
+    def origin(self) -> tuple[float, float]:
+        """Lower-left corner of cell (0, 0), metres."""
+
+    @property
+    def extent(self) -> tuple[float, float, float, float]:
+        """xmin, ymin, xmax, ymax of the grid, metres."""
+
+    def covers(self, bounds: FloatArray) -> NDArray[np.bool_]:
+        """Whether each box (M, 4) is exactly a block of obstacle cells, shape (M,)."""
 
 FloatArray = NDArray[np.float64]
 
@@ -57,7 +84,7 @@ class Scenario:
     obstacles : sequence of Rectangle, Circle, Polygon or their mappings
     name : str, optional
     description : str, optional
-    occupancy : OccupancyMap, optional
+    occupancy : Raster (an OccupancyMap), optional
         The occupancy grid that the map's obstacles were merged from
         (:func:`splinepath.maps.scenario_from_map` sets it), so that figures
         draw the map's pixels without reading any file; None for a world of
@@ -77,7 +104,7 @@ class Scenario:
     obstacles: tuple[Shape, ...] = ()
     name: str = field(default="scenario", kw_only=True)
     description: str = field(default="", kw_only=True)
-    occupancy: OccupancyMap | None = field(default=None, kw_only=True, repr=False, compare=False)
+    occupancy: Raster | None = field(default=None, kw_only=True, repr=False, compare=False)
     _bounds: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -92,11 +119,8 @@ class Scenario:
         object.__setattr__(self, "obstacles", tuple(as_obstacle(o, i) for i, o in enumerate(obstacles)))
         object.__setattr__(self, "name", str(self.name))
         object.__setattr__(self, "description", str(self.description))
-        if self.occupancy is not None:
-            from .maps import OccupancyMap  # loaded already: whoever made the map imported it
-
-            if not isinstance(self.occupancy, OccupancyMap):
-                raise InputTypeError(f"occupancy must be an OccupancyMap or None, got {type(self.occupancy).__name__}")
+        if self.occupancy is not None and not isinstance(self.occupancy, Raster):
+            raise InputTypeError(f"occupancy must be an OccupancyMap or None, got {type(self.occupancy).__name__}")
         xmin, ymin, xmax, ymax = self.domain
         if not (xmax > xmin and ymax > ymin):
             raise ScenarioError(
@@ -115,6 +139,14 @@ class Scenario:
             if i is not None:
                 ob = self.obstacles[i]
                 raise err(f"{label} {list(p)} lies inside obstacle {i} ({ob.kind})")
+
+    def check_precision(self, *, obstacles: bool = True) -> None:
+        """Refuse (:class:`~splinepath.errors.PrecisionError`) coordinates too coarse for the domain's size:
+        :func:`~splinepath.world.validation.check_precision` on the domain, the ends and (``obstacles``) the
+        corners of every obstacle's bounding box, whatever its shape (one numpy call)."""
+        ends = np.array([self.start, self.goal], dtype=float)
+        boxes = self._bounds.reshape(-1, 2) if obstacles else np.zeros((0, 2))
+        check_precision(self.domain, np.vstack([ends, boxes]))
 
     def obstacle_containing(self, point: Sequence[float]) -> int | None:
         """Index of the first obstacle whose closed set contains ``point``, or None."""
@@ -231,3 +263,8 @@ def bundled_all() -> list[Scenario]:
     """All bundled scenarios, in order."""
     return [bundled(n) for n in bundled_names()]
 
+
+
+def check_scenario_precision(scenario: Scenario, *, obstacles: bool = True) -> None:
+    """:meth:`Scenario.check_precision` (the name of earlier versions)."""
+    scenario.check_precision(obstacles=obstacles)

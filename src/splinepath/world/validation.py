@@ -1,10 +1,11 @@
 """Argument checks at the library's edge: one sentence for every bad input.
 
-:func:`validate_plan_args` normalizes and checks what :func:`splinepath.plan`
+:func:`as_seed` and :func:`as_clearance` normalize what :func:`splinepath.plan`
 is given (numpy scalars are accepted where numbers are meant; bools, strings
 and arrays are not); :func:`require_settings` checks the fields of a settings
 dataclass; :func:`check_precision` refuses worlds whose coordinates leave too
-little floating-point resolution for their size.
+little floating-point resolution for their size. Nothing here knows a
+:class:`~splinepath.world.scenario.Scenario` (it checks the fields one is made of).
 
 Errors about a value are :class:`~splinepath.errors.SettingsError` (or
 :class:`~splinepath.errors.PrecisionError`), both ``ValueError``; errors about
@@ -17,14 +18,11 @@ import dataclasses
 import math
 import numbers
 from collections.abc import Iterable, Mapping
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from ..errors import InputTypeError, PrecisionError, SettingsError
-
-if TYPE_CHECKING:
-    from .scenario import Scenario
 
 #: Seeds are whole numbers in [0, 2**63).
 SEED_LIMIT = 2**63
@@ -40,7 +38,8 @@ RESOLUTION = 1e-9
 DIAGONAL_RANGE = (1e-6, 1e12)
 
 
-def _type_name(value: object) -> str:
+def type_name(value: object) -> str:
+    """The name of ``value``'s type, for messages."""
     return type(value).__name__
 
 
@@ -70,7 +69,7 @@ def as_seed(seed: object) -> int | None:
         return None
     if not is_integer(seed):
         raise InputTypeError(
-            f"seed must be a whole number >= 0 (an int), got {seed!r} of type {_type_name(seed)}"
+            f"seed must be a whole number >= 0 (an int), got {seed!r} of type {type_name(seed)}"
         )
     value: int = int(seed)  # type: ignore[call-overload]
     if not 0 <= value < SEED_LIMIT:
@@ -90,7 +89,7 @@ def as_clearance(clearance: object) -> float:
     """
     if not is_real(clearance):
         raise InputTypeError(
-            f"clearance must be a number of metres >= 0, got {clearance!r} of type {_type_name(clearance)}"
+            f"clearance must be a number of metres >= 0, got {clearance!r} of type {type_name(clearance)}"
         )
     try:
         value = float(clearance)  # type: ignore[arg-type]
@@ -101,85 +100,8 @@ def as_clearance(clearance: object) -> float:
     return value
 
 
-def _as_name(value: object, what: str) -> str:
-    if not isinstance(value, str):
-        raise InputTypeError(f"{what} must be a str, got {value!r} of type {_type_name(value)}")
-    return value
-
-
-def normalize_settings(settings: Mapping[str, Any]) -> dict[str, Any]:
-    """The keyword settings with numpy scalars turned into Python numbers.
-
-    Range and type checks happen in the settings dataclasses
-    (:func:`require_settings`), which name the setting.
-    """
-    out: dict[str, Any] = {}
-    for name, value in settings.items():
-        if isinstance(value, np.generic) and not isinstance(value, np.bool_):
-            value = value.item()
-        out[name] = value
-    return out
-
-
-def validate_plan_args(
-    scenario: Scenario,
-    method: object,
-    seed: object,
-    clearance: object,
-    clearance_shape: object,
-    settings: Mapping[str, Any],
-    *,
-    obstacles_checked: bool = False,
-) -> tuple[Scenario, str, int | None, float, str, dict[str, Any]]:
-    """Check and normalize the arguments of :func:`splinepath.plan`.
-
-    ``obstacles_checked``: the scenario's obstacles already passed the precision
-    check in its domain (a prepared world's, planned before), so only the domain
-    and the ends are checked again (the obstacles cost ~25 ms at 10 000).
-
-    Returns
-    -------
-    scenario : Scenario
-    method : str
-    seed : int or None
-    clearance : float, metres
-    clearance_shape : str
-    settings : dict of str to Python numbers
-
-    Raises
-    ------
-    InputTypeError
-        An argument of the wrong type (a dict or path as the scenario, a
-        float seed, a str clearance, ...).
-    SettingsError
-        A seed or clearance out of its range.
-    PrecisionError
-        The scenario's coordinates are too large for its size (or its size
-        lies outside :data:`DIAGONAL_RANGE`).
-    """
-    checked = (
-        scenario,
-        _as_name(method, "method"),
-        as_seed(seed),
-        as_clearance(clearance),
-        _as_name(clearance_shape, "clearance_shape"),
-        normalize_settings(settings),
-    )
-    check_scenario_precision(scenario, obstacles=not obstacles_checked)
-    return checked
-
-
-def require_scenario(scenario: object, scenario_type: type) -> None:
-    """An InputTypeError with a hint unless ``scenario`` is a ``scenario_type`` (the caller's Scenario)."""
-    if not isinstance(scenario, scenario_type):
-        hint = (
-            "build one with Scenario.from_dict(mapping)" if isinstance(scenario, Mapping)
-            else "load one with load_scenario(path or bundled name) or Scenario.from_dict(mapping)"
-        )
-        raise InputTypeError(f"plan() needs a Scenario, got {_type_name(scenario)} {_short(scenario)}: {hint}")
-
-
-def _short(value: object, limit: int = 60) -> str:
+def short_repr(value: object, limit: int = 60) -> str:
+    """``repr(value)``, cut to ``limit`` characters, for messages."""
     text = repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
@@ -205,16 +127,16 @@ def check_scenario_fields(domain: object, start: object, goal: object, obstacles
     for what, value, count in (("domain", domain, 4), ("start", start, 2), ("goal", goal, 2)):
         if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, Iterable):
             raise InputTypeError(
-                f"{what} must be {count} numbers, got {_short(value)} of type {_type_name(value)}"
+                f"{what} must be {count} numbers, got {short_repr(value)} of type {type_name(value)}"
             )
         values = list(value)
         if len(values) != count:
-            raise ScenarioError(f"{what} must have {count} numbers, got {len(values)}: {_short(values)}")
+            raise ScenarioError(f"{what} must have {count} numbers, got {len(values)}: {short_repr(values)}")
         for v in values:
             if not is_real(v):
-                raise InputTypeError(f"{what} must hold numbers, got {v!r} of type {_type_name(v)}")
+                raise InputTypeError(f"{what} must hold numbers, got {v!r} of type {type_name(v)}")
     if isinstance(obstacles, (str, bytes, Mapping)) or not isinstance(obstacles, Iterable):
-        raise InputTypeError(f"obstacles must be a sequence of obstacles, got {_short(obstacles)}")
+        raise InputTypeError(f"obstacles must be a sequence of obstacles, got {short_repr(obstacles)}")
 
 
 # -- settings dataclasses --------------------------------------------------------
@@ -265,13 +187,13 @@ def _check_field_type(settings: object, name: str, annotation: str) -> None:
     if "int" in kinds and "float" not in kinds:
         if not is_integer(value):
             raise InputTypeError(
-                f"setting {name} must be a whole number, got {value!r} of type {_type_name(value)}"
+                f"setting {name} must be a whole number, got {value!r} of type {type_name(value)}"
             )
         object.__setattr__(settings, name, int(value))
     elif "float" in kinds:
         if not is_real(value):
             raise InputTypeError(
-                f"setting {name} must be a number, got {value!r} of type {_type_name(value)}"
+                f"setting {name} must be a number, got {value!r} of type {type_name(value)}"
             )
         try:
             object.__setattr__(settings, name, float(value))
@@ -324,11 +246,3 @@ def check_precision(
             f"too coarse for a domain {diag:.3g} m across (need {RESOLUTION:g} of it): "
             "shift the coordinates so that the domain lies near the origin"
         )
-
-
-def check_scenario_precision(scenario: Scenario, *, obstacles: bool = True) -> None:
-    """:func:`check_precision` on the scenario's domain, ends and (``obstacles``) the corners of every
-    obstacle's bounding box, whatever its shape (the scenario's array of them: one numpy call)."""
-    ends = np.array([scenario.start, scenario.goal], dtype=float)
-    boxes = scenario.bounds.reshape(-1, 2) if obstacles else np.zeros((0, 2))
-    check_precision(scenario.domain, np.vstack([ends, boxes]))
