@@ -250,8 +250,8 @@ def main() -> None:
                 "load_s": round(t_load, 4), "load_cpu_s": round(c_load, 4), "world_s": round(t_world, 4),
                 "start": f"{start[0]:.3f} {start[1]:.3f}", "goal": f"{goal[0]:.3f} {goal[1]:.3f}",
                 "radius_m": args.radius, "planner": planner.__name__, "status": res.status.value,
-                "length_m": round(res.length, 4), "expansions": res.expansions,
-                "segment_checks": res.segment_checks, "plan_s": round(t_plan, 4), "plan_cpu_s": round(c_plan, 4),
+                "length_m": round(res.length, 4), "expansions": res.iterations,
+                "segment_checks": res.info["segment_checks"], "plan_s": round(t_plan, 4), "plan_cpu_s": round(c_plan, 4),
                 "length_over_optimum": round(res.length / optimum, 5),
                 "optimum_m": round(optimum, 5),
                 "certified_length_m": round(cert.get("length", float("nan")), 5),
@@ -269,7 +269,7 @@ def main() -> None:
                 "edges_checked": cert.get("edges", ""), "certified_cut_s": cert.get("timeout", ""),
             })
             print(f"{name} {planner.__name__}: {res.status.value} length {res.length:.3f} m, "
-                  f"{res.expansions} expansions, {t_plan:.3f} s", file=sys.stderr)
+                  f"{res.iterations} expansions, {t_plan:.3f} s", file=sys.stderr)
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     os.makedirs(os.path.dirname(args.csv), exist_ok=True)
     with open(args.csv, "w", newline="") as f:

@@ -12,7 +12,7 @@ from scipy.sparse.csgraph import dijkstra
 from splinepath import CollisionChecker
 from splinepath.world.maps import OccupancyMap, scenario_from_map
 from splinepath.planners.exact.optimum import shortest_path
-from splinepath.planners import GridPlanResult, GridPlanStatus, grid_astar, theta_star
+from splinepath.planners import PlannerResult, PlannerStatus, grid_astar, theta_star
 
 from .conftest import make_scenario
 
@@ -28,10 +28,10 @@ def wall_map() -> OccupancyMap:
     return OccupancyMap(occupied=occ, unknown=np.zeros_like(occ), resolution=0.1, origin=(-1.0, 0.5))
 
 
-def check_valid(res: GridPlanResult, checker: CollisionChecker, start: tuple[float, float],
+def check_valid(res: PlannerResult, checker: CollisionChecker, start: tuple[float, float],
                 goal: tuple[float, float]) -> None:
-    assert res.status is GridPlanStatus.FOUND and res.found and res.reason == ""
-    p = res.polyline
+    assert res.status is PlannerStatus.FOUND and res.found and "shortest" in res.reason
+    p = res.path
     assert p.shape[1] == 2 and len(p) >= 2
     assert tuple(p[0]) == start and tuple(p[-1]) == goal
     assert checker.segments_valid(p[:-1], p[1:]).all()
@@ -47,10 +47,10 @@ def test_paths_on_a_map_are_valid_and_theta_is_not_longer(clearance: float) -> N
     t = theta_star(checker, start, goal, resolution=m.resolution)
     for res in (a, t):
         check_valid(res, checker, start, goal)
-        assert res.grid_shape == m.shape and res.resolution == m.resolution
-        assert res.expansions > 0 and res.segment_checks > 0
+        assert res.info["grid_shape"] == m.shape and res.info["resolution"] == m.resolution
+        assert res.iterations > 0 and res.info["segment_checks"] > 0
     assert t.length <= a.length + 1e-12
-    assert len(t.polyline) < len(a.polyline)
+    assert len(t.path) < len(a.path)
     if clearance == 0.0:
         opt = shortest_path(checker.scenario).length
         assert opt <= t.length + 1e-9
@@ -65,11 +65,11 @@ def test_same_result_twice() -> None:
     for planner in PLANNERS:
         r1 = planner(checker, start, goal, resolution=0.1, rng=1)
         r2 = planner(checker, start, goal, resolution=0.1, rng=2)
-        assert np.array_equal(r1.polyline, r2.polyline)
-        assert (r1.length, r1.expansions, r1.segment_checks) == (r2.length, r2.expansions, r2.segment_checks)
+        assert np.array_equal(r1.path, r2.path)
+        assert (r1.length, r1.iterations, r1.info) == (r2.length, r2.iterations, r2.info)
 
 
-def test_sealed_goal_is_no_path_never_found() -> None:
+def test_sealed_goal_is_no_path_at_resolution_never_found() -> None:
     occ = np.zeros((20, 20), dtype=bool)
     occ[12:19, 12] = occ[12:19, 18] = occ[12, 12:19] = occ[18, 12:19] = True  # a closed box
     m = OccupancyMap(occupied=occ, unknown=np.zeros_like(occ), resolution=0.05, origin=(0.0, 0.0))
@@ -77,20 +77,21 @@ def test_sealed_goal_is_no_path_never_found() -> None:
     checker = CollisionChecker(scenario_from_map(m, start, goal))
     for planner in PLANNERS:
         res = planner(checker, start, goal, resolution=0.05)
-        assert res.status is GridPlanStatus.NO_PATH and not res.found
-        assert "no path" in res.reason and res.polyline.shape == (0, 2) and math.isinf(res.length)
-        assert res.expansions > 100  # it searched the whole outside
+        # no proof: a finer grid might pass where this one does not
+        assert res.status is PlannerStatus.NO_PATH_AT_RESOLUTION and not res.found
+        assert "no path" in res.reason and res.path.shape == (0, 2) and math.isinf(res.length)
+        assert res.iterations > 100  # it searched the whole outside
 
 
 def test_invalid_ends_and_budget() -> None:
     checker = CollisionChecker(make_scenario([(0.45, 0.0, 0.55, 0.7)]), clearance=0.05)
     for planner in PLANNERS:
         res = planner(checker, (0.42, 0.3), (0.9, 0.9))
-        assert res.status is GridPlanStatus.NO_PATH and "start is not valid" in res.reason
+        assert res.status is PlannerStatus.INVALID_START and "start" in res.reason
         res = planner(checker, (0.1, 0.1), (0.6, 0.3))
-        assert res.status is GridPlanStatus.NO_PATH and "goal is not valid" in res.reason
+        assert res.status is PlannerStatus.INVALID_GOAL and "goal" in res.reason
         res = planner(checker, (0.1, 0.1), (0.9, 0.1), budget=5)
-        assert res.status is GridPlanStatus.BUDGET_EXHAUSTED and res.expansions == 5
+        assert res.status is PlannerStatus.BUDGET_EXHAUSTED and res.iterations == 5
         with pytest.raises(ValueError, match="resolution"):
             planner(checker, (0.1, 0.1), (0.9, 0.1), resolution=0.0)
 
@@ -98,7 +99,7 @@ def test_invalid_ends_and_budget() -> None:
 def test_open_world_theta_goes_straight() -> None:
     checker = CollisionChecker(make_scenario([]))
     res = theta_star(checker, (0.1, 0.13), (0.87, 0.9))
-    assert len(res.polyline) == 2 and res.length == pytest.approx(math.hypot(0.77, 0.77))
+    assert len(res.path) == 2 and res.length == pytest.approx(math.hypot(0.77, 0.77))
     a = grid_astar(checker, (0.1, 0.13), (0.87, 0.9))
     check_valid(a, checker, (0.1, 0.13), (0.87, 0.9))
 
@@ -162,4 +163,4 @@ def test_random_maps_agree_on_reachability() -> None:
             check_valid(a, checker, start, goal)
             check_valid(t, checker, start, goal)
             assert t.length <= a.length + 1e-9
-    assert outcomes == {GridPlanStatus.FOUND, GridPlanStatus.NO_PATH}
+    assert outcomes == {PlannerStatus.FOUND, PlannerStatus.NO_PATH_AT_RESOLUTION}

@@ -11,7 +11,7 @@ from scipy.interpolate import CubicSpline
 
 from splinepath import CollisionChecker, bundled
 from splinepath.planners import Problem, rrt_star
-from splinepath.results import RRTStatus
+from splinepath.planners import PlannerStatus
 from splinepath.curves.spline import chord_parameters, natural_moments, sample_splines
 
 #: exact shortest lengths of the bundled scenarios (scenarios/README.md)
@@ -56,7 +56,7 @@ def test_a_generous_time_limit_changes_nothing() -> None:
     problem = Problem.from_scenario(sc)
     free = rrt_star(problem, CollisionChecker(sc), max_iter=1000, rng=2)
     timed = rrt_star(problem, CollisionChecker(sc), max_iter=1000, rng=2, time_limit=1e6)
-    assert timed.status is RRTStatus.EXACT_SOLUTION
+    assert timed.status is PlannerStatus.FOUND and not timed.time_limited
     np.testing.assert_array_equal(free.path, timed.path)
     np.testing.assert_array_equal(free.cost_history, timed.cost_history)
 

@@ -7,7 +7,7 @@ import pytest
 
 from splinepath import CollisionChecker, NoPathFound, Scenario, bundled
 from splinepath.planners import Problem, rrt_star
-from splinepath.results import RRTStatus
+from splinepath.planners import PlannerStatus
 from splinepath.curves.spline import polyline_length
 
 from .conftest import make_scenario, polyline_collides
@@ -32,7 +32,7 @@ def test_path_from_start_to_goal_with_every_segment_free(
         res = run(sc, seed, max_iter=800)
         assert_valid_path(sc, res.path)
         assert res.length == pytest.approx(polyline_length(res.path), rel=1e-12)
-        assert res.status is RRTStatus.EXACT_SOLUTION and res.n_iter == 800
+        assert res.status is PlannerStatus.FOUND and not res.time_limited and res.n_iter == 800
         assert 0 <= res.first_solution_iter < 800
         assert res.path.shape[0] >= 3  # it has to go around the wall
 
@@ -85,7 +85,7 @@ def test_straight_line_when_the_goal_is_in_sight(open_world: Scenario) -> None:
 
 def test_time_limit_stops_with_timeout_status(open_world: Scenario) -> None:
     res = run(open_world, 0, max_iter=100_000, time_limit=0.0)
-    assert res.status is RRTStatus.TIMEOUT
+    assert res.status is PlannerStatus.FOUND and res.time_limited
     assert res.n_iter < 100_000
     np.testing.assert_array_equal(res.path, [open_world.start, open_world.goal])
 

@@ -32,7 +32,8 @@ if TYPE_CHECKING:
     from .io.files import load_scenario, result_to_dict, write_result
     from .planners.exact.optimum import OptimalPath, shortest_path
     from .pipeline import METHODS, CertifiedSettings, PaperSettings, PlanResult, plan
-    from .results import OptimizeResult, PlanStatus, RRTStarResult
+    from .planners.sampling.rrt_star import RRTStarResult
+    from .results import OptimizeResult, PlanStatus
     from .world.scenario import Scenario, bundled, bundled_names
     from .world.shapes import Circle, Polygon, Rectangle
     from .curves.spline import PathSpline
@@ -61,7 +62,7 @@ _LAZY = {
     "plan": "pipeline",
     "OptimizeResult": "results",
     "PlanStatus": "results",
-    "RRTStarResult": "results",
+    "RRTStarResult": "planners.sampling.rrt_star",
     "Rectangle": "world.shapes",
     "Scenario": "world.scenario",
     "bundled": "world.scenario",
@@ -109,11 +110,11 @@ LEGACY_MODULES: dict[str, tuple[str, ...]] = {
     "figures": ("io.figures",),
     "reproduce": ("experiments.reproduce",),
     "motion.plots": ("io.motion_plots",),
-    "planners.visibility_entry": ("planners.exact.visibility_entry",),
-    "planners.rrt_star_entry": ("planners.sampling.rrt_star_entry",),
+    "planners.visibility_entry": ("planners.exact.visibility",),
+    "planners.rrt_star_entry": ("planners.sampling.rrt_star",),
     "planners.grid_search": ("planners.grid.search",),
-    "planners.grid_astar": ("planners.grid.astar",),
-    "planners.grid_entry": ("planners.grid.entry",),
+    "planners.grid_astar": ("planners.grid.search",),
+    "planners.grid_entry": ("planners.grid.search",),
     "planners.ompl_peers": ("planners.peers.ompl",),
 }
 legacy_modules(__name__, LEGACY_MODULES)

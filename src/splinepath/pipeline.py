@@ -53,7 +53,7 @@ from .methods.paper.objective import (
     obstacle_penalty,
     shift_bounds,
 )
-from .results import OptimizeResult, PlanStatus, RRTStarResult
+from .results import OptimizeResult, PlanStatus
 from .world.scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
 from .methods.certified.fit import EnergyTerm, SmoothingResult, smooth_certified, surrogate_value
 from .curves.spline import PathSpline, heading_tangent, polyline_length
@@ -62,6 +62,7 @@ from .request import require_scenario, validate_plan_args
 
 if TYPE_CHECKING:
     from .motion.energy import DriveModel
+    from .planners.sampling.rrt_star import RRTStarResult
 
 FloatArray = NDArray[np.float64]
 

@@ -24,41 +24,6 @@ class PlanStatus(str, enum.Enum):
     CURVATURE_NOT_MET = "curvature_bound_not_achieved"
 
 
-class RRTStatus(str, enum.Enum):
-    EXACT_SOLUTION = "exact_solution"
-    TIMEOUT = "timeout"
-
-
-@dataclass(frozen=True)
-class RRTStarResult:
-    """What :func:`splinepath.planners.rrt_star` found.
-
-    Attributes
-    ----------
-    path : ndarray, shape (K, 2)
-        Start to goal, every segment collision-free.
-    length : float
-        Length of ``path``, metres.
-    status : RRTStatus
-    n_iter : int
-        Iterations run.
-    n_nodes : int
-        Nodes in the tree.
-    first_solution_iter : int
-        Iteration at which the goal was first reached.
-    cost_history : ndarray, shape (n_iter,)
-        Best start-goal cost after each iteration (inf before the first solution).
-    """
-
-    path: FloatArray
-    length: float
-    status: RRTStatus
-    n_iter: int
-    n_nodes: int
-    first_solution_iter: int
-    cost_history: FloatArray = field(repr=False)
-
-
 @dataclass(frozen=True)
 class OptimizeResult:
     """Result of a population optimizer, shaped like ``scipy.optimize.OptimizeResult``.
@@ -86,3 +51,17 @@ class OptimizeResult:
     history: FloatArray = field(repr=False)
     success: bool = True
     message: str = ""
+
+
+def __getattr__(name: str) -> object:
+    """``RRTStarResult`` and ``RRTStatus`` (now :class:`~splinepath.planners.base.PlannerStatus`), where
+    earlier versions defined them."""
+    if name == "RRTStarResult":
+        from .planners.sampling.rrt_star import RRTStarResult
+
+        return RRTStarResult
+    if name == "RRTStatus":
+        from .planners.base import PlannerStatus
+
+        return PlannerStatus
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

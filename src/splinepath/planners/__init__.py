@@ -19,10 +19,8 @@ from .._lazy import lazy_names
 
 if TYPE_CHECKING:
     from .base import Planner, PlannerInfo, PlannerResult, PlannerStatus
-    from .exact.visibility_entry import visibility
-    from .grid.astar import grid_astar
-    from .grid.search import GridPlanResult, GridPlanStatus
-    from .grid.theta_star import theta_star
+    from .exact.visibility import visibility
+    from .grid.search import GridPlanResult, GridPlanStatus, grid_astar, theta_star
     from .optimizing.chomp import chomp
     from .optimizing.potential_field import potential_field
     from .optimizing.trajopt import trajopt
@@ -30,19 +28,18 @@ if TYPE_CHECKING:
     from .registry import PLANNERS, UnknownPlanner, get_planner, planner_info
     from .sampling.prm_star import prm_star
     from .sampling.rrt import rrt
-    from .sampling.rrt_star import Problem, rrt_star
-    from .sampling.rrt_star_entry import rrt_star_planner
+    from .sampling.rrt_star import Problem, rrt_star, rrt_star_planner
 
 
 #: public name -> the module of this package that defines it
 _LAZY = {
     "PLANNERS": "registry", "UnknownPlanner": "registry", "get_planner": "registry", "planner_info": "registry",
     "Planner": "base", "PlannerInfo": "base", "PlannerResult": "base", "PlannerStatus": "base",
-    "visibility": "exact.visibility_entry",
-    "Problem": "sampling.rrt_star", "rrt_star": "sampling.rrt_star", "rrt_star_planner": "sampling.rrt_star_entry",
+    "visibility": "exact.visibility",
+    "Problem": "sampling.rrt_star", "rrt_star": "sampling.rrt_star", "rrt_star_planner": "sampling.rrt_star",
     "rrt": "sampling.rrt", "prm_star": "sampling.prm_star",
-    "GridPlanResult": "grid.search", "GridPlanStatus": "grid.search", "grid_astar": "grid.astar",
-    "theta_star": "grid.theta_star",
+    "GridPlanResult": "grid.search", "GridPlanStatus": "grid.search", "grid_astar": "grid.search",
+    "theta_star": "grid.search",
     "chomp": "optimizing.chomp", "potential_field": "optimizing.potential_field", "trajopt": "optimizing.trajopt",
     "gcs": "peers.gcs",
 }

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..curves.arcs import ArcPath
 from ..verify.certificate import Certificate, CubicCurve
 from ..world.collision import CollisionChecker
 from ..errors import ScenarioError
@@ -46,14 +47,20 @@ __all__ = [
 
 
 class PlannerStatus(str, enum.Enum):
-    """Outcome of a comparison planner."""
+    """The one outcome vocabulary of every planner and front-end (as OMPL's ``PlannerStatus``).
 
-    #: a polyline from start to goal whose every segment is valid per the checker
+    Each value is a fact about the run, never a guess: ``NO_PATH`` is a proof,
+    and a planner that cannot prove it says what it could not do instead.
+    """
+
+    #: a path from start to goal whose every segment is valid per the checker
     FOUND = "found"
-    #: proven that no path exists (e.g. the goal's free component is sealed); only a complete
-    #: planner can say it: the sampling planners and optimizers here never do
+    #: proven that no path exists (e.g. the goal's free component is sealed); only a planner
+    #: whose record says ``proves_no_path`` can say it: the sampling planners and optimizers never do
     NO_PATH = "no_path"
-    #: the iteration or sample budget ran out before a path was found
+    #: a resolution-complete planner's grid, at its resolution, joins no path (a finer one may)
+    NO_PATH_AT_RESOLUTION = "no_path_at_resolution"
+    #: the budget (iterations, samples, expansions or time) ran out before a path was found
     BUDGET_EXHAUSTED = "budget_exhausted"
     #: a potential field's descent stopped away from the goal
     LOCAL_MINIMUM = "local_minimum"
@@ -98,7 +105,10 @@ class PlannerResult:
         ``FOUND`` only when it is CERTIFIED.
     info : dict
         What the planner reports beside its path (e.g. GCS: its regions, their
-        coverage, the solver that ran).
+        coverage, the solver that ran), as JSON scalars.
+    arcs : ArcPath or None
+        An exact planner's path as tangent segments and arcs (``path`` is then
+        a polyline circumscribed about it); None for the others.
     """
 
     planner: str
@@ -113,6 +123,7 @@ class PlannerResult:
     curve: CubicCurve | None = field(default=None, repr=False, compare=False)
     certificate: Certificate | None = field(default=None, repr=False, compare=False)
     info: dict[str, Any] = field(default_factory=dict)
+    arcs: ArcPath | None = field(default=None, repr=False, compare=False)
 
     @property
     def found(self) -> bool:

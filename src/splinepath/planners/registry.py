@@ -17,11 +17,11 @@ from .base import Planner, PlannerInfo
 
 #: every planner of the common interface, by name (the families' folders hold them)
 PLANNERS: dict[str, PlannerInfo] = {info.name: info for info in (
-    PlannerInfo("visibility", "exact.visibility_entry:visibility", "exact",
+    PlannerInfo("visibility", "exact.visibility:visibility", "exact",
                 "the exact shortest path keeping the clearance: A* on the tangent-visibility graph",
                 budget_unit="expanded states", default_budget=1_000_000, complete=True, proves_no_path=True,
                 optimizing=True, uses_rng=False),
-    PlannerInfo("rrt_star", "sampling.rrt_star_entry:rrt_star_planner", "sampling",
+    PlannerInfo("rrt_star", "sampling.rrt_star:rrt_star_planner", "sampling",
                 "RRT* (Karaman and Frazzoli), shortened after its first solution until the budget is spent",
                 budget_unit="iterations", default_budget=2000, optimizing=True),
     PlannerInfo("rrt", "sampling.rrt:rrt", "sampling", "plain RRT with goal bias: stops at the first path",
@@ -37,10 +37,10 @@ PLANNERS: dict[str, PlannerInfo] = {info.name: info for info in (
     PlannerInfo("trajopt", "optimizing.trajopt:trajopt", "optimizing",
                 "TrajOpt: sequential convex optimization with hinge penalties", budget_unit="QP solves",
                 default_budget=100, optimizing=True, uses_rng=False),
-    PlannerInfo("astar", "grid.entry:astar_planner", "grid",
+    PlannerInfo("astar", "grid.search:grid_astar", "grid",
                 "8-connected grid A* (Nav2's NavFn / Smac 2-D)", budget_unit="expansions",
                 default_budget=None, resolution_complete=True, uses_rng=False),
-    PlannerInfo("theta_star", "grid.entry:theta_star_planner", "grid",
+    PlannerInfo("theta_star", "grid.search:theta_star", "grid",
                 "any-angle Lazy Theta* on the grid of A*", budget_unit="expansions", default_budget=None,
                 resolution_complete=True, uses_rng=False),
     PlannerInfo("ompl_prm_star", "peers.ompl:ompl_prm_star", "peers", "OMPL's PRM*",

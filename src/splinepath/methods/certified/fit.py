@@ -77,10 +77,10 @@ from numpy.typing import NDArray
 from ...verify.certificate import Certificate, certify
 from ...world.collision import CollisionChecker
 from ..._jit import jit, jit_inline
-from .rounding import RoundedPath, _rounded, bends, rounded_knots
+from .rounding import RoundedPath, rounded_or_faults, bends, rounded_knots
 from ...curves.spline import PathSpline, chord_parameters
 from ...curves.spline import basis_matrix as spline_basis
-from ...planners.exact.visibility import Arc, TangentPath
+from ...curves.arcs import Arc, ArcPath
 
 FloatArray = NDArray[np.float64]
 
@@ -582,7 +582,7 @@ def smooth_certified(
     time_limits: tuple[float, float, float] | None = None,
     energy: EnergyTerm | None = None,
     seed_knots: FloatArray | None = None,
-    tangent: TangentPath | None = None,
+    tangent: ArcPath | None = None,
     seed_margin: float | None = None,
     start_margin: float | None = None,
     curvature_strict: bool = False,
@@ -639,7 +639,7 @@ def smooth_certified(
         Clamp the curve's first derivative at the start (end) to it: a heading
         (:func:`splinepath.spline.heading_tangent`); natural ends otherwise.
 
-    tangent : TangentPath, optional
+    tangent : ArcPath, optional
         The exact path the polyline was seeded from (the ``"visibility"`` front-end).
     seed_margin : float, metres, optional
         The margin the front-end's seed kept (default ``margin``).
@@ -780,7 +780,7 @@ ROUNDING_OVERSHOOT = 1.15
 
 
 def rounded_start(
-    tangent: TangentPath,
+    tangent: ArcPath,
     checker: CollisionChecker,
     *,
     margin: float,
@@ -830,7 +830,7 @@ def rounded_start(
 
     kept: SmoothingResult | None = None  # certified, but turning tighter than the radius somewhere
     for _ in range(tries):
-        built = _rounded(tangent, ms, rhos)
+        built = rounded_or_faults(tangent, ms, rhos)
         if not isinstance(built, RoundedPath):
             if not built:
                 return None, False

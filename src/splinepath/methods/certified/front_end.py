@@ -22,9 +22,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
-from ...errors import NoPathExists
+from ...errors import NoPathExists, NoPathFound
+from ...planners.base import PlannerStatus
 from ...curves.spline import polyline_length
-from ...planners.exact.visibility import Arc, TangentPath, tangent_search
+from ...curves.arcs import Arc, ArcPath
+from ...planners.exact.visibility import tangent_search
 
 FloatArray = NDArray[np.float64]
 
@@ -51,7 +53,7 @@ class FrontEnd:
     info : dict
         Search figures (expansions, checks, circles).
     time_s : float
-    tangent : TangentPath or None
+    tangent : ArcPath or None
         For ``"visibility"``: the exact path as arcs and segments (the fit
         starts from it, :mod:`splinepath.rounding`); None otherwise.
     """
@@ -63,10 +65,10 @@ class FrontEnd:
     margin: float
     info: dict[str, Any] = field(default_factory=dict)
     time_s: float = 0.0
-    tangent: TangentPath | None = field(default=None, repr=False, compare=False)
+    tangent: ArcPath | None = field(default=None, repr=False, compare=False)
 
 
-def seed_polyline(tangent: TangentPath, checker: CollisionChecker, margin: float) -> tuple[FloatArray, float]:
+def seed_polyline(tangent: ArcPath, checker: CollisionChecker, margin: float) -> tuple[FloatArray, float]:
     """A valid polyline along ``tangent``'s path, its arcs pushed out by at most ``margin``.
 
     Each arc is replaced by the vertices of the polygon circumscribed about
@@ -121,7 +123,7 @@ def seed_polyline(tangent: TangentPath, checker: CollisionChecker, margin: float
     return poly, 0.0
 
 
-def curvature_allowance(path: TangentPath, turn_radius: float) -> float:
+def curvature_allowance(path: ArcPath, turn_radius: float) -> float:
     """The length the shortest path gains when its bends are rounded at ``turn_radius`` (metres).
 
     What a curve that turns no tighter than ``turn_radius`` must add to the
@@ -167,6 +169,8 @@ def visibility_front_end(
     """
     t0 = time.perf_counter()
     tangent = tangent_search(checker, start, goal)
+    if tangent.status is PlannerStatus.BUDGET_EXHAUSTED:
+        raise NoPathFound(f"the exact front-end exceeded its {tangent.expansions} expanded states")
     if not tangent.found:
         what = ", ".join("the border" if i < 0 else str(i) for i in tangent.witness)
         how = "proven: they separate the ends" if tangent.proof == "components" else "proven on the tangent-visibility graph"

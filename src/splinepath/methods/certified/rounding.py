@@ -50,7 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ...planners.exact.visibility import Arc, TangentPath
+from ...curves.arcs import Arc, ArcPath
 
 FloatArray = NDArray[np.float64]
 
@@ -162,27 +162,28 @@ def _farthest_center(centers: FloatArray, room: FloatArray, u: FloatArray) -> Fl
 
 
 def rounded_path(
-    tangent: TangentPath, *, margin: float | FloatArray, radius: float | FloatArray
+    tangent: ArcPath, *, margin: float | FloatArray, radius: float | FloatArray
 ) -> RoundedPath | None:
     """The front-end's path ``margin`` off its circles, bends rounded at ``radius`` (see the module).
 
     ``margin`` and ``radius`` are one value or one per bend (the path's arcs of
     non-zero sweep, in order). Returns None when the construction does not exist.
     """
-    out = _rounded(tangent, margin, radius)
+    out = rounded_or_faults(tangent, margin, radius)
     return out if isinstance(out, RoundedPath) else None
 
 
-def bends(tangent: TangentPath) -> list[Arc]:
+def bends(tangent: ArcPath) -> list[Arc]:
     """The arcs of non-zero sweep of the front-end's path, in order."""
     return [p for p in tangent.pieces if isinstance(p, Arc) and abs(p.sweep) >= 1e-12]
 
 
-def _rounded(
-    tangent: TangentPath, margin: float | FloatArray, radius: float | FloatArray
+def rounded_or_faults(
+    tangent: ArcPath, margin: float | FloatArray, radius: float | FloatArray
 ) -> RoundedPath | tuple[int, ...]:
-    """:func:`rounded_path`, or the bends at fault where the construction failed (none: no path to round)."""
-    if not tangent.found or not tangent.pieces:
+    """:func:`rounded_path`, or the indices of the bends at fault where the construction does not exist
+    (none: no path to round)."""
+    if not tangent.pieces:
         return ()
     start = np.asarray(tangent.points[0], dtype=float)
     goal = np.asarray(tangent.points[-1], dtype=float)

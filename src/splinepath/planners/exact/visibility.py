@@ -95,18 +95,22 @@ times the total turning angle (about 1e-8 relative).
 
 from __future__ import annotations
 
-import enum
+import dataclasses
 import heapq
 import math
 import time
 import weakref
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..._jit import jit, jit_inline
+from ...curves.arcs import Arc, Segment
 from ...world.collision import CollisionChecker, Separation
+from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ..registry import PLANNERS
 from .lattice_bound import (
     DistanceBound, bound_in_boxes, bound_one, crosses_blocked, fan_of_bin, goal_bound, lattice,
     pseudo_angle, ray_blocked_at, ray_field, ray_proven_at,
@@ -148,31 +152,9 @@ RAY_BINS, RAY_MIN_CIRCLES = 2048, 4096
 FILTER_MIN_BLOCKED, BOUND_MIN_BLOCKED = 0.05, 0.1
 
 
-class SearchStatus(str, enum.Enum):
-    FOUND = "found"
-    #: proven: start and goal lie in different free regions
-    NO_PATH = "no_path"
-
-
-@dataclass(frozen=True)
-class Arc:
-    """An arc of the path: about ``center`` at ``radius``, from angle ``start`` turning by ``sweep``
-    (signed: > 0 counter-clockwise)."""
-
-    center: tuple[float, float]
-    radius: float
-    start: float
-    sweep: float
-
-    @property
-    def length(self) -> float:
-        return abs(self.sweep) * self.radius
-
-    def points(self, max_step: float = math.pi / 16) -> FloatArray:
-        """Points on the arc, ends included, at most ``max_step`` radians apart, shape (n, 2)."""
-        n = max(int(math.ceil(abs(self.sweep) / max_step - 1e-12)), 1)
-        ang = self.start + np.linspace(0.0, self.sweep, n + 1)
-        return np.column_stack([self.center[0] + self.radius * np.cos(ang), self.center[1] + self.radius * np.sin(ang)])
+#: the name of earlier versions: the search's outcome is a planner status (FOUND, NO_PATH proven,
+#: BUDGET_EXHAUSTED past ``max_expansions``)
+SearchStatus = PlannerStatus
 
 
 @dataclass(frozen=True)
@@ -181,7 +163,8 @@ class TangentPath:
 
     Attributes
     ----------
-    status : SearchStatus
+    status : PlannerStatus
+        ``FOUND``; ``NO_PATH`` (proven); ``BUDGET_EXHAUSTED`` (past ``max_expansions``).
     length : float, metres
         Exact length of the shortest path (inf when none exists).
     points : ndarray, shape (P, 2)
@@ -205,10 +188,10 @@ class TangentPath:
     time_s : float
     """
 
-    status: SearchStatus
+    status: PlannerStatus
     length: float
     points: FloatArray
-    pieces: tuple[Arc | tuple[tuple[float, float], tuple[float, float]], ...]
+    pieces: tuple[Arc | Segment, ...]
     witness: tuple[int, ...] = ()
     sealed: str = ""
     proof: str = ""
@@ -219,7 +202,7 @@ class TangentPath:
 
     @property
     def found(self) -> bool:
-        return self.status is SearchStatus.FOUND
+        return self.status is PlannerStatus.FOUND
 
 
 @dataclass
@@ -747,8 +730,8 @@ def tangent_search(
     start, goal : (x, y), metres
         Both must be valid points of the checker.
     max_expansions : int
-        A safety cap on expanded states; past it a RuntimeError is raised (no
-        answer is guessed).
+        A safety cap on expanded states; past it the search ends with the
+        status ``BUDGET_EXHAUSTED`` (no answer is guessed).
     use_lattice : bool or None
         Whether the lattice's filter and bound serve the search (see "Walls:
         a lattice"); None: where they pay. The path is the same either way.
@@ -1039,7 +1022,7 @@ def tangent_search(
         sep = checker.separation(s_arr, g_arr, eps) if n_c > SHELL_MIN_CIRCLES else Separation("undecided")
         if sep.verdict == "separated":
             return TangentPath(
-                SearchStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=sep.witness, sealed=sep.sealed,
+                PlannerStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=sep.witness, sealed=sep.sealed,
                 proof="components", checks=checks, n_circles=n_c, time_s=time.perf_counter() - t0,
             )
         # connected: no pocket to prove, the search from the start alone finds the path
@@ -1055,7 +1038,9 @@ def tangent_search(
             if back.exhausted and not connected:
                 return _no_path(checker, "goal", g_arr, back, checks, n_c, t0)
             if main.expansions + back.expansions > max_expansions:
-                raise RuntimeError(f"tangent search exceeded {max_expansions} expansions")
+                return TangentPath(PlannerStatus.BUDGET_EXHAUSTED, math.inf, np.zeros((0, 2)), (),
+                                   expansions=main.expansions + back.expansions, checks=checks, n_circles=n_c,
+                                   time_s=time.perf_counter() - t0)
             if best is not None and not main.heap:
                 break
             if turn % 2 == 0 or back.exhausted or connected:
@@ -1100,7 +1085,7 @@ def tangent_search(
         points = np.delete(points, -2, axis=0)
     points[-1] = g_arr
     return TangentPath(
-        SearchStatus.FOUND, float(length), points, tuple(pieces),
+        PlannerStatus.FOUND, float(length), points, tuple(pieces),
         expansions=sides[0].expansions + sides[1].expansions, checks=checks, n_circles=n_c,
         time_s=time.perf_counter() - t0,
     )
@@ -1128,7 +1113,80 @@ def _no_path(
         if int(o) not in witness:
             witness.append(int(o))
     return TangentPath(
-        SearchStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=tuple(sorted(witness)), sealed=sealed,
+        PlannerStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=tuple(sorted(witness)), sealed=sealed,
         proof="search",
         expansions=side.expansions, checks=checks, n_circles=n_c, time_s=time.perf_counter() - t0,
     )
+
+
+# -- the planners' interface ----------------------------------------------------------
+NAME = "visibility"
+#: radians between the tangents of an arc's circumscribed polygon
+ARC_POLYGON_STEP = math.pi / 32
+
+
+def circumscribed_polyline(path: TangentPath) -> FloatArray:
+    """The path as a polyline whose arcs are polygons circumscribed about them (shape (K, 2))."""
+    pts: list[FloatArray] = [np.asarray(path.points[0], dtype=float)[None]]
+    for piece in path.pieces:
+        if isinstance(piece, Arc):
+            n = int(math.ceil(abs(piece.sweep) / ARC_POLYGON_STEP - 1e-12))
+            if n == 0 or piece.radius == 0.0:
+                continue
+            step = piece.sweep / n
+            # vertices where consecutive tangents meet: mid-angles, at radius r / cos(step / 2)
+            ang = piece.start + step * (np.arange(n) + 0.5)
+            r = piece.radius / math.cos(0.5 * abs(step))
+            c = piece.center
+            pts.append(np.column_stack([c[0] + r * np.cos(ang), c[1] + r * np.sin(ang)]))
+        else:
+            pts.append(np.asarray(piece[1], dtype=float)[None])
+    out = np.vstack(pts)
+    keep = np.r_[True, np.hypot(*np.diff(out, axis=0).T) > 0.0]
+    return np.ascontiguousarray(out[keep])
+
+
+def visibility(
+    checker: CollisionChecker,
+    start: Any,
+    goal: Any,
+    *,
+    rng: np.random.Generator | int | None = None,
+    budget: int | None = None,
+    **settings: Any,
+) -> PlannerResult:
+    """The exact tangent search through the planners' one interface.
+
+    Its answer is the shortest path keeping the clearance: tangent segments
+    and arcs about the grown corners and discs (``arcs``). As a polyline
+    (``path``), each arc becomes the polygon circumscribed about it (its edges
+    tangent to the circle every ``ARC_POLYGON_STEP`` at most), so every segment
+    keeps the clearance and the checker accepts it; the polyline is longer than
+    the exact length by under 0.1 % of the arcs' length. ``FOUND``, or
+    ``NO_PATH`` (proven), or ``BUDGET_EXHAUSTED`` past ``budget`` expanded
+    states. ``rng`` is not used (the search draws no random numbers).
+    """
+    t0 = time.perf_counter()
+    cap = positive_budget(budget, int(PLANNERS[NAME].default_budget or 0), "expanded states")
+    a = as_point(start, "start")
+    b = as_point(goal, "goal")
+    used = {"budget": cap, **settings}
+    bad = endpoint_failure(NAME, checker, a, b, t0, used)
+    if bad is not None:
+        return bad
+    res = tangent_search(checker, a, b, max_expansions=cap)
+    if res.status is PlannerStatus.BUDGET_EXHAUSTED:
+        return finish(NAME, res.status, f"the tangent search exceeded {cap} expanded states", None, cap, t0, used)
+    if res.status is PlannerStatus.NO_PATH:
+        what = ", ".join("the border" if i < 0 else str(i) for i in res.witness)
+        return finish(NAME, PlannerStatus.NO_PATH,
+                      f"proven: the {res.sealed} is sealed by obstacles {what} ({res.proof})",
+                      None, res.expansions, t0, used)
+    line = circumscribed_polyline(res)
+    if not checker.segments_valid(line[:-1], line[1:]).all():  # never expected: said, not passed off
+        return finish(NAME, PlannerStatus.DIVERGED, "the circumscribed polyline left the free space",
+                      line, res.expansions, t0, used)
+    out = finish(NAME, PlannerStatus.FOUND,
+                 f"exact shortest length {res.length:.9g} m ({res.expansions} states expanded, "
+                 f"{res.checks} segments checked)", line, res.expansions, t0, used)
+    return dataclasses.replace(out, arcs=res)

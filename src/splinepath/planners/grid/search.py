@@ -1,4 +1,17 @@
-"""Grid search shared by :mod:`grid_astar` and :mod:`theta_star`: the result type and the search.
+"""Grid A* and Theta*: one search on one grid, with two rules for a node's parent.
+
+* :func:`grid_astar`, 8-connected A* (the planner Nav2's NavFn / Smac 2-D
+  users know): moves go to the 8 neighbours, so the path is the shortest on
+  that graph, bound to 0 / 45 / 90 degree headings, longer than the
+  any-angle optimum (up to 8 % on open ground).
+* :func:`theta_star`, any-angle Lazy Theta* (Nash, Koenig and Tovey, 2010),
+  as Nav2's Theta* users know it: a node's parent may be any expanded node
+  it sees: when a neighbour is reached it takes its predecessor's parent
+  optimistically, and the line of sight is asked of
+  ``checker.segments_valid`` when the node is expanded (one check per
+  expansion); without it the node falls back to its best expanded
+  neighbour. Paths bend only at cell centres, so they are a little longer
+  than the exact any-angle optimum, and rarely longer than grid A*'s.
 
 The planners see only the validity checker. The grid's nodes are the centres
 of square cells of side ``resolution`` laid from the domain's lower-left
@@ -18,10 +31,10 @@ segment, exactly as the checker decides (clearance included).
 
 from __future__ import annotations
 
-import enum
+import dataclasses
 import math
 import time
-from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,62 +42,16 @@ from numpy.typing import NDArray
 from ...world.collision import CollisionChecker
 from ...errors import SettingsError
 from ..._jit import jit
+from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
 
 
-class GridPlanStatus(str, enum.Enum):
-    """Outcome of a grid planner."""
-
-    #: a polyline from start to goal, every segment valid under the checker
-    FOUND = "found"
-    #: the grid graph at this resolution joins no path (a finer grid, or an
-    #: any-resolution planner, may still find one); or the start or goal is invalid
-    NO_PATH = "no_path"
-    #: the expansion budget ran out first
-    BUDGET_EXHAUSTED = "budget_exhausted"
-
-
-@dataclass(frozen=True)
-class GridPlanResult:
-    """What :func:`~splinepath.planners.grid_astar` or :func:`~splinepath.planners.theta_star` found.
-
-    Attributes
-    ----------
-    status : GridPlanStatus
-    reason : str
-        Why no path was returned ("" when found).
-    polyline : ndarray, shape (K, 2), metres
-        Start to goal (exactly), every segment valid under the checker;
-        shape (0, 2) unless found.
-    length : float
-        Length of ``polyline``, metres (inf unless found).
-    expansions : int
-        Nodes expanded.
-    segment_checks : int
-        Segments asked of the checker (start/goal links, edges, lines of sight).
-    time : float
-        Wall time, seconds (grid construction included).
-    resolution : float
-        Cell side used, metres.
-    grid_shape : tuple (rows, cols)
-    """
-
-    status: GridPlanStatus
-    reason: str
-    polyline: FloatArray = field(repr=False)
-    length: float
-    expansions: int
-    segment_checks: int
-    time: float
-    resolution: float
-    grid_shape: tuple[int, int]
-
-    @property
-    def found(self) -> bool:
-        return self.status is GridPlanStatus.FOUND
+#: the names of earlier versions: a grid plan's result and status are the planners' own
+GridPlanResult = PlannerResult
+GridPlanStatus = PlannerStatus
 
 
 # -- compiled search ----------------------------------------------------------
@@ -385,7 +352,8 @@ def grid_search(
     any_angle: bool,
     resolution: float | None,
     budget: int | None,
-) -> GridPlanResult:
+    name: str,
+) -> PlannerResult:
     """A* (``any_angle=False``) or Lazy Theta* (``True``) on the checker's grid; see the module docstring."""
     t0 = time.perf_counter()
     xmin, ymin, xmax, ymax = (float(v) for v in checker.domain)
@@ -406,15 +374,15 @@ def grid_search(
     n = nx * ny
     checks = 0
 
-    def fail(status: GridPlanStatus, reason: str, expansions: int = 0) -> GridPlanResult:
-        return GridPlanResult(status, reason, np.empty((0, 2)), math.inf, expansions, checks,
-                              time.perf_counter() - t0, res, (ny, nx))
+    settings = {"resolution": res, "budget": budget}
 
-    ends_ok = checker.points_valid(np.stack([start, goal]))
-    if not ends_ok[0]:
-        return fail(GridPlanStatus.NO_PATH, "the start is not valid (in collision, off the domain or within the clearance)")
-    if not ends_ok[1]:
-        return fail(GridPlanStatus.NO_PATH, "the goal is not valid (in collision, off the domain or within the clearance)")
+    def done(status: PlannerStatus, reason: str, path: FloatArray | None, expansions: int) -> PlannerResult:
+        out = finish(name, status, reason, path, expansions, t0, settings)
+        return dataclasses.replace(out, info={"segment_checks": checks, "resolution": res, "grid_shape": (ny, nx)})
+
+    bad = endpoint_failure(name, checker, start, goal, t0, settings)
+    if bad is not None:
+        return dataclasses.replace(bad, info={"segment_checks": 0, "resolution": res, "grid_shape": (ny, nx)})
 
     ix = np.arange(nx)
     iy = np.arange(ny)
@@ -485,10 +453,10 @@ def grid_search(
             cap *= 2
             hf, hg, hid = (np.resize(a, cap) for a in (hf, hg, hid))  # type: ignore[assignment]
         elif code == NO_PATH:
-            return fail(GridPlanStatus.NO_PATH, f"no path on the {nx} x {ny} grid at resolution {res:g} m joins "
-                        "the start to the goal", int(st[1]))
+            return done(PlannerStatus.NO_PATH_AT_RESOLUTION, f"no path on the {nx} x {ny} grid at resolution "
+                        f"{res:g} m joins the start to the goal (a finer grid may hold one)", None, int(st[1]))
         elif code == BUDGET:
-            return fail(GridPlanStatus.BUDGET_EXHAUSTED, f"the budget of {budget} expansions ran out", int(st[1]))
+            return done(PlannerStatus.BUDGET_EXHAUSTED, f"the budget of {budget} expansions ran out", None, int(st[1]))
         else:
             break
     nodes = [n + 1]
@@ -503,6 +471,75 @@ def grid_search(
     # Every segment was accepted by the checker during the search; ask once more, as a guard.
     if not bool(np.all(checker.segments_valid(pts[:-1], pts[1:]))):
         raise RuntimeError("grid search returned a segment the checker rejects (a bug)")
-    length = float(np.sum(np.hypot(*(pts[1:] - pts[:-1]).T)))
-    return GridPlanResult(GridPlanStatus.FOUND, "", pts, length, int(st[1]), checks,
-                          time.perf_counter() - t0, res, (ny, nx))
+    what = "any-angle path (Lazy Theta*)" if any_angle else "8-connected path (A*)"
+    return done(PlannerStatus.FOUND, f"the shortest {what} on the {nx} x {ny} grid at {res:g} m "
+                f"({int(st[1])} expansions, {checks} segments checked)", pts, int(st[1]))
+
+
+def _grid_planner(
+    name: str, any_angle: bool, checker: CollisionChecker, start: Any, goal: Any,
+    resolution: float | None, budget: int | None,
+) -> PlannerResult:
+    return grid_search(checker, as_point(start, "start"), as_point(goal, "goal"), any_angle=any_angle,
+                       resolution=resolution, budget=budget, name=name)
+
+
+def grid_astar(
+    checker: CollisionChecker,
+    start: Any,
+    goal: Any,
+    *,
+    rng: np.random.Generator | int | None = None,
+    budget: int | None = None,
+    resolution: float | None = None,
+) -> PlannerResult:
+    """Shortest 8-connected grid path from ``start`` to ``goal`` (see the module's docstring).
+
+    Parameters
+    ----------
+    checker : CollisionChecker
+        The only view of the world: ``points_valid`` for the cell centres (one
+        batched call), ``segments_valid`` for every move (lazily, in batches).
+    start, goal : array_like, shape (2,), metres
+        The path begins and ends exactly there; each joins the valid centres
+        of the 3 x 3 cells around it.
+    rng : ignored
+        Accepted for the planners' common interface; the search is deterministic
+        (ties broken by insertion order).
+    budget : int, optional
+        Most nodes to expand; unlimited by default.
+    resolution : float, metres, optional
+        Cell side. Default: the longer side of ``checker.domain`` / 200. On a
+        map, pass the map's (``resolution=occupancy_map.resolution``) so that the
+        nodes are the map's cell centres.
+
+    Returns
+    -------
+    PlannerResult
+        ``FOUND`` with a polyline valid under the checker; ``NO_PATH_AT_RESOLUTION``
+        when the grid joins none; ``BUDGET_EXHAUSTED``; ``INVALID_START`` / ``INVALID_GOAL``.
+        ``iterations`` counts expansions; ``info`` holds ``segment_checks``,
+        ``resolution`` and ``grid_shape`` (rows, cols).
+    """
+    del rng
+    return _grid_planner("astar", False, checker, start, goal, resolution, budget)
+
+
+def theta_star(
+    checker: CollisionChecker,
+    start: Any,
+    goal: Any,
+    *,
+    rng: np.random.Generator | int | None = None,
+    budget: int | None = None,
+    resolution: float | None = None,
+) -> PlannerResult:
+    """Any-angle path from ``start`` to ``goal`` on the grid of :func:`grid_astar` (Lazy Theta*); its
+    parameters and result are :func:`grid_astar`'s."""
+    del rng
+    return _grid_planner("theta_star", True, checker, start, goal, resolution, budget)
+
+
+#: the registry's names of earlier versions
+astar_planner = grid_astar
+theta_star_planner = theta_star

@@ -19,9 +19,10 @@ tests check both give the same tree.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -30,11 +31,50 @@ from numpy.typing import NDArray
 from ...world.collision import CollisionChecker, scratch_for, segment_free
 from ..._jit import jit
 from ...errors import NoPathFound
-from ...results import RRTStarResult, RRTStatus
 from ...world.scenario import Scenario
+from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ..registry import PLANNERS
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+
+
+NAME = "rrt_star"
+DEFAULT_BUDGET = PLANNERS[NAME].default_budget
+
+
+@dataclass(frozen=True)
+class RRTStarResult:
+    """What :func:`rrt_star` found.
+
+    Attributes
+    ----------
+    path : ndarray, shape (K, 2)
+        Start to goal, every segment collision-free.
+    length : float
+        Length of ``path``, metres.
+    status : PlannerStatus
+        ``FOUND`` (a run that finds no path raises :class:`~splinepath.errors.NoPathFound`).
+    n_iter : int
+        Iterations run.
+    n_nodes : int
+        Nodes in the tree.
+    first_solution_iter : int
+        Iteration at which the goal was first reached.
+    cost_history : ndarray, shape (n_iter,)
+        Best start-goal cost after each iteration (inf before the first solution).
+    time_limited : bool
+        The time limit stopped the iterations before the budget was spent.
+    """
+
+    path: FloatArray
+    length: float
+    status: PlannerStatus
+    n_iter: int
+    n_nodes: int
+    first_solution_iter: int
+    cost_history: FloatArray = field(repr=False)
+    time_limited: bool = False
 
 
 @dataclass(frozen=True)
@@ -284,7 +324,7 @@ def _grow_generic(
     checker: CollisionChecker, samples: FloatArray, goal: FloatArray, step: float, gamma: float,
     radius_cap: float, pos: FloatArray, parent: IntArray, cost: FloatArray, to_goal: FloatArray,
     history: FloatArray, n: int, t_start: float, time_limit: float | None,
-) -> tuple[int, int, int, RRTStatus]:
+) -> tuple[int, int, int, bool]:
     """The same iterations as :func:`_grow`, over any checker's ``segments_valid``.
 
     Slower (numpy calls per iteration); it gives the same tree as the
@@ -292,11 +332,11 @@ def _grow_generic(
     """
     max_iter = samples.shape[0]
     first = -1
-    status = RRTStatus.EXACT_SOLUTION
+    timed_out = False
     it = 0
     for it in range(max_iter):
         if time_limit is not None and (it & 63) == 0 and time.perf_counter() - t_start > time_limit:
-            status = RRTStatus.TIMEOUT
+            timed_out = True
             break
         carry = history[it - 1] if it else np.inf
         q = samples[it]
@@ -341,8 +381,8 @@ def _grow_generic(
         history[it] = float((cost[:n] + to_goal[:n]).min())
         if first < 0 and np.isfinite(history[it]):
             first = it
-    n_iter = it + 1 if status is RRTStatus.EXACT_SOLUTION else it
-    return n, n_iter, first, status
+    n_iter = it if timed_out else it + 1
+    return n, n_iter, first, timed_out
 
 
 def rrt_star(
@@ -429,7 +469,7 @@ def rrt_star(
     use_goal = rng.random(max_iter) < goal_bias
     samples[use_goal] = goal
     history = np.full(max_iter, np.inf)
-    status = RRTStatus.EXACT_SOLUTION
+    timed_out = False
 
     if _compiled(checker):
         child = np.full(cap, -1, dtype=np.int64)
@@ -442,7 +482,7 @@ def rrt_star(
         n_iter = 0
         for it0 in range(0, max_iter, chunk):
             if time_limit is not None and time.perf_counter() - t_start > time_limit:
-                status = RRTStatus.TIMEOUT
+                timed_out = True
                 break
             it1 = min(it0 + chunk, max_iter)
             _grow(
@@ -453,7 +493,7 @@ def rrt_star(
         n = int(state[0])
         first = int(state[1])
     else:
-        n, n_iter, first, status = _grow_generic(
+        n, n_iter, first, timed_out = _grow_generic(
             checker, samples, goal, step, gamma, radius_cap, pos, parent, cost, to_goal,
             history, n, t_start, time_limit,
         )
@@ -475,9 +515,51 @@ def rrt_star(
     return RRTStarResult(
         path=path,
         length=length,
-        status=status,
+        status=PlannerStatus.FOUND,
         n_iter=n_iter,
         n_nodes=n,
         first_solution_iter=first,
         cost_history=history[:n_iter],
+        time_limited=timed_out,
     )
+
+
+def rrt_star_planner(
+    checker: CollisionChecker,
+    start: Any,
+    goal: Any,
+    *,
+    rng: np.random.Generator | int | None = None,
+    budget: int | None = None,
+    **settings: Any,
+) -> PlannerResult:
+    """RRT* through the planners' one interface: :func:`rrt_star` once with ``max_iter = budget``
+    (default 2000).
+
+    ``settings`` are :func:`rrt_star`'s keywords (``step``, ``goal_bias``, ``gamma``,
+    ``radius_cap``, ``time_limit``). The tree keeps improving after its first
+    solution until the budget is spent. ``BUDGET_EXHAUSTED`` when no node
+    reached the goal. ``info`` holds the tree's figures (``nodes``,
+    ``first_solution_iteration``, ``time_limited``).
+    """
+    t0 = time.perf_counter()
+    n_iter = positive_budget(budget, int(DEFAULT_BUDGET or 0), "RRT* iterations")
+    a = as_point(start, "start")
+    b = as_point(goal, "goal")
+    used = {"budget": n_iter, **settings}
+    bad = endpoint_failure(NAME, checker, a, b, t0, used)
+    if bad is not None:
+        return bad
+    problem = Problem((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), checker.domain)
+    try:
+        res = rrt_star(problem, checker, max_iter=n_iter, rng=rng, **settings)
+    except NoPathFound as exc:
+        return finish(NAME, PlannerStatus.BUDGET_EXHAUSTED, str(exc), None, n_iter, t0, used)
+    out = finish(
+        NAME, PlannerStatus.FOUND,
+        f"RRT* first reached the goal at iteration {res.first_solution_iter}, best after {res.n_iter} "
+        f"iterations ({res.n_nodes} nodes{', stopped by its time limit' if res.time_limited else ''})",
+        res.path, res.n_iter, t0, used, res.cost_history,
+    )
+    return dataclasses.replace(out, info={"nodes": res.n_nodes, "first_solution_iteration": res.first_solution_iter,
+                                          "time_limited": res.time_limited})
