@@ -13,7 +13,9 @@ from typer.testing import CliRunner
 
 from splinepath import CollisionChecker, NoPathFound, ScenarioError, shortest_path
 from splinepath.cli import app
-from splinepath.world.generate import GENERATORS, _bounds_of, _grid_connected, ends_connected, generate, narrow_tunnels
+from splinepath.world.generate import GENERATORS, ends_connected, generate, narrow_tunnels
+from splinepath.world.generate.builders import bounds_of
+from splinepath.world.generate.connectivity import grid_connected
 from splinepath.io import load_scenario
 from splinepath.world.shapes import Circle, Polygon, Rectangle
 
@@ -185,28 +187,28 @@ def test_grid_test_proves_only_real_connections() -> None:
     # a sealed world: the grid never claims a path the exact optimum denies
     for seed in range(12):
         world = narrow_tunnels(seed=seed, n=3, closed=1.0, connected=False)
-        grid = _grid_connected(world.domain, world.start, world.goal, _bounds_of(world.obstacles), 0.0)
+        grid = grid_connected(world.domain, world.start, world.goal, bounds_of(world.obstacles), 0.0)
         try:
             shortest_path(world)
         except NoPathFound:
             assert not grid
     # a wide-open world: it proves the path, also with a clearance, but not with one too large
     sc = generate("forest", seed=0, n=1000, coverage=0.1)
-    bounds = _bounds_of(sc.obstacles)
-    assert _grid_connected(sc.domain, sc.start, sc.goal, bounds, 0.0)
-    assert _grid_connected(sc.domain, sc.start, sc.goal, bounds, 0.02)
-    assert not _grid_connected(sc.domain, sc.start, sc.goal, bounds, 0.5)
+    bounds = bounds_of(sc.obstacles)
+    assert grid_connected(sc.domain, sc.start, sc.goal, bounds, 0.0)
+    assert grid_connected(sc.domain, sc.start, sc.goal, bounds, 0.02)
+    assert not grid_connected(sc.domain, sc.start, sc.goal, bounds, 0.5)
 
 
 def _naive_connected(sc: Any, c: float) -> bool:
     """Start and goal in one part of the domain minus the union of *every* grown obstacle."""
     import shapely
 
-    from splinepath.world.generate import _grown_outer
+    from splinepath.world.generate.connectivity import grown_outer
 
     x0, y0, x1, y1 = sc.domain
     region = shapely.difference(shapely.box(x0 + c, y0 + c, x1 - c, y1 - c),
-                                shapely.union_all(_grown_outer(sc.obstacles, c)))
+                                shapely.union_all(grown_outer(sc.obstacles, c)))
     parts = shapely.get_parts(region)
     return bool(np.any(shapely.contains_xy(parts, *sc.start) & shapely.contains_xy(parts, *sc.goal)))
 
@@ -242,7 +244,7 @@ def test_grid_test_never_contradicts_the_exact_region() -> None:
     for seed in range(6):
         sc = generate("balls_and_walls", seed=seed, n=400, coverage=0.35, connected=False)
         for c in (0.0, 0.004):
-            if _grid_connected(sc.domain, sc.start, sc.goal, _bounds_of(sc.obstacles), c):
+            if grid_connected(sc.domain, sc.start, sc.goal, bounds_of(sc.obstacles), c):
                 proven += 1
                 assert _naive_connected(sc, c)
     assert proven  # the test saw the grid prove something
