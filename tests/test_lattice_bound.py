@@ -12,8 +12,8 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import splinepath as sp
+from splinepath.planners.exact import candidate_kernels, circle_grids, search_sides, visibility
 from splinepath.planners.exact import lattice_bound as lb
-from splinepath.planners.exact import visibility
 from splinepath.world.collision import CollisionChecker
 from splinepath.errors import SplinepathError
 from splinepath.world.generate import generate
@@ -118,13 +118,13 @@ def test_the_search_with_the_lattice_finds_the_same_length(kind: str, seed: int)
 
 
 def test_the_direction_cones_skip_only_candidates_the_exact_tests_reject() -> None:
-    """_shell with and without its cones: the same candidates, from states on corners and discs."""
+    """shell with and without its cones: the same candidates, from states on corners and discs."""
     checker = _checker("forest", 5, 0.003)
     circ = checker.tangent_circles()
     eps = visibility.RELATIVE_TOLERANCE * checker.diagonal
     centers, radii, a0s, sweeps = circ.center, circ.radius + eps, circ.a0, circ.sweep
-    cells = visibility._circle_cells(centers, radii)
-    cones = visibility._arrival_cones(a0s, sweeps)
+    cells = circle_grids.circle_cells(centers, radii)
+    cones = circle_grids.arrival_cones(a0s, sweeps)
     target = np.asarray(checker.scenario.goal, dtype=float)
     to_target = np.maximum(np.hypot(*(centers - target).T) - radii, 0.0)
     rng = np.random.default_rng(0)
@@ -138,8 +138,8 @@ def test_the_direction_cones_skip_only_candidates_the_exact_tests_reject() -> No
                     np.zeros(cells[1].shape[0]), np.zeros(cells[5].shape[0]), cones)
             none_settled = (np.full(2 * centers.shape[0], np.inf), np.zeros(2 * centers.shape[0]),
                             np.full(centers.shape[0], -1, dtype=np.int8), eps, np.zeros((0, 0)), 0.0, 0.0, 1.0)
-            plain = visibility._shell(*args, False, *none_settled)
-            pruned = visibility._shell(*args, True, *none_settled)
+            plain = candidate_kernels.shell(*args, False, *none_settled)
+            pruned = candidate_kernels.shell(*args, True, *none_settled)
             assert np.array_equal(plain[2], pruned[2]) and np.allclose(plain[0], pruned[0])
             compared += plain[2].size
     assert compared > 1000
@@ -277,7 +277,7 @@ def test_the_bound_at_any_point_is_within_its_slack_of_the_kept_cells_geodesic()
 def test_a_fan_proven_blocked_is_blocked_on_every_ray(kind: str, seed: int) -> None:
     """ray_blocked_at: where it proves a fan of departures blocked at t, the point at t on every ray of
     the fan (tangent to the circle in its winding, any direction in the bin) is invalid; and so where
-    ray_proven_at proves the next fans blocked at that t (as _shell tries first)."""
+    ray_proven_at proves the next fans blocked at that t (as shell tries first)."""
     from splinepath.planners.exact.lattice_bound import fan_of_bin, ray_blocked_at, ray_field, ray_proven_at
 
     checker = _checker(kind, seed, 0.004)
@@ -328,7 +328,7 @@ def _shelves_and_speckles(seed: int) -> sp.Scenario:
 
 
 def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Every candidate _shell drops by its fans (alone, and with its blocked-cell filter) is invalid by
+    """Every candidate shell drops by its fans (alone, and with its blocked-cell filter) is invalid by
     the exact check, and the search's length is the same without them."""
     sc = _shelves_and_speckles(3)
     checker = CollisionChecker(sc, clearance=0.06)
@@ -336,7 +336,7 @@ def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPa
     assert assume_valid.all()
     strict = checker.with_clearance(checker.clearance + 0.5 * visibility.RELATIVE_TOLERANCE * checker.diagonal)
     monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 0)
-    shell = visibility._shell
+    shell = candidate_kernels.shell
     by_fans = kept = 0
     no_rays = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
     blocked_at = list(inspect.signature(shell.py_func).parameters).index("blocked")
@@ -358,9 +358,9 @@ def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPa
         kept += out[2].size
         return out
 
-    monkeypatch.setattr(visibility, "_shell", both)
+    monkeypatch.setattr(search_sides, "shell", both)  # where the search looks it up
     with_fans = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
-    monkeypatch.setattr(visibility, "_shell", shell)
+    monkeypatch.setattr(search_sides, "shell", shell)
     monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 10**9)
     without = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
     assert with_fans.found and with_fans.length == pytest.approx(without.length, rel=1e-12)

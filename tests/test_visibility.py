@@ -324,7 +324,7 @@ def test_walls_1_mm_thick_plan_certified_with_no_turn_radius() -> None:
              sp.Rectangle(0.75, 0.0, 0.751, 0.7)]
     sc = sp.Scenario(UNIT, (0.1, 0.1), (0.9, 0.1), walls)
     # The fit alone blew up here (an 8.23 m curve for a 2.18 m optimum, in collision).
-    _certified_and_close(sc, 1.001, min_turn_radius=0.0)
+    _certified_and_close(sc, 1.001, fit_turn_radius=0.0)
 
 
 def test_the_visibility_front_end_is_not_blind_to_the_best_corridor() -> None:
@@ -359,20 +359,20 @@ def test_an_arrival_on_a_disc_is_not_dominated_through_an_arc_another_obstacle_b
 
 def _shell_of(centers: np.ndarray, radii: np.ndarray, target: np.ndarray, state: tuple[int, float, float],
               lo: float, hi: float) -> tuple[set[tuple[int, float]], bool]:
-    """The candidates (id, rounded g) of ``_shell`` for a state on circle ``state[0]`` (winding
+    """The candidates (id, rounded g) of ``shell`` for a state on circle ``state[0]`` (winding
     ``state[1]``, arrival angle ``state[2]``, g 0) with ``f`` in ``(lo, hi]``, and its "everything"."""
-    from splinepath.planners.exact import visibility as vis
+    from splinepath.planners.exact import candidate_kernels, circle_grids
 
     n = centers.shape[0]
     a0s, sweeps = np.zeros(n), np.full(n, 2 * math.pi)
-    cells = vis._circle_cells(centers, radii)
+    cells = circle_grids.circle_cells(centers, radii)
     to_target = np.maximum(np.hypot(*(centers - target).T) - radii, 0.0)
     c, wind, angle = state
-    rows, _, ids, everything = vis._shell(
+    rows, _, ids, everything = candidate_kernels.shell(
         centers[c], float(radii[c]), wind, 0.0, c, angle, 0.0, 2 * math.pi, centers, radii, a0s, sweeps,
         to_target, True, target, lo, hi, math.inf, 1e-9, *cells, np.zeros((0, 0)), 0.0, 0.0, 1.0,
         np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0, np.zeros(cells[1].shape[0]),
-        np.zeros(cells[5].shape[0]), vis._arrival_cones(a0s, sweeps),
+        np.zeros(cells[5].shape[0]), circle_grids.arrival_cones(a0s, sweeps),
         True, np.full(2 * n, np.inf), np.zeros(2 * n), np.full(n, -1, dtype=np.int8), 1e-12, np.zeros((0, 0)), 0.0,
         0.0, 1.0,
     )

@@ -21,8 +21,9 @@ LEAN_CACHE_ENV = "SPLINEPATH_LEAN_NUMBA_CACHE"
 KERNEL_MODULES = (
     "geometry/__init__.py", "geometry/box.py", "geometry/disc.py", "geometry/edge.py", "geometry/index.py",
     "geometry/queries.py", "planners/exact/lattice_bound.py", "planners/grid/search.py",
-    "planners/sampling/rrt.py", "planners/sampling/rrt_star.py", "methods/certified/fit.py", "curves/spline.py",
-    "planners/exact/visibility.py",
+    "planners/sampling/rrt.py", "planners/sampling/rrt_star.py", "planners/sampling/tree.py",
+    "methods/certified/fit.py", "curves/spline.py",
+    "planners/exact/candidate_kernels.py",
 )
 
 

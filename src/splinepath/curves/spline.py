@@ -227,8 +227,11 @@ def _arc_length_at(
 
 
 def polyline_length(points: FloatArray) -> float:
-    """Sum of the chords of a polyline ``points`` (N, 2), metres."""
-    seg = np.diff(np.asarray(points, dtype=float), axis=0)
+    """Sum of the chords of a polyline ``points`` (N, 2), metres; ``inf`` for an empty one (no path)."""
+    pts = np.asarray(points, dtype=float)
+    if pts.shape[0] == 0:
+        return math.inf
+    seg = np.diff(pts, axis=0)
     return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
 
 

@@ -18,14 +18,14 @@ from typing import TYPE_CHECKING
 from .._lazy import lazy_names
 
 if TYPE_CHECKING:
-    from .base import Planner, PlannerInfo, PlannerResult, PlannerStatus
+    from .base import Planner, PlannerResult, PlannerStatus
     from .exact.visibility import visibility
     from .grid.search import GridPlanResult, GridPlanStatus, grid_astar, theta_star
     from .optimizing.chomp import chomp
     from .optimizing.potential_field import potential_field
     from .optimizing.trajopt import trajopt
     from .peers.gcs import gcs
-    from .registry import PLANNERS, UnknownPlanner, get_planner, planner_info
+    from .registry import PLANNERS, PlannerInfo, UnknownPlanner, get_planner, planner_info
     from .sampling.prm_star import prm_star
     from .sampling.rrt import rrt
     from .sampling.rrt_star import Problem, rrt_star, rrt_star_planner
@@ -34,7 +34,7 @@ if TYPE_CHECKING:
 #: public name -> the module of this package that defines it
 _LAZY = {
     "PLANNERS": "registry", "UnknownPlanner": "registry", "get_planner": "registry", "planner_info": "registry",
-    "Planner": "base", "PlannerInfo": "base", "PlannerResult": "base", "PlannerStatus": "base",
+    "Planner": "base", "PlannerInfo": "registry", "PlannerResult": "base", "PlannerStatus": "base",
     "visibility": "exact.visibility",
     "Problem": "sampling.rrt_star", "rrt_star": "sampling.rrt_star", "rrt_star_planner": "sampling.rrt_star",
     "rrt": "sampling.rrt", "prm_star": "sampling.prm_star",

@@ -18,7 +18,6 @@ smooth curve collision-free.
 from __future__ import annotations
 
 import enum
-import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -28,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..curves.arcs import ArcPath
+from ..curves.spline import polyline_length
 from ..verify.certificate import Certificate, CubicCurve
 from ..world.collision import CollisionChecker
 from ..errors import ScenarioError
@@ -36,13 +36,19 @@ FloatArray = NDArray[np.float64]
 
 __all__ = [
     "Planner",
-    "PlannerInfo",
     "PlannerResult",
     "PlannerStatus",
     "as_point",
+    "check_count",
     "endpoint_failure",
     "finish",
+    "found_or_diverged",
+    "is_count",
+    "polyline_length",
     "polyline_valid",
+    "positive_budget",
+    "resample_polyline",
+    "straight_or_endpoint_failure",
 ]
 
 
@@ -109,6 +115,9 @@ class PlannerResult:
     arcs : ArcPath or None
         An exact planner's path as tangent segments and arcs (``path`` is then
         a polyline circumscribed about it); None for the others.
+    record : object or None
+        The planner's own full result, where it keeps one (RRT*: its
+        :class:`~splinepath.planners.sampling.rrt_star.RRTStarResult`).
     """
 
     planner: str
@@ -124,6 +133,7 @@ class PlannerResult:
     certificate: Certificate | None = field(default=None, repr=False, compare=False)
     info: dict[str, Any] = field(default_factory=dict)
     arcs: ArcPath | None = field(default=None, repr=False, compare=False)
+    record: Any = field(default=None, repr=False, compare=False)
 
     @property
     def found(self) -> bool:
@@ -134,82 +144,6 @@ class PlannerResult:
 #: every registered planner: ``fn(checker, start, goal, *, rng=None, budget=None, **settings)``
 #: returning a :class:`PlannerResult` (its settings are its own keyword-only parameters)
 Planner = Callable[..., PlannerResult]
-
-
-@dataclass(frozen=True)
-class PlannerInfo:
-    """What a registered planner is, as data (OMPL's ``PlannerSpecs``); calling it runs the planner.
-
-    Attributes
-    ----------
-    name : str
-        Its name in :data:`splinepath.planners.PLANNERS`.
-    target : str
-        ``"module:function"``, the module relative to :mod:`splinepath.planners` (imported on first use).
-    family : {"exact", "sampling", "grid", "optimizing", "peers"}
-        The folder of :mod:`splinepath.planners` it lives in.
-    summary : str
-        One line: what it does.
-    budget_unit : str
-        What ``budget`` counts (``"iterations"``, ``"samples"``, ``"seconds"``, ...).
-    default_budget : int, float or None
-        Its budget when none is given (None: unbounded).
-    complete : bool
-        Finds a path whenever one exists.
-    resolution_complete : bool
-        Finds a path whenever its grid holds one (grid planners).
-    proves_no_path : bool
-        Can answer ``NO_PATH``, a proof that none exists.
-    optimizing : bool
-        Shortens its path as the budget allows (OMPL's ``optimizingPaths``).
-    uses_rng : bool
-        Draws random numbers (``rng`` matters).
-    extra : str or None
-        The pip extra it needs (``pip install 'splinepath[EXTRA]'``).
-    answers : {"polyline", "curve"}
-        ``"curve"``: a continuous curve (``PlannerResult.curve``), judged by the certificate.
-    """
-
-    name: str
-    target: str
-    family: str
-    summary: str
-    budget_unit: str
-    default_budget: int | float | None
-    complete: bool = False
-    resolution_complete: bool = False
-    proves_no_path: bool = False
-    optimizing: bool = False
-    uses_rng: bool = True
-    extra: str | None = None
-    answers: str = "polyline"
-
-    @property
-    def budget_is_time(self) -> bool:
-        """The budget is a time cap in seconds (a float), not a count."""
-        return self.budget_unit == "seconds"
-
-    def budget_value(self, budget: float | None) -> int | float | None:
-        """``budget`` in this planner's type: a float for a time cap, an int for a whole count."""
-        if budget is None or self.budget_is_time or not float(budget).is_integer():
-            return budget
-        return int(budget)
-
-    def describe_budget(self, budget: float | None = None) -> str:
-        """``"2000 iterations"``, ``"0.5 seconds"``, ``"unbounded expansions"``: ``budget`` or the default."""
-        value = self.default_budget if budget is None else budget
-        return f"unbounded {self.budget_unit}" if value is None else f"{value:g} {self.budget_unit}"
-
-    def load(self) -> Planner:
-        """The planner function (its module imported now)."""
-        import importlib
-
-        module, _, function = self.target.partition(":")
-        fn: Planner = getattr(importlib.import_module(f".{module}", __package__), function)
-        return fn
-
-    def __call__(self, checker: CollisionChecker, start: Any, goal: Any, **kwargs: Any) -> PlannerResult:
-        return self.load()(checker, start, goal, **kwargs)
 
 
 def as_point(p: Any, label: str) -> FloatArray:
@@ -223,20 +157,27 @@ def as_point(p: Any, label: str) -> FloatArray:
     return a
 
 
-def positive_budget(budget: int | None, default: int, what: str) -> int:
-    """The budget as an int >= 1 (``default`` when None), or a sentence saying what is wrong."""
+def is_count(value: Any) -> bool:
+    """Is ``value`` a whole number >= 1 (an int or a numpy integer, not a bool)?"""
+    return not isinstance(value, bool) and isinstance(value, (int, np.integer)) and bool(value >= 1)
+
+
+def check_count(value: Any, label: str) -> None:
+    """A ``ValueError`` naming the setting ``label`` unless ``value`` is a whole number >= 1."""
+    if not is_count(value):
+        raise ValueError(f"{label} must be an integer >= 1, got {value!r}")
+
+
+def positive_budget(budget: int | None, default: int | float | None, what: str) -> int:
+    """The budget as an int >= 1 (``default`` when None: the planner's
+    ``PLANNERS[name].default_budget``, a whole count), or a sentence saying what is wrong."""
     if budget is None:
+        if not isinstance(default, int):
+            raise TypeError(f"the default budget ({what}) must be a whole count, got {default!r}")
         return default
-    if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)) or budget < 1:
+    if not is_count(budget):
         raise ScenarioError(f"budget ({what}) must be an integer >= 1, got {budget!r}")
     return int(budget)
-
-
-def polyline_length(path: FloatArray) -> float:
-    if path.shape[0] == 0:
-        return math.inf
-    seg = np.diff(path, axis=0)
-    return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
 
 
 def polyline_valid(checker: CollisionChecker, path: FloatArray) -> bool:
@@ -295,6 +236,25 @@ def endpoint_failure(
             f"the goal {goal.tolist()} is not valid (outside the domain or within the clearance "
             f"{checker.clearance} of an obstacle)", None, 0, t0, settings,
         )
+    return None
+
+
+def straight_or_endpoint_failure(
+    planner: str,
+    checker: CollisionChecker,
+    start: FloatArray,
+    goal: FloatArray,
+    t0: float,
+    settings: Mapping[str, Any],
+) -> PlannerResult | None:
+    """The answer before any search: :func:`endpoint_failure`'s, else ``FOUND`` along the straight
+    segment from ``start`` to ``goal`` when it is valid; None when the planner must search."""
+    bad = endpoint_failure(planner, checker, start, goal, t0, settings)
+    if bad is not None:
+        return bad
+    if checker.segments_valid(start[None], goal[None])[0]:
+        return finish(planner, PlannerStatus.FOUND, "the straight segment from start to goal is valid",
+                      np.vstack([start, goal]), 0, t0, settings)
     return None
 
 

@@ -1,6 +1,6 @@
 """The planners' registry: every planner of the common interface by name, with what it is as data.
 
-Each entry is a :class:`~splinepath.planners.base.PlannerInfo` (as OMPL's
+Each entry is a :class:`PlannerInfo` (as OMPL's
 ``PlannerSpecs``): its family, its budget's unit and default, whether it is
 complete, whether it can prove that no path exists, and which extra it needs.
 The command line's help, the comparison and the certified front-end read
@@ -12,8 +12,93 @@ these records; none of them tests a planner's name. An entry is callable
 
 from __future__ import annotations
 
+import importlib
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
 from ..errors import SplinepathError
-from .base import Planner, PlannerInfo
+
+if TYPE_CHECKING:
+    from ..world.collision import CollisionChecker
+    from .base import Planner, PlannerResult
+
+
+@dataclass(frozen=True)
+class PlannerInfo:
+    """What a registered planner is, as data (OMPL's ``PlannerSpecs``); calling it runs the planner.
+
+    Attributes
+    ----------
+    name : str
+        Its name in :data:`splinepath.planners.PLANNERS`.
+    target : str
+        ``"module:function"``, the module relative to :mod:`splinepath.planners` (imported on first use).
+    family : {"exact", "sampling", "grid", "optimizing", "peers"}
+        The folder of :mod:`splinepath.planners` it lives in.
+    summary : str
+        One line: what it does.
+    budget_unit : str
+        What ``budget`` counts (``"iterations"``, ``"samples"``, ``"seconds"``, ...).
+    default_budget : int, float or None
+        Its budget when none is given (None: unbounded).
+    complete : bool
+        Finds a path whenever one exists.
+    resolution_complete : bool
+        Finds a path whenever its grid holds one (grid planners).
+    proves_no_path : bool
+        Can answer ``NO_PATH``, a proof that none exists.
+    optimizing : bool
+        Shortens its path as the budget allows (OMPL's ``optimizingPaths``).
+    uses_rng : bool
+        Draws random numbers (``rng`` matters).
+    extra : str or None
+        The pip extra it needs (``pip install 'splinepath[EXTRA]'``).
+    answers : {"polyline", "curve"}
+        ``"curve"``: a continuous curve (``PlannerResult.curve``), judged by the certificate.
+    """
+
+    name: str
+    target: str
+    family: str
+    summary: str
+    budget_unit: str
+    default_budget: int | float | None
+    complete: bool = False
+    resolution_complete: bool = False
+    proves_no_path: bool = False
+    optimizing: bool = False
+    uses_rng: bool = True
+    extra: str | None = None
+    answers: str = "polyline"
+
+    @property
+    def budget_is_time(self) -> bool:
+        """The budget is a time cap in seconds (a float), not a count."""
+        return self.budget_unit == "seconds"
+
+    def budget_value(self, budget: float | None) -> int | float | None:
+        """``budget`` in this planner's type: a float for a time cap, an int for a whole count."""
+        if budget is None or self.budget_is_time or not float(budget).is_integer():
+            return budget
+        return int(budget)
+
+    def describe_budget(self, budget: float | None = None) -> str:
+        """``"2000 iterations"``, ``"0.5 seconds"``, ``"unbounded expansions"``: ``budget`` or the default."""
+        value = self.default_budget if budget is None else budget
+        if value is None:
+            return f"unbounded {self.budget_unit}"
+        return f"{value:g} {self.budget_unit}" if self.budget_is_time else f"{int(value)} {self.budget_unit}"
+
+    def load(self) -> Planner:
+        """The planner function (its module imported now)."""
+        module, _, function = self.target.partition(":")
+        fn: Planner = getattr(importlib.import_module(f".{module}", __package__), function)
+        return fn
+
+    def __call__(self, checker: CollisionChecker, start: Any, goal: Any, **kwargs: Any) -> PlannerResult:
+        return self.load()(checker, start, goal, **kwargs)
+
+
 
 #: every planner of the common interface, by name (the families' folders hold them)
 PLANNERS: dict[str, PlannerInfo] = {info.name: info for info in (

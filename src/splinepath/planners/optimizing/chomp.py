@@ -44,19 +44,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
-from ..base import (
-    PlannerResult,
-    as_point,
-    endpoint_failure,
-    found_or_diverged,
-    positive_budget,
-    resample_polyline,
-)
+from ..base import PlannerResult, as_point, check_count, endpoint_failure, found_or_diverged, positive_budget
+from ..registry import PLANNERS
+from .common import Waypoints, check_positive
 
 FloatArray = NDArray[np.float64]
 
 NAME = "chomp"
-DEFAULT_BUDGET = 1000
+#: its budget when none is given (the registry's record holds it)
+DEFAULT_BUDGET = PLANNERS[NAME].default_budget
 
 
 def obstacle_cost(d: FloatArray, eps: float) -> tuple[FloatArray, FloatArray]:
@@ -68,17 +64,12 @@ def obstacle_cost(d: FloatArray, eps: float) -> tuple[FloatArray, FloatArray]:
     return c, dc
 
 
-class _Chomp:
+class _Chomp(Waypoints):
     """The objective and its pieces for one problem (diagonal units)."""
 
     def __init__(self, checker: CollisionChecker, a: FloatArray, b: FloatArray, n: int, eps: float,
                  lam: float) -> None:
-        self.checker = checker
-        self.origin = np.asarray(checker.domain[:2], dtype=float)
-        self.diag = checker.diagonal
-        self.q0 = (a - self.origin) / self.diag
-        self.qg = (b - self.origin) / self.diag
-        self.n = n
+        super().__init__(checker, a, b, n)
         self.dt = 1.0 / (n + 1)
         self.eps = eps
         self.lam = lam
@@ -89,13 +80,6 @@ class _Chomp:
         ab[2, :-1] = -1.0
         self.ab = ab / self.dt
 
-    def full(self, xi: FloatArray) -> FloatArray:
-        return np.vstack([self.q0, xi, self.qg])
-
-    def to_world(self, u: FloatArray) -> FloatArray:
-        out: FloatArray = u * self.diag + self.origin
-        return out
-
     def evaluate(self, xi: FloatArray) -> tuple[float, FloatArray]:
         """``U`` and ``grad U`` (N, 2) at the waypoints ``xi`` (N, 2)."""
         q = self.full(xi)
@@ -103,7 +87,7 @@ class _Chomp:
         vel_fd = np.diff(q, axis=0) / dt  # K xi + e, (N+1, 2)
         f_prior = 0.5 * dt * float((vel_fd**2).sum())
         g_prior = -(vel_fd[1:] - vel_fd[:-1])  # dt K^T (K xi + e)
-        sd, grad = self.checker.signed_distance(self.to_world(xi))
+        sd, grad = self.checker.signed_distance(self.world(xi))
         d = (sd - self.checker.clearance) / self.diag
         c, dc = obstacle_cost(d, self.eps)
         gc = dc[:, None] * grad
@@ -183,11 +167,8 @@ def chomp(
     n_iter = positive_budget(budget, DEFAULT_BUDGET, "CHOMP iterations")
     a = as_point(start, "start")
     b = as_point(goal, "goal")
-    if isinstance(n_waypoints, bool) or not isinstance(n_waypoints, (int, np.integer)) or n_waypoints < 1:
-        raise ValueError(f"n_waypoints must be an integer >= 1, got {n_waypoints!r}")
-    for label, v in (("eps", eps), ("lam", lam), ("eta", eta), ("max_step", max_step), ("tol", tol)):
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"{label} must be a finite number > 0, got {v!r}")
+    check_count(n_waypoints, "n_waypoints")
+    check_positive(eps=eps, lam=lam, eta=eta, max_step=max_step, tol=tol)
     settings: dict[str, Any] = {"budget": n_iter, "n_waypoints": n_waypoints, "eps": eps, "lam": lam,
                                 "eta": eta, "max_step": max_step, "tol": tol, "patience": patience,
                                 "init": "straight" if init is None else "polyline"}
@@ -195,11 +176,7 @@ def chomp(
     if bad is not None:
         return bad
     prob = _Chomp(checker, a, b, int(n_waypoints), eps, lam)
-    seed = np.vstack([a, b]) if init is None else np.asarray(init, dtype=float).reshape(-1, 2)
-    if seed.shape[0] < 2 or not np.isfinite(seed).all():
-        raise ValueError("init must be a finite polyline of at least 2 points, shape (M, 2)")
-    seed = np.vstack([a, seed[1:-1], b])
-    xi = (resample_polyline(seed, n_waypoints + 2)[1:-1] - prob.origin) / prob.diag
+    xi = prob.initial(init)
     history = []
     calm = 0
     it = 0
@@ -221,7 +198,5 @@ def chomp(
         xi = xi - delta
     else:
         history.append(prob.evaluate(xi)[0])
-    path = prob.to_world(prob.full(xi))
-    path[0], path[-1] = a, b
-    return found_or_diverged(NAME, checker, path, it, t0, settings, np.asarray(history),
+    return found_or_diverged(NAME, checker, prob.polyline(xi), it, t0, settings, np.asarray(history),
                              f"CHOMP ran {it} iterations, U {history[0]:.4g} -> {history[-1]:.4g}")

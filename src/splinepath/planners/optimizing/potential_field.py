@@ -31,19 +31,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
-from ..base import (
-    PlannerResult,
-    PlannerStatus,
-    as_point,
-    endpoint_failure,
-    finish,
-    positive_budget,
-)
+from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ..registry import PLANNERS
+from .common import check_positive, obstacles_within
 
 FloatArray = NDArray[np.float64]
 
 NAME = "potential_field"
-DEFAULT_BUDGET = 5000
+#: its budget when none is given (the registry's record holds it)
+DEFAULT_BUDGET = PLANNERS[NAME].default_budget
 
 
 def potential_force(
@@ -56,11 +52,11 @@ def potential_force(
     r = np.hypot(e[:, 0], e[:, 1])
     scale = np.where(r <= d_star, 1.0, d_star / np.maximum(r, 1e-300))
     force = -e * scale[:, None]
-    prox = checker.proximity(u * diag, checker.clearance + influence * diag)
-    if prox.point.size:
-        rho = np.maximum((prox.distance - checker.clearance) / diag, 1e-9)
+    point, beyond, gradient = obstacles_within(checker, u * diag, influence)
+    if point.size:
+        rho = np.maximum(beyond, 1e-9)
         mag = gain * (1.0 / rho - 1.0 / influence) / rho**2
-        np.add.at(force, prox.point, mag[:, None] * prox.gradient)
+        np.add.at(force, point, mag[:, None] * gradient)
     return force
 
 
@@ -111,9 +107,7 @@ def potential_field(
     n_steps = positive_budget(budget, DEFAULT_BUDGET, "potential-field steps")
     a = as_point(start, "start")
     b = as_point(goal, "goal")
-    for label, v in (("step", step), ("d_star", d_star), ("influence", influence), ("progress", progress)):
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"{label} must be a finite number > 0, got {v!r}")
+    check_positive(step=step, d_star=d_star, influence=influence, progress=progress)
     if not (math.isfinite(gain) and gain >= 0):
         raise ValueError(f"gain must be a finite number >= 0, got {gain!r}")
     if window < 1:

@@ -40,20 +40,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
-from ..base import (
-    PlannerResult,
-    as_point,
-    endpoint_failure,
-    found_or_diverged,
-    positive_budget,
-    resample_polyline,
-)
+from ..base import PlannerResult, as_point, check_count, endpoint_failure, found_or_diverged, positive_budget
+from ..registry import PLANNERS
+from .common import Waypoints, check_positive, obstacles_within
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 NAME = "trajopt"
-DEFAULT_BUDGET = 100
+#: its budget when none is given (the registry's record holds it)
+DEFAULT_BUDGET = PLANNERS[NAME].default_budget
 _DENSE_T = np.arange(1, 8) / 8.0
 
 
@@ -67,15 +63,10 @@ class _Model:
     normal: FloatArray  # (M, 2)
 
 
-class _TrajOpt:
+class _TrajOpt(Waypoints):
     def __init__(self, checker: CollisionChecker, a: FloatArray, b: FloatArray, n: int, d_safe: float,
                  d_check: float) -> None:
-        self.checker = checker
-        self.origin = np.asarray(checker.domain[:2], dtype=float)
-        self.diag = checker.diagonal
-        self.q0 = (a - self.origin) / self.diag
-        self.qg = (b - self.origin) / self.diag
-        self.n = n
+        super().__init__(checker, a, b, n)
         self.d_safe = d_safe
         self.d_check = d_check
         self.dense = np.zeros(n + 1, dtype=bool)  # segments ever found not valid: sampled densely
@@ -85,13 +76,6 @@ class _TrajOpt:
         lap = 2.0 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
         self.hessian: FloatArray = np.asarray(2.0 * (n + 1) * np.kron(lap, np.eye(2)), dtype=np.float64)
         self.hi = (np.array([xmax, ymax]) - self.origin) / self.diag
-
-    def full(self, x: FloatArray) -> FloatArray:
-        return np.vstack([self.q0, x.reshape(-1, 2), self.qg])
-
-    def world(self, u: FloatArray) -> FloatArray:
-        out: FloatArray = u * self.diag + self.origin
-        return out
 
     def length_cost(self, x: FloatArray) -> float:
         d = np.diff(self.full(x), axis=0)
@@ -123,8 +107,7 @@ class _TrajOpt:
 
     def pairs(self, p: FloatArray, reach: float) -> tuple[IntArray, FloatArray, FloatArray]:
         """(point index, distance beyond the clearance, gradient) of obstacles within ``reach``."""
-        prox = self.checker.proximity(self.world(p), self.checker.clearance + reach * self.diag)
-        return prox.point, (prox.distance - self.checker.clearance) / self.diag, prox.gradient
+        return obstacles_within(self.checker, self.world(p), reach)
 
     def violation(self, x: FloatArray, seg: IntArray, t: FloatArray) -> float:
         """``sum max(0, d_safe - sd)`` over every (point, obstacle) pair, the true hinge."""
@@ -269,12 +252,8 @@ def trajopt(
     n_qp = positive_budget(budget, DEFAULT_BUDGET, "TrajOpt QP solves")
     a = as_point(start, "start")
     b = as_point(goal, "goal")
-    if isinstance(n_waypoints, bool) or not isinstance(n_waypoints, (int, np.integer)) or n_waypoints < 1:
-        raise ValueError(f"n_waypoints must be an integer >= 1, got {n_waypoints!r}")
-    for label, v in (("d_check", d_check), ("mu", mu), ("max_penalty", max_penalty), ("trust", trust),
-                     ("min_trust", min_trust), ("tol", tol)):
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"{label} must be a finite number > 0, got {v!r}")
+    check_count(n_waypoints, "n_waypoints")
+    check_positive(d_check=d_check, mu=mu, max_penalty=max_penalty, trust=trust, min_trust=min_trust, tol=tol)
     if not (math.isfinite(d_safe) and 0 <= d_safe < d_check):
         raise ValueError(f"d_safe must be >= 0 and below d_check, got {d_safe!r}")
     if not (expand > 1 and 0 < shrink < 1 and 0 < accept < 1 and penalty_growth > 1):
@@ -289,11 +268,7 @@ def trajopt(
     if bad is not None:
         return bad
     prob = _TrajOpt(checker, a, b, int(n_waypoints), d_safe, d_check)
-    seed = np.vstack([a, b]) if init is None else np.asarray(init, dtype=float).reshape(-1, 2)
-    if seed.shape[0] < 2 or not np.isfinite(seed).all():
-        raise ValueError("init must be a finite polyline of at least 2 points, shape (M, 2)")
-    seed = np.vstack([a, seed[1:-1], b])
-    x = ((resample_polyline(seed, n_waypoints + 2)[1:-1] - prob.origin) / prob.diag).ravel()
+    x = prob.initial(init).ravel()
 
     history: list[float] = []
     solves = 0
@@ -336,8 +311,7 @@ def trajopt(
         else:
             mu *= penalty_growth
             delta = max(delta, trust)
-    path = prob.world(prob.full(x))
-    path[0], path[-1] = a, b
+    path = prob.polyline(x)
     what = (f"TrajOpt solved {solves} QPs over {rounds} penalty round(s) (mu up to {mu:.3g}), "
             f"merit {history[0]:.4g} -> {history[-1]:.4g}")
     return found_or_diverged(NAME, checker, path, solves, t0, settings, np.asarray(history), what)

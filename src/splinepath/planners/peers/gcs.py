@@ -68,6 +68,7 @@ from ...world.collision import CollisionChecker, ConvexPieces
 from ...errors import SettingsError, SplinepathError
 from ...curves.piecewise import PiecewiseCubic
 from ..base import FloatArray, PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ..registry import PLANNERS
 
 IntArray = NDArray[np.int64]
 
@@ -458,7 +459,7 @@ def gcs(
     t0 = time.perf_counter()
     geo, planning, solvers = _pydrake()
     s, g = as_point(start, "start"), as_point(goal, "goal")
-    max_regions = positive_budget(budget, 40, "the most IRIS regions")
+    max_regions = positive_budget(budget, PLANNERS["gcs"].default_budget, "the most IRIS regions")
     diag = checker.diagonal
     m0 = 1e-4 * diag if margin is None else float(margin)
     if not (m0 > 0 and np.isfinite(m0)):

@@ -22,15 +22,19 @@ from ..base import (
     PlannerResult,
     PlannerStatus,
     as_point,
-    endpoint_failure,
+    check_count,
     finish,
     positive_budget,
+    straight_or_endpoint_failure,
 )
+from ..registry import PLANNERS
+from .samples import uniform_samples
 
 FloatArray = NDArray[np.float64]
 
 NAME = "prm_star"
-DEFAULT_BUDGET = 1000
+#: its budget when none is given (the registry's record holds it)
+DEFAULT_BUDGET = PLANNERS[NAME].default_budget
 
 
 def k_prm_star(n: int, dimension: int = 2) -> int:
@@ -70,18 +74,13 @@ def prm_star(
     n_samples = positive_budget(budget, DEFAULT_BUDGET, "PRM* samples")
     a = as_point(start, "start")
     b = as_point(goal, "goal")
-    if k is not None and (isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1):
-        raise ValueError(f"k must be an integer >= 1, got {k!r}")
+    if k is not None:
+        check_count(k, "k")
     settings: dict[str, Any] = {"budget": n_samples, "k": k}
-    bad = endpoint_failure(NAME, checker, a, b, t0, settings)
-    if bad is not None:
-        return bad
-    if checker.segments_valid(a[None], b[None])[0]:
-        return finish(NAME, PlannerStatus.FOUND, "the straight segment from start to goal is valid",
-                      np.vstack([a, b]), 0, t0, settings)
-    gen = np.random.default_rng(rng)
-    xmin, ymin, xmax, ymax = checker.domain
-    samples = gen.random((n_samples, 2)) * [xmax - xmin, ymax - ymin] + [xmin, ymin]
+    done = straight_or_endpoint_failure(NAME, checker, a, b, t0, settings)
+    if done is not None:
+        return done
+    samples = uniform_samples(np.random.default_rng(rng), checker.domain, n_samples)
     nodes = np.vstack([a, b, samples[checker.points_valid(samples)]])
     n = nodes.shape[0]
     kk = min(k_prm_star(n) if k is None else int(k), n - 1)

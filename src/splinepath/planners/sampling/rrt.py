@@ -18,21 +18,17 @@ from numpy.typing import NDArray
 
 from ..._jit import jit
 from ...world.collision import CollisionChecker, scratch_for, segment_free
-from ..base import (
-    PlannerResult,
-    PlannerStatus,
-    as_point,
-    endpoint_failure,
-    finish,
-    positive_budget,
-)
-from .rrt_star import _compiled
+from ..base import PlannerResult, PlannerStatus, as_point, finish, positive_budget, straight_or_endpoint_failure
+from ..registry import PLANNERS
+from .samples import check_goal_bias, goal_biased_samples
+from .tree import branch_to_goal, nearest, nearest_numpy, steer, steer_numpy, uses_compiled_loop
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 NAME = "rrt"
-DEFAULT_BUDGET = 5000
+#: its budget when none is given (the registry's record holds it)
+DEFAULT_BUDGET = PLANNERS[NAME].default_budget
 
 
 @jit
@@ -46,24 +42,12 @@ def _grow(samples: FloatArray, goal: FloatArray, step: float, pos: FloatArray, p
     for it in range(samples.shape[0]):
         qx = samples[it, 0]
         qy = samples[it, 1]
-        i_near = 0
-        d2_best = np.inf
-        for i in range(n):
-            dx = pos[i, 0] - qx
-            dy = pos[i, 1] - qy
-            d2 = dx * dx + dy * dy
-            if d2 < d2_best:
-                d2_best = d2
-                i_near = i
+        i_near, d2_best = nearest(pos, n, qx, qy)
         dist = math.sqrt(d2_best)
         if dist == 0.0:
             continue
-        f = min(1.0, step / dist)
-        px = pos[i_near, 0]
-        py = pos[i_near, 1]
-        nx = px + (qx - px) * f
-        ny = py + (qy - py) * f
-        if not segment_free(px, py, nx, ny, world, scratch):
+        nx, ny = steer(pos, i_near, qx, qy, dist, step)
+        if not segment_free(pos[i_near, 0], pos[i_near, 1], nx, ny, world, scratch):
             continue
         pos[n, 0] = nx
         pos[n, 1] = ny
@@ -87,12 +71,11 @@ def _grow_generic(checker: CollisionChecker, samples: FloatArray, goal: FloatArr
     n = int(state[0])
     for it in range(samples.shape[0]):
         q = samples[it]
-        d2 = ((pos[:n] - q) ** 2).sum(axis=1)
-        i_near = int(np.argmin(d2))
-        dist = math.sqrt(float(d2[i_near]))
+        i_near, d2 = nearest_numpy(pos, n, q)
+        dist = math.sqrt(d2)
         if dist == 0.0:
             continue
-        new = pos[i_near] + (q - pos[i_near]) * min(1.0, step / dist)
+        new = steer_numpy(pos, i_near, q, dist, step)
         if not checker.segments_valid(pos[i_near][None], new[None])[0]:
             continue
         pos[n] = new
@@ -138,27 +121,20 @@ def rrt(
     n_iter = positive_budget(budget, DEFAULT_BUDGET, "RRT samples")
     a = as_point(start, "start")
     b = as_point(goal, "goal")
-    if not 0.0 <= goal_bias < 1.0:
-        raise ValueError(f"goal_bias must be in [0, 1), got {goal_bias}")
+    check_goal_bias(goal_bias)
     step = 0.05 * checker.diagonal if step is None else float(step)
     if not step > 0:
         raise ValueError(f"step must be > 0, got {step}")
     settings = {"budget": n_iter, "step": step, "goal_bias": goal_bias}
-    bad = endpoint_failure(NAME, checker, a, b, t0, settings)
-    if bad is not None:
-        return bad
-    if checker.segments_valid(a[None], b[None])[0]:
-        return finish(NAME, PlannerStatus.FOUND, "the straight segment from start to goal is valid",
-                      np.vstack([a, b]), 0, t0, settings)
-    gen = np.random.default_rng(rng)
-    xmin, ymin, xmax, ymax = checker.domain
-    samples = gen.random((n_iter, 2)) * [xmax - xmin, ymax - ymin] + [xmin, ymin]
-    samples[gen.random(n_iter) < goal_bias] = b
+    done = straight_or_endpoint_failure(NAME, checker, a, b, t0, settings)
+    if done is not None:
+        return done
+    samples = goal_biased_samples(np.random.default_rng(rng), checker.domain, n_iter, b, goal_bias)
     pos = np.empty((n_iter + 1, 2))
     parent = np.full(n_iter + 1, -1, dtype=np.int64)
     pos[0] = a
     state = np.array([1, 0, -1], dtype=np.int64)
-    if _compiled(checker):
+    if uses_compiled_loop(checker):
         _grow(samples, b, step, pos, parent, state, checker.compiled())
     else:
         _grow_generic(checker, samples, b, step, pos, parent, state)
@@ -167,11 +143,5 @@ def rrt(
         return finish(NAME, PlannerStatus.BUDGET_EXHAUSTED,
                       f"RRT reached no path to the goal in {iters} samples ({n} nodes)",
                       None, iters, t0, settings)
-    chain = [last]
-    while parent[chain[-1]] >= 0:
-        chain.append(int(parent[chain[-1]]))
-    path = np.vstack([pos[chain[::-1]], b[None]])
-    if np.array_equal(path[-2], path[-1]):
-        path = path[:-1]
     return finish(NAME, PlannerStatus.FOUND, f"RRT reached the goal after {iters} samples ({n} nodes)",
-                  path, iters, t0, settings)
+                  branch_to_goal(pos, parent, last, b), iters, t0, settings)

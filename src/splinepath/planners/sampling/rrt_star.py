@@ -30,16 +30,20 @@ from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker, scratch_for, segment_free
 from ..._jit import jit
+from ...curves.spline import polyline_length
 from ...errors import NoPathFound
 from ...world.scenario import Scenario
 from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
 from ..registry import PLANNERS
+from .samples import check_goal_bias, goal_biased_samples
+from .tree import branch_to_goal, nearest, nearest_numpy, steer, steer_numpy, uses_compiled_loop
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 
 NAME = "rrt_star"
+#: its budget when none is given (the registry's record holds it)
 DEFAULT_BUDGET = PLANNERS[NAME].default_budget
 
 
@@ -143,25 +147,12 @@ def _grow(
         carry = history[it - 1] if it else np.inf
         qx = samples[it, 0]
         qy = samples[it, 1]
-        # Nearest node (first of ties).
-        i_near = 0
-        d2_best = np.inf
-        for i in range(n):
-            dx = pos[i, 0] - qx
-            dy = pos[i, 1] - qy
-            d2 = dx * dx + dy * dy
-            if d2 < d2_best:
-                d2_best = d2
-                i_near = i
+        i_near, d2_best = nearest(pos, n, qx, qy)  # the first of ties
         dist = math.sqrt(d2_best)
         if dist == 0.0:
             history[it] = carry
             continue
-        f = min(1.0, step / dist)
-        px = pos[i_near, 0]
-        py = pos[i_near, 1]
-        newx = px + (qx - px) * f
-        newy = py + (qy - py) * f
+        newx, newy = steer(pos, i_near, qx, qy, dist, step)
 
         # Candidate parents: nodes within the shrinking near radius (and the nearest), ascending.
         radius = min(gamma * math.sqrt(math.log(n + 1) / (n + 1)), radius_cap)
@@ -294,18 +285,6 @@ def _grow(
     state[2] = n_goal
 
 
-def _compiled(checker: CollisionChecker) -> bool:
-    """Can the compiled loop stand in for ``checker.segments_valid``?
-
-    Only for the stock :class:`CollisionChecker` (a subclass that overrides
-    ``segments_valid`` gets the generic loop over its own answers).
-    """
-    return (
-        isinstance(checker, CollisionChecker)
-        and type(checker).segments_valid is CollisionChecker.segments_valid
-    )
-
-
 def _descendants(parent: IntArray, n: int, root: int) -> IntArray:
     """Every node below ``root`` in the tree ``parent[:n]`` (not ``root`` itself)."""
     out = []
@@ -340,14 +319,12 @@ def _grow_generic(
             break
         carry = history[it - 1] if it else np.inf
         q = samples[it]
-        diff = pos[:n] - q
-        d2 = np.einsum("ij,ij->i", diff, diff)
-        i_near = int(np.argmin(d2))
-        dist = math.sqrt(d2[i_near])
+        i_near, d2 = nearest_numpy(pos, n, q)
+        dist = math.sqrt(d2)
         if dist == 0.0:
             history[it] = carry
             continue
-        new = pos[i_near] + (q - pos[i_near]) * min(1.0, step / dist)
+        new = steer_numpy(pos, i_near, q, dist, step)
         radius = min(gamma * math.sqrt(math.log(n + 1) / (n + 1)), radius_cap)
         diff = pos[:n] - new
         dn = np.sqrt(np.einsum("ij,ij->i", diff, diff))
@@ -433,8 +410,7 @@ def rrt_star(
     """
     if max_iter < 1:
         raise ValueError(f"max_iter must be >= 1, got {max_iter}")
-    if not 0.0 <= goal_bias < 1.0:
-        raise ValueError(f"goal_bias must be in [0, 1), got {goal_bias}")
+    check_goal_bias(goal_bias)
     rng = np.random.default_rng(rng)
     xmin, ymin, xmax, ymax = problem.bounds
     start = np.asarray(problem.start, dtype=float)
@@ -465,13 +441,11 @@ def rrt_star(
         goal_nodes[0] = 0
         n_goal = 1
 
-    samples = rng.random((max_iter, 2)) * [xmax - xmin, ymax - ymin] + [xmin, ymin]
-    use_goal = rng.random(max_iter) < goal_bias
-    samples[use_goal] = goal
+    samples = goal_biased_samples(rng, problem.bounds, max_iter, goal, goal_bias)
     history = np.full(max_iter, np.inf)
     timed_out = False
 
-    if _compiled(checker):
+    if uses_compiled_loop(checker):
         child = np.full(cap, -1, dtype=np.int64)
         sibling = np.full(cap, -1, dtype=np.int64)
         prev = np.full(cap, -1, dtype=np.int64)
@@ -503,18 +477,10 @@ def rrt_star(
             f"RRT* reached no path to the goal in {n_iter} iterations ({n} nodes); "
             "raise the iteration budget (--rrt-iterations) or the time limit"
         )
-    last = int(np.argmin(total))
-    chain = [last]
-    while parent[chain[-1]] >= 0:
-        chain.append(int(parent[chain[-1]]))
-    path = np.vstack([pos[chain[::-1]], goal[None]])
-    if np.array_equal(path[-2], path[-1]):
-        path = path[:-1]
-    seg = np.diff(path, axis=0)
-    length = float(np.hypot(seg[:, 0], seg[:, 1]).sum())
+    path = branch_to_goal(pos, parent, int(np.argmin(total)), goal)
     return RRTStarResult(
         path=path,
-        length=length,
+        length=polyline_length(path),
         status=PlannerStatus.FOUND,
         n_iter=n_iter,
         n_nodes=n,
@@ -543,7 +509,7 @@ def rrt_star_planner(
     ``first_solution_iteration``, ``time_limited``).
     """
     t0 = time.perf_counter()
-    n_iter = positive_budget(budget, int(DEFAULT_BUDGET or 0), "RRT* iterations")
+    n_iter = positive_budget(budget, DEFAULT_BUDGET, "RRT* iterations")
     a = as_point(start, "start")
     b = as_point(goal, "goal")
     used = {"budget": n_iter, **settings}
@@ -562,4 +528,4 @@ def rrt_star_planner(
         res.path, res.n_iter, t0, used, res.cost_history,
     )
     return dataclasses.replace(out, info={"nodes": res.n_nodes, "first_solution_iteration": res.first_solution_iter,
-                                          "time_limited": res.time_limited})
+                                          "time_limited": res.time_limited}, record=res)

@@ -1,0 +1,370 @@
+"""The tangent search's compiled kernels: the shells of an expansion's candidates, the scan past
+candidates dominated or found invalid, and the bounds and cones that skip circles early.
+
+:func:`shell` generates the candidate segments of one state with ``f`` in a shell of cost
+(the broad phase over the circles' grid of
+:func:`~splinepath.planners.exact.circle_grids.circle_cells`, the cones of departure and
+arrival, the fans of rays proven blocked and the lattice's blocked cells, see
+:mod:`splinepath.planners.exact.visibility`); :func:`first_live` passes over a batch's
+candidates that would be popped only to be dropped. The smaller kernels are inlined into them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..._jit import jit, jit_inline
+from .lattice_bound import (
+    bound_one, crosses_blocked, fan_of_bin, pseudo_angle, ray_blocked_at, ray_proven_at,
+)
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+TWO_PI = 2.0 * math.pi
+
+#: radians the cones of :func:`shell` are widened by (far above rounding: they only skip circles
+#: the exact tests would reject)
+CONE_TOLERANCE = 1e-6
+#: bins of departure directions whose fans :func:`shell` proves blocked (in worlds of more than
+#: :data:`~splinepath.planners.exact.visibility.RAY_MIN_CIRCLES` circles; compiled into the kernel)
+RAY_BINS = 2048
+
+
+@jit_inline
+def arc_delta_one(theta_in: float, alpha: float, wind: float, a0: float, sweep: float, tol: float) -> float:
+    """The arc angle from the arrival angle ``theta_in`` to the departure angle ``alpha`` turning in
+    ``wind``; NaN when the departure leaves the sector ``[a0, a0 + sweep]`` or lies behind the
+    arrival (``tol``: angular tolerance)."""
+    if sweep >= TWO_PI - 1e-12:
+        return (wind * (alpha - theta_in)) % TWO_PI
+    u_in = (theta_in - a0) % TWO_PI
+    if u_in > TWO_PI - tol:
+        u_in -= TWO_PI
+    u_out = (alpha - a0) % TWO_PI
+    if u_out > TWO_PI - tol:
+        u_out -= TWO_PI
+    delta = wind * (u_out - u_in)
+    if u_out > sweep + tol or delta < -tol:
+        return math.nan
+    return max(delta, 0.0)
+
+
+@jit_inline
+def box_f_bound(x0: float, y0: float, x1: float, y1: float, rmax: float, h_least: float, cx: float, cy: float,
+                 r1: float, g0: float, use_h: bool, tx: float, ty: float) -> float:
+    """A lower bound on ``f`` of the candidates to every circle centred in the box ``(x0, y0, x1, y1)``
+    (radii at most ``rmax``) from a state of cost ``g0`` on the circle ``(cx, cy, r1)``: the segment
+    is at least the gap, and (``use_h``) the heuristic at least the gap to the target ``(tx, ty)`` or
+    ``h_least``, the least of the circles' own bounds."""
+    bx = max(x0 - cx, 0.0, cx - x1)
+    by = max(y0 - cy, 0.0, cy - y1)
+    lb = g0 + max(math.sqrt(bx * bx + by * by) - r1 - rmax, 0.0)
+    if use_h:
+        dx = max(x0 - tx, 0.0, tx - x1)
+        dy = max(y0 - ty, 0.0, ty - y1)
+        lb += max(math.sqrt(dx * dx + dy * dy) - rmax, h_least)
+    return lb
+
+
+@jit_inline
+def box_off_cone(x0: float, y0: float, x1: float, y1: float, cx: float, cy: float, far: float, e1x: float,
+                  e1y: float, e2x: float, e2y: float) -> bool:
+    """Is the box at least ``far`` from ``(cx, cy)`` and wholly outside one side of the cone between
+    the directions ``e1`` and ``e2`` (see :func:`shell`)?"""
+    if math.hypot(max(x0 - cx, 0.0, cx - x1), max(y0 - cy, 0.0, cy - y1)) < far:
+        return False
+    out1 = out2 = True
+    for corner in range(4):
+        vx = (x0 if corner % 2 == 0 else x1) - cx
+        vy = (y0 if corner < 2 else y1) - cy
+        out1 = out1 and e1x * vy - e1y * vx < 0.0
+        out2 = out2 and vx * e2y - vy * e2x < 0.0
+    return out1 or out2
+
+
+@jit
+def shell(
+    c1: FloatArray, r1: float, wind: float, g0: float, circle_in: int, theta_in: float, a0_in: float,
+    sweep_in: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
+    to_target: FloatArray, use_h: bool, target: FloatArray, lo: float, hi: float, cap: float, ang_tol: float,
+    cell_box: FloatArray, cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray,
+    block_box: FloatArray, block_rmax: FloatArray, block_start: IntArray, bound_dist: FloatArray, bound_ox: float,
+    bound_oy: float, bound_side: float, blocked: NDArray[np.bool_],
+    blocked_ox: float, blocked_oy: float, blocked_side: float, cell_h: FloatArray, block_h: FloatArray,
+    cones: FloatArray,
+    prune: bool, dom_g: FloatArray, dom_angle: FloatArray, arc_clear: NDArray[np.int8], eps: float,
+    ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float,
+) -> tuple[FloatArray, FloatArray, IntArray, bool]:
+    """The candidates of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``.
+
+    The state arrived on circle ``circle_in`` (-1: a root point, ``r1`` 0) at ``theta_in`` with
+    winding ``wind`` and cost ``g0``. Candidates are the segments tangent to every circle in both
+    windings (ids ``k`` and ``k + n``), leaving the state's circle inside its sector in its winding
+    and arriving inside the other's sector, and the segment to ``target`` (id ``2 n``). A circle is
+    skipped when a lower bound on its candidates' ``f`` exceeds ``hi`` (the segment is at least the
+    gap between the circles; the heuristic, when ``use_h``, at least ``to_target`` for the circle),
+    and so is a whole cell of circles (``cell_box`` rows ``x0, y0, x1, y1`` bound the centres of
+    ``cell_items[cell_start[i]:cell_start[i + 1]]``, ``cell_rmax`` their radii, ``cell_h`` the
+    least ``to_target`` of its circles) by the same bound, and a whole block of cells first
+    (``block_box``, ``block_rmax``, ``block_h`` alike, over cells ``block_start[b]`` to
+    ``block_start[b + 1]``; see :func:`~splinepath.planners.exact.circle_grids.circle_cells`).
+
+    The heuristic is the straight line to the target, or the lattice's bound
+    (:mod:`splinepath.lattice_bound`) when ``bound_dist`` is not empty. A candidate whose segment
+    has a point inside a ``blocked`` cell of a lattice (when not empty) is invalid, and dropped.
+    With ``prune``, circles outside the cones of directions the departure (the state's sector
+    left) and the arrival (the other's sector, see :func:`~splinepath.planners.exact.circle_grids.arrival_cones`) allow are skipped
+    before their tangents are computed: the same candidates, sooner. A candidate already
+    dominated by the first arrival settled on its circle and winding (``dom_g``, ``dom_angle``
+    per id; inf: none) is dropped where that circle's arcs are all free (``arc_clear`` 1), the
+    test the search makes when it pops one (arrivals only accumulate: it stays dominated).
+
+    Returns rows ``(g, departure angle, arrival angle, departure x, y, arrival x, y, arc angle)``,
+    their ``f`` and ids, and whether no circle was left out by the bound on ``f`` (so that none
+    is left for a later shell).
+    """
+    n = centers.shape[0]
+    half = 0.5 * math.pi
+    lattice_h = bound_dist.size > 0
+    # The departures left to the state, as a cone of travel directions (mid (mx, my), half-angle
+    # dep_a): a segment's direction differs from the centres' by asin(|delta| / dist) at most,
+    # so a circle outside the cone widened by that is skipped before any trigonometry.
+    dep_cone = prune and circle_in >= 0 and sweep_in < TWO_PI - 1e-12
+    mx = my = dep_cos = dep_sin = 0.0
+    if dep_cone:
+        u_in = (theta_in - a0_in) % TWO_PI
+        if u_in > TWO_PI - ang_tol:
+            u_in -= TWO_PI
+        d_lo, d_hi = (a0_in + u_in, a0_in + sweep_in) if wind > 0 else (a0_in, a0_in + u_in)
+        dep_a = 0.5 * max(d_hi - d_lo, 0.0) + CONE_TOLERANCE
+        mid = 0.5 * (d_lo + d_hi) + wind * half
+        mx, my = math.cos(mid), math.sin(mid)
+        dep_cos, dep_sin = math.cos(dep_a), math.sin(dep_a)
+        dep_cone = dep_a <= half
+    # Whole cells of centres at least 8 (r1 + the largest radius) away are tested against the cone
+    # widened by asin(1 / 8): outside one of its two sides, none of their circles is a candidate.
+    rmax_all = 0.0
+    for i in range(cell_rmax.shape[0]):  # (not .max(): it would load numba's linear algebra, and scipy.linalg)
+        rmax_all = max(rmax_all, cell_rmax[i])
+    far = 8.0 * (r1 + rmax_all)
+    cell_cone = False
+    e1x = e1y = e2x = e2y = 0.0
+    if dep_cone:
+        wide = dep_a + math.asin(0.125)
+        if wide <= half:
+            cell_cone = True
+            mid_a = math.atan2(my, mx)
+            e1x, e1y = math.cos(mid_a - wide), math.sin(mid_a - wide)
+            e2x, e2y = math.cos(mid_a + wide), math.sin(mid_a + wide)
+    filtered = blocked.size > 0
+    # Fans of departures: bin k of RAY_BINS holds the departures (rays tangent to the state's circle
+    # in its winding) of directions of pseudo-angle in [4 k, 4 (k + 1)) / RAY_BINS; fan_t[k] a t at
+    # which all its rays are proven invalid: where a neighbouring fan is, when one sample there
+    # proves it (ray_proven_at), else the first found by a cast (ray_blocked_at, as far as a circle
+    # needs it, when it first does). A circle whose two candidates' fans are blocked before their
+    # lengths is skipped: both segments hold an invalid point.
+    cull = ray_rho.size > 0
+    nb = RAY_BINS if cull else 0
+    fan_t = np.full(nb, math.inf)  # where the fan is proven blocked (inf: not yet)
+    fan_reach = np.full(nb, np.nan)  # how far it was searched (NaN: not cast)
+    fan_dir = np.zeros(nb)
+    fan_half = np.zeros(nb)
+    pick = np.empty(n, dtype=np.int64)
+    m = 0
+    everything = True  # no circle left for a later shell
+    for blk in range(block_rmax.shape[0]):
+        if cell_start[block_start[blk]] == cell_start[block_start[blk + 1]]:
+            continue  # no circle
+        x0, y0, x1, y1 = block_box[blk, 0], block_box[blk, 1], block_box[blk, 2], block_box[blk, 3]
+        if hi < math.inf and box_f_bound(x0, y0, x1, y1, block_rmax[blk], block_h[blk], c1[0], c1[1], r1, g0,
+                                          use_h, target[0], target[1]) > hi:  # the cells' bound, for the block
+            everything = False
+            continue
+        if cell_cone and box_off_cone(x0, y0, x1, y1, c1[0], c1[1], far, e1x, e1y, e2x, e2y):
+            continue  # the far cells' cone test (below), for the whole block
+        for i in range(block_start[blk], block_start[blk + 1]):
+            a = cell_start[i]
+            b = cell_start[i + 1]
+            if a == b:
+                continue
+            x0, y0, x1, y1 = cell_box[i, 0], cell_box[i, 1], cell_box[i, 2], cell_box[i, 3]
+            if hi < math.inf and box_f_bound(x0, y0, x1, y1, cell_rmax[i], cell_h[i], c1[0], c1[1], r1, g0, use_h,
+                                              target[0], target[1]) > hi:
+                everything = False
+                continue
+            # cells of centres at least `far` away, outside one side of the widened cone: none of
+            # their circles is a candidate
+            if cell_cone and box_off_cone(x0, y0, x1, y1, c1[0], c1[1], far, e1x, e1y, e2x, e2y):
+                continue
+            for q in range(a, b):
+                c = cell_items[q]
+                dx, dy = centers[c, 0] - c1[0], centers[c, 1] - c1[1]
+                dist = math.hypot(dx, dy)
+                lb = g0 + max(dist - r1 - radii[c], 0.0)
+                if use_h:
+                    lb += to_target[c]
+                if lb > hi:
+                    everything = False
+                    continue
+                if dep_cone and dist > 0.0:
+                    sn = min((r1 + radii[c]) / dist, 1.0)
+                    if (dx * mx + dy * my) / dist < dep_cos * math.sqrt(1.0 - sn * sn) - dep_sin * sn:
+                        continue
+                if cull and dist > r1 + radii[c]:
+                    # the state's two candidates to this circle (arriving in either winding): lengths
+                    # sqrt(dist^2 - delta^2), directions the centre line turned by atan2(delta, length);
+                    # skipped when both fans are proven blocked before
+                    open_fan = False
+                    for s_arr in (1.0, -1.0):
+                        dl = wind * r1 - s_arr * radii[c]
+                        lc = math.sqrt(dist * dist - dl * dl)
+                        kb = min(int(pseudo_angle(dx * lc - dy * dl, dy * lc + dx * dl) * (0.25 * RAY_BINS)),
+                                 RAY_BINS - 1)
+                        if fan_t[kb] == math.inf and not fan_reach[kb] >= lc:  # (NaN: not cast)
+                            fresh = fan_reach[kb] != fan_reach[kb]
+                            if fresh:  # not cast yet: the bin's middle ray and half-width
+                                fan_dir[kb], fan_half[kb] = fan_of_bin(kb, RAY_BINS)
+                                fan_reach[kb] = 0.0
+                            ux, uy = math.cos(fan_dir[kb]), math.sin(fan_dir[kb])
+                            px, py = c1[0] + r1 * wind * uy, c1[1] - r1 * wind * ux
+                            if fresh:  # first where the neighbouring fans are proven blocked
+                                for nbk in (kb - 1, kb + 1, kb - 2, kb + 2):
+                                    tn = fan_t[nbk % RAY_BINS]
+                                    if tn < lc and ray_proven_at(px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], tn,
+                                                                 ray_rho, ray_ox, ray_oy, ray_side):
+                                        fan_t[kb] = tn
+                                        break
+                            if fan_t[kb] == math.inf:
+                                fan_t[kb], fan_reach[kb] = ray_blocked_at(
+                                    px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], fan_reach[kb],
+                                    max(lc, 2.0 * fan_reach[kb]), ray_rho, ray_ox, ray_oy, ray_side,
+                                )
+                        if not fan_t[kb] < lc:
+                            open_fan = True
+                            break
+                    if not open_fan:
+                        continue
+                pick[m] = c
+                m += 1
+    rows = np.empty((2 * m + 1, 8))
+    fs = np.empty(2 * m + 1)
+    ids = np.empty(2 * m + 1, dtype=np.int64)
+    k = 0
+    half = 0.5 * math.pi
+    for w in range(2):
+        s2 = 1.0 if w == 0 else -1.0
+        for j in range(m + (1 if w == 1 else 0)):
+            is_target = w == 1 and j == m
+            if is_target:
+                cx, cy, r2, s2 = target[0], target[1], 0.0, 1.0
+            else:
+                c = pick[j]
+                if c == circle_in:
+                    continue
+                cx, cy, r2 = centers[c, 0], centers[c, 1], radii[c]
+            dx, dy = cx - c1[0], cy - c1[1]
+            dist2 = dx * dx + dy * dy
+            delta = wind * r1 - s2 * r2
+            l2 = dist2 - delta * delta
+            if not l2 > 1e-24 * max(dist2, 1e-300):
+                continue
+            if not is_target:
+                dist = math.sqrt(dist2)
+                ux, uy = dx / dist, dy / dist
+                if prune and cones[c, 2] > 0.0:  # the arrival's cone: the target circle's sector, turned by the winding
+                    sn = min(abs(delta) / dist, 1.0)
+                    if s2 * (uy * cones[c, 0] - ux * cones[c, 1]) < cones[c, 2] * math.sqrt(1.0 - sn * sn) - cones[c, 3] * sn:
+                        continue
+            length = math.sqrt(l2)
+            # The segment's direction phi, the centre line turned by atan2(delta, length), as its
+            # cosine and sine (no trigonometry yet): the arrival point, at phi - s2 pi / 2, and the
+            # heuristic there bound f from below before any angle is computed.
+            cph = (dx * length - dy * delta) / dist2
+            sph = (dy * length + dx * delta) / dist2
+            p2x, p2y = cx + r2 * s2 * sph, cy - r2 * s2 * cph
+            hd = 0.0
+            if use_h:
+                hd = math.hypot(target[0] - p2x, target[1] - p2y)
+                if lattice_h and not is_target:
+                    hd = max(hd, bound_one(p2x, p2y, bound_ox, bound_oy, bound_side, bound_dist))
+            if g0 + length + hd >= cap:
+                continue
+            if g0 + length + hd > hi:  # left for a later shell
+                everything = False
+                continue
+            phi = math.atan2(sph, cph)
+            dep = phi - wind * half
+            arr = phi - s2 * half
+            if not is_target and sweeps[c] < TWO_PI - 1e-12:
+                u = (arr - a0s[c]) % TWO_PI
+                if not (u <= sweeps[c] + ang_tol or u >= TWO_PI - ang_tol):
+                    continue
+            d_arc = 0.0
+            if circle_in >= 0:
+                d_arc = arc_delta_one(theta_in, dep, wind, a0_in, sweep_in, ang_tol)
+                if d_arc != d_arc:
+                    continue
+            g = g0 + r1 * d_arc + length
+            if not is_target:
+                k_id = c if w == 0 else c + n
+                if dom_g[k_id] < math.inf and arc_clear[c] == 1:
+                    d_dom = arc_delta_one(dom_angle[k_id], arr, s2, a0s[c], sweeps[c], ang_tol)
+                    if d_dom == d_dom and dom_g[k_id] + r2 * d_dom <= g + eps:
+                        continue
+            f = g + hd
+            if not (f > lo and f < cap):
+                continue
+            if f > hi:  # left for a later shell
+                everything = False
+                continue
+            # the departure point, at phi - wind pi / 2
+            p1x, p1y = c1[0] + r1 * wind * sph, c1[1] - r1 * wind * cph
+            if filtered and crosses_blocked(p1x, p1y, p2x, p2y, blocked_ox, blocked_oy, blocked_side, blocked):
+                continue
+            rows[k, 0] = g
+            rows[k, 1] = dep
+            rows[k, 2] = arr
+            rows[k, 3] = p1x
+            rows[k, 4] = p1y
+            rows[k, 5] = p2x
+            rows[k, 6] = p2y
+            rows[k, 7] = d_arc
+            fs[k] = f
+            ids[k] = 2 * n if is_target else (c if w == 0 else c + n)
+            k += 1
+    order = np.argsort(fs[:k], kind="mergesort")
+    return rows[order], fs[order], ids[order], everything
+
+
+@jit
+def first_live(
+    ids: IntArray, payload: FloatArray, valid: NDArray[np.int8], cur: int, n: int, dom_g: FloatArray,
+    dom_angle: FloatArray, arc_clear: NDArray[np.int8], a0s: FloatArray, sweeps: FloatArray, radii: FloatArray,
+    eps: float, ang_tol: float,
+) -> int:
+    """The first candidate of a batch from ``cur`` on (``ids``, ``payload`` as :func:`shell`
+    returns them, ``valid`` as validated: 0 invalid) not known to be invalid, nor dominated by
+    the first arrival settled on its circle and winding by :func:`shell`'s test (``ids.size``
+    when none): those before it would be popped only to be dropped (arrivals only accumulate,
+    so they stay dominated)."""
+    k = cur
+    while k < ids.size:
+        if valid[k] == 0:
+            k += 1
+            continue
+        t = ids[k]
+        if t >= 2 * n:
+            return k
+        c = t % n
+        if dom_g[t] == math.inf or arc_clear[c] != 1:
+            return k
+        wind = 1.0 if t < n else -1.0
+        d_dom = arc_delta_one(dom_angle[t], payload[k, 2], wind, a0s[c], sweeps[c], ang_tol)
+        if not (d_dom == d_dom and dom_g[t] + radii[c] * d_dom <= payload[k, 0] + eps):
+            return k
+        k += 1
+    return k
