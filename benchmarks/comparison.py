@@ -20,7 +20,7 @@ obstacle, connected).
 Planners: every one of ``splinepath.planners.PLANNERS`` that runs here; one
 whose optional extra is missing (OMPL: ``pip install -e '.[compare]'``; GCS:
 drake) is left out and the output says why. Budgets: see
-``splinepath.experiments.comparison.BUDGETS`` (printed).
+``splinepath.experiments.comparison.comparison_budget``, from the planners' records (printed).
 
 The store is resumed: a second call runs only the missing rows (so a run
 with ``--seeds 3`` then ``--seeds 10`` adds seeds 3..9). The summary

@@ -5,7 +5,7 @@
     python benchmarks/fit.py --parts a       # only the stages of the rounded start
 
 (a) The six bundled scenarios (clearance 0, default settings): each step of
-    ``smoothing.rounded_start`` on its own (the spare width at the bends, the
+    ``rounding.rounded_start`` on its own (the spare width at the bends, the
     rounded path, its knots, the spline, the certificate, the arc length, the
     sampled curvature) and the whole stage, minimum over ``--repeat`` calls in ms
     (the minimum, because the machine is shared).
@@ -15,7 +15,7 @@
 
 (c) Random mixed worlds of ``--c-count`` obstacles (default 10 000), seeds 0 .. ``--c-seeds`` - 1:
     the front-end once (its time), then the fit stage alone as ``plan`` runs it
-    (``pipeline._fit_objective``, BLAS single-threaded, one call after a warm-up plan on a small world): its wall and
+    (``methods.certified.method.fit_objective``, BLAS single-threaded, one call after a warm-up plan on a small world): its wall and
     CPU time, evaluations (0: the rounded start certified), certified?, length / (optimum +
     allowance) and the sampled curvature x turn radius.
 
@@ -55,7 +55,7 @@ def _best(f: Callable[[], Any], repeat: int) -> float:
 
 def part_a(repeat: int) -> None:
     from splinepath.methods.certified import rounding
-    from splinepath.methods.certified import fit as sm
+    from splinepath.methods.certified import objectives
     from splinepath.verify.certificate import certify
     from splinepath.methods.certified.front_end import visibility_front_end
     from splinepath.curves.spline import PathSpline
@@ -73,20 +73,20 @@ def part_a(repeat: int) -> None:
         tangent = fe.tangent
         arcs = rounding.bends(tangent)
         ms = np.full(len(arcs), m)
-        rhos = np.full(len(arcs), sm.ROUNDING_OVERSHOOT * rho)
+        rhos = np.full(len(arcs), rounding.ROUNDING_OVERSHOOT * rho)
         path = rounding.rounded_path(tangent, margin=ms, radius=rhos)
         assert path is not None
         knots = rounding.rounded_knots(path, spacing=0.2 * d, growth=2.0)
         spline = PathSpline(knots)
         t = {
-            "spare": _best(lambda: sm._spare_width(arcs, checker, 8.0 * m), repeat),
+            "spare": _best(lambda: rounding.spare_width(arcs, checker, 8.0 * m), repeat),
             "path": _best(lambda: rounding.rounded_path(tangent, margin=ms, radius=rhos), repeat),
             "knots": _best(lambda: rounding.rounded_knots(path, spacing=0.2 * d, growth=2.0), repeat),
             "spline": _best(lambda: PathSpline(knots), repeat),
             "certify": _best(lambda: certify(spline, checker, initial_splits=2), repeat),
             "length": _best(lambda: PathSpline(knots).length(), repeat),  # includes building the spline
-            "curvature": _best(lambda: spline.curvature(sm.sample_parameters(spline.breakpoints, 16)), repeat),
-            "stage": _best(lambda: sm.rounded_start(tangent, checker, margin=m, spacing=0.2 * d,
+            "curvature": _best(lambda: spline.curvature(objectives.sample_parameters(spline.breakpoints, 16)), repeat),
+            "stage": _best(lambda: rounding.rounded_start(tangent, checker, margin=m, spacing=0.2 * d,
                                                     min_turn_radius=rho), repeat),
         }
         print(f"{name:<24} " + " ".join(f"{t[c]:9.3f}" for c in cols) + f"   ({knots.shape[0]} knots)")
@@ -113,8 +113,10 @@ def part_c(count: int, seeds: int) -> None:
     from threadpoolctl import threadpool_limits
 
     from splinepath.methods.certified.front_end import visibility_front_end
-    from splinepath.pipeline import CertifiedSettings, _fit_objective
-    from splinepath.methods.certified.fit import sample_parameters
+    from splinepath.methods.certified.method import fit_objective
+    from splinepath.methods.certified.objectives import sample_parameters
+    from splinepath.methods.certified.settings import CertifiedSettings
+    from splinepath.motion.robot import RobotModel
 
     print(f"\n(c) random mixed worlds of {count} obstacles: the fit stage alone (front-end computed once)")
     print(f"{'seed':>4} {'front s':>8} {'fit s':>8} {'cpu s':>8} {'nfev':>5} {'certified':>9} {'/(opt+allow)':>12} "
@@ -126,13 +128,13 @@ def part_c(count: int, seeds: int) -> None:
         sc = random_world(seed, count)
         checker = prepare(sc).checker(0.0)
         d = sc.diagonal
-        radius = cfg.min_turn_radius * d
+        radius = cfg.fit_turn_radius * d
         t0 = time.perf_counter()
         fe = visibility_front_end(checker, sc.start, sc.goal, margin=cfg.margin * d, turn_radius=radius)
         t_fe = time.perf_counter() - t0
         t0, c0 = time.perf_counter(), time.process_time()
         with threadpool_limits(limits=1, user_api="blas"):  # as plan() runs it
-            fit = _fit_objective(fe, checker, cfg, radius, {})
+            fit = fit_objective(fe, checker, cfg, RobotModel(), radius)
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         kappa = float(np.abs(fit.spline.curvature(sample_parameters(fit.spline.breakpoints, 16))).max()) * radius
         ratio = fit.spline.length() / (fe.length + fe.info["allowance"])

@@ -9,7 +9,7 @@
     waiting for a core under load does not inflate) and of its stages (``timings_s``: front_end, optimize,
     verify; "rest" is the plan's time outside them: checker, dense path, metrics), the fit's
     objective evaluations (0: the rounded start certified, no fit ran); the curve's
-    length over the exact optimum (``tangent_search``) with ``min_turn_radius=0`` and with the
+    length over the exact optimum (``tangent_search``) with ``fit_turn_radius=0`` and with the
     default, and with the default over the optimum plus the estimated curvature allowance
     (``_worlds.allowance``).
 (b) Random mixed worlds (rectangles, circles, star polygons; ``_worlds.random_world``) of 100,
@@ -69,7 +69,7 @@ def part_a(n: int) -> None:
     print(f"{'scenario':<24} {'plan ms':>8} {'min ms':>7} {'cpu ms':>7} {'front ms':>8} {'opt ms':>8} {'verify ms':>9} {'rest ms':>8} "
           f"{'nfev':>5} {'r=0 ratio':>10} {'def ratio':>10} {'def/(opt+allow)':>15} certified")
     rows = []
-    radius_frac = CertifiedSettings().min_turn_radius
+    radius_frac = CertifiedSettings().fit_turn_radius
     for name in bundled_names():
         sc = sp.bundled(name)
         world = prepare(sc)
@@ -89,7 +89,7 @@ def part_a(n: int) -> None:
             t_rest.append(t_plan[-1] - t_fe[-1] - t_opt[-1] - t_ver[-1])
             cert &= result.collision_free
         assert result is not None
-        zero = sp.plan(sc, seed=0, world=world, min_turn_radius=0.0)
+        zero = sp.plan(sc, seed=0, world=world, fit_turn_radius=0.0)
         allow = allowance(best, radius_frac * sc.diagonal)
         row = {
             "scenario": name, "plan_ms": 1e3 * statistics.median(t_plan), "plan_min_ms": 1e3 * min(t_plan),
@@ -130,7 +130,7 @@ def part_b(seeds: int, counts: tuple[int, ...] = (100, 1000, 10000)) -> None:
                 t0, c0 = time.perf_counter(), time.process_time()
                 result = sp.plan(sc, seed=seed, world=world)
                 t_plan, t_cpu = time.perf_counter() - t0, time.process_time() - c0
-                allow = allowance(best, CertifiedSettings().min_turn_radius * sc.diagonal)
+                allow = allowance(best, CertifiedSettings().fit_turn_radius * sc.diagonal)
                 row.update(front_end_s=result.timings_s["front_end"], expansions=result.front_end.info["expansions"],
                            circles=result.front_end.info["circles"], plan_s=t_plan, plan_cpu_s=t_cpu,
                            fit_s=result.timings_s["optimize"], nfev=result.optimization.nfev,

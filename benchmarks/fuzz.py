@@ -89,7 +89,7 @@ def run_one(seed: int) -> dict[str, Any]:
     from splinepath.planners.exact.visibility import tangent_search
 
     tangent = tangent_search(result.checker, sc.start, sc.goal)
-    radius = CertifiedSettings().min_turn_radius * sc.diagonal
+    radius = CertifiedSettings().fit_turn_radius * sc.diagonal
     allow = allowance(tangent, radius)
     length = float(result.metrics.length)
     row.update(front_end_length=result.front_end.length, length=length, allowance=allow,

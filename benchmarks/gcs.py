@@ -15,7 +15,7 @@ medians):
   optimum (``splinepath.planners.exact.optimum.shortest_path``), whether our certificate
   proves it collision-free, its largest curvature (sampled).
 * **Ours**: ``plan()`` with its defaults (the certified method, default
-  ``min_turn_radius`` 0.003 x diagonal) and with ``min_turn_radius=0``
+  ``fit_turn_radius`` 0.003 x diagonal) and with ``fit_turn_radius=0``
   (the like-for-like on length: GCS has no turn radius): time, length over
   the optimum, certified, largest curvature.
 * **GCS as the fit's seed**: ``plan(..., planner="gcs")``: certified, length
@@ -84,7 +84,7 @@ def run(name: str, clearance: float, shape: str, repeats: int) -> dict[str, Any]
         gcs_max_curvature=max_curvature(res.curve) if isinstance(res.curve, PiecewiseCubic) else np.nan,
         gcs_reason=res.reason,
     )
-    for label, extra in (("ours", {}), ("ours_r0", {"min_turn_radius": 0.0})):
+    for label, extra in (("ours", {}), ("ours_r0", {"fit_turn_radius": 0.0})):
         plan(sc, seed=0, clearance=clearance, clearance_shape=shape, **extra)  # warm
         outs = []
         for _ in range(repeats):

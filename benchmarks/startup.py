@@ -62,7 +62,7 @@ try:
 except ImportError:
     pass
 t.append(time.perf_counter())
-import splinepath.cli, splinepath.motion.request, splinepath.pipeline, splinepath.io, splinepath.io.summary
+import splinepath.cli, splinepath.request, splinepath.pipeline, splinepath.io, splinepath.io.summary
 t.append(time.perf_counter())
 import numpy as np
 from splinepath.world.collision import CollisionChecker

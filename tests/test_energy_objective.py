@@ -15,7 +15,8 @@ from splinepath.motion import trajectory_of
 from splinepath.motion.energy import DriveModel, drive_energy
 from splinepath.motion.robot import TURTLEBOT3_BURGER as TB
 from splinepath.results import PlanStatus
-from splinepath.methods.certified.fit import EnergyTerm, _Fit, initial_knots, sample_parameters
+from splinepath.methods.certified.fit import FitObjective, initial_knots
+from splinepath.methods.certified.objectives import EnergyTerm, sample_parameters
 from splinepath.curves.spline import chord_parameters
 
 from .conftest import WALL, make_scenario
@@ -49,7 +50,7 @@ def test_energy_surrogate_gradient_matches_finite_differences(regeneration: bool
     # a stiff robot (a_lat and omega both bind in the bends) and a heavy drive: every term counts
     term = EnergyTerm(0.22, 0.5, 2.84, mass=1.5, rolling_resistance=0.02, efficiency=0.8,
                       regeneration=regeneration, weight=3.0)
-    fit = _Fit(knots, t, checker, samples=np.linspace(0, t[-1], 300), target=0.02, mu=1e2,
+    fit = FitObjective(knots, t, checker, samples=np.linspace(0, t[-1], 300), target=0.02, mu=1e2,
                time_limits=(0.22, 0.5, 2.84) if with_time else None, energy=term)
     z = knots[1:-1].ravel() + np.random.default_rng(2).normal(0, 0.005, knots[1:-1].size)
     f, g = fit(z)

@@ -15,7 +15,7 @@ def drawing(*, clearance: float = 0.0, witness: bool = True) -> PlanDrawing:
     sc = bundled(6)
     line = np.linspace(sc.start, sc.goal, 50)
     return PlanDrawing(
-        scenario=sc, method="paper", seed=1, rrt_path=line[::10], diluted_path=line[::25], dense_path=line,
+        scenario=sc, method="paper", seed=1, rrt_path=line[::10], seed_path=line[::25], dense_path=line,
         knots=line[::10], witness=np.array([0.5, 0.5]) if witness else None, collision_free=not witness,
         status="in_collision" if witness else "collision_free", length=1.3, cr=1.0,
         clearance=clearance, max_penetration=0.004 if witness else 0.0,
@@ -86,7 +86,7 @@ def _map_drawing(*, allow_unknown: bool = False, clearance: float = 0.1) -> Plan
     sc = scenario_from_map(m, (0.0, 3.0), (3.25, 3.0), obstacles=(Circle((1.25, 3.75), 0.2),))
     line = np.linspace(sc.start, sc.goal, 20)
     return PlanDrawing(
-        scenario=sc, method="certified", seed=0, rrt_path=line[::5], diluted_path=line[::5], dense_path=line,
+        scenario=sc, method="certified", seed=0, rrt_path=line[::5], seed_path=line[::5], dense_path=line,
         knots=line[::5], witness=None, collision_free=True, status="collision_free", length=3.25, cr=1.0,
         clearance=clearance, front_end="visibility",
     )

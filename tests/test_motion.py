@@ -194,9 +194,16 @@ def test_impossible_combinations_are_refused() -> None:
 
 def test_robot_from_dict() -> None:
     assert robot_from_dict({"v_max": 0.22, "omega_max": 2.84}) == TURTLEBOT3_BURGER
-    for bad, match in (([1], "mapping"), ({"v_max": 1, "speed": 2}, "unknown key"), ({"a_max": 1}, "needs v_max")):
+    for bad, match in (([1], "mapping"), ({"v_max": 1, "speed": 2}, "unknown key"), ({"a_max": 0}, "a_max")):
         with pytest.raises(MotionError, match=match):
             robot_from_dict(bad)
+    # a robot need not be timed: without v_max it has no trajectory, and a plan refuses its drive limits
+    assert not robot_from_dict({"radius": 0.1}).timed
+    from splinepath.errors import SettingsError
+    from splinepath.pipeline import check_options
+
+    with pytest.raises(SettingsError, match="a_max is a drive field.*needs --v-max"):
+        check_options(a_max=1.0)
 
 
 def test_exports() -> None:

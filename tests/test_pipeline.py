@@ -164,8 +164,9 @@ def test_dense_path_runs_from_start_to_goal(paper_runs: list[PlanResult], certif
 
 CONTRACT = {
     "scenario": str, "seed": int, "status": str, "front_end": dict, "diluted_path": list, "knots": list,
-    "path": list, "dense_path": list, "lengths": dict, "cr": float, "collision_free": bool,
-    "convergence": list, "timings_s": dict, "clearance_model": dict,
+    "path": list, "dense_path": list, "lengths": dict, "cr": (float, type(None)), "collision_free": bool,
+    "convergence": list, "timings_s": dict, "clearance_model": dict, "schema_version": int, "seed_path": list,
+    "request": dict,
 }
 
 
@@ -174,7 +175,10 @@ def test_json_has_every_key_of_the_contract(paper_runs: list[PlanResult], certif
         d = json.loads(json.dumps(result_to_dict(r), allow_nan=False))  # strict JSON
         for key, kind in CONTRACT.items():
             assert isinstance(d[key], kind), key
-        assert set(d["lengths"]) >= {"front_end", "diluted", "spline"}
+        assert set(d["lengths"]) >= {"front_end", "seed", "diluted", "spline"}
+        assert d["seed_path"] == d["diluted_path"] and d["schema_version"] == 2
+        assert d["request"]["method"] == r.method and d["request"]["seed"] == r.seed
+        assert (d["cr"] is None) == (r.method != "paper")  # Cr only where the paper's method minimized it
         assert set(d["front_end"]) >= {"planner", "path", "length"}
         assert all(isinstance(v, float) and v >= 0 for v in d["timings_s"].values())
         if r.rrt is None:  # RRT*'s keys only when it ran

@@ -173,7 +173,7 @@ def test_any_planner_seeds_the_certified_fit() -> None:
         plan(world, seed=2, planner="potential_field")
     with pytest.raises(SplinepathError, match="unknown planner"):
         plan(world, seed=2, planner="nope")
-    with pytest.raises(ValueError, match="unknown setting"):  # the paper's method always runs RRT*
+    with pytest.raises(ValueError, match="setting of the 'certified' method"):  # the paper's method runs RRT*
         plan(world, seed=2, method="paper", planner="rrt")
 
 

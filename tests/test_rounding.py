@@ -74,7 +74,7 @@ def test_the_circle_holding_a_group_reaches_least_far_out() -> None:
 def test_bundled_plans_need_no_fit_and_keep_the_length_targets(name: int) -> None:
     sc = sp.bundled(name)
     best = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
-    zero = sp.plan(sc, seed=0, min_turn_radius=0.0)
+    zero = sp.plan(sc, seed=0, fit_turn_radius=0.0)
     assert zero.collision_free and zero.optimization.nfev == 0
     assert zero.metrics.length <= 1.0005 * best.length
     default = sp.plan(sc, seed=0)
@@ -97,7 +97,7 @@ def test_a_slit_narrower_than_the_margin_certifies_close_to_the_optimum() -> Non
     assert report.ok, report.problems
     best = tangent_search(result.checker, sc.start, sc.goal)
     assert result.metrics.length <= 1.005 * (best.length + result.front_end.info["allowance"])
-    zero = sp.plan(sc, seed=0, min_turn_radius=0.0)
+    zero = sp.plan(sc, seed=0, fit_turn_radius=0.0)
     assert zero.collision_free and zero.metrics.length <= 1.0005 * best.length
 
 

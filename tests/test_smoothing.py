@@ -9,7 +9,7 @@ from splinepath import CollisionChecker, bundled, plan
 from splinepath.planners.exact.optimum import shortest_path
 from splinepath.planners import Problem, rrt_star
 from splinepath.methods.certified.shortening import shortcut, taut_path
-from splinepath.methods.certified.fit import _Fit, initial_knots, smooth_certified
+from splinepath.methods.certified.fit import FitObjective, initial_knots, smooth_certified
 from splinepath.curves.spline import chord_parameters, polyline_length
 
 from .conftest import WALL, make_scenario
@@ -30,7 +30,7 @@ def test_fit_gradient_matches_finite_differences() -> None:
     poly = np.array([[0.1, 0.5], [0.44, 0.72], [0.56, 0.72], [0.9, 0.5]])
     knots = initial_knots(poly, spacing=0.1, corner_offset=0.03)
     t = chord_parameters(knots)
-    fit = _Fit(knots, t, checker, samples=np.linspace(0, t[-1], 400), target=0.02, mu=1e3)
+    fit = FitObjective(knots, t, checker, samples=np.linspace(0, t[-1], 400), target=0.02, mu=1e3)
     rng = np.random.default_rng(0)
     z = knots[1:-1].ravel() + rng.normal(0, 0.01, knots[1:-1].size)
     f, g = fit(z)
@@ -104,7 +104,7 @@ def test_fit_gradient_with_curvature_limit_matches_finite_differences() -> None:
     poly = np.array([[0.1, 0.5], [0.44, 0.72], [0.56, 0.72], [0.9, 0.5]])
     knots = initial_knots(poly, spacing=0.1, corner_offset=0.03)
     t = chord_parameters(knots)
-    fit = _Fit(knots, t, checker, samples=np.linspace(0, t[-1], 300), target=0.01, mu=1e2, min_turn_radius=0.05)
+    fit = FitObjective(knots, t, checker, samples=np.linspace(0, t[-1], 300), target=0.01, mu=1e2, min_turn_radius=0.05)
     z = knots[1:-1].ravel() + np.random.default_rng(1).normal(0, 0.005, knots[1:-1].size)
     f, g = fit(z)
     np.testing.assert_allclose(g, _numeric_grad(fit, z), rtol=1e-4, atol=1e-5)
@@ -155,7 +155,7 @@ def test_time_objective_gradient_matches_finite_differences() -> None:
     poly = np.array([[0.1, 0.5], [0.44, 0.72], [0.56, 0.72], [0.9, 0.5]])
     knots = initial_knots(poly, spacing=0.1, corner_offset=0.03)
     t = chord_parameters(knots)
-    fit = _Fit(knots, t, checker, samples=np.linspace(0, t[-1], 300), target=0.02, mu=1e2,
+    fit = FitObjective(knots, t, checker, samples=np.linspace(0, t[-1], 300), target=0.02, mu=1e2,
                time_limits=(0.22, 0.5, 2.84))
     z = knots[1:-1].ravel() + np.random.default_rng(2).normal(0, 0.005, knots[1:-1].size)
     f, g = fit(z)

@@ -25,7 +25,7 @@ def test_the_plan_path_imports_no_scipy_interpolate_matplotlib_or_shapely() -> N
     code = (
         "import sys\n"
         "import numpy as np\n"
-        "import splinepath.cli, splinepath.pipeline, splinepath.motion.request, splinepath.io.summary, splinepath.io\n"
+        "import splinepath.cli, splinepath.pipeline, splinepath.request, splinepath.io.summary, splinepath.io\n"
         "from splinepath.curves.spline import PathSpline, basis_matrix, heading_tangent\n"
         "k = np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]])\n"
         "sp = PathSpline(k, start_tangent=heading_tangent(0.3))\n"

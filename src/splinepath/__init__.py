@@ -31,14 +31,19 @@ if TYPE_CHECKING:
     from .world.collision import CollisionChecker, PreparedWorld, prepare
     from .io.files import load_scenario, result_to_dict, write_result
     from .planners.exact.optimum import OptimalPath, shortest_path
-    from .pipeline import METHODS, CertifiedSettings, PaperSettings, PlanResult, plan
+    from .methods import METHODS
+    from .methods.certified.settings import CertifiedSettings
+    from .methods.paper.settings import PaperSettings
+    from .motion.robot import RobotModel
+    from .pipeline import make_request, plan, show_options
+    from .request import PlanRequest
     from .planners.sampling.rrt_star import RRTStarResult
-    from .results import OptimizeResult, PlanStatus
+    from .results import OptimizeResult, PlanResult, PlanStatus
     from .world.scenario import Scenario, bundled, bundled_names
     from .world.shapes import Circle, Polygon, Rectangle
     from .curves.spline import PathSpline
 
-__version__ = "0.1.0"
+from ._version import __version__
 
 #: public name -> the submodule that defines it (imported on first access)
 _LAZY = {
@@ -55,11 +60,15 @@ _LAZY = {
     "write_result": "io.files",
     "OptimalPath": "planners.exact.optimum",
     "shortest_path": "planners.exact.optimum",
-    "METHODS": "pipeline",
-    "CertifiedSettings": "pipeline",
-    "PaperSettings": "pipeline",
-    "PlanResult": "pipeline",
+    "METHODS": "methods",
+    "CertifiedSettings": "methods.certified.settings",
+    "PaperSettings": "methods.paper.settings",
+    "PlanResult": "results",
+    "PlanRequest": "request",
+    "RobotModel": "motion.robot",
     "plan": "pipeline",
+    "make_request": "pipeline",
+    "show_options": "pipeline",
     "OptimizeResult": "results",
     "PlanStatus": "results",
     "RRTStarResult": "planners.sampling.rrt_star",
@@ -95,12 +104,13 @@ LEGACY_MODULES: dict[str, tuple[str, ...]] = {
     "metrics": ("verify.metrics",),
     "check": ("verify.check",),
     "optimum": ("planners.exact.optimum",),
-    "visibility": ("planners.exact.visibility",),
+    "visibility": ("planners.exact.visibility", "planners.exact.search_sides", "planners.exact.circle_grids",
+                   "planners.exact.candidate_kernels"),
     "lattice_bound": ("planners.exact.lattice_bound",),
-    "frontend": ("methods.certified.front_end",),
+    "frontend": ("methods.certified.front_end", "results"),
     "shortening": ("methods.certified.shortening",),
     "rounding": ("methods.certified.rounding",),
-    "smoothing": ("methods.certified.fit",),
+    "smoothing": ("methods.certified.fit", "methods.certified.objectives", "methods.certified.rounding"),
     "dilution": ("methods.paper.dilution",),
     "objective": ("methods.paper.objective",),
     "optimizers": ("methods.paper.vct_pso",),
@@ -135,6 +145,7 @@ __all__ = [
     "OptimizeResult",
     "PaperSettings",
     "PathSpline",
+    "PlanRequest",
     "PlanResult",
     "PlanStatus",
     "Polygon",
@@ -142,6 +153,7 @@ __all__ = [
     "PrecisionError",
     "RRTStarResult",
     "Rectangle",
+    "RobotModel",
     "Scenario",
     "ScenarioError",
     "SettingsError",
@@ -151,9 +163,11 @@ __all__ = [
     "bundled_names",
     "certify",
     "load_scenario",
+    "make_request",
     "plan",
     "prepare",
     "result_to_dict",
     "shortest_path",
+    "show_options",
     "write_result",
 ]

@@ -12,8 +12,8 @@ the commands, so that ``splinepath --help`` starts fast.
 
 from __future__ import annotations
 
-import dataclasses
 import importlib
+import inspect
 import os
 import sys
 from pathlib import Path
@@ -30,8 +30,7 @@ from .errors import (
 )
 
 if TYPE_CHECKING:
-    from .pipeline import PlanResult
-    from .motion.energy import DriveModel
+    from .results import PlanResult
 
 app = typer.Typer(
     add_completion=False,
@@ -94,24 +93,25 @@ def _check_plot_path(path: Path | None) -> None:
         raise OutputPathError(f"cannot write --plot {path}: unknown image format {suffix!r} ({', '.join(PLOT_FORMATS)})")
 
 
-_GEOMETRY_KERNELS = (
-    "geometry/box.py", "geometry/disc.py", "geometry/edge.py", "geometry/index.py", "geometry/queries.py",
-)
-#: the kernel modules each method's default ``plan`` compiles (``warmup`` compiles them all);
-#: other planners' kernels compile when first used (and are not announced)
-PLAN_KERNELS = {
-    "certified": (*_GEOMETRY_KERNELS, "methods/certified/fit.py", "planners/exact/visibility.py"),
-    "paper": (*_GEOMETRY_KERNELS, "curves/spline.py", "planners/sampling/rrt_star.py"),
-}
+def __getattr__(name: str) -> Any:
+    """``PLAN_KERNELS`` (method -> the kernel modules its default plan compiles): the methods' records
+    hold them now (:attr:`~splinepath.methods.base.MethodInfo.kernels`)."""
+    if name == "PLAN_KERNELS":
+        from .methods import METHODS
+
+        return {m: info.kernels for m, info in METHODS.items()}
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _jit_modules(method: str | None = None) -> list[Path]:
-    """The source files of the kernels a plan of ``method`` compiles (:data:`PLAN_KERNELS`; every
-    method's when None or unknown) that define ``@jit`` kernels."""
+    """The source files of the kernels a plan of ``method`` compiles (its record's ``kernels`` in
+    :data:`splinepath.methods.METHODS`; every method's when None or unknown) that define ``@jit`` kernels."""
+    from .methods import METHODS
+
     root = Path(__file__).resolve().parent
-    every = sorted({rel for rels in PLAN_KERNELS.values() for rel in rels})
+    every = sorted({rel for info in METHODS.values() for rel in info.kernels})
     out = []
-    for rel in PLAN_KERNELS.get(method or "", every):
+    for rel in (METHODS[method].kernels if method in METHODS else every):
         src = root / rel
         try:
             if "\n@jit" in src.read_text(encoding="utf-8"):
@@ -137,20 +137,6 @@ def numba_cache_is_cold(method: str | None = None) -> bool:
         if not stamps or max(stamps) < src.stat().st_mtime:
             return True
     return False
-
-
-def _drive_model(options: dict[str, Any]) -> DriveModel:
-    """The drive model of the ``--mass`` ... ``--regeneration`` options, the settings' defaults for the rest."""
-    from .motion.energy import DriveModel
-    from .pipeline import CertifiedSettings
-
-    d = CertifiedSettings()
-    return DriveModel(
-        mass=options.get("drive_mass", d.drive_mass),
-        rolling_resistance=options.get("drive_rolling_resistance", d.drive_rolling_resistance),
-        efficiency=options.get("drive_efficiency", d.drive_efficiency),
-        regeneration=bool(options.get("drive_regeneration", d.drive_regeneration)),
-    )
 
 
 def _say_if_compiling(method: str | None = None) -> bool:
@@ -240,7 +226,7 @@ def _not_certified_warning(result: PlanResult) -> str:
 
 def _version_callback(value: bool) -> None:
     if value:
-        from . import __version__
+        from ._version import __version__
 
         typer.echo(f"splinepath {__version__}")
         raise typer.Exit(0)
@@ -257,97 +243,108 @@ def _root(
 
 
 # -- commands -----------------------------------------------------------------------
-@app.command(epilog=EXIT_TABLE)
+def _planner_help() -> str:
+    """The ``--planner`` help, from the planners' registry (its records; no planner is imported)."""
+    from .planners.registry import PLANNERS
+
+    rows = []
+    for info in PLANNERS.values():
+        extra = f", the {info.extra} extra" if info.extra else ""
+        rows.append(f"{info.name} ({info.describe_budget()}{extra})")
+    return ("Front-end of the certified method, any planner of the registry: the default 'visibility' is the "
+            "exact shortest path (or a proof that none exists); budget by default: " + "; ".join(rows) + ".")
+
+
+#: flags of robot fields by another name: flag parameter -> (the field, the request's name for it)
+_FLAG_ALIASES = {"clearance": ("radius", "clearance"), "margin": ("padding", "padding")}
+
+
+def _robot_parameters() -> list[inspect.Parameter]:
+    """A ``--flag`` for every field of :data:`splinepath.motion.robot.ROBOT_FIELDS` (its name with
+    dashes), in the help's "Robot" and "Drive" panels: the same names as the file's ``robot:`` keys."""
+    from .motion.robot import ROBOT_FIELDS
+
+    params = []
+    aliases = {field: alias for alias, (field, _) in _FLAG_ALIASES.items()}
+    fields = [(name, name, spec) for name, spec in ROBOT_FIELDS.items()]
+    fields += [(alias, field, ROBOT_FIELDS[field]) for alias, (field, _) in _FLAG_ALIASES.items()]
+    for name, field, spec in fields:
+        flag = "--" + name.replace("_", "-")
+        names = [flag]
+        unit = f", {spec.unit}" if spec.unit else ""
+        panel = "Robot" if spec.group == "robot" else "Drive"
+        text = f"{spec.help[0].upper()}{spec.help[1:]}{unit} (robot: {name})."
+        if name != field:
+            text = f"The same as --{field.replace('_', '-')} (its earlier name)."
+        elif field in aliases:
+            text += f" Also --{aliases[field]}."
+        kind: Any
+        if spec.rule == "bool":
+            names = [f"{flag}/--no-{name.replace('_', '-')}"]
+            kind = Optional[bool]
+        elif spec.rule == "choice":
+            kind = Optional[str]
+        else:
+            kind = Optional[float]
+        option = typer.Option(*names, help=text, rich_help_panel=panel, show_default=False)
+        params.append(inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None,
+                                        annotation=Annotated[kind, option]))
+    return params
+
+
 def plan(
     scenario: Annotated[str, typer.Argument(help="Scenario file (.json/.yaml) or bundled name or number (1-6).")],
     seed: Annotated[Optional[int], typer.Option(help="Seed of every random choice (drawn and recorded if omitted).")] = None,
     method: Annotated[str, typer.Option(help="'certified' (default: certified collision-free, near-shortest) or 'paper' (the paper's method, honestly checked).")] = "certified",
-    clearance: Annotated[float, typer.Option("--clearance", "--radius", help="Robot radius: the Euclidean distance kept from obstacles and the border, metres.")] = 0.0,
-    clearance_shape: Annotated[str, typer.Option(help="'disc' (default): a Euclidean distance (a disc robot); 'square': rectangles grown by it into larger rectangles, as a grid inflation does.")] = "disc",
-    margin: Annotated[float, typer.Option(help="Safety margin added to the radius, metres (as Nav2's inflation).")] = 0.0,
     start: Annotated[Optional[tuple[float, float]], typer.Option(help="Start X Y, metres (overrides the file's; needed on a bare map).")] = None,
     goal: Annotated[Optional[tuple[float, float]], typer.Option(help="Goal X Y, metres (overrides the file's; needed on a bare map).")] = None,
     allow_unknown: Annotated[bool, typer.Option(help="On a map: unknown cells are free (default: obstacles).")] = False,
-    objective: Annotated[str, typer.Option(help="What the certified fit minimizes: 'length' (default), 'time' (a surrogate of the driving time under --v-max, --a-lat-max, --omega-max: wider, faster turns), 'energy' (a surrogate of the drive energy under those limits and the drive options), or 'weighted' (time + --energy-weight x energy).")] = "length",
+    planner: Annotated[Optional[str], typer.Option(help=_planner_help())] = None,
+    objective: Annotated[Optional[str], typer.Option(help="What the certified fit minimizes: 'length' (default), 'time' (a surrogate of the driving time under --v-max, --a-lat-max, --omega-max: wider, faster turns), 'energy' (a surrogate of the drive energy under those limits and the drive), or 'weighted' (time + --energy-weight x energy).")] = None,
     energy_weight: Annotated[Optional[float], typer.Option(help="lambda of --objective weighted: seconds per joule, >= 0 (0 is the time objective).")] = None,
-    min_turn_radius: Annotated[Optional[float], typer.Option(help="Minimum turning radius, metres: curvature <= 1/R proven on the whole curve (certified method); exit 3 if not achieved.")] = None,
-    planner: Annotated[Optional[str], typer.Option(help="Front-end of the certified method: 'visibility' (default: the exact shortest path, or a proof that none exists), 'rrt_star' (RRT*, shortcut, taut), or any planner of splinepath.planners: astar, theta_star, prm_star, rrt, potential_field, chomp, trajopt, OMPL's ompl_prm_star, ompl_informed_rrt_star, ompl_bit_star (the compare extra), and Drake's gcs (the gcs extra).")] = None,
-    rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT* iteration budget (the certified method's rrt_star front-end otherwise doubles its first 1000 up to 32000 until a path is found).")] = None,
+    rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT*'s iterations (the paper's method; the certified method's --planner rrt_star, held: without it 1000 are doubled up to 32000 until a path is found).")] = None,
+    setting: Annotated[Optional[list[str]], typer.Option("--set", help="Any other setting of the method, NAME=VALUE (e.g. knot_spacing=0.1, fit_turn_radius=0); repeatable. 'python -c \"import splinepath; print(splinepath.show_options())\"' lists them.")] = None,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,
-    # --- motion (issue 11): a robot's limits time the path; a scenario's robot: section gives defaults ---
-    v_max: Annotated[Optional[float], typer.Option(help="Robot speed limit, m/s (asks for a trajectory).", rich_help_panel="Motion")] = None,
-    a_max: Annotated[Optional[float], typer.Option(help="Tangential acceleration limit, m/s^2.", rich_help_panel="Motion")] = None,
-    a_lat_max: Annotated[Optional[float], typer.Option(help="Centripetal acceleration limit, m/s^2.", rich_help_panel="Motion")] = None,
-    omega_max: Annotated[Optional[float], typer.Option(help="Yaw rate limit, rad/s.", rich_help_panel="Motion")] = None,
-    start_yaw: Annotated[Optional[float], typer.Option(help="Heading at the start, radians.", rich_help_panel="Motion")] = None,
-    goal_yaw: Annotated[Optional[float], typer.Option(help="Heading at the goal, radians.", rich_help_panel="Motion")] = None,
-    rate: Annotated[float, typer.Option(help="Rate of the trajectory stream, Hz.", rich_help_panel="Motion")] = 50.0,
-    trajectory_csv: Annotated[Optional[Path], typer.Option(help="Write the trajectory stream (t,x,y,yaw,v,omega,a) as CSV here.", rich_help_panel="Motion")] = None,
-    mass: Annotated[Optional[float], typer.Option(help="Drive model: the robot's mass, kg (default 1; prints the drive energy).", rich_help_panel="Drive energy")] = None,
-    rolling_resistance: Annotated[Optional[float], typer.Option(help="Drive model: rolling-resistance coefficient (default 0.01).", rich_help_panel="Drive energy")] = None,
-    efficiency: Annotated[Optional[float], typer.Option(help="Drive model: drive efficiency in (0, 1] (default 0.8).", rich_help_panel="Drive energy")] = None,
-    regeneration: Annotated[Optional[bool], typer.Option("--regeneration/--no-regeneration", help="Drive model: braking returns energy (default no).", rich_help_panel="Drive energy")] = None,
-    nav_path: Annotated[Optional[Path], typer.Option(help="Write the trajectory as nav_msgs/Path-shaped JSON here.", rich_help_panel="Motion")] = None,
-    animate: Annotated[Optional[Path], typer.Option(help="Write a GIF of the robot driving the trajectory here.", rich_help_panel="Motion")] = None,
+    rate: Annotated[float, typer.Option(help="Rate of the trajectory stream, Hz.", rich_help_panel="Output of a timed robot")] = 50.0,
+    trajectory_csv: Annotated[Optional[Path], typer.Option(help="Write the trajectory stream (t,x,y,yaw,v,omega,a) as CSV here.", rich_help_panel="Output of a timed robot")] = None,
+    nav_path: Annotated[Optional[Path], typer.Option(help="Write the trajectory as nav_msgs/Path-shaped JSON here.", rich_help_panel="Output of a timed robot")] = None,
+    animate: Annotated[Optional[Path], typer.Option(help="Write a GIF of the robot driving the trajectory here.", rich_help_panel="Output of a timed robot")] = None,
+    **robot_flags: Any,
 ) -> None:
-    """Plan one scenario and print a summary; exit 3 if the path is not certified collision-free."""
-    from .motion.request import motion_request, plan_arguments
+    """Plan one scenario and print a summary; exit 3 if the path is not certified collision-free.
 
+    The robot is the scenario's robot: section with these flags over it (the same names); a flag that overrides the file says so on stderr.
+    """
     if seed is not None and seed < 0:
         _fail(f"--seed must be a whole number >= 0, got {seed}")
     try:
         _check_output_path(output, "--output")
         _check_plot_path(plot)
         from .io.files import load_scenario
+        from .pipeline import make_request
+        from .request import parse_settings
 
         sc = load_scenario(scenario, start=start, goal=goal, allow_unknown=allow_unknown or None)
-        if not (margin >= 0.0 and margin < float("inf")):
-            _fail(f"--margin must be a finite number >= 0, got {margin}")
-        clearance = clearance + margin
-        request = motion_request(scenario, v_max=v_max, a_max=a_max, a_lat_max=a_lat_max, omega_max=omega_max,
-                                 start_yaw=start_yaw, goal_yaw=goal_yaw)
-        if request.robot is None and (trajectory_csv or nav_path or animate):
+        robot: dict[str, Any] = {}
+        for flag, value in robot_flags.items():
+            name = _FLAG_ALIASES[flag][1] if flag in _FLAG_ALIASES else flag
+            if value is not None and name in robot:
+                _fail(f"--{flag.replace('_', '-')} and the flag of {name} are one field: give one of them")
+            if value is not None:
+                robot[name] = value
+        given = {"planner": planner, "objective": objective, "energy_weight": energy_weight,
+                 "rrt_iterations": rrt_iterations}
+        flags = {**parse_settings(setting or []), **robot, **{k: v for k, v in given.items() if v is not None}}
+        request = make_request(sc, method=method, seed=seed, layers=[("flag", flags)])
+        for note in request.notes:
+            typer.echo(f"splinepath: note: {note}", err=True)
+        if not request.robot.timed and (trajectory_csv or nav_path or animate):
             _fail("--trajectory-csv, --nav-path and --animate need a robot: --v-max or a robot: section")
-        extra: dict[str, object] = plan_arguments(
-            request, sc, method=method, clearance=clearance, clearance_shape=clearance_shape
-        )
-        drive_options = {"drive_mass": mass, "drive_rolling_resistance": rolling_resistance,
-                         "drive_efficiency": efficiency, "drive_regeneration": regeneration}
-        drive_options = {k: v for k, v in drive_options.items() if v is not None}
-        if energy_weight is not None and objective != "weighted":
-            _fail("--energy-weight is lambda of --objective weighted")
-        if objective != "length":
-            if method != "certified":
-                _fail("--objective is the certified method's")
-            if v_max is None:
-                _fail(f"--objective {objective} needs --v-max (and optionally --a-lat-max, --omega-max)")
-            extra.update(objective=objective, v_max=v_max, a_lat_max=a_lat_max, omega_max=omega_max)
-            if objective == "weighted":
-                extra["energy_weight"] = energy_weight
-            if objective in ("energy", "weighted") and method == "certified":
-                extra.update(drive_options)
-        if drive_options and request.robot is None:
-            _fail("--mass, --rolling-resistance, --efficiency and --regeneration price a trajectory: "
-                  "they need a robot (--v-max or a robot: section)")
-        show_energy = objective in ("energy", "weighted") or bool(drive_options)
-        drive = _drive_model(drive_options) if show_energy else None
-        if min_turn_radius is not None:
-            if method != "certified":
-                _fail("--min-turn-radius is proven by the certified method only")
-            extra["turn_radius"] = min_turn_radius
-        if planner is not None:
-            if method != "certified":
-                _fail("--planner chooses the certified method's front-end; the paper's method always runs RRT*")
-            extra["planner"] = planner
-        if rrt_iterations is not None:
-            extra["rrt_iterations"] = rrt_iterations
-            if method == "certified":
-                extra["rrt_max_iterations"] = rrt_iterations
         from .pipeline import plan as run_plan
 
         with _announce_compiling():
-            result = run_plan(sc, method=method, seed=seed, **extra)  # type: ignore[arg-type]
+            result = run_plan(sc, request=request)
     except (SplinepathError, ValueError, TypeError) as exc:
         from .errors import NoPathExists
 
@@ -358,33 +355,38 @@ def plan(
             plot_no_path(sc, exc.witness, exc.sealed, fig.axes[0])
             save_figure(fig, plot)
         _fail_with(exc)
-    traj, motion_warning, energy = None, None, None
-    if request.robot is not None:
-        from .errors import TurnTooTight
-        from .motion import trajectory_of
+    _write_plan(result, output=output, plot=plot, rate=rate, trajectory_csv=trajectory_csv, nav_path=nav_path,
+                animate=animate)
+    from .io.summary import plan_summary
 
-        try:
-            traj = trajectory_of(result, request.robot)
-            if drive is not None:
-                from .motion.energy import drive_energy
+    typer.echo(plan_summary(result))
+    if result.motion_warning is not None:
+        typer.echo(f"splinepath: warning: no trajectory: {result.motion_warning}", err=True)
+    if not result.collision_free:
+        typer.echo(_not_certified_warning(result), err=True)
+        raise typer.Exit(EXIT_NOT_CERTIFIED)
+    if result.curvature is not None and not result.curvature.met:
+        cc = result.curvature
+        typer.echo(
+            f"splinepath: warning: curvature bound not achieved ({cc.status.value}): the curve turns at "
+            f"curvature {cc.max_curvature:.4g} 1/m (radius {1 / cc.max_curvature:.4g} m) against the "
+            f"--min-turn-radius {cc.min_turn_radius:g} m; it is certified collision-free",
+            err=True,
+        )
+        raise typer.Exit(EXIT_NOT_CERTIFIED)
+    if result.motion_warning is not None:
+        raise typer.Exit(EXIT_NOT_CERTIFIED)
 
-                energy = drive_energy(traj.profile, drive)
-        except TurnTooTight as exc:
-            motion_warning = str(exc)
-        except SplinepathError as exc:
-            _fail_with(exc)
+
+def _write_plan(result: PlanResult, *, output: Path | None, plot: Path | None, rate: float,
+                trajectory_csv: Path | None, nav_path: Path | None, animate: Path | None) -> None:
+    """Write what ``plan`` was asked to: the JSON, the trajectory's stream and GIF, the figure."""
     try:
         if output is not None:
             from .io.files import result_to_dict, write_json
 
-            data = result_to_dict(result)
-            if traj is not None:
-                from .motion import motion_dict
-
-                data.update(motion_dict(traj, rate=rate))
-                if energy is not None:
-                    data["energy"] = {"drive": dataclasses.asdict(drive) if drive is not None else None, **dataclasses.asdict(energy)}
-            write_json(data, output)
+            write_json(result_to_dict(result, rate=rate), output)
+        traj = result.trajectory
         if traj is not None:
             from .io.files import write_json
             from .motion import nav_path_dict
@@ -399,7 +401,7 @@ def plan(
             if animate is not None:
                 from .io.motion_plots import animate as write_gif
 
-                write_gif(traj, animate, scenario=sc)
+                write_gif(traj, animate, scenario=result.scenario)
         if plot is not None:
             from .io.plotting import plot_result, result_figure, save_figure
 
@@ -408,29 +410,23 @@ def plan(
             save_figure(fig, plot)
     except OSError as exc:
         _fail(f"cannot write {exc.filename or output}: {exc.strerror or exc}")
-    from .io.summary import plan_summary
+    except SplinepathError as exc:
+        _fail_with(exc)
 
-    typer.echo(
-        plan_summary(result)
-        + ("" if traj is None else f" | drive {traj.duration:.3f} s at <= {traj.robot.v_max:g} m/s")
-        + ("" if energy is None else f", {energy.total:.4g} J")
-    )
-    if motion_warning is not None:
-        typer.echo(f"splinepath: warning: no trajectory: {motion_warning}", err=True)
-    if not result.collision_free:
-        typer.echo(_not_certified_warning(result), err=True)
-        raise typer.Exit(EXIT_NOT_CERTIFIED)
-    if result.curvature is not None and not result.curvature.met:
-        cc = result.curvature
-        typer.echo(
-            f"splinepath: warning: curvature bound not achieved ({cc.status.value}): the curve turns at "
-            f"curvature {cc.max_curvature:.4g} 1/m (radius {1 / cc.max_curvature:.4g} m) against the "
-            f"--min-turn-radius {cc.min_turn_radius:g} m; it is certified collision-free",
-            err=True,
-        )
-        raise typer.Exit(EXIT_NOT_CERTIFIED)
-    if motion_warning is not None:
-        raise typer.Exit(EXIT_NOT_CERTIFIED)
+
+def _with_robot_flags(fn: Any) -> Any:
+    """``fn`` with its ``**robot_flags`` replaced by one parameter per robot field (typer reads the
+    signature and the annotations)."""
+    sig = inspect.signature(fn)
+    extra = _robot_parameters()
+    fn.__signature__ = sig.replace(
+        parameters=[p for p in sig.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD] + extra)
+    fn.__annotations__ = {**fn.__annotations__, **{p.name: p.annotation for p in extra}}
+    fn.__annotations__.pop("robot_flags", None)
+    return fn
+
+
+app.command(epilog=EXIT_TABLE)(_with_robot_flags(plan))
 
 
 @app.command()

@@ -1,91 +1,273 @@
-"""What a plan is asked to do, checked once at the library's edge.
+"""What a plan is asked to do, in full: built once, checked once, used by every stage, recorded whole.
 
-:func:`validate_plan_args` normalizes and checks what :func:`splinepath.plan`
-is given (numpy scalars are accepted where numbers are meant; bools, strings
-and arrays are not). Errors about a value are
-:class:`~splinepath.errors.SettingsError` (or
-:class:`~splinepath.errors.PrecisionError`), both ``ValueError``; errors about
-a type are :class:`~splinepath.errors.InputTypeError`, a ``TypeError``.
+A :class:`PlanRequest` holds the method, the seed, the robot (its shape,
+turning, end headings, limits and drive: a
+:class:`~splinepath.motion.robot.RobotModel`) and the method's settings. It
+is built by :func:`build_request` from layers, each over the one before:
+
+1. the defaults;
+2. the scenario file's ``robot:`` section (and its top-level ``start_yaw`` /
+   ``goal_yaw``), kept by the :class:`~splinepath.world.scenario.Scenario`;
+3. what the caller gives: the command line's flags, or :func:`splinepath.plan`'s
+   keywords (the same names: ``--v-max`` is ``v_max``).
+
+A field given by two layers takes the later one's value, and the request
+keeps a note saying so (``notes``; the command line prints them); where no
+value can win (an objective that needs a speed limit the robot lacks, a
+heading the method cannot honour) it is an error saying why. A name no
+layer may give is an error listing the valid ones by group, as
+:func:`show_options` prints them. Numbers are checked here, with the name
+as the caller spelled it: errors about a value are
+:class:`~splinepath.errors.SettingsError` (a ``ValueError``), errors about a
+type :class:`~splinepath.errors.InputTypeError` (a ``TypeError``).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import dataclasses
+import secrets
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from .errors import InputTypeError
+from .errors import InputTypeError, MotionError, SettingsError
+from .motion.robot import ROBOT_FIELDS, RobotModel, check_field
 from .world.scenario import Scenario
-from .world.validation import as_clearance, as_seed, short_repr, type_name
+from .world.validation import as_seed, is_real, short_repr, type_name
 
-def as_name(value: object, what: str) -> str:
-    """``value`` if it is a str, else an InputTypeError naming ``what``."""
-    if not isinstance(value, str):
-        raise InputTypeError(f"{what} must be a str, got {value!r} of type {type_name(value)}")
-    return value
+#: version of the request's record in a result's JSON (``request``)
+REQUEST_VERSION = 1
+
+#: names earlier versions took, for the robot fields they mean now
+ROBOT_ALIASES: dict[str, str] = {
+    "clearance": "radius",
+    "turn_radius": "min_turn_radius",
+    "drive_mass": "mass",
+    "drive_rolling_resistance": "rolling_resistance",
+    "drive_efficiency": "efficiency",
+    "drive_regeneration": "regeneration",
+}
+
+#: each robot field's default (None: unlimited, or not asked for)
+ROBOT_DEFAULTS: dict[str, Any] = {f.name: f.default for f in dataclasses.fields(RobotModel)}
+
+#: the robot's groups, in the order the record lists them
+ROBOT_GROUPS = ("robot", "drive")
 
 
-def normalize_settings(settings: Mapping[str, Any]) -> dict[str, Any]:
-    """The keyword settings with numpy scalars turned into Python numbers.
+@dataclass(frozen=True)
+class PlanRequest:
+    """One plan's request: what :func:`splinepath.plan` ran (see the module's docstring).
 
-    Range and type checks happen in the settings dataclasses
-    (:func:`require_settings`), which name the setting.
+    Attributes
+    ----------
+    method : str
+        A name of :data:`splinepath.methods.METHODS`.
+    seed : int
+        Seeds every random choice (drawn when none was given, and recorded).
+    robot : RobotModel
+    settings : object
+        The method's settings dataclass (``CertifiedSettings``, ``PaperSettings``).
+    sources : mapping of str to str
+        Each field that is not at its default -> where its value came from
+        (``"file"``, ``"flag"``, ``"keyword"``, ...).
+    notes : tuple of str
+        One sentence per field two layers gave: which value won.
     """
-    out: dict[str, Any] = {}
-    for name, value in settings.items():
-        if isinstance(value, np.generic) and not isinstance(value, np.bool_):
-            value = value.item()
-        out[name] = value
+
+    method: str
+    seed: int
+    robot: RobotModel
+    settings: Any
+    sources: Mapping[str, str] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
+
+    @property
+    def clearance(self) -> float:
+        """What the path keeps from obstacles and the border, metres (the robot's radius plus padding)."""
+        return self.robot.clearance
+
+    @property
+    def clearance_shape(self) -> str:
+        return self.robot.clearance_shape
+
+    def groups(self) -> dict[str, dict[str, Any]]:
+        """Every field by group: the robot's (``robot``, ``drive``), then the method's (``front_end``, ...)."""
+        out: dict[str, dict[str, Any]] = {g: {} for g in ROBOT_GROUPS}
+        for name, spec in ROBOT_FIELDS.items():
+            out[spec.group][name] = getattr(self.robot, name)
+        out.update(grouped(self.settings))
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON record of the request: ``{"version", "method", "seed", <groups>, "sources", "notes"}``."""
+        return {"version": REQUEST_VERSION, "method": self.method, "seed": self.seed, **self.groups(),
+                "sources": dict(self.sources), "notes": list(self.notes)}
+
+
+def setting(default: Any, group: str, unit: str = "") -> Any:
+    """A settings field with its group (and unit) recorded in its metadata (see the module's docstring)."""
+    return field(default=default, metadata={"group": group, "unit": unit})
+
+
+def setting_groups(cls: type) -> dict[str, str]:
+    """Field name -> group, for a settings dataclass declared with :func:`setting`."""
+    return {f.name: str(f.metadata.get("group", "settings")) for f in dataclasses.fields(cls)}
+
+
+def grouped(settings: Any) -> dict[str, dict[str, Any]]:
+    """A settings object's fields by group: ``{"fit": {"margin": 1e-4, ...}, ...}``."""
+    out: dict[str, dict[str, Any]] = {}
+    for name, group in setting_groups(type(settings)).items():
+        out.setdefault(group, {})[name] = getattr(settings, name)
     return out
 
 
-def validate_plan_args(
-    scenario: Scenario,
-    method: object,
-    seed: object,
-    clearance: object,
-    clearance_shape: object,
-    settings: Mapping[str, Any],
+def _canonical(name: str, aliases: Mapping[str, str]) -> str:
+    return aliases.get(name, ROBOT_ALIASES.get(name, name))
+
+
+def _plain(value: Any) -> Any:
+    """numpy scalars as Python numbers (bools stay bools)."""
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _robot_value(name: str, given: str, value: Any) -> Any:
+    """A robot field's value as the model takes it, or an error naming the field as the caller spelled it."""
+    spec = ROBOT_FIELDS[name]
+    value = _plain(value)
+    if value is None:
+        if ROBOT_DEFAULTS[name] is not None:
+            raise InputTypeError(f"{given} must be {'a number' if spec.unit else 'given'}"
+                                 f"{f' of {spec.unit}' if spec.unit else ''}, got None")
+        return None
+    if spec.rule == "choice":
+        if not isinstance(value, str):
+            raise InputTypeError(f"{given} must be one of {', '.join(map(repr, spec.choices))}, "
+                                 f"got {short_repr(value)} of type {type_name(value)}")
+        if value not in spec.choices:
+            raise SettingsError(f"unknown {given.replace('_', ' ')} {value!r}; choose one of {', '.join(spec.choices)}")
+        return value
+    if spec.rule == "bool":
+        if not isinstance(value, bool):
+            raise SettingsError(f"{given} must be true or false, got {short_repr(value)}")
+        return value
+    unit = f" of {spec.unit}" if spec.unit else ""
+    if not is_real(value):
+        raise InputTypeError(f"{given} must be a number{unit}, got {short_repr(value)} of type {type_name(value)}")
+    try:
+        return check_field(name, value)
+    except MotionError as exc:
+        raise SettingsError(str(exc).replace(f"robot {name}", given, 1)) from None
+    except OverflowError:
+        raise SettingsError(f"{given} is too large for a float") from None
+
+
+def option_groups(settings_cls: type) -> dict[str, str]:
+    """Every name a request of a method with ``settings_cls`` takes -> its group."""
+    return {**{name: spec.group for name, spec in ROBOT_FIELDS.items()}, **setting_groups(settings_cls)}
+
+
+def _unknown(names: Iterable[str], method: str, settings_cls: type, others: Mapping[str, type]) -> SettingsError:
+    names = sorted(names)
+    for name in names:
+        for other, cls in others.items():
+            if other != method and name in option_groups(cls):
+                return SettingsError(f"{name} is a setting of the {other!r} method, not of {method!r} "
+                                     f"(see splinepath.show_options({method!r}))")
+    by_group: dict[str, list[str]] = {group: [] for group in ROBOT_GROUPS}
+    for name, group in option_groups(settings_cls).items():
+        by_group.setdefault(group, []).append(name)
+    known = "; ".join(f"{group}: {', '.join(sorted(members))}" for group, members in by_group.items())
+    return SettingsError(f"unknown setting(s) {', '.join(names)} for method {method!r}; known: {known}")
+
+
+def build_request(
+    method: str,
+    settings_cls: type,
     *,
-    obstacles_checked: bool = False,
-) -> tuple[Scenario, str, int | None, float, str, dict[str, Any]]:
-    """Check and normalize the arguments of :func:`splinepath.plan`.
+    seed: object = None,
+    scenario: Scenario | None = None,
+    layers: Sequence[tuple[str, Mapping[str, Any]]] = (),
+    others: Mapping[str, type] | None = None,
+) -> PlanRequest:
+    """The request of ``method`` (whose settings dataclass is ``settings_cls``): the defaults, then
+    ``scenario.robot`` (the file's section, as the layer ``"file"``), then each ``(label, values)``
+    of ``layers`` (a value None is not given). See the module's docstring.
 
-    ``obstacles_checked``: the scenario's obstacles already passed the precision
-    check in its domain (a prepared world's, planned before), so only the domain
-    and the ends are checked again (the obstacles cost ~25 ms at 10 000).
-
-    Returns
-    -------
-    scenario : Scenario
+    Parameters
+    ----------
     method : str
-    seed : int or None
-    clearance : float, metres
-    clearance_shape : str
-    settings : dict of str to Python numbers
+    settings_cls : type
+        The method's settings; its ``ALIASES`` (optional) map old names to its fields, and its
+        ``check_robot(robot)`` refuses a robot it cannot plan for.
+    seed : int, optional
+        Drawn (and recorded) when None.
+    others : mapping of str to type, optional
+        The other methods' settings classes, to say whose setting an unknown name is.
 
     Raises
     ------
-    InputTypeError
-        An argument of the wrong type (a dict or path as the scenario, a
-        float seed, a str clearance, ...).
-    SettingsError
-        A seed or clearance out of its range.
-    PrecisionError
-        The scenario's coordinates are too large for its size (or its size
-        lies outside :data:`DIAGONAL_RANGE`).
+    SettingsError, InputTypeError
+        An unknown name, a value out of its range or of the wrong type, or fields that cannot go
+        together.
     """
-    checked = (
-        scenario,
-        as_name(method, "method"),
-        as_seed(seed),
-        as_clearance(clearance),
-        as_name(clearance_shape, "clearance_shape"),
-        normalize_settings(settings),
-    )
-    scenario.check_precision(obstacles=not obstacles_checked)
-    return checked
+    aliases: Mapping[str, str] = getattr(settings_cls, "ALIASES", {})
+    groups = option_groups(settings_cls)
+    robot: dict[str, Any] = {}
+    settings: dict[str, Any] = {}
+    sources: dict[str, str] = {}
+    notes: list[str] = []
+    chain: list[tuple[str, Mapping[str, Any]]] = []
+    if scenario is not None and scenario.robot is not None:
+        chain.append(("file", scenario.robot))
+    chain.extend(layers)
+    for label, values in chain:
+        given_names: dict[str, str] = {}
+        unknown = []
+        for given, value in values.items():
+            name = _canonical(given, aliases)
+            if name not in groups:
+                unknown.append(given)
+                continue
+            if name in given_names and given_names[name] != given:
+                raise SettingsError(f"{given_names[name]} and {given} are one field ({name}): give one of them")
+            given_names[name] = given
+            value = _robot_value(name, given, value) if name in ROBOT_FIELDS else _plain(value)
+            target = robot if name in ROBOT_FIELDS else settings
+            if name in target and sources.get(name) not in (None, label) and target[name] != value:
+                notes.append(f"{name}: the {label}'s {value!r} over the {sources[name]}'s {target[name]!r}")
+            target[name] = value
+            sources[name] = label
+        if unknown:
+            raise _unknown(unknown, method, settings_cls, others or {})
+    try:
+        model = RobotModel(**robot)
+    except MotionError as exc:
+        raise SettingsError(str(exc)) from None
+    if model.v_max is None:
+        timing = [name for name in robot if ROBOT_FIELDS[name].group == "drive" and robot[name] is not None]
+        if timing:
+            raise SettingsError(f"{timing[0]} is a drive field: the drive fields need a robot with a speed limit, "
+                                "so it needs --v-max (v_max=, or robot: v_max)")
+    cfg = settings_cls(**settings)
+    check = getattr(cfg, "check_robot", None)
+    if check is not None:
+        check(model)
+    checked = as_seed(seed)
+    return PlanRequest(method=method, seed=secrets.randbits(32) if checked is None else checked, robot=model,
+                       settings=cfg, sources=sources, notes=tuple(notes))
+
+
+def replace_request(request: PlanRequest, **changes: Any) -> PlanRequest:
+    """A copy of ``request`` with some of its fields changed (``seed=``, ``robot=``, ...)."""
+    return dataclasses.replace(request, **changes)
 
 
 def require_scenario(scenario: object) -> None:
@@ -96,3 +278,50 @@ def require_scenario(scenario: object) -> None:
             else "load one with load_scenario(path or bundled name) or Scenario.from_dict(mapping)"
         )
         raise InputTypeError(f"plan() needs a Scenario, got {type_name(scenario)} {short_repr(scenario)}: {hint}")
+
+
+def show_options(settings_cls: type, method: str) -> str:
+    """Every option of ``method`` as text: group, name, default and unit, and the robot's meaning
+    (as scipy's ``show_options``)."""
+    robot_defaults = ROBOT_DEFAULTS
+    lines = [f"Options of the {method!r} method (plan(..., NAME=VALUE); on the command line --name-with-dashes "
+             "for the robot's, --set NAME=VALUE for the method's):"]
+    for group in ROBOT_GROUPS:
+        lines.append(f"  {group}:")
+        for name, spec in ROBOT_FIELDS.items():
+            if spec.group == group:
+                default = robot_defaults[name]
+                unit = f" [{spec.unit}]" if spec.unit else ""
+                lines.append(f"    {name} = {default!r}{unit}: {spec.help}")
+    defaults = settings_cls()
+    units = {f.name: str(f.metadata.get("unit", "")) for f in dataclasses.fields(settings_cls)}
+    by_group: dict[str, list[str]] = {}
+    for name, group in setting_groups(settings_cls).items():
+        unit = units[name]
+        by_group.setdefault(group, []).append(f"    {name} = {getattr(defaults, name)!r}" + (f" [{unit}]" if unit else ""))
+    for group, rows in by_group.items():
+        lines.append(f"  {group}:")
+        lines.extend(rows)
+    old = {**ROBOT_ALIASES, **getattr(settings_cls, "ALIASES", {})}
+    if old:
+        lines.append("  earlier names: " + ", ".join(f"{a} = {b}" for a, b in sorted(old.items())))
+    return "\n".join(lines)
+
+
+def parse_settings(items: Sequence[str]) -> dict[str, Any]:
+    """``["rrt_iterations=600", "n_iter=20"]`` -> ``{"rrt_iterations": 600, "n_iter": 20}``.
+
+    Values are read as YAML scalars (numbers, ``null``, ``true``).
+    """
+    out: dict[str, Any] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise ValueError(f"a setting must read NAME=VALUE, got {item!r}")
+        import yaml
+
+        try:
+            out[name.strip()] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            raise ValueError(f"cannot read the value of setting {item!r}") from None
+    return out

@@ -1,12 +1,33 @@
-"""Result objects and status enums: everything a computation returns is data."""
+"""Result objects and status enums: everything a computation returns is data.
+
+:class:`PlanResult` is what :func:`splinepath.plan` returns, whichever method
+ran; :class:`FrontEnd` the path a method started from; :class:`OptimizeResult`
+what a population optimizer returns (shaped like scipy's).
+"""
 
 from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+from .curves.spline import polyline_length
+
+if TYPE_CHECKING:
+    from .curves.arcs import ArcPath
+    from .curves.spline import PathSpline
+    from .motion.energy import Energy
+    from .motion.trajectory import Trajectory
+    from .planners.sampling.rrt_star import RRTStarResult
+    from .request import PlanRequest
+    from .verify.certificate import Certificate
+    from .verify.curvature import CurvatureCertificate
+    from .verify.metrics import PathMetrics
+    from .world.collision import CollisionChecker
+    from .world.scenario import Scenario
 
 FloatArray = NDArray[np.float64]
 
@@ -20,7 +41,7 @@ class PlanStatus(str, enum.Enum):
     IN_COLLISION = "in_collision"
     #: the certificate could not decide within its resolution (treated as unsafe)
     UNCERTIFIED = "uncertified"
-    #: certified collision-free, but the curvature bound asked for is not proven (turn_radius)
+    #: certified collision-free, but the curvature bound asked for is not proven (min_turn_radius)
     CURVATURE_NOT_MET = "curvature_bound_not_achieved"
 
 
@@ -51,6 +72,151 @@ class OptimizeResult:
     history: FloatArray = field(repr=False)
     success: bool = True
     message: str = ""
+
+
+@dataclass(frozen=True)
+class FrontEnd:
+    """The path a method started from.
+
+    Attributes
+    ----------
+    planner : str
+        The registry's name of the planner that found it.
+    path : ndarray, shape (P, 2)
+        The path it found: for ``"visibility"`` the exact shortest path
+        (tangent points, arcs sampled on their circles); for ``"rrt_star"``
+        p_RRT*; a planner's polyline otherwise.
+    length : float, metres
+        Its length (for ``"visibility"``: the exact shortest length).
+    seed : ndarray, shape (S, 2)
+        The valid polyline that seeds the knots (taut, a margin off the corners).
+    margin : float, metres
+        How far the seed keeps out beyond the clearance at the bends.
+    info : dict
+        Search figures (expansions, checks, circles), as JSON scalars.
+    time_s : float
+    tangent : ArcPath or None
+        An exact planner's path as arcs and segments (the fit starts from it,
+        :mod:`splinepath.methods.certified.rounding`); None otherwise.
+    """
+
+    planner: str
+    path: FloatArray
+    length: float
+    seed: FloatArray
+    margin: float
+    info: dict[str, Any] = field(default_factory=dict)
+    time_s: float = 0.0
+    tangent: ArcPath | None = field(default=None, repr=False, compare=False)
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """Every stage's output of one :func:`splinepath.plan` run.
+
+    Attributes
+    ----------
+    scenario : Scenario
+    method : str
+    seed : int
+    clearance : float, metres
+    clearance_shape : {"disc", "square"}
+    status : PlanStatus
+    front_end : FrontEnd
+        The path found first: the paper's method and the certified
+        method's ``planner="rrt_star"`` use RRT*; the certified default the
+        exact shortest path (:mod:`splinepath.methods.certified.front_end`).
+    rrt : RRTStarResult or None
+        ``rrt.path`` is p_RRT*, shape (K, 2); None when RRT* did not run.
+    seed_path : ndarray, shape (U, 2)
+        The polyline the knots were seeded from: the paper's diluted path (the
+        points eq. (4) keeps), or the certified front-end's seed a margin off the
+        corners. (``diluted_path`` is its name of earlier versions.)
+    knots : ndarray, shape (U, 2)
+        Spline knots after optimizing.
+    spline : PathSpline
+    path : ndarray, shape (J, 2)
+        The samples s_j of eq. (5).
+    dense_path : ndarray, shape (N, 2)
+        The continuous curve at N >= 2000 points, ends included.
+    cr : float or None
+        The paper's objective (8) of the returned knots, where the paper's method
+        ran; None for a method that does not minimize it.
+    optimization : OptimizeResult
+        ``history``: paper, the best Cr after each VCT-PSO iteration;
+        certified, the fit's objective over the front-end's length after each fit.
+    certificate : Certificate
+    metrics : PathMetrics
+    timings_s : dict of str to float, seconds
+        Each stage's own time, and ``total``.
+    settings : object
+        The method's settings (``request.settings``).
+    checker : CollisionChecker
+        The checker of the world and clearance the plan kept.
+    curvature : CurvatureCertificate or None
+        The proof (or not) of the robot's ``min_turn_radius``, when it has one.
+    request : PlanRequest or None
+        What ran, in full: method, seed, robot, settings, and where each value came from.
+    trajectory : Trajectory or None
+        The robot driving the curve at its time-optimal speed, when the robot has ``v_max``.
+    energy : Energy or None
+        The drive energy of that motion, when a drive field or an energy objective asked for it.
+    motion_warning : str or None
+        Why there is no trajectory although the robot is timed (the curve turns
+        tighter than its ``min_turn_radius``).
+    """
+
+    scenario: Scenario
+    method: str
+    seed: int
+    clearance: float
+    clearance_shape: str
+    status: PlanStatus
+    front_end: FrontEnd
+    rrt: RRTStarResult | None
+    seed_path: FloatArray
+    knots: FloatArray
+    spline: PathSpline
+    path: FloatArray
+    dense_path: FloatArray
+    cr: float | None
+    optimization: OptimizeResult
+    certificate: Certificate
+    metrics: PathMetrics
+    timings_s: dict[str, float]
+    settings: Any = field(repr=False)
+    checker: CollisionChecker = field(repr=False, compare=False)
+    curvature: CurvatureCertificate | None = None
+    request: PlanRequest | None = field(default=None, repr=False, compare=False)
+    trajectory: Trajectory | None = field(default=None, repr=False, compare=False)
+    energy: Energy | None = field(default=None, repr=False, compare=False)
+    motion_warning: str | None = None
+
+    @property
+    def collision_free(self) -> bool:
+        """True only when the continuous curve is certified to keep the clearance (never from samples alone)."""
+        return self.certificate.collision_free
+
+    @property
+    def certified(self) -> bool:
+        """Every property asked for is proven: the clearance and, when asked, the curvature bound."""
+        return self.status is PlanStatus.COLLISION_FREE
+
+    @property
+    def diluted_path(self) -> FloatArray:
+        """:attr:`seed_path`, by its name of earlier versions (the paper's diluted path)."""
+        return self.seed_path
+
+    @property
+    def lengths(self) -> dict[str, float]:
+        """Lengths in metres: the front-end's path (and p_RRT* when RRT* ran), the seed path
+        (``diluted`` too, its earlier name), the continuous spline, and the J-sample chord sum."""
+        out = {"front_end": self.front_end.length}
+        if self.rrt is not None:
+            out["rrt"] = self.rrt.length
+        seed = polyline_length(self.seed_path)
+        out.update(seed=seed, diluted=seed, spline=self.metrics.length, samples=polyline_length(self.path))
+        return out
 
 
 def __getattr__(name: str) -> object:

@@ -5,7 +5,7 @@ planner kind :data:`KIND`) runs, on one :class:`~splinepath.collision.CollisionC
 of the world:
 
 1. **raw**: the planner of :data:`splinepath.planners.PLANNERS` with its
-   budget of :data:`BUDGETS` and the task's seed. Its polyline is judged
+   budget of :func:`comparison_budget` and the task's seed. Its polyline is judged
    again here, not taken on the planner's word: it reaches the goal when it
    starts and ends exactly at start and goal, and it is *certified* when
    moreover every segment passes ``checker.segments_valid`` (the exact
@@ -32,11 +32,12 @@ reasons, and the peer versions (``version_*``) of :func:`peer_versions`.
 Times: ``times["raw"]`` the planner alone, ``times["smoothed"]`` the whole
 ``plan`` call (its own planner run included), ``time_total`` both.
 
-Budgets (:data:`BUDGETS`) are equal where the unit is the same: 2000
-iterations / samples for RRT*, RRT and PRM*; one time cap for OMPL's three.
-The others keep their own documented defaults, in units that do not compare
-(potential-field steps, CHOMP iterations, TrajOpt QP solves, grid
-expansions); :func:`budget_note` says so for each.
+Budgets (:func:`comparison_budget`, read from the planners' records) are
+equal where the unit is the same: 2000 iterations / samples for the sampling
+family (RRT*, RRT, PRM*); one time cap for the time-capped ones (OMPL's
+three). The others keep their own documented defaults, in units that do not
+compare (potential-field steps, CHOMP iterations, TrajOpt QP solves, grid
+expansions); :func:`budget_note` says so for each, from its record.
 """
 
 from __future__ import annotations
@@ -66,20 +67,28 @@ SAMPLING_BUDGET = 2000
 #: time cap of OMPL's planners, seconds
 OMPL_CAP_S = 0.5
 
-#: planner -> (budget, its unit); a planner not named here runs with its default budget
-BUDGETS: Mapping[str, tuple[float | int | None, str]] = {
-    "rrt_star": (SAMPLING_BUDGET, "iterations"),
-    "rrt": (SAMPLING_BUDGET, "samples"),
-    "prm_star": (SAMPLING_BUDGET, "samples"),
-    "ompl_prm_star": (OMPL_CAP_S, "s time cap"),
-    "ompl_informed_rrt_star": (OMPL_CAP_S, "s time cap"),
-    "ompl_bit_star": (OMPL_CAP_S, "s time cap"),
-    "potential_field": (None, "steps (its default, 5000)"),
-    "chomp": (None, "iterations (its default, 1000)"),
-    "trajopt": (None, "QP solves (its default, 100)"),
-    "astar": (None, "expansions (its default: unbounded), grid at its default resolution"),
-    "theta_star": (None, "expansions (its default: unbounded), grid at its default resolution"),
-}
+def __getattr__(name: str) -> Any:
+    """``BUDGETS`` (planner -> its comparison budget and unit), as earlier versions listed it: derived
+    from the planners' records now (:func:`comparison_budget`)."""
+    if name == "BUDGETS":
+        from ..planners.registry import PLANNERS
+
+        return {p: (comparison_budget(p), info.budget_unit) for p, info in PLANNERS.items()}
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def comparison_budget(planner: str) -> float | int | None:
+    """The comparison's budget of registered ``planner``, from its record: :data:`SAMPLING_BUDGET` for the
+    sampling family, :data:`OMPL_CAP_S` for a time-capped one, None (its own default) for the others."""
+    from ..planners.registry import planner_info
+
+    info = planner_info(planner)
+    if info.family == "sampling":
+        return SAMPLING_BUDGET
+    if info.budget_is_time:
+        return OMPL_CAP_S
+    return None
+
 
 #: generated families of the comparison and the parameters of their worlds
 FAMILIES: Mapping[str, Mapping[str, Any]] = {
@@ -100,16 +109,17 @@ PROBE_WORLD = Scenario.from_dict({"name": "probe", "domain": [0.0, 0.0, 1.0, 1.0
 
 
 def budget_of(planner: str) -> float | int | None:
-    """The comparison's budget of ``planner`` (None: its own default)."""
-    return BUDGETS.get(planner, (None, ""))[0]
+    """The comparison's budget of ``planner`` (None: its own default; :func:`comparison_budget`)."""
+    return comparison_budget(planner)
 
 
 def budget_note(planner: str) -> str:
-    """``"2000 iterations"``, ``"0.5 s time cap"``, ``"its default budget"``, ...."""
-    value, unit = BUDGETS.get(planner, (None, ""))
-    if value is None:
-        return unit or "its default budget"
-    return f"{value:g} {unit}"
+    """``"2000 iterations"``, ``"0.5 seconds"``, ``"its default, 100 QP solves"``, ... (from the registry)."""
+    from ..planners.registry import planner_info
+
+    info = planner_info(planner)
+    value = comparison_budget(planner)
+    return info.describe_budget(value) if value is not None else f"its default, {info.describe_budget()}"
 
 
 def _version(dist: str) -> str:
@@ -167,8 +177,8 @@ def _small_budget(name: str) -> float | int | None:
 
 
 def planner_spec(name: str, *, clearance: float = 0.0, budget: float | int | None = None) -> PlannerSpec:
-    """The grid's :class:`PlannerSpec` of registered planner ``name`` (budget of :data:`BUDGETS` by default)."""
-    b = budget_of(name) if budget is None else budget
+    """The grid's :class:`PlannerSpec` of registered planner ``name`` (budget of :func:`comparison_budget` by default)."""
+    b = comparison_budget(name) if budget is None else budget
     return PlannerSpec(name, KIND, {"planner": name, "clearance": float(clearance)},
                        {} if b is None else {"budget": b})
 
@@ -207,11 +217,10 @@ def _warm(name: str, budget: float | int | None) -> None:
 
 
 def _plan_kwargs(name: str, budget: float | int | None) -> dict[str, Any]:
-    if budget is None:
-        return {"planner": name}
-    if name == "rrt_star":  # plan() runs RRT* with rrt_iterations, doubled up to rrt_max_iterations: hold it
-        return {"planner": name, "rrt_iterations": int(budget), "rrt_max_iterations": int(budget)}
-    return {"planner": name, "planner_budget": budget}
+    """plan()'s settings that run ``name`` once at ``budget`` (no doubling), as the raw run had it."""
+    from ..methods.certified.settings import CertifiedSettings
+
+    return {"planner": name} if budget is None else CertifiedSettings.held_budget(name, budget)
 
 
 def _finite(x: float) -> float | None:
@@ -443,7 +452,7 @@ def versions_line(runs: Sequence[StoredRun]) -> str:
 
 
 __all__ = [
-    "BUDGETS",
+    "comparison_budget",
     "FAMILIES",
     "KIND",
     "CompareRow",

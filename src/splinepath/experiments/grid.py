@@ -36,9 +36,10 @@ from datetime import datetime, timezone
 from typing import Any, Protocol
 
 import numpy as np
-import yaml
 from numpy.typing import NDArray
 
+from ..errors import SplinepathError
+from ..request import parse_settings
 from ..world.scenario import Scenario
 
 FloatArray = NDArray[np.float64]
@@ -309,7 +310,7 @@ def splinepath_planner(
         "path": np.ascontiguousarray(result.dense_path, dtype=np.float64),
         "rrt": np.ascontiguousarray(result.rrt.path if result.rrt is not None else result.front_end.path,
                                     dtype=np.float64),
-        "diluted": np.ascontiguousarray(result.diluted_path, dtype=np.float64),
+        "diluted": np.ascontiguousarray(result.seed_path, dtype=np.float64),  # the store's role of the seed path
         "knots": np.ascontiguousarray(result.knots, dtype=np.float64),
         "history": np.ascontiguousarray(result.optimization.history, dtype=np.float64),
     }
@@ -336,18 +337,11 @@ def record_details(rec: Any) -> dict[str, Any]:
 
 
 def _check_splinepath(spec: PlannerSpec) -> None:
-    from ..pipeline import make_settings
-    from ..world.scenario import CLEARANCE_SHAPES
+    from ..pipeline import check_options
 
     kwargs = {**dict(spec.settings), **dict(spec.budget)}
     method = str(kwargs.pop("method", "certified"))
-    clearance = kwargs.pop("clearance", 0.0)
-    shape = kwargs.pop("clearance_shape", None)
-    if isinstance(clearance, bool) or not isinstance(clearance, (int, float)) or not clearance >= 0:
-        raise ValueError(f"clearance of planner {spec.name!r} must be a number >= 0, got {clearance!r}")
-    if shape is not None and shape not in CLEARANCE_SHAPES:
-        raise ValueError(f"unknown clearance shape {shape!r}; choose one of {', '.join(CLEARANCE_SHAPES)}")
-    make_settings(method, kwargs)  # unknown method or setting: ValueError now, not per run
+    check_options(method, **kwargs)  # an unknown method or setting, a bad value: an error now, not per run
 
 
 #: planner kinds: name -> callable returning a :class:`RunOutcome`
@@ -382,7 +376,7 @@ def host_name() -> str:
 
 def execute(task: Task) -> RunOutcome:
     """Run one task (in whatever process it lands) and stamp host, version and date."""
-    from .. import __version__
+    from .._version import __version__
 
     t0 = time.perf_counter()
     try:
@@ -420,11 +414,12 @@ def warm_up(planners: Sequence[PlannerSpec]) -> float:
         if (method, shape) in seen:
             continue
         seen.add((method, shape))
-        small: dict[str, Any] = {"rrt_iterations": 300}
-        if method == "paper":
-            small.update(n_iter=3, n_particles=8)
-        else:
-            small["rrt_max_iterations"] = 300
+        from ..methods import method_info
+
+        try:
+            small = method_info(method).quick
+        except SplinepathError:
+            continue  # an unknown method: its runs say so
         extra = {} if shape is None else {"clearance_shape": shape}
         for clearance in (0.0, 0.01):
             try:
@@ -433,20 +428,3 @@ def warm_up(planners: Sequence[PlannerSpec]) -> float:
             except Exception:  # noqa: BLE001 - warming is best effort
                 pass
     return time.perf_counter() - t0
-
-
-def parse_settings(items: Sequence[str]) -> dict[str, Any]:
-    """``["rrt_iterations=600", "n_iter=20"]`` -> ``{"rrt_iterations": 600, "n_iter": 20}``.
-
-    Values are read as YAML scalars (numbers, ``null``, ``true``).
-    """
-    out: dict[str, Any] = {}
-    for item in items:
-        name, sep, value = item.partition("=")
-        if not sep or not name.strip():
-            raise ValueError(f"a setting must read NAME=VALUE, got {item!r}")
-        try:
-            out[name.strip()] = yaml.safe_load(value)
-        except yaml.YAMLError:
-            raise ValueError(f"cannot read the value of setting {item!r}") from None
-    return out

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..planners.exact.optimum import OptimalPath
-from ..pipeline import PlanResult
+from ..results import PlanResult
 
 #: best Cr above this means a penalty term (6) or (7) is active: the length
 #: ratio alone stays near 1, and any sample inside an obstacle adds delta_O x depth
@@ -149,7 +149,7 @@ def shortening_pct(length_rrt: float, length_spline: float) -> float:
 
 def diluted_path_violates(result: PlanResult) -> bool:
     """Does some segment of the diluted path leave the free space (checked exactly)?"""
-    d = result.diluted_path
+    d = result.seed_path
     checker = result.checker
     return not bool(checker.segments_valid(d[:-1], d[1:]).all())
 
@@ -160,7 +160,7 @@ def diluted_path_depth(result: PlanResult) -> float:
     Sampled at :data:`DEPTH_SAMPLES` points a segment, so a lower bound of the
     true depth (exact to about segment length / DEPTH_SAMPLES).
     """
-    d = result.diluted_path
+    d = result.seed_path
     t = np.linspace(0.0, 1.0, DEPTH_SAMPLES)[None, :, None]
     pts = (d[:-1, None, :] + t * (d[1:, None, :] - d[:-1, None, :])).reshape(-1, 2)
     checker = result.checker
@@ -173,8 +173,9 @@ def record_run(result: PlanResult, optimum: OptimalPath | None) -> RunRecord:
     """The :class:`RunRecord` of a finished plan."""
     history = np.asarray(result.optimization.history, dtype=float)
     n = int(history.size)
-    cr80 = float(history[max(math.ceil(0.8 * n), 1) - 1]) if n else None
-    below = np.flatnonzero(history < 1.0)
+    # the convergence of Cr, where the method minimized it (the paper's)
+    cr80 = float(history[max(math.ceil(0.8 * n), 1) - 1]) if n and result.cr is not None else None
+    below = np.flatnonzero(history < 1.0) if result.cr is not None else np.zeros(0, dtype=int)
     lengths = result.lengths
     return RunRecord(
         scenario=result.scenario.name,
@@ -182,7 +183,7 @@ def record_run(result: PlanResult, optimum: OptimalPath | None) -> RunRecord:
         method=result.method,
         status=RunStatus(result.status.value),
         K=len(result.rrt.path if result.rrt is not None else result.front_end.path),
-        U=len(result.diluted_path),
+        U=len(result.seed_path),
         J=len(result.path),
         length_rrt=float(lengths.get("rrt", lengths["front_end"])),  # the front-end's path when RRT* did not run
         length_diluted=float(lengths["diluted"]),
@@ -190,7 +191,7 @@ def record_run(result: PlanResult, optimum: OptimalPath | None) -> RunRecord:
         length_samples=float(lengths["samples"]),
         diluted_violates=diluted_path_violates(result),
         diluted_depth=diluted_path_depth(result),
-        cr=float(result.cr),
+        cr=None if result.cr is None else float(result.cr),
         cr_at_80pct=cr80,
         cr_below_1_at=int(below[0]) + 1 if below.size else None,
         penalty_iterations=int((history > PENALTY_CR).sum()),

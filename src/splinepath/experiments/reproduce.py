@@ -17,7 +17,7 @@ from ..errors import SplinepathError
 from ..world.scenario import Scenario, bundled_all
 
 from .claims import CONVERGENCE_QUORUM, CONVERGENCE_TOLERANCE, Claim, Verdict, assess_claims
-from .grid import parse_settings
+from ..request import parse_settings
 from .progress import progress_bar
 from .records import (
     DEPTH_SAMPLES,

@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from ..planners.exact.optimum import OptimalPath
-    from ..pipeline import PlanResult
+    from ..results import PlanResult
 
 FloatArray = NDArray[np.float64]
 

@@ -1,4 +1,26 @@
-"""Reading scenarios (JSON, YAML) and writing results (JSON, CSV)."""
+"""Reading scenarios (JSON, YAML) and writing results (JSON).
+
+The result file's layout is versioned (:data:`SCHEMA_VERSION`, its key
+``schema_version``). Version 2 (splinepath 0.2) added to version 1:
+
+* ``schema_version``; ``request`` (what ran, whole: ``method``, ``seed``, the
+  robot's groups ``robot`` and ``drive``, the method's groups, e.g.
+  ``front_end``, ``fit``, ``objective``, and ``sources``, ``notes``: where each
+  value came from, and which won where two sources gave one);
+* ``seed_path`` and ``lengths.seed``: the polyline the knots were seeded from.
+  ``diluted_path`` and ``lengths.diluted``, their names of version 1, are kept
+  (deprecated), for every method;
+* ``cr`` is null unless the paper's method ran (it alone minimizes Cr);
+* ``rrt.status`` is the planners' status (``"found"``), with ``rrt.time_limited``
+  (version 1: ``"exact_solution"`` or ``"timeout"``);
+* ``front_end`` also holds the planner's ``status`` and ``iterations`` and its own figures;
+* ``settings`` is the method's settings only: the robot's fields (``v_max``,
+  ``start_yaw``, the drive, the turn radius) are in ``request.robot`` and
+  ``request.drive``; the certified method's ``min_turn_radius`` of version 1 (a
+  fraction of the diagonal the fit aims for) is ``fit_turn_radius``;
+* ``trajectory.robot`` holds every robot field; ``poses``, ``trajectory`` and
+  ``energy`` are written whenever the plan has a trajectory (a robot with ``v_max``).
+"""
 
 from __future__ import annotations
 
@@ -12,10 +34,10 @@ from typing import TYPE_CHECKING, Any
 import yaml
 
 from ..errors import ScenarioError
-from ..world.scenario import Scenario, bundled, resolve_bundled
+from ..world.scenario import Scenario, bundled, resolve_bundled, robot_section_of
 
 if TYPE_CHECKING:
-    from ..pipeline import PlanResult
+    from ..results import PlanResult
 
 
 def load_scenario_text(text: str, *, fmt: str, default_name: str = "scenario") -> Scenario:
@@ -105,6 +127,7 @@ def _map_scenario(
     return scenario_from_map(
         occupancy, start, goal, obstacles=extra,  # type: ignore[arg-type]
         domain=None if domain is None else tuple(domain), name=str(data.get("name", path.stem)),
+        robot=robot_section_of(data),
     )
 
 
@@ -119,11 +142,17 @@ def _points(a: Any) -> list[list[float]]:
     return [[float(x), float(y)] for x, y in a]
 
 
-def result_to_dict(result: PlanResult) -> dict[str, Any]:
-    """The JSON form of a :class:`~splinepath.pipeline.PlanResult` (the CLI's contract)."""
+#: version of the result file's layout (see the module's docstring)
+SCHEMA_VERSION = 2
+
+
+def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
+    """The JSON form of a :class:`~splinepath.results.PlanResult` (the CLI's contract; see the module's
+    docstring for its versions). ``rate``: of the trajectory's stream, Hz."""
     cert = result.certificate
     fe = result.front_end
     out: dict[str, Any] = {
+        "schema_version": SCHEMA_VERSION,
         "scenario": result.scenario.name,
         "method": result.method,
         "seed": result.seed,
@@ -147,7 +176,8 @@ def result_to_dict(result: PlanResult) -> dict[str, Any]:
             "seed_margin": fe.margin,
             **{k: v for k, v in fe.info.items()},
         },
-        "diluted_path": _points(result.diluted_path),
+        "seed_path": _points(result.seed_path),
+        "diluted_path": _points(result.seed_path),  # the name of schema 1
         "knots": _points(result.knots),
         "knot_params": [float(v) for v in result.spline.breakpoints],
         "path": _points(result.path),
@@ -169,6 +199,8 @@ def result_to_dict(result: PlanResult) -> dict[str, Any]:
         "settings": dataclasses.asdict(result.settings),
         "timings_s": result.timings_s,
     }
+    if result.request is not None:
+        out["request"] = result.request.to_dict()
     if result.curvature is not None:
         cc = result.curvature
         out["curvature"] = {
@@ -182,14 +214,24 @@ def result_to_dict(result: PlanResult) -> dict[str, Any]:
         out["rrt_path"] = _points(result.rrt.path)
         out["rrt"] = {
             "status": result.rrt.status.value,
+            "time_limited": result.rrt.time_limited,
             "iterations": result.rrt.n_iter,
             "nodes": result.rrt.n_nodes,
             "first_solution_iteration": result.rrt.first_solution_iter,
         }
         out["counts"] = {"K": len(result.rrt.path), **out["counts"]}
+    if result.trajectory is not None:
+        from ..motion.export import motion_dict
+
+        out.update(motion_dict(result.trajectory, rate=rate))
+        if result.energy is not None:
+            out["energy"] = {"drive": dataclasses.asdict(result.trajectory.robot.drive),
+                             **dataclasses.asdict(result.energy)}
+    if result.motion_warning is not None:
+        out["motion_warning"] = result.motion_warning
     return out
 
 
-def write_result(result: PlanResult, path: str | Path) -> None:
+def write_result(result: PlanResult, path: str | Path, *, rate: float = 50.0) -> None:
     """Write a plan result as JSON (see :func:`result_to_dict`)."""
-    write_json(result_to_dict(result), path)
+    write_json(result_to_dict(result, rate=rate), path)

@@ -26,11 +26,12 @@ def plot_speed(traj: Trajectory, ax: Axes | None = None) -> Axes:
 
         ax = new_figure(1, 1, panel_size=5.0)[1][0]
     p = traj.profile
-    ax.plot(p.s, np.minimum(p.v_cap, 1.5 * traj.robot.v_max), "--", color="0.5", lw=1.0, label="cap (speed-independent limits)")
+    top = float(traj.robot.v_max if traj.robot.v_max is not None else np.max(p.v_cap))  # a trajectory has v_max
+    ax.plot(p.s, np.minimum(p.v_cap, 1.5 * top), "--", color="0.5", lw=1.0, label="cap (speed-independent limits)")
     ax.plot(p.s, p.v, "-", color="tab:blue", lw=1.6, label=f"v(s), {traj.duration:.3f} s")
     ax.set_xlabel("arc length s, m")
     ax.set_ylabel("speed v, m/s")
-    ax.set_ylim(0.0, 1.1 * traj.robot.v_max)
+    ax.set_ylim(0.0, 1.1 * top)
     ax.legend(fontsize=7, frameon=False)
     return ax
 

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
     from matplotlib.image import AxesImage
 
 
-    from ..pipeline import PlanResult
+    from ..results import PlanResult
 
 FloatArray = NDArray[np.float64]
 
@@ -51,8 +51,8 @@ class PlanDrawing:
     seed : int
     rrt_path : ndarray, shape (K, 2), metres
         The front-end's path: p_RRT*, or the exact shortest path (``front_end``).
-    diluted_path : ndarray, shape (U, 2), metres
-        The diluted path (paper) or the taut path (certified).
+    seed_path : ndarray, shape (U, 2), metres
+        The polyline the knots were seeded from: the diluted path (paper) or the taut seed (certified).
     dense_path : ndarray, shape (N, 2), metres
         The spline, densely sampled.
     knots : ndarray, shape (U, 2), metres
@@ -62,7 +62,8 @@ class PlanDrawing:
         Certified on the continuous curve.
     status : str
     length : float, metres
-    cr : float
+    cr : float or None
+        The paper's objective (8), where the paper's method ran.
     clearance : float, metres
     clearance_shape : {"square", "disc"}
     max_penetration : float, metres
@@ -73,14 +74,14 @@ class PlanDrawing:
     method: str
     seed: int
     rrt_path: FloatArray
-    diluted_path: FloatArray
+    seed_path: FloatArray
     dense_path: FloatArray
     knots: FloatArray
     witness: FloatArray | None
     collision_free: bool
     status: str
     length: float
-    cr: float
+    cr: float | None
     clearance: float = 0.0
     clearance_shape: str = DEFAULT_CLEARANCE_SHAPE
     max_penetration: float = 0.0
@@ -98,14 +99,14 @@ class PlanDrawing:
             seed=result.seed,
             rrt_path=np.asarray(result.rrt.path if result.rrt is not None else result.front_end.path, dtype=float),
             front_end=result.front_end.planner,
-            diluted_path=np.asarray(result.diluted_path, dtype=float),
+            seed_path=np.asarray(result.seed_path, dtype=float),
             dense_path=np.asarray(result.dense_path, dtype=float),
             knots=np.asarray(result.knots, dtype=float),
             witness=None if w is None else np.array([w[1], w[2]], dtype=float),
             collision_free=result.collision_free,
             status=result.status.value,
             length=float(result.metrics.length),
-            cr=float(result.cr),
+            cr=None if result.cr is None else float(result.cr),
             clearance=float(result.clearance),
             clearance_shape=result.clearance_shape,
             max_penetration=float(result.metrics.max_penetration),
@@ -259,13 +260,13 @@ def plot_result(result: PlanResult | PlanDrawing, ax: Axes | None = None, *, leg
         ax = result_figure(d.scenario).axes[0]
     ax = plot_scenario(d.scenario, ax)
     plot_clearance_band(d.scenario, d.clearance, ax, shape=d.clearance_shape)
-    rrt, dil = d.rrt_path, d.diluted_path
+    rrt, dil = d.rrt_path, d.seed_path
     if d.front_end == "visibility":
         ax.plot(rrt[:, 0], rrt[:, 1], "-", color="tab:green", lw=3.2, alpha=0.5, zorder=2, label="shortest path")
     else:
         ax.plot(rrt[:, 0], rrt[:, 1], "-o", color="tab:green", ms=5.5, lw=3.2, alpha=0.5, zorder=2,
                 label=f"p_RRT* (K={len(rrt)})")
-    second = "diluted" if d.method == "paper" else "seed polyline"
+    second = "diluted" if d.cr is not None else "seed polyline"  # the paper's dilution (eq. 4), where Cr was minimized
     ax.plot(dil[:, 0], dil[:, 1], "--o", color="tab:red", ms=2.5, lw=0.9, zorder=3,
             label=f"{second} ({len(dil)} pts)")
     p = d.dense_path
@@ -277,10 +278,8 @@ def plot_result(result: PlanResult | PlanDrawing, ax: Axes | None = None, *, leg
     if d.witness is not None:
         ax.plot(d.witness[0], d.witness[1], "x", color="crimson", ms=9, mew=2, zorder=7, label="collision")
     verdict = "certified collision-free" if d.collision_free else d.status.replace("_", " ")
-    ax.set_title(
-        f"{d.scenario.name} (seed {d.seed})\nL = {d.length:.4f} m, Cr = {d.cr:.4f}, {verdict}",
-        fontsize=9,
-    )
+    cr = "" if d.cr is None else f", Cr = {d.cr:.4f}"  # the paper's objective, only where it was minimized
+    ax.set_title(f"{d.scenario.name} (seed {d.seed})\nL = {d.length:.4f} m{cr}, {verdict}", fontsize=9)
     if legend:
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     return ax

@@ -25,38 +25,12 @@ import numpy as np
 
 from ..errors import MotionError
 from .profile import VelocityProfile
+from .robot import DriveModel
+
+__all__ = ["G", "DriveModel", "Energy", "drive_energy"]
 
 #: standard gravity, m/s^2
 G = 9.80665
-
-
-@dataclass(frozen=True)
-class DriveModel:
-    """Parameters of the drive energy model (SI units).
-
-    Parameters
-    ----------
-    mass : float, kg
-    rolling_resistance : float
-        Rolling-resistance coefficient ``C_rr`` (about 0.01 for hard wheels on a hard floor).
-    efficiency : float in (0, 1]
-        Battery-to-wheel efficiency of the drives (and wheel-to-battery when regenerating).
-    regeneration : bool
-        Whether braking returns energy to the battery.
-    """
-
-    mass: float
-    rolling_resistance: float = 0.01
-    efficiency: float = 0.8
-    regeneration: bool = False
-
-    def __post_init__(self) -> None:
-        for name, value, low in (("mass", self.mass, 0.0), ("rolling_resistance", self.rolling_resistance, -1.0),
-                                 ("efficiency", self.efficiency, 0.0)):
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > low):
-                raise MotionError(f"drive {name} must be a finite number > {low:g}, got {value!r}")
-        if self.rolling_resistance < 0 or self.efficiency > 1:
-            raise MotionError("drive rolling_resistance must be >= 0 and efficiency at most 1")
 
 
 @dataclass(frozen=True)

@@ -107,10 +107,17 @@ class VelocityProfile:
         return float(self.s[-1])
 
 
+def _v_max(robot: RobotModel) -> float:
+    """The robot's speed limit, or a MotionError: a profile needs one."""
+    if robot.v_max is None:
+        raise MotionError("timing a path needs the robot's v_max (m/s): give v_max (--v-max, or robot: v_max)")
+    return robot.v_max
+
+
 def speed_cap(curvature: FloatArray, robot: RobotModel) -> FloatArray:
     """The speed-independent speed limit at points of curvature ``curvature`` (1/m), m/s, same shape."""
     k = np.abs(np.asarray(curvature, dtype=float))
-    cap = np.full(k.shape, robot.v_max)
+    cap = np.full(k.shape, _v_max(robot))
     with np.errstate(divide="ignore"):
         if robot.a_lat_max is not None:
             cap = np.minimum(cap, np.sqrt(robot.a_lat_max / k))
@@ -317,6 +324,7 @@ def velocity_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005
         or the path has zero length; :class:`~splinepath.errors.TurnTooTight`
         when the path turns tighter than ``min_turn_radius``.
     """
+    _v_max(robot)
     if robot.speed_dependent:
         return toppra_profile(spline, robot, ds=ds)
     g = _grid(spline, robot, ds)

@@ -1,50 +1,153 @@
-"""The robot model: a disc robot's size and its kinematic and dynamic limits, metres and seconds."""
+"""The robot: its shape, how it turns, the headings it starts and ends with, its limits and its drive.
+
+One table, :data:`ROBOT_FIELDS`, names every field a robot has. The same name
+is the key of a scenario file's ``robot:`` section, the command line's flag
+(``--v-max`` for ``v_max``), :func:`splinepath.plan`'s keyword, and the key in
+the result's JSON (``request.robot``, ``trajectory.robot``); the request
+(:mod:`splinepath.request`) merges them into one :class:`RobotModel`.
+"""
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from ..errors import MotionError
 
-#: the limits a ``robot:`` mapping may give, with their units
-ROBOT_FIELDS: dict[str, str] = {
-    "radius": "m",
-    "min_turn_radius": "m",
-    "v_max": "m/s",
-    "a_max": "m/s^2",
-    "a_lat_max": "m/s^2",
-    "omega_max": "rad/s",
-    "alpha_max": "rad/s^2",
-    "track_width": "m",
-    "wheel_v_max": "m/s",
-    "wheel_a_max": "m/s^2",
-    "start_speed": "m/s",
-    "end_speed": "m/s",
+
+@dataclass(frozen=True)
+class RobotField:
+    """One field of :class:`RobotModel`: its unit, what values it takes, its group and meaning.
+
+    Attributes
+    ----------
+    unit : str
+        ``"m"``, ``"m/s"``, ... (``""`` for a choice or a switch).
+    rule : {"> 0", ">= 0", "angle", "(0, 1]", "choice", "bool"}
+        What a value must be.
+    group : {"robot", "drive"}
+        ``robot``: what the path must respect (shape, turning, end headings);
+        ``drive``: what times and prices the motion along it.
+    help : str
+        One line, for the command line's help and the docs.
+    choices : tuple of str
+        The values of a ``"choice"`` field.
+    """
+
+    unit: str
+    rule: str
+    group: str
+    help: str
+    choices: tuple[str, ...] = ()
+
+
+#: every field of a robot, in the order of :class:`RobotModel` (see the module's docstring)
+ROBOT_FIELDS: dict[str, RobotField] = {
+    "v_max": RobotField("m/s", "> 0", "drive", "speed limit; with it the plan is timed (a trajectory)"),
+    "a_max": RobotField("m/s^2", "> 0", "drive", "tangential acceleration (and deceleration) limit"),
+    "a_lat_max": RobotField("m/s^2", "> 0", "drive", "centripetal acceleration limit, v^2 |kappa| <= a_lat_max"),
+    "omega_max": RobotField("rad/s", "> 0", "drive", "yaw rate limit, v |kappa| <= omega_max"),
+    "alpha_max": RobotField("rad/s^2", "> 0", "drive", "yaw acceleration limit (speed dependent: TOPP-RA)"),
+    "radius": RobotField("m", ">= 0", "robot",
+                         "the robot is a disc of this radius, kept from obstacles and the border (0: a point)"),
+    "min_turn_radius": RobotField("m", ">= 0", "robot",
+                                  "tightest turn: curvature <= 1/R proven on the whole curve (0: none)"),
+    "track_width": RobotField("m", "> 0", "drive", "distance between the wheels of a differential drive"),
+    "wheel_v_max": RobotField("m/s", "> 0", "drive", "wheel speed limit (needs track_width)"),
+    "wheel_a_max": RobotField("m/s^2", "> 0", "drive", "wheel acceleration limit (needs track_width; TOPP-RA)"),
+    "start_speed": RobotField("m/s", ">= 0", "drive", "speed at the start"),
+    "end_speed": RobotField("m/s", ">= 0", "drive", "speed at the goal"),
+    "padding": RobotField("m", ">= 0", "robot", "safety margin added to the radius (as Nav2's footprint padding)"),
+    "clearance_shape": RobotField("", "choice", "robot",
+                                  "how the clearance is kept: 'disc', Euclidean (a disc robot), or 'square', "
+                                  "rectangles grown into larger rectangles (a grid inflation)", ("disc", "square")),
+    "start_yaw": RobotField("rad", "angle", "robot", "heading the curve leaves the start with"),
+    "goal_yaw": RobotField("rad", "angle", "robot", "heading the curve reaches the goal with"),
+    "mass": RobotField("kg", "> 0", "drive", "mass, for the drive energy (default 1)"),
+    "rolling_resistance": RobotField("", ">= 0", "drive", "rolling-resistance coefficient (default 0.01)"),
+    "efficiency": RobotField("", "(0, 1]", "drive", "drive efficiency (default 0.8)"),
+    "regeneration": RobotField("", "bool", "drive", "braking returns energy to the battery (default no)"),
 }
 
+#: the fields of the robot's drive energy model (:class:`DriveModel`)
+DRIVE_FIELDS = ("mass", "rolling_resistance", "efficiency", "regeneration")
 
-def _positive(name: str, value: object, *, allow_zero: bool = False) -> float:
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-    if not ok or float(value) < 0 or (not allow_zero and float(value) == 0):  # type: ignore[arg-type]
-        what = ">= 0" if allow_zero else "> 0"
-        raise MotionError(f"robot {name} must be a finite number {what} {ROBOT_FIELDS[name]}, got {value!r}")
-    return float(value)  # type: ignore[arg-type]
+
+def check_field(name: str, value: object) -> object:
+    """``value`` as the field ``name`` of :data:`ROBOT_FIELDS` takes it (a Python float, str or bool), or a
+    MotionError naming it."""
+    spec = ROBOT_FIELDS[name]
+    if spec.rule == "bool":
+        if not isinstance(value, (bool, np.bool_)):
+            raise MotionError(f"robot {name} must be true or false, got {value!r}")
+        return bool(value)
+    if spec.rule == "choice":
+        if value not in spec.choices:
+            raise MotionError(f"robot {name} must be one of {', '.join(map(repr, spec.choices))}, got {value!r}")
+        return value
+    if isinstance(value, np.generic) and not isinstance(value, np.bool_):
+        value = value.item()
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    number = float(value) if ok and math.isfinite(float(value)) else None  # type: ignore[arg-type]
+    unit = f" {spec.unit}" if spec.unit else ""
+    if spec.rule == "angle":
+        if number is None:
+            raise MotionError(f"robot {name} must be a finite angle in radians, got {value!r}")
+        return number
+    bad = number is None or number < 0 or (spec.rule in ("> 0", "(0, 1]") and number == 0) or (
+        spec.rule == "(0, 1]" and number > 1)
+    if bad:
+        raise MotionError(f"robot {name} must be a finite number {spec.rule}{unit}, got {value!r}")
+    return number
+
+
+@dataclass(frozen=True)
+class DriveModel:
+    """Parameters of the drive energy model (SI units; :mod:`splinepath.motion.energy`).
+
+    Parameters
+    ----------
+    mass : float, kg
+    rolling_resistance : float
+        Rolling-resistance coefficient ``C_rr`` (about 0.01 for hard wheels on a hard floor).
+    efficiency : float in (0, 1]
+        Battery-to-wheel efficiency of the drives (and wheel-to-battery when regenerating).
+    regeneration : bool
+        Whether braking returns energy to the battery.
+    """
+
+    mass: float
+    rolling_resistance: float = 0.01
+    efficiency: float = 0.8
+    regeneration: bool = False
+
+    def __post_init__(self) -> None:
+        for name, value, low in (("mass", self.mass, 0.0), ("rolling_resistance", self.rolling_resistance, -1.0),
+                                 ("efficiency", self.efficiency, 0.0)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > low):
+                raise MotionError(f"drive {name} must be a finite number > {low:g}, got {value!r}")
+        if self.rolling_resistance < 0 or self.efficiency > 1:
+            raise MotionError("drive rolling_resistance must be >= 0 and efficiency at most 1")
 
 
 @dataclass(frozen=True)
 class RobotModel:
-    """A disc robot and the limits its motion must keep.
+    """A robot: its shape, its turning, its end headings, the limits its motion keeps, its drive.
 
-    Every limit but ``v_max`` is optional: None means unlimited. Without
+    Every field is optional; None means unlimited (a limit) or not asked for
+    (a heading), and the drive's fields default to :class:`DriveModel`'s. A
+    robot is timed (a trajectory is computed) when it has ``v_max``. Without
     ``a_max`` the speed may jump: on the profile's grid it changes within one
     grid step (at a constant, large acceleration), e.g. from rest at the start.
 
     Parameters
     ----------
-    v_max : float, m/s
+    v_max : float, m/s, optional
         Speed limit.
     a_max : float, m/s^2, optional
         Tangential acceleration (and deceleration) limit.
@@ -61,7 +164,7 @@ class RobotModel:
         obstacles and the border. 0 (default) is a point robot.
     min_turn_radius : float, m, optional
         Tightest turn the robot can make, ``|kappa| <= 1 / min_turn_radius``:
-        a property of the path, checked, not enforced by the speed.
+        proven on the plan's whole curve (0 or None: no bound).
     track_width : float, m, optional
         Distance between the wheels of a differential drive; the wheel speeds
         are ``v -+ omega * track_width / 2``.
@@ -72,9 +175,19 @@ class RobotModel:
         so computed by TOPP-RA (toppra) when set.
     start_speed, end_speed : float, m/s
         Speed at the start and at the goal, default 0.
+    padding : float, m
+        Safety margin added to ``radius``: the clearance kept is their sum.
+    clearance_shape : {"disc", "square"}
+        How the clearance is kept: ``"disc"`` (default) the Euclidean distance
+        from everything; ``"square"`` rectangles grown into larger rectangles,
+        as a grid inflation does (circles and polygons keep the Euclidean one).
+    start_yaw, goal_yaw : float, radians, optional
+        Headings the curve leaves the start and reaches the goal with.
+    mass, rolling_resistance, efficiency, regeneration : optional
+        The drive energy model (:class:`DriveModel`; defaults 1 kg, 0.01, 0.8, no).
     """
 
-    v_max: float
+    v_max: float | None = None
     a_max: float | None = None
     a_lat_max: float | None = None
     omega_max: float | None = None
@@ -86,19 +199,25 @@ class RobotModel:
     wheel_a_max: float | None = None
     start_speed: float = 0.0
     end_speed: float = 0.0
+    padding: float = 0.0
+    clearance_shape: str = "disc"
+    start_yaw: float | None = None
+    goal_yaw: float | None = None
+    mass: float | None = None
+    rolling_resistance: float | None = None
+    efficiency: float | None = None
+    regeneration: bool | None = None
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
-            if value is None:
-                continue
-            zero_ok = f.name in ("radius", "start_speed", "end_speed", "min_turn_radius")
-            object.__setattr__(self, f.name, _positive(f.name, value, allow_zero=zero_ok))
+            if value is not None:
+                object.__setattr__(self, f.name, check_field(f.name, value))
         if (self.wheel_v_max is not None or self.wheel_a_max is not None) and self.track_width is None:
             raise MotionError("robot wheel limits need a track_width (distance between the wheels, m)")
         for name in ("start_speed", "end_speed"):
             speed = getattr(self, name)
-            if speed > self.v_max:
+            if self.v_max is not None and speed > self.v_max:
                 raise MotionError(f"robot {name} {speed:g} m/s is above v_max {self.v_max:g} m/s: no motion can meet both")
             if self.wheel_v_max is not None and speed > self.wheel_v_max:
                 raise MotionError(
@@ -106,17 +225,49 @@ class RobotModel:
                 )
 
     @property
+    def clearance(self) -> float:
+        """What the path keeps from obstacles and the border, metres: ``radius + padding``."""
+        return self.radius + self.padding
+
+    @property
+    def timed(self) -> bool:
+        """The robot has a speed limit, so its motion along the plan is computed."""
+        return self.v_max is not None
+
+    @property
     def speed_dependent(self) -> bool:
         """True when a limit depends on the speed (``alpha_max``, ``wheel_a_max``): TOPP-RA is needed."""
         return self.alpha_max is not None or self.wheel_a_max is not None
 
-    def to_dict(self) -> dict[str, float | None]:
-        """The ``robot:`` mapping of this model (None for an unlimited limit)."""
+    @property
+    def drive(self) -> DriveModel:
+        """The drive energy model (its defaults for the fields not given)."""
+        given = {name: getattr(self, name) for name in DRIVE_FIELDS if getattr(self, name) is not None}
+        return DriveModel(**{"mass": 1.0, **given})
+
+    @property
+    def prices_energy(self) -> bool:
+        """A drive field was given: the plan reports the drive energy of its motion."""
+        return any(getattr(self, name) is not None for name in DRIVE_FIELDS)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``robot:`` mapping of this model (None for an unlimited limit or a field not given)."""
         return dataclasses.asdict(self)
+
+    def replace(self, **changes: Any) -> RobotModel:
+        """A copy with some fields changed (checked again)."""
+        return dataclasses.replace(self, **changes)
 
 
 #: TurtleBot3 Burger's published limits: 0.22 m/s and 2.84 rad/s, as a point robot
 TURTLEBOT3_BURGER = RobotModel(v_max=0.22, omega_max=2.84)
+
+
+def check_robot_keys(data: Mapping[str, Any], where: str = "robot") -> None:
+    """A MotionError naming the unknown keys of a ``robot:`` mapping and listing the known ones."""
+    unknown = sorted(set(map(str, data)) - set(ROBOT_FIELDS))
+    if unknown:
+        raise MotionError(f"{where} has unknown key(s) {', '.join(unknown)}; known: {', '.join(ROBOT_FIELDS)}")
 
 
 def robot_from_dict(data: Any) -> RobotModel:
@@ -125,14 +276,9 @@ def robot_from_dict(data: Any) -> RobotModel:
     Raises
     ------
     MotionError
-        For a mapping that is not one, an unknown key, a missing ``v_max`` or
-        a bad number.
+        For a mapping that is not one, an unknown key or a bad value.
     """
-    if not isinstance(data, dict):
+    if not isinstance(data, Mapping):
         raise MotionError(f"robot must be a mapping of limits, got {type(data).__name__}")
-    unknown = sorted(set(data) - set(ROBOT_FIELDS))
-    if unknown:
-        raise MotionError(f"robot has unknown key(s) {', '.join(map(str, unknown))}; known: {', '.join(ROBOT_FIELDS)}")
-    if "v_max" not in data:
-        raise MotionError("robot needs v_max (m/s)")
+    check_robot_keys(data)
     return RobotModel(**data)

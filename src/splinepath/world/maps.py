@@ -49,7 +49,7 @@ import enum
 import math
 import os
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -539,8 +539,10 @@ def scenario_from_map(
     obstacles: Iterable[Rectangle] = (),
     domain: tuple[float, float, float, float] | None = None,
     name: str | None = None,
+    robot: Mapping[str, Any] | None = None,
 ) -> Scenario:
-    """A scenario whose obstacles are the map's merged cells (plus ``obstacles``).
+    """A scenario whose obstacles are the map's merged cells (plus ``obstacles``), for ``robot``
+    (a scenario's ``robot:`` section, optional).
 
     The domain is the map's extent unless given. Start and goal are checked
     against the map first, so that a bad one is named in map terms.
@@ -579,6 +581,7 @@ def scenario_from_map(
         obstacles=occupancy.obstacles() + tuple(obstacles),
         description=f"occupancy map {occupancy.source}" if occupancy.source else "occupancy map",
         occupancy=occupancy,
+        robot=robot,
     )
 
 

@@ -11,12 +11,14 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
+from types import MappingProxyType
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import GoalInCollision, InputTypeError, ScenarioError, StartInCollision
+from ..errors import GoalInCollision, InputTypeError, MotionError, ScenarioError, StartInCollision
+from ..motion.robot import RobotModel, check_robot_keys
 from .shapes import Circle, Polygon, Rectangle, Shape, as_obstacle, obstacle_from_dict
 from .shapes._numbers import finite_numbers
 from .validation import check_precision, check_scenario_fields
@@ -84,6 +86,11 @@ class Scenario:
     obstacles : sequence of Rectangle, Circle, Polygon or their mappings
     name : str, optional
     description : str, optional
+    robot : mapping, optional
+        The file's ``robot:`` section: fields of
+        :class:`~splinepath.motion.robot.RobotModel` (its shape, turn radius,
+        end headings, limits and drive), checked here; :func:`splinepath.plan`
+        takes them as its defaults, which its keywords override.
     occupancy : Raster (an OccupancyMap), optional
         The occupancy grid that the map's obstacles were merged from
         (:func:`splinepath.maps.scenario_from_map` sets it), so that figures
@@ -105,6 +112,7 @@ class Scenario:
     name: str = field(default="scenario", kw_only=True)
     description: str = field(default="", kw_only=True)
     occupancy: Raster | None = field(default=None, kw_only=True, repr=False, compare=False)
+    robot: Mapping[str, Any] | None = field(default=None, kw_only=True, hash=False)
     _bounds: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -119,6 +127,8 @@ class Scenario:
         object.__setattr__(self, "obstacles", tuple(as_obstacle(o, i) for i, o in enumerate(obstacles)))
         object.__setattr__(self, "name", str(self.name))
         object.__setattr__(self, "description", str(self.description))
+        if self.robot is not None:
+            object.__setattr__(self, "robot", _robot_section(self.robot))
         if self.occupancy is not None and not isinstance(self.occupancy, Raster):
             raise InputTypeError(f"occupancy must be an OccupancyMap or None, got {type(self.occupancy).__name__}")
         xmin, ymin, xmax, ymax = self.domain
@@ -192,7 +202,9 @@ class Scenario:
 
         Keys: ``domain`` [xmin, ymin, xmax, ymax], ``start`` [x, y], ``goal``
         [x, y], ``obstacles`` (a list of ``{"type": ..., ...}``, optional),
-        ``name`` and ``description`` (optional).
+        ``name`` and ``description`` (optional), ``robot`` (a mapping of robot
+        fields, optional) and ``start_yaw`` / ``goal_yaw`` (radians, optional:
+        the same as in ``robot``).
         """
         if not isinstance(data, Mapping):
             raise ScenarioError("a scenario must be a mapping with domain, start, goal, obstacles")
@@ -209,10 +221,11 @@ class Scenario:
             tuple(obstacle_from_dict(o, i) for i, o in enumerate(obstacles)),
             name=str(data.get("name", default_name)),
             description=str(data.get("description", "")),
+            robot=robot_section_of(data),
         )
 
     def to_dict(self) -> dict[str, Any]:
-        return {
+        out: dict[str, Any] = {
             "name": self.name,
             "description": self.description,
             "domain": list(self.domain),
@@ -220,12 +233,45 @@ class Scenario:
             "goal": list(self.goal),
             "obstacles": [ob.to_dict() for ob in self.obstacles],
         }
+        if self.robot is not None:
+            out["robot"] = dict(self.robot)
+        return out
 
     def replace(self, **changes: Any) -> Scenario:
         """A copy with some fields changed (e.g. ``start=`` and ``goal=`` for another query)."""
         import dataclasses
 
         return dataclasses.replace(self, **changes)
+
+
+def robot_section_of(data: Mapping[str, Any]) -> dict[str, Any] | None:
+    """A scenario mapping's robot fields: its ``robot:`` section with the top-level ``start_yaw`` and
+    ``goal_yaw`` (None when it has none of them)."""
+    section = data.get("robot")
+    yaws = {k: data[k] for k in ("start_yaw", "goal_yaw") if data.get(k) is not None}
+    if section is None and not yaws:
+        return None
+    if section is not None and not isinstance(section, Mapping):
+        raise ScenarioError(f"robot must be a mapping of robot fields, got {type(section).__name__}")
+    out = dict(section or {})
+    for key, value in yaws.items():
+        if key in out and out[key] != value:
+            raise ScenarioError(f"{key} is given twice, {value!r} at the top and {out[key]!r} in robot: keep one")
+        out[key] = value
+    return out
+
+
+def _robot_section(robot: Mapping[str, Any]) -> Mapping[str, Any]:
+    """The robot fields, checked (:class:`~splinepath.motion.robot.RobotModel`), read-only."""
+    if not isinstance(robot, Mapping):
+        raise InputTypeError(f"robot must be a mapping of robot fields, got {type(robot).__name__}")
+    given = {str(k): v for k, v in robot.items() if v is not None}
+    try:
+        check_robot_keys(given)
+        RobotModel(**given)
+    except MotionError as exc:
+        raise ScenarioError(str(exc)) from None
+    return MappingProxyType(given)
 
 
 def bundled_names() -> list[str]:

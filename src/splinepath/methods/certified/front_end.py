@@ -1,71 +1,55 @@
-"""The certified method's front-end: the corridor the spline is fitted in.
+"""The certified method's front-end: the path the spline is fitted along.
 
-``"visibility"`` (default): the exact shortest path keeping the clearance
-(:func:`splinepath.visibility.tangent_search`), or a proof that none exists.
-``"rrt_star"``: RRT* (its budget doubled until it finds a path), shortcut,
-then pulled taut through the bend points near it (the method before the
-exact front-end; it feeds the paper's method too).
+Any planner of the registry (:data:`splinepath.planners.PLANNERS`) is the
+front-end, through the one interface, and its result decides what follows,
+not its name:
 
-Either way the result is a :class:`FrontEnd`: the path found and its
-length, and a *seed polyline* a margin away from the obstacles' corners,
-valid for the checker, that seeds the spline's knots.
+* an exact planner's answer carries its path as tangent segments and arcs
+  (``PlannerResult.arcs``: the default ``"visibility"``, the exact shortest
+  path keeping the clearance, or a proof that none exists); the seed polyline
+  is that path with its arcs pushed out by a margin (:func:`seed_polyline`),
+  and the fit starts from the path itself, rounded at the turn radius;
+* any other planner's polyline (RRT*'s, a grid's, ...) is shortcut and pulled
+  taut through the bend points near it (:mod:`.shortening`).
+
+A planner that exhausts its budget runs again with it doubled, up to the
+ceiling the settings give (:meth:`~.settings.CertifiedSettings.budget_plan`:
+RRT* by default from 1000 iterations up to 32000). Either way the result is a
+:class:`~splinepath.results.FrontEnd`: the path found and its length, and a
+*seed polyline* a margin away from the obstacles' corners, valid for the
+checker, that seeds the spline's knots.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ...world.collision import CollisionChecker
-from ...errors import NoPathExists, NoPathFound
-from ...planners.base import PlannerStatus
-from ...curves.spline import polyline_length
 from ...curves.arcs import Arc, ArcPath
-from ...planners.exact.visibility import tangent_search
+from ...errors import NoPathExists, NoPathFound
+from ...planners.base import PlannerResult, PlannerStatus
+from ...planners.registry import planner_info
+from ...results import FrontEnd
+from ...world.collision import CollisionChecker
+from .settings import BudgetPlan
+
+if TYPE_CHECKING:
+    from ...planners.sampling.rrt_star import RRTStarResult
 
 FloatArray = NDArray[np.float64]
 
-FRONT_ENDS = ("visibility", "rrt_star")
 
+def __getattr__(name: str) -> object:
+    """``FRONT_ENDS``, the front-ends of earlier versions: every registered planner is one now."""
+    if name == "FRONT_ENDS":
+        from ...planners.registry import PLANNERS
 
-@dataclass(frozen=True)
-class FrontEnd:
-    """What the front-end found.
-
-    Attributes
-    ----------
-    planner : str
-    path : ndarray, shape (P, 2)
-        The path it found: for ``"visibility"`` the exact shortest path
-        (tangent points, arcs sampled on their circles); for ``"rrt_star"``
-        p_RRT*.
-    length : float, metres
-        Its length (for ``"visibility"``: the exact shortest length).
-    seed : ndarray, shape (S, 2)
-        The valid polyline that seeds the knots (taut, a margin off the corners).
-    margin : float, metres
-        How far the seed keeps out beyond the clearance at the bends.
-    info : dict
-        Search figures (expansions, checks, circles).
-    time_s : float
-    tangent : ArcPath or None
-        For ``"visibility"``: the exact path as arcs and segments (the fit
-        starts from it, :mod:`splinepath.rounding`); None otherwise.
-    """
-
-    planner: str
-    path: FloatArray
-    length: float
-    seed: FloatArray
-    margin: float
-    info: dict[str, Any] = field(default_factory=dict)
-    time_s: float = 0.0
-    tangent: ArcPath | None = field(default=None, repr=False, compare=False)
+        return tuple(PLANNERS)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def seed_polyline(tangent: ArcPath, checker: CollisionChecker, margin: float) -> tuple[FloatArray, float]:
@@ -154,48 +138,101 @@ def curvature_allowance(path: ArcPath, turn_radius: float) -> float:
     )
 
 
-def visibility_front_end(
-    checker: CollisionChecker, start: tuple[float, float], goal: tuple[float, float], *, margin: float,
+def run_planner(
+    name: str, checker: CollisionChecker, start: Any, goal: Any, *, budget: BudgetPlan,
+    rng: np.random.Generator | int | None = None,
+) -> PlannerResult:
+    """Run registered planner ``name`` at ``budget.first``, doubling it up to ``budget.ceiling``
+    while it ends ``BUDGET_EXHAUSTED`` (one run when they are equal)."""
+    info = planner_info(name)
+    amount = budget.first
+    while True:
+        res = info(checker, start, goal, rng=rng, budget=info.budget_value(amount), **budget.settings)
+        if (res.status is not PlannerStatus.BUDGET_EXHAUSTED or amount is None or budget.ceiling is None
+                or amount >= budget.ceiling):
+            return res
+        amount = min(2 * amount, budget.ceiling)
+
+
+def find_front_end(
+    checker: CollisionChecker,
+    start: tuple[float, float],
+    goal: tuple[float, float],
+    *,
+    planner: str = "visibility",
+    budget: BudgetPlan = BudgetPlan(None, None, {}),
+    rng: np.random.Generator | int | None = None,
+    margin: float,
+    tube: float,
     turn_radius: float = 0.0,
-) -> FrontEnd:
-    """The exact shortest path and its seed polyline; ``info["allowance"]`` is the
-    :func:`curvature_allowance` at ``turn_radius`` (what the fit may add to the length).
+) -> tuple[FrontEnd, RRTStarResult | None, dict[str, float]]:
+    """The front-end's path and its seed polyline, by registered planner ``planner`` (see the module).
+
+    Parameters
+    ----------
+    checker : CollisionChecker
+    start, goal : (x, y), metres
+    planner : str
+    budget : BudgetPlan
+        How the planner runs (first budget, ceiling, its own settings).
+    rng : Generator, int or None
+    margin : float, metres
+        How far the seed keeps off the corners, beyond the clearance.
+    tube : float, metres
+        Corners within it of a shortcut polyline may become bends of the taut path.
+    turn_radius : float, metres
+        For an exact path: ``info["allowance"]`` is its :func:`curvature_allowance` there.
+
+    Returns
+    -------
+    front_end : FrontEnd
+    rrt : RRTStarResult or None
+        RRT*'s record, when the planner kept one (``PlannerResult.record``).
+    times : dict of str to float, seconds
+        ``planner`` (the planner's runs), ``shortening`` (for a polyline), ``front_end`` (all).
 
     Raises
     ------
     NoPathExists
-        Start and goal lie in different free regions (proven); the exception
-        carries the sealing obstacles as ``witness`` and ``sealed``.
+        The planner proved that no path exists (the exception carries the
+        sealing obstacles as ``witness`` and ``sealed`` when it names them).
+    NoPathFound
+        The planner found none within its budget (or at its resolution).
     """
     t0 = time.perf_counter()
-    tangent = tangent_search(checker, start, goal)
-    if tangent.status is PlannerStatus.BUDGET_EXHAUSTED:
-        raise NoPathFound(f"the exact front-end exceeded its {tangent.expansions} expanded states")
-    if not tangent.found:
-        what = ", ".join("the border" if i < 0 else str(i) for i in tangent.witness)
-        how = "proven: they separate the ends" if tangent.proof == "components" else "proven on the tangent-visibility graph"
-        raise NoPathExists(
-            f"no path exists: the {tangent.sealed} lies in a pocket sealed by obstacles {what} "
-            f"(grown by the clearance {checker.clearance:g}; {how})",
-            witness=tangent.witness,
-            sealed=tangent.sealed,
-        )
-    seed, kept = seed_polyline(tangent, checker, margin)
-    return FrontEnd(
-        planner="visibility",
-        path=tangent.points,
-        length=tangent.length,
-        seed=seed,
-        margin=kept,
-        info={"expansions": tangent.expansions, "checks": tangent.checks, "circles": tangent.n_circles,
-              "allowance": curvature_allowance(tangent, turn_radius), "turn_radius": float(turn_radius)},
-        time_s=time.perf_counter() - t0,
-        tangent=tangent,
-    )
+    res = run_planner(planner, checker, start, goal, budget=budget, rng=rng)
+    times = {"planner": time.perf_counter() - t0}
+    if res.status is PlannerStatus.NO_PATH:
+        raise NoPathExists(f"no path exists: {res.reason}", witness=tuple(res.info.get("witness", ())),
+                           sealed=str(res.info.get("sealed", "")))
+    if res.status is not PlannerStatus.FOUND:
+        raise NoPathFound(f"planner {planner} gave no path ({res.status.value}): {res.reason}")
+    rrt = None
+    if res.record is not None:  # a planner's own record: RRT*'s tree is kept as the plan's rrt
+        from ...planners.sampling.rrt_star import RRTStarResult
+
+        rrt = res.record if isinstance(res.record, RRTStarResult) else None
+    if res.arcs is not None:  # an exact path: its arcs pushed out by the margin
+        seed, kept = seed_polyline(res.arcs, checker, margin)
+        info = {**res.info, "allowance": curvature_allowance(res.arcs, turn_radius), "turn_radius": float(turn_radius)}
+        times["front_end"] = time.perf_counter() - t0
+        return FrontEnd(planner, np.asarray(res.arcs.points, dtype=float), float(res.arcs.length), seed, kept, info,
+                        times["front_end"], tangent=res.arcs), rrt, times
+    from .shortening import shortcut, taut_path  # a polyline front-end's, not the exact one's
+
+    t1 = time.perf_counter()
+    taut = taut_path(shortcut(res.path, checker), checker, tube=tube, margin=margin)
+    times["shortening"] = time.perf_counter() - t1
+    times["front_end"] = time.perf_counter() - t0
+    info = {"iterations": res.iterations, "status": res.status.value, **res.info}
+    return FrontEnd(planner, np.asarray(res.path, dtype=float), float(res.length), np.asarray(taut, dtype=float),
+                    margin, info, times["front_end"]), rrt, times
 
 
-def polyline_front_end(planner: str, path: FloatArray, seed: FloatArray, margin: float, time_s: float,
-                       info: dict[str, Any] | None = None) -> FrontEnd:
-    """A front-end result from a planner's polyline and its taut seed."""
-    return FrontEnd(planner, np.asarray(path, dtype=float), polyline_length(path), np.asarray(seed, dtype=float),
-                    margin, info or {}, time_s)
+def visibility_front_end(
+    checker: CollisionChecker, start: tuple[float, float], goal: tuple[float, float], *, margin: float,
+    turn_radius: float = 0.0,
+) -> FrontEnd:
+    """The exact shortest path and its seed polyline (:func:`find_front_end` with ``"visibility"``);
+    ``info["allowance"]`` is the :func:`curvature_allowance` at ``turn_radius``."""
+    return find_front_end(checker, start, goal, margin=margin, tube=0.0, turn_radius=turn_radius)[0]

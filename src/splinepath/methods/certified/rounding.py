@@ -1,6 +1,6 @@
 """A spline start that already follows the exact shortest path, its bends rounded.
 
-The exact front-end (:func:`splinepath.visibility.tangent_search`) gives the
+The exact front-end (:func:`splinepath.planners.exact.visibility.tangent_search`) gives the
 shortest path as straight tangent segments and arcs about the (grown)
 obstacles' corners and circles. :func:`rounded_path` rebuilds that path a
 margin ``m`` off them and with its bends rounded at a turn radius ``rho``:
@@ -16,7 +16,7 @@ margin ``m`` off them and with its bends rounded at a turn radius ``rho``:
   ``rho tan(theta / 2)``, e.g. a hairpin round a thin wall) form one bend,
   rounded by the circle of radius ``rho`` that holds their circles and
   bulges out least at the middle of their turn, as long as one such circle
-  exists (:func:`splinepath.frontend.curvature_allowance` merges every bend
+  exists (:func:`.front_end.curvature_allowance` merges every bend
   under ``2 rho`` apart; for small turns that one circle bulged out up to
   ``rho`` between them);
 * consecutive circles are joined by their tangent segments in the same
@@ -33,8 +33,8 @@ margin ``m`` off them and with its bends rounded at a turn radius ``rho``:
 angle step small against ``sqrt(m / R)``), geometrically graded along each
 segment away from the arcs, so that the C2 cubic spline through them (chord
 parameters) stays within a small fraction of ``m`` of the path. That spline
-goes to the certificate like any fitted curve; :mod:`splinepath.smoothing`
-returns it without optimizing when it is certified and short enough.
+goes to the certificate like any fitted curve; :func:`rounded_start` returns it
+without any fit when it is certified and short enough.
 
 The construction may not exist (the enlarged circles overlap even fully
 tilted, a winding reverses); then :func:`rounded_path` returns None and the
@@ -44,13 +44,18 @@ fit starts from the seed polyline as before.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ...curves.arcs import Arc, ArcPath
+from ...curves.spline import PathSpline
+from ...verify.certificate import Certificate, certify
+from ...world.collision import CollisionChecker
+from .objectives import sample_parameters
 
 FloatArray = NDArray[np.float64]
 
@@ -451,3 +456,169 @@ def rounded_knots(path: RoundedPath, *, spacing: float, growth: float = 1.6) -> 
     if out.shape[0] >= 3 and math.dist(out[-1], out[-2]) <= 1e-12 * spacing:
         out = np.delete(out, -2, axis=0)
     return out
+
+
+# -- the rounded start: the spline through the rounded path, when it certifies ----------
+@dataclass(frozen=True)
+class SmoothingResult:
+    """A certified curve and how it was made: the rounded start's (:func:`rounded_start`) or the fit's
+    (:func:`~.fit.smooth_certified`).
+
+    Attributes
+    ----------
+    spline : PathSpline
+        The final curve (its own breakpoints).
+    certificate : Certificate
+    margin : float, metres
+        Margin over the clearance the last fit aimed for.
+    n_rounds : int
+        Fits run (continuation steps times margin retries).
+    nfev : int
+        Objective evaluations.
+    history : ndarray
+        Objective value after each fit.
+    verify_s : float, seconds
+        Spent in the certificates (of every try).
+    """
+
+    spline: PathSpline
+    certificate: Certificate
+    margin: float
+    n_rounds: int
+    nfev: int
+    history: FloatArray
+    verify_s: float = 0.0
+
+
+
+
+def certify_timed(spline: PathSpline, checker: CollisionChecker, initial_splits: int = 32) -> tuple[Certificate, float]:
+    """:func:`~splinepath.verify.certificate.certify` and the seconds it took."""
+    t0 = time.perf_counter()
+    cert = certify(spline, checker, initial_splits=initial_splits)
+    return cert, time.perf_counter() - t0
+
+
+def spare_width(arcs: list[Arc], checker: CollisionChecker, reach: float, steps: int = 12) -> FloatArray:
+    """Free room beyond the clearance at each bend: how far, up to ``reach``, a segment from the
+    bend's apex along its outward normal stays valid (bisection to ``reach / 2^steps``); ``inf``
+    when the whole reach is free."""
+    if not arcs:
+        return np.zeros(0)
+    mid = np.array([a.start + 0.5 * a.sweep for a in arcs])
+    u = np.column_stack([np.cos(mid), np.sin(mid)])
+    apex = np.array([a.center for a in arcs], dtype=float) + np.array([a.radius for a in arcs])[:, None] * u
+    far = checker.segments_valid(apex, apex + reach * u)
+    lo = np.zeros(len(arcs))
+    hi = np.full(len(arcs), reach)
+    open_ = np.flatnonzero(~far)
+    for _ in range(steps if open_.size else 0):
+        half = 0.5 * (lo[open_] + hi[open_])
+        ok = checker.segments_valid(apex[open_], apex[open_] + half[:, None] * u[open_])
+        lo[open_] = np.where(ok, half, lo[open_])
+        hi[open_] = np.where(ok, hi[open_], half)
+    out: FloatArray = np.where(far, np.inf, lo)
+    return out
+
+
+
+#: The rounded start turns its bends at this many times the turn radius: a C2 spline through a
+#: line-arc junction overshoots the arc's curvature by about 14 %.
+ROUNDING_OVERSHOOT = 1.15
+
+
+def rounded_start(
+    tangent: ArcPath,
+    checker: CollisionChecker,
+    *,
+    margin: float,
+    spacing: float,
+    min_turn_radius: float = 0.0,
+    tries: int = 10,
+) -> tuple[SmoothingResult | None, bool, float]:
+    """The spline through the exact path a margin off the obstacles, bends rounded
+    (:mod:`splinepath.rounding`), when it needs no fit.
+
+    Bends are rounded at ``ROUNDING_OVERSHOOT x min_turn_radius``; each keeps
+    ``margin``, or 0.3 x the free room beside it where that is less (a slit). The spline is
+    kept only when it is certified with a quarter of its margin to spare and
+    its length is that of the rounded path (to 5e-4 relative). Otherwise it is
+    rebuilt (``tries`` in all): where the certificate found a collision, the
+    bends that shape the piece of the path nearest it (where the construction
+    does not exist, the bends at fault) keep a quarter of their margin, twice
+    at most, and only then turn at half their rounding radius (in a dense world
+    the margin alone pushes the path into obstacles it passes within a margin
+    of); where the curve is certified too close, every margin is quartered.
+    Where it is certified with every bend at the radius but the spline's
+    sampled curvature overshoots ``1 / min_turn_radius`` (a short segment
+    between two roundings), the bends there are rounded wider by the excess.
+
+    Returns
+    -------
+    result : SmoothingResult or None
+        The curve (certified), or None when no try certified.
+    full : bool
+        Every bend was rounded at the full radius and the sampled curvature
+        stays under ``1 / min_turn_radius`` (always true without a radius).
+    verify_s : float, seconds
+        Spent in the certificates.
+    """
+    arcs = bends(tangent)
+    rhos = np.full(len(arcs), ROUNDING_OVERSHOOT * float(min_turn_radius))
+    ms = np.minimum(float(margin), 0.3 * spare_width(arcs, checker, 8.0 * float(margin)))
+    quartered = np.zeros(len(arcs), dtype=np.int64)
+
+    def relax(at_fault: list[int]) -> None:
+        # A bend at fault first keeps less margin (twice a quarter), and only then turns tighter:
+        # in a dense world the margin alone often pushes the path into an obstacle it passes by.
+        idx = np.unique(np.asarray(at_fault, dtype=np.int64))
+        done = quartered[idx] >= 2
+        rhos[idx[done]] *= 0.5
+        ms[idx[~done]] *= 0.25
+        quartered[idx[~done]] += 1
+
+    kept: SmoothingResult | None = None  # certified, but turning tighter than the radius somewhere
+    verify_s = 0.0
+    for _ in range(tries):
+        built = rounded_or_faults(tangent, ms, rhos)
+        if not isinstance(built, RoundedPath):
+            if not built:
+                return None, False, verify_s
+            relax(list(built))  # no such path: the bends at fault keep less margin, then turn tighter
+            continue
+        knots = rounded_knots(built, spacing=spacing, growth=2.0)
+        if knots.shape[0] < 2:
+            return None, False, verify_s
+        spline = PathSpline(knots)
+        cert, dt = certify_timed(spline, checker, initial_splits=2)
+        verify_s += dt
+        if cert.collision_free and cert.min_clearance_lower - checker.clearance >= 0.25 * built.margin:
+            length = spline.length()
+            if length > built.length * (1.0 + 5e-4):
+                return None, False, verify_s
+            result = SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
+                                     history=np.array([length]))
+            if min_turn_radius <= 0.0:
+                return replace(result, verify_s=verify_s), True, verify_s
+            s = sample_parameters(spline.breakpoints, 16)
+            excess = np.abs(spline.curvature(s)) * min_turn_radius
+            at_radius = bool((rhos >= ROUNDING_OVERSHOOT * min_turn_radius).all())
+            if at_radius and float(excess.max()) <= 1.0:
+                return replace(result, verify_s=verify_s), True, verify_s
+            kept = kept or result
+            if not at_radius:
+                return (None if kept is None else replace(kept, verify_s=verify_s)), False, verify_s
+            # Every bend at the radius, yet the spline overshoots it (a short segment between two
+            # roundings): those bends are rounded wider, by the excess.
+            over = np.flatnonzero(excess > 1.0)
+            piece = np.searchsorted(spline.breakpoints, s[over], side="right") - 1
+            for p in np.unique(piece):
+                worst = over[piece == p][int(np.argmax(excess[over[piece == p]]))]
+                near = list(built.near(spline(s[worst:worst + 1])[0]))
+                rhos[near] *= 1.02 * float(excess[worst])
+            continue
+        if cert.witness is not None and arcs:
+            relax(list(built.near(np.array(cert.witness[1:]))))
+        else:
+            ms *= 0.25
+    return (None if kept is None else replace(kept, verify_s=verify_s)), False, verify_s

@@ -12,10 +12,9 @@ from ...curves.spline import sample_splines
 
 FloatArray = NDArray[np.float64]
 
-#: eq. (6) weight, the paper's value
-DELTA_DOMAIN = 1e15
-#: eq. (7) weight, the paper's value
-DELTA_OBSTACLE = 1e10
+from .settings import DELTA_DOMAIN, DELTA_OBSTACLE
+
+__all__ = ["DELTA_DOMAIN", "DELTA_OBSTACLE", "CrObjective", "domain_penalty", "obstacle_penalty", "shift_bounds"]
 
 
 def shift_bounds(

@@ -1,0 +1,137 @@
+"""The certified method's stages, in order: front-end, fit (with its curvature proof), each timed.
+
+1. the front-end (:mod:`.front_end`): any registered planner's path; by
+   default the exact shortest path keeping the clearance, or a proof that
+   none exists (:class:`~splinepath.errors.NoPathExists`);
+2. the fit (:mod:`.fit`): with an exact path, the C2 spline through it a
+   margin off the obstacles, its bends rounded at the turn radius
+   (:mod:`.rounding`), when the certificate accepts it; otherwise (and for
+   the other front-ends) the knots of a C2 spline seeded from the
+   front-end's polyline are fitted by L-BFGS under the objective
+   (:mod:`.objectives`) and a clearance penalty, and the fit retries with
+   denser samples and a wider margin until the certificate holds;
+3. with a robot's ``min_turn_radius``, the curvature certificate
+   (:mod:`splinepath.verify.curvature`); the fit aims 5 % above the radius,
+   and higher while the proof fails on a curve that keeps the clearance.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...curves.spline import heading_tangent
+from ...motion.robot import RobotModel
+from ...results import FrontEnd, OptimizeResult
+from ...verify.curvature import CurvatureCertificate, certify_curvature
+from ...world.collision import CollisionChecker
+from ..base import MethodInput, MethodOutput, timed
+from .fit import FitSpec, smooth_certified
+from .front_end import find_front_end
+from .objectives import EnergyTerm, energy_term, surrogate_value
+from .rounding import SmoothingResult
+from .settings import CertifiedSettings
+
+FloatArray = NDArray[np.float64]
+
+#: the fit aims this factor above a turn radius it must prove, then 1.2 times higher per failed proof
+TURN_AIM = 1.05
+#: fits at most, while the curvature proof fails on a curve that keeps the clearance
+TURN_TRIES = 3
+
+
+def run(p: MethodInput) -> MethodOutput:
+    """The certified method on ``p`` (see the module's docstring)."""
+    cfg: CertifiedSettings = p.settings
+    diag = p.scenario.diagonal
+    regular = cfg.fit_turn_radius * diag
+    turn = p.robot.min_turn_radius or None
+    fe, rrt, times = find_front_end(
+        p.checker, p.scenario.start, p.scenario.goal, planner=cfg.planner, budget=cfg.budget_plan(cfg.planner),
+        rng=p.rng, margin=cfg.margin * diag, tube=cfg.tube * diag, turn_radius=max(regular, turn or 0.0))
+    t0 = time.perf_counter()
+    aim = TURN_AIM
+    curvature: CurvatureCertificate | None = None
+    verify = verify_curvature = 0.0
+    for _ in range(TURN_TRIES if turn is not None else 1):
+        fit_radius = regular if turn is None else max(regular, aim * turn)
+        sm = fit_objective(fe, p.checker, cfg, p.robot, fit_radius, turn_strict=turn is not None)
+        verify += sm.verify_s
+        if turn is None:
+            break
+        curvature, dt = timed(certify_curvature, sm.spline, turn)
+        verify_curvature += dt
+        if curvature.met or not sm.certificate.collision_free:
+            break
+        aim *= 1.2
+    times.update(optimize=time.perf_counter() - t0 - verify - verify_curvature, verify=verify)
+    if turn is not None:
+        times["verify_curvature"] = verify_curvature
+    knots = np.asarray(sm.spline.knots)
+    opt = OptimizeResult(
+        x=knots[1:-1].ravel(),
+        fun=float(sm.history[-1]) / fe.length,
+        nit=sm.n_rounds,
+        nfev=sm.nfev,
+        history=sm.history / fe.length,
+        success=sm.certificate.collision_free,
+        message=f"certificate: {sm.certificate.status.value}, margin {sm.margin:.3g} m",
+    )
+    return MethodOutput(front_end=fe, rrt=rrt, seed_path=fe.seed, knots=knots, spline=sm.spline,
+                        certificate=sm.certificate, optimization=opt, curvature=curvature, cr=None, timings=times)
+
+
+def fit_objective(
+    fe: FrontEnd, checker: CollisionChecker, cfg: CertifiedSettings, robot: RobotModel, fit_radius: float, *,
+    turn_strict: bool = False,
+) -> SmoothingResult:
+    """The certified fit of ``cfg.objective`` along the front-end's path, for ``robot`` (its limits,
+    drive and end headings), its curvature penalized above ``1 / fit_radius``.
+
+    The energy surrogate saturates in a tight turn (once the robot nearly stops
+    there, widening it a little saves almost nothing), so from the shortest
+    curve's tight corners its gradient would only tighten them further. The
+    ``"energy"`` and ``"weighted"`` objectives therefore start from the time
+    objective's curve (wider turns) and minimize their own objective from
+    there; of the two curves the one with the lower objective that keeps the
+    clearance is returned (its certificate as it is).
+    """
+    diag = checker.diagonal
+    limits = None if cfg.objective == "length" else (
+        float(robot.v_max or 0.0), float(robot.a_lat_max or 0.0), float(robot.omega_max or 0.0))
+    energy = energy_term(cfg.objective, cfg.energy_weight, robot, diag)
+    if energy is not None and energy.weight == 0.0:  # weighted with lambda = 0: the time objective
+        energy = None
+    start_yaw, goal_yaw = robot.start_yaw, robot.goal_yaw
+    spec = FitSpec(
+        spacing=cfg.knot_spacing * diag, corner_offset=cfg.corner_offset * diag, margin=cfg.margin * diag,
+        per_piece=cfg.samples_per_piece, max_retries=cfg.max_retries, min_turn_radius=fit_radius,
+        start_tangent=None if start_yaw is None else heading_tangent(start_yaw),
+        end_tangent=None if goal_yaw is None else heading_tangent(goal_yaw),
+        seed_margin=fe.margin, start_margin=cfg.start_margin_for(diag, checker.clearance), curvature_strict=turn_strict,
+    )
+
+    def fit(time_limits: tuple[float, float, float] | None, term: EnergyTerm | None,
+            seed_knots: FloatArray | None = None) -> SmoothingResult:
+        return smooth_certified(fe.seed, checker, spec, tangent=fe.tangent, seed_knots=seed_knots,
+                                time_limits=time_limits, energy=term)
+
+    if energy is None:
+        return fit(limits, None)
+    own_limits = limits if cfg.objective == "weighted" else None
+    warm = fit(limits, None)
+    polished = fit(own_limits, energy, seed_knots=np.asarray(warm.spline.knots))
+
+    def value(sm: SmoothingResult) -> float:
+        return surrogate_value(sm.spline, per_piece=cfg.samples_per_piece, eps_kappa=1e-6 / diag,
+                               time_limits=own_limits, energy=energy)
+
+    best = polished
+    if warm.certificate.collision_free and (not polished.certificate.collision_free or value(warm) < value(polished)):
+        best = warm
+    return dataclasses.replace(best, n_rounds=warm.n_rounds + polished.n_rounds, nfev=warm.nfev + polished.nfev,
+                               history=np.concatenate([warm.history, polished.history]),
+                               verify_s=warm.verify_s + polished.verify_s)

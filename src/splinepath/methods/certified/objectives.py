@@ -1,0 +1,354 @@
+"""The fit's objectives beside the length: smooth surrogates of the driving time and the drive energy.
+
+Each is a compiled kernel giving the value and its gradients with respect to the
+samples' positions and first two derivatives; :mod:`.fit` adds the clearance
+penalty and maps the gradients to the knots.
+
+* **time** (:func:`time_terms`): ``sum_j ds_j v_max / v_lim(kappa_j)``.
+* **energy** (:func:`energy_terms`): the drive model of
+  :mod:`splinepath.motion.energy` on the time-optimal profile, made smooth.
+  From rest to rest the net work at the wheels is ``m g C_rr L``; what the
+  drives must supply beyond it is the braking work ``B`` (where the profile
+  decelerates harder than rolling resistance does, the brakes take kinetic
+  energy; the drives had paid for it), so the battery gives
+  ``E = m g C_rr L / eta + (1 / eta - r) B`` with ``r = eta`` under
+  regeneration, 0 without. The surrogate takes for the profile the speed
+  cap itself, ``x_j = v_lim(kappa_j)^2`` at the fit's samples with
+  ``v_lim`` a smooth minimum (a 32-norm of the inverse speeds; the time
+  surrogate's 8-norm lowers the speed so gradually that the fit learned to
+  brake "within rolling resistance" in a way the real, sharp cap does not),
+  and from rest at the start to rest at the goal:
+  ``B ~ sum_i smax(0, -(m/2)(x_i - x_{i-1}) - m g C_rr ds_i)`` with
+  ``smax(0, y) = (y + sqrt(y^2 + delta^2)) / 2`` and ``delta`` a tenth of
+  the rolling work between two samples. What it leaves out: ``a_max`` (the
+  cap's profile brakes as late as the cap asks; with ``a_max`` the real one
+  brakes earlier and rolling resistance takes a fraction ``g C_rr / a_max``
+  more of it) and stretches too short to reach the cap again between two
+  bends. How well it tracks: on the energy-optimal curves of the six
+  bundled scenarios and nine generated worlds at TurtleBot3 limits (no
+  ``a_max``), within 0.59 % of the exact energy of the result's profile
+  (median 0.29 %; ``benchmarks/objectives.py``). It saturates in a tight
+  turn (a robot nearly stopped there saves almost nothing by widening it a
+  little), so the certified method (:mod:`.method`) starts the energy fit from
+  the time objective's curve.
+* **weighted**: time + ``lambda`` energy (s/J), both surrogates, in the
+  fit's units (metres: the time surrogate is time x ``v_max``, so the
+  energy counts ``lambda v_max`` per joule).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..._jit import jit, jit_inline
+from ...curves.spline import PathSpline
+
+FloatArray = NDArray[np.float64]
+
+
+def sample_parameters(t: FloatArray, per_piece: int) -> FloatArray:
+    """``per_piece`` equal steps on each piece of breakpoints ``t``, ends included."""
+    h = np.diff(t)
+    frac = np.arange(per_piece) / per_piece
+    s = (t[:-1, None] + h[:, None] * frac[None, :]).ravel()
+    return np.append(s, t[-1])
+
+
+
+@jit
+def length_terms(
+    s: FloatArray, d1: FloatArray, d2: FloatArray, mu: float, radius: float, with_length: bool = True
+) -> tuple[float, FloatArray, FloatArray, FloatArray]:
+    """Length and curvature terms of the fit's objective and their gradients.
+
+    ``F = sum_j |s_{j+1} - s_j|`` (length of the sampled polyline; left out
+    without ``with_length``, when another term stands in for it)
+    ``+ mu sum (r max(0, r |kappa_j| - 1))^2`` (curvature above ``1 / r``,
+    with ``kappa = (x' y'' - y' x'') / |s'|^3``; skipped when ``r = 0``).
+
+    Returns
+    -------
+    f, dF/ds, dF/ds', dF/ds'' : float and three arrays of shape (N, 2)
+    """
+    n = s.shape[0]
+    f = 0.0
+    g0 = np.zeros((n, 2))
+    for j in range(n - 1 if with_length else 0):
+        dx = s[j + 1, 0] - s[j, 0]
+        dy = s[j + 1, 1] - s[j, 1]
+        seg = max(math.hypot(dx, dy), 1e-300)
+        f += seg
+        g0[j, 0] -= dx / seg
+        g0[j, 1] -= dy / seg
+        g0[j + 1, 0] += dx / seg
+        g0[j + 1, 1] += dy / seg
+    g1 = np.zeros((n, 2))
+    g2 = np.zeros((n, 2))
+    if radius > 0.0:
+        for j in range(n):
+            xp, yp = d1[j, 0], d1[j, 1]
+            xpp, ypp = d2[j, 0], d2[j, 1]
+            q = max(xp * xp + yp * yp, 1e-300)
+            q15 = q**1.5
+            c = xp * ypp - yp * xpp
+            kappa = c / q15
+            v = (abs(kappa) * radius - 1.0) * radius
+            if v <= 0.0:
+                continue
+            f += mu * v * v
+            dk = 2.0 * mu * v * radius * radius * (1.0 if kappa > 0.0 else -1.0)
+            q25 = q15 * q
+            g1[j, 0] = dk * (ypp / q15 - 3.0 * c * xp / q25)
+            g1[j, 1] = dk * (-xpp / q15 - 3.0 * c * yp / q25)
+            g2[j, 0] = dk * (-yp / q15)
+            g2[j, 1] = dk * (xp / q15)
+    return f, g0, g1, g2
+
+
+@jit_inline
+def add_curvature_gradient(
+    g1: FloatArray, g2: FloatArray, j: int, dk: float, d1: FloatArray, d2: FloatArray
+) -> None:
+    """Add ``dk`` (d f / d kappa at sample ``j``) times d kappa / d s' and d kappa / d s''
+    (``kappa = (x' y'' - y' x'') / |s'|^3``) to the gradients ``g1``, ``g2``."""
+    xp, yp = d1[j, 0], d1[j, 1]
+    xpp, ypp = d2[j, 0], d2[j, 1]
+    q = max(xp * xp + yp * yp, 1e-300)
+    q15 = q**1.5
+    c = xp * ypp - yp * xpp
+    q25 = q15 * q
+    g1[j, 0] += dk * (ypp / q15 - 3.0 * c * xp / q25)
+    g1[j, 1] += dk * (-xpp / q15 - 3.0 * c * yp / q25)
+    g2[j, 0] += dk * (-yp / q15)
+    g2[j, 1] += dk * (xp / q15)
+
+
+@jit
+def time_terms(
+    s: FloatArray, d1: FloatArray, d2: FloatArray, v_max: float, a_lat: float, omega: float, eps: float
+) -> tuple[float, FloatArray, FloatArray, FloatArray]:
+    """A smooth surrogate of the driving time, times ``v_max`` (metres, like the length):
+    ``sum_j |s_{j+1} - s_j| v_max W_j`` with ``W = 1 / v_lim(kappa)`` the inverse of the
+    speed the curvature allows, ``v_lim = min(v_max, sqrt(a_lat / |kappa|), omega / |kappa|)``,
+    taken as a smooth maximum (an 8-norm) of ``1 / v_max``, ``sqrt(|kappa| / a_lat)`` and
+    ``|kappa| / omega`` (a limit <= 0 is left out). On straight stretches it is the length.
+
+    Returns
+    -------
+    f, dF/ds, dF/ds', dF/ds'' : float and three arrays of shape (N, 2)
+    """
+    n = s.shape[0]
+    p = 8.0
+    g0 = np.zeros((n, 2))
+    g1 = np.zeros((n, 2))
+    g2 = np.zeros((n, 2))
+    f = 0.0
+    for j in range(n - 1):
+        xp, yp = d1[j, 0], d1[j, 1]
+        xpp, ypp = d2[j, 0], d2[j, 1]
+        q = max(xp * xp + yp * yp, 1e-300)
+        q15 = q**1.5
+        c = xp * ypp - yp * xpp
+        kappa = c / q15
+        k = math.sqrt(kappa * kappa + eps * eps)
+        u0 = 1.0 / v_max
+        acc = u0**p
+        dacc = 0.0  # d(acc)/dk
+        if a_lat > 0.0:
+            u1 = math.sqrt(k / a_lat)
+            acc += u1**p
+            dacc += p * u1 ** (p - 1.0) * 0.5 / math.sqrt(k * a_lat)
+        if omega > 0.0:
+            u2 = k / omega
+            acc += u2**p
+            dacc += p * u2 ** (p - 1.0) / omega
+        w = acc ** (1.0 / p)
+        dw_dk = w ** (1.0 - p) / p * dacc
+        dx = s[j + 1, 0] - s[j, 0]
+        dy = s[j + 1, 1] - s[j, 1]
+        seg = max(math.hypot(dx, dy), 1e-300)
+        scale = v_max * w
+        f += seg * scale
+        g0[j, 0] -= scale * dx / seg
+        g0[j, 1] -= scale * dy / seg
+        g0[j + 1, 0] += scale * dx / seg
+        g0[j + 1, 1] += scale * dy / seg
+        add_curvature_gradient(g1, g2, j, seg * v_max * dw_dk * kappa / k, d1, d2)
+    return f, g0, g1, g2
+
+
+@jit
+def energy_terms(
+    s: FloatArray, d1: FloatArray, d2: FloatArray, v_max: float, a_lat: float, omega: float, eps: float,
+    mass: float, rolling_g: float, efficiency: float, recovery: float, soft: float, p: float,
+) -> tuple[float, FloatArray, FloatArray, FloatArray]:
+    """A smooth surrogate of the drive energy of the time-optimal profile, joules (the module's
+    docstring derives it): ``(m g C_rr / eta) L + (1 / eta - recovery) B``, with ``B`` the braking
+    work of the speed cap's profile ``x_j = v_lim(kappa_j)^2`` (``1 / v_lim`` the ``p``-norm of
+    ``1 / v_max``, ``sqrt(|kappa| / a_lat)``, ``|kappa| / omega``; a limit <= 0 is left out) from rest to rest: ``sum smax(0, -(m / 2) dx - m g C_rr ds)`` over the intervals
+    between samples, and the jumps from rest at the start and to rest at the goal, with
+    ``smax(0, y) = (y + sqrt(y^2 + soft^2)) / 2``. ``rolling_g = g C_rr``; ``recovery`` is ``eta``
+    with regeneration, 0 without.
+
+    Returns
+    -------
+    f, dF/ds, dF/ds', dF/ds'' : float and three arrays of shape (N, 2)
+    """
+    n = s.shape[0]
+    g0 = np.zeros((n, 2))
+    g1 = np.zeros((n, 2))
+    g2 = np.zeros((n, 2))
+    x = np.zeros(n)
+    dx_dkappa = np.zeros(n)
+    for j in range(n):
+        xp, yp = d1[j, 0], d1[j, 1]
+        xpp, ypp = d2[j, 0], d2[j, 1]
+        q = max(xp * xp + yp * yp, 1e-300)
+        kappa = (xp * ypp - yp * xpp) / q**1.5
+        k = math.sqrt(kappa * kappa + eps * eps)
+        # w = (u0^p + u1^p + u2^p)^(1/p), scaled by the largest term (p is large)
+        u0 = 1.0 / v_max
+        u1 = math.sqrt(k / a_lat) if a_lat > 0.0 else 0.0
+        u2 = k / omega if omega > 0.0 else 0.0
+        top = max(u0, u1, u2)
+        r0, r1, r2 = u0 / top, u1 / top, u2 / top
+        w = top * (r0**p + r1**p + r2**p) ** (1.0 / p)
+        # dw/du_i = (u_i / w)^(p - 1); du1/dk = u1 / (2 k), du2/dk = 1 / omega
+        dw_dk = 0.0
+        if a_lat > 0.0:
+            dw_dk += (u1 / w) ** (p - 1.0) * 0.5 * u1 / k
+        if omega > 0.0:
+            dw_dk += (u2 / w) ** (p - 1.0) / omega
+        x[j] = 1.0 / (w * w)
+        dx_dkappa[j] = -2.0 / (w * w * w) * dw_dk * kappa / k
+    c_len = mass * rolling_g / efficiency
+    c_brake = 1.0 / efficiency - recovery
+    half_m = 0.5 * mass
+    # interval i runs from x[i - 1] to x[i] (x[-1] = 0: rest at the start, x[n] = 0: rest at the goal)
+    f = 0.0
+    dfdx = np.zeros(n)
+    for i in range(n + 1):
+        x0 = x[i - 1] if i > 0 else 0.0
+        x1 = x[i] if i < n else 0.0
+        ds = 0.0
+        dx = 0.0
+        dy = 0.0
+        if 0 < i < n:
+            dx = s[i, 0] - s[i - 1, 0]
+            dy = s[i, 1] - s[i - 1, 1]
+            ds = max(math.hypot(dx, dy), 1e-300)
+        y = -half_m * (x1 - x0) - mass * rolling_g * ds
+        r = math.sqrt(y * y + soft * soft)
+        f += c_len * ds + c_brake * 0.5 * (y + r)
+        sigma = c_brake * 0.5 * (1.0 + y / r)  # d f / d y
+        if i > 0:
+            dfdx[i - 1] += sigma * half_m
+        if i < n:
+            dfdx[i] -= sigma * half_m
+        if 0 < i < n:
+            dseg = c_len - sigma * mass * rolling_g
+            g0[i - 1, 0] -= dseg * dx / ds
+            g0[i - 1, 1] -= dseg * dy / ds
+            g0[i, 0] += dseg * dx / ds
+            g0[i, 1] += dseg * dy / ds
+    for j in range(n):
+        add_curvature_gradient(g1, g2, j, dfdx[j] * dx_dkappa[j], d1, d2)
+    return f, g0, g1, g2
+
+
+@dataclass(frozen=True)
+class EnergyTerm:
+    """The energy surrogate's part of the fit's objective (:func:`energy_terms`).
+
+    Attributes
+    ----------
+    v_max, a_lat_max, omega_max : float
+        The limits of the speed cap (m/s, m/s^2, rad/s; 0 leaves the last two out).
+    mass, rolling_resistance, efficiency, regeneration :
+        The drive (:class:`~splinepath.motion.energy.DriveModel`).
+    weight : float
+        What a joule counts in the fit's objective (metres per joule).
+    """
+
+    v_max: float
+    a_lat_max: float
+    omega_max: float
+    mass: float
+    rolling_resistance: float
+    efficiency: float
+    regeneration: bool
+    weight: float
+
+    #: exponent of the smooth minimum of the speed limits (the time surrogate's is 8)
+    sharpness: float = 32.0
+
+    def soft(self, spacing: float) -> float:
+        """Smoothing of the braking's soft max, joules, for samples ``spacing`` metres apart: a tenth
+        of the rolling work over that spacing, plus 1e-6 of the kinetic energy at ``v_max``."""
+        from ...motion.energy import G
+
+        return 0.1 * self.mass * G * self.rolling_resistance * spacing + 1e-6 * 0.5 * self.mass * self.v_max**2
+
+    def terms(
+        self, s: FloatArray, d1: FloatArray, d2: FloatArray, eps: float, spacing: float
+    ) -> tuple[float, FloatArray, FloatArray, FloatArray]:
+        """The surrogate in joules and its gradients (unweighted), for samples about ``spacing`` apart."""
+        from ...motion.energy import G
+
+        return energy_terms(s, d1, d2, self.v_max, self.a_lat_max, self.omega_max, eps, self.mass,
+                             G * self.rolling_resistance, self.efficiency,
+                             self.efficiency if self.regeneration else 0.0, self.soft(spacing), self.sharpness)
+
+
+def surrogate_value(
+    spline: PathSpline,
+    *,
+    per_piece: int,
+    eps_kappa: float,
+    time_limits: tuple[float, float, float] | None = None,
+    energy: EnergyTerm | None = None,
+) -> float:
+    """The fit's objective on ``spline`` without its penalties: the time surrogate (or the
+    length without one) plus ``energy.weight`` times the energy surrogate, sampled as the fit
+    samples (``per_piece`` a piece)."""
+    u = sample_parameters(np.asarray(spline.breakpoints), per_piece)
+    s, d1, d2 = spline(u), spline(u, 1), spline(u, 2)
+    if time_limits is not None:
+        f = time_terms(s, d1, d2, *time_limits, eps_kappa)[0]
+    elif energy is None:
+        f = float(np.hypot(*np.diff(s, axis=0).T).sum())
+    else:
+        f = 0.0
+    if energy is not None and energy.weight != 0.0:
+        spacing = float(np.hypot(*np.diff(s, axis=0).T).sum()) / max(u.size - 1, 1)
+        f += energy.weight * energy.terms(s, d1, d2, eps_kappa, spacing)[0]
+    return float(f)
+
+
+def energy_term(objective: str, energy_weight: float | None, robot: Any, diagonal: float) -> EnergyTerm | None:
+    """The energy surrogate's part of the fit's objective (None for the length and time objectives).
+
+    ``"weighted"``: lambda ``v_max`` metres per joule (the time surrogate is in
+    metres, time ``v_max``). ``"energy"``: one over the energy of a metre of
+    straight driving plus that of one stop from ``v_max`` over the diagonal,
+    so that the objective is in metres and the penalties keep their weight.
+    ``robot`` is the request's :class:`~splinepath.motion.robot.RobotModel` (its limits and drive).
+    """
+    if objective not in ("energy", "weighted"):
+        return None
+    from ...motion.energy import G
+
+    d = robot.drive
+    v_max = float(robot.v_max or 0.0)
+    if objective == "weighted":
+        weight = float(energy_weight or 0.0) * v_max
+    else:
+        per_metre = (d.mass * G * d.rolling_resistance + 0.5 * d.mass * v_max**2 / diagonal) / d.efficiency
+        weight = 1.0 / per_metre
+    return EnergyTerm(v_max, float(robot.a_lat_max or 0.0), float(robot.omega_max or 0.0), d.mass,
+                      d.rolling_resistance, d.efficiency, bool(d.regeneration), weight)

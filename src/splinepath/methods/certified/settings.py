@@ -1,0 +1,199 @@
+"""The certified method's settings, by group: the front-end, the fit and the objective.
+
+Lengths are fractions of the domain's diagonal, so a 1 km map plans like a
+1 m one. The robot's own fields (radius, turn radius, end headings, speed
+limits, drive) are not here: they are the request's robot
+(:class:`~splinepath.motion.robot.RobotModel`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+from ...errors import SettingsError
+from ...world.validation import require_settings
+from ...request import setting
+
+#: what the certified fit may minimize (:attr:`CertifiedSettings.objective`)
+OBJECTIVES = ("length", "time", "energy", "weighted")
+
+#: the rounded start's margin by default, at most this share of the clearance (see CertifiedSettings)
+START_MARGIN_OF_CLEARANCE = 0.005
+
+#: RRT* as the front-end without a budget given: its first budget, doubled up to the second until it finds a path
+RRT_FRONT_END_BUDGET = (1000, 32000)
+
+#: planners whose budget fields of their own these settings hold: (first budget, its ceiling, time limit)
+OWN_BUDGET_FIELDS = {"rrt_star": ("rrt_iterations", "rrt_max_iterations", "rrt_time_limit")}
+
+
+@dataclass(frozen=True)
+class BudgetPlan:
+    """How the front-end's planner is run: ``first`` budget, doubled up to ``ceiling`` until a path
+    is found (``first == ceiling``: one run), with ``settings`` (keywords of the planner)."""
+
+    first: float | None
+    ceiling: float | None
+    settings: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class CertifiedSettings:
+    """Tuning of the certified method; lengths are fractions of the domain's diagonal.
+
+    Attributes
+    ----------
+    planner : str  (front_end)
+        The front-end, any planner of :data:`splinepath.planners.PLANNERS`:
+        ``"visibility"`` (default) the exact shortest path keeping the
+        clearance, or a proof that none exists; ``"rrt_star"``, ``"astar"``,
+        ``"theta_star"``, ``"prm_star"``, ... A polyline planner's path is
+        shortcut and pulled taut before the fit; an exact one's (its
+        ``arcs``) is rounded at the turn radius.
+    planner_budget : int or float, optional  (front_end)
+        That planner's ``budget`` in its unit (:class:`~splinepath.planners.base.PlannerInfo`:
+        iterations, samples, seconds, ...); its documented default when None.
+    rrt_iterations, rrt_max_iterations : int, optional  (front_end)
+        RRT*'s budget as the front-end: ``rrt_iterations`` iterations, doubled after each
+        failure up to ``rrt_max_iterations``. None and None: 1000 doubled up to 32000; a
+        budget given alone is held (one run).
+    rrt_time_limit : float, optional, seconds  (front_end)
+        Per RRT* attempt.
+    tube : float  (front_end)
+        Obstacle corners within ``tube x diagonal`` of a shortcut polyline
+        may become bends of the taut path.
+    margin : float  (fit)
+        Clearance margin the fit aims for, ``x diagonal`` (doubled on failed
+        certificates).
+    start_margin : float or None  (fit)
+        Margin the rounded exact path (the certified curve when it needs no
+        fit) keeps off the obstacles, ``x diagonal``, at most ``margin``. Its
+        length is the optimum's plus about this much per radian turned. None:
+        ``margin``, or ``START_MARGIN_OF_CLEARANCE`` (0.5 %) of the clearance
+        where that is less: a robot's size, not the world's (on a 60 m map with
+        a 0.2 m radius, 1e-4 x diagonal cost 0.1-0.26 % on random queries, 1 mm
+        0.04-0.07 %; worlds planned without a clearance keep ``margin``, whose
+        certificate proves a smaller gap more slowly).
+    knot_spacing : float  (fit)
+        Largest knot spacing along a straight stretch, ``x diagonal``.
+    corner_offset : float  (fit)
+        Distance of the knots that flank each bend, ``x diagonal``.
+    samples_per_piece : int  (fit)
+        Samples per spline piece in the fit.
+    n_samples : int  (fit)
+        J: samples of the returned curve in ``path``.
+    max_retries : int  (fit)
+        Certification rounds after the first.
+    fit_turn_radius : float  (fit)
+        Curvature above ``1 / (fit_turn_radius x diagonal)`` is penalized in
+        the fit (default 0.003: a 4 mm radius on the paper's 1 m square, which
+        costs about 0.1 % of length there); 0 gives the shortest curve, whose
+        turns at obstacle corners are then as tight as tens of micrometres. A
+        regularization of the fit, not a bound: the robot's ``min_turn_radius``
+        (metres) is the bound, proven on the curve. (Named ``min_turn_radius``
+        before version 0.2.)
+    objective : {"length", "time", "energy", "weighted"}  (objective)
+        What the fit minimizes: the length (default), or a smooth surrogate of
+        the driving time under the robot's ``v_max``, ``a_lat_max``,
+        ``omega_max`` (the speed a curvature allows, integrated along the
+        curve): wider, faster turns. The exact time-optimal profile is then
+        computed on the result (:mod:`splinepath.motion`). ``"energy"``: a
+        smooth surrogate of the drive energy of that profile under the robot's
+        drive (rolling resistance along the length, plus the kinetic energy
+        braked away into the curvature-limited speeds;
+        :mod:`splinepath.methods.certified.objectives`). ``"weighted"``: the
+        paper's criterion, duration + ``energy_weight`` x energy (both surrogates).
+    energy_weight : float or None, seconds per joule  (objective)
+        lambda of the ``"weighted"`` objective, finite and >= 0 (0 is the
+        ``"time"`` objective); only that objective takes it.
+    """
+
+    #: the smallest budgets that still run every stage: what a worker warms its kernels with
+    QUICK: ClassVar[dict[str, Any]] = {"rrt_iterations": 300, "rrt_max_iterations": 300}
+
+    planner: str = setting("visibility", "front_end")
+    planner_budget: float | None = setting(None, "front_end")
+    rrt_iterations: int | None = setting(None, "front_end", "iterations")
+    rrt_max_iterations: int | None = setting(None, "front_end", "iterations")
+    rrt_time_limit: float | None = setting(None, "front_end", "s")
+    tube: float = setting(0.1, "front_end", "x diagonal")
+    margin: float = setting(1e-4, "fit", "x diagonal")
+    start_margin: float | None = setting(None, "fit", "x diagonal")
+    knot_spacing: float = setting(0.2, "fit", "x diagonal")
+    corner_offset: float = setting(0.01, "fit", "x diagonal")
+    samples_per_piece: int = setting(32, "fit")
+    n_samples: int = setting(100, "fit")
+    max_retries: int = setting(6, "fit")
+    fit_turn_radius: float = setting(0.003, "fit", "x diagonal")
+    objective: str = setting("length", "objective")
+    energy_weight: float | None = setting(None, "objective", "s/J")
+
+    def __post_init__(self) -> None:
+        if self.objective not in OBJECTIVES:
+            raise SettingsError(f"objective must be one of {', '.join(map(repr, OBJECTIVES))}, got {self.objective!r}")
+        lam = self.energy_weight
+        if self.objective == "weighted":
+            if lam is None:
+                raise SettingsError("the 'weighted' objective needs energy_weight (lambda, s/J), a finite number >= 0")
+            if isinstance(lam, bool) or not isinstance(lam, (int, float)) or not math.isfinite(lam) or lam < 0:
+                raise SettingsError(f"setting energy_weight must be a finite number >= 0 s/J, got {lam!r}")
+        elif lam is not None:
+            raise SettingsError(f"energy_weight is the 'weighted' objective's (--objective weighted, objective="
+                                f"'weighted'); the objective is {self.objective!r}")
+        from ...planners.registry import PLANNERS, planner_info  # a light table: it imports no planner
+
+        if not isinstance(self.planner, str) or self.planner not in PLANNERS:
+            raise SettingsError(
+                f"unknown planner {self.planner!r} for the certified method; choose one of {', '.join(sorted(PLANNERS))}")
+        for name in ("start_margin", "rrt_iterations", "rrt_max_iterations", "planner_budget"):
+            if getattr(self, name) is not None:
+                require_settings(self, positive=(name,))
+        require_settings(self, positive=("tube", "margin", "knot_spacing", "corner_offset", "samples_per_piece"),
+                         at_least_two=("n_samples",), non_negative=("max_retries", "fit_turn_radius"))
+        info = planner_info(self.planner)
+        if self.planner_budget is not None and not info.budget_is_time and not float(self.planner_budget).is_integer():
+            raise SettingsError(f"planner_budget of {self.planner} counts {info.budget_unit}: a whole number, "
+                                f"got {self.planner_budget!r}")
+
+    @property
+    def prices_energy(self) -> bool:
+        """The objective weighs the drive energy: the plan reports it."""
+        return self.objective in ("energy", "weighted")
+
+    def check_robot(self, robot: Any) -> None:
+        """Refuse a robot this method cannot plan for with these settings (a SettingsError saying why)."""
+        if self.objective != "length" and robot.v_max is None:
+            raise SettingsError(
+                f"the {self.objective!r} objective needs v_max > 0, the robot's speed limit (--v-max, v_max=, or "
+                "robot: v_max), and optionally a_lat_max and omega_max")
+
+    def budget_plan(self, planner: str) -> BudgetPlan:
+        """How the front-end runs ``planner``: its own budget fields where it has some
+        (:data:`OWN_BUDGET_FIELDS`), else ``planner_budget`` once."""
+        own = OWN_BUDGET_FIELDS.get(planner)
+        if own is None:
+            return BudgetPlan(self.planner_budget, self.planner_budget, {})
+        first_f, ceiling_f, limit_f = (getattr(self, name) for name in own)
+        if first_f is None and self.planner_budget is not None:
+            first_f = self.planner_budget
+        first = RRT_FRONT_END_BUDGET[0] if first_f is None else first_f
+        ceiling = ceiling_f if ceiling_f is not None else (RRT_FRONT_END_BUDGET[1] if first_f is None else first)
+        return BudgetPlan(first, max(first, ceiling), {} if limit_f is None else {"time_limit": limit_f})
+
+    @staticmethod
+    def held_budget(planner: str, budget: float) -> dict[str, Any]:
+        """The settings that run ``planner`` once at ``budget`` (no doubling): for a comparison."""
+        own = OWN_BUDGET_FIELDS.get(planner)
+        if own is None:
+            return {"planner": planner, "planner_budget": budget}
+        return {"planner": planner, own[0]: int(budget), own[1]: int(budget)}
+
+    def start_margin_for(self, diagonal: float, clearance: float) -> float:
+        """The rounded start's margin, metres (see ``start_margin``)."""
+        if self.start_margin is not None:
+            return self.start_margin * diagonal
+        if clearance > 0.0:
+            return min(self.margin * diagonal, START_MARGIN_OF_CLEARANCE * clearance)
+        return self.margin * diagonal
