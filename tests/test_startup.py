@@ -46,7 +46,7 @@ def test_the_plan_path_imports_no_scipy_interpolate_matplotlib_or_shapely() -> N
 _KERNEL = (
     "import sys\n"
     "import numpy as np\n"
-    "from splinepath.curves.spline import _natural_moments, natural_moments\n"
+    "from splinepath.curves.cubic import _natural_moments, natural_moments\n"
     "t = np.cumsum(np.full((3, 6), 0.2), axis=1)\n"
     "y = np.random.default_rng(0).uniform(0, 1, (3, 6, 2))\n"
     "m = natural_moments(t, y)\n"

@@ -97,7 +97,7 @@ LEGACY_MODULES: dict[str, tuple[str, ...]] = {
     "maps": ("world.maps",),
     "generate": ("world.generate",),
     "collision": ("world.collision",),
-    "spline": ("curves.spline",),
+    "spline": ("curves.spline", "curves.cubic"),
     "piecewise": ("curves.piecewise",),
     "certificate": ("verify.certificate",),
     "curvature": ("verify.curvature",),

@@ -22,7 +22,7 @@ KERNEL_MODULES = (
     "geometry/__init__.py", "geometry/box.py", "geometry/disc.py", "geometry/edge.py", "geometry/index.py",
     "geometry/queries.py", "planners/exact/lattice_bound.py", "planners/grid/search.py",
     "planners/sampling/rrt.py", "planners/sampling/rrt_star.py", "planners/sampling/tree.py",
-    "methods/certified/objectives.py", "curves/spline.py",
+    "methods/certified/objectives.py", "curves/cubic.py", "curves/spline.py",
     "planners/exact/candidate_kernels.py",
 )
 

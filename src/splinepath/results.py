@@ -12,9 +12,9 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from .curves.spline import polyline_length
+from .curves.arcs import polyline_length
+from ._types import FloatArray
 
 if TYPE_CHECKING:
     from .curves.arcs import ArcPath
@@ -29,7 +29,6 @@ if TYPE_CHECKING:
     from .world.collision import CollisionChecker
     from .world.scenario import Scenario
 
-FloatArray = NDArray[np.float64]
 
 
 class PlanStatus(str, enum.Enum):

@@ -1,4 +1,5 @@
-"""Curves: natural cubic splines through knots (:class:`PathSpline`), piecewise cubics, polylines.
+"""Curves: natural cubic splines through knots (:class:`PathSpline`; their algebra in :mod:`.cubic`),
+piecewise cubics, and paths of segments and arcs (the exact shortest paths).
 
 The names below are loaded on first use (PEP 562).
 """
@@ -10,18 +11,22 @@ from typing import TYPE_CHECKING
 from .._lazy import lazy_names
 
 if TYPE_CHECKING:
+    from .arcs import Arc, ArcPath, polyline_length
+    from .cubic import chord_parameters, heading_tangent, sample_splines
     from .piecewise import PiecewiseCubic
-    from .spline import LengthSamples, PathSpline, chord_parameters, heading_tangent, polyline_length
+    from .spline import LengthSamples, PathSpline
 
 
 #: public name -> the module of this package that defines it
 _LAZY = {
-    "PathSpline": "spline", "LengthSamples": "spline", "heading_tangent": "spline",
-    "polyline_length": "spline", "chord_parameters": "spline",
+    "PathSpline": "spline", "LengthSamples": "spline", "heading_tangent": "cubic",
+    "polyline_length": "arcs", "chord_parameters": "cubic", "sample_splines": "cubic",
+    "Arc": "arcs", "ArcPath": "arcs",
     "PiecewiseCubic": "piecewise",
 }
 
 __getattr__, __dir__ = lazy_names(__name__, globals(), _LAZY)
 __all__ = [
-    "LengthSamples", "PathSpline", "PiecewiseCubic", "chord_parameters", "heading_tangent", "polyline_length",
+    "Arc", "ArcPath", "LengthSamples", "PathSpline", "PiecewiseCubic", "chord_parameters", "heading_tangent",
+    "polyline_length", "sample_splines",
 ]

@@ -13,9 +13,17 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
-from numpy.typing import NDArray
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
+
+def polyline_length(points: FloatArray) -> float:
+    """Sum of the chords of a polyline ``points`` (N, 2), metres; ``inf`` for an empty one (no path)."""
+    pts = np.asarray(points, dtype=float)
+    if pts.shape[0] == 0:
+        return math.inf
+    seg = np.diff(pts, axis=0)
+    return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
+
 
 #: a straight piece, from one point to the next
 Segment = tuple[tuple[float, float], tuple[float, float]]

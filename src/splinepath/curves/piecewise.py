@@ -13,9 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 __all__ = ["PiecewiseCubic"]
 

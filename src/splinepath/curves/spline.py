@@ -1,17 +1,12 @@
 """Cubic splines through path knots, eq. (5): C2, chord-length parameterized by default.
 
-Two views of one curve:
-
-* :func:`sample_splines` builds and samples a whole batch of splines (one per
-  particle of a swarm) in one compiled pass; each has its own chord-length
-  parameterization, so no single scipy object can hold the batch.
-* :class:`PathSpline` is one curve for everything after optimizing: it holds
-  its own piecewise cubic coefficients, solved and evaluated as
-  :class:`scipy.interpolate.CubicSpline` solves and evaluates them (the same
-  tridiagonal system for the slopes, the same power sums; the tests check
-  they agree with scipy, natural and clamped), so that planning never imports
-  scipy.interpolate, and answers positions, derivatives, curvature, length
-  and the polynomial pieces the collision certificate reads.
+:class:`PathSpline` is one curve for everything after optimizing: it holds
+its own piecewise cubic coefficients (:mod:`.cubic` solves and evaluates them
+as :class:`scipy.interpolate.CubicSpline` does), so that planning never imports
+scipy.interpolate, and answers positions, derivatives, curvature, arc length
+(compiled Gauss-Legendre tables, inverted for :meth:`PathSpline.at_length`) and
+the polynomial pieces the collision certificate reads. A whole swarm's batch
+of splines is :func:`.cubic.sample_splines`'.
 
 End conditions are *natural* (zero second derivative at start and goal): the
 robot starts and stops without curvature, and two knots already give a line.
@@ -27,8 +22,24 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._jit import jit
+from .arcs import polyline_length
+from .cubic import (
+    basis_matrix,
+    chord_parameters,
+    cubic_coefficients,
+    evaluate_pieces,
+    heading_tangent,
+    natural_moments,
+    sample_splines,
+    solve_tridiagonal,
+)
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
+__all__ = [
+    "LengthSamples", "PathSpline", "basis_matrix", "chord_parameters", "cubic_coefficients", "evaluate_pieces",
+    "heading_tangent", "natural_moments", "polyline_length", "sample_splines", "solve_tridiagonal",
+]
+
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
 #: parts of each converged arc-length sub-interval in the table that at_length inverts (1: the
@@ -36,151 +47,6 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
 _ARC_SPLIT = 1
 #: Legendre coefficients from values at the 16 Gauss nodes
 _GL_TO_LEGENDRE = np.linalg.inv(np.polynomial.legendre.legvander(_GL_X, _GL_X.size - 1))
-
-
-def chord_parameters(knots: FloatArray) -> FloatArray:
-    """Cumulative chord length at each knot, shape (..., U); starts at 0.
-
-    Coincident knots get a tiny positive spacing so the spline stays defined.
-    """
-    seg = np.diff(knots, axis=-2)
-    h = np.hypot(seg[..., 0], seg[..., 1])
-    scale = np.maximum(h.sum(axis=-1, keepdims=True), 1e-300)
-    h = np.maximum(h, 1e-12 * scale)
-    zeros = np.zeros(h.shape[:-1] + (1,))
-    return np.concatenate([zeros, np.cumsum(h, axis=-1)], axis=-1)
-
-
-def natural_moments(t: FloatArray, y: FloatArray) -> FloatArray:
-    """Second derivatives at the knots of a batch of natural cubic splines.
-
-    Solves each spline's tridiagonal system (diagonally dominant, so without
-    pivoting) by the Thomas algorithm in a compiled loop; agrees with a dense
-    solve to ~1e-16 relative.
-
-    Parameters
-    ----------
-    t : ndarray, shape (S, U)
-        Increasing knot parameters.
-    y : ndarray, shape (S, U, 2)
-        Knot positions.
-
-    Returns
-    -------
-    ndarray, shape (S, U, 2)
-    """
-    t = np.ascontiguousarray(t, dtype=np.float64)
-    y = np.ascontiguousarray(y, dtype=np.float64)
-    m = np.zeros(y.shape)
-    if t.shape[1] >= 3:
-        _natural_moments(t, y, m)
-    return m
-
-
-@jit
-def _natural_moments_one(t: FloatArray, y: FloatArray, m: FloatArray, cp: FloatArray, rp: FloatArray) -> None:
-    # Tridiagonal row i (knot i + 1):
-    # h_i m_i + 2 (h_i + h_{i+1}) m_{i+1} + h_{i+1} m_{i+2} = 6 (slope_{i+1} - slope_i).
-    n = t.size - 2
-    for i in range(n):
-        h0 = t[i + 1] - t[i]
-        h1 = t[i + 2] - t[i + 1]
-        diag = 2.0 * (h0 + h1)
-        rhs_x = 6.0 * ((y[i + 2, 0] - y[i + 1, 0]) / h1 - (y[i + 1, 0] - y[i, 0]) / h0)
-        rhs_y = 6.0 * ((y[i + 2, 1] - y[i + 1, 1]) / h1 - (y[i + 1, 1] - y[i, 1]) / h0)
-        if i:
-            w = diag - h0 * cp[i - 1]
-            rp[i, 0] = (rhs_x - h0 * rp[i - 1, 0]) / w
-            rp[i, 1] = (rhs_y - h0 * rp[i - 1, 1]) / w
-        else:
-            w = diag
-            rp[i, 0] = rhs_x / w
-            rp[i, 1] = rhs_y / w
-        cp[i] = h1 / w
-    m[0, 0] = m[0, 1] = 0.0
-    m[n + 1, 0] = m[n + 1, 1] = 0.0
-    if n < 1:
-        return
-    m[n, 0] = rp[n - 1, 0]
-    m[n, 1] = rp[n - 1, 1]
-    for i in range(n - 2, -1, -1):
-        m[i + 1, 0] = rp[i, 0] - cp[i] * m[i + 2, 0]
-        m[i + 1, 1] = rp[i, 1] - cp[i] * m[i + 2, 1]
-
-
-@jit
-def _natural_moments(t: FloatArray, y: FloatArray, m: FloatArray) -> None:
-    n = t.shape[1]
-    cp = np.empty(n)
-    rp = np.empty((n, 2))
-    for s in range(t.shape[0]):
-        _natural_moments_one(t[s], y[s], m[s], cp, rp)
-
-
-@jit
-def _sample_batch(knots: FloatArray, frac: FloatArray, out: FloatArray) -> None:
-    s_count, u, _ = knots.shape
-    t = np.empty(u)
-    m = np.empty((u, 2))
-    cp = np.empty(u)
-    rp = np.empty((u, 2))
-    for s in range(s_count):
-        y = knots[s]
-        # Chord parameters, as chord_parameters().
-        total = 0.0
-        for i in range(u - 1):
-            cp[i] = math.hypot(y[i + 1, 0] - y[i, 0], y[i + 1, 1] - y[i, 1])
-            total += cp[i]
-        floor = 1e-12 * max(total, 1e-300)
-        t[0] = 0.0
-        for i in range(u - 1):
-            t[i + 1] = t[i] + max(cp[i], floor)
-        _natural_moments_one(t, y, m, cp, rp)
-        t_end = t[u - 1]
-        i = -1  # interval: number of interior knots at or before the sample
-        h = six_h = cx0 = cx1 = cy0 = cy1 = 0.0
-        for j in range(frac.size):
-            tau = frac[j] * t_end
-            i_new = max(i, 0)
-            while i_new < u - 2 and t[i_new + 1] <= tau:
-                i_new += 1
-            if i_new != i:
-                i = i_new
-                h = t[i + 1] - t[i]
-                six_h = 6.0 * h
-                cx0 = y[i, 0] / h - m[i, 0] * h / 6.0
-                cx1 = y[i + 1, 0] / h - m[i + 1, 0] * h / 6.0
-                cy0 = y[i, 1] / h - m[i, 1] * h / 6.0
-                cy1 = y[i + 1, 1] / h - m[i + 1, 1] * h / 6.0
-            a = t[i + 1] - tau
-            b = tau - t[i]
-            a3 = a * a * a
-            b3 = b * b * b
-            out[s, j, 0] = (m[i, 0] * a3 + m[i + 1, 0] * b3) / six_h + cx0 * a + cx1 * b
-            out[s, j, 1] = (m[i, 1] * a3 + m[i + 1, 1] * b3) / six_h + cy0 * a + cy1 * b
-
-
-def sample_splines(knots: FloatArray, n_samples: int) -> FloatArray:
-    """Sample a batch of natural cubic splines at equal parameter steps.
-
-    Parameters
-    ----------
-    knots : ndarray, shape (S, U, 2)
-        Knots of S splines (U >= 2 each).
-    n_samples : int
-        J, samples per spline, ends included.
-
-    Returns
-    -------
-    ndarray, shape (S, J, 2)
-        ``s_j`` of eq. (5) for every spline.
-    """
-    knots = np.ascontiguousarray(knots, dtype=np.float64)
-    if knots.ndim != 3 or knots.shape[1] < 2 or knots.shape[2] != 2:
-        raise ValueError(f"knots must have shape (S, U >= 2, 2), got {knots.shape}")
-    out = np.empty((knots.shape[0], n_samples, 2))
-    _sample_batch(knots, np.linspace(0.0, 1.0, n_samples), out)
-    return out
 
 
 @jit
@@ -224,213 +90,6 @@ def _arc_length_at(
         j = idx[i]
         x = 2.0 * (t[i] - tb[j]) / (tb[j + 1] - tb[j]) - 1.0
         out[i] = lb[j] + _legendre_sum(integral, j, min(max(x, -1.0), 1.0))
-
-
-def polyline_length(points: FloatArray) -> float:
-    """Sum of the chords of a polyline ``points`` (N, 2), metres; ``inf`` for an empty one (no path)."""
-    pts = np.asarray(points, dtype=float)
-    if pts.shape[0] == 0:
-        return math.inf
-    seg = np.diff(pts, axis=0)
-    return float(np.hypot(seg[:, 0], seg[:, 1]).sum())
-
-
-def solve_tridiagonal(lower: FloatArray, diag: FloatArray, upper: FloatArray, b: FloatArray) -> FloatArray:
-    """``x`` with ``A x = b`` for the tridiagonal ``A`` of diagonals ``lower`` (n-1,), ``diag`` (n,),
-    ``upper`` (n-1,); ``b`` (n,) or (n, M), one system per column.
-
-    LAPACK's ``dgtsv`` (Gaussian elimination with partial pivoting, the
-    routine :func:`scipy.linalg.solve_banded` calls for one lower and one upper
-    diagonal) transcribed operation for operation, in the same order, so the
-    solution is the one scipy returns to the last bit (the tests check it on
-    systems that pivot and systems that do not).
-
-    Written out rather than imported: importing any of scipy.linalg imports
-    all of it, ~0.1 s, the largest single import of a warm ``splinepath plan``
-    that would otherwise need no scipy.linalg. The loop runs over the n rows
-    in Python (the columns of ``b`` in numpy), ~3.5 us a row: ~0.6 ms for the
-    170 knots of a bundled scenario's curve.
-
-    Raises
-    ------
-    numpy.linalg.LinAlgError
-        ``A`` is singular (a zero pivot), as scipy does.
-    """
-    dl, d, du = (np.asarray(v, dtype=float).tolist() for v in (lower, diag, upper))
-    x = np.array(b, dtype=float)
-    n = len(d)
-    if len(dl) != n - 1 or len(du) != n - 1 or x.shape[0] != n:
-        raise ValueError(f"diagonals of sizes {len(dl)}, {n}, {len(du)} do not fit b of shape {x.shape}")
-    # elimination; dl[i] ends as the fill-in of the second upper diagonal
-    for i in range(n - 1):
-        if abs(d[i]) >= abs(dl[i]):  # no row interchange
-            if d[i] == 0.0:
-                raise np.linalg.LinAlgError("singular matrix")
-            fact = dl[i] / d[i]
-            d[i + 1] = d[i + 1] - fact * du[i]
-            x[i + 1] = x[i + 1] - fact * x[i]
-            dl[i] = 0.0
-        else:  # interchange rows i and i + 1
-            fact = d[i] / dl[i]
-            d[i] = dl[i]
-            temp = d[i + 1]
-            d[i + 1] = du[i] - fact * temp
-            if i < n - 2:
-                dl[i] = du[i + 1]
-                du[i + 1] = -fact * dl[i]
-            du[i] = temp
-            row = x[i].copy()
-            x[i] = x[i + 1]
-            x[i + 1] = row - fact * x[i + 1]
-    if d[n - 1] == 0.0:
-        raise np.linalg.LinAlgError("singular matrix")
-    # back substitution
-    x[n - 1] = x[n - 1] / d[n - 1]
-    if n > 1:
-        x[n - 2] = (x[n - 2] - du[n - 2] * x[n - 1]) / d[n - 2]
-    for i in range(n - 3, -1, -1):
-        x[i] = (x[i] - du[i] * x[i + 1] - dl[i] * x[i + 2]) / d[i]
-    return x
-
-
-def cubic_coefficients(
-    t: FloatArray, y: FloatArray, start: FloatArray | None = None, end: FloatArray | None = None
-) -> FloatArray:
-    """Pieces of the C2 cubic spline through ``y`` at breakpoints ``t``, natural or clamped at each end.
-
-    Exactly :class:`scipy.interpolate.CubicSpline` with ``bc_type`` ``(2, 0)``
-    (natural) or ``(1, start)`` / ``(1, end)`` (clamped): the first derivatives
-    at the knots solve scipy's tridiagonal system by the same elimination as
-    the LAPACK routine scipy calls for it (:func:`solve_tridiagonal`), then the
-    pieces are scipy's cubic Hermite ones, so the coefficients agree with
-    scipy's to the last bit (the tests check it).
-
-    Parameters
-    ----------
-    t : ndarray, shape (U,)
-        Strictly increasing breakpoints, U >= 2.
-    y : ndarray, shape (U, M)
-        Values at the breakpoints (M independent curves or coordinates).
-    start, end : ndarray, shape (M,), optional
-        Clamped first derivative at that end; None: natural (zero second derivative).
-
-    Returns
-    -------
-    ndarray, shape (4, U-1, M)
-        Highest power first, local to each piece (scipy's ``PPoly.c``).
-    """
-    dx = np.diff(t)
-    dxr = dx[:, None]
-    slope = np.diff(y, axis=0) / dxr
-    # the banded layout of scipy.linalg.solve_banded: row 0 the upper diagonal, row 1 the
-    # diagonal, row 2 the lower one
-    a = np.zeros((3, t.size))
-    b = np.empty(y.shape)
-    a[1, 1:-1] = 2 * (dx[:-1] + dx[1:])
-    a[0, 2:] = dx[:-1]
-    a[-1, :-2] = dx[1:]
-    b[1:-1] = 3 * (dxr[1:] * slope[:-1] + dxr[:-1] * slope[1:])
-    if start is None:  # zero second derivative
-        a[1, 0] = 2 * dx[0]
-        a[0, 1] = dx[0]
-        b[0] = 3 * (y[1] - y[0])
-    else:
-        a[1, 0] = 1
-        a[0, 1] = 0
-        b[0] = start
-    if end is None:
-        a[1, -1] = 2 * dx[-1]
-        a[-1, -2] = dx[-1]
-        b[-1] = 0.0 + 3 * (y[-1] - y[-2])  # scipy adds 0.5 * 0 * dx^2: +0.0, never -0.0
-    else:
-        a[1, -1] = 1
-        a[-1, -2] = 0
-        b[-1] = end
-    s = solve_tridiagonal(a[2, :-1], a[1], a[0, 1:], b)
-    tt = (s[:-1] + s[1:] - 2 * slope) / dxr
-    return np.stack((tt / dxr, (slope - s[:-1]) / dxr - tt, s[:-1], y[:-1]))
-
-
-def evaluate_pieces(t: FloatArray, c: FloatArray, s: FloatArray, order: int = 0) -> FloatArray:
-    """The ``order``-th derivative at ``s`` (shape (N,), within ``[t[0], t[-1]]``) of the piecewise
-    cubic ``c`` (4, U-1, M) on breakpoints ``t``, shape (N, M); each point in the piece
-    ``t[i] <= s < t[i+1]`` (the last piece closed), summed in increasing powers as scipy's
-    ``PPoly`` does."""
-    if order < 0:
-        raise ValueError(f"derivative order must be >= 0, got {order}")
-    idx = np.searchsorted(t, s, side="right")
-    idx -= 1
-    np.clip(idx, 0, t.size - 2, out=idx)
-    ds = (s - t.take(idx))[:, None]
-    res = np.zeros((s.size, c.shape[2]))
-    z: FloatArray | None = None  # ds ** (kp - order), built by products as scipy builds it
-    for kp in range(order, 4):
-        term = c[3 - kp].take(idx, axis=0)
-        if z is not None:
-            term *= z
-        if order:
-            term *= float(math.prod(range(kp, kp - order, -1)))
-        res += term
-        if kp < 3:
-            z = ds if z is None else z * ds
-    return res
-
-
-def heading_tangent(yaw: float, speed: float = 1.0) -> FloatArray:
-    """End tangent ``speed * (cos yaw, sin yaw)`` for a heading ``yaw`` (radians), shape (2,).
-
-    With chord-length parameters the curve's speed ``|c'|`` is close to 1, so
-    the default ``speed=1`` asks for a tangent of natural size.
-    """
-    if not (math.isfinite(yaw) and math.isfinite(speed) and speed > 0):
-        raise ValueError(f"a heading needs a finite yaw and a speed > 0, got yaw {yaw!r}, speed {speed!r}")
-    return np.array([speed * math.cos(yaw), speed * math.sin(yaw)])
-
-
-def basis_matrix(
-    t: FloatArray, s: FloatArray, order: int = 0, *, clamped: tuple[bool, bool] = (False, False)
-) -> FloatArray:
-    """The linear map from knots (and clamped end tangents) to spline samples.
-
-    For the cubic spline on breakpoints ``t`` whose start (end) is clamped to a
-    first derivative when ``clamped[0]`` (``clamped[1]``) is true and natural
-    otherwise,
-
-    ``PathSpline(knots, t, start_tangent=T0, end_tangent=T1)(s, order) == B @ X``
-
-    where ``X = vstack([knots, T0, T1])`` holds the U knots followed by the
-    tangent of each clamped end (in that order; an unclamped end has no row).
-
-    Parameters
-    ----------
-    t : ndarray, shape (U,)
-        Increasing breakpoints.
-    s : ndarray, shape (N,)
-        Parameters in ``[t[0], t[-1]]``.
-    order : int
-        Derivative order, 0 to 3.
-    clamped : (bool, bool)
-        Which ends are clamped.
-
-    Returns
-    -------
-    ndarray, shape (N, U + clamped[0] + clamped[1])
-    """
-    t = np.asarray(t, dtype=float)
-    s = np.asarray(s, dtype=float)
-    u = t.size
-    s_flat = s.ravel()
-    # one spline per unit input: the knots (clamped ends held at zero tangent), then each
-    # clamped end's tangent (knots at zero), each solved as scipy solved them before
-    start = np.zeros(u) if clamped[0] else None
-    end = np.zeros(u) if clamped[1] else None
-    cols = [evaluate_pieces(t, cubic_coefficients(t, np.eye(u), start, end), s_flat, order)]
-    zeros = np.zeros((u, 1))
-    if clamped[0]:
-        cols.append(evaluate_pieces(t, cubic_coefficients(t, zeros, np.ones(1), np.zeros(1) if clamped[1] else None), s_flat, order))
-    if clamped[1]:
-        cols.append(evaluate_pieces(t, cubic_coefficients(t, zeros, np.zeros(1) if clamped[0] else None, np.ones(1)), s_flat, order))
-    return np.concatenate(cols, axis=-1).reshape(s.shape + (u + clamped[0] + clamped[1],))
 
 
 @dataclass(frozen=True)

@@ -50,14 +50,13 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..errors import NoPathExists, NoPathFound, SettingsError
 from ..world.scenario import DEFAULT_CLEARANCE_SHAPE, Scenario, bundled_all
 from .grid import WARM_UP_WORLD, Grid, PlannerSpec, RunOutcome
 from .store import StoredRun
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 #: the grid's planner kind (an import path, so that local processes and Dask workers load it)
 KIND = "splinepath.experiments.comparison:compare_planner"

@@ -36,13 +36,12 @@ from datetime import datetime, timezone
 from typing import Any, Protocol
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..errors import SplinepathError
 from ..request import parse_settings
 from ..world.scenario import Scenario
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 #: how a task's planner seed is made from the grid's seed
 SEED_DERIVED = "derived"

@@ -19,19 +19,18 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import NDArray
 
 from .claims import Claim
 from .records import STAGES, RunRecord
 from .records import shortening_pct
 from .summaries import PAPER_SHORTENING_PCT, PaperRow, ScenarioSummary, Spread
 from .summaries import short_name as _short
+from .._types import FloatArray
 
 if TYPE_CHECKING:
     from .reproduction import Reproduction
     from .store import Store, StoredRun
 
-FloatArray = NDArray[np.float64]
 
 
 def _num(x: float | int | bool | None, fmt: str) -> str:

@@ -21,7 +21,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..io.plotting import PlanDrawing
 from ..errors import SplinepathError
@@ -32,8 +31,8 @@ from .records import RunRecord, RunStatus
 from .runner import Callback, GridRun, default_jobs, run_grid
 from .store import Store, StoredRun, StoreError
 from .summaries import ScenarioSummary, summarize
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 #: file name of the store in a reproduction's folder
 STORE_NAME = "runs.sqlite"

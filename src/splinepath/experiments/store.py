@@ -38,13 +38,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..errors import SplinepathError
 from ..world.scenario import Scenario
 from .grid import RunOutcome, Task, canonical, world_family, world_json
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 #: bump when a table or column changes meaning; README documents each version
 SCHEMA_VERSION = 1

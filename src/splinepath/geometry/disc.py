@@ -5,12 +5,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from .._jit import jit
 from .edge import point_segment_distance
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 @jit

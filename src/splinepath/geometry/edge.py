@@ -12,11 +12,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from .._jit import jit
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 def point_segment_distances(points: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:

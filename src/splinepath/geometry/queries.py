@@ -12,16 +12,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from . import box, disc, edge
 from .._jit import jit
 from .index import cell_x, cell_y, segment_columns
 from .world import World
+from .._types import BoolArray, FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
 
 
 # -- one primitive -----------------------------------------------------------

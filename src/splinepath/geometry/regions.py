@@ -36,8 +36,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 #: segments per quarter circle of the unions' round parts
 QUAD_SEGS = 16

@@ -12,10 +12,10 @@ from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from .plotting import PlanDrawing, new_figure, plot_result, plot_scenario
 from ..world.scenario import Scenario
+from .._types import FloatArray
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -24,7 +24,6 @@ if TYPE_CHECKING:
     from ..planners.exact.optimum import OptimalPath
     from ..results import PlanResult
 
-FloatArray = NDArray[np.float64]
 
 _PANEL_LETTERS = "abcdefghijklmnopqrstuvwxyz"
 

@@ -8,9 +8,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..world.scenario import DEFAULT_CLEARANCE_SHAPE, Raster, Scenario
+from .._types import FloatArray
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -20,7 +20,6 @@ if TYPE_CHECKING:
 
     from ..results import PlanResult
 
-FloatArray = NDArray[np.float64]
 
 START_COLOR = "tab:orange"
 GOAL_COLOR = "black"

@@ -32,7 +32,7 @@ METHODS: dict[str, MethodInfo] = {info.name: info for info in (
     MethodInfo("paper", PaperSettings, "paper.method:run",
                "the paper's: RRT*, dilution (eq. 4), a cubic spline through shifted knots, VCT-PSO over Cr (eq. 8), "
                "then the same certificate",
-               kernels=(*_GEOMETRY_KERNELS, "curves/spline.py", "planners/sampling/rrt_star.py")),
+               kernels=(*_GEOMETRY_KERNELS, "curves/cubic.py", "planners/sampling/rrt_star.py")),
 )}
 
 #: the method :func:`splinepath.plan` runs unless told otherwise

@@ -35,13 +35,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..errors import MotionError, TurnTooTight
 from ..curves.spline import PathSpline
 from .robot import RobotModel
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 #: sub-samples per grid interval at which the speed caps are evaluated (even)
 CAP_SUBSAMPLES = 4

@@ -7,14 +7,13 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..errors import MotionError
 from ..curves.spline import PathSpline
 from .profile import VelocityProfile, velocity_profile
 from .robot import RobotModel
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 class _HasSpline(Protocol):

@@ -24,15 +24,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..curves.arcs import ArcPath
-from ..curves.spline import polyline_length
+from ..curves.arcs import polyline_length
 from ..verify.certificate import Certificate, CubicCurve
 from ..world.collision import CollisionChecker
 from ..errors import ScenarioError
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 __all__ = [
     "Planner",

@@ -49,8 +49,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..world.collision import CollisionChecker
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 class CubicCurve(Protocol):

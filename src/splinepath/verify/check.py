@@ -44,8 +44,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ScenarioError, SettingsError
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 #: accepted names of the two clearance models
 SQUARE = "square"

@@ -26,8 +26,8 @@ from numpy.polynomial import polynomial as P
 from numpy.typing import NDArray
 
 from ..curves.spline import PathSpline
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 class CurvatureStatus(str, enum.Enum):

@@ -5,12 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..world.collision import CollisionChecker
 from ..curves.spline import PathSpline
+from .._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

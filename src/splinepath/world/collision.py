@@ -19,7 +19,6 @@ import math
 from typing import Any, NamedTuple
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..errors import ScenarioError
 from ..geometry import queries
@@ -36,10 +35,8 @@ from ..geometry.world import (
     tangent_circles,
 )
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
+from .._types import BoolArray, FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
 
 __all__ = [
     "Circles", "CollisionChecker", "ConvexPieces", "PreparedWorld", "Proximity", "Separation", "prepare", "scratch_for",

@@ -55,15 +55,12 @@ from typing import Any
 
 import numpy as np
 import yaml
-from numpy.typing import NDArray
 
 from ..errors import GoalInCollision, MapError, StartInCollision
 from .scenario import Scenario
 from .shapes import Rectangle
+from .._types import BoolArray, FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 #: Largest map read, in cells (rows x cols): 200 million cells take 200 MB as
 #: a boolean grid and several times that while decoding.

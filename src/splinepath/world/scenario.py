@@ -22,6 +22,7 @@ from ..motion.robot import RobotModel, check_robot_keys
 from .shapes import Circle, Polygon, Rectangle, Shape, as_obstacle, obstacle_from_dict
 from .shapes._numbers import finite_numbers
 from .validation import check_precision, check_scenario_fields
+from .._types import FloatArray
 
 
 
@@ -53,7 +54,6 @@ class Raster(Protocol):
     def covers(self, bounds: FloatArray) -> NDArray[np.bool_]:
         """Whether each box (M, 4) is exactly a block of obstacle cells, shape (M,)."""
 
-FloatArray = NDArray[np.float64]
 
 #: How a clearance R is kept: "disc" (default) keeps a Euclidean distance R
 #: from every obstacle and the border (a disc robot); "square" grows each

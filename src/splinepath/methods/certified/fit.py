@@ -39,17 +39,16 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...curves.arcs import ArcPath
 from ...curves.spline import PathSpline, chord_parameters
-from ...curves.spline import basis_matrix as spline_basis
+from ...curves.cubic import basis_matrix as spline_basis
 from ...verify.certificate import Certificate
 from ...world.collision import CollisionChecker
 from .objectives import EnergyTerm, length_terms, sample_parameters, time_terms
 from .rounding import SmoothingResult, certify_timed, rounded_start
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,6 @@ import time
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...curves.arcs import Arc, ArcPath
 from ...errors import NoPathExists, NoPathFound
@@ -36,11 +35,11 @@ from ...planners.registry import planner_info
 from ...results import FrontEnd
 from ...world.collision import CollisionChecker
 from .settings import BudgetPlan
+from ..._types import FloatArray
 
 if TYPE_CHECKING:
     from ...planners.sampling.rrt_star import RRTStarResult
 
-FloatArray = NDArray[np.float64]
 
 
 def __getattr__(name: str) -> object:

@@ -21,9 +21,8 @@ import dataclasses
 import time
 
 import numpy as np
-from numpy.typing import NDArray
 
-from ...curves.spline import heading_tangent
+from ...curves.cubic import heading_tangent
 from ...motion.robot import RobotModel
 from ...results import FrontEnd, OptimizeResult
 from ...verify.curvature import CurvatureCertificate, certify_curvature
@@ -34,8 +33,8 @@ from .front_end import find_front_end
 from .objectives import EnergyTerm, energy_term, surrogate_value
 from .rounding import SmoothingResult
 from .settings import CertifiedSettings
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 #: the fit aims this factor above a turn radius it must prove, then 1.2 times higher per failed proof
 TURN_AIM = 1.05

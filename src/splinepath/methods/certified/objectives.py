@@ -43,12 +43,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..._jit import jit, jit_inline
 from ...curves.spline import PathSpline
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 def sample_parameters(t: FloatArray, per_piece: int) -> FloatArray:

@@ -56,8 +56,8 @@ from ...curves.spline import PathSpline
 from ...verify.certificate import Certificate, certify
 from ...world.collision import CollisionChecker
 from .objectives import sample_parameters
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 TWO_PI = 2.0 * math.pi
 

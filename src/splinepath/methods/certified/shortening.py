@@ -14,11 +14,10 @@ Two steps, both through the checker only:
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 def shortcut(path: FloatArray, checker: CollisionChecker) -> FloatArray:

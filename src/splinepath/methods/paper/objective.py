@@ -5,14 +5,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
-from ...curves.spline import sample_splines
+from ...curves.cubic import sample_splines
 
-FloatArray = NDArray[np.float64]
 
 from .settings import DELTA_DOMAIN, DELTA_OBSTACLE
+from ..._types import FloatArray
 
 __all__ = ["DELTA_DOMAIN", "DELTA_OBSTACLE", "CrObjective", "domain_penalty", "obstacle_penalty", "shift_bounds"]
 

@@ -15,8 +15,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ...results import OptimizeResult
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 def _as_bounds(bounds: ArrayLike) -> tuple[FloatArray, FloatArray]:

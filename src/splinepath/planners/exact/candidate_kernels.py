@@ -20,9 +20,8 @@ from ..._jit import jit, jit_inline
 from .lattice_bound import (
     bound_one, crosses_blocked, fan_of_bin, pseudo_angle, ray_blocked_at, ray_proven_at,
 )
+from ..._types import FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 TWO_PI = 2.0 * math.pi
 

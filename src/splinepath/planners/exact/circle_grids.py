@@ -15,9 +15,8 @@ from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
 from .candidate_kernels import CONE_TOLERANCE, TWO_PI
+from ..._types import FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 #: :func:`circle_cells`' grid: cells' boxes, radii, starts and items; blocks' boxes, radii and starts
 CircleCells = tuple[FloatArray, FloatArray, IntArray, IntArray, FloatArray, FloatArray, IntArray]

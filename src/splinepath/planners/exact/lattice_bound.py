@@ -79,9 +79,8 @@ from numpy.typing import NDArray
 
 from ..._jit import jit, jit_inline
 from ...world.collision import CollisionChecker
+from ..._types import BoolArray, FloatArray
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 #: the moves of the lattice: (di, dj) with 0 <= dj <= di (the others by symmetry)
 MOVES = ((1, 0), (5, 1), (4, 1), (3, 1), (2, 1), (3, 2), (1, 1))

@@ -69,8 +69,8 @@ from shapely.geometry.polygon import orient
 from ...world.collision import PreparedWorld
 from ...errors import GoalInCollision, NoPathExists, NoPathFound, StartInCollision
 from ...world.scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
 #: segments per quarter circle of a grown obstacle's rounded corner (clearance > 0)

@@ -22,9 +22,8 @@ from ...world.collision import CollisionChecker
 from .candidate_kernels import arc_delta_one, first_live, shell
 from .circle_grids import ArcSamples, GrownCircles
 from .lattice_bound import DistanceBound, bound_in_boxes, bound_one
+from ..._types import FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 #: a lattice's arguments to :func:`~splinepath.planners.exact.candidate_kernels.shell`: its blocked
 #: cells, origin x, y and cell side (no cells: none used)

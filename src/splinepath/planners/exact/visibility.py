@@ -114,7 +114,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...curves.arcs import Arc, Segment
 from ...world.collision import CollisionChecker, Separation
@@ -126,9 +125,8 @@ from .candidate_kernels import TWO_PI
 from .circle_grids import ArcSamples, grown_circles
 from .lattice_bound import DistanceBound, goal_bound, lattice, ray_field
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
+from ..._types import FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 #: validity tolerance, relative to the domain's diagonal
 RELATIVE_TOLERANCE = 1e-9

@@ -43,10 +43,8 @@ from ...world.collision import CollisionChecker
 from ...errors import SettingsError
 from ..._jit import jit
 from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish
+from ..._types import BoolArray, FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 
 #: the names of earlier versions: a grid plan's result and status are the planners' own

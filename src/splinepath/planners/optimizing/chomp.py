@@ -41,14 +41,13 @@ import time
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
 from ..base import PlannerResult, as_point, check_count, endpoint_failure, found_or_diverged, positive_budget
 from ..registry import PLANNERS
 from .common import Waypoints, check_positive
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 NAME = "chomp"
 #: its budget when none is given (the registry's record holds it)

@@ -8,13 +8,11 @@ import math
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
 from ..base import resample_polyline
+from ..._types import FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 __all__ = ["Waypoints", "check_positive", "obstacles_within"]
 

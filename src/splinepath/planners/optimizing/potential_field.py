@@ -28,14 +28,13 @@ import time
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
 from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
 from ..registry import PLANNERS
 from .common import check_positive, obstacles_within
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 NAME = "potential_field"
 #: its budget when none is given (the registry's record holds it)

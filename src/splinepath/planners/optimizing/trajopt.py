@@ -37,15 +37,13 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
 from ..base import PlannerResult, as_point, check_count, endpoint_failure, found_or_diverged, positive_budget
 from ..registry import PLANNERS
 from .common import Waypoints, check_positive, obstacles_within
+from ..._types import FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 NAME = "trajopt"
 #: its budget when none is given (the registry's record holds it)

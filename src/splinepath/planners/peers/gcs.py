@@ -67,10 +67,10 @@ from ...verify.certificate import CertificateStatus, certify
 from ...world.collision import CollisionChecker, ConvexPieces
 from ...errors import SettingsError, SplinepathError
 from ...curves.piecewise import PiecewiseCubic
-from ..base import FloatArray, PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
 from ..registry import PLANNERS
+from ..._types import FloatArray, IntArray
 
-IntArray = NDArray[np.int64]
 
 __all__ = ["GcsUnavailable", "box_adjacency", "free_boxes", "gcs", "is_box_world", "world_boxes"]
 

@@ -15,7 +15,6 @@ import time
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker
 from ..base import (
@@ -29,8 +28,8 @@ from ..base import (
 )
 from ..registry import PLANNERS
 from .samples import uniform_samples
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 NAME = "prm_star"
 #: its budget when none is given (the registry's record holds it)

@@ -14,7 +14,6 @@ import time
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..._jit import jit
 from ...world.collision import CollisionChecker, scratch_for, segment_free
@@ -22,9 +21,8 @@ from ..base import PlannerResult, PlannerStatus, as_point, finish, positive_budg
 from ..registry import PLANNERS
 from .samples import check_goal_bias, goal_biased_samples
 from .tree import branch_to_goal, nearest, nearest_numpy, steer, steer_numpy, uses_compiled_loop
+from ..._types import FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 NAME = "rrt"
 #: its budget when none is given (the registry's record holds it)

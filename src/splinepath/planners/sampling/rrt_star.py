@@ -26,20 +26,18 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...world.collision import CollisionChecker, scratch_for, segment_free
 from ..._jit import jit
-from ...curves.spline import polyline_length
+from ...curves.arcs import polyline_length
 from ...errors import NoPathFound
 from ...world.scenario import Scenario
 from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
 from ..registry import PLANNERS
 from .samples import check_goal_bias, goal_biased_samples
 from .tree import branch_to_goal, nearest, nearest_numpy, steer, steer_numpy, uses_compiled_loop
+from ..._types import FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 
 NAME = "rrt_star"

@@ -8,9 +8,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import NDArray
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 __all__ = ["check_goal_bias", "goal_biased_samples", "uniform_samples"]
 

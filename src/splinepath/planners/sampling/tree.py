@@ -9,13 +9,11 @@ they run once an iteration, and a call would cost as much as the work.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..._jit import jit_inline
 from ...world.collision import CollisionChecker
+from ..._types import FloatArray, IntArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 __all__ = ["branch_to_goal", "nearest", "nearest_numpy", "steer", "steer_numpy", "uses_compiled_loop"]
 

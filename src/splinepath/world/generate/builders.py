@@ -12,11 +12,10 @@ from typing import Any
 
 import numpy as np
 import shapely
-from numpy.typing import NDArray
 
 from ..shapes import Circle, Polygon, Rectangle, Shape
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 __all__ = [
     "FloatArray",

@@ -14,9 +14,8 @@ from collections.abc import Mapping
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
-from numpy.typing import NDArray
+from ..._types import FloatArray
 
-FloatArray = NDArray[np.float64]
 
 
 class PrimitiveSink(Protocol):

@@ -11,7 +11,8 @@ import numpy as np
 
 from ...errors import ScenarioError
 from ._numbers import finite_number, finite_numbers
-from .base import FloatArray, PrimitiveSink
+from ..._types import FloatArray
+from .base import PrimitiveSink
 
 
 @dataclass(frozen=True)

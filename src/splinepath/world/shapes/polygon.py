@@ -14,7 +14,8 @@ import numpy as np
 
 from ...errors import ScenarioError
 from ._numbers import point_list
-from .base import FloatArray, PrimitiveSink
+from ..._types import FloatArray
+from .base import PrimitiveSink
 
 Ring = tuple[tuple[float, float], ...]
 
