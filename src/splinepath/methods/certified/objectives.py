@@ -78,35 +78,40 @@ def length_terms(
     f = 0.0
     g0 = np.zeros((n, 2))
     for j in range(n - 1 if with_length else 0):
-        dx = s[j + 1, 0] - s[j, 0]
-        dy = s[j + 1, 1] - s[j, 1]
-        seg = max(math.hypot(dx, dy), 1e-300)
-        f += seg
-        g0[j, 0] -= dx / seg
-        g0[j, 1] -= dy / seg
-        g0[j + 1, 0] += dx / seg
-        g0[j + 1, 1] += dy / seg
+        f += add_segment(s, g0, j, 1.0)
     g1 = np.zeros((n, 2))
     g2 = np.zeros((n, 2))
     if radius > 0.0:
         for j in range(n):
-            xp, yp = d1[j, 0], d1[j, 1]
-            xpp, ypp = d2[j, 0], d2[j, 1]
-            q = max(xp * xp + yp * yp, 1e-300)
-            q15 = q**1.5
-            c = xp * ypp - yp * xpp
-            kappa = c / q15
+            kappa = curvature_at(d1, d2, j)
             v = (abs(kappa) * radius - 1.0) * radius
             if v <= 0.0:
                 continue
             f += mu * v * v
-            dk = 2.0 * mu * v * radius * radius * (1.0 if kappa > 0.0 else -1.0)
-            q25 = q15 * q
-            g1[j, 0] = dk * (ypp / q15 - 3.0 * c * xp / q25)
-            g1[j, 1] = dk * (-xpp / q15 - 3.0 * c * yp / q25)
-            g2[j, 0] = dk * (-yp / q15)
-            g2[j, 1] = dk * (xp / q15)
+            add_curvature_gradient(g1, g2, j, 2.0 * mu * v * radius * radius * (1.0 if kappa > 0.0 else -1.0), d1, d2)
     return f, g0, g1, g2
+
+
+@jit_inline
+def add_segment(s: FloatArray, g0: FloatArray, j: int, scale: float) -> float:
+    """The length of the chord from sample ``j`` to ``j + 1``; ``scale`` times its gradient is added to ``g0``."""
+    dx = s[j + 1, 0] - s[j, 0]
+    dy = s[j + 1, 1] - s[j, 1]
+    seg = max(math.hypot(dx, dy), 1e-300)
+    g0[j, 0] -= scale * dx / seg
+    g0[j, 1] -= scale * dy / seg
+    g0[j + 1, 0] += scale * dx / seg
+    g0[j + 1, 1] += scale * dy / seg
+    return seg
+
+
+@jit_inline
+def curvature_at(d1: FloatArray, d2: FloatArray, j: int) -> float:
+    """``kappa = (x' y'' - y' x'') / |s'|^3`` at sample ``j`` (from its first and second derivatives)."""
+    xp, yp = d1[j, 0], d1[j, 1]
+    xpp, ypp = d2[j, 0], d2[j, 1]
+    q = max(xp * xp + yp * yp, 1e-300)
+    return float((xp * ypp - yp * xpp) / q**1.5)
 
 
 @jit_inline
@@ -148,12 +153,7 @@ def time_terms(
     g2 = np.zeros((n, 2))
     f = 0.0
     for j in range(n - 1):
-        xp, yp = d1[j, 0], d1[j, 1]
-        xpp, ypp = d2[j, 0], d2[j, 1]
-        q = max(xp * xp + yp * yp, 1e-300)
-        q15 = q**1.5
-        c = xp * ypp - yp * xpp
-        kappa = c / q15
+        kappa = curvature_at(d1, d2, j)
         k = math.sqrt(kappa * kappa + eps * eps)
         u0 = 1.0 / v_max
         acc = u0**p
@@ -168,15 +168,9 @@ def time_terms(
             dacc += p * u2 ** (p - 1.0) / omega
         w = acc ** (1.0 / p)
         dw_dk = w ** (1.0 - p) / p * dacc
-        dx = s[j + 1, 0] - s[j, 0]
-        dy = s[j + 1, 1] - s[j, 1]
-        seg = max(math.hypot(dx, dy), 1e-300)
         scale = v_max * w
+        seg = add_segment(s, g0, j, scale)
         f += seg * scale
-        g0[j, 0] -= scale * dx / seg
-        g0[j, 1] -= scale * dy / seg
-        g0[j + 1, 0] += scale * dx / seg
-        g0[j + 1, 1] += scale * dy / seg
         add_curvature_gradient(g1, g2, j, seg * v_max * dw_dk * kappa / k, d1, d2)
     return f, g0, g1, g2
 
@@ -205,10 +199,7 @@ def energy_terms(
     x = np.zeros(n)
     dx_dkappa = np.zeros(n)
     for j in range(n):
-        xp, yp = d1[j, 0], d1[j, 1]
-        xpp, ypp = d2[j, 0], d2[j, 1]
-        q = max(xp * xp + yp * yp, 1e-300)
-        kappa = (xp * ypp - yp * xpp) / q**1.5
+        kappa = curvature_at(d1, d2, j)
         k = math.sqrt(kappa * kappa + eps * eps)
         # w = (u0^p + u1^p + u2^p)^(1/p), scaled by the largest term (p is large)
         u0 = 1.0 / v_max
