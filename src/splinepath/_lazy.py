@@ -4,7 +4,6 @@ paths of earlier layouts, kept importable as facades over the modules that hold 
 from __future__ import annotations
 
 import importlib
-import importlib.abc
 import importlib.machinery
 import sys
 import types
@@ -58,8 +57,9 @@ class _Facade(types.ModuleType):
         return sorted(names)
 
 
-class _LegacyModules(importlib.abc.MetaPathFinder, importlib.abc.Loader):
-    """A finder (last on ``sys.meta_path``) that imports the old module paths of a package as facades."""
+class _LegacyModules:
+    """A finder and loader (last on ``sys.meta_path``; importlib's protocols, without importing
+    ``importlib.abc``) that imports the old module paths of a package as facades."""
 
     def __init__(self, table: Mapping[str, Sequence[str]]) -> None:
         self.table = dict(table)
@@ -67,7 +67,7 @@ class _LegacyModules(importlib.abc.MetaPathFinder, importlib.abc.Loader):
     def find_spec(self, fullname: str, path: Any = None, target: Any = None) -> importlib.machinery.ModuleSpec | None:
         if fullname not in self.table:
             return None
-        return importlib.machinery.ModuleSpec(fullname, self, is_package=True)
+        return importlib.machinery.ModuleSpec(fullname, self, is_package=True)  # type: ignore[arg-type]
 
     def create_module(self, spec: importlib.machinery.ModuleSpec) -> types.ModuleType:
         return _Facade(spec.name, self.table[spec.name])

@@ -15,8 +15,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from ..errors import MotionError
 
 
@@ -78,20 +76,29 @@ ROBOT_FIELDS: dict[str, RobotField] = {
 DRIVE_FIELDS = ("mass", "rolling_resistance", "efficiency", "regeneration")
 
 
+def _numpy_scalar(value: object) -> bool:
+    """A numpy scalar (told without importing numpy: the command line's help reads this module)."""
+    return type(value).__module__ == "numpy" and hasattr(value, "item") and getattr(value, "shape", None) == ()
+
+
+def _numpy_bool(value: object) -> bool:
+    return _numpy_scalar(value) and type(value).__name__ in ("bool_", "bool")
+
+
 def check_field(name: str, value: object) -> object:
     """``value`` as the field ``name`` of :data:`ROBOT_FIELDS` takes it (a Python float, str or bool), or a
     MotionError naming it."""
     spec = ROBOT_FIELDS[name]
     if spec.rule == "bool":
-        if not isinstance(value, (bool, np.bool_)):
+        if not isinstance(value, bool) and not _numpy_bool(value):
             raise MotionError(f"robot {name} must be true or false, got {value!r}")
         return bool(value)
     if spec.rule == "choice":
         if value not in spec.choices:
             raise MotionError(f"robot {name} must be one of {', '.join(map(repr, spec.choices))}, got {value!r}")
         return value
-    if isinstance(value, np.generic) and not isinstance(value, np.bool_):
-        value = value.item()
+    if _numpy_scalar(value) and not _numpy_bool(value):
+        value = value.item()  # type: ignore[attr-defined]
     ok = isinstance(value, (int, float)) and not isinstance(value, bool)
     number = float(value) if ok and math.isfinite(float(value)) else None  # type: ignore[arg-type]
     unit = f" {spec.unit}" if spec.unit else ""
