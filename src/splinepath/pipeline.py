@@ -21,7 +21,7 @@ from threadpoolctl import ThreadpoolController
 
 from .errors import GoalInCollision, InputTypeError, ScenarioError, SettingsError, StartInCollision, TurnTooTight
 from .methods import DEFAULT_METHOD, METHODS, method_info
-from .methods.base import MethodInput, MethodOutput
+from .methods.base import MethodInput, MethodOutput, timed
 from .methods.certified.settings import OBJECTIVES, START_MARGIN_OF_CLEARANCE, CertifiedSettings
 from .methods.paper.settings import PaperSettings
 from .request import PlanRequest, build_request, require_scenario
@@ -209,7 +209,9 @@ def _plan(scenario: Scenario, request: PlanRequest, world: PreparedWorld | None)
         # certificate bounds the square one), penetration into the grown ones.
         metrics = path_metrics(spline, checker.euclidean(), penetration_checker=checker)
     timings = {**out.timings, "total": time.perf_counter() - t_total}
-    traj, energy, warning = _drive(out, request, timings)
+    (traj, energy, warning), t_drive = timed(_drive, out, request)
+    if request.robot.timed:
+        timings["drive"] = t_drive
     return PlanResult(
         scenario=scenario,
         method=request.method,
@@ -246,25 +248,20 @@ def _status(out: MethodOutput) -> PlanStatus:
     return PlanStatus.IN_COLLISION if cert.witness is not None else PlanStatus.UNCERTIFIED
 
 
-def _drive(
-    out: MethodOutput, request: PlanRequest, timings: dict[str, float]
-) -> tuple[Trajectory | None, Energy | None, str | None]:
-    """The robot's motion along the curve when it has a speed limit (the stage ``drive`` in ``timings``):
-    its time-optimal trajectory and, when asked for, its drive energy; or why it has none."""
+def _drive(out: MethodOutput, request: PlanRequest) -> tuple[Trajectory | None, Energy | None, str | None]:
+    """The stage ``drive``: the robot's motion along the curve when it has a speed limit, its
+    time-optimal trajectory and, when asked for, its drive energy; or why it has none."""
     robot = request.robot
     if not robot.timed:
         return None, None, None
     from .motion.energy import drive_energy  # the trajectory's modules: only with a timed robot
     from .motion.trajectory import trajectory_of
 
-    t0 = time.perf_counter()
     try:
         traj = trajectory_of(out.spline, robot)
     except TurnTooTight as exc:
-        timings["drive"] = time.perf_counter() - t0
         return None, None, str(exc)
     energy = drive_energy(traj.profile, robot.drive) if robot.prices_energy or request.settings.prices_energy else None
-    timings["drive"] = time.perf_counter() - t0
     return traj, energy, None
 
 

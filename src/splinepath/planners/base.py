@@ -167,6 +167,15 @@ def check_count(value: Any, label: str) -> None:
         raise ValueError(f"{label} must be an integer >= 1, got {value!r}")
 
 
+def begin_run(
+    budget: int | None, default: int | float | None, what: str, start: Any, goal: Any
+) -> tuple[float, int, FloatArray, FloatArray]:
+    """How every planner's run begins: its clock (``time.perf_counter()``), its budget as an int >= 1
+    (:func:`positive_budget`), and the ends as points (:func:`as_point`)."""
+    t0 = time.perf_counter()
+    return t0, positive_budget(budget, default, what), as_point(start, "start"), as_point(goal, "goal")
+
+
 def positive_budget(budget: int | None, default: int | float | None, what: str) -> int:
     """The budget as an int >= 1 (``default`` when None: the planner's
     ``PLANNERS[name].default_budget``, a whole count), or a sentence saying what is wrong."""

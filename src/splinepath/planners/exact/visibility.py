@@ -117,7 +117,7 @@ import numpy as np
 
 from ...curves.arcs import Arc, Segment
 from ...world.collision import CollisionChecker, Separation
-from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ..base import PlannerResult, PlannerStatus, begin_run, endpoint_failure, finish
 from ..registry import PLANNERS
 from .candidate_kernels import CONE_TOLERANCE as CONE_TOLERANCE
 from .candidate_kernels import RAY_BINS as RAY_BINS
@@ -467,10 +467,7 @@ def visibility(
     ``NO_PATH`` (proven), or ``BUDGET_EXHAUSTED`` past ``budget`` expanded
     states. ``rng`` is not used (the search draws no random numbers).
     """
-    t0 = time.perf_counter()
-    cap = positive_budget(budget, DEFAULT_BUDGET, "expanded states")
-    a = as_point(start, "start")
-    b = as_point(goal, "goal")
+    t0, cap, a, b = begin_run(budget, DEFAULT_BUDGET, "expanded states", start, goal)
     used = {"budget": cap, **settings}
     bad = endpoint_failure(NAME, checker, a, b, t0, used)
     if bad is not None:

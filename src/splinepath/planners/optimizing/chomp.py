@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from ...world.collision import CollisionChecker
-from ..base import PlannerResult, as_point, check_count, endpoint_failure, found_or_diverged, positive_budget
+from ..base import PlannerResult, begin_run, check_count, endpoint_failure, found_or_diverged
 from ..registry import PLANNERS
 from .common import Waypoints, check_positive
 from ..._types import FloatArray
@@ -162,10 +162,7 @@ def chomp(
         ``FOUND`` or ``DIVERGED``; ``cost_history`` holds ``U`` before each
         iteration and after the last.
     """
-    t0 = time.perf_counter()
-    n_iter = positive_budget(budget, DEFAULT_BUDGET, "CHOMP iterations")
-    a = as_point(start, "start")
-    b = as_point(goal, "goal")
+    t0, n_iter, a, b = begin_run(budget, DEFAULT_BUDGET, "CHOMP iterations", start, goal)
     check_count(n_waypoints, "n_waypoints")
     check_positive(eps=eps, lam=lam, eta=eta, max_step=max_step, tol=tol)
     settings: dict[str, Any] = {"budget": n_iter, "n_waypoints": n_waypoints, "eps": eps, "lam": lam,

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from ...world.collision import CollisionChecker
-from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ..base import PlannerResult, PlannerStatus, begin_run, endpoint_failure, finish
 from ..registry import PLANNERS
 from .common import check_positive, obstacles_within
 from ..._types import FloatArray
@@ -102,10 +102,7 @@ def potential_field(
         ``FOUND`` with the descent's polyline, ``LOCAL_MINIMUM`` with the
         polyline up to where it stalled, or ``BUDGET_EXHAUSTED``.
     """
-    t0 = time.perf_counter()
-    n_steps = positive_budget(budget, DEFAULT_BUDGET, "potential-field steps")
-    a = as_point(start, "start")
-    b = as_point(goal, "goal")
+    t0, n_steps, a, b = begin_run(budget, DEFAULT_BUDGET, "potential-field steps", start, goal)
     check_positive(step=step, d_star=d_star, influence=influence, progress=progress)
     if not (math.isfinite(gain) and gain >= 0):
         raise ValueError(f"gain must be a finite number >= 0, got {gain!r}")

@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from ...world.collision import CollisionChecker
-from ..base import PlannerResult, as_point, check_count, endpoint_failure, found_or_diverged, positive_budget
+from ..base import PlannerResult, begin_run, check_count, endpoint_failure, found_or_diverged
 from ..registry import PLANNERS
 from .common import Waypoints, check_positive, obstacles_within
 from ..._types import FloatArray, IntArray
@@ -246,10 +246,7 @@ def trajopt(
         ``FOUND`` or ``DIVERGED``; ``cost_history`` holds the merit
         (objective + penalty at the current ``mu``) after every accepted step.
     """
-    t0 = time.perf_counter()
-    n_qp = positive_budget(budget, DEFAULT_BUDGET, "TrajOpt QP solves")
-    a = as_point(start, "start")
-    b = as_point(goal, "goal")
+    t0, n_qp, a, b = begin_run(budget, DEFAULT_BUDGET, "TrajOpt QP solves", start, goal)
     check_count(n_waypoints, "n_waypoints")
     check_positive(d_check=d_check, mu=mu, max_penalty=max_penalty, trust=trust, min_trust=min_trust, tol=tol)
     if not (math.isfinite(d_safe) and 0 <= d_safe < d_check):

@@ -17,15 +17,7 @@ from typing import Any
 import numpy as np
 
 from ...world.collision import CollisionChecker
-from ..base import (
-    PlannerResult,
-    PlannerStatus,
-    as_point,
-    check_count,
-    finish,
-    positive_budget,
-    straight_or_endpoint_failure,
-)
+from ..base import PlannerResult, PlannerStatus, begin_run, check_count, finish, straight_or_endpoint_failure
 from ..registry import PLANNERS
 from .samples import uniform_samples
 from ..._types import FloatArray
@@ -69,10 +61,7 @@ def prm_star(
         ``FOUND`` with the roadmap's shortest path, or ``BUDGET_EXHAUSTED``
         when start and goal lie in different roadmap components.
     """
-    t0 = time.perf_counter()
-    n_samples = positive_budget(budget, DEFAULT_BUDGET, "PRM* samples")
-    a = as_point(start, "start")
-    b = as_point(goal, "goal")
+    t0, n_samples, a, b = begin_run(budget, DEFAULT_BUDGET, "PRM* samples", start, goal)
     if k is not None:
         check_count(k, "k")
     settings: dict[str, Any] = {"budget": n_samples, "k": k}

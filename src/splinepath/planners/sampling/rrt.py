@@ -17,7 +17,7 @@ import numpy as np
 
 from ..._jit import jit
 from ...world.collision import CollisionChecker, scratch_for, segment_free
-from ..base import PlannerResult, PlannerStatus, as_point, finish, positive_budget, straight_or_endpoint_failure
+from ..base import PlannerResult, PlannerStatus, begin_run, finish, straight_or_endpoint_failure
 from ..registry import PLANNERS
 from .samples import check_goal_bias, goal_biased_samples
 from .tree import branch_to_goal, nearest, nearest_numpy, steer, steer_numpy, uses_compiled_loop
@@ -115,10 +115,7 @@ def rrt(
     PlannerResult
         ``FOUND`` with the tree's branch, or ``BUDGET_EXHAUSTED``.
     """
-    t0 = time.perf_counter()
-    n_iter = positive_budget(budget, DEFAULT_BUDGET, "RRT samples")
-    a = as_point(start, "start")
-    b = as_point(goal, "goal")
+    t0, n_iter, a, b = begin_run(budget, DEFAULT_BUDGET, "RRT samples", start, goal)
     check_goal_bias(goal_bias)
     step = 0.05 * checker.diagonal if step is None else float(step)
     if not step > 0:

@@ -32,7 +32,7 @@ from ..._jit import jit
 from ...curves.arcs import polyline_length
 from ...errors import NoPathFound
 from ...world.scenario import Scenario
-from ..base import PlannerResult, PlannerStatus, as_point, endpoint_failure, finish, positive_budget
+from ..base import PlannerResult, PlannerStatus, begin_run, endpoint_failure, finish
 from ..registry import PLANNERS
 from .samples import check_goal_bias, goal_biased_samples
 from .tree import branch_to_goal, nearest, nearest_numpy, steer, steer_numpy, uses_compiled_loop
@@ -506,10 +506,7 @@ def rrt_star_planner(
     reached the goal. ``info`` holds the tree's figures (``nodes``,
     ``first_solution_iteration``, ``time_limited``).
     """
-    t0 = time.perf_counter()
-    n_iter = positive_budget(budget, DEFAULT_BUDGET, "RRT* iterations")
-    a = as_point(start, "start")
-    b = as_point(goal, "goal")
+    t0, n_iter, a, b = begin_run(budget, DEFAULT_BUDGET, "RRT* iterations", start, goal)
     used = {"budget": n_iter, **settings}
     bad = endpoint_failure(NAME, checker, a, b, t0, used)
     if bad is not None:

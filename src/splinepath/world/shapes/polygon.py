@@ -13,7 +13,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ...errors import ScenarioError
-from ._numbers import point_list
+from .values import point_list
 from ..._types import FloatArray
 from .base import PrimitiveSink
 
