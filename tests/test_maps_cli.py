@@ -33,7 +33,7 @@ def test_a_bare_map_needs_start_and_goal_and_plans_on_the_command_line(tmp_path:
     assert res.exit_code == 1 and "needs a start and a goal" in res.stderr
     out = tmp_path / "r.json"
     res = runner.invoke(app, ["plan", str(yaml_path), "--start", "0.3", "0.3", "--goal", "1.7", "0.3",
-                              "--radius", "0.05", "--margin", "0.01", "--seed", "1", "-o", str(out)])
+                              "--radius", "0.05", "--padding", "0.01", "--seed", "1", "-o", str(out)])
     assert res.exit_code == 0, res.output
     d = json.loads(out.read_text())
     assert d["clearance"] == 0.05 + 0.01 and d["clearance_model"]["shape"] == "disc"

@@ -150,3 +150,33 @@ def test_the_request_is_recorded_whole() -> None:
     text = sp.show_options()
     for name in ("radius", "v_max", "planner", "fit_turn_radius", "objective"):
         assert name in text
+
+
+def test_an_experiment_keeps_the_clearance_of_the_worlds_robot() -> None:
+    from splinepath.experiments.grid import PlannerSpec
+
+    world = sp.Scenario.from_dict({**WORLD, "robot": {"radius": 0.05, "padding": 0.01}})
+    assert PlannerSpec.splinepath("certified").clearance_in(world) == (pytest.approx(0.06), "disc")
+    assert PlannerSpec.splinepath("certified", clearance=0.02).clearance_in(world) == (pytest.approx(0.03), "disc")
+
+
+def test_a_setting_in_scientific_notation_is_a_number() -> None:
+    from splinepath.request import parse_settings
+
+    assert parse_settings(["margin=1e-3", "planner=astar", "n=7"]) == {"margin": 1e-3, "planner": "astar", "n": 7}
+
+
+def test_a_field_given_by_set_and_by_its_flag_is_refused(tmp_path: Path) -> None:
+    res = CliRunner().invoke(app, ["plan", "3", "--seed", "1", "--set", "radius=0.01", "--clearance", "0.02"])
+    assert res.exit_code == 1 and "given by --set and by its own flag" in res.stderr
+
+
+def test_a_huge_number_in_a_robot_section_is_one_sentence() -> None:
+    with pytest.raises(sp.ScenarioError, match="v_max must be a finite number"):
+        sp.Scenario.from_dict({**WORLD, "robot": {"v_max": 10**400}})
+
+
+def test_the_total_time_holds_every_stage_and_the_exact_front_end_reports_its_run() -> None:
+    r = sp.plan(sp.Scenario.from_dict(WORLD), seed=1, v_max=0.3)
+    assert r.timings_s["total"] >= r.timings_s["drive"] + r.timings_s["front_end"]
+    assert r.front_end.info["status"] == "found" and r.front_end.info["iterations"] >= 1

@@ -1,7 +1,10 @@
 """splinepath: smooth, short, collision-free paths for mobile robots.
 
-The paper's method (RRT*, dilution, cubic spline, VCT-PSO) with a continuous
-collision certificate. Start with :func:`plan`.
+A certified C2 spline near the exact shortest path (the default method), and
+the paper's method (RRT*, dilution, cubic spline, VCT-PSO), both judged by a
+continuous collision certificate. Start with :func:`plan`; the folders show the
+architecture (``world``, ``curves``, ``verify``, ``planners``, ``methods``,
+``motion``, ``io``, ``experiments``).
 
 Importing the package is cheap: the public names below are loaded on first
 use (PEP 562), so ``import splinepath`` does not import numba, scipy or
@@ -43,7 +46,7 @@ if TYPE_CHECKING:
     from .world.shapes import Circle, Polygon, Rectangle
     from .curves.spline import PathSpline
 
-from ._version import __version__
+from ._version import __version__ as __version__
 
 #: public name -> the submodule that defines it (imported on first access)
 _LAZY = {

@@ -255,8 +255,9 @@ def _planner_help() -> str:
             "exact shortest path (or a proof that none exists); budget by default: " + "; ".join(rows) + ".")
 
 
-#: flags of robot fields by another name: flag parameter -> (the field, the request's name for it)
-_FLAG_ALIASES = {"clearance": ("radius", "clearance"), "margin": ("padding", "padding")}
+#: flags of robot fields by another name: flag parameter -> (the field, the request's name for it). (0.1's
+#: ``--margin``, added to the radius, is ``--padding``: ``margin`` is the certified fit's setting.)
+_FLAG_ALIASES = {"clearance": ("radius", "clearance")}
 
 
 def _robot_parameters() -> list[inspect.Parameter]:
@@ -335,7 +336,14 @@ def plan(
                 robot[name] = value
         given = {"planner": planner, "objective": objective, "energy_weight": energy_weight,
                  "rrt_iterations": rrt_iterations}
-        flags = {**parse_settings(setting or []), **robot, **{k: v for k, v in given.items() if v is not None}}
+        named = {**robot, **{k: v for k, v in given.items() if v is not None}}
+        sets = parse_settings(setting or [])
+        from .request import ROBOT_ALIASES
+
+        twice = sorted({ROBOT_ALIASES.get(k, k) for k in sets} & {ROBOT_ALIASES.get(k, k) for k in named})
+        if twice:
+            _fail(f"{twice[0]} is given by --set and by its own flag: give it once")
+        flags = {**sets, **named}
         request = make_request(sc, method=method, seed=seed, layers=[("flag", flags)])
         for note in request.notes:
             typer.echo(f"splinepath: note: {note}", err=True)
@@ -503,7 +511,7 @@ def reproduce(
     jobs: Annotated[Optional[int], typer.Option(help="Worker processes (default: all cores).")] = None,
     method: Annotated[str, typer.Option(help="Planning method passed to plan(): 'paper' reproduces the paper.")] = "paper",
     scenario: Annotated[Optional[list[str]], typer.Option("--scenario", "-s", help="Scenario file or bundled name/number; repeat for several (default: the six bundled).")] = None,
-    clearance: Annotated[float, typer.Option(help="Clearance kept from obstacles and the border, metres.")] = 0.0,
+    clearance: Annotated[Optional[float], typer.Option(help="Clearance kept from obstacles and the border, metres (default: each scenario's robot's radius, else 0).")] = None,
     setting: Annotated[Optional[list[str]], typer.Option("--set", help="Override a setting of the method, NAME=VALUE (e.g. rrt_iterations=600); repeatable.")] = None,
     progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
     dask: Annotated[Optional[str], typer.Option(help="Run on Dask: 'local' (a LocalCluster of --jobs workers) or a scheduler address tcp://HOST:8786.")] = None,

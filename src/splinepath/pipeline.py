@@ -208,10 +208,9 @@ def _plan(scenario: Scenario, request: PlanRequest, world: PreparedWorld | None)
         # Square clearance: Euclidean clearance to the real obstacles (the
         # certificate bounds the square one), penetration into the grown ones.
         metrics = path_metrics(spline, checker.euclidean(), penetration_checker=checker)
-    timings = {**out.timings, "total": time.perf_counter() - t_total}
     (traj, energy, warning), t_drive = timed(_drive, out, request)
-    if request.robot.timed:
-        timings["drive"] = t_drive
+    timings = {**out.timings, **({"drive": t_drive} if request.robot.timed else {}),
+               "total": time.perf_counter() - t_total}
     return PlanResult(
         scenario=scenario,
         method=request.method,

@@ -71,8 +71,8 @@ class PlanRequest:
     settings : object
         The method's settings dataclass (``CertifiedSettings``, ``PaperSettings``).
     sources : mapping of str to str
-        Each field that is not at its default -> where its value came from
-        (``"file"``, ``"flag"``, ``"keyword"``, ...).
+        Each field some layer gave -> the layer its value came from (``"file"``, ``"flag"``,
+        ``"keyword"``, ...); the others are at their defaults.
     notes : tuple of str
         One sentence per field two layers gave: which value won.
     """
@@ -125,8 +125,8 @@ def grouped(settings: Any) -> dict[str, dict[str, Any]]:
     return out
 
 
-def _canonical(name: str, aliases: Mapping[str, str]) -> str:
-    return aliases.get(name, ROBOT_ALIASES.get(name, name))
+def _canonical(name: str) -> str:
+    return ROBOT_ALIASES.get(name, name)
 
 
 def _plain(value: Any) -> Any:
@@ -199,14 +199,15 @@ def build_request(
 ) -> PlanRequest:
     """The request of ``method`` (whose settings dataclass is ``settings_cls``): the defaults, then
     ``scenario.robot`` (the file's section, as the layer ``"file"``), then each ``(label, values)``
-    of ``layers`` (a value None is not given). See the module's docstring.
+    of ``layers``. None is a value: a limit unlimited, a heading free, a setting at its own
+    default, where the field takes None (a layer that leaves a field alone does not name it;
+    the command line names only the flags given). See the module's docstring.
 
     Parameters
     ----------
     method : str
     settings_cls : type
-        The method's settings; its ``ALIASES`` (optional) map old names to its fields, and its
-        ``check_robot(robot)`` refuses a robot it cannot plan for.
+        The method's settings; its ``check_robot(robot)`` refuses a robot it cannot plan for.
     seed : int, optional
         Drawn (and recorded) when None.
     others : mapping of str to type, optional
@@ -218,7 +219,6 @@ def build_request(
         An unknown name, a value out of its range or of the wrong type, or fields that cannot go
         together.
     """
-    aliases: Mapping[str, str] = getattr(settings_cls, "ALIASES", {})
     groups = option_groups(settings_cls)
     robot: dict[str, Any] = {}
     settings: dict[str, Any] = {}
@@ -232,7 +232,7 @@ def build_request(
         given_names: dict[str, str] = {}
         unknown = []
         for given, value in values.items():
-            name = _canonical(given, aliases)
+            name = _canonical(given)
             if name not in groups:
                 unknown.append(given)
                 continue
@@ -263,11 +263,6 @@ def build_request(
     checked = as_seed(seed)
     return PlanRequest(method=method, seed=secrets.randbits(32) if checked is None else checked, robot=model,
                        settings=cfg, sources=sources, notes=tuple(notes))
-
-
-def replace_request(request: PlanRequest, **changes: Any) -> PlanRequest:
-    """A copy of ``request`` with some of its fields changed (``seed=``, ``robot=``, ...)."""
-    return dataclasses.replace(request, **changes)
 
 
 def require_scenario(scenario: object) -> None:
@@ -302,9 +297,10 @@ def show_options(settings_cls: type, method: str) -> str:
     for group, rows in by_group.items():
         lines.append(f"  {group}:")
         lines.extend(rows)
-    old = {**ROBOT_ALIASES, **getattr(settings_cls, "ALIASES", {})}
-    if old:
-        lines.append("  earlier names: " + ", ".join(f"{a} = {b}" for a, b in sorted(old.items())))
+    lines.append("  earlier names: " + ", ".join(f"{a} = {b}" for a, b in sorted(ROBOT_ALIASES.items())))
+    if "fit_turn_radius" in units:
+        lines.append("  renamed in 0.2: the certified fit's min_turn_radius (x diagonal) is fit_turn_radius; "
+                     "min_turn_radius is the robot's, in metres, proven on the curve")
     return "\n".join(lines)
 
 
@@ -321,7 +317,13 @@ def parse_settings(items: Sequence[str]) -> dict[str, Any]:
         import yaml
 
         try:
-            out[name.strip()] = yaml.safe_load(value)
+            parsed = yaml.safe_load(value)
         except yaml.YAMLError:
             raise ValueError(f"cannot read the value of setting {item!r}") from None
+        if isinstance(parsed, str):  # YAML 1.1 reads 1e-3 as text: a number is a number
+            try:
+                parsed = float(parsed)
+            except ValueError:
+                pass
+        out[name.strip()] = parsed
     return out

@@ -11,7 +11,6 @@ import enum
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
 
 from .curves.arcs import polyline_length
 from ._types import FloatArray

@@ -1,11 +1,11 @@
 """A continuous curve of cubic polynomial pieces that need not be C2: what a peer planner returns.
 
-:class:`~splinepath.spline.PathSpline` is the C2 spline through knots the
+:class:`~splinepath.curves.spline.PathSpline` is the C2 spline through knots the
 certified method fits. Other planners (Drake's GCS: a piecewise Bézier
 trajectory) return cubic pieces that meet with only C0 or C1 continuity.
 :class:`PiecewiseCubic` holds such a curve in the same form the certificate
 reads (:attr:`breakpoints`, :attr:`coefficients`, :attr:`knots`), so
-:func:`splinepath.certificate.certify` judges it exactly as it judges our own.
+:func:`splinepath.verify.certificate.certify` judges it exactly as it judges our own.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ class PiecewiseCubic:
 
     On piece ``i``, ``c(t) = sum_k coefficients[k, i] * (t - t_i) ** (3 - k)``
     for ``t`` in ``[t_i, t_{i+1}]`` (the layout of
-    :attr:`PathSpline.coefficients <splinepath.spline.PathSpline.coefficients>`).
+    :attr:`PathSpline.coefficients <splinepath.curves.spline.PathSpline.coefficients>`).
 
     Parameters
     ----------

@@ -1,7 +1,7 @@
 """Issue 14's comparison on the engine: every registered planner, raw and as the seed of the certified fit.
 
 One task is (world, planner, seed). :func:`compare_planner` (the grid's
-planner kind :data:`KIND`) runs, on one :class:`~splinepath.collision.CollisionChecker`
+planner kind :data:`KIND`) runs, on one :class:`~splinepath.world.collision.CollisionChecker`
 of the world:
 
 1. **raw**: the planner of :data:`splinepath.planners.PLANNERS` with its
@@ -18,7 +18,7 @@ of the world:
    seed its polyline is the raw one, except OMPL's, whose random stream is
    process-wide; ``smoothed_same_seed`` says which), is shortcut, pulled
    taut and fitted, and the curve is certified or not by
-   :func:`~splinepath.certificate.certify`. Run only when the raw polyline is
+   :func:`~splinepath.verify.certificate.certify`. Run only when the raw polyline is
    certified (without one ``plan`` has nothing to fit: ``smoothed_status``
    ``no_seed``).
 

@@ -38,7 +38,8 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..errors import SplinepathError
-from ..request import parse_settings
+from ..methods import DEFAULT_METHOD
+from ..request import parse_settings as parse_settings  # its home of earlier versions
 from ..world.scenario import Scenario
 from .._types import FloatArray
 
@@ -108,8 +109,26 @@ class PlannerSpec:
 
     @property
     def clearance(self) -> float:
-        """Clearance kept by the planner, metres (the exact optimum is computed with it)."""
+        """The clearance its settings name, metres (0 when they name none; see :meth:`clearance_in`)."""
         return float(self.settings.get("clearance", 0.0))
+
+    def clearance_in(self, world: Scenario) -> tuple[float, str]:
+        """The clearance (metres) and its shape the planner keeps in ``world``, with which its exact
+        optimum is computed: a splinepath method's are its request's (the world's ``robot:`` section
+        under these settings: radius plus padding), another kind's its settings' ``clearance``."""
+        from ..world.scenario import DEFAULT_CLEARANCE_SHAPE
+
+        if self.kind == "splinepath":
+            from ..pipeline import make_request
+
+            options = {**dict(self.settings), **dict(self.budget)}
+            method = options.pop("method", DEFAULT_METHOD)
+            try:
+                request = make_request(world, method=method, seed=0, layers=[("keyword", options)])
+                return request.clearance, request.clearance_shape
+            except SplinepathError:
+                pass  # the run says what is wrong; its optimum is its settings'
+        return self.clearance, self.clearance_shape or DEFAULT_CLEARANCE_SHAPE
 
     @property
     def clearance_shape(self) -> str | None:
@@ -297,7 +316,7 @@ def splinepath_planner(
     from .records import failed_record, record_run
 
     kwargs = {**dict(settings), **dict(budget)}
-    method = str(kwargs.pop("method", "certified"))
+    method = str(kwargs.pop("method", DEFAULT_METHOD))
     try:
         result = plan(scenario, method=method, seed=seed, **kwargs)
         rec = record_run(result, None)
@@ -339,7 +358,7 @@ def _check_splinepath(spec: PlannerSpec) -> None:
     from ..pipeline import check_options
 
     kwargs = {**dict(spec.settings), **dict(spec.budget)}
-    method = str(kwargs.pop("method", "certified"))
+    method = str(kwargs.pop("method", DEFAULT_METHOD))
     check_options(method, **kwargs)  # an unknown method or setting, a bad value: an error now, not per run
 
 
@@ -408,7 +427,7 @@ def warm_up(planners: Sequence[PlannerSpec]) -> float:
     for p in planners:
         if p.kind != "splinepath":
             continue
-        method = str(p.settings.get("method", "certified"))
+        method = str(p.settings.get("method", DEFAULT_METHOD))
         shape = p.clearance_shape
         if (method, shape) in seen:
             continue

@@ -92,7 +92,7 @@ def reproduce_to_folder(
     *,
     seeds: int | Sequence[int] = 10,
     method: str = "paper",
-    clearance: float = 0.0,
+    clearance: float | None = None,
     jobs: int | None = None,
     progress: bool = True,
     dask: str | None = None,
@@ -105,7 +105,6 @@ def reproduce_to_folder(
     anew with ``fresh``.
     """
 
-    from .report import store_report
 
     scs = tuple(bundled_all() if scenarios is None else scenarios)
     folder = Path(out)
@@ -208,7 +207,6 @@ def report_from_store(store_path: str | Path, out: str | Path | None = None) -> 
     and ``store_report.md``; any other store gets ``report.md``. ``out``
     defaults to the store's folder.
     """
-    from .report import store_report
 
     path = Path(store_path)
     if not path.is_file():

@@ -23,8 +23,7 @@ from typing import Any
 import numpy as np
 
 from ..io.plotting import PlanDrawing
-from ..errors import SplinepathError
-from ..world.scenario import DEFAULT_CLEARANCE_SHAPE, Scenario, bundled_all
+from ..world.scenario import Scenario, bundled_all
 from .claims import Claim, assess_claims
 from .grid import SEED_AS_GIVEN, Grid, PlannerSpec, world_sha256
 from .records import RunRecord, RunStatus
@@ -127,6 +126,7 @@ def record_of(run: StoredRun) -> RunRecord:
 def drawing_of(run: StoredRun, world: Scenario, arrays: Mapping[str, FloatArray]) -> PlanDrawing:
     """The :class:`PlanDrawing` of a stored splinepath run."""
     d = run.details
+    clearance, shape = PlannerSpec(run.planner, run.kind, run.settings, run.budget).clearance_in(world)
     return PlanDrawing(
         scenario=world,
         method=str(d.get("method", run.planner)),
@@ -140,17 +140,20 @@ def drawing_of(run: StoredRun, world: Scenario, arrays: Mapping[str, FloatArray]
         status=run.status,
         length=float(run.length or 0.0),
         cr=None if d.get("cr") is None else float(d["cr"]),
-        clearance=float(run.settings.get("clearance", 0.0)),
-        clearance_shape=str(run.settings.get("clearance_shape", DEFAULT_CLEARANCE_SHAPE)),
+        clearance=clearance,
+        clearance_shape=shape,
         max_penetration=float(d.get("max_penetration") or 0.0),
     )
 
 
 def reproduction_grid(
-    scenarios: Sequence[Scenario], seeds: Sequence[int], method: str, clearance: float, settings: Mapping[str, Any]
+    scenarios: Sequence[Scenario], seeds: Sequence[int], method: str, clearance: float | None,
+    settings: Mapping[str, Any],
 ) -> Grid:
-    """The grid of a reproduction: one planner (the method), the seeds as given."""
-    spec = PlannerSpec.splinepath(method, clearance=float(clearance), **dict(settings))
+    """The grid of a reproduction: one planner (the method), the seeds as given; ``clearance`` (None:
+    each scenario's robot's) over the scenarios' ``robot:`` sections, as any setting is."""
+    extra: dict[str, Any] = {} if clearance is None else {"clearance": float(clearance)}
+    spec = PlannerSpec.splinepath(method, **{**extra, **dict(settings)})
     return Grid(tuple(scenarios), (spec,), tuple(int(s) for s in seeds), seed_policy=SEED_AS_GIVEN)
 
 
@@ -184,7 +187,7 @@ def read_reproduction(store: Store, grid: Grid, *, run: GridRun | None = None) -
         if best is not None:
             s = next(s for r, s in runs if r is best)
             drawings[w.name] = drawing_of(s, w, store.arrays(s.id))
-        _, _, path = store.optimum(world_sha256(w), spec.clearance, spec.clearance_shape or DEFAULT_CLEARANCE_SHAPE)
+        _, _, path = store.optimum(world_sha256(w), *spec.clearance_in(w))
         if path is not None:
             optimum_paths[w.name] = path
     return Reproduction(
@@ -252,7 +255,7 @@ def run_reproduction(
     *,
     seeds: int | Sequence[int] = 10,
     method: str = "paper",
-    clearance: float = 0.0,
+    clearance: float | None = None,
     jobs: int | None = None,
     callback: Callback | None = None,
     store: str | Path | None = None,

@@ -97,33 +97,29 @@ def prepare_worker(planners: Sequence[PlannerSpec]) -> float:
 def ensure_optima(store: Store, grid: Grid) -> dict[tuple[str, float, str], float | None]:
     """The exact optimum of every (world, clearance) of the grid, from the store or computed once."""
     from ..planners.exact.optimum import shortest_path
-    from ..world.scenario import DEFAULT_CLEARANCE_SHAPE
 
     out: dict[tuple[str, float, str], float | None] = {}
     for task in grid.tasks():
-        sha, p = task.world_sha256, task.planner
-        shape = p.clearance_shape or DEFAULT_CLEARANCE_SHAPE
-        key = (sha, p.clearance, shape)
+        key = optimum_key(task)
+        sha, clearance, shape = key
         if key in out:
             continue
         store.add_world(task.world, sha)
-        known, length, _ = store.optimum(sha, p.clearance, shape)
+        known, length, _ = store.optimum(sha, clearance, shape)
         if not known:
             try:
-                best = shortest_path(task.world, clearance=p.clearance, shape=shape)
+                best = shortest_path(task.world, clearance=clearance, shape=shape)
                 length, path = float(best.length), best.path
             except SplinepathError:  # no path, or start/goal within the clearance
                 length, path = None, None
-            store.add_optimum(sha, p.clearance, shape, length, path)
+            store.add_optimum(sha, clearance, shape, length, path)
         out[key] = length
     return out
 
 
 def optimum_key(task: Task) -> tuple[str, float, str]:
-    from ..world.scenario import DEFAULT_CLEARANCE_SHAPE
-
-    p = task.planner
-    return (task.world_sha256, p.clearance, p.clearance_shape or DEFAULT_CLEARANCE_SHAPE)
+    """(world, clearance, shape) of the exact optimum a task's run is measured against."""
+    return (task.world_sha256, *task.planner.clearance_in(task.world))
 
 
 def _local_pool(tasks: Sequence[Task], planners: Sequence[PlannerSpec], jobs: int) -> Iterator[tuple[Task, RunOutcome | str]]:

@@ -1,6 +1,6 @@
 """The geometric core behind the collision checker: primitive families, a broad phase, compiled queries.
 
-Only :mod:`splinepath.collision` (the checker) and the shapes' ``lower``
+Only :mod:`splinepath.world.collision` (the checker) and the shapes' ``lower``
 methods use this package; planners, smoothing and verification ask the
 checker.
 """

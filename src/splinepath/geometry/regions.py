@@ -63,7 +63,7 @@ class Regions:
     Parameters
     ----------
     obstacles : sequence of shapes
-        Each with ``to_shapely`` and ``grown_shapely`` (see :mod:`splinepath.shapes`).
+        Each with ``to_shapely`` and ``grown_shapely`` (see :mod:`splinepath.world.shapes`).
     domain : (xmin, ymin, xmax, ymax)
     clearance : float
     square : bool

@@ -54,7 +54,7 @@ class World(NamedTuple):
 
 @dataclass
 class WorldBuilder:
-    """Collects the primitives shapes lower themselves into (:class:`~splinepath.shapes.PrimitiveSink`)."""
+    """Collects the primitives shapes lower themselves into (:class:`~splinepath.world.shapes.PrimitiveSink`)."""
 
     boxes: list[tuple[float, float, float, float]] = field(default_factory=list)
     box_owner: list[int] = field(default_factory=list)

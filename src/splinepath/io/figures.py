@@ -2,7 +2,7 @@
 
 Each function returns a matplotlib :class:`~matplotlib.figure.Figure` (not
 tied to a GUI backend) and writes nothing; save it with
-:func:`splinepath.plotting.save_figure`. matplotlib is imported inside the
+:func:`splinepath.io.plotting.save_figure`. matplotlib is imported inside the
 functions.
 """
 

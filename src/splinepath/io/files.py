@@ -18,8 +18,9 @@ The result file's layout is versioned (:data:`SCHEMA_VERSION`, its key
   ``start_yaw``, the drive, the turn radius) are in ``request.robot`` and
   ``request.drive``; the certified method's ``min_turn_radius`` of version 1 (a
   fraction of the diagonal the fit aims for) is ``fit_turn_radius``;
-* ``trajectory.robot`` holds every robot field; ``poses``, ``trajectory`` and
-  ``energy`` are written whenever the plan has a trajectory (a robot with ``v_max``).
+* ``trajectory.robot`` holds every robot field; ``poses`` and ``trajectory`` are
+  written whenever the plan has a trajectory (a robot with ``v_max``), ``energy``
+  when a drive field or an energy objective asked for it too.
 """
 
 from __future__ import annotations

@@ -260,11 +260,15 @@ def plot_result(result: PlanResult | PlanDrawing, ax: Axes | None = None, *, leg
     ax = plot_scenario(d.scenario, ax)
     plot_clearance_band(d.scenario, d.clearance, ax, shape=d.clearance_shape)
     rrt, dil = d.rrt_path, d.seed_path
-    if d.front_end == "visibility":
+    from ..planners.registry import PLANNERS  # the front-end's record says how its path is named
+
+    info = PLANNERS.get(d.front_end)
+    if info is not None and info.family == "exact":
         ax.plot(rrt[:, 0], rrt[:, 1], "-", color="tab:green", lw=3.2, alpha=0.5, zorder=2, label="shortest path")
     else:
+        name = info.path_label if info is not None else f"{d.front_end} path"
         ax.plot(rrt[:, 0], rrt[:, 1], "-o", color="tab:green", ms=5.5, lw=3.2, alpha=0.5, zorder=2,
-                label=f"p_RRT* (K={len(rrt)})")
+                label=f"{name} (K={len(rrt)})")
     second = "diluted" if d.cr is not None else "seed polyline"  # the paper's dilution (eq. 4), where Cr was minimized
     ax.plot(dil[:, 0], dil[:, 1], "--o", color="tab:red", ms=2.5, lw=0.9, zorder=3,
             label=f"{second} ({len(dil)} pts)")

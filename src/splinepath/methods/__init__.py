@@ -28,7 +28,8 @@ METHODS: dict[str, MethodInfo] = {info.name: info for info in (
     MethodInfo("certified", CertifiedSettings, "certified.method:run",
                "a C2 spline fitted along a front-end's path (by default the exact shortest one), certified "
                "collision-free on the continuous curve",
-               kernels=(*_GEOMETRY_KERNELS, "methods/certified/objectives.py", "planners/exact/candidate_kernels.py")),
+               kernels=(*_GEOMETRY_KERNELS, "methods/certified/objectives.py", "planners/exact/candidate_kernels.py",
+                        "planners/exact/lattice_bound.py")),
     MethodInfo("paper", PaperSettings, "paper.method:run",
                "the paper's: RRT*, dilution (eq. 4), a cubic spline through shifted knots, VCT-PSO over Cr (eq. 8), "
                "then the same certificate",

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from ..errors import SettingsError
-from ..request import grouped, setting, setting_groups
+from ..request import setting_groups
 
 if TYPE_CHECKING:
     import numpy as np

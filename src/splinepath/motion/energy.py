@@ -18,12 +18,10 @@ indoor speeds), the extra wheel scrub of turning in place, idle electronics.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import MotionError
 from .profile import VelocityProfile
 from .robot import DriveModel
 

@@ -100,7 +100,10 @@ def check_field(name: str, value: object) -> object:
     if _numpy_scalar(value) and not _numpy_bool(value):
         value = value.item()  # type: ignore[attr-defined]
     ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-    number = float(value) if ok and math.isfinite(float(value)) else None  # type: ignore[arg-type]
+    try:
+        number = float(value) if ok and math.isfinite(float(value)) else None  # type: ignore[arg-type]
+    except OverflowError:
+        number = None  # an integer too large for a float
     unit = f" {spec.unit}" if spec.unit else ""
     if spec.rule == "angle":
         if number is None:

@@ -55,6 +55,13 @@ class PlannerInfo:
         The pip extra it needs (``pip install 'splinepath[EXTRA]'``).
     answers : {"polyline", "curve"}
         ``"curve"``: a continuous curve (``PlannerResult.curve``), judged by the certificate.
+    front_end_budget : (int, int) or None
+        As the certified method's front-end with no budget given: its first budget, doubled up to
+        the second while it finds no path (an anytime planner); None: one run at its default.
+    takes_time_limit : bool
+        Its settings take ``time_limit`` (seconds) beside the budget.
+    label : str
+        How figures name its path (default ``"<name> path"``).
     """
 
     name: str
@@ -70,6 +77,14 @@ class PlannerInfo:
     uses_rng: bool = True
     extra: str | None = None
     answers: str = "polyline"
+    front_end_budget: tuple[int, int] | None = None
+    takes_time_limit: bool = False
+    label: str = ""
+
+    @property
+    def path_label(self) -> str:
+        """How figures name its path."""
+        return self.label or f"{self.name} path"
 
     @property
     def budget_is_time(self) -> bool:
@@ -108,7 +123,8 @@ PLANNERS: dict[str, PlannerInfo] = {info.name: info for info in (
                 optimizing=True, uses_rng=False),
     PlannerInfo("rrt_star", "sampling.rrt_star:rrt_star_planner", "sampling",
                 "RRT* (Karaman and Frazzoli), shortened after its first solution until the budget is spent",
-                budget_unit="iterations", default_budget=2000, optimizing=True),
+                budget_unit="iterations", default_budget=2000, optimizing=True, front_end_budget=(1000, 32000),
+                takes_time_limit=True, label="p_RRT*"),
     PlannerInfo("rrt", "sampling.rrt:rrt", "sampling", "plain RRT with goal bias: stops at the first path",
                 budget_unit="samples", default_budget=5000),
     PlannerInfo("prm_star", "sampling.prm_star:prm_star", "sampling", "PRM*: a roadmap of random samples",

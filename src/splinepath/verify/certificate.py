@@ -17,7 +17,7 @@ the classic linear-interpolation error bound, applied per coordinate; ``c''``
 is linear on a cubic piece, so each ``max |.''|`` is reached at ``a`` or ``b``
 and the bound is exact to compute. The clearance of the chord (distance to
 the nearest obstacle, signed distance to the border) is computed exactly by
-the :class:`~splinepath.collision.CollisionChecker`, and clearance is
+the :class:`~splinepath.world.collision.CollisionChecker`, and clearance is
 1-Lipschitz in position, so
 
     clearance(c(s)) >= clearance(chord) - e     for all s in [a, b].
@@ -56,8 +56,8 @@ from .._types import FloatArray
 class CubicCurve(Protocol):
     """What the certificate reads of a curve: cubic pieces on breakpoints and the goal knot.
 
-    :class:`~splinepath.spline.PathSpline` (our fit) and
-    :class:`~splinepath.piecewise.PiecewiseCubic` (a peer planner's pieces) both are one.
+    :class:`~splinepath.curves.spline.PathSpline` (our fit) and
+    :class:`~splinepath.curves.piecewise.PiecewiseCubic` (a peer planner's pieces) both are one.
     """
 
     @property
@@ -141,7 +141,7 @@ def certify(
 
     Parameters
     ----------
-    spline : PathSpline or any CubicCurve (e.g. :class:`~splinepath.piecewise.PiecewiseCubic`)
+    spline : PathSpline or any CubicCurve (e.g. :class:`~splinepath.curves.piecewise.PiecewiseCubic`)
         Continuous cubic pieces.
     checker : CollisionChecker
         Its ``clearance`` is the required clearance.

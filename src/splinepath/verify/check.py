@@ -1,7 +1,7 @@
 """An independent check of a planned path: ``splinepath check SCENARIO RESULT.json``.
 
 Independent of the planner: the scenario file is parsed here with ``json`` /
-``yaml`` (not through :class:`~splinepath.scenario.Scenario`), the obstacles
+``yaml`` (not through :class:`~splinepath.world.scenario.Scenario`), the obstacles
 become shapely geometries, the curve is rebuilt with scipy from the result's
 ``knots`` and ``knot_params`` (the natural cubic spline through the knots at
 those parameters), and distances come from shapely (GEOS), never from the
@@ -524,7 +524,7 @@ def map_scenario(
     """A map scenario as the plain scenario this module checks: the map's obstacle cells as
     rectangles, plus the scenario's own obstacles; the domain the map's extent unless given.
 
-    The map is read by :func:`splinepath.maps.load_map` (the planner's reader: the conventions
+    The map is read by :func:`splinepath.world.maps.load_map` (the planner's reader: the conventions
     are one), and its merged rectangles are verified here, independently of the merge, to cover
     exactly the obstacle cells, each once.
     """

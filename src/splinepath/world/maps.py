@@ -550,7 +550,7 @@ def scenario_from_map(
         The point is off the map (outside the domain), or in an obstacle cell
         (occupied, or unknown without ``allow_unknown``).
     ScenarioError
-        As :class:`~splinepath.scenario.Scenario` for the rest.
+        As :class:`~splinepath.world.scenario.Scenario` for the rest.
     """
     box = occupancy.extent if domain is None else domain
     for label, p, err in (("start", start, StartInCollision), ("goal", goal, GoalInCollision)):

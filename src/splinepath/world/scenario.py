@@ -1,4 +1,4 @@
-"""The world: a rectangular domain, obstacles of any kind (:mod:`splinepath.shapes`), a start and a goal.
+"""The world: a rectangular domain, obstacles of any kind (:mod:`splinepath.world.shapes`), a start and a goal.
 
 A point is in collision when it lies in a closed obstacle or outside the
 closed domain. Obstacles may touch or overlap one another and the domain's
@@ -93,7 +93,7 @@ class Scenario:
         takes them as its defaults, which its keywords override.
     occupancy : Raster (an OccupancyMap), optional
         The occupancy grid that the map's obstacles were merged from
-        (:func:`splinepath.maps.scenario_from_map` sets it), so that figures
+        (:func:`splinepath.world.maps.scenario_from_map` sets it), so that figures
         draw the map's pixels without reading any file; None for a world of
         shapes. Not part of equality, nor of :meth:`to_dict`.
 

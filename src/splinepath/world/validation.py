@@ -18,7 +18,6 @@ import dataclasses
 import math
 import numbers
 from collections.abc import Iterable, Mapping
-from typing import Any
 
 import numpy as np
 
@@ -108,12 +107,12 @@ def short_repr(value: object, limit: int = 60) -> str:
 
 # -- scenario fields -------------------------------------------------------------
 def check_scenario_fields(domain: object, start: object, goal: object, obstacles: object) -> None:
-    """Refuse, with a sentence, fields of a :class:`~splinepath.scenario.Scenario` of the wrong shape.
+    """Refuse, with a sentence, fields of a :class:`~splinepath.world.scenario.Scenario` of the wrong shape.
 
     For direct construction (``Scenario(name, domain, start, goal,
     obstacles)``): ``domain`` 4 numbers, ``start`` and ``goal`` 2 numbers each
     (numpy scalars fine, bools and strings not), ``obstacles`` a sequence
-    (each obstacle is checked by :func:`splinepath.shapes.as_obstacle`).
+    (each obstacle is checked by :func:`splinepath.world.shapes.as_obstacle`).
 
     Raises
     ------

@@ -201,7 +201,7 @@ def find_front_end(
     t0 = time.perf_counter()
     res = run_planner(planner, checker, start, goal, budget=budget, rng=rng)
     times = {"planner": time.perf_counter() - t0}
-    if res.status is PlannerStatus.NO_PATH:
+    if res.status is PlannerStatus.NO_PATH and planner_info(planner).proves_no_path:
         raise NoPathExists(f"no path exists: {res.reason}", witness=tuple(res.info.get("witness", ())),
                            sealed=str(res.info.get("sealed", "")))
     if res.status is not PlannerStatus.FOUND:
@@ -213,7 +213,8 @@ def find_front_end(
         rrt = res.record if isinstance(res.record, RRTStarResult) else None
     if res.arcs is not None:  # an exact path: its arcs pushed out by the margin
         seed, kept = seed_polyline(res.arcs, checker, margin)
-        info = {**res.info, "allowance": curvature_allowance(res.arcs, turn_radius), "turn_radius": float(turn_radius)}
+        info = {"iterations": res.iterations, "status": res.status.value, **res.info,
+                "allowance": curvature_allowance(res.arcs, turn_radius), "turn_radius": float(turn_radius)}
         times["front_end"] = time.perf_counter() - t0
         return FrontEnd(planner, np.asarray(res.arcs.points, dtype=float), float(res.arcs.length), seed, kept, info,
                         times["front_end"], tangent=res.arcs), rrt, times

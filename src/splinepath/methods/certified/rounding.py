@@ -537,7 +537,7 @@ def rounded_start(
     tries: int = 10,
 ) -> tuple[SmoothingResult | None, bool, float]:
     """The spline through the exact path a margin off the obstacles, bends rounded
-    (:mod:`splinepath.rounding`), when it needs no fit.
+    (:mod:`splinepath.methods.certified.rounding`), when it needs no fit.
 
     Bends are rounded at ``ROUNDING_OVERSHOOT x min_turn_radius``; each keeps
     ``margin``, or 0.3 x the free room beside it where that is less (a slit). The spline is

@@ -22,11 +22,6 @@ OBJECTIVES = ("length", "time", "energy", "weighted")
 #: the rounded start's margin by default, at most this share of the clearance (see CertifiedSettings)
 START_MARGIN_OF_CLEARANCE = 0.005
 
-#: RRT* as the front-end without a budget given: its first budget, doubled up to the second until it finds a path
-RRT_FRONT_END_BUDGET = (1000, 32000)
-
-#: planners whose budget fields of their own these settings hold: (first budget, its ceiling, time limit)
-OWN_BUDGET_FIELDS = {"rrt_star": ("rrt_iterations", "rrt_max_iterations", "rrt_time_limit")}
 
 
 @dataclass(frozen=True)
@@ -53,14 +48,15 @@ class CertifiedSettings:
         shortcut and pulled taut before the fit; an exact one's (its
         ``arcs``) is rounded at the turn radius.
     planner_budget : int or float, optional  (front_end)
-        That planner's ``budget`` in its unit (:class:`~splinepath.planners.base.PlannerInfo`:
+        That planner's ``budget`` in its unit (:class:`~splinepath.planners.registry.PlannerInfo`:
         iterations, samples, seconds, ...); its documented default when None.
     rrt_iterations, rrt_max_iterations : int, optional  (front_end)
-        RRT*'s budget as the front-end: ``rrt_iterations`` iterations, doubled after each
-        failure up to ``rrt_max_iterations``. None and None: 1000 doubled up to 32000; a
-        budget given alone is held (one run).
+        The budget of an anytime front-end (a planner whose record has a ``front_end_budget``:
+        RRT*): ``rrt_iterations``, doubled after each failure up to ``rrt_max_iterations``. None
+        and None: the record's (RRT*: 1000 doubled up to 32000); a budget given alone is held (one
+        run). Other planners take ``planner_budget`` and leave these alone.
     rrt_time_limit : float, optional, seconds  (front_end)
-        Per RRT* attempt.
+        Per attempt, for a planner whose record says it takes a time limit (RRT*).
     tube : float  (front_end)
         Obstacle corners within ``tube x diagonal`` of a shortcut polyline
         may become bends of the taut path.
@@ -170,25 +166,29 @@ class CertifiedSettings:
                 "robot: v_max), and optionally a_lat_max and omega_max")
 
     def budget_plan(self, planner: str) -> BudgetPlan:
-        """How the front-end runs ``planner``: its own budget fields where it has some
-        (:data:`OWN_BUDGET_FIELDS`), else ``planner_budget`` once."""
-        own = OWN_BUDGET_FIELDS.get(planner)
-        if own is None:
-            return BudgetPlan(self.planner_budget, self.planner_budget, {})
-        first_f, ceiling_f, limit_f = (getattr(self, name) for name in own)
-        if first_f is None and self.planner_budget is not None:
-            first_f = self.planner_budget
-        first = RRT_FRONT_END_BUDGET[0] if first_f is None else first_f
-        ceiling = ceiling_f if ceiling_f is not None else (RRT_FRONT_END_BUDGET[1] if first_f is None else first)
-        return BudgetPlan(first, max(first, ceiling), {} if limit_f is None else {"time_limit": limit_f})
+        """How the front-end runs ``planner``, from its record: an anytime planner's budget
+        (``rrt_iterations`` doubled up to ``rrt_max_iterations``, the record's ``front_end_budget``
+        by default), any other's ``planner_budget`` once."""
+        from ...planners.registry import planner_info
+
+        info = planner_info(planner)
+        limit = {"time_limit": self.rrt_time_limit} if info.takes_time_limit and self.rrt_time_limit else {}
+        if info.front_end_budget is None:
+            return BudgetPlan(self.planner_budget, self.planner_budget, limit)
+        given = self.rrt_iterations if self.rrt_iterations is not None else self.planner_budget
+        first: float = info.front_end_budget[0] if given is None else given
+        ceiling: float = (self.rrt_max_iterations if self.rrt_max_iterations is not None
+                          else info.front_end_budget[1] if given is None else first)
+        return BudgetPlan(first, max(first, ceiling), limit)
 
     @staticmethod
     def held_budget(planner: str, budget: float) -> dict[str, Any]:
         """The settings that run ``planner`` once at ``budget`` (no doubling): for a comparison."""
-        own = OWN_BUDGET_FIELDS.get(planner)
-        if own is None:
+        from ...planners.registry import planner_info
+
+        if planner_info(planner).front_end_budget is None:
             return {"planner": planner, "planner_budget": budget}
-        return {"planner": planner, own[0]: int(budget), own[1]: int(budget)}
+        return {"planner": planner, "rrt_iterations": int(budget), "rrt_max_iterations": int(budget)}
 
     def start_margin_for(self, diagonal: float, clearance: float) -> float:
         """The rounded start's margin, metres (see ``start_margin``)."""

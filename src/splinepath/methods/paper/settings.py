@@ -22,7 +22,7 @@ class PaperSettings:
     Attributes
     ----------
     rrt_iterations : int  (front_end)
-        RRT* samples (scaled defaults of :func:`~splinepath.planners.rrt_star` otherwise).
+        RRT* samples (scaled defaults of :func:`~splinepath.planners.sampling.rrt_star` otherwise).
     rrt_time_limit : float or None, seconds  (front_end)
     dilution_order : int  (dilution)
         n of eq. (4).

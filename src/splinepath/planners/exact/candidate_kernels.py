@@ -113,7 +113,7 @@ def shell(
     ``block_start[b + 1]``; see :func:`~splinepath.planners.exact.circle_grids.circle_cells`).
 
     The heuristic is the straight line to the target, or the lattice's bound
-    (:mod:`splinepath.lattice_bound`) when ``bound_dist`` is not empty. A candidate whose segment
+    (:mod:`splinepath.planners.exact.lattice_bound`) when ``bound_dist`` is not empty. A candidate whose segment
     has a point inside a ``blocked`` cell of a lattice (when not empty) is invalid, and dropped.
     With ``prune``, circles outside the cones of directions the departure (the state's sector
     left) and the arrival (the other's sector, see :func:`~splinepath.planners.exact.circle_grids.arrival_cones`) allow are skipped

@@ -4,7 +4,7 @@ in large worlds, where the straight line to the goal ignores the walls between.
 The bound
 ---------
 Cover the domain with square cells of side ``h`` and drop the cells the
-checker proves wholly invalid (:meth:`~splinepath.collision.CollisionChecker.blocked_cells`).
+checker proves wholly invalid (:meth:`~splinepath.world.collision.CollisionChecker.blocked_cells`).
 The kept closed cells form a region ``F'`` that contains the free space
 ``F``, so a shortest path in ``F`` is no shorter than one in ``F'``; and a
 shortest path in ``F'`` is a polyline bending at lattice points (the reflex
@@ -65,7 +65,7 @@ Fans
 centre lies (or how far a kept cell is from them), from distance transforms;
 :func:`ray_blocked_at` walks a ray on it and proves a whole fan of rays (each
 within a known distance of the walked one) invalid at a distance. The exact
-search skips circles its departures cannot reach (:mod:`splinepath.visibility`).
+search skips circles its departures cannot reach (:mod:`splinepath.planners.exact.visibility`).
 """
 
 from __future__ import annotations

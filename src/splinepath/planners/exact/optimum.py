@@ -1,7 +1,7 @@
 """The exact shortest collision-free path of a disc robot: the lower bound of every planner.
 
 :func:`shortest_path` is exact for every obstacle kind and clearance: it runs
-the tangent-visibility search of :mod:`splinepath.visibility` (true arcs)
+the tangent-visibility search of :mod:`splinepath.planners.exact.visibility` (true arcs)
 through the collision checker. :func:`polygonal_bracket`, below, is the
 independent reference it is tested against (shapely, polygonized arcs).
 
@@ -363,7 +363,7 @@ def shortest_path(
 
     The same algorithm as the certified method's front-end: A* on the
     tangent-visibility graph through the collision checker
-    (:func:`splinepath.visibility.tangent_search`), exact with a Euclidean
+    (:func:`splinepath.planners.exact.visibility.tangent_search`), exact with a Euclidean
     clearance (true arcs around corners and circles, no polygons), to within
     ``1e-9 x diagonal`` times the turning angle.
 

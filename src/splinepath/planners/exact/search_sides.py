@@ -22,7 +22,7 @@ from ...world.collision import CollisionChecker
 from .candidate_kernels import arc_delta_one, first_live, shell
 from .circle_grids import ArcSamples, GrownCircles
 from .lattice_bound import DistanceBound, bound_in_boxes, bound_one
-from ..._types import FloatArray, IntArray
+from ..._types import FloatArray
 
 
 #: a lattice's arguments to :func:`~splinepath.planners.exact.candidate_kernels.shell`: its blocked

@@ -6,7 +6,7 @@ arc of radius ``R`` (radius 0 with no clearance, or for rectangles under the
 shortest path of a disc robot is a chain of straight segments tangent to
 these circles and arcs along them (the free space's boundary elsewhere is
 straight or concave, where a shortest path never bends). The checker lists
-the circles (:meth:`~splinepath.collision.CollisionChecker.tangent_circles`).
+the circles (:meth:`~splinepath.world.collision.CollisionChecker.tangent_circles`).
 
 Search
 ------
@@ -39,7 +39,7 @@ is passed over with the others like it in one compiled scan
 Walls: a lattice
 ----------------
 In worlds of more than ``LATTICE_MIN_CIRCLES`` circles, the lattice of
-:mod:`splinepath.lattice_bound` serves twice: where obstacles block at least
+:mod:`splinepath.planners.exact.lattice_bound` serves twice: where obstacles block at least
 ``FILTER_MIN_BLOCKED`` of its cells, its cells proven blocked drop every
 candidate segment with a point inside one before it is generated (most
 candidates in a cluttered map); where walls block ``BOUND_MIN_BLOCKED``
@@ -57,7 +57,7 @@ Fans: in worlds of more than ``RAY_MIN_CIRCLES`` circles, the departures
 of a state (rays tangent to its circle, in its winding) are binned by
 direction; a bin's fan is proven blocked at a ``t`` where a sample of its
 middle ray lies deep enough inside the blocked cells (by the distance
-transforms of :func:`~splinepath.lattice_bound.ray_field`) that every ray of
+transforms of :func:`~splinepath.planners.exact.lattice_bound.ray_field`) that every ray of
 the bin is invalid there: first where a neighbouring bin's is, if one sample
 proves it (on the warehouse map the walks had taken a third of the shells'
 time), else the first such ``t`` a walk along the ray finds. A circle whose two candidates (a state's winding
@@ -125,7 +125,7 @@ from .candidate_kernels import TWO_PI
 from .circle_grids import ArcSamples, grown_circles
 from .lattice_bound import DistanceBound, goal_bound, lattice, ray_field
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
-from ..._types import FloatArray, IntArray
+from ..._types import FloatArray
 
 
 #: validity tolerance, relative to the domain's diagonal
@@ -139,7 +139,7 @@ SHELL_MIN_CIRCLES = 512
 #: beyond, the first shell of an expansion's candidates spans this much cost past its lower bound,
 #: relative to the diagonal (each next shell twice the last)
 SHELL_FIRST_SPAN = 0.02
-#: beyond this many circles the heuristic adds the lattice's bound (:mod:`splinepath.lattice_bound`)
+#: beyond this many circles the heuristic adds the lattice's bound (:mod:`splinepath.planners.exact.lattice_bound`)
 LATTICE_MIN_CIRCLES = SHELL_MIN_CIRCLES
 #: cells of the lattice whose blocked cells filter candidates
 FILTER_CELLS = 1 << 17

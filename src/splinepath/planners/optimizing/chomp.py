@@ -37,7 +37,6 @@ accepted for the interface and unused).
 from __future__ import annotations
 
 import math
-import time
 from typing import Any
 
 import numpy as np

@@ -10,7 +10,7 @@ of the border) beyond the clearance, over ``D``:
 * repulsive: ``U_rep = sum_i gain (1/rho_i - 1/rho_0)^2 / 2`` for every
   obstacle with ``rho_i < rho_0`` (the influence distance), from the
   checker's per-obstacle signed distance and gradient
-  (:meth:`~splinepath.collision.CollisionChecker.proximity`).
+  (:meth:`~splinepath.world.collision.CollisionChecker.proximity`).
 
 The robot moves a fixed ``step`` along the force ``-grad U``; a move whose
 segment is not valid is halved (up to 6 times). The descent ends
@@ -24,7 +24,6 @@ hidden. Deterministic (``rng`` is accepted for the interface and unused).
 from __future__ import annotations
 
 import math
-import time
 from typing import Any
 
 import numpy as np

@@ -10,7 +10,7 @@ waypoint, at every segment's midpoint, and, on segments the checker finds
 not valid at the current iterate, at seven more points along them (the
 continuous part: what ``segments_valid`` sees between samples). Each point
 ``p = (1 - t) x_i + t x_{i+1}`` is linear in the waypoints, and every
-obstacle within ``d_check`` of it (:meth:`~splinepath.collision.CollisionChecker.proximity`,
+obstacle within ``d_check`` of it (:meth:`~splinepath.world.collision.CollisionChecker.proximity`,
 one row per obstacle) gives one convexified constraint
 ``sd(p0) + n^T (p - p0) >= d_safe`` (``n`` the signed distance's gradient).
 
@@ -32,7 +32,6 @@ Deterministic (``rng`` is accepted for the interface and unused).
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 from typing import Any
 

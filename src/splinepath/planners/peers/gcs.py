@@ -5,7 +5,7 @@ piecewise Bézier curve through a graph of convex regions of free space,
 by a convex relaxation of the shortest-path problem and rounding
 (Marcucci et al., "Motion planning around obstacles with convex
 optimization", 2023). Its regions come from our checker
-(:meth:`~splinepath.collision.CollisionChecker.convex_pieces`), never from
+(:meth:`~splinepath.world.collision.CollisionChecker.convex_pieces`), never from
 the shapes:
 
 * **Boxes** (a world of axis-aligned boxes, with no clearance or the
@@ -40,9 +40,9 @@ GCS then runs with cubic pieces (``order=3``), Drake's path-length cost
 derivative where pieces meet, the convex relaxation and rounding, solved by
 Clarabel (Drake's default open conic solver; ``info["solver"]`` names the
 one that ran). Its curve becomes a
-:class:`~splinepath.piecewise.PiecewiseCubic` (pieces joined exactly at
+:class:`~splinepath.curves.piecewise.PiecewiseCubic` (pieces joined exactly at
 their shared end points) and is judged by our certificate,
-:func:`~splinepath.certificate.certify`: the result is ``FOUND`` only when the
+:func:`~splinepath.verify.certificate.certify`: the result is ``FOUND`` only when the
 continuous curve is CERTIFIED and its dense polyline (chords within the
 certified spare clearance of the curve) passes ``segments_valid``;
 otherwise ``DIVERGED`` with the certificate's verdict.
@@ -450,7 +450,7 @@ def gcs(
     Returns
     -------
     PlannerResult
-        ``curve`` the GCS curve (:class:`~splinepath.piecewise.PiecewiseCubic`),
+        ``curve`` the GCS curve (:class:`~splinepath.curves.piecewise.PiecewiseCubic`),
         ``certificate`` its certificate, ``path`` dense points on it, ``length``
         that polyline's length; ``info``: ``regions`` (kind and count),
         ``coverage``, ``solver``, ``drake``, ``solve_s`` (GCS alone),

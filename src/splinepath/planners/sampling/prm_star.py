@@ -11,7 +11,6 @@ Dijkstra on the sparse graph gives the shortest roadmap path.
 from __future__ import annotations
 
 import math
-import time
 from typing import Any
 
 import numpy as np
@@ -19,8 +18,8 @@ import numpy as np
 from ...world.collision import CollisionChecker
 from ..base import PlannerResult, PlannerStatus, begin_run, check_count, finish, straight_or_endpoint_failure
 from ..registry import PLANNERS
+from ..._types import FloatArray as FloatArray  # its name of earlier versions
 from .samples import uniform_samples
-from ..._types import FloatArray
 
 
 NAME = "prm_star"

@@ -1,16 +1,15 @@
 """Plain RRT (LaValle, 1998) with goal bias: the tree stops growing at the first path.
 
 The loop is compiled with numba and asks the checker's compiled query
-(:func:`~splinepath.collision.segment_free` on the opaque world of
-:meth:`~splinepath.collision.CollisionChecker.compiled`) whether an edge is
-free, as :mod:`splinepath.planners.rrt_star` does; a checker subclass that
+(:func:`~splinepath.world.collision.segment_free` on the opaque world of
+:meth:`~splinepath.world.collision.CollisionChecker.compiled`) whether an edge is
+free, as :mod:`splinepath.planners.sampling.rrt_star` does; a checker subclass that
 overrides ``segments_valid`` gets a numpy loop over its own answers.
 """
 
 from __future__ import annotations
 
 import math
-import time
 from typing import Any
 
 import numpy as np

@@ -5,10 +5,10 @@ lists (a rewire moves a subtree's cost in time proportional to its size); no
 Python object per node. Nearest and near nodes come from a scan of all nodes
 (a node grid was tried: ~15 % faster at 20 000 iterations, no faster at the
 default 2000, and 3 s more first-run compilation). The loop is compiled with numba and asks the
-:class:`~splinepath.collision.CollisionChecker`'s own compiled kernel whether
+:class:`~splinepath.world.collision.CollisionChecker`'s own compiled kernel whether
 an edge is free through the checker's compiled query
-(:func:`~splinepath.collision.segment_free` on the opaque world that
-:meth:`~splinepath.collision.CollisionChecker.compiled` hands out): the planner
+(:func:`~splinepath.world.collision.segment_free` on the opaque world that
+:meth:`~splinepath.world.collision.CollisionChecker.compiled` hands out): the planner
 never reads obstacles, nor knows their kinds. Edges are checked lazily: choose-parent tries the
 candidates in order of cost through them until one is free, rewiring checks
 only the neighbours it would improve, and each answer serves both (edges

@@ -28,7 +28,7 @@ a given numpy version (numpy keeps a Generator's streams stable only within
 its compatibility policy, NEP 19).
 
 Start and goal lie far apart (opposite corners or ends) and are valid for
-:class:`~splinepath.collision.CollisionChecker` at ``clearance`` (checked with
+:class:`~splinepath.world.collision.CollisionChecker` at ``clearance`` (checked with
 exact distances). Unless ``connected=False``, start and goal are also proven
 connected: by a cheap grid test above 300 obstacles, else exactly, with
 shapely (see :mod:`~splinepath.world.generate.connectivity`; above

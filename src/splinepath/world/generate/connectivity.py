@@ -1,6 +1,6 @@
 """Proofs about a drawn world's ends: valid at the clearance, and connected through the free region.
 
-Start and goal are valid for :class:`~splinepath.collision.CollisionChecker`
+Start and goal are valid for :class:`~splinepath.world.collision.CollisionChecker`
 at ``clearance`` when :func:`ends_clear` says so (exact distances). They are
 proven connected in two steps:
 

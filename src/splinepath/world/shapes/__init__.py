@@ -9,7 +9,7 @@ polygon        ``vertices [[x, y], ...]``, optional ``holes``  :class:`Polygon`
 =============  ==============================================  ==========================
 
 A new kind is one module with a frozen dataclass that follows
-:class:`~splinepath.shapes.base.Shape`, added to :data:`KINDS`.
+:class:`~splinepath.world.shapes.base.Shape`, added to :data:`KINDS`.
 """
 
 from __future__ import annotations
