@@ -104,8 +104,6 @@ def reproduce_to_folder(
     The store is resumed (runs already in it are not run again), or started
     anew with ``fresh``.
     """
-
-
     scs = tuple(bundled_all() if scenarios is None else scenarios)
     folder = Path(out)
     store = folder / STORE_NAME
@@ -207,7 +205,6 @@ def report_from_store(store_path: str | Path, out: str | Path | None = None) -> 
     and ``store_report.md``; any other store gets ``report.md``. ``out``
     defaults to the store's folder.
     """
-
     path = Path(store_path)
     if not path.is_file():
         raise StoreError(f"no store at {path}")
