@@ -39,8 +39,10 @@ def test_straight_line_durations_are_the_textbook_ones() -> None:
     assert trajectory_of(line, RobotModel(v_max=0.5, a_max=1.0)).duration == pytest.approx(2.5, rel=1e-12)
     # triangle: never reaches v_max; 2 sqrt(L / a)
     assert trajectory_of(line, RobotModel(v_max=5.0, a_max=1.0)).duration == pytest.approx(2.0, rel=1e-3)
-    # no acceleration limit: L / v_max, plus one grid step ds / v_max to leave rest and one to reach it
-    assert trajectory_of(line, RobotModel(v_max=0.25), ds=0.005).duration == pytest.approx(1.01 / 0.25, rel=1e-9)
+    # no acceleration limit: L / v_max (the speed jumps from rest), to the profile's tolerance, on any grid
+    for ds in (0.2, 0.005, 1e-4):
+        p = velocity_profile(line, RobotModel(v_max=0.25), ds=ds)
+        assert 4.0 <= p.duration <= 4.0 * (1 + 1e-4) and p.duration_lower_bound == pytest.approx(4.0, rel=1e-12)
     # a start speed
     tr = trajectory_of(line, RobotModel(v_max=0.5, a_max=1.0, start_speed=0.5, end_speed=0.5))
     assert tr.duration == pytest.approx(2.0, rel=1e-12)
@@ -72,10 +74,11 @@ def test_the_profile_never_exceeds_a_limit_at_dense_samples(robot: RobotModel) -
     if robot.wheel_v_max is not None and robot.track_width is not None:
         wheels = np.abs(st.v[:, None] + np.outer(st.omega, [-0.5, 0.5]) * robot.track_width)
         assert wheels.max() <= robot.wheel_v_max * (1 + tol)
-    # the samples are consistent: s(t) increases and ds/dt = v
+    # the samples are consistent: s(t) increases and ds/dt = v (but for the jumps of a robot without a_max)
     assert (np.diff(st.s) >= 0).all()
     mid = 0.5 * (st.v[1:] + st.v[:-1])
-    np.testing.assert_allclose(np.diff(st.s), mid * np.diff(st.t), atol=1e-6)
+    smooth = slice(None) if robot.a_max is not None else slice(2, -2)
+    np.testing.assert_allclose(np.diff(st.s)[smooth], (mid * np.diff(st.t))[smooth], atol=1e-6)
     assert st.v[0] == robot.start_speed and st.v[-1] == pytest.approx(robot.end_speed, abs=1e-9)
 
 
@@ -231,11 +234,15 @@ def test_durations_table() -> None:
     results = [fake("one", "certified", LINE), fake("one", "paper", 2 * LINE), fake("two", "paper", WAVE)]
     md = durations_table(results, TURTLEBOT3_BURGER).splitlines()
     assert md[0].startswith("| scenario | paper duration (s)")
-    # 2 m at 0.22 m/s, plus 0.001 m / 0.22 m/s at each end to leave and reach rest; paper first
-    assert md[2].split(" | ")[1:3] == [f"{2.002 / 0.22:.3f}", "2.0000"]
+    # 2 m at 0.22 m/s (the speed jumps from rest and back to it); paper first
+    paper_s, paper_m = md[2].split(" | ")[1:3]
+    assert float(paper_s) == pytest.approx(2.0 / 0.22, abs=1e-3 + 1e-4 * 2.0 / 0.22) and paper_m == "2.0000"
     assert md[3].endswith("| - | - | 0 |")
     csv = durations_table(results, TURTLEBOT3_BURGER, fmt="csv")
-    assert csv.splitlines()[1].startswith(f"one,{2.002 / 0.22:.3f},2.0000,1,{1.002 / 0.22:.3f},1.0000,1")
+    row = csv.splitlines()[1].split(",")
+    assert row[0] == "one" and row[2:4] == ["2.0000", "1"] and row[5:7] == ["1.0000", "1"]
+    for got, want in ((row[1], 2.0 / 0.22), (row[4], 1.0 / 0.22)):  # within the profile's rtol, at 3 decimals
+        assert float(got) == pytest.approx(want, abs=1e-3 + 1e-4 * want)
 
 
 def test_plots_and_animation(tmp_path: Path) -> None:

@@ -20,10 +20,10 @@ if TYPE_CHECKING:
         ProfileMethod,
         VelocityProfile,
         forward_backward,
-        speed_cap,
         toppra_profile,
         velocity_profile,
     )
+    from .caps import speed_cap
     from .robot import ROBOT_FIELDS, TURTLEBOT3_BURGER, RobotModel, robot_from_dict
     from .tables import durations_table
     from .trajectory import Trajectory, TrajectorySamples, trajectory_of
@@ -39,7 +39,7 @@ _LAZY = {
     "ProfileMethod": "profile",
     "VelocityProfile": "profile",
     "forward_backward": "profile",
-    "speed_cap": "profile",
+    "speed_cap": "caps",
     "toppra_profile": "profile",
     "velocity_profile": "profile",
     "ROBOT_FIELDS": "robot",

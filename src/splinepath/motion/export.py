@@ -25,12 +25,14 @@ def poses_list(spline: PathSpline, *, ds: float = 0.05) -> list[list[float]]:
 
 
 def trajectory_dict(traj: Trajectory, *, rate: float = 50.0) -> dict[str, Any]:
-    """The JSON ``"trajectory"``: the robot, duration, length and the fixed-rate stream as columns."""
+    """The JSON ``"trajectory"``: the robot, duration (and the lower bound of the optimum it is within the
+    profile's tolerance of), length and the fixed-rate stream as columns."""
     smp = traj.stream(rate)
     return {
         "robot": traj.robot.to_dict(),
         "method": traj.profile.method.value,
         "duration_s": traj.duration,
+        "duration_lower_bound_s": traj.profile.duration_lower_bound,
         "length_m": traj.length,
         "rate_hz": rate,
         "samples": {k: [float(v) for v in col] for k, col in smp.columns().items()},

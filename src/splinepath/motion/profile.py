@@ -7,16 +7,23 @@ cap on the speed that does not depend on the speed itself:
 * ``v <= v_max``, ``v^2 |kappa| <= a_lat_max``, ``v |kappa| <= omega_max``,
 * the wheels of a differential drive: ``v (1 + |kappa| b / 2) <= wheel_v_max``.
 
-For those, the forward-backward pass (:func:`forward_backward`) is the exact
-time-optimal solution on its grid: ``x`` linear between grid points (constant
-acceleration), the pointwise minimum of the forward envelope from the start
-speed (accelerating at ``a_max``) and the backward one from the end speed.
-The caps hold between grid points too: ``|kappa|`` is bounded on four
-sub-intervals of each grid interval (the larger end value plus twice the
-linear-interpolation error estimate), and since ``|x_{i+1} - x_i| <= 2 a_max
-h``, grid point ``i`` is capped by ``cap(s)^2 - 2 a_max |s - s_i|`` over the
-half-intervals around it (without ``a_max``: by the minimum over both
-intervals).
+For those, the profile is exact for the continuous curve, not for a grid,
+to a stated tolerance:
+
+* the caps are bounded on every grid interval from the spline's own
+  polynomial pieces (:mod:`splinepath.motion.caps`, rigorous, to second
+  order in the interval's width);
+* the profile (``x`` linear between grid points, constant acceleration: the
+  forward-backward pass, :func:`forward_backward`) keeps at each
+  interval's ends what makes its chord keep every cap, so it keeps every
+  limit everywhere;
+* a relaxed problem, each interval's upper cap bounds with ramps at
+  ``a_max`` between grid points, gives a lower bound of the time any motion
+  needs (``duration_lower_bound``);
+* intervals where the two differ most are halved until the profile's
+  duration is within ``rtol`` (default 1e-4) of the lower bound. Without
+  ``a_max`` the speed jumps (from rest at the start, say) within an
+  interval refined to a few hundred nanometres.
 
 ``alpha_max`` and ``wheel_a_max`` bound ``c_u u + c_x x`` (``u = a_t``),
 which depends on the speed: the profile is then computed by TOPP-RA
@@ -35,21 +42,22 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..errors import MotionError, TurnTooTight
 from ..curves.spline import PathSpline
+from .caps import IntervalCaps, interval_caps, speed_cap, v_max_of
 from .robot import RobotModel
 from .._types import FloatArray
 
 
-#: sub-samples per grid interval at which the speed caps are evaluated (even)
-CAP_SUBSAMPLES = 4
-#: grid intervals are split where 2 a_max h exceeds this fraction of their smallest cap^2 ...
-REFINE_RATIO = 0.05
-#: ... in at most this many rounds, pieces per round, and down to this step (fraction of the length)
-REFINE_ROUNDS = 2
-REFINE_MAX_SPLIT = 64
-REFINE_MIN_STEP = 1e-7
+#: the default relative gap between a profile's duration and its lower bound of the optimum
+PROFILE_RTOL = 1e-4
+#: the grid is refined in at most this many rounds, up to this many points
+MAX_REFINE_ROUNDS = 80
+MAX_GRID_POINTS = 2_000_000
+#: an interval is cut into at most this many pieces in one round
+MAX_SPLIT = 16
 
 
 class ProfileMethod(str, enum.Enum):
@@ -84,6 +92,10 @@ class VelocityProfile:
         The speed-independent cap at each grid point.
     curvature : ndarray, shape (N,), 1/metres
     method : ProfileMethod
+    duration_lower_bound : float, seconds
+        No motion along the continuous curve within the speed-independent
+        limits takes less time: ``duration`` is within the profile's
+        ``rtol`` of it (see :func:`velocity_profile`).
     """
 
     s: FloatArray
@@ -94,6 +106,7 @@ class VelocityProfile:
     v_cap: FloatArray
     curvature: FloatArray
     method: ProfileMethod
+    duration_lower_bound: float = 0.0
 
     @property
     def duration(self) -> float:
@@ -104,27 +117,6 @@ class VelocityProfile:
     def length(self) -> float:
         """Arc length of the path, metres."""
         return float(self.s[-1])
-
-
-def _v_max(robot: RobotModel) -> float:
-    """The robot's speed limit, or a MotionError: a profile needs one."""
-    if robot.v_max is None:
-        raise MotionError("timing a path needs the robot's v_max (m/s): give v_max (--v-max, or robot: v_max)")
-    return robot.v_max
-
-
-def speed_cap(curvature: FloatArray, robot: RobotModel) -> FloatArray:
-    """The speed-independent speed limit at points of curvature ``curvature`` (1/m), m/s, same shape."""
-    k = np.abs(np.asarray(curvature, dtype=float))
-    cap = np.full(k.shape, _v_max(robot))
-    with np.errstate(divide="ignore"):
-        if robot.a_lat_max is not None:
-            cap = np.minimum(cap, np.sqrt(robot.a_lat_max / k))
-        if robot.omega_max is not None:
-            cap = np.minimum(cap, robot.omega_max / k)
-    if robot.wheel_v_max is not None and robot.track_width is not None:
-        cap = np.minimum(cap, robot.wheel_v_max / (1.0 + 0.5 * robot.track_width * k))
-    return cap
 
 
 def forward_backward(
@@ -163,123 +155,188 @@ def forward_backward(
 
 @dataclass(frozen=True)
 class _Grid:
-    s: FloatArray
+    """A grid of spline parameters (every interval inside one piece), its arc lengths and its caps."""
+
     param: FloatArray
-    curvature: FloatArray
-    caps: _Caps
+    s: FloatArray
+    caps: IntervalCaps
+
+    @property
+    def curvature(self) -> FloatArray:
+        """Signed curvature at the grid points."""
+        out: FloatArray = np.append(self.caps.k0, self.caps.k1[-1])
+        return out
+
+    @staticmethod
+    def build(spline: PathSpline, robot: RobotModel, param: FloatArray) -> _Grid:
+        s = spline.length_at_param(param)
+        s[0], s[-1] = 0.0, spline.length()
+        return _Grid(param, s, interval_caps(spline, robot, param[:-1], param[1:], np.diff(s)))
+
+    def split(self, spline: PathSpline, robot: RobotModel, pieces: NDArray[np.intp]) -> _Grid:
+        """Interval ``i`` cut into ``pieces[i]`` equal parameter steps; only the new intervals' caps are computed."""
+        cut = np.flatnonzero(pieces > 1)
+        m = pieces[cut]
+        first = np.repeat(np.cumsum(m) - m, m)
+        j = np.arange(int(m.sum())) - first  # 0 .. m-1 within each cut interval
+        u0, du = np.repeat(self.param[cut], m), np.repeat((self.param[cut + 1] - self.param[cut]) / m, m)
+        inner = j > 0
+        new_u = u0[inner] + du[inner] * j[inner]
+        new_s = spline.length_at_param(new_u)
+        param = np.concatenate([self.param, new_u])
+        s = np.concatenate([self.s, new_s])
+        order = np.argsort(param, kind="stable")
+        param, s = param[order], s[order]
+        sub_u0 = u0 + du * j
+        sub_u1 = np.where(j == np.repeat(m, m) - 1, np.repeat(self.param[cut + 1], m), sub_u0 + du)
+        s_at = np.searchsorted(param, np.concatenate([sub_u0, sub_u1]))
+        h = s[s_at[sub_u0.size:]] - s[s_at[:sub_u0.size]]
+        fresh = interval_caps(spline, robot, sub_u0, sub_u1, h)
+        kept = np.flatnonzero(pieces <= 1)
+        caps = IntervalCaps.concat([self.caps.take(kept), fresh])
+        start = np.concatenate([self.param[kept], sub_u0])
+        caps = caps.take(np.argsort(start, kind="stable"))
+        return _Grid(param, s, caps)
 
 
-@dataclass(frozen=True)
-class _Caps:
-    """Caps on ``x = v^2`` (m^2/s^2): at the grid points (rules A and B), per sub-interval, per interval."""
+def _point_caps(x_interval: FloatArray, x_start: float, x_end: float) -> FloatArray:
+    """At each grid point the smaller cap of its two intervals (the ends: also the end speeds).
 
-    a: FloatArray
-    b: FloatArray
-    fine: FloatArray
-    interval_min: FloatArray
-
-
-def _caps(spline: PathSpline, robot: RobotModel, s: FloatArray, param: FloatArray, kappa: FloatArray) -> _Caps:
-    """The caps of a grid (see :class:`_Caps`), from a bound on ``|kappa|`` over each sub-interval."""
-    n = s.size - 1
-    frac = np.arange(CAP_SUBSAMPLES) / CAP_SUBSAMPLES
-    fine_param = np.append((param[:-1, None] + np.diff(param)[:, None] * frac).ravel(), param[-1])
-    fine_k = spline.curvature(fine_param)
-    fine_k[::CAP_SUBSAMPLES] = kappa
-    if robot.min_turn_radius is not None and robot.min_turn_radius > 0:
-        worst = int(np.argmax(np.abs(fine_k)))
-        k = abs(float(fine_k[worst]))
-        if k * robot.min_turn_radius > 1.0 + 1e-9:
-            raise TurnTooTight(
-                f"the path turns with radius {1.0 / k:.4g} m at s = {s[worst // CAP_SUBSAMPLES]:.4g} m, "
-                f"tighter than the robot's min_turn_radius {robot.min_turn_radius:g} m"
-            )
-    # |kappa| on each sub-interval: the larger end plus the linear-interpolation
-    # error bound h^2 max|kappa''| / 8, with h^2 kappa'' from second differences.
-    kf = np.abs(fine_k)
-    d2 = np.zeros_like(kf)
-    if kf.size >= 3:
-        d2[1:-1] = np.abs(kf[:-2] - 2.0 * kf[1:-1] + kf[2:])
-        d2[0], d2[-1] = d2[1], d2[-2]
-    k_bound = np.maximum(kf[:-1], kf[1:]) + 0.25 * np.maximum(d2[:-1], d2[1:])
-    x_fine = speed_cap(k_bound, robot).reshape(n, CAP_SUBSAMPLES) ** 2
-    interval_min = x_fine.min(axis=1)
-    # A: both ends of an interval under its smallest cap keep it (x is linear in s)
-    x_a = np.minimum(np.append(interval_min, np.inf), np.insert(interval_min, 0, np.inf))
-    if robot.a_max is None:
-        return _Caps(x_a, x_a, x_fine, interval_min)
-    # B: |x_{i+1} - x_i| <= 2 a h, so within h/2 of grid point i, x(s) <= x_i + 2 a |s - s_i|;
-    # x_i <= cap(s)^2 - 2 a |s - s_i| there keeps the cap whatever the neighbours do.
-    half = CAP_SUBSAMPLES // 2
-    far = 2.0 * robot.a_max * np.diff(s)[:, None] * (np.arange(1, half + 1) / CAP_SUBSAMPLES)[None, :]
-    right = (x_fine[:, :half] - far).min(axis=1)  # first half of interval i, for point i
-    left = (x_fine[:, half:] - far[:, ::-1]).min(axis=1)  # second half of interval i, for point i + 1
-    x_b = np.maximum(np.minimum(np.append(right, np.inf), np.insert(left, 0, np.inf)), 0.0)
-    return _Caps(x_a, x_b, x_fine, interval_min)
-
-
-def _profile_x(caps: _Caps, s: FloatArray, robot: RobotModel) -> tuple[FloatArray, FloatArray]:
-    """Time-optimal ``x`` whose linear interpolation keeps every sub-interval's cap, and the caps used.
-
-    Starts from the larger of the caps A and B at each grid point; an
-    interval whose interpolation then crosses a cap gets the always-safe cap
-    B at both ends, and the pass is run again. Lower caps only lower ``x``,
-    so this ends (in practice after one or two passes).
+    ``x_interval`` is one cap per interval, shape (N - 1,), or one per end of each, shape (N - 1, 2).
     """
-    x_start, x_end = robot.start_speed**2, robot.end_speed**2
-    x_cap = np.maximum(caps.a, caps.b)
-    lam = np.arange(CAP_SUBSAMPLES + 1) / CAP_SUBSAMPLES
-    for _ in range(s.size + 1):
-        x = forward_backward(s, x_cap, a_max=robot.a_max, x_start=x_start, x_end=x_end)
-        lin = (1.0 - lam)[None, :] * x[:-1, None] + lam[None, :] * x[1:, None]
-        worst = np.maximum(lin[:, :-1], lin[:, 1:])  # x is linear: its largest on a sub-interval is at an end
-        bad = (worst > caps.fine * (1.0 + 1e-12)).any(axis=1)
-        if not bad.any():
-            break
-        switch = np.zeros(x.size, dtype=bool)
-        switch[:-1] |= bad
-        switch[1:] |= bad
-        x_cap = np.where(switch, np.minimum(x_cap, caps.b), x_cap)
-    return x, x_cap
+    right, left = (x_interval, x_interval) if x_interval.ndim == 1 else (x_interval[:, 0], x_interval[:, 1])
+    cap = np.minimum(np.append(right, np.inf), np.insert(left, 0, np.inf))
+    cap[0] = min(cap[0], x_start)
+    cap[-1] = min(cap[-1], x_end)
+    out: FloatArray = cap
+    return out
 
 
-def _grid(spline: PathSpline, robot: RobotModel, ds: float) -> _Grid:
-    """Arc-length grid (step ``<= ds``, refined where the acceleration term would eat the cap) and its caps."""
+def _interval_times(s: FloatArray, x: FloatArray) -> FloatArray:
+    """Seconds on each interval with ``x = v^2`` linear in ``s`` (constant acceleration); inf where it stops."""
+    v = np.sqrt(np.maximum(x, 0.0))
+    vsum = v[1:] + v[:-1]
+    with np.errstate(divide="ignore"):
+        out: FloatArray = np.where(vsum > 0.0, 2.0 * np.diff(s) / np.maximum(vsum, 1e-300), np.inf)
+    return out
+
+
+def _relaxed_times(h: FloatArray, x0: FloatArray, x1: FloatArray, cap: FloatArray, a_max: float | None) -> FloatArray:
+    """A lower bound of the seconds any motion needs on each interval.
+
+    ``x0``/``x1`` bound ``x`` at the ends from above and ``cap`` on the
+    interval; with ``a_max`` the speed rises from ``x0`` and falls to ``x1`` at
+    most at ``2 a_max`` (in ``x`` per metre): a tent clipped by the cap.
+    """
+    sq = np.sqrt(np.maximum(cap, 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if a_max is None:
+            return np.where(sq > 0.0, h / sq, np.inf)
+        x0, x1 = np.minimum(x0, cap), np.minimum(x1, cap)
+        r0, r1 = np.sqrt(np.maximum(x0, 0.0)), np.sqrt(np.maximum(x1, 0.0))
+        up, down = (cap - x0) / (2.0 * a_max), (cap - x1) / (2.0 * a_max)
+        flat = up + down <= h
+        plateau = 2.0 * up / (r0 + sq) + (h - up - down) / sq + 2.0 * down / (r1 + sq)
+        sm = np.clip((x1 - x0 + 2.0 * a_max * h) / (4.0 * a_max), 0.0, h)
+        rm = np.sqrt(np.maximum(x0 + 2.0 * a_max * sm, 0.0))
+        peak = 2.0 * sm / np.maximum(r0 + rm, 1e-300) + 2.0 * (h - sm) / np.maximum(rm + r1, 1e-300)
+        out: FloatArray = np.where(flat, np.where(sq > 0.0, plateau, np.inf), peak)
+    return out
+
+
+def _base_param(spline: PathSpline, ds: float) -> FloatArray:
+    """Equal arc-length steps ``<= ds`` and every breakpoint of the spline, as spline parameters."""
     if not (math.isfinite(ds) and ds > 0):
         raise MotionError(f"the profile's grid step ds must be > 0 m, got {ds!r}")
     length = spline.length()
     if not length > 0:
         raise MotionError("the path has zero length: there is no motion to time")
     n = max(2, math.ceil(length / ds - 1e-9))
-    geo = spline.at_length(np.linspace(0.0, length, n + 1))
-    s, param, kappa = geo.s, geo.param, geo.curvature
-    for round_ in range(REFINE_ROUNDS + 1):
-        caps = _caps(spline, robot, s, param, kappa)
-        if robot.a_max is None or round_ == REFINE_ROUNDS:
-            break
-        # split an interval (in equal parameter steps) where 2 a h exceeds REFINE_RATIO of its smallest cap^2
-        h = np.diff(s)
-        pieces = np.ceil(2.0 * robot.a_max * h / np.maximum(REFINE_RATIO * caps.interval_min, 1e-300))
-        pieces = np.clip(pieces, 1, np.maximum(1, np.floor(h / (REFINE_MIN_STEP * length)))).astype(int)
-        pieces = np.minimum(pieces, REFINE_MAX_SPLIT)
-        if (pieces <= 1).all():
-            break
-        start = np.repeat(np.cumsum(pieces) - pieces, pieces)
-        j = np.arange(int(pieces.sum())) - start
-        param = np.append(np.repeat(param[:-1], pieces) + np.repeat(np.diff(param) / pieces, pieces) * j, param[-1])
-        s = spline.length_at_param(param)
-        s[-1] = length
-        kappa = spline.curvature(param)
-    return _Grid(s, param, kappa, caps)
+    param = np.union1d(spline.param_at_length(np.linspace(0.0, length, n + 1)), spline.breakpoints)
+    param[0], param[-1] = 0.0, spline.duration
+    keep = np.append(np.diff(param) > 1e-12 * max(spline.duration, 1.0), True)
+    keep[0] = True
+    out: FloatArray = param[keep]
+    out[-1] = spline.duration
+    return out
 
 
-def _check_ends(cap: FloatArray, robot: RobotModel) -> None:
+@dataclass(frozen=True)
+class _Solved:
+    grid: _Grid
+    x: FloatArray
+    x_cap: FloatArray
+    lower_bound: float
+
+
+def _solve(spline: PathSpline, robot: RobotModel, ds: float, rtol: float) -> _Solved:
+    """The safe profile on a grid refined until its time is within ``rtol`` of a lower bound of the optimum.
+
+    On each interval the profile keeps the interval's lower cap bound at both
+    ends (``x`` is linear there, so it keeps it throughout); a relaxed problem
+    (each interval's upper cap bound, acceleration-limited tents between the
+    grid points) bounds the optimal time from below. Intervals whose two
+    times differ most are halved (in the parameter) until the sums agree.
+    """
+    x_start, x_end = robot.start_speed**2, robot.end_speed**2
+    g = _Grid.build(spline, robot, _base_param(spline, ds))
+    for _ in range(MAX_REFINE_ROUNDS):
+        c = g.caps
+        x_cap = _point_caps(c.keep, x_start, x_end)
+        x = forward_backward(g.s, x_cap, a_max=robot.a_max, x_start=x_start, x_end=x_end)
+        t_safe = _interval_times(g.s, x)
+        h = np.diff(g.s)
+        up = forward_backward(g.s, _point_caps(c.up, x_start, x_end), a_max=robot.a_max,
+                              x_start=x_start, x_end=x_end)
+        t_low = np.maximum(_relaxed_times(h, up[:-1], up[1:], c.up, robot.a_max),
+                           2.0 * h / np.sqrt(c.line).sum(axis=1))
+        total = float(t_safe.sum())
+        lower = min(float(t_low.sum()), total)  # (they can cross by rounding only)
+        ends_ok = x_cap[0] >= x_start * (1.0 - 1e-12) and x_cap[-1] >= x_end * (1.0 - 1e-12)
+        if ends_ok and total - lower <= rtol * lower:
+            break
+        gap = np.where(np.isfinite(t_safe), np.maximum(t_safe - t_low, 0.0), np.inf)
+        # cut the fewest intervals that hold all but half the allowed gap (the largest gaps first),
+        # each into more pieces the more its gap is above the smallest of them
+        order = np.argsort(gap)[::-1]
+        rest = np.cumsum(gap[order][::-1])[::-1]  # the gap left if the intervals from here on are kept
+        fits = rest <= 0.5 * rtol * lower
+        n_cut = max(int(np.argmax(fits)) if fits.any() else gap.size, 1)
+        pieces = np.ones(gap.size, dtype=np.intp)
+        floor = max(float(gap[order[n_cut - 1]]), 1e-300)
+        with np.errstate(invalid="ignore", over="ignore"):
+            more = np.sqrt(gap[order[:n_cut]] / floor)
+        pieces[order[:n_cut]] = np.clip(np.nan_to_num(more, nan=MAX_SPLIT, posinf=MAX_SPLIT), 2, MAX_SPLIT).astype(np.intp)
+        if not ends_ok:
+            pieces[0] = max(pieces[0], 2) if x_cap[0] < x_start * (1.0 - 1e-12) else pieces[0]
+            pieces[-1] = max(pieces[-1], 2) if x_cap[-1] < x_end * (1.0 - 1e-12) else pieces[-1]
+        if g.param.size + int((pieces - 1).sum()) > MAX_GRID_POINTS:
+            break
+        g = g.split(spline, robot, pieces)
+    return _Solved(g, x, x_cap, lower)
+
+
+def _check_ends(solved: _Solved, spline: PathSpline, robot: RobotModel) -> None:
+    cap_at = speed_cap(spline.curvature(np.array([0.0, spline.duration])), robot)
     for name, i in (("start_speed", 0), ("end_speed", -1)):
         speed = getattr(robot, name)
-        if speed > cap[i] * (1.0 + 1e-12):
+        if speed**2 > solved.x_cap[i] * (1.0 + 1e-9):
+            where = "starts" if i == 0 else "ends"
+            near = "" if speed <= cap_at[i] * (1.0 + 1e-12) else f" ({cap_at[i]:.4g} m/s)"
             raise MotionError(
-                f"robot {name} {speed:g} m/s is above what the limits allow where the path "
-                f"{'starts' if i == 0 else 'ends'} ({cap[i]:.4g} m/s): no motion can meet them"
+                f"robot {name} {speed:g} m/s is above what the limits allow where the path {where}{near}: "
+                "no motion can meet them"
+            )
+
+
+def _check_turns(grid: _Grid, robot: RobotModel) -> None:
+    if robot.min_turn_radius is not None and robot.min_turn_radius > 0:
+        worst = int(np.argmax(np.abs(grid.curvature)))
+        k = abs(float(grid.curvature[worst]))
+        if k * robot.min_turn_radius > 1.0 + 1e-9:
+            raise TurnTooTight(
+                f"the path turns with radius {1.0 / k:.4g} m at s = {grid.s[worst]:.4g} m, "
+                f"tighter than the robot's min_turn_radius {robot.min_turn_radius:g} m"
             )
 
 
@@ -295,7 +352,9 @@ def _times(s: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a, t
 
 
-def velocity_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005) -> VelocityProfile:
+def velocity_profile(
+    spline: PathSpline, robot: RobotModel, *, ds: float = 0.005, rtol: float = PROFILE_RTOL
+) -> VelocityProfile:
     """The time-optimal speed along ``spline`` under every limit of ``robot``.
 
     Parameters
@@ -303,12 +362,13 @@ def velocity_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005
     spline : PathSpline
     robot : RobotModel
     ds : float, metres
-        Arc-length grid step: equal steps ``length / ceil(length / ds)``,
-        split further (in equal parameter steps) where the robot is slow
-        (where ``2 a_max h`` exceeds 5 % of the smallest ``cap^2`` of an
-        interval). The profile keeps every
-        limit between grid points too, so finer grids are faster, towards
-        the continuous optimum.
+        The first grid's arc-length step (every breakpoint of the spline is a
+        grid point too); the grid is then refined where it costs time.
+    rtol : float
+        The profile's duration is within ``rtol`` of the time-optimal motion
+        on the continuous curve: it stops refining when its duration is
+        within ``rtol`` of ``duration_lower_bound``, a lower bound of that
+        optimum (or when the grid reaches ``MAX_GRID_POINTS`` points).
 
     Returns
     -------
@@ -323,15 +383,19 @@ def velocity_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005
         or the path has zero length; :class:`~splinepath.errors.TurnTooTight`
         when the path turns tighter than ``min_turn_radius``.
     """
-    _v_max(robot)
+    v_max_of(robot)
+    if not (math.isfinite(rtol) and rtol > 0):
+        raise MotionError(f"the profile's tolerance rtol must be > 0, got {rtol!r}")
     if robot.speed_dependent:
-        return toppra_profile(spline, robot, ds=ds)
-    g = _grid(spline, robot, ds)
-    _check_ends(np.sqrt(np.maximum(g.caps.a, g.caps.b)), robot)
-    x, x_cap = _profile_x(g.caps, g.s, robot)
-    v = np.sqrt(np.maximum(x, 0.0))
+        return toppra_profile(spline, robot, ds=ds, rtol=rtol)
+    solved = _solve(spline, robot, ds, rtol)
+    g = solved.grid
+    _check_turns(g, robot)
+    _check_ends(solved, spline, robot)
+    v = np.sqrt(np.maximum(solved.x, 0.0))
     a, t = _times(g.s, v)
-    return VelocityProfile(g.s, g.param, v, a, t, np.sqrt(x_cap), g.curvature, ProfileMethod.FORWARD_BACKWARD)
+    return VelocityProfile(g.s, g.param, v, a, t, np.sqrt(solved.x_cap), g.curvature,
+                           ProfileMethod.FORWARD_BACKWARD, min(solved.lower_bound, float(t[-1])))
 
 
 def toppra_constraints(spline: PathSpline, robot: RobotModel, *, speed_cap_of_param: FloatArray | None = None) -> list[object]:
@@ -429,13 +493,15 @@ def toppra_constraints(spline: PathSpline, robot: RobotModel, *, speed_cap_of_pa
     return constraints
 
 
-def toppra_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005) -> VelocityProfile:
-    """The time-optimal profile by TOPP-RA (toppra) on the same grid and caps as :func:`velocity_profile`.
+def toppra_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005, rtol: float = PROFILE_RTOL) -> VelocityProfile:
+    """The time-optimal profile by TOPP-RA (toppra) on the grid and caps of :func:`velocity_profile`.
 
     toppra works on ``spline`` as it is (its own parameter), with the exact
     constraints of :func:`toppra_constraints`; its speeds are mapped back to
-    arc length. Needs the optional ``toppra`` package (``pip install
-    'splinepath[motion]'``).
+    arc length. The grid is the one refined for the speed-independent limits
+    alone, and ``duration_lower_bound`` is theirs (dropping a limit never
+    slows the optimum, so it bounds this one too). Needs the optional
+    ``toppra`` package (``pip install 'splinepath[motion]'``).
     """
     try:
         import toppra
@@ -443,11 +509,13 @@ def toppra_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005) 
         raise MotionError(
             "alpha_max and wheel_a_max depend on the speed and need TOPP-RA: pip install 'splinepath[motion]' (toppra)"
         ) from None
-    g = _grid(spline, robot, ds)
-    s, param, kappa = g.s, g.param, g.curvature
-    _check_ends(np.sqrt(np.maximum(g.caps.a, g.caps.b)), robot)
-    cap = np.sqrt(_profile_x(g.caps, s, dataclasses.replace(robot, alpha_max=None, wheel_a_max=None))[1])
-    param = param.copy()
+    base = dataclasses.replace(robot, alpha_max=None, wheel_a_max=None)
+    solved = _solve(spline, base, ds, rtol)
+    g = solved.grid
+    _check_turns(g, robot)
+    _check_ends(solved, spline, robot)
+    cap = np.sqrt(solved.x_cap)
+    param = g.param.copy()
     param[0], param[-1] = 0.0, spline.duration
     speed = np.hypot(*spline(param, 1).T)
     algo = toppra.algorithm.TOPPRA(
@@ -459,5 +527,5 @@ def toppra_profile(spline: PathSpline, robot: RobotModel, *, ds: float = 0.005) 
     if sd is None:
         raise MotionError(f"TOPP-RA found no motion that meets the limits ({algo.problem_data.return_code.value})")
     v = np.asarray(sd, dtype=float) * speed
-    a, t = _times(s, v)
-    return VelocityProfile(s, param, v, a, t, cap, kappa, ProfileMethod.TOPPRA)
+    a, t = _times(g.s, v)
+    return VelocityProfile(g.s, param, v, a, t, cap, g.curvature, ProfileMethod.TOPPRA, solved.lower_bound)

@@ -152,8 +152,9 @@ class RobotModel:
     Every field is optional; None means unlimited (a limit) or not asked for
     (a heading), and the drive's fields default to :class:`DriveModel`'s. A
     robot is timed (a trajectory is computed) when it has ``v_max``. Without
-    ``a_max`` the speed may jump: on the profile's grid it changes within one
-    grid step (at a constant, large acceleration), e.g. from rest at the start.
+    ``a_max`` the speed may jump (from rest at the start, say): the profile
+    makes the jump within a grid interval refined to a few hundred
+    nanometres, at a constant, very large acceleration.
 
     Parameters
     ----------

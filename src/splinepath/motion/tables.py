@@ -28,7 +28,7 @@ class _PlanLike(Protocol):
 
 
 def durations_table(
-    results: Iterable[_PlanLike], robot: RobotModel, *, fmt: str = "markdown", ds: float = 0.001
+    results: Iterable[_PlanLike], robot: RobotModel, *, fmt: str = "markdown", ds: float = 0.005
 ) -> str:
     """Driving time of each plan under ``robot``, one row a scenario, methods side by side.
 
@@ -43,9 +43,9 @@ def durations_table(
         e.g. :data:`~splinepath.motion.robot.TURTLEBOT3_BURGER`.
     fmt : {"markdown", "csv"}
     ds : float, metres
-        The profile's grid step. Without ``a_max`` (as for the TurtleBot3
-        limits) the speed leaves and reaches rest within one step, which adds
-        ``ds / v`` at each end: 0.009 s at 0.22 m/s with the default.
+        The profile's first grid step (it is refined until the duration is
+        within :data:`~splinepath.motion.profile.PROFILE_RTOL` of the
+        optimum, so the figures do not depend on it).
 
     Returns
     -------
