@@ -146,7 +146,9 @@ def test_close_bends_of_small_turns_are_rounded_apart() -> None:
     rho = 1.15 * 0.003 * DIAG
     rounded = rounded_path(path, margin=1e-9, radius=rho)
     assert rounded is not None and len(rounded.arcs) == 2
-    assert rounded.length - path.length <= curvature_allowance(path, rho) + 1e-8
+    # the allowance is a lower bound of what any curve turning no tighter than rho adds: within 5 % of it here
+    allowance = curvature_allowance(path, rho)
+    assert allowance <= rounded.length - path.length <= 1.05 * allowance
     _assert_rounded_start_alone(sc)
 
 
@@ -156,3 +158,13 @@ def test_dense_forests_certify_from_the_rounded_start(seed: int) -> None:
     from splinepath.world.generate import forest
 
     _assert_rounded_start_alone(forest(seed=seed, n=1000, coverage=0.12))
+
+
+@pytest.mark.parametrize("name,rho", [("1", 0.1), ("1", 0.05), ("3", 0.05), ("5", 0.03)])
+def test_the_curvature_allowance_is_a_lower_bound(name: str, rho: float) -> None:
+    # Scenario 1 at R = 0.1 m: the curve was "0.97388 x it plus the curvature allowance" (the two
+    # bends round each wall end, 0.1 m apart, counted as one hairpin); a lower bound keeps it >= 1.
+    result = sp.plan(sp.load_scenario(name), seed=1, min_turn_radius=rho)
+    assert result.curvature is not None and result.curvature.met
+    allowance = result.front_end.info["allowance"]
+    assert 0 < allowance <= result.metrics.length - result.front_end.length

@@ -312,11 +312,12 @@ def test_walls_1_mm_thick_in_a_1_m_world_plan_certified() -> None:
     walls = [sp.Rectangle(0.25, 0.0, 0.251, 0.7), sp.Rectangle(0.5, 0.3, 0.501, 1.0),
              sp.Rectangle(0.75, 0.0, 0.751, 0.7)]
     sc = sp.Scenario(UNIT, (0.1, 0.1), (0.9, 0.1), walls)
-    # The default turn radius (4.2 mm) rounds three hairpins: 1.0027 x the optimum, within 1e-4
-    # of the optimum plus the curvature allowance (the fit alone gave 1.0122 x).
+    # The default turn radius (4.2 mm) rounds three hairpins: 1.0027 x the optimum (the fit alone
+    # gave 1.0122 x). The curvature allowance bounds what they must add from below (round a wall
+    # 1 mm thick the legs of each corner are 0.5 mm, so the bound is weak there: 0.3 of 5.9 mm).
     result = _certified_and_close(sc, 1.005)
     allowance = result.front_end.info["allowance"]
-    assert result.metrics.length <= 1.001 * (result.front_end.length + allowance)
+    assert 0 < allowance <= result.metrics.length - result.front_end.length
 
 
 def test_walls_1_mm_thick_plan_certified_with_no_turn_radius() -> None:

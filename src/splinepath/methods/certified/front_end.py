@@ -107,34 +107,47 @@ def seed_polyline(tangent: ArcPath, checker: CollisionChecker, margin: float) ->
 
 
 def curvature_allowance(path: ArcPath, turn_radius: float) -> float:
-    """The length the shortest path gains when its bends are rounded at ``turn_radius`` (metres).
+    """A lower bound of the length a curve turning no tighter than ``turn_radius`` adds to the shortest path (m).
 
-    What a curve that turns no tighter than ``turn_radius`` must add to the
-    shortest length: bends joined by a segment shorter than ``2 turn_radius``
-    are merged (a hairpin round a thin wall is one 180-degree bend); a bend of
-    total turning ``theta`` on a circle of radius ``r < turn_radius`` gains
-    ``(turn_radius - r) (theta - 2 sin(theta / 2))`` — exact for a bend whose
-    neighbours are far, an estimate where rounded bends interact.
+    The bound: cut the shortest path into windows by the perpendicular
+    bisectors of its segments, each window holding one bend (a corner, or an
+    arc of radius ``r`` about a grown corner) and a leg on each side: the
+    halves of the segments next to it, or the whole first and last segments
+    (the start and the goal are points). A curve that passes the obstacles
+    on the shortest path's sides crosses those bisectors in turn, so its
+    length is at least the sum, over the windows, of the shortest curve that
+    goes from one window line to the other round the bend. With legs of at
+    least ``(rho - r) sin(theta / 2)``, that shortest curve is a line, an arc
+    of radius ``rho`` whose circle holds the bend, and a line: it adds
+    ``(rho - r) (theta - 2 sin(theta / 2))`` for a bend of turn ``theta``.
+    With shorter legs it is bounded by the same formula at the largest radius
+    ``rho' < rho`` whose arc fits them (any curve that keeps ``rho`` keeps
+    ``rho'``). Free headings at the start and the goal only relax the bound.
+
+    Returns 0 for ``turn_radius <= 0``.
     """
     rho = float(turn_radius)
     if rho <= 0.0:
         return 0.0
-    groups: list[list[float]] = []  # [theta, r]
-    gap = math.inf
-    for piece in path.pieces:
-        if isinstance(piece, Arc):
-            if abs(piece.sweep) < 1e-12:
-                continue
-            if groups and gap < 2 * rho:
-                groups[-1][0] += abs(piece.sweep)
-                groups[-1][1] = min(groups[-1][1], piece.radius)
+    pieces = [p for p in path.pieces if not (isinstance(p, Arc) and abs(p.sweep) < 1e-12)]
+    total = 0.0
+    for i, piece in enumerate(pieces):
+        if not isinstance(piece, Arc) or piece.radius >= rho:
+            continue
+        theta = min(abs(piece.sweep), 2.0 * math.pi)
+        legs = []
+        for j in (i - 1, i + 1):
+            if 0 <= j < len(pieces) and not isinstance(pieces[j], Arc):
+                seg = pieces[j]
+                length = math.dist(seg[0], seg[1])  # type: ignore[index]
+                legs.append(length if j in (0, len(pieces) - 1) else 0.5 * length)
             else:
-                groups.append([abs(piece.sweep), piece.radius])
-        else:
-            gap = math.dist(piece[0], piece[1])
-    return sum(
-        (rho - r) * (theta - 2.0 * math.sin(min(theta, 2 * math.pi) / 2.0)) for theta, r in groups if rho > r
-    )
+                legs.append(0.0)  # the path starts or ends on the bend, or two bends touch
+        half = math.sin(0.5 * theta)
+        fit = piece.radius + min(legs) / half if half > 1e-12 else rho
+        r_eff = min(rho, fit)
+        total += max(r_eff - piece.radius, 0.0) * (theta - 2.0 * half)
+    return total
 
 
 def run_planner(

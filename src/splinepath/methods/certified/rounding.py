@@ -16,9 +16,8 @@ margin ``m`` off them and with its bends rounded at a turn radius ``rho``:
   ``rho tan(theta / 2)``, e.g. a hairpin round a thin wall) form one bend,
   rounded by the circle of radius ``rho`` that holds their circles and
   bulges out least at the middle of their turn, as long as one such circle
-  exists (:func:`.front_end.curvature_allowance` merges every bend
-  under ``2 rho`` apart; for small turns that one circle bulged out up to
-  ``rho`` between them);
+  exists (one circle for every bend under ``2 rho`` apart bulged out up to
+  ``rho`` between them for small turns);
 * consecutive circles are joined by their tangent segments in the same
   windings. Where two rounded circles overlap so that no such segment exists
   (an S-bend whose turns are less than about two radii apart, or a rounded
