@@ -173,3 +173,65 @@ def test_the_view_is_cut_to_the_free_part_when_only_obstacle_cells_lie_outside()
     free = OccupancyMap(occupied=np.zeros((40, 40), dtype=bool), unknown=unknown, resolution=0.1,
                         origin=(0.0, 0.0), allow_unknown=True)
     assert view_box(scenario_from_map(free, (1.5, 2.0), (2.5, 2.0))) == (0.0, 0.0, 4.0, 4.0)
+
+
+# -- issue 23: what a reader of the figures would have been misled by ----------------------------
+def _render(fig: object) -> np.ndarray:
+    """The figure drawn by Agg: its pixels, RGB 0-1, row 0 at the top."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)  # type: ignore[arg-type]
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba())[..., :3] / 255.0
+
+
+def _pixel(ax: object, png: np.ndarray, xy: tuple[float, float]) -> np.ndarray:
+    x, y = ax.transData.transform(xy)  # type: ignore[attr-defined]
+    return png[int(round(png.shape[0] - y)), int(round(x))]
+
+
+def test_a_polygon_hole_is_drawn_as_free_space_and_what_lies_in_it_shows() -> None:
+    from splinepath import Scenario
+    from splinepath.io.plotting import new_figure, plot_scenario
+    from splinepath.world.shapes import Circle, Polygon
+
+    outer = [(0.05, 0.05), (0.95, 0.05), (0.95, 0.95), (0.05, 0.95)]
+    hole = [(0.15, 0.15), (0.85, 0.15), (0.85, 0.85), (0.15, 0.85)]  # counter-clockwise, as the outer ring
+    for ring in (hole, hole[::-1]):  # either orientation is a hole
+        sc = Scenario((0, 0, 1, 1), (0.25, 0.3), (0.75, 0.7),
+                      (Polygon(outer, (ring,)), Circle((0.5, 0.5), 0.1)), name="hole")
+        fig, (ax,) = new_figure(1, 1, panel_size=4.0)
+        plot_scenario(sc, ax)
+        png = _render(fig)
+        np.testing.assert_allclose(_pixel(ax, png, (0.3, 0.6)), 1.0)  # inside the hole: white, free
+        assert _pixel(ax, png, (0.5, 0.5)).max() < 0.7  # the circle in the hole shows
+        assert _pixel(ax, png, (0.1, 0.5)).max() < 0.7  # the ring itself is an obstacle
+
+
+def test_certified_titles_say_length_over_optimum_and_never_cr() -> None:
+    from dataclasses import replace
+
+    from splinepath.io.plotting import plan_title
+
+    certified = replace(drawing(witness=False), method="certified", cr=0.9955, optimum=1.25, length=1.3)
+    title = plot_result(certified).get_title()
+    assert "Cr" not in title and "1.04000 × optimum" in title and "certified collision-free" in title
+    assert "Cr" not in plan_title(replace(certified, optimum=None))
+    assert "Cr = 1.0000" in plot_result(drawing(witness=False)).get_title()  # the paper's method: its objective
+
+
+def test_certified_knots_are_small_and_the_seed_polyline_shows_above_the_curve() -> None:
+    from dataclasses import replace
+
+    sc = bundled(6)
+    line = np.linspace(sc.start, sc.goal, 168)  # as many knots as the certified fit puts on scenario 3
+    d = replace(drawing(witness=False), method="certified", knots=line, front_end="visibility", cr=None)
+    ax = plot_result(d)
+    lines = {ln.get_label().split(" (")[0]: ln for ln in ax.get_lines()}
+    knots, seed, spline = lines["knots"], lines["seed polyline"], lines["spline s(p)"]
+    assert knots.get_markersize() <= 2.5 and knots.get_markeredgewidth() <= 0.6
+    assert seed.get_zorder() > spline.get_zorder() and seed.get_linestyle() == "--"
+    assert seed.get_color() != spline.get_color()
+    handles, labels = ax.get_legend_handles_labels()
+    assert handles[labels.index("seed polyline (2 pts)")] is seed  # the legend shows the line drawn
+    assert "knots (U=168)" not in plot_result(d, knots=False).get_legend_handles_labels()[1]

@@ -152,6 +152,19 @@ def test_figures_and_report_are_written(small: Reproduction, tmp_path: Path) -> 
     assert "](paths/scenario-6.png)" in report
 
 
+def test_a_certified_reproduction_draws_its_own_front_end_and_optimum_and_no_cr(tmp_path: Path) -> None:
+    from splinepath.io.plotting import plan_title
+
+    rep = run_reproduction([bundled(6)], seeds=[1], method="certified", jobs=1)
+    d = rep.representative("scenario-6-gap")
+    assert d is not None and d.front_end == "visibility"  # its path is the shortest one, not p_RRT*
+    assert d.optimum is not None and d.optimum == pytest.approx(rep.optima["scenario-6-gap"])
+    assert "Cr" not in plan_title(d) and "× optimum" in plan_title(d)
+    written = write_reproduction(rep, tmp_path)
+    assert "fig2" not in written and not (tmp_path / "fig2_convergence.png").exists()  # VCT-PSO did not run
+    assert "Fig. 2" not in (tmp_path / "report.md").read_text()
+
+
 def record(scenario: str, seed: int, rrt: float, spline: float, **kw: object) -> RunRecord:
     fields: dict[str, object] = {
         "K": 10, "U": 5, "J": 100, "length_diluted": rrt, "diluted_violates": False, "cr": spline / rrt,

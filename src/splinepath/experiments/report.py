@@ -295,9 +295,12 @@ def report_markdown(rep: Reproduction, figures: Mapping[str, str] | None = None)
         lines.append(f"![Fig. 2: best Cr per iteration]({figs.pop('fig2')})\n")
     if "fig3" in figs:
         lines.append("\n## Paths (Fig. 3)\n")
+        drawn = ("p_RRT* green (wide, beneath), diluted path red (dashed, above the spline), spline blue "
+                 "with its knots" if rep.method == "paper" else
+                 "the front-end's path green (wide, beneath), the seed polyline red (dashed, above the "
+                 "spline), spline blue with its knots as small rings")
         lines.append(
-            "One representative seed per scenario (spline length nearest the median); "
-            "p_RRT* green (wide, beneath), diluted path red (dashed), spline blue with its knots; "
+            f"One representative seed per scenario (spline length nearest the median); {drawn}; "
             "where the spline is proven in collision, a red cross marks the witness and an inset "
             "zooms on it, so the millimetre-deep cut shows.\n"
         )
@@ -333,10 +336,9 @@ def write_reproduction(rep: Reproduction, out: str | Path, *, figures: bool = Tr
     text("table2_md", "table2.md", table2_markdown(rep.summaries, rep.claims))
     inline: dict[str, str] = {}
     if figures:
-        made = {
-            "fig1": ("fig1_scenarios.png", figs.figure_scenarios(rep.scenarios)),
-            "fig2": ("fig2_convergence.png", figs.figure_convergence(_convergence_inputs(rep))),
-        }
+        made = {"fig1": ("fig1_scenarios.png", figs.figure_scenarios(rep.scenarios))}
+        if rep.method == "paper":  # Fig. 2 is VCT-PSO's convergence in Cr: no other method minimizes Cr
+            made["fig2"] = ("fig2_convergence.png", figs.figure_convergence(_convergence_inputs(rep)))
         reps = [r for r in (rep.representative(sc.name) for sc in rep.scenarios) if r is not None]
         if reps:
             made["fig3"] = ("fig3_paths.png", figs.figure_paths(reps))

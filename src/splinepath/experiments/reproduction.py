@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from ..io.plotting import PlanDrawing
+from ..methods import METHODS
 from ..world.scenario import Scenario, bundled_all
 from .claims import Claim, assess_claims
 from .grid import SEED_AS_GIVEN, Grid, PlannerSpec, world_sha256
@@ -127,9 +128,13 @@ def drawing_of(run: StoredRun, world: Scenario, arrays: Mapping[str, FloatArray]
     """The :class:`PlanDrawing` of a stored splinepath run."""
     d = run.details
     clearance, shape = PlannerSpec(run.planner, run.kind, run.settings, run.budget).clearance_in(world)
+    method = str(d.get("method", run.planner))
+    # the front-end that ran: the certified method's planner setting (its default unless set), RRT* otherwise
+    known = METHODS.get(method)
+    default = getattr(known.settings, "planner", "rrt_star") if known is not None else "rrt_star"
     return PlanDrawing(
         scenario=world,
-        method=str(d.get("method", run.planner)),
+        method=method,
         seed=run.seed,
         rrt_path=arrays["rrt"],
         seed_path=arrays["diluted"],
@@ -143,6 +148,8 @@ def drawing_of(run: StoredRun, world: Scenario, arrays: Mapping[str, FloatArray]
         clearance=clearance,
         clearance_shape=shape,
         max_penetration=float(d.get("max_penetration") or 0.0),
+        front_end=str(run.settings.get("planner", default)),
+        optimum=None if run.optimum is None else float(run.optimum),
     )
 
 

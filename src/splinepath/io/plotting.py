@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -16,7 +16,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
     from matplotlib.image import AxesImage
-
+    from matplotlib.path import Path as MplPath
 
     from ..results import PlanResult
 
@@ -67,6 +67,10 @@ class PlanDrawing:
     clearance_shape : {"square", "disc"}
     max_penetration : float, metres
         Deepest point of the spline inside an obstacle (0: none).
+    front_end : str
+        The planner of the front-end's path (a name of the planners' registry).
+    optimum : float or None, metres
+        The exact shortest path's length with the same clearance, where known.
     """
 
     scenario: Scenario
@@ -85,6 +89,12 @@ class PlanDrawing:
     clearance_shape: str = DEFAULT_CLEARANCE_SHAPE
     max_penetration: float = 0.0
     front_end: str = "rrt_star"
+    optimum: float | None = None
+
+    @property
+    def paper(self) -> bool:
+        """The paper's method drew this: its diluted path, its knots, its objective Cr."""
+        return self.method == "paper"
 
     @classmethod
     def of(cls, result: PlanResult | PlanDrawing) -> PlanDrawing:
@@ -109,6 +119,8 @@ class PlanDrawing:
             clearance=float(result.clearance),
             clearance_shape=result.clearance_shape,
             max_penetration=float(result.metrics.max_penetration),
+            # an exact front-end's path is the shortest one keeping the plan's clearance
+            optimum=float(result.front_end.length) if result.front_end.tangent is not None else None,
         )
 
 
@@ -226,7 +238,6 @@ def plot_clearance_band(
         return
     import shapely
     from matplotlib.patches import PathPatch
-    from matplotlib.path import Path as MplPath
 
     join = "mitre" if shape == "square" else "round"
     xmin, ymin, xmax, ymax = scenario.domain
@@ -238,21 +249,23 @@ def plot_clearance_band(
     for poly in polygons:
         if poly.is_empty or poly.geom_type != "Polygon":
             continue
-        rings = [np.asarray(poly.exterior.coords), *(np.asarray(r.coords) for r in poly.interiors)]
-        verts = np.concatenate(rings)
-        codes = np.concatenate(
-            [[MplPath.MOVETO] + [MplPath.LINETO] * (len(r) - 2) + [MplPath.CLOSEPOLY] for r in rings]
-        )
-        ax.add_patch(PathPatch(MplPath(verts, codes), fc=BAND_COLOR, ec="none", zorder=0.5))
+        ax.add_patch(PathPatch(polygon_path(poly), fc=BAND_COLOR, ec="none", zorder=0.5))
     ax.plot([], [], "s", color=BAND_COLOR, ms=8, label=f"clearance band ({clearance:g} m, {shape})")
 
 
-def plot_result(result: PlanResult | PlanDrawing, ax: Axes | None = None, *, legend: bool = True) -> Axes:
+def plot_result(
+    result: PlanResult | PlanDrawing, ax: Axes | None = None, *, legend: bool = True, knots: bool = True
+) -> Axes:
     """Draw a plan as in the paper's Fig. 3: p_RRT* green, diluted red, spline blue, knots blue.
 
-    p_RRT* is drawn wide and light beneath the thin diluted path, so both
-    show where they share points; the band within the clearance of the
-    obstacles is shaded when the plan kept one.
+    p_RRT* (or the front-end's path) is drawn wide and light beneath the
+    spline; the seed polyline (the diluted path, or the certified method's
+    taut seed) thin, dashed and red above it, so that it shows where it
+    runs along the curve. The paper's knots are its Fig. 3's blue dots; any
+    other method's (the certified fit's crowd the bends, 100-200 of them)
+    small rings that leave the curve visible; ``knots=False`` leaves them
+    out. The band within the clearance of the obstacles is shaded when the
+    plan kept one. The title is :func:`plan_title`.
     """
     d = PlanDrawing.of(result)
     if ax is None:
@@ -269,23 +282,45 @@ def plot_result(result: PlanResult | PlanDrawing, ax: Axes | None = None, *, leg
         name = info.path_label if info is not None else f"{d.front_end} path"
         ax.plot(rrt[:, 0], rrt[:, 1], "-o", color="tab:green", ms=5.5, lw=3.2, alpha=0.5, zorder=2,
                 label=f"{name} (K={len(rrt)})")
-    second = "diluted" if d.cr is not None else "seed polyline"  # the paper's dilution (eq. 4), where Cr was minimized
-    ax.plot(dil[:, 0], dil[:, 1], "--o", color="tab:red", ms=2.5, lw=0.9, zorder=3,
-            label=f"{second} ({len(dil)} pts)")
     p = d.dense_path
     ax.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.8, zorder=4, label="spline s(p)")
+    second = "diluted" if d.paper else "seed polyline"  # the paper's dilution (eq. 4)
+    # above the curve, which it follows closely: dashes of red over the blue line show both
+    ax.plot(dil[:, 0], dil[:, 1], "--o", color="tab:red", ms=2.5, lw=0.9, dashes=(4, 2.5), zorder=4.5,
+            label=f"{second} ({len(dil)} pts)")
     k = d.knots
-    # hundreds of knots (a map's long path) drawn at full size would hide the curve they make
-    ms = 4.0 if len(k) <= KNOTS_FULL_SIZE else max(1.0, 4.0 * math.sqrt(KNOTS_FULL_SIZE / len(k)))
-    ax.plot(k[:, 0], k[:, 1], "o", color="tab:blue", ms=ms, zorder=6, label=f"knots (U={len(k)})")
+    if knots and d.paper:
+        # hundreds of knots (a map's long path) drawn at full size would hide the curve they make
+        ms = 4.0 if len(k) <= KNOTS_FULL_SIZE else max(1.0, 4.0 * math.sqrt(KNOTS_FULL_SIZE / len(k)))
+        ax.plot(k[:, 0], k[:, 1], "o", color="tab:blue", ms=ms, zorder=6, label=f"knots (U={len(k)})")
+    elif knots:
+        ax.plot(k[:, 0], k[:, 1], "o", ms=2.2, mfc="white", mec="navy", mew=0.5, zorder=6,
+                label=f"knots (U={len(k)})")
     if d.witness is not None:
         ax.plot(d.witness[0], d.witness[1], "x", color="crimson", ms=9, mew=2, zorder=7, label="collision")
-    verdict = "certified collision-free" if d.collision_free else d.status.replace("_", " ")
-    cr = "" if d.cr is None else f", Cr = {d.cr:.4f}"  # the paper's objective, only where it was minimized
-    ax.set_title(f"{d.scenario.name} (seed {d.seed})\nL = {d.length:.4f} m{cr}, {verdict}", fontsize=9)
+    ax.set_title(plan_title(d), fontsize=9)
     if legend:
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     return ax
+
+
+def plan_title(result: PlanResult | PlanDrawing) -> str:
+    """Two lines: the scenario and seed; the length and what it is worth, and the certificate.
+
+    The paper's method is judged by its objective Cr (eq. 8), which it
+    minimized; any other method by its length over the exact optimum (the
+    shortest path keeping the same clearance) where that is known, never by
+    Cr, which it did not minimize.
+    """
+    d = PlanDrawing.of(result)
+    verdict = "certified collision-free" if d.collision_free else d.status.replace("_", " ")
+    if d.paper:
+        worth = "" if d.cr is None else f", Cr = {d.cr:.4f}"
+    elif d.optimum is not None and d.optimum > 0:
+        worth = f" = {d.length / d.optimum:.5f} × optimum"
+    else:
+        worth = ""
+    return f"{d.scenario.name} (seed {d.seed})\nL = {d.length:.4f} m{worth}, {verdict}"
 
 
 def plot_no_path(scenario: Scenario, witness: tuple[int, ...], sealed: str, ax: Axes | None = None) -> Axes:
@@ -306,22 +341,35 @@ def plot_no_path(scenario: Scenario, witness: tuple[int, ...], sealed: str, ax: 
     return ax
 
 
+def polygon_path(polygon: Any) -> MplPath:
+    """A shapely Polygon as a matplotlib Path: the outer ring and each hole a closed subpath.
+
+    matplotlib fills a path by the non-zero winding rule, so a hole traced in
+    the outer ring's direction would be filled over; the rings are oriented
+    first (outer counter-clockwise, holes clockwise), whatever the input's
+    orientation, so that each hole is left unpainted: free space, and what
+    lies in it shows.
+    """
+    from matplotlib.path import Path as MplPath
+    from shapely.geometry.polygon import orient
+
+    part = orient(polygon, sign=1.0)
+    rings = [np.asarray(part.exterior.coords, dtype=float), *(np.asarray(r.coords, dtype=float) for r in part.interiors)]
+    codes = np.concatenate(
+        [[MplPath.MOVETO] + [MplPath.LINETO] * (len(r) - 2) + [MplPath.CLOSEPOLY] for r in rings]
+    )
+    return MplPath(np.vstack(rings), codes)
+
+
 def draw_geometry(ax: Axes, geom: object, **style: object) -> None:
-    """Draw a shapely (multi)polygon, holes included, as one patch per part."""
-    import numpy as np
+    """Draw a shapely (multi)polygon, holes left open (:func:`polygon_path`), as one patch per part."""
     import shapely
     from matplotlib.patches import PathPatch
-    from matplotlib.path import Path as MplPath
 
     for part in shapely.get_parts(geom):
         if part.is_empty or part.geom_type != "Polygon":
             continue
-        rings = [np.asarray(part.exterior.coords), *(np.asarray(r.coords) for r in part.interiors)]
-        verts = np.vstack(rings)
-        codes = np.concatenate(
-            [[MplPath.MOVETO] + [MplPath.LINETO] * (len(r) - 2) + [MplPath.CLOSEPOLY] for r in rings]
-        )
-        ax.add_patch(PathPatch(MplPath(verts, codes), **style))
+        ax.add_patch(PathPatch(polygon_path(part), **style))
 
 
 def result_figure(scenario: Scenario, *, height: float = 6.0, legend_width: float = 2.4) -> Figure:
