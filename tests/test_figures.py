@@ -208,6 +208,40 @@ def test_a_polygon_hole_is_drawn_as_free_space_and_what_lies_in_it_shows() -> No
         assert _pixel(ax, png, (0.1, 0.5)).max() < 0.7  # the ring itself is an obstacle
 
 
+def test_the_witness_inset_hides_neither_start_goal_nor_the_path_and_its_label_stays_inside() -> None:
+    sc = bundled(6)  # goal at the top right: the corner farthest from a central witness
+    d = drawing()
+    fig = figure_paths([d])
+    _render(fig)
+    ax = fig.axes[0]
+    (inset,) = ax.child_axes
+    box = inset.get_window_extent()
+    for point in (sc.start, sc.goal, d.witness):
+        assert not box.contains(*ax.transData.transform(point)), point
+    path = ax.transData.transform(d.dense_path)
+    assert not any(box.contains(x, y) for x, y in path)  # a free spot exists: nothing of the path is under it
+    (label,) = inset.texts
+    text = label.get_window_extent()
+    assert box.x0 <= text.x0 and text.x1 <= box.x1 and box.y0 <= text.y0 and text.y1 <= box.y1
+
+
+def test_the_inset_goes_where_nothing_is_or_shrinks_to_fit_there() -> None:
+    from splinepath.io.figures import inset_box
+
+    # a path along the top and down the right edge, the witness in the middle: the bottom left is free
+    bend = np.array([[0.0, 0.9], [0.9, 0.9], [0.9, 0.0]])
+    left, bottom, side = inset_box([bend], np.array([[0.5, 0.5]]), 0.4)
+    assert side == 0.4 and left + side < 0.9 - 0.01 and bottom + side < 0.5
+    # a goal in the free corner too: the inset moves on, still off the path
+    left, bottom, side = inset_box([bend], np.array([[0.5, 0.5], [0.1, 0.1]]), 0.4)
+    assert not (left < 0.1 < left + side and bottom < 0.1 < bottom + side)
+    assert left + side < 0.9 - 0.01 and bottom + side < 0.9 - 0.01
+    # a path crossing the panel both ways leaves only quarters of 0.45: a smaller inset fits there
+    cross = [np.array([[0.5, 0.0], [0.5, 1.0]]), np.array([[0.0, 0.5], [1.0, 0.5]])]
+    left, bottom, side = inset_box(cross, np.zeros((0, 2)), 0.5)
+    assert side < 0.45 and (left + side < 0.5 or left > 0.5) and (bottom + side < 0.5 or bottom > 0.5)
+
+
 def test_certified_titles_say_length_over_optimum_and_never_cr() -> None:
     from dataclasses import replace
 
@@ -235,3 +269,21 @@ def test_certified_knots_are_small_and_the_seed_polyline_shows_above_the_curve()
     handles, labels = ax.get_legend_handles_labels()
     assert handles[labels.index("seed polyline (2 pts)")] is seed  # the legend shows the line drawn
     assert "knots (U=168)" not in plot_result(d, knots=False).get_legend_handles_labels()[1]
+
+
+def test_the_log_axis_of_a_box_plot_is_labelled_over_its_whole_range() -> None:
+    from splinepath.io.figures import figure_boxplots, log_ticks
+
+    for lo, hi in ((0.07, 0.25), (0.071, 0.114), (0.11, 0.19), (0.05, 3.0), (2e-4, 0.3), (0.9, 100.0)):
+        ticks = log_ticks(lo, hi)
+        edges = np.log10(np.concatenate([[lo], ticks, [hi]]))
+        assert len(ticks) >= 3 and np.diff(edges).max() <= 0.3 * (edges[-1] - edges[0]), (lo, hi, ticks)
+    fig = figure_boxplots({"a": {"p": [0.072, 0.08, 0.09]}, "b": {"p": [0.1, 0.12, 0.25]}},
+                          ylabel="time, s", title="t", log=True)
+    _render(fig)
+    ax = fig.axes[0]
+    lo, hi = ax.get_ylim()
+    labelled = [t for t in ax.yaxis.get_major_ticks() if t.label1.get_visible() and t.label1.get_text()
+                and lo <= t.get_loc() <= hi]
+    upper = [t for t in labelled if t.get_loc() > np.sqrt(lo * hi)]
+    assert len(upper) >= 2, [t.label1.get_text() for t in labelled]  # the upper half of the log range

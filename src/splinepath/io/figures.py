@@ -8,14 +8,16 @@ functions.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .plotting import PlanDrawing, new_figure, plot_result, plot_scenario
 from ..world.scenario import Scenario
-from .._types import FloatArray
+from .._types import BoolArray, FloatArray
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -181,32 +183,118 @@ def _figure_legend(
                ncols=min(len(entries), 4), fontsize=9, frameon=False)
 
 
+#: the inset's side, as shares of the size asked for, tried in turn
+_INSET_SHRINK = (1.0, 0.85, 0.72, 0.6)
+#: half the side of the box kept clear around start, goal and the witness (axes fraction: the
+#: markers' radius, 4-4.5 pt, on a 3.9 in panel, and a gap)
+_MARKER_CLEAR = 0.04
+#: gap between the inset and the panel's frame (axes fraction)
+_INSET_GAP = 0.02
+
+
+def _to_axes(ax: Axes, xy: FloatArray) -> FloatArray:
+    """Data coordinates to the axes' fractions (0-1 across the panel) by its limits."""
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+    return np.column_stack([(xy[:, 0] - x0) / (x1 - x0), (xy[:, 1] - y0) / (y1 - y0)])
+
+
+def _densify(xy: FloatArray, step: float) -> FloatArray:
+    """The polyline ``xy`` with points at most ``step`` apart along every segment."""
+    if len(xy) < 2:
+        return xy
+    seg = np.diff(xy, axis=0)
+    n = np.maximum(np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / step).astype(int), 1)
+    t = np.concatenate([np.arange(k) / k for k in n])
+    i = np.repeat(np.arange(len(seg)), n)
+    return np.vstack([xy[i] + t[:, None] * seg[i], xy[-1:]])
+
+
+def _within(xy: FloatArray, left: FloatArray, bottom: FloatArray, side: float, pad: float) -> BoolArray:
+    """Squares (``left``, ``bottom``, ``side``) x points: the point within the square grown by ``pad``."""
+    x, y = xy[:, 0][None, :], xy[:, 1][None, :]
+    lo_x, lo_y = left[:, None] - pad, bottom[:, None] - pad
+    return np.asarray((x > lo_x) & (x < lo_x + side + 2 * pad) & (y > lo_y) & (y < lo_y + side + 2 * pad))
+
+
+def inset_box(
+    lines: Sequence[FloatArray], markers: FloatArray, size: float
+) -> tuple[float, float, float]:
+    """Where an inset hides nothing that matters: (left, bottom, side), fractions of the panel.
+
+    Candidates stand on a grid of steps of 0.02 across the panel, at
+    ``size`` and then smaller (:data:`_INSET_SHRINK`). A candidate must not
+    cover a marker (start, goal, the witness: ``markers``, each kept clear
+    by :data:`_MARKER_CLEAR`); of those, the largest that covers no point of
+    ``lines`` is taken, the one nearest a corner of the panel first; when
+    every one covers some, the one covering the fewest at the given size.
+
+    Parameters
+    ----------
+    lines : sequence of ndarray, shape (n, 2)
+        Polylines in axes fractions (the paths drawn).
+    markers : ndarray, shape (m, 2)
+        Points in axes fractions.
+    size : float
+        The inset's side wanted, a fraction of the panel's.
+    """
+    pts = np.vstack([_densify(np.asarray(ln, dtype=float), 0.004) for ln in lines] or [np.zeros((0, 2))])
+    marks = np.asarray(markers, dtype=float).reshape(-1, 2)
+    fallback: tuple[float, float, float] | None = None
+    for shrink in _INSET_SHRINK:
+        side = size * shrink
+        top = 1.0 - _INSET_GAP - side
+        steps = np.append(np.arange(_INSET_GAP, top, 0.02), top)
+        left, bottom = (g.ravel() for g in np.meshgrid(steps, steps))
+        clear = ~_within(marks, left, bottom, side, _MARKER_CLEAR).any(axis=1)
+        hidden = _within(pts, left, bottom, side, 0.01).sum(axis=1)
+        free = np.flatnonzero(clear & (hidden == 0))
+        if free.size:
+            # nearest a corner: the inset's own corner's distance to the panel's nearest one
+            to_corner = (np.minimum(left - _INSET_GAP, top - left) ** 2
+                         + np.minimum(bottom - _INSET_GAP, top - bottom) ** 2)
+            k = int(free[np.argmin(to_corner[free])])
+            return (float(left[k]), float(bottom[k]), side)
+        if fallback is None and clear.any():
+            k = int(np.flatnonzero(clear)[np.argmin(hidden[clear])])
+            fallback = (float(left[k]), float(bottom[k]), side)
+    return fallback if fallback is not None else (_INSET_GAP, _INSET_GAP, size * _INSET_SHRINK[-1])
+
+
+def _fitting_fontsize(ax: Axes, side: float, label: str) -> float:
+    """A font size (points, 4.5-6.5) at which ``label`` fits across an inset of ``side`` (a share of
+    ``ax``'s width), from the panel's width before layout (which only narrows it a little)."""
+    width_in = ax.get_position().width * ax.get_figure().get_size_inches()[0]  # type: ignore[union-attr]
+    room = 0.85 * side * width_in * 72.0  # points, inside the inset's margins and the layout's squeeze
+    longest = max(len(line) for line in label.splitlines())
+    return float(np.clip(room / (0.6 * longest), 4.5, 6.5))  # DejaVu Sans: ~0.6 em a character
+
+
 def witness_inset(ax: Axes, drawing: PlanDrawing, *, size: float = 0.4) -> Axes | None:
     """An inset zoomed on the collision witness (None when there is none).
 
     The inset shows about 4 times the depth of the cut around the witness
-    (at least 0.4 % of the domain's diagonal), in the corner of the panel
-    farthest from it, linked to it by zoom lines.
+    (at least 0.4 % of the domain's diagonal), linked to it by zoom lines,
+    where it hides neither start, goal, the witness nor (when it can) any
+    path (:func:`inset_box`); its label, two short lines, stays inside it.
     """
     w = drawing.witness
     if w is None:
         return None
     from .plotting import plot_result as _draw
 
-    x0, x1 = ax.get_xlim()
-    y0, y1 = ax.get_ylim()
-    fx, fy = (w[0] - x0) / (x1 - x0), (w[1] - y0) / (y1 - y0)
-    left = 0.02 if fx > 0.5 else 0.98 - size
-    bottom = 0.02 if fy > 0.5 else 0.98 - size
-    inset = ax.inset_axes((left, bottom, size, size))
+    lines = [_to_axes(ax, xy) for xy in (drawing.dense_path, drawing.rrt_path, drawing.seed_path)]
+    markers = _to_axes(ax, np.array([drawing.scenario.start, drawing.scenario.goal, w], dtype=float))
+    left, bottom, side = inset_box(lines, markers, size)
+    inset = ax.inset_axes((left, bottom, side, side))
     _draw(drawing, inset, legend=False)
     half = max(4.0 * drawing.max_penetration, 0.004 * drawing.scenario.diagonal)
     inset.set_xlim(w[0] - half, w[0] + half)
     inset.set_ylim(w[1] - half, w[1] + half)
     inset.set_title("")
-    inset.text(0.03, 0.03, f"zoom ±{1000 * half:.0f} mm: cut {1000 * drawing.max_penetration:.1f} mm deep",
-               transform=inset.transAxes, fontsize=6, ha="left", va="bottom",
-               bbox={"fc": "white", "ec": "none", "alpha": 0.8, "pad": 1})
+    label = f"zoom ±{1000 * half:.0f} mm\ncut {1000 * drawing.max_penetration:.1f} mm deep"
+    inset.text(0.04, 0.04, label, transform=inset.transAxes, fontsize=_fitting_fontsize(ax, side, label), ha="left", va="bottom", linespacing=1.1,
+               zorder=10, bbox={"fc": "white", "ec": "none", "alpha": 0.85, "pad": 1})  # above the lines
     inset.set_xlabel("")
     inset.set_ylabel("")
     inset.tick_params(labelbottom=False, labelleft=False, length=0)
@@ -247,17 +335,23 @@ def figure_path(result: PlanResult | PlanDrawing, *, optimum: OptimalPath | Floa
     ----------
     result : PlanResult or PlanDrawing
     optimum : OptimalPath or ndarray of shape (M, 2), optional
-        Drawn as a dashed black polyline when given.
+        Drawn as a dashed black polyline when given, unless the plan's
+        front-end is exact (its path, drawn already, is that one); its length
+        is the title's optimum when the plan does not know it.
     """
+    from ..planners.registry import PLANNERS
     from .plotting import result_figure
 
     drawing = PlanDrawing.of(result)
+    p = None if optimum is None else np.asarray(getattr(optimum, "path", optimum), dtype=float)
+    length = None if p is None else float(np.hypot(*np.diff(p, axis=0).T).sum())
+    if drawing.optimum is None and length is not None:
+        drawing = replace(drawing, optimum=length)
     fig = result_figure(drawing.scenario, height=6.5)
     ax = fig.axes[0]
     plot_result(drawing, ax, legend=False)
-    if optimum is not None:
-        p = np.asarray(getattr(optimum, "path", optimum), dtype=float)
-        length = float(np.hypot(*np.diff(p, axis=0).T).sum())
+    info = PLANNERS.get(drawing.front_end)
+    if p is not None and (info is None or info.family != "exact"):
         ax.plot(p[:, 0], p[:, 1], "--", color="black", lw=0.9, zorder=4,
                 label=f"exact shortest ({length:.4f} m)")
     witness_inset(ax, drawing, size=0.34)
@@ -302,13 +396,8 @@ def figure_boxplots(
         ax.plot([], [], "s", color=color, alpha=0.55, ms=9, label=planner)
     ax.set_xticks(range(len(families)), [_number(f) for f in families], rotation=20, fontsize=8)
     if log:
-        from matplotlib.ticker import FuncFormatter
-
         ax.set_yscale("log")
-        plain = FuncFormatter(lambda v, _pos: f"{v:g}")
-        ax.yaxis.set_major_formatter(plain)
-        ax.yaxis.set_minor_formatter(plain)
-        ax.tick_params(axis="y", which="minor", labelsize=7)
+        _label_log_axis(ax)
     if reference is not None:
         ax.axhline(reference, color="0.4", lw=0.8, ls="--")
     ax.set_ylabel(ylabel)
@@ -316,3 +405,57 @@ def figure_boxplots(
     ax.grid(True, axis="y", alpha=0.3)
     ax.legend(fontsize=8, frameon=False)
     return fig
+
+
+#: mantissas of a log axis's labelled ticks, coarse to fine: the first giving enough ticks is used
+_LOG_MANTISSAS = ((1.0,), (1.0, 2.0, 5.0), (1.0, 2.0, 3.0, 5.0), tuple(float(m) for m in range(1, 10)))
+#: at least this many labelled ticks on a log axis
+_LOG_MIN_TICKS = 3
+#: no stretch without a label longer than this share of the log axis
+_LOG_MAX_GAP = 0.3
+
+
+def _widest_gap(ticks: FloatArray, lo: float, hi: float) -> float:
+    """The longest stretch of the log axis ``lo``-``hi`` without a tick, a share of the axis."""
+    edges = np.log10(np.concatenate([[lo], np.sort(ticks), [hi]]))
+    return float(np.diff(edges).max() / (edges[-1] - edges[0]))
+
+
+def log_ticks(lo: float, hi: float) -> FloatArray:
+    """Labelled ticks of a log axis from ``lo`` to ``hi`` (> 0): spread over the whole range.
+
+    Decades where the range spans several; else 1-2-5, 1-2-3-5 or every
+    mantissa 1-9 of each decade: the coarsest giving :data:`_LOG_MIN_TICKS`
+    and leaving no stretch over :data:`_LOG_MAX_GAP` of the axis unlabelled.
+    A range narrower still (under a decade or so) gets evenly spaced round
+    values, which a log axis shows just as well.
+    """
+    from matplotlib.ticker import MaxNLocator
+
+    if not (0 < lo < hi and np.isfinite(hi)):
+        raise ValueError(f"a log axis needs 0 < lo < hi, got {lo!r}, {hi!r}")
+    decades = np.arange(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1)
+    for mantissas in _LOG_MANTISSAS:
+        every: FloatArray = (np.asarray(mantissas)[None, :] * 10.0 ** decades[:, None]).ravel()
+        ticks = every[(every >= lo * (1 - 1e-9)) & (every <= hi * (1 + 1e-9))]
+        if ticks.size >= _LOG_MIN_TICKS and _widest_gap(ticks, lo, hi) <= _LOG_MAX_GAP:
+            return ticks
+    for nbins in (5, 7, 10):  # evenly spaced, as finely as it takes
+        even = np.asarray(MaxNLocator(nbins=nbins, steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi), dtype=np.float64)
+        even = even[(even >= lo) & (even <= hi)]
+        if even.size >= _LOG_MIN_TICKS and _widest_gap(even, lo, hi) <= _LOG_MAX_GAP:
+            break
+    return even
+
+
+def _label_log_axis(ax: Axes) -> None:
+    """Label the y log axis of ``ax`` over its whole range (:func:`log_ticks`), plain numbers, one
+    size; unlabelled minor ticks at every mantissa."""
+    from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullFormatter
+
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi)  # the ticks are fixed: so are the limits they were chosen for
+    ax.yaxis.set_major_locator(FixedLocator(log_ticks(lo, hi).tolist()))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
+    ax.yaxis.set_minor_locator(LogLocator(subs="all"))
+    ax.yaxis.set_minor_formatter(NullFormatter())
