@@ -287,3 +287,23 @@ def test_the_log_axis_of_a_box_plot_is_labelled_over_its_whole_range() -> None:
                 and lo <= t.get_loc() <= hi]
     upper = [t for t in labelled if t.get_loc() > np.sqrt(lo * hi)]
     assert len(upper) >= 2, [t.label1.get_text() for t in labelled]  # the upper half of the log range
+
+
+def test_the_gif_caption_stands_clear_of_the_domain() -> None:
+    from splinepath import PathSpline
+    from splinepath.io.motion_plots import drive_scene
+    from splinepath.motion import RobotModel, trajectory_of
+
+    sc = bundled(3)
+    spline = PathSpline(np.array([sc.start, [0.25, 0.85], [0.5, 0.15], [0.75, 0.85], sc.goal]))
+    traj = trajectory_of(spline, RobotModel(v_max=1.0, a_max=0.5, radius=0.01), ds=0.01)
+    scene = drive_scene(traj, scenario=sc)
+    _render(scene.figure)
+    ax = scene.axes
+    text = scene.caption.get_window_extent()
+    x0, y0, x1, y1 = sc.domain
+    (dx0, dy0), (dx1, dy1) = ax.transData.transform([(x0, y0), (x1, y1)])
+    assert text.y0 > dy1 or text.x1 < dx0 or text.x0 > dx1 or text.y1 < dy0  # outside the domain's border
+    assert not text.overlaps(ax.title.get_window_extent())
+    fig_box = scene.figure.bbox
+    assert fig_box.x0 <= text.x0 and text.x1 <= fig_box.x1 and text.y1 <= fig_box.y1

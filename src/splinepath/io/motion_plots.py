@@ -7,6 +7,7 @@ GIF's frames are blitted: the scene is drawn once, then only the robot.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -17,6 +18,10 @@ from ..motion.trajectory import Trajectory
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle
+    from matplotlib.text import Text
 
 
 def plot_speed(traj: Trajectory, ax: Axes | None = None) -> Axes:
@@ -62,32 +67,48 @@ def plot_path_by_speed(traj: Trajectory, ax: Axes | None = None, *, scenario: Sc
     return ax
 
 
-def animate(
-    traj: Trajectory,
-    path: str | Path,
-    *,
-    scenario: Scenario | None = None,
-    fps: int = 15,
-    speedup: float = 1.0,
-    max_frames: int = 300,
-    dpi: int = 80,
-) -> int:
-    """Write a GIF of the robot, a disc of its radius with a heading mark, driving ``traj``.
+@dataclass
+class DriveScene:
+    """A still of the drive: the scene, the robot and the caption, which :meth:`move` updates.
 
-    Frames are ``speedup / fps`` seconds of motion apart (fewer when that
-    would exceed ``max_frames``), the last one at the goal. Returns the
-    number of frames written.
+    Attributes
+    ----------
+    figure : Figure
+    axes : Axes
+    body : Circle
+        The robot, a disc of its radius (at least 1 % of the path's extent).
+    heading : Line2D
+        A mark from its centre along its heading.
+    caption : Text
+        Time and speed, above the panel beneath the title: inside it, it
+        would cross the domain's border or the path.
+    """
+
+    figure: Figure
+    axes: Axes
+    body: Circle
+    heading: Line2D
+    caption: Text
+
+    def move(self, x: float, y: float, yaw: float, t: float, v: float) -> None:
+        """Put the robot at ``(x, y)`` heading ``yaw`` (rad) and caption it with ``t`` (s), ``v`` (m/s)."""
+        self.body.center = (x, y)
+        r = 1.5 * float(self.body.radius)
+        self.heading.set_data([x, x + r * math.cos(yaw)], [y, y + r * math.sin(yaw)])
+        self.caption.set_text(_clock(t, v))
+
+
+def drive_scene(traj: Trajectory, *, scenario: Scenario | None = None) -> DriveScene:
+    """The GIF's scene (:func:`animate`): ``scenario`` when given, the path, the robot at the start.
+
+    The caption starts as its widest text (the whole duration at the top
+    speed), so that a layout drawn now leaves it room.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.patches import Circle
-    from PIL import Image
 
     from .plotting import new_figure
 
-    if not (fps > 0 and speedup > 0 and max_frames >= 2):
-        raise ValueError("animate needs fps > 0, speedup > 0 and max_frames >= 2")
-    n = min(max_frames, max(2, math.ceil(traj.duration * fps / speedup) + 1))
-    states = traj.at(np.linspace(0.0, traj.duration, n))
     fig, (ax,) = new_figure(1, 1, panel_size=5.0)
     FigureCanvasAgg(fig)
     if scenario is not None:
@@ -102,30 +123,63 @@ def animate(
         ax.set_ylim(xy[:, 1].min() - pad, xy[:, 1].max() + pad)
         ax.set_aspect("equal")
     size = max(traj.robot.radius, 0.01 * float(np.ptp(xy, axis=0).max()))
-    body = Circle((float(states.xy[0, 0]), float(states.xy[0, 1])), size, fc="tab:orange", ec="black", alpha=0.8, zorder=6)
+    body = Circle((float(xy[0, 0]), float(xy[0, 1])), size, fc="tab:orange", ec="black", alpha=0.8, zorder=6)
     ax.add_patch(body)
     (heading,) = ax.plot([], [], "-", color="black", lw=1.5, zorder=7)
-    label = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=8)
+    ax.set_title(ax.get_title(), fontsize=10, pad=16)
+    widest = _clock(traj.duration, float(np.max(traj.profile.v)))
+    caption = ax.text(0.5, 1.012, widest, transform=ax.transAxes, ha="center", va="bottom", fontsize=8)
+    return DriveScene(fig, ax, body, heading, caption)
+
+
+def animate(
+    traj: Trajectory,
+    path: str | Path,
+    *,
+    scenario: Scenario | None = None,
+    fps: int = 15,
+    speedup: float = 1.0,
+    max_frames: int = 300,
+    dpi: int = 80,
+) -> int:
+    """Write a GIF of the robot, a disc of its radius with a heading mark, driving ``traj``.
+
+    Frames are ``speedup / fps`` seconds of motion apart (fewer when that
+    would exceed ``max_frames``), the last one at the goal; time and speed
+    stand above the map (:func:`drive_scene`). Returns the number of frames
+    written.
+    """
+    from PIL import Image
+
+    if not (fps > 0 and speedup > 0 and max_frames >= 2):
+        raise ValueError("animate needs fps > 0, speedup > 0 and max_frames >= 2")
+    n = min(max_frames, max(2, math.ceil(traj.duration * fps / speedup) + 1))
+    states = traj.at(np.linspace(0.0, traj.duration, n))
+    scene = drive_scene(traj, scenario=scenario)
+    fig, ax = scene.figure, scene.axes
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.set_dpi(dpi)
     canvas = fig.canvas
-    body.set_animated(True)
-    heading.set_animated(True)
-    label.set_animated(True)
+    moving = (scene.body, scene.heading, scene.caption)
+    for artist in moving:
+        artist.set_animated(True)
     canvas.draw()
     fig.set_layout_engine("none")  # keep the layout of the first draw
     background = canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]
     frames = []
     for k in range(n):
-        x, y, w = float(states.xy[k, 0]), float(states.xy[k, 1]), float(states.yaw[k])
-        body.center = (x, y)
-        heading.set_data([x, x + 1.5 * size * math.cos(w)], [y, y + 1.5 * size * math.sin(w)])
-        label.set_text(f"t = {states.t[k]:.2f} s   v = {states.v[k]:.2f} m/s")
+        scene.move(float(states.xy[k, 0]), float(states.xy[k, 1]), float(states.yaw[k]),
+                   float(states.t[k]), float(states.v[k]))
         canvas.restore_region(background)  # type: ignore[attr-defined]
-        for artist in (body, heading, label):
+        for artist in moving:
             ax.draw_artist(artist)
         rgba = np.asarray(canvas.buffer_rgba())  # type: ignore[attr-defined]
         frames.append(Image.fromarray(rgba[..., :3].copy()).quantize(colors=64, method=Image.Quantize.MEDIANCUT))
     frames[0].save(path, save_all=True, append_images=frames[1:], duration=round(1000 / fps), loop=0)
     return n
+
+
+def _clock(t: float, v: float) -> str:
+    """The GIF's caption of one frame: time and speed."""
+    return f"t = {t:.2f} s   v = {v:.2f} m/s"
