@@ -173,3 +173,137 @@ def test_the_view_is_cut_to_the_free_part_when_only_obstacle_cells_lie_outside()
     free = OccupancyMap(occupied=np.zeros((40, 40), dtype=bool), unknown=unknown, resolution=0.1,
                         origin=(0.0, 0.0), allow_unknown=True)
     assert view_box(scenario_from_map(free, (1.5, 2.0), (2.5, 2.0))) == (0.0, 0.0, 4.0, 4.0)
+
+
+# -- issue 23: what a reader of the figures would have been misled by ----------------------------
+def _render(fig: object) -> np.ndarray:
+    """The figure drawn by Agg: its pixels, RGB 0-1, row 0 at the top."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)  # type: ignore[arg-type]
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba())[..., :3] / 255.0
+
+
+def _pixel(ax: object, png: np.ndarray, xy: tuple[float, float]) -> np.ndarray:
+    x, y = ax.transData.transform(xy)  # type: ignore[attr-defined]
+    return png[int(round(png.shape[0] - y)), int(round(x))]
+
+
+def test_a_polygon_hole_is_drawn_as_free_space_and_what_lies_in_it_shows() -> None:
+    from splinepath import Scenario
+    from splinepath.io.plotting import new_figure, plot_scenario
+    from splinepath.world.shapes import Circle, Polygon
+
+    outer = [(0.05, 0.05), (0.95, 0.05), (0.95, 0.95), (0.05, 0.95)]
+    hole = [(0.15, 0.15), (0.85, 0.15), (0.85, 0.85), (0.15, 0.85)]  # counter-clockwise, as the outer ring
+    for ring in (hole, hole[::-1]):  # either orientation is a hole
+        sc = Scenario((0, 0, 1, 1), (0.25, 0.3), (0.75, 0.7),
+                      (Polygon(outer, (ring,)), Circle((0.5, 0.5), 0.1)), name="hole")
+        fig, (ax,) = new_figure(1, 1, panel_size=4.0)
+        plot_scenario(sc, ax)
+        png = _render(fig)
+        np.testing.assert_allclose(_pixel(ax, png, (0.3, 0.6)), 1.0)  # inside the hole: white, free
+        assert _pixel(ax, png, (0.5, 0.5)).max() < 0.7  # the circle in the hole shows
+        assert _pixel(ax, png, (0.1, 0.5)).max() < 0.7  # the ring itself is an obstacle
+
+
+def test_the_witness_inset_hides_neither_start_goal_nor_the_path_and_its_label_stays_inside() -> None:
+    sc = bundled(6)  # goal at the top right: the corner farthest from a central witness
+    d = drawing()
+    fig = figure_paths([d])
+    _render(fig)
+    ax = fig.axes[0]
+    (inset,) = ax.child_axes
+    box = inset.get_window_extent()
+    for point in (sc.start, sc.goal, d.witness):
+        assert not box.contains(*ax.transData.transform(point)), point
+    path = ax.transData.transform(d.dense_path)
+    assert not any(box.contains(x, y) for x, y in path)  # a free spot exists: nothing of the path is under it
+    (label,) = inset.texts
+    text = label.get_window_extent()
+    assert box.x0 <= text.x0 and text.x1 <= box.x1 and box.y0 <= text.y0 and text.y1 <= box.y1
+
+
+def test_the_inset_goes_where_nothing_is_or_shrinks_to_fit_there() -> None:
+    from splinepath.io.figures import inset_box
+
+    # a path along the top and down the right edge, the witness in the middle: the bottom left is free
+    bend = np.array([[0.0, 0.9], [0.9, 0.9], [0.9, 0.0]])
+    left, bottom, side = inset_box([bend], np.array([[0.5, 0.5]]), 0.4)
+    assert side == 0.4 and left + side < 0.9 - 0.01 and bottom + side < 0.5
+    # a goal in the free corner too: the inset moves on, still off the path
+    left, bottom, side = inset_box([bend], np.array([[0.5, 0.5], [0.1, 0.1]]), 0.4)
+    assert not (left < 0.1 < left + side and bottom < 0.1 < bottom + side)
+    assert left + side < 0.9 - 0.01 and bottom + side < 0.9 - 0.01
+    # a path crossing the panel both ways leaves only quarters of 0.45: a smaller inset fits there
+    cross = [np.array([[0.5, 0.0], [0.5, 1.0]]), np.array([[0.0, 0.5], [1.0, 0.5]])]
+    left, bottom, side = inset_box(cross, np.zeros((0, 2)), 0.5)
+    assert side < 0.45 and (left + side < 0.5 or left > 0.5) and (bottom + side < 0.5 or bottom > 0.5)
+
+
+def test_certified_titles_say_length_over_optimum_and_never_cr() -> None:
+    from dataclasses import replace
+
+    from splinepath.io.plotting import plan_title
+
+    certified = replace(drawing(witness=False), method="certified", cr=0.9955, optimum=1.25, length=1.3)
+    title = plot_result(certified).get_title()
+    assert "Cr" not in title and "1.04000 × optimum" in title and "certified collision-free" in title
+    assert "Cr" not in plan_title(replace(certified, optimum=None))
+    assert "Cr = 1.0000" in plot_result(drawing(witness=False)).get_title()  # the paper's method: its objective
+
+
+def test_certified_knots_are_small_and_the_seed_polyline_shows_above_the_curve() -> None:
+    from dataclasses import replace
+
+    sc = bundled(6)
+    line = np.linspace(sc.start, sc.goal, 168)  # as many knots as the certified fit puts on scenario 3
+    d = replace(drawing(witness=False), method="certified", knots=line, front_end="visibility", cr=None)
+    ax = plot_result(d)
+    lines = {ln.get_label().split(" (")[0]: ln for ln in ax.get_lines()}
+    knots, seed, spline = lines["knots"], lines["seed polyline"], lines["spline s(p)"]
+    assert knots.get_markersize() <= 2.5 and knots.get_markeredgewidth() <= 0.6
+    assert seed.get_zorder() > spline.get_zorder() and seed.get_linestyle() == "--"
+    assert seed.get_color() != spline.get_color()
+    handles, labels = ax.get_legend_handles_labels()
+    assert handles[labels.index("seed polyline (2 pts)")] is seed  # the legend shows the line drawn
+    assert "knots (U=168)" not in plot_result(d, knots=False).get_legend_handles_labels()[1]
+
+
+def test_the_log_axis_of_a_box_plot_is_labelled_over_its_whole_range() -> None:
+    from splinepath.io.figures import figure_boxplots, log_ticks
+
+    for lo, hi in ((0.07, 0.25), (0.071, 0.114), (0.11, 0.19), (0.05, 3.0), (2e-4, 0.3), (0.9, 100.0)):
+        ticks = log_ticks(lo, hi)
+        edges = np.log10(np.concatenate([[lo], ticks, [hi]]))
+        assert len(ticks) >= 3 and np.diff(edges).max() <= 0.3 * (edges[-1] - edges[0]), (lo, hi, ticks)
+    fig = figure_boxplots({"a": {"p": [0.072, 0.08, 0.09]}, "b": {"p": [0.1, 0.12, 0.25]}},
+                          ylabel="time, s", title="t", log=True)
+    _render(fig)
+    ax = fig.axes[0]
+    lo, hi = ax.get_ylim()
+    labelled = [t for t in ax.yaxis.get_major_ticks() if t.label1.get_visible() and t.label1.get_text()
+                and lo <= t.get_loc() <= hi]
+    upper = [t for t in labelled if t.get_loc() > np.sqrt(lo * hi)]
+    assert len(upper) >= 2, [t.label1.get_text() for t in labelled]  # the upper half of the log range
+
+
+def test_the_gif_caption_stands_clear_of_the_domain() -> None:
+    from splinepath import PathSpline
+    from splinepath.io.motion_plots import drive_scene
+    from splinepath.motion import RobotModel, trajectory_of
+
+    sc = bundled(3)
+    spline = PathSpline(np.array([sc.start, [0.25, 0.85], [0.5, 0.15], [0.75, 0.85], sc.goal]))
+    traj = trajectory_of(spline, RobotModel(v_max=1.0, a_max=0.5, radius=0.01), ds=0.01)
+    scene = drive_scene(traj, scenario=sc)
+    _render(scene.figure)
+    ax = scene.axes
+    text = scene.caption.get_window_extent()
+    x0, y0, x1, y1 = sc.domain
+    (dx0, dy0), (dx1, dy1) = ax.transData.transform([(x0, y0), (x1, y1)])
+    assert text.y0 > dy1 or text.x1 < dx0 or text.x0 > dx1 or text.y1 < dy0  # outside the domain's border
+    assert not text.overlaps(ax.title.get_window_extent())
+    fig_box = scene.figure.bbox
+    assert fig_box.x0 <= text.x0 and text.x1 <= fig_box.x1 and text.y1 <= fig_box.y1
