@@ -25,6 +25,7 @@ type :class:`~splinepath.errors.InputTypeError` (a ``TypeError``).
 from __future__ import annotations
 
 import dataclasses
+import math
 import secrets
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -263,6 +264,24 @@ def build_request(
     checked = as_seed(seed)
     return PlanRequest(method=method, seed=secrets.randbits(32) if checked is None else checked, robot=model,
                        settings=cfg, sources=sources, notes=tuple(notes))
+
+
+def check_stream(request: PlanRequest, scenario: Scenario, rate: object, *, streams: bool = True) -> float:
+    """Check, before planning, the rate of the trajectory stream a plan of ``request`` on ``scenario``
+    will be written at (``--rate``; :mod:`splinepath.motion.stream_limits`): a finite frequency > 0 Hz,
+    and, when a stream will be written (``streams``) for a timed robot, one that gives at most
+    :data:`~splinepath.motion.stream_limits.MAX_STREAM_SAMPLES` samples even over the least duration
+    the robot needs from start to goal. Returns the rate as a float; the plan's own duration is checked
+    again when the stream is taken (:meth:`~splinepath.motion.trajectory.Trajectory.stream`).
+
+    Raises
+    ------
+    MotionError
+    """
+    from .motion.stream_limits import check_stream_request
+
+    distance = math.dist(scenario.start, scenario.goal)
+    return check_stream_request(request.robot, distance, rate, streams=streams)
 
 
 def require_scenario(scenario: object) -> None:

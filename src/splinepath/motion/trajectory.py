@@ -12,6 +12,7 @@ from ..errors import MotionError
 from ..curves.spline import PathSpline
 from .profile import VelocityProfile, velocity_profile
 from .robot import RobotModel
+from .stream_limits import check_rate, stream_size
 from .._types import FloatArray
 
 
@@ -102,9 +103,17 @@ class Trajectory:
         )
 
     def stream(self, rate: float) -> TrajectorySamples:
-        """States at a fixed rate (Hz) for a controller: times ``k / rate`` up to the duration, then the duration."""
-        if not (math.isfinite(rate) and rate > 0):
-            raise MotionError(f"the rate must be a frequency > 0 Hz, got {rate!r}")
+        """States at a fixed rate (Hz) for a controller: times ``k / rate`` up to the duration, then the duration.
+
+        Raises
+        ------
+        MotionError
+            A rate that is not a finite frequency > 0 Hz, or a stream of more than
+            :data:`~splinepath.motion.stream_limits.MAX_STREAM_SAMPLES` samples (1,000,000):
+            refused before anything is allocated.
+        """
+        rate = check_rate(rate)
+        stream_size(self.duration, rate)  # refuses a stream past the limit before allocating it
         n = math.floor(self.duration * rate + 1e-9)
         times = np.arange(n + 1) / rate
         if times[-1] < self.duration - 1e-9:
