@@ -81,6 +81,21 @@ def _check_output_path(path: Path | None, option: str) -> None:
         raise OutputPathError(f"cannot write {option} {path}: folder {folder} is not writable")
 
 
+def _check_data_path(path: Path | None, option: str, suffixes: tuple[str, ...] | None = None) -> None:
+    """:func:`_check_output_path`, then the format by the suffix: JSON or YAML (``.json``, ``.yaml``,
+    ``.yml``; :data:`splinepath.io.files.DATA_FORMATS`) unless ``suffixes`` names the only ones."""
+    if path is None:
+        return
+    _check_output_path(path, option)
+    if suffixes is None:
+        from .io.files import data_format
+
+        data_format(path, option)
+    elif path.suffix.lower() not in suffixes:
+        what = f"suffix {path.suffix!r}" if path.suffix else "no suffix"
+        raise OutputPathError(f"cannot write {option} {path}: {what}; give a file ending in {', '.join(suffixes)}")
+
+
 PLOT_FORMATS = ("png", "pdf", "svg", "svgz", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp", "pgf", "raw", "rgba")
 
 
@@ -305,12 +320,12 @@ def plan(
     energy_weight: Annotated[Optional[float], typer.Option(help="lambda of --objective weighted: seconds per joule, >= 0 (0 is the time objective).")] = None,
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT*'s iterations (the paper's method; the certified method's --planner rrt_star, held: without it 1000 are doubled up to 32000 until a path is found).")] = None,
     setting: Annotated[Optional[list[str]], typer.Option("--set", help="Any other setting of the method, NAME=VALUE (e.g. knot_spacing=0.1, fit_turn_radius=0); repeatable. 'python -c \"import splinepath; print(splinepath.show_options())\"' lists them.")] = None,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result here: JSON (.json) or YAML (.yaml, .yml), by the suffix.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,
-    rate: Annotated[float, typer.Option(help="Rate of the trajectory stream, Hz.", rich_help_panel="Output of a timed robot")] = 50.0,
-    trajectory_csv: Annotated[Optional[Path], typer.Option(help="Write the trajectory stream (t,x,y,yaw,v,omega,a) as CSV here.", rich_help_panel="Output of a timed robot")] = None,
-    nav_path: Annotated[Optional[Path], typer.Option(help="Write the trajectory as nav_msgs/Path-shaped JSON here.", rich_help_panel="Output of a timed robot")] = None,
-    animate: Annotated[Optional[Path], typer.Option(help="Write a GIF of the robot driving the trajectory here.", rich_help_panel="Output of a timed robot")] = None,
+    rate: Annotated[float, typer.Option(help="Rate of the trajectory stream, Hz: a finite frequency > 0, giving at most 1,000,000 samples (MAX_STREAM_SAMPLES) over the drive.", rich_help_panel="Output of a timed robot")] = 50.0,
+    trajectory_csv: Annotated[Optional[Path], typer.Option(help="Write the trajectory stream (t,x,y,yaw,v,omega,a) as CSV here (.csv).", rich_help_panel="Output of a timed robot")] = None,
+    nav_path: Annotated[Optional[Path], typer.Option(help="Write the trajectory as a nav_msgs/Path-shaped mapping here: JSON (.json) or YAML (.yaml, .yml).", rich_help_panel="Output of a timed robot")] = None,
+    animate: Annotated[Optional[Path], typer.Option(help="Write a GIF of the robot driving the trajectory here (.gif).", rich_help_panel="Output of a timed robot")] = None,
     **robot_flags: Any,
 ) -> None:
     """Plan one scenario and print a summary; exit 3 if the path is not certified collision-free.
@@ -320,7 +335,10 @@ def plan(
     if seed is not None and seed < 0:
         _fail(f"--seed must be a whole number >= 0, got {seed}")
     try:
-        _check_output_path(output, "--output")
+        _check_data_path(output, "--output")
+        _check_data_path(nav_path, "--nav-path")
+        _check_data_path(trajectory_csv, "--trajectory-csv", (".csv",))
+        _check_data_path(animate, "--animate", (".gif",))
         _check_plot_path(plot)
         from .io.files import load_scenario
         from .pipeline import make_request
@@ -349,6 +367,9 @@ def plan(
             typer.echo(f"splinepath: note: {note}", err=True)
         if not request.robot.timed and (trajectory_csv or nav_path or animate):
             _fail("--trajectory-csv, --nav-path and --animate need a robot: --v-max or a robot: section")
+        from .request import check_stream
+
+        rate = check_stream(request, sc, rate, streams=bool(output or trajectory_csv or nav_path))
         from .pipeline import plan as run_plan
 
         with _announce_compiling():
@@ -390,22 +411,27 @@ def _write_plan(result: PlanResult, *, output: Path | None, plot: Path | None, r
                 trajectory_csv: Path | None, nav_path: Path | None, animate: Path | None) -> None:
     """Write what ``plan`` was asked to: the JSON, the trajectory's stream and GIF, the figure."""
     try:
-        if output is not None:
-            from .io.files import result_to_dict, write_json
-
-            write_json(result_to_dict(result, rate=rate), output)
         traj = result.trajectory
+        if traj is not None and (output or trajectory_csv or nav_path):
+            from .motion.stream_limits import stream_size
+
+            stream_size(traj.duration, rate)  # refused before any file is written
+        if output is not None:
+            from .io.files import write_result
+
+            write_result(result, output, rate=rate)
         if traj is not None:
-            from .io.files import write_json
+            from .io.files import write_data
             from .motion import nav_path_dict
             from .motion import trajectory_csv as csv_text
 
-            stream = traj.stream(rate)
-            if trajectory_csv is not None:
-                trajectory_csv.parent.mkdir(parents=True, exist_ok=True)
-                trajectory_csv.write_text(csv_text(stream), encoding="utf-8")
-            if nav_path is not None:
-                write_json(nav_path_dict(stream), nav_path)
+            if trajectory_csv is not None or nav_path is not None:
+                stream = traj.stream(rate)
+                if trajectory_csv is not None:
+                    trajectory_csv.parent.mkdir(parents=True, exist_ok=True)
+                    trajectory_csv.write_text(csv_text(stream), encoding="utf-8")
+                if nav_path is not None:
+                    write_data(nav_path_dict(stream), nav_path)
             if animate is not None:
                 from .io.motion_plots import animate as write_gif
 
@@ -596,23 +622,17 @@ def generate(
 ) -> None:
     """Generate a seeded random world of one family and write it as a scenario file."""
     from .world.generate import generate as make_world
-    from .io.files import write_json
+    from .io.files import write_data
 
     if seed < 0:
         _fail(f"--seed must be a whole number >= 0, got {seed}")
     try:
+        _check_data_path(output, "--output")
         sc = make_world(kind, seed=seed, size=size, n=n, clearance=clearance)
     except SplinepathError as exc:
         _fail(str(exc))
     try:
-        if output.suffix.lower() in (".yaml", ".yml"):
-            import yaml
-
-            output.parent.mkdir(parents=True, exist_ok=True)
-            dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml's is ~3x faster when present
-            output.write_text(yaml.dump(sc.to_dict(), Dumper=dumper, sort_keys=False), encoding="utf-8")
-        else:
-            write_json(sc.to_dict(), output)
+        write_data(sc.to_dict(), output)
     except OSError as exc:
         _fail(f"cannot write {exc.filename or output}: {exc.strerror or exc}")
     typer.echo(f"{sc.name}: {sc.description} -> {output}")

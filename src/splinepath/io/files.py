@@ -1,4 +1,4 @@
-"""Reading scenarios (JSON, YAML) and writing results (JSON).
+"""Reading scenarios (JSON, YAML) and writing results (JSON or YAML, by the file's suffix).
 
 The result file's layout is versioned (:data:`SCHEMA_VERSION`, its key
 ``schema_version``). Version 2 (splinepath 0.2) added to version 1:
@@ -34,7 +34,7 @@ from typing import TYPE_CHECKING, Any
 
 import yaml
 
-from ..errors import ScenarioError
+from ..errors import OutputPathError, ScenarioError
 from ..world.scenario import Scenario, bundled, resolve_bundled, robot_section_of
 
 if TYPE_CHECKING:
@@ -139,6 +139,35 @@ def write_json(data: Any, path: str | Path) -> None:
     path.write_text(json.dumps(data, indent=1, allow_nan=False) + "\n", encoding="utf-8")
 
 
+#: the format of a data file written (a result, a scenario, a nav_msgs/Path), by its suffix
+DATA_FORMATS = {".json": "json", ".yaml": "yaml", ".yml": "yaml"}
+
+
+def data_format(path: str | Path, option: str = "the file") -> str:
+    """``"json"`` or ``"yaml"``, by ``path``'s suffix (:data:`DATA_FORMATS`, any case); an
+    OutputPathError naming the suffixes accepted for any other (``option`` names the file in it)."""
+    suffix = Path(path).suffix
+    fmt = DATA_FORMATS.get(suffix.lower())
+    if fmt is None:
+        what = f"suffix {suffix!r}" if suffix else "no suffix"
+        raise OutputPathError(f"cannot write {option} {path}: {what}; give a file ending in "
+                              f"{', '.join(DATA_FORMATS)} (JSON, or YAML)")
+    return fmt
+
+
+def write_data(data: Any, path: str | Path) -> None:
+    """Write ``data`` as JSON or YAML, by ``path``'s suffix (:func:`data_format`), creating parent
+    folders. YAML is block style, keys in their order; no NaN in either."""
+    path = Path(path)
+    if data_format(path) == "json":
+        write_json(data, path)
+        return
+    json.dumps(data, allow_nan=False)  # the same refusal of NaN as JSON's (YAML would write .nan)
+    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml's is ~3x faster when present
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.dump(data, Dumper=dumper, sort_keys=False), encoding="utf-8")
+
+
 def _points(a: Any) -> list[list[float]]:
     return [[float(x), float(y)] for x, y in a]
 
@@ -234,5 +263,6 @@ def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
 
 
 def write_result(result: PlanResult, path: str | Path, *, rate: float = 50.0) -> None:
-    """Write a plan result as JSON (see :func:`result_to_dict`)."""
-    write_json(result_to_dict(result, rate=rate), path)
+    """Write a plan result (see :func:`result_to_dict`) as JSON, or YAML for a ``.yaml``/``.yml``
+    path (:func:`write_data`; any other suffix is an OutputPathError)."""
+    write_data(result_to_dict(result, rate=rate), path)
