@@ -559,7 +559,8 @@ def _main(argv: Sequence[str] | None) -> int:
             w.writeheader()
             for r in rows:
                 w.writerow({"host": platform.node(), "date": stamp, **r})
-    print(f"wrote {args.out / 'compare_runs.csv'} and {args.out / 'compare_summary.csv'}")
+    kept = f" and the store of splinepath's runs {args.store}" if args.store is not None else ""
+    print(f"wrote {args.out / 'compare_runs.csv'}, {args.out / 'compare_summary.csv'}{kept}")
     return 0
 
 

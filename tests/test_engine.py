@@ -202,12 +202,28 @@ def test_a_planner_from_elsewhere_fills_the_same_store(tmp_path: Path) -> None:
         Grid((bundled(6),), (PlannerSpec("x", kind="tests.test_engine:nope"),), (0,))
 
 
-def test_cli_benchmark_runs_through_the_engine(tmp_path: Path) -> None:
-    store = tmp_path / "compare.sqlite"
+def test_cli_benchmark_runs_through_the_engine(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """It writes its two tables and its store into --out, nothing else anywhere, says so, and keeps the store."""
+    from splinepath.cli import BENCHMARK_FILES, BENCHMARK_OUT
+
+    out = tmp_path / "bench"
+    work = tmp_path / "work"  # the working folder: nothing may appear in it
+    work.mkdir()
+    monkeypatch.chdir(work)
     res = CliRunner().invoke(app, ["benchmark", "--seeds", "1", "--scenarios", "6", "--methods", "certified",
-                                   "--peers", "", "--out", str(tmp_path)])
+                                   "--peers", "", "--out", str(out)])
     assert res.exit_code == 0, res.output
     assert "splinepath certified" in res.output and "1/1" in res.output
-    rows = (tmp_path / "compare_runs.csv").read_text().splitlines()
+    assert sorted(p.name for p in out.iterdir()) == sorted(BENCHMARK_FILES)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bench", "work"] and list(work.iterdir()) == []
+    rows = (out / "compare_runs.csv").read_text().splitlines()
     assert len(rows) == 2 and ",splinepath,certified,0,collision_free," in rows[1]
-    assert not store.exists()  # the store is a temporary file unless --store is given
+    wrote = res.output.strip().splitlines()[-1]
+    for name in BENCHMARK_FILES:  # what it says it wrote is there
+        assert str(out / name) in wrote
+    with Store(out / "compare.sqlite") as db:
+        assert len(db.runs()) == 1
+    # its default folder is one of its own in the working folder, not the repository's benchmarks/results
+    assert BENCHMARK_OUT == Path("splinepath-benchmark")
+    res = CliRunner().invoke(app, ["benchmark", "--out", str(out / "compare_runs.csv")])
+    assert res.exit_code == 1 and "not a folder" in res.output and list(work.iterdir()) == []

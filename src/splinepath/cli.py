@@ -581,6 +581,13 @@ def report(
     typer.echo(f"wrote {main_report} and {len(written) - 1} more files")
 
 
+#: where ``splinepath benchmark`` writes by default: a folder of its own in the working folder
+BENCHMARK_OUT = Path("splinepath-benchmark")
+
+#: what ``splinepath benchmark`` writes into its folder, and nothing else
+BENCHMARK_FILES = ("compare_runs.csv", "compare_summary.csv", "compare.sqlite")
+
+
 @app.command()
 def benchmark(
     seeds: Annotated[int, typer.Option(help="Seeds 0 .. N-1 for every tool.")] = 5,
@@ -588,13 +595,21 @@ def benchmark(
     methods: Annotated[Optional[str], typer.Option(help="splinepath methods, comma-separated (default: all).")] = None,
     peers: Annotated[str, typer.Option(help="Peers to run when installed ('' for none).")] = "ompl,pathplanning",
     ompl_cap: Annotated[float, typer.Option(help="OMPL time cap per run, s.")] = 5.0,
-    out: Annotated[Path, typer.Option(help="Folder for the CSV files and the store compare.sqlite.")] = Path("benchmarks/results"),
+    out: Annotated[Path, typer.Option(help="Folder it writes into, and nowhere else: compare_runs.csv, compare_summary.csv and the store of splinepath's runs compare.sqlite (resumed when it is there).")] = BENCHMARK_OUT,
     jobs: Annotated[int, typer.Option(help="Worker processes for splinepath's runs (1: serial, as the peers run).")] = 1,
     dask: Annotated[Optional[str], typer.Option(help="Run splinepath's runs on Dask: 'local' or tcp://HOST:8786.")] = None,
 ) -> None:
-    """Time every method against OMPL's and pathplanning's RRT* (benchmarks/compare.py, through the engine)."""
+    """Time every method against OMPL's and pathplanning's RRT* (benchmarks/compare.py, through the engine);
+    write the tables and the store into OUT (default ./splinepath-benchmark)."""
     import importlib.util
 
+    try:
+        if out.exists() and not out.is_dir():
+            raise OutputPathError(f"cannot write --out {out}: it is a file, not a folder")
+        for name in BENCHMARK_FILES:
+            _check_output_path(out / name, "--out")
+    except SplinepathError as exc:
+        _fail_with(exc)
     script = Path(__file__).resolve().parents[2] / "benchmarks" / "compare.py"
     spec = importlib.util.spec_from_file_location("splinepath_benchmarks_compare", script)
     if not script.is_file() or spec is None or spec.loader is None:
@@ -602,13 +617,18 @@ def benchmark(
     compare = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = compare
     spec.loader.exec_module(compare)
+    runs, summary, store = (out / name for name in BENCHMARK_FILES)
     argv = ["--seeds", str(seeds), "--scenarios", scenarios, "--peers", peers,
-            "--ompl-cap", str(ompl_cap), "--out", str(out), "--jobs", str(jobs)]
+            "--ompl-cap", str(ompl_cap), "--out", str(out), "--store", str(store), "--jobs", str(jobs)]
     if methods is not None:
         argv += ["--methods", methods]
     if dask is not None:
         argv += ["--dask", dask]
-    raise typer.Exit(compare.main(argv))
+    try:
+        code = compare.main(argv)
+    except (SplinepathError, ValueError, OSError) as exc:
+        _fail_with(exc)
+    raise typer.Exit(code)
 
 
 @app.command()
