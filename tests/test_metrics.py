@@ -74,4 +74,4 @@ def test_path_metrics_penetration(wall_world: Scenario) -> None:
     sp = PathSpline(np.array([[0.1, 0.5], [0.5, 0.5], [0.9, 0.5]]))  # straight through the wall
     m = path_metrics(sp, CollisionChecker(wall_world))
     assert m.max_penetration == pytest.approx(0.05, abs=1e-3)  # half the wall's thickness
-    assert m.min_clearance == 0.0
+    assert m.min_clearance == -m.max_penetration  # signed: negative inside

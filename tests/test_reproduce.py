@@ -124,7 +124,9 @@ def strip_times(text: str) -> str:
 
 
 def test_table2_from_the_engine_equals_the_table_before_it(small: Reproduction) -> None:
-    # Written by reproduce.run_reproduction before the engine existed (same scenarios, seeds, settings).
+    # Written by reproduce.run_reproduction before the engine existed (same scenarios, seeds, settings);
+    # min_clearance and max_penetration since rewritten, measured on the continuous curve (issue 23):
+    # signed (it was 0 inside an obstacle) and the deepest point (it was the deepest of 4000 samples).
     assert strip_times(table2_csv(small.summaries)) == (DATA / "table2_paper_s1s6_seeds12.csv").read_text()
     assert strip_times(runs_csv(small.records)) == (DATA / "runs_paper_s1s6_seeds12.csv").read_text()
 

@@ -206,12 +206,9 @@ def _announce_compiling() -> _CompileNotice:
 
 
 def _not_certified_warning(result: PlanResult) -> str:
-    """What the certificate proves about a path it did not certify, from its witness only."""
-    import numpy as np
-
-    from .world.collision import CollisionChecker
-    from .verify.metrics import max_penetration
-
+    """What the certificate proves about a path it did not certify: for a collision, its measured
+    deepest point and signed clearance (the JSON's ``certificate.min_clearance``, the figure
+    ``splinepath check`` finds), said in the same figures."""
     cert, R = result.certificate, result.clearance
     head = f"splinepath: warning: the path is NOT collision-free: {result.status.value}"
     if cert.witness is None:
@@ -220,23 +217,14 @@ def _not_certified_warning(result: PlanResult) -> str:
             f"lies in [{cert.min_clearance_lower:.4g}, {cert.min_clearance:.4g}] m (required {R:g})"
         )
     _, x, y = cert.witness
-    point = np.array([[x, y]])
-    real = CollisionChecker(result.scenario)  # the real obstacles, no clearance
-    depth = max_penetration(point, real)
-    where = f"at ({x:.4f}, {y:.4f})"
-    if depth > 0:
-        return f"{head} {where} the curve is {depth:.3g} m inside an obstacle or outside the domain"
-    if R > 0:
-        # in the world the plan kept its clearance in (the inflated one for the
-        # square shape): how far inside the clearance zone the witness lies
-        distance = R - max_penetration(point, result.checker)
-        if distance < R:
-            return (
-                f"{head} {where} the curve comes within {distance:.3g} m of an obstacle or the border "
-                f"(required {R:g}, {result.clearance_shape} clearance)"
-            )
-        return f"{head} {where} the curve reaches the clearance {R:g} of an obstacle or the border"
-    return f"{head} {where} the curve touches an obstacle or the domain's border"
+    low = cert.min_clearance
+    where = f"at ({x:.6g}, {y:.6g}), its deepest point, the curve"
+    figure = f"(required {R:g}, {result.clearance_shape} clearance; curve min clearance {low:.4g} m)"
+    if low < 0:
+        return f"{head}: {where} is {-low:.4g} m inside an obstacle or outside the domain {figure}"
+    if low < R:
+        return f"{head}: {where} comes within {low:.4g} m of an obstacle or the border {figure}"
+    return f"{head}: {where} touches the clearance of an obstacle or the border {figure}"
 
 
 def _version_callback(value: bool) -> None:

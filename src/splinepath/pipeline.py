@@ -11,6 +11,7 @@ motion (:mod:`splinepath.motion`), into the result.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from collections.abc import Mapping, Sequence
@@ -26,6 +27,7 @@ from .methods.certified.settings import OBJECTIVES, START_MARGIN_OF_CLEARANCE, C
 from .methods.paper.settings import PaperSettings
 from .request import PlanRequest, build_request, require_scenario
 from .results import PlanResult, PlanStatus
+from .verify.certificate import CertificateStatus, measure_collision
 from .verify.metrics import path_metrics
 from .world.collision import CollisionChecker, PreparedWorld
 from .world.scenario import CLEARANCE_SHAPES, Scenario
@@ -194,6 +196,11 @@ def _plan(scenario: Scenario, request: PlanRequest, world: PreparedWorld | None)
     rng = np.random.default_rng(request.seed)
     out = method_info(request.method).load()(MethodInput(scenario, checker, request.robot, request.settings, rng))
     spline, cert = out.spline, out.certificate
+    t_measure = 0.0
+    if cert.status is CertificateStatus.COLLISION:
+        # the one figure of a collision (the warning, the JSON, as 'splinepath check' finds it): the
+        # curve's deepest point and its signed clearance, measured on the continuous curve
+        cert, t_measure = timed(measure_collision, spline, checker, cert)
     samples = spline.sample(request.settings.n_samples)
     # Chords of the dense path stay within a small fraction of the certified
     # clearance of the curve, so that a chord-based check sees what we certified.
@@ -208,8 +215,11 @@ def _plan(scenario: Scenario, request: PlanRequest, world: PreparedWorld | None)
         # Square clearance: Euclidean clearance to the real obstacles (the
         # certificate bounds the square one), penetration into the grown ones.
         metrics = path_metrics(spline, checker.euclidean(), penetration_checker=checker)
+    if cert.status is CertificateStatus.COLLISION:  # how far inside the clearance: the measured figure
+        metrics = dataclasses.replace(metrics, max_penetration=float(checker.clearance - cert.min_clearance))
     (traj, energy, warning), t_drive = timed(_drive, out, request)
-    timings = {**out.timings, **({"drive": t_drive} if request.robot.timed else {}),
+    timings = {**out.timings, **({"verify": out.timings.get("verify", 0.0) + t_measure} if t_measure else {}),
+               **({"drive": t_drive} if request.robot.timed else {}),
                "total": time.perf_counter() - t_total}
     return PlanResult(
         scenario=scenario,

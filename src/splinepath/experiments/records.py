@@ -78,9 +78,12 @@ class RunRecord:
         Every one of the J samples s_j is valid: what the paper's penalties
         (6), (7) can see.
     min_clearance : float or None
-        Smallest clearance of the spline (negative or zero: it touches or enters).
+        Smallest clearance of the spline, signed (negative: it enters an obstacle); for a spline
+        that collides, its deepest point's, measured on the continuous curve.
     max_penetration : float or None
-        Deepest point of the spline inside an obstacle (dense samples).
+        Deepest point of the spline inside an obstacle (inside the clearance, with one): for a
+        spline that collides, the clearance minus ``min_clearance``, the continuous curve's; else
+        dense samples.
     optimum : float or None
         Exact shortest length of the scenario (None if it has no path).
     times : dict of str to float

@@ -21,6 +21,22 @@ The result file's layout is versioned (:data:`SCHEMA_VERSION`, its key
 * ``trajectory.robot`` holds every robot field; ``poses`` and ``trajectory`` are
   written whenever the plan has a trajectory (a robot with ``v_max``), ``energy``
   when a drive field or an energy objective asked for it too.
+
+A path that collides (``certificate.status`` ``"collision"``) reports one
+figure of its depth, measured on the continuous curve
+(:func:`~splinepath.verify.certificate.measure_collision`), the same as the
+warning of ``splinepath plan`` and the finding of ``splinepath check``:
+``certificate.min_clearance`` is the *signed* clearance of the curve's deepest
+point (negative inside an obstacle or outside the domain; below
+``required_clearance`` within the clearance zone), ``certificate.witness`` that
+point, ``certificate.min_clearance_lower`` the proven lower bound of the
+curve's minimum (within ``certificate.measure_tol``), and
+``metrics.max_penetration`` is ``required_clearance - min_clearance``, how far
+the curve comes inside the clearance (its depth inside an obstacle when the
+clearance is 0). ``metrics.min_clearance`` is signed too (for the disc model
+the certificate's; for the square one the Euclidean clearance of the real
+obstacles, sampled). Files written before this was measured hold 0 inside an
+obstacle in both.
 """
 
 from __future__ import annotations
@@ -223,6 +239,7 @@ def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
             "witness": None if cert.witness is None else dict(zip(("s", "x", "y"), cert.witness)),
             "n_intervals": cert.n_intervals,
             "tol": cert.tol,
+            "measure_tol": cert.measure_tol,
         },
         "metrics": dataclasses.asdict(result.metrics),
         "counts": {"U": len(result.knots), "J": len(result.path)},

@@ -41,6 +41,7 @@ obstacle shape the checker supports.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from dataclasses import dataclass
 from typing import Protocol
@@ -92,15 +93,26 @@ class Certificate:
     required_clearance : float, metres
     min_clearance : float, metres
         Smallest clearance seen at a point of the curve: an upper bound of the
-        true minimum, within ``tol`` of it when ``status`` is CERTIFIED.
+        true minimum, within ``tol`` of it when ``status`` is CERTIFIED. Under
+        COLLISION as :func:`measure_collision` leaves it (as
+        :func:`splinepath.plan` returns it): the *signed* clearance of the
+        curve's deepest point, negative inside an obstacle or outside the
+        domain, within ``measure_tol`` of the curve's true minimum; as
+        :func:`certify` leaves it, only the smallest clearance seen before
+        the first witness (0 inside an obstacle).
     min_clearance_lower : float, metres
         Proven lower bound of the curve's clearance when ``status`` is
-        CERTIFIED or UNDECIDED; under COLLISION, the clearance at the witness.
+        CERTIFIED or UNDECIDED; under COLLISION, the clearance at the witness,
+        or, measured, the proven lower bound of the signed minimum.
     witness : tuple (s, x, y) or None
-        A parameter and point that violates a constraint (COLLISION only).
+        A parameter and point that violates a constraint (COLLISION only);
+        measured, the deepest point found.
     n_intervals : int
         Intervals examined in all.
     tol : float, metres
+    measure_tol : float or None, metres
+        Width of the bracket ``[min_clearance_lower, min_clearance]`` of a
+        measured collision (:func:`measure_collision`); None when not measured.
     """
 
     status: CertificateStatus
@@ -110,6 +122,7 @@ class Certificate:
     witness: tuple[float, float, float] | None
     n_intervals: int
     tol: float
+    measure_tol: float | None = None
 
     @property
     def collision_free(self) -> bool:
@@ -226,3 +239,102 @@ def certify(
         n_intervals=n_seen,
         tol=tol,
     )
+
+
+#: the bracket of a measured collision's depth, x the domain's diagonal (as ``splinepath check``'s)
+MEASURE_TOL = 1e-9
+
+
+def measure_collision(
+    spline: CubicCurve,
+    checker: CollisionChecker,
+    certificate: Certificate,
+    *,
+    tol: float | None = None,
+    initial_splits: int = 32,
+    max_rounds: int = 64,
+    max_intervals: int = 1 << 18,
+) -> Certificate:
+    """``certificate`` (of ``spline`` in ``checker``) with a collision measured on the continuous
+    curve: its deepest point, and the curve's minimum *signed* clearance bracketed within ``tol``.
+
+    The signed clearance is ``checker.signed_distance`` (negative inside an obstacle or outside
+    the domain; in the checker's clearance model, so a curve keeps the clearance where it is above
+    ``checker.clearance``); it is 1-Lipschitz in position. On a parameter interval whose chord
+    ``a b`` has length ``d`` and the curve's distance from it is at most ``e`` (the sag bound of
+    :func:`certify`), every point of the curve has signed clearance at least
+    ``(f(a) + f(b) - d) / 2 - e``, and at least ``clearance_of_segments(a, b) - e`` where the chord
+    stays out of the clearance zone (there the exact segment clearance is the signed one).
+    Intervals are halved while that bound lies below the smallest value seen minus ``tol``.
+
+    Parameters
+    ----------
+    spline : CubicCurve
+    checker : CollisionChecker
+    certificate : Certificate
+        Of ``spline`` in ``checker``; returned unchanged unless its status is COLLISION.
+    tol : float, metres, optional
+        Width of the bracket; default :data:`MEASURE_TOL` x the domain's diagonal.
+
+    Returns
+    -------
+    Certificate
+        With ``min_clearance`` the signed clearance of the deepest point seen, ``witness`` that
+        point, ``min_clearance_lower`` the proven lower bound (``min_clearance`` minus at most
+        ``tol`` unless the budget ran out first), ``measure_tol`` the tolerance and
+        ``n_intervals`` counting these intervals too.
+    """
+    if certificate.status is not CertificateStatus.COLLISION or certificate.witness is None:
+        return certificate
+    diag = checker.scenario.diagonal
+    tol = MEASURE_TOL * diag if tol is None else float(tol)
+    required = checker.clearance
+    t = spline.breakpoints
+    coef = spline.coefficients
+    n_pieces = t.size - 1
+    frac = np.linspace(0.0, 1.0, initial_splits + 1)
+    h = np.diff(t)
+    lo = (h[:, None] * frac[None, :-1]).ravel()
+    hi = (h[:, None] * frac[None, 1:]).ravel()
+    piece = np.repeat(np.arange(n_pieces), initial_splits)
+    goal = np.asarray(spline.knots[-1], dtype=float)
+    last = n_pieces - 1
+    _, x_w, y_w = certificate.witness
+    best = float(checker.signed_distance(np.array([[x_w, y_w]]))[0][0])
+    best_at = certificate.witness
+    lower_done = np.inf
+    n_seen = 0
+    lower = np.zeros(0)
+    for _ in range(max_rounds):
+        n_seen += lo.size
+        p_lo, a_lo = _piece_eval(coef, piece, lo)
+        p_hi, a_hi = _piece_eval(coef, piece, hi)
+        p_hi[(piece == last) & (hi == h[last])] = goal
+        f_lo = checker.signed_distance(p_lo)[0]
+        f_hi = checker.signed_distance(p_hi)[0]
+        for f, pts, s_loc in ((f_lo, p_lo, lo), (f_hi, p_hi, hi)):
+            k = int(np.argmin(f))
+            if f[k] < best:
+                best = float(f[k])
+                best_at = (float(t[piece[k]] + s_loc[k]), float(pts[k, 0]), float(pts[k, 1]))
+        amax = np.maximum(np.abs(a_lo), np.abs(a_hi))
+        err = (hi - lo) ** 2 / 8.0 * np.hypot(amax[:, 0], amax[:, 1])
+        chord = np.hypot(*(p_hi - p_lo).T)
+        lower = 0.5 * (f_lo + f_hi - chord) - err
+        seg = checker.clearance_of_segments(p_lo, p_hi)
+        clear = seg > required  # the chord stays out of the zone: its exact clearance is the signed one
+        lower[clear] = np.maximum(lower[clear], seg[clear] - err[clear])
+        open_ = lower < best - tol
+        if (~open_).any():
+            lower_done = min(lower_done, float(lower[~open_].min()))
+        lower = lower[open_]
+        if not open_.any() or 2 * int(open_.sum()) > max_intervals:
+            break
+        lo, hi, piece = lo[open_], hi[open_], piece[open_]
+        mid = 0.5 * (lo + hi)
+        lo, hi, piece = np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.tile(piece, 2)
+    if lower.size:  # the budget ran out: what is still open keeps its bound
+        lower_done = min(lower_done, float(lower.min()))
+    return dataclasses.replace(
+        certificate, min_clearance=best, min_clearance_lower=min(lower_done, best), witness=best_at,
+        n_intervals=certificate.n_intervals + n_seen, measure_tol=tol)

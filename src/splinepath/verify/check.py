@@ -15,9 +15,12 @@ What is checked
    linear on a piece, so its maxima sit at the interval's ends). An interval
    is proven safe when its chord keeps ``clearance + e`` (minus a tolerance
    of 1e-9 of the domain's diagonal); otherwise it is halved. A curve point
-   deeper than the tolerance inside the clearance zone is a violation; an
-   interval still unproven after the budget makes the check fail too
-   (undecided is never passed).
+   deeper than the tolerance inside the clearance zone is a violation; the
+   halving then goes on until the curve's deepest point is found, its
+   clearance bracketed within the tolerance (the clearance is 1-Lipschitz:
+   on a chord ``a b`` of length ``d`` the curve keeps at least
+   ``(f(a) + f(b) - d) / 2 - e``). An interval still unproven after the
+   budget makes the check fail too (undecided is never passed).
 2. The ``dense_path`` polyline, chord by chord, exactly.
 3. Both start at the start and end at the goal (within 1e-6 of the diagonal).
 
@@ -76,7 +79,10 @@ class CheckReport:
     min_clearance : float, metres
         Smallest clearance seen at a point of the curve, in the clearance
         model (distance to the grown rectangles + R for "square"); negative
-        inside an obstacle or outside the domain.
+        inside an obstacle or outside the domain. For a curve that violates
+        the clearance, its deepest point's: the curve's minimum, within the
+        tolerance (the figure ``splinepath plan``'s warning and its JSON's
+        ``certificate.min_clearance`` give).
     min_clearance_lower : float, metres
         Proven lower bound of the curve's clearance (over the proven
         intervals; -inf when some interval could not be proven).
@@ -84,7 +90,8 @@ class CheckReport:
         The same for the ``dense_path`` polyline, exact per chord (0 where it
         touches or enters an obstacle).
     violation : tuple (x, y) or None
-        A point of the curve (or of the dense path) that violates the clearance.
+        The curve's deepest point when it violates the clearance, else a point of the
+        dense path that does.
     length : float, metres
         Length of the dense path.
     n_intervals : int
@@ -322,16 +329,22 @@ class _Distances:
         clearance of its deepest of 33 evenly spaced points (negative, and
         below minus the tolerance), so it is never passed.
         """
+        return self.segments_exact(a, b, search)[0]
+
+    def segments_exact(self, a: FloatArray, b: FloatArray, search: float) -> tuple[FloatArray, NDArray[np.bool_]]:
+        """:meth:`segments`, and for each segment whether its value is exact (it touches no solid obstacle)."""
         import shapely
 
         border = np.minimum(self._border(a), self._border(b))  # the domain is convex
         obst = np.full(len(a), search)
+        exact = np.ones(len(a), dtype=bool)
         lines = shapely.linestrings(np.stack([a, b], axis=1))
         i, k = self._pairs(lines, search + self.reach)
         if i.size:
             dist = shapely.distance(lines[i], self.geoms[k])
             touch = (dist == 0.0) & self.solid[k]
             if touch.any():
+                exact[i[touch]] = False
                 # touching: inside by at most the tolerance, unless it enters the shrunk copy
                 d = np.full(int(touch.sum()), -self.tol)
                 enters = shapely.intersects(lines[i[touch]], self.shrunk[k[touch]])
@@ -344,7 +357,7 @@ class _Distances:
                 dist[touch] = d
             np.minimum.at(obst, i, dist - self.offsets[k])
         value: FloatArray = np.minimum(border - self.clearance, obst) + self.clearance
-        return value
+        return value, exact
 
 
 # -- the curve -------------------------------------------------------------------
@@ -363,7 +376,14 @@ def _curve(result: Mapping[str, Any]) -> tuple[Any, FloatArray]:
 def _check_curve(
     spline: Any, params: FloatArray, dist: _Distances, tol: float, *, max_intervals: int = 1 << 20
 ) -> tuple[float, float, tuple[float, float] | None, int, bool]:
-    """Branch and bound; returns (min seen, proven lower, violation, intervals, decided)."""
+    """Branch and bound; returns (min seen, proven lower, violation, intervals, decided).
+
+    On an interval with chord ``a b`` (length ``d``, the curve within ``e`` of it) every point of
+    the curve has clearance at least ``(f(a) + f(b) - d) / 2 - e`` (the clearance is 1-Lipschitz),
+    and at least the chord's clearance minus ``e`` where that is exact. Until a point violates the
+    clearance, intervals are halved until proven to keep it; once one does, until the curve's
+    minimum clearance is bracketed within ``tol``: the violation is then the deepest point seen.
+    """
     diag = dist.world.diagonal
     search = 0.05 * diag + dist.clearance
     need = dist.clearance - tol
@@ -377,27 +397,32 @@ def _check_curve(
     tb = np.concatenate([p0 + w * np.arange(1, n + 1) / n for p0, w, n in zip(params[:-1], widths, counts)])
     tb[np.cumsum(counts) - 1] = params[1:]
     seen, lower, n_done = math.inf, math.inf, 0
+    deepest: tuple[float, float] | None = None
     while ta.size:
         n_done += ta.size
         a, b = spline(ta), spline(tb)
-        ends = dist.points(np.concatenate([a, b[-1:]]), search)
-        k = int(np.argmin(ends))
-        seen = min(seen, float(ends[k]))
-        if ends[k] < need:
-            where = np.concatenate([a, b[-1:]])[k]
-            return seen, -math.inf, (float(where[0]), float(where[1])), n_done, True
+        fa, fb = dist.points(a, search), dist.points(b, search)
+        for f, pts in ((fa, a), (fb, b)):
+            k = int(np.argmin(f))
+            if f[k] < seen:
+                seen, deepest = float(f[k]), (float(pts[k, 0]), float(pts[k, 1]))
+        violated = seen < need
         acc_a, acc_b = np.abs(spline(ta, 2)), np.abs(spline(tb, 2))
         sag = (tb - ta) ** 2 / 8 * np.hypot(*np.maximum(acc_a, acc_b).T)
-        low = dist.segments(a, b, search) - sag
-        proven = low >= need
-        if proven.any():
-            lower = min(lower, float(low[proven].min()))
-        ta, tb = ta[~proven], tb[~proven]
+        seg, exact = dist.segments_exact(a, b, search)
+        low = 0.5 * (fa + fb - np.hypot(*(b - a).T)) - sag
+        low[exact] = np.maximum(low[exact], seg[exact] - sag[exact])
+        keep = low < (seen - tol if violated else need)  # may hold a deeper point / not proven yet
+        if (~keep).any():
+            lower = min(lower, float(low[~keep].min()))
+        ta, tb = ta[keep], tb[keep]
         if ta.size and (n_done + 2 * ta.size > max_intervals or np.any(tb - ta <= 1e-15 * (1 + np.abs(ta)))):
+            if violated:  # the violation decides; the bracket is as far as the budget took it
+                return seen, min(lower, float(low[keep].min()), seen), deepest, n_done, True
             return seen, -math.inf, None, n_done, False
         mid = 0.5 * (ta + tb)
         ta, tb = np.concatenate([ta, mid]), np.concatenate([mid, tb])
-    return seen, min(lower, seen), None, n_done, True
+    return seen, min(lower, seen), deepest if seen < need else None, n_done, True
 
 
 def _check_polyline(pts: FloatArray, dist: _Distances, tol: float) -> tuple[float, tuple[float, float] | None]:
@@ -474,8 +499,8 @@ def check_result(
     word = "comes within the clearance of" if clearance > 0 else "enters"
     if violation is not None:
         problems.append(
-            f"the curve {word} an obstacle or leaves the domain at ({violation[0]:.6g}, {violation[1]:.6g}) "
-            f"(clearance there {seen:.4g} m, required {clearance:g})"
+            f"the curve {word} an obstacle or leaves the domain, deepest at ({violation[0]:.6g}, "
+            f"{violation[1]:.6g}) (clearance there {seen:.4g} m, required {clearance:g})"
         )
     elif not decided:
         problems.append("the curve could not be proven to keep the clearance within the interval budget")

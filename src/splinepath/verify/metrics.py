@@ -24,11 +24,16 @@ class PathMetrics:
     integrated_squared_curvature : float, 1/metres
         Integral of kappa^2 over arc length.
     min_clearance : float, metres
-        Smallest clearance of the curve (from the certificate when given).
+        Smallest clearance of the curve, signed: negative inside an obstacle
+        or outside the domain (from the certificate when given: for a plan
+        that collides, the measured deepest point of the continuous curve,
+        :func:`~splinepath.verify.certificate.measure_collision`; else dense
+        sampling).
     max_penetration : float, metres
-        Deepest point of the curve inside an obstacle or outside the domain
-        (dense sampling), 0 if none; with a clearance, how far the curve
-        comes inside it.
+        Deepest point of the curve inside an obstacle or outside the domain,
+        0 if none; with a clearance, how far the curve comes inside it. For a
+        plan that collides, the clearance minus the certificate's measured
+        ``min_clearance`` (the continuous curve); else dense sampling.
     max_jump_d1, max_jump_d2 : float
         Largest jump of the first and second derivatives across an interior
         knot, relative to the derivative's scale there: ~1e-15 shows C2.
@@ -97,7 +102,7 @@ def path_metrics(
     isc = float(np.sum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(s)))
     pts = spline(s)
     if min_clearance is None:
-        min_clearance = float(checker.clearance_of_points(pts).min())
+        min_clearance = float(checker.signed_distance(pts)[0].min())  # negative inside
     max_pen = max_penetration(pts, checker if penetration_checker is None else penetration_checker)
     j1, j2 = knot_jumps(spline)
     return PathMetrics(
