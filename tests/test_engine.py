@@ -227,3 +227,16 @@ def test_cli_benchmark_runs_through_the_engine(tmp_path: Path, monkeypatch: pyte
     assert BENCHMARK_OUT == Path("splinepath-benchmark")
     res = CliRunner().invoke(app, ["benchmark", "--out", str(out / "compare_runs.csv")])
     assert res.exit_code == 1 and "not a folder" in res.output and list(work.iterdir()) == []
+
+@pytest.mark.parametrize(("args", "needle"), [
+    (["--seeds", "0"], "--seeds"), (["--ompl-cap", "nan"], "--ompl-cap"), (["--ompl-cap", "-1"], "--ompl-cap"),
+    (["--jobs", "0"], "--jobs"), (["--scenarios", "9"], "--scenarios"), (["--scenarios", ""], "--scenarios"),
+])
+def test_cli_benchmark_refuses_bad_numbers_in_one_line_before_running(
+    tmp_path: Path, args: list[str], needle: str
+) -> None:
+    res = CliRunner().invoke(app, ["benchmark", "--peers", "", "--out", str(tmp_path / "b"), *args])
+    assert res.exit_code == 1 and isinstance(res.exception, SystemExit), res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("splinepath: error: ") and needle in lines[0], res.stderr
+    assert not (tmp_path / "b").exists()

@@ -590,7 +590,19 @@ def benchmark(
     """Time every method against OMPL's and pathplanning's RRT* (benchmarks/compare.py, through the engine);
     write the tables and the store into OUT (default ./splinepath-benchmark)."""
     import importlib.util
+    import math
 
+    from .world.scenario import resolve_bundled
+
+    if seeds < 1:
+        _fail(f"--seeds must be a whole number >= 1, got {seeds}")
+    if not (math.isfinite(ompl_cap) and ompl_cap > 0):
+        _fail(f"--ompl-cap must be a finite time > 0 s, got {ompl_cap!r}")
+    if jobs < 1:
+        _fail(f"--jobs must be a whole number >= 1, got {jobs}")
+    unknown = [k for k in scenarios.split(",") if k and resolve_bundled(k) is None]
+    if unknown or not any(scenarios.split(",")):
+        _fail(f"--scenarios takes bundled names or numbers 1-6, comma-separated; got {scenarios!r}")
     try:
         if out.exists() and not out.is_dir():
             raise OutputPathError(f"cannot write --out {out}: it is a file, not a folder")
