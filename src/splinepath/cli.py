@@ -81,6 +81,21 @@ def _check_output_path(path: Path | None, option: str) -> None:
         raise OutputPathError(f"cannot write {option} {path}: folder {folder} is not writable")
 
 
+def _check_data_path(path: Path | None, option: str, suffixes: tuple[str, ...] | None = None) -> None:
+    """:func:`_check_output_path`, then the format by the suffix: JSON or YAML (``.json``, ``.yaml``,
+    ``.yml``; :data:`splinepath.io.files.DATA_FORMATS`) unless ``suffixes`` names the only ones."""
+    if path is None:
+        return
+    _check_output_path(path, option)
+    if suffixes is None:
+        from .io.files import data_format
+
+        data_format(path, option)
+    elif path.suffix.lower() not in suffixes:
+        what = f"suffix {path.suffix!r}" if path.suffix else "no suffix"
+        raise OutputPathError(f"cannot write {option} {path}: {what}; give a file ending in {', '.join(suffixes)}")
+
+
 PLOT_FORMATS = ("png", "pdf", "svg", "svgz", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp", "pgf", "raw", "rgba")
 
 
@@ -191,12 +206,9 @@ def _announce_compiling() -> _CompileNotice:
 
 
 def _not_certified_warning(result: PlanResult) -> str:
-    """What the certificate proves about a path it did not certify, from its witness only."""
-    import numpy as np
-
-    from .world.collision import CollisionChecker
-    from .verify.metrics import max_penetration
-
+    """What the certificate proves about a path it did not certify: for a collision, its measured
+    deepest point and signed clearance (the JSON's ``certificate.min_clearance``, the figure
+    ``splinepath check`` finds), said in the same figures."""
     cert, R = result.certificate, result.clearance
     head = f"splinepath: warning: the path is NOT collision-free: {result.status.value}"
     if cert.witness is None:
@@ -205,23 +217,14 @@ def _not_certified_warning(result: PlanResult) -> str:
             f"lies in [{cert.min_clearance_lower:.4g}, {cert.min_clearance:.4g}] m (required {R:g})"
         )
     _, x, y = cert.witness
-    point = np.array([[x, y]])
-    real = CollisionChecker(result.scenario)  # the real obstacles, no clearance
-    depth = max_penetration(point, real)
-    where = f"at ({x:.4f}, {y:.4f})"
-    if depth > 0:
-        return f"{head} {where} the curve is {depth:.3g} m inside an obstacle or outside the domain"
-    if R > 0:
-        # in the world the plan kept its clearance in (the inflated one for the
-        # square shape): how far inside the clearance zone the witness lies
-        distance = R - max_penetration(point, result.checker)
-        if distance < R:
-            return (
-                f"{head} {where} the curve comes within {distance:.3g} m of an obstacle or the border "
-                f"(required {R:g}, {result.clearance_shape} clearance)"
-            )
-        return f"{head} {where} the curve reaches the clearance {R:g} of an obstacle or the border"
-    return f"{head} {where} the curve touches an obstacle or the domain's border"
+    low = cert.min_clearance
+    where = f"at ({x:.6g}, {y:.6g}), its deepest point, the curve"
+    figure = f"(required {R:g}, {result.clearance_shape} clearance; curve min clearance {low:.4g} m)"
+    if low < 0:
+        return f"{head}: {where} is {-low:.4g} m inside an obstacle or outside the domain {figure}"
+    if low < R:
+        return f"{head}: {where} comes within {low:.4g} m of an obstacle or the border {figure}"
+    return f"{head}: {where} touches the clearance of an obstacle or the border {figure}"
 
 
 def _version_callback(value: bool) -> None:
@@ -305,12 +308,12 @@ def plan(
     energy_weight: Annotated[Optional[float], typer.Option(help="lambda of --objective weighted: seconds per joule, >= 0 (0 is the time objective).")] = None,
     rrt_iterations: Annotated[Optional[int], typer.Option(help="RRT*'s iterations (the paper's method; the certified method's --planner rrt_star, held: without it 1000 are doubled up to 32000 until a path is found).")] = None,
     setting: Annotated[Optional[list[str]], typer.Option("--set", help="Any other setting of the method, NAME=VALUE (e.g. knot_spacing=0.1, fit_turn_radius=0); repeatable. 'python -c \"import splinepath; print(splinepath.show_options())\"' lists them.")] = None,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result as JSON here.")] = None,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the result here: JSON (.json) or YAML (.yaml, .yml), by the suffix.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Draw the result as PNG here.")] = None,
-    rate: Annotated[float, typer.Option(help="Rate of the trajectory stream, Hz.", rich_help_panel="Output of a timed robot")] = 50.0,
-    trajectory_csv: Annotated[Optional[Path], typer.Option(help="Write the trajectory stream (t,x,y,yaw,v,omega,a) as CSV here.", rich_help_panel="Output of a timed robot")] = None,
-    nav_path: Annotated[Optional[Path], typer.Option(help="Write the trajectory as nav_msgs/Path-shaped JSON here.", rich_help_panel="Output of a timed robot")] = None,
-    animate: Annotated[Optional[Path], typer.Option(help="Write a GIF of the robot driving the trajectory here.", rich_help_panel="Output of a timed robot")] = None,
+    rate: Annotated[float, typer.Option(help="Rate of the trajectory stream, Hz: a finite frequency > 0, giving at most 1,000,000 samples (MAX_STREAM_SAMPLES) over the drive.", rich_help_panel="Output of a timed robot")] = 50.0,
+    trajectory_csv: Annotated[Optional[Path], typer.Option(help="Write the trajectory stream (t,x,y,yaw,v,omega,a) as CSV here (.csv).", rich_help_panel="Output of a timed robot")] = None,
+    nav_path: Annotated[Optional[Path], typer.Option(help="Write the trajectory as a nav_msgs/Path-shaped mapping here: JSON (.json) or YAML (.yaml, .yml).", rich_help_panel="Output of a timed robot")] = None,
+    animate: Annotated[Optional[Path], typer.Option(help="Write a GIF of the robot driving the trajectory here (.gif).", rich_help_panel="Output of a timed robot")] = None,
     **robot_flags: Any,
 ) -> None:
     """Plan one scenario and print a summary; exit 3 if the path is not certified collision-free.
@@ -320,7 +323,10 @@ def plan(
     if seed is not None and seed < 0:
         _fail(f"--seed must be a whole number >= 0, got {seed}")
     try:
-        _check_output_path(output, "--output")
+        _check_data_path(output, "--output")
+        _check_data_path(nav_path, "--nav-path")
+        _check_data_path(trajectory_csv, "--trajectory-csv", (".csv",))
+        _check_data_path(animate, "--animate", (".gif",))
         _check_plot_path(plot)
         from .io.files import load_scenario
         from .pipeline import make_request
@@ -349,6 +355,9 @@ def plan(
             typer.echo(f"splinepath: note: {note}", err=True)
         if not request.robot.timed and (trajectory_csv or nav_path or animate):
             _fail("--trajectory-csv, --nav-path and --animate need a robot: --v-max or a robot: section")
+        from .request import check_stream
+
+        rate = check_stream(request, sc, rate, streams=bool(output or trajectory_csv or nav_path))
         from .pipeline import plan as run_plan
 
         with _announce_compiling():
@@ -390,22 +399,27 @@ def _write_plan(result: PlanResult, *, output: Path | None, plot: Path | None, r
                 trajectory_csv: Path | None, nav_path: Path | None, animate: Path | None) -> None:
     """Write what ``plan`` was asked to: the JSON, the trajectory's stream and GIF, the figure."""
     try:
-        if output is not None:
-            from .io.files import result_to_dict, write_json
-
-            write_json(result_to_dict(result, rate=rate), output)
         traj = result.trajectory
+        if traj is not None and (output or trajectory_csv or nav_path):
+            from .motion.stream_limits import stream_size
+
+            stream_size(traj.duration, rate)  # refused before any file is written
+        if output is not None:
+            from .io.files import write_result
+
+            write_result(result, output, rate=rate)
         if traj is not None:
-            from .io.files import write_json
+            from .io.files import write_data
             from .motion import nav_path_dict
             from .motion import trajectory_csv as csv_text
 
-            stream = traj.stream(rate)
-            if trajectory_csv is not None:
-                trajectory_csv.parent.mkdir(parents=True, exist_ok=True)
-                trajectory_csv.write_text(csv_text(stream), encoding="utf-8")
-            if nav_path is not None:
-                write_json(nav_path_dict(stream), nav_path)
+            if trajectory_csv is not None or nav_path is not None:
+                stream = traj.stream(rate)
+                if trajectory_csv is not None:
+                    trajectory_csv.parent.mkdir(parents=True, exist_ok=True)
+                    trajectory_csv.write_text(csv_text(stream), encoding="utf-8")
+                if nav_path is not None:
+                    write_data(nav_path_dict(stream), nav_path)
             if animate is not None:
                 from .io.motion_plots import animate as write_gif
 
@@ -555,6 +569,13 @@ def report(
     typer.echo(f"wrote {main_report} and {len(written) - 1} more files")
 
 
+#: where ``splinepath benchmark`` writes by default: a folder of its own in the working folder
+BENCHMARK_OUT = Path("splinepath-benchmark")
+
+#: what ``splinepath benchmark`` writes into its folder, and nothing else
+BENCHMARK_FILES = ("compare_runs.csv", "compare_summary.csv", "compare.sqlite")
+
+
 @app.command()
 def benchmark(
     seeds: Annotated[int, typer.Option(help="Seeds 0 .. N-1 for every tool.")] = 5,
@@ -562,13 +583,33 @@ def benchmark(
     methods: Annotated[Optional[str], typer.Option(help="splinepath methods, comma-separated (default: all).")] = None,
     peers: Annotated[str, typer.Option(help="Peers to run when installed ('' for none).")] = "ompl,pathplanning",
     ompl_cap: Annotated[float, typer.Option(help="OMPL time cap per run, s.")] = 5.0,
-    out: Annotated[Path, typer.Option(help="Folder for the CSV files and the store compare.sqlite.")] = Path("benchmarks/results"),
+    out: Annotated[Path, typer.Option(help="Folder it writes into, and nowhere else: compare_runs.csv, compare_summary.csv and the store of splinepath's runs compare.sqlite (resumed when it is there).")] = BENCHMARK_OUT,
     jobs: Annotated[int, typer.Option(help="Worker processes for splinepath's runs (1: serial, as the peers run).")] = 1,
     dask: Annotated[Optional[str], typer.Option(help="Run splinepath's runs on Dask: 'local' or tcp://HOST:8786.")] = None,
 ) -> None:
-    """Time every method against OMPL's and pathplanning's RRT* (benchmarks/compare.py, through the engine)."""
+    """Time every method against OMPL's and pathplanning's RRT* (benchmarks/compare.py, through the engine);
+    write the tables and the store into OUT (default ./splinepath-benchmark)."""
     import importlib.util
+    import math
 
+    from .world.scenario import resolve_bundled
+
+    if seeds < 1:
+        _fail(f"--seeds must be a whole number >= 1, got {seeds}")
+    if not (math.isfinite(ompl_cap) and ompl_cap > 0):
+        _fail(f"--ompl-cap must be a finite time > 0 s, got {ompl_cap!r}")
+    if jobs < 1:
+        _fail(f"--jobs must be a whole number >= 1, got {jobs}")
+    unknown = [k for k in scenarios.split(",") if k and resolve_bundled(k) is None]
+    if unknown or not any(scenarios.split(",")):
+        _fail(f"--scenarios takes bundled names or numbers 1-6, comma-separated; got {scenarios!r}")
+    try:
+        if out.exists() and not out.is_dir():
+            raise OutputPathError(f"cannot write --out {out}: it is a file, not a folder")
+        for name in BENCHMARK_FILES:
+            _check_output_path(out / name, "--out")
+    except SplinepathError as exc:
+        _fail_with(exc)
     script = Path(__file__).resolve().parents[2] / "benchmarks" / "compare.py"
     spec = importlib.util.spec_from_file_location("splinepath_benchmarks_compare", script)
     if not script.is_file() or spec is None or spec.loader is None:
@@ -576,13 +617,18 @@ def benchmark(
     compare = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = compare
     spec.loader.exec_module(compare)
+    runs, summary, store = (out / name for name in BENCHMARK_FILES)
     argv = ["--seeds", str(seeds), "--scenarios", scenarios, "--peers", peers,
-            "--ompl-cap", str(ompl_cap), "--out", str(out), "--jobs", str(jobs)]
+            "--ompl-cap", str(ompl_cap), "--out", str(out), "--store", str(store), "--jobs", str(jobs)]
     if methods is not None:
         argv += ["--methods", methods]
     if dask is not None:
         argv += ["--dask", dask]
-    raise typer.Exit(compare.main(argv))
+    try:
+        code = compare.main(argv)
+    except (SplinepathError, ValueError, OSError) as exc:
+        _fail_with(exc)
+    raise typer.Exit(code)
 
 
 @app.command()
@@ -596,23 +642,17 @@ def generate(
 ) -> None:
     """Generate a seeded random world of one family and write it as a scenario file."""
     from .world.generate import generate as make_world
-    from .io.files import write_json
+    from .io.files import write_data
 
     if seed < 0:
         _fail(f"--seed must be a whole number >= 0, got {seed}")
     try:
+        _check_data_path(output, "--output")
         sc = make_world(kind, seed=seed, size=size, n=n, clearance=clearance)
     except SplinepathError as exc:
         _fail(str(exc))
     try:
-        if output.suffix.lower() in (".yaml", ".yml"):
-            import yaml
-
-            output.parent.mkdir(parents=True, exist_ok=True)
-            dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml's is ~3x faster when present
-            output.write_text(yaml.dump(sc.to_dict(), Dumper=dumper, sort_keys=False), encoding="utf-8")
-        else:
-            write_json(sc.to_dict(), output)
+        write_data(sc.to_dict(), output)
     except OSError as exc:
         _fail(f"cannot write {exc.filename or output}: {exc.strerror or exc}")
     typer.echo(f"{sc.name}: {sc.description} -> {output}")
