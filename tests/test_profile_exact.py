@@ -135,3 +135,10 @@ def test_scenario_3_turtlebot_is_never_slower_without_a_limit() -> None:
     # and not with the grid: 5 / 1 / 0.2 mm first steps give one duration
     grid = [velocity_profile(spline, free, ds=ds).duration for ds in (0.005, 0.001, 0.0002)]
     assert max(grid) <= min(grid) * (1 + 2 * PROFILE_RTOL)
+
+
+def test_a_grid_step_too_fine_is_one_sentence() -> None:
+    from splinepath.errors import MotionError
+
+    with pytest.raises(MotionError, match="larger ds"):
+        velocity_profile(_curve(0), RobotModel(v_max=1.0), ds=1e-12)

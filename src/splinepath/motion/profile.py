@@ -252,6 +252,11 @@ def _base_param(spline: PathSpline, ds: float) -> FloatArray:
     if not length > 0:
         raise MotionError("the path has zero length: there is no motion to time")
     n = max(2, math.ceil(length / ds - 1e-9))
+    if n + spline.breakpoints.size > MAX_GRID_POINTS:
+        raise MotionError(
+            f"the profile's grid step ds = {ds:g} m makes {n:,} points on a {length:.4g} m path, past the "
+            f"{MAX_GRID_POINTS:,} a profile holds: give a larger ds"
+        )
     param = np.union1d(spline.param_at_length(np.linspace(0.0, length, n + 1)), spline.breakpoints)
     param[0], param[-1] = 0.0, spline.duration
     keep = np.append(np.diff(param) > 1e-12 * max(spline.duration, 1.0), True)
