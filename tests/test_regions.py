@@ -15,7 +15,7 @@ import splinepath as sp
 from splinepath.world.collision import CollisionChecker
 from splinepath.errors import NoPathExists
 from splinepath.planners.exact.optimum import free_region
-from splinepath.planners.exact.visibility import RELATIVE_TOLERANCE, SearchStatus, tangent_search
+from splinepath.planners.exact.visibility import COMPONENTS_AFTER, RELATIVE_TOLERANCE, SearchStatus, tangent_search
 
 from .test_visibility import UNIT, _world, coord, obstacles
 
@@ -61,7 +61,15 @@ def test_a_wall_of_overlapping_discs_across_the_domain_separates_at_once() -> No
     others = [sp.Circle((float(x), float(y)), 0.004) for x, y in rng.uniform(0.05, 0.95, (700, 2))
               if abs(x - 0.5) > 0.1 and math.dist((x, y), (0.1, 0.5)) > 0.05 and math.dist((x, y), (0.9, 0.5)) > 0.05]
     sc = sp.Scenario(UNIT, (0.1, 0.5), (0.9, 0.5), others + wall)
-    path = tangent_search(CollisionChecker(sc), sc.start, sc.goal)
+    checker = CollisionChecker(sc)
+    # no components yet: the search proves it (here its first expansion), or computes them once it
+    # has run COMPONENTS_AFTER expansions without an end
+    first = tangent_search(checker, sc.start, sc.goal)
+    assert first.status is SearchStatus.NO_PATH and first.expansions <= COMPONENTS_AFTER + 2
+    # once computed, the components decide before any expansion, the wall and the border the witness
+    assert checker.separation(np.array(sc.start), np.array(sc.goal), EPS).verdict == "separated"
+    assert checker.components_ready(EPS)
+    path = tangent_search(checker, sc.start, sc.goal)
     assert path.status is SearchStatus.NO_PATH and path.expansions == 0 and path.proof == "components"
     n = len(others)
     assert -1 in path.witness and set(path.witness) - {-1} == set(range(n, n + 11))

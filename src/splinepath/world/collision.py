@@ -351,6 +351,10 @@ class CollisionChecker:
             out[i:i + block.size] = deep.reshape(block.size, ny)
         return out
 
+    def components_ready(self, eps: float) -> bool:
+        """Whether :meth:`separation` has its components for ``eps`` already (answers at once)."""
+        return eps in self._regions
+
     def separation(self, start: FloatArray, goal: FloatArray, eps: float) -> Separation:
         """Do the obstacles grown by the clearance separate two valid points? ``"separated"``,
         ``"connected"`` (also when grown ``eps`` more) or ``"undecided"``; never wrong

@@ -74,10 +74,12 @@ computed; the candidates are the same.
 Complete, and proven
 --------------------
 In worlds of more than ``SHELL_MIN_CIRCLES`` circles, connectivity is decided
-first (:meth:`CollisionChecker.separation`, from the components of the
-grown obstacles, see :mod:`splinepath.geometry.regions`):
-ends that a component separates are answered "no path" before any
-expansion, with the obstacles that bound the sealed region as the witness.
+from the components of the grown obstacles (:meth:`CollisionChecker.separation`,
+see :mod:`splinepath.geometry.regions`): first, when an earlier query of
+the checker has computed them; else only when the search is still going
+after ``COMPONENTS_AFTER`` expansions (computing them costs seconds on a big
+map, more than most searches). Ends that a component separates are answered
+"no path", with the obstacles that bound the sealed region as the witness.
 Otherwise the graph contains a shortest path whenever one exists, so a
 search that runs out of states proves that none does. When connectivity is
 undecided (a gap within the polygonization's error) a search from the goal
@@ -111,6 +113,7 @@ import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -128,6 +131,11 @@ from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
 
 
+#: in worlds of more than SHELL_MIN_CIRCLES circles whose components an earlier query has not
+#: computed yet, a search still going after this many expansions (both sides') computes them and
+#: decides connectivity (it may be exploring two large regions that a wall separates); most
+#: queries end before, and the goal's side proves a sealed pocket in the few expansions it holds
+COMPONENTS_AFTER = 2000
 #: validity tolerance, relative to the domain's diagonal
 RELATIVE_TOLERANCE = 1e-9
 #: arcs are checked at points this many radians apart
@@ -245,16 +253,22 @@ def tangent_search(
     if graph.segments_ok(s_arr[None], g_arr[None])[0]:
         straight: list[Arc | Segment] = [((float(s_arr[0]), float(s_arr[1])), (float(g_arr[0]), float(g_arr[1])))]
         return _found(straight, float(np.hypot(*(g_arr - s_arr))), s_arr, g_arr, graph, 0, t0)
-    sep = _connectivity(checker, s_arr, g_arr, graph)
-    if sep.verdict == "separated":
-        return TangentPath(
-            PlannerStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=sep.witness, sealed=sep.sealed,
-            proof="components", checks=graph.checks, n_circles=n_c, time_s=time.perf_counter() - t0,
-        )
+    # connectivity first where the components are at hand; else only once the search has run long
+    large = n_c > SHELL_MIN_CIRCLES
+    sep = _connectivity(checker, s_arr, g_arr, graph) if large and checker.components_ready(graph.eps) else None
+    if sep is not None and sep.verdict == "separated":
+        return _separated(sep, graph, n_c, t0)
+
+    def decide() -> Separation:
+        return _connectivity(checker, s_arr, g_arr, graph)
+
     main = Side(graph, s_arr, g_arr, heuristic=True, bound=bound)
     back = Side(graph, g_arr, s_arr, heuristic=False, bound=None)
     # connected: no pocket to prove, the search from the start alone finds the path
-    outcome = _bidirectional(main, back, connected=sep.verdict == "connected", max_expansions=max_expansions)
+    outcome, late = _bidirectional(main, back, connected=sep is not None and sep.verdict == "connected",
+                                   max_expansions=max_expansions, decide=decide if large and sep is None else None)
+    if late is not None and late.verdict == "separated":
+        return _separated(late, graph, n_c, t0)
     if outcome == "start":
         return _no_path(checker, "start", s_arr, main, graph.checks, n_c, t0)
     if outcome == "goal":
@@ -319,6 +333,14 @@ def _lattices(
     return filtered, bound, rays
 
 
+def _separated(sep: Separation, graph: TangentGraph, n_c: int, t0: float) -> TangentPath:
+    """No path, proven by the components (``sep`` says which end is sealed, and by what)."""
+    return TangentPath(
+        PlannerStatus.NO_PATH, math.inf, np.zeros((0, 2)), (), witness=sep.witness, sealed=sep.sealed,
+        proof="components", checks=graph.checks, n_circles=n_c, time_s=time.perf_counter() - t0,
+    )
+
+
 def _connectivity(checker: CollisionChecker, start: FloatArray, goal: FloatArray, graph: TangentGraph) -> Separation:
     """Connectivity first, in worlds large enough for it to pay (it loads shapely and scipy's
     graphs): the grown obstacles' components decide most of them at once."""
@@ -327,32 +349,44 @@ def _connectivity(checker: CollisionChecker, start: FloatArray, goal: FloatArray
     return Separation("undecided")
 
 
-def _bidirectional(main: Side, back: Side, *, connected: bool, max_expansions: int) -> str:
+def _bidirectional(
+    main: Side, back: Side, *, connected: bool, max_expansions: int,
+    decide: Callable[[], Separation] | None = None,
+) -> tuple[str, Separation | None]:
     """Run the search from the start (``main``) and, unless the ends are known ``connected``, the
     one from the goal (``back``) by turns, the latter only until it reaches the start (then the ends
-    are connected) or runs out of states.
+    are connected) or runs out of states. After :data:`COMPONENTS_AFTER` expansions ``decide``
+    (when given) decides connectivity from the components: separated ends end the search, connected
+    ones stop the goal's side.
 
     Returns ``"found"`` (``main.best`` then holds the arrival at the goal: its length and state),
-    ``"start"`` or ``"goal"`` (that end's side ran out of states: it is sealed), or ``"budget"``
-    (past ``max_expansions`` expanded states, both sides').
+    ``"start"`` or ``"goal"`` (that end's side ran out of states: it is sealed), ``"separated"``
+    (the components separate the ends) or ``"budget"`` (past ``max_expansions`` expanded states,
+    both sides'), with ``decide``'s answer when it was asked.
     """
+    late: Separation | None = None
     for side in (main, back)[: 1 if connected else 2]:
         side.expand(0)
     turn = 0
     while True:
         if main.exhausted:
-            return "start"
+            return "start", late
         if back.exhausted and not connected:
-            return "goal"
+            return "goal", late
         if main.expansions + back.expansions > max_expansions:
-            return "budget"
+            return "budget", late
+        if decide is not None and not connected and main.expansions + back.expansions >= COMPONENTS_AFTER:
+            late, decide = decide(), None
+            if late.verdict == "separated":
+                return "separated", late
+            connected = late.verdict == "connected"
         if main.best is not None and not main.heap:
-            return "found"
+            return "found", late
         if turn % 2 == 0 or back.exhausted or connected:
             hit = main.step()
             if hit is not None:
                 main.best = (main.states[hit].g, hit)
-                return "found"
+                return "found", late
         else:
             connected = back.step() is not None  # the goal side reached the start
         turn += 1
