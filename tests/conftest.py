@@ -22,6 +22,20 @@ settings.register_profile(
 )
 settings.load_profile("splinepath")
 
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--run-slow", action="store_true", help="also run the tests marked slow (CI does)")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Tests marked ``slow`` run only with ``--run-slow`` (as ``.ci/run`` gives it); else they are skipped, said why."""
+    if config.getoption("--run-slow"):
+        return
+    skip = pytest.mark.skip(reason="slow: runs with --run-slow, as in CI (.ci/run)")
+    for item in items:
+        if "slow" in item.keywords:
+            item.add_marker(skip)
+
 UNIT = (0.0, 0.0, 1.0, 1.0)
 
 
