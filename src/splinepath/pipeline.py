@@ -78,7 +78,7 @@ def make_checker(
     if world is not None:
         same = world.scenario.obstacles is scenario.obstacles or world.scenario.obstacles == scenario.obstacles
         if world.scenario.domain != scenario.domain or not same:
-            raise SettingsError("the prepared world was made from another scenario's domain or obstacles")
+            raise SettingsError("the prepared world holds other obstacles or another domain than the scenario")
         return world.checker(clearance, shape)
     return CollisionChecker(scenario, clearance=clearance, clearance_shape=shape)
 
@@ -143,8 +143,11 @@ def plan(
         Seeds every random choice; the same seed gives the same plan. A fresh
         seed is drawn (and recorded in the result) when None.
     world : PreparedWorld, optional
-        The scenario's obstacles already lowered (:func:`splinepath.prepare`),
-        to plan many start/goal pairs on one world without rebuilding it.
+        Obstacles already lowered (:func:`splinepath.prepare`), to plan many
+        start/goal pairs on one world that remembers what they share. Its
+        obstacles are the truth (after :meth:`PreparedWorld.update`, say):
+        the scenario gives the start, the goal and the domain, which must be
+        the world's.
     request : PlanRequest, optional
         A request built already (:func:`make_request`, as the command line
         does): then no ``method``, ``seed`` or option is given here.
@@ -174,6 +177,15 @@ def plan(
         large for the domain's size.
     """
     require_scenario(scenario)
+    if world is not None:
+        if not isinstance(world, PreparedWorld):
+            raise InputTypeError(f"world must be a PreparedWorld (splinepath.prepare(scenario)), got {type(world).__name__}")
+        if world.scenario.domain != scenario.domain:
+            raise SettingsError(
+                f"the prepared world's domain {list(world.scenario.domain)} is not the scenario's {list(scenario.domain)}"
+            )
+        if scenario.obstacles is not world.scenario.obstacles:  # the world's obstacles are the truth
+            scenario = dataclasses.replace(scenario, obstacles=world.scenario.obstacles)
     if request is None:
         request = make_request(scenario, method=method, seed=seed, layers=[("keyword", options)])
     elif options or method not in (DEFAULT_METHOD, request.method) or (seed is not None and seed != request.seed):

@@ -15,7 +15,9 @@ replanning, a benchmark) reuse its geometry.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -35,6 +37,7 @@ from ..geometry.world import (
     tangent_circles,
 )
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario
+from .shapes import Shape, as_obstacle
 from .._types import BoolArray, FloatArray, IntArray
 
 
@@ -70,24 +73,45 @@ def _as_points(points: Any) -> FloatArray:
     return np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
 
 
+#: what a cache keyed by a checker does when its world changes: called with the checker (already
+#: showing the new world) and the boxes (x0, y0, x1, y1), shape (K, 4), of the obstacles removed
+#: and added; planners register theirs (the world layer imports none of them)
+ChangeHook = Callable[["CollisionChecker", FloatArray], None]
+CHANGE_HOOKS: list[ChangeHook] = []
+
+
 class PreparedWorld:
     """A scenario's obstacles lowered once into primitives; checkers for any clearance from it.
+
+    The world remembers what its queries share (each checker's tangent circles, components and the
+    planners' caches keyed by the checker) and can change: :meth:`update` adds, removes or replaces
+    obstacles, which keep their ids (their order in :attr:`scenario` ``.obstacles`` is the ids'
+    order; :meth:`ids` maps positions to ids).
 
     Parameters
     ----------
     scenario : Scenario
-        Its domain and obstacles; start and goal do not matter here.
+        Its domain and obstacles; start and goal do not matter here. The obstacles get the ids
+        ``0 .. n - 1``.
     """
 
     def __init__(self, scenario: Scenario) -> None:
         self.scenario = scenario
-        builder = WorldBuilder()
-        for i, ob in enumerate(scenario.obstacles):
-            ob.lower(builder, i)
-        self._builder = builder
+        self._ids: list[int] = list(range(len(scenario.obstacles)))
+        self._next_id = len(self._ids)
+        self._builder = self._lower(scenario.obstacles)
         self._checkers: dict[tuple[float, str], CollisionChecker] = {}
         #: set by :func:`splinepath.plan` once the obstacles passed its precision check in this domain
         self.precision_checked = False
+        #: changes so far (:meth:`update` adds one each time)
+        self.version = 0
+
+    @staticmethod
+    def _lower(obstacles: tuple[Shape, ...]) -> WorldBuilder:
+        builder = WorldBuilder()
+        for i, ob in enumerate(obstacles):
+            ob.lower(builder, i)
+        return builder
 
     def checker(self, clearance: float = 0.0, shape: str = DEFAULT_CLEARANCE_SHAPE) -> CollisionChecker:
         """The checker keeping ``clearance`` of the given model (cached)."""
@@ -95,6 +119,65 @@ class PreparedWorld:
         if key not in self._checkers:
             self._checkers[key] = CollisionChecker(self, clearance=clearance, clearance_shape=shape)
         return self._checkers[key]
+
+    @property
+    def ids(self) -> tuple[int, ...]:
+        """The id of each obstacle of :attr:`scenario`, in order."""
+        return tuple(self._ids)
+
+    def obstacle(self, obstacle_id: int) -> Shape:
+        """The obstacle of id ``obstacle_id`` (ScenarioError when there is none)."""
+        try:
+            return self.scenario.obstacles[self._ids.index(int(obstacle_id))]
+        except ValueError:
+            raise ScenarioError(f"the world has no obstacle of id {obstacle_id!r}") from None
+
+    def update(
+        self, add: Iterable[Any] = (), remove: Iterable[int] = (), replace: Mapping[int, Any] | None = None,
+    ) -> list[int]:
+        """Change the obstacles: remove those of ids ``remove``, put ``replace[id]`` in place of the
+        obstacle ``id`` (a move), add ``add`` (shapes or their mappings). Returns the new obstacles' ids.
+
+        The checkers made so far stay valid and see the new world; what they and the planners keep is
+        dropped or patched where the change touches it (the boxes of the obstacles removed and
+        added). An id that is not the world's, or given twice, is a ScenarioError and changes nothing.
+        """
+        gone = [int(i) for i in remove]
+        moved = {int(k): v for k, v in (replace or {}).items()}
+        known = set(self._ids)
+        for i in gone + list(moved):
+            if i not in known:
+                raise ScenarioError(f"the world has no obstacle of id {i!r}")
+        if len(set(gone)) < len(gone) or set(gone) & set(moved):
+            raise ScenarioError("an obstacle id is given twice (remove, replace)")
+        new_shapes = [as_obstacle(o, len(self._ids) + k) for k, o in enumerate(add)]
+        moved_shapes = {i: as_obstacle(o, i) for i, o in moved.items()}
+        changed = [self.obstacle(i).bounds for i in gone + list(moved)]
+        changed += [ob.bounds for ob in list(moved_shapes.values()) + new_shapes]
+        obstacles: list[Shape] = []
+        ids: list[int] = []
+        for i, ob in zip(self._ids, self.scenario.obstacles):
+            if i in gone:
+                continue
+            obstacles.append(moved_shapes.get(i, ob))
+            ids.append(i)
+        new_ids = list(range(self._next_id, self._next_id + len(new_shapes)))
+        obstacles += new_shapes
+        ids += new_ids
+        self._next_id += len(new_shapes)
+        self.scenario = dataclasses.replace(self.scenario, obstacles=tuple(obstacles))
+        self._ids = ids
+        self._builder = self._lower(self.scenario.obstacles)
+        self.precision_checked = False
+        self.version += 1
+        boxes = np.asarray(changed, dtype=float).reshape(-1, 4)
+        checkers = list(self._checkers.values())
+        for checker in checkers:  # every checker sees the new world before any cache is patched
+            checker._see_new_world()
+        for checker in checkers:
+            for hook in CHANGE_HOOKS:
+                hook(checker, boxes)
+        return new_ids
 
     def _world(self, clearance: float, shape: str) -> World:
         return self._builder.build(
@@ -184,6 +267,14 @@ class CollisionChecker:
         self._world = prepared._world(self.clearance, clearance_shape)
         self._circles: Circles | None = None
         self._regions: dict[float, Regions] = {}
+
+    def _see_new_world(self) -> None:
+        """The prepared world's obstacles changed: see the new world, drop what depended on the old
+        (circles, components); the planners' caches are patched by their :data:`CHANGE_HOOKS`."""
+        self.scenario = self.prepared.scenario
+        self._world = self.prepared._world(self.clearance, self.clearance_shape)
+        self._circles = None
+        self._regions = {}
 
     @property
     def n_obstacles(self) -> int:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ...world.collision import CollisionChecker
+from ...world.collision import CHANGE_HOOKS, CollisionChecker
 from .candidate_kernels import CONE_TOLERANCE, TWO_PI
 from ..._types import FloatArray, IntArray
 
@@ -213,3 +213,12 @@ class ArcSamples:
         k2 = np.minimum(np.floor((lo + delta) / step_c + 1e-9), prefix.size - 2).astype(np.int64)
         n_blocked = np.where(k2 >= k1, prefix[np.maximum(k2, k1 - 1) + 1] - prefix[k1], 0)
         return np.asarray(n_blocked == 0)
+
+
+def _world_changed(checker: CollisionChecker, boxes: FloatArray) -> None:
+    """A prepared world's obstacles changed: its circles are new, so are their arcs' samples."""
+    ARC_GRIDS.pop(checker, None)
+
+
+CHANGE_HOOKS.append(_world_changed)
+

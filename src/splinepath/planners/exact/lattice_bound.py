@@ -78,7 +78,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..._jit import jit, jit_inline
-from ...world.collision import CollisionChecker
+from ...world.collision import CHANGE_HOOKS, CollisionChecker
 from ..._types import BoolArray, FloatArray
 
 
@@ -558,3 +558,32 @@ def pseudo_angle_inverse(p: float) -> float:
     q = math.floor(p)
     r = p - q
     return q * 0.5 * math.pi + math.atan2(r, 1.0 - r)
+
+
+def _world_changed(checker: CollisionChecker, boxes: FloatArray) -> None:
+    """A prepared world's obstacles changed (the boxes of those removed and added): the lattices'
+    blocked cells are recomputed where a change can reach them (within the clearance and two cells
+    of a box), the rest kept; the moves' masks, the goals' bounds and the ray fields are dropped
+    (computed again when asked)."""
+    lats = _LATTICES.get(checker)
+    if lats:
+        for max_cells, lat in list(lats.items()):
+            nx, ny = lat.shape
+            (ox, oy), side = lat.origin, lat.side
+            grow = checker.clearance + 2.0 * side
+            blocked = lat.blocked.copy()
+            for x0, y0, x1, y1 in np.asarray(boxes, dtype=float).reshape(-1, 4):
+                i0 = min(max(int(math.floor((x0 - grow - ox) / side)), 0), nx)
+                i1 = min(max(int(math.ceil((x1 + grow - ox) / side)), 0), nx)
+                j0 = min(max(int(math.floor((y0 - grow - oy) / side)), 0), ny)
+                j1 = min(max(int(math.ceil((y1 + grow - oy) / side)), 0), ny)
+                if i1 > i0 and j1 > j0:
+                    blocked[i0:i1, j0:j1] = checker.blocked_cells((ox + i0 * side, oy + j0 * side), side,
+                                                                  (i1 - i0, j1 - j0))
+            lats[max_cells] = Lattice(lat.origin, lat.side, blocked)
+    for cache in (_MASKS, _BOUNDS, _RAY_FIELDS):
+        cache.pop(checker, None)
+
+
+CHANGE_HOOKS.append(_world_changed)
+

@@ -1,0 +1,127 @@
+"""A prepared world that changes (issue 24): ids, updates, and replans equal to planning from scratch."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import splinepath as sp
+from splinepath.errors import NoPathExists, ScenarioError
+from splinepath.planners.exact.lattice_bound import lattice
+from splinepath.planners.exact.visibility import tangent_search
+from splinepath.world.collision import CollisionChecker, prepare
+
+UNIT = (0.0, 0.0, 1.0, 1.0)
+START, GOAL = (0.05, 0.05), (0.95, 0.95)
+
+
+def _shape(rng: np.random.Generator) -> sp.Rectangle | sp.Circle:
+    """A small obstacle away from the start and the goal."""
+    while True:
+        x, y = rng.uniform(0.1, 0.9, 2)
+        if math.dist((x, y), START) > 0.12 and math.dist((x, y), GOAL) > 0.12:
+            break
+    if rng.random() < 0.5:
+        w, h = rng.uniform(0.02, 0.12, 2)
+        return sp.Rectangle(float(x), float(y), float(min(x + w, 0.95)), float(min(y + h, 0.95)))
+    return sp.Circle((float(x), float(y)), float(rng.uniform(0.01, 0.05)))
+
+
+def _same_as_from_scratch(world: sp.world.collision.PreparedWorld, clearance: float) -> None:
+    scratch = sp.Scenario(UNIT, START, GOAL, list(world.scenario.obstacles))
+    query = sp.Scenario(UNIT, START, GOAL)  # the world's obstacles are the truth
+    try:
+        fresh = sp.plan(scratch, seed=0, clearance=clearance)
+    except NoPathExists:
+        with pytest.raises(NoPathExists):
+            sp.plan(query, seed=0, clearance=clearance, world=world)
+        return
+    again = sp.plan(query, seed=0, clearance=clearance, world=world)
+    assert again.front_end.length == pytest.approx(fresh.front_end.length, rel=1e-9)
+    assert again.status.value == "collision_free" and fresh.status.value == "collision_free"
+    assert again.scenario.obstacles == world.scenario.obstacles
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), edits=st.lists(st.sampled_from(["add", "remove", "move"]), min_size=1, max_size=5),
+       clearance=st.sampled_from([0.0, 0.01]))
+def test_a_replan_after_edits_is_the_plan_from_scratch(seed: int, edits: list[str], clearance: float) -> None:
+    rng = np.random.default_rng(seed)
+    world = prepare(sp.Scenario(UNIT, START, GOAL, [_shape(rng) for _ in range(6)]))
+    _same_as_from_scratch(world, clearance)  # caches filled
+    for edit in edits:
+        ids = world.ids
+        if edit == "add" or not ids:
+            new = world.update(add=[_shape(rng)])
+            assert new == [max(ids, default=-1) + 1] and world.ids[-1] == new[0]
+        elif edit == "remove":
+            gone = int(rng.choice(ids))
+            world.update(remove=[gone])
+            assert gone not in world.ids
+        else:
+            moved = int(rng.choice(ids))
+            shape = _shape(rng)
+            world.update(replace={moved: shape})
+            assert world.obstacle(moved) == shape and world.ids == ids
+        _same_as_from_scratch(world, clearance)
+
+
+def test_the_lattice_is_patched_where_the_change_reaches_and_equals_a_fresh_one() -> None:
+    rng = np.random.default_rng(3)
+    world = prepare(sp.Scenario(UNIT, START, GOAL, [_shape(rng) for _ in range(40)]))
+    checker = world.checker(0.01)
+    before = lattice(checker, 1 << 14).blocked.copy()
+    world.update(add=[sp.Rectangle(0.4, 0.4, 0.6, 0.45)], remove=[0, 5], replace={7: sp.Circle((0.3, 0.7), 0.04)})
+    patched = lattice(checker, 1 << 14).blocked
+    fresh = lattice(CollisionChecker(world.scenario, clearance=0.01), 1 << 14).blocked
+    np.testing.assert_array_equal(patched, fresh)
+    assert (patched != before).any()
+
+
+def test_the_lattice_serves_a_large_world_after_an_update() -> None:
+    # enough circles for the lattice's filter and bound (forced on), the same path as from scratch
+    rng = np.random.default_rng(5)
+    world = prepare(sp.Scenario(UNIT, START, GOAL, [_shape(rng) for _ in range(150)]))
+    checker = world.checker(0.0)
+    first = tangent_search(checker, START, GOAL, use_lattice=True)
+    world.update(add=[sp.Rectangle(0.45, 0.3, 0.55, 0.7)], remove=list(world.ids[:20]))
+    again = tangent_search(checker, START, GOAL, use_lattice=True)
+    fresh = tangent_search(CollisionChecker(world.scenario), START, GOAL, use_lattice=True)
+    assert again.status == fresh.status
+    if fresh.found:
+        assert again.length == pytest.approx(fresh.length, rel=1e-9)
+    assert first.found
+
+
+def test_bad_updates_are_one_sentence_and_change_nothing() -> None:
+    world = prepare(sp.Scenario(UNIT, START, GOAL, [sp.Rectangle(0.4, 0.4, 0.6, 0.6)]))
+    with pytest.raises(ScenarioError, match="no obstacle of id 7"):
+        world.update(remove=[7])
+    with pytest.raises(ScenarioError, match="twice"):
+        world.update(remove=[0], replace={0: sp.Circle((0.5, 0.5), 0.1)})
+    with pytest.raises(ScenarioError):
+        world.update(add=[{"type": "rectangle", "bounds": [0.5, 0.5, 0.4, 0.6]}])
+    assert world.ids == (0,) and world.version == 0
+
+
+def test_a_world_of_another_domain_is_refused() -> None:
+    world = prepare(sp.Scenario(UNIT, START, GOAL))
+    other = dataclasses.replace(sp.Scenario((0.0, 0.0, 2.0, 1.0), START, GOAL))
+    with pytest.raises(sp.errors.SettingsError, match="domain"):
+        sp.plan(other, seed=0, world=world)
+
+
+def test_a_blocking_wall_added_then_removed() -> None:
+    world = prepare(sp.Scenario(UNIT, START, GOAL))
+    q = sp.Scenario(UNIT, START, GOAL)
+    assert sp.plan(q, seed=0, world=world).front_end.length == pytest.approx(math.dist(START, GOAL))
+    (wall,) = world.update(add=[sp.Rectangle(0.0, 0.5, 1.0, 0.55)])
+    with pytest.raises(NoPathExists):
+        sp.plan(q, seed=0, world=world)
+    world.update(remove=[wall])
+    assert sp.plan(q, seed=0, world=world).front_end.length == pytest.approx(math.dist(START, GOAL))
