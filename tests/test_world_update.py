@@ -125,3 +125,28 @@ def test_a_blocking_wall_added_then_removed() -> None:
         sp.plan(q, seed=0, world=world)
     world.update(remove=[wall])
     assert sp.plan(q, seed=0, world=world).front_end.length == pytest.approx(math.dist(START, GOAL))
+
+
+def _circle_rows(c: sp.world.collision.Circles, ids: tuple[int, ...]) -> set[tuple[float, ...]]:
+    return {(ids[o], x, y, r, a, w) for o, (x, y), r, a, w in zip(c.owner, c.center, c.radius, c.a0, c.sweep)}
+
+
+@pytest.mark.parametrize("clearance", [0.0, 0.02])
+def test_circles_reused_after_updates_are_those_of_a_fresh_world(clearance: float) -> None:
+    rng = np.random.default_rng(11)
+    # touching and overlapping boxes, so corners are covered and circles buried
+    boxes = [sp.Rectangle(float(x), float(y), float(x) + 0.05, float(y) + 0.05) for x, y in rng.uniform(0.1, 0.8, (60, 2))]
+    world = prepare(sp.Scenario(UNIT, START, GOAL, boxes))
+    checker = world.checker(clearance)
+    checker.tangent_circles()
+    world.update(add=[sp.Rectangle(0.3, 0.3, 0.5, 0.32)], remove=[3, 4])
+    world.update(replace={10: sp.Circle((0.6, 0.6), 0.03)})  # two changes before the circles are asked for
+    positions = tuple(range(len(world.scenario.obstacles)))
+    reused = checker.tangent_circles()
+    fresh = CollisionChecker(world.scenario, clearance=clearance).tangent_circles()
+    assert _circle_rows(reused, positions) == _circle_rows(fresh, positions) and reused.center.shape[0] > 0
+    world.update(add=[sp.Rectangle(0.31, 0.28, 0.33, 0.34)])  # overlapping the first one added
+    positions = tuple(range(len(world.scenario.obstacles)))
+    again = checker.tangent_circles()
+    fresh = CollisionChecker(world.scenario, clearance=clearance).tangent_circles()
+    assert _circle_rows(again, positions) == _circle_rows(fresh, positions)

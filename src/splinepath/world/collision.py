@@ -73,10 +73,18 @@ def _as_points(points: Any) -> FloatArray:
     return np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
 
 
+class WorldChange(NamedTuple):
+    """What :meth:`PreparedWorld.update` changed: ``boxes`` (x0, y0, x1, y1), shape (K, 4), of the
+    obstacles removed, replaced and added; ``freed``: some were removed or replaced (free space may
+    have grown: distances may have shrunk), else obstacles were only added."""
+
+    boxes: FloatArray
+    freed: bool
+
+
 #: what a cache keyed by a checker does when its world changes: called with the checker (already
-#: showing the new world) and the boxes (x0, y0, x1, y1), shape (K, 4), of the obstacles removed
-#: and added; planners register theirs (the world layer imports none of them)
-ChangeHook = Callable[["CollisionChecker", FloatArray], None]
+#: showing the new world) and the change; planners register theirs (the world layer imports none)
+ChangeHook = Callable[["CollisionChecker", WorldChange], None]
 CHANGE_HOOKS: list[ChangeHook] = []
 
 
@@ -170,13 +178,13 @@ class PreparedWorld:
         self._builder = self._lower(self.scenario.obstacles)
         self.precision_checked = False
         self.version += 1
-        boxes = np.asarray(changed, dtype=float).reshape(-1, 4)
+        change = WorldChange(np.asarray(changed, dtype=float).reshape(-1, 4), freed=bool(gone or moved))
         checkers = list(self._checkers.values())
         for checker in checkers:  # every checker sees the new world before any cache is patched
-            checker._see_new_world()
+            checker._see_new_world(change)
         for checker in checkers:
             for hook in CHANGE_HOOKS:
-                hook(checker, boxes)
+                hook(checker, change)
         return new_ids
 
     def _world(self, clearance: float, shape: str) -> World:
@@ -186,6 +194,10 @@ class PreparedWorld:
             clearance=clearance,
             box_pad=clearance if shape == "square" else 0.0,
         )
+
+
+def _take(c: Circles, keep: BoolArray) -> Circles:
+    return Circles(c.center[keep], c.radius[keep], c.a0[keep], c.sweep[keep], c.owner[keep])
 
 
 def prepare(scenario: Scenario) -> PreparedWorld:
@@ -266,14 +278,26 @@ class CollisionChecker:
             raise ScenarioError(f"clearance {self.clearance} leaves no room in the domain {list(self.domain)}")
         self._world = prepared._world(self.clearance, clearance_shape)
         self._circles: Circles | None = None
+        #: the raw circles, which are covered, and the ids of their owners (for an update to reuse)
+        self._circle_flags: tuple[Circles, BoolArray, IntArray] | None = None
+        #: after an update: the old raw circles, their covered flags, their owners' ids, the changed boxes
+        self._circle_reuse: tuple[Circles, BoolArray, IntArray, FloatArray] | None = None
         self._regions: dict[float, Regions] = {}
 
-    def _see_new_world(self) -> None:
-        """The prepared world's obstacles changed: see the new world, drop what depended on the old
-        (circles, components); the planners' caches are patched by their :data:`CHANGE_HOOKS`."""
+    def _see_new_world(self, change: WorldChange) -> None:
+        """The prepared world's obstacles changed: see the new world, drop the components, keep the
+        circles' covered flags to reuse those the change cannot reach; the planners' caches are
+        patched by their :data:`CHANGE_HOOKS`."""
         self.scenario = self.prepared.scenario
         self._world = self.prepared._world(self.clearance, self.clearance_shape)
+        if self._circle_flags is not None:  # the circles of the world before this change
+            raw, covered, owner_ids = self._circle_flags
+            self._circle_reuse = (raw, covered, owner_ids, change.boxes)
+        elif self._circle_reuse is not None:  # those of an earlier world: this change adds its boxes
+            raw, covered, owner_ids, boxes = self._circle_reuse
+            self._circle_reuse = (raw, covered, owner_ids, np.vstack([boxes, change.boxes]))
         self._circles = None
+        self._circle_flags = None
         self._regions = {}
 
     @property
@@ -400,24 +424,60 @@ class CollisionChecker:
         corner of their union and no circle: a path cannot wrap it.
         """
         if self._circles is None:
-            circ = tangent_circles(self._world, self.prepared._builder.rings)
-            if circ.center.shape[0]:
-                # A corner the union of the obstacles does not turn at: just outside it, along
-                # its outward bisector, lies another obstacle (merged map cells, overlaps).
-                # (Discs are full circles about their centre: never dropped.)
-                mid = circ.a0 + 0.5 * np.minimum(circ.sweep, np.pi)
-                probe = circ.center + 1e-7 * self.diagonal * np.column_stack([np.cos(mid), np.sin(mid)])
-                real = self.euclidean()
-                covered = (real.obstacle_penetration_max(probe) > 0.0) & (circ.sweep < 2 * np.pi - 1e-12)
-                # A circle no part of which bounds the grown union: every sample of its sector lies
-                # inside another grown obstacle by half the samples' spacing, so the points between
-                # the samples do too (distances are 1-Lipschitz). Ragged map walls lose most corners.
-                covered |= _buried(real, circ, self.clearance)
-                if covered.any():
-                    keep = ~covered
-                    circ = Circles(circ.center[keep], circ.radius[keep], circ.a0[keep], circ.sweep[keep], circ.owner[keep])
-            self._circles = circ
+            raw = tangent_circles(self._world, self.prepared._builder.rings)
+            ids = np.asarray(self.prepared.ids, dtype=np.int64)
+            owner_ids = ids[raw.owner] if raw.owner.size else raw.owner
+            covered = np.zeros(raw.center.shape[0], dtype=bool)
+            fresh = self._reused_flags(raw, owner_ids, covered)
+            if fresh.any():
+                covered[fresh] = self._covered(_take(raw, fresh))
+            self._circle_flags = (raw, covered, owner_ids)
+            self._circle_reuse = None
+            self._circles = _take(raw, ~covered) if covered.any() else raw
         return self._circles
+
+    def _covered(self, circ: Circles) -> BoolArray:
+        """Which of ``circ`` bound no part of the grown union (see :meth:`tangent_circles`)."""
+        if not circ.center.shape[0]:
+            return np.zeros(0, dtype=bool)
+        # A corner the union of the obstacles does not turn at: just outside it, along
+        # its outward bisector, lies another obstacle (merged map cells, overlaps).
+        # (Discs are full circles about their centre: never dropped.)
+        mid = circ.a0 + 0.5 * np.minimum(circ.sweep, np.pi)
+        probe = circ.center + 1e-7 * self.diagonal * np.column_stack([np.cos(mid), np.sin(mid)])
+        real = self.euclidean()
+        covered: BoolArray = (real.obstacle_penetration_max(probe) > 0.0) & (circ.sweep < 2 * np.pi - 1e-12)
+        # A circle no part of which bounds the grown union: every sample of its sector lies
+        # inside another grown obstacle by half the samples' spacing, so the points between
+        # the samples do too (distances are 1-Lipschitz). Ragged map walls lose most corners.
+        covered |= _buried(real, circ, self.clearance)
+        return covered
+
+    def _reused_flags(self, raw: Circles, owner_ids: IntArray, covered: BoolArray) -> BoolArray:
+        """After an update: copy into ``covered`` the flags of the circles the change cannot reach
+        (the same circle of the same obstacle, farther than its radius, the clearance and a margin
+        from every changed box); returns the circles to decide afresh."""
+        fresh = np.ones(raw.center.shape[0], dtype=bool)
+        if self._circle_reuse is None or not raw.center.shape[0]:
+            return fresh
+        old, old_cov, old_ids, boxes = self._circle_reuse
+
+        def rows(c: Circles, owners: IntArray) -> FloatArray:
+            out: FloatArray = np.column_stack([owners.astype(float), c.center, c.radius, c.a0, c.sweep])
+            return np.ascontiguousarray(out)
+
+        new_rows, old_rows = rows(raw, owner_ids), rows(old, old_ids)
+        void = np.dtype((np.void, new_rows.dtype.itemsize * new_rows.shape[1]))
+        _, i_new, i_old = np.intersect1d(new_rows.view(void).ravel(), old_rows.view(void).ravel(),
+                                         assume_unique=False, return_indices=True)
+        reach = raw.radius[i_new] + self.clearance + 1e-6 * self.diagonal
+        cx, cy = raw.center[i_new, 0], raw.center[i_new, 1]
+        dx = np.maximum(np.maximum(boxes[None, :, 0] - cx[:, None], cx[:, None] - boxes[None, :, 2]), 0.0)
+        dy = np.maximum(np.maximum(boxes[None, :, 1] - cy[:, None], cy[:, None] - boxes[None, :, 3]), 0.0)
+        far = (np.hypot(dx, dy) > reach[:, None]).all(axis=1) if boxes.shape[0] else np.ones(i_new.size, dtype=bool)
+        covered[i_new[far]] = old_cov[i_old[far]]
+        fresh[i_new[far]] = False
+        return fresh
 
     def blocked_cells(self, origin: tuple[float, float], side: float, shape: tuple[int, int]) -> BoolArray:
         """Which cells of a square lattice are wholly invalid, shape ``shape`` (nx, ny): cell

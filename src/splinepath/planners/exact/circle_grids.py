@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ...world.collision import CHANGE_HOOKS, CollisionChecker
+from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from .candidate_kernels import CONE_TOLERANCE, TWO_PI
 from ..._types import FloatArray, IntArray
 
@@ -215,7 +215,7 @@ class ArcSamples:
         return np.asarray(n_blocked == 0)
 
 
-def _world_changed(checker: CollisionChecker, boxes: FloatArray) -> None:
+def _world_changed(checker: CollisionChecker, change: WorldChange) -> None:
     """A prepared world's obstacles changed: its circles are new, so are their arcs' samples."""
     ARC_GRIDS.pop(checker, None)
 

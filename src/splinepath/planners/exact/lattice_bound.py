@@ -78,7 +78,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..._jit import jit, jit_inline
-from ...world.collision import CHANGE_HOOKS, CollisionChecker
+from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from ..._types import BoolArray, FloatArray
 
 
@@ -560,11 +560,12 @@ def pseudo_angle_inverse(p: float) -> float:
     return q * 0.5 * math.pi + math.atan2(r, 1.0 - r)
 
 
-def _world_changed(checker: CollisionChecker, boxes: FloatArray) -> None:
-    """A prepared world's obstacles changed (the boxes of those removed and added): the lattices'
-    blocked cells are recomputed where a change can reach them (within the clearance and two cells
-    of a box), the rest kept; the moves' masks, the goals' bounds and the ray fields are dropped
-    (computed again when asked)."""
+def _world_changed(checker: CollisionChecker, change: WorldChange) -> None:
+    """A prepared world's obstacles changed: the lattices' blocked cells are recomputed where the
+    change can reach them (within the clearance and two cells of its boxes), the rest kept; the
+    moves' masks and the ray fields are dropped (computed again when asked), and so are the goals'
+    bounds unless obstacles were only added (distances then only grow: they stay lower bounds)."""
+    boxes = change.boxes
     lats = _LATTICES.get(checker)
     if lats:
         for max_cells, lat in list(lats.items()):
@@ -581,7 +582,7 @@ def _world_changed(checker: CollisionChecker, boxes: FloatArray) -> None:
                     blocked[i0:i1, j0:j1] = checker.blocked_cells((ox + i0 * side, oy + j0 * side), side,
                                                                   (i1 - i0, j1 - j0))
             lats[max_cells] = Lattice(lat.origin, lat.side, blocked)
-    for cache in (_MASKS, _BOUNDS, _RAY_FIELDS):
+    for cache in (_MASKS, _RAY_FIELDS) + ((_BOUNDS,) if change.freed else ()):
         cache.pop(checker, None)
 
 

@@ -47,8 +47,15 @@ def obstacle_from_dict(data: Any, index: int) -> Shape:
         raise ScenarioError(message if message.startswith(what) else f"{what}: {message}") from None
 
 
+#: the bundled shape classes: told at once (a Protocol's isinstance costs ~80 us, 0.9 s for a map)
+_BUNDLED: tuple[type, ...] = (Rectangle, Circle, Polygon)
+
+
 def as_obstacle(obj: Any, index: int) -> Shape:
     """A shape as it is, or one built from its mapping."""
+    if type(obj) in _BUNDLED:
+        shape: Shape = obj
+        return shape
     if isinstance(obj, Shape) and not isinstance(obj, Mapping):
         return obj
     return obstacle_from_dict(obj, index)
