@@ -39,6 +39,7 @@ if TYPE_CHECKING:
     from .methods.paper.settings import PaperSettings
     from .motion.robot import RobotModel
     from .pipeline import make_request, plan, show_options
+    from .replan import Replan, replan
     from .request import PlanRequest
     from .planners.sampling.rrt_star import RRTStarResult
     from .results import OptimizeResult, PlanResult, PlanStatus
@@ -70,6 +71,8 @@ _LAZY = {
     "PlanRequest": "request",
     "RobotModel": "motion.robot",
     "plan": "pipeline",
+    "replan": "replan",
+    "Replan": "replan",
     "make_request": "pipeline",
     "show_options": "pipeline",
     "OptimizeResult": "results",
@@ -156,6 +159,7 @@ __all__ = [
     "PrecisionError",
     "RRTStarResult",
     "Rectangle",
+    "Replan",
     "RobotModel",
     "Scenario",
     "ScenarioError",
@@ -169,6 +173,7 @@ __all__ = [
     "make_request",
     "plan",
     "prepare",
+    "replan",
     "result_to_dict",
     "shortest_path",
     "show_options",
