@@ -48,6 +48,11 @@ MOVED = {
     ("splinepath.motion.request", "MotionRequest"): None,
     ("splinepath.motion.request", "motion_request"): None,
     ("splinepath.motion.request", "plan_arguments"): None,
+    ("splinepath.motion.profile", "CAP_SUBSAMPLES"): None,
+    ("splinepath.motion.profile", "REFINE_RATIO"): None,
+    ("splinepath.motion.profile", "REFINE_ROUNDS"): None,
+    ("splinepath.motion.profile", "REFINE_MAX_SPLIT"): None,
+    ("splinepath.motion.profile", "REFINE_MIN_STEP"): None,
 }
 #: why the names of MOVED without a new home are gone: each job has one place now
 GONE = {
@@ -57,6 +62,9 @@ GONE = {
     "MotionRequest": "the request's robot (splinepath.request.PlanRequest.robot) is the one robot",
     "motion_request": "splinepath.pipeline.make_request merges the file's robot: section and the flags",
     "plan_arguments": "plan() takes the request's robot (splinepath.pipeline.make_request)",
+    **dict.fromkeys(("CAP_SUBSAMPLES", "REFINE_RATIO", "REFINE_ROUNDS", "REFINE_MAX_SPLIT", "REFINE_MIN_STEP"),
+                    "the profile's grid is refined until its duration is within PROFILE_RTOL of a lower bound "
+                    "of the optimum (issue 23): no sub-samples, no fixed rounds"),
 }
 
 CASES = [(module, name) for module, names in NAMES.items() for name in names]
