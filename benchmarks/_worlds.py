@@ -17,6 +17,8 @@ from splinepath.planners.exact.visibility import Arc, TangentPath
 
 FAMILIES = ("mixed", "narrow", "corner", "thin_walls", "sealed")
 CLEARANCES = (0.0, 0.0, 0.005, 0.01)
+#: the passages family's (issue 23): gaps of width 2 R (1 + slack), slack log-uniform in this range
+PASSAGE_SLACK = (1e-3, 0.2)
 
 
 def _polygon(rng: np.random.Generator, x: float, y: float, size: float) -> sp.Polygon:
@@ -135,6 +137,103 @@ def fuzz_world(seed: int) -> tuple[str, sp.Scenario, float]:
         if ends is None or not checker.points_valid(np.array(ends)).all():
             continue
         return family, sp.Scenario(unit, ends[0], ends[1], obs, name=f"fuzz-{seed}"), clearance
+
+
+def passage_world(seed: int) -> tuple[str, sp.Scenario, float]:
+    """(``"passages"``, scenario, clearance) for seed ``seed``: a rectangle world in metres whose
+    passages are barely wider than the robot (issue 23).
+
+    A domain of 4 .. 10 m by 3 .. 8 m, crossed by 1 .. 4 walls (vertical, 0.05 .. 0.4 m thick,
+    so a gap is a doorway or a short corridor), each with 1 .. 2 gaps of width
+    ``2 R (1 + slack)``, ``slack`` log-uniform in ``PASSAGE_SLACK``; disc clearance ``R``
+    0.05 .. 0.3 m; 0 .. 8 random rectangles (benches, tables) off the walls; the start left of the
+    first wall, the goal right of the last. Every coordinate is rounded to 0.1 mm, as a user's
+    file would have it (the gap's width is then ``2 R (1 + slack)`` to 1e-4 m).
+    """
+    rng = np.random.default_rng(seed)
+    clearance = float(round(rng.uniform(0.05, 0.3), 3))
+    w = float(round(rng.uniform(4.0, 10.0), 1))
+    h = float(round(rng.uniform(3.0, 8.0), 1))
+
+    def r4(v: float) -> float:
+        return float(round(v, 4))
+
+    while True:
+        k = int(rng.integers(1, 5))
+        xs = np.sort(rng.uniform(0.2 * w, 0.8 * w, k))
+        if k > 1 and np.diff(xs).min() < 4 * clearance + 0.5:
+            continue
+        obs: list[Any] = []
+        for x in xs:
+            t = float(rng.uniform(0.05, 0.4))
+            n_gaps = int(rng.integers(1, 3))
+            cuts = np.sort(rng.uniform(2 * clearance + 0.1, h - 2 * clearance - 0.1, n_gaps))
+            if n_gaps > 1 and cuts[1] - cuts[0] < 4 * clearance + 0.2:
+                cuts = cuts[:1]
+            y = 0.0
+            for c in cuts:
+                gap = 2 * clearance * (1 + 10 ** rng.uniform(*np.log10(PASSAGE_SLACK)))
+                lo = r4(c - gap / 2)
+                obs.append(sp.Rectangle(r4(x), r4(y), r4(x + t), lo))
+                y = r4(lo + gap)
+            obs.append(sp.Rectangle(r4(x), r4(y), r4(x + t), h))
+        for _ in range(int(rng.integers(0, 9))):
+            bw, bh = rng.uniform(0.3, 1.5, 2)
+            bx, by = rng.uniform(0.0, w - bw), rng.uniform(0.0, h - bh)
+            box = (r4(bx), r4(by), r4(bx + bw), r4(by + bh))
+            if any(_overlap(box, (x - 4 * clearance, -1.0, x + 0.4 + 4 * clearance, h + 1.0)) for x in xs):
+                continue
+            obs.append(sp.Rectangle(*box))
+        s = (r4(rng.uniform(0.02, 0.9) * xs[0]), r4(rng.uniform(0.05, 0.95) * h))
+        g = (r4(xs[-1] + 0.4 + rng.uniform(0.1, 0.98) * (w - xs[-1] - 0.4)), r4(rng.uniform(0.05, 0.95) * h))
+        if g[0] >= w:
+            continue
+        try:
+            sc = sp.Scenario((0.0, 0.0, w, h), s, g, obs, name=f"passages-{seed}")
+        except sp.SplinepathError:
+            continue
+        if CollisionChecker(sc, clearance=clearance).points_valid(np.array([s, g])).all():
+            return "passages", sc, clearance
+
+
+#: the passages family's robots, by seed % 4: (objective, turn radius / clearance)
+PASSAGE_ROBOTS = (("length", 0.0), ("time", 0.0), ("length", 2.0), ("time", 2.0))
+
+
+def passage_robot(seed: int, clearance: float) -> dict[str, Any]:
+    """The robot of passages world ``seed``: disc ``clearance``; the length or time objective
+    (``v_max`` 0.5 m/s); no turn radius or one of 2 x the clearance (the lab's 0.15 / 0.3)."""
+    objective, turn = PASSAGE_ROBOTS[seed % len(PASSAGE_ROBOTS)]
+    out: dict[str, Any] = {"clearance": clearance}
+    if objective == "time":
+        out.update(objective="time", v_max=0.5)
+    if turn:
+        out["min_turn_radius"] = round(turn * clearance, 4)
+    return out
+
+
+def lab_world(variant: int = 0) -> sp.Scenario:
+    """A 6 x 4 m lab (issue 23): outer walls, a partition with a doorway, benches along the walls,
+    two tables in the middle; ``variant`` > 0 moves the door, the tables and the ends by a seeded
+    few centimetres (a seeded search for the lab's failures)."""
+    rng = np.random.default_rng(variant)
+    j = (lambda s: float(round(rng.uniform(-s, s), 3))) if variant else (lambda s: 0.0)
+    t = 0.1  # wall thickness
+    door_y, door_w = 1.2 + j(0.6), 0.8 + j(0.3)
+    px = 3.0 + j(0.4)
+    obs = [
+        sp.Rectangle(0.0, 0.0, 6.0, t), sp.Rectangle(0.0, 4.0 - t, 6.0, 4.0),  # outer walls
+        sp.Rectangle(0.0, 0.0, t, 4.0), sp.Rectangle(6.0 - t, 0.0, 6.0, 4.0),
+        sp.Rectangle(px, t, px + t, door_y), sp.Rectangle(px, door_y + door_w, px + t, 4.0 - t),  # partition
+        sp.Rectangle(t, 4.0 - t - 0.6, 2.2 + j(0.2), 4.0 - t),  # bench along the top wall, left room
+        sp.Rectangle(px + t, t, px + t + 1.6 + j(0.2), t + 0.6),  # bench along the bottom wall, right room
+        sp.Rectangle(1.0 + j(0.2), 1.0 + j(0.2), 2.2 + j(0.2), 1.8 + j(0.2)),  # table, left room
+        sp.Rectangle(4.2 + j(0.2), 2.0 + j(0.2), 5.2 + j(0.2), 2.8 + j(0.2)),  # table, right room
+        sp.Rectangle(6.0 - t - 0.5, 3.0 + j(0.1), 6.0 - t, 4.0 - t),  # a cabinet
+    ]
+    start = (0.5 + j(0.2), 0.5 + j(0.2))
+    goal = (5.5 + j(0.2), 1.2 + j(0.3))
+    return sp.Scenario((0.0, 0.0, 6.0, 4.0), start, goal, obs, name=f"lab-{variant}")
 
 
 def _overlap(a: tuple[float, ...], b: tuple[float, ...]) -> bool:

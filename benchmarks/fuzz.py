@@ -17,6 +17,10 @@ For each world: ``splinepath.plan`` (certified, default settings, ``seed``), the
   the exact optimum (tangent search) plus the estimated curvature allowance
   (``_worlds.allowance`` at the default turn radius).
 
+``--family passages`` plans ``_worlds.passage_world(seed)`` instead (issue 23: rectangle worlds in
+metres whose doorways are 2 R (1 + 1e-3 .. 0.2) wide, disc clearance R 0.05 .. 0.3 m) with the
+robot ``_worlds.passage_robot(seed, R)`` (length or time objective, no turn radius or 2 R).
+
 Rows go to ``benchmarks/results/fuzz.csv``; seeds already there are skipped (resumable).
 """
 
@@ -39,11 +43,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 FIELDS = ("seed", "family", "n_obstacles", "clearance", "outcome", "check_ok", "oracle", "oracle_length",
           "oracle_upper", "front_end_length", "length", "allowance", "ratio", "ratio_allowance",
-          "degenerate", "plan_s", "problem")
+          "degenerate", "plan_s", "problem", "robot")
 OUT = Path(__file__).resolve().parent / "results" / "fuzz.csv"
 
 
-def run_one(seed: int) -> dict[str, Any]:
+def run_one(seed: int, family_set: str = "fuzz") -> dict[str, Any]:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     import numpy as np
 
@@ -55,9 +59,17 @@ def run_one(seed: int) -> dict[str, Any]:
     from splinepath.planners.exact.optimum import shortest_path
     from splinepath.pipeline import CertifiedSettings
 
-    family, sc, clearance = fuzz_world(seed)
+    if family_set == "passages":
+        from _worlds import passage_robot, passage_world
+
+        family, sc, clearance = passage_world(seed)
+        robot = passage_robot(seed, clearance)
+    else:
+        family, sc, clearance = fuzz_world(seed)
+        robot = {"clearance": clearance}
     row: dict[str, Any] = {"seed": seed, "family": family, "n_obstacles": len(sc.obstacles),
-                           "clearance": clearance, "problem": ""}
+                           "clearance": clearance, "problem": "",
+                           "robot": " ".join(f"{k}={v}" for k, v in robot.items() if k != "clearance")}
     try:
         best = shortest_path(sc, clearance=clearance, shape="disc")
         row.update(oracle="path", oracle_length=best.length, oracle_upper=best.length_upper)
@@ -68,7 +80,7 @@ def run_one(seed: int) -> dict[str, Any]:
     row["degenerate"] = _degenerate(sc, clearance)
     t0 = time.perf_counter()
     try:
-        result = sp.plan(sc, seed=seed, clearance=clearance)
+        result = sp.plan(sc, seed=seed, **robot)
     except NoPathExists as exc:
         row.update(outcome="no_path_exists", plan_s=time.perf_counter() - t0, problem=str(exc)[:160])
         return row
@@ -80,7 +92,10 @@ def run_one(seed: int) -> dict[str, Any]:
                    problem=(type(exc).__name__ + ": " + str(exc))[:160] + " | " + traceback.format_exc()[-300:])
         return row
     row["plan_s"] = time.perf_counter() - t0
-    row["outcome"] = "certified" if result.collision_free else result.status.value
+    # certified: the curve is proven collision-free (a turn radius it did not keep is the status's
+    # curvature_bound_not_achieved, still collision-free: outcome "certified_turn_not_met")
+    row["outcome"] = ("certified" if result.status.value == "collision_free" else
+                      "certified_turn_not_met" if result.collision_free else result.status.value)
     if result.collision_free:
         report = check_result(json.loads(json.dumps(sc.to_dict())), json.loads(json.dumps(result_to_dict(result))))
         row["check_ok"] = report.ok
@@ -89,7 +104,7 @@ def run_one(seed: int) -> dict[str, Any]:
     from splinepath.planners.exact.visibility import tangent_search
 
     tangent = tangent_search(result.checker, sc.start, sc.goal)
-    radius = CertifiedSettings().fit_turn_radius * sc.diagonal
+    radius = max(CertifiedSettings().fit_turn_radius * sc.diagonal, float(robot.get("min_turn_radius", 0.0)))
     allow = allowance(tangent, radius)
     length = float(result.metrics.length)
     row.update(front_end_length=result.front_end.length, length=length, allowance=allow,
@@ -140,7 +155,8 @@ def summary(rows: list[dict[str, str]]) -> str:
     for r in rows:
         fams[r["family"]] = fams.get(r["family"], 0) + 1
     out.append("families: " + ", ".join(f"{k} {v}" for k, v in sorted(fams.items())))
-    colliding = [r for r in rows if r["outcome"] == "certified" and r["check_ok"] != "True"]
+    proven = ("certified", "certified_turn_not_met")  # the curve proven collision-free
+    colliding = [r for r in rows if r["outcome"] in proven and r["check_ok"] != "True"]
     out.append(f"certified but failing splinepath.verify.check: {len(colliding)}"
                + ("" if not colliding else " (seeds " + ", ".join(r["seed"] for r in colliding) + ")"))
     wrong = [r for r in rows if r["outcome"] == "no_path_exists" and r["oracle"] == "path"]
@@ -150,7 +166,10 @@ def summary(rows: list[dict[str, str]]) -> str:
     missed = [r for r in rows if r["oracle"] == "none" and r["outcome"] not in ("no_path_exists",)]
     out.append(f"path planned where the oracle finds none: {len(missed)}"
                + ("" if not missed else " (seeds " + ", ".join(r["seed"] + ":" + r["outcome"] for r in missed) + ")"))
-    other = [r for r in rows if r["outcome"] not in ("certified", "no_path_exists")]
+    turn = [r for r in rows if r["outcome"] == "certified_turn_not_met"]
+    out.append(f"collision-free, the turn radius not proven (curvature_bound_not_achieved): {len(turn)}"
+               + ("" if not turn else " (seeds " + ", ".join(r["seed"] for r in turn[:40]) + ")"))
+    other = [r for r in rows if r["outcome"] not in (*proven, "no_path_exists")]
     out.append(f"neither certified nor proven unreachable: {len(other)}"
                + ("" if not other else " (" + ", ".join(r["seed"] + ":" + r["outcome"] for r in other[:30]) + ")"))
     cert = [r for r in rows if r["outcome"] == "certified"]
@@ -182,6 +201,9 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, default=OUT)
     ap.add_argument("--summary", action="store_true", help="only print the figures of --out")
+    ap.add_argument("--family", choices=("fuzz", "passages"), default="fuzz",
+                    help="fuzz: the five families of _worlds.fuzz_world; passages: _worlds.passage_world "
+                         "(gaps 2 R (1 + 1e-3 .. 0.2), R 0.05 .. 0.3 m, the robots of passage_robot)")
     args = ap.parse_args()
     if args.summary:
         print(summary(_read(args.out)))
@@ -197,14 +219,14 @@ def main() -> None:
             writer.writeheader()
         if args.jobs > 1:
             with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-                for i, row in enumerate(pool.map(run_one, seeds, chunksize=4)):
+                for i, row in enumerate(pool.map(run_one, seeds, [args.family] * len(seeds), chunksize=4)):
                     writer.writerow(row)
                     fh.flush()
                     if (i + 1) % 50 == 0:
                         print(f"{i + 1}/{len(seeds)} worlds, {time.perf_counter() - t0:.0f} s", flush=True)
         else:
             for i, s in enumerate(seeds):
-                writer.writerow(run_one(s))
+                writer.writerow(run_one(s, args.family))
                 fh.flush()
                 if (i + 1) % 50 == 0:
                     print(f"{i + 1}/{len(seeds)} worlds, {time.perf_counter() - t0:.0f} s", flush=True)

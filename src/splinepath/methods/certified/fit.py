@@ -324,14 +324,17 @@ def smooth_certified(
     seed_margin, start_margin, curvature_strict = spec.seed_margin, spec.start_margin, spec.curvature_strict
     verify_s = 0.0
     rescue: SmoothingResult | None = None
-    if (tangent is not None and time_limits is None and energy is None and seed_knots is None
-            and start_tangent is None and end_tangent is None):
+    timed = time_limits is not None or energy is not None
+    if tangent is not None and seed_knots is None and start_tangent is None and end_tangent is None:
+        # The rounded exact path: the result when it certifies (the length objective), and the
+        # fallback of every objective's fit that does not certify (a passage barely wider than the
+        # clearance, where the fit's C2 spline from the seed polyline overshoots into a wall).
         m0 = margin if seed_margin is None or not seed_margin > 0 else min(seed_margin, margin)
         if start_margin is not None and start_margin > 0:
             m0 = min(m0, start_margin)
         rescue, full, verify_s = rounded_start(tangent, checker, margin=m0, spacing=spacing,
                                                min_turn_radius=min_turn_radius)
-        if rescue is not None and full:
+        if rescue is not None and full and not timed:
             return rescue
     # A segment that runs along an obstacle (a wall's face, between two of its
     # corners) needs stiffer knots than one across open space, or the spline's
@@ -393,9 +396,15 @@ def smooth_certified(
         # so that the curve also passes chord-based checks of its samples.
         return c.collision_free and c.min_clearance_lower - checker.clearance >= 0.25 * margin
 
+    # The best certified curve so far (the most clearance to spare): in a passage narrower than
+    # 2 (clearance + margin / 4) no curve keeps a quarter of the margin, and the retries' wider
+    # margins push the curve into the passage's other side; a certified curve is then the result.
+    best: tuple[PathSpline, Certificate, float] | None = (spline, cert, target_margin) if cert.collision_free else None
     for attempt in range(max_retries):
         if accepted(cert):
             break
+        if best is not None and not cert.collision_free:
+            break  # certified before, in collision since: wider margins do not help here
         near = close_approach_samples(spline, checker, within=checker.clearance + 10.0 * target_margin)
         extra = np.concatenate([extra, near])
         if cert.witness is not None:
@@ -408,11 +417,16 @@ def smooth_certified(
         spline = PathSpline(knots, t, start_tangent=start_tangent, end_tangent=end_tangent)
         cert, dt = certify_timed(spline, checker)
         verify_s += dt
+        if cert.collision_free and (best is None or cert.min_clearance_lower > best[1].min_clearance_lower):
+            best = (spline, cert, target_margin)
+    if best is not None and not accepted(cert):
+        spline, cert, target_margin = best
     if rescue is not None:
-        # The rounded start certified only with some bends turning tighter than the radius: the
-        # fit's curve (which keeps to it better) is kept when it is certified and, unless the
-        # radius is to be proven, no more than 0.4 % longer.
-        if not cert.collision_free or (not curvature_strict and spline.length() > 1.004 * rescue.spline.length()):
+        # The rounded start certified only with some bends turning tighter than the radius (or the
+        # objective is not the length): the fit's curve is kept when it is certified and, for the
+        # length objective unless the radius is to be proven, no more than 0.4 % longer.
+        if not cert.collision_free or (not timed and not curvature_strict
+                                       and spline.length() > 1.004 * rescue.spline.length()):
             return dataclasses.replace(rescue, n_rounds=rounds, nfev=nfev, verify_s=verify_s)
     return SmoothingResult(
         spline=spline,

@@ -184,10 +184,19 @@ def bends(tangent: ArcPath) -> list[Arc]:
 
 
 def rounded_or_faults(
-    tangent: ArcPath, margin: float | FloatArray, radius: float | FloatArray
+    tangent: ArcPath, margin: float | FloatArray, radius: float | FloatArray,
+    tilt: float | FloatArray = 0.5, apart: NDArray[np.bool_] | None = None,
 ) -> RoundedPath | tuple[int, ...]:
     """:func:`rounded_path`, or the indices of the bends at fault where the construction does not exist
-    (none: no path to round)."""
+    (none: no path to round).
+
+    ``tilt`` (one value or one per bend, in [0, 1]): where a bend rounded alone touches its circle,
+    as the fraction of its turn (0.5: the apex; 0: where it arrives, so that the rounding does not
+    bulge across the segment before it, all of it across the one after; see :func:`room_tilts`).
+    A bend tilted off 0.5 keeps its tilt (the tilting of overlapping roundings leaves it alone).
+    ``apart[j]`` (one per bend): bend ``j`` is not rounded in one circle with the bend before it
+    (the segment between them runs along a passage too narrow for that circle's bulge).
+    """
     if not tangent.pieces:
         return ()
     start = np.asarray(tangent.points[0], dtype=float)
@@ -195,6 +204,7 @@ def rounded_or_faults(
     arcs = bends(tangent)
     ms = np.broadcast_to(np.asarray(margin, dtype=float), (len(arcs),))
     rhos = np.broadcast_to(np.asarray(radius, dtype=float), (len(arcs),))
+    fs = np.broadcast_to(np.asarray(tilt, dtype=float), (len(arcs),))
     gaps: list[float] = []  # segment length before each arc
     gap = math.inf
     for piece in tangent.pieces:
@@ -231,7 +241,7 @@ def rounded_or_faults(
         # apexes: a hairpin round a thin wall), as long as one circle of the radius holds them all.
         group = [i]
         j = i + 1
-        while (j < len(arcs) and arcs[j].radius + own_margin(j) < rho
+        while (j < len(arcs) and arcs[j].radius + own_margin(j) < rho and (apart is None or not apart[j])
                and (arcs[j].sweep > 0) == (a.sweep > 0)
                and gaps[j] < rho * (_half_tan(arcs[j - 1].sweep) + _half_tan(arcs[j].sweep))):
             if not own_margin(j) > 0.0:
@@ -263,10 +273,10 @@ def rounded_or_faults(
         return None if c is None else _Disc(c, rho, wind, abs(total), float(margins.min()))
 
     end_margin = float(ms.max(initial=0.0))
-    tilts = [0.5] * len(specs)
+    tilts = [float(fs[g[0]]) if len(g) == 1 and r > 0.0 else 0.5 for g, _, r in specs]
     made: list[_Disc] = []
     for k in range(len(specs)):
-        d = disc(k, 0.5)
+        d = disc(k, tilts[k])
         if d is None:
             return tuple(specs[k][0])  # the group does not fit in one circle of the radius
         made.append(d)
@@ -522,6 +532,124 @@ def spare_width(arcs: list[Arc], checker: CollisionChecker, reach: float, steps:
 
 
 
+def side_room(tangent: ArcPath, checker: CollisionChecker, reach: float, steps: int = 24
+              ) -> tuple[FloatArray, FloatArray]:
+    """Free room beyond the clearance beside the segments at each bend: how far, up to ``reach``,
+    the half of the segment arriving at (leaving) the bend next to it can be moved out, along the
+    bend's outward normal where it arrives (leaves), and stay valid (bisection to
+    ``reach / 2^steps``); ``inf`` when the whole reach is free. A segment shorter than 1e-12 m, or
+    none (an end), has ``inf``.
+
+    A bend rounded at a radius larger than its own bulges across both segments
+    (:func:`room_tilts`); in a passage barely wider than the clearance that bulge meets the wall
+    across the passage, which the room at the bend's apex (:func:`spare_width`) does not see.
+    """
+    arcs = bends(tangent)
+    n = len(arcs)
+    segs: list[tuple[FloatArray, FloatArray] | None] = []  # the segment before each bend, then the last
+    last: tuple[FloatArray, FloatArray] | None = None
+    for piece in tangent.pieces:
+        if isinstance(piece, Arc):
+            if abs(piece.sweep) >= 1e-12:
+                segs.append(last)
+                last = None
+        else:
+            last = (np.asarray(piece[0], dtype=float), np.asarray(piece[1], dtype=float))
+    segs.append(last)
+    rows: list[tuple[int, int, FloatArray, FloatArray, FloatArray]] = []  # bend, side, near end, middle, normal
+    for k, a in enumerate(arcs):
+        for side, seg, ang in ((0, segs[k], a.start), (1, segs[k + 1], a.start + a.sweep)):
+            if seg is None or math.dist(seg[0], seg[1]) < 1e-12:
+                continue
+            near = seg[1] if side == 0 else seg[0]
+            rows.append((k, side, near, 0.5 * (seg[0] + seg[1]), np.array([math.cos(ang), math.sin(ang)])))
+    room = np.full((2, n), np.inf)
+    if not rows:
+        return room[0], room[1]
+    p = np.array([r[2] for r in rows])
+    q = np.array([r[3] for r in rows])
+    u = np.array([r[4] for r in rows])
+    far = checker.segments_valid(p + reach * u, q + reach * u)
+    lo = np.zeros(len(rows))
+    hi = np.full(len(rows), reach)
+    open_ = np.flatnonzero(~far)
+    for _ in range(steps if open_.size else 0):
+        half = 0.5 * (lo[open_] + hi[open_])
+        off = half[:, None] * u[open_]
+        ok = checker.segments_valid(p[open_] + off, q[open_] + off)
+        lo[open_] = np.where(ok, half, lo[open_])
+        hi[open_] = np.where(ok, hi[open_], half)
+    got = np.where(far, np.inf, lo)
+    for i, (k, side, _, _, _) in enumerate(rows):
+        room[side, k] = got[i]
+    return room[0], room[1]
+
+
+def _joining_lengths(tangent: ArcPath) -> FloatArray:
+    """The length of the segment arriving at each bend (the start's for the first), shape (bends,)."""
+    out: list[float] = []
+    gap = 0.0
+    for piece in tangent.pieces:
+        if isinstance(piece, Arc):
+            if abs(piece.sweep) >= 1e-12:
+                out.append(gap)
+                gap = 0.0
+        else:
+            gap += math.dist(piece[0], piece[1])
+    return np.asarray(out, dtype=float)
+
+
+def room_tilts(arcs: list[Arc], margin: FloatArray, radius: FloatArray, room_in: FloatArray,
+               room_out: FloatArray, share: float = 0.5) -> tuple[FloatArray, FloatArray]:
+    """Tilts and radii at which each bend's rounding bulges across its segments by at most
+    ``share`` x the room beside them (:func:`side_room`).
+
+    A bend of turn ``theta`` on a circle of radius ``a = r + m`` rounded by a circle of radius
+    ``rho`` that touches it at the fraction ``f`` of its turn lies within
+    ``m + (rho - a)(1 - cos(f theta))`` of the segment it arrives by and
+    ``m + (rho - a)(1 - cos((1 - f) theta))`` of the one it leaves by. The tilt is the one nearest
+    0.5 that keeps both under the share of their room (a doorway's bend turns after the door); where
+    none does at ``radius``, the radius is the largest for which one does (then tighter than asked:
+    the curvature proof will say so).
+
+    Returns
+    -------
+    tilt, radius : ndarray, shape (len(arcs),)
+    """
+    tilt = np.full(len(arcs), 0.5)
+    rho = np.array(radius, dtype=float)
+    for k, arc in enumerate(arcs):
+        theta = min(abs(arc.sweep), math.pi)
+        a = arc.radius + float(margin[k])
+        if not rho[k] > a or theta <= 0.0:
+            continue
+        lim_in = share * float(room_in[k]) - float(margin[k])
+        lim_out = share * float(room_out[k]) - float(margin[k])
+
+        def most(lim: float, d: float) -> float:
+            # the largest fraction f of the turn with d (1 - cos(f theta)) <= lim
+            if lim >= d * (1.0 - math.cos(theta)):
+                return 1.0
+            return 0.0 if lim <= 0.0 else math.acos(1.0 - lim / d) / theta
+
+        d = rho[k] - a
+        hi_f, lo_f = most(lim_in, d), 1.0 - most(lim_out, d)
+        if lo_f <= hi_f:
+            tilt[k] = min(max(0.5, lo_f), hi_f)
+            continue
+        lo_d, hi_d = 0.0, d  # the largest excess radius for which a tilt exists
+        for _ in range(40):
+            mid = 0.5 * (lo_d + hi_d)
+            if mid <= 0.0 or 1.0 - most(lim_out, mid) <= most(lim_in, mid):
+                lo_d = mid
+            else:
+                hi_d = mid
+        rho[k] = a + lo_d
+        if lo_d > 0.0:
+            tilt[k] = min(max(0.5, 1.0 - most(lim_out, lo_d)), most(lim_in, lo_d))
+    return tilt, rho
+
+
 #: The rounded start turns its bends at this many times the turn radius: a C2 spline through a
 #: line-arc junction overshoots the arc's curvature by about 14 %.
 ROUNDING_OVERSHOOT = 1.15
@@ -566,6 +694,15 @@ def rounded_start(
     arcs = bends(tangent)
     rhos = np.full(len(arcs), ROUNDING_OVERSHOOT * float(min_turn_radius))
     ms = np.minimum(float(margin), 0.3 * spare_width(arcs, checker, 8.0 * float(margin)))
+    # The room beside each bend's segments: in a passage barely wider than the clearance the
+    # margin and the rounding's bulge must fit across it (a doorway's bends turn outside the door).
+    room_in, room_out = side_room(tangent, checker, max(8.0 * float(margin), float(rhos.max(initial=0.0))))
+    ms = np.minimum(ms, 0.3 * np.minimum(room_in, room_out))
+    # Two bends whose one rounding circle would bulge (its sagitta over the segment between them)
+    # further than half the room beside that segment are rounded apart.
+    joins = _joining_lengths(tangent)
+    room_between = np.r_[np.inf, np.minimum(room_out[:-1], room_in[1:])] if len(arcs) else np.zeros(0)
+    apart = 0.5 * room_between < ms + joins**2 / (8.0 * np.maximum(rhos, 1e-300))
     quartered = np.zeros(len(arcs), dtype=np.int64)
 
     def relax(at_fault: list[int]) -> None:
@@ -580,7 +717,8 @@ def rounded_start(
     kept: SmoothingResult | None = None  # certified, but turning tighter than the radius somewhere
     verify_s = 0.0
     for _ in range(tries):
-        built = rounded_or_faults(tangent, ms, rhos)
+        tilts, rhos[:] = room_tilts(arcs, ms, rhos, room_in, room_out)
+        built = rounded_or_faults(tangent, ms, rhos, tilts, apart)
         if not isinstance(built, RoundedPath):
             if not built:
                 return None, False, verify_s
