@@ -86,3 +86,19 @@ def test_the_rounding_of_a_doorway_bend_turns_outside_the_door() -> None:
         theta = abs(arc.sweep)
         assert margin[k] + (rho[k] - a) * (1 - np.cos((1 - tilt[k]) * theta)) <= 0.5 * room_out[k] + 1e-12
         assert margin[k] + (rho[k] - a) * (1 - np.cos(tilt[k] * theta)) <= 0.5 * room_in[k] + 1e-12
+
+
+def test_a_lab_with_a_turn_radius_and_the_time_objective_is_certified() -> None:
+    # benchmarks/_worlds.lab_world(20): a 6 x 4 m lab (walls, a partition with a 0.78 m doorway,
+    # benches, tables, a cabinet), radius 0.15 m, turn radius 0.3 m, v_max 0.5 m/s, the time
+    # objective: in_collision before (the time fit's curves did not certify and had no fallback)
+    obstacles = [(0.0, 0.0, 6.0, 0.1), (0.0, 3.9, 6.0, 4.0), (0.0, 0.0, 0.1, 4.0), (5.9, 0.0, 6.0, 4.0),
+                 (2.697, 0.1, 2.797, 0.936), (2.697, 1.713, 2.797, 3.9), (0.1, 3.3, 2.209, 3.9),
+                 (2.797, 0.1, 4.361, 0.7), (0.829, 0.84, 2.395, 1.878), (4.179, 2.056, 5.108, 2.721),
+                 (5.4, 2.915, 5.9, 3.9)]
+    sc = sp.Scenario((0.0, 0.0, 6.0, 4.0), (0.321, 0.623), (5.625, 0.903),
+                     [sp.Rectangle(*b) for b in obstacles], name="lab")
+    result = sp.plan(sc, seed=20, radius=0.15, min_turn_radius=0.3, v_max=0.5, objective="time")
+    assert result.collision_free, (result.status, result.certificate)
+    report = check_result(json.loads(json.dumps(sc.to_dict())), json.loads(json.dumps(result_to_dict(result))))
+    assert report.ok, report.problems
