@@ -168,3 +168,17 @@ def test_the_curvature_allowance_is_a_lower_bound(name: str, rho: float) -> None
     assert result.curvature is not None and result.curvature.met
     allowance = result.front_end.info["allowance"]
     assert 0 < allowance <= result.metrics.length - result.front_end.length
+
+
+def test_the_allowance_is_said_only_of_a_curve_that_keeps_its_radius() -> None:
+    import dataclasses
+
+    from splinepath.io.summary import plan_summary as summary_line
+    from splinepath.verify.curvature import CurvatureStatus
+
+    result = sp.plan(sp.load_scenario("1"), seed=1, min_turn_radius=0.1)
+    assert "x it plus the curvature allowance" in summary_line(result)
+    assert result.curvature is not None
+    violated = dataclasses.replace(result, curvature=dataclasses.replace(result.curvature, status=CurvatureStatus.VIOLATED))
+    line = summary_line(violated)
+    assert "x the shortest path" in line and "allowance" not in line

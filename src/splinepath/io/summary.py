@@ -30,7 +30,11 @@ def plan_summary(result: PlanResult) -> str:
         if fe.tangent is not None:  # an exact front-end: its length is the shortest path's
             ratio = f" = {lengths['spline'] / fe.length:.5f} x the shortest path ({fe.length:.4f} m)"
             allow = float(fe.info.get("allowance", 0.0))
-            if allow > 0.0:
+            # the allowance bounds curves that turn no tighter than its radius: said only for those
+            turn = float(fe.info.get("turn_radius", 0.0))
+            keeps = result.curvature.met if result.curvature is not None else (
+                turn > 0.0 and result.metrics.max_curvature * turn <= 1.0 + 1e-6)
+            if allow > 0.0 and keeps:
                 ratio += f", {lengths['spline'] / (fe.length + allow):.5f} x it plus the curvature allowance"
         else:
             ratio = f" ({fe.planner} path {fe.length:.4f} m)"
