@@ -19,7 +19,9 @@ from splinepath.errors import SplinepathError
 from splinepath.world.generate import generate
 from splinepath.planners.exact.visibility import tangent_search
 
-from .test_visibility import obstacles
+NO_STOPS = np.zeros(0, dtype=np.int64)
+
+from .test_visibility import UNIT, obstacles
 
 WORLDS = [("maze", 0), ("office", 1), ("forest", 2), ("balls_and_walls", 3), ("branching_corridors", 4)]
 
@@ -151,7 +153,8 @@ def _lattice_distances(blocked: np.ndarray, i: int, j: int) -> np.ndarray:
     masks = lb._move_masks(blocked, lb._MOVE_TABLE, lb._MOVE_CELLS)
     ny = blocked.shape[1]
     seeds = np.array([(i + a) * (ny + 1) + j + b for a in (0, 1) for b in (0, 1)], dtype=np.int64)
-    return lb._dijkstra(blocked.shape[0], ny, seeds, np.zeros(4), 1.0, lb._MOVE_TABLE, lb._MOVE_LENGTH, masks)
+    return lb._dijkstra(blocked.shape[0], ny, seeds, np.zeros(4), 1.0, lb._MOVE_TABLE, lb._MOVE_LENGTH, masks,
+                        NO_STOPS, 0.0)
 
 
 def _kept_cells_geodesics(blocked: np.ndarray, sources: np.ndarray, extra: np.ndarray) -> np.ndarray:
@@ -214,7 +217,7 @@ def test_the_buckets_give_the_graphs_shortest_distances(seed: int, share: float)
     goal = np.asarray(lat.origin) + (cell + rng.uniform(0.0, 1.0, 2)) * side
     seeds, keys = lb.goal_seeds(lat, goal)
     masks = lb._move_masks(blocked, lb._MOVE_TABLE, lb._MOVE_CELLS)
-    got = lb._dijkstra(nx, ny, seeds, keys, side, lb._MOVE_TABLE, lb._MOVE_LENGTH, masks).reshape(-1)
+    got = lb._dijkstra(nx, ny, seeds, keys, side, lb._MOVE_TABLE, lb._MOVE_LENGTH, masks, NO_STOPS, 0.0).reshape(-1)
     total = (nx + 1) * (ny + 1)
     rows, cols, w = list(np.full(seeds.size, total)), list(seeds), list(keys + 1e-300)  # node `total`: the source
     for v in range(total):
@@ -382,3 +385,27 @@ def test_a_goals_bound_is_kept_for_the_next_plans_to_it() -> None:
         lb.goal_bound(checker, 1 << 12, np.array([x0 + (k + 0.5) * (x1 - x0) / 8, y0 + 0.37 * (y1 - y0)]))
     again = lb.goal_bound(checker, 1 << 12, goal)
     assert again is not first and np.array_equal(again.dist, first.dist)
+
+
+
+def test_a_bound_for_a_start_stops_early_and_stays_below_the_full_one() -> None:
+    rng = np.random.default_rng(2)
+    boxes = [sp.Rectangle(float(x), float(y), float(x) + 0.04, float(y) + 0.3) for x, y in rng.uniform(0.05, 0.9, (40, 2))]
+    sc = sp.Scenario(UNIT, (0.02, 0.02), (0.98, 0.98), boxes)
+    checker = CollisionChecker(sc, clearance=0.005)
+    lat = lb.lattice(checker, 1 << 14)
+    goal, start = np.array([0.5, 0.55]), np.array([0.45, 0.5])
+    full = lb.distance_bound(lat, goal)
+    near = lb.distance_bound(lat, goal, start=start)
+    assert math.isinf(full.reach) and math.isfinite(near.reach)
+    # where the near one went, the same distances; beyond, its cap, never above the full one
+    assert (near.dist <= full.dist + 1e-12).all()
+    settled = near.dist < near.reach
+    np.testing.assert_array_equal(near.dist[settled], full.dist[settled])
+    assert settled.mean() < 0.5  # it stopped early
+    d_start = float(full.at(start[None])[0]) * lb.ALPHA
+    assert near.reach >= lb.BOUND_REACH * d_start - 2 * lat.side
+    # the search is the same with it
+    path = tangent_search(checker, tuple(start), tuple(goal), use_lattice=True)
+    plain = tangent_search(checker, tuple(start), tuple(goal), use_lattice=False)
+    assert path.length == pytest.approx(plain.length, rel=1e-12)

@@ -135,6 +135,8 @@ class DistanceBound:
     origin: tuple[float, float]
     side: float
     dist: FloatArray
+    #: the distance the Dijkstra stopped at (inf: it went everywhere); points beyond hold it
+    reach: float = math.inf
 
     def at(self, points: FloatArray) -> FloatArray:
         """The lower bound on the free-space distance from each point to the goal, shape (N,)
@@ -144,14 +146,25 @@ class DistanceBound:
         return out
 
 
-def distance_bound(lat: Lattice, goal: FloatArray, masks: NDArray[np.int64] | None = None) -> DistanceBound:
+def distance_bound(lat: Lattice, goal: FloatArray, masks: NDArray[np.int64] | None = None,
+                   start: FloatArray | None = None) -> DistanceBound:
     """Dijkstra's distances on ``lat``'s lattice points from the corners of the kept cells about the
-    goal, each at its distance to it (``masks``: ``lat``'s :func:`move_masks`, computed here when not given)."""
+    goal, each at its distance to it (``masks``: ``lat``'s :func:`move_masks`, computed here when not given).
+
+    With ``start``, only as far as :data:`BOUND_REACH` times the distance of the start's cell from
+    the goal: the points beyond get the distance where the search stopped (a lower bound still; a
+    search from the start that finds a path of up to that length never needs more)."""
     if masks is None:
         masks = _move_masks(lat.blocked, _MOVE_TABLE, _MOVE_CELLS)
     seeds, keys = goal_seeds(lat, goal)
-    return DistanceBound(lat.origin, lat.side, _dijkstra(lat.shape[0], lat.shape[1], seeds, keys, lat.side,
-                                                         _MOVE_TABLE, _MOVE_LENGTH, masks))
+    stops = np.zeros(0, dtype=np.int64)
+    if start is not None:
+        i, j = goal_cell(lat, start)
+        ny = lat.shape[1]
+        stops = np.array([(i + a) * (ny + 1) + (j + b) for a in (0, 1) for b in (0, 1)], dtype=np.int64)
+    dist = _dijkstra(lat.shape[0], lat.shape[1], seeds, keys, lat.side, _MOVE_TABLE, _MOVE_LENGTH, masks,
+                     stops, BOUND_REACH)
+    return DistanceBound(lat.origin, lat.side, dist, reach=float(dist.max()) if start is not None else math.inf)
 
 
 def goal_seeds(lat: Lattice, goal: FloatArray) -> tuple[NDArray[np.int64], FloatArray]:
@@ -199,15 +212,25 @@ _BOUNDS: weakref.WeakKeyDictionary[CollisionChecker, dict[tuple[int, float, floa
 )
 #: goals whose bounds each checker keeps (a robot replanning to its goal as it moves reuses one)
 KEPT_GOALS = 4
+#: a goal's Dijkstra for a query from a start stops this many times the start's distance out
+#: (a search's states beyond it, whose bound is then capped there, cost more than the optimum)
+BOUND_REACH = 1.5
 
 
-def goal_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray) -> DistanceBound:
-    """:func:`distance_bound` on ``lattice(checker, max_cells)``, kept for the last
-    :data:`KEPT_GOALS` goals of the checker."""
+def goal_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray,
+               start: FloatArray | None = None) -> DistanceBound:
+    """:func:`distance_bound` on ``lattice(checker, max_cells)`` (as far as ``start`` needs, when
+    given), kept for the last :data:`KEPT_GOALS` goals of the checker: a kept bound serves a later
+    start that lies well within its reach, else it is computed again."""
     lat = lattice(checker, max_cells)
     kept = _BOUNDS.setdefault(checker, {})
     key = (max_cells, float(goal[0]), float(goal[1]))
-    bound = kept.pop(key, None) or distance_bound(lat, goal, move_masks(checker, max_cells))
+    bound = kept.pop(key, None)
+    if bound is not None and start is not None and math.isfinite(bound.reach):
+        if not float(bound.at(np.asarray(start, dtype=float)[None])[0]) * ALPHA * BOUND_REACH < bound.reach:
+            bound = None  # the start lies too far out for it
+    if bound is None:
+        bound = distance_bound(lat, goal, move_masks(checker, max_cells), start=start)
     kept[key] = bound  # the most recent last
     while len(kept) > KEPT_GOALS:
         kept.pop(next(iter(kept)))
@@ -289,7 +312,8 @@ def _move_masks(blocked: BoolArray, moves: NDArray[np.int64], cells: NDArray[np.
 
 @jit
 def _dijkstra(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray, side: float,
-              moves: NDArray[np.int64], lengths: FloatArray, masks: NDArray[np.int64]) -> FloatArray:
+              moves: NDArray[np.int64], lengths: FloatArray, masks: NDArray[np.int64],
+              stops: NDArray[np.int64], reach: float) -> FloatArray:
     """Distances on the lattice points of an ``nx`` x ``ny``-cell lattice from the points ``seeds``
     (flat indices ``i (ny + 1) + j``, distinct) at distances ``seed_keys``, by the moves each point's
     ``masks`` allows (:func:`_move_masks`: each move only through kept cells).
@@ -297,7 +321,10 @@ def _dijkstra(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray,
     Dial's buckets of width ``h`` (the cell side): every move is at least ``h`` long, so a point of
     bucket ``b`` (distance in ``[b h, (b + 1) h)``) lowers no other point of it, and the buckets
     taken in order, each in any order, settle every point once, as a heap would (0.14 -> 0.09 s
-    on 2^20 cells, the same distances). The buckets are a ring (a move spans at most
+    on 2^20 cells, the same distances). With ``stops`` (flat indices; may be empty) the search
+    ends once the buckets pass ``reach`` times the distance of the first of them settled: every
+    point not settled then is at least the first bucket left's distance away, and gets that (a
+    lower bound still). The buckets are a ring (a move spans at most
     ``max(lengths) + 1`` of them) of doubly linked lists through the points; a point lowered moves
     to its new bucket. Should rounding put a move's end in the bucket it leaves, or lower a point
     already settled, the point is taken again (the bucket is emptied until nothing is left in it)."""
@@ -333,8 +360,18 @@ def _dijkstra(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray,
         if head[sl] >= 0:
             prv[head[sl]] = v
         head[sl] = v
+    is_stop = np.zeros(total, dtype=np.bool_)
+    for k in range(stops.shape[0]):
+        is_stop[stops[k]] = True
+    last = 1 << 62  # the last bucket taken, once a stop is settled
     bucket = lo_b
     while queued > 0:
+        if bucket > last:
+            cap = bucket * side  # every point nearer than this is settled
+            for v in range(total):
+                if slot_of[v] >= 0 or dist[v] == np.inf:
+                    dist[v] = cap
+            break
         sl = bucket & (ring - 1)
         while head[sl] >= 0:
             v = head[sl]
@@ -344,6 +381,8 @@ def _dijkstra(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray,
             slot_of[v] = -1
             queued -= 1
             d = dist[v]
+            if is_stop[v] and last == 1 << 62:
+                last = max(int(reach * d * inv) + 1, bucket)
             bits = masks[v]
             for m in range(moves.shape[0]):
                 if not (bits >> m) & 1:

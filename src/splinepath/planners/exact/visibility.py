@@ -248,7 +248,7 @@ def tangent_search(
     t0 = time.perf_counter()
     s_arr = np.asarray(start, dtype=float)
     g_arr = np.asarray(goal, dtype=float)
-    graph, bound = _prepare(checker, g_arr, use_lattice)
+    graph, bound = _prepare(checker, g_arr, use_lattice, s_arr)
     n_c = graph.circles.n
     if graph.segments_ok(s_arr[None], g_arr[None])[0]:
         straight: list[Arc | Segment] = [((float(s_arr[0]), float(s_arr[1])), (float(g_arr[0]), float(g_arr[1])))]
@@ -283,7 +283,7 @@ def tangent_search(
 
 
 def _prepare(
-    checker: CollisionChecker, goal: FloatArray, use_lattice: bool | None,
+    checker: CollisionChecker, goal: FloatArray, use_lattice: bool | None, start: FloatArray | None = None,
 ) -> tuple[TangentGraph, DistanceBound | None]:
     """The query's graph (see :class:`~splinepath.planners.exact.search_sides.TangentGraph`) and the
     lattice's bound on the distance to ``goal`` for the heuristic (None: the straight line alone)."""
@@ -292,7 +292,7 @@ def _prepare(
     # touching obstacles and gaps under eps of free width are closed, tangents clear their own circles.
     circles = grown_circles(checker, eps)
     n_c = circles.n
-    filtered, bound, rays = _lattices(checker, n_c, goal, use_lattice)
+    filtered, bound, rays = _lattices(checker, n_c, goal, use_lattice, start)
     # Worlds of few circles take every candidate at once; larger ones in shells of cost.
     first_span = math.inf if n_c <= SHELL_MIN_CIRCLES else SHELL_FIRST_SPAN * checker.diagonal
     # Validity at the threshold: the same world kept at the clearance req (exact tests, early exits).
@@ -305,7 +305,7 @@ def _prepare(
 
 
 def _lattices(
-    checker: CollisionChecker, n_c: int, goal: FloatArray, use_lattice: bool | None,
+    checker: CollisionChecker, n_c: int, goal: FloatArray, use_lattice: bool | None, start: FloatArray | None = None,
 ) -> tuple[FilterArgs, DistanceBound | None, RayArgs]:
     """The lattices that serve a world of ``n_c`` circles (see "Walls: a lattice" and "Fans"): the
     blocked cells that drop candidates, the bound on the distance to ``goal``, and the distance
@@ -320,7 +320,7 @@ def _lattices(
     if use_lattice is None and blocked_share < FILTER_MIN_BLOCKED:
         fine = None
     bound_cells = min(max(BOUND_CELLS_PER_CIRCLE * n_c, BOUND_CELLS_MIN), BOUND_CELLS_MAX)
-    bound = goal_bound(checker, bound_cells, goal) if with_bound else None
+    bound = goal_bound(checker, bound_cells, goal, start) if with_bound else None
     filtered: FilterArgs = (
         (fine.blocked, *fine.origin, fine.side) if fine is not None else (np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0)
     )
