@@ -39,7 +39,7 @@ if TYPE_CHECKING:
     from .methods.paper.settings import PaperSettings
     from .motion.robot import RobotModel
     from .pipeline import make_request, plan, show_options
-    from .replan import Replan, replan
+    from .replanning import Replan, replan
     from .request import PlanRequest
     from .planners.sampling.rrt_star import RRTStarResult
     from .results import OptimizeResult, PlanResult, PlanStatus
@@ -71,8 +71,8 @@ _LAZY = {
     "PlanRequest": "request",
     "RobotModel": "motion.robot",
     "plan": "pipeline",
-    "replan": "replan",
-    "Replan": "replan",
+    "replan": "replanning",
+    "Replan": "replanning",
     "make_request": "pipeline",
     "show_options": "pipeline",
     "OptimizeResult": "results",
