@@ -71,7 +71,9 @@ def load_scenario(
 ) -> Scenario:
     """Load a scenario from a ``.json``/``.yaml``/``.yml`` file, or a bundled one by name or number.
 
-    The file may also be a ROS map_server map (its YAML: ``image``,
+    A ``.mesh`` file is a navigation mesh of the pathfinding benchmarks
+    (:mod:`splinepath.world.navmesh`): its traversable faces are the free space,
+    and it needs ``start`` and ``goal``. The file may also be a ROS map_server map (its YAML: ``image``,
     ``resolution``, ...), or a scenario that names one with ``"map"`` (a path
     relative to the scenario file) and may add ``obstacles``; the map's
     occupied (and, unless ``allow_unknown``, unknown) cells become
@@ -93,6 +95,12 @@ def load_scenario(
     if not stat.S_ISREG(os.stat(path).st_mode):  # a FIFO or a device would block or never end
         raise ScenarioError(f"{path} is not a regular file (a pipe or a device?): give a scenario file")
     suffix = path.suffix.lower()
+    if suffix == ".mesh":
+        from ..world.navmesh import load_mesh, scenario_from_mesh
+
+        if start is None or goal is None:
+            raise ScenarioError(f"{path}: a navigation mesh needs a start and a goal: give --start X Y --goal X Y")
+        return scenario_from_mesh(load_mesh(path), start, goal)
     fmt = "yaml" if suffix in (".yaml", ".yml") else "json"
     try:
         text = path.read_text(encoding="utf-8")

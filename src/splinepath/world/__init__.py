@@ -14,6 +14,7 @@ if TYPE_CHECKING:
     from .collision import CollisionChecker, PreparedWorld, prepare
     from .generate import GENERATORS, generate
     from .maps import OccupancyMap, load_map, scenario_from_map
+    from .navmesh import NavMesh, load_mesh, scenario_from_mesh
     from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario, bundled, bundled_all, bundled_names
     from .shapes import Circle, Polygon, Rectangle, Shape
 
@@ -25,12 +26,13 @@ _LAZY = {
     "Rectangle": "shapes", "Circle": "shapes", "Polygon": "shapes", "Shape": "shapes",
     "CollisionChecker": "collision", "PreparedWorld": "collision", "prepare": "collision",
     "OccupancyMap": "maps", "load_map": "maps", "scenario_from_map": "maps",
+    "NavMesh": "navmesh", "load_mesh": "navmesh", "scenario_from_mesh": "navmesh",
     "generate": "generate", "GENERATORS": "generate",
 }
 
 __getattr__, __dir__ = lazy_names(__name__, globals(), _LAZY)
 __all__ = [
-    "CLEARANCE_SHAPES", "Circle", "CollisionChecker", "DEFAULT_CLEARANCE_SHAPE", "GENERATORS", "OccupancyMap",
+    "CLEARANCE_SHAPES", "Circle", "CollisionChecker", "DEFAULT_CLEARANCE_SHAPE", "GENERATORS", "NavMesh", "OccupancyMap",
     "Polygon", "PreparedWorld", "Rectangle", "Scenario", "Shape", "bundled", "bundled_all", "bundled_names",
-    "generate", "load_map", "prepare", "scenario_from_map",
+    "generate", "load_map", "load_mesh", "prepare", "scenario_from_map", "scenario_from_mesh",
 ]
