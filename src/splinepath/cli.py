@@ -631,6 +631,48 @@ def benchmark(
     raise typer.Exit(code)
 
 
+@app.command("benchmark-scen")
+def benchmark_scen(
+    mesh: Annotated[Path, typer.Argument(help="Navigation mesh (.mesh, version 2 or 3): its traversable faces are the free space.")],
+    scen: Annotated[Path, typer.Argument(help="MovingAI query file (.scen: 'version 1', then bucket map width height sx sy gx gy length).")],
+    limit: Annotated[Optional[int], typer.Option(help="Plan only the first N queries.")] = None,
+    out: Annotated[Optional[Path], typer.Option(help="Write one CSV row per query here (.csv).")] = None,
+    front_end_only: Annotated[bool, typer.Option(help="Run only the exact front-end (the shortest path), not the certified fit.")] = False,
+    seed: Annotated[int, typer.Option(help="Seed of the certified method's plans.")] = 0,
+    rtol: Annotated[float, typer.Option(help="Relative slack of 'no longer than the scen's length', beyond its printed rounding.")] = 1e-9,
+) -> None:
+    """Plan every query of a .scen file on a navigation mesh (certified method, or --front-end-only) and print a
+    summary; exit 3 when a query failed (no path, or a front-end longer than the file's length)."""
+    if limit is not None and limit < 1:
+        _fail(f"--limit must be a whole number >= 1, got {limit}")
+    if seed < 0:
+        _fail(f"--seed must be a whole number >= 0, got {seed}")
+    if not (rtol >= 0 and rtol < 1):
+        _fail(f"--rtol must be a number in [0, 1), got {rtol!r}")
+    try:
+        _check_data_path(out, "--out", (".csv",))
+        from .experiments.scen import load_scen, rows_csv, run_scen, summarize, summary_text
+        from .world.navmesh import load_mesh
+
+        nav = load_mesh(mesh)
+        queries = load_scen(scen)[:limit]
+        with _announce_compiling():
+            batch = run_scen(nav, queries, front_end_only=front_end_only, seed=seed, rtol=rtol)
+    except SplinepathError as exc:
+        _fail_with(exc)
+    if out is not None:
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(rows_csv(batch.rows), encoding="utf-8")
+        except OSError as exc:
+            _fail(f"cannot write --out {out}: {exc.strerror or exc}")
+    summary = summarize(batch.rows)
+    typer.echo(summary_text(summary, front_end_only=front_end_only))
+    typer.echo(f"world: {nav.vertices.shape[0]} vertices, {nav.n_faces} faces; prepared in {batch.prepare_s:.3g} s")
+    if summary["failures"]:
+        raise typer.Exit(EXIT_NOT_PROVEN)
+
+
 @app.command()
 def generate(
     kind: Annotated[str, typer.Argument(help="World family: balls_and_walls, narrow_tunnels, branching_corridors, forest, maze or office.")],
