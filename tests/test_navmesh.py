@@ -242,3 +242,24 @@ def test_the_scen_command_refuses_bad_options_and_files(tmp_path: Path, capsys: 
     assert run(["benchmark-scen", str(mesh), str(scen), "--limit", "0"]) == 1
     assert run(["benchmark-scen", str(mesh), str(scen), "--out", str(tmp_path / "x.json")]) == 1
     assert ".csv" in capsys.readouterr().err
+
+
+DATA = Path(__file__).parent / "data" / "meshes"
+
+
+def test_the_public_arena_mesh_and_its_grid_queries_from_the_cells_centres() -> None:
+    m = load_mesh(DATA / "arena.mesh")
+    assert (m.version, m.vertices.shape[0], m.n_faces) == (2, 112, 120)
+    assert m.free_space().area == pytest.approx(np.abs(m.face_areas()).sum())
+    queries = read_scen((DATA / "arena.scen").read_text())
+    assert len(queries) == 160
+    # Polyanya reads a query's cell as its corner, here always on a wall: refused, not failed
+    corners = summarize(run_scen(m, queries[:3], front_end_only=True).rows)
+    assert (corners["refused"], corners["failures"]) == (3, 0)
+    # from the cells' centres the any-angle optimum is no longer than the octile one
+    batch = run_scen(m, queries[::8], front_end_only=True, offset=0.5)
+    s = summarize(batch.rows)
+    assert (s["front_end"], s["within_scen"], s["failures"]) == (20, 20, 0)
+    straight = [r for r in batch.rows if r.query.start[0] == r.query.goal[0]]
+    assert straight
+    assert all(r.front_end_length == pytest.approx(r.query.length, rel=1e-6) for r in straight)

@@ -640,6 +640,7 @@ def benchmark_scen(
     front_end_only: Annotated[bool, typer.Option(help="Run only the exact front-end (the shortest path), not the certified fit.")] = False,
     seed: Annotated[int, typer.Option(help="Seed of the certified method's plans.")] = 0,
     rtol: Annotated[float, typer.Option(help="Relative slack of 'no longer than the scen's length', beyond its printed rounding.")] = 1e-9,
+    cell_centres: Annotated[bool, typer.Option(help="Add 0.5 to every query coordinate: a grid benchmark's cells planned from their centres (Polyanya reads their corners, often on a wall).")] = False,
 ) -> None:
     """Plan every query of a .scen file on a navigation mesh (certified method, or --front-end-only) and print a
     summary; exit 3 when a query failed (no path, or a front-end longer than the file's length)."""
@@ -657,7 +658,8 @@ def benchmark_scen(
         nav = load_mesh(mesh)
         queries = load_scen(scen)[:limit]
         with _announce_compiling():
-            batch = run_scen(nav, queries, front_end_only=front_end_only, seed=seed, rtol=rtol)
+            batch = run_scen(nav, queries, front_end_only=front_end_only, seed=seed, rtol=rtol,
+                             offset=0.5 if cell_centres else 0.0)
     except SplinepathError as exc:
         _fail_with(exc)
     if out is not None:

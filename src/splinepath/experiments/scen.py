@@ -16,6 +16,7 @@ Coordinates are the mesh's (Polyanya reads them so: no offset, no flip).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import time
@@ -170,13 +171,17 @@ def run_scen(
     front_end_only: bool = False,
     seed: int = 0,
     rtol: float = DEFAULT_RTOL,
+    offset: float = 0.0,
 ) -> ScenBatch:
     """Plan every query on ``mesh`` (a :class:`~splinepath.world.navmesh.NavMesh`), one prepared world.
 
     ``front_end_only`` runs the exact front-end alone (the tangent search, clearance 0); otherwise
     the certified method (:func:`splinepath.plan`, ``seed``). A query whose end is not strictly
     inside the free space is ``refused``, not failed: the benchmarks' ends may lie on a wall, a
-    closed obstacle's border here.
+    closed obstacle's border here. ``offset`` is added to every coordinate of the queries: 0.5 plans a
+    grid benchmark's queries from the centres of their cells (strictly inside the free space, and the
+    any-angle path between the centres is no longer than the octile one), where Polyanya reads the
+    cells' corners.
     """
     from ..pipeline import plan
     from ..planners.base import PlannerStatus
@@ -198,6 +203,9 @@ def run_scen(
     exact = planner_info("visibility")
     nan = float("nan")
     for q in queries:
+        if offset:
+            q = dataclasses.replace(q, start=(q.start[0] + offset, q.start[1] + offset),
+                                    goal=(q.goal[0] + offset, q.goal[1] + offset))
         t0 = time.perf_counter()
         try:
             check_on_mesh(mesh, "start", q.start)
