@@ -639,7 +639,9 @@ def benchmark_scen(
     out: Annotated[Optional[Path], typer.Option(help="Write one CSV row per query here (.csv).")] = None,
     front_end_only: Annotated[bool, typer.Option(help="Run only the exact front-end (the shortest path), not the certified fit.")] = False,
     seed: Annotated[int, typer.Option(help="Seed of the certified method's plans.")] = 0,
-    rtol: Annotated[float, typer.Option(help="Relative slack of 'no longer than the scen's length', beyond its printed rounding.")] = 1e-9,
+    rtol: Annotated[float, typer.Option(help="Relative slack of 'no longer than the scen's length', beyond its printed "
+                                              "rounding (the exact front-end rounds corners at 1e-9 of the diagonal: "
+                                              "its lengths are exact to about 1e-8)")] = 1e-7,  # experiments.scen.DEFAULT_RTOL
     cell_centres: Annotated[bool, typer.Option(help="Add 0.5 to every query coordinate: a grid benchmark's cells planned from their centres (Polyanya reads their corners, often on a wall).")] = False,
 ) -> None:
     """Plan every query of a .scen file on a navigation mesh (certified method, or --front-end-only) and print a

@@ -27,8 +27,10 @@ import numpy as np
 
 from ..errors import NoPathExists, NoPathFound, ScenarioError, SplinepathError
 
-#: the relative slack of the length test, beyond the file's rounding
-DEFAULT_RTOL = 1e-9
+#: the relative slack of the length test, beyond the file's rounding: the exact front-end rounds
+#: corners at 1e-9 of the diagonal, so its lengths are exact to about 1e-8 (iron harvest: 98 of 100
+#: queries about 1e-8 over the polyline through the mesh's vertices)
+DEFAULT_RTOL = 1e-7
 
 #: the columns of the CSV, in order
 CSV_COLUMNS = ("id", "start_x", "start_y", "goal_x", "goal_y", "scen_length", "front_end_length",
