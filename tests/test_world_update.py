@@ -150,3 +150,21 @@ def test_circles_reused_after_updates_are_those_of_a_fresh_world(clearance: floa
     again = checker.tangent_circles()
     fresh = CollisionChecker(world.scenario, clearance=clearance).tangent_circles()
     assert _circle_rows(again, positions) == _circle_rows(fresh, positions)
+
+
+def test_a_world_keeps_its_last_checkers_and_their_caches_only() -> None:
+    import gc
+
+    from splinepath.planners.exact import lattice_bound as lb
+    from splinepath.world.collision import KEPT_CHECKERS
+
+    world = prepare(sp.Scenario(UNIT, START, GOAL, [sp.Rectangle(0.4, 0.4, 0.6, 0.6)]))
+    first = world.checker(0.01)
+    lb.lattice(first, 1 << 10)
+    assert world.checker(0.01) is first
+    for k in range(KEPT_CHECKERS):
+        lb.lattice(world.checker(0.02 + 0.01 * k), 1 << 10)
+    assert world.checker(0.01) is not first  # evicted: made again
+    del first
+    gc.collect()
+    assert len(lb._LATTICES) <= KEPT_CHECKERS + 1  # the evicted one's lattice went with it

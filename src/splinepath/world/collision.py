@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections import OrderedDict
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any, NamedTuple
 
@@ -88,8 +89,20 @@ ChangeHook = Callable[["CollisionChecker", WorldChange], None]
 CHANGE_HOOKS: list[ChangeHook] = []
 
 
+#: the checkers (one per clearance and model) a prepared world keeps, the most recent
+KEPT_CHECKERS = 4
+
+
 class PreparedWorld:
     """A scenario's obstacles lowered once into primitives; checkers for any clearance from it.
+
+    Memory: the lowered obstacles (about 100 bytes per rectangle or disc, and per polygon edge)
+    and, for each of the last :data:`KEPT_CHECKERS` clearances asked for, what its queries share:
+    the tangent circles (about 100 bytes each), the components (shapely geometry, about the grown
+    obstacles' outlines) and the exact planner's lattices, at most ``2^20`` cells each: one byte
+    per cell for the blocked cells, eight per lattice point for the moves' masks, the ray field
+    and each of the last 4 goals' distance bounds (``KEPT_GOALS``): at most about 60 MB per
+    clearance on a large map, 240 MB in all, whatever the number of queries.
 
     The world remembers what its queries share (each checker's tangent circles, components and the
     planners' caches keyed by the checker) and can change: :meth:`update` adds, removes or replaces
@@ -108,7 +121,7 @@ class PreparedWorld:
         self._ids: list[int] = list(range(len(scenario.obstacles)))
         self._next_id = len(self._ids)
         self._builder = self._lower(scenario.obstacles)
-        self._checkers: dict[tuple[float, str], CollisionChecker] = {}
+        self._checkers: OrderedDict[tuple[float, str], CollisionChecker] = OrderedDict()
         #: set by :func:`splinepath.plan` once the obstacles passed its precision check in this domain
         self.precision_checked = False
         #: changes so far (:meth:`update` adds one each time)
@@ -122,10 +135,14 @@ class PreparedWorld:
         return builder
 
     def checker(self, clearance: float = 0.0, shape: str = DEFAULT_CLEARANCE_SHAPE) -> CollisionChecker:
-        """The checker keeping ``clearance`` of the given model (cached)."""
+        """The checker keeping ``clearance`` of the given model (cached: the last
+        :data:`KEPT_CHECKERS` asked for are kept, with what they remember)."""
         key = (float(clearance), shape)
         if key not in self._checkers:
             self._checkers[key] = CollisionChecker(self, clearance=clearance, clearance_shape=shape)
+        self._checkers.move_to_end(key)
+        while len(self._checkers) > KEPT_CHECKERS:
+            self._checkers.popitem(last=False)  # its caches go with it (they are keyed by it, weakly)
         return self._checkers[key]
 
     @property
