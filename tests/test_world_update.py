@@ -168,3 +168,24 @@ def test_a_world_keeps_its_last_checkers_and_their_caches_only() -> None:
     del first
     gc.collect()
     assert len(lb._LATTICES) <= KEPT_CHECKERS + 1  # the evicted one's lattice went with it
+
+
+def test_a_new_costmap_changes_only_the_cells_that_differ() -> None:
+    from splinepath.world.maps import OccupancyMap
+
+    grid = np.zeros((40, 40), dtype=bool)
+    grid[10:30, 18:22] = True
+    grid[5:8, 30:35] = True
+    old = OccupancyMap(occupied=grid, unknown=np.zeros_like(grid), resolution=0.025, origin=(0.0, 0.0))
+    world = prepare(sp.Scenario((0.0, 0.0, 1.0, 1.0), START, GOAL, old.obstacles()))
+    before = dict(zip(world.ids, world.scenario.obstacles))
+    grid2 = grid.copy()
+    grid2[5:8, 30:35] = False  # a pallet moved away
+    grid2[33:36, 5:9] = True  # and put down elsewhere
+    new = OccupancyMap(occupied=grid2, unknown=np.zeros_like(grid2), resolution=0.025, origin=(0.0, 0.0))
+    added, removed = world.sync(new.obstacles())
+    assert added and removed
+    assert sorted(world.scenario.obstacles, key=repr) == sorted(new.obstacles(), key=repr)
+    kept = set(world.ids) & set(before)
+    assert kept and all(world.obstacle(i) == before[i] for i in kept)  # the wall kept its id
+    assert world.sync(new.obstacles()) == ([], [])

@@ -204,6 +204,34 @@ class PreparedWorld:
                 hook(checker, change)
         return new_ids
 
+    def sync(self, obstacles: Iterable[Any]) -> tuple[list[int], list[int]]:
+        """Make the world's obstacles ``obstacles`` (shapes or their mappings), changing only what
+        differs: those not among them are removed, the new ones added (e.g. the merged cells of a
+        new costmap: ``world.sync(new_map.obstacles())``). Returns the ids added and removed."""
+        wanted = [as_obstacle(o, k) for k, o in enumerate(obstacles)]
+
+        def key(ob: Shape) -> Any:
+            try:
+                hash(ob)
+                return ob
+            except TypeError:
+                return repr(ob)
+
+        have: dict[Any, list[int]] = {}
+        for i, ob in zip(self._ids, self.scenario.obstacles):
+            have.setdefault(key(ob), []).append(i)
+        add: list[Shape] = []
+        for ob in wanted:
+            ids = have.get(key(ob))
+            if ids:
+                ids.pop()
+            else:
+                add.append(ob)
+        gone = sorted(i for ids in have.values() for i in ids)
+        if not add and not gone:
+            return [], []
+        return self.update(add=add, remove=gone), gone
+
     def _world(self, clearance: float, shape: str) -> World:
         return self._builder.build(
             self.scenario.domain,
