@@ -57,7 +57,7 @@ def random_world(n_obstacles: int, size: float, *, seed: int = 0, coverage: floa
         keep &= ~((x - margin <= px) & (px <= x + w + margin) & (y - margin <= py) & (py <= y + h + margin))
     rects = tuple(Rectangle(float(a), float(b), float(a + c), float(b + d))
                   for a, b, c, d in zip(x[keep], y[keep], w[keep], h[keep]))
-    return Scenario(f"random-{n_obstacles}-{size:g}m", (0.0, 0.0, size, size), start, goal, rects)
+    return Scenario((0.0, 0.0, size, size), start, goal, rects, name=f"random-{n_obstacles}-{size:g}m")
 
 
 def per_call(fn: Callable[[], Any], *, min_time: float = 0.2, max_reps: int = 50) -> float:
@@ -133,11 +133,11 @@ def scaled(scenario: Scenario, factor: float) -> Scenario:
     """``scenario`` with every coordinate multiplied by ``factor``."""
     f = float(factor)
     return Scenario(
-        f"{scenario.name}-x{factor:g}",
         tuple(v * f for v in scenario.domain),  # type: ignore[arg-type]
         (scenario.start[0] * f, scenario.start[1] * f),
         (scenario.goal[0] * f, scenario.goal[1] * f),
         tuple(Rectangle(o.x0 * f, o.y0 * f, o.x1 * f, o.y1 * f) for o in scenario.obstacles),
+        name=f"{scenario.name}-x{factor:g}",
     )
 
 

@@ -11,8 +11,9 @@ splines sampled in one compiled pass (eq. 5, for a swarm).
   the slopes, the same power sums; the tests check they agree with scipy,
   natural and clamped), so that planning never imports scipy.interpolate.
 * :func:`basis_matrix`: positions and derivatives at fixed samples are linear
-  in the knots; the fit (:mod:`splinepath.methods.certified.fit`) differentiates
-  through it.
+  in the knots; :class:`SampleBasis` is the same map as a sparse operator
+  (O(samples + knots) a product), which the fit
+  (:mod:`splinepath.methods.certified.fit`) differentiates through.
 
 End conditions are *natural* (zero second derivative at start and goal) unless
 clamped to given end tangents (:func:`heading_tangent`).
@@ -23,6 +24,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .._jit import jit
 from .._types import FloatArray
@@ -370,3 +372,120 @@ def basis_matrix(
     if clamped[1]:
         cols.append(evaluate_pieces(t, cubic_coefficients(t, zeros, np.zeros(1) if clamped[0] else None, np.ones(1)), s_flat, order))
     return np.concatenate(cols, axis=-1).reshape(s.shape + (u + clamped[0] + clamped[1],))
+
+
+class SampleBasis:
+    """:func:`basis_matrix` at orders 0, 1 and 2 stacked, as an operator: ``B @ X`` and ``B.T @ G``
+    in O(N + U) time and memory, never the dense (3N, U + c) matrix.
+
+    The spline's value at a sample of piece ``i`` is the cubic Hermite
+    combination of ``y[i], y[i+1]`` and the first derivatives ``d[i], d[i+1]``
+    (four entries a row of a sparse matrix ``E``), and the derivatives solve the
+    tridiagonal system of :func:`cubic_coefficients`, ``A d = R X`` (``R``
+    sparse), so ``B = E_y + E_d A^-1 R``: one sparse product and one
+    factorized tridiagonal solve each way. It agrees with :func:`basis_matrix`
+    to rounding (the tests check it); the dense matrix costs N x U, which for a
+    long curve in a dense world (thousands of knots, tens of thousands of
+    samples) is gigabytes and most of the fit's time.
+
+    Parameters
+    ----------
+    t : ndarray, shape (U,)
+        Increasing breakpoints, U >= 2.
+    s : ndarray, shape (N,)
+        Parameters in ``[t[0], t[-1]]``.
+    clamped : (bool, bool)
+        Which ends are clamped (their tangents are the last rows of ``X``, as in :func:`basis_matrix`).
+    """
+
+    def __init__(self, t: FloatArray, s: FloatArray, *, clamped: tuple[bool, bool] = (False, False)) -> None:
+        from scipy import sparse  # the fit imports scipy.optimize, which imports these, anyway
+        from scipy.sparse.linalg import splu
+
+        t = np.asarray(t, dtype=float)
+        s = np.asarray(s, dtype=float).ravel()
+        u = t.size
+        self.n = s.size
+        self.n_in = u + int(clamped[0]) + int(clamped[1])
+        h = np.diff(t)
+        # the derivatives' system, as cubic_coefficients builds it
+        diag = np.empty(u)
+        upper = np.empty(u - 1)
+        lower = np.empty(u - 1)
+        diag[1:-1] = 2 * (h[:-1] + h[1:])
+        upper[1:] = h[:-1]
+        lower[:-1] = h[1:]
+        rows: list[NDArray[np.int64]] = []
+        cols: list[NDArray[np.int64]] = []
+        vals: list[FloatArray] = []
+        i = np.arange(1, u - 1, dtype=np.int64)
+        hp, hn = h[:-1], h[1:]  # the pieces before and after knot i
+        rows += [i, i, i]
+        cols += [i - 1, i, i + 1]
+        vals += [-3 * hn / hp, 3 * hn / hp - 3 * hp / hn, 3 * hp / hn]
+        if clamped[0]:
+            diag[0], upper[0] = 1.0, 0.0
+            rows.append(np.array([0], dtype=np.int64))
+            cols.append(np.array([u], dtype=np.int64))
+            vals.append(np.array([1.0]))
+        else:
+            diag[0], upper[0] = 2 * h[0], h[0]
+            rows.append(np.array([0, 0], dtype=np.int64))
+            cols.append(np.array([0, 1], dtype=np.int64))
+            vals.append(np.array([-3.0, 3.0]))
+        if clamped[1]:
+            diag[-1], lower[-1] = 1.0, 0.0
+            rows.append(np.array([u - 1], dtype=np.int64))
+            cols.append(np.array([u + int(clamped[0])], dtype=np.int64))
+            vals.append(np.array([1.0]))
+        else:
+            diag[-1], lower[-1] = 2 * h[-1], h[-1]
+            rows.append(np.array([u - 1, u - 1], dtype=np.int64))
+            cols.append(np.array([u - 2, u - 1], dtype=np.int64))
+            vals.append(np.array([-3.0, 3.0]))
+        self._r = sparse.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                                    shape=(u, self.n_in))
+        self._r_t = self._r.T.tocsr()
+        a = sparse.diags([lower, diag, upper], [-1, 0, 1], shape=(u, u), format="csc")
+        self._lu = splu(a)
+        # the Hermite rows: columns y[i], y[i+1] (0..U-1) and d[i], d[i+1] (U..2U-1)
+        idx = np.clip(np.searchsorted(t, s, side="right") - 1, 0, u - 2)
+        hh = h[idx]
+        x = (s - t[idx]) / hh  # in [0, 1]
+        x2, x3 = x * x, x * x * x
+        w = [
+            # order 0
+            (1 - 3 * x2 + 2 * x3, 3 * x2 - 2 * x3, hh * (x - 2 * x2 + x3), hh * (x3 - x2)),
+            # order 1
+            ((6 * x2 - 6 * x) / hh, (6 * x - 6 * x2) / hh, 1 - 4 * x + 3 * x2, 3 * x2 - 2 * x),
+            # order 2
+            ((12 * x - 6) / hh**2, (6 - 12 * x) / hh**2, (6 * x - 4) / hh, (6 * x - 2) / hh),
+        ]
+        n = self.n
+        r_e = np.concatenate([np.tile(np.arange(n) + k * n, 4) for k in range(3)])
+        c_e = np.tile(np.concatenate([idx, idx + 1, u + idx, u + idx + 1]), 3)
+        v_e = np.concatenate([np.concatenate(wk) for wk in w])
+        e = sparse.csr_matrix((v_e, (r_e, c_e)), shape=(3 * n, 2 * u))
+        self._e = e
+        self._e_t = e.T.tocsr()
+        self._u = u
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(3N, U + c)``: the rows of orders 0, 1, 2 stacked, by the knots and clamped tangents."""
+        return 3 * self.n, self.n_in
+
+    def __matmul__(self, x: FloatArray) -> FloatArray:
+        """``B @ x``, x of shape (U + c, M): positions, first then second derivatives at the samples, (3N, M)."""
+        x = np.asarray(x, dtype=float)
+        d = self._lu.solve(np.ascontiguousarray(self._r @ x))
+        out: FloatArray = self._e @ np.vstack([x[: self._u], d.reshape(self._u, -1)])
+        return out
+
+    def rmatmul(self, g: FloatArray) -> FloatArray:
+        """``B.T @ g``, g of shape (3N, M): shape (U + c, M)."""
+        w = self._e_t @ np.asarray(g, dtype=float)
+        v = self._lu.solve(np.ascontiguousarray(w[self._u :]), trans="T")
+        out: FloatArray = self._r_t @ v.reshape(self._u, -1)
+        out[: self._u] += w[: self._u]
+        return out

@@ -3,7 +3,8 @@
 The knots of a natural cubic spline are optimized by L-BFGS with analytic
 gradients. For a fixed parameterization ``t`` of the knots the spline and
 its first two derivatives are linear in them, ``S = B @ K`` (likewise
-``S'``, ``S''``) with basis matrices sampled once per fit, so the objective
+``S'``, ``S''``) with a basis sampled once per fit (a sparse operator,
+:class:`~splinepath.curves.cubic.SampleBasis`), so the objective
 
     F(K) = sum_j |S_{j+1} - S_j|
            + (mu / D) * sum_{j, i} max(0, target - sd_i(S_j))^2
@@ -42,7 +43,7 @@ import numpy as np
 
 from ...curves.arcs import ArcPath
 from ...curves.spline import PathSpline, chord_parameters
-from ...curves.cubic import basis_matrix as spline_basis
+from ...curves.cubic import SampleBasis
 from ...verify.certificate import Certificate
 from ...world.collision import CollisionChecker
 from .objectives import EnergyTerm, length_terms, sample_parameters, time_terms
@@ -165,19 +166,19 @@ class FitObjective:
         self.n_knots = knots.shape[0]
         self.radius = float(min_turn_radius)
         # Positions, first and second derivatives at the samples are all
-        # linear in the knots (and the clamped end tangents): one stacked basis answers the three.
+        # linear in the knots (and the clamped end tangents): one stacked basis answers the three,
+        # as a sparse operator (O(samples + knots) a product, not their product).
         clamped = (start_tangent is not None, end_tangent is not None)
         self.tangents = np.asarray(
             [v for v in (start_tangent, end_tangent) if v is not None], dtype=float
         ).reshape(-1, 2)
-        self.basis = np.vstack([spline_basis(t, samples, order=k, clamped=clamped) for k in (0, 1, 2)])
-        self.basis_t = np.ascontiguousarray(self.basis[:, : self.n_knots].T)
+        self.basis = SampleBasis(t, samples, clamped=clamped)
         self.checker = checker
         self.target = target
         # the samples' mean spacing on the seed curve: the energy surrogate's smoothing scale
         self.spacing = 0.0
         if energy is not None:
-            seed = self.basis[: self.n] @ np.vstack([knots, self.tangents])
+            seed = (self.basis @ np.vstack([knots, self.tangents]))[: self.n]
             self.spacing = float(np.hypot(*np.diff(seed, axis=0).T).sum()) / max(self.n - 1, 1)
         self.mu = mu
         self.nfev = 0
@@ -208,7 +209,7 @@ class FitObjective:
         f_pen, g_pen = clearance_penalty(sd[:n], self.checker, target=self.target, mu=self.mu)
         f += f_pen
         g0 += g_pen
-        gk = self.basis_t @ np.vstack([g0, g1, g2])
+        gk = self.basis.rmatmul(np.vstack([g0, g1, g2]))[: self.n_knots]
         return float(f), gk[1:-1].ravel()
 
 
