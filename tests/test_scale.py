@@ -37,3 +37,35 @@ def test_sample_basis_memory_follows_samples_plus_knots() -> None:
     np.testing.assert_allclose(out[: s.size], 1.0, atol=1e-9)  # the spline through ones is one
     np.testing.assert_allclose(out[s.size :], 0.0, atol=1e-6)
     assert peak < 200 * 2**20, peak / 2**20
+
+
+def test_the_fit_runs_scipys_blas_single_threaded_in_a_fresh_process() -> None:
+    # scipy.optimize, imported by the first fit, brings its own BLAS after plan() limited the loaded
+    # ones to one thread: unlimited, its threads made L-BFGS-B 15x slower on a busy 2-core machine.
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import numpy as np, splinepath as sp, sys\n"
+        "from splinepath.world.collision import CollisionChecker\n"
+        "from splinepath.methods.certified.fit import smooth_certified\n"
+        "assert 'scipy.optimize' not in sys.modules\n"
+        "import scipy.optimize as so\n"  # loaded here so that minimize can be wrapped; the BLAS it brings is unlimited
+        "from threadpoolctl import threadpool_info\n"
+        "seen = []\n"
+        "real = so.minimize\n"
+        "def spy(*a, **k):\n"
+        "    seen.append(max(d['num_threads'] for d in threadpool_info() if d['user_api'] == 'blas'))\n"
+        "    return real(*a, **k)\n"
+        "so.minimize = spy\n"
+        "sc = sp.Scenario((0, 0, 1, 1), (0.1, 0.1), (0.9, 0.9), [sp.Rectangle(0.4, 0.3, 0.6, 0.7)])\n"
+        "poly = np.array([[0.1, 0.1], [0.62, 0.28], [0.9, 0.9]])\n"
+        "r = smooth_certified(poly, CollisionChecker(sc), spacing=0.1, corner_offset=0.02, margin=1e-3)\n"
+        "assert seen and r.nfev > 0, (seen, r.nfev)\n"
+        "print(max(seen))\n"
+    )
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="2", OMP_NUM_THREADS="2")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split()[-1] == "1", out.stdout

@@ -36,6 +36,7 @@ same way.
 from __future__ import annotations
 
 import dataclasses
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -114,6 +115,19 @@ class FitSpec:
     seed_margin: float | None = None
     start_margin: float | None = None
     curvature_strict: bool = False
+
+
+_BLAS: list[tuple[int, Any]] = []
+
+
+def _scipy_blas() -> Any:
+    """threadpoolctl's controller of the BLAS libraries loaded, scipy.optimize's among them (found
+    once, and again whenever modules were imported since, as :func:`splinepath.plan` finds its own)."""
+    if not _BLAS or _BLAS[0][0] != len(sys.modules):
+        from threadpoolctl import ThreadpoolController
+
+        _BLAS[:] = [(len(sys.modules), ThreadpoolController())]
+    return _BLAS[0][1]
 
 
 def clearance_penalty(
@@ -378,7 +392,10 @@ def smooth_certified(
         )
         from scipy.optimize import minimize  # 0.3 s to import: only when a fit runs
 
-        res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options, bounds=box)
+        # scipy brings its own BLAS, loaded by that import: plan() limited the BLAS loaded before it
+        # to one thread, not this one, whose threads made L-BFGS-B's small products 15x slower.
+        with _scipy_blas().limit(limits=1, user_api="blas"):
+            res = minimize(fit, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", options=options, bounds=box)
         knots = fit.knots(res.x)
         nfev += fit.nfev
         rounds += 1
