@@ -69,3 +69,30 @@ def test_the_fit_runs_scipys_blas_single_threaded_in_a_fresh_process() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split()[-1] == "1", out.stdout
+
+
+def test_twenty_thousand_tiny_squares_plan_within_a_memory_budget() -> None:
+    # 20 000 squares of side 5e-4 m in a unit square (benchmarks/big_worlds.py's family): the plan's
+    # peak of Python allocations (numpy's arrays included) was 67 MB at commit time; the budget of
+    # 150 MB is about linear growth from there, far below what the 100 000 squares of issue 24
+    # reached (past 17 GB). A budget, not a timing.
+    import tracemalloc
+
+    import splinepath as sp
+
+    rng = np.random.default_rng(0)
+    side = 5e-4
+    xy = rng.uniform(0.0, 1.0 - side, (20_000, 2))
+    c = xy + side / 2
+    keep = (np.hypot(*(c - 0.005).T) > 0.005) & (np.hypot(*(c - 0.995).T) > 0.005)
+    rects = [sp.Rectangle(float(x), float(y), float(x + side), float(y + side)) for x, y in xy[keep]]
+    sc = sp.Scenario((0.0, 0.0, 1.0, 1.0), (0.005, 0.005), (0.995, 0.995), rects)
+    sp.plan(sp.bundled("3"), seed=0)  # compiled and imported outside the measurement
+    tracemalloc.start()
+    try:
+        r = sp.plan(sc, seed=0)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert r.certified
+    assert peak < 150 * 2**20, f"peak {peak / 2**20:.0f} MB"
