@@ -495,7 +495,9 @@ class CollisionChecker:
         # A circle no part of which bounds the grown union: every sample of its sector lies
         # inside another grown obstacle by half the samples' spacing, so the points between
         # the samples do too (distances are 1-Lipschitz). Ragged map walls lose most corners.
-        covered |= _buried(real, circ, self.clearance)
+        # (Asked only of the circles the probe kept.)
+        rest = ~covered
+        covered[rest] = _buried(real, _take(circ, rest), self.clearance)
         return covered
 
     def _reused_flags(self, raw: Circles, owner_ids: IntArray, covered: BoolArray) -> BoolArray:
