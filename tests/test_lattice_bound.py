@@ -409,3 +409,35 @@ def test_a_bound_for_a_start_stops_early_and_stays_below_the_full_one() -> None:
     path = tangent_search(checker, tuple(start), tuple(goal), use_lattice=True)
     plain = tangent_search(checker, tuple(start), tuple(goal), use_lattice=False)
     assert path.length == pytest.approx(plain.length, rel=1e-12)
+
+
+def _masks_one_by_one(blocked: np.ndarray) -> np.ndarray:
+    """The moves' masks point by point, move by move (the definition, as the compiled loop was)."""
+    nx, ny = blocked.shape
+    out = np.zeros((nx + 1) * (ny + 1), dtype=np.int64)
+
+    def free(i: int, j: int) -> bool:
+        return 0 <= i < nx and 0 <= j < ny and not blocked[i, j]
+
+    for i in range(nx + 1):
+        for j in range(ny + 1):
+            bits = 0
+            for m, (di, dj) in enumerate(lb._MOVE_TABLE):
+                a, b = i + di, j + dj
+                if not (0 <= a <= nx and 0 <= b <= ny):
+                    continue
+                if dj == 0:
+                    ok = free(min(i, a), j) or free(min(i, a), j - 1)
+                elif di == 0:
+                    ok = free(i, min(j, b)) or free(i - 1, min(j, b))
+                else:
+                    ok = all(free(i + ci, j + cj) for ci, cj in lb._MOVE_CELLS[m] if ci != lb._NO_CELL)
+                bits |= int(ok) << m
+            out[i * (ny + 1) + j] = bits
+    return out
+
+
+@pytest.mark.parametrize("shape", [(7, 5), (13, 17), (1, 9)])
+def test_the_moves_masks_are_their_definition(shape: tuple[int, int]) -> None:
+    blocked = np.random.default_rng(sum(shape)).random(shape) < 0.3
+    np.testing.assert_array_equal(lb._move_masks(blocked, lb._MOVE_TABLE, lb._MOVE_CELLS), _masks_one_by_one(blocked))

@@ -276,38 +276,44 @@ _NO_CELL = -(1 << 40)
 _MOVE_TABLE, _MOVE_LENGTH, _MOVE_CELLS = _move_table()
 
 
-@jit
 def _move_masks(blocked: BoolArray, moves: NDArray[np.int64], cells: NDArray[np.int64]) -> NDArray[np.int64]:
     """Which moves leave each lattice point through kept cells only (see the module's notes): bit
     ``m`` of entry ``i (ny + 1) + j`` for move ``m``; a side move needs a kept cell on either side,
-    any other every cell its segment crosses (``cells``, as :func:`_move_table` gives them)."""
+    any other every cell its segment crosses (``cells``, as :func:`_move_table` gives them).
+
+    Whole-array operations, one per move and cell it crosses: the kept cells padded by a ring of
+    blocked ones as wide as the longest move, so that a move off the lattice finds none."""
     nx, ny = blocked.shape
-    out = np.zeros((nx + 1) * (ny + 1), dtype=np.int64)
-    for i in range(nx + 1):
-        for j in range(ny + 1):
-            bits = 0
-            for m in range(moves.shape[0]):
-                di = moves[m, 0]
-                dj = moves[m, 1]
-                a, b = i + di, j + dj
-                if a < 0 or a > nx or b < 0 or b > ny:
-                    continue
-                if dj == 0:
-                    ok = _free(blocked, min(i, a), j) or _free(blocked, min(i, a), j - 1)
-                elif di == 0:
-                    ok = _free(blocked, i, min(j, b)) or _free(blocked, i - 1, min(j, b))
-                else:
-                    ok = True
-                    for k in range(cells.shape[1]):
-                        if cells[m, k, 0] == _NO_CELL:
-                            break
-                        if not _free(blocked, i + cells[m, k, 0], j + cells[m, k, 1]):
-                            ok = False
-                            break
-                if ok:
-                    bits |= 1 << m
-            out[i * (ny + 1) + j] = bits
-    return out
+    pad = int(np.abs(moves).max()) + 1
+    free = np.zeros((nx + 2 * pad, ny + 2 * pad), dtype=bool)
+    free[pad:pad + nx, pad:pad + ny] = ~blocked
+    out = np.zeros((nx + 1, ny + 1), dtype=np.int64)
+
+    def kept(ci: int, cj: int) -> BoolArray:
+        """Whether cell (i + ci, j + cj) is kept, for every lattice point (i, j)."""
+        view: BoolArray = free[pad + ci:pad + ci + nx + 1, pad + cj:pad + cj + ny + 1]
+        return view
+
+    inside_i = np.arange(nx + 1)[:, None]
+    inside_j = np.arange(ny + 1)[None, :]
+    for m in range(moves.shape[0]):
+        di, dj = int(moves[m, 0]), int(moves[m, 1])
+        # the move's end on the lattice
+        ok = ((inside_i + di >= 0) & (inside_i + di <= nx)) & ((inside_j + dj >= 0) & (inside_j + dj <= ny))
+        if dj == 0:
+            i0 = min(0, di)
+            ok = ok & (kept(i0, 0) | kept(i0, -1))
+        elif di == 0:
+            j0 = min(0, dj)
+            ok = ok & (kept(0, j0) | kept(-1, j0))
+        else:
+            for k in range(cells.shape[1]):
+                if cells[m, k, 0] == _NO_CELL:
+                    break
+                ok = ok & kept(int(cells[m, k, 0]), int(cells[m, k, 1]))
+        out |= ok.astype(np.int64) << m
+    flat: NDArray[np.int64] = out.reshape(-1)
+    return flat
 
 
 @jit
