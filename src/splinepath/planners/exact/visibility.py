@@ -112,6 +112,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+import weakref
 from dataclasses import dataclass, field
 from collections.abc import Callable
 from typing import Any
@@ -134,8 +135,12 @@ from ..._types import FloatArray
 #: in worlds of more than SHELL_MIN_CIRCLES circles whose components an earlier query has not
 #: computed yet, a search still going after this many expansions (both sides') computes them and
 #: decides connectivity (it may be exploring two large regions that a wall separates); most
-#: queries end before, and the goal's side proves a sealed pocket in the few expansions it holds
+#: queries end before, and the goal's side proves a sealed pocket in the few expansions it holds.
+#: Once the goal's sides of a checker's queries have expanded as many states in all, the next
+#: query computes them first: from then on no goal's side runs
 COMPONENTS_AFTER = 2000
+#: each checker's goal-side expansions so far, while its components are not computed
+_GOAL_SIDES: weakref.WeakKeyDictionary[CollisionChecker, int] = weakref.WeakKeyDictionary()
 #: validity tolerance, relative to the domain's diagonal
 RELATIVE_TOLERANCE = 1e-9
 #: arcs are checked at points this many radians apart
@@ -255,7 +260,9 @@ def tangent_search(
         return _found(straight, float(np.hypot(*(g_arr - s_arr))), s_arr, g_arr, graph, 0, t0)
     # connectivity first where the components are at hand; else only once the search has run long
     large = n_c > SHELL_MIN_CIRCLES
-    sep = _connectivity(checker, s_arr, g_arr, graph) if large and checker.components_ready(graph.eps) else None
+    # ... or when the goal's sides of earlier queries of the checker have cost as much as a late decision
+    due = large and _GOAL_SIDES.get(checker, 0) >= COMPONENTS_AFTER
+    sep = _connectivity(checker, s_arr, g_arr, graph) if large and (due or checker.components_ready(graph.eps)) else None
     if sep is not None and sep.verdict == "separated":
         return _separated(sep, graph, n_c, t0)
 
@@ -267,6 +274,8 @@ def tangent_search(
     # connected: no pocket to prove, the search from the start alone finds the path
     outcome, late = _bidirectional(main, back, connected=sep is not None and sep.verdict == "connected",
                                    max_expansions=max_expansions, decide=decide if large and sep is None else None)
+    if large and sep is None:
+        _GOAL_SIDES[checker] = _GOAL_SIDES.get(checker, 0) + back.expansions
     if late is not None and late.verdict == "separated":
         return _separated(late, graph, n_c, t0)
     if outcome == "start":
