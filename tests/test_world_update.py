@@ -189,3 +189,21 @@ def test_a_new_costmap_changes_only_the_cells_that_differ() -> None:
     kept = set(world.ids) & set(before)
     assert kept and all(world.obstacle(i) == before[i] for i in kept)  # the wall kept its id
     assert world.sync(new.obstacles()) == ([], [])
+
+
+def test_warm_computes_what_queries_share_up_front() -> None:
+    # enough circles for the components and the lattice (more than SHELL_MIN_CIRCLES)
+    from splinepath.planners.exact.visibility import RELATIVE_TOLERANCE, SHELL_MIN_CIRCLES
+
+    pegs = [sp.Rectangle(x, y, x + 0.01, y + 0.01) for x in np.arange(0.1, 0.9, 0.05) for y in np.arange(0.1, 0.9, 0.05)]
+    world = prepare(sp.Scenario(UNIT, START, GOAL, [sp.Rectangle(float(r.x0), float(r.y0), float(r.x1), float(r.y1))
+                                                    for r in pegs]))
+    spent = sp.warm(world, clearance=0.0)
+    checker = world.checker(0.0)
+    assert checker.tangent_circles().center.shape[0] > SHELL_MIN_CIRCLES
+    assert spent > 0 and checker.components_ready(RELATIVE_TOLERANCE * world.scenario.diagonal)
+    warmed = sp.plan(sp.Scenario(UNIT, START, GOAL), seed=0, world=world)
+    fresh = sp.plan(sp.Scenario(UNIT, START, GOAL, list(world.scenario.obstacles)), seed=0)
+    assert warmed.front_end.length == pytest.approx(fresh.front_end.length, rel=1e-12)
+    with pytest.raises(sp.errors.InputTypeError):
+        sp.warm(world.scenario)  # type: ignore[arg-type]

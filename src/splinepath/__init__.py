@@ -38,7 +38,7 @@ if TYPE_CHECKING:
     from .methods.certified.settings import CertifiedSettings
     from .methods.paper.settings import PaperSettings
     from .motion.robot import RobotModel
-    from .pipeline import make_request, plan, show_options
+    from .pipeline import make_request, plan, show_options, warm
     from .replanning import Replan, replan
     from .request import PlanRequest
     from .planners.sampling.rrt_star import RRTStarResult
@@ -71,6 +71,7 @@ _LAZY = {
     "PlanRequest": "request",
     "RobotModel": "motion.robot",
     "plan": "pipeline",
+    "warm": "pipeline",
     "replan": "replanning",
     "Replan": "replanning",
     "make_request": "pipeline",
@@ -177,5 +178,6 @@ __all__ = [
     "result_to_dict",
     "shortest_path",
     "show_options",
+    "warm",
     "write_result",
 ]

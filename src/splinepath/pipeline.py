@@ -83,6 +83,17 @@ def make_checker(
     return CollisionChecker(scenario, clearance=clearance, clearance_shape=shape)
 
 
+def warm(world: PreparedWorld, clearance: float = 0.0, shape: str = "disc") -> float:
+    """Compute up front what the exact front-end's queries on ``world`` at ``clearance`` share (its
+    circles, lattices and components), so that the first plan there costs what a later one does
+    (a robot's map loaded, before it is asked for a path). Returns the seconds spent."""
+    if not isinstance(world, PreparedWorld):
+        raise InputTypeError(f"warm() needs a PreparedWorld (splinepath.prepare(scenario)), got {type(world).__name__}")
+    from .planners.exact.visibility import warm as warm_checker
+
+    return warm_checker(make_checker(world.scenario, clearance, shape, world))
+
+
 def check_endpoints(scenario: Scenario, checker: CollisionChecker, clearance: float) -> None:
     """Refuse, with a sentence naming what is near, a start or goal that the clearance does not fit."""
     if scenario.start == scenario.goal:

@@ -127,7 +127,7 @@ from .candidate_kernels import CONE_TOLERANCE as CONE_TOLERANCE
 from .candidate_kernels import RAY_BINS as RAY_BINS
 from .candidate_kernels import TWO_PI
 from .circle_grids import ArcSamples, grown_circles
-from .lattice_bound import DistanceBound, goal_bound, lattice, ray_field
+from .lattice_bound import DistanceBound, Lattice, goal_bound, lattice, move_masks, ray_field
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
 
@@ -319,6 +319,21 @@ def _lattices(
     """The lattices that serve a world of ``n_c`` circles (see "Walls: a lattice" and "Fans"): the
     blocked cells that drop candidates, the bound on the distance to ``goal``, and the distance
     transforms that prove fans of departures blocked (each empty, or None, where it is not used)."""
+    fine, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, use_lattice)
+    bound = goal_bound(checker, bound_cells, goal, start) if with_bound else None
+    filtered: FilterArgs = (
+        (fine.blocked, *fine.origin, fine.side) if fine is not None else (np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0)
+    )
+    rays: RayArgs = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
+    if ray_cells:
+        ray_lat = lattice(checker, ray_cells)
+        rays = (ray_field(checker, ray_cells), *ray_lat.origin, ray_lat.side)
+    return filtered, bound, rays
+
+
+def _lattice_use(checker: CollisionChecker, n_c: int, use_lattice: bool | None) -> tuple[Lattice | None, bool, int, int]:
+    """Which lattices serve a world of ``n_c`` circles: the filter's (None: not used), whether the
+    bound is used and its cells, and the cells of the lattice that proves fans blocked (0: none)."""
     # Large worlds: cells proven blocked drop candidates before they are checked, and (a coarser
     # lattice) bound the distance to the goal through the free space, for the heuristic.
     wanted = n_c > LATTICE_MIN_CIRCLES if use_lattice is None else use_lattice
@@ -329,17 +344,29 @@ def _lattices(
     if use_lattice is None and blocked_share < FILTER_MIN_BLOCKED:
         fine = None
     bound_cells = min(max(BOUND_CELLS_PER_CIRCLE * n_c, BOUND_CELLS_MIN), BOUND_CELLS_MAX)
-    bound = goal_bound(checker, bound_cells, goal, start) if with_bound else None
-    filtered: FilterArgs = (
-        (fine.blocked, *fine.origin, fine.side) if fine is not None else (np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0)
-    )
     # the finer of the lattices in use proves fans of departures blocked (see the kernels' shell)
     ray_cells = (bound_cells if with_bound else FILTER_CELLS if fine is not None else 0) if n_c > RAY_MIN_CIRCLES else 0
-    rays: RayArgs = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
+    return fine, with_bound, bound_cells, ray_cells
+
+
+def warm(checker: CollisionChecker, *, components: bool = True) -> float:
+    """Compute up front what every query of ``checker`` shares, so that its first query costs what
+    a later one does: the grown circles, the lattices (blocked cells, the moves' masks, the ray
+    field) and, with ``components``, the components that decide connectivity. Returns the seconds
+    spent. (A goal's distance bound depends on the goal: each query computes its own.)"""
+    t0 = time.perf_counter()
+    eps = RELATIVE_TOLERANCE * checker.diagonal
+    n_c = grown_circles(checker, eps).n
+    _, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, None)
+    if with_bound:
+        move_masks(checker, bound_cells)
     if ray_cells:
-        ray_lat = lattice(checker, ray_cells)
-        rays = (ray_field(checker, ray_cells), *ray_lat.origin, ray_lat.side)
-    return filtered, bound, rays
+        ray_field(checker, ray_cells)
+    if components and n_c > SHELL_MIN_CIRCLES:
+        x0, y0, x1, y1 = checker.domain
+        mid = np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)])
+        checker.separation(mid, mid, eps)  # builds the components (and the border's faces)
+    return time.perf_counter() - t0
 
 
 def _separated(sep: Separation, graph: TangentGraph, n_c: int, t0: float) -> TangentPath:
