@@ -44,13 +44,13 @@ from __future__ import annotations
 import dataclasses
 import enum
 from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..world.collision import CollisionChecker
-from .._types import FloatArray
+from .._types import BoolArray, FloatArray
 
 
 
@@ -141,6 +141,43 @@ def _piece_eval(
     return pos, acc
 
 
+class _Intervals(NamedTuple):
+    """Parameter intervals of a curve's cubic pieces: local ``[lo, hi]`` on piece ``piece``."""
+
+    lo: FloatArray
+    hi: FloatArray
+    piece: NDArray[np.intp]
+
+
+def _first_intervals(spline: CubicCurve, splits: int) -> _Intervals:
+    """Every piece of ``spline`` cut into ``splits`` equal intervals."""
+    h = np.diff(spline.breakpoints)
+    frac = np.linspace(0.0, 1.0, splits + 1)
+    return _Intervals((h[:, None] * frac[None, :-1]).ravel(), (h[:, None] * frac[None, 1:]).ravel(),
+                      np.repeat(np.arange(h.size), splits))
+
+
+def _chords(spline: CubicCurve, iv: _Intervals) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The curve at both ends of each interval (the last one ending exactly at the goal knot: the
+    polynomial may round it by 1 ulp), and a bound on the curve's distance from the chord between
+    them (``h^2 / 8`` times the largest second derivative, at an end: it is linear)."""
+    coef, h = spline.coefficients, np.diff(spline.breakpoints)
+    p_lo, a_lo = _piece_eval(coef, iv.piece, iv.lo)
+    p_hi, a_hi = _piece_eval(coef, iv.piece, iv.hi)
+    last = h.size - 1
+    p_hi[(iv.piece == last) & (iv.hi == h[last])] = np.asarray(spline.knots[-1], dtype=float)
+    amax = np.maximum(np.abs(a_lo), np.abs(a_hi))
+    err: FloatArray = (iv.hi - iv.lo) ** 2 / 8.0 * np.hypot(amax[:, 0], amax[:, 1])
+    return p_lo, p_hi, err
+
+
+def _halved(iv: _Intervals, keep: BoolArray) -> _Intervals:
+    """The intervals ``keep``, each cut in two."""
+    lo, hi, piece = iv.lo[keep], iv.hi[keep], iv.piece[keep]
+    mid = 0.5 * (lo + hi)
+    return _Intervals(np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.tile(piece, 2))
+
+
 def certify(
     spline: CubicCurve,
     checker: CollisionChecker,
@@ -178,41 +215,28 @@ def certify(
     tol = 1e-7 * diag if tol is None else float(tol)
     required = checker.clearance
     t = spline.breakpoints
-    coef = spline.coefficients
-    n_pieces = t.size - 1
-    frac = np.linspace(0.0, 1.0, initial_splits + 1)
-    h = np.diff(t)
-    lo = (h[:, None] * frac[None, :-1]).ravel()
-    hi = (h[:, None] * frac[None, 1:]).ravel()
-    piece = np.repeat(np.arange(n_pieces), initial_splits)
+    iv = _first_intervals(spline, initial_splits)
     best = np.inf
     lower_done = np.inf
     n_seen = 0
     witness: tuple[float, float, float] | None = None
     status = CertificateStatus.CERTIFIED
-    last = n_pieces - 1
-    goal = np.asarray(spline.knots[-1], dtype=float)
     exhausted = True
     for _ in range(max_rounds):
-        n_seen += lo.size
-        p_lo, a_lo = _piece_eval(coef, piece, lo)
-        p_hi, a_hi = _piece_eval(coef, piece, hi)
-        # The curve ends exactly at the goal knot (the polynomial may round it by 1 ulp).
-        p_hi[(piece == last) & (hi == h[last])] = goal
+        n_seen += iv.lo.size
+        p_lo, p_hi, err = _chords(spline, iv)
         ends = np.vstack([p_lo, p_hi])
         end_clear = checker.clearance_of_points(ends)
         best = min(best, float(end_clear.min()))
         bad = ~checker.points_valid(ends)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
-            k = i % lo.size
-            s_local = float(lo[k] if i < lo.size else hi[k])
-            witness = (float(t[piece[k]] + s_local), float(ends[i, 0]), float(ends[i, 1]))
+            k = i % iv.lo.size
+            s_local = float(iv.lo[k] if i < iv.lo.size else iv.hi[k])
+            witness = (float(t[iv.piece[k]] + s_local), float(ends[i, 0]), float(ends[i, 1]))
             status = CertificateStatus.COLLISION
             lower_done = min(lower_done, float(end_clear.min()))
             break
-        amax = np.maximum(np.abs(a_lo), np.abs(a_hi))
-        err = (hi - lo) ** 2 / 8.0 * np.hypot(amax[:, 0], amax[:, 1])
         lower = checker.clearance_of_segments(p_lo, p_hi) - err
         open_ = (lower <= required) | (lower < best - tol)
         if (~open_).any():
@@ -222,9 +246,7 @@ def certify(
             break
         if 2 * int(open_.sum()) > max_intervals:
             break
-        lo, hi, piece = lo[open_], hi[open_], piece[open_]
-        mid = 0.5 * (lo + hi)
-        lo, hi, piece = np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.tile(piece, 2)
+        iv = _halved(iv, open_)
     if exhausted and status is CertificateStatus.CERTIFIED:
         # Resolution or budget exhausted: what is still open keeps its last lower bound.
         lower_done = min(lower_done, float(lower[open_].min()))
@@ -290,15 +312,7 @@ def measure_collision(
     tol = MEASURE_TOL * diag if tol is None else float(tol)
     required = checker.clearance
     t = spline.breakpoints
-    coef = spline.coefficients
-    n_pieces = t.size - 1
-    frac = np.linspace(0.0, 1.0, initial_splits + 1)
-    h = np.diff(t)
-    lo = (h[:, None] * frac[None, :-1]).ravel()
-    hi = (h[:, None] * frac[None, 1:]).ravel()
-    piece = np.repeat(np.arange(n_pieces), initial_splits)
-    goal = np.asarray(spline.knots[-1], dtype=float)
-    last = n_pieces - 1
+    iv = _first_intervals(spline, initial_splits)
     _, x_w, y_w = certificate.witness
     best = float(checker.signed_distance(np.array([[x_w, y_w]]))[0][0])
     best_at = certificate.witness
@@ -306,19 +320,15 @@ def measure_collision(
     n_seen = 0
     lower = np.zeros(0)
     for _ in range(max_rounds):
-        n_seen += lo.size
-        p_lo, a_lo = _piece_eval(coef, piece, lo)
-        p_hi, a_hi = _piece_eval(coef, piece, hi)
-        p_hi[(piece == last) & (hi == h[last])] = goal
+        n_seen += iv.lo.size
+        p_lo, p_hi, err = _chords(spline, iv)
         f_lo = checker.signed_distance(p_lo)[0]
         f_hi = checker.signed_distance(p_hi)[0]
-        for f, pts, s_loc in ((f_lo, p_lo, lo), (f_hi, p_hi, hi)):
+        for f, pts, s_loc in ((f_lo, p_lo, iv.lo), (f_hi, p_hi, iv.hi)):
             k = int(np.argmin(f))
             if f[k] < best:
                 best = float(f[k])
-                best_at = (float(t[piece[k]] + s_loc[k]), float(pts[k, 0]), float(pts[k, 1]))
-        amax = np.maximum(np.abs(a_lo), np.abs(a_hi))
-        err = (hi - lo) ** 2 / 8.0 * np.hypot(amax[:, 0], amax[:, 1])
+                best_at = (float(t[iv.piece[k]] + s_loc[k]), float(pts[k, 0]), float(pts[k, 1]))
         chord = np.hypot(*(p_hi - p_lo).T)
         lower = 0.5 * (f_lo + f_hi - chord) - err
         seg = checker.clearance_of_segments(p_lo, p_hi)
@@ -330,9 +340,7 @@ def measure_collision(
         lower = lower[open_]
         if not open_.any() or 2 * int(open_.sum()) > max_intervals:
             break
-        lo, hi, piece = lo[open_], hi[open_], piece[open_]
-        mid = 0.5 * (lo + hi)
-        lo, hi, piece = np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.tile(piece, 2)
+        iv = _halved(iv, open_)
     if lower.size:  # the budget ran out: what is still open keeps its bound
         lower_done = min(lower_done, float(lower.min()))
     return dataclasses.replace(
