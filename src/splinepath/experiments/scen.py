@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import NoPathExists, NoPathFound, ScenarioError, SplinepathError
+from ..world.validation import read_text
 
 #: the relative slack of the length test, beyond the file's rounding: the exact front-end rounds
 #: corners at 1e-9 of the diagonal, so its lengths are exact to about 1e-8 (iron harvest: 98 of 100
@@ -107,15 +108,7 @@ def read_scen(text: str, *, source: str = "") -> list[ScenQuery]:
 
 def load_scen(path: str | os.PathLike[str]) -> list[ScenQuery]:
     """Read a ``.scen`` file (:func:`read_scen`); an unreadable file is one sentence too."""
-    name = os.fspath(path)
-    try:
-        with open(name, encoding="utf-8") as f:
-            text = f.read()
-    except OSError as exc:
-        raise ScenarioError(f"cannot read scen file {name}: {exc.strerror or exc}") from None
-    except UnicodeDecodeError:
-        raise ScenarioError(f"scen file {name} is not text") from None
-    return read_scen(text, source=name)
+    return read_scen(read_text(path, "scen file", ScenarioError), source=os.fspath(path))
 
 
 @dataclass(frozen=True)

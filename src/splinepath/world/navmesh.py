@@ -53,6 +53,7 @@ import numpy as np
 from ..errors import GoalInCollision, MapError, StartInCollision
 from .scenario import Scenario
 from .shapes import Polygon
+from .validation import read_text
 from .._types import BoolArray, FloatArray, IntArray
 
 #: the versions of the format read
@@ -379,15 +380,7 @@ def load_mesh(path: str | os.PathLike[str]) -> NavMesh:
     MapError
         The file cannot be read, or is malformed (one sentence).
     """
-    name = os.fspath(path)
-    try:
-        with open(name, encoding="utf-8") as f:
-            text = f.read()
-    except OSError as exc:
-        raise MapError(f"cannot read mesh file {name}: {exc.strerror or exc}") from None
-    except UnicodeDecodeError:
-        raise MapError(f"mesh file {name} is not text") from None
-    return read_mesh(text, source=name)
+    return read_mesh(read_text(path, "mesh file", MapError), source=os.fspath(path))
 
 
 # -- scenarios ---------------------------------------------------------------

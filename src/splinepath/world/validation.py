@@ -17,11 +17,12 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+import os
 from collections.abc import Iterable, Mapping
 
 import numpy as np
 
-from ..errors import InputTypeError, PrecisionError, SettingsError
+from ..errors import InputTypeError, PrecisionError, SettingsError, SplinepathError
 
 #: Seeds are whole numbers in [0, 2**63).
 SEED_LIMIT = 2**63
@@ -245,3 +246,16 @@ def check_precision(
             f"too coarse for a domain {diag:.3g} m across (need {RESOLUTION:g} of it): "
             "shift the coordinates so that the domain lies near the origin"
         )
+
+
+def read_text(path: str | os.PathLike[str], what: str, error: type[SplinepathError]) -> str:
+    """The text of the file ``path`` (a ``what``: "mesh file", ...), or ``error`` in one sentence
+    when it cannot be read or is not text."""
+    name = os.fspath(path)
+    try:
+        with open(name, encoding="utf-8") as f:
+            return f.read()
+    except OSError as exc:
+        raise error(f"cannot read {what} {name}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise error(f"{what} {name} is not text") from None
