@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -18,16 +17,10 @@ from splinepath.motion import RobotModel, trajectory_of
 from splinepath.motion.stream_limits import MAX_STREAM_SAMPLES, check_rate, min_duration, stream_size
 from splinepath.curves.spline import PathSpline
 
+from .test_motion_cli import FAST, TINY
+
 runner = CliRunner()
 
-TINY: dict[str, Any] = {
-    "name": "tiny",
-    "domain": [0, 0, 1, 1],
-    "start": [0.1, 0.1],
-    "goal": [0.9, 0.9],
-    "obstacles": [{"type": "rectangle", "bounds": [0.4, 0.4, 0.6, 0.6]}],
-}
-FAST = ["--rrt-iterations", "300", "--seed", "1"]
 ROBOT = ["--v-max", "2", "--a-max", "4"]
 
 
