@@ -70,11 +70,10 @@ from _judge import Judge  # noqa: E402
 import splinepath  # noqa: E402
 from splinepath import plan  # noqa: E402
 from splinepath.errors import ScenarioError, SplinepathError  # noqa: E402
-from splinepath.experiments.scen import ScenQuery, load_scen, within  # noqa: E402
+from splinepath.experiments.scen import ScenQuery, load_scen, mesh_world, within  # noqa: E402
 from splinepath.planners import PlannerStatus, get_planner  # noqa: E402
 from splinepath.planners.exact.visibility import circumscribed_polyline, tangent_search  # noqa: E402
-from splinepath.world.collision import prepare  # noqa: E402
-from splinepath.world.navmesh import check_on_mesh, load_mesh, scenario_from_mesh  # noqa: E402
+from splinepath.world.navmesh import check_on_mesh, load_mesh  # noqa: E402
 
 PLANNER_NAMES = ("exact", "certified", "epf", "astar", "theta_star", "gcs")
 #: a peer's length within this of the exact one (relative) is the same length
@@ -134,11 +133,7 @@ def pick(queries: list[ScenQuery], limit: int | None, spread: bool) -> list[Scen
 # -- ours ---------------------------------------------------------------------
 def ours(mesh: Any, first: ScenQuery) -> tuple[Runner, Runner, Any, Any]:
     t0 = time.perf_counter()
-    inside = mesh.interior_points(2)
-    base = scenario_from_mesh(mesh, inside[0], inside[1])
-    world = prepare(base)
-    base.check_precision()
-    world.precision_checked = True
+    base, world = mesh_world(mesh)
     checker = world.checker(0.0)
     tangent_search(checker, np.asarray(first.start), np.asarray(first.goal))
     prepare_s = time.perf_counter() - t0

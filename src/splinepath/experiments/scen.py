@@ -22,11 +22,17 @@ import os
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import NoPathExists, NoPathFound, ScenarioError, SplinepathError
 from ..world.validation import read_text
+
+if TYPE_CHECKING:
+    from ..world.collision import PreparedWorld
+    from ..world.navmesh import NavMesh
+    from ..world.scenario import Scenario
 
 #: the relative slack of the length test, beyond the file's rounding: the exact front-end rounds
 #: corners at 1e-9 of the diagonal, so its lengths are exact to about 1e-8 (iron harvest: 98 of 100
@@ -159,6 +165,20 @@ class ScenBatch:
     prepare_s: float
 
 
+def mesh_world(mesh: NavMesh) -> tuple[Scenario, PreparedWorld]:
+    """A scenario of ``mesh`` (its ends two points inside it, for queries to replace) and its world,
+    prepared, its coordinates' precision checked once for every query."""
+    from ..world.collision import prepare
+    from ..world.navmesh import scenario_from_mesh
+
+    inside = mesh.interior_points(2)
+    base = scenario_from_mesh(mesh, inside[0], inside[1])
+    world = prepare(base)
+    base.check_precision()
+    world.precision_checked = True
+    return base, world
+
+
 def run_scen(
     mesh: object,
     queries: Sequence[ScenQuery],
@@ -181,17 +201,12 @@ def run_scen(
     from ..pipeline import plan
     from ..planners.base import PlannerStatus
     from ..planners.registry import planner_info
-    from ..world.collision import prepare
-    from ..world.navmesh import NavMesh, check_on_mesh, scenario_from_mesh
+    from ..world.navmesh import NavMesh, check_on_mesh
 
     if not isinstance(mesh, NavMesh):
         raise ScenarioError(f"run_scen needs a NavMesh, got {type(mesh).__name__}")
     t0 = time.perf_counter()
-    inside = mesh.interior_points(2)
-    base = scenario_from_mesh(mesh, inside[0], inside[1])
-    world = prepare(base)
-    base.check_precision()
-    world.precision_checked = True
+    base, world = mesh_world(mesh)
     checker = world.checker(0.0)
     prepare_s = time.perf_counter() - t0
     rows: list[ScenRow] = []
