@@ -79,20 +79,16 @@ def _tail(spline: PathSpline, u: float) -> PiecewiseCubic:
 
 def _nearest_param(spline: PathSpline, point: FloatArray) -> tuple[float, float]:
     """The parameter of the point of ``spline`` nearest ``point``, and the distance (dense samples, then
-    a golden-section refinement about the best)."""
+    scipy's bounded scalar minimization between the best sample's neighbours)."""
+    from scipy.optimize import minimize_scalar
+
     u = np.linspace(0.0, spline.duration, 4001)
-    d = np.hypot(*(spline(u) - point).T)
-    k = int(np.argmin(d))
-    lo, hi = u[max(k - 1, 0)], u[min(k + 1, u.size - 1)]
-    g = (math.sqrt(5.0) - 1.0) / 2.0
-    for _ in range(60):
-        m1, m2 = hi - g * (hi - lo), lo + g * (hi - lo)
-        if np.hypot(*(spline(m1) - point)) <= np.hypot(*(spline(m2) - point)):
-            hi = m2
-        else:
-            lo = m1
-    best = 0.5 * (lo + hi)
-    return float(best), float(np.hypot(*(spline(best) - point)))
+    k = int(np.argmin(np.hypot(*(spline(u) - point).T)))
+    lo, hi = float(u[max(k - 1, 0)]), float(u[min(k + 1, u.size - 1)])
+    res = minimize_scalar(lambda x: float(np.hypot(*(spline(x) - point))), bounds=(lo, hi), method="bounded",
+                          options={"xatol": 1e-12 * max(spline.duration, 1.0)})
+    best = float(res.x)
+    return best, float(np.hypot(*(spline(best) - point)))
 
 
 def replan(
