@@ -4,6 +4,7 @@ free cells that prove two ends connected."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -47,7 +48,7 @@ def test_segment_box_distances_are_shapelys() -> None:
 
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 10_000),
-       edits=st.lists(st.sampled_from(["add", "add far", "remove", "move"]), min_size=1, max_size=6),
+       edits=st.lists(st.sampled_from(["add", "add far", "remove", "move", "restore"]), min_size=1, max_size=6),
        clearance=st.sampled_from([0.0, 0.008]))
 def test_a_kept_answer_is_the_search_of_the_world_as_it_is(seed: int, edits: list[str], clearance: float) -> None:
     """After each edit the query is asked again of the prepared world's checker: its answer (kept
@@ -57,13 +58,21 @@ def test_a_kept_answer_is_the_search_of_the_world_as_it_is(seed: int, edits: lis
     checker = world.checker(clearance)
     first = tangent_search(checker, START, GOAL)
     assert tangent_search(checker, START, GOAL).expansions == 0  # asked again: kept
+    shape_of: dict[int, Any] = {}
+    removed: list[int] = []
     for edit in edits:
         ids = world.ids
-        if edit.startswith("add") or not ids:
+        if edit == "restore" and removed:  # an obstacle removed earlier, back as it was (its id again)
+            k = removed.pop()
+            assert world.update(add=[shape_of[k]]) == [k]
+        elif edit.startswith("add") or edit == "restore" or not ids:
             shape = _boxes(rng, 1, 0.01 if edit == "add far" else 0.08)[0]
             world.update(add=[shape])
         elif edit == "remove":
-            world.update(remove=[int(rng.choice(ids))])
+            k = int(rng.choice(ids))
+            shape_of[k] = world.obstacle(k)
+            removed.append(k)
+            world.update(remove=[k])
         else:
             world.update(replace={int(rng.choice(ids)): _boxes(rng, 1)[0]})
         got = tangent_search(checker, START, GOAL)
@@ -217,6 +226,46 @@ def test_an_obstacle_that_comes_and_goes_brings_the_first_answer_back() -> None:
     assert back.expansions == 0 and back.length == first.length
     # an obstacle of the first world removed: freed space, searched again (here no shorter)
     world.update(remove=[world.ids[0]])
+    again = tangent_search(checker, START, GOAL)
+    fresh = tangent_search(CollisionChecker(sp.Scenario(UNIT, START, GOAL, list(world.scenario.obstacles)),
+                                            clearance=0.005), START, GOAL)
+    assert again.length == pytest.approx(fresh.length, rel=1e-9)
+
+
+def test_an_obstacle_of_the_map_that_goes_and_comes_back_brings_the_first_answer_back() -> None:
+    """An obstacle of the first world removed (searched again: free space grew), then added back
+    exactly as it was: it gets its id back, and the first answer holds again, unsearched. Added
+    back moved a hair, it is a new obstacle, and the search runs."""
+    rng = np.random.default_rng(3)
+    world = prepare(sp.Scenario(UNIT, START, GOAL, _boxes(rng, 30)))
+    checker = world.checker(0.005)
+    first = tangent_search(checker, START, GOAL)
+    pts = np.asarray(first.points)
+
+    def gap(ob: sp.Rectangle) -> float:  # from the obstacle's box to the path's points
+        return float(np.hypot(np.maximum(0, np.maximum(ob.x0 - pts[:, 0], pts[:, 0] - ob.x1)),
+                              np.maximum(0, np.maximum(ob.y0 - pts[:, 1], pts[:, 1] - ob.y1))).min())
+
+    i = min(world.ids, key=lambda k: gap(world.obstacle(k)))  # one the path wraps
+    shape = world.obstacle(i)
+    world.update(remove=[i])
+    assert tangent_search(checker, START, GOAL).expansions > 0  # free space grew: searched
+    assert world.update(add=[shape]) == [i]  # back as it was: its id again
+    back = tangent_search(checker, START, GOAL)
+    assert back.expansions == 0 and back.length == first.length
+    # through sync (a new costmap without the cell, then with it again), the same
+    obstacles = list(world.scenario.obstacles)
+    j = world.ids[7]
+    assert world.sync([ob for ob in obstacles if ob != world.obstacle(j)]) == ([], [j])
+    assert world.sync(obstacles) == ([j], [])
+    assert tangent_search(checker, START, GOAL).expansions == 0
+    # a shape not equal to the one removed is new: a new id, searched
+    k = world.ids[9]
+    gone = world.obstacle(k)
+    assert isinstance(gone, sp.Rectangle)
+    world.update(remove=[k])
+    (new,) = world.update(add=[sp.Rectangle(gone.x0 + 1e-6, gone.y0, gone.x1, gone.y1)])
+    assert new != k
     again = tangent_search(checker, START, GOAL)
     fresh = tangent_search(CollisionChecker(sp.Scenario(UNIT, START, GOAL, list(world.scenario.obstacles)),
                                             clearance=0.005), START, GOAL)

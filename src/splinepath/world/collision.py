@@ -96,6 +96,8 @@ class WorldChange(NamedTuple):
     removed_ids: tuple[int, ...] = ()
     #: the ids of the rows of ``added`` (the moved obstacles keep theirs)
     added_ids: tuple[int, ...] = ()
+    #: those of ``added_ids`` back exactly as they were when removed (same shape, their old id)
+    restored_ids: tuple[int, ...] = ()
 
 
 @dataclass
@@ -106,7 +108,13 @@ class ChangesSince:
     obstacle added since and removed again leaves no trace: the world is that world again there."""
 
     added: dict[int, FloatArray] = field(default_factory=dict)
-    removed: list[FloatArray] = field(default_factory=list)
+    #: the boxes of that world's obstacles removed or moved (id -> box; unnamed ones keyed apart)
+    gone: dict[int, FloatArray] = field(default_factory=dict)
+
+    @property
+    def removed(self) -> list[FloatArray]:
+        """The boxes of that world's obstacles removed or moved."""
+        return list(self.gone.values())
 
     def fold(self, change: WorldChange) -> None:
         boxes = np.asarray(change.boxes, dtype=float).reshape(-1, 4)
@@ -114,14 +122,20 @@ class ChangesSince:
         removed = boxes[: boxes.shape[0] - added.shape[0]]  # the change lists the added last
         named = len(change.removed_ids) == removed.shape[0] and len(change.added_ids) == added.shape[0]
         for k, box in enumerate(removed):
-            if named and change.removed_ids[k] in self.added:
-                del self.added[change.removed_ids[k]]
+            i = change.removed_ids[k] if named else -next(_UNNAMED)
+            if i in self.added:
+                del self.added[i]
             else:
-                self.removed.append(box)
+                self.gone[i] = box
         if change.freed and not removed.shape[0]:  # freed, but no box to say where
-            self.removed.append(np.array([-math.inf, -math.inf, math.inf, math.inf]))
+            self.gone[-next(_UNNAMED)] = np.array([-math.inf, -math.inf, math.inf, math.inf])
+        restored = set(change.restored_ids) if named else set()
         for k, box in enumerate(added):
-            self.added[change.added_ids[k] if named else -next(_UNNAMED)] = box  # (unnamed: a key of its own)
+            i = change.added_ids[k] if named else -next(_UNNAMED)  # (unnamed: a key of its own)
+            if i in restored and i in self.gone:
+                del self.gone[i]  # back as it was in that world
+            else:
+                self.added[i] = box
 
     def added_boxes(self) -> FloatArray:
         """The boxes of the obstacles added since, shape (A, 4)."""
@@ -134,6 +148,19 @@ class ChangesSince:
 
 #: keys for added boxes of a change that names no ids (each one new)
 _UNNAMED = itertools.count(1)
+
+
+def _shape_key(ob: Any) -> Any:
+    """A shape as a dictionary key: itself when hashable (equal shapes, equal keys), else its repr."""
+    try:
+        hash(ob)
+        return ob
+    except TypeError:
+        return repr(ob)
+
+
+#: how many removed shapes a prepared world remembers, to give one added again its old id
+KEPT_DEPARTED = 4096
 
 
 #: what a cache keyed by a checker does when its world changes: called with the checker (already
@@ -175,6 +202,9 @@ class PreparedWorld:
         self.scenario = scenario
         self._ids: list[int] = list(range(len(scenario.obstacles)))
         self._next_id = len(self._ids)
+        #: the shapes removed lately (their key -> id, the last :data:`KEPT_DEPARTED`): one added
+        #: again exactly as it was gets its id back (a costmap's cell that flickers)
+        self._departed: OrderedDict[Any, int] = OrderedDict()
         self._builder = self._lower(scenario.obstacles)
         self._checkers: OrderedDict[tuple[float, str], CollisionChecker] = OrderedDict()
         #: every checker of this world still alive (kept or not, made here or by CollisionChecker):
@@ -223,7 +253,9 @@ class PreparedWorld:
         self, add: Iterable[Any] = (), remove: Iterable[int] = (), replace: Mapping[int, Any] | None = None,
     ) -> list[int]:
         """Change the obstacles: remove those of ids ``remove``, put ``replace[id]`` in place of the
-        obstacle ``id`` (a move), add ``add`` (shapes or their mappings). Returns the new obstacles' ids.
+        obstacle ``id`` (a move), add ``add`` (shapes or their mappings). Returns the new obstacles' ids:
+        a shape added exactly as one removed earlier (equal, one of the last :data:`KEPT_DEPARTED`
+        removed) gets that one's id back, and what was kept of the world it was in holds again there.
 
         The checkers made so far (kept or not, while alive) stay valid and see the new world; what they and the planners keep is
         dropped or patched where the change touches it (the boxes of the obstacles removed and
@@ -237,22 +269,34 @@ class PreparedWorld:
                 raise ScenarioError(f"the world has no obstacle of id {i!r}")
         if len(set(gone)) < len(gone) or set(gone) & set(moved):
             raise ScenarioError("an obstacle id is given twice (remove, replace)")
+        gone_set = set(gone)
         new_shapes = [as_obstacle(o, len(self._ids) + k) for k, o in enumerate(add)]
+        returning: dict[int, int] = {}  # position in new_shapes -> the id it had
+        for k, ob in enumerate(new_shapes):
+            back = self._departed.get(_shape_key(ob))
+            if back is not None and back not in known and back not in returning.values():
+                returning[k] = back
         moved_shapes = {i: as_obstacle(o, i) for i, o in moved.items()}
         changed = [self.obstacle(i).bounds for i in gone + list(moved)]
         changed += [ob.bounds for ob in list(moved_shapes.values()) + new_shapes]
         obstacles: list[Shape] = []
         ids: list[int] = []
         for i, ob in zip(self._ids, self.scenario.obstacles):
-            if i in gone:
+            if i in gone_set:
                 continue
             obstacles.append(moved_shapes.get(i, ob))
             ids.append(i)
-        new_ids = list(range(self._next_id, self._next_id + len(new_shapes)))
+        new_ids: list[int] = []
+        next_id = self._next_id
+        for k in range(len(new_shapes)):
+            if k in returning:
+                new_ids.append(returning[k])
+            else:
+                new_ids.append(next_id)
+                next_id += 1
         obstacles += new_shapes
         ids += new_ids
-        self._next_id += len(new_shapes)
-        keep = np.array([i not in gone for i in self._ids], dtype=bool)
+        keep = np.array([i not in gone_set for i in self._ids], dtype=bool)
         bounds = np.vstack([self.scenario.obstacle_bounds()[keep],
                             np.array([ob.bounds for ob in new_shapes], dtype=float).reshape(-1, 4)])
         for k, i in enumerate(ids[: int(keep.sum())]):  # the moved ones' new boxes
@@ -260,7 +304,6 @@ class PreparedWorld:
                 bounds[k] = moved_shapes[i].bounds
         # the old obstacles' primitives renumbered, the moved and added ones lowered: as a fresh
         # lowering of every obstacle would give, without lowering the 10 000 cells of a map again
-        gone_set = set(gone)
         new_index = np.full(len(self._ids), -1, dtype=np.int64)
         lowered: list[tuple[int, Shape]] = []
         position = 0
@@ -276,14 +319,24 @@ class PreparedWorld:
         builder = self._builder.renumbered(new_index, lowered)
         new_tuple = tuple(obstacles)
         remember_checked(new_tuple, bounds)  # every shape checked: the new scenario need not again
+        departing = [(_shape_key(ob), i) for i, ob in zip(self._ids, self.scenario.obstacles) if i in gone_set]
         self.scenario = dataclasses.replace(self.scenario, obstacles=new_tuple)  # (may refuse: nothing changed)
+        self._next_id = next_id
+        for k in returning:
+            del self._departed[_shape_key(new_shapes[k])]
+        for key, i in departing:
+            self._departed[key] = i
+            self._departed.move_to_end(key)
+        while len(self._departed) > KEPT_DEPARTED:
+            self._departed.popitem(last=False)
         self._builder = builder
         self._ids = ids
         self.precision_checked = False
         self.version += 1
         added = np.array([ob.bounds for ob in list(moved_shapes.values()) + new_shapes], dtype=float).reshape(-1, 4)
         change = WorldChange(np.asarray(changed, dtype=float).reshape(-1, 4), freed=bool(gone or moved), added=added,
-                             removed_ids=tuple(gone + list(moved)), added_ids=tuple(list(moved_shapes) + new_ids))
+                             removed_ids=tuple(gone + list(moved)), added_ids=tuple(list(moved_shapes) + new_ids),
+                             restored_ids=tuple(returning.values()))
         checkers = list(self._alive)
         for checker in checkers:  # every checker sees the new world before any cache is patched
             checker._see_new_world(change)
@@ -298,19 +351,12 @@ class PreparedWorld:
         new costmap: ``world.sync(new_map.obstacles())``). Returns the ids added and removed."""
         wanted = [as_obstacle(o, k) for k, o in enumerate(obstacles)]
 
-        def key(ob: Shape) -> Any:
-            try:
-                hash(ob)
-                return ob
-            except TypeError:
-                return repr(ob)
-
         have: dict[Any, list[int]] = {}
         for i, ob in zip(self._ids, self.scenario.obstacles):
-            have.setdefault(key(ob), []).append(i)
+            have.setdefault(_shape_key(ob), []).append(i)
         add: list[Shape] = []
         for ob in wanted:
-            ids = have.get(key(ob))
+            ids = have.get(_shape_key(ob))
             if ids:
                 ids.pop()
             else:
