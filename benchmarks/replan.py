@@ -1,6 +1,6 @@
 """Replanning on a prepared world that changes (issue 24): edits + replans against planning from scratch.
 
-    python benchmarks/replan.py [--map warehouse] [--radius 0.2] [--edits 10] [--seed 0]
+    python benchmarks/replan.py [--map warehouse] [--radius 0.2] [--edits 10] [--seed 0] [--flicker]
 
 The map: the synthetic warehouse (or depot) of ``benchmarks/make_maps.py``, written to a
 temporary folder. A start and goal far apart in its largest room; the world is prepared and the
@@ -9,6 +9,11 @@ obstacle of 0.4 x 0.4 m added in free space near the current path's middle, and 
 added removed), then the same query replanned on the updated world, timed; every replan's
 front-end length is compared with a plan from scratch on a fresh world with the same obstacles
 (its time too, so the saving shows). Prints a Markdown table and the medians.
+
+``--flicker``: the edits are instead a costmap cell that flickers: alternately the map's obstacle
+nearest the current path removed (free space grows: the path may shorten), and that one put back
+exactly as it was (``world.update`` gives it its id back, and the answers of the world it was in
+hold again).
 """
 
 from __future__ import annotations
@@ -40,6 +45,7 @@ def main() -> None:
     ap.add_argument("--edits", type=int, default=10)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--no-scratch", action="store_true", help="skip the plans from scratch (their times)")
+    ap.add_argument("--flicker", action="store_true", help="remove the map's obstacle nearest the path, then put it back")
     args = ap.parse_args()
     import subprocess
 
@@ -68,12 +74,32 @@ def main() -> None:
     print("\n| edit | update, ms | replan, ms | from scratch, s | front-end length, m | equal | certified |")
     print("|---|---|---|---|---|---|---|")
     added: list[int] = []
+    away: list[tuple[int, object]] = []
     rows = []
     path = cold.path
     checker = world.checker(args.radius)
     for k in range(args.edits):
         t0 = time.perf_counter()
-        if k % 2 == 0 or not added:
+        if args.flicker and k % 2 == 0:
+            pts = np.asarray(path)[:: max(1, len(path) // 400)]
+            every = np.asarray(world.ids)
+            mine = every < len(sc.obstacles)  # the map's own obstacles
+            ids, lo = every[mine], world.scenario.obstacle_bounds()[mine]
+            gap = np.full(len(ids), np.inf)
+            for q in pts:  # box-to-point distances, the nearest over the path's points
+                d = np.hypot(np.maximum(0, np.maximum(lo[:, 0] - q[0], q[0] - lo[:, 2])),
+                             np.maximum(0, np.maximum(lo[:, 1] - q[1], q[1] - lo[:, 3])))
+                gap = np.minimum(gap, d)
+            i = int(ids[int(np.argmin(gap))])
+            away.append((i, world.obstacle(i)))
+            world.update(remove=[i])
+            what = "remove a map obstacle"
+        elif args.flicker:
+            i, shape = away.pop()
+            (back,) = world.update(add=[shape])
+            assert back == i
+            what = "put it back"
+        elif k % 2 == 0 or not added:
             for _ in range(200):  # a free spot beside the path's middle, clear of the ends
                 c = path[len(path) // 2] + rng.uniform(-1.5, 1.5, 2)
                 box = sp.Rectangle(float(c[0]) - 0.2, float(c[1]) - 0.2, float(c[0]) + 0.2, float(c[1]) + 0.2)

@@ -281,8 +281,10 @@ class PreparedWorld:
         changed += [ob.bounds for ob in list(moved_shapes.values()) + new_shapes]
         obstacles: list[Shape] = []
         ids: list[int] = []
+        departing: list[tuple[int, Shape]] = []
         for i, ob in zip(self._ids, self.scenario.obstacles):
             if i in gone_set:
+                departing.append((i, ob))
                 continue
             obstacles.append(moved_shapes.get(i, ob))
             ids.append(i)
@@ -319,12 +321,12 @@ class PreparedWorld:
         builder = self._builder.renumbered(new_index, lowered)
         new_tuple = tuple(obstacles)
         remember_checked(new_tuple, bounds)  # every shape checked: the new scenario need not again
-        departing = [(_shape_key(ob), i) for i, ob in zip(self._ids, self.scenario.obstacles) if i in gone_set]
         self.scenario = dataclasses.replace(self.scenario, obstacles=new_tuple)  # (may refuse: nothing changed)
         self._next_id = next_id
         for k in returning:
             del self._departed[_shape_key(new_shapes[k])]
-        for key, i in departing:
+        for i, ob in departing:
+            key = _shape_key(ob)
             self._departed[key] = i
             self._departed.move_to_end(key)
         while len(self._departed) > KEPT_DEPARTED:
