@@ -22,7 +22,11 @@ refused, for all):
   the same checker, at ``--resolution`` (default 1, a grid map's cell, with
   ``--cell-centres``; else the planners' own default, the longer side / 200);
 * ``gcs``: Drake's GCS (``splinepath.planners.peers.gcs``, the ``gcs``
-  extra); skipped with a line when pydrake is absent.
+  extra) on its own IRIS regions (budget 40); skipped with a line when pydrake is absent;
+* ``gcs_faces``: the same GCS on the mesh's own convex faces as its regions (complete: they
+  cover the free space), each kept ``1e-4 x`` the domain's diagonal off the walls (the edges it
+  shares with no other face), joined where two faces share an edge; for meshes of a few hundred
+  faces (Drake's convex relaxation grows with them).
 
 Prepare time: ours is the world (obstacles from the mesh, ``prepare``, the
 precision check, the checker) plus the first query (which builds the
@@ -75,7 +79,7 @@ from splinepath.planners import PlannerStatus, get_planner  # noqa: E402
 from splinepath.planners.exact.visibility import circumscribed_polyline, tangent_search  # noqa: E402
 from splinepath.world.navmesh import check_on_mesh, load_mesh  # noqa: E402
 
-PLANNER_NAMES = ("exact", "certified", "epf", "astar", "theta_star", "gcs")
+PLANNER_NAMES = ("exact", "certified", "epf", "astar", "theta_star", "gcs", "gcs_faces")
 #: a peer's length within this of the exact one (relative) is the same length
 LENGTH_RTOL = 1e-6
 
@@ -213,12 +217,12 @@ def epf_runner(free: Any, first: ScenQuery) -> Runner | str:
 
 
 # -- grid planners and GCS ------------------------------------------------------
-def registry_runner(name: str, label: str, checker: Any, **kw: Any) -> Runner:
-    planner = get_planner(name)
+def registry_runner(name: str, label: str, checker: Any, planner: str | None = None, **kw: Any) -> Runner:
+    planner_fn = get_planner(planner or name)
 
     def query(q: ScenQuery) -> Answer:
         t = time.perf_counter()
-        res = planner(checker, np.asarray(q.start), np.asarray(q.goal), **kw)
+        res = planner_fn(checker, np.asarray(q.start), np.asarray(q.goal), **kw)
         dt = time.perf_counter() - t
         if res.status is PlannerStatus.FOUND:
             return Answer("found", polyline_length(res.path), res.path, dt)
@@ -237,6 +241,65 @@ def gcs_runner(checker: Any) -> Runner | str:
 
     r = registry_runner("gcs", "Drake GCS (IRIS regions, budget 40)", checker, rng=0)
     r.version = version("drake")
+    return r
+
+
+def face_regions(mesh: Any, margin: float) -> tuple[list[Any], Any]:
+    """The traversable faces, each kept ``margin`` off its walls, and the pairs that share an edge."""
+    idx = np.flatnonzero(mesh.traversable)
+    sides: dict[tuple[int, int], list[int]] = {}
+    loops = []
+    for k, f in enumerate(idx):
+        vs = mesh.face_vertices[mesh.face_start[f]:mesh.face_start[f + 1]]
+        loops.append(vs)
+        for a, b in zip(vs, np.roll(vs, -1)):
+            sides.setdefault((min(int(a), int(b)), max(int(a), int(b))), []).append(k)
+    on_wall = {v for key, ks in sides.items() if len(ks) == 1 for v in key}
+    regions = []
+
+    def cut(poly: Any, o: Any, n: Any, big: float) -> Any:  # keep the side of the line through o that n points to
+        d = np.array([n[1], -n[0]])
+        return poly.intersection(shapely.Polygon([o - big * d, o + big * d, o + big * d + big * n, o - big * d + big * n]))
+
+    for vs in loops:
+        pts = mesh.vertices[vs]
+        if shapely.Polygon(pts).exterior.is_ccw is False:
+            vs, pts = vs[::-1], pts[::-1]
+        poly = shapely.Polygon(pts)
+        big = 10.0 * (np.ptp(pts, axis=0).max() + margin)
+        centre = pts.mean(axis=0)
+        walls = [len(sides[(min(int(a), int(b)), max(int(a), int(b)))]) == 1 for a, b in zip(vs, np.roll(vs, -1))]
+        for k, (p, q) in enumerate(zip(pts, np.roll(pts, -1, axis=0))):
+            if walls[k]:  # shared with no other face: a wall, kept off by the margin
+                d = (q - p) / np.hypot(*(q - p))
+                n = np.array([-d[1], d[0]])  # inward (counter-clockwise outline)
+                poly = cut(poly, p + margin * n, n, big)
+            if int(vs[k]) in on_wall and not walls[k] and not walls[k - 1]:  # a wall touches this corner only
+                n = (centre - p) / np.hypot(*(centre - p))
+                poly = cut(poly, p + margin * n, n, big)
+        if poly.area > 0:
+            regions.append(np.asarray(orient(poly, 1.0).exterior.coords)[:-1])
+        else:
+            regions.append(None)
+    keep = [k for k, r in enumerate(regions) if r is not None]
+    renum = {k: i for i, k in enumerate(keep)}
+    pairs = sorted({(renum[ks[0]], renum[ks[1]]) for ks in sides.values() if len(ks) == 2
+                    and ks[0] in renum and ks[1] in renum})
+    return [regions[k] for k in keep], np.array(pairs, dtype=np.int64).reshape(-1, 2)
+
+
+def gcs_faces_runner(checker: Any, mesh: Any) -> Runner | str:
+    try:
+        import pydrake  # noqa: F401
+    except ImportError:
+        return "GCS on the faces: skipped (pydrake not installed: pip install -e '.[gcs]')"
+    from importlib.metadata import version
+
+    t = time.perf_counter()
+    regions, pairs = face_regions(mesh, 1e-4 * checker.diagonal)
+    r = registry_runner("gcs_faces", f"Drake GCS on the mesh's {len(regions)} faces", checker, rng=0,
+                        regions=regions, region_edges=pairs, planner="gcs")
+    r.version, r.prepare_s = version("drake"), time.perf_counter() - t
     return r
 
 
@@ -381,6 +444,9 @@ def main(argv: list[str] | None = None) -> int:
             runners.append(registry_runner(name, f"{label}, cell {res}", checker, **kw))
         elif name == "gcs":
             r = gcs_runner(checker)
+            runners.append(r) if isinstance(r, Runner) else notes.append(r)
+        elif name == "gcs_faces":
+            r = gcs_faces_runner(checker, mesh)
             runners.append(r) if isinstance(r, Runner) else notes.append(r)
     judge = Judge(free, checker)
     answers: dict[str, list[Answer]] = {r.name: [] for r in runners}

@@ -13,6 +13,7 @@ import pytest
 import shapely
 
 from splinepath import CollisionChecker, Scenario, SplinepathError
+from splinepath.errors import SettingsError
 from splinepath.verify.certificate import CertificateStatus, certify
 from splinepath.curves.piecewise import PiecewiseCubic
 from splinepath.planners import PlannerStatus, get_planner
@@ -205,3 +206,35 @@ def test_its_polyline_seeds_the_certified_fit(drake: None) -> None:
 
     res = plan(bundled(4), seed=0, planner="gcs")
     assert res.collision_free
+
+
+# -- given regions (a navigation mesh's faces) -----------------------------------
+def test_given_regions_are_used_checked_and_joined(drake: None) -> None:
+    sc = make_scenario([(0.4, 0.0, 0.6, 0.6)], start=(0.1, 0.3), goal=(0.9, 0.3))
+    checker = CollisionChecker(sc)
+    # three convex pieces around the box: left, over it, right (each overlapping the next)
+    left = [(0.01, 0.01), (0.39, 0.01), (0.39, 0.99), (0.01, 0.99)]
+    top = [(0.3, 0.61), (0.7, 0.61), (0.7, 0.99), (0.3, 0.99)]
+    right = [(0.61, 0.01), (0.99, 0.01), (0.99, 0.99), (0.61, 0.99)]
+    res = get_planner("gcs")(checker, sc.start, sc.goal, rng=0, regions=[left, top, right])
+    assert res.status is PlannerStatus.FOUND, res.reason
+    assert res.info["regions"] == "given" and res.info["n_regions"] == 3
+    assert res.certificate is not None and res.certificate.status is CertificateStatus.CERTIFIED
+    assert checker.segments_valid(res.path[:-1], res.path[1:]).all()
+    # without the piece over the box the regions do not join: not found, and never "no path"
+    res = get_planner("gcs")(checker, sc.start, sc.goal, rng=0, regions=[left, right])
+    assert res.status is PlannerStatus.BUDGET_EXHAUSTED
+    res = get_planner("gcs")(checker, (0.5, 0.8), sc.goal, rng=0, regions=[left, right])
+    assert res.status is PlannerStatus.BUDGET_EXHAUSTED and "start lies in none" in res.reason
+
+
+@pytest.mark.parametrize("region,match", [
+    ([(0.01, 0.01), (0.99, 0.01), (0.99, 0.99), (0.01, 0.99)], "region 0 of gcs is not free"),
+    ([(0.45, 0.45), (0.55, 0.45), (0.55, 0.55)], "region 0 of gcs is not free"),  # wholly inside the box
+    ([(0.0, 0.0), (0.3, 0.0), (0.1, 0.1), (0.3, 0.3), (0.0, 0.3)], "not a convex polygon"),
+    ([(0.0, 0.0), (0.3, 0.0)], r"an \(n >= 3, 2\) array"),
+])
+def test_bad_given_regions_are_refused_by_name(drake: None, region: list[tuple[float, float]], match: str) -> None:
+    sc = make_scenario([(0.4, 0.4, 0.6, 0.6)], start=(0.1, 0.1), goal=(0.2, 0.2))
+    with pytest.raises(SettingsError, match=match):
+        get_planner("gcs")(CollisionChecker(sc), sc.start, sc.goal, rng=0, regions=[region])

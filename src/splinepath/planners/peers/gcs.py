@@ -49,6 +49,13 @@ otherwise ``DIVERGED`` with the certificate's verdict.
 
 ``budget``: the most IRIS regions (default 40); the box decomposition has
 no budget (it is exact).
+
+**Given regions** (``regions=``): convex polygons the caller already has, for
+example a navigation mesh's traversable faces kept a margin off its walls
+(``benchmarks/peers.py``). Each is checked by our checker as IRIS's are (its
+outline valid, no obstacle inside) and refused with an error naming it
+otherwise; regions that intersect are joined (Drake's own test). They are not
+known to cover the free space, so a failure is never ``NO_PATH``.
 """
 
 from __future__ import annotations
@@ -57,7 +64,7 @@ import contextlib
 import dataclasses
 import logging
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -293,6 +300,33 @@ def _region_clear(geo: Any, region: Any, a: FloatArray, b: FloatArray, checker: 
     return not (inner @ a.T <= b).all(axis=1).any()
 
 
+def _piece_points(pieces: ConvexPieces) -> FloatArray:
+    """A point inside every convex obstacle piece, shape (P, 2)."""
+    return np.vstack([(pieces.boxes[:, :2] + pieces.boxes[:, 2:]) / 2, pieces.discs[:, :2].reshape(-1, 2),
+                      *[q.mean(axis=0, keepdims=True) for q in pieces.polygons]])
+
+
+def _given_regions(geo: Any, polygons: Sequence[Any], checker: CollisionChecker, pieces: ConvexPieces) -> list[Any]:
+    """The caller's convex polygons as Drake sets, each checked free by our checker."""
+    inner = _piece_points(pieces)
+    out: list[Any] = []
+    for k, poly in enumerate(polygons):
+        v = np.asarray(poly, dtype=float)
+        if v.ndim != 2 or v.shape[0] < 3 or v.shape[1] != 2 or not np.isfinite(v).all():
+            raise SettingsError(f"region {k} of gcs must be an (n >= 3, 2) array of finite vertices, got shape {v.shape}")
+        w = np.roll(v, -1, axis=0) - v
+        cross = w[:, 0] * np.roll(w, -1, axis=0)[:, 1] - w[:, 1] * np.roll(w, -1, axis=0)[:, 0]
+        if not ((cross >= 0).all() or (cross <= 0).all()) or abs(cross.sum()) == 0.0:
+            raise SettingsError(f"region {k} of gcs is not a convex polygon of positive area")
+        region = geo.HPolyhedron(geo.VPolytope(v.T))
+        if not _region_clear(geo, region, region.A(), region.b(), checker, inner):
+            raise SettingsError(f"region {k} of gcs is not free: an obstacle crosses its outline or lies inside it")
+        out.append(region)
+    if not out:
+        raise SettingsError("regions of gcs is empty")
+    return out
+
+
 def _iris_regions(
     geo: Any, checker: CollisionChecker, pieces: ConvexPieces, s: FloatArray, g: FloatArray,
     rng: np.random.Generator, max_regions: int, coverage: float, samples: int, margin: float, window: int,
@@ -317,8 +351,7 @@ def _iris_regions(
     dom = pieces.domain + np.array([m, m, -m, -m])
     domain = geo.HPolyhedron.MakeBox(dom[:2], dom[2:])
     obstacles, aabb = _iris_obstacles(geo, pieces, m)
-    inner = np.vstack([(pieces.boxes[:, :2] + pieces.boxes[:, 2:]) / 2, pieces.discs[:, :2].reshape(-1, 2),
-                       *[q.mean(axis=0, keepdims=True) for q in pieces.polygons]])  # a point in each piece
+    inner = _piece_points(pieces)
     # Many pieces: each region grows inside a window about its seed, among the pieces that reach
     # into it (exact: the region lies in the window, and every piece meeting the window is there).
     half = 0.5 * float(max(dom[2] - dom[0], dom[3] - dom[1])) * min(1.0, float(np.sqrt(window / max(len(obstacles), 1))))
@@ -417,8 +450,10 @@ def gcs(
     samples: int = 4000,
     max_rounded_paths: int = 5,
     window: int = 40,
+    regions: Sequence[Any] | None = None,
+    region_edges: Any = None,
 ) -> PlannerResult:
-    """Drake's GCS through exact free boxes (box worlds) or IRIS regions (elsewhere), certified.
+    """Drake's GCS through exact free boxes (box worlds), IRIS regions (elsewhere) or given regions, certified.
 
     Parameters
     ----------
@@ -446,6 +481,13 @@ def gcs(
         IRIS: with more convex pieces than this, each region grows in a window
         about its seed holding about this many on average (IRIS's time grows with
         the pieces it separates from).
+    regions : sequence of array_like, shape (n_i, 2), optional
+        Convex polygons (vertices in either order) in the free space, used instead of boxes or
+        IRIS; each must be free by the checker (:class:`~splinepath.errors.SettingsError` names
+        the first that is not, or that is not a convex polygon of positive area).
+    region_edges : array_like of int, shape (E, 2), optional
+        With ``regions``: the pairs of regions that meet (both directions are joined); default
+        Drake's test of every pair (quadratic in the regions).
 
     Returns
     -------
@@ -490,7 +532,23 @@ def gcs(
     # -- regions
     t_reg = time.perf_counter()
     edges: IntArray | None = None
-    if is_box_world(pieces):
+    if regions is not None:
+        given = _given_regions(geo, regions, checker, pieces)
+        regions = given
+        held = [any(r.PointInSet(p) for r in given) for p in (s, g)]
+        info.update(regions="given", n_regions=len(given), margin=0.0)
+        if region_edges is not None:
+            pairs = np.asarray(region_edges, dtype=np.int64).reshape(-1, 2)
+            if pairs.size and (pairs.min() < 0 or pairs.max() >= len(given)):
+                raise SettingsError(f"region_edges of gcs must name regions 0..{len(given) - 1}")
+            edges = np.vstack([pairs, pairs[:, ::-1]])
+        if not all(held):
+            info["regions_s"] = time.perf_counter() - t_reg
+            return result(PlannerStatus.BUDGET_EXHAUSTED,
+                          f"the {'start' if not held[0] else 'goal'} lies in none of the {len(given)} given regions")
+    elif region_edges is not None:
+        raise SettingsError("region_edges of gcs needs regions")
+    elif is_box_world(pieces):
         exact = world_boxes(checker, 0.0)
         assert exact is not None
         labels = _components(exact.shape[0], box_adjacency(exact))
