@@ -31,6 +31,8 @@ from .errors import (
 
 if TYPE_CHECKING:
     from .verify.certificate import Certificate, CertificateStatus, certify
+    from .verify.footprint import FootprintCertificate, certify_footprint
+    from .world.shapes.footprint import Footprint
     from .world.collision import CollisionChecker, PreparedWorld, prepare
     from .io.files import load_scenario, result_to_dict, write_result
     from .planners.exact.optimum import OptimalPath, shortest_path
@@ -54,6 +56,9 @@ _LAZY = {
     "Certificate": "verify.certificate",
     "CertificateStatus": "verify.certificate",
     "certify": "verify.certificate",
+    "certify_footprint": "verify.footprint",
+    "FootprintCertificate": "verify.footprint",
+    "Footprint": "world.shapes.footprint",
     "CollisionChecker": "world.collision",
     "PreparedWorld": "world.collision",
     "prepare": "world.collision",
@@ -143,6 +148,8 @@ __all__ = [
     "Certificate",
     "Circle",
     "CertifiedSettings",
+    "Footprint",
+    "FootprintCertificate",
     "CertificateStatus",
     "CollisionChecker",
     "GoalInCollision",
@@ -171,6 +178,7 @@ __all__ = [
     "bundled",
     "bundled_names",
     "certify",
+    "certify_footprint",
     "load_scenario",
     "make_request",
     "plan",

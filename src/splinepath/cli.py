@@ -478,6 +478,9 @@ def check(
     allow_unknown: Annotated[Optional[bool], typer.Option("--allow-unknown/--unknown-is-obstacle", help="A map's unknown cells free, as the plan had them (default: the scenario's allow_unknown, else obstacles).")] = None,
     costmap: Annotated[Optional[bool], typer.Option("--costmap/--no-costmap", help="The map's image holds Nav2 costmap values, as the plan read it (default: the YAML's costmap key).")] = None,
     keepout: Annotated[Optional[list[Path]], typer.Option(help="A Nav2 keep-out mask (map_server YAML) whose zones the path must keep out of, as of obstacles; repeatable.")] = None,
+    footprint: Annotated[Optional[str], typer.Option(help="A robot footprint \"[[x, y], ...]\" (metres, robot frame, Nav2's form): its area swept along the curve, heading the tangent, is checked too.")] = None,
+    start_yaw: Annotated[Optional[float], typer.Option(help="With --footprint: the heading before the robot drives off (radians): the turn in place is checked.")] = None,
+    goal_yaw: Annotated[Optional[float], typer.Option(help="With --footprint: the heading to turn to in place at the goal (radians).")] = None,
 ) -> None:
     """Check a planned path against its scenario, independently of the planner (shapely + scipy).
 
@@ -492,6 +495,7 @@ def check(
         report = check_files(
             scenario, result, clearance=clearance, shape=None if disc is None else ("disc" if disc else "square"),
             start=start, goal=goal, allow_unknown=allow_unknown, costmap=costmap, keepout=keepout or (),
+            footprint=footprint, start_yaw=start_yaw, goal_yaw=goal_yaw,
         )
     except (SplinepathError, ValueError, TypeError) as exc:
         _fail_with(exc)

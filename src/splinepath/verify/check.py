@@ -108,6 +108,8 @@ class CheckReport:
     violation: tuple[float, float] | None
     length: float
     n_intervals: int
+    #: with a footprint: its swept hulls' check (:mod:`.check_footprint`), else None
+    footprint: Any = None
 
     def summary(self) -> str:
         """One line: verdict, figures, and the violation point if any."""
@@ -117,6 +119,8 @@ class CheckReport:
             f"{head} | clearance {self.clearance:g} ({self.shape}) | curve min clearance "
             f"{self.min_clearance:.4g} (proven >= {lower}) | dense path min clearance "
             f"{self.dense_min_clearance:.4g} | length {self.length:.4f} | {self.n_intervals} intervals"
+            + ("" if self.footprint is None else f" | footprint swept min clearance {self.footprint.min_clearance:.4g} "
+               f"({self.footprint.n_poses} poses, step {self.footprint.step:.2g} m)")
         )
 
 
@@ -459,6 +463,9 @@ def check_result(
     *,
     clearance: float | None = None,
     shape: str | None = None,
+    footprint: Any = None,
+    start_yaw: float | None = None,
+    goal_yaw: float | None = None,
 ) -> CheckReport:
     """Check a result mapping (``splinepath plan --output``'s JSON) against a scenario mapping.
 
@@ -470,6 +477,10 @@ def check_result(
         Default: the result's ``"clearance"`` (0 if absent).
     shape : {"square", "disc"}, optional
         Default: the result's ``"clearance_shape"`` ("square" if absent).
+    footprint : list of [x, y] or Nav2's string form, optional
+        A robot footprint (robot frame): its area swept along the curve, heading the tangent, is
+        checked too (:func:`~splinepath.verify.check_footprint.check_swept_footprint`), with the
+        in-place turns from ``start_yaw`` and to ``goal_yaw`` (radians) when given.
 
     Raises
     ------
@@ -508,6 +519,17 @@ def check_result(
     if dense_bad is not None:
         problems.append(f"the dense path {word} an obstacle or leaves the domain near ({dense_bad[0]:.6g}, {dense_bad[1]:.6g})")
         violation = violation or dense_bad
+    swept = None
+    if footprint is not None:
+        from ..world.shapes.footprint import Footprint
+        from .check_footprint import check_swept_footprint
+
+        swept = check_swept_footprint(world, dist, spline, params, Footprint.parse(footprint).points,
+                                      start_yaw=start_yaw, goal_yaw=goal_yaw)
+        if swept.violation is not None:
+            x, y, yaw = swept.violation
+            problems.append(f"the footprint {word} an obstacle or leaves the domain near the pose ({x:.6g}, {y:.6g}, "
+                            f"yaw {yaw:.4g} rad)")
     seg = np.diff(dense, axis=0)
     return CheckReport(
         ok=not problems,
@@ -520,13 +542,15 @@ def check_result(
         violation=violation,
         length=float(np.hypot(seg[:, 0], seg[:, 1]).sum()),
         n_intervals=n_int,
+        footprint=swept,
     )
 
 
 def check_files(
     scenario: str | Path, result: str | Path, *, clearance: float | None = None, shape: str | None = None,
     start: Sequence[float] | None = None, goal: Sequence[float] | None = None, allow_unknown: bool | None = None,
-    costmap: bool | None = None, keepout: Sequence[str | Path] = (),
+    costmap: bool | None = None, keepout: Sequence[str | Path] = (), footprint: Any = None,
+    start_yaw: float | None = None, goal_yaw: float | None = None,
 ) -> CheckReport:
     """:func:`check_result` on a scenario file (or bundled name/number) and a result JSON file.
 
@@ -546,7 +570,8 @@ def check_files(
         own = sc.get("obstacles") or []
         if isinstance(own, Sequence) and not isinstance(own, (str, bytes)):  # else _world's error names it
             sc = {**sc, "obstacles": list(own) + zones}
-    return check_result(sc, _read_mapping(result, "result"), clearance=clearance, shape=shape)
+    return check_result(sc, _read_mapping(result, "result"), clearance=clearance, shape=shape, footprint=footprint,
+                        start_yaw=start_yaw, goal_yaw=goal_yaw)
 
 
 def keepout_obstacles(mask: str | Path) -> list[dict[str, Any]]:

@@ -29,6 +29,7 @@ import numpy as np
 from ..errors import ScenarioError
 from ..geometry import queries
 from ..geometry.queries import segment_free, scratch_for
+from ..geometry.inside import piece_points, polygons_hold_points
 from ..geometry.regions import Regions, Separation
 from ..geometry.world import (
     Circles,
@@ -464,6 +465,8 @@ class CollisionChecker:
         #: after an update: the old raw circles, their covered flags, their owners' ids, the changed boxes
         self._circle_reuse: tuple[Circles, BoolArray, IntArray, FloatArray] | None = None
         self._regions: dict[float, Regions] = {}
+        #: a point of every obstacle primitive and their KD-tree (:meth:`polygons_clearance`)
+        self._piece_tree: tuple[FloatArray, Any] | None = None
         prepared._alive.add(self)  # (last: only a checker made whole sees updates)
 
     @property
@@ -488,6 +491,7 @@ class CollisionChecker:
         self._circles = None
         self._circle_flags = None
         self._regions = {}
+        self._piece_tree = None
 
     @property
     def n_obstacles(self) -> int:
@@ -707,6 +711,31 @@ class CollisionChecker:
                 square=self.clearance_shape == "square", eps=eps,
             )
         return self._regions[eps].separation(np.asarray(start, dtype=float), np.asarray(goal, dtype=float))
+
+    def polygons_clearance(self, polygons: FloatArray) -> FloatArray:
+        """Smallest clearance over every point of each closed polygon (its inside too), exact.
+
+        ``polygons`` shape (K, m, 2): K polygons of m vertices each (any orientation; a footprint
+        posed K times). Returns shape (K,), metres: the smallest :meth:`clearance_of_segments` of
+        its edges, and 0 when an obstacle lies inside it without meeting its outline.
+        """
+        polys = np.ascontiguousarray(polygons, dtype=np.float64)
+        k_n, m = polys.shape[0], polys.shape[1]
+        a = polys.reshape(-1, 2)
+        b = np.roll(polys, -1, axis=1).reshape(-1, 2)
+        out: FloatArray = self.clearance_of_segments(a, b).reshape(k_n, m).min(axis=1)
+        if self._piece_tree is None:
+            from scipy.spatial import cKDTree
+
+            pts = piece_points(self._world)
+            self._piece_tree = (pts, cKDTree(pts) if pts.shape[0] else None)
+        pts, tree = self._piece_tree
+        if tree is not None:
+            open_ = out > 0.0
+            if open_.any():
+                held = polygons_hold_points(polys[open_], pts, tree)
+                out[np.flatnonzero(open_)[held]] = 0.0
+        return out
 
     def convex_pieces(self) -> ConvexPieces:
         """The world as convex pieces and the distances to keep from them (see :class:`ConvexPieces`).

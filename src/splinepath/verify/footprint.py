@@ -1,0 +1,321 @@
+"""The swept-area certificate: a polygon footprint, driven along a cubic curve, proven clear.
+
+A differential-drive robot drives forward along the curve, its heading the curve's tangent, and
+may turn in place at the start (from ``start_yaw``) and at the goal (to ``goal_yaw``), the
+shorter way round. This module decides whether *every point of the footprint, over the whole
+continuous motion*, keeps the required clearance from every obstacle and stays in the domain:
+the turns included, and obstacles small enough to sit wholly inside the footprint.
+
+Method (branch and bound on the curve parameter, as :mod:`.certificate` does for a disc)
+----------------------------------------------------------------------------------------
+On a parameter interval ``[a, b]`` of a cubic piece, with ``m`` its middle:
+
+* the curve stays within ``e = (b - a)^2 / 8 |c''|max`` of its chord ``S = [c(a), c(b)]``
+  (the disc certificate's bound);
+* the heading ``theta = atan2(c')`` stays within ``dtheta = (b - a) / 2 * max |theta'|`` of
+  ``theta(m)``, with ``|theta'| = |c' x c''| / |c'|^2 <= (|x'| |y''| + |y'| |x''|)max / vmin^2``
+  and ``vmin = |c'(m)| - (b - a) / 2 |c''|max`` (no bound, and the interval is cut, while
+  ``vmin <= 0``);
+* so a footprint point ``p`` (robot frame), at ``c(t) + R(theta(t)) p``, lies within
+  ``e + |p| dtheta`` of ``c_S + R(theta(m)) p`` for a point ``c_S`` of the chord: the swept
+  area lies within ``delta = e + rho dtheta`` (``rho`` the footprint's largest ``|p|``) of the
+  footprint at heading ``theta(m)`` swept along the chord, ``F ⊕ S``.
+
+``F ⊕ S`` is the union of the footprint at both ends and the parallelograms its edges sweep
+(any simple polygon: a point of ``F ⊕ S`` in neither end copy lies on an edge's sweep). Its
+clearance is computed exactly by the checker (:meth:`~splinepath.world.collision.CollisionChecker.polygons_clearance`:
+every edge's exact segment clearance, and 0 when an obstacle lies inside), and clearance is
+1-Lipschitz, so every point of the swept area keeps at least ``clearance(F ⊕ S) - delta``. An
+interval whose bound exceeds the required clearance is proven; the footprint at an interval's
+end, at its true heading, that does not keep it is a witness of collision; every other interval
+is halved. An in-place turn is cut into heading intervals the same way (``delta = rho`` times half
+the interval's angle; the region the footprint at the middle heading).
+
+Guarantee: CERTIFIED only when every interval is proven. COLLISION only with a witness pose.
+A motion that grazes the clearance more closely than the budget resolves is UNDECIDED, never
+called safe.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..world.collision import CollisionChecker
+from ..world.shapes.footprint import Footprint
+from .._types import FloatArray
+from .certificate import CertificateStatus, CubicCurve, Intervals, first_intervals, halved
+
+__all__ = ["FootprintCertificate", "FootprintWitness", "certify_footprint", "curve_heading"]
+
+
+@dataclass(frozen=True)
+class FootprintWitness:
+    """Where the footprint fails: the pose, the footprint point nearest the obstacle and the obstacle.
+
+    ``s`` is the curve's parameter (an in-place turn's is that of its end: 0 or the last);
+    ``yaw`` the heading there; ``point`` the world point of the posed footprint found nearest
+    an obstacle (sampled along its nearest edge: for the report, not for the proof) and
+    ``body_point`` the same point in the robot's frame; ``obstacle`` the index of the nearest
+    obstacle in the scenario (-1: the domain's border); ``clearance`` the posed footprint's exact
+    clearance there (metres; 0 when an obstacle is inside it).
+    """
+
+    s: float
+    x: float
+    y: float
+    yaw: float
+    point: tuple[float, float]
+    body_point: tuple[float, float]
+    obstacle: int
+    clearance: float
+    turning: bool
+
+
+@dataclass(frozen=True)
+class FootprintCertificate:
+    """The outcome of :func:`certify_footprint`.
+
+    ``min_clearance``: the smallest exact clearance of the footprint at the poses examined (an
+    upper bound on the motion's minimum); ``min_clearance_lower``: the proven lower bound of the
+    swept area's clearance (CERTIFIED, UNDECIDED); ``witness``: where it fails (COLLISION);
+    ``n_intervals``: intervals examined; ``tol``: the bracket aimed at on the minimum.
+    """
+
+    status: CertificateStatus
+    required_clearance: float
+    min_clearance: float
+    min_clearance_lower: float
+    witness: FootprintWitness | None
+    n_intervals: int
+    tol: float
+
+    @property
+    def collision_free(self) -> bool:
+        """True only when the whole swept area is proven to keep the clearance."""
+        return self.status is CertificateStatus.CERTIFIED
+
+
+def _derivs(coef: FloatArray, piece: Any, d: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Position, first and second derivative of pieces ``piece`` at local parameters ``d``."""
+    c0, c1, c2, c3 = (coef[k, piece] for k in range(4))
+    dd = d[:, None]
+    pos = ((c0 * dd + c1) * dd + c2) * dd + c3
+    vel = (3.0 * c0 * dd + 2.0 * c1) * dd + c2
+    acc = 6.0 * c0 * dd + 2.0 * c1
+    return pos, vel, acc
+
+
+def curve_heading(curve: CubicCurve, s: Any) -> FloatArray:
+    """The heading (the tangent's angle, radians) of ``curve`` at parameters ``s``."""
+    t = np.asarray(curve.breakpoints, dtype=float)
+    s = np.atleast_1d(np.asarray(s, dtype=float))
+    piece = np.clip(np.searchsorted(t, s, side="right") - 1, 0, t.size - 2)
+    _, vel, _ = _derivs(np.asarray(curve.coefficients, dtype=float), piece, s - t[piece])
+    out: FloatArray = np.arctan2(vel[:, 1], vel[:, 0])
+    return out
+
+
+def _abs_max_quadratic(c0: FloatArray, c1: FloatArray, c2: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
+    """max |3 c0 d^2 + 2 c1 d + c2| over d in [lo, hi], per row and coordinate (c's shape (K, 2))."""
+    def f(d: FloatArray) -> FloatArray:
+        out: FloatArray = np.abs((3.0 * c0 * d + 2.0 * c1) * d + c2)
+        return out
+
+    lo2, hi2 = lo[:, None], hi[:, None]
+    best = np.maximum(f(lo2), f(hi2))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v = np.where(c0 != 0.0, -c1 / (3.0 * c0), lo2)
+    inside = (v > lo2) & (v < hi2)
+    return np.where(inside, np.maximum(best, f(np.where(inside, v, lo2))), best)
+
+
+def _swept_polygons(fp: Footprint, pa: FloatArray, pb: FloatArray, yaw: FloatArray) -> FloatArray:
+    """Per interval, the footprint at ``yaw`` at both chord ends and its edges' sweeps along the
+    chord, shape (K, n + 2, m, 2) with m = max(n, 4) (short polygons padded by repeating their last
+    vertex: a repeated vertex adds a zero-length edge and leaves the even-odd rule unchanged)."""
+    fa = fp.posed(pa[:, 0], pa[:, 1], yaw)  # (K, n, 2)
+    fb = fp.posed(pb[:, 0], pb[:, 1], yaw)
+    k_n, n = fa.shape[0], fa.shape[1]
+    m = max(n, 4)
+    out = np.empty((k_n, n + 2, m, 2))
+    out[:, 0, :n], out[:, 0, n:] = fa, fa[:, -1:]
+    out[:, 1, :n], out[:, 1, n:] = fb, fb[:, -1:]
+    nxt = np.roll(np.arange(n), -1)
+    par = np.stack([fa, fa[:, nxt], fb[:, nxt], fb], axis=2)  # (K, n, 4, 2)
+    out[:, 2:, :4] = par
+    out[:, 2:, 4:] = par[:, :, 3:4]
+    return out
+
+
+def _region_clearance(checker: CollisionChecker, polys: FloatArray) -> FloatArray:
+    """The smallest exact clearance over the union of each row's polygons, shape (K,)."""
+    k_n, g = polys.shape[0], polys.shape[1]
+    out: FloatArray = checker.polygons_clearance(polys.reshape(k_n * g, *polys.shape[2:])).reshape(k_n, g).min(axis=1)
+    return out
+
+
+def _witness(checker: CollisionChecker, fp: Footprint, s: float, x: float, y: float, yaw: float,
+             turning: bool) -> FootprintWitness:
+    posed = fp.posed(x, y, yaw)[0]
+    clr = float(checker.polygons_clearance(posed[None])[0])
+    a, b = posed, np.roll(posed, -1, axis=0)
+    edge_clr = checker.clearance_of_segments(a, b)
+    reach = checker.clearance + 1e-9 * checker.diagonal + 1e-12
+    if edge_clr.min() <= checker.clearance or clr > 0.0:  # an edge comes too near: its nearest point
+        edge = int(np.argmin(edge_clr))
+        u = np.linspace(0.0, 1.0, 65)[:, None]
+        pts = a[edge] + u * (b[edge] - a[edge])
+        point = pts[int(np.argmin(checker.clearance_of_points(pts)))]
+        near = checker.nearest_obstacles((float(point[0]), float(point[1])), max(clr, 0.0) + reach)
+    else:  # an obstacle inside the footprint, its outline clear: that obstacle's point nearest the robot's
+        prox = checker.proximity(np.array([[x, y]]), fp.radius + reach, border=False)
+        k = int(np.argmin(prox.distance)) if prox.distance.size else -1
+        point = np.array([x, y]) - (prox.distance[k] * prox.gradient[k] if k >= 0 else 0.0)
+        near = [int(prox.obstacle[k])] if k >= 0 else []
+    c, sn = math.cos(yaw), math.sin(yaw)
+    dx, dy = point[0] - x, point[1] - y
+    body = (c * dx + sn * dy, -sn * dx + c * dy)
+    return FootprintWitness(s, x, y, yaw, (float(point[0]), float(point[1])), (float(body[0]), float(body[1])),
+                            near[0] if near else -1, clr, turning)
+
+
+def _turn_delta(a: float, b: float) -> float:
+    """The signed shorter turn from heading ``a`` to ``b``, in (-pi, pi]."""
+    d = math.remainder(b - a, 2.0 * math.pi)
+    return math.pi if d == -math.pi else d
+
+
+def certify_footprint(
+    curve: CubicCurve,
+    checker: CollisionChecker,
+    footprint: Any,
+    *,
+    start_yaw: float | None = None,
+    goal_yaw: float | None = None,
+    tol: float | None = None,
+    initial_splits: int = 8,
+    max_rounds: int = 40,
+    max_intervals: int = 1 << 16,
+) -> FootprintCertificate:
+    """Decide whether the footprint, driven along ``curve`` (heading its tangent) with in-place
+    turns from ``start_yaw`` and to ``goal_yaw`` (when given), keeps ``checker.clearance``.
+
+    Parameters
+    ----------
+    curve : CubicCurve
+        The path (:class:`~splinepath.curves.spline.PathSpline` or any cubic pieces).
+    checker : CollisionChecker
+        Its ``clearance`` is the clearance every footprint point keeps (0: touching is a collision).
+    footprint : Footprint or its vertices
+        In the robot's frame (:class:`~splinepath.world.shapes.footprint.Footprint`).
+    start_yaw, goal_yaw : float, radians, optional
+        The robot's heading before it drives off and after it arrives; None: the curve's own.
+    tol : float, metres, optional
+        Bracket aimed at on the minimum clearance (default 1e-4 x the domain's diagonal).
+    initial_splits, max_rounds, max_intervals
+        As :func:`~splinepath.verify.certificate.certify`: intervals per piece (and per quarter
+        turn) to start from, halvings at most, open intervals at most in a round.
+
+    Returns
+    -------
+    FootprintCertificate
+    """
+    fp = Footprint.parse(footprint)
+    diag = checker.scenario.diagonal
+    tol = 1e-4 * diag if tol is None else float(tol)
+    required = checker.clearance
+    rho = fp.radius
+    t = np.asarray(curve.breakpoints, dtype=float)
+    coef = np.asarray(curve.coefficients, dtype=float)
+    goal_knot = np.asarray(curve.knots[-1], dtype=float)
+    h_last = t[-1] - t[-2]
+    iv: Intervals = first_intervals(curve, initial_splits)
+    ends = (curve_heading(curve, [t[0]])[0], curve_heading(curve, [t[-1]])[0])
+    turns: list[tuple[float, FloatArray, float, float]] = []  # (s, where, from, by)
+    if start_yaw is not None:
+        turns.append((float(t[0]), np.asarray(curve.knots[0], dtype=float), float(start_yaw),
+                      _turn_delta(float(start_yaw), float(ends[0]))))
+    if goal_yaw is not None:
+        turns.append((float(t[-1]), goal_knot, float(ends[1]), _turn_delta(float(ends[1]), float(goal_yaw))))
+    # heading intervals of the turns: (turn index, from, to)
+    tv = [(k, fr + by * j / n, fr + by * (j + 1) / n) for k, (_, _, fr, by) in enumerate(turns)
+          for n in [max(1, int(math.ceil(abs(by) / (math.pi / 2) * initial_splits)))] if by != 0.0
+          for j in range(n)]
+    turn_idx = np.array([v[0] for v in tv], dtype=np.int64)
+    turn_lo = np.array([v[1] for v in tv], dtype=float)
+    turn_hi = np.array([v[2] for v in tv], dtype=float)
+    best, lower_done, n_seen = math.inf, math.inf, 0
+    witness: FootprintWitness | None = None
+    status = CertificateStatus.CERTIFIED
+    lower_all = np.zeros(0)
+    open_all = np.zeros(0, dtype=bool)
+    for _ in range(max_rounds):
+        k_c, k_t = iv.lo.size, turn_lo.size
+        n_seen += k_c + k_t
+        # -- the curve's intervals
+        p_lo, v_lo, a_lo = _derivs(coef, iv.piece, iv.lo)
+        p_hi, v_hi, a_hi = _derivs(coef, iv.piece, iv.hi)
+        p_hi[(iv.piece == t.size - 2) & (iv.hi == h_last)] = goal_knot
+        mid = 0.5 * (iv.lo + iv.hi)
+        _, v_m, _ = _derivs(coef, iv.piece, mid)
+        half = 0.5 * (iv.hi - iv.lo)
+        amax = np.maximum(np.abs(a_lo), np.abs(a_hi))  # |x''|, |y''| max (linear)
+        c0, c1, c2 = (coef[k, iv.piece] for k in range(3))
+        vmax = _abs_max_quadratic(c0, c1, c2, iv.lo, iv.hi)
+        vmin = np.hypot(*v_m.T) - half * np.hypot(*amax.T)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rate = (vmax[:, 0] * amax[:, 1] + vmax[:, 1] * amax[:, 0]) / vmin**2
+        dtheta = np.where(vmin > 0.0, np.minimum(half * rate, 2.0), 2.0)
+        delta = (iv.hi - iv.lo) ** 2 / 8.0 * np.hypot(*amax.T) + rho * dtheta
+        yaw_m = np.arctan2(v_m[:, 1], v_m[:, 0])
+        region = _region_clearance(checker, _swept_polygons(fp, p_lo, p_hi, yaw_m))
+        # -- the turns' intervals
+        where = np.array([turns[k][1] for k in turn_idx], dtype=float).reshape(-1, 2)
+        t_mid = 0.5 * (turn_lo + turn_hi)
+        t_region = checker.polygons_clearance(fp.posed(where[:, 0], where[:, 1], t_mid)) if k_t else np.zeros(0)
+        t_delta = rho * 0.5 * np.abs(turn_hi - turn_lo)
+        # -- exact poses at the ends: witnesses and the smallest clearance seen
+        yaw_lo, yaw_hi = np.arctan2(v_lo[:, 1], v_lo[:, 0]), np.arctan2(v_hi[:, 1], v_hi[:, 0])
+        pose_x = np.concatenate([p_lo[:, 0], p_hi[:, 0], where[:, 0], where[:, 0]])
+        pose_y = np.concatenate([p_lo[:, 1], p_hi[:, 1], where[:, 1], where[:, 1]])
+        pose_yaw = np.concatenate([yaw_lo, yaw_hi, turn_lo, turn_hi])
+        exact = checker.polygons_clearance(fp.posed(pose_x, pose_y, pose_yaw))
+        best = min(best, float(exact.min()))
+        bad = np.flatnonzero(exact <= required)
+        if bad.size:
+            i = int(bad[0])
+            if i < 2 * k_c:
+                k = i % k_c
+                s = float(t[iv.piece[k]] + (iv.lo[k] if i < k_c else iv.hi[k]))
+                turning = False
+            else:
+                k = (i - 2 * k_c) % k_t
+                s, turning = turns[int(turn_idx[k])][0], True
+            witness = _witness(checker, fp, s, float(pose_x[i]), float(pose_y[i]), float(pose_yaw[i]), turning)
+            status = CertificateStatus.COLLISION
+            lower_done = min(lower_done, float(exact.min()))
+            break
+        lower_all = np.concatenate([region - delta, t_region - t_delta])
+        open_all = (lower_all <= required) | (lower_all < best - tol)
+        if (~open_all).any():
+            lower_done = min(lower_done, float(lower_all[~open_all].min()))
+        if not open_all.any():
+            break
+        if 2 * int(open_all.sum()) > max_intervals:
+            break
+        iv = halved(iv, open_all[:k_c])
+        keep = open_all[k_c:]
+        t_mid = t_mid[keep]
+        turn_idx = np.tile(turn_idx[keep], 2)
+        turn_lo, turn_hi = np.concatenate([turn_lo[keep], t_mid]), np.concatenate([t_mid, turn_hi[keep]])
+    if status is CertificateStatus.CERTIFIED and open_all.any():
+        lower_done = min(lower_done, float(lower_all[open_all].min()))
+        if (lower_all[open_all] <= required).any():
+            status = CertificateStatus.UNDECIDED
+    return FootprintCertificate(status=status, required_clearance=required, min_clearance=best,
+                                min_clearance_lower=min(lower_done, best), witness=witness,
+                                n_intervals=n_seen, tol=tol)

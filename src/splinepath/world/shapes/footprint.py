@@ -1,0 +1,77 @@
+"""A robot's footprint: a simple polygon in the robot's frame, posed along a path.
+
+Nav2's convention: metres, x forward, y to the left, the origin at the point the path follows
+(``footprint: "[[0.45, 0.25], [-0.45, 0.25], [-0.45, -0.25], [0.45, -0.25]]"``). Convex or not,
+either orientation; the ring closes by itself. Not an obstacle kind (no ``"type"``): the robot's
+own shape, read from ``robot: footprint:`` or ``--footprint``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ...errors import ScenarioError
+from ..._types import FloatArray
+from .polygon import _open_ring, _ring_problem
+from .values import point_list
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """A simple polygon in the robot's frame (metres), counter-clockwise once built."""
+
+    vertices: tuple[tuple[float, float], ...]
+
+    def __post_init__(self) -> None:
+        verts = _open_ring(point_list(self.vertices, "footprint", at_least=3))
+        problem = _ring_problem(verts)
+        if problem:
+            raise ScenarioError(f"footprint {problem}")
+        xy = np.asarray(verts, dtype=float)
+        area2 = float(np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1]))
+        if area2 < 0.0:
+            verts = verts[::-1]
+        object.__setattr__(self, "vertices", verts)
+
+    @classmethod
+    def parse(cls, value: Any) -> Footprint:
+        """A footprint from a list of ``[x, y]`` points, an (N, 2) array, or Nav2's string form
+        ``"[[x, y], ...]"``; ScenarioError names what is wrong."""
+        if isinstance(value, Footprint):
+            return value
+        if isinstance(value, str):
+            try:
+                value = json.loads(value)
+            except json.JSONDecodeError:
+                raise ScenarioError(f"footprint must be a list of [x, y] points such as "
+                                    f"\"[[0.45, 0.25], [-0.45, 0.25], [-0.45, -0.25], [0.45, -0.25]]\", "
+                                    f"got {value!r}") from None
+        return cls(value)
+
+    @property
+    def points(self) -> FloatArray:
+        """The vertices, shape (n, 2), counter-clockwise."""
+        return np.asarray(self.vertices, dtype=float)
+
+    @property
+    def radius(self) -> float:
+        """The largest distance of a footprint point from the origin (the circumscribed disc's)."""
+        return float(np.hypot(*self.points.T).max())
+
+    @property
+    def area(self) -> float:
+        xy = self.points
+        return 0.5 * float(np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1]))
+
+    def posed(self, x: Any, y: Any, yaw: Any) -> FloatArray:
+        """The footprint at poses ``(x[k], y[k], yaw[k])`` in the world, shape (K, n, 2)."""
+        x, y, yaw = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (x, y, yaw))
+        c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+        p = self.points
+        out: FloatArray = np.stack([x[:, None] + c * p[:, 0] - s * p[:, 1],
+                                    y[:, None] + s * p[:, 0] + c * p[:, 1]], axis=-1)
+        return out
