@@ -724,18 +724,40 @@ class CollisionChecker:
         a = polys.reshape(-1, 2)
         b = np.roll(polys, -1, axis=1).reshape(-1, 2)
         out: FloatArray = self.clearance_of_segments(a, b).reshape(k_n, m).min(axis=1)
-        if self._piece_tree is None:
-            from scipy.spatial import cKDTree
-
-            pts = piece_points(self._world)
-            self._piece_tree = (pts, cKDTree(pts) if pts.shape[0] else None)
-        pts, tree = self._piece_tree
+        pts, tree = self._pieces()
         if tree is not None:
             open_ = out > 0.0
             if open_.any():
                 held = polygons_hold_points(polys[open_], pts, tree)
                 out[np.flatnonzero(open_)[held]] = 0.0
         return out
+
+    def polygons_valid(self, polygons: FloatArray) -> BoolArray:
+        """Is every point of each closed polygon (its inside too) valid? Exact, shape (K,).
+
+        ``polygons`` shape (K, m, 2), as :meth:`polygons_clearance`: every edge valid
+        (:meth:`segments_valid`) and no obstacle inside; cheaper than the clearance when only the
+        verdict is needed.
+        """
+        polys = np.ascontiguousarray(polygons, dtype=np.float64)
+        k_n, m = polys.shape[0], polys.shape[1]
+        a = polys.reshape(-1, 2)
+        b = np.roll(polys, -1, axis=1).reshape(-1, 2)
+        out: BoolArray = np.asarray(self.segments_valid(a, b).reshape(k_n, m).all(axis=1), dtype=bool)
+        pts, tree = self._pieces()
+        if tree is not None and out.any():
+            held = polygons_hold_points(polys[out], pts, tree)
+            out[np.flatnonzero(out)[held]] = False
+        return out
+
+    def _pieces(self) -> tuple[FloatArray, Any]:
+        """A point of every obstacle primitive and their KD-tree (None: no primitive), kept."""
+        if self._piece_tree is None:
+            from scipy.spatial import cKDTree
+
+            pts = piece_points(self._world)
+            self._piece_tree = (pts, cKDTree(pts) if pts.shape[0] else None)
+        return self._piece_tree
 
     def convex_pieces(self) -> ConvexPieces:
         """The world as convex pieces and the distances to keep from them (see :class:`ConvexPieces`).

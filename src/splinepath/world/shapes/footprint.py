@@ -63,6 +63,15 @@ class Footprint:
         return float(np.hypot(*self.points.T).max())
 
     @property
+    def inscribed_radius(self) -> float:
+        """The radius of the largest disc about the origin inside the footprint (0 when the origin
+        lies on or outside it): the path's point keeps at least this from every obstacle."""
+        import shapely
+
+        poly, origin = shapely.Polygon(self.points), shapely.Point(0.0, 0.0)
+        return float(shapely.distance(origin, poly.exterior)) if poly.contains(origin) else 0.0
+
+    @property
     def area(self) -> float:
         xy = self.points
         return 0.5 * float(np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1]))

@@ -1,0 +1,322 @@
+"""Hybrid A* over poses (x, y, heading) for a polygon footprint: every motion it returns proven clear.
+
+A differential-drive robot of footprint ``F`` (robot frame, :class:`~splinepath.world.shapes.footprint.Footprint`)
+drives forward, heading its direction of travel, and may turn in place at the start (from
+``start_yaw``) and at the goal (to ``goal_yaw``). The search (Dolgov et al.'s hybrid A*, forward
+motions only) keeps continuous poses and prunes by cells of ``resolution`` x ``resolution`` x
+``2 pi / heading_bins``:
+
+* **Moves**: from a pose, arcs of length ``L = 2 x resolution`` with curvature ``0``, ``+-k``,
+  ``+-2 k``, ``+-4 k`` (``k L`` one heading bin, so that each arc leaves its heading bin; capped
+  at ``max_curvature``); at every expansion, a **shot to the goal**: the one arc from the pose
+  through the goal point (tangent to the heading), when it turns less than a quarter turn.
+* **Every motion proven clear**: a move is posed at samples between which no footprint point
+  moves more than ``d`` (``d <= resolution / 2``: an arc of length ``s`` and curvature ``kappa``
+  moves a point at most ``s (1 + rho |kappa|)``, ``rho`` the footprint's radius), and the
+  footprint at every sample must keep ``clearance + d / 2`` (exact, through
+  :meth:`~splinepath.world.collision.CollisionChecker.polygons_clearance`: edges and obstacles
+  inside): every point the body sweeps between two samples lies within ``d / 2`` of one of them,
+  and clearance is 1-Lipschitz. In-place turns alike (``rho`` times the angle between samples).
+* **Heuristic**: the larger of the straight line and the lattice's proven lower bound on the free
+  distance to the goal (:mod:`~splinepath.planners.exact.lattice_bound`) for the disc inscribed
+  in the footprint about the path's point, grown by the clearance: the point the path follows
+  keeps at least that disc's radius from every obstacle, so its path is one of that disc's.
+* **"No path exists"** only when proven: the inscribed disc itself has none (the exact tangent
+  search's proof). Otherwise an exhausted search says "no path at resolution (dxy, dtheta)".
+
+Hybrid A* is not optimal: the path it finds is a feasible seed, shortened by the fit.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ...curves.spline import PathSpline
+from ...world.collision import CollisionChecker
+from ...world.shapes.footprint import Footprint
+from ..._types import BoolArray, FloatArray
+from ..base import PlannerStatus, as_point
+
+__all__ = ["PoseSearch", "pose_search"]
+
+#: the shot to the goal is tried at every expansion within this many moves' lengths of it, and at
+#: every SHOT_EVERY-th farther out (a long shot poses many samples)
+SHOT_REACH = 16
+SHOT_EVERY = 16
+
+
+@dataclass(frozen=True)
+class PoseSearch:
+    """:func:`pose_search`'s answer.
+
+    ``poses`` (K, 3): the motion's poses ``(x, y, yaw)``, dense (consecutive ones within the
+    resolution of each other), ends included; an in-place turn is a run of poses at one point.
+    ``path`` (K, 2) their points; ``length`` the path's length (the turns add none); ``resolution``
+    ``(dxy, dtheta)``; ``expansions`` poses expanded; ``inscribed_length`` the exact shortest
+    path of the inscribed disc (a lower bound on ``length``; nan when not computed).
+    """
+
+    status: PlannerStatus
+    reason: str
+    poses: FloatArray
+    path: FloatArray
+    length: float
+    expansions: int
+    resolution: tuple[float, float]
+    inscribed_length: float
+    time_s: float
+
+    @property
+    def found(self) -> bool:
+        return self.status is PlannerStatus.FOUND
+
+    def curve(self, every: int = 4) -> PathSpline:
+        """A C2 cubic spline (natural, chord-length parameters) through every ``every``-th point of
+        the drive (the in-place turns left out: they are the ends' headings), ends included. Its
+        swept area is not proven here: :func:`~splinepath.verify.footprint.certify_footprint` does.
+        """
+        if not self.found:
+            raise ValueError(f"the search found no path ({self.status.value}): there is no curve")
+        pts = self.path
+        keep = np.concatenate([[True], np.hypot(*np.diff(pts, axis=0).T) > 1e-12])
+        pts = pts[keep]
+        idx = np.unique(np.concatenate([np.arange(0, len(pts), max(1, int(every))), [len(pts) - 1]]))
+        return PathSpline(pts[idx])
+
+
+def _arc_poses(x: float, y: float, th: float, kappa: FloatArray, length: FloatArray, n: int) -> FloatArray:
+    """Poses at ``k / n`` (k = 1..n) along arcs from ``(x, y, th)`` of curvatures ``kappa`` and
+    lengths ``length`` (shape (M,)), shape (M, n, 3)."""
+    s = length[:, None] * (np.arange(1, n + 1) / n)[None, :]
+    kap = kappa[:, None]
+    small = np.abs(kap * s) < 1e-9
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dx = np.where(small, s * np.cos(th), (np.sin(th + kap * s) - math.sin(th)) / kap)
+        dy = np.where(small, s * np.sin(th), (math.cos(th) - np.cos(th + kap * s)) / kap)
+    return np.stack([x + dx, y + dy, th + kap * s], axis=-1)
+
+
+def _turn_poses(x: float, y: float, fr: float, by: float, rho: float, d: float) -> FloatArray:
+    """Poses of an in-place turn from heading ``fr`` by ``by`` radians (``fr`` excluded, the end
+    included), no footprint point moving more than ``d`` between two."""
+    n = max(1, int(math.ceil(abs(by) * rho / d)))
+    ang = fr + by * np.arange(1, n + 1) / n
+    out: FloatArray = np.column_stack([np.full(n, x), np.full(n, y), ang])
+    return out
+
+
+def pose_search(
+    checker: CollisionChecker,
+    footprint: Any,
+    start: Any,
+    goal: Any,
+    *,
+    start_yaw: float | None = None,
+    goal_yaw: float | None = None,
+    resolution: float | None = None,
+    heading_bins: int = 72,
+    max_curvature: float | None = None,
+    max_expansions: int = 200_000,
+) -> PoseSearch:
+    """Search poses from ``start`` to ``goal`` for ``footprint`` keeping ``checker.clearance``.
+
+    Parameters
+    ----------
+    checker : CollisionChecker
+        Its clearance is what every footprint point keeps (0: not touching).
+    footprint : Footprint or its vertices (robot frame, metres)
+    start, goal : (x, y)
+    start_yaw, goal_yaw : float, radians, optional
+        The heading to turn from at the start and to at the goal, in place; None: free.
+    resolution : float, metres, optional
+        The cells' side (default: the inscribed disc's radius / 4, at least 1e-3 x the domain's
+        diagonal).
+    heading_bins : int
+        Heading cells in a full turn.
+    max_curvature : float, 1/m, optional
+        The moves' largest curvature (default ``4 k``, see the module's notes).
+    max_expansions : int
+        Poses expanded at most (then BUDGET_EXHAUSTED).
+    """
+    t0 = time.perf_counter()
+    fp = Footprint.parse(footprint)
+    s, g = as_point(start, "start"), as_point(goal, "goal")
+    c = checker.clearance
+    rho, r_in = fp.radius, fp.inscribed_radius
+    diag = checker.diagonal
+    dxy = float(resolution) if resolution is not None else max(r_in / 4.0, 1e-3 * diag)
+    if not (dxy > 0 and math.isfinite(dxy)):
+        raise ValueError(f"resolution must be a finite number > 0, got {resolution!r}")
+    if int(heading_bins) < 8:
+        raise ValueError(f"heading_bins must be at least 8, got {heading_bins!r}")
+    bins = int(heading_bins)
+    dth = 2.0 * math.pi / bins
+    step = 2.0 * dxy
+    d_move = 0.5 * dxy
+    k1 = dth / step
+    kappas = np.array([0.0, k1, -k1, 2 * k1, -2 * k1, 4 * k1, -4 * k1])
+    if max_curvature is not None:
+        kappas = kappas[np.abs(kappas) <= float(max_curvature)]
+    #: samples of each move: no footprint point moves more than d_move between two
+    samples = np.maximum(1, np.ceil(step * (1.0 + rho * np.abs(kappas)) / d_move)).astype(np.int64)
+    res = (dxy, dth)
+
+    def answer(status: PlannerStatus, reason: str, poses: FloatArray | None = None, expansions: int = 0,
+               inscribed: float = math.nan) -> PoseSearch:
+        p = np.zeros((0, 3)) if poses is None else poses
+        pts = p[:, :2]
+        length = float(np.hypot(*np.diff(pts, axis=0).T).sum()) if len(pts) > 1 else (0.0 if len(pts) else math.inf)
+        return PoseSearch(status, reason, p, pts, length, expansions, res, inscribed, time.perf_counter() - t0)
+
+    margin = checker.with_clearance(c + 0.5 * d_move)  # every move's samples are within d_move
+
+    def clear(poses: FloatArray) -> BoolArray:
+        """Per pose (shape (..., 3)): does the footprint keep ``c`` plus half the largest move to
+        it (at most ``d_move``: the margin's checker)?"""
+        flat = poses.reshape(-1, 3)
+        out: BoolArray = margin.polygons_valid(fp.posed(flat[:, 0], flat[:, 1], flat[:, 2])).reshape(poses.shape[:-1])
+        return out
+
+    # -- the inscribed disc: the proof of "no path", the heuristic's bound
+    inner = checker.with_clearance(c + r_in) if r_in > 0 else checker
+    for label, p, status in (("start", s, PlannerStatus.INVALID_START), ("goal", g, PlannerStatus.INVALID_GOAL)):
+        if not inner.points_valid(p[None])[0]:
+            return answer(status, f"the footprint's inscribed disc (radius {r_in:.4g} m) at the {label} comes within "
+                                  f"{c:g} m of an obstacle or the border: the robot does not fit there at any heading")
+    from ..exact.visibility import tangent_search
+
+    disc = tangent_search(inner, s, g)
+    if disc.status is PlannerStatus.NO_PATH:
+        return answer(PlannerStatus.NO_PATH, f"no path exists: the disc inscribed in the footprint (radius {r_in:.4g} m, "
+                                             f"clearance {c:g} m) has none ({disc.proof or 'proven by the exact search'})",
+                      inscribed=math.inf)
+    inscribed = disc.length if disc.status is PlannerStatus.FOUND else math.nan
+    from ..exact.lattice_bound import MAX_CELLS, goal_bound
+
+    bound = goal_bound(inner, MAX_CELLS, g)
+
+    def h(points: FloatArray) -> FloatArray:
+        out: FloatArray = np.maximum(np.hypot(points[:, 0] - g[0], points[:, 1] - g[1]), bound.at(points))
+        return out
+
+    # -- the roots: the start's headings (turning in place from start_yaw, while the turn is clear)
+    heads = np.arange(bins) * dth
+    if start_yaw is None:
+        ok = clear(np.column_stack([np.full(bins, s[0]), np.full(bins, s[1]), heads]))
+        roots = [(float(a), np.zeros((0, 3))) for a in heads[ok]]
+    else:
+        y0 = float(start_yaw)
+        if not clear(np.array([[s[0], s[1], y0]]))[0]:
+            return answer(PlannerStatus.INVALID_START, f"the footprint at the start, heading {y0:.4g} rad, comes within "
+                                                       f"{c:g} m of an obstacle or the border")
+        roots = [(y0, np.zeros((0, 3)))]
+        for sign in (1.0, -1.0):
+            for k in range(1, bins // 2 + 1):
+                turn = _turn_poses(s[0], s[1], y0, sign * k * dth, rho, d_move)
+                if not clear(turn).all():
+                    break
+                roots.append((y0 + sign * k * dth, np.vstack([[s[0], s[1], y0], turn])))
+    if not roots:
+        return answer(PlannerStatus.INVALID_START, f"the footprint at the start comes within {c:g} m of an obstacle or "
+                                                   f"the border at every heading")
+    if goal_yaw is not None and not clear(np.array([[g[0], g[1], float(goal_yaw)]]))[0]:
+        return answer(PlannerStatus.INVALID_GOAL, f"the footprint at the goal, heading {float(goal_yaw):.4g} rad, comes "
+                                                  f"within {c:g} m of an obstacle or the border")
+
+    # nodes: pose, g, parent, the poses of the motion into it (parent excluded)
+    pose: list[tuple[float, float, float]] = []
+    cost: list[float] = []
+    parent: list[int] = []
+    motion: list[FloatArray] = []
+    best: dict[tuple[int, int, int], float] = {}
+    heap: list[tuple[float, int]] = []
+
+    def key(x: float, y: float, th: float) -> tuple[int, int, int]:
+        return (int(math.floor(x / dxy)), int(math.floor(y / dxy)), int(round(th / dth)) % bins)
+
+    h0 = float(h(s[None])[0])
+    for th, turn in roots:
+        cell = key(s[0], s[1], th)
+        if cell in best:
+            continue
+        best[cell] = 0.0
+        pose.append((float(s[0]), float(s[1]), th))
+        cost.append(0.0)
+        parent.append(-1)
+        motion.append(turn)
+        heapq.heappush(heap, (h0, len(pose) - 1))
+
+    def finish(node: int, shot: FloatArray, end_turn: FloatArray, expansions: int) -> PoseSearch:
+        chain = [np.vstack([shot, end_turn])]
+        while node >= 0:
+            chain.append(motion[node] if parent[node] >= 0 else np.vstack([motion[node], [pose[node]]]))
+            node = parent[node]
+        poses = np.vstack(chain[::-1])
+        poses[0, :2], poses[-1, :2] = s, g  # exact ends (the shot ends there up to rounding)
+        return answer(PlannerStatus.FOUND, f"a path of poses at resolution ({dxy:.4g} m, {math.degrees(dth):.3g} deg), "
+                                           f"every motion proven clear", poses, expansions, inscribed)
+
+    expansions = 0
+    while heap:
+        _, node = heapq.heappop(heap)
+        x, y, th = pose[node]
+        if cost[node] > best.get(key(x, y, th), math.inf):
+            continue  # a cheaper pose took its cell since
+        expansions += 1
+        if expansions > max_expansions:
+            return answer(PlannerStatus.BUDGET_EXHAUSTED, f"no path within {max_expansions} expanded poses",
+                          expansions=expansions - 1, inscribed=inscribed)
+        # the shot to the goal: the arc tangent to the heading through the goal point
+        dx, dy = g[0] - x, g[1] - y
+        dist = math.hypot(dx, dy)
+        alpha = math.remainder(math.atan2(dy, dx) - th, 2.0 * math.pi)
+        if dist > 0 and abs(alpha) < 0.5 * math.pi and (dist <= SHOT_REACH * step or expansions % SHOT_EVERY == 1):
+            kap = 2.0 * math.sin(alpha) / dist
+            arc = dist if abs(alpha) < 1e-12 else dist * alpha / math.sin(alpha)
+            n = max(1, int(math.ceil(arc * (1.0 + rho * abs(kap)) / d_move)))
+            shot = _arc_poses(x, y, th, np.array([kap]), np.array([arc]), n)[0]
+            if clear(shot).all():
+                end = np.zeros((0, 3))
+                turn_ok = True
+                if goal_yaw is not None:
+                    by = math.remainder(float(goal_yaw) - float(shot[-1, 2]), 2.0 * math.pi)
+                    if by != 0.0:
+                        end = _turn_poses(g[0], g[1], float(shot[-1, 2]), by, rho, d_move)
+                        turn_ok = bool(clear(end).all())
+                if turn_ok:
+                    return finish(node, shot, end, expansions)
+        # the moves: those into cells not yet reached more cheaply, checked in one batch
+        g_new = cost[node] + step
+        tips = _arc_poses(x, y, th, kappas, np.full(kappas.size, step), 1)[:, 0]
+        keys = [key(float(ex), float(ey), float(eth)) for ex, ey, eth in tips]
+        todo = np.array([g_new < best.get(k, math.inf) for k in keys], dtype=bool)
+        if not todo.any():
+            continue
+        picked = np.flatnonzero(todo)
+        runs = [_arc_poses(x, y, th, kappas[m:m + 1], np.array([step]), int(samples[m]))[0] for m in picked]
+        flat = np.vstack(runs)
+        flat_ok = clear(flat)
+        good = np.logical_and.reduceat(flat_ok, np.concatenate([[0], np.cumsum(samples[picked])[:-1]]))
+        if not good.any():
+            continue
+        f_h = h(tips[picked[good], :2])
+        for j, q in enumerate(np.flatnonzero(good)):
+            cell = keys[picked[q]]
+            if g_new >= best.get(cell, math.inf):
+                continue
+            run = runs[q]
+            best[cell] = g_new
+            pose.append((float(run[-1, 0]), float(run[-1, 1]), float(run[-1, 2])))
+            cost.append(g_new)
+            parent.append(node)
+            motion.append(run)
+            heapq.heappush(heap, (g_new + float(f_h[j]), len(pose) - 1))
+    return answer(PlannerStatus.NO_PATH_AT_RESOLUTION,
+                  f"no path at resolution ({dxy:.4g} m, {math.degrees(dth):.3g} deg): every pose the moves reach "
+                  f"was expanded (a finer resolution may find one)", expansions=expansions, inscribed=inscribed)

@@ -1,0 +1,133 @@
+"""Issue 25: the search over poses (hybrid A*) for a polygon footprint, and its certified curve."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import LineString, box
+
+import splinepath as sp
+from splinepath.planners.base import PlannerStatus
+from splinepath.planners.exact.visibility import tangent_search
+from splinepath.planners.se2.hybrid_astar import PoseSearch, pose_search
+from splinepath.verify.footprint import certify_footprint
+from splinepath.world.collision import CollisionChecker
+from splinepath.world.shapes.footprint import Footprint
+
+RECT = [[0.45, 0.25], [-0.45, 0.25], [-0.45, -0.25], [0.45, -0.25]]  # 0.9 x 0.5 m
+
+
+def polygons(geom: shapely.Geometry) -> list[sp.Polygon]:
+    return [sp.Polygon([tuple(v) for v in np.asarray(p.exterior.coords)[:-1]],
+                       tuple(tuple(map(tuple, np.asarray(h.coords)[:-1])) for h in p.interiors))
+            for p in getattr(geom, "geoms", [geom])]
+
+
+def aisle() -> tuple[sp.Scenario, float]:
+    """A 0.6 m aisle: 2 m straight, a 60 degree bend on a 3 m radius, 2.5 m straight."""
+    th = np.linspace(0, math.pi / 3, 61)
+    arc = np.column_stack([2 + 3 * np.sin(th), 4 - 3 * np.cos(th)])
+    end = arc[-1] + 2.5 * np.array([math.cos(math.pi / 3), math.sin(math.pi / 3)])
+    line = LineString(np.vstack([[0.0, 1.0], arc, end]))
+    free = line.buffer(0.3, cap_style="flat", quad_segs=32)
+    goal = tuple(np.asarray(line.interpolate(line.length - 0.6).coords)[0])
+    sc = sp.Scenario((0, 0, 6.5, 6.5), (0.6, 1.0), goal, polygons(box(0, 0, 6.5, 6.5).difference(free)))
+    return sc, line.length - 1.2  # the centreline from start to goal
+
+
+def two_routes(long_route: bool = True) -> sp.Scenario:
+    """A short route of 0.6 m corridors with two right angles, a long straight 1.4 m corridor."""
+    short = shapely.union_all([box(2, 3.7, 4.3, 4.3), box(3.7, 3.7, 4.3, 5.3), box(3.7, 4.7, 8, 5.3)])
+    walls = box(2, 0, 8, 6).difference(short)
+    if long_route:
+        walls = walls.difference(box(2, 0.3, 8, 1.7))
+    return sp.Scenario((0, 0, 10, 6), (1.0, 3.2), (9.0, 3.2), polygons(walls))
+
+
+def slot(width: float) -> sp.Scenario:
+    return sp.Scenario((0, 0, 4, 4), (2.0, 0.8), (2.0, 3.2),
+                       [sp.Rectangle(0, 1.9, 2 - width / 2, 2.1), sp.Rectangle(2 + width / 2, 1.9, 4, 2.1)])
+
+
+def oracle_distance(sc: sp.Scenario, poses: np.ndarray, fp: Footprint) -> float:
+    """Shapely: the smallest distance from the footprint at every pose to the obstacles and the
+    domain's outside."""
+    walls = shapely.union_all([o._shapely if isinstance(o, sp.Polygon) else shapely.box(*o.bounds) for o in sc.obstacles]
+                              + [box(-1e3, -1e3, 1e3, 1e3).difference(box(*sc.domain))])
+    return float(shapely.distance(shapely.polygons(fp.posed(*poses.T)), walls).min())
+
+
+def assert_certified(sc: sp.Scenario, found: PoseSearch, **yaws: float) -> None:
+    checker = CollisionChecker(sc)
+    assert found.found, found.reason
+    assert np.array_equal(found.path[0], sc.start) and np.array_equal(found.path[-1], sc.goal)
+    assert oracle_distance(sc, found.poses, Footprint(RECT)) > 0.0  # every pose of the motion clear
+    cert = certify_footprint(found.curve(), checker, RECT, **yaws)
+    assert cert.collision_free, cert
+
+
+def test_a_narrow_bent_aisle_the_covering_disc_cannot_pass() -> None:
+    sc, centreline = aisle()
+    checker = CollisionChecker(sc)
+    assert tangent_search(checker.with_clearance(Footprint(RECT).radius), sc.start, sc.goal).status is PlannerStatus.NO_PATH
+    found = pose_search(checker, RECT, sc.start, sc.goal, start_yaw=0.0)
+    assert_certified(sc, found, start_yaw=0.0)
+    assert found.inscribed_length <= found.length <= centreline
+
+
+def test_two_routes_the_body_takes_the_long_one() -> None:
+    sc = two_routes()
+    checker = CollisionChecker(sc)
+    disc = tangent_search(checker.with_clearance(0.25), sc.start, sc.goal)
+    assert disc.points[:, 1].max() > 3.7  # the inscribed disc's shortest path: the short route
+    found = pose_search(checker, RECT, sc.start, sc.goal)
+    assert_certified(sc, found)
+    assert found.path[:, 1].max() < 3.7 and found.path[:, 1].min() < 1.7  # the long corridor
+    assert found.length > disc.length
+
+
+def test_a_right_angle_between_narrow_corridors_has_no_path_at_the_resolution() -> None:
+    """Two small rooms joined by 0.6 m corridors meeting at a right angle: the inscribed disc
+    passes, the body cannot; the search says so at its resolution, and claims no proof."""
+    free = shapely.union_all([box(0, 0, 1.3, 1.3), box(1.3, 0.35, 2.3, 0.95), box(1.7, 0.95, 2.3, 2.7),
+                              box(1.2, 2.7, 4, 4)])
+    sc = sp.Scenario((0, 0, 4, 4), (0.65, 0.65), (2.6, 3.35), polygons(box(0, 0, 4, 4).difference(free)))
+    checker = CollisionChecker(sc)
+    assert tangent_search(checker.with_clearance(0.25), sc.start, sc.goal).status is PlannerStatus.FOUND
+    none = pose_search(checker, RECT, sc.start, sc.goal, resolution=0.1, heading_bins=36)
+    assert none.status is PlannerStatus.NO_PATH_AT_RESOLUTION and "resolution (0.1 m, 10 deg)" in none.reason
+
+
+def test_slots_a_062_passes_turning_in_place_a_045_is_proven_shut() -> None:
+    sc = slot(0.62)
+    found = pose_search(CollisionChecker(sc), RECT, sc.start, sc.goal, start_yaw=0.0, goal_yaw=math.pi)
+    assert_certified(sc, found, start_yaw=0.0, goal_yaw=math.pi)
+    assert found.poses[0, 2] == 0.0 and math.isclose(math.remainder(found.poses[-1, 2] - math.pi, 2 * math.pi), 0.0,
+                                                    abs_tol=1e-9)
+    turns = np.flatnonzero(np.hypot(*np.diff(found.path, axis=0).T) == 0.0)
+    assert turns.size >= 2  # a run of poses at the start and at the goal: the turns in place
+    shut = slot(0.45)
+    none = pose_search(CollisionChecker(shut), RECT, shut.start, shut.goal)
+    assert none.status is PlannerStatus.NO_PATH and "inscribed" in none.reason
+
+
+def test_the_same_query_gives_the_same_path() -> None:
+    sc = slot(0.7)
+    a = pose_search(CollisionChecker(sc), RECT, sc.start, sc.goal)
+    b = pose_search(CollisionChecker(sc), RECT, sc.start, sc.goal)
+    assert np.array_equal(a.poses, b.poses)
+
+
+def test_ends_the_body_cannot_take_and_a_budget() -> None:
+    sc = slot(0.7)
+    checker = CollisionChecker(sc)
+    near_wall = pose_search(checker, RECT, (0.5, 1.7), sc.goal)  # 0.2 m from the wall: no heading fits
+    assert near_wall.status is PlannerStatus.INVALID_START
+    assert pose_search(checker, RECT, (0.4, 0.8), sc.goal, start_yaw=0.0).status is PlannerStatus.INVALID_START  # its tail out
+    assert pose_search(checker, RECT, sc.start, (3.7, 3.2), goal_yaw=0.0).status is PlannerStatus.INVALID_GOAL
+    assert pose_search(checker, RECT, sc.start, sc.goal, max_expansions=1).status is PlannerStatus.BUDGET_EXHAUSTED
+    with pytest.raises(ValueError, match="no path"):
+        near_wall.curve()
