@@ -8,8 +8,10 @@ motions only) keeps continuous poses and prunes by cells of ``resolution`` x ``r
 
 * **Moves**: from a pose, arcs of length ``L = 2 x resolution`` with curvature ``0``, ``+-k``,
   ``+-2 k``, ``+-4 k`` (``k L`` one heading bin, so that each arc leaves its heading bin; capped
-  at ``max_curvature``); at every expansion, a **shot to the goal**: the one arc from the pose
-  through the goal point (tangent to the heading), when it turns less than a quarter turn.
+  at ``max_curvature``); a **shot to the goal**: the one arc from the pose through the goal point
+  (tangent to the heading), when it turns less than a quarter turn (from every start pose, every
+  pose near the goal, and every :data:`SHOT_EVERY`-th farther out). An arrival is kept, and taken
+  once no open pose can beat it by more than ``slack`` (its cost plus heuristic is a lower bound).
 * **Every motion proven clear**: a move is posed at samples between which no footprint point
   moves more than ``d`` (``d <= resolution / 2``: an arc of length ``s`` and curvature ``kappa``
   moves a point at most ``s (1 + rho |kappa|)``, ``rho`` the footprint's radius), and the
@@ -123,6 +125,8 @@ def pose_search(
     heading_bins: int = 72,
     max_curvature: float | None = None,
     max_expansions: int = 200_000,
+    slack: float = 0.02,
+    weight: float = 1.05,
 ) -> PoseSearch:
     """Search poses from ``start`` to ``goal`` for ``footprint`` keeping ``checker.clearance``.
 
@@ -143,6 +147,13 @@ def pose_search(
         The moves' largest curvature (default ``4 k``, see the module's notes).
     max_expansions : int
         Poses expanded at most (then BUDGET_EXHAUSTED).
+    slack : float
+        An arrival at the goal is taken once no open pose's cost plus heuristic is below it by more
+        than this fraction (0: the cheapest the moves and shots reach; larger: sooner, longer).
+    weight : float
+        The heuristic's weight (weighted A*: 1 the plain one; above, far fewer poses expanded where
+        the inscribed disc's bound is loose for the body, for a path at most that factor longer
+        than the best the moves reach). The fit shortens what the search leaves.
     """
     t0 = time.perf_counter()
     fp = Footprint.parse(footprint)
@@ -153,6 +164,10 @@ def pose_search(
     dxy = float(resolution) if resolution is not None else max(r_in / 4.0, 1e-3 * diag)
     if not (dxy > 0 and math.isfinite(dxy)):
         raise ValueError(f"resolution must be a finite number > 0, got {resolution!r}")
+    if not (weight >= 1.0 and math.isfinite(weight)):
+        raise ValueError(f"weight must be a finite number >= 1, got {weight!r}")
+    if not (slack >= 0.0 and math.isfinite(slack)):
+        raise ValueError(f"slack must be a finite number >= 0, got {slack!r}")
     if int(heading_bins) < 8:
         raise ValueError(f"heading_bins must be at least 8, got {heading_bins!r}")
     bins = int(heading_bins)
@@ -202,7 +217,7 @@ def pose_search(
     bound = goal_bound(inner, MAX_CELLS, g)
 
     def h(points: FloatArray) -> FloatArray:
-        out: FloatArray = np.maximum(np.hypot(points[:, 0] - g[0], points[:, 1] - g[1]), bound.at(points))
+        out: FloatArray = weight * np.maximum(np.hypot(points[:, 0] - g[0], points[:, 1] - g[1]), bound.at(points))
         return out
 
     # -- the roots: the start's headings (turning in place from start_yaw, while the turn is clear)
@@ -263,8 +278,17 @@ def pose_search(
                                            f"every motion proven clear", poses, expansions, inscribed)
 
     expansions = 0
+    #: the shots that reached the goal: (the pose shot from, its poses, the turn at the goal); each
+    #: waits in the heap at its cost until no open pose is cheaper
+    arrivals: list[tuple[int, FloatArray, FloatArray]] = []
+    best_arrival = math.inf
     while heap:
+        if arrivals and best_arrival <= (1.0 + slack) * heap[0][0]:
+            at, shot, end = arrivals[-1]  # no open pose can beat it by more than the slack
+            return finish(at, shot, end, expansions)
         _, node = heapq.heappop(heap)
+        if node < 0:
+            continue  # an arrival beaten by a later one
         x, y, th = pose[node]
         if cost[node] > best.get(key(x, y, th), math.inf):
             continue  # a cheaper pose took its cell since
@@ -276,7 +300,8 @@ def pose_search(
         dx, dy = g[0] - x, g[1] - y
         dist = math.hypot(dx, dy)
         alpha = math.remainder(math.atan2(dy, dx) - th, 2.0 * math.pi)
-        if dist > 0 and abs(alpha) < 0.5 * math.pi and (dist <= SHOT_REACH * step or expansions % SHOT_EVERY == 1):
+        if dist > 0 and abs(alpha) < 0.5 * math.pi and (dist <= SHOT_REACH * step or expansions % SHOT_EVERY == 1
+                                                              or parent[node] < 0):
             kap = 2.0 * math.sin(alpha) / dist
             arc = dist if abs(alpha) < 1e-12 else dist * alpha / math.sin(alpha)
             n = max(1, int(math.ceil(arc * (1.0 + rho * abs(kap)) / d_move)))
@@ -289,8 +314,10 @@ def pose_search(
                     if by != 0.0:
                         end = _turn_poses(g[0], g[1], float(shot[-1, 2]), by, rho, d_move)
                         turn_ok = bool(clear(end).all())
-                if turn_ok:
-                    return finish(node, shot, end, expansions)
+                if turn_ok and cost[node] + arc < best_arrival:
+                    best_arrival = cost[node] + arc
+                    arrivals.append((node, shot, end))
+                    heapq.heappush(heap, (best_arrival, -len(arrivals)))
         # the moves: those into cells not yet reached more cheaply, checked in one batch
         g_new = cost[node] + step
         tips = _arc_poses(x, y, th, kappas, np.full(kappas.size, step), 1)[:, 0]

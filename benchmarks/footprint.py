@@ -1,0 +1,139 @@
+"""Issue 25's worlds for a polygon footprint: the search over poses, its C2 curve, the swept-area certificate.
+
+    python benchmarks/footprint.py [--depot-queries 10] [--seed 0]
+
+Worlds (built here from the issue's descriptions; the test suite's `tests/test_pose_search.py`
+builds the same):
+
+* **aisle**: a 0.6 m aisle, 2 m straight, a 60 degree bend on a 3 m radius, 2.5 m straight; a
+  0.5 x 0.9 m robot (its covering disc, 1.03 m across, cannot pass);
+* **two routes**: a short route of 0.6 m corridors with two right angles, a long one along a
+  straight 1.4 m corridor; the inscribed disc's shortest path takes the short one;
+* **slot 0.62 / 0.45**: a wall with a slot, the robot turning in place at both ends;
+* **depot**: Nav2's depot map (`tests/data/maps/nav2-depot`), a 0.6 x 0.9 m robot, random
+  queries between free points the robot fits at (``maps.random_queries`` for the inscribed disc).
+
+Per query: the search's status, time and expanded poses; the curve's length against the
+inscribed disc's exact shortest path (a lower bound) and, where it passes, the covering disc's
+(what a disc planner would return); the swept-area certificate's status, time and proven
+clearance; and an independent check of the certified curve (shapely: the footprint posed every
+millimetre of arc along the curve, its distance to the obstacles). All times warm (every kernel
+compiled by a first run).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent / "tests"))
+
+import splinepath as sp  # noqa: E402
+from splinepath.planners.base import PlannerStatus  # noqa: E402
+from splinepath.planners.exact.visibility import tangent_search  # noqa: E402
+from splinepath.planners.se2.hybrid_astar import pose_search  # noqa: E402
+from splinepath.verify.footprint import certify_footprint, curve_heading  # noqa: E402
+from splinepath.world.collision import CollisionChecker, prepare  # noqa: E402
+from splinepath.world.shapes.footprint import Footprint  # noqa: E402
+from test_pose_search import aisle, slot, two_routes  # noqa: E402
+
+RECT = [[0.45, 0.25], [-0.45, 0.25], [-0.45, -0.25], [0.45, -0.25]]
+DEPOT_FP = [[0.45, 0.3], [-0.45, 0.3], [-0.45, -0.3], [0.45, -0.3]]
+
+
+def independent(sc: sp.Scenario, curve: sp.PathSpline, fp: Footprint, step: float = 1e-3) -> float:
+    """Shapely's distance from the footprint, posed every ``step`` of parameter along the curve,
+    to the obstacles and the domain's outside."""
+    parts = []
+    for o in sc.obstacles:
+        parts.append(o._shapely if isinstance(o, sp.Polygon) else shapely.box(*o.bounds))  # type: ignore[attr-defined]
+    walls = shapely.union_all(parts + [shapely.box(-1e4, -1e4, 1e4, 1e4).difference(shapely.box(*sc.domain))])
+    t = np.linspace(curve.breakpoints[0], curve.breakpoints[-1], int(curve.breakpoints[-1] / step) + 2)
+    xy, yaw = curve(t), curve_heading(curve, t)
+    shapely.prepare(walls)
+    return float(shapely.distance(shapely.polygons(fp.posed(xy[:, 0], xy[:, 1], yaw)), walls).min())
+
+
+def run(name: str, sc: sp.Scenario, fp_pts: list[list[float]], checker: CollisionChecker, **yaws: float) -> dict[str, object]:
+    fp = Footprint(fp_pts)
+    t0 = time.perf_counter()
+    found = pose_search(checker, fp, sc.start, sc.goal, **yaws)
+    t_search = time.perf_counter() - t0
+    row: dict[str, object] = {"world": name, "status": found.status.value, "search_s": t_search,
+                              "expansions": found.expansions, "inscribed": found.inscribed_length}
+    cover = tangent_search(checker.with_clearance(fp.radius), sc.start, sc.goal) if checker.points_valid(
+        np.asarray([sc.start, sc.goal]), ).all() else None
+    row["covering"] = cover.length if cover is not None and cover.status is PlannerStatus.FOUND else math.nan
+    if not found.found:
+        row["reason"] = found.reason
+        return row
+    t0 = time.perf_counter()
+    curve = found.curve()
+    cert = certify_footprint(curve, checker, fp, **yaws)
+    row.update(cert_s=time.perf_counter() - t0, length=float(curve.length()), certified=cert.status.value,
+               proven=cert.min_clearance_lower, independent=independent(sc, curve, fp))
+    return row
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--depot-queries", type=int, default=10)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    from maps import random_queries
+    from splinepath.world.maps import load_map, scenario_from_map
+
+    cases: list[tuple[str, sp.Scenario, list[list[float]], dict[str, float]]] = []
+    a_sc, centreline = aisle()
+    cases.append(("aisle", a_sc, RECT, {"start_yaw": 0.0}))
+    cases.append(("two routes", two_routes(), RECT, {}))
+    cases.append(("slot 0.62", slot(0.62), RECT, {"start_yaw": 0.0, "goal_yaw": math.pi}))
+    cases.append(("slot 0.45", slot(0.45), RECT, {"start_yaw": 0.0, "goal_yaw": math.pi}))
+    m = load_map(HERE.parent / "tests/data/maps/nav2-depot/depot.yaml")
+    fp = Footprint(DEPOT_FP)
+    queries = random_queries(m, fp.inscribed_radius + 0.01, args.depot_queries, args.seed)
+    base = scenario_from_map(m, queries[0][0], queries[0][1])
+    world = prepare(base)
+    for k, (s, g) in enumerate(queries):
+        cases.append((f"depot {k + 1}", dataclasses.replace(base, start=s, goal=g), DEPOT_FP, {}))
+    # warm: every kernel compiled
+    run("warm", slot(0.62), RECT, CollisionChecker(slot(0.62)), start_yaw=0.0)
+    print(f"# {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; "
+          f"aisle centreline {centreline:.3f} m")
+    print("\n| world | search | expanded | search, s | curve length, m | inscribed disc, m | covering disc, m | "
+          "certificate | proven clearance, m | independent, m | certificate, s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    rows = []
+    for name, sc, fp_pts, yaws in cases:
+        checker = world.checker(0.0) if name.startswith("depot") else CollisionChecker(sc)
+        row = run(name, sc, fp_pts, checker, **yaws)
+        rows.append(row)
+
+        def f(key: str, fmt: str) -> str:
+            v = row.get(key)
+            return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, fmt)
+
+        print(f"| {name} | {row['status']} | {row['expansions']} | {f('search_s', '.3f')} | {f('length', '.3f')} | "
+              f"{f('inscribed', '.3f')} | {f('covering', '.3f')} | {row.get('certified', '-')} | {f('proven', '.4f')} | "
+              f"{f('independent', '.4f')} | {f('cert_s', '.3f')} |")
+    done = [r for r in rows if r["status"] == "found"]
+    if done:
+        print(f"\nsearch median {statistics.median(float(r['search_s']) for r in done):.3f} s, certificate median "
+              f"{statistics.median(float(r['cert_s']) for r in done):.3f} s; certified {sum(r['certified'] == 'certified' for r in done)}"
+              f"/{len(done)}; independent check below 0 in {sum(float(r['independent']) <= 0 for r in done)}")
+
+
+if __name__ == "__main__":
+    main()
