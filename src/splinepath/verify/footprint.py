@@ -197,7 +197,7 @@ def certify_footprint(
     start_yaw: float | None = None,
     goal_yaw: float | None = None,
     tol: float | None = None,
-    initial_splits: int = 8,
+    initial_splits: int = 2,
     max_rounds: int = 40,
     max_intervals: int = 1 << 16,
 ) -> FootprintCertificate:
