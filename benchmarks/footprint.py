@@ -1,6 +1,6 @@
 """Issue 25's worlds for a polygon footprint: the search over poses, its C2 curve, the swept-area certificate.
 
-    python benchmarks/footprint.py [--depot-queries 10] [--seed 0]
+    python benchmarks/footprint.py [--depot-queries 10] [--seed 0] [--figure docs/footprint_worlds.png]
 
 Worlds (built here from the issue's descriptions; the test suite's `tests/test_pose_search.py`
 builds the same):
@@ -66,7 +66,8 @@ def independent(sc: sp.Scenario, curve: sp.PathSpline, fp: Footprint, step: floa
     return float(shapely.distance(shapely.polygons(fp.posed(xy[:, 0], xy[:, 1], yaw)), walls).min())
 
 
-def run(name: str, sc: sp.Scenario, fp_pts: list[list[float]], checker: CollisionChecker, **yaws: float) -> dict[str, object]:
+def run(name: str, sc: sp.Scenario, fp_pts: list[list[float]], checker: CollisionChecker,
+        **yaws: float) -> dict[str, object]:
     fp = Footprint(fp_pts)
     t0 = time.perf_counter()
     found = pose_search(checker, fp, sc.start, sc.goal, **yaws)
@@ -83,14 +84,43 @@ def run(name: str, sc: sp.Scenario, fp_pts: list[list[float]], checker: Collisio
     curve = found.curve()
     cert = certify_footprint(curve, checker, fp, **yaws)
     row.update(cert_s=time.perf_counter() - t0, length=float(curve.length()), certified=cert.status.value,
-               proven=cert.min_clearance_lower, independent=independent(sc, curve, fp))
+               proven=cert.min_clearance_lower, independent=independent(sc, curve, fp), curve=curve)
     return row
+
+
+def draw(path: Path, cases: list, rows: list[dict[str, object]]) -> None:
+    """The aisle, two routes, slot 0.62 and the longest depot query found: footprint every 0.5 m, swept area."""
+    from splinepath.io.footprint_plots import plot_footprint_motion
+    from splinepath.io.plotting import new_figure, save_figure
+    from splinepath.verify.footprint import motion_poses
+
+    depot = max((k for k, r in enumerate(rows) if str(r["world"]).startswith("depot") and r["status"] == "found"),
+                key=lambda k: float(rows[k]["length"]), default=None)
+    picks = [k for k, r in enumerate(rows) if r["world"] in ("aisle", "two routes", "slot 0.62")] + (
+        [depot] if depot is not None else [])
+    fig, axes = new_figure(2, 2, panel_size=5.0)
+    for ax, k in zip(axes, picks):
+        name, sc, fp_pts, yaws = cases[k]
+        r = rows[k]
+        poses = motion_poses(r["curve"], step=0.01, **yaws)
+        plot_footprint_motion(sc, fp_pts, poses, ax, every=0.5 if not name.startswith("depot") else 1.5,
+                              title=f"{name}: {float(r['length']):.3f} m, {r['certified']} "
+                                    f"(>= {float(r['proven']):.3f} m)", label="certified curve")
+        if name.startswith("depot"):
+            xy = poses[:, :2]
+            lo, hi = xy.min(axis=0) - 1.5, xy.max(axis=0) + 1.5
+            ax.set_xlim(lo[0], hi[0])
+            ax.set_ylim(lo[1], hi[1])
+    axes[0].legend(loc="upper left", fontsize=7)
+    save_figure(fig, path)
+    print(f"wrote {path}")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--depot-queries", type=int, default=10)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--figure", type=Path, default=None, help="draw the aisle, two routes, slot 0.62 and a depot query")
     args = ap.parse_args()
     from maps import random_queries
     from splinepath.world.maps import load_map, scenario_from_map
@@ -128,6 +158,8 @@ def main() -> None:
         print(f"| {name} | {row['status']} | {row['expansions']} | {f('search_s', '.3f')} | {f('length', '.3f')} | "
               f"{f('inscribed', '.3f')} | {f('covering', '.3f')} | {row.get('certified', '-')} | {f('proven', '.4f')} | "
               f"{f('independent', '.4f')} | {f('cert_s', '.3f')} |")
+    if args.figure is not None:
+        draw(args.figure, cases, rows)
     done = [r for r in rows if r["status"] == "found"]
     if done:
         print(f"\nsearch median {statistics.median(float(r['search_s']) for r in done):.3f} s, certificate median "

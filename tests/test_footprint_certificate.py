@@ -216,3 +216,20 @@ def test_check_sweeps_the_footprint_of_a_plan_and_agrees_with_the_certificate() 
     report = check_result(world, as_json, clearance=0.0, shape="disc", footprint=RECT, start_yaw=math.pi)
     assert report.footprint is not None and report.footprint.ok
     assert certify_footprint(res.spline, checker, RECT, start_yaw=math.pi).collision_free
+
+
+def test_the_motion_poses_and_its_figure() -> None:
+    from splinepath.io.footprint_plots import plot_footprint_motion, swept_area
+    from splinepath.io.plotting import new_figure
+    from splinepath.verify.footprint import motion_poses
+
+    sc = corridor(0.6)
+    path = line(sc.start, sc.goal)
+    poses = motion_poses(path, start_yaw=math.pi / 2, goal_yaw=-math.pi / 2, step=0.01)
+    assert np.allclose(poses[0], [0.6, 1.0, math.pi / 2]) and np.allclose(poses[-1], [5.4, 1.0, -math.pi / 2])
+    assert (np.abs(np.diff(poses[:, 2])) <= 0.01 + 1e-12).all()  # the turns as dense as the drive
+    area = swept_area(RECT, poses)
+    assert area.bounds[0] < 0.6 - 0.25 + 1e-9 and area.bounds[2] > 5.4 + 0.25 - 1e-9  # the turns swept too
+    fig, (ax,) = new_figure(1, 1)
+    plot_footprint_motion(sc, RECT, poses, ax, every=1.0)
+    assert len(ax.patches) >= 3 and len(ax.lines) >= 6  # obstacles, border, swept area; footprints, path

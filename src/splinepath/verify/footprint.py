@@ -49,7 +49,7 @@ from ..world.shapes.footprint import Footprint
 from .._types import FloatArray
 from .certificate import CertificateStatus, CubicCurve, Intervals, first_intervals, halved
 
-__all__ = ["FootprintCertificate", "FootprintWitness", "certify_footprint", "curve_heading"]
+__all__ = ["FootprintCertificate", "FootprintWitness", "certify_footprint", "curve_heading", "motion_poses"]
 
 
 @dataclass(frozen=True)
@@ -117,6 +117,30 @@ def curve_heading(curve: CubicCurve, s: Any) -> FloatArray:
     _, vel, _ = _derivs(np.asarray(curve.coefficients, dtype=float), piece, s - t[piece])
     out: FloatArray = np.arctan2(vel[:, 1], vel[:, 0])
     return out
+
+
+def motion_poses(curve: Any, *, start_yaw: float | None = None, goal_yaw: float | None = None,
+                 step: float = 0.01) -> FloatArray:
+    """The motion :func:`certify_footprint` proves, as poses ``(x, y, yaw)`` (K, 3): the turn in
+    place from ``start_yaw``, the curve heading its tangent, the turn to ``goal_yaw``, about
+    ``step`` metres (or radians) apart; for figures and files."""
+    t = np.asarray(curve.breakpoints, dtype=float)
+    n = max(2, int(np.ceil(float(curve.length()) / step)) + 1) if hasattr(curve, "length") else 2001
+    s = np.linspace(t[0], t[-1], n)
+    xy = np.asarray(curve(s), dtype=float)
+    yaw = curve_heading(curve, s)
+    rows = [np.column_stack([xy, yaw])]
+    for at, fr, to, first in ((0, start_yaw, yaw[0], True), (-1, yaw[-1], goal_yaw, False)):
+        if fr is None or to is None:
+            continue
+        by = _turn_delta(float(fr), float(to))
+        k = max(2, int(np.ceil(abs(by) / step)) + 1)
+        turn = np.column_stack([np.repeat(xy[at][None], k, axis=0), float(fr) + by * np.linspace(0.0, 1.0, k)])
+        if first:
+            rows.insert(0, turn[:-1])
+        else:
+            rows.append(turn[1:])
+    return np.vstack(rows)
 
 
 def _abs_max_quadratic(c0: FloatArray, c1: FloatArray, c2: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
