@@ -474,3 +474,66 @@ def test_an_aimed_bound_is_exact_on_its_ellipse_and_below_the_full_one_beyond(se
         np.testing.assert_allclose(near.dist[settled], full.dist[settled], rtol=1e-12)
     else:  # it settled all it reached: the full one
         np.testing.assert_allclose(near.dist[fin], full.dist[fin], rtol=1e-12)
+
+
+@given(st.integers(0, 10**6), st.floats(0.0, 0.4), st.floats(1.0, 1.3), st.floats(1.0, 3.0))
+@settings(max_examples=25, deadline=None, derandomize=True)
+def test_an_aimed_bound_gone_on_is_the_one_computed_that_far(seed: int, share: float, first: float,
+                                                             grow: float) -> None:
+    """A bound stopped at a small reach and extended in place: exact on its wider ellipse, below the
+    full Dijkstra everywhere, its values only grown, the same array (a search reading it sees them)."""
+    rng = np.random.default_rng(seed)
+    nx, ny = (int(v) for v in rng.integers(4, 40, 2))
+    blocked = rng.uniform(size=(nx, ny)) < share
+    kept = np.argwhere(~blocked)
+    assume(kept.shape[0] > 1)
+    side = float(rng.uniform(0.01, 3.0))
+    lat = lb.Lattice((float(rng.uniform(-5, 5)), float(rng.uniform(-5, 5))), side, blocked)
+    a, b = kept[rng.choice(kept.shape[0], 2, replace=False)]
+    goal = np.asarray(lat.origin) + (a + rng.uniform(0.0, 1.0, 2)) * side
+    start = np.asarray(lat.origin) + (b + rng.uniform(0.0, 1.0, 2)) * side
+    full = lb.distance_bound(lat, goal)
+    old = lb.BOUND_REACH
+    try:
+        lb.BOUND_REACH = first
+        near = lb.distance_bound(lat, goal, start=start)
+    finally:
+        lb.BOUND_REACH = old
+    before = near.dist.copy()
+    wider = near.extend(near.reach * grow) if math.isfinite(near.reach) else near
+    assert wider.dist is near.dist
+    assert (wider.dist >= before - 1e-12 * side).all()
+    i, j = np.meshgrid(np.arange(nx + 1), np.arange(ny + 1), indexing="ij")
+    to_start = np.hypot(lat.origin[0] + i * side - start[0], lat.origin[1] + j * side - start[1])
+    fin = np.isfinite(full.dist)
+    assert (wider.dist[fin] <= full.dist[fin] * (1 + 1e-12) + 1e-12 * side).all()
+    if math.isfinite(wider.reach):
+        assert wider.reach >= near.reach * grow * (1 - 1e-12)
+        settled = wider.dist + to_start < wider.reach - 1e-9 * side
+        np.testing.assert_allclose(wider.dist[settled], full.dist[settled], rtol=1e-12)
+    else:
+        np.testing.assert_allclose(wider.dist[fin], full.dist[fin], rtol=1e-12)
+
+
+def test_a_search_whose_bound_stops_short_widens_it_and_stays_exact(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The goal's bound stopped at the start's key and gone on only as the search nears it: the
+    same shortest path as without the lattice, and the bound went on."""
+    rng = np.random.default_rng(5)
+    boxes = [sp.Rectangle(float(x), float(y), float(x) + 0.3, float(y) + 0.02) for x, y in rng.uniform(0.05, 0.7, (60, 2))]
+    sc = sp.Scenario(UNIT, (0.02, 0.02), (0.97, 0.97), boxes)
+    checker = CollisionChecker(sc, clearance=0.004)
+    monkeypatch.setattr(lb, "BOUND_REACH", 1.0)
+    grown: list[float] = []
+    widen = lb.widened_bound
+
+    def spy(*args: object) -> lb.DistanceBound | None:
+        out = widen(*args)  # type: ignore[arg-type]
+        if out is not None:
+            grown.append(out.reach)
+        return out
+
+    monkeypatch.setattr(visibility, "widened_bound", spy)
+    path = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
+    plain = tangent_search(CollisionChecker(sc, clearance=0.004), sc.start, sc.goal, use_lattice=False)
+    assert path.length == pytest.approx(plain.length, rel=1e-12)
+    assert grown, "the bound went on"

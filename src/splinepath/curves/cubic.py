@@ -188,28 +188,42 @@ def solve_tridiagonal(lower: FloatArray, diag: FloatArray, upper: FloatArray, b:
 
     Written out rather than imported: importing any of scipy.linalg imports
     all of it, ~0.1 s, the largest single import of a warm ``splinepath plan``
-    that would otherwise need no scipy.linalg. The loop runs over the n rows
-    in Python (the columns of ``b`` in numpy), ~3.5 us a row: ~0.6 ms for the
-    170 knots of a bundled scenario's curve.
+    that would otherwise need no scipy.linalg. The loop is compiled
+    (:func:`_gtsv`; it ran in Python at ~3.5 us a row: 6-10 ms for the
+    1 500-3 000 knots of a fit along a long path on a map).
 
     Raises
     ------
     numpy.linalg.LinAlgError
         ``A`` is singular (a zero pivot), as scipy does.
     """
-    dl, d, du = (np.asarray(v, dtype=float).tolist() for v in (lower, diag, upper))
+    dl, d, du = (np.array(v, dtype=float).reshape(-1) for v in (lower, diag, upper))
     x = np.array(b, dtype=float)
-    n = len(d)
-    if len(dl) != n - 1 or len(du) != n - 1 or x.shape[0] != n:
-        raise ValueError(f"diagonals of sizes {len(dl)}, {n}, {len(du)} do not fit b of shape {x.shape}")
+    n = d.shape[0]
+    if dl.shape[0] != n - 1 or du.shape[0] != n - 1 or x.shape[0] != n:
+        raise ValueError(f"diagonals of sizes {dl.shape[0]}, {n}, {du.shape[0]} do not fit b of shape {x.shape}")
+    cols = np.ascontiguousarray(x.reshape(n, -1))
+    if not _gtsv(dl, d, du, cols):
+        raise np.linalg.LinAlgError("singular matrix")
+    out: FloatArray = cols.reshape(x.shape)
+    return out
+
+
+@jit
+def _gtsv(dl: FloatArray, d: FloatArray, du: FloatArray, x: FloatArray) -> bool:
+    """:func:`solve_tridiagonal`'s elimination and back substitution in place (``x`` (n, M));
+    False on a zero pivot."""
+    n = d.shape[0]
+    m = x.shape[1]
     # elimination; dl[i] ends as the fill-in of the second upper diagonal
     for i in range(n - 1):
         if abs(d[i]) >= abs(dl[i]):  # no row interchange
             if d[i] == 0.0:
-                raise np.linalg.LinAlgError("singular matrix")
+                return False
             fact = dl[i] / d[i]
             d[i + 1] = d[i + 1] - fact * du[i]
-            x[i + 1] = x[i + 1] - fact * x[i]
+            for c in range(m):
+                x[i + 1, c] = x[i + 1, c] - fact * x[i, c]
             dl[i] = 0.0
         else:  # interchange rows i and i + 1
             fact = d[i] / dl[i]
@@ -220,18 +234,22 @@ def solve_tridiagonal(lower: FloatArray, diag: FloatArray, upper: FloatArray, b:
                 dl[i] = du[i + 1]
                 du[i + 1] = -fact * dl[i]
             du[i] = temp
-            row = x[i].copy()
-            x[i] = x[i + 1]
-            x[i + 1] = row - fact * x[i + 1]
+            for c in range(m):
+                row = x[i, c]
+                x[i, c] = x[i + 1, c]
+                x[i + 1, c] = row - fact * x[i + 1, c]
     if d[n - 1] == 0.0:
-        raise np.linalg.LinAlgError("singular matrix")
+        return False
     # back substitution
-    x[n - 1] = x[n - 1] / d[n - 1]
+    for c in range(m):
+        x[n - 1, c] = x[n - 1, c] / d[n - 1]
     if n > 1:
-        x[n - 2] = (x[n - 2] - du[n - 2] * x[n - 1]) / d[n - 2]
+        for c in range(m):
+            x[n - 2, c] = (x[n - 2, c] - du[n - 2] * x[n - 1, c]) / d[n - 2]
     for i in range(n - 3, -1, -1):
-        x[i] = (x[i] - du[i] * x[i + 1] - dl[i] * x[i + 2]) / d[i]
-    return x
+        for c in range(m):
+            x[i, c] = (x[i, c] - du[i] * x[i + 1, c] - dl[i] * x[i + 2, c]) / d[i]
+    return True
 
 
 def cubic_coefficients(

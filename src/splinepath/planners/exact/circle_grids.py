@@ -30,6 +30,8 @@ ArcGrid = tuple[float, IntArray, bool]
 
 #: each checker's arc sample grids (circle -> :data:`ArcGrid`)
 ARC_GRIDS: weakref.WeakKeyDictionary[CollisionChecker, dict[int, ArcGrid]] = weakref.WeakKeyDictionary()
+#: ... and per circle whether its samples are all free (:attr:`ArcSamples.clear`)
+_CLEAR: weakref.WeakKeyDictionary[CollisionChecker, NDArray[np.int8]] = weakref.WeakKeyDictionary()
 
 
 @dataclass(frozen=True)
@@ -60,15 +62,25 @@ class GrownCircles:
         return int(self.centers.shape[0])
 
 
+#: each checker's grown circles, with the circles and ``eps`` they were grown from
+_GROWN: weakref.WeakKeyDictionary[CollisionChecker, tuple[object, float, GrownCircles]] = weakref.WeakKeyDictionary()
+
+
 def grown_circles(checker: CollisionChecker, eps: float) -> GrownCircles:
-    """The checker's tangent circles grown by ``eps``, their grid and their cones."""
+    """The checker's tangent circles grown by ``eps``, their grid and their cones (kept while the
+    checker's circles are the same object: 10-15 ms a query on the warehouse map)."""
     circ = checker.tangent_circles()
+    got = _GROWN.get(checker)
+    if got is not None and got[0] is circ and got[1] == eps:
+        return got[2]
     centers, a0s, sweeps = np.ascontiguousarray(circ.center), circ.a0, circ.sweep
     radii = circ.radius + eps
-    return GrownCircles(
+    grown = GrownCircles(
         centers, radii, a0s, sweeps, circle_cells(centers, radii), arrival_cones(a0s, sweeps),
         radii.tolist(), a0s.tolist(), sweeps.tolist(),
     )
+    _GROWN[checker] = (circ, eps, grown)
+    return grown
 
 
 def arrival_cones(a0s: FloatArray, sweeps: FloatArray) -> FloatArray:
@@ -150,9 +162,14 @@ class ArcSamples:
         self._circles = circles
         self._step = step
         self._ang_tol = ang_tol
-        self.clear = np.full(circles.n, -1, dtype=np.int8)
-        for c_known, grid in self._grids.items():
-            self.clear[c_known] = 1 if grid[1][-1] == 0 else 0
+        # shared by the checker's queries (what it says does not depend on the ends)
+        clear = _CLEAR.get(checker)
+        if clear is None or clear.shape[0] != circles.n:
+            clear = np.full(circles.n, -1, dtype=np.int8)
+            for c_known, grid in self._grids.items():
+                clear[c_known] = 1 if grid[1][-1] == 0 else 0
+            _CLEAR[checker] = clear
+        self.clear = clear
 
     def grid(self, c: int) -> ArcGrid:
         """Circle ``c``'s samples, taken now if they were not yet."""
@@ -217,7 +234,8 @@ class ArcSamples:
 
 def _world_changed(checker: CollisionChecker, change: WorldChange) -> None:
     """A prepared world's obstacles changed: its circles are new, so are their arcs' samples."""
-    ARC_GRIDS.pop(checker, None)
+    for cache in (ARC_GRIDS, _CLEAR, _GROWN):
+        cache.pop(checker, None)
 
 
 CHANGE_HOOKS.append(_world_changed)

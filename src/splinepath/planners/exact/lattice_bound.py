@@ -70,9 +70,10 @@ search skips circles its departures cannot reach (:mod:`splinepath.planners.exac
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -94,6 +95,8 @@ SLACK = 2.5
 SEED_CELLS = 7
 #: the lattice's number of cells, at most
 MAX_CELLS = 1 << 17
+#: the Dijkstra's buckets per cell side (finer buckets take fewer points twice, see :func:`_dijkstra`)
+BUCKETS_PER_CELL = 4
 
 
 @dataclass(frozen=True)
@@ -164,6 +167,8 @@ class DistanceBound:
     reach: float = math.inf
     #: the start the search was aimed at (its points nearer it were settled first)
     aim: tuple[float, float] = (math.nan, math.nan)
+    #: the search, to go on (:meth:`extend`); None once complete or let go
+    run: _Settling | None = field(default=None, compare=False, repr=False)
 
     def at(self, points: FloatArray) -> FloatArray:
         """The lower bound on the free-space distance from each point to the goal, shape (N,)
@@ -171,6 +176,24 @@ class DistanceBound:
         out: FloatArray = _bound_at(np.ascontiguousarray(points, dtype=float).reshape(-1, 2), self.origin[0],
                                     self.origin[1], self.side, self.dist)
         return out
+
+    def horizon(self, start: FloatArray) -> float:
+        """A search from ``start`` whose states all cost less than this never meets a point beyond
+        the reach: there ``g + bound >= |v - start| + (reach - |v - aim| - SLACK h) / ALPHA`` is at
+        least this (inf: complete)."""
+        if not math.isfinite(self.reach):
+            return math.inf
+        moved = math.hypot(float(start[0]) - self.aim[0], float(start[1]) - self.aim[1])
+        return (self.reach - SLACK * self.side) / ALPHA - moved
+
+    def extend(self, reach: float) -> DistanceBound:
+        """The same bound gone on to a reach of at least ``reach`` (its key), its distances
+        written into the same array (so a search reading ``dist`` sees them: each value only
+        grows, and stays a lower bound); itself when complete."""
+        if self.run is None or not math.isfinite(self.reach) or not math.isfinite(self.run.first):
+            return self
+        far = self.run.settle(max(reach, self.reach) / self.run.first, self.dist.reshape(-1))
+        return dataclasses.replace(self, reach=far, run=self.run if math.isfinite(far) else None)
 
 
 def distance_bound(lat: Lattice, goal: FloatArray, masks: NDArray[np.int64] | None = None,
@@ -195,9 +218,13 @@ def distance_bound(lat: Lattice, goal: FloatArray, masks: NDArray[np.int64] | No
         ny = lat.shape[1]
         stops = np.array([(i + a) * (ny + 1) + (j + b) for a in (0, 1) for b in (0, 1)], dtype=np.int64)
         aim = (float(start[0]), float(start[1]))
-    dist, reach = _dijkstra(lat.shape[0], lat.shape[1], seeds, keys, lat.side, _MOVE_TABLE, _MOVE_LENGTH, masks,
-                            stops, BOUND_REACH, lat.origin[0], lat.origin[1], aim[0], aim[1], start is not None)
-    return DistanceBound(lat.origin, lat.side, dist, reach=reach, aim=aim)
+    nx, ny = lat.shape
+    run = _Settling(nx, ny, seeds, keys, lat.side, _MOVE_TABLE, _MOVE_LENGTH, masks, stops, lat.origin[0],
+                    lat.origin[1], aim[0], aim[1], start is not None)
+    out = np.empty((nx + 1) * (ny + 1))
+    reach = run.settle(BOUND_REACH, out)
+    return DistanceBound(lat.origin, lat.side, out.reshape(nx + 1, ny + 1), reach=reach, aim=aim,
+                         run=run if math.isfinite(reach) else None)
 
 
 def goal_seeds(lat: Lattice, goal: FloatArray) -> tuple[NDArray[np.int64], FloatArray]:
@@ -245,16 +272,22 @@ _BOUNDS: weakref.WeakKeyDictionary[CollisionChecker, dict[tuple[int, float, floa
 )
 #: goals whose bounds each checker keeps (a robot replanning to its goal as it moves reuses one)
 KEPT_GOALS = 4
-#: a goal's Dijkstra for a query from a start stops this many times the start's distance out
-#: (a search's states beyond it, whose bound is then capped there, cost more than the optimum)
-BOUND_REACH = 1.5
+#: a goal's Dijkstra for a query from a start stops this many times the start's key out, at first
+#: (the optimum is most often within 1.05 times it on the warehouse map); the search goes on
+#: (:func:`widened_bound`) by :data:`BOUND_GROW` at a time while the search's frontier nears its
+#: horizon (a search's states beyond the reach, whose bound is capped there, cost more than it)
+BOUND_REACH, BOUND_GROW = 1.05, 1.2
+#: ... once the frontier is this close to the horizon, relatively (the shells' candidates ahead of
+#: it were ranked with the bound as it was)
+BOUND_EARLY = 0.01
 
 
 def goal_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray,
                start: FloatArray | None = None) -> DistanceBound:
     """:func:`distance_bound` on ``lattice(checker, max_cells)`` (as far as ``start`` needs, when
     given), kept for the last :data:`KEPT_GOALS` goals of the checker: a kept bound serves a later
-    start that lies well within its reach, else it is computed again."""
+    start that lies well within its reach, else it is computed again. Only the latest keeps its
+    search to go on (:func:`widened_bound`): each holds about 20 bytes a lattice point."""
     lat = lattice(checker, max_cells)
     kept = _BOUNDS.setdefault(checker, {})
     key = (max_cells, float(goal[0]), float(goal[1]))
@@ -266,10 +299,29 @@ def goal_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray,
             bound = None  # the start lies too far out for it
     if bound is None:
         bound = distance_bound(lat, goal, move_masks(checker, max_cells), start=start)
+    for k, other in kept.items():  # their searches let go
+        if other.run is not None:
+            kept[k] = dataclasses.replace(other, run=None)
     kept[key] = bound  # the most recent last
     while len(kept) > KEPT_GOALS:
         kept.pop(next(iter(kept)))
     return bound
+
+
+def widened_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray, bound: DistanceBound,
+                  start: FloatArray, frontier: float) -> DistanceBound | None:
+    """``bound`` gone on (:meth:`DistanceBound.extend`, the same ``dist`` array) when a search from
+    ``start`` has reached ``frontier`` (its least ``f``) within :data:`BOUND_EARLY` of its horizon
+    (:meth:`DistanceBound.horizon`), by :data:`BOUND_GROW`, kept in its place; None when it need not or cannot go on (its values are lower
+    bounds either way: the search stays exact, only slower beyond the reach)."""
+    if bound.run is None or frontier < bound.horizon(start) * (1.0 - BOUND_EARLY):
+        return None
+    wider = bound.extend(BOUND_GROW * max(bound.reach, ALPHA * frontier + SLACK * bound.side))
+    kept = _BOUNDS.get(checker)
+    key = (max_cells, float(goal[0]), float(goal[1]))
+    if kept is not None and kept.get(key) is bound:
+        kept[key] = wider
+    return wider
 
 
 @jit
@@ -351,7 +403,6 @@ def _move_masks(blocked: BoolArray, moves: NDArray[np.int64], cells: NDArray[np.
     return flat
 
 
-@jit
 def _dijkstra(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray, side: float,
               moves: NDArray[np.int64], lengths: FloatArray, masks: NDArray[np.int64],
               stops: NDArray[np.int64], reach: float, ox: float, oy: float, ax: float, ay: float,
@@ -360,72 +411,123 @@ def _dijkstra(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray,
     (flat indices ``i (ny + 1) + j``, distinct) at distances ``seed_keys``, by the moves each point's
     ``masks`` allows (:func:`_move_masks`: each move only through kept cells).
 
-    Dial's buckets of width ``h`` (the cell side): every move is at least ``h`` long, so a point of
-    bucket ``b`` (distance in ``[b h, (b + 1) h)``) lowers no other point of it, and the buckets
-    taken in order, each in any order, settle every point once, as a heap would (0.14 -> 0.09 s
-    on 2^20 cells, the same distances).
+    The points are taken in order of their keys, in buckets of width ``h / BUCKETS_PER_CELL``
+    (``h`` the cell side): ``D(v)``, a Dijkstra, or with ``aimed`` ``D(v) + |v - a|`` (``a = (ax,
+    ay)``, the start; the lattice's origin at ``(ox, oy)``), an A* toward the start, whose
+    straight line is a consistent heuristic (a move is as long as its displacement): a key never
+    falls along a move. A point lowered after it was taken is taken again (label correcting), so
+    once the buckets up to ``b`` are empty every point whose key lies below their end has its
+    exact distance (the points of its shortest path have keys no larger, by consistency, and each
+    was taken at its exact distance, lowering the next): the order within a bucket changes the
+    work, never the answer (the full Dijkstra: 0.14 -> 0.09 s on 2^20 cells with buckets rather
+    than a heap).
 
-    With ``stops`` (flat indices; may be empty) the search ends once the buckets pass
-    ``F = reach d`` (about), ``d`` the distance of the first stop settled: every point not
-    settled then is at least ``F`` away, and gets ``F`` (a lower bound still). ``aimed``: from
-    the moment that stop is settled, the search keeps to the points ``v`` with
-    ``D(v) + |v - a| <= F`` (``a = (ax, ay)``, the start; the lattice's origin at ``(ox, oy)``): a
-    point reached with more is not queued, and one taken with more is not expanded. Every point
-    of ``D(v) + |v - a| <= F`` still gets its exact distance (every point ``w`` of its shortest
-    path has ``D(w) + |w - a| <= D(v) + |v - a|``); every other one not settled before gets
-    ``max(F - |v - a|, 0)``, a lower bound. Returns the distances and ``F`` (inf: the search
-    settled every point it reached).
+    ``aimed`` with ``stops`` (flat indices, the corners of the start's cell): once one of them is
+    taken, at key ``d``, the search ends when its buckets pass ``F = reach d`` (about): every
+    point whose key is below ``F`` has its exact distance, every other one ``max(F - |v - a|,
+    0)``, a lower bound (its key is at least ``F``). Before a stop is taken the A* keeps to the
+    points with ``D(v) + |v - a| <= D(a)`` about (the near-shortest paths to the start), not the
+    disc ``D(v) <= D(a)`` of a Dijkstra. Returns the distances and ``F`` (inf: it went everywhere
+    it could; the points it did not reach are cut off, inf). :class:`_Settling` holds a search
+    that can go on to a larger ``F`` (:meth:`DistanceBound.extend`).
 
-    The buckets are a ring (a move spans at most ``max(lengths) + 1`` of them) of doubly linked
-    lists through the points; a point lowered moves to its new bucket. Should rounding put a
-    move's end in the bucket it leaves, or lower a point already settled, the point is taken
-    again (the bucket is emptied until nothing is left in it)."""
+    The buckets are a ring (a move raises a key by at most twice its length) of doubly linked
+    lists through the points; a point lowered moves to its new bucket."""
+    run = _Settling(nx, ny, seeds, seed_keys, side, moves, lengths, masks, stops, ox, oy, ax, ay, aimed)
+    out = np.empty((nx + 1) * (ny + 1))
+    far = run.settle(reach, out)
+    return out.reshape(nx + 1, ny + 1), far
+
+
+class _Settling:
+    """A goal's Dijkstra (A*) in progress (see :func:`_dijkstra`): its work arrays, to go on."""
+
+    def __init__(self, nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray, side: float,
+                 moves: NDArray[np.int64], lengths: FloatArray, masks: NDArray[np.int64], stops: NDArray[np.int64],
+                 ox: float, oy: float, ax: float, ay: float, aimed: bool) -> None:
+        self.args = (nx, ny, side, moves, lengths, masks, stops, ox, oy, ax, ay, aimed)
+        self.work = _settle_start(nx, ny, seeds, seed_keys, side, lengths, ox, oy, ax, ay, aimed)
+        self.first: float = math.nan  # the key of the first stop taken, once taken
+
+    def settle(self, reach: float, out: FloatArray) -> float:
+        """Go on until the buckets pass ``reach`` times the first stop's key (all the way without
+        a start), then write the bound into ``out`` (flat); return its ``F`` (inf: complete)."""
+        dist, nxt, prv, slot_of, head, state = self.work
+        _settle_run(dist, nxt, prv, slot_of, head, state, *self.args, reach)
+        nx, ny, side, _, _, _, _, ox, oy, ax, ay, aimed = self.args
+        if state[1] == 0 or not aimed or state[2] == _NOT_YET:  # the queue ran out: all exact
+            out[:] = dist
+            return math.inf
+        self.first = float(state[4]) / (1 << 20) * side  # (kept as a fixed-point integer)
+        far = float(state[2]) * side / BUCKETS_PER_CELL  # the start of bucket ``last``: below it, all exact
+        _publish(dist, out, ny + 1, ox, oy, side, ax, ay, far)
+        return far
+
+
+#: ``state[2]`` of a search whose stop is not taken yet
+_NOT_YET = 1 << 62
+
+
+@jit
+def _settle_start(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray, side: float,
+                  lengths: FloatArray, ox: float, oy: float, ax: float, ay: float, aimed: bool,
+                  ) -> tuple[FloatArray, NDArray[np.int32], NDArray[np.int32], NDArray[np.int32], NDArray[np.int32],
+                             NDArray[np.int64]]:
+    """The work arrays of :func:`_dijkstra`, its seeds in their buckets: distances, the buckets'
+    links (next, previous, slot), the ring's heads, and ``state``: the bucket to take next, the
+    points queued, the last bucket to take (:data:`_NOT_YET` until a stop is taken), whether one
+    is, the first stop's key in 2^-20 cells."""
     stride = ny + 1
     total = (nx + 1) * stride
     dist = np.full(total, np.inf)
-    nxt = np.full(total, -1, dtype=np.int64)
-    prv = np.full(total, -1, dtype=np.int64)
-    slot_of = np.full(total, -1, dtype=np.int64)  # the bucket slot a point is in; -1: none
-    capped = np.zeros(total, dtype=np.bool_)  # taken beyond F: holds its lower bound, final
+    nxt = np.full(total, -1, dtype=np.int32)
+    prv = np.full(total, -1, dtype=np.int32)
+    slot_of = np.full(total, -1, dtype=np.int32)  # the bucket slot a point is in; -1: none
+    inv = BUCKETS_PER_CELL / side
+    lo_b, hi_b = 1 << 62, 0
+    for s in range(seeds.shape[0]):
+        k = seed_keys[s] + (_aim(seeds[s], stride, ox, oy, side, ax, ay) if aimed else 0.0)
+        lo_b, hi_b = min(lo_b, int(k * inv)), max(hi_b, int(k * inv))
+    longest = 0.0
+    for m in range(lengths.shape[0]):  # (not .max(): it would load numba's linear algebra, and scipy.linalg)
+        longest = max(longest, lengths[m])
+    ring = 1
+    while ring < hi_b - lo_b + int(math.ceil(2.0 * longest * BUCKETS_PER_CELL)) + 2:
+        ring *= 2
+    head = np.full(ring, -1, dtype=np.int32)
+    for s in range(seeds.shape[0]):
+        v = seeds[s]
+        dist[v] = seed_keys[s]
+        k = seed_keys[s] + (_aim(v, stride, ox, oy, side, ax, ay) if aimed else 0.0)
+        sl = int(k * inv) & (ring - 1)
+        nxt[v], prv[v], slot_of[v] = head[sl], -1, sl
+        if head[sl] >= 0:
+            prv[head[sl]] = v
+        head[sl] = v
+    state = np.array([lo_b, seeds.shape[0], _NOT_YET, 0, 0], dtype=np.int64)
+    return dist, nxt, prv, slot_of, head, state
+
+
+@jit
+def _settle_run(dist: FloatArray, nxt: NDArray[np.int32], prv: NDArray[np.int32], slot_of: NDArray[np.int32],
+                head: NDArray[np.int32], state: NDArray[np.int64], nx: int, ny: int, side: float,
+                moves: NDArray[np.int64], lengths: FloatArray, masks: NDArray[np.int64], stops: NDArray[np.int64],
+                ox: float, oy: float, ax: float, ay: float, aimed: bool, reach: float) -> None:
+    """Take :func:`_dijkstra`'s buckets in order from ``state[0]`` until the queue is empty or, once
+    a stop is taken (now or before), the buckets pass ``reach`` times its key."""
+    stride = ny + 1
+    ring = head.shape[0]
     steps = np.empty(moves.shape[0], dtype=np.int64)
     step_len = np.empty(moves.shape[0])
     for m in range(moves.shape[0]):
         steps[m] = moves[m, 0] * stride + moves[m, 1]
         step_len[m] = side * lengths[m]
-    inv = 1.0 / side
-    lo_b, hi_b = 1 << 62, 0
-    for s in range(seeds.shape[0]):
-        lo_b, hi_b = min(lo_b, int(seed_keys[s] * inv)), max(hi_b, int(seed_keys[s] * inv))
-    longest = 0.0
-    for m in range(lengths.shape[0]):  # (not .max(): it would load numba's linear algebra, and scipy.linalg)
-        longest = max(longest, lengths[m])
-    ring = 1
-    while ring < hi_b - lo_b + int(math.ceil(longest)) + 2:
-        ring *= 2
-    head = np.full(ring, -1, dtype=np.int64)
-    queued = 0
-    for s in range(seeds.shape[0]):
-        v = seeds[s]
-        queued += 1
-        dist[v] = seed_keys[s]
-        sl = int(seed_keys[s] * inv) & (ring - 1)
-        nxt[v], prv[v], slot_of[v] = head[sl], -1, sl
-        if head[sl] >= 0:
-            prv[head[sl]] = v
-        head[sl] = v
-    is_stop = np.zeros(total, dtype=np.bool_)
-    for k in range(stops.shape[0]):
-        is_stop[stops[k]] = True
-    last = 1 << 62  # the last bucket taken, once a stop is settled
-    far = math.inf  # F, once a stop is settled
-    pruning = False
-    bucket = lo_b
-    while queued > 0:
-        if bucket > last:
-            for v in range(total):
-                if slot_of[v] >= 0 or dist[v] == np.inf:
-                    dist[v] = max(far - _aim(v, stride, ox, oy, side, ax, ay), 0.0) if aimed else far
-            return dist.reshape(nx + 1, ny + 1), far
+    inv = BUCKETS_PER_CELL / side
+    bucket, queued = state[0], state[1]
+    last = _NOT_YET
+    if state[3]:
+        last = max(int(reach * (state[4] / (1 << 20)) * BUCKETS_PER_CELL) + 1, bucket - 1)
+    while queued > 0 and bucket <= last:
         sl = bucket & (ring - 1)
         while head[sl] >= 0:
             v = head[sl]
@@ -435,25 +537,22 @@ def _dijkstra(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray,
             slot_of[v] = -1
             queued -= 1
             d = dist[v]
-            if is_stop[v] and last == 1 << 62:
-                last = max(int(reach * d * inv) + 1, bucket)
-                far = last * side
-                pruning = aimed
-            if pruning:
-                h_v = _aim(v, stride, ox, oy, side, ax, ay)
-                if d + h_v > far:  # beyond the ellipse: its exact distance is not needed
-                    dist[v], capped[v] = max(far - h_v, 0.0), True
-                    continue
+            if aimed and not state[3]:
+                for k in range(stops.shape[0]):
+                    if stops[k] == v:
+                        state[3] = 1
+                        key = d + _aim(v, stride, ox, oy, side, ax, ay)
+                        state[4] = int(key * inv / BUCKETS_PER_CELL * (1 << 20))
+                        last = max(int(reach * (state[4] / (1 << 20)) * BUCKETS_PER_CELL) + 1, bucket)
             bits = masks[v]
             for m in range(moves.shape[0]):
                 if not (bits >> m) & 1:
                     continue
                 u = v + steps[m]
                 nd = d + step_len[m]
-                if not nd < dist[u] or capped[u]:
+                if not nd < dist[u]:
                     continue
-                if pruning and nd + _aim(u, stride, ox, oy, side, ax, ay) > far:
-                    continue
+                key = nd + _aim(u, stride, ox, oy, side, ax, ay) if aimed else nd
                 if slot_of[u] >= 0:  # in a bucket: unlink it
                     if prv[u] >= 0:
                         nxt[prv[u]] = nxt[u]
@@ -464,18 +563,29 @@ def _dijkstra(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray,
                 else:
                     queued += 1
                 dist[u] = nd
-                nb = max(int(nd * inv), bucket) & (ring - 1)
+                nb = max(int(key * inv), bucket) & (ring - 1)
                 nxt[u], prv[u], slot_of[u] = head[nb], -1, nb
                 if head[nb] >= 0:
                     prv[head[nb]] = u
                 head[nb] = u
         bucket += 1
-    if pruning:  # ran out inside the ellipse: what it did not reach is beyond it
-        for v in range(total):
-            if dist[v] == np.inf:
-                dist[v] = max(far - _aim(v, stride, ox, oy, side, ax, ay), 0.0)
-        return dist.reshape(nx + 1, ny + 1), far
-    return dist.reshape(nx + 1, ny + 1), math.inf
+    state[0], state[1], state[2] = bucket, queued, last if state[3] else _NOT_YET
+
+
+@jit
+def _publish(dist: FloatArray, out: FloatArray, stride: int, ox: float, oy: float, side: float, ax: float,
+             ay: float, far: float) -> None:
+    """The bound of a search stopped at ``far`` (see :func:`_dijkstra`): ``dist`` where the key is
+    below it, ``max(far - |v - a|, 0)`` elsewhere, into ``out``."""
+    far2 = far * far
+    for v in range(dist.shape[0]):
+        dx, dy = ox + (v // stride) * side - ax, oy + (v % stride) * side - ay
+        r2 = dx * dx + dy * dy
+        if r2 >= far2:
+            out[v] = 0.0
+        else:
+            h_v = math.sqrt(r2)
+            out[v] = dist[v] if dist[v] + h_v < far else max(far - h_v, 0.0)
 
 
 @jit_inline

@@ -135,7 +135,7 @@ from .circle_grids import ArcSamples, grown_circles
 from .answers import TangentPath as TangentPath
 from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
-from .lattice_bound import DistanceBound, Lattice, goal_bound, lattice, move_masks, ray_field
+from .lattice_bound import DistanceBound, Lattice, goal_bound, lattice, move_masks, ray_field, widened_bound
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
 
@@ -231,11 +231,12 @@ def tangent_search(
 def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max_expansions: int,
             use_lattice: bool | None, t0: float) -> TangentPath:
     """The search of :func:`tangent_search` (its stages: prepare, connectivity, the two sides)."""
-    graph, bound = _prepare(checker, g_arr, use_lattice, s_arr)
+    graph, bound_for = _prepare(checker, g_arr, use_lattice, s_arr)
     n_c = graph.circles.n
     if graph.segments_ok(s_arr[None], g_arr[None])[0]:
         straight: list[Arc | Segment] = [((float(s_arr[0]), float(s_arr[1])), (float(g_arr[0]), float(g_arr[1])))]
         return _found(straight, float(np.hypot(*(g_arr - s_arr))), s_arr, g_arr, graph, 0, t0)
+    bound = bound_for()  # (not needed when the straight line is free)
     # connectivity first where the components are at hand; else only once the search has run long
     large = n_c > SHELL_MIN_CIRCLES
     # ... or when the goal's sides of earlier queries of the checker have cost as much as a late decision
@@ -259,10 +260,20 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
 
     main = Side(graph, s_arr, g_arr, heuristic=True, bound=bound)
     back = Side(graph, g_arr, s_arr, heuristic=False, bound=None)
+
+    def widen(frontier: float) -> None:
+        """The goal's bound gone on when the search nears its reach (see :func:`widened_bound`)."""
+        if main.bound is not None:
+            wider = widened_bound(checker, bound_cells, g_arr, main.bound, s_arr, frontier)
+            if wider is not None:
+                main.use_bound(wider)
+
+    bound_cells = _lattice_use(checker, n_c, use_lattice)[2]
     # connected: no pocket to prove, the search from the start alone finds the path
     outcome, late = _bidirectional(main, back, connected=sep is not None and sep.verdict == "connected",
                                    max_expansions=max_expansions, decide=decide if large and sep is None else None,
-                                   link=link if large and sep is None else None)
+                                   link=link if large and sep is None else None,
+                                   widen=widen if bound is not None and bound.run is not None else None)
     if large and sep is None:
         _GOAL_SIDES[checker] = _GOAL_SIDES.get(checker, 0) + back.expansions
     if late is not None and late.verdict == "separated":
@@ -282,15 +293,16 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
 
 def _prepare(
     checker: CollisionChecker, goal: FloatArray, use_lattice: bool | None, start: FloatArray | None = None,
-) -> tuple[TangentGraph, DistanceBound | None]:
-    """The query's graph (see :class:`~splinepath.planners.exact.search_sides.TangentGraph`) and the
-    lattice's bound on the distance to ``goal`` for the heuristic (None: the straight line alone)."""
+) -> tuple[TangentGraph, Callable[[], DistanceBound | None]]:
+    """The query's graph (see :class:`~splinepath.planners.exact.search_sides.TangentGraph`) and what
+    gives the lattice's bound on the distance to ``goal`` for the heuristic (None: the straight line
+    alone), computed when called."""
     eps = RELATIVE_TOLERANCE * checker.diagonal
     # Circles one resolution step wider than the clearance; free means clearance >= R + eps / 2:
     # touching obstacles and gaps under eps of free width are closed, tangents clear their own circles.
     circles = grown_circles(checker, eps)
     n_c = circles.n
-    filtered, bound, rays = _lattices(checker, n_c, goal, use_lattice, start)
+    filtered, bound_for, rays = _lattices(checker, n_c, goal, use_lattice, start)
     # Worlds of few circles take every candidate at once; larger ones in shells of cost.
     first_span = math.inf if n_c <= SHELL_MIN_CIRCLES else _first_span(checker, n_c)
     # Validity at the threshold: the same world kept at the clearance req (exact tests, early exits).
@@ -299,7 +311,7 @@ def _prepare(
     ang_tol = 1e-9
     arcs = ArcSamples(checker, strict, circles, step=ARC_STEP, ang_tol=ang_tol)
     graph = TangentGraph(circles, strict, arcs, eps, ang_tol, first_span, VALIDATE_FIRST, VALIDATE_MAX, filtered, rays)
-    return graph, bound
+    return graph, bound_for
 
 
 def _first_span(checker: CollisionChecker, n_c: int) -> float:
@@ -314,12 +326,16 @@ def _first_span(checker: CollisionChecker, n_c: int) -> float:
 
 def _lattices(
     checker: CollisionChecker, n_c: int, goal: FloatArray, use_lattice: bool | None, start: FloatArray | None = None,
-) -> tuple[FilterArgs, DistanceBound | None, RayArgs]:
+) -> tuple[FilterArgs, Callable[[], DistanceBound | None], RayArgs]:
     """The lattices that serve a world of ``n_c`` circles (see "Walls: a lattice" and "Fans"): the
-    blocked cells that drop candidates, the bound on the distance to ``goal``, and the distance
-    transforms that prove fans of departures blocked (each empty, or None, where it is not used)."""
+    blocked cells that drop candidates, what gives the bound on the distance to ``goal`` when
+    called, and the distance transforms that prove fans of departures blocked (each empty, or
+    None, where it is not used)."""
     fine, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, use_lattice)
-    bound = goal_bound(checker, bound_cells, goal, start) if with_bound else None
+
+    def bound() -> DistanceBound | None:
+        return goal_bound(checker, bound_cells, goal, start) if with_bound else None
+
     filtered: FilterArgs = (
         (fine.blocked, *fine.origin, fine.side) if fine is not None else (np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0)
     )
@@ -389,12 +405,14 @@ def _connectivity(checker: CollisionChecker, start: FloatArray, goal: FloatArray
 def _bidirectional(
     main: Side, back: Side, *, connected: bool, max_expansions: int,
     decide: Callable[[], Separation] | None = None, link: Callable[[], bool] | None = None,
+    widen: Callable[[float], None] | None = None,
 ) -> tuple[str, Separation | None]:
     """Run the search from the start (``main``) and, unless the ends are known ``connected``, the
     one from the goal (``back``) by turns, the latter only until it reaches the start (then the ends
     are connected) or runs out of states. After :data:`COMPONENTS_AFTER` expansions ``decide``
     (when given) decides connectivity from the components: separated ends end the search, connected
-    ones stop the goal's side.
+    ones stop the goal's side. ``widen`` (when given) sees the least ``f`` of the start's side
+    before each of its steps.
 
     Returns ``"found"`` (``main.best`` then holds the arrival at the goal: its length and state),
     ``"start"`` or ``"goal"`` (that end's side ran out of states: it is sealed), ``"separated"``
@@ -422,6 +440,8 @@ def _bidirectional(
         if main.best is not None and not main.heap:
             return "found", late
         if turn % 2 == 0 or back.exhausted or connected:
+            if widen is not None and main.heap:
+                widen(main.heap[0][0])  # the goal's bound goes on as the search nears its reach
             hit = main.step()
             if hit is not None:
                 main.best = (main.states[hit].g, hit)
