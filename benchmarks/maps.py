@@ -4,8 +4,11 @@
 
 It writes the synthetic depot (600 x 300 cells at 5 cm) and warehouse
 (1000 x 1700 at 3 cm) of ``benchmarks/make_maps.py`` into ``--maps-dir`` (a
-temporary folder by default) and measures those, then every ROS map_server
-YAML named (e.g. the TurtleBot3 map); ``--no-synthetic`` skips the first two.
+temporary folder by default) and measures those, then Nav2's planner-benchmark
+map ``100by100_20`` (2000 x 2000 cells at 5 cm, 20 % obstacles, from
+navigation2's ``tools/planner_benchmarking``, in ``tests/data/maps/nav2-planner-benchmark``),
+then every ROS map_server YAML named (e.g. the TurtleBot3 map); ``--no-synthetic``
+skips the first three (``--no-planner-benchmark`` the third).
 For each map:
 
 - load: ``load_map`` + ``rectangles()`` in a fresh map object, best of ``--repeat``;
@@ -62,6 +65,8 @@ from splinepath.planners import grid_astar, theta_star  # noqa: E402
 from splinepath.world.scenario import Scenario  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+#: Nav2's planner-benchmark map (tools/planner_benchmarking/100by100_20, Apache-2.0, re-encoded as a PNG)
+PLANNER_BENCHMARK = os.path.join(HERE, "..", "tests", "data", "maps", "nav2-planner-benchmark", "100by100_20.yaml")
 
 
 def _largest_room(m: OccupancyMap, radius: float) -> tuple[np.ndarray, np.ndarray]:
@@ -186,6 +191,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--maps-dir", default=None, help="where to write the synthetic maps")
     ap.add_argument("--no-synthetic", action="store_true", help="measure only the maps named")
+    ap.add_argument("--no-planner-benchmark", action="store_true",
+                    help="leave out Nav2's planner-benchmark map 100by100_20")
     ap.add_argument("--start", type=float, nargs=2, default=None)
     ap.add_argument("--goal", type=float, nargs=2, default=None)
     ap.add_argument("--csv", default=os.path.join(HERE, "results", "maps.csv"))
@@ -201,7 +208,7 @@ def main() -> None:
     if not args.no_synthetic:
         folder = args.maps_dir or (tmp := tempfile.mkdtemp(prefix="splinepath-maps-"))
         synth = make_maps(folder, seed=0)
-        paths = [synth["depot"], synth["warehouse"]] + paths
+        paths = [synth["depot"], synth["warehouse"]] + ([] if args.no_planner_benchmark else [PLANNER_BENCHMARK]) + paths
     if not paths:
         raise SystemExit("no map to measure")
     if (args.start or args.goal) and len(paths) != 1:

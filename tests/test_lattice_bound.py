@@ -537,3 +537,37 @@ def test_a_search_whose_bound_stops_short_widens_it_and_stays_exact(monkeypatch:
     plain = tangent_search(CollisionChecker(sc, clearance=0.004), sc.start, sc.goal, use_lattice=False)
     assert path.length == pytest.approx(plain.length, rel=1e-12)
     assert grown, "the bound went on"
+
+
+def test_the_bound_joins_late_where_no_wall_lies_between_and_the_path_is_the_same(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where a coarse lattice sees no wall between the ends (its bound under the straight line),
+    the search starts on the straight line alone and takes the goal's bound once it has run
+    BOUND_AFTER expansions: the same shortest path as without the lattice."""
+    rng = np.random.default_rng(0)
+    centres = rng.uniform(0.05, 0.95, (200, 2))
+    boxes = [sp.Rectangle(float(x) - 0.01, float(y) - 0.01, float(x) + 0.01, float(y) + 0.01) for x, y in centres]
+    sc = sp.Scenario(UNIT, (0.01, 0.01), (0.99, 0.99), boxes)
+    checker = CollisionChecker(sc, clearance=0.002)
+    start, goal = np.array(sc.start), np.array(sc.goal)
+    assert lb.detour_ratio(checker, visibility.PROBE_CELLS, goal, start) < 1.0
+    monkeypatch.setattr(visibility, "BOUND_AFTER", 5)
+    joined: list[int] = []
+    use = search_sides.Side.use_bound
+
+    def spy(self: search_sides.Side, bound: lb.DistanceBound | None) -> None:
+        if bound is not None:
+            joined.append(self.expansions)
+        use(self, bound)
+
+    monkeypatch.setattr(search_sides.Side, "use_bound", spy)
+    path = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
+    plain = tangent_search(CollisionChecker(sc, clearance=0.002), sc.start, sc.goal, use_lattice=False)
+    assert path.length == pytest.approx(plain.length, rel=1e-12)
+    assert path.expansions > 5 and joined and min(joined) >= 5, joined
+
+
+def test_a_wall_between_the_ends_lifts_the_coarse_bound_over_the_straight_line() -> None:
+    sc = sp.Scenario(UNIT, (0.1, 0.5), (0.9, 0.5), [sp.Rectangle(0.45, 0.02, 0.55, 0.98)])
+    checker = CollisionChecker(sc, clearance=0.005)
+    assert lb.detour_ratio(checker, visibility.PROBE_CELLS, np.array(sc.goal), np.array(sc.start)) > 1.0

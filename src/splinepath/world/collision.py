@@ -340,6 +340,9 @@ def prepare(scenario: Scenario) -> PreparedWorld:
 
 #: angle between the samples that prove a tangent circle buried in other grown obstacles
 BURIED_STEP = math.pi / 32
+#: :meth:`CollisionChecker.blocked_cells` decides blocks of this many cells a side at once where it
+#: can, then the rest at the next, down to single cells
+BLOCKED_LEVELS = (16, 4, 1)
 
 
 def _buried(real: CollisionChecker, circ: Circles, clearance: float) -> BoolArray:
@@ -358,8 +361,15 @@ def _buried(real: CollisionChecker, circ: Circles, clearance: float) -> BoolArra
     r = np.repeat(circ.radius[cand], n)
     pts = np.repeat(circ.center[cand], n, axis=0) + r[:, None] * np.column_stack([np.cos(ang), np.sin(ang)])
     step = circ.sweep[cand] / np.maximum(n - 1, 1)  # radians between samples
-    inside = real.clearance_of_points(pts) < clearance - 0.5 * r * np.repeat(step, n)
-    all_in = np.ones(cand.size, dtype=bool)
+    limit = clearance - 0.5 * r * np.repeat(step, n)
+    # each circle's middle sample first: a circle with one sample out is not buried (most are
+    # not), and the others' samples are not asked for (the same answer, about half the queries)
+    first = np.cumsum(n) - n + n // 2
+    all_in = real.clearance_of_points(pts[first]) < limit[first]
+    rest = all_in[arc]
+    rest[first] = False
+    inside = np.ones(arc.size, dtype=bool)
+    inside[rest] = real.clearance_of_points(pts[rest]) < limit[rest]
     np.logical_and.at(all_in, arc, inside)
     out[cand] = all_in
     return out
@@ -630,19 +640,55 @@ class CollisionChecker:
         obstacle grown by the clearance (as a disc), or farther than that off the domain shrunk
         by it: depth and distance are 1-Lipschitz, so every point of the cell is invalid. No
         valid point lies in a reported cell (the converse need not hold).
+
+        Coarse to fine (:data:`BLOCKED_LEVELS`): a block of cells whose centre's clearance ``c``
+        (the real obstacles' and the border's, 1-Lipschitz) proves every cell centre in it deep
+        (``R - c`` above the half diagonal by the block's reach) or shallow (``R - c`` below it
+        and ``c > 0``: no centre inside an obstacle) is decided at once; only the others are
+        looked at closer, the last level cell by cell as above: the same cells.
         """
         nx, ny = shape
-        xs = origin[0] + side * (np.arange(nx) + 0.5)
-        ys = origin[1] + side * (np.arange(ny) + 0.5)
         disc = self if self.clearance_shape == "disc" else self.with_clearance(self.clearance, "disc")
         half = 0.5 * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
-        out: BoolArray = np.empty((nx, ny), dtype=bool)
-        rows = max(1, (1 << 16) // max(ny, 1))  # a few columns at a time: the queries' memory stays small
-        for i in range(0, nx, rows):
-            block = xs[i:i + rows]
-            centres = np.column_stack([np.repeat(block, ny), np.tile(ys, block.size)])
-            deep = (disc.obstacle_penetration_max(centres) > half) | (disc.domain_excess(centres) > half)
-            out[i:i + block.size] = deep.reshape(block.size, ny)
+        out: BoolArray = np.zeros((nx, ny), dtype=bool)
+        real = self.euclidean()
+        r = disc.clearance
+        # blocks still undecided at the current level: their lower-left cells (i, j)
+        b0 = BLOCKED_LEVELS[0]
+        gi, gj = np.meshgrid(np.arange(0, nx, b0), np.arange(0, ny, b0), indexing="ij")
+        todo = np.column_stack([gi.ravel(), gj.ravel()]).astype(np.int64)
+        for k, b in enumerate(BLOCKED_LEVELS):
+            if not todo.size:
+                break
+            if k:  # the blocks left of the last level, split
+                prev = BLOCKED_LEVELS[k - 1]
+                sub = np.arange(0, prev, b)
+                si, sj = np.meshgrid(sub, sub, indexing="ij")
+                todo = (todo[:, None, :] + np.column_stack([si.ravel(), sj.ravel()])[None]).reshape(-1, 2)
+                todo = todo[(todo[:, 0] < nx) & (todo[:, 1] < ny)]
+            if b == 1:
+                break
+            # the block's centre and how far its cells' centres lie from it
+            centres = np.asarray(origin) + side * (todo + 0.5 * b)
+            reach = 0.5 * (b - 1) * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
+            depth = r - real.clearance_of_points(centres)
+            deep = depth - reach > half
+            shallow = (depth + reach < half) & (depth + reach < r)
+            if deep.any():
+                ar = np.arange(b)
+                ii = np.broadcast_to(todo[deep, 0][:, None, None] + ar[None, :, None], (int(deep.sum()), b, b))
+                jj = np.broadcast_to(todo[deep, 1][:, None, None] + ar[None, None, :], ii.shape)
+                inside = (ii < nx) & (jj < ny)
+                out[ii[inside], jj[inside]] = True
+            todo = todo[~(deep | shallow)]
+        if todo.size:
+            centres = np.asarray(origin) + side * (todo + 0.5)
+            deep_cells = np.zeros(todo.shape[0], dtype=bool)
+            step = 1 << 16  # a batch at a time: the queries' memory stays small
+            for a in range(0, todo.shape[0], step):
+                c = centres[a:a + step]
+                deep_cells[a:a + step] = (disc.obstacle_penetration_max(c) > half) | (disc.domain_excess(c) > half)
+            out[todo[deep_cells, 0], todo[deep_cells, 1]] = True
         return out
 
     def components_ready(self, eps: float) -> bool:

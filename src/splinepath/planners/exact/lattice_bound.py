@@ -308,6 +308,17 @@ def goal_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray,
     return bound
 
 
+def detour_ratio(checker: CollisionChecker, max_cells: int, goal: FloatArray, start: FloatArray) -> float:
+    """The lower bound on the free-space distance from ``start`` to ``goal`` by the lattice of about
+    ``max_cells`` cells (a coarse one: 1-2 ms), over the straight line: above 1 when walls between
+    the ends lengthen every path by more than the coarse lattice's slack."""
+    straight = math.hypot(float(goal[0]) - float(start[0]), float(goal[1]) - float(start[1]))
+    if straight <= 0.0:
+        return 0.0
+    bound = distance_bound(lattice(checker, max_cells), goal, move_masks(checker, max_cells), start=start)
+    return float(bound.at(np.asarray(start, dtype=float)[None])[0]) / straight
+
+
 def widened_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray, bound: DistanceBound,
                   start: FloatArray, frontier: float) -> DistanceBound | None:
     """``bound`` gone on (:meth:`DistanceBound.extend`, the same ``dist`` array) when a search from

@@ -135,7 +135,8 @@ from .circle_grids import ArcSamples, grown_circles
 from .answers import TangentPath as TangentPath
 from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
-from .lattice_bound import DistanceBound, Lattice, goal_bound, lattice, move_masks, ray_field, widened_bound
+from .lattice_bound import (DistanceBound, Lattice, detour_ratio, goal_bound, lattice, move_masks, ray_field,
+                            widened_bound)
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
 
@@ -173,6 +174,12 @@ FILTER_CELLS = 1 << 17
 #: per goal, then costs a fraction of the search; the finer it is, the closer the bound: on the
 #: warehouse map, 2^19 cells leave 1 283 expansions, 2^20 866, 2^21 843)
 BOUND_CELLS_PER_CIRCLE, BOUND_CELLS_MIN, BOUND_CELLS_MAX = 64, 1 << 17, 1 << 20
+#: where the bound of a coarse lattice of PROBE_CELLS cells (1-2 ms) is below the straight line at
+#: the start (no wall between the ends), the goal's bound joins the heuristic only once the search
+#: from the start has run BOUND_AFTER expansions with the straight line alone: most queries of an
+#: open map end before, and its Dijkstra would cost more than they (on 100by100_20 a query's median
+#: 60 -> 32 ms; on the warehouse map, where walls matter, it slowed most queries)
+PROBE_CELLS, BOUND_AFTER = 1 << 16, 100
 #: the fans of departures (RAY_BINS bins of directions, compiled into
 #: :func:`~splinepath.planners.exact.candidate_kernels.shell`) are proven blocked in worlds of more
 #: than this many circles (fewer: the casts cost more than they save; A/B of the search, CPU: the
@@ -236,7 +243,6 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
     if graph.segments_ok(s_arr[None], g_arr[None])[0]:
         straight: list[Arc | Segment] = [((float(s_arr[0]), float(s_arr[1])), (float(g_arr[0]), float(g_arr[1])))]
         return _found(straight, float(np.hypot(*(g_arr - s_arr))), s_arr, g_arr, graph, 0, t0)
-    bound = bound_for()  # (not needed when the straight line is free)
     # connectivity first where the components are at hand; else only once the search has run long
     large = n_c > SHELL_MIN_CIRCLES
     # ... or when the goal's sides of earlier queries of the checker have cost as much as a late decision
@@ -258,22 +264,31 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
     def link() -> bool:
         return linked(checker, req, s_arr, g_arr)
 
-    main = Side(graph, s_arr, g_arr, heuristic=True, bound=bound)
+    _, with_bound, bound_cells, _ = _lattice_use(checker, n_c, use_lattice)
+    # where a coarse lattice finds no wall between the ends, the goal's bound waits until the
+    # straight line has not done within BOUND_AFTER expansions
+    deferred = with_bound and BOUND_AFTER > 0 and detour_ratio(checker, PROBE_CELLS, g_arr, s_arr) < 1.0
+    main = Side(graph, s_arr, g_arr, heuristic=True, bound=None if deferred else bound_for())
     back = Side(graph, g_arr, s_arr, heuristic=False, bound=None)
+    pending = [deferred]
 
     def widen(frontier: float) -> None:
-        """The goal's bound gone on when the search nears its reach (see :func:`widened_bound`)."""
-        if main.bound is not None:
+        """The goal's bound, once the search has run :data:`BOUND_AFTER` expansions; gone on when
+        the search nears its reach (see :func:`widened_bound`)."""
+        if pending[0]:
+            if main.expansions >= BOUND_AFTER:
+                pending[0] = False
+                main.use_bound(bound_for())
+        elif main.bound is not None:
             wider = widened_bound(checker, bound_cells, g_arr, main.bound, s_arr, frontier)
             if wider is not None:
                 main.use_bound(wider)
 
-    bound_cells = _lattice_use(checker, n_c, use_lattice)[2]
     # connected: no pocket to prove, the search from the start alone finds the path
     outcome, late = _bidirectional(main, back, connected=sep is not None and sep.verdict == "connected",
                                    max_expansions=max_expansions, decide=decide if large and sep is None else None,
                                    link=link if large and sep is None else None,
-                                   widen=widen if bound is not None and bound.run is not None else None)
+                                   widen=widen if with_bound else None)
     if large and sep is None:
         _GOAL_SIDES[checker] = _GOAL_SIDES.get(checker, 0) + back.expansions
     if late is not None and late.verdict == "separated":
