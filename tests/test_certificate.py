@@ -182,3 +182,31 @@ def test_a_curve_running_exactly_at_the_clearance_is_undecided_within_the_budget
     cert = certify(line, CollisionChecker(sc), max_intervals=1 << 12)
     assert cert.status is CertificateStatus.UNDECIDED
     assert not cert.collision_free
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    knots=st.lists(st.tuples(coord, coord), min_size=2, max_size=8, unique=True),
+    clearance=st.sampled_from([0.0, 0.005, 0.02]),
+    splits=st.sampled_from([2, 32]),
+)
+def test_the_ends_bound_that_skips_exact_chords_leaves_the_certificate_unchanged(
+        knots: list[tuple[float, float]], clearance: float, splits: int) -> None:
+    """Chords whose ends' clearances already close their interval skip the exact query: the
+    certificate is the one every chord's exact clearance gives (status, both bounds, witness,
+    intervals)."""
+    from splinepath.verify import certificate as cm
+
+    k = np.array(knots)
+    if (np.hypot(*np.diff(k, axis=0).T) < 1e-3).any():
+        return
+    sp = PathSpline(k)
+    ck = CollisionChecker(WORLD, clearance=clearance)
+    fast = certify(sp, ck, initial_splits=splits)
+    cm.CHEAP_CHORDS = False
+    try:
+        exact = certify(sp, ck, initial_splits=splits)
+    finally:
+        cm.CHEAP_CHORDS = True
+    event(fast.status.value)
+    assert fast == exact

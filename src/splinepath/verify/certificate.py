@@ -178,6 +178,11 @@ def halved(iv: Intervals, keep: BoolArray) -> Intervals:
     return Intervals(np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.tile(piece, 2))
 
 
+#: skip the exact chord clearance where the ends' clearances already close the interval (see
+#: :func:`certify`; False only to test that the certificate is the same)
+CHEAP_CHORDS = True
+
+
 def certify(
     spline: CubicCurve,
     checker: CollisionChecker,
@@ -237,7 +242,17 @@ def certify(
             status = CertificateStatus.COLLISION
             lower_done = min(lower_done, float(end_clear.min()))
             break
-        lower = checker.clearance_of_segments(p_lo, p_hi) - err
+        # The ends' clearances bound the chord's from below (1-Lipschitz: (c(a) + c(b) - |ab|) / 2);
+        # where that bound less the sag is at least the smallest clearance seen (and above the
+        # requirement), the exact chord clearance would close the interval too and could not
+        # lower the result (min with ``best``): it is not computed. The same certificate (the
+        # bound lowered by 1e-12 of the diagonal, past any rounding of the ends' clearances).
+        n_iv = iv.lo.size
+        cheap = 0.5 * (end_clear[:n_iv] + end_clear[n_iv:] - np.hypot(*(p_hi - p_lo).T)) - err - 1e-12 * diag
+        exact = ~((cheap >= best) & (cheap > required)) | (not CHEAP_CHORDS)
+        lower = cheap.copy()
+        if exact.any():
+            lower[exact] = checker.clearance_of_segments(p_lo[exact], p_hi[exact]) - err[exact]
         open_ = (lower <= required) | (lower < best - tol)
         if (~open_).any():
             lower_done = min(lower_done, float(lower[~open_].min()))
