@@ -571,3 +571,29 @@ def test_a_wall_between_the_ends_lifts_the_coarse_bound_over_the_straight_line()
     sc = sp.Scenario(UNIT, (0.1, 0.5), (0.9, 0.5), [sp.Rectangle(0.45, 0.02, 0.55, 0.98)])
     checker = CollisionChecker(sc, clearance=0.005)
     assert lb.detour_ratio(checker, visibility.PROBE_CELLS, np.array(sc.goal), np.array(sc.start)) > 1.0
+
+
+@pytest.mark.parametrize(("kind", "seed"), WORLDS)
+@pytest.mark.parametrize("clearance_frac", [0.0, 0.004, 0.02])
+def test_blocked_and_free_cells_coarse_to_fine_are_the_cells_one_by_one(
+        kind: str, seed: int, clearance_frac: float, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Blocks decided at once by their centre's clearance (blocked_cells, the free cells) give the
+    same cells as every cell's own test, on lattices coarse and fine, square clearance too."""
+    from splinepath.planners.exact import free_cells
+    from splinepath.world import collision
+
+    for shape in ("disc", "square"):
+        checker = _checker(kind, seed, clearance_frac, shape)
+        req = checker.clearance + 1e-9 * checker.diagonal
+        for cells in (1 << 10, 1 << 14):
+            origin, side, dims = lb.lattice_grid(checker.domain, cells)
+            blocked = checker.blocked_cells(origin, side, dims)
+            free = free_cells._free_flags(checker, req, origin, side, dims)
+            with monkeypatch.context() as m:
+                m.setattr(collision, "BLOCKED_LEVELS", (1,))
+                m.setattr(free_cells, "FREE_LEVELS", (1,))
+                np.testing.assert_array_equal(blocked, checker.blocked_cells(origin, side, dims))
+                np.testing.assert_array_equal(free, free_cells._free_flags(checker, req, origin, side, dims))
+            if clearance_frac > 0 and cells > 1024:
+                assert blocked.any() and not free.all()
+                assert free.any() or clearance_frac > 0.01  # (narrow corridors hold none at 0.02)

@@ -29,7 +29,8 @@ METHODS: dict[str, MethodInfo] = {info.name: info for info in (
                "a C2 spline fitted along a front-end's path (by default the exact shortest one), certified "
                "collision-free on the continuous curve",
                kernels=(*_GEOMETRY_KERNELS, "methods/certified/objectives.py", "planners/exact/candidate_kernels.py",
-                        "planners/exact/lattice_bound.py", "planners/exact/free_cells.py")),
+                        "planners/exact/lattice_bound.py", "planners/exact/lattice_dijkstra.py",
+                        "planners/exact/free_cells.py")),
     MethodInfo("paper", PaperSettings, "paper.method:run",
                "the paper's: RRT*, dilution (eq. 4), a cubic spline through shifted knots, VCT-PSO over Cr (eq. 8), "
                "then the same certificate",

@@ -120,15 +120,53 @@ def _free_at(grown: CollisionChecker, centres: FloatArray) -> BoolArray:
     return out
 
 
+#: :func:`_free_flags` decides blocks of this many cells a side at once where it can, then the
+#: rest at the next level, down to single cells
+FREE_LEVELS = (16, 4, 1)
+
+
 def _free_flags(checker: CollisionChecker, req: float, origin: tuple[float, float], side: float,
                 shape: tuple[int, int]) -> BoolArray:
     """Which cells of the lattice (``origin``, ``side``, ``shape`` (nx, ny)) keep ``req`` at every
-    point: centre depth 0 and domain excess <= 0 at the threshold grown by the half diagonal."""
+    point: centre depth 0 and domain excess <= 0 at the threshold grown by the half diagonal.
+
+    Coarse to fine (:data:`FREE_LEVELS`): a block of cells whose centre's clearance (the real
+    obstacles' and the border's, 1-Lipschitz; a cell is free exactly when its centre's is at least
+    the grown threshold) exceeds the threshold by the block's reach is free throughout, one below
+    it by as much has no free cell; only the others are looked at closer, the last level cell by
+    cell as above: the same cells (on the warehouse map 2^19 cells in 3-4 x fewer queries)."""
     nx, ny = shape
-    xs = origin[0] + side * (np.arange(nx) + 0.5)
-    ys = origin[1] + side * (np.arange(ny) + 0.5)
-    centres = np.column_stack([np.repeat(xs, ny), np.tile(ys, nx)])
-    return _free_at(_grown(checker, req, side), centres).reshape(nx, ny)
+    grown = _grown(checker, req, side)
+    real = checker.euclidean()
+    t = grown.clearance
+    out: BoolArray = np.zeros((nx, ny), dtype=bool)
+    b0 = FREE_LEVELS[0]
+    gi, gj = np.meshgrid(np.arange(0, nx, b0), np.arange(0, ny, b0), indexing="ij")
+    todo = np.column_stack([gi.ravel(), gj.ravel()]).astype(np.int64)
+    for k, b in enumerate(FREE_LEVELS):
+        if not todo.size:
+            break
+        if k:  # the blocks left at the last level, split
+            sub = np.arange(0, FREE_LEVELS[k - 1], b)
+            si, sj = np.meshgrid(sub, sub, indexing="ij")
+            todo = (todo[:, None, :] + np.column_stack([si.ravel(), sj.ravel()])[None]).reshape(-1, 2)
+            todo = todo[(todo[:, 0] < nx) & (todo[:, 1] < ny)]
+        if b == 1:
+            break
+        reach = 0.5 * (b - 1) * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * checker.diagonal
+        c = real.clearance_of_points(np.asarray(origin) + side * (todo + 0.5 * b))
+        free, none = c - reach > t, c + reach < t
+        if free.any():
+            ar = np.arange(b)
+            ii = np.broadcast_to(todo[free, 0][:, None, None] + ar[None, :, None], (int(free.sum()), b, b))
+            jj = np.broadcast_to(todo[free, 1][:, None, None] + ar[None, None, :], ii.shape)
+            inside = (ii < nx) & (jj < ny)
+            out[ii[inside], jj[inside]] = True
+        todo = todo[~(free | none)]
+    if todo.size:
+        flags = _free_at(grown, np.asarray(origin) + side * (todo + 0.5))
+        out[todo[flags, 0], todo[flags, 1]] = True
+    return out
 
 
 @jit
