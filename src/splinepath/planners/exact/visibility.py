@@ -52,7 +52,13 @@ and ``BOUND_CELLS_MAX``): the finer it is, the closer the bound, and its
 Dijkstra (once per goal) stays a fraction of the search. On the warehouse
 map (17 813 circles, the forward query), 2^19 cells leave 1 283 expansions,
 2^20 866 and 2^21 843 (its Dijkstra twice as long); on the depot map the
-bound cuts them from 844 (straight line) to 186.
+bound cuts them from 844 (straight line) to 186. The Dijkstra is aimed at the
+start and stops a little past it; it goes on, in place, as the search's
+frontier nears what it covers (:func:`~splinepath.planners.exact.lattice_bound.widened_bound`,
+before each step of the start's side). It is not computed when the straight
+line is free, and where a coarse lattice (``PROBE_CELLS``) finds no wall
+lengthening the path it joins only after ``BOUND_AFTER`` expansions: the
+heuristic may change during the search, each version admissible.
 
 Fans: in worlds of more than ``RAY_MIN_CIRCLES`` circles, the departures
 of a state (rays tangent to its circle, in its winding) are binned by
