@@ -70,14 +70,17 @@ search skips circles its departures cannot reach (:mod:`splinepath.planners.exac
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..._jit import jit, jit_inline
+from .lattice_dijkstra import _dijkstra as _dijkstra
+from .lattice_dijkstra import _Settling
 from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from ..._types import BoolArray, FloatArray
 
@@ -164,6 +167,8 @@ class DistanceBound:
     reach: float = math.inf
     #: the start the search was aimed at (its points nearer it were settled first)
     aim: tuple[float, float] = (math.nan, math.nan)
+    #: the search, to go on (:meth:`extend`); None once complete or let go
+    run: _Settling | None = field(default=None, compare=False, repr=False)
 
     def at(self, points: FloatArray) -> FloatArray:
         """The lower bound on the free-space distance from each point to the goal, shape (N,)
@@ -171,6 +176,24 @@ class DistanceBound:
         out: FloatArray = _bound_at(np.ascontiguousarray(points, dtype=float).reshape(-1, 2), self.origin[0],
                                     self.origin[1], self.side, self.dist)
         return out
+
+    def horizon(self, start: FloatArray) -> float:
+        """A search from ``start`` whose states all cost less than this never meets a point beyond
+        the reach: there ``g + bound >= |v - start| + (reach - |v - aim| - SLACK h) / ALPHA`` is at
+        least this (inf: complete)."""
+        if not math.isfinite(self.reach):
+            return math.inf
+        moved = math.hypot(float(start[0]) - self.aim[0], float(start[1]) - self.aim[1])
+        return (self.reach - SLACK * self.side) / ALPHA - moved
+
+    def extend(self, reach: float) -> DistanceBound:
+        """The same bound gone on to a reach of at least ``reach`` (its key), its distances
+        written into the same array (so a search reading ``dist`` sees them: each value only
+        grows, and stays a lower bound); itself when complete."""
+        if self.run is None or not math.isfinite(self.reach) or not math.isfinite(self.run.first):
+            return self
+        far = self.run.settle(max(reach, self.reach) / self.run.first, self.dist.reshape(-1))
+        return dataclasses.replace(self, reach=far, run=self.run if math.isfinite(far) else None)
 
 
 def distance_bound(lat: Lattice, goal: FloatArray, masks: NDArray[np.int64] | None = None,
@@ -195,9 +218,13 @@ def distance_bound(lat: Lattice, goal: FloatArray, masks: NDArray[np.int64] | No
         ny = lat.shape[1]
         stops = np.array([(i + a) * (ny + 1) + (j + b) for a in (0, 1) for b in (0, 1)], dtype=np.int64)
         aim = (float(start[0]), float(start[1]))
-    dist, reach = _dijkstra(lat.shape[0], lat.shape[1], seeds, keys, lat.side, _MOVE_TABLE, _MOVE_LENGTH, masks,
-                            stops, BOUND_REACH, lat.origin[0], lat.origin[1], aim[0], aim[1], start is not None)
-    return DistanceBound(lat.origin, lat.side, dist, reach=reach, aim=aim)
+    nx, ny = lat.shape
+    run = _Settling(nx, ny, seeds, keys, lat.side, _MOVE_TABLE, _MOVE_LENGTH, masks, stops, lat.origin[0],
+                    lat.origin[1], aim[0], aim[1], start is not None)
+    out = np.empty((nx + 1) * (ny + 1))
+    reach = run.settle(BOUND_REACH, out)
+    return DistanceBound(lat.origin, lat.side, out.reshape(nx + 1, ny + 1), reach=reach, aim=aim,
+                         run=run if math.isfinite(reach) else None)
 
 
 def goal_seeds(lat: Lattice, goal: FloatArray) -> tuple[NDArray[np.int64], FloatArray]:
@@ -245,16 +272,22 @@ _BOUNDS: weakref.WeakKeyDictionary[CollisionChecker, dict[tuple[int, float, floa
 )
 #: goals whose bounds each checker keeps (a robot replanning to its goal as it moves reuses one)
 KEPT_GOALS = 4
-#: a goal's Dijkstra for a query from a start stops this many times the start's distance out
-#: (a search's states beyond it, whose bound is then capped there, cost more than the optimum)
-BOUND_REACH = 1.5
+#: a goal's Dijkstra for a query from a start stops this many times the start's key out, at first
+#: (the optimum is most often within 1.05 times it on the warehouse map); the search goes on
+#: (:func:`widened_bound`) by :data:`BOUND_GROW` at a time while the search's frontier nears its
+#: horizon (a search's states beyond the reach, whose bound is capped there, cost more than it)
+BOUND_REACH, BOUND_GROW = 1.05, 1.2
+#: ... once the frontier is this close to the horizon, relatively (the shells' candidates ahead of
+#: it were ranked with the bound as it was)
+BOUND_EARLY = 0.01
 
 
 def goal_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray,
                start: FloatArray | None = None) -> DistanceBound:
     """:func:`distance_bound` on ``lattice(checker, max_cells)`` (as far as ``start`` needs, when
     given), kept for the last :data:`KEPT_GOALS` goals of the checker: a kept bound serves a later
-    start that lies well within its reach, else it is computed again."""
+    start that lies well within its reach, else it is computed again. Only the latest keeps its
+    search to go on (:func:`widened_bound`): each holds about 20 bytes a lattice point."""
     lat = lattice(checker, max_cells)
     kept = _BOUNDS.setdefault(checker, {})
     key = (max_cells, float(goal[0]), float(goal[1]))
@@ -266,10 +299,40 @@ def goal_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray,
             bound = None  # the start lies too far out for it
     if bound is None:
         bound = distance_bound(lat, goal, move_masks(checker, max_cells), start=start)
+    for k, other in kept.items():  # their searches let go
+        if other.run is not None:
+            kept[k] = dataclasses.replace(other, run=None)
     kept[key] = bound  # the most recent last
     while len(kept) > KEPT_GOALS:
         kept.pop(next(iter(kept)))
     return bound
+
+
+def detour_ratio(checker: CollisionChecker, max_cells: int, goal: FloatArray, start: FloatArray) -> float:
+    """The lower bound on the free-space distance from ``start`` to ``goal`` by the lattice of about
+    ``max_cells`` cells (a coarse one: 1-2 ms), over the straight line: above 1 when walls between
+    the ends lengthen every path by more than the coarse lattice's slack."""
+    straight = math.hypot(float(goal[0]) - float(start[0]), float(goal[1]) - float(start[1]))
+    if straight <= 0.0:
+        return 0.0
+    bound = distance_bound(lattice(checker, max_cells), goal, move_masks(checker, max_cells), start=start)
+    return float(bound.at(np.asarray(start, dtype=float)[None])[0]) / straight
+
+
+def widened_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray, bound: DistanceBound,
+                  start: FloatArray, frontier: float) -> DistanceBound | None:
+    """``bound`` gone on (:meth:`DistanceBound.extend`, the same ``dist`` array) when a search from
+    ``start`` has reached ``frontier`` (its least ``f``) within :data:`BOUND_EARLY` of its horizon
+    (:meth:`DistanceBound.horizon`), by :data:`BOUND_GROW`, kept in its place; None when it need not or cannot go on (its values are lower
+    bounds either way: the search stays exact, only slower beyond the reach)."""
+    if bound.run is None or frontier < bound.horizon(start) * (1.0 - BOUND_EARLY):
+        return None
+    wider = bound.extend(BOUND_GROW * max(bound.reach, ALPHA * frontier + SLACK * bound.side))
+    kept = _BOUNDS.get(checker)
+    key = (max_cells, float(goal[0]), float(goal[1]))
+    if kept is not None and kept.get(key) is bound:
+        kept[key] = wider
+    return wider
 
 
 @jit
@@ -349,140 +412,6 @@ def _move_masks(blocked: BoolArray, moves: NDArray[np.int64], cells: NDArray[np.
         out |= ok.astype(np.int64) << m
     flat: NDArray[np.int64] = out.reshape(-1)
     return flat
-
-
-@jit
-def _dijkstra(nx: int, ny: int, seeds: NDArray[np.int64], seed_keys: FloatArray, side: float,
-              moves: NDArray[np.int64], lengths: FloatArray, masks: NDArray[np.int64],
-              stops: NDArray[np.int64], reach: float, ox: float, oy: float, ax: float, ay: float,
-              aimed: bool) -> tuple[FloatArray, float]:
-    """Distances on the lattice points of an ``nx`` x ``ny``-cell lattice from the points ``seeds``
-    (flat indices ``i (ny + 1) + j``, distinct) at distances ``seed_keys``, by the moves each point's
-    ``masks`` allows (:func:`_move_masks`: each move only through kept cells).
-
-    Dial's buckets of width ``h`` (the cell side): every move is at least ``h`` long, so a point of
-    bucket ``b`` (distance in ``[b h, (b + 1) h)``) lowers no other point of it, and the buckets
-    taken in order, each in any order, settle every point once, as a heap would (0.14 -> 0.09 s
-    on 2^20 cells, the same distances).
-
-    With ``stops`` (flat indices; may be empty) the search ends once the buckets pass
-    ``F = reach d`` (about), ``d`` the distance of the first stop settled: every point not
-    settled then is at least ``F`` away, and gets ``F`` (a lower bound still). ``aimed``: from
-    the moment that stop is settled, the search keeps to the points ``v`` with
-    ``D(v) + |v - a| <= F`` (``a = (ax, ay)``, the start; the lattice's origin at ``(ox, oy)``): a
-    point reached with more is not queued, and one taken with more is not expanded. Every point
-    of ``D(v) + |v - a| <= F`` still gets its exact distance (every point ``w`` of its shortest
-    path has ``D(w) + |w - a| <= D(v) + |v - a|``); every other one not settled before gets
-    ``max(F - |v - a|, 0)``, a lower bound. Returns the distances and ``F`` (inf: the search
-    settled every point it reached).
-
-    The buckets are a ring (a move spans at most ``max(lengths) + 1`` of them) of doubly linked
-    lists through the points; a point lowered moves to its new bucket. Should rounding put a
-    move's end in the bucket it leaves, or lower a point already settled, the point is taken
-    again (the bucket is emptied until nothing is left in it)."""
-    stride = ny + 1
-    total = (nx + 1) * stride
-    dist = np.full(total, np.inf)
-    nxt = np.full(total, -1, dtype=np.int64)
-    prv = np.full(total, -1, dtype=np.int64)
-    slot_of = np.full(total, -1, dtype=np.int64)  # the bucket slot a point is in; -1: none
-    capped = np.zeros(total, dtype=np.bool_)  # taken beyond F: holds its lower bound, final
-    steps = np.empty(moves.shape[0], dtype=np.int64)
-    step_len = np.empty(moves.shape[0])
-    for m in range(moves.shape[0]):
-        steps[m] = moves[m, 0] * stride + moves[m, 1]
-        step_len[m] = side * lengths[m]
-    inv = 1.0 / side
-    lo_b, hi_b = 1 << 62, 0
-    for s in range(seeds.shape[0]):
-        lo_b, hi_b = min(lo_b, int(seed_keys[s] * inv)), max(hi_b, int(seed_keys[s] * inv))
-    longest = 0.0
-    for m in range(lengths.shape[0]):  # (not .max(): it would load numba's linear algebra, and scipy.linalg)
-        longest = max(longest, lengths[m])
-    ring = 1
-    while ring < hi_b - lo_b + int(math.ceil(longest)) + 2:
-        ring *= 2
-    head = np.full(ring, -1, dtype=np.int64)
-    queued = 0
-    for s in range(seeds.shape[0]):
-        v = seeds[s]
-        queued += 1
-        dist[v] = seed_keys[s]
-        sl = int(seed_keys[s] * inv) & (ring - 1)
-        nxt[v], prv[v], slot_of[v] = head[sl], -1, sl
-        if head[sl] >= 0:
-            prv[head[sl]] = v
-        head[sl] = v
-    is_stop = np.zeros(total, dtype=np.bool_)
-    for k in range(stops.shape[0]):
-        is_stop[stops[k]] = True
-    last = 1 << 62  # the last bucket taken, once a stop is settled
-    far = math.inf  # F, once a stop is settled
-    pruning = False
-    bucket = lo_b
-    while queued > 0:
-        if bucket > last:
-            for v in range(total):
-                if slot_of[v] >= 0 or dist[v] == np.inf:
-                    dist[v] = max(far - _aim(v, stride, ox, oy, side, ax, ay), 0.0) if aimed else far
-            return dist.reshape(nx + 1, ny + 1), far
-        sl = bucket & (ring - 1)
-        while head[sl] >= 0:
-            v = head[sl]
-            head[sl] = nxt[v]
-            if nxt[v] >= 0:
-                prv[nxt[v]] = -1
-            slot_of[v] = -1
-            queued -= 1
-            d = dist[v]
-            if is_stop[v] and last == 1 << 62:
-                last = max(int(reach * d * inv) + 1, bucket)
-                far = last * side
-                pruning = aimed
-            if pruning:
-                h_v = _aim(v, stride, ox, oy, side, ax, ay)
-                if d + h_v > far:  # beyond the ellipse: its exact distance is not needed
-                    dist[v], capped[v] = max(far - h_v, 0.0), True
-                    continue
-            bits = masks[v]
-            for m in range(moves.shape[0]):
-                if not (bits >> m) & 1:
-                    continue
-                u = v + steps[m]
-                nd = d + step_len[m]
-                if not nd < dist[u] or capped[u]:
-                    continue
-                if pruning and nd + _aim(u, stride, ox, oy, side, ax, ay) > far:
-                    continue
-                if slot_of[u] >= 0:  # in a bucket: unlink it
-                    if prv[u] >= 0:
-                        nxt[prv[u]] = nxt[u]
-                    else:
-                        head[slot_of[u]] = nxt[u]
-                    if nxt[u] >= 0:
-                        prv[nxt[u]] = prv[u]
-                else:
-                    queued += 1
-                dist[u] = nd
-                nb = max(int(nd * inv), bucket) & (ring - 1)
-                nxt[u], prv[u], slot_of[u] = head[nb], -1, nb
-                if head[nb] >= 0:
-                    prv[head[nb]] = u
-                head[nb] = u
-        bucket += 1
-    if pruning:  # ran out inside the ellipse: what it did not reach is beyond it
-        for v in range(total):
-            if dist[v] == np.inf:
-                dist[v] = max(far - _aim(v, stride, ox, oy, side, ax, ay), 0.0)
-        return dist.reshape(nx + 1, ny + 1), far
-    return dist.reshape(nx + 1, ny + 1), math.inf
-
-
-@jit_inline
-def _aim(v: int, stride: int, ox: float, oy: float, side: float, ax: float, ay: float) -> float:
-    """The straight line from lattice point ``v`` (flat index) to ``(ax, ay)``."""
-    dx, dy = ox + (v // stride) * side - ax, oy + (v % stride) * side - ay
-    return math.sqrt(dx * dx + dy * dy)
 
 
 @jit
