@@ -60,8 +60,21 @@ class GrownCircles:
         return int(self.centers.shape[0])
 
 
+#: each checker's grown circles, per resolution step (dropped when its world changes)
+GROWN: weakref.WeakKeyDictionary[CollisionChecker, dict[float, GrownCircles]] = weakref.WeakKeyDictionary()
+
+
 def grown_circles(checker: CollisionChecker, eps: float) -> GrownCircles:
-    """The checker's tangent circles grown by ``eps``, their grid and their cones."""
+    """The checker's tangent circles grown by ``eps``, their grid and their cones (computed once
+    per checker and ``eps``: a prepared world's queries share them)."""
+    per = GROWN.setdefault(checker, {})
+    got = per.get(eps)
+    if got is None:
+        got = per[eps] = _grown_circles(checker, eps)
+    return got
+
+
+def _grown_circles(checker: CollisionChecker, eps: float) -> GrownCircles:
     circ = checker.tangent_circles()
     centers, a0s, sweeps = np.ascontiguousarray(circ.center), circ.a0, circ.sweep
     radii = circ.radius + eps
@@ -218,6 +231,7 @@ class ArcSamples:
 def _world_changed(checker: CollisionChecker, change: WorldChange) -> None:
     """A prepared world's obstacles changed: its circles are new, so are their arcs' samples."""
     ARC_GRIDS.pop(checker, None)
+    GROWN.pop(checker, None)
 
 
 CHANGE_HOOKS.append(_world_changed)

@@ -347,6 +347,10 @@ class Side:
         self.exhausted = True
         return None
 
+    def g_of(self, k: int) -> float:
+        """The cost of state ``k``'s arrival."""
+        return self.states[k].g
+
     def pieces_to(self, k: int) -> list[Arc | Segment]:
         """The path from the root to state ``k``: alternating arcs (on the circles it leaves) and segments."""
         chain = []

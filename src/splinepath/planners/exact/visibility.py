@@ -135,6 +135,7 @@ from .circle_grids import ArcSamples, grown_circles
 from .answers import TangentPath as TangentPath
 from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
+from .kept_graph import KeptSide
 from .lattice_bound import DistanceBound, Lattice, goal_bound, lattice, move_masks, ray_field
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
@@ -160,6 +161,10 @@ ARC_STEP = math.pi / 90
 VALIDATE_FIRST, VALIDATE_MAX = 16, 512
 #: up to this many circles every expansion takes all its candidates at once
 SHELL_MIN_CIRCLES = 512
+#: beyond SHELL_MIN_CIRCLES and up to this many circles, the search from the start runs over the
+#: checker's kept free bitangents (:mod:`.kept_graph`; a node's are found in one pass over every
+#: circle, so beyond, the shells' broad phase pays more)
+KEPT_MAX_CIRCLES = 8192
 #: beyond, the first shell of an expansion's candidates spans this much cost past its lower bound,
 #: relative to the diagonal (each next shell twice the last)
 SHELL_FIRST_SPAN = 0.02
@@ -195,6 +200,7 @@ def tangent_search(
     *,
     max_expansions: int = 1_000_000,
     use_lattice: bool | None = None,
+    kept: bool | None = None,
 ) -> TangentPath:
     """The exact shortest path from ``start`` to ``goal`` keeping ``checker.clearance``, or a proof
     that none exists (see the module's notes).
@@ -210,6 +216,11 @@ def tangent_search(
     use_lattice : bool or None
         Whether the lattice's filter and bound serve the search (see "Walls:
         a lattice"); None: where they pay. The path is the same either way.
+    kept : bool or None
+        Whether the search from the start runs over the checker's kept free bitangents
+        (:mod:`.kept_graph`, see "Kept successors"); None: in worlds of more than
+        ``SHELL_MIN_CIRCLES`` and at most ``KEPT_MAX_CIRCLES`` circles. The length is the same
+        either way.
 
     Returns
     -------
@@ -223,16 +234,20 @@ def tangent_search(
     kept = recall(checker, s_arr, g_arr, max_expansions, RELATIVE_TOLERANCE * checker.diagonal)
     if kept is not None:
         return dataclasses.replace(kept, time_s=time.perf_counter() - t0)
-    path = _search(checker, s_arr, g_arr, max_expansions, use_lattice, t0)
+    path = _search(checker, s_arr, g_arr, max_expansions, use_lattice, t0, kept)
     remember(checker, s_arr, g_arr, max_expansions, path)
     return path
 
 
 def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max_expansions: int,
-            use_lattice: bool | None, t0: float) -> TangentPath:
+            use_lattice: bool | None, t0: float, kept: bool | None = None) -> TangentPath:
     """The search of :func:`tangent_search` (its stages: prepare, connectivity, the two sides)."""
-    graph, bound = _prepare(checker, g_arr, use_lattice, s_arr)
+    graph, make_bound = _prepare(checker, g_arr, use_lattice, s_arr)
     n_c = graph.circles.n
+    if kept is None:
+        kept = SHELL_MIN_CIRCLES < n_c <= KEPT_MAX_CIRCLES
+    # the kept successors' search takes the lattice's bound only once it has run long (or when asked)
+    bound = make_bound() if make_bound is not None and (not kept or use_lattice is True) else None
     if graph.segments_ok(s_arr[None], g_arr[None])[0]:
         straight: list[Arc | Segment] = [((float(s_arr[0]), float(s_arr[1])), (float(g_arr[0]), float(g_arr[1])))]
         return _found(straight, float(np.hypot(*(g_arr - s_arr))), s_arr, g_arr, graph, 0, t0)
@@ -257,7 +272,10 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
     def link() -> bool:
         return linked(checker, req, s_arr, g_arr)
 
-    main = Side(graph, s_arr, g_arr, heuristic=True, bound=bound)
+    main: Side | KeptSide = (
+        KeptSide(checker, graph, s_arr, g_arr, bound, max_expansions, ARC_STEP, None if bound is not None else make_bound)
+        if kept else Side(graph, s_arr, g_arr, heuristic=True, bound=bound)
+    )
     back = Side(graph, g_arr, s_arr, heuristic=False, bound=None)
     # connected: no pocket to prove, the search from the start alone finds the path
     outcome, late = _bidirectional(main, back, connected=sep is not None and sep.verdict == "connected",
@@ -282,15 +300,16 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
 
 def _prepare(
     checker: CollisionChecker, goal: FloatArray, use_lattice: bool | None, start: FloatArray | None = None,
-) -> tuple[TangentGraph, DistanceBound | None]:
-    """The query's graph (see :class:`~splinepath.planners.exact.search_sides.TangentGraph`) and the
-    lattice's bound on the distance to ``goal`` for the heuristic (None: the straight line alone)."""
+) -> tuple[TangentGraph, Callable[[], DistanceBound] | None]:
+    """The query's graph (see :class:`~splinepath.planners.exact.search_sides.TangentGraph`) and
+    what computes the lattice's bound on the distance to ``goal`` for the heuristic (None: the
+    straight line alone)."""
     eps = RELATIVE_TOLERANCE * checker.diagonal
     # Circles one resolution step wider than the clearance; free means clearance >= R + eps / 2:
     # touching obstacles and gaps under eps of free width are closed, tangents clear their own circles.
     circles = grown_circles(checker, eps)
     n_c = circles.n
-    filtered, bound, rays = _lattices(checker, n_c, goal, use_lattice, start)
+    filtered, make_bound, rays = _lattices(checker, n_c, goal, use_lattice, start)
     # Worlds of few circles take every candidate at once; larger ones in shells of cost.
     first_span = math.inf if n_c <= SHELL_MIN_CIRCLES else _first_span(checker, n_c)
     # Validity at the threshold: the same world kept at the clearance req (exact tests, early exits).
@@ -299,7 +318,7 @@ def _prepare(
     ang_tol = 1e-9
     arcs = ArcSamples(checker, strict, circles, step=ARC_STEP, ang_tol=ang_tol)
     graph = TangentGraph(circles, strict, arcs, eps, ang_tol, first_span, VALIDATE_FIRST, VALIDATE_MAX, filtered, rays)
-    return graph, bound
+    return graph, make_bound
 
 
 def _first_span(checker: CollisionChecker, n_c: int) -> float:
@@ -314,12 +333,16 @@ def _first_span(checker: CollisionChecker, n_c: int) -> float:
 
 def _lattices(
     checker: CollisionChecker, n_c: int, goal: FloatArray, use_lattice: bool | None, start: FloatArray | None = None,
-) -> tuple[FilterArgs, DistanceBound | None, RayArgs]:
+) -> tuple[FilterArgs, Callable[[], DistanceBound] | None, RayArgs]:
     """The lattices that serve a world of ``n_c`` circles (see "Walls: a lattice" and "Fans"): the
-    blocked cells that drop candidates, the bound on the distance to ``goal``, and the distance
-    transforms that prove fans of departures blocked (each empty, or None, where it is not used)."""
+    blocked cells that drop candidates, what computes the bound on the distance to ``goal``, and
+    the distance transforms that prove fans of departures blocked (each empty, or None, where it
+    is not used)."""
     fine, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, use_lattice)
-    bound = goal_bound(checker, bound_cells, goal, start) if with_bound else None
+
+    def make_bound() -> DistanceBound:
+        return goal_bound(checker, bound_cells, goal, start)
+
     filtered: FilterArgs = (
         (fine.blocked, *fine.origin, fine.side) if fine is not None else (np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0)
     )
@@ -327,7 +350,7 @@ def _lattices(
     if ray_cells:
         ray_lat = lattice(checker, ray_cells)
         rays = (ray_field(checker, ray_cells), *ray_lat.origin, ray_lat.side)
-    return filtered, bound, rays
+    return filtered, make_bound if with_bound else None, rays
 
 
 def _lattice_use(checker: CollisionChecker, n_c: int, use_lattice: bool | None) -> tuple[Lattice | None, bool, int, int]:
@@ -387,7 +410,7 @@ def _connectivity(checker: CollisionChecker, start: FloatArray, goal: FloatArray
 
 
 def _bidirectional(
-    main: Side, back: Side, *, connected: bool, max_expansions: int,
+    main: Side | KeptSide, back: Side, *, connected: bool, max_expansions: int,
     decide: Callable[[], Separation] | None = None, link: Callable[[], bool] | None = None,
 ) -> tuple[str, Separation | None]:
     """Run the search from the start (``main``) and, unless the ends are known ``connected``, the
@@ -424,7 +447,7 @@ def _bidirectional(
         if turn % 2 == 0 or back.exhausted or connected:
             hit = main.step()
             if hit is not None:
-                main.best = (main.states[hit].g, hit)
+                main.best = (main.g_of(hit), hit)
                 return "found", late
         else:
             connected = back.step() is not None  # the goal side reached the start

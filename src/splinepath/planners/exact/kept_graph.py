@@ -1,0 +1,589 @@
+"""The tangent graph's free bitangents, kept per checker, and the compiled A* that searches them.
+
+A bitangent segment from circle ``c`` in winding ``w`` to circle ``c2`` in winding ``s`` is
+fixed by the two circles and windings: its tangent points, its length and whether it is free do
+not depend on the query. So the first time a search expands a state on the *node* ``(c, w)``
+(id ``c``, or ``c + n`` clockwise), the node's free successors are found once (every circle in
+both windings: the arrival inside the other circle's sector, the departure inside ``c``'s whole
+sector, the lattice's blocked cells dropping most, the checker's exact test on the rest) and
+kept (:class:`KeptSuccessors`, per checker); every later expansion of that node, by any query,
+reads them. What a query adds is its two ends: the start's tangents to every circle, and every
+circle's tangent to the goal (each found and checked once per query, :class:`KeptSide`).
+
+The search (:func:`run`, compiled and resumable) is the A* of
+:class:`~splinepath.planners.exact.search_sides.Side` over the kept successors: a state is an
+arrival on a node at an angle; an expansion turns along the node's circle from the arrival to
+each successor's departure (inside the sector left, the arc free by the circle's samples) and
+takes its segment; ``f`` adds the heuristic at the arrival point (the straight line to the
+goal, or the lattice's bound); an arrival that an arrival settled earlier on the node reaches
+along a free arc at no more cost is dominated (not expanded). The first goal popped is the
+shortest path. The kernel returns to Python when it needs a node's successors (found then,
+kept), when its buffers are full, or after a number of expansions; it then resumes where it
+stopped.
+
+Memory: a kept successor is 64 bytes (its target id and seven floats); a checker keeps at most
+:data:`KEPT_MAX_EDGES` of them (64 MiB), and starts over (drops them all) past it. A change of
+the world (:meth:`~splinepath.world.collision.PreparedWorld.update`) drops them (its circles
+are new), as it drops the arcs' samples.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...curves.arcs import Arc, Segment
+from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
+from ..._jit import jit, jit_inline
+from ..._types import FloatArray, IntArray
+from .candidate_kernels import TWO_PI, arc_delta_one
+from .circle_grids import GrownCircles
+from .lattice_bound import DistanceBound, bound_one, crosses_blocked
+from .search_sides import TangentGraph
+
+#: a checker keeps at most this many free successors (64 bytes each), and starts over past it
+KEPT_MAX_EDGES = 1 << 20
+#: the search returns to Python after this many expansions (the budget's and connectivity's checks)
+RUN_CHUNK = 256
+#: a search still going after this many expansions with the straight line as its heuristic starts
+#: again with the lattice's bound, where the world has one (its Dijkstra costs more than thousands
+#: of these expansions: on the navigation mesh scene_mp_2p_01 it saved none)
+KEPT_BOUND_AFTER = 4096
+
+# the columns of a successor's row (and of a search entry's floats)
+_DEP, _ARR, _P1X, _P1Y, _P2X, _P2Y, _LEN = range(7)
+# a search entry: floats g, arrival angle, departure point, arrival point, arc turned, f;
+# ints node (2 n: the goal), parent entry (-1: the root), next settled entry on the node
+_G, _EARR, _EP1X, _EP1Y, _EP2X, _EP2Y, _EARC, _EF = range(8)
+_NODE, _PARENT, _NEXT = range(3)
+# meta: entries used, heap size, expansions, what is needed (a node, or the entry found)
+_M_USED, _M_HEAP, _M_EXP, _M_NEED = range(4)
+#: :func:`run`'s outcomes
+EXHAUSTED, FOUND, NEED_NODE, GROW, PAUSED = range(5)
+
+
+@jit
+def tangents_from(
+    c1x: float, c1y: float, r1: float, wind: float, circle_in: int, a0_in: float, sweep_in: float,
+    centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray, ang_tol: float,
+    blocked: NDArray[np.bool_], box: float, boy: float, bside: float,
+) -> tuple[IntArray, FloatArray]:
+    """The tangent segments from the circle ``(c1, r1)`` (``circle_in``; -1: a point, ``r1`` 0)
+    leaving in ``wind`` to every other circle in both windings (ids ``c`` and ``c + n``), arriving
+    inside that circle's sector and (a circle) departing inside the sector ``[a0_in, a0_in +
+    sweep_in]``, none with a point in a ``blocked`` cell (when not empty): their ids and rows
+    ``(departure angle, arrival angle, departure x, y, arrival x, y, length)``. The geometry is
+    :func:`~splinepath.planners.exact.candidate_kernels.shell`'s, to the bit."""
+    n = centers.shape[0]
+    half = 0.5 * math.pi
+    full_in = circle_in < 0 or sweep_in >= TWO_PI - 1e-12
+    filtered = blocked.size > 0
+    ids = np.empty(2 * n, dtype=np.int64)
+    rows = np.empty((2 * n, 7))
+    k = 0
+    for w in range(2):
+        s2 = 1.0 if w == 0 else -1.0
+        for c in range(n):
+            if c == circle_in:
+                continue
+            cx, cy, r2 = centers[c, 0], centers[c, 1], radii[c]
+            dx, dy = cx - c1x, cy - c1y
+            dist2 = dx * dx + dy * dy
+            delta = wind * r1 - s2 * r2
+            l2 = dist2 - delta * delta
+            if not l2 > 1e-24 * max(dist2, 1e-300):
+                continue
+            length = math.sqrt(l2)
+            cph = (dx * length - dy * delta) / dist2
+            sph = (dy * length + dx * delta) / dist2
+            phi = math.atan2(sph, cph)
+            dep = phi - wind * half
+            arr = phi - s2 * half
+            if sweeps[c] < TWO_PI - 1e-12:
+                u = (arr - a0s[c]) % TWO_PI
+                if not (u <= sweeps[c] + ang_tol or u >= TWO_PI - ang_tol):
+                    continue
+            if not full_in:  # (arc_delta_one's test for every arrival: outside the sector, never)
+                u_out = (dep - a0_in) % TWO_PI
+                if u_out > TWO_PI - ang_tol:
+                    u_out -= TWO_PI
+                if u_out > sweep_in + ang_tol:
+                    continue
+            p1x, p1y = c1x + r1 * wind * sph, c1y - r1 * wind * cph
+            p2x, p2y = cx + r2 * s2 * sph, cy - r2 * s2 * cph
+            if filtered and crosses_blocked(p1x, p1y, p2x, p2y, box, boy, bside, blocked):
+                continue
+            ids[k] = c if w == 0 else c + n
+            rows[k, _DEP], rows[k, _ARR], rows[k, _LEN] = dep, arr, length
+            rows[k, _P1X], rows[k, _P1Y], rows[k, _P2X], rows[k, _P2Y] = p1x, p1y, p2x, p2y
+            k += 1
+    return ids[:k].copy(), rows[:k].copy()
+
+
+@jit
+def tangents_to(
+    tx: float, ty: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
+    ang_tol: float, blocked: NDArray[np.bool_], box: float, boy: float, bside: float,
+) -> tuple[IntArray, FloatArray]:
+    """The tangent segments from every circle in both windings (node ids) to the point ``(tx,
+    ty)``, departing inside the circle's sector, none with a point in a ``blocked`` cell: ids
+    and rows as :func:`tangents_from`'s (the arrival angle unused)."""
+    n = centers.shape[0]
+    half = 0.5 * math.pi
+    filtered = blocked.size > 0
+    ids = np.empty(2 * n, dtype=np.int64)
+    rows = np.empty((2 * n, 7))
+    k = 0
+    for w in range(2):
+        wind = 1.0 if w == 0 else -1.0
+        for c in range(n):
+            c1x, c1y, r1 = centers[c, 0], centers[c, 1], radii[c]
+            dx, dy = tx - c1x, ty - c1y
+            dist2 = dx * dx + dy * dy
+            delta = wind * r1
+            l2 = dist2 - delta * delta
+            if not l2 > 1e-24 * max(dist2, 1e-300):
+                continue
+            length = math.sqrt(l2)
+            cph = (dx * length - dy * delta) / dist2
+            sph = (dy * length + dx * delta) / dist2
+            dep = math.atan2(sph, cph) - wind * half
+            if sweeps[c] < TWO_PI - 1e-12:
+                u_out = (dep - a0s[c]) % TWO_PI
+                if u_out > TWO_PI - ang_tol:
+                    u_out -= TWO_PI
+                if u_out > sweeps[c] + ang_tol:
+                    continue
+            p1x, p1y = c1x + r1 * wind * sph, c1y - r1 * wind * cph
+            if filtered and crosses_blocked(p1x, p1y, tx, ty, box, boy, bside, blocked):
+                continue
+            ids[k] = c if w == 0 else c + n
+            rows[k, _DEP], rows[k, _ARR], rows[k, _LEN] = dep, 0.0, length
+            rows[k, _P1X], rows[k, _P1Y], rows[k, _P2X], rows[k, _P2Y] = p1x, p1y, tx, ty
+            k += 1
+    return ids[:k].copy(), rows[:k].copy()
+
+
+@jit_inline
+def arc_free(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, arc_clear: NDArray[np.int8],
+             arc_step: FloatArray, arc_full: NDArray[np.bool_], arc_off: IntArray, arc_prefix: IntArray,
+             ang_tol: float) -> bool:
+    """:meth:`~splinepath.planners.exact.circle_grids.ArcSamples.free`, on the flat tables of
+    :func:`arc_tables`."""
+    if arc_clear[c] == 1:
+        return True
+    step_c, full, off = arc_step[c], arc_full[c], arc_off[c]
+    size = arc_off[c + 1] - off
+    u = (theta - a0s[c]) % TWO_PI
+    if not full and u > TWO_PI - ang_tol:
+        u -= TWO_PI
+    lo = u - delta if wind < 0 else u
+    if full:
+        lo %= TWO_PI
+    k1 = max(math.ceil(lo / step_c - 1e-9), 0)
+    k2 = min(math.floor((lo + delta) / step_c + 1e-9), size - 2)
+    return k2 < k1 or arc_prefix[off + k2 + 1] - arc_prefix[off + k1] == 0
+
+
+def arc_tables(circles: GrownCircles, strict: CollisionChecker, step: float
+               ) -> tuple[NDArray[np.int8], FloatArray, NDArray[np.bool_], IntArray, IntArray]:
+    """Every circle's arc samples (those of :class:`~splinepath.planners.exact.circle_grids.ArcSamples`,
+    the same points) as flat tables: whether all are free, the step, whether the circle is full,
+    the offsets of each circle's prefix sums of blocked samples, and the prefix sums."""
+    n = circles.n
+    sweeps, a0s = circles.sweeps, circles.a0s
+    full = sweeps >= TWO_PI - 1e-12
+    k = np.maximum(np.ceil(sweeps / step), 1).astype(np.int64)
+    step_c = sweeps / k
+    m = np.where(full, k, k + 1)
+    owner = np.repeat(np.arange(n), m)
+    j = np.arange(owner.size) - np.repeat(np.cumsum(m) - m, m)
+    ang = a0s[owner] + step_c[owner] * j
+    pts = circles.centers[owner] + circles.radii[owner][:, None] * np.column_stack([np.cos(ang), np.sin(ang)])
+    blocked = ~strict.points_valid(pts) if pts.shape[0] else np.zeros(0, dtype=bool)
+    sizes = np.where(full, 2 * m, m) + 1
+    off = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    prefix = np.zeros(int(off[-1]), dtype=np.int64)
+    starts = np.cumsum(m) - m
+    clear = np.ones(n, dtype=np.int8)
+    for c in np.flatnonzero(np.add.reduceat(blocked, starts) > 0 if blocked.size else np.zeros(0, dtype=bool)):
+        b = blocked[starts[c]: starts[c] + m[c]]
+        if full[c]:
+            b = np.concatenate([b, b])
+        prefix[off[c]: off[c + 1]] = np.concatenate([[0], np.cumsum(b)])
+        clear[c] = 0
+    clear[circles.radii == 0.0] = 1
+    return clear, np.ascontiguousarray(step_c, dtype=float), full, off, prefix
+
+
+class KeptSuccessors:
+    """The free successors of a checker's nodes, found when a search first needs them and kept.
+
+    Node ``u``'s are rows ``start[u]`` to ``start[u] + count[u]`` of ``to`` (the successor's node
+    id) and ``rows`` (:func:`tangents_from`'s columns); ``start[u]`` is -1 while not found.
+    """
+
+    def __init__(self, graph: TangentGraph, arc_step: float) -> None:
+        circles = graph.circles
+        self.n = circles.n
+        self.start = np.full(2 * self.n, -1, dtype=np.int64)
+        self.count = np.zeros(2 * self.n, dtype=np.int64)
+        self.to = np.zeros(1024, dtype=np.int64)
+        self.rows = np.zeros((1024, 7))
+        self.size = 0
+        self.arcs = arc_tables(circles, graph.strict, arc_step)
+
+    def fill(self, graph: TangentGraph, u: int) -> None:
+        """Find node ``u``'s free successors and keep them."""
+        circles = graph.circles
+        c = u % self.n
+        wind = 1.0 if u < self.n else -1.0
+        blocked, box, boy, bside = graph.filtered
+        ids, rows = tangents_from(
+            float(circles.centers[c, 0]), float(circles.centers[c, 1]), float(circles.radii[c]), wind, c,
+            float(circles.a0s[c]), float(circles.sweeps[c]), circles.centers, circles.radii, circles.a0s,
+            circles.sweeps, graph.ang_tol, blocked, box, boy, bside,
+        )
+        if ids.size:
+            ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
+            ids, rows = ids[ok], rows[ok]
+        m = ids.size
+        if self.size + m > KEPT_MAX_EDGES:  # the bound: start over (a search holds copies of what it took)
+            self.start[:] = -1
+            self.count[:] = 0
+            self.size = 0
+        if self.size + m > self.to.size:
+            cap = max(2 * self.to.size, self.size + m)
+            self.to = np.concatenate([self.to[: self.size], np.zeros(cap - self.size, dtype=np.int64)])
+            self.rows = np.concatenate([self.rows[: self.size], np.zeros((cap - self.size, 7))])
+        self.to[self.size: self.size + m] = ids
+        self.rows[self.size: self.size + m] = rows
+        self.start[u], self.count[u] = self.size, m
+        self.size += m
+
+
+#: each checker's kept successors, per resolution step
+KEPT: weakref.WeakKeyDictionary[CollisionChecker, dict[float, KeptSuccessors]] = weakref.WeakKeyDictionary()
+
+
+def kept_successors(checker: CollisionChecker, graph: TangentGraph, arc_step: float) -> KeptSuccessors:
+    """``checker``'s kept successors at ``graph``'s resolution step (new, empty, the first time;
+    ``arc_step``: the arcs' samples' step, see :class:`~splinepath.planners.exact.circle_grids.ArcSamples`)."""
+    per = KEPT.setdefault(checker, {})
+    got = per.get(graph.eps)
+    if got is None or got.n != graph.circles.n:
+        got = per[graph.eps] = KeptSuccessors(graph, arc_step)
+    return got
+
+
+def _world_changed(checker: CollisionChecker, change: WorldChange) -> None:
+    """A prepared world's obstacles changed: its circles are new, so are their successors."""
+    KEPT.pop(checker, None)
+
+
+CHANGE_HOOKS.append(_world_changed)
+
+
+@jit_inline
+def _sift_up(heap: IntArray, ef: FloatArray, i: int) -> None:
+    item = heap[i]
+    key = ef[item, _EF]
+    while i > 0:
+        p = (i - 1) >> 1
+        if ef[heap[p], _EF] <= key:
+            break
+        heap[i] = heap[p]
+        i = p
+    heap[i] = item
+
+
+@jit_inline
+def _pop(heap: IntArray, ef: FloatArray, size: int) -> None:
+    """Remove the heap's head (``size`` entries before)."""
+    size -= 1
+    item = heap[size]
+    key = ef[item, _EF]
+    i = 0
+    while True:
+        a = 2 * i + 1
+        if a >= size:
+            break
+        b = a + 1
+        if b < size and ef[heap[b], _EF] < ef[heap[a], _EF]:
+            a = b
+        if ef[heap[a], _EF] >= key:
+            break
+        heap[i] = heap[a]
+        i = a
+    if size > 0:
+        heap[i] = item
+
+
+@jit
+def seed(ef: FloatArray, ei: IntArray, heap: IntArray, meta: IntArray, ids: IntArray, rows: FloatArray,
+         goal_id: int, tx: float, ty: float, use_bound: bool, bound_dist: FloatArray, bound_ox: float, bound_oy: float,
+         bound_side: float) -> None:
+    """Push the root's successors (``ids``, ``rows`` of :func:`tangents_from`, checked free; the
+    goal's id ``2 n`` for the segment to it)."""
+    for q in range(ids.size):
+        e = meta[_M_USED]
+        meta[_M_USED] += 1
+        p2x, p2y = rows[q, _P2X], rows[q, _P2Y]
+        g = rows[q, _LEN]
+        h = math.hypot(tx - p2x, ty - p2y)
+        if use_bound and ids[q] != goal_id:
+            h = max(h, bound_one(p2x, p2y, bound_ox, bound_oy, bound_side, bound_dist))
+        ef[e, _G], ef[e, _EARR], ef[e, _EARC], ef[e, _EF] = g, rows[q, _ARR], 0.0, g + h
+        ef[e, _EP1X], ef[e, _EP1Y], ef[e, _EP2X], ef[e, _EP2Y] = rows[q, _P1X], rows[q, _P1Y], p2x, p2y
+        ei[e, _NODE], ei[e, _PARENT], ei[e, _NEXT] = ids[q], -1, -1
+        heap[meta[_M_HEAP]] = e
+        _sift_up(heap, ef, meta[_M_HEAP])
+        meta[_M_HEAP] += 1
+
+
+@jit
+def run(
+    ef: FloatArray, ei: IntArray, heap: IntArray, meta: IntArray, limit: int,
+    s_start: IntArray, s_count: IntArray, s_to: IntArray, s_rows: FloatArray,
+    goal_ok: NDArray[np.bool_], goal_rows: FloatArray,
+    radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
+    arc_clear: NDArray[np.int8], arc_step: FloatArray, arc_full: NDArray[np.bool_], arc_off: IntArray,
+    arc_prefix: IntArray, settled: IntArray, dom_g: FloatArray, dom_angle: FloatArray,
+    tx: float, ty: float, use_bound: bool, bound_dist: FloatArray, bound_ox: float, bound_oy: float,
+    bound_side: float, eps: float, ang_tol: float,
+) -> int:
+    """Run the A* (see the module's notes) until the goal is popped (:data:`FOUND`, its entry in
+    ``meta[3]``), no entry is left (:data:`EXHAUSTED`), a node's successors are needed
+    (:data:`NEED_NODE`, the node in ``meta[3]``), an expansion may not fit the buffers
+    (:data:`GROW`) or ``limit`` more expansions were made (:data:`PAUSED`). Resumable: call again
+    with the same buffers (grown, or the node's successors found) to go on."""
+    n = radii.shape[0]
+    done = 0
+    while meta[_M_HEAP] > 0:
+        e = heap[0]
+        u = ei[e, _NODE]
+        if u == 2 * n:  # the goal: the first popped is the shortest path
+            meta[_M_NEED] = e
+            return FOUND
+        c = u % n
+        wind = 1.0 if u < n else -1.0
+        arr, g0 = ef[e, _EARR], ef[e, _G]
+        # dominated by an arrival settled earlier on the node, along a free arc?
+        k = settled[u]
+        dominated = False
+        while k >= 0:
+            d = arc_delta_one(ef[k, _EARR], arr, wind, a0s[c], sweeps[c], ang_tol)
+            if d == d and ef[k, _G] + radii[c] * d <= g0 + eps and arc_free(
+                    c, ef[k, _EARR], wind, d, a0s, arc_clear, arc_step, arc_full, arc_off, arc_prefix, ang_tol):
+                dominated = True
+                break
+            k = ei[k, _NEXT]
+        if dominated:
+            _pop(heap, ef, meta[_M_HEAP])
+            meta[_M_HEAP] -= 1
+            continue
+        if s_start[u] < 0:
+            meta[_M_NEED] = u
+            return NEED_NODE
+        if meta[_M_USED] + s_count[u] + 1 > ef.shape[0]:
+            return GROW
+        if done >= limit:
+            return PAUSED
+        _pop(heap, ef, meta[_M_HEAP])
+        meta[_M_HEAP] -= 1
+        # settle and expand
+        ei[e, _NEXT] = settled[u]
+        settled[u] = e
+        if dom_g[u] == math.inf:
+            dom_g[u], dom_angle[u] = g0, arr
+        meta[_M_EXP] += 1
+        done += 1
+        r1, a0, sweep = radii[c], a0s[c], sweeps[c]
+        for q in range(s_start[u], s_start[u] + s_count[u] + 1):
+            if q == s_start[u] + s_count[u]:  # the segment to the goal, last
+                if not goal_ok[u]:
+                    break
+                v = 2 * n
+                dep, length = goal_rows[u, _DEP], goal_rows[u, _LEN]
+                p1x, p1y, p2x, p2y = goal_rows[u, _P1X], goal_rows[u, _P1Y], tx, ty
+                arr2 = 0.0
+            else:
+                v = s_to[q]
+                dep, arr2, length = s_rows[q, _DEP], s_rows[q, _ARR], s_rows[q, _LEN]
+                p1x, p1y, p2x, p2y = s_rows[q, _P1X], s_rows[q, _P1Y], s_rows[q, _P2X], s_rows[q, _P2Y]
+            d_arc = arc_delta_one(arr, dep, wind, a0, sweep, ang_tol)
+            if d_arc != d_arc:
+                continue
+            if not arc_free(c, arr, wind, d_arc, a0s, arc_clear, arc_step, arc_full, arc_off, arc_prefix, ang_tol):
+                continue
+            g = g0 + r1 * d_arc + length
+            h = 0.0
+            if v < 2 * n:
+                c2 = v % n
+                if dom_g[v] < math.inf and arc_clear[c2] == 1:
+                    s2 = 1.0 if v < n else -1.0
+                    d_dom = arc_delta_one(dom_angle[v], arr2, s2, a0s[c2], sweeps[c2], ang_tol)
+                    if d_dom == d_dom and dom_g[v] + radii[c2] * d_dom <= g + eps:
+                        continue
+                h = math.hypot(tx - p2x, ty - p2y)
+                if use_bound:
+                    h = max(h, bound_one(p2x, p2y, bound_ox, bound_oy, bound_side, bound_dist))
+            e2 = meta[_M_USED]
+            meta[_M_USED] += 1
+            ef[e2, _G], ef[e2, _EARR], ef[e2, _EARC], ef[e2, _EF] = g, arr2, d_arc, g + h
+            ef[e2, _EP1X], ef[e2, _EP1Y], ef[e2, _EP2X], ef[e2, _EP2Y] = p1x, p1y, p2x, p2y
+            ei[e2, _NODE], ei[e2, _PARENT], ei[e2, _NEXT] = v, e, -1
+            heap[meta[_M_HEAP]] = e2
+            _sift_up(heap, ef, meta[_M_HEAP])
+            meta[_M_HEAP] += 1
+    return EXHAUSTED
+
+
+class KeptSide:
+    """The search from the start over the kept successors: what
+    :func:`~splinepath.planners.exact.visibility._bidirectional` asks of a
+    :class:`~splinepath.planners.exact.search_sides.Side` with a heuristic (expand the root, step,
+    the best arrival, the pieces of the path)."""
+
+    def __init__(self, checker: CollisionChecker, graph: TangentGraph, root: FloatArray, target: FloatArray,
+                 bound: DistanceBound | None, max_expansions: int, arc_step: float,
+                 later: Callable[[], DistanceBound] | None = None) -> None:
+        self.graph = graph
+        self.kept = kept_successors(checker, graph, arc_step)
+        self.root = root
+        self.target = target
+        self.bound = bound
+        self.later = later  # the bound, computed once the search has run KEPT_BOUND_AFTER expansions
+        self.max_expansions = max_expansions
+        self._spent = 0  # expansions before a restart with the bound
+        n = graph.circles.n
+        cap = 4096
+        self.ef = np.zeros((cap, 8))
+        self.ei = np.zeros((cap, 3), dtype=np.int64)
+        self.heap_ = np.zeros(cap, dtype=np.int64)
+        self.meta = np.zeros(4, dtype=np.int64)
+        self.settled = np.full(2 * n, -1, dtype=np.int64)
+        self.dom_g = np.full(2 * n, np.inf)
+        self.dom_angle = np.zeros(2 * n)
+        self.exhausted = False
+        self.best: tuple[float, int] | None = None
+        self._no_grid = np.zeros((1, 1))
+        # every node's segment to the goal, found and checked once
+        circles = graph.circles
+        blocked, box, boy, bside = graph.filtered
+        ids, rows = tangents_to(float(target[0]), float(target[1]), circles.centers, circles.radii, circles.a0s,
+                                circles.sweeps, graph.ang_tol, blocked, box, boy, bside)
+        if ids.size:
+            ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
+            ids, rows = ids[ok], rows[ok]
+        self.goal_ok = np.zeros(2 * n, dtype=np.bool_)
+        self.goal_ok[ids] = True
+        self.goal_rows = np.zeros((2 * n, 7))
+        self.goal_rows[ids] = rows
+
+    @property
+    def expansions(self) -> int:
+        return self._spent + int(self.meta[_M_EXP])
+
+    @property
+    def heap(self) -> int:
+        """Entries waiting (0: none)."""
+        return int(self.meta[_M_HEAP])
+
+    def expand(self, k: int) -> None:
+        """Expand the root (``k`` 0): its free tangents to every circle, and the segment to the goal."""
+        assert k == 0
+        graph, circles = self.graph, self.graph.circles
+        blocked, box, boy, bside = graph.filtered
+        ids, rows = tangents_from(float(self.root[0]), float(self.root[1]), 0.0, 1.0, -1, 0.0, 0.0, circles.centers,
+                                  circles.radii, circles.a0s, circles.sweeps, graph.ang_tol, blocked, box, boy, bside)
+        direct = np.array([[0.0, 0.0, self.root[0], self.root[1], self.target[0], self.target[1],
+                            float(np.hypot(*(self.target - self.root)))]])
+        ids = np.concatenate([ids, [2 * circles.n]])
+        rows = np.vstack([rows, direct])
+        ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
+        self._root = ids[ok], rows[ok]
+        self._seed()
+
+    def _seed(self) -> None:
+        """The root's successors on the heap (a new search)."""
+        ids, rows = self._root
+        circles = self.graph.circles
+        self._grow(ids.size)
+        b = self.bound
+        seed(self.ef, self.ei, self.heap_, self.meta, ids, rows, 2 * circles.n, float(self.target[0]), float(self.target[1]),
+             b is not None, b.dist if b is not None else self._no_grid, *(b.origin if b is not None else (0.0, 0.0)),
+             b.side if b is not None else 1.0)
+        self.meta[_M_EXP] += 1
+
+    def _grow(self, more: int) -> None:
+        used = int(self.meta[_M_USED])
+        if used + more <= self.ef.shape[0]:
+            return
+        cap = max(2 * self.ef.shape[0], used + more)
+        self.ef = np.concatenate([self.ef, np.zeros((cap - self.ef.shape[0], 8))])
+        self.ei = np.concatenate([self.ei, np.zeros((cap - self.ei.shape[0], 3), dtype=np.int64)])
+        self.heap_ = np.concatenate([self.heap_, np.zeros(cap - self.heap_.size, dtype=np.int64)])
+
+    def step(self) -> int | None:
+        """Run up to :data:`RUN_CHUNK` expansions (fewer near the budget); the goal's entry when the
+        goal was popped (its arrival: the shortest path), else None (``exhausted`` when none is left)."""
+        graph, circles, kept = self.graph, self.graph.circles, self.kept
+        if self.later is not None and self.meta[_M_EXP] >= KEPT_BOUND_AFTER:
+            # a long search: start again with the lattice's bound (the kept successors stay)
+            self.bound, self.later = self.later(), None
+            self._spent += int(self.meta[_M_EXP])
+            self.meta[:] = 0
+            self.settled[:] = -1
+            self.dom_g[:] = np.inf
+            self._seed()
+        b = self.bound
+        stop = self.expansions + max(min(RUN_CHUNK, self.max_expansions + 1 - self.expansions), 1)
+        clear, step, full, off, prefix = kept.arcs
+        while True:
+            code = run(
+                self.ef, self.ei, self.heap_, self.meta, stop - self.expansions, kept.start, kept.count, kept.to, kept.rows,
+                self.goal_ok, self.goal_rows, circles.radii, circles.a0s, circles.sweeps, clear, step, full, off,
+                prefix, self.settled, self.dom_g, self.dom_angle, float(self.target[0]), float(self.target[1]),
+                b is not None, b.dist if b is not None else self._no_grid, *(b.origin if b is not None else (0.0, 0.0)),
+                b.side if b is not None else 1.0, graph.eps, graph.ang_tol,
+            )
+            if code == NEED_NODE:
+                kept.fill(graph, int(self.meta[_M_NEED]))
+                continue
+            if code == GROW:
+                self._grow(int(kept.count[int(self.ei[int(self.heap_[0]), _NODE])]) + 1)
+                continue
+            if code == FOUND:
+                return int(self.meta[_M_NEED])
+            if code == EXHAUSTED:
+                self.exhausted = True
+            return None
+
+    def g_of(self, k: int) -> float:
+        """The cost of entry ``k``'s arrival."""
+        return float(self.ef[k, _G])
+
+    def pieces_to(self, k: int) -> list[Arc | Segment]:
+        """The path from the root to entry ``k``: arcs (on the circles it leaves) and segments."""
+        circles, n = self.graph.circles, self.graph.circles.n
+        chain = []
+        while k >= 0:
+            chain.append(k)
+            k = int(self.ei[k, _PARENT])
+        chain.reverse()
+        pieces: list[Arc | Segment] = []
+        for k in chain:
+            parent = int(self.ei[k, _PARENT])
+            if parent >= 0:
+                u = int(self.ei[parent, _NODE])
+                c, wind = u % n, (1.0 if u < n else -1.0)
+                pieces.append(Arc((float(circles.centers[c, 0]), float(circles.centers[c, 1])), float(circles.radii[c]),
+                                  float(self.ef[parent, _EARR]), wind * float(self.ef[k, _EARC])))
+            row = self.ef[k]
+            pieces.append(((float(row[_EP1X]), float(row[_EP1Y])), (float(row[_EP2X]), float(row[_EP2Y]))))
+        return pieces
