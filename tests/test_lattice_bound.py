@@ -363,10 +363,10 @@ def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPa
         return out
 
     monkeypatch.setattr(search_sides, "shell", both)  # where the search looks it up
-    with_fans = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
+    with_fans = tangent_search(checker, sc.start, sc.goal, use_lattice=True, kept=False)  # (the shells' search)
     monkeypatch.setattr(search_sides, "shell", shell)
     monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 10**9)
-    without = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
+    without = tangent_search(checker, sc.start, sc.goal, use_lattice=True, kept=False)
     assert with_fans.found and with_fans.length == pytest.approx(without.length, rel=1e-12)
     assert by_fans > 0 and kept > 0, (by_fans, kept)
 

@@ -65,7 +65,9 @@ def test_a_wall_of_overlapping_discs_across_the_domain_separates_at_once() -> No
     checker = CollisionChecker(sc)
     # no components yet: the search proves it (here its first expansion), or computes them once it
     # has run COMPONENTS_AFTER expansions without an end
-    first = tangent_search(checker, sc.start, sc.goal)
+    # (the shells' search: its heuristic, the lattice's bound, is infinite at the start, which no
+    # expansion reaches; the kept successors' search takes the bound only once it has run long)
+    first = tangent_search(checker, sc.start, sc.goal, kept=False)
     assert first.status is SearchStatus.NO_PATH and first.expansions <= COMPONENTS_AFTER + 2
     # once computed, the components decide before any expansion, the wall and the border the witness
     assert checker.separation(np.array(sc.start), np.array(sc.goal), EPS).verdict == "separated"

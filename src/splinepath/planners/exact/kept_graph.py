@@ -42,7 +42,7 @@ from ..._jit import jit, jit_inline
 from ..._types import FloatArray, IntArray
 from .candidate_kernels import TWO_PI, arc_delta_one
 from .circle_grids import GrownCircles
-from .lattice_bound import DistanceBound, bound_one, crosses_blocked
+from .lattice_bound import DistanceBound, bound_one
 from .search_sides import TangentGraph
 
 #: a checker keeps at most this many free successors (64 bytes each), and starts over past it
@@ -66,11 +66,87 @@ _M_USED, _M_HEAP, _M_EXP, _M_NEED = range(4)
 EXHAUSTED, FOUND, NEED_NODE, GROW, PAUSED = range(5)
 
 
+@jit_inline
+def crosses_blocked_traced(ax: float, ay: float, bx: float, by: float, ox: float, oy: float, side: float,
+                           blocked: NDArray[np.bool_], reach: FloatArray) -> bool:
+    """:func:`~splinepath.planners.exact.lattice_bound.crosses_blocked`'s test (a point inside a
+    blocked cell by 1e-6 of the side: the segment is invalid), its points every half cell except
+    where ``reach`` (:func:`free_reach`) proves the next ones far from every blocked cell: it
+    steps over those. (A blocked segment it misses is checked exactly, as one the lattice's test
+    misses.)"""
+    nx, ny = blocked.shape
+    length = math.hypot(bx - ax, by - ay)
+    ux, uy = (bx - ax) / max(length, 1e-300), (by - ay) / max(length, 1e-300)
+    half = 0.5 * side
+    t = 0.0
+    while True:
+        u = (ax + t * ux - ox) / side
+        v = (ay + t * uy - oy) / side
+        fi = math.floor(u)
+        fj = math.floor(v)
+        step = half
+        if 0 <= fi < nx and 0 <= fj < ny:
+            i, j = int(fi), int(fj)
+            if blocked[i, j]:
+                if min(u - fi, fi + 1.0 - u, v - fj, fj + 1.0 - v) >= 1e-6:
+                    return True
+            else:
+                step = max(reach[i, j], half)
+        if t >= length:
+            return False
+        t = min(t + step, length)
+
+
+def free_reach(blocked: NDArray[np.bool_], side: float) -> FloatArray:
+    """Per free cell of a lattice (cell side ``side``), a distance within which no point of a
+    blocked cell lies from any point of the cell (0 in blocked cells): its centre's chessboard
+    distance to the nearest blocked cell's centre (at most the Euclidean one) less 1.5 cells (more
+    than the two half-diagonals)."""
+    if not blocked.any():
+        return np.full(blocked.shape, math.inf)
+    return np.maximum(_chessboard(blocked) - 1.5, 0.0) * side
+
+
+@jit
+def _chessboard(blocked: NDArray[np.bool_]) -> FloatArray:
+    """Each cell's chessboard distance (in cells) to the nearest blocked cell (two passes)."""
+    nx, ny = blocked.shape
+    big = float(nx + ny + 2)
+    d = np.empty((nx, ny))
+    for i in range(nx):
+        for j in range(ny):
+            v = 0.0 if blocked[i, j] else big
+            if v > 0.0:
+                if i > 0:
+                    v = min(v, d[i - 1, j] + 1.0)
+                    if j > 0:
+                        v = min(v, d[i - 1, j - 1] + 1.0)
+                    if j + 1 < ny:
+                        v = min(v, d[i - 1, j + 1] + 1.0)
+                if j > 0:
+                    v = min(v, d[i, j - 1] + 1.0)
+            d[i, j] = v
+    for i in range(nx - 1, -1, -1):
+        for j in range(ny - 1, -1, -1):
+            v = d[i, j]
+            if v > 0.0:
+                if i + 1 < nx:
+                    v = min(v, d[i + 1, j] + 1.0)
+                    if j > 0:
+                        v = min(v, d[i + 1, j - 1] + 1.0)
+                    if j + 1 < ny:
+                        v = min(v, d[i + 1, j + 1] + 1.0)
+                if j + 1 < ny:
+                    v = min(v, d[i, j + 1] + 1.0)
+            d[i, j] = v
+    return d
+
+
 @jit
 def tangents_from(
     c1x: float, c1y: float, r1: float, wind: float, circle_in: int, a0_in: float, sweep_in: float,
     centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray, ang_tol: float,
-    blocked: NDArray[np.bool_], box: float, boy: float, bside: float,
+    blocked: NDArray[np.bool_], box: float, boy: float, bside: float, reach: FloatArray,
 ) -> tuple[IntArray, FloatArray]:
     """The tangent segments from the circle ``(c1, r1)`` (``circle_in``; -1: a point, ``r1`` 0)
     leaving in ``wind`` to every other circle in both windings (ids ``c`` and ``c + n``), arriving
@@ -115,7 +191,7 @@ def tangents_from(
                     continue
             p1x, p1y = c1x + r1 * wind * sph, c1y - r1 * wind * cph
             p2x, p2y = cx + r2 * s2 * sph, cy - r2 * s2 * cph
-            if filtered and crosses_blocked(p1x, p1y, p2x, p2y, box, boy, bside, blocked):
+            if filtered and crosses_blocked_traced(p1x, p1y, p2x, p2y, box, boy, bside, blocked, reach):
                 continue
             ids[k] = c if w == 0 else c + n
             rows[k, _DEP], rows[k, _ARR], rows[k, _LEN] = dep, arr, length
@@ -127,7 +203,7 @@ def tangents_from(
 @jit
 def tangents_to(
     tx: float, ty: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
-    ang_tol: float, blocked: NDArray[np.bool_], box: float, boy: float, bside: float,
+    ang_tol: float, blocked: NDArray[np.bool_], box: float, boy: float, bside: float, reach: FloatArray,
 ) -> tuple[IntArray, FloatArray]:
     """The tangent segments from every circle in both windings (node ids) to the point ``(tx,
     ty)``, departing inside the circle's sector, none with a point in a ``blocked`` cell: ids
@@ -159,7 +235,7 @@ def tangents_to(
                 if u_out > sweeps[c] + ang_tol:
                     continue
             p1x, p1y = c1x + r1 * wind * sph, c1y - r1 * wind * cph
-            if filtered and crosses_blocked(p1x, p1y, tx, ty, box, boy, bside, blocked):
+            if filtered and crosses_blocked_traced(p1x, p1y, tx, ty, box, boy, bside, blocked, reach):
                 continue
             ids[k] = c if w == 0 else c + n
             rows[k, _DEP], rows[k, _ARR], rows[k, _LEN] = dep, 0.0, length
@@ -186,7 +262,7 @@ def arc_free(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, a
         lo %= TWO_PI
     k1 = max(math.ceil(lo / step_c - 1e-9), 0)
     k2 = min(math.floor((lo + delta) / step_c + 1e-9), size - 2)
-    return k2 < k1 or arc_prefix[off + k2 + 1] - arc_prefix[off + k1] == 0
+    return bool(k2 < k1 or arc_prefix[off + k2 + 1] - arc_prefix[off + k1] == 0)
 
 
 def arc_tables(circles: GrownCircles, strict: CollisionChecker, step: float
@@ -236,6 +312,15 @@ class KeptSuccessors:
         self.rows = np.zeros((1024, 7))
         self.size = 0
         self.arcs = arc_tables(circles, graph.strict, arc_step)
+        self._blocked: NDArray[np.bool_] | None = None
+        self._reach = np.zeros((0, 0))
+
+    def reach(self, graph: TangentGraph) -> FloatArray:
+        """:func:`free_reach` of ``graph``'s filtering lattice (kept while it is the same)."""
+        blocked, _, _, side = graph.filtered
+        if blocked is not self._blocked:
+            self._blocked, self._reach = blocked, (free_reach(blocked, side) if blocked.size else np.zeros((0, 0)))
+        return self._reach
 
     def fill(self, graph: TangentGraph, u: int) -> None:
         """Find node ``u``'s free successors and keep them."""
@@ -246,7 +331,7 @@ class KeptSuccessors:
         ids, rows = tangents_from(
             float(circles.centers[c, 0]), float(circles.centers[c, 1]), float(circles.radii[c]), wind, c,
             float(circles.a0s[c]), float(circles.sweeps[c]), circles.centers, circles.radii, circles.a0s,
-            circles.sweeps, graph.ang_tol, blocked, box, boy, bside,
+            circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.reach(graph),
         )
         if ids.size:
             ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
@@ -476,7 +561,7 @@ class KeptSide:
         circles = graph.circles
         blocked, box, boy, bside = graph.filtered
         ids, rows = tangents_to(float(target[0]), float(target[1]), circles.centers, circles.radii, circles.a0s,
-                                circles.sweeps, graph.ang_tol, blocked, box, boy, bside)
+                                circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.kept.reach(graph))
         if ids.size:
             ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
             ids, rows = ids[ok], rows[ok]
@@ -500,7 +585,8 @@ class KeptSide:
         graph, circles = self.graph, self.graph.circles
         blocked, box, boy, bside = graph.filtered
         ids, rows = tangents_from(float(self.root[0]), float(self.root[1]), 0.0, 1.0, -1, 0.0, 0.0, circles.centers,
-                                  circles.radii, circles.a0s, circles.sweeps, graph.ang_tol, blocked, box, boy, bside)
+                                  circles.radii, circles.a0s, circles.sweeps, graph.ang_tol, blocked, box, boy, bside,
+                                  self.kept.reach(graph))
         direct = np.array([[0.0, 0.0, self.root[0], self.root[1], self.target[0], self.target[1],
                             float(np.hypot(*(self.target - self.root)))]])
         ids = np.concatenate([ids, [2 * circles.n]])
@@ -529,9 +615,9 @@ class KeptSide:
         self.ei = np.concatenate([self.ei, np.zeros((cap - self.ei.shape[0], 3), dtype=np.int64)])
         self.heap_ = np.concatenate([self.heap_, np.zeros(cap - self.heap_.size, dtype=np.int64)])
 
-    def step(self) -> int | None:
-        """Run up to :data:`RUN_CHUNK` expansions (fewer near the budget); the goal's entry when the
-        goal was popped (its arrival: the shortest path), else None (``exhausted`` when none is left)."""
+    def step(self, chunk: int = RUN_CHUNK) -> int | None:
+        """Run up to ``chunk`` expansions (fewer near the budget); the goal's entry when the goal was
+        popped (its arrival: the shortest path), else None (``exhausted`` when none is left)."""
         graph, circles, kept = self.graph, self.graph.circles, self.kept
         if self.later is not None and self.meta[_M_EXP] >= KEPT_BOUND_AFTER:
             # a long search: start again with the lattice's bound (the kept successors stay)
@@ -542,7 +628,7 @@ class KeptSide:
             self.dom_g[:] = np.inf
             self._seed()
         b = self.bound
-        stop = self.expansions + max(min(RUN_CHUNK, self.max_expansions + 1 - self.expansions), 1)
+        stop = self.expansions + max(min(chunk, self.max_expansions + 1 - self.expansions), 1)
         clear, step, full, off, prefix = kept.arcs
         while True:
             code = run(

@@ -135,7 +135,7 @@ from .circle_grids import ArcSamples, grown_circles
 from .answers import TangentPath as TangentPath
 from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
-from .kept_graph import KeptSide
+from .kept_graph import RUN_CHUNK, KeptSide
 from .lattice_bound import DistanceBound, Lattice, goal_bound, lattice, move_masks, ray_field
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
@@ -231,9 +231,9 @@ def tangent_search(
     t0 = time.perf_counter()
     s_arr = np.asarray(start, dtype=float)
     g_arr = np.asarray(goal, dtype=float)
-    kept = recall(checker, s_arr, g_arr, max_expansions, RELATIVE_TOLERANCE * checker.diagonal)
-    if kept is not None:
-        return dataclasses.replace(kept, time_s=time.perf_counter() - t0)
+    answer = recall(checker, s_arr, g_arr, max_expansions, RELATIVE_TOLERANCE * checker.diagonal)
+    if answer is not None:
+        return dataclasses.replace(answer, time_s=time.perf_counter() - t0)
     path = _search(checker, s_arr, g_arr, max_expansions, use_lattice, t0, kept)
     remember(checker, s_arr, g_arr, max_expansions, path)
     return path
@@ -445,7 +445,8 @@ def _bidirectional(
         if main.best is not None and not main.heap:
             return "found", late
         if turn % 2 == 0 or back.exhausted or connected:
-            hit = main.step()
+            # (the kept search runs many expansions a call once it runs alone; by turns, one)
+            hit = main.step() if isinstance(main, Side) else main.step(RUN_CHUNK if back.exhausted or connected else 1)
             if hit is not None:
                 main.best = (main.g_of(hit), hit)
                 return "found", late
@@ -471,7 +472,8 @@ def _path_points(pieces: list[Arc | Segment], start: FloatArray, goal: FloatArra
     pts = [start]
     for piece in pieces:
         if isinstance(piece, Arc):
-            if piece.length > 0.0:
+            # (an arc within 8 eps of its centre: its points, 16 eps apart at most, are merged below)
+            if piece.length > 0.0 and piece.radius > 8.0 * eps:
                 pts.append(piece.points(max_step=math.pi / 16)[1:])
         else:
             pts.append(np.asarray(piece[1])[None])
@@ -487,7 +489,7 @@ def _path_points(pieces: list[Arc | Segment], start: FloatArray, goal: FloatArra
 
 
 def _no_path(
-    checker: CollisionChecker, sealed: str, point: FloatArray, side: Side, checks: int, n_c: int, t0: float
+    checker: CollisionChecker, sealed: str, point: FloatArray, side: Side | KeptSide, checks: int, n_c: int, t0: float
 ) -> TangentPath:
     """The proof's witness: the obstacles that stop rays cast from the sealed end."""
     rays = 64
