@@ -1,7 +1,7 @@
 """Peers side by side on a navigation mesh and its MovingAI queries, every answer checked exactly.
 
     python benchmarks/peers.py MESH SCEN [--limit N] [--spread] [--cell-centres] [--out DIR]
-                               [--planners exact,certified,epf,astar,theta_star,gcs] [--resolution R]
+                               [--planners exact,certified,epf,astar,theta_star,gcs] [--resolution R] [--cold]
 
 The planners, on the same queries (the scen's; ``--cell-centres`` adds 0.5
 to every coordinate: a grid benchmark's cells planned from their centres;
@@ -25,8 +25,9 @@ refused, for all):
   extra); skipped with a line when pydrake is absent.
 
 Prepare time: ours is the world (obstacles from the mesh, ``prepare``, the
-precision check, the checker) plus the first query (which builds the
-front-end's circles); extremitypathfinder's is storing its environment (its
+precision check, the checker), ``warm(checker)`` (what every query shares:
+the circles, the lattices, the free cells and the components that decide
+connectivity; not with ``--cold``) plus the first query; extremitypathfinder's is storing its environment (its
 visibility graph) plus its first query; the grid planners have none (each
 query lays its grid). The kernels of both are compiled before any timing
 (``splinepath warmup``; a tiny extremitypathfinder world). Then every planner
@@ -72,7 +73,7 @@ from splinepath import plan  # noqa: E402
 from splinepath.errors import ScenarioError, SplinepathError  # noqa: E402
 from splinepath.experiments.scen import ScenQuery, load_scen, mesh_world, within  # noqa: E402
 from splinepath.planners import PlannerStatus, get_planner  # noqa: E402
-from splinepath.planners.exact.visibility import circumscribed_polyline, tangent_search  # noqa: E402
+from splinepath.planners.exact.visibility import circumscribed_polyline, tangent_search, warm  # noqa: E402
 from splinepath.world.navmesh import check_on_mesh, load_mesh  # noqa: E402
 
 PLANNER_NAMES = ("exact", "certified", "epf", "astar", "theta_star", "gcs")
@@ -131,10 +132,12 @@ def pick(queries: list[ScenQuery], limit: int | None, spread: bool) -> list[Scen
 
 
 # -- ours ---------------------------------------------------------------------
-def ours(mesh: Any, first: ScenQuery) -> tuple[Runner, Runner, Any, Any]:
+def ours(mesh: Any, first: ScenQuery, warm_world: bool = True) -> tuple[Runner, Runner, Any, Any]:
     t0 = time.perf_counter()
     base, world = mesh_world(mesh)
     checker = world.checker(0.0)
+    if warm_world:  # what every query shares: circles, lattices, free cells, components
+        warm(checker)
     tangent_search(checker, np.asarray(first.start), np.asarray(first.goal))
     prepare_s = time.perf_counter() - t0
 
@@ -329,6 +332,8 @@ def main(argv: list[str] | None = None) -> int:
                     ", ".join(PLANNER_NAMES) + " (exact always runs: it is the reference)")
     ap.add_argument("--rtol", type=float, default=1e-7, help="relative slack of '<= scen length'")
     ap.add_argument("--out", type=Path, default=None, help="folder of the CSVs (default: a new temporary one)")
+    ap.add_argument("--cold", action="store_true", help="no warm() of our checker in its prepare (the first queries "
+                    "then compute the free cells and components)")
     args = ap.parse_args(argv)
     chosen = [p.strip() for p in args.planners.split(",") if p.strip()]
     unknown = sorted(set(chosen) - set(PLANNER_NAMES))
@@ -363,7 +368,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     load_before = load_average()
     subprocess.run([sys.executable, "-m", "splinepath", "warmup"], check=True, stdout=subprocess.DEVNULL)
-    exact_r, cert_r, world, checker = ours(mesh, todo[0])
+    exact_r, cert_r, world, checker = ours(mesh, todo[0], warm_world=not args.cold)
     resolution = args.resolution if args.resolution is not None else (1.0 if args.cell_centres else None)
     runners: list[Runner] = [exact_r]
     notes: list[str] = []

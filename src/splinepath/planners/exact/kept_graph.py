@@ -351,6 +351,12 @@ class KeptSuccessors:
         self.size += m
 
 
+    def fill_all(self, graph: TangentGraph) -> None:
+        """Find every node's free successors not found yet (a prepared world's warm-up)."""
+        for u in np.flatnonzero(self.start < 0).tolist():
+            self.fill(graph, u)
+
+
 #: each checker's kept successors, per resolution step
 KEPT: weakref.WeakKeyDictionary[CollisionChecker, dict[float, KeptSuccessors]] = weakref.WeakKeyDictionary()
 

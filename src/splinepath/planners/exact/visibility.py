@@ -135,7 +135,7 @@ from .circle_grids import ArcSamples, grown_circles
 from .answers import TangentPath as TangentPath
 from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
-from .kept_graph import RUN_CHUNK, KeptSide
+from .kept_graph import RUN_CHUNK, KeptSide, kept_successors
 from .lattice_bound import DistanceBound, Lattice, goal_bound, lattice, move_masks, ray_field
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
@@ -371,14 +371,21 @@ def _lattice_use(checker: CollisionChecker, n_c: int, use_lattice: bool | None) 
     return fine, with_bound, bound_cells, ray_cells
 
 
-def warm(checker: CollisionChecker, *, components: bool = True) -> float:
+def warm(checker: CollisionChecker, *, components: bool = True, successors: bool = True) -> float:
     """Compute up front what every query of ``checker`` shares, so that its first query costs what
     a later one does: the grown circles, the lattices (blocked cells, the moves' masks, the ray
-    field) and, with ``components``, the components that decide connectivity. Returns the seconds
-    spent. (A goal's distance bound depends on the goal: each query computes its own.)"""
+    field), with ``components`` the components that decide connectivity, and with ``successors``
+    every node's free bitangents where the kept search serves (:mod:`.kept_graph`; otherwise
+    queries find them as they need them). Returns the seconds spent. (A goal's distance bound
+    depends on the goal: each query computes its own.)"""
     t0 = time.perf_counter()
     eps = RELATIVE_TOLERANCE * checker.diagonal
     n_c = grown_circles(checker, eps).n
+    if successors and SHELL_MIN_CIRCLES < n_c <= KEPT_MAX_CIRCLES:
+        x0, y0, x1, y1 = checker.domain
+        mid = np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)])
+        graph, _ = _prepare(checker, mid, None, mid)
+        kept_successors(checker, graph, ARC_STEP).fill_all(graph)
     _, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, None)
     if with_bound:
         move_masks(checker, bound_cells)
