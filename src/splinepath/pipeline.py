@@ -89,8 +89,9 @@ def make_checker(
 
 def warm(world: PreparedWorld, clearance: float = 0.0, shape: str = "disc") -> float:
     """Compute up front what the exact front-end's queries on ``world`` at ``clearance`` share (its
-    circles, lattices and components), so that the first plan there costs what a later one does
-    (a robot's map loaded, before it is asked for a path). Returns the seconds spent."""
+    circles, lattices, components and, where the search over kept bitangents serves, every free
+    bitangent), so that the first plan there costs what a later one does (a robot's map loaded,
+    before it is asked for a path). Returns the seconds spent."""
     if not isinstance(world, PreparedWorld):
         raise InputTypeError(f"warm() needs a PreparedWorld (splinepath.prepare(scenario)), got {type(world).__name__}")
     from .planners.exact.visibility import warm as warm_checker

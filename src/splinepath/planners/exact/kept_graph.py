@@ -63,7 +63,9 @@ _NODE, _PARENT, _NEXT = range(3)
 # meta: entries used, heap size, expansions, what is needed (a node, or the entry found)
 _M_USED, _M_HEAP, _M_EXP, _M_NEED = range(4)
 #: :func:`run`'s outcomes
-EXHAUSTED, FOUND, NEED_NODE, GROW, PAUSED = range(5)
+EXHAUSTED, FOUND, NEED_NODE, GROW, PAUSED, NEED_GOAL = range(6)
+#: a node's segment to the goal: none, found (not walked over the lattice), walked (not checked), free, not
+NO_GOAL, GOAL_FOUND, GOAL_WALKED, GOAL_FREE, GOAL_BLOCKED = range(5)
 
 
 @jit_inline
@@ -235,7 +237,7 @@ def tangents_to(
                 if u_out > sweeps[c] + ang_tol:
                     continue
             p1x, p1y = c1x + r1 * wind * sph, c1y - r1 * wind * cph
-            if filtered and crosses_blocked_traced(p1x, p1y, tx, ty, box, boy, bside, blocked, reach):
+            if filtered and crosses_blocked_traced(tx, ty, p1x, p1y, box, boy, bside, blocked, reach):  # (from the point)
                 continue
             ids[k] = c if w == 0 else c + n
             rows[k, _DEP], rows[k, _ARR], rows[k, _LEN] = dep, 0.0, length
@@ -440,8 +442,8 @@ def seed(ef: FloatArray, ei: IntArray, heap: IntArray, meta: IntArray, ids: IntA
 def run(
     ef: FloatArray, ei: IntArray, heap: IntArray, meta: IntArray, limit: int,
     s_start: IntArray, s_count: IntArray, s_to: IntArray, s_rows: FloatArray,
-    goal_ok: NDArray[np.bool_], goal_rows: FloatArray,
-    radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
+    goal_state: NDArray[np.int8], goal_rows: FloatArray, blocked: NDArray[np.bool_], box: float, boy: float,
+    bside: float, reach: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
     arc_clear: NDArray[np.int8], arc_step: FloatArray, arc_full: NDArray[np.bool_], arc_off: IntArray,
     arc_prefix: IntArray, settled: IntArray, dom_g: FloatArray, dom_angle: FloatArray,
     tx: float, ty: float, use_bound: bool, bound_dist: FloatArray, bound_ox: float, bound_oy: float,
@@ -450,14 +452,29 @@ def run(
     """Run the A* (see the module's notes) until the goal is popped (:data:`FOUND`, its entry in
     ``meta[3]``), no entry is left (:data:`EXHAUSTED`), a node's successors are needed
     (:data:`NEED_NODE`, the node in ``meta[3]``), an expansion may not fit the buffers
-    (:data:`GROW`) or ``limit`` more expansions were made (:data:`PAUSED`). Resumable: call again
-    with the same buffers (grown, or the node's successors found) to go on."""
+    (:data:`GROW`), ``limit`` more expansions were made (:data:`PAUSED`) or a segment to the
+    goal popped is not checked yet (:data:`NEED_GOAL`: those of every node in ``goal_state``
+    :data:`GOAL_WALKED` are to be checked). Resumable: call again with the same buffers (grown,
+    the node's successors found, the segments checked) to go on.
+
+    A node's segment to the goal (``goal_rows``, :data:`GOAL_FOUND` in ``goal_state``) is walked
+    over the lattice's ``blocked`` cells when a state on the node is first expanded, and checked
+    when it is popped: most nodes are never expanded."""
     n = radii.shape[0]
+    filtered = blocked.size > 0
     done = 0
     while meta[_M_HEAP] > 0:
         e = heap[0]
         u = ei[e, _NODE]
-        if u == 2 * n:  # the goal: the first popped is the shortest path
+        if u == 2 * n:  # the goal: the first popped is the shortest path (once its segment is free)
+            p = ei[e, _PARENT]
+            state = GOAL_FREE if p < 0 else goal_state[ei[p, _NODE]]
+            if state == GOAL_WALKED:
+                return NEED_GOAL
+            if state == GOAL_BLOCKED:
+                _pop(heap, ef, meta[_M_HEAP])
+                meta[_M_HEAP] -= 1
+                continue
             meta[_M_NEED] = e
             return FOUND
         c = u % n
@@ -496,7 +513,11 @@ def run(
         r1, a0, sweep = radii[c], a0s[c], sweeps[c]
         for q in range(s_start[u], s_start[u] + s_count[u] + 1):
             if q == s_start[u] + s_count[u]:  # the segment to the goal, last
-                if not goal_ok[u]:
+                if goal_state[u] == GOAL_FOUND:
+                    blocked_cell = filtered and crosses_blocked_traced(
+                        tx, ty, goal_rows[u, _P1X], goal_rows[u, _P1Y], box, boy, bside, blocked, reach)
+                    goal_state[u] = GOAL_BLOCKED if blocked_cell else GOAL_WALKED
+                if goal_state[u] == NO_GOAL or goal_state[u] == GOAL_BLOCKED:
                     break
                 v = 2 * n
                 dep, length = goal_rows[u, _DEP], goal_rows[u, _LEN]
@@ -563,16 +584,14 @@ class KeptSide:
         self.exhausted = False
         self.best: tuple[float, int] | None = None
         self._no_grid = np.zeros((1, 1))
-        # every node's segment to the goal, found and checked once
+        # every node's segment to the goal, its departure in the node's sector (walked over the
+        # lattice and checked only for the nodes expanded, see run)
         circles = graph.circles
-        blocked, box, boy, bside = graph.filtered
         ids, rows = tangents_to(float(target[0]), float(target[1]), circles.centers, circles.radii, circles.a0s,
-                                circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.kept.reach(graph))
-        if ids.size:
-            ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
-            ids, rows = ids[ok], rows[ok]
-        self.goal_ok = np.zeros(2 * n, dtype=np.bool_)
-        self.goal_ok[ids] = True
+                                circles.sweeps, graph.ang_tol, np.zeros((0, 0), dtype=np.bool_), 0.0, 0.0, 1.0,
+                                np.zeros((0, 0)))
+        self.goal_state = np.full(2 * n, NO_GOAL, dtype=np.int8)
+        self.goal_state[ids] = GOAL_FOUND
         self.goal_rows = np.zeros((2 * n, 7))
         self.goal_rows[ids] = rows
 
@@ -639,7 +658,7 @@ class KeptSide:
         while True:
             code = run(
                 self.ef, self.ei, self.heap_, self.meta, stop - self.expansions, kept.start, kept.count, kept.to, kept.rows,
-                self.goal_ok, self.goal_rows, circles.radii, circles.a0s, circles.sweeps, clear, step, full, off,
+                self.goal_state, self.goal_rows, *graph.filtered, kept.reach(graph), circles.radii, circles.a0s, circles.sweeps, clear, step, full, off,
                 prefix, self.settled, self.dom_g, self.dom_angle, float(self.target[0]), float(self.target[1]),
                 b is not None, b.dist if b is not None else self._no_grid, *(b.origin if b is not None else (0.0, 0.0)),
                 b.side if b is not None else 1.0, graph.eps, graph.ang_tol,
@@ -650,11 +669,21 @@ class KeptSide:
             if code == GROW:
                 self._grow(int(kept.count[int(self.ei[int(self.heap_[0]), _NODE])]) + 1)
                 continue
+            if code == NEED_GOAL:
+                self._check_goal_segments()
+                continue
             if code == FOUND:
                 return int(self.meta[_M_NEED])
             if code == EXHAUSTED:
                 self.exhausted = True
             return None
+
+    def _check_goal_segments(self) -> None:
+        """Check the segments to the goal of every node expanded since the last check."""
+        nodes = np.flatnonzero(self.goal_state == GOAL_WALKED)
+        rows = self.goal_rows[nodes]
+        ok = self.graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
+        self.goal_state[nodes] = np.where(ok, GOAL_FREE, GOAL_BLOCKED)
 
     def g_of(self, k: int) -> float:
         """The cost of entry ``k``'s arrival."""

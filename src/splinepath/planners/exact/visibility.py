@@ -72,6 +72,22 @@ outside the directions the state's remaining sector allows for departure, or
 the other circle's sector for arrival, are skipped before their tangents are
 computed; the candidates are the same.
 
+Kept successors
+---------------
+In worlds of more than ``SHELL_MIN_CIRCLES`` and at most ``KEPT_MAX_CIRCLES``
+circles (a navigation mesh of a few thousand vertices, a depot map), the
+search from the start runs over the checker's kept free bitangents instead
+(:mod:`~splinepath.planners.exact.kept_graph`): a bitangent between two
+circles in given windings does not depend on the query, so a node's free
+successors are found once (when a search first expands it, or in
+:func:`warm`) and every later query reads them; a query only adds its two
+ends' tangents. Its A* is compiled and expands the same states (the same
+arrivals, the same dominance), so its length is the shells' to rounding.
+Its heuristic is the straight line: the lattice's bound (a Dijkstra per
+goal, 10-20 ms on the mesh scene_mp_2p_01, where it saved no expansion)
+comes only once it has run ``KEPT_BOUND_AFTER`` expansions, and the search
+then starts again with it. A change of the world drops the kept successors.
+
 Complete, and proven
 --------------------
 In worlds of more than ``SHELL_MIN_CIRCLES`` circles, ends that link to one
