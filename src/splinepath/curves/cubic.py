@@ -188,28 +188,41 @@ def solve_tridiagonal(lower: FloatArray, diag: FloatArray, upper: FloatArray, b:
 
     Written out rather than imported: importing any of scipy.linalg imports
     all of it, ~0.1 s, the largest single import of a warm ``splinepath plan``
-    that would otherwise need no scipy.linalg. The loop runs over the n rows
-    in Python (the columns of ``b`` in numpy), ~3.5 us a row: ~0.6 ms for the
-    170 knots of a bundled scenario's curve.
+    that would otherwise need no scipy.linalg. Compiled (:func:`_dgtsv`): the
+    loop over the rows in Python had cost ~3.5 us a row, 2 ms for the 600 knots
+    of a long path's rounded start.
 
     Raises
     ------
     numpy.linalg.LinAlgError
         ``A`` is singular (a zero pivot), as scipy does.
     """
-    dl, d, du = (np.asarray(v, dtype=float).tolist() for v in (lower, diag, upper))
-    x = np.array(b, dtype=float)
-    n = len(d)
-    if len(dl) != n - 1 or len(du) != n - 1 or x.shape[0] != n:
-        raise ValueError(f"diagonals of sizes {len(dl)}, {n}, {len(du)} do not fit b of shape {x.shape}")
+    dl, d, du = (np.array(v, dtype=np.float64) for v in (lower, diag, upper))
+    x = np.array(b, dtype=np.float64)
+    n = d.shape[0]
+    if dl.shape[0] != n - 1 or du.shape[0] != n - 1 or x.shape[0] != n:
+        raise ValueError(f"diagonals of sizes {dl.shape[0]}, {n}, {du.shape[0]} do not fit b of shape {x.shape}")
+    cols = np.ascontiguousarray(x.reshape(n, -1))
+    if not _dgtsv(dl, d, du, cols):
+        raise np.linalg.LinAlgError("singular matrix")
+    out: FloatArray = cols.reshape(x.shape)
+    return out
+
+
+@jit
+def _dgtsv(dl: FloatArray, d: FloatArray, du: FloatArray, x: FloatArray) -> bool:
+    """:func:`solve_tridiagonal` in place (``x`` shape (n, M)); False on a zero pivot."""
+    n = d.shape[0]
+    m = x.shape[1]
     # elimination; dl[i] ends as the fill-in of the second upper diagonal
     for i in range(n - 1):
         if abs(d[i]) >= abs(dl[i]):  # no row interchange
             if d[i] == 0.0:
-                raise np.linalg.LinAlgError("singular matrix")
+                return False
             fact = dl[i] / d[i]
             d[i + 1] = d[i + 1] - fact * du[i]
-            x[i + 1] = x[i + 1] - fact * x[i]
+            for j in range(m):
+                x[i + 1, j] = x[i + 1, j] - fact * x[i, j]
             dl[i] = 0.0
         else:  # interchange rows i and i + 1
             fact = d[i] / dl[i]
@@ -220,18 +233,20 @@ def solve_tridiagonal(lower: FloatArray, diag: FloatArray, upper: FloatArray, b:
                 dl[i] = du[i + 1]
                 du[i + 1] = -fact * dl[i]
             du[i] = temp
-            row = x[i].copy()
-            x[i] = x[i + 1]
-            x[i + 1] = row - fact * x[i + 1]
+            for j in range(m):
+                row = x[i, j]
+                x[i, j] = x[i + 1, j]
+                x[i + 1, j] = row - fact * x[i + 1, j]
     if d[n - 1] == 0.0:
-        raise np.linalg.LinAlgError("singular matrix")
+        return False
     # back substitution
-    x[n - 1] = x[n - 1] / d[n - 1]
-    if n > 1:
-        x[n - 2] = (x[n - 2] - du[n - 2] * x[n - 1]) / d[n - 2]
-    for i in range(n - 3, -1, -1):
-        x[i] = (x[i] - du[i] * x[i + 1] - dl[i] * x[i + 2]) / d[i]
-    return x
+    for j in range(m):
+        x[n - 1, j] = x[n - 1, j] / d[n - 1]
+        if n > 1:
+            x[n - 2, j] = (x[n - 2, j] - du[n - 2] * x[n - 1, j]) / d[n - 2]
+        for i in range(n - 3, -1, -1):
+            x[i, j] = (x[i, j] - du[i] * x[i + 1, j] - dl[i] * x[i + 2, j]) / d[i]
+    return True
 
 
 def cubic_coefficients(
