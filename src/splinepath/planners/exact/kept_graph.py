@@ -7,8 +7,10 @@ not depend on the query. So the first time a search expands a state on the *node
 both windings: the arrival inside the other circle's sector, the departure inside ``c``'s whole
 sector, the lattice's blocked cells dropping most, the checker's exact test on the rest) and
 kept (:class:`KeptSuccessors`, per checker); every later expansion of that node, by any query,
-reads them. What a query adds is its two ends: the start's tangents to every circle, and every
-circle's tangent to the goal (each found and checked once per query, :class:`KeptSide`).
+reads them. What a query adds is its two ends: the start's tangents to every circle (found and
+checked at once), and every circle's tangent to the goal (found at once; walked over the
+lattice's blocked cells when its node is first expanded, and checked when it is popped, with
+all those walked since: most nodes are never expanded), :class:`KeptSide`.
 
 The search (:func:`run`, compiled and resumable) is the A* of
 :class:`~splinepath.planners.exact.search_sides.Side` over the kept successors: a state is an
