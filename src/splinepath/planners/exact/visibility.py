@@ -78,6 +78,22 @@ outside the directions the state's remaining sector allows for departure, or
 the other circle's sector for arrival, are skipped before their tangents are
 computed; the candidates are the same.
 
+Kept successors
+---------------
+In worlds of more than ``SHELL_MIN_CIRCLES`` and at most ``KEPT_MAX_CIRCLES``
+circles (a navigation mesh of a few thousand vertices, a depot map), the
+search from the start runs over the checker's kept free bitangents instead
+(:mod:`~splinepath.planners.exact.kept_graph`): a bitangent between two
+circles in given windings does not depend on the query, so a node's free
+successors are found once (when a search first expands it, or in
+:func:`warm`) and every later query reads them; a query only adds its two
+ends' tangents. Its A* is compiled and expands the same states (the same
+arrivals, the same dominance), so its length is the shells' to rounding.
+Its heuristic is the straight line: the lattice's bound (a Dijkstra per
+goal, 10-20 ms on the mesh scene_mp_2p_01, where it saved no expansion)
+comes only once it has run ``KEPT_BOUND_AFTER`` expansions, and the search
+then starts again with it. A change of the world drops the kept successors.
+
 Complete, and proven
 --------------------
 In worlds of more than ``SHELL_MIN_CIRCLES`` circles, ends that link to one
@@ -141,6 +157,7 @@ from .circle_grids import ArcSamples, grown_circles
 from .answers import TangentPath as TangentPath
 from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
+from .kept_graph import RUN_CHUNK, KeptSide, kept_successors
 from .lattice_bound import (DistanceBound, Lattice, detour_ratio, goal_bound, lattice, move_masks, ray_field,
                             widened_bound)
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
@@ -167,6 +184,10 @@ ARC_STEP = math.pi / 90
 VALIDATE_FIRST, VALIDATE_MAX = 16, 512
 #: up to this many circles every expansion takes all its candidates at once
 SHELL_MIN_CIRCLES = 512
+#: beyond SHELL_MIN_CIRCLES and up to this many circles, the search from the start runs over the
+#: checker's kept free bitangents (:mod:`.kept_graph`; a node's are found in one pass over every
+#: circle, so beyond, the shells' broad phase pays more)
+KEPT_MAX_CIRCLES = 8192
 #: beyond, the first shell of an expansion's candidates spans this much cost past its lower bound,
 #: relative to the diagonal (each next shell twice the last)
 SHELL_FIRST_SPAN = 0.02
@@ -208,6 +229,7 @@ def tangent_search(
     *,
     max_expansions: int = 1_000_000,
     use_lattice: bool | None = None,
+    kept: bool | None = None,
 ) -> TangentPath:
     """The exact shortest path from ``start`` to ``goal`` keeping ``checker.clearance``, or a proof
     that none exists (see the module's notes).
@@ -223,6 +245,11 @@ def tangent_search(
     use_lattice : bool or None
         Whether the lattice's filter and bound serve the search (see "Walls:
         a lattice"); None: where they pay. The path is the same either way.
+    kept : bool or None
+        Whether the search from the start runs over the checker's kept free bitangents
+        (:mod:`.kept_graph`, see "Kept successors"); None: in worlds of more than
+        ``SHELL_MIN_CIRCLES`` and at most ``KEPT_MAX_CIRCLES`` circles. The length is the same
+        either way.
 
     Returns
     -------
@@ -233,19 +260,22 @@ def tangent_search(
     t0 = time.perf_counter()
     s_arr = np.asarray(start, dtype=float)
     g_arr = np.asarray(goal, dtype=float)
-    kept = recall(checker, s_arr, g_arr, max_expansions, RELATIVE_TOLERANCE * checker.diagonal)
-    if kept is not None:
-        return dataclasses.replace(kept, time_s=time.perf_counter() - t0)
-    path = _search(checker, s_arr, g_arr, max_expansions, use_lattice, t0)
+    answer = recall(checker, s_arr, g_arr, max_expansions, RELATIVE_TOLERANCE * checker.diagonal)
+    if answer is not None:
+        return dataclasses.replace(answer, time_s=time.perf_counter() - t0)
+    path = _search(checker, s_arr, g_arr, max_expansions, use_lattice, t0, kept)
     remember(checker, s_arr, g_arr, max_expansions, path)
     return path
 
 
 def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max_expansions: int,
-            use_lattice: bool | None, t0: float) -> TangentPath:
+            use_lattice: bool | None, t0: float, kept: bool | None = None) -> TangentPath:
     """The search of :func:`tangent_search` (its stages: prepare, connectivity, the two sides)."""
     graph, bound_for = _prepare(checker, g_arr, use_lattice, s_arr)
     n_c = graph.circles.n
+    if kept is None:
+        kept = SHELL_MIN_CIRCLES < n_c <= KEPT_MAX_CIRCLES
+    # the kept successors' search takes the lattice's bound only once it has run long (or when asked)
     if graph.segments_ok(s_arr[None], g_arr[None])[0]:
         straight: list[Arc | Segment] = [((float(s_arr[0]), float(s_arr[1])), (float(g_arr[0]), float(g_arr[1])))]
         return _found(straight, float(np.hypot(*(g_arr - s_arr))), s_arr, g_arr, graph, 0, t0)
@@ -271,16 +301,30 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
         return linked(checker, req, s_arr, g_arr)
 
     _, with_bound, bound_cells, _ = _lattice_use(checker, n_c, use_lattice)
-    # where a coarse lattice finds no wall between the ends, the goal's bound waits until the
-    # straight line has not done within BOUND_AFTER expansions
-    deferred = with_bound and BOUND_AFTER > 0 and detour_ratio(checker, PROBE_CELLS, g_arr, s_arr) < 1.0
-    main = Side(graph, s_arr, g_arr, heuristic=True, bound=None if deferred else bound_for())
+    deferred = False
+    main: Side | KeptSide
+    if kept:
+        def kept_bound() -> DistanceBound:
+            got = bound_for()
+            assert got is not None  # asked only where the lattice serves a bound
+            return got
+
+        early = bound_for() if with_bound and use_lattice is True else None
+        main = KeptSide(checker, graph, s_arr, g_arr, early, max_expansions, ARC_STEP,
+                        kept_bound if with_bound and early is None else None)
+    else:
+        # where a coarse lattice finds no wall between the ends, the goal's bound waits until the
+        # straight line has not done within BOUND_AFTER expansions
+        deferred = with_bound and BOUND_AFTER > 0 and detour_ratio(checker, PROBE_CELLS, g_arr, s_arr) < 1.0
+        main = Side(graph, s_arr, g_arr, heuristic=True, bound=None if deferred else bound_for())
     back = Side(graph, g_arr, s_arr, heuristic=False, bound=None)
     pending = [deferred]
 
     def widen(frontier: float) -> None:
         """The goal's bound, once the search has run :data:`BOUND_AFTER` expansions; gone on when
         the search nears its reach (see :func:`widened_bound`)."""
+        if not isinstance(main, Side):
+            return  # the kept search takes its bound once (see "Kept successors")
         if pending[0]:
             if main.expansions >= BOUND_AFTER:
                 pending[0] = False
@@ -385,14 +429,21 @@ def _lattice_use(checker: CollisionChecker, n_c: int, use_lattice: bool | None) 
     return fine, with_bound, bound_cells, ray_cells
 
 
-def warm(checker: CollisionChecker, *, components: bool = True) -> float:
+def warm(checker: CollisionChecker, *, components: bool = True, successors: bool = True) -> float:
     """Compute up front what every query of ``checker`` shares, so that its first query costs what
     a later one does: the grown circles, the lattices (blocked cells, the moves' masks, the ray
-    field) and, with ``components``, the components that decide connectivity. Returns the seconds
-    spent. (A goal's distance bound depends on the goal: each query computes its own.)"""
+    field), with ``components`` the components that decide connectivity, and with ``successors``
+    every node's free bitangents where the kept search serves (:mod:`.kept_graph`; otherwise
+    queries find them as they need them). Returns the seconds spent. (A goal's distance bound
+    depends on the goal: each query computes its own.)"""
     t0 = time.perf_counter()
     eps = RELATIVE_TOLERANCE * checker.diagonal
     n_c = grown_circles(checker, eps).n
+    if successors and SHELL_MIN_CIRCLES < n_c <= KEPT_MAX_CIRCLES:
+        x0, y0, x1, y1 = checker.domain
+        mid = np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)])
+        graph, _ = _prepare(checker, mid, None, mid)
+        kept_successors(checker, graph, ARC_STEP).fill_all(graph)
     _, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, None)
     if with_bound:
         move_masks(checker, bound_cells)
@@ -424,7 +475,7 @@ def _connectivity(checker: CollisionChecker, start: FloatArray, goal: FloatArray
 
 
 def _bidirectional(
-    main: Side, back: Side, *, connected: bool, max_expansions: int,
+    main: Side | KeptSide, back: Side, *, connected: bool, max_expansions: int,
     decide: Callable[[], Separation] | None = None, link: Callable[[], bool] | None = None,
     widen: Callable[[float], None] | None = None,
 ) -> tuple[str, Separation | None]:
@@ -461,11 +512,12 @@ def _bidirectional(
         if main.best is not None and not main.heap:
             return "found", late
         if turn % 2 == 0 or back.exhausted or connected:
-            if widen is not None and main.heap:
+            if widen is not None and isinstance(main, Side) and main.heap:
                 widen(main.heap[0][0])  # the goal's bound goes on as the search nears its reach
-            hit = main.step()
+            # (the kept search runs many expansions a call once it runs alone; by turns, one)
+            hit = main.step() if isinstance(main, Side) else main.step(RUN_CHUNK if back.exhausted or connected else 1)
             if hit is not None:
-                main.best = (main.states[hit].g, hit)
+                main.best = (main.g_of(hit), hit)
                 return "found", late
         else:
             connected = back.step() is not None  # the goal side reached the start
@@ -489,7 +541,8 @@ def _path_points(pieces: list[Arc | Segment], start: FloatArray, goal: FloatArra
     pts = [start]
     for piece in pieces:
         if isinstance(piece, Arc):
-            if piece.length > 0.0:
+            # (an arc within 8 eps of its centre: its points, 16 eps apart at most, are merged below)
+            if piece.length > 0.0 and piece.radius > 8.0 * eps:
                 pts.append(piece.points(max_step=math.pi / 16)[1:])
         else:
             pts.append(np.asarray(piece[1])[None])
@@ -505,7 +558,7 @@ def _path_points(pieces: list[Arc | Segment], start: FloatArray, goal: FloatArra
 
 
 def _no_path(
-    checker: CollisionChecker, sealed: str, point: FloatArray, side: Side, checks: int, n_c: int, t0: float
+    checker: CollisionChecker, sealed: str, point: FloatArray, side: Side | KeptSide, checks: int, n_c: int, t0: float
 ) -> TangentPath:
     """The proof's witness: the obstacles that stop rays cast from the sealed end."""
     rays = 64
