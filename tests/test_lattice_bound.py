@@ -561,7 +561,7 @@ def test_the_bound_joins_late_where_no_wall_lies_between_and_the_path_is_the_sam
         use(self, bound)
 
     monkeypatch.setattr(search_sides.Side, "use_bound", spy)
-    path = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
+    path = tangent_search(checker, sc.start, sc.goal, use_lattice=True, kept=False)  # (the shells' search)
     plain = tangent_search(CollisionChecker(sc, clearance=0.002), sc.start, sc.goal, use_lattice=False)
     assert path.length == pytest.approx(plain.length, rel=1e-12)
     assert path.expansions > 5 and joined and min(joined) >= 5, joined
