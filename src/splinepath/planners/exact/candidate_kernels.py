@@ -1,7 +1,8 @@
 """The tangent search's compiled kernels: the shells of an expansion's candidates, the scan past
 candidates dominated or found invalid, and the bounds and cones that skip circles early.
 
-:func:`shell` generates the candidate segments of one state with ``f`` in a shell of cost
+:func:`shell_cheapest` generates the candidate segments of one state with ``f`` in a shell of cost
+(its cheapest ``keep`` only, in a dense world; :func:`shell`: all of them)
 (the broad phase over the circles' grid of
 :func:`~splinepath.planners.exact.circle_grids.circle_cells`, the cones of departure and
 arrival, the fans of rays proven blocked and the lattice's blocked cells, see
@@ -86,7 +87,7 @@ def box_off_cone(x0: float, y0: float, x1: float, y1: float, cx: float, cy: floa
 
 
 @jit
-def shell(
+def shell_cheapest(
     c1: FloatArray, r1: float, wind: float, g0: float, circle_in: int, theta_in: float, a0_in: float,
     sweep_in: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
     to_target: FloatArray, use_h: bool, target: FloatArray, lo: float, hi: float, cap: float, ang_tol: float,
@@ -96,8 +97,8 @@ def shell(
     blocked_ox: float, blocked_oy: float, blocked_side: float, cell_h: FloatArray, block_h: FloatArray,
     cones: FloatArray,
     prune: bool, dom_g: FloatArray, dom_angle: FloatArray, arc_clear: NDArray[np.int8], eps: float,
-    ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float,
-) -> tuple[FloatArray, FloatArray, IntArray, bool]:
+    ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float, keep: int, item_d: FloatArray,
+) -> tuple[FloatArray, FloatArray, IntArray, bool, float]:
     """The candidates of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``.
 
     The state arrived on circle ``circle_in`` (-1: a root point, ``r1`` 0) at ``theta_in`` with
@@ -122,9 +123,17 @@ def shell(
     per id; inf: none) is dropped where that circle's arcs are all free (``arc_clear`` 1), the
     test the search makes when it pops one (arrivals only accumulate: it stays dominated).
 
+    With ``keep`` > 0 the shell holds the ``keep`` cheapest only (ties kept): the blocks of cells
+    are visited by their bound on ``f``, and once ``keep`` candidates are found the ``keep``-th
+    least ``f`` so far bounds the rest, so that in a dense world the circles of a wide shell are
+    not all computed to be cut (100 000 squares: tens of thousands of circles in the first
+    shell, an ellipse to the target). The shell then ends at ``hi_used``: every candidate with
+    ``f`` in ``(lo, hi_used]`` is returned, the next shell starts there. ``item_d`` holds the
+    circles' centres, radii and ``to_target`` in the cells' order (:func:`item_data`).
+
     Returns rows ``(g, departure angle, arrival angle, departure x, y, arrival x, y, arc angle)``,
-    their ``f`` and ids, and whether no circle was left out by the bound on ``f`` (so that none
-    is left for a later shell).
+    their ``f`` and ids, whether no circle was left out by the bound on ``f`` (so that none
+    is left for a later shell), and ``hi_used`` (``hi``, or less where ``keep`` cut the shell).
     """
     n = centers.shape[0]
     half = 0.5 * math.pi
@@ -172,171 +181,280 @@ def shell(
     fan_reach = np.full(nb, np.nan)  # how far it was searched (NaN: not cast)
     fan_dir = np.zeros(nb)
     fan_half = np.zeros(nb)
-    pick = np.empty(n, dtype=np.int64)
-    m = 0
+    # The blocks of cells that may hold a candidate, visited by their lower bound on f: once
+    # ``keep`` candidates are found, the keep-th least f so far bounds the shell (hi_eff), and the
+    # blocks, cells, circles and candidates beyond it are left for the next shell, which starts
+    # there. The candidates returned are then every one with f in (lo, hi_used], hi_used the
+    # keep-th least (ties kept): the same as all of them cut there, without computing the rest.
+    nblk = block_rmax.shape[0]
+    blk_lb = np.empty(nblk)
+    blk_id = np.empty(nblk, dtype=np.int64)
+    n_live = 0
     everything = True  # no circle left for a later shell
-    for blk in range(block_rmax.shape[0]):
+    for blk in range(nblk):
         if cell_start[block_start[blk]] == cell_start[block_start[blk + 1]]:
             continue  # no circle
         x0, y0, x1, y1 = block_box[blk, 0], block_box[blk, 1], block_box[blk, 2], block_box[blk, 3]
-        if hi < math.inf and box_f_bound(x0, y0, x1, y1, block_rmax[blk], block_h[blk], c1[0], c1[1], r1, g0,
-                                          use_h, target[0], target[1]) > hi:  # the cells' bound, for the block
+        lb_blk = box_f_bound(x0, y0, x1, y1, block_rmax[blk], block_h[blk], c1[0], c1[1], r1, g0, use_h,
+                             target[0], target[1])  # the cells' bound, for the block
+        if hi < math.inf and lb_blk > hi:
             everything = False
             continue
         if cell_cone and box_off_cone(x0, y0, x1, y1, c1[0], c1[1], far, e1x, e1y, e2x, e2y):
             continue  # the far cells' cone test (below), for the whole block
-        for i in range(block_start[blk], block_start[blk + 1]):
-            a = cell_start[i]
-            b = cell_start[i + 1]
-            if a == b:
-                continue
-            x0, y0, x1, y1 = cell_box[i, 0], cell_box[i, 1], cell_box[i, 2], cell_box[i, 3]
-            if hi < math.inf and box_f_bound(x0, y0, x1, y1, cell_rmax[i], cell_h[i], c1[0], c1[1], r1, g0, use_h,
-                                              target[0], target[1]) > hi:
+        blk_lb[n_live] = lb_blk
+        blk_id[n_live] = blk
+        n_live += 1
+    by_bound = np.argsort(blk_lb[:n_live]) if keep > 0 else np.arange(n_live)
+    pick = np.empty(cell_start[-1] if cell_start.size else 0, dtype=np.int64)
+    room = 64
+    rows = np.empty((room, 8))
+    fs = np.empty(room)
+    ids = np.empty(room, dtype=np.int64)
+    k = 0
+    hi_eff = hi
+    next_cut = keep if keep > 0 else -1
+    half = 0.5 * math.pi
+    # chunk 0: the target alone; chunk q > 0: the circles of the q-th block by bound
+    for chunk in range(n_live + 1):
+        with_target = chunk == 0
+        m = 0
+        if chunk > 0:
+            blk = blk_id[by_bound[chunk - 1]]
+            if keep > 0 and blk_lb[by_bound[chunk - 1]] > hi_eff:
                 everything = False
-                continue
-            # cells of centres at least `far` away, outside one side of the widened cone: none of
-            # their circles is a candidate
-            if cell_cone and box_off_cone(x0, y0, x1, y1, c1[0], c1[1], far, e1x, e1y, e2x, e2y):
-                continue
-            for q in range(a, b):
-                c = cell_items[q]
-                dx, dy = centers[c, 0] - c1[0], centers[c, 1] - c1[1]
-                dist = math.hypot(dx, dy)
-                lb = g0 + max(dist - r1 - radii[c], 0.0)
-                if use_h:
-                    lb += to_target[c]
-                if lb > hi:
+                break  # this block and those after it: beyond the keep-th least f
+            for i in range(block_start[blk], block_start[blk + 1]):
+                a = cell_start[i]
+                b = cell_start[i + 1]
+                if a == b:
+                    continue
+                x0, y0, x1, y1 = cell_box[i, 0], cell_box[i, 1], cell_box[i, 2], cell_box[i, 3]
+                if hi_eff < math.inf and box_f_bound(x0, y0, x1, y1, cell_rmax[i], cell_h[i], c1[0], c1[1], r1, g0, use_h,
+                                                  target[0], target[1]) > hi_eff:
                     everything = False
                     continue
-                if dep_cone and dist > 0.0:
-                    sn = min((r1 + radii[c]) / dist, 1.0)
-                    if (dx * mx + dy * my) / dist < dep_cos * math.sqrt(1.0 - sn * sn) - dep_sin * sn:
-                        continue
-                if cull and dist > r1 + radii[c]:
-                    # the state's two candidates to this circle (arriving in either winding): lengths
-                    # sqrt(dist^2 - delta^2), directions the centre line turned by atan2(delta, length);
-                    # skipped when both fans are proven blocked before
-                    open_fan = False
-                    for s_arr in (1.0, -1.0):
-                        dl = wind * r1 - s_arr * radii[c]
-                        lc = math.sqrt(dist * dist - dl * dl)
-                        kb = min(int(pseudo_angle(dx * lc - dy * dl, dy * lc + dx * dl) * (0.25 * RAY_BINS)),
-                                 RAY_BINS - 1)
-                        if fan_t[kb] == math.inf and not fan_reach[kb] >= lc:  # (NaN: not cast)
-                            fresh = fan_reach[kb] != fan_reach[kb]
-                            if fresh:  # not cast yet: the bin's middle ray and half-width
-                                fan_dir[kb], fan_half[kb] = fan_of_bin(kb, RAY_BINS)
-                                fan_reach[kb] = 0.0
-                            ux, uy = math.cos(fan_dir[kb]), math.sin(fan_dir[kb])
-                            px, py = c1[0] + r1 * wind * uy, c1[1] - r1 * wind * ux
-                            if fresh:  # first where the neighbouring fans are proven blocked
-                                for nbk in (kb - 1, kb + 1, kb - 2, kb + 2):
-                                    tn = fan_t[nbk % RAY_BINS]
-                                    if tn < lc and ray_proven_at(px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], tn,
-                                                                 ray_rho, ray_ox, ray_oy, ray_side):
-                                        fan_t[kb] = tn
-                                        break
-                            if fan_t[kb] == math.inf:
-                                fan_t[kb], fan_reach[kb] = ray_blocked_at(
-                                    px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], fan_reach[kb],
-                                    max(lc, 2.0 * fan_reach[kb]), ray_rho, ray_ox, ray_oy, ray_side,
-                                )
-                        if not fan_t[kb] < lc:
-                            open_fan = True
-                            break
-                    if not open_fan:
-                        continue
-                pick[m] = c
-                m += 1
-    rows = np.empty((2 * m + 1, 8))
-    fs = np.empty(2 * m + 1)
-    ids = np.empty(2 * m + 1, dtype=np.int64)
-    k = 0
-    half = 0.5 * math.pi
-    for w in range(2):
-        s2 = 1.0 if w == 0 else -1.0
-        for j in range(m + (1 if w == 1 else 0)):
-            is_target = w == 1 and j == m
-            if is_target:
-                cx, cy, r2, s2 = target[0], target[1], 0.0, 1.0
-            else:
-                c = pick[j]
-                if c == circle_in:
+                # cells of centres at least `far` away, outside one side of the widened cone: none of
+                # their circles is a candidate
+                if cell_cone and box_off_cone(x0, y0, x1, y1, c1[0], c1[1], far, e1x, e1y, e2x, e2y):
                     continue
-                cx, cy, r2 = centers[c, 0], centers[c, 1], radii[c]
-            dx, dy = cx - c1[0], cy - c1[1]
-            dist2 = dx * dx + dy * dy
-            delta = wind * r1 - s2 * r2
-            l2 = dist2 - delta * delta
-            if not l2 > 1e-24 * max(dist2, 1e-300):
-                continue
-            if not is_target:
-                dist = math.sqrt(dist2)
-                ux, uy = dx / dist, dy / dist
-                if prune and cones[c, 2] > 0.0:  # the arrival's cone: the target circle's sector, turned by the winding
-                    sn = min(abs(delta) / dist, 1.0)
-                    if s2 * (uy * cones[c, 0] - ux * cones[c, 1]) < cones[c, 2] * math.sqrt(1.0 - sn * sn) - cones[c, 3] * sn:
+                for q in range(a, b):
+                    c = cell_items[q]
+                    # (the circle's centre, radius and bound read in the cells' order: contiguous)
+                    dx, dy, r_c = item_d[q, 0] - c1[0], item_d[q, 1] - c1[1], item_d[q, 2]
+                    dist = math.hypot(dx, dy)
+                    lb = g0 + max(dist - r1 - r_c, 0.0)
+                    if use_h:
+                        lb += item_d[q, 3]
+                    if lb > hi_eff:
+                        everything = False
                         continue
-            length = math.sqrt(l2)
-            # The segment's direction phi, the centre line turned by atan2(delta, length), as its
-            # cosine and sine (no trigonometry yet): the arrival point, at phi - s2 pi / 2, and the
-            # heuristic there bound f from below before any angle is computed.
-            cph = (dx * length - dy * delta) / dist2
-            sph = (dy * length + dx * delta) / dist2
-            p2x, p2y = cx + r2 * s2 * sph, cy - r2 * s2 * cph
-            hd = 0.0
-            if use_h:
-                hd = math.hypot(target[0] - p2x, target[1] - p2y)
-                if lattice_h and not is_target:
-                    hd = max(hd, bound_one(p2x, p2y, bound_ox, bound_oy, bound_side, bound_dist))
-            if g0 + length + hd >= cap:
-                continue
-            if g0 + length + hd > hi:  # left for a later shell
+                    if dep_cone and dist > 0.0:
+                        sn = min((r1 + r_c) / dist, 1.0)
+                        if (dx * mx + dy * my) / dist < dep_cos * math.sqrt(1.0 - sn * sn) - dep_sin * sn:
+                            continue
+                    if cull and dist > r1 + r_c:
+                        # the state's two candidates to this circle (arriving in either winding): lengths
+                        # sqrt(dist^2 - delta^2), directions the centre line turned by atan2(delta, length);
+                        # skipped when both fans are proven blocked before
+                        open_fan = False
+                        for s_arr in (1.0, -1.0):
+                            dl = wind * r1 - s_arr * r_c
+                            lc = math.sqrt(dist * dist - dl * dl)
+                            kb = min(int(pseudo_angle(dx * lc - dy * dl, dy * lc + dx * dl) * (0.25 * RAY_BINS)),
+                                     RAY_BINS - 1)
+                            if fan_t[kb] == math.inf and not fan_reach[kb] >= lc:  # (NaN: not cast)
+                                fresh = fan_reach[kb] != fan_reach[kb]
+                                if fresh:  # not cast yet: the bin's middle ray and half-width
+                                    fan_dir[kb], fan_half[kb] = fan_of_bin(kb, RAY_BINS)
+                                    fan_reach[kb] = 0.0
+                                ux, uy = math.cos(fan_dir[kb]), math.sin(fan_dir[kb])
+                                px, py = c1[0] + r1 * wind * uy, c1[1] - r1 * wind * ux
+                                if fresh:  # first where the neighbouring fans are proven blocked
+                                    for nbk in (kb - 1, kb + 1, kb - 2, kb + 2):
+                                        tn = fan_t[nbk % RAY_BINS]
+                                        if tn < lc and ray_proven_at(px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], tn,
+                                                                     ray_rho, ray_ox, ray_oy, ray_side):
+                                            fan_t[kb] = tn
+                                            break
+                                if fan_t[kb] == math.inf:
+                                    fan_t[kb], fan_reach[kb] = ray_blocked_at(
+                                        px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], fan_reach[kb],
+                                        max(lc, 2.0 * fan_reach[kb]), ray_rho, ray_ox, ray_oy, ray_side,
+                                    )
+                            if not fan_t[kb] < lc:
+                                open_fan = True
+                                break
+                        if not open_fan:
+                            continue
+                    pick[m] = c
+                    m += 1
+        for w in range(2):
+            s2 = 1.0 if w == 0 else -1.0
+            for j in range(m + (1 if w == 1 and with_target else 0)):
+                is_target = w == 1 and j == m
+                if is_target:
+                    cx, cy, r2, s2 = target[0], target[1], 0.0, 1.0
+                else:
+                    c = pick[j]
+                    if c == circle_in:
+                        continue
+                    cx, cy, r2 = centers[c, 0], centers[c, 1], radii[c]
+                dx, dy = cx - c1[0], cy - c1[1]
+                dist2 = dx * dx + dy * dy
+                delta = wind * r1 - s2 * r2
+                l2 = dist2 - delta * delta
+                if not l2 > 1e-24 * max(dist2, 1e-300):
+                    continue
+                if not is_target:
+                    dist = math.sqrt(dist2)
+                    ux, uy = dx / dist, dy / dist
+                    if prune and cones[c, 2] > 0.0:  # the arrival's cone: the target circle's sector, turned by the winding
+                        sn = min(abs(delta) / dist, 1.0)
+                        if s2 * (uy * cones[c, 0] - ux * cones[c, 1]) < cones[c, 2] * math.sqrt(1.0 - sn * sn) - cones[c, 3] * sn:
+                            continue
+                length = math.sqrt(l2)
+                # The segment's direction phi, the centre line turned by atan2(delta, length), as its
+                # cosine and sine (no trigonometry yet): the arrival point, at phi - s2 pi / 2, and the
+                # heuristic there bound f from below before any angle is computed.
+                cph = (dx * length - dy * delta) / dist2
+                sph = (dy * length + dx * delta) / dist2
+                p2x, p2y = cx + r2 * s2 * sph, cy - r2 * s2 * cph
+                hd = 0.0
+                if use_h:
+                    hd = math.hypot(target[0] - p2x, target[1] - p2y)
+                    if lattice_h and not is_target:
+                        hd = max(hd, bound_one(p2x, p2y, bound_ox, bound_oy, bound_side, bound_dist))
+                if g0 + length + hd >= cap:
+                    continue
+                if g0 + length + hd > hi_eff:  # left for a later shell
+                    everything = False
+                    continue
+                phi = math.atan2(sph, cph)
+                dep = phi - wind * half
+                arr = phi - s2 * half
+                if not is_target and sweeps[c] < TWO_PI - 1e-12:
+                    u = (arr - a0s[c]) % TWO_PI
+                    if not (u <= sweeps[c] + ang_tol or u >= TWO_PI - ang_tol):
+                        continue
+                d_arc = 0.0
+                if circle_in >= 0:
+                    d_arc = arc_delta_one(theta_in, dep, wind, a0_in, sweep_in, ang_tol)
+                    if d_arc != d_arc:
+                        continue
+                g = g0 + r1 * d_arc + length
+                if not is_target:
+                    k_id = c if w == 0 else c + n
+                    if dom_g[k_id] < math.inf and arc_clear[c] == 1:
+                        d_dom = arc_delta_one(dom_angle[k_id], arr, s2, a0s[c], sweeps[c], ang_tol)
+                        if d_dom == d_dom and dom_g[k_id] + r2 * d_dom <= g + eps:
+                            continue
+                f = g + hd
+                if not (f > lo and f < cap):
+                    continue
+                if f > hi_eff:  # left for a later shell
+                    everything = False
+                    continue
+                # the departure point, at phi - wind pi / 2
+                p1x, p1y = c1[0] + r1 * wind * sph, c1[1] - r1 * wind * cph
+                if filtered and crosses_blocked(p1x, p1y, p2x, p2y, blocked_ox, blocked_oy, blocked_side, blocked):
+                    continue
+                if k == rows.shape[0]:  # full: twice the room
+                    rows, fs, ids = _grown(rows, fs, ids)
+                rows[k, 0] = g
+                rows[k, 1] = dep
+                rows[k, 2] = arr
+                rows[k, 3] = p1x
+                rows[k, 4] = p1y
+                rows[k, 5] = p2x
+                rows[k, 6] = p2y
+                rows[k, 7] = d_arc
+                fs[k] = f
+                ids[k] = 2 * n if is_target else (c if w == 0 else c + n)
+                k += 1
+        if next_cut > 0 and k >= next_cut:
+            # the keep-th least f so far bounds the shell from now on; those beyond it are dropped
+            t_keep = np.partition(fs[:k], keep - 1)[keep - 1]
+            if t_keep < hi_eff:
+                hi_eff = t_keep
                 everything = False
-                continue
-            phi = math.atan2(sph, cph)
-            dep = phi - wind * half
-            arr = phi - s2 * half
-            if not is_target and sweeps[c] < TWO_PI - 1e-12:
-                u = (arr - a0s[c]) % TWO_PI
-                if not (u <= sweeps[c] + ang_tol or u >= TWO_PI - ang_tol):
-                    continue
-            d_arc = 0.0
-            if circle_in >= 0:
-                d_arc = arc_delta_one(theta_in, dep, wind, a0_in, sweep_in, ang_tol)
-                if d_arc != d_arc:
-                    continue
-            g = g0 + r1 * d_arc + length
-            if not is_target:
-                k_id = c if w == 0 else c + n
-                if dom_g[k_id] < math.inf and arc_clear[c] == 1:
-                    d_dom = arc_delta_one(dom_angle[k_id], arr, s2, a0s[c], sweeps[c], ang_tol)
-                    if d_dom == d_dom and dom_g[k_id] + r2 * d_dom <= g + eps:
-                        continue
-            f = g + hd
-            if not (f > lo and f < cap):
-                continue
-            if f > hi:  # left for a later shell
-                everything = False
-                continue
-            # the departure point, at phi - wind pi / 2
-            p1x, p1y = c1[0] + r1 * wind * sph, c1[1] - r1 * wind * cph
-            if filtered and crosses_blocked(p1x, p1y, p2x, p2y, blocked_ox, blocked_oy, blocked_side, blocked):
-                continue
-            rows[k, 0] = g
-            rows[k, 1] = dep
-            rows[k, 2] = arr
-            rows[k, 3] = p1x
-            rows[k, 4] = p1y
-            rows[k, 5] = p2x
-            rows[k, 6] = p2y
-            rows[k, 7] = d_arc
-            fs[k] = f
-            ids[k] = 2 * n if is_target else (c if w == 0 else c + n)
-            k += 1
+                j2 = 0
+                for j in range(k):
+                    if fs[j] <= hi_eff:
+                        if j2 != j:
+                            rows[j2] = rows[j]
+                            fs[j2] = fs[j]
+                            ids[j2] = ids[j]
+                        j2 += 1
+                k = j2
+            next_cut = k + keep
     order = np.argsort(fs[:k], kind="mergesort")
-    return rows[order], fs[order], ids[order], everything
+    hi_used = hi_eff
+    if keep > 0 and k > keep:
+        # the keep-th least and its ties: the shell ends there
+        cut = keep
+        t_keep = fs[order[cut - 1]]
+        while cut < k and fs[order[cut]] <= t_keep:
+            cut += 1
+        if cut < k:
+            order = order[:cut]
+            hi_used = t_keep
+            everything = False
+    elif hi_eff < hi:
+        hi_used = hi_eff
+    return rows[order], fs[order], ids[order], everything, hi_used
+
+
+@jit
+def shell(
+    c1: FloatArray, r1: float, wind: float, g0: float, circle_in: int, theta_in: float, a0_in: float,
+    sweep_in: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
+    to_target: FloatArray, use_h: bool, target: FloatArray, lo: float, hi: float, cap: float, ang_tol: float,
+    cell_box: FloatArray, cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray,
+    block_box: FloatArray, block_rmax: FloatArray, block_start: IntArray, bound_dist: FloatArray, bound_ox: float,
+    bound_oy: float, bound_side: float, blocked: NDArray[np.bool_],
+    blocked_ox: float, blocked_oy: float, blocked_side: float, cell_h: FloatArray, block_h: FloatArray,
+    cones: FloatArray,
+    prune: bool, dom_g: FloatArray, dom_angle: FloatArray, arc_clear: NDArray[np.int8], eps: float,
+    ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float,
+) -> tuple[FloatArray, FloatArray, IntArray, bool]:
+    """Every candidate of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``:
+    :func:`shell_cheapest` with no ``keep``."""
+    rows, fs, ids, everything, _ = shell_cheapest(
+        c1, r1, wind, g0, circle_in, theta_in, a0_in, sweep_in, centers, radii, a0s, sweeps, to_target, use_h,
+        target, lo, hi, cap, ang_tol, cell_box, cell_rmax, cell_start, cell_items, block_box, block_rmax,
+        block_start, bound_dist, bound_ox, bound_oy, bound_side, blocked, blocked_ox, blocked_oy, blocked_side,
+        cell_h, block_h, cones, prune, dom_g, dom_angle, arc_clear, eps, ray_rho, ray_ox, ray_oy, ray_side, 0,
+        item_data(centers, radii, to_target if use_h else np.zeros(0), cell_items),
+    )
+    return rows, fs, ids, everything
+
+
+@jit
+def item_data(centers: FloatArray, radii: FloatArray, to_target: FloatArray, cell_items: IntArray) -> FloatArray:
+    """What :func:`shell_cheapest` reads of each circle in the cells' order (``cell_items``): rows
+    ``(x, y, radius, to_target)`` (``to_target`` 0 where it is empty)."""
+    out = np.empty((cell_items.shape[0], 4))
+    for q in range(cell_items.shape[0]):
+        c = cell_items[q]
+        out[q, 0] = centers[c, 0]
+        out[q, 1] = centers[c, 1]
+        out[q, 2] = radii[c]
+        out[q, 3] = to_target[c] if to_target.size else 0.0
+    return out
+
+
+@jit
+def _grown(rows: FloatArray, fs: FloatArray, ids: IntArray) -> tuple[FloatArray, FloatArray, IntArray]:
+    """The candidate buffers of :func:`shell_cheapest` with twice the room, the rows kept."""
+    room = 2 * rows.shape[0]
+    r2 = np.empty((room, 8))
+    f2 = np.empty(room)
+    i2 = np.empty(room, dtype=np.int64)
+    r2[: rows.shape[0]] = rows
+    f2[: fs.shape[0]] = fs
+    i2[: ids.shape[0]] = ids
+    return r2, f2, i2
 
 
 @jit

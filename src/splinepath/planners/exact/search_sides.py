@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from ...curves.arcs import Arc, Segment
 from ...world.collision import CollisionChecker
-from .candidate_kernels import arc_delta_one, first_live, shell
+from .candidate_kernels import arc_delta_one, first_live, item_data, shell_cheapest
 from .circle_grids import ArcSamples, GrownCircles
 from .lattice_bound import DistanceBound, bound_in_boxes, bound_one
 from ..._types import FloatArray
@@ -92,7 +92,8 @@ class State:
     segment: Segment | None
 
 
-#: a shell keeps at most about this many candidates (its cheapest); the rest wait for the next
+#: a shell keeps at most about this many candidates (its cheapest, found without computing the
+#: rest: :func:`~splinepath.planners.exact.candidate_kernels.shell_cheapest`); the rest wait for the next
 SHELL_MAX_CANDIDATES = 1024
 
 
@@ -148,6 +149,8 @@ class Side:
         cells = graph.circles.cells
         self._no_bound, self._no_grid = np.zeros(0), np.zeros((0, 0))
         self._cell_zero, self._block_zero = np.zeros(cells[1].shape[0]), np.zeros(cells[5].shape[0])
+        #: the circles' centres, radii and heuristic bounds in the cells' order, for the shells
+        self.item_d = item_data(graph.circles.centers, graph.circles.radii, self._no_bound, cells[3])
         if heuristic:
             self.use_bound(bound)
 
@@ -162,6 +165,7 @@ class Side:
             boxes = np.column_stack([centers - radii[:, None], centers + radii[:, None]])
             gap = np.maximum(gap, bound_in_boxes(boxes, bound.origin[0], bound.origin[1], bound.side, bound.dist))
         self.to_target = gap
+        self.item_d = item_data(centers, radii, gap, circles.cells[3])
         _, rmax, start, items, _, _, block_start = circles.cells
         self.cell_h = np.zeros(rmax.shape[0])
         least = np.full(rmax.shape[0], np.inf)  # as cell_h, inf for an empty cell
@@ -213,7 +217,7 @@ class Side:
         sb = self.bound
         blocked, blocked_ox, blocked_oy, blocked_side = graph.filtered
         ray_rho, ray_ox, ray_oy, ray_side = graph.rays
-        rows, f, ids, everything = shell(
+        rows, f, ids, everything, hi_used = shell_cheapest(
             c1, r1, st.wind, st.g, on, st.angle, float(a0s[on]) if on >= 0 else 0.0,
             float(sweeps[on]) if on >= 0 else 0.0, centers, radii, a0s, sweeps,
             self.to_target if self.to_target is not None else self._no_bound, self.to_target is not None,
@@ -223,17 +227,14 @@ class Side:
             self.cell_h if self.cell_h is not None else self._cell_zero,
             self.block_h if self.block_h is not None else self._block_zero, circles.cones, True,
             self.dom_g, self.dom_angle, graph.arcs.clear, graph.eps, ray_rho, ray_ox, ray_oy, ray_side,
+            SHELL_MAX_CANDIDATES, self.item_d,
         )
         to_goal = st.g + max(float(np.hypot(*(self.target - c1))) - r1, 0.0)
         batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi
-        if ids.size > SHELL_MAX_CANDIDATES:
-            # a dense world: keep the shell's cheapest only (ties kept together), so that what the
-            # search holds stays bounded; the shell ends at the last kept, the next starts there
-            cut = SHELL_MAX_CANDIDATES
-            cut += int(np.searchsorted(f[cut:], f[cut - 1], side="right"))
-            if cut < ids.size:
-                rows, f, ids = rows[:cut].copy(), f[:cut].copy(), ids[:cut].copy()  # (not views: the rest freed)
-                batch.hi, batch.final = float(f[-1]), False
+        if hi_used < hi:
+            # a dense world: the shell kept its cheapest only (ties kept together), so that what the
+            # search holds stays bounded; it ends at the last kept, the next starts there
+            batch.hi, batch.final = hi_used, False
         batch.payload = rows
         batch.f = f
         batch.ids = ids
