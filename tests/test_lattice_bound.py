@@ -340,10 +340,11 @@ def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPa
     assert assume_valid.all()
     strict = checker.with_clearance(checker.clearance + 0.5 * visibility.RELATIVE_TOLERANCE * checker.diagonal)
     monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 0)
-    shell = candidate_kernels.shell
+    shell = candidate_kernels.shell_cheapest
     by_fans = kept = 0
     no_rays = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
-    blocked_at = list(inspect.signature(shell.py_func).parameters).index("blocked")
+    names = list(inspect.signature(shell.py_func).parameters)
+    blocked_at, rays_at = names.index("blocked"), names.index("ray_rho")
 
     def both(*args: object) -> tuple:
         nonlocal by_fans, kept
@@ -351,7 +352,7 @@ def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPa
         no_filter = list(args)
         no_filter[blocked_at] = np.zeros((0, 0), dtype=bool)
         fans_only = shell(*no_filter)
-        every = shell(*no_filter[:-4], *no_rays)
+        every = shell(*no_filter[:rays_at], *no_rays, *no_filter[rays_at + 4:])
         for got in (out, fans_only):
             ids = set(got[2].tolist())
             lost = np.array([i not in ids for i in every[2].tolist()], dtype=bool)
@@ -362,9 +363,9 @@ def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPa
         kept += out[2].size
         return out
 
-    monkeypatch.setattr(search_sides, "shell", both)  # where the search looks it up
+    monkeypatch.setattr(search_sides, "shell_cheapest", both)  # where the search looks it up
     with_fans = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
-    monkeypatch.setattr(search_sides, "shell", shell)
+    monkeypatch.setattr(search_sides, "shell_cheapest", shell)
     monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 10**9)
     without = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
     assert with_fans.found and with_fans.length == pytest.approx(without.length, rel=1e-12)

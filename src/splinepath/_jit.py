@@ -23,7 +23,7 @@ KERNEL_MODULES = (
     "geometry/queries.py", "planners/exact/lattice_bound.py", "planners/grid/search.py",
     "planners/sampling/rrt.py", "planners/sampling/rrt_star.py", "planners/sampling/tree.py",
     "methods/certified/objectives.py", "curves/cubic.py", "curves/spline.py",
-    "planners/exact/candidate_kernels.py", "planners/exact/free_cells.py",
+    "planners/exact/candidate_kernels.py", "planners/exact/free_cells.py", "planners/exact/occluders.py",
 )
 
 

@@ -95,38 +95,52 @@ def cell_y(y: float, frame: FloatArray, ny: int) -> int:
 
 
 @jit
-def segment_columns(
-    ax: float, ay: float, bx: float, by: float, frame: FloatArray, nx: int, ny: int, out: IntArray
-) -> int:
-    """Cells within a hair of segment ``ab`` as ``(ix, iy_lo, iy_hi)`` rows of ``out``; returns the row count."""
+def segment_column(
+    ix: int, ax: float, ay: float, bx: float, by: float, frame: FloatArray, nx: int, ny: int
+) -> tuple[int, int]:
+    """The rows ``iy_lo, iy_hi`` of the cells of column ``ix`` within a hair of segment ``ab``
+    (one row of :func:`segment_columns`)."""
     eps_x = 1e-9 * frame[2]
     eps_y = 1e-9 * frame[3]
     lo_x = min(ax, bx)
     hi_x = max(ax, bx)
-    ix0 = cell_x(lo_x - eps_x, frame, nx)
-    ix1 = cell_x(hi_x + eps_x, frame, nx)
     dx = bx - ax
     dy = by - ay
+    cx0 = max(frame[0] + ix * frame[2] - eps_x, lo_x)
+    cx1 = min(frame[0] + (ix + 1) * frame[2] + eps_x, hi_x)
+    if ix == 0:
+        cx0 = lo_x
+    if ix == nx - 1:
+        cx1 = hi_x
+    if dx == 0.0:
+        ylo = min(ay, by)
+        yhi = max(ay, by)
+    else:
+        ta = min(max((cx0 - ax) / dx, 0.0), 1.0)
+        tb = min(max((cx1 - ax) / dx, 0.0), 1.0)
+        ya = ay + ta * dy
+        yb = ay + tb * dy
+        ylo = min(ya, yb)
+        yhi = max(ya, yb)
+    return cell_y(ylo - eps_y, frame, ny), cell_y(yhi + eps_y, frame, ny)
+
+
+@jit
+def column_span(ax: float, bx: float, frame: FloatArray, nx: int) -> tuple[int, int]:
+    """The first and last columns of cells within a hair of a segment from x ``ax`` to ``bx``."""
+    eps_x = 1e-9 * frame[2]
+    return cell_x(min(ax, bx) - eps_x, frame, nx), cell_x(max(ax, bx) + eps_x, frame, nx)
+
+
+@jit
+def segment_columns(
+    ax: float, ay: float, bx: float, by: float, frame: FloatArray, nx: int, ny: int, out: IntArray
+) -> int:
+    """Cells within a hair of segment ``ab`` as ``(ix, iy_lo, iy_hi)`` rows of ``out``; returns the row count."""
+    ix0, ix1 = column_span(ax, bx, frame, nx)
     rows = 0
     for ix in range(ix0, ix1 + 1):
-        cx0 = max(frame[0] + ix * frame[2] - eps_x, lo_x)
-        cx1 = min(frame[0] + (ix + 1) * frame[2] + eps_x, hi_x)
-        if ix == 0:
-            cx0 = lo_x
-        if ix == nx - 1:
-            cx1 = hi_x
-        if dx == 0.0:
-            ylo = min(ay, by)
-            yhi = max(ay, by)
-        else:
-            ta = min(max((cx0 - ax) / dx, 0.0), 1.0)
-            tb = min(max((cx1 - ax) / dx, 0.0), 1.0)
-            ya = ay + ta * dy
-            yb = ay + tb * dy
-            ylo = min(ya, yb)
-            yhi = max(ya, yb)
         out[rows, 0] = ix
-        out[rows, 1] = cell_y(ylo - eps_y, frame, ny)
-        out[rows, 2] = cell_y(yhi + eps_y, frame, ny)
+        out[rows, 1], out[rows, 2] = segment_column(ix, ax, ay, bx, by, frame, nx, ny)
         rows += 1
     return rows

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import box, disc, edge
 from .._jit import jit
-from .index import cell_x, cell_y, segment_columns
+from .index import cell_x, cell_y, column_span, segment_column, segment_columns
 from .world import World
 from .._types import BoolArray, FloatArray, IntArray
 
@@ -109,7 +109,8 @@ def points_valid(points: FloatArray, w: World) -> BoolArray:
 
 @jit
 def segment_free(ax: float, ay: float, bx: float, by: float, w: World, scratch: IntArray) -> bool:
-    """Is every point of segment ``ab`` valid? Exact. ``scratch`` has shape (>= nx, 3).
+    """Is every point of segment ``ab`` valid? Exact. ``scratch`` has shape (>= nx, 3) (not used
+    since the cells are walked lazily; kept for the callers).
 
     The compiled query planners call (:meth:`CollisionChecker.compiled`).
     """
@@ -119,10 +120,15 @@ def segment_free(ax: float, ay: float, bx: float, by: float, w: World, scratch: 
         return False
     if w.items.size == 0:
         return True
-    rows = segment_columns(ax, ay, bx, by, w.frame, w.nx, w.ny, scratch)
-    for r in range(rows):
-        ix = scratch[r, 0]
-        for iy in range(scratch[r, 1], scratch[r, 2] + 1):
+    # The cells along the segment, from its end a on (column by column, each column's cells in
+    # the segment's direction), each found as it is reached: a segment blocked near a is rejected
+    # without the cells of the rest of it (in a dense world most candidates are).
+    ix0, ix1 = column_span(ax, bx, w.frame, w.nx)
+    for t in range(ix1 - ix0 + 1):
+        ix = ix0 + t if ax <= bx else ix1 - t
+        iy_lo, iy_hi = segment_column(ix, ax, ay, bx, by, w.frame, w.nx, w.ny)
+        for u in range(iy_hi - iy_lo + 1):
+            iy = iy_lo + u if ay <= by else iy_hi - u
             k = iy * w.nx + ix
             for q in range(w.start[k], w.start[k + 1]):
                 p = w.items[q]

@@ -21,6 +21,7 @@ from ..._jit import jit, jit_inline
 from .lattice_bound import (
     bound_one, crosses_blocked, fan_of_bin, pseudo_angle, ray_blocked_at, ray_proven_at,
 )
+from .occluders import box_occluded, circle_occluded, occluded_fans
 from ..._types import FloatArray, IntArray
 
 
@@ -98,6 +99,7 @@ def shell_cheapest(
     cones: FloatArray,
     prune: bool, dom_g: FloatArray, dom_angle: FloatArray, arc_clear: NDArray[np.int8], eps: float,
     ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float, keep: int, item_d: FloatArray,
+    occ_xy: FloatArray, occ_start: IntArray, occ_frame: FloatArray, occ_gstart: IntArray, occ_gitems: IntArray,
 ) -> tuple[FloatArray, FloatArray, IntArray, bool, float]:
     """The candidates of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``.
 
@@ -129,7 +131,9 @@ def shell_cheapest(
     not all computed to be cut (100 000 squares: tens of thousands of circles in the first
     shell, an ellipse to the target). The shell then ends at ``hi_used``: every candidate with
     ``f`` in ``(lo, hi_used]`` is returned, the next shell starts there. ``item_d`` holds the
-    circles' centres, radii and ``to_target`` in the cells' order (:func:`item_data`).
+    circles' centres, radii and ``to_target`` in the cells' order (:func:`item_data`). With
+    occluders (``occ_*``, :func:`~splinepath.planners.exact.occluders.occluders`; none: one empty
+    piece), candidates proven to cross a piece of an obstacle are skipped unseen.
 
     Returns rows ``(g, departure angle, arrival angle, departure x, y, arrival x, y, arc angle)``,
     their ``f`` and ids, whether no circle was left out by the bound on ``f`` (so that none
@@ -181,6 +185,12 @@ def shell_cheapest(
     fan_reach = np.full(nb, np.nan)  # how far it was searched (NaN: not cast)
     fan_dir = np.zeros(nb)
     fan_half = np.zeros(nb)
+    # The occluders' bins (:mod:`.occluders`, when given): lengths beyond which every departure in a
+    # bin of directions crosses a piece of an obstacle; circles, cells and blocks whose candidates
+    # all do are skipped before any tangent is computed (none of them is valid)
+    occ = occluded_fans(c1[0], c1[1], r1, hi - g0 if hi < math.inf else math.inf, occ_xy, occ_start, occ_frame,
+                        occ_gstart, occ_gitems)
+    occ_on = occ.size > 0
     # The blocks of cells that may hold a candidate, visited by their lower bound on f: once
     # ``keep`` candidates are found, the keep-th least f so far bounds the shell (hi_eff), and the
     # blocks, cells, circles and candidates beyond it are left for the next shell, which starts
@@ -202,6 +212,8 @@ def shell_cheapest(
             continue
         if cell_cone and box_off_cone(x0, y0, x1, y1, c1[0], c1[1], far, e1x, e1y, e2x, e2y):
             continue  # the far cells' cone test (below), for the whole block
+        if occ_on and box_occluded(occ, x0, y0, x1, y1, block_rmax[blk], c1[0], c1[1], r1):
+            continue  # hidden: every candidate to its circles crosses an occluder
         blk_lb[n_live] = lb_blk
         blk_id[n_live] = blk
         n_live += 1
@@ -238,6 +250,8 @@ def shell_cheapest(
                 # their circles is a candidate
                 if cell_cone and box_off_cone(x0, y0, x1, y1, c1[0], c1[1], far, e1x, e1y, e2x, e2y):
                     continue
+                if occ_on and box_occluded(occ, x0, y0, x1, y1, cell_rmax[i], c1[0], c1[1], r1):
+                    continue
                 for q in range(a, b):
                     c = cell_items[q]
                     # (the circle's centre, radius and bound read in the cells' order: contiguous)
@@ -253,6 +267,8 @@ def shell_cheapest(
                         sn = min((r1 + r_c) / dist, 1.0)
                         if (dx * mx + dy * my) / dist < dep_cos * math.sqrt(1.0 - sn * sn) - dep_sin * sn:
                             continue
+                    if occ_on and dist > r1 + r_c and circle_occluded(occ, dx, dy, dist, r1, wind, r_c):
+                        continue
                     if cull and dist > r1 + r_c:
                         # the state's two candidates to this circle (arriving in either winding): lengths
                         # sqrt(dist^2 - delta^2), directions the centre line turned by atan2(delta, length);
@@ -420,12 +436,14 @@ def shell(
 ) -> tuple[FloatArray, FloatArray, IntArray, bool]:
     """Every candidate of a state with ``f`` in ``(lo, hi]`` and below ``cap``, sorted by ``f``:
     :func:`shell_cheapest` with no ``keep``."""
+    h_items = to_target if use_h else np.zeros(0)
     rows, fs, ids, everything, _ = shell_cheapest(
         c1, r1, wind, g0, circle_in, theta_in, a0_in, sweep_in, centers, radii, a0s, sweeps, to_target, use_h,
         target, lo, hi, cap, ang_tol, cell_box, cell_rmax, cell_start, cell_items, block_box, block_rmax,
         block_start, bound_dist, bound_ox, bound_oy, bound_side, blocked, blocked_ox, blocked_oy, blocked_side,
         cell_h, block_h, cones, prune, dom_g, dom_angle, arc_clear, eps, ray_rho, ray_ox, ray_oy, ray_side, 0,
-        item_data(centers, radii, to_target if use_h else np.zeros(0), cell_items),
+        item_data(centers, radii, h_items, cell_items), np.zeros((0, 2)),
+        np.zeros(1, dtype=np.int64), np.ones(6), np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64),
     )
     return rows, fs, ids, everything
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,6 +22,7 @@ from ...world.collision import CollisionChecker
 from .candidate_kernels import arc_delta_one, first_live, item_data, shell_cheapest
 from .circle_grids import ArcSamples, GrownCircles
 from .lattice_bound import DistanceBound, bound_in_boxes, bound_one
+from .occluders import Occluders, no_occluders
 from ..._types import FloatArray
 
 
@@ -57,6 +58,8 @@ class TangentGraph:
         The distance transforms that prove fans of rays blocked (empty: none).
     checks : int
         Candidate segments checked so far.
+    occluders : Occluders
+        The obstacles' pieces that prove candidates invalid in bulk (:mod:`.occluders`; none: empty).
     """
 
     circles: GrownCircles
@@ -70,6 +73,7 @@ class TangentGraph:
     filtered: FilterArgs
     rays: RayArgs
     checks: int = 0
+    occluders: Occluders = field(default_factory=no_occluders)
 
     def segments_ok(self, a: FloatArray, b: FloatArray) -> NDArray[np.bool_]:
         """Are the segments ``a[i] b[i]`` free at the threshold? (Counted in ``checks``.)"""
@@ -227,7 +231,7 @@ class Side:
             self.cell_h if self.cell_h is not None else self._cell_zero,
             self.block_h if self.block_h is not None else self._block_zero, circles.cones, True,
             self.dom_g, self.dom_angle, graph.arcs.clear, graph.eps, ray_rho, ray_ox, ray_oy, ray_side,
-            SHELL_MAX_CANDIDATES, self.item_d,
+            SHELL_MAX_CANDIDATES, self.item_d, *graph.occluders,
         )
         to_goal = st.g + max(float(np.hypot(*(self.target - c1))) - r1, 0.0)
         batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi

@@ -136,6 +136,7 @@ from .answers import TangentPath as TangentPath
 from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
 from .lattice_bound import DistanceBound, Lattice, goal_bound, lattice, move_masks, ray_field
+from .occluders import occluders
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
 
@@ -178,6 +179,10 @@ BOUND_CELLS_PER_CIRCLE, BOUND_CELLS_MIN, BOUND_CELLS_MAX = 64, 1 << 17, 1 << 20
 #: than this many circles (fewer: the casts cost more than they save; A/B of the search, CPU: the
 #: depot map, 1 651 circles, 0.154 s with them, 0.146 s without; the warehouse, 17 813, 0.84 s, 1.30 s)
 RAY_MIN_CIRCLES = 4096
+#: in worlds of more than this many circles without the fans' ray field, the obstacles' convex pieces
+#: near a state prove its hidden candidates invalid before their tangents are computed
+#: (:mod:`.occluders`)
+OCCLUDER_MIN_CIRCLES = 2048
 #: the filter is used when at least this fraction of the lattice's cells is blocked, the bound
 #: when at least that (maps, mazes: walls); in open worlds they cost more than they save
 FILTER_MIN_BLOCKED, BOUND_MIN_BLOCKED = 0.05, 0.1
@@ -299,6 +304,8 @@ def _prepare(
     ang_tol = 1e-9
     arcs = ArcSamples(checker, strict, circles, step=ARC_STEP, ang_tol=ang_tol)
     graph = TangentGraph(circles, strict, arcs, eps, ang_tol, first_span, VALIDATE_FIRST, VALIDATE_MAX, filtered, rays)
+    if n_c > OCCLUDER_MIN_CIRCLES and not rays[0].size:  # dense worlds, not the maps' (their fans serve)
+        graph.occluders = occluders(checker)
     return graph, bound
 
 
