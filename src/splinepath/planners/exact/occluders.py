@@ -52,8 +52,9 @@ MAX_CELLS = 4096
 #: farther would serve only them: rays through gaps, whose candidates are checked as they were)
 OPEN_BINS = 32
 
-#: the occluders of a checker: vertices (V, 2), each piece's first vertex (P + 1), and the grid over
-#: the pieces: frame (ox, oy, cell w, cell h, nx, ny), starts, items
+#: the occluders of a checker: the grid over the pieces (frame ``ox, oy, cell w, cell h, nx, ny``,
+#: each cell's first entry, each entry's piece) and each entry's piece's vertices in the grid's
+#: order (vertices (V, 2), each entry's first vertex): ``(vertices, first vertex, frame, starts, pieces)``
 Occluders = tuple[FloatArray, IntArray, FloatArray, IntArray, IntArray]
 
 _OCCLUDERS: weakref.WeakKeyDictionary[CollisionChecker, Occluders] = weakref.WeakKeyDictionary()
@@ -100,20 +101,33 @@ def occluders(checker: CollisionChecker) -> Occluders:
         by1 = np.maximum.reduceat(xy[:, 1], first)
         grid = build_grid(np.column_stack([bx0, by0, bx1, by1]), checker.domain, max_cells=1 << 20)
         frame = np.array([*grid.frame, float(grid.nx), float(grid.ny)])
-        got = (xy, start, frame, grid.start, grid.items)
+        # each grid entry's piece's vertices, in the grid's order: a ring's pieces are read contiguously
+        items = grid.items
+        n_v = count[items]
+        e_start = np.concatenate([[0], np.cumsum(n_v)]).astype(np.int64)
+        v_idx = np.repeat(start[items], n_v) + (np.arange(int(e_start[-1])) - np.repeat(e_start[:-1], n_v))
+        got = (np.ascontiguousarray(xy[v_idx]), e_start, frame, grid.start, items)
     _OCCLUDERS[checker] = got
     return got
 
 
 @jit_inline
-def _occlude(occ: FloatArray, p: int, cx: float, cy: float, r1: float, xy: FloatArray, start: IntArray) -> None:
-    """Lower the bins piece ``p`` blocks (see the module's notes) to its farthest vertex's distance.
+def _occlude(occ: FloatArray, part: FloatArray, p: int, cx: float, cy: float, r1: float, xy: FloatArray,
+             start: IntArray, near: float) -> None:
+    """Lower the bins the piece of grid entry ``p`` blocks (see the module's notes) to its farthest
+    vertex's distance.
 
     Directions are measured by pseudo-angle (:func:`~.lattice_bound.pseudo_angle`, a quarter turn
     per unit), no trigonometry: it grows at most as fast as the angle, so narrowing a range of
-    pseudo-angles by ``asin(r1 / rho) <= (pi / 2) r1 / rho`` narrows its angles by at least that."""
+    pseudo-angles by ``asin(r1 / rho) <= (pi / 2) r1 / rho`` narrows its angles by at least that.
+    A piece at least ``near`` away whose first vertex's bin and the two on either side are blocked
+    nearer is passed over (a far piece seldom spans more; it would only lower bins already low)."""
     v0, v1 = start[p], start[p + 1]
     dx, dy = xy[v0, 0] - cx, xy[v0, 1] - cy
+    if near > 0.0 and (dx != 0.0 or dy != 0.0):
+        b0 = min(int(pseudo_angle(dx, dy) * (0.25 * BINS)), BINS - 1)
+        if max(occ[b0 - 2], occ[b0 - 1], occ[b0], occ[(b0 + 1) % BINS], occ[(b0 + 2) % BINS]) <= near:
+            return
     rho0 = math.sqrt(dx * dx + dy * dy)
     if not rho0 > 0.0:
         return
@@ -146,10 +160,30 @@ def _occlude(occ: FloatArray, p: int, cx: float, cy: float, r1: float, xy: Float
     scale = 0.25 * BINS
     b_lo = lo * scale
     b_hi = hi * scale
-    for k in range(int(math.ceil(b_lo)), int(math.floor(b_hi))):  # bins [k, k + 1) within [b_lo, b_hi]
+    k_lo, k_hi = int(math.ceil(b_lo)), int(math.floor(b_hi))
+    for k in range(k_lo, k_hi):  # bins [k, k + 1) within [b_lo, b_hi]
         kk = k % BINS
         if t < occ[kk]:
             occ[kk] = t
+    # Bins the range covers in part, from one side: a bin covered from its left by one piece up to
+    # x and from its right by another from y <= x is blocked beyond the farther of the two
+    # (``part`` per bin: the left cover's reach and length, the right cover's start and length).
+    for k, x_left, x_right in ((k_hi, b_hi, -1.0), (k_lo - 1, -1.0, b_lo)):
+        kk = k % BINS
+        if x_left >= 0.0 and k_hi >= k_lo:  # covers [k, x_left) of bin k
+            frac = x_left - k
+            if frac > part[kk, 0]:
+                part[kk, 0], part[kk, 1] = frac, t
+        elif x_right >= 0.0 and k_hi >= k_lo:  # covers (x_right, k + 1) of bin k
+            frac = x_right - k
+            if frac < part[kk, 2]:
+                part[kk, 2], part[kk, 3] = frac, t
+        else:
+            continue
+        if part[kk, 0] > part[kk, 2]:
+            t2 = max(part[kk, 1], part[kk, 3])
+            if t2 < occ[kk]:
+                occ[kk] = t2
 
 
 @jit
@@ -161,6 +195,8 @@ def occluded_fans(cx: float, cy: float, r1: float, reach: float, xy: FloatArray,
     if start.size <= 1:
         return np.zeros(0)
     occ = np.full(BINS, np.inf)
+    part = np.empty((BINS, 4))
+    part[:, 0], part[:, 1], part[:, 2], part[:, 3] = 0.0, np.inf, 1.0, np.inf
     ox, oy, cw, chh = frame[0], frame[1], frame[2], frame[3]
     nx, ny = int(frame[4]), int(frame[5])
     ix = min(max(int(math.floor((cx - ox) / cw)), 0), nx - 1)
@@ -186,7 +222,7 @@ def occluded_fans(cx: float, cy: float, r1: float, reach: float, xy: FloatArray,
                     cells += 1
                     c = jy * nx + jx
                     for q in range(g_start[c], g_start[c + 1]):
-                        _occlude(occ, g_items[q], cx, cy, r1, xy, start)
+                        _occlude(occ, part, q, cx, cy, r1, xy, start, ring_d)
                 if edge_row or k == 0:
                     jx += 1
                 else:
