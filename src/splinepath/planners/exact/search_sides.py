@@ -221,6 +221,7 @@ class Side:
         sb = self.bound
         blocked, blocked_ox, blocked_oy, blocked_side = graph.filtered
         ray_rho, ray_ox, ray_oy, ray_side = graph.rays
+        occ_xy, occ_start, occ_frame, occ_gstart, occ_gitems = graph.occluders
         rows, f, ids, everything, hi_used = shell_cheapest(
             c1, r1, st.wind, st.g, on, st.angle, float(a0s[on]) if on >= 0 else 0.0,
             float(sweeps[on]) if on >= 0 else 0.0, centers, radii, a0s, sweeps,
@@ -231,7 +232,7 @@ class Side:
             self.cell_h if self.cell_h is not None else self._cell_zero,
             self.block_h if self.block_h is not None else self._block_zero, circles.cones, True,
             self.dom_g, self.dom_angle, graph.arcs.clear, graph.eps, ray_rho, ray_ox, ray_oy, ray_side,
-            SHELL_MAX_CANDIDATES, self.item_d, *graph.occluders,
+            SHELL_MAX_CANDIDATES, self.item_d, occ_xy, occ_start, occ_frame, occ_gstart, occ_gitems,
         )
         to_goal = st.g + max(float(np.hypot(*(self.target - c1))) - r1, 0.0)
         batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi
