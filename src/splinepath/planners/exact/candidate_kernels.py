@@ -390,7 +390,7 @@ def shell_cheapest(
                 k += 1
         if next_cut > 0 and k >= next_cut:
             # the keep-th least f so far bounds the shell from now on; those beyond it are dropped
-            t_keep = np.partition(fs[:k], keep - 1)[keep - 1]
+            t_keep = np.sort(fs[:k])[keep - 1]  # (not np.partition: it loads numba's linear algebra)
             if t_keep < hi_eff:
                 hi_eff = t_keep
                 everything = False

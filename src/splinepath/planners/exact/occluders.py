@@ -37,7 +37,6 @@ import weakref
 import numpy as np
 
 from ..._jit import jit, jit_inline
-from ...geometry.index import build_grid
 from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from .lattice_bound import pseudo_angle
 from ..._types import FloatArray, IntArray
@@ -99,16 +98,42 @@ def occluders(checker: CollisionChecker) -> Occluders:
         by0 = np.minimum.reduceat(xy[:, 1], first)
         bx1 = np.maximum.reduceat(xy[:, 0], first)
         by1 = np.maximum.reduceat(xy[:, 1], first)
-        grid = build_grid(np.column_stack([bx0, by0, bx1, by1]), checker.domain, max_cells=1 << 20)
-        frame = np.array([*grid.frame, float(grid.nx), float(grid.ny)])
+        frame, g_start, items = _piece_grid(np.column_stack([bx0, by0, bx1, by1]), checker.domain)
         # each grid entry's piece's vertices, in the grid's order: a ring's pieces are read contiguously
-        items = grid.items
         n_v = count[items]
         e_start = np.concatenate([[0], np.cumsum(n_v)]).astype(np.int64)
         v_idx = np.repeat(start[items], n_v) + (np.arange(int(e_start[-1])) - np.repeat(e_start[:-1], n_v))
-        got = (np.ascontiguousarray(xy[v_idx]), e_start, frame, grid.start, items)
+        got = (np.ascontiguousarray(xy[v_idx]), e_start, frame, g_start, items)
     _OCCLUDERS[checker] = got
     return got
+
+
+def _piece_grid(boxes: FloatArray, domain: tuple[float, float, float, float]) -> tuple[FloatArray, IntArray, IntArray]:
+    """A uniform grid over the domain and the pieces' boxes, about one piece per cell (2^20 cells at
+    most): its frame ``(ox, oy, cell w, cell h, nx, ny)``, each cell's first entry, and the entries
+    (each piece listed in every cell its box overlaps, cell by cell)."""
+    x0 = min(domain[0], float(boxes[:, 0].min()))
+    y0 = min(domain[1], float(boxes[:, 1].min()))
+    x1 = max(domain[2], float(boxes[:, 2].max()))
+    y1 = max(domain[3], float(boxes[:, 3].max()))
+    w, h = max(x1 - x0, 1e-300), max(y1 - y0, 1e-300)
+    cells = min(max(boxes.shape[0], 1), 1 << 20)
+    nx = max(1, round(math.sqrt(cells * w / h)))
+    ny = max(1, round(cells / nx))
+    cw, ch = w / nx, h / ny
+    ix0 = np.clip(np.floor((boxes[:, 0] - x0) / cw), 0, nx - 1).astype(np.int64)
+    ix1 = np.clip(np.floor((boxes[:, 2] - x0) / cw), 0, nx - 1).astype(np.int64)
+    iy0 = np.clip(np.floor((boxes[:, 1] - y0) / ch), 0, ny - 1).astype(np.int64)
+    iy1 = np.clip(np.floor((boxes[:, 3] - y0) / ch), 0, ny - 1).astype(np.int64)
+    spans = (ix1 - ix0 + 1) * (iy1 - iy0 + 1)
+    piece = np.repeat(np.arange(boxes.shape[0], dtype=np.int64), spans)
+    k = np.arange(int(spans.sum()), dtype=np.int64) - np.repeat(np.cumsum(spans) - spans, spans)
+    width = (ix1 - ix0 + 1)[piece]
+    cell = (iy0[piece] + k // width) * nx + ix0[piece] + k % width
+    order = np.argsort(cell, kind="stable")
+    start = np.zeros(nx * ny + 1, dtype=np.int64)
+    np.cumsum(np.bincount(cell, minlength=nx * ny), out=start[1:])
+    return np.array([x0, y0, cw, ch, float(nx), float(ny)]), start, np.ascontiguousarray(piece[order])
 
 
 @jit_inline
