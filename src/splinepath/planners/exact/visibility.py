@@ -66,6 +66,14 @@ fixes their directions) leave in fans blocked before their lengths is
 skipped before any tangent is computed: on the warehouse map that is all but
 2 % of the circles a state's shell reaches.
 
+Dense worlds: a shell keeps its ``SHELL_MAX_CANDIDATES`` cheapest, found by visiting the
+blocks of cells by their bound on ``f`` and bounding the rest by the last kept
+(:func:`~splinepath.planners.exact.candidate_kernels.shell_cheapest`); and in worlds of more
+than ``OCCLUDER_MIN_CIRCLES`` circles without the fans' ray field, the obstacles' convex pieces
+near a state prove its hidden candidates invalid by bins of directions before their tangents
+are computed (:mod:`splinepath.planners.exact.occluders`): 100 000 squares checked 6.9 million
+segments, now 0.1 million.
+
 Cones: a candidate segment's direction differs from its circles' centre line
 by at most ``asin(|delta| / dist)``, so circles (and whole far cells of them)
 outside the directions the state's remaining sector allows for departure, or
