@@ -475,3 +475,126 @@ def test_an_aimed_bound_is_exact_on_its_ellipse_and_below_the_full_one_beyond(se
         np.testing.assert_allclose(near.dist[settled], full.dist[settled], rtol=1e-12)
     else:  # it settled all it reached: the full one
         np.testing.assert_allclose(near.dist[fin], full.dist[fin], rtol=1e-12)
+
+
+@given(st.integers(0, 10**6), st.floats(0.0, 0.4), st.floats(1.0, 1.3), st.floats(1.0, 3.0))
+@settings(max_examples=25, deadline=None, derandomize=True)
+def test_an_aimed_bound_gone_on_is_the_one_computed_that_far(seed: int, share: float, first: float,
+                                                             grow: float) -> None:
+    """A bound stopped at a small reach and extended in place: exact on its wider ellipse, below the
+    full Dijkstra everywhere, its values only grown, the same array (a search reading it sees them)."""
+    rng = np.random.default_rng(seed)
+    nx, ny = (int(v) for v in rng.integers(4, 40, 2))
+    blocked = rng.uniform(size=(nx, ny)) < share
+    kept = np.argwhere(~blocked)
+    assume(kept.shape[0] > 1)
+    side = float(rng.uniform(0.01, 3.0))
+    lat = lb.Lattice((float(rng.uniform(-5, 5)), float(rng.uniform(-5, 5))), side, blocked)
+    a, b = kept[rng.choice(kept.shape[0], 2, replace=False)]
+    goal = np.asarray(lat.origin) + (a + rng.uniform(0.0, 1.0, 2)) * side
+    start = np.asarray(lat.origin) + (b + rng.uniform(0.0, 1.0, 2)) * side
+    full = lb.distance_bound(lat, goal)
+    old = lb.BOUND_REACH
+    try:
+        lb.BOUND_REACH = first
+        near = lb.distance_bound(lat, goal, start=start)
+    finally:
+        lb.BOUND_REACH = old
+    before = near.dist.copy()
+    wider = near.extend(near.reach * grow) if math.isfinite(near.reach) else near
+    assert wider.dist is near.dist
+    assert (wider.dist >= before - 1e-12 * side).all()
+    i, j = np.meshgrid(np.arange(nx + 1), np.arange(ny + 1), indexing="ij")
+    to_start = np.hypot(lat.origin[0] + i * side - start[0], lat.origin[1] + j * side - start[1])
+    fin = np.isfinite(full.dist)
+    assert (wider.dist[fin] <= full.dist[fin] * (1 + 1e-12) + 1e-12 * side).all()
+    if math.isfinite(wider.reach):
+        assert wider.reach >= near.reach * grow * (1 - 1e-12)
+        settled = wider.dist + to_start < wider.reach - 1e-9 * side
+        np.testing.assert_allclose(wider.dist[settled], full.dist[settled], rtol=1e-12)
+    else:
+        np.testing.assert_allclose(wider.dist[fin], full.dist[fin], rtol=1e-12)
+
+
+def test_a_search_whose_bound_stops_short_widens_it_and_stays_exact(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The goal's bound stopped at the start's key and gone on only as the search nears it: the
+    same shortest path as without the lattice, and the bound went on."""
+    rng = np.random.default_rng(5)
+    boxes = [sp.Rectangle(float(x), float(y), float(x) + 0.3, float(y) + 0.02) for x, y in rng.uniform(0.05, 0.7, (60, 2))]
+    sc = sp.Scenario(UNIT, (0.02, 0.02), (0.97, 0.97), boxes)
+    checker = CollisionChecker(sc, clearance=0.004)
+    monkeypatch.setattr(lb, "BOUND_REACH", 1.0)
+    grown: list[float] = []
+    widen = lb.widened_bound
+
+    def spy(*args: object) -> lb.DistanceBound | None:
+        out = widen(*args)  # type: ignore[arg-type]
+        if out is not None:
+            grown.append(out.reach)
+        return out
+
+    monkeypatch.setattr(visibility, "widened_bound", spy)
+    path = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
+    plain = tangent_search(CollisionChecker(sc, clearance=0.004), sc.start, sc.goal, use_lattice=False)
+    assert path.length == pytest.approx(plain.length, rel=1e-12)
+    assert grown, "the bound went on"
+
+
+def test_the_bound_joins_late_where_no_wall_lies_between_and_the_path_is_the_same(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where a coarse lattice sees no wall between the ends (its bound under the straight line),
+    the search starts on the straight line alone and takes the goal's bound once it has run
+    BOUND_AFTER expansions: the same shortest path as without the lattice."""
+    rng = np.random.default_rng(0)
+    centres = rng.uniform(0.05, 0.95, (200, 2))
+    boxes = [sp.Rectangle(float(x) - 0.01, float(y) - 0.01, float(x) + 0.01, float(y) + 0.01) for x, y in centres]
+    sc = sp.Scenario(UNIT, (0.01, 0.01), (0.99, 0.99), boxes)
+    checker = CollisionChecker(sc, clearance=0.002)
+    start, goal = np.array(sc.start), np.array(sc.goal)
+    assert lb.detour_ratio(checker, visibility.PROBE_CELLS, goal, start) < 1.0
+    monkeypatch.setattr(visibility, "BOUND_AFTER", 5)
+    joined: list[int] = []
+    use = search_sides.Side.use_bound
+
+    def spy(self: search_sides.Side, bound: lb.DistanceBound | None) -> None:
+        if bound is not None:
+            joined.append(self.expansions)
+        use(self, bound)
+
+    monkeypatch.setattr(search_sides.Side, "use_bound", spy)
+    path = tangent_search(checker, sc.start, sc.goal, use_lattice=True)
+    plain = tangent_search(CollisionChecker(sc, clearance=0.002), sc.start, sc.goal, use_lattice=False)
+    assert path.length == pytest.approx(plain.length, rel=1e-12)
+    assert path.expansions > 5 and joined and min(joined) >= 5, joined
+
+
+def test_a_wall_between_the_ends_lifts_the_coarse_bound_over_the_straight_line() -> None:
+    sc = sp.Scenario(UNIT, (0.1, 0.5), (0.9, 0.5), [sp.Rectangle(0.45, 0.02, 0.55, 0.98)])
+    checker = CollisionChecker(sc, clearance=0.005)
+    assert lb.detour_ratio(checker, visibility.PROBE_CELLS, np.array(sc.goal), np.array(sc.start)) > 1.0
+
+
+@pytest.mark.parametrize(("kind", "seed"), WORLDS)
+@pytest.mark.parametrize("clearance_frac", [0.0, 0.004, 0.02])
+def test_blocked_and_free_cells_coarse_to_fine_are_the_cells_one_by_one(
+        kind: str, seed: int, clearance_frac: float, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Blocks decided at once by their centre's clearance (blocked_cells, the free cells) give the
+    same cells as every cell's own test, on lattices coarse and fine, square clearance too."""
+    from splinepath.planners.exact import free_cells
+    from splinepath.world import collision
+
+    for shape in ("disc", "square"):
+        checker = _checker(kind, seed, clearance_frac, shape)
+        req = checker.clearance + 1e-9 * checker.diagonal
+        for cells in (1 << 10, 1 << 14):
+            origin, side, dims = lb.lattice_grid(checker.domain, cells)
+            blocked = checker.blocked_cells(origin, side, dims)
+            free = free_cells._free_flags(checker, req, origin, side, dims)
+            with monkeypatch.context() as m:
+                m.setattr(collision, "BLOCKED_LEVELS", (1,))
+                m.setattr(free_cells, "FREE_LEVELS", (1,))
+                np.testing.assert_array_equal(blocked, checker.blocked_cells(origin, side, dims))
+                np.testing.assert_array_equal(free, free_cells._free_flags(checker, req, origin, side, dims))
+            if clearance_frac > 0 and cells > 1024:
+                assert blocked.any() and not free.all()
+                assert free.any() or clearance_frac > 0.01  # (narrow corridors hold none at 0.02)

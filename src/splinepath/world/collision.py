@@ -29,6 +29,7 @@ import numpy as np
 from ..errors import ScenarioError
 from ..geometry import queries
 from ..geometry.queries import segment_free, scratch_for
+from ..geometry.inside import piece_points, polygons_hold_points
 from ..geometry.regions import Regions, Separation
 from ..geometry.world import (
     Circles,
@@ -96,6 +97,8 @@ class WorldChange(NamedTuple):
     removed_ids: tuple[int, ...] = ()
     #: the ids of the rows of ``added`` (the moved obstacles keep theirs)
     added_ids: tuple[int, ...] = ()
+    #: those of ``added_ids`` back exactly as they were when removed (same shape, their old id)
+    restored_ids: tuple[int, ...] = ()
 
 
 @dataclass
@@ -106,7 +109,13 @@ class ChangesSince:
     obstacle added since and removed again leaves no trace: the world is that world again there."""
 
     added: dict[int, FloatArray] = field(default_factory=dict)
-    removed: list[FloatArray] = field(default_factory=list)
+    #: the boxes of that world's obstacles removed or moved (id -> box; unnamed ones keyed apart)
+    gone: dict[int, FloatArray] = field(default_factory=dict)
+
+    @property
+    def removed(self) -> list[FloatArray]:
+        """The boxes of that world's obstacles removed or moved."""
+        return list(self.gone.values())
 
     def fold(self, change: WorldChange) -> None:
         boxes = np.asarray(change.boxes, dtype=float).reshape(-1, 4)
@@ -114,14 +123,20 @@ class ChangesSince:
         removed = boxes[: boxes.shape[0] - added.shape[0]]  # the change lists the added last
         named = len(change.removed_ids) == removed.shape[0] and len(change.added_ids) == added.shape[0]
         for k, box in enumerate(removed):
-            if named and change.removed_ids[k] in self.added:
-                del self.added[change.removed_ids[k]]
+            i = change.removed_ids[k] if named else -next(_UNNAMED)
+            if i in self.added:
+                del self.added[i]
             else:
-                self.removed.append(box)
+                self.gone[i] = box
         if change.freed and not removed.shape[0]:  # freed, but no box to say where
-            self.removed.append(np.array([-math.inf, -math.inf, math.inf, math.inf]))
+            self.gone[-next(_UNNAMED)] = np.array([-math.inf, -math.inf, math.inf, math.inf])
+        restored = set(change.restored_ids) if named else set()
         for k, box in enumerate(added):
-            self.added[change.added_ids[k] if named else -next(_UNNAMED)] = box  # (unnamed: a key of its own)
+            i = change.added_ids[k] if named else -next(_UNNAMED)  # (unnamed: a key of its own)
+            if i in restored and i in self.gone:
+                del self.gone[i]  # back as it was in that world
+            else:
+                self.added[i] = box
 
     def added_boxes(self) -> FloatArray:
         """The boxes of the obstacles added since, shape (A, 4)."""
@@ -134,6 +149,19 @@ class ChangesSince:
 
 #: keys for added boxes of a change that names no ids (each one new)
 _UNNAMED = itertools.count(1)
+
+
+def _shape_key(ob: Any) -> Any:
+    """A shape as a dictionary key: itself when hashable (equal shapes, equal keys), else its repr."""
+    try:
+        hash(ob)
+        return ob
+    except TypeError:
+        return repr(ob)
+
+
+#: how many removed shapes a prepared world remembers, to give one added again its old id
+KEPT_DEPARTED = 4096
 
 
 #: what a cache keyed by a checker does when its world changes: called with the checker (already
@@ -175,6 +203,9 @@ class PreparedWorld:
         self.scenario = scenario
         self._ids: list[int] = list(range(len(scenario.obstacles)))
         self._next_id = len(self._ids)
+        #: the shapes removed lately (their key -> id, the last :data:`KEPT_DEPARTED`): one added
+        #: again exactly as it was gets its id back (a costmap's cell that flickers)
+        self._departed: OrderedDict[Any, int] = OrderedDict()
         self._builder = self._lower(scenario.obstacles)
         self._checkers: OrderedDict[tuple[float, str], CollisionChecker] = OrderedDict()
         #: every checker of this world still alive (kept or not, made here or by CollisionChecker):
@@ -223,7 +254,9 @@ class PreparedWorld:
         self, add: Iterable[Any] = (), remove: Iterable[int] = (), replace: Mapping[int, Any] | None = None,
     ) -> list[int]:
         """Change the obstacles: remove those of ids ``remove``, put ``replace[id]`` in place of the
-        obstacle ``id`` (a move), add ``add`` (shapes or their mappings). Returns the new obstacles' ids.
+        obstacle ``id`` (a move), add ``add`` (shapes or their mappings). Returns the new obstacles' ids:
+        a shape added exactly as one removed earlier (equal, one of the last :data:`KEPT_DEPARTED`
+        removed) gets that one's id back, and what was kept of the world it was in holds again there.
 
         The checkers made so far (kept or not, while alive) stay valid and see the new world; what they and the planners keep is
         dropped or patched where the change touches it (the boxes of the obstacles removed and
@@ -237,22 +270,36 @@ class PreparedWorld:
                 raise ScenarioError(f"the world has no obstacle of id {i!r}")
         if len(set(gone)) < len(gone) or set(gone) & set(moved):
             raise ScenarioError("an obstacle id is given twice (remove, replace)")
+        gone_set = set(gone)
         new_shapes = [as_obstacle(o, len(self._ids) + k) for k, o in enumerate(add)]
+        returning: dict[int, int] = {}  # position in new_shapes -> the id it had
+        for k, ob in enumerate(new_shapes):
+            back = self._departed.get(_shape_key(ob))
+            if back is not None and back not in known and back not in returning.values():
+                returning[k] = back
         moved_shapes = {i: as_obstacle(o, i) for i, o in moved.items()}
         changed = [self.obstacle(i).bounds for i in gone + list(moved)]
         changed += [ob.bounds for ob in list(moved_shapes.values()) + new_shapes]
         obstacles: list[Shape] = []
         ids: list[int] = []
+        departing: list[tuple[int, Shape]] = []
         for i, ob in zip(self._ids, self.scenario.obstacles):
-            if i in gone:
+            if i in gone_set:
+                departing.append((i, ob))
                 continue
             obstacles.append(moved_shapes.get(i, ob))
             ids.append(i)
-        new_ids = list(range(self._next_id, self._next_id + len(new_shapes)))
+        new_ids: list[int] = []
+        next_id = self._next_id
+        for k in range(len(new_shapes)):
+            if k in returning:
+                new_ids.append(returning[k])
+            else:
+                new_ids.append(next_id)
+                next_id += 1
         obstacles += new_shapes
         ids += new_ids
-        self._next_id += len(new_shapes)
-        keep = np.array([i not in gone for i in self._ids], dtype=bool)
+        keep = np.array([i not in gone_set for i in self._ids], dtype=bool)
         bounds = np.vstack([self.scenario.obstacle_bounds()[keep],
                             np.array([ob.bounds for ob in new_shapes], dtype=float).reshape(-1, 4)])
         for k, i in enumerate(ids[: int(keep.sum())]):  # the moved ones' new boxes
@@ -260,7 +307,6 @@ class PreparedWorld:
                 bounds[k] = moved_shapes[i].bounds
         # the old obstacles' primitives renumbered, the moved and added ones lowered: as a fresh
         # lowering of every obstacle would give, without lowering the 10 000 cells of a map again
-        gone_set = set(gone)
         new_index = np.full(len(self._ids), -1, dtype=np.int64)
         lowered: list[tuple[int, Shape]] = []
         position = 0
@@ -277,13 +323,23 @@ class PreparedWorld:
         new_tuple = tuple(obstacles)
         remember_checked(new_tuple, bounds)  # every shape checked: the new scenario need not again
         self.scenario = dataclasses.replace(self.scenario, obstacles=new_tuple)  # (may refuse: nothing changed)
+        self._next_id = next_id
+        for k in returning:
+            del self._departed[_shape_key(new_shapes[k])]
+        for i, ob in departing:
+            key = _shape_key(ob)
+            self._departed[key] = i
+            self._departed.move_to_end(key)
+        while len(self._departed) > KEPT_DEPARTED:
+            self._departed.popitem(last=False)
         self._builder = builder
         self._ids = ids
         self.precision_checked = False
         self.version += 1
         added = np.array([ob.bounds for ob in list(moved_shapes.values()) + new_shapes], dtype=float).reshape(-1, 4)
         change = WorldChange(np.asarray(changed, dtype=float).reshape(-1, 4), freed=bool(gone or moved), added=added,
-                             removed_ids=tuple(gone + list(moved)), added_ids=tuple(list(moved_shapes) + new_ids))
+                             removed_ids=tuple(gone + list(moved)), added_ids=tuple(list(moved_shapes) + new_ids),
+                             restored_ids=tuple(returning.values()))
         checkers = list(self._alive)
         for checker in checkers:  # every checker sees the new world before any cache is patched
             checker._see_new_world(change)
@@ -298,19 +354,12 @@ class PreparedWorld:
         new costmap: ``world.sync(new_map.obstacles())``). Returns the ids added and removed."""
         wanted = [as_obstacle(o, k) for k, o in enumerate(obstacles)]
 
-        def key(ob: Shape) -> Any:
-            try:
-                hash(ob)
-                return ob
-            except TypeError:
-                return repr(ob)
-
         have: dict[Any, list[int]] = {}
         for i, ob in zip(self._ids, self.scenario.obstacles):
-            have.setdefault(key(ob), []).append(i)
+            have.setdefault(_shape_key(ob), []).append(i)
         add: list[Shape] = []
         for ob in wanted:
-            ids = have.get(key(ob))
+            ids = have.get(_shape_key(ob))
             if ids:
                 ids.pop()
             else:
@@ -340,6 +389,9 @@ def prepare(scenario: Scenario) -> PreparedWorld:
 
 #: angle between the samples that prove a tangent circle buried in other grown obstacles
 BURIED_STEP = math.pi / 32
+#: :meth:`CollisionChecker.blocked_cells` decides blocks of this many cells a side at once where it
+#: can, then the rest at the next, down to single cells
+BLOCKED_LEVELS = (16, 4, 1)
 
 
 def _buried(real: CollisionChecker, circ: Circles, clearance: float) -> BoolArray:
@@ -358,8 +410,15 @@ def _buried(real: CollisionChecker, circ: Circles, clearance: float) -> BoolArra
     r = np.repeat(circ.radius[cand], n)
     pts = np.repeat(circ.center[cand], n, axis=0) + r[:, None] * np.column_stack([np.cos(ang), np.sin(ang)])
     step = circ.sweep[cand] / np.maximum(n - 1, 1)  # radians between samples
-    inside = real.clearance_of_points(pts) < clearance - 0.5 * r * np.repeat(step, n)
-    all_in = np.ones(cand.size, dtype=bool)
+    limit = clearance - 0.5 * r * np.repeat(step, n)
+    # each circle's middle sample first: a circle with one sample out is not buried (most are
+    # not), and the others' samples are not asked for (the same answer, about half the queries)
+    first = np.cumsum(n) - n + n // 2
+    all_in = real.clearance_of_points(pts[first]) < limit[first]
+    rest = all_in[arc]
+    rest[first] = False
+    inside = np.ones(arc.size, dtype=bool)
+    inside[rest] = real.clearance_of_points(pts[rest]) < limit[rest]
     np.logical_and.at(all_in, arc, inside)
     out[cand] = all_in
     return out
@@ -416,6 +475,8 @@ class CollisionChecker:
         #: after an update: the old raw circles, their covered flags, their owners' ids, the changed boxes
         self._circle_reuse: tuple[Circles, BoolArray, IntArray, FloatArray] | None = None
         self._regions: dict[float, Regions] = {}
+        #: a point of every obstacle primitive and their KD-tree (:meth:`polygons_clearance`)
+        self._piece_tree: tuple[FloatArray, Any] | None = None
         prepared._alive.add(self)  # (last: only a checker made whole sees updates)
 
     @property
@@ -440,6 +501,7 @@ class CollisionChecker:
         self._circles = None
         self._circle_flags = None
         self._regions = {}
+        self._piece_tree = None
 
     @property
     def n_obstacles(self) -> int:
@@ -630,19 +692,55 @@ class CollisionChecker:
         obstacle grown by the clearance (as a disc), or farther than that off the domain shrunk
         by it: depth and distance are 1-Lipschitz, so every point of the cell is invalid. No
         valid point lies in a reported cell (the converse need not hold).
+
+        Coarse to fine (:data:`BLOCKED_LEVELS`): a block of cells whose centre's clearance ``c``
+        (the real obstacles' and the border's, 1-Lipschitz) proves every cell centre in it deep
+        (``R - c`` above the half diagonal by the block's reach) or shallow (``R - c`` below it
+        and ``c > 0``: no centre inside an obstacle) is decided at once; only the others are
+        looked at closer, the last level cell by cell as above: the same cells.
         """
         nx, ny = shape
-        xs = origin[0] + side * (np.arange(nx) + 0.5)
-        ys = origin[1] + side * (np.arange(ny) + 0.5)
         disc = self if self.clearance_shape == "disc" else self.with_clearance(self.clearance, "disc")
         half = 0.5 * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
-        out: BoolArray = np.empty((nx, ny), dtype=bool)
-        rows = max(1, (1 << 16) // max(ny, 1))  # a few columns at a time: the queries' memory stays small
-        for i in range(0, nx, rows):
-            block = xs[i:i + rows]
-            centres = np.column_stack([np.repeat(block, ny), np.tile(ys, block.size)])
-            deep = (disc.obstacle_penetration_max(centres) > half) | (disc.domain_excess(centres) > half)
-            out[i:i + block.size] = deep.reshape(block.size, ny)
+        out: BoolArray = np.zeros((nx, ny), dtype=bool)
+        real = self.euclidean()
+        r = disc.clearance
+        # blocks still undecided at the current level: their lower-left cells (i, j)
+        b0 = BLOCKED_LEVELS[0]
+        gi, gj = np.meshgrid(np.arange(0, nx, b0), np.arange(0, ny, b0), indexing="ij")
+        todo = np.column_stack([gi.ravel(), gj.ravel()]).astype(np.int64)
+        for k, b in enumerate(BLOCKED_LEVELS):
+            if not todo.size:
+                break
+            if k:  # the blocks left of the last level, split
+                prev = BLOCKED_LEVELS[k - 1]
+                sub = np.arange(0, prev, b)
+                si, sj = np.meshgrid(sub, sub, indexing="ij")
+                todo = (todo[:, None, :] + np.column_stack([si.ravel(), sj.ravel()])[None]).reshape(-1, 2)
+                todo = todo[(todo[:, 0] < nx) & (todo[:, 1] < ny)]
+            if b == 1:
+                break
+            # the block's centre and how far its cells' centres lie from it
+            centres = np.asarray(origin) + side * (todo + 0.5 * b)
+            reach = 0.5 * (b - 1) * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
+            depth = r - real.clearance_of_points(centres)
+            deep = depth - reach > half
+            shallow = (depth + reach < half) & (depth + reach < r)
+            if deep.any():
+                ar = np.arange(b)
+                ii = np.broadcast_to(todo[deep, 0][:, None, None] + ar[None, :, None], (int(deep.sum()), b, b))
+                jj = np.broadcast_to(todo[deep, 1][:, None, None] + ar[None, None, :], ii.shape)
+                inside = (ii < nx) & (jj < ny)
+                out[ii[inside], jj[inside]] = True
+            todo = todo[~(deep | shallow)]
+        if todo.size:
+            centres = np.asarray(origin) + side * (todo + 0.5)
+            deep_cells = np.zeros(todo.shape[0], dtype=bool)
+            step = 1 << 16  # a batch at a time: the queries' memory stays small
+            for a in range(0, todo.shape[0], step):
+                c = centres[a:a + step]
+                deep_cells[a:a + step] = (disc.obstacle_penetration_max(c) > half) | (disc.domain_excess(c) > half)
+            out[todo[deep_cells, 0], todo[deep_cells, 1]] = True
         return out
 
     def components_ready(self, eps: float) -> bool:
@@ -659,6 +757,53 @@ class CollisionChecker:
                 square=self.clearance_shape == "square", eps=eps,
             )
         return self._regions[eps].separation(np.asarray(start, dtype=float), np.asarray(goal, dtype=float))
+
+    def polygons_clearance(self, polygons: FloatArray) -> FloatArray:
+        """Smallest clearance over every point of each closed polygon (its inside too), exact.
+
+        ``polygons`` shape (K, m, 2): K polygons of m vertices each (any orientation; a footprint
+        posed K times). Returns shape (K,), metres: the smallest :meth:`clearance_of_segments` of
+        its edges, and 0 when an obstacle lies inside it without meeting its outline.
+        """
+        polys = np.ascontiguousarray(polygons, dtype=np.float64)
+        k_n, m = polys.shape[0], polys.shape[1]
+        a = polys.reshape(-1, 2)
+        b = np.roll(polys, -1, axis=1).reshape(-1, 2)
+        out: FloatArray = self.clearance_of_segments(a, b).reshape(k_n, m).min(axis=1)
+        pts, tree = self._pieces()
+        if tree is not None:
+            open_ = out > 0.0
+            if open_.any():
+                held = polygons_hold_points(polys[open_], pts, tree)
+                out[np.flatnonzero(open_)[held]] = 0.0
+        return out
+
+    def polygons_valid(self, polygons: FloatArray) -> BoolArray:
+        """Is every point of each closed polygon (its inside too) valid? Exact, shape (K,).
+
+        ``polygons`` shape (K, m, 2), as :meth:`polygons_clearance`: every edge valid
+        (:meth:`segments_valid`) and no obstacle inside; cheaper than the clearance when only the
+        verdict is needed.
+        """
+        polys = np.ascontiguousarray(polygons, dtype=np.float64)
+        k_n, m = polys.shape[0], polys.shape[1]
+        a = polys.reshape(-1, 2)
+        b = np.roll(polys, -1, axis=1).reshape(-1, 2)
+        out: BoolArray = np.asarray(self.segments_valid(a, b).reshape(k_n, m).all(axis=1), dtype=bool)
+        pts, tree = self._pieces()
+        if tree is not None and out.any():
+            held = polygons_hold_points(polys[out], pts, tree)
+            out[np.flatnonzero(out)[held]] = False
+        return out
+
+    def _pieces(self) -> tuple[FloatArray, Any]:
+        """A point of every obstacle primitive and their KD-tree (None: no primitive), kept."""
+        if self._piece_tree is None:
+            from scipy.spatial import cKDTree
+
+            pts = piece_points(self._world)
+            self._piece_tree = (pts, cKDTree(pts) if pts.shape[0] else None)
+        return self._piece_tree
 
     def convex_pieces(self) -> ConvexPieces:
         """The world as convex pieces and the distances to keep from them (see :class:`ConvexPieces`).
