@@ -72,6 +72,14 @@ fixes their directions) leave in fans blocked before their lengths is
 skipped before any tangent is computed: on the warehouse map that is all but
 2 % of the circles a state's shell reaches.
 
+Dense worlds: a shell keeps its ``SHELL_MAX_CANDIDATES`` cheapest, found by visiting the
+blocks of cells by their bound on ``f`` and bounding the rest by the last kept
+(:func:`~splinepath.planners.exact.candidate_kernels.shell_cheapest`); and in worlds of more
+than ``OCCLUDER_MIN_CIRCLES`` circles without the fans' ray field, the obstacles' convex pieces
+near a state prove its hidden candidates invalid by bins of directions before their tangents
+are computed (:mod:`splinepath.planners.exact.occluders`): 100 000 squares checked 6.9 million
+segments, now 0.1 million.
+
 Cones: a candidate segment's direction differs from its circles' centre line
 by at most ``asin(|delta| / dist)``, so circles (and whole far cells of them)
 outside the directions the state's remaining sector allows for departure, or
@@ -160,6 +168,7 @@ from .free_cells import free_cells, free_cells_ready, linked
 from .kept_graph import RUN_CHUNK, KeptSide, kept_successors
 from .lattice_bound import (DistanceBound, Lattice, detour_ratio, goal_bound, lattice, move_masks, ray_field,
                             widened_bound)
+from .occluders import occluders
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
 
@@ -212,6 +221,10 @@ PROBE_CELLS, BOUND_AFTER = 1 << 16, 100
 #: than this many circles (fewer: the casts cost more than they save; A/B of the search, CPU: the
 #: depot map, 1 651 circles, 0.154 s with them, 0.146 s without; the warehouse, 17 813, 0.84 s, 1.30 s)
 RAY_MIN_CIRCLES = 4096
+#: in worlds of more than this many circles without the fans' ray field, the obstacles' convex pieces
+#: near a state prove its hidden candidates invalid before their tangents are computed
+#: (:mod:`.occluders`)
+OCCLUDER_MIN_CIRCLES = 2048
 #: the filter is used when at least this fraction of the lattice's cells is blocked, the bound
 #: when at least that (maps, mazes: walls); in open worlds they cost more than they save
 FILTER_MIN_BLOCKED, BOUND_MIN_BLOCKED = 0.05, 0.1
@@ -376,6 +389,8 @@ def _prepare(
     ang_tol = 1e-9
     arcs = ArcSamples(checker, strict, circles, step=ARC_STEP, ang_tol=ang_tol)
     graph = TangentGraph(circles, strict, arcs, eps, ang_tol, first_span, VALIDATE_FIRST, VALIDATE_MAX, filtered, rays)
+    if n_c > OCCLUDER_MIN_CIRCLES and not rays[0].size:  # dense worlds, not the maps' (their fans serve)
+        graph.occluders = occluders(checker)
     return graph, bound_for
 
 
