@@ -16,12 +16,10 @@ replanning, a benchmark) reuse its geometry.
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import math
 import weakref
 from collections import OrderedDict
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -41,14 +39,15 @@ from ..geometry.world import (
     corners,
     tangent_circles,
 )
+from .changes import ChangesSince, WorldChange, shape_key
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario, remember_checked
 from .shapes import Shape, as_obstacle
 from .._types import BoolArray, FloatArray, IntArray
 
 
 __all__ = [
-    "Circles", "CollisionChecker", "ConvexPieces", "PreparedWorld", "Proximity", "Separation", "prepare", "scratch_for",
-    "segment_free",
+    "ChangesSince", "Circles", "CollisionChecker", "ConvexPieces", "PreparedWorld", "Proximity", "Separation",
+    "WorldChange", "prepare", "scratch_for", "segment_free",
 ]
 
 
@@ -76,88 +75,6 @@ class Proximity(NamedTuple):
 
 def _as_points(points: Any) -> FloatArray:
     return np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
-
-
-#: no boxes (read-only: the default of every change's ``added``)
-_NO_BOXES: FloatArray = np.zeros((0, 4))
-_NO_BOXES.setflags(write=False)
-
-
-class WorldChange(NamedTuple):
-    """What :meth:`PreparedWorld.update` changed: ``boxes`` (x0, y0, x1, y1), shape (K, 4), of the
-    obstacles removed, replaced and added; ``freed``: some were removed or replaced (free space may
-    have grown: distances may have shrunk), else obstacles were only added; ``added``: the boxes
-    of the obstacles added and of the replacements (the new shapes; shape (A, 4), the last rows of
-    ``boxes``), with their ids."""
-
-    boxes: FloatArray
-    freed: bool
-    added: FloatArray = _NO_BOXES
-    #: the ids of the obstacles removed or moved (their old boxes: the first rows of ``boxes``)
-    removed_ids: tuple[int, ...] = ()
-    #: the ids of the rows of ``added`` (the moved obstacles keep theirs)
-    added_ids: tuple[int, ...] = ()
-    #: those of ``added_ids`` back exactly as they were when removed (same shape, their old id)
-    restored_ids: tuple[int, ...] = ()
-
-
-@dataclass
-class ChangesSince:
-    """What changed since some world, folded from :class:`WorldChange` s (:meth:`fold`): the
-    obstacles added since and still there (id -> box; an obstacle of that world moved counts as
-    removed there and added here), and the boxes of that world's obstacles removed or moved. An
-    obstacle added since and removed again leaves no trace: the world is that world again there."""
-
-    added: dict[int, FloatArray] = field(default_factory=dict)
-    #: the boxes of that world's obstacles removed or moved (id -> box; unnamed ones keyed apart)
-    gone: dict[int, FloatArray] = field(default_factory=dict)
-
-    @property
-    def removed(self) -> list[FloatArray]:
-        """The boxes of that world's obstacles removed or moved."""
-        return list(self.gone.values())
-
-    def fold(self, change: WorldChange) -> None:
-        boxes = np.asarray(change.boxes, dtype=float).reshape(-1, 4)
-        added = np.asarray(change.added, dtype=float).reshape(-1, 4)
-        removed = boxes[: boxes.shape[0] - added.shape[0]]  # the change lists the added last
-        named = len(change.removed_ids) == removed.shape[0] and len(change.added_ids) == added.shape[0]
-        for k, box in enumerate(removed):
-            i = change.removed_ids[k] if named else -next(_UNNAMED)
-            if i in self.added:
-                del self.added[i]
-            else:
-                self.gone[i] = box
-        if change.freed and not removed.shape[0]:  # freed, but no box to say where
-            self.gone[-next(_UNNAMED)] = np.array([-math.inf, -math.inf, math.inf, math.inf])
-        restored = set(change.restored_ids) if named else set()
-        for k, box in enumerate(added):
-            i = change.added_ids[k] if named else -next(_UNNAMED)  # (unnamed: a key of its own)
-            if i in restored and i in self.gone:
-                del self.gone[i]  # back as it was in that world
-            else:
-                self.added[i] = box
-
-    def added_boxes(self) -> FloatArray:
-        """The boxes of the obstacles added since, shape (A, 4)."""
-        return np.asarray(list(self.added.values()), dtype=float).reshape(-1, 4)
-
-    def removed_boxes(self) -> FloatArray:
-        """The boxes of that world's obstacles removed or moved, shape (R, 4)."""
-        return np.asarray(self.removed, dtype=float).reshape(-1, 4)
-
-
-#: keys for added boxes of a change that names no ids (each one new)
-_UNNAMED = itertools.count(1)
-
-
-def _shape_key(ob: Any) -> Any:
-    """A shape as a dictionary key: itself when hashable (equal shapes, equal keys), else its repr."""
-    try:
-        hash(ob)
-        return ob
-    except TypeError:
-        return repr(ob)
 
 
 #: how many removed shapes a prepared world remembers, to give one added again its old id
@@ -274,7 +191,7 @@ class PreparedWorld:
         new_shapes = [as_obstacle(o, len(self._ids) + k) for k, o in enumerate(add)]
         returning: dict[int, int] = {}  # position in new_shapes -> the id it had
         for k, ob in enumerate(new_shapes):
-            back = self._departed.get(_shape_key(ob))
+            back = self._departed.get(shape_key(ob))
             if back is not None and back not in known and back not in returning.values():
                 returning[k] = back
         moved_shapes = {i: as_obstacle(o, i) for i, o in moved.items()}
@@ -325,9 +242,9 @@ class PreparedWorld:
         self.scenario = dataclasses.replace(self.scenario, obstacles=new_tuple)  # (may refuse: nothing changed)
         self._next_id = next_id
         for k in returning:
-            del self._departed[_shape_key(new_shapes[k])]
+            del self._departed[shape_key(new_shapes[k])]
         for i, ob in departing:
-            key = _shape_key(ob)
+            key = shape_key(ob)
             self._departed[key] = i
             self._departed.move_to_end(key)
         while len(self._departed) > KEPT_DEPARTED:
@@ -356,10 +273,10 @@ class PreparedWorld:
 
         have: dict[Any, list[int]] = {}
         for i, ob in zip(self._ids, self.scenario.obstacles):
-            have.setdefault(_shape_key(ob), []).append(i)
+            have.setdefault(shape_key(ob), []).append(i)
         add: list[Shape] = []
         for ob in wanted:
-            ids = have.get(_shape_key(ob))
+            ids = have.get(shape_key(ob))
             if ids:
                 ids.pop()
             else:
