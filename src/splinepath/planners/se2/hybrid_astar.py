@@ -231,12 +231,15 @@ def pose_search(
             return answer(PlannerStatus.INVALID_START, f"the footprint at the start, heading {y0:.4g} rad, comes within "
                                                        f"{c:g} m of an obstacle or the border")
         roots = [(y0, np.zeros((0, 3)))]
-        for sign in (1.0, -1.0):
+        per_bin = max(1, int(math.ceil(dth * rho / d_move)))  # samples of a heading bin's turn
+        for sign in (1.0, -1.0):  # a half turn each way, posed once; the turn is clear up to its first failure
+            ang = y0 + sign * dth * np.arange(1, (bins // 2) * per_bin + 1) / per_bin
+            turn = np.column_stack([np.full(ang.size, s[0]), np.full(ang.size, s[1]), ang])
+            ok = clear(turn)
             for k in range(1, bins // 2 + 1):
-                turn = _turn_poses(s[0], s[1], y0, sign * k * dth, rho, d_move)
-                if not clear(turn).all():
+                if not ok[(k - 1) * per_bin:k * per_bin].all():
                     break
-                roots.append((y0 + sign * k * dth, np.vstack([[s[0], s[1], y0], turn])))
+                roots.append((y0 + sign * k * dth, np.vstack([[s[0], s[1], y0], turn[:k * per_bin]])))
     if not roots:
         return answer(PlannerStatus.INVALID_START, f"the footprint at the start comes within {c:g} m of an obstacle or "
                                                    f"the border at every heading")
@@ -278,13 +281,12 @@ def pose_search(
                                            f"every motion proven clear", poses, expansions, inscribed)
 
     expansions = 0
-    #: the shots that reached the goal: (the pose shot from, its poses, the turn at the goal); each
-    #: waits in the heap at its cost until no open pose is cheaper
-    arrivals: list[tuple[int, FloatArray, FloatArray]] = []
-    best_arrival = math.inf
+    #: the shots that reached the goal: (their cost, the pose shot from, its poses, the turn at the
+    #: goal), each cheaper than the one before; each waits in the heap at its cost
+    arrivals: list[tuple[float, int, FloatArray, FloatArray]] = []
     while heap:
-        if arrivals and best_arrival <= (1.0 + slack) * heap[0][0]:
-            at, shot, end = arrivals[-1]  # no open pose can beat it by more than the slack
+        if arrivals and arrivals[-1][0] <= (1.0 + slack) * heap[0][0]:
+            _, at, shot, end = arrivals[-1]  # no open pose can beat it by more than the slack
             return finish(at, shot, end, expansions)
         _, node = heapq.heappop(heap)
         if node < 0:
@@ -314,10 +316,9 @@ def pose_search(
                     if by != 0.0:
                         end = _turn_poses(g[0], g[1], float(shot[-1, 2]), by, rho, d_move)
                         turn_ok = bool(clear(end).all())
-                if turn_ok and cost[node] + arc < best_arrival:
-                    best_arrival = cost[node] + arc
-                    arrivals.append((node, shot, end))
-                    heapq.heappush(heap, (best_arrival, -len(arrivals)))
+                if turn_ok and cost[node] + arc < (arrivals[-1][0] if arrivals else math.inf):
+                    arrivals.append((cost[node] + arc, node, shot, end))
+                    heapq.heappush(heap, (cost[node] + arc, -len(arrivals)))
         # the moves: those into cells not yet reached more cheaply, checked in one batch
         g_new = cost[node] + step
         tips = _arc_poses(x, y, th, kappas, np.full(kappas.size, step), 1)[:, 0]

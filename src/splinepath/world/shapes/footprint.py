@@ -20,6 +20,11 @@ from .polygon import _open_ring, _ring_problem
 from .values import point_list
 
 
+def _signed_area(xy: FloatArray) -> float:
+    """The shoelace area of a ring (n, 2), > 0 counter-clockwise."""
+    return 0.5 * float(np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1]))
+
+
 @dataclass(frozen=True)
 class Footprint:
     """A simple polygon in the robot's frame (metres), counter-clockwise once built."""
@@ -31,9 +36,7 @@ class Footprint:
         problem = _ring_problem(verts)
         if problem:
             raise ScenarioError(f"footprint {problem}")
-        xy = np.asarray(verts, dtype=float)
-        area2 = float(np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1]))
-        if area2 < 0.0:
+        if _signed_area(np.asarray(verts, dtype=float)) < 0.0:
             verts = verts[::-1]
         object.__setattr__(self, "vertices", verts)
 
@@ -73,8 +76,8 @@ class Footprint:
 
     @property
     def area(self) -> float:
-        xy = self.points
-        return 0.5 * float(np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1]))
+        """The footprint's area, square metres."""
+        return _signed_area(self.points)
 
     def posed(self, x: Any, y: Any, yaw: Any) -> FloatArray:
         """The footprint at poses ``(x[k], y[k], yaw[k])`` in the world, shape (K, n, 2)."""
