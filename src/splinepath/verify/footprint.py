@@ -175,10 +175,23 @@ def _swept_polygons(fp: Footprint, pa: FloatArray, pb: FloatArray, yaw: FloatArr
     return out
 
 
-def _region_clearance(checker: CollisionChecker, polys: FloatArray) -> FloatArray:
-    """The smallest exact clearance over the union of each row's polygons, shape (K,)."""
-    k_n, g = polys.shape[0], polys.shape[1]
-    out: FloatArray = checker.polygons_clearance(polys.reshape(k_n * g, *polys.shape[2:])).reshape(k_n, g).min(axis=1)
+def _region_clearance(checker: CollisionChecker, fp: Footprint, pa: FloatArray, pb: FloatArray,
+                      yaw: FloatArray) -> FloatArray:
+    """Per interval, the smallest exact clearance over ``F ⊕ S``: the footprint at ``yaw`` swept
+    along the chord ``pa pb``, shape (K,). Its outline lies on the edges of both end copies and the
+    vertices' traces (each asked once); an obstacle wholly inside lies inside one of its polygons."""
+    fa = fp.posed(pa[:, 0], pa[:, 1], yaw)  # (K, n, 2)
+    fb = fp.posed(pb[:, 0], pb[:, 1], yaw)
+    k_n, n = fa.shape[0], fa.shape[1]
+    nxt = np.roll(np.arange(n), -1)
+    starts = np.concatenate([fa, fb, fa], axis=1).reshape(-1, 2)
+    ends = np.concatenate([fa[:, nxt], fb[:, nxt], fb], axis=1).reshape(-1, 2)
+    out: FloatArray = checker.clearance_of_segments(starts, ends).reshape(k_n, 3 * n).min(axis=1)
+    ask = np.flatnonzero(out > 0.0)
+    if ask.size:
+        polys = _swept_polygons(fp, pa[ask], pb[ask], yaw[ask])
+        held = checker.polygons_holding(polys.reshape(-1, *polys.shape[2:])).reshape(ask.size, -1).any(axis=1)
+        out[ask[held]] = 0.0
     return out
 
 
@@ -296,7 +309,7 @@ def certify_footprint(
         dtheta = np.where(vmin > 0.0, np.minimum(half * rate, 2.0), 2.0)
         delta = (iv.hi - iv.lo) ** 2 / 8.0 * np.hypot(*amax.T) + rho * dtheta
         yaw_m = np.arctan2(v_m[:, 1], v_m[:, 0])
-        region = _region_clearance(checker, _swept_polygons(fp, p_lo, p_hi, yaw_m))
+        region = _region_clearance(checker, fp, p_lo, p_hi, yaw_m)
         # -- the turns' intervals
         where = np.array([turns[k][1] for k in turn_idx], dtype=float).reshape(-1, 2)
         t_mid = 0.5 * (turn_lo + turn_hi)

@@ -341,6 +341,13 @@ def _buried(real: CollisionChecker, circ: Circles, clearance: float) -> BoolArra
     return out
 
 
+def _polygon_edges(polygons: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Polygons (K, m, 2) as a contiguous array and their K * m edges' ends ``a``, ``b`` (each
+    (K * m, 2), polygon by polygon)."""
+    polys = np.ascontiguousarray(polygons, dtype=np.float64)
+    return polys, polys.reshape(-1, 2), np.roll(polys, -1, axis=1).reshape(-1, 2)
+
+
 class CollisionChecker:
     """Batched validity, clearance and signed-distance queries for one world and clearance.
 
@@ -682,17 +689,9 @@ class CollisionChecker:
         posed K times). Returns shape (K,), metres: the smallest :meth:`clearance_of_segments` of
         its edges, and 0 when an obstacle lies inside it without meeting its outline.
         """
-        polys = np.ascontiguousarray(polygons, dtype=np.float64)
-        k_n, m = polys.shape[0], polys.shape[1]
-        a = polys.reshape(-1, 2)
-        b = np.roll(polys, -1, axis=1).reshape(-1, 2)
-        out: FloatArray = self.clearance_of_segments(a, b).reshape(k_n, m).min(axis=1)
-        pts, tree = self._pieces()
-        if tree is not None:
-            open_ = out > 0.0
-            if open_.any():
-                held = polygons_hold_points(polys[open_], pts, tree)
-                out[np.flatnonzero(open_)[held]] = 0.0
+        polys, a, b = _polygon_edges(polygons)
+        out: FloatArray = self.clearance_of_segments(a, b).reshape(polys.shape[:2]).min(axis=1)
+        out[self._holding(polys, out > 0.0)] = 0.0
         return out
 
     def polygons_valid(self, polygons: FloatArray) -> BoolArray:
@@ -702,15 +701,26 @@ class CollisionChecker:
         (:meth:`segments_valid`) and no obstacle inside; cheaper than the clearance when only the
         verdict is needed.
         """
+        polys, a, b = _polygon_edges(polygons)
+        out: BoolArray = np.asarray(self.segments_valid(a, b).reshape(polys.shape[:2]).all(axis=1), dtype=bool)
+        out[self._holding(polys, out)] = False
+        return out
+
+    def polygons_holding(self, polygons: FloatArray) -> BoolArray:
+        """Does a point of an obstacle lie inside each closed polygon (K, m, 2)? The test beside
+        the edges' that :meth:`polygons_clearance` makes: an obstacle wholly inside one meets no
+        edge. Shape (K,)."""
         polys = np.ascontiguousarray(polygons, dtype=np.float64)
-        k_n, m = polys.shape[0], polys.shape[1]
-        a = polys.reshape(-1, 2)
-        b = np.roll(polys, -1, axis=1).reshape(-1, 2)
-        out: BoolArray = np.asarray(self.segments_valid(a, b).reshape(k_n, m).all(axis=1), dtype=bool)
+        out = np.zeros(polys.shape[0], dtype=bool)
+        out[self._holding(polys, np.ones(polys.shape[0], dtype=bool))] = True
+        return out
+
+    def _holding(self, polys: FloatArray, ask: BoolArray) -> IntArray:
+        """Indices of the polygons ``polys[ask]`` that hold a point of an obstacle primitive."""
         pts, tree = self._pieces()
-        if tree is not None and out.any():
-            held = polygons_hold_points(polys[out], pts, tree)
-            out[np.flatnonzero(out)[held]] = False
+        if tree is None or not ask.any():
+            return np.zeros(0, dtype=np.int64)
+        out: IntArray = np.flatnonzero(ask)[polygons_hold_points(polys[ask], pts, tree)]
         return out
 
     def _pieces(self) -> tuple[FloatArray, Any]:
