@@ -23,8 +23,10 @@ On a parameter interval ``[a, b]`` of a cubic piece, with ``m`` its middle:
 
 ``F ⊕ S`` is the union of the footprint at both ends and the parallelograms its edges sweep
 (any simple polygon: a point of ``F ⊕ S`` in neither end copy lies on an edge's sweep). Its
-clearance is computed exactly by the checker (:meth:`~splinepath.world.collision.CollisionChecker.polygons_clearance`:
-every edge's exact segment clearance, and 0 when an obstacle lies inside), and clearance is
+clearance is computed exactly by the checker: its outline lies on the end copies' edges and the
+vertices' traces (each segment's exact clearance, asked once), and it is 0 when an obstacle lies
+inside one of its polygons
+(:meth:`~splinepath.world.collision.CollisionChecker.polygons_holding`); clearance is
 1-Lipschitz, so every point of the swept area keeps at least ``clearance(F ⊕ S) - delta``. An
 interval whose bound exceeds the required clearance is proven; the footprint at an interval's
 end, at its true heading, that does not keep it is a witness of collision; every other interval
