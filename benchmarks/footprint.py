@@ -46,7 +46,7 @@ from splinepath.planners.exact.visibility import tangent_search  # noqa: E402
 from splinepath.planners.se2.hybrid_astar import pose_search  # noqa: E402
 from splinepath.verify.footprint import certify_footprint, curve_heading  # noqa: E402
 from splinepath.world.collision import CollisionChecker, prepare  # noqa: E402
-from splinepath.world.shapes.footprint import Footprint  # noqa: E402
+from splinepath.motion.footprint import Footprint  # noqa: E402
 from test_pose_search import aisle, slot, two_routes  # noqa: E402
 
 RECT = [[0.45, 0.25], [-0.45, 0.25], [-0.45, -0.25], [0.45, -0.25]]

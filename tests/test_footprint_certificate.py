@@ -16,7 +16,7 @@ from splinepath.errors import ScenarioError
 from splinepath.verify.certificate import CertificateStatus
 from splinepath.verify.footprint import certify_footprint, curve_heading
 from splinepath.world.collision import CollisionChecker
-from splinepath.world.shapes.footprint import Footprint
+from splinepath.motion.footprint import Footprint
 
 RECT = [[0.45, 0.25], [-0.45, 0.25], [-0.45, -0.25], [0.45, -0.25]]
 #: a concave footprint: a U open to the front (a tug's fork)

@@ -15,7 +15,7 @@ from splinepath.planners.exact.visibility import tangent_search
 from splinepath.planners.se2.hybrid_astar import PoseSearch, pose_search
 from splinepath.verify.footprint import certify_footprint
 from splinepath.world.collision import CollisionChecker
-from splinepath.world.shapes.footprint import Footprint
+from splinepath.motion.footprint import Footprint
 
 RECT = [[0.45, 0.25], [-0.45, 0.25], [-0.45, -0.25], [0.45, -0.25]]  # 0.9 x 0.5 m
 

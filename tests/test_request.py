@@ -26,6 +26,7 @@ VALUES: dict[str, Any] = {
     "min_turn_radius": 0.05, "track_width": 0.2, "wheel_v_max": 0.6, "wheel_a_max": 3.0, "start_speed": 0.1,
     "end_speed": 0.1, "padding": 0.01, "clearance_shape": "square", "start_yaw": 0.3, "goal_yaw": -0.2, "mass": 2.0,
     "rolling_resistance": 0.02, "efficiency": 0.7, "regeneration": True,
+    "footprint": [[0.05, 0.03], [-0.05, 0.03], [-0.05, -0.03], [0.05, -0.03]],
 }
 NEEDS: dict[str, dict[str, Any]] = {"wheel_v_max": {"track_width": 0.2}, "wheel_a_max": {"track_width": 0.2}}
 

@@ -32,7 +32,7 @@ from .errors import (
 if TYPE_CHECKING:
     from .verify.certificate import Certificate, CertificateStatus, certify
     from .verify.footprint import FootprintCertificate, certify_footprint
-    from .world.shapes.footprint import Footprint
+    from .motion.footprint import Footprint
     from .world.collision import CollisionChecker, PreparedWorld, prepare
     from .io.files import load_scenario, result_to_dict, write_result
     from .planners.exact.optimum import OptimalPath, shortest_path
@@ -58,7 +58,7 @@ _LAZY = {
     "certify": "verify.certificate",
     "certify_footprint": "verify.footprint",
     "FootprintCertificate": "verify.footprint",
-    "Footprint": "world.shapes.footprint",
+    "Footprint": "motion.footprint",
     "CollisionChecker": "world.collision",
     "PreparedWorld": "world.collision",
     "prepare": "world.collision",

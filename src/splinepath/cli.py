@@ -289,7 +289,7 @@ def _robot_parameters() -> list[inspect.Parameter]:
         if spec.rule == "bool":
             names = [f"{flag}/--no-{name.replace('_', '-')}"]
             kind = Optional[bool]
-        elif spec.rule == "choice":
+        elif spec.rule in ("choice", "polygon"):
             kind = Optional[str]
         else:
             kind = Optional[float]

@@ -33,6 +33,9 @@ from .verify.metrics import path_metrics
 from .world.collision import CollisionChecker, PreparedWorld
 from .world.scenario import CLEARANCE_SHAPES, Scenario
 
+#: a footprint's dense path: no point of the footprint moves more than this between two samples, metres
+FOOTPRINT_STEP = 0.01
+
 if TYPE_CHECKING:
     from .motion.energy import Energy
     from .motion.trajectory import Trajectory
@@ -267,7 +270,8 @@ def _plan(scenario: Scenario, request: PlanRequest, world: PreparedWorld | None)
     out = method_info(request.method).load()(MethodInput(scenario, checker, request.robot, request.settings, rng))
     spline, cert = out.spline, out.certificate
     t_measure = 0.0
-    if cert.status is CertificateStatus.COLLISION:
+    foot = out.footprint
+    if cert.status is CertificateStatus.COLLISION and foot is None:
         # the one figure of a collision (the warning, the JSON, as 'splinepath check' finds it): the
         # curve's deepest point and its signed clearance, measured on the continuous curve
         cert, t_measure = timed(measure_collision, spline, checker, cert)
@@ -278,7 +282,13 @@ def _plan(scenario: Scenario, request: PlanRequest, world: PreparedWorld | None)
     if cert.collision_free:
         spare = cert.min_clearance_lower - cert.required_clearance
         sag = max(min(0.05 * spare, sag), 1e-9 * scenario.diagonal)
-    dense = spline.dense(max_gap=1e-3 * scenario.diagonal, max_sag=sag)
+    if foot is None:
+        dense = spline.dense(max_gap=1e-3 * scenario.diagonal, max_sag=sag)
+    else:  # no footprint point moves more than 1 cm between two samples
+        from .verify.footprint import footprint_params
+
+        dense = spline(footprint_params(spline, foot.footprint, max_move=min(FOOTPRINT_STEP, 1e-3 * scenario.diagonal),
+                                        max_sag=sag))
     if checker.clearance_shape == "disc":
         metrics = path_metrics(spline, checker, min_clearance=cert.min_clearance, proven_clear=cert.collision_free)
     else:
@@ -326,6 +336,7 @@ def _plan(scenario: Scenario, request: PlanRequest, world: PreparedWorld | None)
         preference=preference,
         cost=out.cost,
         profile=profile,
+        footprint=foot,
     )
 
 

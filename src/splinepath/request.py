@@ -104,8 +104,9 @@ class PlanRequest:
     def groups(self) -> dict[str, dict[str, Any]]:
         """Every field by group: the robot's (``robot``, ``drive``), then the method's (``front_end``, ...)."""
         out: dict[str, dict[str, Any]] = {g: {} for g in ROBOT_GROUPS}
+        robot = self.robot.to_dict()
         for name, spec in ROBOT_FIELDS.items():
-            out[spec.group][name] = getattr(self.robot, name)
+            out[spec.group][name] = robot[name]
         out.update(grouped(self.settings))
         return out
 
@@ -150,6 +151,12 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _shown(value: Any) -> str:
+    """A value as a note shows it (a footprint as its ``[[x, y], ...]``)."""
+    vertices = getattr(value, "vertices", None)
+    return repr([list(v) for v in vertices]) if vertices is not None else repr(value)
+
+
 def _robot_value(name: str, given: str, value: Any) -> Any:
     """A robot field's value as the model takes it, or an error naming the field as the caller spelled it."""
     spec = ROBOT_FIELDS[name]
@@ -170,6 +177,11 @@ def _robot_value(name: str, given: str, value: Any) -> Any:
         if not isinstance(value, bool):
             raise SettingsError(f"{given} must be true or false, got {short_repr(value)}")
         return value
+    if spec.rule == "polygon":
+        try:
+            return check_field(name, value)
+        except MotionError as exc:
+            raise SettingsError(str(exc).replace(f"robot {name}", given, 1)) from None
     unit = f" of {spec.unit}" if spec.unit else ""
     if not is_real(value):
         raise InputTypeError(f"{given} must be a number{unit}, got {short_repr(value)} of type {type_name(value)}")
@@ -259,7 +271,7 @@ def build_request(
             value = _robot_value(name, given, value) if name in ROBOT_FIELDS else _plain(value)
             target = robot if name in ROBOT_FIELDS else settings
             if name in target and sources.get(name) not in (None, label) and target[name] != value:
-                notes.append(f"{name}: the {label}'s {value!r} over the {sources[name]}'s {target[name]!r}")
+                notes.append(f"{name}: the {label}'s {_shown(value)} over the {sources[name]}'s {_shown(target[name])}")
             target[name] = value
             sources[name] = label
         if unknown:

@@ -26,7 +26,9 @@ if TYPE_CHECKING:
     from .verify.clearance import ClearanceProfile
     from .verify.cost import CostIntegral
     from .verify.curvature import CurvatureCertificate
+    from .verify.footprint import FootprintCertificate
     from .verify.metrics import PathMetrics
+    from .motion.footprint import Footprint
     from .world.collision import CollisionChecker
     from .world.scenario import Scenario
 
@@ -207,6 +209,42 @@ class CostmapCost:
 
 
 @dataclass(frozen=True)
+class FootprintMotion:
+    """A polygon footprint's plan (:mod:`splinepath.methods.certified.footprint_plan`): the robot
+    drives the curve forward, heading its tangent, turning in place at the ends.
+
+    Attributes
+    ----------
+    footprint : Footprint
+    start_yaw, goal_yaw : float or None, radians
+        The headings turned from at the start and to at the goal, in place (None: the curve's own).
+    certificate : FootprintCertificate
+        The swept-area certificate of the whole motion, turns included
+        (:func:`~splinepath.verify.footprint.certify_footprint`).
+    route : {"covering_disc", "pose_search"}
+        Where the curve came from: the exact shortest path of the disc that covers the footprint
+        (any heading is then clear), or the search over poses (x, y, heading).
+    inscribed_length : float, metres
+        The exact shortest length of the disc inscribed in the footprint: a lower bound on any
+        path of the body.
+    covering_length : float, metres
+        The exact shortest length of the covering disc (inf: it has no path, or does not fit at an end).
+    search : dict
+        The search over poses when it ran: ``status``, ``reason``, ``expansions``, ``resolution``
+        ``[dxy m, dtheta rad]``, ``length``, ``time_s``; empty when it did not.
+    """
+
+    footprint: Footprint
+    start_yaw: float | None
+    goal_yaw: float | None
+    certificate: FootprintCertificate
+    route: str
+    inscribed_length: float
+    covering_length: float
+    search: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
 class PlanResult:
     """Every stage's output of one :func:`splinepath.plan` run.
 
@@ -267,6 +305,9 @@ class PlanResult:
     profile : ClearanceProfile or None
         The clearance profile, when the plan computed it (with a preferred clearance); read
         :attr:`clearance_profile`, which computes it otherwise (once).
+    footprint : FootprintMotion or None
+        A polygon robot's motion and its swept-area certificate; ``certificate`` is then that
+        certificate's summary (its witness the footprint's point nearest the obstacle).
     """
 
     scenario: Scenario
@@ -297,6 +338,7 @@ class PlanResult:
     preference: PreferredClearance | None = None
     cost: CostmapCost | None = None
     profile: ClearanceProfile | None = field(default=None, repr=False, compare=False)
+    footprint: FootprintMotion | None = None
 
     @property
     def clearance_profile(self) -> ClearanceProfile:

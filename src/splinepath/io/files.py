@@ -64,6 +64,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import os
 import stat
 from pathlib import Path
@@ -291,7 +292,10 @@ def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
     }
     if result.request is not None:
         out["request"] = result.request.to_dict()
-    out["clearance_profile"] = result.clearance_profile.to_dict()
+    if result.footprint is None:  # a footprint's clearance is its certificate's, not the path point's
+        out["clearance_profile"] = result.clearance_profile.to_dict()
+    else:
+        out["footprint"] = footprint_dict(result)
     if result.preference is not None:
         out["preference"] = result.preference.to_dict()
     if result.cost is not None:
@@ -322,9 +326,57 @@ def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
         if result.energy is not None:
             out["energy"] = {"drive": dataclasses.asdict(result.trajectory.robot.drive),
                              **dataclasses.asdict(result.energy)}
+    if result.footprint is not None:  # the motion's poses, the turns in place included
+        out["poses"] = out["footprint"].pop("poses")
     if result.motion_warning is not None:
         out["motion_warning"] = result.motion_warning
     return out
+
+
+#: a footprint plan's ``poses``: at most this far apart along the curve, and in the turns in place
+#: no footprint point moves farther between two, metres
+POSE_STEP = 0.05
+
+
+def footprint_dict(result: PlanResult) -> dict[str, Any]:
+    """The JSON ``"footprint"`` of a polygon robot's plan: the footprint, the headings turned from
+    and to in place, the route, the discs' lengths, the search's record, the swept-area
+    certificate whole (its witness: pose, footprint point, obstacle) and ``poses`` ``[x, y, yaw]``
+    (moved to the top level: an in-place turn is a run of poses at one point)."""
+    from ..verify.footprint import motion_poses
+
+    foot = result.footprint
+    assert foot is not None
+    cert = foot.certificate
+    w = cert.witness
+    rho = foot.footprint.radius
+    poses = motion_poses(result.spline, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw,
+                         params=result.spline.sample_by_length(POSE_STEP).param, turn_step=POSE_STEP / max(rho, 1e-9))
+    return {
+        "vertices": [list(v) for v in foot.footprint.vertices],
+        "radius": rho,
+        "inscribed_radius": foot.footprint.inscribed_radius,
+        "start_yaw": foot.start_yaw,
+        "goal_yaw": foot.goal_yaw,
+        "route": foot.route,
+        "inscribed_length": _finite(foot.inscribed_length),
+        "covering_length": _finite(foot.covering_length),
+        "search": dict(foot.search),
+        "certificate": {
+            "status": cert.status.value,
+            "required_clearance": cert.required_clearance,
+            "min_clearance": cert.min_clearance,
+            "min_clearance_lower": cert.min_clearance_lower,
+            "witness": None if w is None else dataclasses.asdict(w),
+            "n_intervals": cert.n_intervals,
+            "tol": cert.tol,
+        },
+        "poses": [[float(x), float(y), float(t)] for x, y, t in poses],
+    }
+
+
+def _finite(v: float) -> float | None:
+    return float(v) if math.isfinite(v) else None
 
 
 def write_result(result: PlanResult, path: str | Path, *, rate: float = 50.0) -> None:

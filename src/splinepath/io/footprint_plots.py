@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..world.scenario import Scenario
-from ..world.shapes.footprint import Footprint
+from ..motion.footprint import Footprint
 from .._types import FloatArray
 from .plotting import draw_geometry, plot_scenario
 

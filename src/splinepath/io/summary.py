@@ -27,7 +27,18 @@ def plan_summary(result: PlanResult) -> str:
         )
     else:
         fe = result.front_end
-        if fe.tangent is not None:  # an exact front-end: its length is the shortest path's
+        foot = result.footprint
+        if foot is not None:  # a footprint: the inscribed disc's shortest length bounds any path of the body
+            route = "the covering disc's route" if foot.route == "covering_disc" else "the search over poses"
+            ratio = (f" = {lengths['spline'] / foot.inscribed_length:.5f} x the inscribed disc's shortest path "
+                     f"({foot.inscribed_length:.4f} m, a lower bound), by {route}; the swept area "
+                     f"{foot.certificate.status.value}")
+            if foot.certificate.witness is not None:
+                w = foot.certificate.witness
+                ratio += (f" (the footprint at ({w.x:.4g}, {w.y:.4g}, yaw {w.yaw:.3g} rad) meets "
+                          f"{'the border' if w.obstacle < 0 else f'obstacle {w.obstacle}'} at ({w.point[0]:.4g}, "
+                          f"{w.point[1]:.4g}))")
+        elif fe.tangent is not None:  # an exact front-end: its length is the shortest path's
             ratio = f" = {lengths['spline'] / fe.length:.5f} x the shortest path ({fe.length:.4f} m)"
             allow = float(fe.info.get("allowance", 0.0))
             # the allowance bounds curves that turn no tighter than its radius: said only for those

@@ -30,7 +30,7 @@ if TYPE_CHECKING:
     from ..curves.spline import PathSpline
     from ..motion.robot import RobotModel
     from ..planners.sampling.rrt_star import RRTStarResult
-    from ..results import CostmapCost, FrontEnd, OptimizeResult, PreferredClearance
+    from ..results import CostmapCost, FootprintMotion, FrontEnd, OptimizeResult, PreferredClearance
     from ..verify.certificate import Certificate
     from ..verify.curvature import CurvatureCertificate
     from ..world.collision import CollisionChecker
@@ -92,6 +92,8 @@ class MethodOutput:
         What a preferred clearance asked for and got (the certified method's, when asked).
     cost : CostmapCost or None
         What a costmap's soft cost asked for and got (the certified method's, when asked).
+    footprint : FootprintMotion or None
+        A polygon robot's motion and its swept-area certificate (the certified method's).
     """
 
     front_end: FrontEnd
@@ -106,6 +108,7 @@ class MethodOutput:
     timings: Mapping[str, float]
     preference: PreferredClearance | None = None
     cost: CostmapCost | None = None
+    footprint: FootprintMotion | None = None
 
 
 #: a method's runner: its stages, from the input to the record

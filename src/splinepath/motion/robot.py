@@ -13,9 +13,12 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import MotionError
+
+if TYPE_CHECKING:
+    from .footprint import Footprint
 
 
 @dataclass(frozen=True)
@@ -26,7 +29,7 @@ class RobotField:
     ----------
     unit : str
         ``"m"``, ``"m/s"``, ... (``""`` for a choice or a switch).
-    rule : {"> 0", ">= 0", "angle", "(0, 1]", "choice", "bool"}
+    rule : {"> 0", ">= 0", "angle", "(0, 1]", "choice", "bool", "polygon"}
         What a value must be.
     group : {"robot", "drive"}
         ``robot``: what the path must respect (shape, turning, end headings);
@@ -53,6 +56,9 @@ ROBOT_FIELDS: dict[str, RobotField] = {
     "alpha_max": RobotField("rad/s^2", "> 0", "drive", "yaw acceleration limit (speed dependent: TOPP-RA)"),
     "radius": RobotField("m", ">= 0", "robot",
                          "the robot is a disc of this radius, kept from obstacles and the border (0: a point)"),
+    "footprint": RobotField("m", "polygon", "robot",
+                            "the robot's outline, a simple polygon [[x, y], ...] in its frame (x forward; Nav2's "
+                            "footprint): its whole swept area is kept from obstacles and the border"),
     "min_turn_radius": RobotField("m", ">= 0", "robot",
                                   "tightest turn: curvature <= 1/R proven on the whole curve (0: none)"),
     "track_width": RobotField("m", "> 0", "drive", "distance between the wheels of a differential drive"),
@@ -89,6 +95,15 @@ def check_field(name: str, value: object) -> object:
     """``value`` as the field ``name`` of :data:`ROBOT_FIELDS` takes it (a Python float, str or bool), or a
     MotionError naming it."""
     spec = ROBOT_FIELDS[name]
+    if spec.rule == "polygon":
+        from ..errors import ScenarioError
+        from .footprint import Footprint  # (numpy: only when a footprint is given)
+
+        try:
+            return Footprint.parse(value)
+        except (ScenarioError, TypeError, ValueError) as exc:
+            text = str(exc)
+            raise MotionError(text if text.startswith(f"robot {name}") else f"robot {text}") from None
     if spec.rule == "bool":
         if not isinstance(value, bool) and not _numpy_bool(value):
             raise MotionError(f"robot {name} must be true or false, got {value!r}")
@@ -173,6 +188,14 @@ class RobotModel:
     radius : float, m
         The robot is a disc of this radius: the Euclidean clearance kept from
         obstacles and the border. 0 (default) is a point robot.
+    footprint : Footprint, optional
+        The robot's outline (:class:`~splinepath.motion.footprint.Footprint`;
+        given as ``[[x, y], ...]`` or Nav2's string form): a simple polygon in
+        the robot's frame, x forward, the origin the point the path follows.
+        The robot drives forward heading the curve's tangent, turning in
+        place at the ends to ``start_yaw`` / ``goal_yaw``; every point of it,
+        over the whole motion, keeps ``padding`` from obstacles and the border.
+        Not with ``radius`` (one shape), nor with ``clearance_shape="square"``.
     min_turn_radius : float, m, optional
         Tightest turn the robot can make, ``|kappa| <= 1 / min_turn_radius``:
         proven on the plan's whole curve (0 or None: no bound).
@@ -187,7 +210,8 @@ class RobotModel:
     start_speed, end_speed : float, m/s
         Speed at the start and at the goal, default 0.
     padding : float, m
-        Safety margin added to ``radius``: the clearance kept is their sum.
+        Safety margin added to ``radius``: the clearance kept is their sum
+        (with a footprint: what every point of the footprint keeps).
     clearance_shape : {"disc", "square"}
         How the clearance is kept: ``"disc"`` (default) the Euclidean distance
         from everything; ``"square"`` rectangles grown into larger rectangles,
@@ -204,6 +228,7 @@ class RobotModel:
     omega_max: float | None = None
     alpha_max: float | None = None
     radius: float = 0.0
+    footprint: Footprint | None = None
     min_turn_radius: float | None = None
     track_width: float | None = None
     wheel_v_max: float | None = None
@@ -224,6 +249,14 @@ class RobotModel:
             value = getattr(self, f.name)
             if value is not None:
                 object.__setattr__(self, f.name, check_field(f.name, value))
+        if self.footprint is not None:
+            if self.radius > 0:
+                raise MotionError(
+                    f"a robot is a disc (radius) or a polygon (footprint), not both: the footprint already gives its "
+                    f"shape (its covering disc's radius is {self.footprint.radius:.4g} m); give padding for a margin")
+            if self.clearance_shape != "disc":
+                raise MotionError("a footprint keeps the Euclidean clearance (padding) from obstacles: "
+                                  "clearance_shape 'square' is a disc robot's grid inflation")
         if (self.wheel_v_max is not None or self.wheel_a_max is not None) and self.track_width is None:
             raise MotionError("robot wheel limits need a track_width (distance between the wheels, m)")
         for name in ("start_speed", "end_speed"):
@@ -262,8 +295,12 @@ class RobotModel:
         return any(getattr(self, name) is not None for name in DRIVE_FIELDS)
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``robot:`` mapping of this model (None for an unlimited limit or a field not given)."""
-        return dataclasses.asdict(self)
+        """The ``robot:`` mapping of this model (None for an unlimited limit or a field not given; the
+        footprint as ``[[x, y], ...]``, counter-clockwise)."""
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        if self.footprint is not None:
+            out["footprint"] = [list(v) for v in self.footprint.vertices]
+        return out
 
     def replace(self, **changes: Any) -> RobotModel:
         """A copy with some fields changed (checked again)."""

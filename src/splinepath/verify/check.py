@@ -480,7 +480,8 @@ def check_result(
     footprint : list of [x, y] or Nav2's string form, optional
         A robot footprint (robot frame): its area swept along the curve, heading the tangent, is
         checked too (:func:`~splinepath.verify.check_footprint.check_swept_footprint`), with the
-        in-place turns from ``start_yaw`` and to ``goal_yaw`` (radians) when given.
+        in-place turns from ``start_yaw`` and to ``goal_yaw`` (radians) when given. Default: the
+        footprint and headings of the result's own request (a plan for a footprint), if any.
 
     Raises
     ------
@@ -520,8 +521,14 @@ def check_result(
         problems.append(f"the dense path {word} an obstacle or leaves the domain near ({dense_bad[0]:.6g}, {dense_bad[1]:.6g})")
         violation = violation or dense_bad
     swept = None
+    if footprint is None:  # a footprint plan's own footprint and headings, from its request
+        robot = result.get("request", {}).get("robot", {}) if isinstance(result.get("request"), Mapping) else {}
+        if isinstance(robot, Mapping) and robot.get("footprint") is not None:
+            footprint = robot["footprint"]
+            start_yaw = robot.get("start_yaw") if start_yaw is None else start_yaw
+            goal_yaw = robot.get("goal_yaw") if goal_yaw is None else goal_yaw
     if footprint is not None:
-        from ..world.shapes.footprint import Footprint
+        from ..motion.footprint import Footprint
         from .check_footprint import check_swept_footprint
 
         swept = check_swept_footprint(world, dist, spline, params, Footprint.parse(footprint).points,

@@ -47,11 +47,12 @@ from typing import Any
 import numpy as np
 
 from ..world.collision import CollisionChecker
-from ..world.shapes.footprint import Footprint
+from ..motion.footprint import Footprint
 from .._types import FloatArray
 from .certificate import CertificateStatus, CubicCurve, Intervals, first_intervals, halved
 
-__all__ = ["FootprintCertificate", "FootprintWitness", "certify_footprint", "curve_heading", "motion_poses"]
+__all__ = ["FootprintCertificate", "FootprintWitness", "certify_footprint", "curve_heading", "footprint_params",
+           "motion_poses"]
 
 
 @dataclass(frozen=True)
@@ -122,27 +123,68 @@ def curve_heading(curve: CubicCurve, s: Any) -> FloatArray:
 
 
 def motion_poses(curve: Any, *, start_yaw: float | None = None, goal_yaw: float | None = None,
-                 step: float = 0.01) -> FloatArray:
+                 step: float = 0.01, params: Any = None, turn_step: float | None = None) -> FloatArray:
     """The motion :func:`certify_footprint` proves, as poses ``(x, y, yaw)`` (K, 3): the turn in
-    place from ``start_yaw``, the curve heading its tangent, the turn to ``goal_yaw``, about
-    ``step`` metres (or radians) apart; for figures and files."""
+    place from ``start_yaw``, the curve heading its tangent, the turn to ``goal_yaw``; for figures
+    and files. The curve at ``params`` (default: about ``step`` apart), the turns every
+    ``turn_step`` radians at most (default ``step``); an in-place turn is a run of poses at one point."""
     t = np.asarray(curve.breakpoints, dtype=float)
-    n = max(2, int(np.ceil(float(curve.length()) / step)) + 1) if hasattr(curve, "length") else 2001
-    s = np.linspace(t[0], t[-1], n)
+    if params is None:
+        n = max(2, int(np.ceil(float(curve.length()) / step)) + 1) if hasattr(curve, "length") else 2001
+        s = np.linspace(t[0], t[-1], n)
+    else:
+        s = np.asarray(params, dtype=float)
     xy = np.asarray(curve(s), dtype=float)
     yaw = curve_heading(curve, s)
     rows = [np.column_stack([xy, yaw])]
+    ang_step = step if turn_step is None else float(turn_step)
     for at, fr, to, first in ((0, start_yaw, yaw[0], True), (-1, yaw[-1], goal_yaw, False)):
         if fr is None or to is None:
             continue
         by = _turn_delta(float(fr), float(to))
-        k = max(2, int(np.ceil(abs(by) / step)) + 1)
+        k = max(2, int(np.ceil(abs(by) / ang_step)) + 1)
         turn = np.column_stack([np.repeat(xy[at][None], k, axis=0), float(fr) + by * np.linspace(0.0, 1.0, k)])
         if first:
             rows.insert(0, turn[:-1])
         else:
             rows.append(turn[1:])
     return np.vstack(rows)
+
+
+def footprint_params(curve: CubicCurve, footprint: Any, *, max_move: float = 0.01,
+                     max_sag: float | None = None, max_rounds: int = 30) -> FloatArray:
+    """Parameters along ``curve``, its breakpoints included, such that between two consecutive
+    ones no point of the footprint (posed heading the tangent) moves more than ``max_move`` metres,
+    and (when given) every chord of the curve between them stays within ``max_sag`` of it.
+
+    A rigid motion moves the points of a polygon farthest at a vertex (``|d + (R - I) p|`` is
+    convex in ``p``), so the posed vertices' displacements are measured; an interval that moves
+    one too far, or whose ``h^2 / 8 |c''|max`` exceeds ``max_sag``, is halved, until none does.
+    """
+    fp = Footprint.parse(footprint)
+    t = np.asarray(curve.breakpoints, dtype=float)
+    coef = np.asarray(curve.coefficients, dtype=float)
+    lo = t[:-1]
+    hi = t[1:]
+    piece = np.arange(t.size - 1)
+    for _ in range(max_rounds):
+        pa, va, aa = _derivs(coef, piece, lo - t[piece])
+        pb, vb, ab = _derivs(coef, piece, hi - t[piece])
+        fa = fp.posed(pa[:, 0], pa[:, 1], np.arctan2(va[:, 1], va[:, 0]))
+        fb = fp.posed(pb[:, 0], pb[:, 1], np.arctan2(vb[:, 1], vb[:, 0]))
+        move = np.hypot(*(fb - fa).transpose(2, 0, 1)).max(axis=1)
+        bad = move > max_move
+        if max_sag is not None:
+            amax = np.hypot(*np.maximum(np.abs(aa), np.abs(ab)).T)
+            bad |= (hi - lo) ** 2 / 8.0 * amax > max_sag
+        if not bad.any():
+            break
+        mid = 0.5 * (lo[bad] + hi[bad])
+        order = np.argsort(np.concatenate([lo, mid]), kind="stable")
+        lo, hi = np.concatenate([lo, mid])[order], np.concatenate([np.where(bad, mid[np.cumsum(bad) - 1], hi), hi[bad]])[order]
+        piece = np.concatenate([piece, piece[bad]])[order]
+    out: FloatArray = np.concatenate([lo, t[-1:]])
+    return out
 
 
 def _abs_max_quadratic(c0: FloatArray, c1: FloatArray, c2: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
@@ -250,7 +292,7 @@ def certify_footprint(
     checker : CollisionChecker
         Its ``clearance`` is the clearance every footprint point keeps (0: touching is a collision).
     footprint : Footprint or its vertices
-        In the robot's frame (:class:`~splinepath.world.shapes.footprint.Footprint`).
+        In the robot's frame (:class:`~splinepath.motion.footprint.Footprint`).
     start_yaw, goal_yaw : float, radians, optional
         The robot's heading before it drives off and after it arrives; None: the curve's own.
     tol : float, metres, optional

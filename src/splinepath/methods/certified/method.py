@@ -14,6 +14,10 @@
    (:mod:`splinepath.verify.curvature`); the fit aims 5 % above the radius,
    and higher while the proof fails on a curve that keeps the clearance.
 
+A robot with a polygon ``footprint`` is planned by :mod:`.footprint_plan`: the
+covering disc's plan (this one's) or the search over poses, and the
+swept-area certificate.
+
 A query asked again of a checker whose front-end answer is the same gets
 its kept curve once the certificate proves it in the world as it now is
 (:data:`KEPT_FITS`): a robot replanning on a map that changed away from
@@ -62,7 +66,12 @@ TURN_TRIES = 3
 
 
 def run(p: MethodInput) -> MethodOutput:
-    """The certified method on ``p`` (see the module's docstring)."""
+    """The certified method on ``p`` (see the module's docstring); a polygon footprint's plan is
+    :mod:`.footprint_plan`'s."""
+    if p.robot.footprint is not None:
+        from .footprint_plan import run_footprint
+
+        return run_footprint(p, run)
     cfg: CertifiedSettings = p.settings
     diag = p.scenario.diagonal
     regular = cfg.fit_turn_radius * diag

@@ -18,6 +18,8 @@ from ...request import setting
 
 #: what the certified fit may minimize (:attr:`CertifiedSettings.objective`)
 OBJECTIVES = ("length", "time", "energy", "weighted")
+#: how a footprint's route is found (``footprint_search``)
+FOOTPRINT_SEARCHES = ("auto", "poses")
 
 #: the rounded start's margin by default, at most this share of the clearance (see CertifiedSettings)
 START_MARGIN_OF_CLEARANCE = 0.005
@@ -141,6 +143,20 @@ class CertifiedSettings:
         (:mod:`splinepath.methods.certified.cost` defines it). 0: the plain
         plan, its cost reported. Needs a costmap, the exact front-end and the
         ``"length"`` objective; not with ``prefer_clearance``.
+    footprint_search : {"auto", "poses"}  (footprint)
+        How a polygon robot's route is found (the robot's ``footprint``;
+        :mod:`splinepath.methods.certified.footprint_plan`). ``"auto"``
+        (default): the exact shortest path of the disc that covers the
+        footprint, where it passes and is at most 5 % longer than the
+        inscribed disc's (a lower bound on any path of the body); otherwise,
+        and with ``"poses"`` always, the search over poses (x, y, heading).
+    pose_resolution : float or None, metres  (footprint)
+        The search's cell side (default: a quarter of the inscribed disc's
+        radius, at least 1e-3 x the diagonal).
+    heading_bins : int  (footprint)
+        The search's headings in a full turn (default 72: 5 degrees), >= 8.
+    pose_budget : int  (footprint)
+        Poses the search expands at most (then "no path found", exit 5).
     """
 
     #: the smallest budgets that still run every stage: what a worker warms its kernels with
@@ -165,6 +181,10 @@ class CertifiedSettings:
     prefer_clearance: float | None = setting(None, "clearance", "m")
     max_detour: float | None = setting(None, "clearance", "x shortest")
     cost_weight: float | None = setting(None, "cost", "m per m at cost 252")
+    footprint_search: str = setting("auto", "footprint")
+    pose_resolution: float | None = setting(None, "footprint", "m")
+    heading_bins: int = setting(72, "footprint")
+    pose_budget: int = setting(200_000, "footprint", "expansions")
 
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
@@ -189,6 +209,14 @@ class CertifiedSettings:
         require_settings(self, positive=("tube", "margin", "knot_spacing", "corner_offset", "samples_per_piece"),
                          at_least_two=("n_samples",), non_negative=("max_retries", "fit_turn_radius"))
         self._check_preference()
+        if self.footprint_search not in FOOTPRINT_SEARCHES:
+            raise SettingsError(f"footprint_search must be one of {', '.join(map(repr, FOOTPRINT_SEARCHES))}, "
+                                f"got {self.footprint_search!r}")
+        if self.pose_resolution is not None:
+            require_settings(self, positive=("pose_resolution",))
+        require_settings(self, positive=("pose_budget",))
+        if isinstance(self.heading_bins, bool) or not isinstance(self.heading_bins, int) or self.heading_bins < 8:
+            raise SettingsError(f"heading_bins must be a whole number >= 8, got {self.heading_bins!r}")
         info = planner_info(self.planner)
         if self.planner_budget is not None and not info.budget_is_time and not float(self.planner_budget).is_integer():
             raise SettingsError(f"planner_budget of {self.planner} counts {info.budget_unit}: a whole number, "
@@ -239,6 +267,14 @@ class CertifiedSettings:
             raise SettingsError(
                 f"prefer_clearance {self.prefer_clearance:g} m is below the robot's clearance {robot.clearance:g} m "
                 "(its radius plus padding, the hard bound): the preferred clearance must be at least that")
+        if getattr(robot, "footprint", None) is not None:
+            for name, ok in (("planner", self.planner == "visibility"), ("objective", self.objective == "length"),
+                             ("prefer_clearance", self.prefer_clearance is None),
+                             ("cost_weight", self.cost_weight is None)):
+                if not ok:
+                    raise SettingsError(f"{name} {getattr(self, name)!r} is not planned for a footprint yet: a footprint's "
+                                        "plan is the shortest route its body takes (the exact covering disc's or the "
+                                        "search over poses), the 'length' objective")
         if self.objective != "length" and robot.v_max is None:
             raise SettingsError(
                 f"the {self.objective!r} objective needs v_max > 0, the robot's speed limit (--v-max, v_max=, or "

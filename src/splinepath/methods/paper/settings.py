@@ -69,6 +69,9 @@ class PaperSettings:
 
     def check_robot(self, robot: Any) -> None:
         """Refuse a robot this method cannot plan for (a SettingsError saying why)."""
+        if getattr(robot, "footprint", None) is not None:
+            raise SettingsError("a footprint is planned by the 'certified' method (a search over poses, the swept "
+                                "area certified); the 'paper' method plans for a point or a disc")
         for name in ("start_yaw", "goal_yaw"):
             if getattr(robot, name) is not None:
                 raise SettingsError(f"{name} is not honoured by the 'paper' method's fit; the certified method's is")

@@ -1,6 +1,6 @@
 """Hybrid A* over poses (x, y, heading) for a polygon footprint: every motion it returns proven clear.
 
-A differential-drive robot of footprint ``F`` (robot frame, :class:`~splinepath.world.shapes.footprint.Footprint`)
+A differential-drive robot of footprint ``F`` (robot frame, :class:`~splinepath.motion.footprint.Footprint`)
 drives forward, heading its direction of travel, and may turn in place at the start (from
 ``start_yaw``) and at the goal (to ``goal_yaw``). The search (Dolgov et al.'s hybrid A*, forward
 motions only) keeps continuous poses and prunes by cells of ``resolution`` x ``resolution`` x
@@ -41,7 +41,7 @@ import numpy as np
 
 from ...curves.spline import PathSpline
 from ...world.collision import CollisionChecker
-from ...world.shapes.footprint import Footprint
+from ...motion.footprint import Footprint
 from ..._types import BoolArray, FloatArray
 from ..base import PlannerStatus, as_point
 

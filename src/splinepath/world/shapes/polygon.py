@@ -13,27 +13,12 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ...errors import ScenarioError
-from .values import point_list
+from ...geometry.rings import open_ring as _open_ring, ring_problem as _ring_problem
+from ...geometry.values import point_list
 from ..._types import FloatArray
 from .base import PrimitiveSink
 
 Ring = tuple[tuple[float, float], ...]
-
-
-def _ring_problem(ring: Ring) -> str | None:
-    """Why ``ring`` is not a simple ring of non-zero area, or None."""
-    import shapely
-
-    xy = np.asarray(ring, dtype=float)
-    if np.unique(xy, axis=0).shape[0] < 3:
-        return "has fewer than 3 distinct vertices"
-    if np.linalg.matrix_rank(xy - xy[0]) < 2:
-        return "has zero area (its vertices are collinear)"
-    if not shapely.LinearRing(xy).is_simple:
-        return "is self-intersecting"
-    if shapely.Polygon(xy).area <= 0.0:
-        return "has zero area"
-    return None
 
 
 @dataclass(frozen=True)
@@ -125,10 +110,3 @@ class Polygon:
         tris = shapely.get_parts(shapely.constrained_delaunay_triangles(geom))
         coords = shapely.get_coordinates(tris).reshape(-1, 4, 2)[:, :3, :].reshape(-1, 6)
         sink.add_polygon(rings, coords, owner)
-
-
-def _open_ring(ring: Ring) -> Ring:
-    """Drop a repeated closing vertex."""
-    if len(ring) > 3 and ring[0] == ring[-1]:
-        return ring[:-1]
-    return ring

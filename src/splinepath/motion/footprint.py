@@ -14,10 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from ...errors import ScenarioError
-from ..._types import FloatArray
-from .polygon import _open_ring, _ring_problem
-from .values import point_list
+from ..errors import ScenarioError
+from .._types import FloatArray
+from ..geometry.rings import open_ring, ring_problem
+from ..geometry.values import point_list
 
 
 def _signed_area(xy: FloatArray) -> float:
@@ -32,8 +32,8 @@ class Footprint:
     vertices: tuple[tuple[float, float], ...]
 
     def __post_init__(self) -> None:
-        verts = _open_ring(point_list(self.vertices, "footprint", at_least=3))
-        problem = _ring_problem(verts)
+        verts = open_ring(point_list(self.vertices, "footprint", at_least=3))
+        problem = ring_problem(verts)
         if problem:
             raise ScenarioError(f"footprint {problem}")
         if _signed_area(np.asarray(verts, dtype=float)) < 0.0:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from ...errors import ScenarioError
+from ..errors import ScenarioError
 
 
 def finite_number(value: Any, what: str) -> float:

@@ -1,0 +1,170 @@
+"""The certified method for a polygon footprint: a route the body takes, its curve, the swept area proven.
+
+The robot (its ``footprint``, :class:`~splinepath.motion.footprint.Footprint`) drives forward
+along the curve, heading its tangent, and turns in place at the start (from ``start_yaw``) and at
+the goal (to ``goal_yaw``). Stages:
+
+1. **The discs' bounds.** The exact shortest path of the disc inscribed in the footprint is a
+   lower bound on any path of the body (and "no path exists", exit 4, when it has none: proven);
+   the disc that covers the footprint (its largest radius) passes wherever any heading would.
+2. **The route.** With ``footprint_search="auto"`` (default), where the covering disc passes and
+   its exact path is at most :data:`COVER_DETOUR` times the inscribed disc's, the plan is the disc
+   method's own (:func:`splinepath.methods.certified.method.run`) for that disc: its curve keeps
+   the covering radius, so every heading is clear. Otherwise (and with ``"poses"``) the search over
+   poses (:func:`~splinepath.planners.se2.hybrid_astar.pose_search`: x, y and heading, every
+   motion checked through the checker), whose C2 curve is kept when it is shorter; it is complete
+   at its resolution and says "no path at resolution (dxy, dtheta)" (exit 5) otherwise.
+3. **The certificate** of the whole motion, turns included
+   (:func:`~splinepath.verify.footprint.certify_footprint`): every point of the footprint keeps
+   the robot's ``padding`` from every obstacle and stays in the domain. The plan's
+   ``certificate`` is its summary; ``footprint`` (:class:`~splinepath.results.FootprintMotion`)
+   holds it whole.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+from typing import Any, NamedTuple, NoReturn
+
+import numpy as np
+
+from ...curves.spline import PathSpline
+from ...errors import GoalInCollision, NoPathExists, NoPathFound, StartInCollision
+from ...planners.base import PlannerStatus
+from ...results import FootprintMotion, FrontEnd, OptimizeResult
+from ...verify.certificate import Certificate
+from ...verify.curvature import certify_curvature
+from ...verify.footprint import FootprintCertificate, certify_footprint
+from ...motion.footprint import Footprint
+from ..base import MethodInput, MethodOutput
+
+class Yaws(NamedTuple):
+    """The headings turned from at the start and to at the goal, in place (None: the curve's own)."""
+
+    start_yaw: float | None
+    goal_yaw: float | None
+
+
+#: the covering disc's route is taken when it is at most this factor longer than the inscribed disc's
+COVER_DETOUR = 1.05
+
+
+def summary(cert: FootprintCertificate) -> Certificate:
+    """The swept-area certificate as the plan's :class:`~splinepath.verify.certificate.Certificate`
+    (status, bounds; the witness the footprint's point nearest the obstacle, at the pose's parameter)."""
+    w = cert.witness
+    return Certificate(status=cert.status, required_clearance=cert.required_clearance, min_clearance=cert.min_clearance,
+                       min_clearance_lower=cert.min_clearance_lower,
+                       witness=None if w is None else (w.s, w.point[0], w.point[1]), n_intervals=cert.n_intervals,
+                       tol=cert.tol)
+
+
+def run_footprint(p: MethodInput, disc_run: Callable[[MethodInput], MethodOutput]) -> MethodOutput:
+    """The plan of ``p.robot.footprint`` (see the module's docstring); ``disc_run`` plans for a disc."""
+    fp = p.robot.footprint
+    assert fp is not None
+    cfg = p.settings
+    checker = p.checker
+    s, g = p.scenario.start, p.scenario.goal
+    yaws = Yaws(p.robot.start_yaw, p.robot.goal_yaw)
+    turn = p.robot.min_turn_radius or None
+    times: dict[str, float] = {}
+    from ...planners.exact.visibility import tangent_search
+
+    t0 = time.perf_counter()
+    c = checker.clearance
+    cover_checker = checker.with_clearance(c + fp.radius)
+    ends = np.asarray([s, g], dtype=float)
+    cover = tangent_search(cover_checker, s, g) if cover_checker.points_valid(ends).all() else None
+    covering = cover.length if cover is not None and cover.status is PlannerStatus.FOUND else math.inf
+    inner = checker.with_clearance(c + fp.inscribed_radius)
+    inscribed = tangent_search(inner, s, g).length if inner.points_valid(ends).all() else math.nan
+    times["front_end_discs"] = time.perf_counter() - t0
+
+    best: tuple[MethodOutput, FootprintCertificate, str] | None = None
+    if math.isfinite(covering):
+        take = cfg.footprint_search == "auto" and (not math.isfinite(inscribed) or covering <= COVER_DETOUR * inscribed)
+        if take:
+            best = _covering(p, cover_checker, disc_run, fp, yaws)
+    search: dict[str, Any] = {}
+    if best is None or not best[1].collision_free:
+        t0 = time.perf_counter()
+        from ...planners.se2.hybrid_astar import pose_search
+
+        found = pose_search(checker, fp, s, g, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw, resolution=cfg.pose_resolution, heading_bins=cfg.heading_bins,
+                            max_expansions=cfg.pose_budget, max_curvature=None if turn is None else 1.0 / turn)
+        times["front_end"] = time.perf_counter() - t0
+        search = {"status": found.status.value, "reason": found.reason, "expansions": found.expansions,
+                  "resolution": [float(v) for v in found.resolution], "length": found.length,
+                  "time_s": found.time_s}
+        if found.found:
+            searched = _searched(p, found, fp, yaws, times)
+            if best is None or (searched[1].collision_free and (
+                    not best[1].collision_free or searched[0].spline.length() < best[0].spline.length())):
+                best = searched
+        elif best is None and math.isfinite(covering) and cfg.footprint_search == "auto":
+            best = _covering(p, cover_checker, disc_run, fp, yaws)  # the long way round, rather than none
+        elif best is None:
+            _refuse(found.status, found.reason)
+    assert best is not None
+    out, cert, route = best
+    motion = FootprintMotion(footprint=fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw, certificate=cert,
+                             route=route, inscribed_length=float(inscribed), covering_length=float(covering),
+                             search=search)
+    timings = {**times, **out.timings, "verify_footprint": times.get("verify_footprint", 0.0)}
+    return dataclasses.replace(out, certificate=summary(cert), footprint=motion, timings=timings)
+
+
+def _refuse(status: PlannerStatus, reason: str) -> NoReturn:
+    """The search's failure as the plan's error (exit codes: 2 an end, 4 proven, 5 at resolution)."""
+    if status is PlannerStatus.INVALID_START:
+        raise StartInCollision(reason)
+    if status is PlannerStatus.INVALID_GOAL:
+        raise GoalInCollision(reason)
+    if status is PlannerStatus.NO_PATH:
+        raise NoPathExists(reason)
+    raise NoPathFound(reason)
+
+
+def _covering(p: MethodInput, cover_checker: Any, disc_run: Callable[[MethodInput], MethodOutput], fp: Footprint,
+              yaws: Yaws) -> tuple[MethodOutput, FootprintCertificate, str]:
+    """The disc method's plan for the covering disc, and the footprint's certificate of it."""
+    robot = p.robot.replace(footprint=None, start_yaw=None, goal_yaw=None)  # the turns are in place
+    out = disc_run(dataclasses.replace(p, checker=cover_checker, robot=robot))
+    t0 = time.perf_counter()
+    cert = certify_footprint(out.spline, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
+    return dataclasses.replace(out, timings={**out.timings, "verify_footprint": time.perf_counter() - t0}), cert, \
+        "covering_disc"
+
+
+def _searched(p: MethodInput, found: Any, fp: Footprint, yaws: Yaws,
+              times: dict[str, float]) -> tuple[MethodOutput, FootprintCertificate, str]:
+    """The search's curve, its certificate (and its curvature's, with a turn radius)."""
+    t0 = time.perf_counter()
+    spline: PathSpline = found.curve()
+    times["optimize"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    cert = certify_footprint(spline, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
+    times["verify_footprint"] = time.perf_counter() - t0
+    curvature = None
+    turn = p.robot.min_turn_radius or None
+    if turn is not None:
+        t0 = time.perf_counter()
+        curvature = certify_curvature(spline, turn)
+        times["verify_curvature"] = time.perf_counter() - t0
+    path = np.asarray(found.path, dtype=float)
+    knots = np.asarray(spline.knots, dtype=float)
+    fe = FrontEnd(planner="pose_search", path=path, length=float(found.length), seed=knots, margin=0.0,
+                  info={"expansions": int(found.expansions), "resolution": [float(v) for v in found.resolution],
+                        "inscribed_length": float(found.inscribed_length)},
+                  time_s=float(found.time_s))
+    length = float(spline.length())
+    opt = OptimizeResult(x=knots[1:-1].ravel(), fun=length / fe.length, nit=0, nfev=0,
+                         history=np.array([length / fe.length]), success=cert.collision_free,
+                         message=f"swept-area certificate: {cert.status.value}")
+    out = MethodOutput(front_end=fe, rrt=None, seed_path=knots, knots=knots, spline=spline, certificate=summary(cert),
+                       optimization=opt, curvature=curvature, cr=None, timings=dict(times))
+    return out, cert, "pose_search"
