@@ -132,9 +132,11 @@ def test_the_scenario_files_robot_footprint_and_the_command_line(tmp_path: Path)
     out = tmp_path / "r.json"
     runner = CliRunner()
     nav2 = "[[0.45, 0.25], [-0.45, 0.25], [-0.45, -0.25], [0.45, -0.25]]"  # Nav2's string form
+    png = tmp_path / "r.png"
     done = runner.invoke(app, ["plan", str(path), "--seed", "1", "--footprint", nav2, "--goal-yaw", "3.14159",
-                               "--output", str(out)])
+                               "--output", str(out), "--plot", str(png)])
     assert done.exit_code == 0, done.output
+    assert png.stat().st_size > 10_000  # the swept area and the footprint along the curve
     assert "inscribed disc" in done.output and "swept area certified" in done.output
     checked = runner.invoke(app, ["check", str(path), str(out)])
     assert checked.exit_code == 0 and "footprint swept" in checked.output, checked.output

@@ -75,8 +75,14 @@ def profile_title(profile: ClearanceProfile) -> str:
 def figure_plan(result: PlanResult, *, height: float = 5.0, profile_height: float = 2.3,
                 legend_width: float = 2.6) -> Figure:
     """The plan's path (:func:`~splinepath.io.plotting.plot_result`) and, under it, its clearance
-    profile (:attr:`~splinepath.results.PlanResult.clearance_profile`), the arc length across."""
+    profile (:attr:`~splinepath.results.PlanResult.clearance_profile`), the arc length across; a
+    footprint plan's figure is its swept area (:func:`~splinepath.io.footprint_plots.figure_footprint_plan`)."""
     from matplotlib.figure import Figure
+
+    if result.footprint is not None:
+        from .footprint_plots import figure_footprint_plan
+
+        return figure_footprint_plan(result, height=height + profile_height)
 
     xmin, ymin, xmax, ymax = view_box(result.scenario)
     aspect = float(np.clip((xmax - xmin) / (ymax - ymin), 0.25, 4.0))

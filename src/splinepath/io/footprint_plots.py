@@ -14,6 +14,9 @@ from .plotting import draw_geometry, plot_scenario
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from ..results import PlanResult
 
 SWEPT_COLOR = "#9ecae1"
 BODY_COLOR = "tab:blue"
@@ -52,3 +55,34 @@ def plot_footprint_motion(scenario: Scenario, footprint: Any, poses: FloatArray,
         ax.plot([pose[0], nose[0]], [pose[1], nose[1]], color=BODY_COLOR, lw=0.6, zorder=3)
     ax.plot(p[:, 0], p[:, 1], color=PATH_COLOR, lw=1.2, zorder=4, label=label)
     return ax
+
+
+def figure_footprint_plan(result: PlanResult, *, height: float = 6.0, legend_width: float = 2.4) -> Figure:
+    """A footprint plan (``result.footprint``): the world, the area the footprint sweeps along the
+    motion (turns in place included), the footprint every so often, the curve, and the witness
+    where the certificate found one; titled as every plan (:func:`~splinepath.io.plotting.plan_title`)."""
+    from ..verify.footprint import footprint_params, motion_poses
+    from .plotting import plan_title, result_figure
+
+    foot = result.footprint
+    if foot is None:
+        raise ValueError("the plan has no footprint: draw it with splinepath.io.plotting.plot_result")
+    fig = result_figure(result.scenario, height=height, legend_width=legend_width)
+    ax = fig.axes[0]
+    step = 0.01 * foot.footprint.radius
+    poses = motion_poses(result.spline, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw,
+                         params=footprint_params(result.spline, foot.footprint, max_move=step),
+                         turn_step=step / max(foot.footprint.radius, 1e-12))
+    length = float(result.metrics.length)
+    every = max(length / 12.0, 2.0 * foot.footprint.radius)
+    plot_footprint_motion(result.scenario, foot.footprint, poses, ax, every=every, label="curve")
+    w = foot.certificate.witness
+    if w is not None:
+        outline = foot.footprint.posed(w.x, w.y, w.yaw)[0]
+        ring = np.vstack([outline, outline[:1]])
+        ax.plot(ring[:, 0], ring[:, 1], color="crimson", lw=1.4, zorder=6)
+        ax.plot(w.point[0], w.point[1], "x", color="crimson", ms=9, mew=2, zorder=7, label="collision")
+    ax.set_title(plan_title(result) + f"\nfootprint: {foot.route.replace('_', ' ')}, swept area "
+                 f"{foot.certificate.status.value} (>= {foot.certificate.min_clearance_lower:.3g} m)", fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
+    return fig
