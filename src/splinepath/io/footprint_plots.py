@@ -82,7 +82,8 @@ def figure_footprint_plan(result: PlanResult, *, height: float = 6.0, legend_wid
         ring = np.vstack([outline, outline[:1]])
         ax.plot(ring[:, 0], ring[:, 1], color="crimson", lw=1.4, zorder=6)
         ax.plot(w.point[0], w.point[1], "x", color="crimson", ms=9, mew=2, zorder=7, label="collision")
-    ax.set_title(plan_title(result) + f"\nfootprint: {foot.route.replace('_', ' ')}, swept area "
+    ax.set_title(plan_title(result) + f"\n{length / foot.inscribed_length:.4f} x the inscribed disc's shortest "
+                 f"(a lower bound); route: {foot.route.replace('_', ' ')}; swept area "
                  f"{foot.certificate.status.value} (>= {foot.certificate.min_clearance_lower:.3g} m)", fontsize=9)
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     return fig

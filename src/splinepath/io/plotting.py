@@ -120,7 +120,8 @@ class PlanDrawing:
             clearance_shape=result.clearance_shape,
             max_penetration=float(result.metrics.max_penetration),
             # an exact front-end's path is the shortest one keeping the plan's clearance
-            optimum=float(result.front_end.length) if result.front_end.tangent is not None else None,
+            optimum=(float(result.front_end.length) if result.front_end.tangent is not None and result.footprint is None
+                     else None),  # a footprint's covering disc's shortest path is not the body's
         )
 
 
