@@ -156,3 +156,16 @@ def test_a_footprint_on_nav2s_depot_map() -> None:
     sc = scenario_from_map(m, (4.0, 8.0), (9.0, 8.0))
     res = sp.plan(sc, footprint=[[0.45, 0.3], [-0.45, 0.3], [-0.45, -0.3], [0.45, -0.3]], seed=1)
     assert res.certified and res.footprint is not None
+
+
+def test_a_replan_keeps_a_footprint_path_only_while_the_body_still_clears_it() -> None:
+    sc = slot(0.8)
+    world = sp.prepare(sc)
+    current = sp.plan(sc, world=world, footprint=RECT, seed=1)
+    assert current.certified and current.footprint is not None
+    kept = sp.replan(current, sc.start, world=world)
+    assert kept.kept, kept.reason
+    x = float(current.spline(np.array([current.spline.duration * 0.8]))[0, 0])
+    world.update(add=[sp.Rectangle(x + 0.12, 2.7, x + 0.16, 2.74)])  # off the curve, inside the body's sweep
+    again = sp.replan(current, sc.start, world=world)
+    assert not again.kept and "not collision-free" in again.reason

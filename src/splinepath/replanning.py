@@ -151,7 +151,14 @@ def replan(
                       f"the robot is {off:.3g} m off the current path: the new one is taken")
     from_s = float(current.spline.length_at_param(u))
     remaining = float(current.spline.length()) - from_s
-    cert = certify(_tail(current.spline, u), world.checker(request.clearance, request.clearance_shape))
+    checker = world.checker(request.clearance, request.clearance_shape)
+    foot = current.footprint
+    if foot is None:
+        cert: Any = certify(_tail(current.spline, u), checker)
+    else:  # the body's swept area along the rest, and its turn at the goal
+        from .verify.footprint import certify_footprint
+
+        cert = certify_footprint(_tail(current.spline, u), checker, foot.footprint, goal_yaw=foot.goal_yaw)
     if not cert.collision_free:
         return Replan(False, fresh, 0.0, remaining, new_length,
                       f"the rest of the current path is not collision-free now ({cert.status.value}): the new one is taken")
