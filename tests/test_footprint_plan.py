@@ -169,3 +169,30 @@ def test_a_replan_keeps_a_footprint_path_only_while_the_body_still_clears_it() -
     world.update(add=[sp.Rectangle(x + 0.12, 2.7, x + 0.16, 2.74)])  # off the curve, inside the body's sweep
     again = sp.replan(current, sc.start, world=world)
     assert not again.kept and "not collision-free" in again.reason
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_what_plan_certifies_for_a_random_body_in_a_random_world_the_independent_check_passes(seed: int) -> None:
+    """Random rectangles, a random convex or concave body: whatever ``plan`` certifies, shapely's
+    swept hulls (``splinepath check``) find clear; what it refuses, it refuses with a plan error."""
+    rng = np.random.default_rng(seed)
+    obstacles = []
+    for _ in range(rng.integers(3, 8)):
+        x, y = rng.uniform(0.5, 4.5, 2)
+        w, h = rng.uniform(0.05, 0.8, 2)
+        obstacles.append(sp.Rectangle(x, y, min(x + w, 5.0), min(y + h, 5.0)))
+    length, width = rng.uniform(0.3, 0.7), rng.uniform(0.2, 0.4)
+    body = [[length / 2, width / 2], [-length / 2, width / 2], [-length / 2, -width / 2], [length / 2, -width / 2]]
+    if seed % 2:  # a notch in the front: concave
+        body = [[length / 2, width / 2], [-length / 2, width / 2], [-length / 2, -width / 2], [length / 2, -width / 2],
+                [length / 2, -width / 6], [length / 6, -width / 6], [length / 6, width / 6], [length / 2, width / 6]]
+    sc = sp.Scenario((0, 0, 5, 5), (0.5, 0.5), (4.5, 4.5), obstacles)
+    try:
+        res = sp.plan(sc, footprint=body, seed=seed, start_yaw=float(rng.uniform(-3, 3)))
+    except (NoPathFound, StartInCollision, sp.GoalInCollision):
+        return
+    if not res.certified:
+        return
+    report = check_result(scenario_mapping(sc), json.loads(json.dumps(result_to_dict(res))))
+    assert report.ok and report.footprint is not None, report.problems
+    assert report.footprint.min_clearance >= -1e-9
