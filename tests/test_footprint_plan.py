@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 
 import splinepath as sp
 from splinepath.cli import app
-from splinepath.errors import NoPathExists, NoPathFound, SettingsError, StartInCollision
+from splinepath.errors import MotionError, NoPathExists, NoPathFound, SettingsError, StartInCollision
 from splinepath.io.files import result_to_dict
 from splinepath.verify.check import check_result
 from .test_pose_search import RECT, oracle_distance, polygons, slot, two_routes
@@ -196,3 +196,24 @@ def test_what_plan_certifies_for_a_random_body_in_a_random_world_the_independent
     report = check_result(scenario_mapping(sc), json.loads(json.dumps(result_to_dict(res))))
     assert report.ok and report.footprint is not None, report.problems
     assert report.footprint.min_clearance >= -1e-9
+
+
+def test_the_turns_in_place_are_timed_within_the_yaw_limits() -> None:
+    res = sp.plan(slot(0.62), footprint=RECT, start_yaw=0.0, goal_yaw=math.pi, v_max=0.5, a_max=0.5, omega_max=1.0,
+                  alpha_max=2.0, seed=0)
+    traj = res.trajectory
+    assert traj is not None and traj.start_turn is not None and traj.goal_turn is not None
+    first, last = traj.turn_durations
+    assert first > 0 and last > 0 and traj.duration == pytest.approx(first + traj.profile.duration + last)
+    smp = traj.stream(200.0)
+    yaw = np.unwrap(smp.yaw)
+    assert yaw[0] == 0.0 and math.isclose(math.remainder(yaw[-1] - math.pi, 2 * math.pi), 0, abs_tol=1e-9)
+    rate = np.diff(yaw) / np.diff(smp.t)
+    assert np.abs(rate).max() <= 1.0 + 1e-6  # omega_max
+    turning = smp.t < first
+    assert (smp.v[turning] == 0).all() and np.ptp(smp.xy[turning], axis=0).max() == 0.0  # on the spot, at rest
+    assert np.abs(np.diff(smp.omega[turning])).max() <= 2.0 / 200 + 1e-9  # alpha_max
+    out = result_to_dict(res)
+    assert [t["where"] for t in out["trajectory"]["turns_in_place"]] == ["start", "goal"]
+    with pytest.raises(MotionError, match="starts at rest"):
+        sp.plan(slot(0.62), footprint=RECT, start_yaw=0.0, v_max=0.5, start_speed=0.2, seed=0)

@@ -358,8 +358,13 @@ def _drive(out: MethodOutput, request: PlanRequest) -> tuple[Trajectory | None, 
 
     speed = None if request.zones is None else request.zones.speed
     limit = None if speed is None or robot.v_max is None else speed.limits(robot.v_max)
+    turns = (0.0, 0.0)
+    if out.footprint is not None:  # the turns in place the certificate proved, timed
+        from .verify.footprint import end_turns
+
+        turns = end_turns(out.spline, out.footprint.start_yaw, out.footprint.goal_yaw)
     try:
-        traj = trajectory_of(out.spline, robot, speed_limit=limit)
+        traj = trajectory_of(out.spline, robot, speed_limit=limit, turns=turns)
     except TurnTooTight as exc:
         return None, None, str(exc)
     energy = drive_energy(traj.profile, robot.drive) if robot.prices_energy or request.settings.prices_energy else None

@@ -14,6 +14,7 @@ from .caps import LimitField
 from .profile import VelocityProfile, velocity_profile
 from .robot import RobotModel
 from .stream_limits import check_rate, stream_size
+from .turns import TurnInPlace
 from .._types import FloatArray
 
 
@@ -75,17 +76,30 @@ class Trajectory:
     speed_limit : LimitField, optional
         The speed zones' limit over the plane (m/s), which the profile keeps at every point of the
         curve; None without speed zones.
+    start_turn, goal_turn : TurnInPlace, optional
+        A footprint robot's turns in place before it drives off and after it arrives
+        (:mod:`splinepath.motion.turns`): the robot at rest on the spot, rotating; its samples
+        there have ``v = 0``, ``a = 0``, ``curvature = 0`` and the turn's yaw and yaw rate.
     """
 
     spline: PathSpline
     robot: RobotModel
     profile: VelocityProfile
     speed_limit: LimitField | None = None
+    start_turn: TurnInPlace | None = None
+    goal_turn: TurnInPlace | None = None
+
+    @property
+    def turn_durations(self) -> tuple[float, float]:
+        """Seconds of the turns in place at the start and at the goal (0 without one)."""
+        return (0.0 if self.start_turn is None else self.start_turn.duration,
+                0.0 if self.goal_turn is None else self.goal_turn.duration)
 
     @property
     def duration(self) -> float:
-        """Seconds from start to goal."""
-        return self.profile.duration
+        """Seconds from start to goal (the turns in place included)."""
+        first, last = self.turn_durations
+        return first + self.profile.duration + last
 
     @property
     def length(self) -> float:
@@ -104,6 +118,23 @@ class Trajectory:
         if times.size and not (times.min() >= -tol and times.max() <= self.duration + tol):
             raise MotionError(f"times must lie in [0, {self.duration:.6g}] s")
         times = np.clip(times, 0.0, self.duration)
+        first, _ = self.turn_durations
+        drive = self._drive_at(np.clip(times - first, 0.0, p.duration), times)
+        for turn, rows in ((self.start_turn, times < first), (self.goal_turn, times > first + p.duration)):
+            if turn is None or not rows.any():
+                continue
+            yaw, rate = turn.state(times[rows] - (0.0 if turn is self.start_turn else first + p.duration))
+            drive.xy[rows] = turn.xy
+            drive.yaw[rows] = np.arctan2(np.sin(yaw), np.cos(yaw))
+            drive.omega[rows] = rate
+            drive.v[rows] = 0.0
+            drive.a[rows] = 0.0
+            drive.curvature[rows] = 0.0
+        return drive
+
+    def _drive_at(self, times: FloatArray, stamps: FloatArray) -> TrajectorySamples:
+        """The states along the curve at ``times`` into the drive, stamped ``stamps``."""
+        p = self.profile
         i = np.clip(np.searchsorted(p.t, times, side="right") - 1, 0, p.t.size - 2)
         tau = times - p.t[i]
         a = p.a[i]
@@ -112,8 +143,8 @@ class Trajectory:
         geo = self.spline.at_length(s)
         limit = None if self.speed_limit is None else self.speed_limit.at(geo.xy)
         return TrajectorySamples(
-            t=times, s=s, xy=geo.xy, yaw=geo.yaw, v=v, omega=v * geo.curvature, a=a, curvature=geo.curvature,
-            v_limit=limit,
+            t=stamps, s=s, xy=np.array(geo.xy), yaw=np.array(geo.yaw), v=v, omega=v * geo.curvature, a=np.array(a),
+            curvature=np.array(geo.curvature), v_limit=limit,
         )
 
     def stream(self, rate: float) -> TrajectorySamples:
@@ -136,7 +167,7 @@ class Trajectory:
 
 
 def trajectory_of(result_or_spline: _HasSpline | PathSpline, robot: RobotModel, *, ds: float = 0.005,
-                  speed_limit: LimitField | None = None) -> Trajectory:
+                  speed_limit: LimitField | None = None, turns: tuple[float, float] = (0.0, 0.0)) -> Trajectory:
     """The time-optimal trajectory of ``robot`` along a plan's curve (or any :class:`PathSpline`).
 
     Parameters
@@ -148,11 +179,29 @@ def trajectory_of(result_or_spline: _HasSpline | PathSpline, robot: RobotModel, 
         Arc-length grid step of the profile.
     speed_limit : LimitField, optional
         Speed zones' limit over the plane (m/s), kept at every point of the curve.
+    turns : (float, float), radians
+        Turns in place before the drive (to the curve's heading) and after it (to the goal's
+        heading), signed; 0: none (:func:`~splinepath.motion.turns.turn_in_place` times them).
 
     Raises
     ------
     MotionError
-        See :func:`~splinepath.motion.profile.velocity_profile`.
+        See :func:`~splinepath.motion.profile.velocity_profile`; and a turn in place at the start
+        of a robot that does not start at rest.
     """
+    from .turns import turn_in_place
+
     spline = result_or_spline if isinstance(result_or_spline, PathSpline) else result_or_spline.spline
-    return Trajectory(spline, robot, velocity_profile(spline, robot, ds=ds, speed_limit=speed_limit), speed_limit)
+    first, last = (float(v) for v in turns)
+    if first != 0.0 and robot.start_speed > 0.0:
+        raise MotionError(f"the robot turns in place at the start ({first:.3g} rad), so it starts at rest: "
+                          f"start_speed {robot.start_speed:g} m/s cannot be")
+    if last != 0.0 and robot.end_speed > 0.0:
+        raise MotionError(f"the robot turns in place at the goal ({last:.3g} rad), so it arrives at rest: "
+                          f"end_speed {robot.end_speed:g} m/s cannot be")
+    ends = spline(np.array([0.0, spline.duration]))
+    yaws = spline.yaw(np.array([0.0, spline.duration]))
+    start = turn_in_place((float(ends[0, 0]), float(ends[0, 1])), float(yaws[0]) - first, first, robot) if first else None
+    goal = turn_in_place((float(ends[1, 0]), float(ends[1, 1])), float(yaws[1]), last, robot) if last else None
+    return Trajectory(spline, robot, velocity_profile(spline, robot, ds=ds, speed_limit=speed_limit), speed_limit,
+                      start, goal)

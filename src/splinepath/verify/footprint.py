@@ -51,8 +51,8 @@ from ..motion.footprint import Footprint
 from .._types import FloatArray
 from .certificate import CertificateStatus, CubicCurve, Intervals, first_intervals, halved
 
-__all__ = ["FootprintCertificate", "FootprintWitness", "certify_footprint", "curve_heading", "footprint_params",
-           "motion_poses"]
+__all__ = ["FootprintCertificate", "FootprintWitness", "certify_footprint", "curve_heading", "end_turns",
+           "footprint_params", "motion_poses"]
 
 
 @dataclass(frozen=True)
@@ -262,6 +262,15 @@ def _witness(checker: CollisionChecker, fp: Footprint, s: float, x: float, y: fl
     body = (c * dx + sn * dy, -sn * dx + c * dy)
     return FootprintWitness(s, x, y, yaw, (float(point[0]), float(point[1])), (float(body[0]), float(body[1])),
                             near[0] if near else -1, clr, turning)
+
+
+def end_turns(curve: CubicCurve, start_yaw: float | None, goal_yaw: float | None) -> tuple[float, float]:
+    """The signed turns in place :func:`certify_footprint` proves: from ``start_yaw`` to the curve's
+    heading at its start, and from its heading at the goal to ``goal_yaw`` (0 where not given)."""
+    t = np.asarray(curve.breakpoints, dtype=float)
+    head = curve_heading(curve, [t[0], t[-1]])
+    return (0.0 if start_yaw is None else _turn_delta(float(start_yaw), float(head[0])),
+            0.0 if goal_yaw is None else _turn_delta(float(head[1]), float(goal_yaw)))
 
 
 def _turn_delta(a: float, b: float) -> float:
