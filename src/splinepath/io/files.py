@@ -41,7 +41,17 @@ Keys added since, in version 2:
   curve and along the plain plan's), ``plain_length``);
 * ``request.zones`` (with costmap filter masks): ``keepout``, the keep-out masks' YAML files;
   ``speed``: ``mask``, ``type``, ``base``, ``multiplier``, or null; and under a speed mask
-  ``trajectory.samples.v_limit``, the zones' limit at each sample (m/s, null where they set none).
+  ``trajectory.samples.v_limit``, the zones' limit at each sample (m/s, null where they set none);
+* ``footprint`` (a robot with a footprint, in place of ``clearance_profile``): ``vertices``
+  (counter-clockwise), ``radius``, ``inscribed_radius``, ``start_yaw``, ``goal_yaw``, ``route``
+  (``"covering_disc"`` or ``"pose_search"``), ``inscribed_length`` and ``covering_length`` (the
+  discs' exact shortest lengths, null for none), ``search`` (the search over poses' record, when
+  it ran) and ``certificate`` (the swept-area certificate; its ``witness`` the pose ``s, x, y,
+  yaw``, the footprint's ``point`` and ``body_point``, the ``obstacle`` index, -1 the border, and
+  ``turning``); ``poses`` then holds the whole motion, ``[x, y, yaw]`` every 5 cm, the turns in
+  place as runs of poses at one point, and ``certificate`` the swept area's bounds;
+  ``trajectory.turns_in_place`` the turns' ``where``, ``x``, ``y``, ``from_yaw``, ``angle``,
+  ``duration_s`` and ``peak_yaw_rate``.
 
 A path that collides (``certificate.status`` ``"collision"``) reports one
 figure of its depth, measured on the continuous curve
