@@ -1,6 +1,6 @@
 """Issue 25's worlds for a polygon footprint: the search over poses, its C2 curve, the swept-area certificate.
 
-    python benchmarks/footprint.py [--depot-queries 10] [--seed 0] [--figure docs/footprint_worlds.png]
+    python benchmarks/footprint.py [--depot-queries 10] [--seed 0] [--figure docs/footprint_worlds.png] [--fit]
 
 Worlds (built here from the issue's descriptions; the test suite's `tests/test_pose_search.py`
 builds the same):
@@ -19,6 +19,10 @@ inscribed disc's exact shortest path (a lower bound) and, where it passes, the c
 clearance; and an independent check of the certified curve (shapely: the footprint posed every
 millimetre of arc along the curve, its distance to the obstacles). All times warm (every kernel
 compiled by a first run).
+
+``--fit``: the search's curve is the seed of ``methods.certified.footprint_fit.fit_footprint``,
+and the table shows both (the seed's length and certificate time, the fit's length, outcome,
+time and independent check); the figure draws the fitted curve.
 """
 
 from __future__ import annotations
@@ -43,6 +47,7 @@ sys.path.insert(0, str(HERE.parent / "tests"))
 import splinepath as sp  # noqa: E402
 from splinepath.planners.base import PlannerStatus  # noqa: E402
 from splinepath.planners.exact.visibility import tangent_search  # noqa: E402
+from splinepath.methods.certified.footprint_fit import fit_footprint  # noqa: E402
 from splinepath.planners.se2.hybrid_astar import pose_search  # noqa: E402
 from splinepath.verify.footprint import certify_footprint, curve_heading  # noqa: E402
 from splinepath.world.collision import CollisionChecker, prepare  # noqa: E402
@@ -66,7 +71,7 @@ def independent(sc: sp.Scenario, curve: sp.PathSpline, fp: Footprint, step: floa
     return float(shapely.distance(shapely.polygons(fp.posed(xy[:, 0], xy[:, 1], yaw)), walls).min())
 
 
-def run(name: str, sc: sp.Scenario, fp_pts: list[list[float]], checker: CollisionChecker,
+def run(name: str, sc: sp.Scenario, fp_pts: list[list[float]], checker: CollisionChecker, fit: bool = False,
         **yaws: float) -> dict[str, object]:
     fp = Footprint(fp_pts)
     t0 = time.perf_counter()
@@ -85,6 +90,17 @@ def run(name: str, sc: sp.Scenario, fp_pts: list[list[float]], checker: Collisio
     cert = certify_footprint(curve, checker, fp, **yaws)
     row.update(cert_s=time.perf_counter() - t0, length=float(curve.length()), certified=cert.status.value,
                proven=cert.min_clearance_lower, independent=independent(sc, curve, fp), curve=curve)
+    if fit:
+        t0 = time.perf_counter()
+        done = fit_footprint(curve, checker, fp, **yaws)
+        row.update(fit_s=time.perf_counter() - t0, fit_length=done.length, fit_outcome=done.outcome.value,
+                   fit_certified=done.certificate.status.value, fit_proven=done.certificate.min_clearance_lower,
+                   fit_nfev=done.nfev, fit_opt_s=done.fit_s, fit_cert_s=done.certify_s,
+                   fit_independent=independent(sc, done.curve, fp), seed_curve=curve, curve=done.curve,
+                   seed_certified=cert.status.value)
+        row["certified"] = done.certificate.status.value
+        row["proven"] = done.certificate.min_clearance_lower
+        row["seed_length"], row["length"] = row["length"], done.length
     return row
 
 
@@ -121,6 +137,7 @@ def main() -> None:
     ap.add_argument("--depot-queries", type=int, default=10)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--figure", type=Path, default=None, help="draw the aisle, two routes, slot 0.62 and a depot query")
+    ap.add_argument("--fit", action="store_true", help="fit the search's curve (fit_footprint) and show seed vs fitted")
     args = ap.parse_args()
     from maps import random_queries
     from splinepath.world.maps import load_map, scenario_from_map
@@ -139,22 +156,41 @@ def main() -> None:
     for k, (s, g) in enumerate(queries):
         cases.append((f"depot {k + 1}", dataclasses.replace(base, start=s, goal=g), DEPOT_FP, {}))
     # warm: every kernel compiled
-    run("warm", slot(0.62), RECT, CollisionChecker(slot(0.62)), start_yaw=0.0)
+    run("warm", slot(0.62), RECT, CollisionChecker(slot(0.62)), fit=args.fit, start_yaw=0.0)
     print(f"# {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; "
           f"aisle centreline {centreline:.3f} m")
-    print("\n| world | search | expanded | search, s | curve length, m | inscribed disc, m | covering disc, m | "
-          "certificate | proven clearance, m | independent, m | certificate, s |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    if args.fit:
+        print("\n| world | search, s | seed, m | seed certificate | seed certificate, s | fitted, m | inscribed disc, m | "
+              "seed over | fitted over | outcome | certificate | proven clearance, m | independent, m | nfev | "
+              "optimize, s | certify, s | fit, s |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    else:
+        print("\n| world | search | expanded | search, s | curve length, m | inscribed disc, m | covering disc, m | "
+              "certificate | proven clearance, m | independent, m | certificate, s |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|")
     rows = []
     for name, sc, fp_pts, yaws in cases:
         checker = world.checker(0.0) if name.startswith("depot") else CollisionChecker(sc)
-        row = run(name, sc, fp_pts, checker, **yaws)
+        row = run(name, sc, fp_pts, checker, fit=args.fit, **yaws)
         rows.append(row)
 
         def f(key: str, fmt: str) -> str:
             v = row.get(key)
             return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, fmt)
 
+        if args.fit:
+            lb = float(row["inscribed"]) if row["status"] == "found" else math.nan
+
+            def over(key: str) -> str:
+                v = row.get(key)
+                return "-" if v is None or not math.isfinite(lb) else f"{100.0 * (float(v) / lb - 1.0):.2f} %"
+
+            print(f"| {name} | {f('search_s', '.3f')} | {f('seed_length', '.3f')} | {row.get('seed_certified', '-')} | "
+                  f"{f('cert_s', '.3f')} | {f('fit_length', '.3f')} | {f('inscribed', '.3f')} | {over('seed_length')} | "
+                  f"{over('fit_length')} | {row.get('fit_outcome', '-')} | {row.get('fit_certified', '-')} | "
+                  f"{f('fit_proven', '.4f')} | {f('fit_independent', '.4f')} | {row.get('fit_nfev', '-')} | "
+                  f"{f('fit_opt_s', '.3f')} | {f('fit_cert_s', '.3f')} | {f('fit_s', '.3f')} |")
+            continue
         print(f"| {name} | {row['status']} | {row['expansions']} | {f('search_s', '.3f')} | {f('length', '.3f')} | "
               f"{f('inscribed', '.3f')} | {f('covering', '.3f')} | {row.get('certified', '-')} | {f('proven', '.4f')} | "
               f"{f('independent', '.4f')} | {f('cert_s', '.3f')} |")
@@ -165,6 +201,12 @@ def main() -> None:
         print(f"\nsearch median {statistics.median(float(r['search_s']) for r in done):.3f} s, certificate median "
               f"{statistics.median(float(r['cert_s']) for r in done):.3f} s; certified {sum(r['certified'] == 'certified' for r in done)}"
               f"/{len(done)}; independent check below 0 in {sum(float(r['independent']) <= 0 for r in done)}")
+        if args.fit:
+            print(f"fit median {statistics.median(float(r['fit_s']) for r in done):.3f} s (max "
+                  f"{max(float(r['fit_s']) for r in done):.3f} s); fitted certified "
+                  f"{sum(r['fit_certified'] == 'certified' for r in done)}/{len(done)}, fitted curve below 0 by the "
+                  f"independent check in {sum(float(r['fit_independent']) <= 0 for r in done)}; aisle fitted "
+                  f"{float(rows[0].get('length', math.nan)):.3f} m (centreline {centreline:.3f} m)")
 
 
 if __name__ == "__main__":

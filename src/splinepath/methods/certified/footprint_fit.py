@@ -316,6 +316,16 @@ def fit_footprint(
         L-BFGS-B iterations per weight.
     max_rounds : int
         Certified fits at most (1: the fit and no retry).
+    ftol, gtol : float
+        L-BFGS-B's stopping tolerances (relative decrease of the objective, projected gradient).
+    tol : float, metres, optional
+        The bracket the certificates aim at on the minimum clearance (see
+        :func:`~splinepath.verify.footprint.certify_footprint`); default: half the margin, at
+        least the certificate's own default. A fitted curve runs along the walls it is pulled to,
+        its near-minimal stretches long: a bracket as tight as the certificate's default
+        (1e-4 of the domain's diagonal) cost 5 x its time in the aisle. The proof is the same:
+        CERTIFIED only when every interval keeps the clearance; ``min_clearance_lower`` is a
+        proven bound, within ``tol`` of the smallest clearance seen.
 
     Returns
     -------
@@ -338,6 +348,8 @@ def fit_footprint(
         raise SettingsError("the seed has no length: there is nothing to fit")
     spacing = max(fp.inscribed_radius, 5.0 * step) if spacing is None else float(spacing)
     reach = fp.radius if reach is None else float(reach)
+    if tol is None:
+        tol = max(1e-4 * checker.diagonal, 0.5 * float(margin))
     tangents_given = (_end_tangent(seed, 0.0, start_yaw, snap), _end_tangent(seed, seed.duration, goal_yaw, snap))
     clamped = (tangents_given[0] is not None, tangents_given[1] is not None)
     tangents = np.asarray([v for v in tangents_given if v is not None], dtype=float).reshape(-1, 2)
