@@ -67,7 +67,7 @@ def test_the_fit_through_a_slot_certifies_and_is_shorter_than_the_seed() -> None
     assert fit.length < fit.seed_length - 1e-3
     assert fit.length == pytest.approx(fit.curve.length(), rel=1e-12)
     assert fit.length >= 2.4 - 1e-9  # the straight line: the shortest there is
-    again = certify_footprint(fit.curve, checker, RECT, **YAWS)  # the certificate is the curve's own
+    again = certify_footprint(fit.curve, checker, RECT, **YAWS, tol=fit.certificate.tol)  # the curve's own
     assert again.status is fit.certificate.status and again.min_clearance_lower == fit.certificate.min_clearance_lower
     assert oracle(sc, fit.curve, Footprint(RECT), **YAWS) > 0.0
 
