@@ -176,7 +176,7 @@ class _FootprintObjective:
         self.box = (fp.points.min(axis=0) - target, fp.points.max(axis=0) + target)
         #: the corner pairs kept: collected this far beyond the reach (see :meth:`_corner_pairs`)
         self.slack = max(0.25 * fp.radius, 4.0 * target)
-        self._pairs: tuple[FloatArray, IntArray, IntArray] | None = None
+        self._kept: tuple[FloatArray, IntArray, IntArray, IntArray] | None = None
         self.target = target
         self.mu = mu
         self.nfev = 0
@@ -184,15 +184,22 @@ class _FootprintObjective:
     def knots(self, z: FloatArray) -> FloatArray:
         return np.vstack([self.start, z.reshape(-1, 2), self.goal])
 
-    def _corner_pairs(self, pos: FloatArray) -> tuple[IntArray, IntArray]:
-        """(sample, corner) pairs within ``reach`` of each other: those within ``reach + slack``
-        of the samples where they were last collected, again when a sample has moved ``slack``."""
-        if self._pairs is None or float(np.max(np.abs(pos - self._pairs[0]))) > 0.5 * self.slack:
-            from scipy.spatial import cKDTree
+    def _near(self, pos: FloatArray) -> tuple[IntArray, IntArray, IntArray]:
+        """The samples whose footprint may come within the target of an obstacle or the border
+        (their centre within ``reach``), and the (sample, corner) pairs within ``reach``: collected
+        ``slack`` wider about the samples where they were last collected, again when a sample has
+        moved by ``slack`` since (so that none is missed)."""
+        if self._kept is None or float(np.max(np.abs(pos - self._kept[0]))) > 0.5 * self.slack:
+            near = np.unique(self.checker.proximity(pos, self.reach + self.slack).point)
+            if self.tree is not None:
+                from scipy.spatial import cKDTree
 
-            found = cKDTree(pos).sparse_distance_matrix(self.tree, self.reach + self.slack, output_type="ndarray")
-            self._pairs = (pos.copy(), found["i"].astype(np.int64), found["j"].astype(np.int64))
-        return self._pairs[1], self._pairs[2]
+                found = cKDTree(pos).sparse_distance_matrix(self.tree, self.reach + self.slack, output_type="ndarray")
+                j, q = found["i"].astype(np.int64), found["j"].astype(np.int64)
+            else:
+                j = q = np.zeros(0, dtype=np.int64)
+            self._kept = (pos.copy(), near.astype(np.int64), j, q)
+        return self._kept[1], self._kept[2], self._kept[3]
 
     def __call__(self, z: FloatArray) -> tuple[float, FloatArray]:
         self.nfev += 1
@@ -204,41 +211,41 @@ class _FootprintObjective:
         c, s = np.cos(theta), np.sin(theta)
         g_theta = np.zeros(n)
         mu, target = self.mu, self.target
-        # -- the outline posed at each sample, against the obstacles and the border
+        near, j_corner, q_corner = self._near(pos)
+        # -- the outline posed at each sample near an obstacle, against the obstacles and the border
         px, py = self.outline[:, 0], self.outline[:, 1]
-        rx = c[:, None] * px - s[:, None] * py  # R p, (n, P)
-        ry = s[:, None] * px + c[:, None] * py
-        world = np.stack([pos[:, 0:1] + rx, pos[:, 1:2] + ry], axis=-1).reshape(-1, 2)
+        rx = c[near, None] * px - s[near, None] * py  # R p, (near, P)
+        ry = s[near, None] * px + c[near, None] * py
+        world = np.stack([pos[near, 0:1] + rx, pos[near, 1:2] + ry], axis=-1).reshape(-1, 2)
         prox = self.checker.proximity(world, target)
         if prox.distance.size:
             v = target - prox.distance
             f += mu * float(v @ v)
             g = (-2.0 * mu * v)[:, None] * prox.gradient  # d/d(world point)
-            j, p = np.divmod(prox.point, self.outline.shape[0])
+            j = near[prox.point // self.outline.shape[0]]
             np.add.at(g0, j, g)
             # d(world point)/d theta = (-(R p)_y, (R p)_x)
             np.add.at(g_theta, j, -g[:, 0] * ry.ravel()[prox.point] + g[:, 1] * rx.ravel()[prox.point])
         # -- every obstacle corner near a sample, seen from the robot
-        if self.tree is not None:
-            j, q_idx = self._corner_pairs(pos)
-            if j.size:
-                dx, dy = self.corners[q_idx, 0] - pos[j, 0], self.corners[q_idx, 1] - pos[j, 1]
-                cj, sj = c[j], s[j]
-                q = np.column_stack([cj * dx + sj * dy, -sj * dx + cj * dy])  # R^T (corner - pos)
-                lo, hi = self.box
-                keep = np.flatnonzero((q[:, 0] > lo[0]) & (q[:, 0] < hi[0]) & (q[:, 1] > lo[1]) & (q[:, 1] < hi[1]))
-                q, j, cj, sj = q[keep], j[keep], cj[keep], sj[keep]
-                dist, grad = _polygon_signed_distance(self.poly, q)
-                near = dist < target
-                if near.any():
-                    v = target - dist[near]
-                    f += mu * float(v @ v)
-                    w = -2.0 * mu * v
-                    gq, qn, jn, cn, sn = grad[near], q[near], j[near], cj[near], sj[near]
-                    # d q / d pos = -R^T, so d sd / d pos = -R gq; d q / d theta = (q_y, -q_x)
-                    gpos = -np.column_stack([cn * gq[:, 0] - sn * gq[:, 1], sn * gq[:, 0] + cn * gq[:, 1]])
-                    np.add.at(g0, jn, w[:, None] * gpos)
-                    np.add.at(g_theta, jn, w * (gq[:, 0] * qn[:, 1] - gq[:, 1] * qn[:, 0]))
+        if j_corner.size:
+            j, q_idx = j_corner, q_corner
+            dx, dy = self.corners[q_idx, 0] - pos[j, 0], self.corners[q_idx, 1] - pos[j, 1]
+            cj, sj = c[j], s[j]
+            q = np.column_stack([cj * dx + sj * dy, -sj * dx + cj * dy])  # R^T (corner - pos)
+            lo, hi = self.box
+            keep = np.flatnonzero((q[:, 0] > lo[0]) & (q[:, 0] < hi[0]) & (q[:, 1] > lo[1]) & (q[:, 1] < hi[1]))
+            q, j, cj, sj = q[keep], j[keep], cj[keep], sj[keep]
+            dist, grad = _polygon_signed_distance(self.poly, q)
+            close = dist < target
+            if close.any():
+                v = target - dist[close]
+                f += mu * float(v @ v)
+                w = -2.0 * mu * v
+                gq, qn, jn, cn, sn = grad[close], q[close], j[close], cj[close], sj[close]
+                # d q / d pos = -R^T, so d sd / d pos = -R gq; d q / d theta = (q_y, -q_x)
+                gpos = -np.column_stack([cn * gq[:, 0] - sn * gq[:, 1], sn * gq[:, 0] + cn * gq[:, 1]])
+                np.add.at(g0, jn, w[:, None] * gpos)
+                np.add.at(g_theta, jn, w * (gq[:, 0] * qn[:, 1] - gq[:, 1] * qn[:, 0]))
         # theta = atan2(y', x'): d theta / d S' = (-y', x') / |S'|^2
         speed2 = np.maximum(d1[:, 0] ** 2 + d1[:, 1] ** 2, 1e-300)
         g1 += (g_theta / speed2)[:, None] * np.column_stack([-d1[:, 1], d1[:, 0]])
