@@ -284,10 +284,10 @@ def fit_footprint(
     edge_step: float = 0.5,
     snap: float = math.radians(10.0),
     reach: float | None = None,
-    mu_schedule: tuple[float, ...] = (1e3, 1e4),
+    mu_schedule: tuple[float, ...] = (1e2, 1e4),
     max_iter: int = 200,
     max_rounds: int = 3,
-    ftol: float = 1e-6,
+    ftol: float = 1e-5,
     gtol: float = 1e-5,
     tol: float | None = None,
 ) -> FootprintFit:
