@@ -93,6 +93,19 @@ def test_the_fit_keeps_the_ends_and_their_headings() -> None:
     assert np.allclose(free.curve(np.array([0.0, free.curve.duration]), 2), 0.0, atol=1e-9)
 
 
+def test_a_seed_already_shortest_comes_back_no_longer() -> None:
+    """The straight line through the slot: nothing is shorter; the result is not longer (the seed
+    itself, certified, unless a fit as short certified too)."""
+    sc = slot(0.62)
+    checker = CollisionChecker(sc)
+    seed = sp.PathSpline(np.array([sc.start, (2.0, 1.6), (2.0, 2.4), sc.goal]))
+    fit = fit_footprint(seed, checker, RECT, **YAWS)
+    assert fit.collision_free and fit.length <= fit.seed_length
+    assert fit.outcome in (FitOutcome.SEED, FitOutcome.FITTED)
+    if fit.outcome is FitOutcome.SEED:
+        assert fit.curve is seed and math.isnan(fit.margin)
+
+
 def test_the_same_input_gives_the_same_curve() -> None:
     sc = slot(0.62)
     checker = CollisionChecker(sc)
