@@ -67,7 +67,7 @@ __all__ = ["FitOutcome", "FootprintFit", "fit_footprint"]
 class FitOutcome(str, enum.Enum):
     """Which curve :func:`fit_footprint` returned."""
 
-    #: a fitted curve, certified and not longer than the seed
+    #: a fitted curve, certified; not longer than the seed unless the seed is not certified
     FITTED = "fitted"
     #: the seed, certified (no fitted curve was certified and shorter)
     SEED = "seed"
@@ -85,19 +85,19 @@ class FootprintFit:
         The fitted curve (``outcome`` FITTED) or the seed (SEED, UNCERTIFIED), with the
         parameters and end tangents it was built with.
     certificate : FootprintCertificate
-        ``certify_footprint(curve, checker, footprint, start_yaw=, goal_yaw=)``: the certificate
-        of ``curve`` itself, always.
+        ``certify_footprint(curve, checker, footprint, start_yaw=, goal_yaw=, tol=)``: the
+        certificate of ``curve`` itself, always (its ``tol`` the bracket it was asked for).
     outcome : FitOutcome
     seed_length, length : float, metres
         The seed's and the returned curve's arc lengths.
     margin : float, metres
-        The margin the returned fit aimed for (nan for the seed).
+        The margin the returned fit aimed for (nan for the seed and for a blend).
     rounds : int
-        Fits certified (one per margin tried, and per blend).
+        Fitted curves certified (one per margin tried, one per blend).
     nfev : int
         Objective evaluations, all rounds.
     fit_s, certify_s, time_s : float, seconds
-        Optimizing, certifying (seed included when it was certified), and the whole call.
+        Optimizing; certifying (the seed's too, when it was asked); the whole call.
     """
 
     curve: PathSpline
@@ -291,8 +291,8 @@ def fit_footprint(
     gtol: float = 1e-5,
     tol: float | None = None,
 ) -> FootprintFit:
-    """Shorten ``seed`` for ``footprint`` (heading the tangent, turning in place at the ends to
-    ``start_yaw`` / from ``goal_yaw``), keeping the swept area off the obstacles; certified.
+    """Shorten ``seed`` for ``footprint`` (heading the tangent, turning in place from ``start_yaw``
+    at the start and to ``goal_yaw`` at the goal), keeping the swept area off the obstacles; certified.
 
     Parameters
     ----------
@@ -344,10 +344,15 @@ def fit_footprint(
     fp = Footprint.parse(footprint)
     if not isinstance(seed, PathSpline):
         raise SettingsError(f"the seed must be a PathSpline, got {type(seed).__name__}")
-    for name, value, low in (("margin", margin, 0.0), ("step", step, None), ("edge_step", edge_step, None)):
-        ok = isinstance(value, (int, float)) and math.isfinite(value) and (value >= 0.0 if low is not None else value > 0.0)
-        if not ok:
-            raise SettingsError(f"{name} must be a finite number {'>= 0' if low is not None else '> 0'}, got {value!r}")
+    checks: tuple[tuple[str, float | None, bool], ...] = (
+        ("margin", margin, True), ("step", step, False), ("edge_step", edge_step, False), ("spacing", spacing, False),
+        ("reach", reach, False), ("snap", snap, True), ("tol", tol, False))
+    for name, value, zero_ok in checks:
+        if value is None:
+            continue
+        number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if not (number and math.isfinite(value) and (value >= 0.0 if zero_ok else value > 0.0)):
+            raise SettingsError(f"{name} must be a finite number {'>= 0' if zero_ok else '> 0'}, got {value!r}")
     if int(max_rounds) < 1:
         raise SettingsError(f"max_rounds must be at least 1, got {max_rounds!r}")
     seed_length = float(seed.length())
