@@ -127,7 +127,9 @@ def motion_poses(curve: Any, *, start_yaw: float | None = None, goal_yaw: float 
     """The motion :func:`certify_footprint` proves, as poses ``(x, y, yaw)`` (K, 3): the turn in
     place from ``start_yaw``, the curve heading its tangent, the turn to ``goal_yaw``; for figures
     and files. The curve at ``params`` (default: about ``step`` apart), the turns every
-    ``turn_step`` radians at most (default ``step``); an in-place turn is a run of poses at one point."""
+    ``turn_step`` radians at most (default ``step``); an in-place turn is a run of poses at one point.
+    The yaw is continuous (unwrapped from the first pose's: ``start_yaw`` when given), so
+    consecutive poses differ by the turn between them, never by 2 pi."""
     t = np.asarray(curve.breakpoints, dtype=float)
     if params is None:
         n = max(2, int(np.ceil(float(curve.length()) / step)) + 1) if hasattr(curve, "length") else 2001
@@ -148,7 +150,9 @@ def motion_poses(curve: Any, *, start_yaw: float | None = None, goal_yaw: float 
             rows.insert(0, turn[:-1])
         else:
             rows.append(turn[1:])
-    return np.vstack(rows)
+    out = np.vstack(rows)
+    out[:, 2] = np.unwrap(out[:, 2])
+    return out
 
 
 def footprint_params(curve: CubicCurve, footprint: Any, *, max_move: float = 0.01,
