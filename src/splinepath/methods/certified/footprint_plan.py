@@ -14,7 +14,12 @@ the goal (to ``goal_yaw``). Stages:
    poses (:func:`~splinepath.planners.se2.hybrid_astar.pose_search`: x, y and heading, every
    motion checked through the checker), whose C2 curve is kept when it is shorter; it is complete
    at its resolution and says "no path at resolution (dxy, dtheta)" (exit 5) otherwise.
-3. **The certificate** of the whole motion, turns included
+3. **The fit** (:func:`~.footprint_fit.fit_footprint`, ``footprint_fit``, default on): the search's
+   curve, and the covering disc's where it is more than :data:`FIT_GAP` over the inscribed disc's
+   length, shortened toward the shortest the body allows, its swept area kept off the obstacles;
+   certified, never longer than a certified seed (not with ``min_turn_radius``: the fit does not
+   keep a turn radius, so the search's curve, whose moves do, is kept as it is).
+4. **The certificate** of the whole motion, turns included
    (:func:`~splinepath.verify.footprint.certify_footprint`): every point of the footprint keeps
    the robot's ``padding`` from every obstacle and stays in the domain. The plan's
    ``certificate`` is its summary; ``footprint`` (:class:`~splinepath.results.FootprintMotion`)
@@ -35,7 +40,7 @@ from ...curves.spline import PathSpline
 from ...errors import GoalInCollision, NoPathExists, NoPathFound, StartInCollision
 from ...planners.base import PlannerStatus
 from ...results import FootprintMotion, FrontEnd, OptimizeResult
-from ...verify.certificate import Certificate
+from ...verify.certificate import Certificate, CertificateStatus
 from ...verify.curvature import certify_curvature
 from ...verify.footprint import FootprintCertificate, certify_footprint
 from ...motion.footprint import Footprint
@@ -47,6 +52,13 @@ class Yaws(NamedTuple):
     start_yaw: float | None
     goal_yaw: float | None
 
+
+#: the covering disc's curve is fitted closer to the body when it is more than this fraction over the
+#: inscribed disc's length (a lower bound on the body's)
+FIT_GAP = 2e-3
+#: a seed's certificate not computed (the fit's replaces it)
+_UNSEEN = Certificate(status=CertificateStatus.UNDECIDED, required_clearance=0.0, min_clearance=math.nan,
+                      min_clearance_lower=math.nan, witness=None, n_intervals=0, tol=math.nan)
 
 #: the covering disc's route is taken when it is at most this factor longer than the inscribed disc's
 COVER_DETOUR = 1.05
@@ -88,7 +100,7 @@ def run_footprint(p: MethodInput, disc_run: Callable[[MethodInput], MethodOutput
     if math.isfinite(covering):
         take = cfg.footprint_search == "auto" and (not math.isfinite(inscribed) or covering <= COVER_DETOUR * inscribed)
         if take:
-            best = _covering(p, cover_checker, disc_run, fp, yaws)
+            best = _covering(p, cover_checker, disc_run, fp, yaws, inscribed)
     search: dict[str, Any] = {}
     if best is None or not best[1].collision_free:
         t0 = time.perf_counter()
@@ -106,7 +118,7 @@ def run_footprint(p: MethodInput, disc_run: Callable[[MethodInput], MethodOutput
                     not best[1].collision_free or searched[0].spline.length() < best[0].spline.length())):
                 best = searched
         elif best is None and math.isfinite(covering) and cfg.footprint_search == "auto":
-            best = _covering(p, cover_checker, disc_run, fp, yaws)  # the long way round, rather than none
+            best = _covering(p, cover_checker, disc_run, fp, yaws, inscribed)  # the long way round, rather than none
         elif best is None:
             _refuse(found.status, found.reason)
     assert best is not None
@@ -114,7 +126,7 @@ def run_footprint(p: MethodInput, disc_run: Callable[[MethodInput], MethodOutput
     motion = FootprintMotion(footprint=fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw, certificate=cert,
                              route=route, inscribed_length=float(inscribed), covering_length=float(covering),
                              search=search)
-    timings = {**times, **out.timings, "verify_footprint": times.get("verify_footprint", 0.0)}
+    timings = {**times, **out.timings}
     return dataclasses.replace(out, certificate=summary(cert), footprint=motion, timings=timings)
 
 
@@ -130,14 +142,42 @@ def _refuse(status: PlannerStatus, reason: str) -> NoReturn:
 
 
 def _covering(p: MethodInput, cover_checker: Any, disc_run: Callable[[MethodInput], MethodOutput], fp: Footprint,
-              yaws: Yaws) -> tuple[MethodOutput, FootprintCertificate, str]:
-    """The disc method's plan for the covering disc, and the footprint's certificate of it."""
+              yaws: Yaws, inscribed: float) -> tuple[MethodOutput, FootprintCertificate, str]:
+    """The disc method's plan for the covering disc, and the footprint's certificate of it; fitted
+    closer to the body when it is more than :data:`FIT_GAP` over the inscribed disc's length."""
     robot = p.robot.replace(footprint=None, start_yaw=None, goal_yaw=None)  # the turns are in place
     out = disc_run(dataclasses.replace(p, checker=cover_checker, robot=robot))
+    if _fits(p) and out.spline.length() > (1.0 + FIT_GAP) * inscribed:
+        return _fitted(p, out, fp, yaws, "covering_disc")
     t0 = time.perf_counter()
     cert = certify_footprint(out.spline, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
     return dataclasses.replace(out, timings={**out.timings, "verify_footprint": time.perf_counter() - t0}), cert, \
         "covering_disc"
+
+
+def _fits(p: MethodInput) -> bool:
+    """The curve is shortened for the body (``footprint_fit``; not with a turn radius, which the fit
+    does not keep: the search's curve, whose moves keep it, is certified as it is)."""
+    return bool(p.settings.footprint_fit) and not p.robot.min_turn_radius
+
+
+def _fitted(p: MethodInput, out: MethodOutput, fp: Footprint, yaws: Yaws,
+            route: str) -> tuple[MethodOutput, FootprintCertificate, str]:
+    """``out``'s curve shortened for the body (:func:`~.footprint_fit.fit_footprint`: certified, never
+    longer than a certified seed, the seed's own certificate when nothing fitted certifies)."""
+    from .footprint_fit import fit_footprint
+
+    fit = fit_footprint(out.spline, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
+    knots = np.asarray(fit.curve.knots, dtype=float)
+    fe_length = out.front_end.length
+    opt = OptimizeResult(x=knots[1:-1].ravel(), fun=fit.length / fe_length, nit=fit.rounds, nfev=fit.nfev,
+                         history=np.array([fit.seed_length, fit.length]) / fe_length,
+                         success=fit.certificate.collision_free,
+                         message=f"footprint fit: {fit.outcome.value}, swept-area certificate "
+                                 f"{fit.certificate.status.value}")
+    timings = {**out.timings, "optimize_footprint": fit.fit_s, "verify_footprint": fit.certify_s}
+    fitted = dataclasses.replace(out, knots=knots, spline=fit.curve, optimization=opt, timings=timings)
+    return fitted, fit.certificate, route
 
 
 def _searched(p: MethodInput, found: Any, fp: Footprint, yaws: Yaws,
@@ -147,8 +187,10 @@ def _searched(p: MethodInput, found: Any, fp: Footprint, yaws: Yaws,
     spline: PathSpline = found.curve()
     times["optimize"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    cert = certify_footprint(spline, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
-    times["verify_footprint"] = time.perf_counter() - t0
+    cert = None if _fits(p) else certify_footprint(spline, p.checker, fp, start_yaw=yaws.start_yaw,
+                                                  goal_yaw=yaws.goal_yaw)
+    if cert is not None:
+        times["verify_footprint"] = time.perf_counter() - t0
     curvature = None
     turn = p.robot.min_turn_radius or None
     if turn is not None:
@@ -163,8 +205,11 @@ def _searched(p: MethodInput, found: Any, fp: Footprint, yaws: Yaws,
                   time_s=float(found.time_s))
     length = float(spline.length())
     opt = OptimizeResult(x=knots[1:-1].ravel(), fun=length / fe.length, nit=0, nfev=0,
-                         history=np.array([length / fe.length]), success=cert.collision_free,
-                         message=f"swept-area certificate: {cert.status.value}")
-    out = MethodOutput(front_end=fe, rrt=None, seed_path=knots, knots=knots, spline=spline, certificate=summary(cert),
-                       optimization=opt, curvature=curvature, cr=None, timings=dict(times))
-    return out, cert, "pose_search"
+                         history=np.array([length / fe.length]), success=cert is not None and cert.collision_free,
+                         message="" if cert is None else f"swept-area certificate: {cert.status.value}")
+    seed = MethodOutput(front_end=fe, rrt=None, seed_path=knots, knots=knots, spline=spline,
+                        certificate=summary(cert) if cert is not None else _UNSEEN, optimization=opt,
+                        curvature=curvature, cr=None, timings=dict(times))
+    if cert is None:  # the fit certifies what it returns (the seed with its own certificate, if need be)
+        return _fitted(p, seed, fp, yaws, "pose_search")
+    return seed, cert, "pose_search"

@@ -157,6 +157,12 @@ class CertifiedSettings:
         The search's headings in a full turn (default 72: 5 degrees), >= 8.
     pose_budget : int  (footprint)
         Poses the search expands at most (then "no path found", exit 5).
+    footprint_fit : bool  (footprint)
+        Shorten the route's curve for the body (default true;
+        :func:`~splinepath.methods.certified.footprint_fit.fit_footprint`):
+        the search's curve, and the covering disc's where it is over 0.2 %
+        longer than the inscribed disc's; the fitted curve is certified and
+        never longer than a certified seed.
     """
 
     #: the smallest budgets that still run every stage: what a worker warms its kernels with
@@ -185,6 +191,7 @@ class CertifiedSettings:
     pose_resolution: float | None = setting(None, "footprint", "m")
     heading_bins: int = setting(72, "footprint")
     pose_budget: int = setting(200_000, "footprint", "expansions")
+    footprint_fit: bool = setting(True, "footprint")
 
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
@@ -215,6 +222,8 @@ class CertifiedSettings:
         if self.pose_resolution is not None:
             require_settings(self, positive=("pose_resolution",))
         require_settings(self, positive=("pose_budget",))
+        if not isinstance(self.footprint_fit, bool):
+            raise SettingsError(f"footprint_fit must be true or false, got {self.footprint_fit!r}")
         if isinstance(self.heading_bins, bool) or not isinstance(self.heading_bins, int) or self.heading_bins < 8:
             raise SettingsError(f"heading_bins must be a whole number >= 8, got {self.heading_bins!r}")
         info = planner_info(self.planner)
