@@ -41,13 +41,16 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ScenarioError, SettingsError
 from .._types import FloatArray
+
+if TYPE_CHECKING:
+    from .check_footprint import FootprintCheck
 
 
 #: accepted names of the two clearance models
@@ -551,6 +554,32 @@ def check_result(
         n_intervals=n_int,
         footprint=swept,
     )
+
+
+def check_footprint_poses(
+    scenario: Mapping[str, Any], poses: Any, footprint: Any, *, clearance: float = 0.0, shape: str | None = None,
+    step: float | None = None,
+) -> FootprintCheck:
+    """The footprint moved between consecutive ``poses`` (K, 3: x, y, yaw) by SE(2) linear
+    interpolation (a holonomic motion, as OMPL's SE(2) paths), checked against a scenario mapping
+    (``Scenario.to_dict()``'s or a file's) by shapely
+    (:func:`~splinepath.verify.check_footprint.check_swept_poses`; ``step`` its resolution,
+    default 1e-3 x the domain's diagonal). Returns its
+    :class:`~splinepath.verify.check_footprint.FootprintCheck`: a check, not a proof."""
+    from ..motion.footprint import Footprint
+    from .check_footprint import check_swept_poses
+
+    if not (isinstance(clearance, (int, float)) and math.isfinite(clearance) and clearance >= 0):
+        raise SettingsError(f"clearance must be a finite number >= 0, got {clearance!r}")
+    try:
+        p = np.asarray(poses, dtype=float)
+    except (TypeError, ValueError):
+        raise CheckInputError(f"poses must hold numbers, got {str(poses)[:60]}") from None
+    if p.ndim != 2 or p.shape[1] != 3 or p.shape[0] < 1 or not np.isfinite(p).all():
+        raise CheckInputError(f"poses must be finite rows of (x, y, yaw), got shape {p.shape}")
+    world = _world(scenario, float(clearance), resolve_shape(shape if shape is not None else SQUARE))
+    dist = _Distances(world, float(clearance), TOL * world.diagonal)
+    return check_swept_poses(world, dist, p, Footprint.parse(footprint).points, step=step)
 
 
 def check_files(

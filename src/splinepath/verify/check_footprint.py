@@ -11,6 +11,9 @@ rotation bulges out of that hull by at most ``rho (1 - cos(dtheta / 2))`` (``rho
 largest radius, ``dtheta`` the turn between the poses), so a hull must keep the clearance plus
 that bulge. This is a check at a stated resolution, not the planner's proof: its own
 certificate is :func:`splinepath.verify.footprint.certify_footprint`.
+
+:func:`check_swept_poses` checks a list of poses joined by SE(2) linear interpolation the same
+way (a holonomic motion: OMPL's SE(2) paths, :mod:`splinepath.planners.peers.ompl_se2`).
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ import numpy as np
 
 from .._types import FloatArray
 
-__all__ = ["FootprintCheck", "check_swept_footprint"]
+__all__ = ["FootprintCheck", "check_swept_footprint", "check_swept_poses", "se2_poses"]
 
 
 @dataclass(frozen=True)
@@ -79,21 +82,66 @@ def _poses(spline: Any, params: FloatArray, rho: float, step: float,
     return np.vstack(rows)
 
 
+def se2_poses(poses: FloatArray, step: float, rho: float) -> FloatArray:
+    """Poses on the SE(2) linear interpolation between consecutive rows of ``poses`` (K, 3)
+    (the point along the segment, the yaw the shorter way round, both at constant rates: OMPL's),
+    dense enough that no point within ``rho`` of the pose's origin moves more than ``step``
+    between two; every row kept, shape (M, 3), the yaw unwrapped."""
+    p = np.asarray(poses, dtype=float)
+    if p.shape[0] < 2:
+        return p.copy()
+    d_xy = np.diff(p[:, :2], axis=0)
+    d = np.diff(p[:, 2])
+    d_th = d - 2.0 * math.pi * np.round(d / (2.0 * math.pi))  # IEEE remainder: +-pi kept, as OMPL turns
+    n = np.maximum(1, np.ceil((np.hypot(*d_xy.T) + rho * np.abs(d_th)) / step)).astype(np.int64)
+    seg = np.repeat(np.arange(n.size), n)
+    frac = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(n, n)
+    th = p[0, 2] + np.concatenate([[0.0], np.cumsum(d_th)])
+    dense = np.column_stack([p[seg, 0] + frac * d_xy[seg, 0], p[seg, 1] + frac * d_xy[seg, 1],
+                             th[seg] + frac * d_th[seg]])
+    out: FloatArray = np.vstack([dense, [[p[-1, 0], p[-1, 1], th[-1]]]])
+    return out
+
+
+def check_swept_poses(world: Any, dist: Any, poses: FloatArray, vertices: FloatArray, *,
+                      step: float | None = None) -> FootprintCheck:
+    """Check the footprint ``vertices`` (robot frame, shape (n, 2)) moved between consecutive
+    ``poses`` (K, 3) by SE(2) linear interpolation (:func:`se2_poses`: a holonomic motion, as
+    OMPL's SE(2) paths), in ``world`` (:mod:`.check`'s shapely world and distances ``dist``).
+
+    The motion is posed every ``step`` of footprint motion (default 1e-3 x the domain's
+    diagonal); between two of those poses a footprint point ``p`` is at ``P0 + t (P1 - P0)`` (its
+    two posed places) plus the rotation's departure from its chord, at most ``|p| dtheta^2 / 8``
+    (linear interpolation's error bound on ``R(theta) p``): so within that of the hull of each
+    convex part at both poses, the bulge allowed for. A check at a stated resolution, not a proof.
+    """
+    verts = np.asarray(vertices, dtype=float)
+    rho = float(np.hypot(*verts.T).max())
+    step = 1e-3 * world.diagonal if step is None else float(step)
+    dense = se2_poses(poses, step, rho)
+    return _hull_sweep(world, dist, dense, verts, rho * np.diff(dense[:, 2]) ** 2 / 8.0, step)
+
+
 def check_swept_footprint(world: Any, dist: Any, spline: Any, params: FloatArray, vertices: FloatArray, *,
                           start_yaw: float | None = None, goal_yaw: float | None = None,
                           step: float | None = None) -> FootprintCheck:
     """Check the footprint ``vertices`` (robot frame, shape (n, 2)) swept along ``spline`` in
     ``world`` (:mod:`.check`'s shapely world and its distances ``dist``); ``step`` default 1e-3 x
     the domain's diagonal."""
-    import shapely
-
     verts = np.asarray(vertices, dtype=float)
     rho = float(np.hypot(*verts.T).max())
     step = 1e-3 * world.diagonal if step is None else float(step)
     poses = _poses(spline, params, rho, step, start_yaw, goal_yaw)
-    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
     turned = np.abs(np.remainder(np.diff(poses[:, 2]) + math.pi, 2.0 * math.pi) - math.pi)
-    bulge = rho * (1.0 - np.cos(0.5 * turned))
+    return _hull_sweep(world, dist, poses, verts, rho * (1.0 - np.cos(0.5 * turned)), step)
+
+
+def _hull_sweep(world: Any, dist: Any, poses: FloatArray, verts: FloatArray, bulge: FloatArray,
+                step: float) -> FootprintCheck:
+    """Each convex part's hull at consecutive poses (K, 3) keeps the clearance plus ``bulge`` (K - 1,)?"""
+    import shapely
+
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
     x0, y0, x1, y1 = world.domain
     worst, bad = math.inf, None
     for part in _convex_parts(verts):

@@ -53,17 +53,35 @@ def _exact_motions(ob: Any, si: Any, checker: CollisionChecker) -> Any:
     return ExactMotions()
 
 
-def _ompl_plan(
-    name: str, make: str, checker: CollisionChecker, start: Any, goal: Any, rng: Any, budget: float | None,
-    resolution: float | None, motions: str,
-) -> PlannerResult:
-    global _SEEDED
+def import_ompl(name: str) -> tuple[Any, Any, Any]:
+    """OMPL's ``base``, ``geometric`` and ``util`` modules; without OMPL a one-line error naming the extra."""
     try:
         from ompl import base as ob
         from ompl import geometric as og
         from ompl import util as ou
     except ImportError:
         raise SettingsError(f"planner {name} needs OMPL: pip install 'splinepath[compare]' (or ompl)") from None
+    ou.setLogLevel(ou.LOG_NONE)
+    return ob, og, ou
+
+
+def seed_ompl(ou: Any, rng: Any) -> int | None:
+    """Seed OMPL's process-wide generator from ``rng`` the first time (the seed returned); None
+    once it is seeded (its stream continues)."""
+    global _SEEDED
+    if _SEEDED:
+        return None
+    seed = int(np.random.default_rng(rng).integers(1, 2**31 - 1))
+    ou.RNG.setSeed(seed)
+    _SEEDED = True
+    return seed
+
+
+def _ompl_plan(
+    name: str, make: str, checker: CollisionChecker, start: Any, goal: Any, rng: Any, budget: float | None,
+    resolution: float | None, motions: str,
+) -> PlannerResult:
+    ob, og, ou = import_ompl(name)
     t0 = time.perf_counter()
     s, g = as_point(start, "start"), as_point(goal, "goal")
     cap = 1.0 if budget is None else float(budget)
@@ -77,10 +95,7 @@ def _ompl_plan(
         return bad
     if not cap > 0:
         raise SettingsError(f"budget of {name} is a time cap > 0 s, got {budget!r}")
-    ou.setLogLevel(ou.LOG_NONE)
-    if not _SEEDED:
-        ou.RNG.setSeed(int(np.random.default_rng(rng).integers(1, 2**31 - 1)))
-        _SEEDED = True
+    seed_ompl(ou, rng)
     xmin, ymin, xmax, ymax = checker.domain
     space = ob.RealVectorStateSpace(2)
     bounds = ob.RealVectorBounds(2)
