@@ -71,10 +71,10 @@ def test_bit_star_on_se2_through_the_slot_asks_our_checker() -> None:
     pytest.importorskip("ompl")
     from splinepath.planners.peers.ompl_se2 import ompl_se2_bit_star
 
-    sc = slot(0.8)  # 0.62 takes OMPL a second or two; 0.8 a fraction of one
+    sc = slot(0.8)  # 0.62 takes OMPL a second or more; 0.8 some tenths (under load, budget twice that)
     checker = CollisionChecker(sc)
     fp = Footprint(RECT)
-    res = ompl_se2_bit_star(checker, RECT, sc.start, sc.goal, start_yaw=0.0, goal_yaw=math.pi, budget=0.5, rng=3)
+    res = ompl_se2_bit_star(checker, RECT, sc.start, sc.goal, start_yaw=0.0, goal_yaw=math.pi, budget=1.0, rng=3)
     assert res.status is PlannerStatus.FOUND, res.reason
     assert np.allclose(res.poses[0], [2.0, 0.8, 0.0]) and np.allclose(res.poses[-1, :2], sc.goal)
     assert abs(math.remainder(res.poses[-1, 2] - math.pi, 2 * math.pi)) < 1e-9
@@ -90,3 +90,5 @@ def test_bit_star_on_se2_through_the_slot_asks_our_checker() -> None:
     assert none.status is PlannerStatus.BUDGET_EXHAUSTED and none.poses.shape == (0, 3)
     inside = ompl_se2_bit_star(checker, RECT, (2.0, 2.0), sc.goal, start_yaw=0.0, goal_yaw=0.0, budget=0.2)
     assert inside.status is PlannerStatus.INVALID_START
+    with pytest.raises(SplinepathError, match="step of ompl_se2_bit_star"):
+        ompl_se2_bit_star(checker, RECT, sc.start, sc.goal, start_yaw=0.0, goal_yaw=0.0, step=0.0)

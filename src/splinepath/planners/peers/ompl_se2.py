@@ -128,7 +128,7 @@ def ompl_se2_bit_star(
     step : float, metres
         The motion check's resolution: no footprint point moves more than this between checked states.
     yaw_weight : float
-        The yaw's weight in OMPL's SE(2) distance (metres a radian; OMPL's default 0.5).
+        The yaw's weight in OMPL's SE(2) distance (metres a radian, > 0; OMPL's default 0.5).
     simplify : bool
         Run OMPL's path simplifier (its default duration) after the search.
     rng : None, int or Generator
@@ -138,11 +138,9 @@ def ompl_se2_bit_star(
     t0 = time.perf_counter()
     fp = Footprint.parse(footprint)
     s, g = as_point(start, "start"), as_point(goal, "goal")
-    for name, v, low in (("budget", budget, 0.0), ("step", step, 0.0), ("yaw_weight", yaw_weight, None)):
-        ok = isinstance(v, (int, float)) and math.isfinite(v) and (v > low if low is not None else v >= 0.0)
-        if not ok:
-            raise SettingsError(f"{name} of ompl_se2_bit_star must be a finite number "
-                                f"{'> 0' if low is not None else '>= 0'}, got {v!r}")
+    for name, v in (("budget", budget), ("step", step), ("yaw_weight", yaw_weight)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
+            raise SettingsError(f"{name} of ompl_se2_bit_star must be a finite number > 0, got {v!r}")
     for name, v in (("start_yaw", start_yaw), ("goal_yaw", goal_yaw)):
         if not (isinstance(v, (int, float)) and math.isfinite(v)):
             raise SettingsError(f"{name} of ompl_se2_bit_star must be a finite angle in radians, got {v!r}")
