@@ -13,7 +13,8 @@ The worlds and queries are :mod:`footprint`'s (aisle, two routes, slot 0.62 and 
   millimetre of arc, its distance to the obstacles);
 * **OMPL**: :func:`~splinepath.planners.peers.ompl_se2.ompl_se2_bit_star`, BIT* on
   ``SE2StateSpace`` asking our checker (``polygons_valid``) at states and along motions posed
-  ``--step`` of footprint motion apart, for each time cap in ``--budgets``; the length of its
+  ``--step`` of footprint motion apart, for each time cap in ``--budgets`` (then OMPL's path
+  simplifier with ``--simplify``); the length of its
   path (translation), its wall time, and an **independent** check of its swept area
   (:func:`splinepath.verify.check.check_footprint_poses`: shapely hulls between poses 1 mm of
   footprint motion apart on its SE(2) linear interpolation). OMPL's path is holonomic (the robot
@@ -83,10 +84,10 @@ def end_yaws(sc: sp.Scenario, row: dict[str, object], yaws: dict[str, float]) ->
 
 
 def ompl_row(sc: sp.Scenario, fp_pts: list[list[float]], checker: CollisionChecker, yaw0: float, yaw1: float,
-             budget: float, step: float, seed: int) -> dict[str, object]:
+             budget: float, step: float, seed: int, simplify: bool = False) -> dict[str, object]:
     t0 = time.perf_counter()
     res = ompl_se2_bit_star(checker, fp_pts, sc.start, sc.goal, start_yaw=yaw0, goal_yaw=yaw1, budget=budget,
-                            step=step, rng=seed)
+                            step=step, rng=seed, simplify=simplify)
     row: dict[str, object] = {"status": res.status.value, "time_s": time.perf_counter() - t0,
                               "length": res.length, "turn": res.turn, "states": res.info.get("states")}
     if res.found:
@@ -101,6 +102,7 @@ def main() -> None:
     ap.add_argument("--depot-queries", type=int, default=10)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--step", type=float, default=0.01, help="OMPL's motion check: footprint motion between states, m")
+    ap.add_argument("--simplify", action="store_true", help="OMPL's path simplifier after BIT* (its time counted)")
     ap.add_argument("--weight", type=float, default=None, help="pose_search's heuristic weight (default its own)")
     ap.add_argument("--slack", type=float, default=None, help="pose_search's slack (default its own)")
     args = ap.parse_args()
@@ -122,7 +124,7 @@ def main() -> None:
     run(warm, RECT, CollisionChecker(warm), search, start_yaw=0.0)
     ompl_row(warm, RECT, CollisionChecker(warm), 0.0, math.pi, 0.2, args.step, args.seed)
     print(f"# {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; OMPL motion step "
-          f"{args.step:g} m; OMPL's independent check at 1 mm; pose_search {search or 'defaults'}")
+          f"{args.step:g} m{', simplified' if args.simplify else ''}; OMPL's independent check at 1 mm; pose_search {search or 'defaults'}")
     head = "| world | ours: length, m | ours: time, s | ours: certificate | ours: shapely clearance, m |"
     rule = "|---|---|---|---|---|"
     for b in args.budgets:
@@ -134,7 +136,8 @@ def main() -> None:
         checker = world.checker(0.0) if name.startswith("depot") else CollisionChecker(sc)
         ours = run(sc, fp_pts, checker, search, **yaws)
         yaw0, yaw1 = end_yaws(sc, ours, yaws)
-        peers = [ompl_row(sc, fp_pts, checker, yaw0, yaw1, b, args.step, args.seed) for b in args.budgets]
+        peers = [ompl_row(sc, fp_pts, checker, yaw0, yaw1, b, args.step, args.seed, args.simplify)
+                 for b in args.budgets]
         rows.append((ours, peers))
         t_ours = float(ours["search_s"]) + float(ours.get("cert_s", 0.0))
         line = (f"| {name} | {float(ours.get('length', math.nan)):.3f} | {t_ours:.3f} | "
