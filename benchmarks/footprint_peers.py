@@ -7,8 +7,9 @@ Needs OMPL (``pip install "splinepath[compare]"``); run it from a venv that has 
 The worlds and queries are :mod:`footprint`'s (aisle, two routes, slot 0.62 and Nav2's depot with
 ``maps.random_queries``). Per query:
 
-* **ours**: ``pose_search`` + its C2 curve + ``certify_footprint`` (warm; the time is the
-  search's plus the fit's and the certificate's), the length of the certified curve, the
+* **ours**: ``pose_search`` + its C2 curve + ``certify_footprint`` (``--fit``: the curve
+  shortened by ``fit_footprint``, which certifies its answer; warm; the time is the search's
+  plus the curve's, the fit's and the certificate's), the length of the certified curve, the
   certificate's status, and :mod:`footprint`'s shapely check of it (the footprint posed every
   millimetre of arc, its distance to the obstacles);
 * **OMPL**: :func:`~splinepath.planners.peers.ompl_se2.ompl_se2_bit_star`, BIT* on
@@ -46,6 +47,7 @@ sys.path.insert(0, str(HERE.parent / "tests"))
 
 import splinepath as sp  # noqa: E402
 from footprint import DEPOT_FP, RECT, independent  # noqa: E402
+from splinepath.methods.certified.footprint_fit import fit_footprint  # noqa: E402
 from splinepath.planners.peers.ompl_se2 import ompl_se2_bit_star  # noqa: E402
 from splinepath.planners.se2.hybrid_astar import pose_search  # noqa: E402
 from splinepath.verify.check import check_footprint_poses  # noqa: E402
@@ -56,8 +58,9 @@ from test_pose_search import aisle, slot, two_routes  # noqa: E402
 
 
 def run(sc: sp.Scenario, fp_pts: list[list[float]], checker: CollisionChecker, search: dict[str, float],
-        **yaws: float) -> dict[str, object]:
-    """Ours: the search over poses, its curve, the certificate, and the shapely check of the curve."""
+        fit: bool = False, **yaws: float) -> dict[str, object]:
+    """Ours: the search over poses, its curve (``fit``: shortened by ``fit_footprint``), the
+    certificate, and the shapely check of the curve."""
     fp = Footprint(fp_pts)
     t0 = time.perf_counter()
     found = pose_search(checker, fp, sc.start, sc.goal, **search, **yaws)
@@ -65,8 +68,12 @@ def run(sc: sp.Scenario, fp_pts: list[list[float]], checker: CollisionChecker, s
     if found.found:
         t0 = time.perf_counter()
         curve = found.curve()
-        cert = certify_footprint(curve, checker, fp, **yaws)
-        row.update(cert_s=time.perf_counter() - t0, length=float(curve.length()), certified=cert.status.value,
+        if fit:
+            fitted = fit_footprint(curve, checker, fp, **yaws)
+            curve, status = fitted.curve, fitted.certificate.status.value
+        else:
+            status = certify_footprint(curve, checker, fp, **yaws).status.value
+        row.update(cert_s=time.perf_counter() - t0, length=float(curve.length()), certified=status,
                    independent=independent(sc, curve, fp), curve=curve)
     return row
 
@@ -103,6 +110,7 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--step", type=float, default=0.01, help="OMPL's motion check: footprint motion between states, m")
     ap.add_argument("--simplify", action="store_true", help="OMPL's path simplifier after BIT* (its time counted)")
+    ap.add_argument("--fit", action="store_true", help="ours: the search's curve shortened by fit_footprint")
     ap.add_argument("--weight", type=float, default=None, help="pose_search's heuristic weight (default its own)")
     ap.add_argument("--slack", type=float, default=None, help="pose_search's slack (default its own)")
     args = ap.parse_args()
@@ -121,10 +129,10 @@ def main() -> None:
     for k, (s, g) in enumerate(queries):
         cases.append((f"depot {k + 1}", dataclasses.replace(base, start=s, goal=g), DEPOT_FP, {}))
     warm = slot(0.62)  # every kernel compiled, OMPL loaded and seeded
-    run(warm, RECT, CollisionChecker(warm), search, start_yaw=0.0)
+    run(warm, RECT, CollisionChecker(warm), search, args.fit, start_yaw=0.0)
     ompl_row(warm, RECT, CollisionChecker(warm), 0.0, math.pi, 0.2, args.step, args.seed)
     print(f"# {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; OMPL motion step "
-          f"{args.step:g} m{', simplified' if args.simplify else ''}; OMPL's independent check at 1 mm; pose_search {search or 'defaults'}")
+          f"{args.step:g} m{', simplified' if args.simplify else ''}; OMPL's independent check at 1 mm; pose_search {search or 'defaults'}{', fit_footprint' if args.fit else ''}")
     head = "| world | ours: length, m | ours: time, s | ours: certificate | ours: shapely clearance, m |"
     rule = "|---|---|---|---|---|"
     for b in args.budgets:
@@ -134,7 +142,7 @@ def main() -> None:
     rows = []
     for name, sc, fp_pts, yaws in cases:
         checker = world.checker(0.0) if name.startswith("depot") else CollisionChecker(sc)
-        ours = run(sc, fp_pts, checker, search, **yaws)
+        ours = run(sc, fp_pts, checker, search, args.fit, **yaws)
         yaw0, yaw1 = end_yaws(sc, ours, yaws)
         peers = [ompl_row(sc, fp_pts, checker, yaw0, yaw1, b, args.step, args.seed, args.simplify)
                  for b in args.budgets]
