@@ -233,3 +233,33 @@ def test_the_motion_poses_and_its_figure() -> None:
     fig, (ax,) = new_figure(1, 1)
     plot_footprint_motion(sc, RECT, poses, ax, every=1.0)
     assert len(ax.patches) >= 3 and len(ax.lines) >= 6  # obstacles, border, swept area; footprints, path
+
+
+@pytest.mark.parametrize("start_yaw,goal_yaw", [(3.0, None), (None, 3.0), (-3.0, 3.0), (3.0, -3.0), (0.0, math.pi)])
+def test_turns_across_the_heading_wrap_are_checked_as_turns(start_yaw: float | None, goal_yaw: float | None) -> None:
+    """A curve heading about -3.1 rad (leftward) and an end yaw of +-3.0 across the wrap: the
+    independent check's turn once ended 2 pi away from the drive's heading and counted that jump as
+    a half turn's bulge (a clear motion reported as entering an obstacle, seen by
+    benchmarks/footprint_fuzz.py); motion_poses had the same 2 pi jump."""
+    import json
+
+    from splinepath.io.files import result_to_dict
+    from splinepath.verify.check import check_result
+    from splinepath.verify.footprint import motion_poses
+
+    sc = sp.Scenario((0, 0, 6, 2), (5.4, 1.1), (0.6, 0.9), [sp.Rectangle(2.8, 1.7, 3.2, 2.0)])
+    res = sp.plan(sc, seed=0)
+    world, as_json = json.loads(json.dumps(sc.to_dict())), json.loads(json.dumps(result_to_dict(res)))
+    report = check_result(world, as_json, clearance=0.0, shape="disc", footprint=RECT, start_yaw=start_yaw,
+                          goal_yaw=goal_yaw)
+    assert report.footprint is not None and report.footprint.ok, report.summary()
+    cert = certify_footprint(res.spline, CollisionChecker(sc), RECT, start_yaw=start_yaw, goal_yaw=goal_yaw)
+    assert cert.collision_free
+    # the check's clearance (the box's, 0.08-0.12 m) brackets with the certificate's
+    assert cert.min_clearance_lower - 1e-3 <= report.footprint.min_clearance <= cert.min_clearance + 1e-3
+    poses = motion_poses(res.spline, start_yaw=start_yaw, goal_yaw=goal_yaw, step=0.01)
+    assert (np.abs(np.diff(poses[:, 2])) <= 0.01 + 1e-9).all()
+    if start_yaw is not None:
+        assert poses[0, 2] == start_yaw
+    if goal_yaw is not None:
+        assert math.remainder(poses[-1, 2] - goal_yaw, 2 * math.pi) == pytest.approx(0.0, abs=1e-12)

@@ -69,8 +69,12 @@ def _poses(spline: Any, params: FloatArray, rho: float, step: float,
         if fr is None or to is None:
             continue
         d = math.remainder(float(to) - float(fr), 2.0 * math.pi)
+        d = math.pi if d == -math.pi else d  # a half turn goes counter-clockwise, as the certificate's
         k = max(2, int(math.ceil(abs(d) * rho / step)) + 1)
-        turn = np.column_stack([np.repeat(xy[where][None], k, axis=0), fr + d * np.linspace(0.0, 1.0, k)])
+        # the turn meets the drive at the drive's own heading, not 2 pi away from it (that jump
+        # would count as a half turn's bulge between two equal poses)
+        ang = (float(to) - d if first else float(fr)) + d * np.linspace(0.0, 1.0, k)
+        turn = np.column_stack([np.repeat(xy[where][None], k, axis=0), ang])
         rows.insert(0, turn) if first else rows.append(turn)
     return np.vstack(rows)
 
@@ -88,7 +92,8 @@ def check_swept_footprint(world: Any, dist: Any, spline: Any, params: FloatArray
     step = 1e-3 * world.diagonal if step is None else float(step)
     poses = _poses(spline, params, rho, step, start_yaw, goal_yaw)
     c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    bulge = rho * (1.0 - np.cos(0.5 * np.abs(np.diff(poses[:, 2]))))
+    turned = np.abs(np.remainder(np.diff(poses[:, 2]) + math.pi, 2.0 * math.pi) - math.pi)
+    bulge = rho * (1.0 - np.cos(0.5 * turned))
     x0, y0, x1, y1 = world.domain
     worst, bad = math.inf, None
     for part in _convex_parts(verts):

@@ -125,7 +125,9 @@ def motion_poses(curve: Any, *, start_yaw: float | None = None, goal_yaw: float 
                  step: float = 0.01) -> FloatArray:
     """The motion :func:`certify_footprint` proves, as poses ``(x, y, yaw)`` (K, 3): the turn in
     place from ``start_yaw``, the curve heading its tangent, the turn to ``goal_yaw``, about
-    ``step`` metres (or radians) apart; for figures and files."""
+    ``step`` metres (or radians) apart; for figures and files. The yaw is continuous (unwrapped
+    from the first pose's: ``start_yaw`` when given), so consecutive poses differ by the turn
+    between them, never by 2 pi."""
     t = np.asarray(curve.breakpoints, dtype=float)
     n = max(2, int(np.ceil(float(curve.length()) / step)) + 1) if hasattr(curve, "length") else 2001
     s = np.linspace(t[0], t[-1], n)
@@ -142,7 +144,9 @@ def motion_poses(curve: Any, *, start_yaw: float | None = None, goal_yaw: float 
             rows.insert(0, turn[:-1])
         else:
             rows.append(turn[1:])
-    return np.vstack(rows)
+    out = np.vstack(rows)
+    out[:, 2] = np.unwrap(out[:, 2])
+    return out
 
 
 def _abs_max_quadratic(c0: FloatArray, c1: FloatArray, c2: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
