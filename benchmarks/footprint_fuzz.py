@@ -1,0 +1,827 @@
+"""Fuzz the footprint pipeline (issue 25's fuzz target): random worlds and footprints, every verdict checked.
+
+    python benchmarks/footprint_fuzz.py --worlds 1000 --seed 0 --jobs 2   # about 15 min on 2 cores
+    python benchmarks/footprint_fuzz.py --worlds 20 --seed 7               # a quick look
+
+World ``k`` of seed ``S`` is :func:`fuzz_world` ``(S, k)``: every random choice drawn from
+``np.random.default_rng([S, k])``, so the same seed gives the same worlds. A world is a bounded
+domain (3-6 x 2.5-4.5 m) of one family:
+
+* **clutter**: random rectangles, circles and polygons (convex and star-shaped);
+* **gap**: a wall across the domain (thin, 0.01-0.05 m, or thick) with a gap 0.85-1.5 x the
+  body's width, start on one side, goal on the other;
+* **corridor**: two parallel walls as far apart as 0.9-1.6 x the body's width;
+* **thin**: thin walls (0.01-0.05 m thick, 0.4-2.5 m long), some of them slanted polygons;
+* **small**: many small obstacles (0.005-0.05 m), most of them small enough to sit wholly inside
+  the footprint;
+
+a few of each family's obstacles rotated about the domain's centre (as polygons), small
+obstacles sprinkled into most worlds. The footprint is convex (a rectangle, a random convex
+polygon) or concave (an L, a U / fork, a random star-shaped polygon), 0.25-0.9 x 0.15-0.6 m,
+the path's point off its centre. Start and goal are drawn where the footprint fits at some
+heading; ``start_yaw`` / ``goal_yaw`` are given half of the time. Clearance 0 (3 in 4 worlds)
+or 0.005-0.03 m.
+
+Per world:
+
+1. ``pose_search`` (hybrid A*, ``--max-expansions``) and its poses checked by the oracle (each
+   pose's footprint must keep the clearance: the search's own claim);
+2. where it found a path: ``.curve()`` -> ``certify_footprint`` with the same yaws;
+3. more curves certified, so that there are collision verdicts to compare too: the straight
+   segment start -> goal, and (where a path was found) the found curve bent toward its nearest
+   obstacle by its clearance -+ a few centimetres (a smooth bump of the knots);
+4. every certified curve checked independently: the **dense oracle** (shapely: the footprint posed
+   every 0.5 mm of the fastest point's motion, in-place turns included, its exact distance to
+   each obstacle: boxes and polygons by GEOS, circles as their centre's distance minus the
+   radius, the border by the vertices) and ``verify.check_footprint``'s swept hulls;
+   a CERTIFIED curve must keep the clearance at every oracle pose and its proven lower bound must
+   not exceed any pose's clearance; a COLLISION's witness pose must come within the clearance by
+   the oracle;
+5. a NO_PATH verdict ("no path exists", proven) checked against a flood fill: the inscribed disc
+   (grown by the clearance) on a 1 cm grid whose free cells' centres keep it plus half a cell
+   from everything (so a grid path is a true path of the disc); a grid path refutes the verdict.
+
+The summary: counts per search status, the fraction of found paths certified, the verdicts of
+every certified curve against the oracle (``certified-but-colliding`` must be 0), the worst
+cases (closest certified, slowest search, largest length over the inscribed disc's lower bound)
+and the times. Rows go to ``--out`` (JSON lines, one a world).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import sys
+import time
+import traceback
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+OUT = Path(__file__).resolve().parent / "results" / "footprint_fuzz.jsonl"
+FAMILIES = ("clutter", "gap", "corridor", "thin", "small")
+FOOTPRINTS = ("rect", "convex", "L", "U", "star")
+#: the oracle's step: no footprint point moves more than this between two poses (metres)
+ORACLE_STEP = 5e-4
+#: rounding allowed between the oracle's and the certificate's numbers (metres)
+ROUND = 1e-9
+
+
+# -- the worlds ----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class FuzzWorld:
+    """One fuzz case: the scenario, the footprint (robot frame), its kind, the clearance, yaws."""
+
+    seed: int
+    index: int
+    family: str
+    scenario: Any
+    footprint: Any  # Footprint
+    kind: str
+    clearance: float
+    start_yaw: float | None
+    goal_yaw: float | None
+
+    @property
+    def yaws(self) -> dict[str, float]:
+        return {k: v for k, v in (("start_yaw", self.start_yaw), ("goal_yaw", self.goal_yaw)) if v is not None}
+
+
+def random_footprint(rng: np.random.Generator) -> tuple[str, Any]:
+    """A footprint of a random kind and size, its origin (the path's point) off its centre."""
+    from splinepath.errors import ScenarioError
+    from splinepath.world.shapes.footprint import Footprint
+
+    kind = str(rng.choice(FOOTPRINTS))
+    for _ in range(100):
+        length, width = float(rng.uniform(0.25, 0.9)), float(rng.uniform(0.15, 0.6))
+        front = length * float(rng.uniform(0.3, 0.7))
+        back, hw = length - front, width / 2
+        dy = float(rng.uniform(-0.15, 0.15)) * width
+        if kind == "rect":
+            pts = [[front, hw], [-back, hw], [-back, -hw], [front, -hw]]
+        elif kind == "convex":
+            ang = np.sort(rng.uniform(0, 2 * math.pi, int(rng.integers(5, 10))))
+            rad = rng.uniform(0.75, 1.0, ang.size)
+            raw = np.column_stack([0.5 * length * rad * np.cos(ang), hw * rad * np.sin(ang)])
+            import shapely
+
+            hull = shapely.MultiPoint(raw).convex_hull
+            if hull.geom_type != "Polygon":
+                continue
+            pts = (np.asarray(hull.exterior.coords)[:-1] + [front - 0.5 * length, 0.0]).tolist()
+        elif kind == "L":
+            x1, y1 = -back + length * float(rng.uniform(0.3, 0.8)), -hw + width * float(rng.uniform(0.3, 0.7))
+            pts = [[-back, -hw], [front, -hw], [front, y1], [x1, y1], [x1, hw], [-back, hw]]
+        elif kind == "U":  # a fork: open to the front, the gap 0.2-0.6 of the width
+            g = hw * float(rng.uniform(0.2, 0.6))
+            x1 = -back + length * float(rng.uniform(0.15, 0.7))
+            pts = [[front, hw], [-back, hw], [-back, -hw], [front, -hw], [front, -g], [x1, -g], [x1, g], [front, g]]
+        else:  # star-shaped about the origin
+            n = int(rng.integers(5, 13))
+            ang = np.sort(rng.uniform(0, 2 * math.pi, n))
+            gaps = np.diff(np.concatenate([ang, [ang[0] + 2 * math.pi]]))
+            if gaps.min() < 0.15 or gaps.max() > math.pi - 0.1:
+                continue
+            rad = rng.uniform(0.35, 1.0, n)
+            pts = np.column_stack([front * rad * np.cos(ang), hw * rad * np.sin(ang)]).tolist()
+            dy = 0.0
+        pts = [[float(x), float(y) - dy] for x, y in pts]
+        if rng.random() < 0.85:  # mostly well inside: within half the largest inscribed circle's radius of its centre
+            import shapely
+
+            poly = shapely.Polygon(pts)
+            if not poly.is_valid:
+                continue
+            mic = np.asarray(shapely.maximum_inscribed_circle(poly).coords)
+            r = 0.5 * float(np.hypot(*(mic[1] - mic[0]))) * math.sqrt(float(rng.random()))
+            a = float(rng.uniform(0, 2 * math.pi))
+            o = mic[0] + r * np.array([math.cos(a), math.sin(a)])
+            pts = [[x - float(o[0]), y - float(o[1])] for x, y in pts]
+        try:
+            return kind, Footprint(pts)
+        except ScenarioError:
+            continue
+    raise RuntimeError("no footprint drawn")  # pragma: no cover
+
+
+def body_width(fp: Any) -> float:
+    """The footprint's width across its heading (its y extent): what a straight passage must
+    exceed for the body, driving forward, to pass it straight."""
+    y = fp.points[:, 1]
+    return float(y.max() - y.min())
+
+
+def _random_polygon(rng: np.random.Generator, cx: float, cy: float, size: float) -> list[list[float]]:
+    """A convex or star-shaped polygon about (cx, cy), about ``size`` across."""
+    n = int(rng.integers(3, 9))
+    while True:
+        ang = np.sort(rng.uniform(0, 2 * math.pi, n))
+        gaps = np.diff(np.concatenate([ang, [ang[0] + 2 * math.pi]]))
+        if gaps.min() > 0.2 and gaps.max() < math.pi - 0.1:  # star-shaped about the centre: simple
+            break
+    rad = 0.5 * size * (rng.uniform(0.8, 1.0, n) if rng.random() < 0.5 else rng.uniform(0.3, 1.0, n))
+    return [[cx + r * math.cos(a), cy + r * math.sin(a)] for a, r in zip(ang, rad)]
+
+
+def _wall(rng: np.random.Generator, x: float, y: float, length: float, thick: float, angle: float) -> tuple:
+    """A wall centred at (x, y): an axis-aligned rectangle when ``angle`` is 0, else a polygon."""
+    if angle == 0.0:
+        return ("rect", x - length / 2, y - thick / 2, x + length / 2, y + thick / 2)
+    c, s = math.cos(angle), math.sin(angle)
+    corners = [(-length / 2, -thick / 2), (length / 2, -thick / 2), (length / 2, thick / 2), (-length / 2, thick / 2)]
+    return ("poly", [[x + c * u - s * v, y + s * u + c * v] for u, v in corners])
+
+
+def _rotated(ob: tuple, centre: tuple[float, float], angle: float) -> tuple:
+    c, s = math.cos(angle), math.sin(angle)
+
+    def rot(x: float, y: float) -> list[float]:
+        dx, dy = x - centre[0], y - centre[1]
+        return [centre[0] + c * dx - s * dy, centre[1] + s * dx + c * dy]
+
+    if ob[0] == "circle":
+        return ("circle", *rot(ob[1], ob[2]), ob[3])
+    if ob[0] == "rect":
+        _, x0, y0, x1, y1 = ob
+        return ("poly", [rot(x0, y0), rot(x1, y0), rot(x1, y1), rot(x0, y1)])
+    return ("poly", [rot(x, y) for x, y in ob[1]])
+
+
+def _shape(ob: tuple) -> Any:
+    import splinepath as sp
+
+    if ob[0] == "rect":
+        return sp.Rectangle(*(float(v) for v in ob[1:]))
+    if ob[0] == "circle":
+        return sp.Circle((float(ob[1]), float(ob[2])), float(ob[3]))
+    return sp.Polygon([tuple(map(float, v)) for v in ob[1]])
+
+
+def _obstacles(rng: np.random.Generator, family: str, w: float, h: float, width: float,
+               room: float) -> tuple[list[tuple], tuple]:
+    """The family's obstacles (as tuples) and the x-ranges of start and goal (those of a wall or a
+    corridor ``room`` away from it, or less where the domain is short)."""
+    obs: list[tuple] = []
+    sides = ((0.2, w - 0.2), (0.2, w - 0.2))
+
+    def clutter(n: int, lo: float = 0.05, hi: float = 0.8) -> None:
+        for _ in range(n):
+            x, y, size = float(rng.uniform(0, w)), float(rng.uniform(0, h)), float(rng.uniform(lo, hi))
+            r = rng.random()
+            if r < 0.4:
+                a = size * float(rng.uniform(0.2, 1.0))
+                obs.append(("rect", x, y, min(x + size, w), min(y + a, h)))
+            elif r < 0.7:
+                obs.append(("circle", x, y, size / 2))
+            else:
+                obs.append(("poly", _random_polygon(rng, x, y, size)))
+
+    def small(n: int) -> None:
+        for _ in range(n):
+            x, y, size = float(rng.uniform(0, w)), float(rng.uniform(0, h)), float(rng.uniform(0.005, 0.05))
+            obs.append(("circle", x, y, size / 2) if rng.random() < 0.5 else ("rect", x, y, x + size, y + size))
+
+    thin = lambda: float(rng.uniform(0.01, 0.05))  # noqa: E731
+    if family == "clutter":
+        clutter(int(rng.integers(3, 11)))
+    elif family == "gap":
+        xw = float(rng.uniform(0.4, 0.6)) * w
+        t = thin() if rng.random() < 0.5 else float(rng.uniform(0.1, 0.4))
+        gw = width * float(rng.uniform(0.85, 1.5))
+        yg = float(rng.uniform(0.1, 0.9)) * (h - gw)
+        obs += [("rect", xw - t / 2, 0.0, xw + t / 2, yg), ("rect", xw - t / 2, yg + gw, xw + t / 2, h)]
+        if rng.random() < 0.3:  # a second gap, wider or narrower
+            g2 = width * float(rng.uniform(0.7, 1.8))
+            y2 = float(rng.uniform(0.0, 1.0)) * (h - g2)
+            top = obs.pop()
+            bottom = obs.pop()
+            for ob in (bottom, top):
+                lo, hi = ob[2], ob[4]
+                if lo < y2 and y2 + g2 < hi:  # cut it
+                    obs += [("rect", ob[1], lo, ob[3], y2), ("rect", ob[1], y2 + g2, ob[3], hi)]
+                else:
+                    obs.append(ob)
+        clutter(int(rng.integers(0, 5)), 0.05, 0.5)
+        sides = ((0.2, max(0.25, xw - t / 2 - room)), (min(w - 0.25, xw + t / 2 + room), w - 0.2))
+    elif family == "corridor":
+        cw = width * float(rng.uniform(0.9, 1.6))
+        x0, x1 = float(rng.uniform(0.2, 0.35)) * w, float(rng.uniform(0.65, 0.8)) * w
+        yc = float(rng.uniform(0.35, 0.65)) * h
+        t = thin() if rng.random() < 0.5 else float(rng.uniform(0.1, 0.5))
+        obs += [("rect", x0, yc + cw / 2, x1, min(yc + cw / 2 + t, h)),
+                ("rect", x0, max(yc - cw / 2 - t, 0.0), x1, yc - cw / 2)]
+        if rng.random() < 0.5:  # close the sides, so that the corridor is the way
+            obs += [("rect", x0, yc + cw / 2 + t, x0 + t, h), ("rect", x0, 0.0, x0 + t, yc - cw / 2 - t)]
+        clutter(int(rng.integers(0, 4)), 0.05, 0.4)
+        sides = ((0.2, max(0.25, x0 - room)), (min(w - 0.25, x1 + room), w - 0.2))
+    elif family == "thin":
+        for _ in range(int(rng.integers(2, 7))):
+            angle = 0.0 if rng.random() < 0.5 else float(rng.uniform(0, math.pi))
+            obs.append(_wall(rng, float(rng.uniform(0, w)), float(rng.uniform(0, h)), float(rng.uniform(0.4, 2.5)),
+                             thin(), angle))
+    else:
+        small(int(rng.integers(10, 41)))
+        clutter(int(rng.integers(0, 3)), 0.05, 0.4)
+    if family != "small" and rng.random() < 0.7:
+        small(int(rng.integers(1, 8)))
+    if rng.random() < 0.25:  # some worlds turned about the centre (their boxes become polygons)
+        angle = float(rng.uniform(-0.6, 0.6))
+        obs = [_rotated(ob, (w / 2, h / 2), angle) for ob in obs]
+    return obs, sides
+
+
+def _fits(checker: Any, fp: Any, p: np.ndarray, heads: np.ndarray) -> np.ndarray:
+    """The headings (of ``heads``) at which the footprint at ``p`` keeps the checker's clearance."""
+    return heads[checker.polygons_valid(fp.posed(np.full(heads.size, p[0]), np.full(heads.size, p[1]), heads))]
+
+
+def fuzz_world(seed: int, index: int) -> FuzzWorld:
+    """World ``index`` of ``seed`` (see the module's notes): the same numbers give the same world."""
+    import shapely
+
+    import splinepath as sp
+    from splinepath.world.collision import CollisionChecker
+
+    rng = np.random.default_rng([seed, index])
+    family = str(rng.choice(FAMILIES))
+    kind, fp = random_footprint(rng)
+    w, h = float(rng.uniform(3.0, 6.0)), float(rng.uniform(2.5, 4.5))
+    clearance = 0.0 if rng.random() < 0.75 else float(rng.uniform(0.005, 0.03))
+    obs, sides = _obstacles(rng, family, w, h, body_width(fp), fp.radius + 0.1)
+    shapes = [_shape(ob) for ob in obs]
+    # the ends: drawn where the footprint fits at some heading, away from every obstacle
+    geoms = shapely.union_all([shapely.Polygon(s.vertices) if isinstance(s, sp.Polygon) else
+                               shapely.box(*s.bounds) if isinstance(s, sp.Rectangle) else
+                               shapely.Point(s.center).buffer(s.radius) for s in shapes]) if shapes else None
+    anchor = next(q for q in ((float(rng.uniform(0, w)), float(rng.uniform(0, h))) for _ in range(10_000))
+                  if geoms is None or shapely.distance(shapely.Point(q), geoms) > 1e-3)
+    checker = CollisionChecker(sp.Scenario((0.0, 0.0, w, h), anchor, anchor, shapes), clearance=clearance)
+    heads = np.linspace(-math.pi, math.pi, 24, endpoint=False)
+    ends: list[tuple[np.ndarray, np.ndarray]] = []
+    for lo, hi in sides:
+        best: tuple[float, np.ndarray, np.ndarray] = (-math.inf, np.array([lo, h / 2]), heads[:0])
+        for _ in range(60):
+            p = np.array([rng.uniform(lo, hi), rng.uniform(0.2, h - 0.2)])
+            if ends and math.dist(p, ends[0][0]) < 0.5:
+                continue
+            d = float(shapely.distance(shapely.Point(p), geoms)) if geoms is not None else 1.0
+            if d <= fp.inscribed_radius + clearance + 1e-3:
+                if d > best[0] and d > 1e-3:
+                    best = (d, p, heads[:0])
+                continue
+            ok = _fits(checker, fp, p, heads)
+            if ok.size:
+                best = (math.inf, p, ok)
+                break
+        ends.append((best[1], best[2]))
+    yaws = []
+    for _, ok in ends:  # a yaw the footprint fits at (jittered by less than a heading step), half of the time
+        yaws.append(float(rng.choice(ok) + rng.uniform(-0.01, 0.01)) if ok.size and rng.random() < 0.5 else None)
+    sc = sp.Scenario((0.0, 0.0, w, h), tuple(map(float, ends[0][0])), tuple(map(float, ends[1][0])), shapes,
+                     name=f"footprint fuzz {seed}/{index} ({family})")
+    return FuzzWorld(seed, index, family, sc, fp, kind, clearance, yaws[0], yaws[1])
+
+
+# -- the independent checks -----------------------------------------------------------------------
+class Oracle:
+    """Shapely's exact distance from posed footprints to a scenario's obstacles and border.
+
+    Boxes and polygons as GEOS geometries, circles as their centre points less the radius (exact,
+    no polygon of the circle); the border's signed distance from the footprint's vertices (the
+    domain is convex). Obstacles farther than ``search`` are not looked at (the value is then
+    capped there).
+    """
+
+    #: obstacles farther than this (metres) are not looked at by default
+    SEARCH = 0.05
+
+    def __init__(self, sc: Any, search: float = SEARCH) -> None:
+        import shapely
+
+        import splinepath as sp
+
+        geoms, offsets = [], []
+        for o in sc.obstacles:
+            if isinstance(o, sp.Circle):
+                geoms.append(shapely.Point(o.center))
+                offsets.append(o.radius)
+            elif isinstance(o, sp.Rectangle):
+                geoms.append(shapely.box(*o.bounds))
+                offsets.append(0.0)
+            else:
+                geoms.append(shapely.Polygon(o.vertices, list(o.holes)))
+                offsets.append(0.0)
+        self.geoms = np.array(geoms, dtype=object)
+        self.offsets = np.asarray(offsets, dtype=float)
+        self.tree = shapely.STRtree(self.geoms) if geoms else None
+        self.domain = sc.domain
+        self.search = search
+
+    def clearance(self, verts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per posed footprint (``verts`` (K, n, 2)): its clearance (K,) and the nearest obstacle
+        (K,), -1 the border or none within ``search``."""
+        import shapely
+
+        x0, y0, x1, y1 = self.domain
+        out = np.minimum.reduce([verts[..., 0].min(axis=1) - x0, x1 - verts[..., 0].max(axis=1),
+                                 verts[..., 1].min(axis=1) - y0, y1 - verts[..., 1].max(axis=1)])
+        out = np.minimum(out, self.search)
+        near = np.full(len(verts), -1, dtype=np.int64)
+        if self.tree is None or not len(verts):
+            return out, near
+        polys = shapely.polygons(verts)
+        i, k = self.tree.query(polys, predicate="dwithin", distance=self.search + float(self.offsets.max()))
+        if i.size:
+            d = shapely.distance(polys[i], self.geoms[k]) - self.offsets[k]
+            order = np.lexsort((d, i))
+            i, k, d = i[order], k[order], d[order]
+            first = np.concatenate([[True], i[1:] != i[:-1]])  # each pose's nearest obstacle
+            i, k, d = i[first], k[first], d[first]
+            take = d < out[i]
+            out[i[take]] = d[take]
+            near[i[take]] = k[take]
+        return out, near
+
+    def motion_min(self, fp_points: np.ndarray, poses: np.ndarray, clearance: float, step: float = ORACLE_STEP,
+                   every: int = 20) -> tuple[float, int, int, int]:
+        """The smallest clearance over a motion's poses (K, 3), consecutive ones within ``step`` of
+        footprint motion: every ``every``-th pose first, then every pose within ``every`` of one whose
+        clearance is within ``every * step`` of ``clearance`` or of the smallest seen (elsewhere the
+        clearance, 1-Lipschitz in the motion, cannot drop to either between those poses). Returns
+        the smallest clearance, its pose's index, its nearest obstacle and the poses measured."""
+        k_n = len(poses)
+        coarse = np.unique(np.concatenate([np.arange(0, k_n, every), [k_n - 1]]))
+        clr, near = self.clearance(posed(fp_points, poses[coarse]))
+        margin = every * step
+        close = coarse[(clr < clearance + margin) | (clr < clr.min() + margin)]
+        mark = np.zeros(k_n + 1, dtype=np.int64)
+        np.add.at(mark, np.maximum(close - every, 0), 1)
+        np.add.at(mark, np.minimum(close + every + 1, k_n), -1)
+        todo = np.cumsum(mark[:-1]) > 0
+        todo[coarse] = False
+        fine = np.flatnonzero(todo)
+        f_clr, f_near = self.clearance(posed(fp_points, poses[fine]))
+        idx, clr, near = np.concatenate([coarse, fine]), np.concatenate([clr, f_clr]), np.concatenate([near, f_near])
+        j = int(np.argmin(clr))
+        return float(clr[j]), int(idx[j]), int(near[j]), int(idx.size)
+
+
+def posed(fp_points: np.ndarray, poses: np.ndarray) -> np.ndarray:
+    """The footprint (robot frame, (n, 2)) at poses (K, 3), (K, n, 2): written out here, not the library's."""
+    c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
+    px, py = fp_points[:, 0][None], fp_points[:, 1][None]
+    return np.stack([poses[:, :1] + c * px - s * py, poses[:, 1:2] + s * px + c * py], axis=-1)
+
+
+def oracle_motion(knots: np.ndarray, params: np.ndarray, rho: float, start_yaw: float | None,
+                  goal_yaw: float | None, step: float = ORACLE_STEP) -> tuple[np.ndarray, np.ndarray]:
+    """The motion ``certify_footprint`` proves, rebuilt from the knots (scipy's natural spline): the
+    turn from ``start_yaw``, the drive heading the tangent, the turn to ``goal_yaw`` (the shorter
+    way), as poses (K, 3) between which no footprint point moves more than ``step``, and each
+    pose's curve parameter (K,)."""
+    from scipy.interpolate import CubicSpline
+
+    spline = CubicSpline(params, knots, bc_type="natural")
+    fine = np.linspace(params[0], params[-1], 64 * len(params))
+    for _ in range(8):
+        xy, v = spline(fine), spline(fine, 1)
+        yaw = np.unwrap(np.arctan2(v[:, 1], v[:, 0]))
+        move = np.hypot(*np.diff(xy, axis=0).T) + rho * np.abs(np.diff(yaw))
+        if move.max() <= step:
+            break
+        n = np.ceil(move / step * 1.1).astype(np.int64)
+        which = np.repeat(np.arange(n.size), n)
+        part = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / n[which]
+        fine = np.concatenate([fine[:-1][which] + np.diff(fine)[which] * part, fine[-1:]])
+    xy, v = spline(fine), spline(fine, 1)
+    yaw = np.unwrap(np.arctan2(v[:, 1], v[:, 0]))
+    rows, at = [np.column_stack([xy, yaw])], [fine]
+    for where, fr, to in ((0, start_yaw, yaw[0]), (-1, yaw[-1], goal_yaw)):
+        if fr is None or to is None:
+            continue
+        d = math.remainder(float(to) - float(fr), 2.0 * math.pi)
+        d = math.pi if d == -math.pi else d
+        k = max(2, int(math.ceil(abs(d) * rho / step)) + 1)
+        turn = np.column_stack([np.repeat(xy[where][None], k, axis=0), fr + d * np.linspace(0.0, 1.0, k)])
+        if where == 0:
+            rows.insert(0, turn)
+            at.insert(0, np.full(k, fine[0]))
+        else:
+            rows.append(turn)
+            at.append(np.full(k, fine[-1]))
+    return np.vstack(rows), np.concatenate(at)
+
+
+def disc_path_exists(sc: Any, radius: float, cell: float = 0.01) -> bool | None:
+    """Does a disc of ``radius`` surely have a path from start to goal? True when a 4-connected
+    path of grid cells links them, each free cell's centre keeping ``radius + cell / 2`` from every
+    obstacle and the border (so the disc slides along the grid path untouched), and each end's
+    segment to a free centre keeping ``radius``; False when no such grid path exists (not a proof:
+    the grid may be too coarse); None when an end itself is not free."""
+    import shapely
+    from scipy import ndimage
+
+    import splinepath as sp
+
+    parts = [shapely.Point(o.center).buffer(o.radius, quad_segs=64) if isinstance(o, sp.Circle) else
+             shapely.box(*o.bounds) if isinstance(o, sp.Rectangle) else shapely.Polygon(o.vertices, list(o.holes))
+             for o in sc.obstacles]
+    # a circle's polygon lies inside the circle: grow the needed distance by its sag, so as to keep
+    # every grid path true
+    sag = max((o.radius * (1 - math.cos(math.pi / 256)) for o in sc.obstacles if isinstance(o, sp.Circle)), default=0.0)
+    walls = shapely.union_all(parts) if parts else None
+    x0, y0, x1, y1 = sc.domain
+    xs, ys = np.arange(x0 + cell / 2, x1, cell), np.arange(y0 + cell / 2, y1, cell)
+    gx, gy = np.meshgrid(xs, ys)
+    pts = np.column_stack([gx.ravel(), gy.ravel()])
+    need = radius + cell / 2 + sag + 1e-9
+    border = np.minimum.reduce([pts[:, 0] - x0, x1 - pts[:, 0], pts[:, 1] - y0, y1 - pts[:, 1]])
+    free = border > need
+    if walls is not None:
+        shapely.prepare(walls)
+        ask = np.flatnonzero(free)
+        free[ask] = ~shapely.dwithin(walls, shapely.points(pts[ask]), need)
+    free = free.reshape(gx.shape)
+    labels, _ = ndimage.label(free)
+    comps = []
+    for end in (sc.start, sc.goal):
+        ix, iy = int((end[0] - x0) / cell), int((end[1] - y0) / cell)
+        found = set()
+        for jy in range(max(iy - 3, 0), min(iy + 4, len(ys))):
+            for jx in range(max(ix - 3, 0), min(ix + 4, len(xs))):
+                if not free[jy, jx]:
+                    continue
+                seg = shapely.LineString([end, (xs[jx], ys[jy])])
+                b = min(min(c[0] - x0, x1 - c[0], c[1] - y0, y1 - c[1]) for c in seg.coords)
+                if b > radius + sag and (walls is None or not shapely.dwithin(walls, seg, radius + sag + 1e-9)):
+                    found.add(int(labels[jy, jx]))
+        if not found:
+            return None
+        comps.append(found)
+    return bool(comps[0] & comps[1])
+
+
+def _swept_check(sc: Any, curve: Any, fp: Any, clearance: float, yaws: dict[str, float]) -> Any:
+    """``verify.check_footprint``'s swept hulls on the curve (its own shapely world)."""
+    from splinepath.verify.check import TOL, _Distances, _world
+    from splinepath.verify.check_footprint import check_swept_footprint
+
+    world = _world(json.loads(json.dumps(sc.to_dict())), clearance, "disc")
+    dist = _Distances(world, clearance, TOL * world.diagonal)
+    from scipy.interpolate import CubicSpline
+
+    spline = CubicSpline(np.asarray(curve.params), np.asarray(curve.knots), bc_type="natural")
+    return check_swept_footprint(world, dist, spline, np.asarray(curve.params), fp.points, **yaws)
+
+
+# -- the judge: the oracle's numbers against a verdict --------------------------------------------
+def colliding(oracle_min: float, clearance: float) -> bool:
+    """Does a pose the oracle measured ``oracle_min`` fail the clearance? (GEOS says 0 for any
+    overlap, whatever its depth: 0 fails, as touching does at clearance 0.)"""
+    return oracle_min <= clearance - ROUND or oracle_min <= 0.0
+
+
+def lower_above(lower: float, oracle_min: float) -> bool:
+    """Is a proven lower bound above the clearance of a pose of the motion (uncapped)?"""
+    return lower > oracle_min + ROUND and oracle_min < Oracle.SEARCH
+
+
+def witness_holds(witness_oracle: float, clearance: float) -> bool:
+    """Does the witness pose come within the clearance by the oracle (up to rounding)?"""
+    return witness_oracle <= clearance + ROUND
+
+
+# -- one world ------------------------------------------------------------------------------------
+def _bent(curve: Any, centre: float, direction: np.ndarray, amount: float, sigma: float) -> Any:
+    """``curve``'s knots moved by ``amount`` along ``direction``, a Gaussian bump about parameter
+    ``centre`` (width ``sigma``), the ends kept."""
+    from splinepath.curves.spline import PathSpline
+
+    knots, params = np.asarray(curve.knots, dtype=float), np.asarray(curve.params, dtype=float)
+    if len(knots) < 4:  # too few knots to bend: put some in
+        params_new = np.linspace(params[0], params[-1], 9)
+        knots, params = curve(params_new), params_new
+    w = np.exp(-(((params - centre) / sigma) ** 2))
+    w[0] = w[-1] = 0.0
+    return PathSpline(knots + amount * w[:, None] * direction[None, :])
+
+
+def check_curve(name: str, curve: Any, world: FuzzWorld, checker: Any, oracle: Oracle, *,
+                swept: bool = False) -> dict[str, Any]:
+    """Certify ``curve`` for the world's footprint and yaws; judge the verdict by the dense oracle
+    (and the witness pose by the oracle); ``swept``: check a certified curve by
+    ``verify.check_footprint``'s swept hulls too."""
+    from splinepath.verify.footprint import certify_footprint
+
+    fp, c = world.footprint, world.clearance
+    t0 = time.perf_counter()
+    cert = certify_footprint(curve, checker, fp, **world.yaws)
+    row: dict[str, Any] = {"curve": name, "status": cert.status.value, "cert_s": time.perf_counter() - t0,
+                           "lower": cert.min_clearance_lower, "seen": cert.min_clearance,
+                           "intervals": cert.n_intervals, "length": float(curve.length())}
+    t0 = time.perf_counter()
+    poses, at = oracle_motion(np.asarray(curve.knots), np.asarray(curve.params), fp.radius,
+                              world.start_yaw, world.goal_yaw)
+    low, j, near, measured = oracle.motion_min(fp.points, poses, c)
+    row.update(oracle=low, oracle_s=time.perf_counter() - t0, oracle_poses=int(len(poses)), oracle_measured=measured,
+               oracle_at=[float(v) for v in poses[j]], oracle_param=float(at[j]), oracle_near=near)
+    problems = []
+    if cert.status.value == "certified":
+        if colliding(low, c):
+            problems.append(f"certified but the oracle's pose {poses[j].tolist()} keeps only {low:.6g} m "
+                            f"(clearance {c:g}; 0: it meets an obstacle)")
+        if lower_above(cert.min_clearance_lower, low):
+            problems.append(f"proven lower bound {cert.min_clearance_lower:.9g} above the oracle's {low:.9g}")
+        if swept:
+            t0 = time.perf_counter()
+            hulls = _swept_check(world.scenario, curve, fp, c, world.yaws)
+            row.update(check_ok=bool(hulls.ok), check_min=float(hulls.min_clearance), check_s=time.perf_counter() - t0)
+    elif cert.status.value == "collision":
+        wit = cert.witness
+        assert wit is not None
+        wc, _ = oracle.clearance(posed(fp.points, np.array([[wit.x, wit.y, wit.yaw]])))
+        row["witness_oracle"] = float(wc[0])
+        if not witness_holds(float(wc[0]), c):
+            problems.append(f"witness pose ({wit.x:.6g}, {wit.y:.6g}, {wit.yaw:.6g}) keeps {wc[0]:.6g} m by the oracle")
+    row["problems"] = problems
+    return row
+
+
+def run_world(seed: int, index: int, max_expansions: int = 600, min_resolution: float = 0.025,
+              weight: float = 2.0) -> dict[str, Any]:
+    """The pipeline on world ``(seed, index)`` and every check; a crash is recorded, not raised."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    row: dict[str, Any] = {"seed": seed, "index": index}
+    t0 = time.perf_counter()
+    try:
+        _run_world(seed, index, max_expansions, min_resolution, weight, row)
+    except Exception as exc:  # a crash is a finding
+        row.update(crash=f"{type(exc).__name__}: {exc}", trace=traceback.format_exc()[-1500:])
+    row["total_s"] = time.perf_counter() - t0
+    return row
+
+
+def _run_world(seed: int, index: int, max_expansions: int, min_resolution: float, weight: float,
+               row: dict[str, Any]) -> dict[str, Any]:
+    import shapely
+
+    from splinepath.curves.spline import PathSpline
+    from splinepath.planners.se2.hybrid_astar import pose_search
+    from splinepath.world.collision import CollisionChecker
+
+    t0 = time.perf_counter()
+    world = fuzz_world(seed, index)
+    sc, fp, c = world.scenario, world.footprint, world.clearance
+    row.update(family=world.family, footprint=world.kind, vertices=[list(v) for v in fp.vertices], clearance=c,
+               start_yaw=world.start_yaw, goal_yaw=world.goal_yaw, n_obstacles=len(sc.obstacles),
+               inscribed_radius=fp.inscribed_radius, radius=fp.radius, width=body_width(fp),
+               world_s=time.perf_counter() - t0)
+    checker = CollisionChecker(sc, clearance=c)
+    oracle = Oracle(sc)
+    t0 = time.perf_counter()
+    res = max(fp.inscribed_radius / 4.0, 1e-3 * sc.diagonal, min_resolution)  # the default, floored
+    found = pose_search(checker, fp, sc.start, sc.goal, resolution=res, max_expansions=max_expansions, weight=weight,
+                        **world.yaws)
+    row.update(status=found.status.value, reason=found.reason, search_s=time.perf_counter() - t0,
+               expansions=found.expansions, inscribed=found.inscribed_length, resolution=list(found.resolution))
+    problems: list[str] = []
+    curves: list[tuple[str, Any]] = [("line", PathSpline(np.array([sc.start, sc.goal])))]
+    if found.found:
+        clr, _ = oracle.clearance(posed(fp.points, found.poses))
+        row["search_poses_min"] = float(clr.min())
+        if colliding(float(clr.min()), c):
+            problems.append(f"a pose of the search's motion keeps only {clr.min():.6g} m (clearance {c:g})")
+        curve = found.curve()
+        row.update(length=float(curve.length()), ratio=float(curve.length()) / found.inscribed_length)
+        curves.insert(0, ("search", curve))
+    elif found.status.value == "no_path":
+        t0 = time.perf_counter()
+        refuted = disc_path_exists(sc, fp.inscribed_radius + c)
+        row.update(no_path_refuted=refuted, no_path_check_s=time.perf_counter() - t0)
+        if refuted:
+            problems.append("no path exists, but the inscribed disc has a grid path")
+    row["curves"] = []
+    rng = np.random.default_rng([seed, index, 1])
+    for name, curve in curves:
+        rec = check_curve(name, curve, world, checker, oracle, swept=name == "search")
+        row["curves"].append(rec)
+        if name != "search":
+            continue
+        # bend the found curve toward its nearest obstacle: by its clearance and a little more (a
+        # collision, mostly), and by a part of it (closer, still clear)
+        poses, at = oracle_motion(np.asarray(curve.knots), np.asarray(curve.params), fp.radius, None, None)
+        _, j, near, _ = oracle.motion_min(fp.points, poses, c)
+        poly = shapely.Polygon(posed(fp.points, poses[j:j + 1])[0])
+        if near < 0 and len(oracle.geoms):
+            near = int(np.argmin(shapely.distance(poly, oracle.geoms) - oracle.offsets))
+        if near >= 0:
+            line = np.asarray(shapely.shortest_line(poly, oracle.geoms[near]).coords)
+            gap = float(shapely.distance(poly, oracle.geoms[near]) - oracle.offsets[near])
+            u = line[1] - line[0]
+            u = u / np.hypot(*u) if np.hypot(*u) > 0 else rng.normal(size=2)
+        else:
+            gap, u = 0.3, rng.normal(size=2)
+        u = u / np.hypot(*u)
+        sigma = float(rng.uniform(0.2, 0.8))
+        for tag, amount in (("bent in", gap - c + float(rng.uniform(0.002, 0.04))),
+                            ("bent near", (gap - c) * float(rng.uniform(0.3, 0.95)))):
+            if amount > 0:
+                row["curves"].append(check_curve(tag, _bent(curve, float(at[j]), u, amount, sigma), world, checker,
+                                                 oracle))
+    for rec in row["curves"]:
+        problems += [f"{rec['curve']}: {p}" for p in rec["problems"]]
+    row["problems"] = problems
+    return row
+
+
+# -- the report -----------------------------------------------------------------------------------
+def _q(values: list[float], q: float) -> float:
+    return float(np.quantile(values, q)) if values else math.nan
+
+
+def summary(rows: list[dict[str, Any]]) -> str:
+    """The figures of ``rows`` (``run_world``'s), as Markdown."""
+    out = []
+    ok = [r for r in rows if "crash" not in r]
+    crashes = [r for r in rows if "crash" in r]
+    status: dict[str, int] = {}
+    for r in ok:
+        status[r["status"]] = status.get(r["status"], 0) + 1
+    out.append(f"{len(rows)} worlds; search status: " + ", ".join(f"{k} {v}" for k, v in sorted(status.items()))
+               + (f"; crashes {len(crashes)}" if crashes else ""))
+    fam: dict[str, dict[str, int]] = {}
+    for r in ok:
+        d = fam.setdefault(f"{r['family']}", {})
+        d[r["status"]] = d.get(r["status"], 0) + 1
+    out.append("\n| family | " + " | ".join(sorted(status)) + " |\n|---|" + "---|" * len(status))
+    for f, d in sorted(fam.items()):
+        out.append(f"| {f} | " + " | ".join(str(d.get(s, 0)) for s in sorted(status)) + " |")
+    found = [r for r in ok if r["status"] == "found"]
+    search_curves = [c for r in found for c in r["curves"] if c["curve"] == "search"]
+    n_cert = sum(c["status"] == "certified" for c in search_curves)
+    out.append(f"\nfound paths certified: {n_cert}/{len(search_curves)}"
+               + (f" ({100 * n_cert / len(search_curves):.1f} %)" if search_curves else "")
+               + "; not certified: " + ", ".join(f"{s} {sum(c['status'] == s for c in search_curves)}"
+                                                 for s in ("collision", "undecided")))
+    hull = [c for c in search_curves if "check_ok" in c]
+    out.append(f"swept hulls (verify.check_footprint) on the certified found curves: {sum(c['check_ok'] for c in hull)}"
+               f"/{len(hull)} pass")
+    # every certified curve against the oracle
+    out.append("\n| curve | certified | collision | undecided | certified but colliding | "
+               "lower bound above the oracle | false witness | clear by > 2 mm, not certified | "
+               "colliding by > 2 mm, not a collision |")
+    out.append("|---|---|---|---|---|---|---|---|---|")
+    for name in ("search", "bent near", "bent in", "line"):
+        cs = [(r, c) for r in ok for c in r["curves"] if c["curve"] == name]
+        cnt = {s: sum(c["status"] == s for _, c in cs) for s in ("certified", "collision", "undecided")}
+        # judged again from the numbers (rows of an older judge too)
+        bad = sum(c["status"] == "certified" and colliding(c["oracle"], r["clearance"]) for r, c in cs)
+        above = sum(c["status"] == "certified" and lower_above(c["lower"], c["oracle"]) for r, c in cs)
+        wit = sum(c["status"] == "collision" and not witness_holds(c["witness_oracle"], r["clearance"]) for r, c in cs)
+        shy = sum(c["status"] != "certified" and c["oracle"] > r["clearance"] + 2e-3 for r, c in cs)
+        blind = sum(c["status"] != "collision" and c["oracle"] < r["clearance"] - 2e-3 for r, c in cs)
+        out.append(f"| {name} | {cnt['certified']} | {cnt['collision']} | {cnt['undecided']} | {bad} | {above} | "
+                   f"{wit} | {shy} | {blind} |")
+    search_bad = sum(colliding(r["search_poses_min"], r["clearance"]) for r in found)
+    out.append(f"\nsearch motions with a pose the oracle finds within the clearance: {search_bad}/{len(found)}")
+    np_rows = [r for r in ok if r["status"] == "no_path"]
+    out.append(f"no path exists (proven): {len(np_rows)}; refuted by the inscribed disc's grid flood fill: "
+               f"{sum(r.get('no_path_refuted') is True for r in np_rows)}; consistent (no grid path): "
+               f"{sum(r.get('no_path_refuted') is False for r in np_rows)}; an end not free on the grid: "
+               f"{sum(r.get('no_path_refuted') is None for r in np_rows)}")
+    problems = [(r["seed"], r["index"], p) for r in ok for p in r["problems"]]
+    out.append(f"\nproblems: {len(problems)}" + "".join(f"\n  world {s}/{i}: {p}" for s, i, p in problems[:20]))
+    for r in crashes[:5]:
+        out.append(f"  crash in world {r['seed']}/{r['index']}: {r['crash']}")
+    # worst cases
+    cert = [(r, c) for r in ok for c in r["curves"] if c["status"] == "certified"]
+    if cert:
+        r, c = min(cert, key=lambda rc: rc[1]["oracle"] - rc[0]["clearance"])
+        out.append(f"\nclosest certified: world {r['seed']}/{r['index']} ({r['family']}, {r['footprint']}), "
+                   f"curve {c['curve']}: oracle {c['oracle']:.6f} m, proven >= {c['lower']:.6f} m, "
+                   f"clearance {r['clearance']:g}")
+        gaps = [c["oracle"] - c["lower"] for _, c in cert if c["oracle"] < 0.05]
+        out.append(f"oracle minus proven lower bound (certified curves within 5 cm): median {_q(gaps, 0.5):.2e} m, "
+                   f"max {max(gaps, default=math.nan):.2e} m")
+    if ok:
+        r = max(ok, key=lambda r: r["search_s"])
+        out.append(f"slowest search: world {r['seed']}/{r['index']} ({r['family']}, {r['footprint']}), {r['status']}, "
+                   f"{r['expansions']} poses, {r['search_s']:.2f} s")
+    ratios = [(r["ratio"], r) for r in found if math.isfinite(r.get("ratio", math.nan))]
+    if ratios:
+        v, r = max(ratios, key=lambda x: x[0])
+        out.append(f"found curve / inscribed disc's shortest path: median {_q([x for x, _ in ratios], 0.5):.4f}, "
+                   f"90 % {_q([x for x, _ in ratios], 0.9):.4f}, max {v:.4f} (world {r['seed']}/{r['index']}, "
+                   f"{r['family']}, {r['footprint']})")
+    times = {"search_s": [r["search_s"] for r in ok], "total_s": [r["total_s"] for r in ok],
+             "certificate_s": [c["cert_s"] for r in ok for c in r["curves"]],
+             "oracle_s": [c["oracle_s"] for r in ok for c in r["curves"]]}
+    out.append("\n| time, s | median | 90 % | max | sum |\n|---|---|---|---|---|")
+    for k, v in times.items():
+        out.append(f"| {k[:-2]} | {_q(v, 0.5):.3f} | {_q(v, 0.9):.3f} | {max(v, default=math.nan):.3f} | "
+                   f"{sum(v):.1f} |")
+    return "\n".join(out)
+
+
+def _warm() -> None:
+    """Compile every kernel once in this process (a small world through the whole pipeline)."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    run_world(0, 5, 50)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--worlds", type=int, default=1000)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--max-expansions", type=int, default=600, help="the search's budget of expanded poses")
+    ap.add_argument("--min-resolution", type=float, default=0.025,
+                    help="the search's cells at least this (metres; its default, r_in / 4, floored)")
+    ap.add_argument("--weight", type=float, default=2.0,
+                    help="the search's heuristic weight (its default 1.05 expands ~10 x more poses here)")
+    ap.add_argument("--out", type=Path, default=OUT)
+    ap.add_argument("--summary", action="store_true", help="only print the figures of --out")
+    args = ap.parse_args()
+    if args.summary:
+        print(summary([json.loads(line) for line in args.out.read_text().splitlines() if line.strip()]))
+        return
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    print(f"# {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; seed {args.seed}, "
+          f"{args.worlds} worlds, max_expansions {args.max_expansions}, resolution >= {args.min_resolution} m, "
+          f"weight {args.weight}, "
+          f"jobs {args.jobs}", flush=True)
+    t0 = time.perf_counter()
+    rows: list[dict[str, Any]] = []
+    idx = list(range(args.worlds))
+    with args.out.open("w") as fh:
+        def keep(row: dict[str, Any]) -> None:
+            rows.append(row)
+            fh.write(json.dumps(row) + "\n")
+            fh.flush()
+            if len(rows) % 50 == 0:
+                print(f"{len(rows)}/{args.worlds} worlds, {time.perf_counter() - t0:.0f} s", flush=True)
+
+        n = [args.max_expansions] * len(idx)
+        res = [args.min_resolution] * len(idx)
+        wts = [args.weight] * len(idx)
+        if args.jobs > 1:
+            with ProcessPoolExecutor(max_workers=args.jobs, initializer=_warm) as pool:
+                for row in pool.map(run_world, [args.seed] * len(idx), idx, n, res, wts, chunksize=4):
+                    keep(row)
+        else:
+            _warm()
+            for row in map(run_world, [args.seed] * len(idx), idx, n, res, wts):
+                keep(row)
+    print(f"{len(rows)} worlds in {time.perf_counter() - t0:.0f} s (load {os.getloadavg()[0]:.2f})\n")
+    print(summary(rows))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
