@@ -29,7 +29,9 @@ Per world:
 2. where it found a path: ``.curve()`` -> ``certify_footprint`` with the same yaws;
 3. more curves certified, so that there are collision verdicts to compare too: the straight
    segment start -> goal, and (where a path was found) the found curve bent toward its nearest
-   obstacle by its clearance -+ a few centimetres (a smooth bump of the knots);
+   obstacle by its clearance and 0.2-4 cm more ("bent in") or by 30-95 % of it ("bent near"), a
+   smooth bump of the knots, and the found curve with its knots jittered by 0.5-5 cm ("wiggle":
+   kinks and quick swings of the heading);
 4. every certified curve checked independently: the **dense oracle** (shapely: the footprint posed
    every 0.5 mm of the fastest point's motion, in-place turns included, its exact distance to
    each obstacle: boxes and polygons by GEOS, circles as their centre's distance minus the
@@ -599,12 +601,12 @@ def run_world(seed: int, index: int, max_expansions: int = 600, min_resolution: 
     """The pipeline on world ``(seed, index)`` and every check; a crash is recorded, not raised."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     row: dict[str, Any] = {"seed": seed, "index": index}
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         _run_world(seed, index, max_expansions, min_resolution, weight, row)
     except Exception as exc:  # a crash is a finding
         row.update(crash=f"{type(exc).__name__}: {exc}", trace=traceback.format_exc()[-1500:])
-    row["total_s"] = time.perf_counter() - t0
+    row["total_s"], row["cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
     return row
 
 
@@ -651,6 +653,8 @@ def _run_world(seed: int, index: int, max_expansions: int, min_resolution: float
     rng = np.random.default_rng([seed, index, 1])
     for name, curve in curves:
         rec = check_curve(name, curve, world, checker, oracle, swept=name == "search")
+        if name == "search":
+            rec["knots"] = np.asarray(curve.knots).tolist()
         row["curves"].append(rec)
         if name != "search":
             continue
@@ -675,6 +679,12 @@ def _run_world(seed: int, index: int, max_expansions: int, min_resolution: float
             if amount > 0:
                 row["curves"].append(check_curve(tag, _bent(curve, float(at[j]), u, amount, sigma), world, checker,
                                                  oracle))
+        # its knots jittered by 0.5-5 cm: kinks, quick swings of the heading (the rotation bound's test)
+        knots = np.asarray(curve.knots, dtype=float).copy()
+        if len(knots) < 4:
+            knots = curve(np.linspace(0.0, curve.duration, 9))
+        knots[1:-1] += rng.normal(0.0, float(rng.uniform(0.005, 0.05)), knots[1:-1].shape)
+        row["curves"].append(check_curve("wiggle", PathSpline(knots), world, checker, oracle))
     for rec in row["curves"]:
         problems += [f"{rec['curve']}: {p}" for p in rec["problems"]]
     row["problems"] = problems
@@ -718,7 +728,7 @@ def summary(rows: list[dict[str, Any]]) -> str:
                "lower bound above the oracle | false witness | clear by > 2 mm, not certified | "
                "colliding by > 2 mm, not a collision |")
     out.append("|---|---|---|---|---|---|---|---|---|")
-    for name in ("search", "bent near", "bent in", "line"):
+    for name in ("search", "bent near", "bent in", "wiggle", "line"):
         cs = [(r, c) for r in ok for c in r["curves"] if c["curve"] == name]
         cnt = {s: sum(c["status"] == s for _, c in cs) for s in ("certified", "collision", "undecided")}
         # judged again from the numbers (rows of an older judge too)
@@ -761,6 +771,7 @@ def summary(rows: list[dict[str, Any]]) -> str:
                    f"90 % {_q([x for x, _ in ratios], 0.9):.4f}, max {v:.4f} (world {r['seed']}/{r['index']}, "
                    f"{r['family']}, {r['footprint']})")
     times = {"search_s": [r["search_s"] for r in ok], "total_s": [r["total_s"] for r in ok],
+             "total CPU_s": [r["cpu_s"] for r in ok if "cpu_s" in r],
              "certificate_s": [c["cert_s"] for r in ok for c in r["curves"]],
              "oracle_s": [c["oracle_s"] for r in ok for c in r["curves"]]}
     out.append("\n| time, s | median | 90 % | max | sum |\n|---|---|---|---|---|")
