@@ -131,3 +131,25 @@ def test_ends_the_body_cannot_take_and_a_budget() -> None:
     assert pose_search(checker, RECT, sc.start, sc.goal, max_expansions=1).status is PlannerStatus.BUDGET_EXHAUSTED
     with pytest.raises(ValueError, match="no path"):
         near_wall.curve()
+
+
+def test_an_end_that_fits_with_less_than_the_margin_is_not_called_invalid() -> None:
+    """The footprint 2 mm from a wall at the start's (goal's) yaw keeps the clearance but not the
+    search's margin (half a move's sample step more): "no path at resolution", never "the footprint
+    comes within 0 m" (which the fuzz benchmark found the search saying of ends the body fits at);
+    1 mm into the wall it is invalid."""
+    for gap, fits in ((0.002, True), (-0.001, False)):
+        wall = sp.Rectangle(0.0, 1.25 + gap, 4.0, 2.0)  # the body's side, y = 1.25 at heading 0, below it
+        sc = sp.Scenario((0, 0, 4, 2), (1.0, 1.0), (3.0, 0.9), [wall])
+        checker = CollisionChecker(sc)
+        found = pose_search(checker, RECT, sc.start, sc.goal, start_yaw=0.0)
+        assert found.status is (PlannerStatus.NO_PATH_AT_RESOLUTION if fits else PlannerStatus.INVALID_START), found.reason
+        if fits:
+            assert "margin" in found.reason and "keeps 0 m" in found.reason
+        back = pose_search(checker, RECT, sc.goal, sc.start, goal_yaw=0.0)
+        assert back.status is (PlannerStatus.NO_PATH_AT_RESOLUTION if fits else PlannerStatus.INVALID_GOAL), back.reason
+    # no yaw given, a 0.504 m corridor: the body fits heading along it, with 2 mm a side, less than the margin
+    sc = sp.Scenario((0, 0, 4, 2), (2.0, 1.0), (3.5, 1.0),
+                     [sp.Rectangle(1.0, 0.0, 3.0, 1.0 - 0.252), sp.Rectangle(1.0, 1.252, 3.0, 2.0)])
+    found = pose_search(CollisionChecker(sc), RECT, sc.start, sc.goal)
+    assert found.status is PlannerStatus.NO_PATH_AT_RESOLUTION and "none of its headings" in found.reason

@@ -25,6 +25,11 @@ motions only) keeps continuous poses and prunes by cells of ``resolution`` x ``r
   keeps at least that disc's radius from every obstacle, so its path is one of that disc's.
 * **"No path exists"** only when proven: the inscribed disc itself has none (the exact tangent
   search's proof). Otherwise an exhausted search says "no path at resolution (dxy, dtheta)".
+* **An invalid start or goal** only when proven: the inscribed disc does not fit there, or the
+  footprint at the given ``start_yaw`` / ``goal_yaw`` does not keep the clearance (exact). An end
+  pose that keeps the clearance but not the moves' margin (the clearance plus half their sample
+  step), or, with no yaw given, no heading of the search's that keeps the margin, is "no path at
+  resolution": the search cannot leave it, though the body fits there.
 
 Hybrid A* is not optimal: the path it finds is a feasible seed, shortened by the fit.
 """
@@ -220,6 +225,19 @@ def pose_search(
         out: FloatArray = weight * np.maximum(np.hypot(points[:, 0] - g[0], points[:, 1] - g[1]), bound.at(points))
         return out
 
+    def short_of_margin(label: str, yaw: float | None) -> PoseSearch:
+        """An end pose that keeps the clearance but not the moves' margin (or, with no yaw, none of
+        the search's headings keeps the margin): the search cannot leave it at this resolution; the
+        end is not proven invalid (the inscribed disc fits there)."""
+        where = f"heading {yaw:.4g} rad, keeps {c:g} m" if yaw is not None else "keeps it at none of its headings"
+        return answer(PlannerStatus.NO_PATH_AT_RESOLUTION,
+                      f"no path at resolution ({dxy:.4g} m, {math.degrees(dth):.3g} deg): the footprint at the {label}, "
+                      f"{where} but not the search's margin of {c + 0.5 * d_move:.4g} m (the clearance plus half a "
+                      f"move's sample step; a finer resolution asks less)")
+
+    def exactly_valid(p: FloatArray, yaw: float) -> bool:
+        return bool(checker.polygons_valid(fp.posed(p[0], p[1], yaw))[0])
+
     # -- the roots: the start's headings (turning in place from start_yaw, while the turn is clear)
     heads = np.arange(bins) * dth
     if start_yaw is None:
@@ -228,6 +246,8 @@ def pose_search(
     else:
         y0 = float(start_yaw)
         if not clear(np.array([[s[0], s[1], y0]]))[0]:
+            if exactly_valid(s, y0):
+                return short_of_margin("start", y0)
             return answer(PlannerStatus.INVALID_START, f"the footprint at the start, heading {y0:.4g} rad, comes within "
                                                        f"{c:g} m of an obstacle or the border")
         roots = [(y0, np.zeros((0, 3)))]
@@ -240,10 +260,11 @@ def pose_search(
                 if not ok[(k - 1) * per_bin:k * per_bin].all():
                     break
                 roots.append((y0 + sign * k * dth, np.vstack([[s[0], s[1], y0], turn[:k * per_bin]])))
-    if not roots:
-        return answer(PlannerStatus.INVALID_START, f"the footprint at the start comes within {c:g} m of an obstacle or "
-                                                   f"the border at every heading")
+    if not roots:  # the inscribed disc fits: some heading between the bins may too (not proven invalid)
+        return short_of_margin("start", None)
     if goal_yaw is not None and not clear(np.array([[g[0], g[1], float(goal_yaw)]]))[0]:
+        if exactly_valid(g, float(goal_yaw)):
+            return short_of_margin("goal", float(goal_yaw))
         return answer(PlannerStatus.INVALID_GOAL, f"the footprint at the goal, heading {float(goal_yaw):.4g} rad, comes "
                                                   f"within {c:g} m of an obstacle or the border")
 
