@@ -540,6 +540,20 @@ def witness_holds(witness_oracle: float, clearance: float) -> bool:
     return witness_oracle <= clearance + ROUND
 
 
+def end_check(world: FuzzWorld, oracle: Oracle, status: str) -> dict[str, Any]:
+    """An ``invalid_start`` / ``invalid_goal`` verdict against the oracle: the footprint's
+    clearance at that end at its yaw (or, with none, at the best of 3 600 headings) and whether it
+    keeps the clearance there after all (the search asks half a move more: a conservative "the
+    footprint comes within the clearance")."""
+    sc, fp = world.scenario, world.footprint
+    end, yaw = (sc.start, world.start_yaw) if status == "invalid_start" else (sc.goal, world.goal_yaw)
+    heads = np.array([yaw]) if yaw is not None else np.linspace(-math.pi, math.pi, 3600, endpoint=False)
+    poses = np.column_stack([np.full(heads.size, end[0]), np.full(heads.size, end[1]), heads])
+    clr, _ = oracle.clearance(posed(fp.points, poses))
+    return {"end_oracle": float(clr.max()), "end_fits": bool(clr.max() > world.clearance),
+            "end_yaw_given": yaw is not None}
+
+
 # -- one world ------------------------------------------------------------------------------------
 def _bent(curve: Any, centre: float, direction: np.ndarray, amount: float, sigma: float) -> Any:
     """``curve``'s knots moved by ``amount`` along ``direction``, a Gaussian bump about parameter
@@ -649,6 +663,8 @@ def _run_world(seed: int, index: int, max_expansions: int, min_resolution: float
         row.update(no_path_refuted=refuted, no_path_check_s=time.perf_counter() - t0)
         if refuted:
             problems.append("no path exists, but the inscribed disc has a grid path")
+    elif found.status.value in ("invalid_start", "invalid_goal"):
+        row.update(end_check(world, oracle, found.status.value))
     row["curves"] = []
     rng = np.random.default_rng([seed, index, 1])
     for name, curve in curves:
@@ -746,6 +762,12 @@ def summary(rows: list[dict[str, Any]]) -> str:
                f"{sum(r.get('no_path_refuted') is True for r in np_rows)}; consistent (no grid path): "
                f"{sum(r.get('no_path_refuted') is False for r in np_rows)}; an end not free on the grid: "
                f"{sum(r.get('no_path_refuted') is None for r in np_rows)}")
+    ends = [r for r in ok if r["status"] in ("invalid_start", "invalid_goal")]
+    if ends and all("end_fits" in r for r in ends):
+        fits = [r for r in ends if r["end_fits"]]
+        out.append(f"invalid start / goal: {len(ends)}; the footprint keeps the clearance there by the oracle (at the "
+                   f"given yaw or some heading): {len(fits)} (yaw given in {sum(r['end_yaw_given'] for r in fits)}; "
+                   f"the search asks half a move more than the clearance)")
     problems = [(r["seed"], r["index"], p) for r in ok for p in r["problems"]]
     out.append(f"\nproblems: {len(problems)}" + "".join(f"\n  world {s}/{i}: {p}" for s, i, p in problems[:20]))
     for r in crashes[:5]:
