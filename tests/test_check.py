@@ -142,3 +142,22 @@ def test_cli_check(tmp_path: Path) -> None:
     missing = runner.invoke(app, ["check", str(scen), str(tmp_path / "none.json")])
     assert missing.exit_code == 1 and missing.stderr.startswith("splinepath: error: no result file")
     assert check_files(str(scen), str(res)).violation is not None
+
+
+def test_check_rebuilds_the_planned_curve_with_its_clamped_ends() -> None:
+    """A plan that fixes its end headings clamps its spline's end tangents: the check rebuilds that
+    curve (knot_end_tangents), not the natural spline through the same knots (about 1 cm off here)."""
+    import json as _json
+
+    import splinepath as _sp
+    from splinepath.io.files import result_to_dict as _to_dict
+    from splinepath.verify.check import _curve
+
+    res = _sp.plan(_sp.load_scenario("1"), start_yaw=1.2, goal_yaw=0.3, seed=0)
+    data = _json.loads(_json.dumps(_to_dict(res)))
+    assert all(t is not None for t in data["knot_end_tangents"])
+    rebuilt, params = _curve(data)
+    s = np.linspace(0.0, params[-1], 2001)
+    assert np.abs(rebuilt(s) - res.spline(s)).max() < 1e-9
+    natural = {k: v for k, v in data.items() if k != "knot_end_tangents"}
+    assert np.abs(_curve(natural)[0](s) - res.spline(s)).max() > 1e-3

@@ -42,6 +42,9 @@ Keys added since, in version 2:
 * ``request.zones`` (with costmap filter masks): ``keepout``, the keep-out masks' YAML files;
   ``speed``: ``mask``, ``type``, ``base``, ``multiplier``, or null; and under a speed mask
   ``trajectory.samples.v_limit``, the zones' limit at each sample (m/s, null where they set none);
+* ``knot_end_tangents``: ``[start, end]``, each the clamped first derivative ``[dx, dy]`` (per
+  unit of ``knot_params``) of an end whose heading the plan fixed, or null for a natural end: the
+  curve is the cubic spline through ``knots`` at ``knot_params`` with these end conditions;
 * ``footprint`` (a robot with a footprint, in place of ``clearance_profile``): ``vertices``
   (counter-clockwise), ``radius``, ``inscribed_radius``, ``start_yaw``, ``goal_yaw``, ``route``
   (``"covering_disc"`` or ``"pose_search"``), ``inscribed_length`` and ``covering_length`` (the
@@ -280,6 +283,7 @@ def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
         "diluted_path": _points(result.seed_path),  # the name of schema 1
         "knots": _points(result.knots),
         "knot_params": [float(v) for v in result.spline.breakpoints],
+        "knot_end_tangents": [_tangent(result.spline.start_tangent), _tangent(result.spline.end_tangent)],
         "path": _points(result.path),
         "dense_path": _points(result.dense_path),
         "lengths": result.lengths,
@@ -383,6 +387,11 @@ def footprint_dict(result: PlanResult) -> dict[str, Any]:
         },
         "poses": [[float(x), float(y), float(t)] for x, y, t in poses],
     }
+
+
+def _tangent(t: Any) -> list[float] | None:
+    """A clamped end's first derivative ``[dx, dy]`` per unit of parameter, or None for a natural end."""
+    return None if t is None else [float(v) for v in t]
 
 
 def _finite(v: float) -> float | None:

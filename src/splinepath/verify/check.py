@@ -377,7 +377,11 @@ def _curve(result: Mapping[str, Any]) -> tuple[Any, FloatArray]:
     params = _numbers(result.get("knot_params"), (len(knots),), "result 'knot_params'")
     if not (np.diff(params) > 0).all():
         raise CheckInputError("result 'knot_params' must increase")
-    return CubicSpline(params, knots, bc_type="natural"), params
+    ends = result.get("knot_end_tangents") or [None, None]
+    if not isinstance(ends, (list, tuple)) or len(ends) != 2:
+        raise CheckInputError("result 'knot_end_tangents' must be [start, end], each [dx, dy] or null")
+    bc = tuple((2, np.zeros(2)) if e is None else (1, _numbers(e, (2,), "result 'knot_end_tangents'")) for e in ends)
+    return CubicSpline(params, knots, bc_type=bc), params
 
 
 def _check_curve(
