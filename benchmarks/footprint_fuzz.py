@@ -178,14 +178,15 @@ def posed(fp_points: np.ndarray, poses: np.ndarray) -> np.ndarray:
 
 
 def oracle_motion(knots: np.ndarray, params: np.ndarray, rho: float, start_yaw: float | None,
-                  goal_yaw: float | None, step: float = ORACLE_STEP) -> tuple[np.ndarray, np.ndarray]:
+                  goal_yaw: float | None, step: float = ORACLE_STEP,
+                  bc_type: Any = "natural") -> tuple[np.ndarray, np.ndarray]:
     """The motion ``certify_footprint`` proves, rebuilt from the knots (scipy's natural spline): the
     turn from ``start_yaw``, the drive heading the tangent, the turn to ``goal_yaw`` (the shorter
     way), as poses (K, 3) between which no footprint point moves more than ``step``, and each
-    pose's curve parameter (K,)."""
+    pose's curve parameter (K,). ``bc_type``: scipy's end conditions (a clamped end's tangent)."""
     from scipy.interpolate import CubicSpline
 
-    spline = CubicSpline(params, knots, bc_type="natural")
+    spline = CubicSpline(params, knots, bc_type=bc_type)
     fine = np.linspace(params[0], params[-1], 64 * len(params))
     for _ in range(8):
         xy, v = spline(fine), spline(fine, 1)

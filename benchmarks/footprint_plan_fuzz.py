@@ -53,8 +53,10 @@ def one(seed: int, index: int, budget: int) -> dict[str, Any]:
         row.update(outcome="certified" if res.certified else f"not certified ({res.status.value})", route=foot.route,
                    length=res.metrics.length, inscribed=foot.inscribed_length)
         if res.certified:
+            ends = tuple((2, np.zeros(2)) if t is None else (1, np.asarray(t, dtype=float))
+                         for t in (res.spline.start_tangent, res.spline.end_tangent))
             poses, _ = oracle_motion(np.asarray(res.spline.knots), np.asarray(res.spline.breakpoints),
-                                     world.footprint.radius, world.start_yaw, world.goal_yaw)
+                                     world.footprint.radius, world.start_yaw, world.goal_yaw, bc_type=ends)
             low, *_ = Oracle(world.scenario).motion_min(world.footprint.points, poses, world.clearance)
             row.update(oracle=low, proven=foot.certificate.min_clearance_lower, colliding=colliding(low, world.clearance))
     row["time_s"] = time.perf_counter() - t0
