@@ -31,7 +31,6 @@ Hybrid A* is not optimal: the path it finds is a feasible seed, shortened by the
 
 from __future__ import annotations
 
-import heapq
 import math
 import time
 from dataclasses import dataclass
@@ -40,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from ...curves.spline import PathSpline
-from ...world.collision import CollisionChecker
+from ...world.collision import CollisionChecker, scratch_for
 from ...motion.footprint import Footprint
 from ..._types import BoolArray, FloatArray
 from ..base import PlannerStatus, as_point
@@ -51,6 +50,8 @@ __all__ = ["PoseSearch", "pose_search"]
 #: every SHOT_EVERY-th farther out (a long shot poses many samples)
 SHOT_REACH = 16
 SHOT_EVERY = 16
+#: the side of the clearance field's lattice (:mod:`.clearance_tiles`), in cells of the search
+FIELD_SIDE = 0.5
 
 
 @dataclass(frozen=True)
@@ -90,27 +91,6 @@ class PoseSearch:
         pts = pts[keep]
         idx = np.unique(np.concatenate([np.arange(0, len(pts), max(1, int(every))), [len(pts) - 1]]))
         return PathSpline(pts[idx])
-
-
-def _arc_poses(x: float, y: float, th: float, kappa: FloatArray, length: FloatArray, n: int) -> FloatArray:
-    """Poses at ``k / n`` (k = 1..n) along arcs from ``(x, y, th)`` of curvatures ``kappa`` and
-    lengths ``length`` (shape (M,)), shape (M, n, 3)."""
-    s = length[:, None] * (np.arange(1, n + 1) / n)[None, :]
-    kap = kappa[:, None]
-    small = np.abs(kap * s) < 1e-9
-    with np.errstate(divide="ignore", invalid="ignore"):
-        dx = np.where(small, s * np.cos(th), (np.sin(th + kap * s) - math.sin(th)) / kap)
-        dy = np.where(small, s * np.sin(th), (math.cos(th) - np.cos(th + kap * s)) / kap)
-    return np.stack([x + dx, y + dy, th + kap * s], axis=-1)
-
-
-def _turn_poses(x: float, y: float, fr: float, by: float, rho: float, d: float) -> FloatArray:
-    """Poses of an in-place turn from heading ``fr`` by ``by`` radians (``fr`` excluded, the end
-    included), no footprint point moving more than ``d`` between two."""
-    n = max(1, int(math.ceil(abs(by) * rho / d)))
-    ang = fr + by * np.arange(1, n + 1) / n
-    out: FloatArray = np.column_stack([np.full(n, x), np.full(n, y), ang])
-    return out
 
 
 def pose_search(
@@ -247,104 +227,88 @@ def pose_search(
         return answer(PlannerStatus.INVALID_GOAL, f"the footprint at the goal, heading {float(goal_yaw):.4g} rad, comes "
                                                   f"within {c:g} m of an obstacle or the border")
 
-    # nodes: pose, g, parent, the poses of the motion into it (parent excluded)
-    pose: list[tuple[float, float, float]] = []
-    cost: list[float] = []
-    parent: list[int] = []
-    motion: list[FloatArray] = []
-    best: dict[tuple[int, int, int], float] = {}
-    heap: list[tuple[float, int]] = []
+    # -- the search: the compiled loop (pose_kernels.run_search), its state in arrays held here
+    from . import pose_kernels as pk
+    from .clearance_tiles import field_for, fill
 
-    def key(x: float, y: float, th: float) -> tuple[int, int, int]:
-        return (int(math.floor(x / dxy)), int(math.floor(y / dxy)), int(round(th / dth)) % bins)
-
-    h0 = float(h(s[None])[0])
+    field = field_for(margin, FIELD_SIDE * dxy)
+    world = margin.compiled()
+    scratch = scratch_for(world)
+    bins_grid = np.array([int(math.floor((checker.domain[0] - 2.0 * step) / dxy)) - 1,
+                          int(math.floor((checker.domain[1] - 2.0 * step) / dxy)) - 1,
+                          int(math.ceil((checker.domain[3] - checker.domain[1] + 4.0 * step) / dxy)) + 4, bins],
+                         dtype=np.int64)
+    bo = np.array([bound.origin[0], bound.origin[1], bound.side])
+    par = np.array([dxy, dth, step, d_move, rho, r_in, g[0], g[1], math.nan if goal_yaw is None else float(goal_yaw),
+                    weight, slack, float(SHOT_REACH)])
+    ipar = np.array([max_expansions, SHOT_EVERY, goal_yaw is not None], dtype=np.int64)
+    fpx, fpy = np.ascontiguousarray(fp.points[:, 0]), np.ascontiguousarray(fp.points[:, 1])
+    cap = 1024
+    st = pk.SearchState(np.empty((cap, 4)), np.empty((cap, 2), dtype=np.int64), np.empty(2 * cap),
+                        np.empty(2 * cap, dtype=np.int64), np.empty((cap, 4)), np.empty((cap, 3), dtype=np.int64),
+                        np.array([0, 0, 0, 0, -1, -1], dtype=np.int64))
+    best = pk.new_best()
+    root_motion: dict[int, FloatArray] = {}
+    h0 = pk.heuristic(float(s[0]), float(s[1]), float(g[0]), float(g[1]), weight, bo, bound.dist)
     for th, turn in roots:
-        cell = key(s[0], s[1], th)
+        cell = pk.cell_key(float(s[0]), float(s[1]), th, bins_grid, dxy, dth)
         if cell in best:
             continue
         best[cell] = 0.0
-        pose.append((float(s[0]), float(s[1]), th))
-        cost.append(0.0)
-        parent.append(-1)
-        motion.append(turn)
-        heapq.heappush(heap, (h0, len(pose) - 1))
+        q = int(st.counts[0])
+        if q + 1 > st.nodes_f.shape[0]:
+            st = _grown(st)
+        st.nodes_f[q] = (s[0], s[1], th, 0.0)
+        st.nodes_i[q] = (-1, -1)
+        root_motion[q] = np.vstack([turn, [[s[0], s[1], th]]])
+        st.counts[0] = q + 1
+        st.counts[1] = pk.heap_push(st.heap_f, st.heap_i, int(st.counts[1]), h0, q)
+    while True:
+        code = pk.run_search(st, best, par, ipar, bins_grid, kappas, samples, fpx, fpy, field, world, scratch, bo,
+                             bound.dist)
+        if code == pk.NEED_TILE:
+            fill(margin, field, int(st.counts[5]))
+        elif code == pk.FULL:
+            st = _grown(st)
+        else:
+            break
+    expansions = int(st.counts[3])
+    if code == pk.BUDGET:
+        return answer(PlannerStatus.BUDGET_EXHAUSTED, f"no path within {max_expansions} expanded poses",
+                      expansions=expansions - 1, inscribed=inscribed)
+    if code == pk.EXHAUSTED:
+        return answer(PlannerStatus.NO_PATH_AT_RESOLUTION,
+                      f"no path at resolution ({dxy:.4g} m, {math.degrees(dth):.3g} deg): every pose the moves reach "
+                      f"was expanded (a finer resolution may find one)", expansions=expansions, inscribed=inscribed)
+    # FOUND: the last arrival; the motions into its chain of poses, posed again as the loop posed them
+    a = int(st.counts[2]) - 1
+    _, kap, arc, by = (float(v) for v in st.arr_f[a])
+    node, n_shot, n_end = (int(v) for v in st.arr_i[a])
+    x, y, th = (float(v) for v in st.nodes_f[node, :3])
+    shot = pk.arc_poses(x, y, th, kap, arc, n_shot)
+    end = pk.turn_poses(float(g[0]), float(g[1]), float(shot[-1, 2]), by, n_end) if n_end else np.zeros((0, 3))
+    chain = [np.vstack([shot, end])]
+    while node >= 0:
+        up, move = (int(v) for v in st.nodes_i[node])
+        if up < 0:
+            chain.append(root_motion[node])
+        else:
+            px, py, pth = (float(v) for v in st.nodes_f[up, :3])
+            chain.append(pk.arc_poses(px, py, pth, float(kappas[move]), step, int(samples[move])))
+        node = up
+    poses = np.vstack(chain[::-1])
+    poses[0, :2], poses[-1, :2] = s, g  # exact ends (the shot ends there up to rounding)
+    return answer(PlannerStatus.FOUND, f"a path of poses at resolution ({dxy:.4g} m, {math.degrees(dth):.3g} deg), "
+                                       f"every motion proven clear", poses, expansions, inscribed)
 
-    def finish(node: int, shot: FloatArray, end_turn: FloatArray, expansions: int) -> PoseSearch:
-        chain = [np.vstack([shot, end_turn])]
-        while node >= 0:
-            chain.append(motion[node] if parent[node] >= 0 else np.vstack([motion[node], [pose[node]]]))
-            node = parent[node]
-        poses = np.vstack(chain[::-1])
-        poses[0, :2], poses[-1, :2] = s, g  # exact ends (the shot ends there up to rounding)
-        return answer(PlannerStatus.FOUND, f"a path of poses at resolution ({dxy:.4g} m, {math.degrees(dth):.3g} deg), "
-                                           f"every motion proven clear", poses, expansions, inscribed)
 
-    expansions = 0
-    #: the shots that reached the goal: (their cost, the pose shot from, its poses, the turn at the
-    #: goal), each cheaper than the one before; each waits in the heap at its cost
-    arrivals: list[tuple[float, int, FloatArray, FloatArray]] = []
-    while heap:
-        if arrivals and arrivals[-1][0] <= (1.0 + slack) * heap[0][0]:
-            _, at, shot, end = arrivals[-1]  # no open pose can beat it by more than the slack
-            return finish(at, shot, end, expansions)
-        _, node = heapq.heappop(heap)
-        if node < 0:
-            continue  # an arrival beaten by a later one
-        x, y, th = pose[node]
-        if cost[node] > best.get(key(x, y, th), math.inf):
-            continue  # a cheaper pose took its cell since
-        expansions += 1
-        if expansions > max_expansions:
-            return answer(PlannerStatus.BUDGET_EXHAUSTED, f"no path within {max_expansions} expanded poses",
-                          expansions=expansions - 1, inscribed=inscribed)
-        # the shot to the goal: the arc tangent to the heading through the goal point
-        dx, dy = g[0] - x, g[1] - y
-        dist = math.hypot(dx, dy)
-        alpha = math.remainder(math.atan2(dy, dx) - th, 2.0 * math.pi)
-        if dist > 0 and abs(alpha) < 0.5 * math.pi and (dist <= SHOT_REACH * step or expansions % SHOT_EVERY == 1
-                                                              or parent[node] < 0):
-            kap = 2.0 * math.sin(alpha) / dist
-            arc = dist if abs(alpha) < 1e-12 else dist * alpha / math.sin(alpha)
-            n = max(1, int(math.ceil(arc * (1.0 + rho * abs(kap)) / d_move)))
-            shot = _arc_poses(x, y, th, np.array([kap]), np.array([arc]), n)[0]
-            if clear(shot).all():
-                end = np.zeros((0, 3))
-                turn_ok = True
-                if goal_yaw is not None:
-                    by = math.remainder(float(goal_yaw) - float(shot[-1, 2]), 2.0 * math.pi)
-                    if by != 0.0:
-                        end = _turn_poses(g[0], g[1], float(shot[-1, 2]), by, rho, d_move)
-                        turn_ok = bool(clear(end).all())
-                if turn_ok and cost[node] + arc < (arrivals[-1][0] if arrivals else math.inf):
-                    arrivals.append((cost[node] + arc, node, shot, end))
-                    heapq.heappush(heap, (cost[node] + arc, -len(arrivals)))
-        # the moves: those into cells not yet reached more cheaply, checked in one batch
-        g_new = cost[node] + step
-        tips = _arc_poses(x, y, th, kappas, np.full(kappas.size, step), 1)[:, 0]
-        keys = [key(float(ex), float(ey), float(eth)) for ex, ey, eth in tips]
-        todo = np.array([g_new < best.get(k, math.inf) for k in keys], dtype=bool)
-        if not todo.any():
-            continue
-        picked = np.flatnonzero(todo)
-        runs = [_arc_poses(x, y, th, kappas[m:m + 1], np.array([step]), int(samples[m]))[0] for m in picked]
-        flat = np.vstack(runs)
-        flat_ok = clear(flat)
-        good = np.logical_and.reduceat(flat_ok, np.concatenate([[0], np.cumsum(samples[picked])[:-1]]))
-        if not good.any():
-            continue
-        f_h = h(tips[picked[good], :2])
-        for j, q in enumerate(np.flatnonzero(good)):
-            cell = keys[picked[q]]
-            if g_new >= best.get(cell, math.inf):
-                continue
-            run = runs[q]
-            best[cell] = g_new
-            pose.append((float(run[-1, 0]), float(run[-1, 1]), float(run[-1, 2])))
-            cost.append(g_new)
-            parent.append(node)
-            motion.append(run)
-            heapq.heappush(heap, (g_new + float(f_h[j]), len(pose) - 1))
-    return answer(PlannerStatus.NO_PATH_AT_RESOLUTION,
-                  f"no path at resolution ({dxy:.4g} m, {math.degrees(dth):.3g} deg): every pose the moves reach "
-                  f"was expanded (a finer resolution may find one)", expansions=expansions, inscribed=inscribed)
+def _grown(st: Any) -> Any:
+    """The search's state with twice the room (its arrays copied)."""
+    def twice(a: Any, n: int) -> Any:
+        out = np.empty((2 * a.shape[0],) + a.shape[1:], dtype=a.dtype)
+        out[:n] = a[:n]
+        return out
+
+    n_nodes, n_heap, n_arr = (int(v) for v in st.counts[:3])
+    return type(st)(twice(st.nodes_f, n_nodes), twice(st.nodes_i, n_nodes), twice(st.heap_f, n_heap),
+                    twice(st.heap_i, n_heap), twice(st.arr_f, n_arr), twice(st.arr_i, n_arr), st.counts)
