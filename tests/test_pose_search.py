@@ -131,3 +131,59 @@ def test_ends_the_body_cannot_take_and_a_budget() -> None:
     assert pose_search(checker, RECT, sc.start, sc.goal, max_expansions=1).status is PlannerStatus.BUDGET_EXHAUSTED
     with pytest.raises(ValueError, match="no path"):
         near_wall.curve()
+
+
+def test_an_obstacle_inside_the_footprint_at_the_start_and_on_the_way() -> None:
+    """A 4 cm box inside the body at heading 0 (clear of its outline): the start turned that way
+    is refused; free, the search turns away from it, and no pose of its motion holds or touches
+    it (the outline's edges are tested after the start: the box cannot get inside unseen)."""
+    sc = sp.Scenario((0, 0, 4, 4), (1.0, 2.0), (3.0, 2.0), [sp.Rectangle(1.33, 1.98, 1.37, 2.02)])
+    checker = CollisionChecker(sc)
+    assert pose_search(checker, RECT, sc.start, sc.goal, start_yaw=0.0).status is PlannerStatus.INVALID_START
+    found = pose_search(checker, RECT, sc.start, sc.goal)
+    assert found.found, found.reason
+    assert oracle_distance(sc, found.poses, Footprint(RECT)) > 0.0
+    assert not checker.polygons_holding(Footprint(RECT).posed(*found.poses.T)).any()
+
+
+def test_the_compiled_edge_test_is_the_exact_one() -> None:
+    """The field's quick answers (pose_kernels.pose_clear) against every edge's exact segment query,
+    at random poses about a slotted wall; with the field's tiles computed as asked."""
+    from splinepath.planners.se2 import pose_kernels as pk
+    from splinepath.planners.se2.clearance_tiles import field_for, fill
+    from splinepath.world.collision import scratch_for
+
+    sc = slot(0.62)
+    fp = Footprint(RECT)
+    margin = CollisionChecker(sc).with_clearance(0.01)
+    field = field_for(margin, 0.03)
+    world = margin.compiled()
+    rng = np.random.default_rng(5)
+    poses = np.column_stack([rng.uniform(0, 4, 3000), rng.uniform(1, 3, 3000), rng.uniform(-4, 4, 3000)])
+    got = []
+    for x, y, th in poses:
+        while (r := pk.pose_clear(x, y, th, fp.points[:, 0].copy(), fp.points[:, 1].copy(), fp.radius,
+                                  fp.inscribed_radius, field, world, scratch_for(world))) < 0:
+            fill(margin, field, -1 - r)
+        got.append(r == 1)
+    polys = fp.posed(*poses.T)
+    edges = margin.segments_valid(polys.reshape(-1, 2), np.roll(polys, -1, axis=1).reshape(-1, 2)).reshape(-1, 4)
+    assert np.array_equal(np.array(got), edges.all(axis=1))
+    assert 0.1 < np.mean(got) < 0.9  # both answers met
+
+
+def test_the_kept_clearance_field_answers_as_a_new_one() -> None:
+    """The search's field, kept per checker (a later query reads the tiles an earlier one
+    computed), gives the same poses as one computed afresh; and its own remainder is IEEE's."""
+    from splinepath.planners.se2 import clearance_tiles, pose_kernels
+
+    sc = two_routes()
+    checker = CollisionChecker(sc)
+    first = pose_search(checker, RECT, sc.start, sc.goal)
+    again = pose_search(checker, RECT, sc.start, sc.goal)  # every tile kept
+    clearance_tiles._FIELDS.clear()
+    fresh = pose_search(checker, RECT, sc.start, sc.goal)
+    assert first.found and np.array_equal(first.poses, again.poses) and np.array_equal(first.poses, fresh.poses)
+    assert first.expansions == again.expansions == fresh.expansions
+    for x in (-7.0, -3.2, 0.1, 3.15, 3.2, 9.5, 1e3):
+        assert pose_kernels.remainder(x, 2 * math.pi) == math.remainder(x, 2 * math.pi)

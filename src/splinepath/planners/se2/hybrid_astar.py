@@ -19,6 +19,19 @@ motions only) keeps continuous poses and prunes by cells of ``resolution`` x ``r
   :meth:`~splinepath.world.collision.CollisionChecker.polygons_clearance`: edges and obstacles
   inside): every point the body sweeps between two samples lies within ``d / 2`` of one of them,
   and clearance is 1-Lipschitz. In-place turns alike (``rho`` times the angle between samples).
+* **An obstacle inside the footprint** is looked for at the start poses only (their test is
+  :meth:`~splinepath.world.collision.CollisionChecker.polygons_valid`, outline and inside); after
+  them, the outline's edges suffice. Every motion the search makes starts at a pose whose outline
+  and inside are clear, and along it every point of the outline keeps more than ``clearance`` (the
+  samples' margin, above): no point of an obstacle grown by the clearance ever lies on the
+  outline, so none can pass from outside the footprint to inside it. At every sample, then, the
+  edges' test gives the verdict of ``polygons_valid``.
+* **The loop is compiled** (:mod:`.pose_kernels`: the same moves, cells, shots and order of the
+  open list as written here first in Python, pose for pose), and the edges are tested first
+  against a field of the margin checker's exact clearance on a lattice of ``FIELD_SIDE x
+  resolution`` (:mod:`.clearance_tiles`: computed by tiles where the search goes, kept per
+  checker), the exact segment query answering where the field's bounds are unsure: the verdicts
+  are the exact ones.
 * **Heuristic**: the larger of the straight line and the lattice's proven lower bound on the free
   distance to the goal (:mod:`~splinepath.planners.exact.lattice_bound`) for the disc inscribed
   in the footprint about the path's point, grown by the clearance: the point the path follows

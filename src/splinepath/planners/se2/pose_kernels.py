@@ -58,7 +58,7 @@ class SearchState(NamedTuple):
 
     ``nodes_f`` (N, 4): x, y, heading, cost; ``nodes_i`` (N, 2): parent (-1: a start pose) and the
     move (index into the curvatures; -1 a start pose); ``heap_f``, ``heap_i``: the open list's keys
-    ``(f, id)`` (ids < 0: arrivals ``-1 - id``... numbered from 1); ``arr_f`` (A, 4): an arrival's
+    ``(f, id)`` (an id below 0 is arrival ``-1 - id``); ``arr_f`` (A, 4): an arrival's
     cost, the shot's curvature and length, the goal turn's angle; ``arr_i`` (A, 3): the pose shot
     from, the shot's samples, the turn's samples; ``counts``: nodes, heap size, arrivals,
     expansions, the expansion in progress (-1 none), the tile asked for.
@@ -278,10 +278,10 @@ def _heap_pop(hf: FloatArray, hi: IntArray, size: int) -> int:
 @jit
 def cell_key(x: float, y: float, th: float, grid: IntArray, dxy: float, dth: float) -> int:
     """The cell of a pose as one integer (``grid``: x and y cells' offsets, y cells, heading bins)."""
-    bins = grid[3]
-    ix = int(math.floor(x / dxy)) - grid[0]
-    iy = int(math.floor(y / dxy)) - grid[1]
-    return (ix * grid[2] + iy) * bins + int(round(th / dth)) % bins
+    bins = int(grid[3])
+    ix = int(math.floor(x / dxy)) - int(grid[0])
+    iy = int(math.floor(y / dxy)) - int(grid[1])
+    return (ix * int(grid[2]) + iy) * bins + int(round(th / dth)) % bins
 
 
 @jit
