@@ -174,12 +174,29 @@ def _edge(ax: float, ay: float, bx: float, by: float, f: Field) -> int:
 
 
 @jit
+def _exact_pose(x: float, y: float, th: float, fpx: FloatArray, fpy: FloatArray, world: Any, scratch: IntArray) -> int:
+    """Every edge clear, by the exact segment query alone (1 or 0)."""
+    c, s = math.cos(th), math.sin(th)
+    n = fpx.shape[0]
+    for k in range(n):
+        q = (k + 1) % n
+        if not segment_free(x + c * fpx[k] - s * fpy[k], y + s * fpx[k] + c * fpy[k], x + c * fpx[q] - s * fpy[q],
+                            y + s * fpx[q] + c * fpy[q], world, scratch):
+            return 0
+    return 1
+
+
+@jit
 def pose_clear(x: float, y: float, th: float, fpx: FloatArray, fpy: FloatArray, rho: float, r_in: float,
-               f: Field, world: Any, scratch: IntArray) -> int:
+               f: Field, world: Any, scratch: IntArray, ask: bool = True) -> int:
     """Is every edge of the footprint (vertices ``fpx, fpy``, robot frame) at ``(x, y, th)`` clear
-    by ``f.m``? 1 yes, 0 no, ``-1 - t`` tile ``t`` of the field needed first."""
+    by ``f.m``? 1 yes, 0 no, ``-1 - t`` tile ``t`` of the field needed first (with ``ask``; else
+    the exact query answers where a tile is missing: a long shot, tried once, should not fill
+    the tiles along it)."""
     lo, hi, need = _bounds(x, y, f)
     if need >= 0:
+        if not ask:
+            return _exact_pose(x, y, th, fpx, fpy, world, scratch)
         return -1 - need
     if lo - rho > f.m + GUARD:
         return 1
@@ -194,6 +211,8 @@ def pose_clear(x: float, y: float, th: float, fpx: FloatArray, fpy: FloatArray, 
         bx, by = x + c * fpx[q] - s * fpy[q], y + s * fpx[q] + c * fpy[q]
         r = _edge(ax, ay, bx, by, f)
         if r < 0:
+            if not ask:
+                return _exact_pose(x, y, th, fpx, fpy, world, scratch)
             return r
         if r == 0:
             return 0
@@ -214,11 +233,11 @@ def pose_clear(x: float, y: float, th: float, fpx: FloatArray, fpy: FloatArray, 
 
 @jit
 def _arc_clear(x: float, y: float, th: float, kap: float, length: float, n: int, fpx: FloatArray, fpy: FloatArray,
-               rho: float, r_in: float, f: Field, world: Any, scratch: IntArray) -> int:
+               rho: float, r_in: float, f: Field, world: Any, scratch: IntArray, ask: bool) -> int:
     """Every pose of :func:`arc_poses` clear? (as :func:`pose_clear`, the first failure ends it)."""
     for k in range(1, n + 1):
         px, py, pth = arc_pose(x, y, th, kap, length * (k / n))
-        r = pose_clear(px, py, pth, fpx, fpy, rho, r_in, f, world, scratch)
+        r = pose_clear(px, py, pth, fpx, fpy, rho, r_in, f, world, scratch, ask)
         if r != 1:
             return r
     return 1
@@ -340,7 +359,7 @@ def run_search(st: SearchState, best: Any, par: FloatArray, ipar: IntArray, grid
             kap = 2.0 * math.sin(alpha) / d
             arc = d if abs(alpha) < 1e-12 else d * alpha / math.sin(alpha)
             n_shot = max(1, int(math.ceil(arc * (1.0 + rho * abs(kap)) / d_move)))
-            r = _arc_clear(x, y, th, kap, arc, n_shot, fpx, fpy, rho, r_in, f, world, scratch)
+            r = _arc_clear(x, y, th, kap, arc, n_shot, fpx, fpy, rho, r_in, f, world, scratch, d <= reach * step)
             if r < 0:
                 cnt[5] = -1 - r
                 return NEED_TILE
@@ -366,7 +385,7 @@ def run_search(st: SearchState, best: Any, par: FloatArray, ipar: IntArray, grid
             keys[k] = cell_key(px, py, pth, grid, dxy, dth)
             verdict[k] = 0
             if g_new < best.get(keys[k], np.inf):
-                r = _arc_clear(x, y, th, kappas[k], step, samples[k], fpx, fpy, rho, r_in, f, world, scratch)
+                r = _arc_clear(x, y, th, kappas[k], step, samples[k], fpx, fpy, rho, r_in, f, world, scratch, True)
                 if r < 0:
                     cnt[5] = -1 - r
                     return NEED_TILE
