@@ -185,5 +185,16 @@ def test_the_kept_clearance_field_answers_as_a_new_one() -> None:
     fresh = pose_search(checker, RECT, sc.start, sc.goal)
     assert first.found and np.array_equal(first.poses, again.poses) and np.array_equal(first.poses, fresh.poses)
     assert first.expansions == again.expansions == fresh.expansions
+    clearance_tiles._FIELDS.clear()
+    coarse = clearance_tiles.MAX_POINTS
+    try:
+        clearance_tiles.MAX_POINTS = 4000  # a field 5 x coarser: the exact query asked more, the same verdicts
+        wide = pose_search(checker, RECT, sc.start, sc.goal)
+        assert next(iter(clearance_tiles._FIELDS[checker.with_clearance(
+            checker.clearance + 0.25 * first.resolution[0])].values()))[1].h > first.resolution[0]
+    finally:
+        clearance_tiles.MAX_POINTS = coarse
+        clearance_tiles._FIELDS.clear()
+    assert np.array_equal(wide.poses, first.poses)
     for x in (-7.0, -3.2, 0.1, 3.15, 3.2, 9.5, 1e3):
         assert pose_kernels.remainder(x, 2 * math.pi) == math.remainder(x, 2 * math.pi)

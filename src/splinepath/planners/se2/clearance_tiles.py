@@ -19,24 +19,30 @@ from .pose_kernels import Field
 
 #: lattice cells a tile side (a tile holds their corners: one more point a side, shared with the next)
 TILE = 16
+#: the field's points at most (8 bytes each): a finer side asked for a large domain is widened
+MAX_POINTS = 1 << 22
 
 _FIELDS: weakref.WeakKeyDictionary[CollisionChecker, dict[float, tuple[object, Field]]] = weakref.WeakKeyDictionary()
 
 
 def field_for(checker: CollisionChecker, h: float) -> Field:
-    """The field of ``checker`` (its clearance is the margin ``m``) at lattice side ``h``: the
-    kept one while the checker's world is the same, else a new one with no tile computed."""
+    """The field of ``checker`` (its clearance is the margin ``m``) at lattice side ``h`` (wider
+    when the domain would need more than :data:`MAX_POINTS`): the kept one while the checker's
+    world is the same, else a new one with no tile computed. The side changes no answer, only how
+    often the exact query is asked."""
     world = checker.compiled()
     kept = _FIELDS.setdefault(checker, {})
     got = kept.get(h)
     if got is not None and got[0] is world:
         return got[1]
+    asked = h
     x0, y0, x1, y1 = checker.domain
+    h = max(h, math.sqrt((x1 - x0 + 3 * h) * (y1 - y0 + 3 * h) / MAX_POINTS))
     nx, ny = int(math.ceil((x1 - x0) / h)) + 3, int(math.ceil((y1 - y0) / h)) + 3
     tx, ty = -(-(nx - 1) // TILE), -(-(ny - 1) // TILE)
     field = Field(np.full((nx, ny), np.nan), np.zeros((tx, ty), dtype=bool), float(x0 - h), float(y0 - h),
                   float(h), TILE, float(checker.clearance))
-    kept[h] = (world, field)
+    kept[asked] = (world, field)
     return field
 
 
