@@ -1,6 +1,6 @@
 """Issue 25 beside OMPL: our search over poses + certified curve against OMPL's BIT* on SE(2).
 
-    python benchmarks/footprint_peers.py [--budgets 1 5] [--depot-queries 10] [--seed 0] [--step 0.01]
+    python benchmarks/footprint_peers.py [--budgets 1 5] [--depot-queries 10] [--seed 0] [--step 0.01] [--plan]
 
 Needs OMPL (``pip install "splinepath[compare]"``); run it from a venv that has it.
 
@@ -11,7 +11,9 @@ The worlds and queries are :mod:`footprint`'s (aisle, two routes, slot 0.62 and 
   shortened by ``fit_footprint``, which certifies its answer; warm; the time is the search's
   plus the curve's, the fit's and the certificate's), the length of the certified curve, the
   certificate's status, and :mod:`footprint`'s shapely check of it (the footprint posed every
-  millimetre of arc, its distance to the obstacles);
+  millimetre of arc, its distance to the obstacles); ``--plan``: the whole ``splinepath.plan``
+  for the footprint instead (the covering disc's route where it serves, the search otherwise,
+  the fit, the certificate; the depot's queries on one prepared world);
 * **OMPL**: :func:`~splinepath.planners.peers.ompl_se2.ompl_se2_bit_star`, BIT* on
   ``SE2StateSpace`` asking our checker (``polygons_valid``) at states and along motions posed
   ``--step`` of footprint motion apart, for each time cap in ``--budgets`` (then OMPL's path
@@ -58,11 +60,20 @@ from test_pose_search import aisle, slot, two_routes  # noqa: E402
 
 
 def run(sc: sp.Scenario, fp_pts: list[list[float]], checker: CollisionChecker, search: dict[str, float],
-        fit: bool = False, **yaws: float) -> dict[str, object]:
+        fit: bool = False, plan_world: object = False, **yaws: float) -> dict[str, object]:
     """Ours: the search over poses, its curve (``fit``: shortened by ``fit_footprint``), the
-    certificate, and the shapely check of the curve."""
+    certificate, and the shapely check of the curve; with ``plan_world`` (a PreparedWorld, or None
+    for a world of its own) the whole ``splinepath.plan`` instead (its route, fit and certificate)."""
     fp = Footprint(fp_pts)
     t0 = time.perf_counter()
+    if plan_world is not False:
+        try:
+            res = sp.plan(sc, footprint=fp_pts, seed=0, world=plan_world, **yaws)  # type: ignore[arg-type]
+        except sp.NoPathFound as exc:
+            return {"status": type(exc).__name__, "search_s": time.perf_counter() - t0}
+        return {"status": "found", "search_s": time.perf_counter() - t0, "cert_s": 0.0,
+                "length": float(res.metrics.length), "certified": res.certificate.status.value,
+                "independent": independent(sc, res.spline, fp), "curve": res.spline}
     found = pose_search(checker, fp, sc.start, sc.goal, **search, **yaws)
     row: dict[str, object] = {"status": found.status.value, "search_s": time.perf_counter() - t0}
     if found.found:
@@ -111,6 +122,7 @@ def main() -> None:
     ap.add_argument("--step", type=float, default=0.01, help="OMPL's motion check: footprint motion between states, m")
     ap.add_argument("--simplify", action="store_true", help="OMPL's path simplifier after BIT* (its time counted)")
     ap.add_argument("--fit", action="store_true", help="ours: the search's curve shortened by fit_footprint")
+    ap.add_argument("--plan", action="store_true", help="ours: the whole splinepath.plan (route, fit, certificate)")
     ap.add_argument("--weight", type=float, default=None, help="pose_search's heuristic weight (default its own)")
     ap.add_argument("--slack", type=float, default=None, help="pose_search's slack (default its own)")
     args = ap.parse_args()
@@ -129,10 +141,10 @@ def main() -> None:
     for k, (s, g) in enumerate(queries):
         cases.append((f"depot {k + 1}", dataclasses.replace(base, start=s, goal=g), DEPOT_FP, {}))
     warm = slot(0.62)  # every kernel compiled, OMPL loaded and seeded
-    run(warm, RECT, CollisionChecker(warm), search, args.fit, start_yaw=0.0)
+    run(warm, RECT, CollisionChecker(warm), search, args.fit, None if args.plan else False, start_yaw=0.0)
     ompl_row(warm, RECT, CollisionChecker(warm), 0.0, math.pi, 0.2, args.step, args.seed)
     print(f"# {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; OMPL motion step "
-          f"{args.step:g} m{', simplified' if args.simplify else ''}; OMPL's independent check at 1 mm; pose_search {search or 'defaults'}{', fit_footprint' if args.fit else ''}")
+          f"{args.step:g} m{', simplified' if args.simplify else ''}; OMPL's independent check at 1 mm; pose_search {search or 'defaults'}{', fit_footprint' if args.fit else ''}{'; ours: plan' if args.plan else ''}")
     head = "| world | ours: length, m | ours: time, s | ours: certificate | ours: shapely clearance, m |"
     rule = "|---|---|---|---|---|"
     for b in args.budgets:
@@ -142,7 +154,8 @@ def main() -> None:
     rows = []
     for name, sc, fp_pts, yaws in cases:
         checker = world.checker(0.0) if name.startswith("depot") else CollisionChecker(sc)
-        ours = run(sc, fp_pts, checker, search, args.fit, **yaws)
+        ours = run(sc, fp_pts, checker, search, args.fit,
+                   (world if name.startswith("depot") else None) if args.plan else False, **yaws)
         yaw0, yaw1 = end_yaws(sc, ours, yaws)
         peers = [ompl_row(sc, fp_pts, checker, yaw0, yaw1, b, args.step, args.seed, args.simplify)
                  for b in args.budgets]
