@@ -53,8 +53,8 @@ Keys added since, in version 2:
   yaw``, the footprint's ``point`` and ``body_point``, the ``obstacle`` index, -1 the border, and
   ``turning``); ``poses`` then holds the whole motion, ``[x, y, yaw]`` every 5 cm, the turns in
   place as runs of poses at one point, and ``certificate`` the swept area's bounds;
-  ``trajectory.turns_in_place`` the turns' ``where``, ``x``, ``y``, ``from_yaw``, ``angle``,
-  ``duration_s`` and ``peak_yaw_rate``.
+  ``trajectory.turns_in_place`` (when the robot turns in place) the turns' ``where``, ``x``,
+  ``y``, ``from_yaw``, ``angle``, ``duration_s`` and ``peak_yaw_rate``.
 
 A path that collides (``certificate.status`` ``"collision"``) reports one
 figure of its depth, measured on the continuous curve

@@ -28,6 +28,9 @@ def trajectory_dict(traj: Trajectory, *, rate: float = 50.0) -> dict[str, Any]:
     """The JSON ``"trajectory"``: the robot, duration (and the lower bound of the optimum it is within the
     profile's tolerance of), length, a footprint robot's turns in place and the fixed-rate stream as columns."""
     smp = traj.stream(rate)
+    turns = [{"where": which, "x": turn.xy[0], "y": turn.xy[1], "from_yaw": turn.yaw, "angle": turn.angle,
+              "duration_s": turn.duration, "peak_yaw_rate": turn.peak}
+             for which, turn in (("start", traj.start_turn), ("goal", traj.goal_turn)) if turn is not None]
     return {
         "robot": traj.robot.to_dict(),
         "method": traj.profile.method.value,
@@ -35,9 +38,7 @@ def trajectory_dict(traj: Trajectory, *, rate: float = 50.0) -> dict[str, Any]:
         "duration_lower_bound_s": traj.profile.duration_lower_bound + sum(traj.turn_durations),
         "length_m": traj.length,
         "rate_hz": rate,
-        "turns_in_place": [{"where": which, "x": turn.xy[0], "y": turn.xy[1], "from_yaw": turn.yaw, "angle": turn.angle,
-                            "duration_s": turn.duration, "peak_yaw_rate": turn.peak}
-                           for which, turn in (("start", traj.start_turn), ("goal", traj.goal_turn)) if turn is not None],
+        **({"turns_in_place": turns} if turns else {}),  # a footprint robot's, when it turns
         "samples": {k: [_number(v) for v in col] for k, col in smp.columns().items()},
     }
 
