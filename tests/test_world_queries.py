@@ -190,8 +190,6 @@ def test_prepared_world_hands_out_one_checker_per_clearance() -> None:
 SHAPE_KINDS = {"Rectangle", "Circle", "Polygon"}
 #: the world model (its folder), the kernels behind the checker, the package's face, and the figures that draw shapes
 FAMILY_MODULES = {"world", "geometry", "__init__.py", "io/plotting.py", "io/figures.py", "io/files.py"}
-#: geometry's modules that are no kernel: numbers and simple rings checked (the shapes' and the robot footprint's)
-CHECKED_VALUES = {"geometry.values", "geometry.rings"}
 
 
 def test_no_module_outside_the_world_model_names_a_shape_kind() -> None:
@@ -208,8 +206,7 @@ def test_no_module_outside_the_world_model_names_a_shape_kind() -> None:
             if ours and any(a.name in SHAPE_KINDS for a in node.names):  # type: ignore[union-attr]
                 offenders.append(f"{rel} imports {[a.name for a in node.names if a.name in SHAPE_KINDS]}")
             internal = isinstance(node, ast.ImportFrom) and node.level > 0 and node.module
-            if (internal and node.module.split(".")[0] == "geometry" and rel.parts[0] != "world"  # type: ignore[union-attr]
-                    and node.module not in CHECKED_VALUES):
+            if internal and node.module.split(".")[0] == "geometry" and rel.parts[0] != "world":  # type: ignore[union-attr]
                 offenders.append(f"{rel} imports {node.module}")  # type: ignore[union-attr]
             if isinstance(node, ast.Attribute) and node.attr == "rects":
                 offenders.append(f"{rel} reads .rects")

@@ -16,8 +16,8 @@ import numpy as np
 
 from ..errors import ScenarioError
 from .._types import FloatArray
-from ..geometry.rings import open_ring, ring_problem
-from ..geometry.values import point_list
+from ..values.rings import open_ring, ring_problem
+from ..values.numbers import point_list
 
 
 def _signed_area(xy: FloatArray) -> float:

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from ..errors import GoalInCollision, InputTypeError, MotionError, ScenarioError, StartInCollision
 from ..motion.robot import RobotModel, check_robot_keys
 from .shapes import Circle, Polygon, Rectangle, Shape, as_obstacle, obstacle_from_dict
-from ..geometry.values import finite_numbers
+from ..values.numbers import finite_numbers
 from .validation import check_precision, check_scenario_fields
 from .._types import FloatArray
 

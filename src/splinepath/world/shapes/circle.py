@@ -10,7 +10,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ...errors import ScenarioError
-from ...geometry.values import finite_number, finite_numbers
+from ...values.numbers import finite_number, finite_numbers
 from ..._types import FloatArray
 from .base import PrimitiveSink
 

@@ -13,12 +13,10 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ...errors import ScenarioError
-from ...geometry.rings import open_ring as _open_ring, ring_problem as _ring_problem
-from ...geometry.values import point_list
+from ...values.rings import Ring, open_ring, ring_problem
+from ...values.numbers import point_list
 from ..._types import FloatArray
 from .base import PrimitiveSink
-
-Ring = tuple[tuple[float, float], ...]
 
 
 @dataclass(frozen=True)
@@ -37,15 +35,15 @@ class Polygon:
     def __post_init__(self) -> None:
         import shapely
 
-        verts = _open_ring(point_list(self.vertices, "polygon vertices", at_least=3))
+        verts = open_ring(point_list(self.vertices, "polygon vertices", at_least=3))
         holes = tuple(
-            _open_ring(point_list(h, f"polygon hole {k}", at_least=3)) for k, h in enumerate(self.holes)
+            open_ring(point_list(h, f"polygon hole {k}", at_least=3)) for k, h in enumerate(self.holes)
         )
-        problem = _ring_problem(verts)
+        problem = ring_problem(verts)
         if problem:
             raise ScenarioError(f"polygon {problem}")
         for k, h in enumerate(holes):
-            problem = _ring_problem(h)
+            problem = ring_problem(h)
             if problem:
                 raise ScenarioError(f"polygon hole {k} {problem}")
         shell = shapely.Polygon(verts)
