@@ -40,11 +40,13 @@ from ...curves.spline import PathSpline
 from ...errors import GoalInCollision, NoPathExists, NoPathFound, StartInCollision
 from ...planners.base import PlannerStatus
 from ...results import FootprintMotion, FrontEnd, OptimizeResult
-from ...verify.certificate import Certificate, CertificateStatus
+from ...verify.certificate import Certificate
 from ...verify.curvature import certify_curvature
 from ...verify.footprint import FootprintCertificate, certify_footprint
 from ...motion.footprint import Footprint
+from ..._types import FloatArray
 from ..base import MethodInput, MethodOutput
+
 
 class Yaws(NamedTuple):
     """The headings turned from at the start and to at the goal, in place (None: the curve's own)."""
@@ -56,9 +58,6 @@ class Yaws(NamedTuple):
 #: the covering disc's curve is fitted closer to the body when it is more than this fraction over the
 #: inscribed disc's length (a lower bound on the body's)
 FIT_GAP = 2e-3
-#: a seed's certificate not computed (the fit's replaces it)
-_UNSEEN = Certificate(status=CertificateStatus.UNDECIDED, required_clearance=0.0, min_clearance=math.nan,
-                      min_clearance_lower=math.nan, witness=None, n_intervals=0, tol=math.nan)
 
 #: the covering disc's route is taken when it is at most this factor longer than the inscribed disc's
 COVER_DETOUR = 1.05
@@ -106,7 +105,8 @@ def run_footprint(p: MethodInput, disc_run: Callable[[MethodInput], MethodOutput
         t0 = time.perf_counter()
         from ...planners.se2.hybrid_astar import pose_search
 
-        found = pose_search(checker, fp, s, g, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw, resolution=cfg.pose_resolution, heading_bins=cfg.heading_bins,
+        found = pose_search(checker, fp, s, g, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw,
+                            resolution=cfg.pose_resolution, heading_bins=cfg.heading_bins,
                             max_expansions=cfg.pose_budget, max_curvature=None if turn is None else 1.0 / turn)
         times["front_end"] = time.perf_counter() - t0
         search = {"status": found.status.value, "reason": found.reason, "expansions": found.expansions,
@@ -131,7 +131,7 @@ def run_footprint(p: MethodInput, disc_run: Callable[[MethodInput], MethodOutput
 
 
 def _refuse(status: PlannerStatus, reason: str) -> NoReturn:
-    """The search's failure as the plan's error (exit codes: 2 an end, 4 proven, 5 at resolution)."""
+    """The search's failure as the plan's error (exit codes: 1 an end, 4 proven, 5 at resolution or budget)."""
     if status is PlannerStatus.INVALID_START:
         raise StartInCollision(reason)
     if status is PlannerStatus.INVALID_GOAL:
@@ -148,7 +148,8 @@ def _covering(p: MethodInput, cover_checker: Any, disc_run: Callable[[MethodInpu
     robot = p.robot.replace(footprint=None, start_yaw=None, goal_yaw=None)  # the turns are in place
     out = disc_run(dataclasses.replace(p, checker=cover_checker, robot=robot))
     if _fits(p) and out.spline.length() > (1.0 + FIT_GAP) * inscribed:
-        return _fitted(p, out, fp, yaws, "covering_disc")
+        fitted, cert = _fitted(p, out.front_end, out.seed_path, out.spline, fp, yaws, dict(out.timings))
+        return fitted, cert, "covering_disc"
     t0 = time.perf_counter()
     cert = certify_footprint(out.spline, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
     return dataclasses.replace(out, timings={**out.timings, "verify_footprint": time.perf_counter() - t0}), cert, \
@@ -161,55 +162,54 @@ def _fits(p: MethodInput) -> bool:
     return bool(p.settings.footprint_fit) and not p.robot.min_turn_radius
 
 
-def _fitted(p: MethodInput, out: MethodOutput, fp: Footprint, yaws: Yaws,
-            route: str) -> tuple[MethodOutput, FootprintCertificate, str]:
-    """``out``'s curve shortened for the body (:func:`~.footprint_fit.fit_footprint`: certified, never
-    longer than a certified seed, the seed's own certificate when nothing fitted certifies)."""
+def _fitted(p: MethodInput, fe: FrontEnd, seed_path: FloatArray, seed: PathSpline, fp: Footprint, yaws: Yaws,
+            timings: dict[str, float]) -> tuple[MethodOutput, FootprintCertificate]:
+    """The ``seed`` curve shortened for the body (:func:`~.footprint_fit.fit_footprint`: certified,
+    never longer than a certified seed, the seed with its own certificate when nothing fitted does)."""
     from .footprint_fit import fit_footprint
 
-    fit = fit_footprint(out.spline, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
+    fit = fit_footprint(seed, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
     knots = np.asarray(fit.curve.knots, dtype=float)
-    fe_length = out.front_end.length
-    opt = OptimizeResult(x=knots[1:-1].ravel(), fun=fit.length / fe_length, nit=fit.rounds, nfev=fit.nfev,
-                         history=np.array([fit.seed_length, fit.length]) / fe_length,
+    opt = OptimizeResult(x=knots[1:-1].ravel(), fun=fit.length / fe.length, nit=fit.rounds, nfev=fit.nfev,
+                         history=np.array([fit.seed_length, fit.length]) / fe.length,
                          success=fit.certificate.collision_free,
                          message=f"footprint fit: {fit.outcome.value}, swept-area certificate "
                                  f"{fit.certificate.status.value}")
-    timings = {**out.timings, "optimize_footprint": fit.fit_s, "verify_footprint": fit.certify_s}
-    fitted = dataclasses.replace(out, knots=knots, spline=fit.curve, optimization=opt, timings=timings)
-    return fitted, fit.certificate, route
+    out = MethodOutput(front_end=fe, rrt=None, seed_path=seed_path, knots=knots, spline=fit.curve,
+                       certificate=summary(fit.certificate), optimization=opt, curvature=None, cr=None,
+                       timings={**timings, "optimize_footprint": fit.fit_s, "verify_footprint": fit.certify_s})
+    return out, fit.certificate
 
 
 def _searched(p: MethodInput, found: Any, fp: Footprint, yaws: Yaws,
               times: dict[str, float]) -> tuple[MethodOutput, FootprintCertificate, str]:
-    """The search's curve, its certificate (and its curvature's, with a turn radius)."""
+    """The search's curve, fitted (:func:`_fitted`) or certified as it is (and its curvature, with a
+    turn radius)."""
     t0 = time.perf_counter()
     spline: PathSpline = found.curve()
     times["optimize"] = time.perf_counter() - t0
+    knots = np.asarray(spline.knots, dtype=float)
+    fe = FrontEnd(planner="pose_search", path=np.asarray(found.path, dtype=float), length=float(found.length),
+                  seed=knots, margin=0.0,
+                  info={"expansions": int(found.expansions), "resolution": [float(v) for v in found.resolution],
+                        "inscribed_length": float(found.inscribed_length)},
+                  time_s=float(found.time_s))
+    if _fits(p):
+        fitted, cert = _fitted(p, fe, knots, spline, fp, yaws, dict(times))
+        return fitted, cert, "pose_search"
     t0 = time.perf_counter()
-    cert = None if _fits(p) else certify_footprint(spline, p.checker, fp, start_yaw=yaws.start_yaw,
-                                                  goal_yaw=yaws.goal_yaw)
-    if cert is not None:
-        times["verify_footprint"] = time.perf_counter() - t0
+    cert = certify_footprint(spline, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
+    times["verify_footprint"] = time.perf_counter() - t0
     curvature = None
     turn = p.robot.min_turn_radius or None
     if turn is not None:
         t0 = time.perf_counter()
         curvature = certify_curvature(spline, turn)
         times["verify_curvature"] = time.perf_counter() - t0
-    path = np.asarray(found.path, dtype=float)
-    knots = np.asarray(spline.knots, dtype=float)
-    fe = FrontEnd(planner="pose_search", path=path, length=float(found.length), seed=knots, margin=0.0,
-                  info={"expansions": int(found.expansions), "resolution": [float(v) for v in found.resolution],
-                        "inscribed_length": float(found.inscribed_length)},
-                  time_s=float(found.time_s))
     length = float(spline.length())
     opt = OptimizeResult(x=knots[1:-1].ravel(), fun=length / fe.length, nit=0, nfev=0,
-                         history=np.array([length / fe.length]), success=cert is not None and cert.collision_free,
-                         message="" if cert is None else f"swept-area certificate: {cert.status.value}")
-    seed = MethodOutput(front_end=fe, rrt=None, seed_path=knots, knots=knots, spline=spline,
-                        certificate=summary(cert) if cert is not None else _UNSEEN, optimization=opt,
-                        curvature=curvature, cr=None, timings=dict(times))
-    if cert is None:  # the fit certifies what it returns (the seed with its own certificate, if need be)
-        return _fitted(p, seed, fp, yaws, "pose_search")
-    return seed, cert, "pose_search"
+                         history=np.array([length / fe.length]), success=cert.collision_free,
+                         message=f"swept-area certificate: {cert.status.value}")
+    out = MethodOutput(front_end=fe, rrt=None, seed_path=knots, knots=knots, spline=spline, certificate=summary(cert),
+                       optimization=opt, curvature=curvature, cr=None, timings=dict(times))
+    return out, cert, "pose_search"

@@ -65,6 +65,17 @@ def import_ompl(name: str) -> tuple[Any, Any, Any]:
     return ob, og, ou
 
 
+def domain_bounds(ob: Any, domain: tuple[float, float, float, float]) -> Any:
+    """OMPL's ``RealVectorBounds`` of the plane's ``(xmin, ymin, xmax, ymax)``."""
+    xmin, ymin, xmax, ymax = domain
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0, xmin)
+    bounds.setLow(1, ymin)
+    bounds.setHigh(0, xmax)
+    bounds.setHigh(1, ymax)
+    return bounds
+
+
 def seed_ompl(ou: Any, rng: Any) -> int | None:
     """Seed OMPL's process-wide generator from ``rng`` the first time (the seed returned); None
     once it is seeded (its stream continues)."""
@@ -96,14 +107,8 @@ def _ompl_plan(
     if not cap > 0:
         raise SettingsError(f"budget of {name} is a time cap > 0 s, got {budget!r}")
     seed_ompl(ou, rng)
-    xmin, ymin, xmax, ymax = checker.domain
     space = ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(0, xmin)
-    bounds.setLow(1, ymin)
-    bounds.setHigh(0, xmax)
-    bounds.setHigh(1, ymax)
-    space.setBounds(bounds)
+    space.setBounds(domain_bounds(ob, checker.domain))
     ss = og.SimpleSetup(space)
     probe = np.zeros((1, 2))
 

@@ -38,7 +38,7 @@ from ...world.collision import CollisionChecker
 from ...motion.footprint import Footprint
 from ..._types import FloatArray
 from ..base import PlannerStatus, as_point
-from .ompl import import_ompl, seed_ompl
+from .ompl import domain_bounds, import_ompl, seed_ompl
 
 __all__ = ["OmplPoses", "ompl_se2_bit_star"]
 
@@ -161,14 +161,8 @@ def ompl_se2_bit_star(
         if not fits[k]:
             return answer(st, f"the footprint at the {what} pose {ends[k].tolist()} is not valid (outside the "
                               f"domain or within the clearance {checker.clearance} of an obstacle)")
-    xmin, ymin, xmax, ymax = checker.domain
     space = ob.SE2StateSpace()
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(0, xmin)
-    bounds.setLow(1, ymin)
-    bounds.setHigh(0, xmax)
-    bounds.setHigh(1, ymax)
-    space.setBounds(bounds)
+    space.setBounds(domain_bounds(ob, checker.domain))
     space.setSubspaceWeight(1, float(yaw_weight))
     ss = og.SimpleSetup(space)
     counts = {"states": 0, "motions": 0, "motion_poses": 0}
