@@ -31,7 +31,7 @@ from .errors import (
 
 if TYPE_CHECKING:
     from .verify.certificate import Certificate, CertificateStatus, certify
-    from .verify.footprint import FootprintCertificate, certify_footprint
+    from .verify.footprint import FootprintCertificate, certify_footprint, certify_stretches
     from .motion.footprint import Footprint
     from .world.collision import CollisionChecker, PreparedWorld, prepare
     from .io.files import load_scenario, result_to_dict, write_result
@@ -48,6 +48,7 @@ if TYPE_CHECKING:
     from .world.scenario import Scenario, bundled, bundled_names
     from .world.shapes import Circle, Polygon, Rectangle
     from .curves.spline import PathSpline
+    from .curves.stretches import Stretches
 
 from ._version import __version__ as __version__
 
@@ -57,6 +58,7 @@ _LAZY = {
     "CertificateStatus": "verify.certificate",
     "certify": "verify.certificate",
     "certify_footprint": "verify.footprint",
+    "certify_stretches": "verify.footprint",
     "FootprintCertificate": "verify.footprint",
     "Footprint": "motion.footprint",
     "CollisionChecker": "world.collision",
@@ -90,6 +92,7 @@ _LAZY = {
     "bundled": "world.scenario",
     "bundled_names": "world.scenario",
     "PathSpline": "curves.spline",
+    "Stretches": "curves.stretches",
 }
 
 
@@ -160,6 +163,7 @@ __all__ = [
     "OptimizeResult",
     "PaperSettings",
     "PathSpline",
+    "Stretches",
     "PlanRequest",
     "PlanResult",
     "PlanStatus",
@@ -179,6 +183,7 @@ __all__ = [
     "bundled_names",
     "certify",
     "certify_footprint",
+    "certify_stretches",
     "load_scenario",
     "make_request",
     "plan",

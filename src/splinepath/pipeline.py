@@ -285,10 +285,13 @@ def _plan(scenario: Scenario, request: PlanRequest, world: PreparedWorld | None)
     if foot is None:
         dense = spline.dense(max_gap=1e-3 * scenario.diagonal, max_sag=sag)
     else:  # no footprint point moves more than 1 cm between two samples
-        from .verify.footprint import footprint_params
+        from .curves.stretches import Stretches
+        from .verify.footprint import footprint_params, stretches_params
 
-        dense = spline(footprint_params(spline, foot.footprint, max_move=min(FOOTPRINT_STEP, 1e-3 * scenario.diagonal),
-                                        max_sag=sag))
+        step = min(FOOTPRINT_STEP, 1e-3 * scenario.diagonal)
+        dense = spline(stretches_params(spline, foot.footprint, max_move=step, max_sag=sag)
+                       if isinstance(spline, Stretches) else
+                       footprint_params(spline, foot.footprint, max_move=step, max_sag=sag))
     if checker.clearance_shape == "disc":
         metrics = path_metrics(spline, checker, min_clearance=cert.min_clearance, proven_clear=cert.collision_free)
     else:
@@ -360,9 +363,15 @@ def _drive(out: MethodOutput, request: PlanRequest) -> tuple[Trajectory | None, 
     limit = None if speed is None or robot.v_max is None else speed.limits(robot.v_max)
     turns = (0.0, 0.0)
     if out.footprint is not None:  # the turns in place the certificate proved, timed
-        from .verify.footprint import end_turns
+        from .curves.stretches import Stretches
+        from .verify.footprint import end_turns, stretch_turns
 
-        turns = end_turns(out.spline, out.footprint.start_yaw, out.footprint.goal_yaw)
+        yaws = out.footprint.start_yaw, out.footprint.goal_yaw
+        if isinstance(out.spline, Stretches):  # the ends' turns (the joins' are the motion's own)
+            per = stretch_turns(out.spline, *yaws)
+            turns = (per[0][0], per[-1][1])
+        else:
+            turns = end_turns(out.spline, *yaws)
     try:
         traj = trajectory_of(out.spline, robot, speed_limit=limit, turns=turns)
     except TurnTooTight as exc:

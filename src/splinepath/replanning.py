@@ -21,6 +21,7 @@ import numpy as np
 
 from .curves.piecewise import PiecewiseCubic
 from .curves.spline import PathSpline
+from .curves.stretches import Stretches
 from .errors import InputTypeError, SettingsError
 from .pipeline import plan
 from .results import PlanResult
@@ -77,7 +78,24 @@ def _tail(spline: PathSpline, u: float) -> PiecewiseCubic:
     return PiecewiseCubic(brk, coef, knots)
 
 
-def _nearest_param(spline: PathSpline, point: FloatArray) -> tuple[float, float]:
+def _rest_of_drives(motion: Stretches, u: float, checker: Any, footprint: Any, goal_yaw: float | None) -> Any:
+    """The swept-area certificate of a motion of drives from its parameter ``u``: the rest of the drive
+    ``u`` is on, then each later drive with the turn in place before it, the last with its turn to
+    ``goal_yaw`` (:func:`~splinepath.verify.footprint.joined_certificate`)."""
+    from .verify.footprint import certify_footprint, joined_certificate, stretch_yaws
+
+    idx, local = motion.locate(u)
+    k = int(idx)
+    yaws = stretch_yaws(motion, None, goal_yaw)
+    last = len(motion.curves) - 1
+    certs = [certify_footprint(_tail(motion.curves[k], float(local)), checker, footprint,
+                               goal_yaw=goal_yaw if k == last else None)]
+    certs += [certify_footprint(motion.curves[i], checker, footprint, start_yaw=yaws[i][0], goal_yaw=yaws[i][1])
+              for i in range(k + 1, last + 1)]
+    return joined_certificate(certs, [float(u)] + [float(v) for v in motion.offsets[k + 1:-1]])
+
+
+def _nearest_param(spline: PathSpline | Stretches, point: FloatArray) -> tuple[float, float]:
     """The parameter of the point of ``spline`` nearest ``point``, and the distance (dense samples, then
     scipy's bounded scalar minimization between the best sample's neighbours)."""
     from scipy.optimize import minimize_scalar
@@ -153,8 +171,11 @@ def replan(
     remaining = float(current.spline.length()) - from_s
     checker = world.checker(request.clearance, request.clearance_shape)
     foot = current.footprint
-    if foot is None:
-        cert: Any = certify(_tail(current.spline, u), checker)
+    if isinstance(current.spline, Stretches):  # a footprint's drives: the rest of this one, the later ones
+        assert foot is not None
+        cert = _rest_of_drives(current.spline, u, checker, foot.footprint, foot.goal_yaw)
+    elif foot is None:
+        cert = certify(_tail(current.spline, u), checker)
     else:  # the body's swept area along the rest, and its turn at the goal
         from .verify.footprint import certify_footprint
 

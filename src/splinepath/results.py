@@ -7,6 +7,7 @@ what a population optimizer returns (shaped like scipy's).
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -18,6 +19,7 @@ from ._types import FloatArray
 if TYPE_CHECKING:
     from .curves.arcs import ArcPath
     from .curves.spline import PathSpline
+    from .curves.stretches import Stretches
     from .motion.energy import Energy
     from .motion.trajectory import Trajectory
     from .planners.sampling.rrt_star import RRTStarResult
@@ -244,6 +246,26 @@ class FootprintMotion:
     search: dict[str, Any] = field(default_factory=dict)
 
 
+def _clearance_profile(curve: PathSpline | Stretches, checker: CollisionChecker, prefer: float | None) -> ClearanceProfile:
+    """:func:`~splinepath.verify.clearance.clearance_profile` of one curve, or of several drives in
+    turn (their intervals joined, each join once)."""
+    import numpy as np
+
+    from .curves.stretches import Stretches
+    from .verify.clearance import clearance_profile
+
+    if not isinstance(curve, Stretches):
+        return clearance_profile(curve, checker, prefer=prefer)
+    parts = [clearance_profile(c, checker, prefer=prefer) for c in curve.curves]
+    starts = curve.length_offsets
+    below = None if prefer is None else sum(float(p.below_prefer or 0.0) for p in parts)
+    return dataclasses.replace(parts[0], s=np.concatenate([parts[0].s] + [p.s[1:] + starts[i + 1]
+                                                                         for i, p in enumerate(parts[1:])]),
+                               distance=np.concatenate([parts[0].distance] + [p.distance[1:] for p in parts[1:]]),
+                               lower=np.concatenate([p.lower for p in parts]), below_prefer=below,
+                               tol=max(p.tol for p in parts))
+
+
 @dataclass(frozen=True)
 class PlanResult:
     """Every stage's output of one :func:`splinepath.plan` run.
@@ -320,7 +342,7 @@ class PlanResult:
     rrt: RRTStarResult | None
     seed_path: FloatArray
     knots: FloatArray
-    spline: PathSpline
+    spline: PathSpline | Stretches
     path: FloatArray
     dense_path: FloatArray
     cr: float | None
@@ -350,7 +372,7 @@ class PlanResult:
             from .verify.clearance import clearance_profile
 
             prefer = None if self.preference is None else self.preference.prefer
-            profile = clearance_profile(self.spline, self.checker, prefer=prefer)
+            profile = _clearance_profile(self.spline, self.checker, prefer)
             object.__setattr__(self, "profile", profile)
         return profile
 

@@ -1,5 +1,6 @@
 """Curves: natural cubic splines through knots (:class:`PathSpline`; their algebra in :mod:`.cubic`),
-piecewise cubics, and paths of segments and arcs (the exact shortest paths).
+piecewise cubics, motions of several drives joined at rest (:class:`Stretches`), and paths of
+segments and arcs (the exact shortest paths).
 
 The names below are loaded on first use (PEP 562).
 """
@@ -15,6 +16,7 @@ if TYPE_CHECKING:
     from .cubic import chord_parameters, heading_tangent, sample_splines
     from .piecewise import PiecewiseCubic
     from .spline import LengthSamples, PathSpline
+    from .stretches import Stretches
 
 
 #: public name -> the module of this package that defines it
@@ -22,11 +24,11 @@ _LAZY = {
     "PathSpline": "spline", "LengthSamples": "spline", "heading_tangent": "cubic",
     "polyline_length": "arcs", "chord_parameters": "cubic", "sample_splines": "cubic",
     "Arc": "arcs", "ArcPath": "arcs",
-    "PiecewiseCubic": "piecewise",
+    "PiecewiseCubic": "piecewise", "Stretches": "stretches",
 }
 
 __getattr__, __dir__ = lazy_names(__name__, globals(), _LAZY)
 __all__ = [
-    "Arc", "ArcPath", "LengthSamples", "PathSpline", "PiecewiseCubic", "chord_parameters", "heading_tangent",
+    "Arc", "ArcPath", "LengthSamples", "PathSpline", "PiecewiseCubic", "Stretches", "chord_parameters", "heading_tangent",
     "polyline_length", "sample_splines",
 ]

@@ -45,6 +45,12 @@ Keys added since, in version 2:
 * ``knot_end_tangents``: ``[start, end]``, each the clamped first derivative ``[dx, dy]`` (per
   unit of ``knot_params``) of an end whose heading the plan fixed, or null for a natural end: the
   curve is the cubic spline through ``knots`` at ``knot_params`` with these end conditions;
+* ``stretches`` (a footprint robot that turns in place mid-path, ``turn_in_place="anywhere"``): the
+  motion is several drives, the robot at rest turning between them; per drive its ``direction``
+  (+1 forward), ``length``, ``knots``, ``knot_params`` (from 0), ``knot_end_tangents`` and
+  ``dense_path``. The top-level ``knots`` are theirs in turn (each join once), ``knot_params`` the
+  motion's (each drive's own plus the durations before it): the curve is the drives' splines in
+  turn, not one spline through all the knots;
 * ``footprint`` (a robot with a footprint, in place of ``clearance_profile``): ``vertices``
   (counter-clockwise), ``radius``, ``inscribed_radius``, ``start_yaw``, ``goal_yaw``, ``route``
   (``"covering_disc"`` or ``"pose_search"``), ``inscribed_length`` and ``covering_length`` (the
@@ -282,8 +288,7 @@ def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
         "seed_path": _points(result.seed_path),
         "diluted_path": _points(result.seed_path),  # the name of schema 1
         "knots": _points(result.knots),
-        "knot_params": [float(v) for v in result.spline.breakpoints],
-        "knot_end_tangents": [_tangent(result.spline.start_tangent), _tangent(result.spline.end_tangent)],
+        **_curve_keys(result),
         "path": _points(result.path),
         "dense_path": _points(result.dense_path),
         "lengths": result.lengths,
@@ -359,13 +364,21 @@ def footprint_dict(result: PlanResult) -> dict[str, Any]:
     (moved to the top level: an in-place turn is a run of poses at one point)."""
     from ..verify.footprint import motion_poses
 
+    from ..curves.stretches import Stretches
+    from ..verify.footprint import stretches_poses
+
     foot = result.footprint
     assert foot is not None
     cert = foot.certificate
     w = cert.witness
     rho = foot.footprint.radius
-    poses = motion_poses(result.spline, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw,
-                         params=result.spline.sample_by_length(POSE_STEP).param, turn_step=POSE_STEP / max(rho, 1e-9))
+    curve = result.spline
+    if isinstance(curve, Stretches):
+        poses = stretches_poses(curve, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw, step=POSE_STEP,
+                                turn_step=POSE_STEP / max(rho, 1e-9))
+    else:
+        poses = motion_poses(curve, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw,
+                             params=curve.sample_by_length(POSE_STEP).param, turn_step=POSE_STEP / max(rho, 1e-9))
     return {
         "vertices": [list(v) for v in foot.footprint.vertices],
         "radius": rho,
@@ -387,6 +400,37 @@ def footprint_dict(result: PlanResult) -> dict[str, Any]:
         },
         "poses": [[float(x), float(y), float(t)] for x, y, t in poses],
     }
+
+
+def _curve_keys(result: PlanResult) -> dict[str, Any]:
+    """``knot_params`` and ``knot_end_tangents`` of the curve; for a motion of several drives (a
+    footprint robot turning in place mid-path) the motion's parameters at its knots, the ends of the
+    whole motion, and ``stretches``: per drive its ``direction``, ``length``, the curve exactly
+    (``knots``, ``knot_params`` from 0, ``knot_end_tangents``) and its own ``dense_path`` (as dense
+    as the plan's: no footprint point moves more than 1 cm between two samples)."""
+    from ..curves.stretches import Stretches
+
+    curve = result.spline
+    if not isinstance(curve, Stretches):
+        return {"knot_params": [float(v) for v in curve.breakpoints],
+                "knot_end_tangents": [_tangent(curve.start_tangent), _tangent(curve.end_tangent)]}
+    from ..verify.footprint import footprint_params
+
+    foot = result.footprint
+    step = min(0.01, 1e-3 * result.scenario.diagonal)
+    params = [curve.offsets[0] + curve.curves[0].breakpoints] + [
+        curve.offsets[i] + c.breakpoints[1:] for i, c in enumerate(curve.curves) if i]
+    stretches = []
+    for c, d, length in zip(curve.curves, curve.directions, curve.stretch_lengths):
+        dense = c(footprint_params(c, foot.footprint, max_move=step)) if foot is not None else c.dense(
+            max_gap=1e-3 * result.scenario.diagonal, max_sag=1e-6 * result.scenario.diagonal)
+        stretches.append({"direction": int(d), "length": float(length), "knots": _points(c.knots),
+                          "knot_params": [float(v) for v in c.breakpoints],
+                          "knot_end_tangents": [_tangent(c.start_tangent), _tangent(c.end_tangent)],
+                          "dense_path": _points(dense)})
+    return {"knot_params": [float(v) for part in params for v in part],
+            "knot_end_tangents": [_tangent(curve.curves[0].start_tangent), _tangent(curve.curves[-1].end_tangent)],
+            "stretches": stretches}
 
 
 def _tangent(t: Any) -> list[float] | None:

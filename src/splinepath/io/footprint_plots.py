@@ -61,7 +61,8 @@ def figure_footprint_plan(result: PlanResult, *, height: float = 6.0, legend_wid
     """A footprint plan (``result.footprint``): the world, the area the footprint sweeps along the
     motion (turns in place included), the footprint every so often, the curve, and the witness
     where the certificate found one; titled as every plan (:func:`~splinepath.io.plotting.plan_title`)."""
-    from ..verify.footprint import footprint_params, motion_poses
+    from ..curves.stretches import Stretches
+    from ..verify.footprint import footprint_params, motion_poses, stretches_poses
     from .plotting import plan_title, result_figure
 
     foot = result.footprint
@@ -70,9 +71,13 @@ def figure_footprint_plan(result: PlanResult, *, height: float = 6.0, legend_wid
     fig = result_figure(result.scenario, height=height, legend_width=legend_width)
     ax = fig.axes[0]
     step = 0.01 * foot.footprint.radius
-    poses = motion_poses(result.spline, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw,
-                         params=footprint_params(result.spline, foot.footprint, max_move=step),
-                         turn_step=step / max(foot.footprint.radius, 1e-12))
+    curve = result.spline
+    turn_step = step / max(foot.footprint.radius, 1e-12)
+    if isinstance(curve, Stretches):
+        poses = stretches_poses(curve, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw, step=step, turn_step=turn_step)
+    else:
+        poses = motion_poses(curve, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw,
+                             params=footprint_params(curve, foot.footprint, max_move=step), turn_step=turn_step)
     length = float(result.metrics.length)
     every = max(length / 12.0, 2.0 * foot.footprint.radius)
     plot_footprint_motion(result.scenario, foot.footprint, poses, ax, every=every, label="curve")

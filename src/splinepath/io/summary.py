@@ -30,6 +30,9 @@ def plan_summary(result: PlanResult) -> str:
         foot = result.footprint
         if foot is not None:  # a footprint: the inscribed disc's shortest length bounds any path of the body
             route = "the covering disc's route" if foot.route == "covering_disc" else "the search over poses"
+            drives = len(getattr(result.spline, "curves", ())) or 1
+            if drives > 1:
+                route += f", {drives} drives turning in place between them"
             ratio = (f" = {lengths['spline'] / foot.inscribed_length:.5f} x the inscribed disc's shortest path "
                      f"({foot.inscribed_length:.4f} m, a lower bound), by {route}; the swept area "
                      f"{foot.certificate.status.value}")

@@ -28,6 +28,7 @@ if TYPE_CHECKING:
     import numpy as np
 
     from ..curves.spline import PathSpline
+    from ..curves.stretches import Stretches
     from ..motion.robot import RobotModel
     from ..planners.sampling.rrt_star import RRTStarResult
     from ..results import CostmapCost, FootprintMotion, FrontEnd, OptimizeResult, PreferredClearance
@@ -79,7 +80,8 @@ class MethodOutput:
         The polyline the knots were seeded from: the paper's diluted path (eq. 4), or the
         certified front-end's seed a margin off the corners.
     knots : ndarray, shape (U, 2)
-    spline : PathSpline
+    spline : PathSpline or Stretches
+        The curve; a motion of several drives (a footprint robot that turns in place mid-path).
     certificate : Certificate
     optimization : OptimizeResult
     curvature : CurvatureCertificate or None
@@ -100,7 +102,7 @@ class MethodOutput:
     rrt: RRTStarResult | None
     seed_path: NDArray[np.float64]
     knots: NDArray[np.float64]
-    spline: PathSpline
+    spline: PathSpline | Stretches
     certificate: Certificate
     optimization: OptimizeResult
     curvature: CurvatureCertificate | None

@@ -13,12 +13,13 @@ from typing import Any
 import numpy as np
 
 from ..curves.spline import PathSpline
+from ..curves.stretches import Stretches
 from .trajectory import Trajectory, TrajectorySamples
 
 CSV_COLUMNS = ("t", "x", "y", "yaw", "v", "omega", "a")
 
 
-def poses_list(spline: PathSpline, *, ds: float = 0.05) -> list[list[float]]:
+def poses_list(spline: PathSpline | Stretches, *, ds: float = 0.05) -> list[list[float]]:
     """``[x, y, yaw]`` (metres, radians) every ``<= ds`` metres of arc length, ends included."""
     smp = spline.sample_by_length(ds)
     return [[float(x), float(y), float(w)] for (x, y), w in zip(smp.xy, smp.yaw)]
@@ -29,8 +30,7 @@ def trajectory_dict(traj: Trajectory, *, rate: float = 50.0) -> dict[str, Any]:
     profile's tolerance of), length, a footprint robot's turns in place and the fixed-rate stream as columns."""
     smp = traj.stream(rate)
     turns = [{"where": which, "x": turn.xy[0], "y": turn.xy[1], "from_yaw": turn.yaw, "angle": turn.angle,
-              "duration_s": turn.duration, "peak_yaw_rate": turn.peak}
-             for which, turn in (("start", traj.start_turn), ("goal", traj.goal_turn)) if turn is not None]
+              "duration_s": turn.duration, "peak_yaw_rate": turn.peak} for which, turn in traj.turns]
     return {
         "robot": traj.robot.to_dict(),
         "method": traj.profile.method.value,

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import MotionError
 from ..curves.spline import PathSpline
+from ..curves.stretches import Stretches
 from .robot import RobotModel
 from .trajectory import trajectory_of
 
@@ -20,7 +21,7 @@ class _Named(Protocol):
 
 class _PlanLike(Protocol):
     @property
-    def spline(self) -> PathSpline: ...
+    def spline(self) -> PathSpline | Stretches: ...
     @property
     def method(self) -> str: ...
     @property

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import MotionError
 from ..curves.spline import PathSpline
+from ..curves.stretches import Stretches
 from .caps import LimitField
 from .profile import VelocityProfile, velocity_profile
 from .robot import RobotModel
@@ -21,7 +22,7 @@ from .._types import FloatArray
 
 class _HasSpline(Protocol):
     @property
-    def spline(self) -> PathSpline: ...
+    def spline(self) -> PathSpline | Stretches: ...
 
 
 @dataclass(frozen=True)
@@ -80,14 +81,27 @@ class Trajectory:
         A footprint robot's turns in place before it drives off and after it arrives
         (:mod:`splinepath.motion.turns`): the robot at rest on the spot, rotating; its samples
         there have ``v = 0``, ``a = 0``, ``curvature = 0`` and the turn's yaw and yaw rate.
+    mid_turns : tuple of (float, TurnInPlace)
+        A motion of several drives (:class:`~splinepath.curves.stretches.Stretches`): the turns in
+        place between them, each with the time into the profile it starts at. The profile then
+        holds the drives in turn, each from rest to rest, and each turn as a pause (two grid
+        points at one arc length, ``v = 0``) as long as the turn.
     """
 
-    spline: PathSpline
+    spline: PathSpline | Stretches
     robot: RobotModel
     profile: VelocityProfile
     speed_limit: LimitField | None = None
     start_turn: TurnInPlace | None = None
     goal_turn: TurnInPlace | None = None
+    mid_turns: tuple[tuple[float, TurnInPlace], ...] = ()
+
+    @property
+    def turns(self) -> list[tuple[str, TurnInPlace]]:
+        """Every turn in place, in order, with where it is: ``"start"``, ``"mid"``, ``"goal"``."""
+        return ([("start", self.start_turn)] if self.start_turn is not None else []) + \
+            [("mid", turn) for _, turn in self.mid_turns] + \
+            ([("goal", self.goal_turn)] if self.goal_turn is not None else [])
 
     @property
     def turn_durations(self) -> tuple[float, float]:
@@ -130,6 +144,18 @@ class Trajectory:
             drive.v[rows] = 0.0
             drive.a[rows] = 0.0
             drive.curvature[rows] = 0.0
+        for at, turn in self.mid_turns:
+            tau = times - first - at
+            rows = (tau >= 0.0) & (tau <= turn.duration)
+            if not rows.any():
+                continue
+            yaw, rate = turn.state(tau[rows])
+            drive.xy[rows] = turn.xy
+            drive.yaw[rows] = np.arctan2(np.sin(yaw), np.cos(yaw))
+            drive.omega[rows] = rate
+            drive.v[rows] = 0.0
+            drive.a[rows] = 0.0
+            drive.curvature[rows] = 0.0
         return drive
 
     def _drive_at(self, times: FloatArray, stamps: FloatArray) -> TrajectorySamples:
@@ -166,7 +192,7 @@ class Trajectory:
         return self.at(np.minimum(times, self.duration))
 
 
-def trajectory_of(result_or_spline: _HasSpline | PathSpline, robot: RobotModel, *, ds: float = 0.005,
+def trajectory_of(result_or_spline: _HasSpline | PathSpline | Stretches, robot: RobotModel, *, ds: float = 0.005,
                   speed_limit: LimitField | None = None, turns: tuple[float, float] = (0.0, 0.0)) -> Trajectory:
     """The time-optimal trajectory of ``robot`` along a plan's curve (or any :class:`PathSpline`).
 
@@ -191,7 +217,7 @@ def trajectory_of(result_or_spline: _HasSpline | PathSpline, robot: RobotModel, 
     """
     from .turns import turn_in_place
 
-    spline = result_or_spline if isinstance(result_or_spline, PathSpline) else result_or_spline.spline
+    spline = result_or_spline if isinstance(result_or_spline, (PathSpline, Stretches)) else result_or_spline.spline
     first, last = (float(v) for v in turns)
     if first != 0.0 and robot.start_speed > 0.0:
         raise MotionError(f"the robot turns in place at the start ({first:.3g} rad), so it starts at rest: "
@@ -203,5 +229,50 @@ def trajectory_of(result_or_spline: _HasSpline | PathSpline, robot: RobotModel, 
     yaws = spline.yaw(np.array([0.0, spline.duration]))
     start = turn_in_place((float(ends[0, 0]), float(ends[0, 1])), float(yaws[0]) - first, first, robot) if first else None
     goal = turn_in_place((float(ends[1, 0]), float(ends[1, 1])), float(yaws[1]), last, robot) if last else None
+    if isinstance(spline, Stretches):
+        profile, mid = _drives_profile(spline, robot, ds, speed_limit)
+        return Trajectory(spline, robot, profile, speed_limit, start, goal, mid)
     return Trajectory(spline, robot, velocity_profile(spline, robot, ds=ds, speed_limit=speed_limit), speed_limit,
                       start, goal)
+
+
+def _drives_profile(motion: Stretches, robot: RobotModel, ds: float,
+                    speed_limit: LimitField | None) -> tuple[VelocityProfile, tuple[tuple[float, TurnInPlace], ...]]:
+    """The profile of several drives (each from rest to rest, the first from the robot's start speed, the last
+    to its end speed) and the turns in place between them (from :attr:`Stretches.joins`), timed."""
+    from .turns import turn_in_place
+
+    n = len(motion.curves)
+    parts = []
+    for i, curve in enumerate(motion.curves):
+        leg = robot.replace(start_speed=robot.start_speed if i == 0 else 0.0,
+                            end_speed=robot.end_speed if i == n - 1 else 0.0)
+        parts.append(velocity_profile(curve, leg, ds=ds, speed_limit=speed_limit))
+    turns = [turn_in_place((float(x), float(y)), float(a), math.remainder(float(b) - float(a), 2.0 * math.pi), robot)
+             for x, y, a, b in motion.joins]
+    cols: dict[str, list[FloatArray]] = {k: [] for k in ("s", "param", "v", "a", "t", "v_cap", "curvature")}
+    mid: list[tuple[float, TurnInPlace]] = []
+    t_at = 0.0
+    s_starts = motion.length_offsets
+    for i, p in enumerate(parts):
+        if i:  # the turn before this drive: a pause at the join
+            turn = turns[i - 1]
+            mid.append((t_at, turn))
+            t_at += turn.duration
+            for k, v in (("s", s_starts[i]), ("param", motion.offsets[i]), ("v", 0.0), ("t", t_at), ("v_cap", 0.0),
+                         ("curvature", 0.0)):
+                cols[k].append(np.array([v]))
+            cols["a"].append(np.array([0.0]))
+        cols["s"].append(p.s[int(i > 0):] + s_starts[i])
+        cols["param"].append(p.param[int(i > 0):] + motion.offsets[i])
+        for k in ("v", "v_cap", "curvature"):
+            cols[k].append(getattr(p, k)[int(i > 0):])
+        cols["t"].append(p.t[int(i > 0):] + t_at)
+        cols["a"].append(p.a)
+        t_at += p.duration
+    bound = sum(p.duration_lower_bound for p in parts) + sum(t.duration for t in turns)
+    joined = {k: np.concatenate(v) for k, v in cols.items()}
+    profile = VelocityProfile(s=joined["s"], param=joined["param"], v=joined["v"], a=joined["a"], t=joined["t"],
+                              v_cap=joined["v_cap"], curvature=joined["curvature"], method=parts[0].method,
+                              duration_lower_bound=bound)
+    return profile, tuple(mid)

@@ -36,6 +36,7 @@ Obstacles: ``rectangle {"bounds"}``, ``circle {"center", "radius"}``,
 from __future__ import annotations
 
 import json
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -384,6 +385,22 @@ def _curve(result: Mapping[str, Any]) -> tuple[Any, FloatArray]:
     return CubicSpline(params, knots, bc_type=bc), params
 
 
+def _curves(result: Mapping[str, Any]) -> list[tuple[Any, FloatArray]]:
+    """The plan's curve: one spline (:func:`_curve`), or with ``stretches`` (a motion of several drives)
+    each drive's own, in turn."""
+    parts = result.get("stretches")
+    if parts is None:
+        return [_curve(result)]
+    if not isinstance(parts, list) or not parts or not all(isinstance(p, Mapping) for p in parts):
+        raise CheckInputError("result 'stretches' must be a non-empty list of drives, each with its knots")
+    return [_curve(p) for p in parts]
+
+
+def _heading_at_end(spline: Any, params: FloatArray) -> float:
+    d = spline(params[-1], 1)
+    return float(math.atan2(d[1], d[0]))
+
+
 def _check_curve(
     spline: Any, params: FloatArray, dist: _Distances, tol: float, *, max_intervals: int = 1 << 20
 ) -> tuple[float, float, tuple[float, float] | None, int, bool]:
@@ -506,15 +523,23 @@ def check_result(
     dist = _Distances(world, float(clearance), tol)
     problems: list[str] = []
 
-    spline, params = _curve(result)
+    curves = _curves(result)
     dense = _numbers(result.get("dense_path"), None, "result 'dense_path'")
-    for label, pts in (("curve", spline(params[[0, -1]])), ("dense path", dense[[0, -1]])):
+    ends = np.vstack([curves[0][0](curves[0][1][0]), curves[-1][0](curves[-1][1][-1])])
+    for label, pts in (("curve", ends), ("dense path", dense[[0, -1]])):
         if math.dist(pts[0], world.start) > END_TOL * diag:
             problems.append(f"the {label} does not start at the start")
         if math.dist(pts[-1], world.goal) > END_TOL * diag:
             problems.append(f"the {label} does not end at the goal")
+    for i in range(len(curves) - 1):
+        (a, pa), (b, pb) = curves[i], curves[i + 1]
+        if math.dist(a(pa[-1]), b(pb[0])) > END_TOL * diag:
+            problems.append(f"drive {i + 1} does not start where drive {i} ends")
 
-    seen, lower, violation, n_int, decided = _check_curve(spline, params, dist, tol)
+    checked = [_check_curve(spline, params, dist, tol) for spline, params in curves]
+    seen, lower = min(c[0] for c in checked), min(c[1] for c in checked)
+    violation = next((c[2] for c in checked if c[2] is not None), None)
+    n_int, decided = sum(c[3] for c in checked), all(c[4] for c in checked)
     word = "comes within the clearance of" if clearance > 0 else "enters"
     if violation is not None:
         problems.append(
@@ -538,8 +563,17 @@ def check_result(
         from ..motion.footprint import Footprint
         from .check_footprint import check_swept_footprint
 
-        swept = check_swept_footprint(world, dist, spline, params, Footprint.parse(footprint).points,
-                                      start_yaw=start_yaw, goal_yaw=goal_yaw)
+        verts = Footprint.parse(footprint).points
+        sweeps = []
+        before = start_yaw
+        for i, (spline, params) in enumerate(curves):  # each drive with the turn in place before it
+            sweeps.append(check_swept_footprint(world, dist, spline, params, verts, start_yaw=before,
+                                                goal_yaw=goal_yaw if i == len(curves) - 1 else None))
+            before = _heading_at_end(spline, params)
+        swept = dataclasses.replace(sweeps[0], ok=all(w.ok for w in sweeps),
+                                    min_clearance=min(w.min_clearance for w in sweeps),
+                                    violation=next((w.violation for w in sweeps if w.violation is not None), None),
+                                    n_poses=sum(w.n_poses for w in sweeps))
         if swept.violation is not None:
             x, y, yaw = swept.violation
             problems.append(f"the footprint {word} an obstacle or leaves the domain near the pose ({x:.6g}, {y:.6g}, "

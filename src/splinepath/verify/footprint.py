@@ -40,12 +40,14 @@ called safe.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ..curves.stretches import Stretches
 from ..world.collision import CollisionChecker
 from ..motion.footprint import Footprint
 from .._types import FloatArray
@@ -413,3 +415,66 @@ def certify_footprint(
     return FootprintCertificate(status=status, required_clearance=required, min_clearance=best,
                                 min_clearance_lower=min(lower_done, best), witness=witness,
                                 n_intervals=n_seen, tol=tol)
+
+
+# -- a motion of several drives (turns in place mid-path) --------------------------------------------
+def stretch_yaws(stretches: Stretches, start_yaw: float | None,
+                 goal_yaw: float | None) -> list[tuple[float | None, float | None]]:
+    """The headings each drive of ``stretches`` turns from at its start and to at its end, in place:
+    the first from ``start_yaw``, each later one from the heading the drive before it arrived
+    with (the turn between two drives is the later one's), the last to ``goal_yaw``."""
+    n = len(stretches.curves)
+    joins = stretches.joins
+    return [(start_yaw if i == 0 else float(joins[i - 1, 2]), goal_yaw if i == n - 1 else None) for i in range(n)]
+
+
+def certify_stretches(stretches: Stretches, checker: CollisionChecker, footprint: Any, *,
+                      start_yaw: float | None = None, goal_yaw: float | None = None) -> FootprintCertificate:
+    """:func:`certify_footprint` of a motion of several forward drives joined by turns in place
+    (each drive with the turn before it, the last with the turn to ``goal_yaw``): certified when
+    every drive is. A witness's ``s`` is the motion's parameter (:class:`Stretches`)."""
+    certs = [certify_footprint(c, checker, footprint, start_yaw=a, goal_yaw=b)
+             for c, (a, b) in zip(stretches.curves, stretch_yaws(stretches, start_yaw, goal_yaw))]
+    return joined_certificate(certs, stretches.offsets)
+
+
+def joined_certificate(certs: list[FootprintCertificate], offsets: Any) -> FootprintCertificate:
+    """One certificate of a motion from its drives' (``offsets``: where each drive's parameter starts)."""
+    statuses = [c.status for c in certs]
+    status = (CertificateStatus.COLLISION if CertificateStatus.COLLISION in statuses
+              else CertificateStatus.CERTIFIED if all(s is CertificateStatus.CERTIFIED for s in statuses)
+              else CertificateStatus.UNDECIDED)
+    worst = min(range(len(certs)), key=lambda i: (certs[i].status is not CertificateStatus.COLLISION,
+                                                   certs[i].min_clearance))
+    w = certs[worst].witness
+    witness = None if w is None else dataclasses.replace(w, s=float(offsets[worst]) + w.s)
+    return FootprintCertificate(status=status, required_clearance=certs[0].required_clearance,
+                                min_clearance=min(c.min_clearance for c in certs),
+                                min_clearance_lower=min(c.min_clearance_lower for c in certs), witness=witness,
+                                n_intervals=sum(c.n_intervals for c in certs), tol=max(c.tol for c in certs))
+
+
+def stretch_turns(stretches: Stretches, start_yaw: float | None, goal_yaw: float | None) -> list[tuple[float, float]]:
+    """Per drive, the signed turns in place before and after it (:func:`end_turns`; a turn between two
+    drives is the later one's start turn)."""
+    return [end_turns(c, a, b) for c, (a, b) in zip(stretches.curves, stretch_yaws(stretches, start_yaw, goal_yaw))]
+
+
+def stretches_poses(stretches: Stretches, *, start_yaw: float | None, goal_yaw: float | None, step: float,
+                    turn_step: float) -> FloatArray:
+    """:func:`motion_poses` of every drive in turn, the turns in place between them included (each
+    join once), the yaw continuous through the whole motion."""
+    parts = [motion_poses(c, start_yaw=a, goal_yaw=b, params=c.sample_by_length(step).param, turn_step=turn_step)
+             for c, (a, b) in zip(stretches.curves, stretch_yaws(stretches, start_yaw, goal_yaw))]
+    out: FloatArray = np.vstack([parts[0]] + [p[1:] for p in parts[1:]])
+    out[:, 2] = np.unwrap(out[:, 2])
+    return out
+
+
+def stretches_params(stretches: Stretches, footprint: Any, *, max_move: float,
+                     max_sag: float | None = None) -> FloatArray:
+    """:func:`footprint_params` of every drive in turn, as the motion's parameters (each join once)."""
+    parts = [stretches.offsets[i] + footprint_params(c, footprint, max_move=max_move, max_sag=max_sag)
+             for i, c in enumerate(stretches.curves)]
+    out: FloatArray = np.concatenate([parts[0]] + [p[1:] for p in parts[1:]])
+    return out

@@ -8,6 +8,7 @@ import numpy as np
 
 from ..world.collision import CollisionChecker
 from ..curves.spline import PathSpline
+from ..curves.stretches import Stretches
 from .._types import FloatArray
 
 
@@ -48,8 +49,11 @@ class PathMetrics:
     max_jump_d2: float
 
 
-def knot_jumps(spline: PathSpline) -> tuple[float, float]:
+def knot_jumps(spline: PathSpline | Stretches) -> tuple[float, float]:
     """Largest relative jump of the first and second derivatives at interior knots."""
+    if isinstance(spline, Stretches):  # each drive's own knots (the joins are where the robot stops)
+        jumps = [knot_jumps(c) for c in spline.curves]
+        return max(j for j, _ in jumps), max(j for _, j in jumps)
     t = spline.breakpoints[1:-1]
     if t.size == 0:
         return 0.0, 0.0
@@ -81,7 +85,7 @@ def max_penetration(points: FloatArray, checker: CollisionChecker) -> float:
 
 
 def path_metrics(
-    spline: PathSpline,
+    spline: PathSpline | Stretches,
     checker: CollisionChecker,
     *,
     min_clearance: float | None = None,

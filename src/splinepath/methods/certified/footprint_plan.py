@@ -107,7 +107,8 @@ def run_footprint(p: MethodInput, disc_run: Callable[[MethodInput], MethodOutput
 
         found = pose_search(checker, fp, s, g, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw,
                             resolution=cfg.pose_resolution, heading_bins=cfg.heading_bins,
-                            max_expansions=cfg.pose_budget, max_curvature=None if turn is None else 1.0 / turn)
+                            max_expansions=cfg.pose_budget, max_curvature=None if turn is None else 1.0 / turn,
+                            turn_in_place=cfg.turn_in_place, rotation_penalty=cfg.rotation_penalty)
         times["front_end"] = time.perf_counter() - t0
         search = {"status": found.status.value, "reason": found.reason, "expansions": found.expansions,
                   "resolution": [float(v) for v in found.resolution], "length": found.length,
@@ -120,7 +121,10 @@ def run_footprint(p: MethodInput, disc_run: Callable[[MethodInput], MethodOutput
         elif best is None and math.isfinite(covering) and cfg.footprint_search == "auto":
             best = _covering(p, cover_checker, disc_run, fp, yaws, inscribed)  # the long way round, rather than none
         elif best is None:
-            _refuse(found.status, found.reason)
+            hint = ("; with turn_in_place='anywhere' (--set turn_in_place=anywhere) the robot may also turn on the "
+                    "spot mid-path"
+                    if cfg.turn_in_place == "ends" and found.status is PlannerStatus.NO_PATH_AT_RESOLUTION else "")
+            _refuse(found.status, found.reason + hint)
     assert best is not None
     out, cert, route = best
     motion = FootprintMotion(footprint=fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw, certificate=cert,
@@ -147,6 +151,7 @@ def _covering(p: MethodInput, cover_checker: Any, disc_run: Callable[[MethodInpu
     closer to the body when it is more than :data:`FIT_GAP` over the inscribed disc's length."""
     robot = p.robot.replace(footprint=None, start_yaw=None, goal_yaw=None)  # the turns are in place
     out = disc_run(dataclasses.replace(p, checker=cover_checker, robot=robot))
+    assert isinstance(out.spline, PathSpline)  # the disc method's curve is one drive
     if _fits(p) and out.spline.length() > (1.0 + FIT_GAP) * inscribed:
         fitted, cert = _fitted(p, out.front_end, out.seed_path, out.spline, fp, yaws, dict(out.timings))
         return fitted, cert, "covering_disc"
@@ -186,14 +191,18 @@ def _searched(p: MethodInput, found: Any, fp: Footprint, yaws: Yaws,
     """The search's curve, fitted (:func:`_fitted`) or certified as it is (and its curvature, with a
     turn radius)."""
     t0 = time.perf_counter()
-    spline: PathSpline = found.curve()
+    curves = found.curves()
     times["optimize"] = time.perf_counter() - t0
-    knots = np.asarray(spline.knots, dtype=float)
+    spline = curves[0]
+    knots = np.vstack([curves[0].knots] + [c.knots[1:] for c in curves[1:]])
     fe = FrontEnd(planner="pose_search", path=np.asarray(found.path, dtype=float), length=float(found.length),
                   seed=knots, margin=0.0,
                   info={"expansions": int(found.expansions), "resolution": [float(v) for v in found.resolution],
-                        "inscribed_length": float(found.inscribed_length)},
+                        "inscribed_length": float(found.inscribed_length), "drives": len(curves)},
                   time_s=float(found.time_s))
+    if len(curves) > 1:
+        out, cert = _drives(p, fe, curves, fp, yaws, times)
+        return out, cert, "pose_search"
     if _fits(p):
         fitted, cert = _fitted(p, fe, knots, spline, fp, yaws, dict(times))
         return fitted, cert, "pose_search"
@@ -213,3 +222,66 @@ def _searched(p: MethodInput, found: Any, fp: Footprint, yaws: Yaws,
     out = MethodOutput(front_end=fe, rrt=None, seed_path=knots, knots=knots, spline=spline, certificate=summary(cert),
                        optimization=opt, curvature=curvature, cr=None, timings=dict(times))
     return out, cert, "pose_search"
+
+
+def _drives(p: MethodInput, fe: FrontEnd, seeds: list[PathSpline], fp: Footprint, yaws: Yaws,
+            times: dict[str, float]) -> tuple[MethodOutput, FootprintCertificate]:
+    """A route that turns in place mid-path: each drive fitted (or certified as it is) in turn, with the
+    turn before it from the heading the last one arrived with; the motion's certificate is theirs
+    together (:func:`~splinepath.verify.footprint.joined_certificate`)."""
+    from ...curves.stretches import Stretches
+    from ...verify.footprint import joined_certificate
+    from .footprint_fit import fit_footprint
+
+    turn = p.robot.min_turn_radius or None
+    curves: list[PathSpline] = []
+    certs: list[FootprintCertificate] = []
+    t_fit = t_cert = 0.0
+    rounds = nfev = 0
+    before = yaws.start_yaw
+    for i, seed in enumerate(seeds):
+        goal_yaw = yaws.goal_yaw if i == len(seeds) - 1 else None
+        if _fits(p):
+            fit = fit_footprint(seed, p.checker, fp, start_yaw=before, goal_yaw=goal_yaw)
+            curve, cert = fit.curve, fit.certificate
+            t_fit, t_cert, rounds, nfev = t_fit + fit.fit_s, t_cert + fit.certify_s, rounds + fit.rounds, nfev + fit.nfev
+        else:
+            t0 = time.perf_counter()
+            curve, cert = seed, certify_footprint(seed, p.checker, fp, start_yaw=before, goal_yaw=goal_yaw)
+            t_cert += time.perf_counter() - t0
+        curves.append(curve)
+        certs.append(cert)
+        before = float(curve.yaw(curve.duration))  # the heading it arrives with, the next turn's start
+    motion = Stretches(tuple(curves))
+    cert = joined_certificate(certs, motion.offsets)
+    curvature = None
+    if turn is not None:
+        t0 = time.perf_counter()
+        curvature = _joined_curvature([certify_curvature(c, turn) for c in curves], motion.offsets)
+        times["verify_curvature"] = time.perf_counter() - t0
+    length = motion.length()
+    seed_length = sum(c.length() for c in seeds)
+    opt = OptimizeResult(x=motion.knots[1:-1].ravel(), fun=length / fe.length, nit=rounds, nfev=nfev,
+                         history=np.array([seed_length, length]) / fe.length, success=cert.collision_free,
+                         message=f"{len(curves)} drives, turning in place between them; swept-area certificate "
+                                 f"{cert.status.value}")
+    out = MethodOutput(front_end=fe, rrt=None, seed_path=fe.seed, knots=motion.knots, spline=motion,
+                       certificate=summary(cert), optimization=opt, curvature=curvature, cr=None,
+                       timings={**times, **({"optimize_footprint": t_fit} if _fits(p) else {}),
+                                "verify_footprint": t_cert})
+    return out, cert
+
+
+def _joined_curvature(certs: list[Any], offsets: FloatArray) -> Any:
+    """One curvature certificate of several drives: met when every drive's is; the largest curvature,
+    and its witness at the motion's parameter."""
+    import dataclasses as dc
+
+    from ...verify.curvature import CurvatureStatus
+
+    worst = max(range(len(certs)), key=lambda i: (not certs[i].met, certs[i].max_curvature))
+    statuses = [c.status for c in certs]
+    status = next((s for s in (CurvatureStatus.VIOLATED, CurvatureStatus.UNDECIDED) if s in statuses), CurvatureStatus.MET)
+    w = certs[worst].witness
+    return dc.replace(certs[worst], status=status, n_intervals=sum(c.n_intervals for c in certs),
+                      witness=None if w is None else (float(offsets[worst]) + w[0], w[1], w[2]))

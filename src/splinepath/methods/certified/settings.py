@@ -20,6 +20,8 @@ from ...request import setting
 OBJECTIVES = ("length", "time", "energy", "weighted")
 #: how a footprint's route is found (``footprint_search``)
 FOOTPRINT_SEARCHES = ("auto", "poses")
+#: where a footprint robot may turn in place (``turn_in_place``)
+TURNS_IN_PLACE = ("ends", "anywhere")
 
 #: the rounded start's margin by default, at most this share of the clearance (see CertifiedSettings)
 START_MARGIN_OF_CLEARANCE = 0.005
@@ -163,6 +165,17 @@ class CertifiedSettings:
         the search's curve, and the covering disc's where it is over 0.2 %
         longer than the inscribed disc's; the fitted curve is certified and
         never longer than a certified seed.
+    turn_in_place : {"ends", "anywhere"}  (footprint)
+        Where the robot may turn on the spot: at the start and the goal only
+        (default: one smooth drive between them), or also mid-path, where the
+        search over poses finds the body cannot turn while driving (a room at
+        the end of a tight corridor). The motion is then several drives, each
+        its own certified C2 curve, the robot at rest turning between them.
+    rotation_penalty : float, metres per radian  (footprint)
+        With ``turn_in_place="anywhere"``: what the search charges for a radian
+        turned on the spot mid-path, in metres of path (default 1.0; as Nav2's
+        Smac lattice planner's ``rotation_penalty``), so that it turns in place
+        only where driving round costs more.
     """
 
     #: the smallest budgets that still run every stage: what a worker warms its kernels with
@@ -192,6 +205,8 @@ class CertifiedSettings:
     heading_bins: int = setting(72, "footprint")
     pose_budget: int = setting(200_000, "footprint", "expansions")
     footprint_fit: bool = setting(True, "footprint")
+    turn_in_place: str = setting("ends", "footprint")
+    rotation_penalty: float = setting(1.0, "footprint", "m per rad")
 
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
@@ -222,6 +237,10 @@ class CertifiedSettings:
         if self.pose_resolution is not None:
             require_settings(self, positive=("pose_resolution",))
         require_settings(self, positive=("pose_budget",))
+        if self.turn_in_place not in TURNS_IN_PLACE:
+            raise SettingsError(f"turn_in_place must be one of {', '.join(map(repr, TURNS_IN_PLACE))}, "
+                                f"got {self.turn_in_place!r}")
+        require_settings(self, non_negative=("rotation_penalty",))
         if not isinstance(self.footprint_fit, bool):
             raise SettingsError(f"footprint_fit must be true or false, got {self.footprint_fit!r}")
         if isinstance(self.heading_bins, bool) or not isinstance(self.heading_bins, int) or self.heading_bins < 8:

@@ -68,6 +68,8 @@ __all__ = ["PoseSearch", "pose_search"]
 #: every SHOT_EVERY-th farther out (a long shot poses many samples)
 SHOT_REACH = 16
 SHOT_EVERY = 16
+#: the cost of a radian turned in place mid-path (``turn_in_place="anywhere"``), metres of path
+ROTATION_PENALTY = 1.0
 #: the side of the clearance field's lattice (:mod:`.clearance_tiles`), in cells of the search
 FIELD_SIDE = 0.5
 
@@ -97,18 +99,39 @@ class PoseSearch:
     def found(self) -> bool:
         return self.status is PlannerStatus.FOUND
 
-    def curve(self, every: int = 4) -> PathSpline:
-        """A C2 cubic spline (natural, chord-length parameters) through every ``every``-th point of
-        the drive (the in-place turns left out: they are the ends' headings), ends included. Its
-        swept area is not proven here: :func:`~splinepath.verify.footprint.certify_footprint` does.
-        """
+    def drives(self) -> list[FloatArray]:
+        """The poses of each drive, (K_i, 3) each: the motion cut where the robot turns in place
+        mid-path (one drive when it turns only at the ends; the turns' poses left out, the
+        points where it turns shared by the drives on either side)."""
         if not self.found:
-            raise ValueError(f"the search found no path ({self.status.value}): there is no curve")
-        pts = self.path
-        keep = np.concatenate([[True], np.hypot(*np.diff(pts, axis=0).T) > 1e-12])
-        pts = pts[keep]
-        idx = np.unique(np.concatenate([np.arange(0, len(pts), max(1, int(every))), [len(pts) - 1]]))
-        return PathSpline(pts[idx])
+            raise ValueError(f"the search found no path ({self.status.value}): there are no drives")
+        moves = np.hypot(*np.diff(self.path, axis=0).T) > 1e-12
+        edges = np.diff(np.concatenate([[0], moves.astype(np.int8), [0]]))
+        firsts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)  # runs of moving steps
+        out = []
+        for a, b in zip(firsts, ends):
+            idx = np.concatenate([[a], a + 1 + np.flatnonzero(moves[a:b])])  # one pose per distinct point
+            out.append(self.poses[idx])
+        return out
+
+    def curves(self, every: int = 4) -> list[PathSpline]:
+        """A C2 cubic spline (natural, chord-length parameters) through every ``every``-th point of
+        each drive (:meth:`drives`), its ends included. Their swept area, and the turns in place
+        between them, are not proven here: :func:`~splinepath.verify.footprint.certify_footprint` does.
+        """
+        out = []
+        for poses in self.drives():
+            pts = poses[:, :2]
+            idx = np.unique(np.concatenate([np.arange(0, len(pts), max(1, int(every))), [len(pts) - 1]]))
+            out.append(PathSpline(pts[idx]))
+        return out
+
+    def curve(self, every: int = 4) -> PathSpline:
+        """The curve of a path with one drive (:meth:`curves`; the turns in place at its ends)."""
+        curves = self.curves(every)
+        if len(curves) != 1:
+            raise ValueError(f"the path turns in place mid-path: it has {len(curves)} drives (see curves())")
+        return curves[0]
 
 
 def pose_search(
@@ -125,6 +148,8 @@ def pose_search(
     max_expansions: int = 200_000,
     slack: float = 0.02,
     weight: float = 1.05,
+    turn_in_place: str = "ends",
+    rotation_penalty: float = ROTATION_PENALTY,
 ) -> PoseSearch:
     """Search poses from ``start`` to ``goal`` for ``footprint`` keeping ``checker.clearance``.
 
@@ -152,6 +177,15 @@ def pose_search(
         The heuristic's weight (weighted A*: 1 the plain one; above, far fewer poses expanded where
         the inscribed disc's bound is loose for the body, for a path at most that factor longer
         than the best the moves reach). The fit shortens what the search leaves.
+    turn_in_place : {"ends", "anywhere"}
+        Where the robot may turn in place: at the start and the goal only (default), or also at
+        any pose of the path (moves of a heading bin each way), where the body cannot turn
+        while driving: a room at the end of a corridor too tight to take on a curve. The path
+        is then several drives, each heading its tangent, with the robot at rest between them.
+    rotation_penalty : float, metres per radian
+        With ``"anywhere"``: the cost of a radian turned in place mid-path, in metres of path (as
+        Nav2's Smac lattice planner's ``rotation_penalty``: high enough that the search turns on
+        the spot only where driving round costs more). The ends' turns cost nothing.
     """
     t0 = time.perf_counter()
     fp = Footprint.parse(footprint)
@@ -166,6 +200,10 @@ def pose_search(
         raise ValueError(f"weight must be a finite number >= 1, got {weight!r}")
     if not (slack >= 0.0 and math.isfinite(slack)):
         raise ValueError(f"slack must be a finite number >= 0, got {slack!r}")
+    if turn_in_place not in ("ends", "anywhere"):
+        raise ValueError(f"turn_in_place must be 'ends' or 'anywhere', got {turn_in_place!r}")
+    if not (rotation_penalty >= 0.0 and math.isfinite(rotation_penalty)):
+        raise ValueError(f"rotation_penalty must be a finite number >= 0 (metres per radian), got {rotation_penalty!r}")
     if int(heading_bins) < 8:
         raise ValueError(f"heading_bins must be at least 8, got {heading_bins!r}")
     bins = int(heading_bins)
@@ -179,6 +217,7 @@ def pose_search(
     #: samples of each move: no footprint point moves more than d_move between two
     samples = np.maximum(1, np.ceil(step * (1.0 + rho * np.abs(kappas)) / d_move)).astype(np.int64)
     res = (dxy, dth)
+    per_bin = max(1, int(math.ceil(dth * rho / d_move)))  # samples of a heading bin's turn in place
 
     def answer(status: PlannerStatus, reason: str, poses: FloatArray | None = None, expansions: int = 0,
                inscribed: float = math.nan) -> PoseSearch:
@@ -244,7 +283,6 @@ def pose_search(
             return answer(PlannerStatus.INVALID_START, f"the footprint at the start, heading {y0:.4g} rad, comes within "
                                                        f"{c:g} m of an obstacle or the border")
         roots = [(y0, np.zeros((0, 3)))]
-        per_bin = max(1, int(math.ceil(dth * rho / d_move)))  # samples of a heading bin's turn
         for sign in (1.0, -1.0):  # a half turn each way, posed once; the turn is clear up to its first failure
             ang = y0 + sign * dth * np.arange(1, (bins // 2) * per_bin + 1) / per_bin
             turn = np.column_stack([np.full(ang.size, s[0]), np.full(ang.size, s[1]), ang])
@@ -274,31 +312,32 @@ def pose_search(
                          dtype=np.int64)
     bo = np.array([bound.origin[0], bound.origin[1], bound.side])
     par = np.array([dxy, dth, step, d_move, rho, r_in, g[0], g[1], math.nan if goal_yaw is None else float(goal_yaw),
-                    weight, slack, float(SHOT_REACH)])
-    ipar = np.array([max_expansions, SHOT_EVERY, goal_yaw is not None], dtype=np.int64)
+                    weight, slack, float(SHOT_REACH), float(rotation_penalty)])
+    ipar = np.array([max_expansions, SHOT_EVERY, goal_yaw is not None, turn_in_place == "anywhere", per_bin],
+                    dtype=np.int64)
     fpx, fpy = np.ascontiguousarray(fp.points[:, 0]), np.ascontiguousarray(fp.points[:, 1])
     cap = 1024
     st = pk.SearchState(np.empty((cap, 4)), np.empty((cap, 2), dtype=np.int64), np.empty(2 * cap),
                         np.empty(2 * cap, dtype=np.int64), np.empty((cap, 4)), np.empty((cap, 3), dtype=np.int64),
-                        np.array([0, 0, 0, 0, -1, -1], dtype=np.int64))
-    best = pk.new_best()
+                        np.full(4 * cap, -1, dtype=np.int64), np.empty(4 * cap),
+                        np.array([0, 0, 0, 0, -1, -1, 0], dtype=np.int64))
     root_motion: dict[int, FloatArray] = {}
     h0 = pk.heuristic(float(s[0]), float(s[1]), float(g[0]), float(g[1]), weight, bo, bound.dist)
     for th, turn in roots:
         cell = pk.cell_key(float(s[0]), float(s[1]), th, bins_grid, dxy, dth)
-        if cell in best:
-            continue
-        best[cell] = 0.0
-        q = int(st.counts[0])
-        if q + 1 > st.nodes_f.shape[0]:
+        if pk.best_get(st.best_k, st.best_v, cell) < math.inf:
+            continue  # a root already took its cell
+        if int(st.counts[0]) + 1 > st.nodes_f.shape[0] or 2 * (int(st.counts[6]) + 1) > st.best_k.shape[0]:
             st = _grown(st)
+        st.counts[6] += pk.best_set(st.best_k, st.best_v, cell, 0.0)
+        q = int(st.counts[0])
         st.nodes_f[q] = (s[0], s[1], th, 0.0)
         st.nodes_i[q] = (-1, -1)
         root_motion[q] = np.vstack([turn, [[s[0], s[1], th]]])
         st.counts[0] = q + 1
         st.counts[1] = pk.heap_push(st.heap_f, st.heap_i, int(st.counts[1]), h0, q)
     while True:
-        code = pk.run_search(st, best, par, ipar, bins_grid, kappas, samples, fpx, fpy, field, world, scratch, bo,
+        code = pk.run_search(st, par, ipar, bins_grid, kappas, samples, fpx, fpy, field, world, scratch, bo,
                              bound.dist)
         if code == pk.NEED_TILE:
             fill(margin, field, int(st.counts[5]))
@@ -328,7 +367,10 @@ def pose_search(
             chain.append(root_motion[node])
         else:
             px, py, pth = (float(v) for v in st.nodes_f[up, :3])
-            chain.append(pk.arc_poses(px, py, pth, float(kappas[move]), step, int(samples[move])))
+            if move < kappas.size:
+                chain.append(pk.arc_poses(px, py, pth, float(kappas[move]), step, int(samples[move])))
+            else:  # a turn in place mid-path, a heading bin up or down
+                chain.append(pk.turn_poses(px, py, pth, dth if move == kappas.size else -dth, per_bin))
         node = up
     poses = np.vstack(chain[::-1])
     poses[0, :2], poses[-1, :2] = s, g  # exact ends (the shot ends there up to rounding)
@@ -343,6 +385,9 @@ def _grown(st: Any) -> Any:
         out[:n] = a[:n]
         return out
 
+    from .pose_kernels import rehashed
+
     n_nodes, n_heap, n_arr = (int(v) for v in st.counts[:3])
+    keys, values = rehashed(st.best_k, st.best_v, 2 * st.best_k.shape[0])
     return type(st)(twice(st.nodes_f, n_nodes), twice(st.nodes_i, n_nodes), twice(st.heap_f, n_heap),
-                    twice(st.heap_i, n_heap), twice(st.arr_f, n_arr), twice(st.arr_i, n_arr), st.counts)
+                    twice(st.heap_i, n_heap), twice(st.arr_f, n_arr), twice(st.arr_i, n_arr), keys, values, st.counts)

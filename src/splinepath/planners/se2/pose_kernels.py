@@ -57,11 +57,14 @@ class SearchState(NamedTuple):
     """The loop's state (the caller's arrays, grown between calls).
 
     ``nodes_f`` (N, 4): x, y, heading, cost; ``nodes_i`` (N, 2): parent (-1: a start pose) and the
-    move (index into the curvatures; -1 a start pose); ``heap_f``, ``heap_i``: the open list's keys
+    move (index into the curvatures; past them a turn in place, a heading bin up then down; -1 a
+    start pose); ``heap_f``, ``heap_i``: the open list's keys
     ``(f, id)`` (an id below 0 is arrival ``-1 - id``); ``arr_f`` (A, 4): an arrival's
     cost, the shot's curvature and length, the goal turn's angle; ``arr_i`` (A, 3): the pose shot
-    from, the shot's samples, the turn's samples; ``counts``: nodes, heap size, arrivals,
-    expansions, the expansion in progress (-1 none), the tile asked for.
+    from, the shot's samples, the turn's samples; ``best_k``, ``best_v``: the least cost that
+    reached each cell (:func:`cell_key`), a hash table of open addressing (a power-of-two size,
+    empty slots ``-1``, at most half full); ``counts``: nodes, heap size, arrivals, expansions, the
+    expansion in progress (-1 none), the tile asked for, cells in the table.
     """
 
     nodes_f: FloatArray
@@ -70,6 +73,8 @@ class SearchState(NamedTuple):
     heap_i: IntArray
     arr_f: FloatArray
     arr_i: IntArray
+    best_k: IntArray
+    best_v: FloatArray
     counts: IntArray
 
 
@@ -310,26 +315,30 @@ def heuristic(x: float, y: float, gx: float, gy: float, weight: float, bo: Float
 
 
 @jit
-def run_search(st: SearchState, best: Any, par: FloatArray, ipar: IntArray, grid: IntArray, kappas: FloatArray,
+def run_search(st: SearchState, par: FloatArray, ipar: IntArray, grid: IntArray, kappas: FloatArray,
                samples: IntArray, fpx: FloatArray, fpy: FloatArray, f: Field, world: Any, scratch: IntArray,
                bo: FloatArray, dist: FloatArray) -> int:
     """The search from the state it was left in, until it ends or needs the caller (the returns
     above). ``par``: dxy, dth, step, d_move, rho, r_in, goal x, goal y, goal yaw (nan: free), weight,
-    slack, shot reach; ``ipar``: budget, shot every, whether a goal yaw is set."""
+    slack, shot reach, the cost of a radian turned in place mid-path; ``ipar``: budget, shot every,
+    whether a goal yaw is set, whether the robot may turn in place at any pose (then two more moves,
+    numbered after the arcs: a heading bin's turn each way, of ``ipar[4]`` samples)."""
     dxy, dth, step, d_move, rho, r_in = par[0], par[1], par[2], par[3], par[4], par[5]
     gx, gy, gyaw, weight, slack, reach = par[6], par[7], par[8], par[9], par[10], par[11]
-    budget, every, has_yaw = ipar[0], ipar[1], ipar[2]
+    turn_cost = par[12]
+    budget, every, has_yaw, turns, per_bin = ipar[0], ipar[1], ipar[2], ipar[3], ipar[4]
     cnt = st.counts
-    m_moves = kappas.shape[0]
+    m_arcs = kappas.shape[0]
+    m_moves = m_arcs + (2 if turns else 0)
     keys = np.empty(m_moves, dtype=np.int64)
-    tips = np.empty((m_moves, 3))
+    tips = np.empty((m_moves, 4))
     verdict = np.zeros(m_moves, dtype=np.int64)
     two_pi = 2.0 * math.pi
     while True:
         node = cnt[4]
         if node < 0:
             if (cnt[0] + m_moves + 1 > st.nodes_f.shape[0] or cnt[2] + 1 > st.arr_f.shape[0]
-                    or cnt[1] + m_moves + 2 > st.heap_f.shape[0]):
+                    or cnt[1] + m_moves + 2 > st.heap_f.shape[0] or 2 * (cnt[6] + m_moves) > st.best_k.shape[0]):
                 return FULL
             if cnt[1] == 0:
                 return EXHAUSTED
@@ -340,7 +349,7 @@ def run_search(st: SearchState, best: Any, par: FloatArray, ipar: IntArray, grid
             if node < 0:
                 continue  # an arrival beaten by a later one
             x, y, th, cost = st.nodes_f[node, 0], st.nodes_f[node, 1], st.nodes_f[node, 2], st.nodes_f[node, 3]
-            if cost > best.get(cell_key(x, y, th, grid, dxy, dth), np.inf):
+            if cost > best_get(st.best_k, st.best_v, cell_key(x, y, th, grid, dxy, dth)):
                 continue  # a cheaper pose took its cell since
             cnt[3] += 1
             if cnt[3] > budget:
@@ -377,15 +386,22 @@ def run_search(st: SearchState, best: Any, par: FloatArray, ipar: IntArray, grid
                         turn_ok = r == 1
                 top = st.arr_f[cnt[2] - 1, 0] if cnt[2] > 0 else np.inf
                 shot = turn_ok and cost + arc < top
-        # the moves: those into cells not yet reached more cheaply
-        g_new = cost + step
+        # the moves: those into cells not yet reached more cheaply (the arcs, then the turns in place)
         for k in range(m_moves):
-            px, py, pth = arc_pose(x, y, th, kappas[k], step * (1 / 1))
-            tips[k, 0], tips[k, 1], tips[k, 2] = px, py, pth
+            if k < m_arcs:
+                px, py, pth = arc_pose(x, y, th, kappas[k], step * (1 / 1))
+                g_k = cost + step
+            else:
+                px, py, pth = x, y, th + (dth if k == m_arcs else -dth)
+                g_k = cost + turn_cost * dth
+            tips[k, 0], tips[k, 1], tips[k, 2], tips[k, 3] = px, py, pth, g_k
             keys[k] = cell_key(px, py, pth, grid, dxy, dth)
             verdict[k] = 0
-            if g_new < best.get(keys[k], np.inf):
-                r = _arc_clear(x, y, th, kappas[k], step, samples[k], fpx, fpy, rho, r_in, f, world, scratch, True)
+            if g_k < best_get(st.best_k, st.best_v, keys[k]):
+                if k < m_arcs:
+                    r = _arc_clear(x, y, th, kappas[k], step, samples[k], fpx, fpy, rho, r_in, f, world, scratch, True)
+                else:
+                    r = _turn_clear(x, y, th, pth - th, per_bin, fpx, fpy, rho, r_in, f, world, scratch)
                 if r < 0:
                     cnt[5] = -1 - r
                     return NEED_TILE
@@ -399,9 +415,10 @@ def run_search(st: SearchState, best: Any, par: FloatArray, ipar: IntArray, grid
             cnt[2] = a + 1
             cnt[1] = heap_push(st.heap_f, st.heap_i, cnt[1], cost + arc, -(a + 1))
         for k in range(m_moves):
-            if verdict[k] != 1 or not g_new < best.get(keys[k], np.inf):
+            g_new = tips[k, 3]
+            if verdict[k] != 1 or not g_new < best_get(st.best_k, st.best_v, keys[k]):
                 continue
-            best[keys[k]] = g_new
+            cnt[6] += best_set(st.best_k, st.best_v, keys[k], g_new)
             q = cnt[0]
             st.nodes_f[q, 0], st.nodes_f[q, 1], st.nodes_f[q, 2], st.nodes_f[q, 3] = tips[k, 0], tips[k, 1], tips[k, 2], g_new
             st.nodes_i[q, 0], st.nodes_i[q, 1] = node, k
@@ -410,9 +427,39 @@ def run_search(st: SearchState, best: Any, par: FloatArray, ipar: IntArray, grid
             cnt[1] = heap_push(st.heap_f, st.heap_i, cnt[1], g_new + fh, q)
 
 
-def new_best() -> Any:
-    """An empty map from a pose's cell (:func:`cell_key`) to the least cost that reached it."""
-    from numba import types
-    from numba.typed import Dict
+# -- the cells' least costs: a hash table of open addressing in two arrays ----------------------------
+@jit
+def _slot(keys: IntArray, key: int) -> int:
+    """The slot of ``key`` in ``keys``, or the empty one (``-1``) where it would go (linear probing)."""
+    mask = keys.shape[0] - 1
+    i = (key * 2654435761) & mask
+    while keys[i] != key and keys[i] != -1:
+        i = (i + 1) & mask
+    return int(i)
 
-    return Dict.empty(key_type=types.int64, value_type=types.float64)
+
+@jit
+def best_get(keys: IntArray, values: FloatArray, key: int) -> float:
+    """The least cost that reached cell ``key`` (inf: none yet)."""
+    i = _slot(keys, key)
+    return float(values[i]) if keys[i] == key else np.inf
+
+
+@jit
+def best_set(keys: IntArray, values: FloatArray, key: int, value: float) -> int:
+    """Sets the cost of cell ``key``; 1 when the cell is new to the table, else 0."""
+    i = _slot(keys, key)
+    new = keys[i] == -1
+    keys[i], values[i] = key, value
+    return 1 if new else 0
+
+
+@jit
+def rehashed(keys: IntArray, values: FloatArray, size: int) -> tuple[IntArray, FloatArray]:
+    """The table's cells in a new one of ``size`` slots (a power of two)."""
+    new_k = np.full(size, -1, dtype=np.int64)
+    new_v = np.empty(size)
+    for i in range(keys.shape[0]):
+        if keys[i] != -1:
+            best_set(new_k, new_v, keys[i], values[i])
+    return new_k, new_v
