@@ -3,7 +3,8 @@
     python benchmarks/footprint_plan.py [--depot-queries 12] [--seed 0] [--repeat 3]
 
 The same worlds as `benchmarks/footprint.py` (the aisle, two routes, the slots, Nav2's depot with a
-0.6 x 0.9 m robot), planned by `splinepath.plan(scenario, footprint=..., start_yaw=..., goal_yaw=...)`:
+0.6 x 0.9 m robot), and the room of `tests/test_turns_mid_path.py` (a corner only a turn in place
+takes: by default "no path at resolution", with `turn_in_place="anywhere"` two drives), planned by `splinepath.plan(scenario, footprint=..., start_yaw=..., goal_yaw=...)`:
 the route (`covering_disc` or `pose_search`), the curve's length against the inscribed disc's
 exact length (a lower bound) and the covering disc's, the swept-area certificate, the whole plan's
 wall time (warm: the median of `--repeat` runs after a first, every kernel compiled; the depot on
@@ -24,6 +25,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -34,12 +36,13 @@ from splinepath.errors import NoPathFound  # noqa: E402
 from splinepath.io.files import result_to_dict  # noqa: E402
 from splinepath.verify.check import check_files  # noqa: E402
 from tests.test_pose_search import aisle, slot, two_routes  # noqa: E402
+from tests.test_turns_mid_path import room  # noqa: E402
 
 RECT = [[0.45, 0.25], [-0.45, 0.25], [-0.45, -0.25], [0.45, -0.25]]
 DEPOT_FP = [[0.45, 0.3], [-0.45, 0.3], [-0.45, -0.3], [0.45, -0.3]]
 
 
-def one(name: str, sc: sp.Scenario, fp: list[list[float]], yaws: dict[str, float], repeat: int,
+def one(name: str, sc: sp.Scenario, fp: list[list[float]], yaws: dict[str, Any], repeat: int,
         world: sp.PreparedWorld | None, source: Path, tmp: Path) -> dict[str, object]:
     row: dict[str, object] = {"world": name}
     times = []
@@ -80,12 +83,15 @@ def main() -> None:
     from maps import random_queries
     from splinepath.world.maps import load_map, scenario_from_map
 
-    cases: list[tuple[str, sp.Scenario, list[list[float]], dict[str, float], sp.PreparedWorld | None]] = []
+    cases: list[tuple[str, sp.Scenario, list[list[float]], dict[str, Any], sp.PreparedWorld | None]] = []
     a_sc, centreline = aisle()
     cases.append(("aisle", a_sc, RECT, {"start_yaw": 0.0}, None))
     cases.append(("two routes", two_routes(), RECT, {}, None))
     cases.append(("slot 0.62", slot(0.62), RECT, {"start_yaw": 0.0, "goal_yaw": math.pi}, None))
     cases.append(("slot 0.45", slot(0.45), RECT, {"start_yaw": 0.0, "goal_yaw": math.pi}, None))
+    room_yaws: dict[str, Any] = {"start_yaw": math.pi / 2, "goal_yaw": 0.0}
+    cases.append(("room, turns at the ends", room(), RECT, room_yaws, None))
+    cases.append(("room, turns anywhere", room(), RECT, {**room_yaws, "turn_in_place": "anywhere"}, None))
     depot_yaml = HERE.parent / "tests/data/maps/nav2-depot/depot.yaml"
     m = load_map(depot_yaml)
     queries = random_queries(m, sp.Footprint(DEPOT_FP).inscribed_radius + 0.01, args.depot_queries, args.seed)

@@ -156,3 +156,26 @@ def test_replan_follows_the_rest_of_a_motion_of_drives() -> None:
     out = sp.replan(res, here, world=world, yaw=yaw)
     assert out.kept, out.reason
     assert out.remaining == pytest.approx(res.spline.length() - float(res.spline.length_at_param(u)), rel=1e-9)
+
+
+def test_a_reverse_drive_is_certified_with_the_body_facing_back() -> None:
+    """Forward east, then back west-north-west at a cusp (the same tangent line, the heading going
+    on): the reverse drive's swept area is the robot's, heading away from its travel. A body
+    longer in front than behind tells the two apart; the certificate brackets a dense shapely oracle."""
+    body = [[0.7, 0.25], [-0.2, 0.25], [-0.2, -0.25], [0.7, -0.25]]
+    fwd = PathSpline(np.array([[1.0, 2.0], [2.0, 2.0]]), end_tangent=np.array([1.0, 0.0]))
+    back = PathSpline(np.array([[2.0, 2.0], [1.4, 2.3]]), start_tangent=np.array([-0.8, 0.0]))
+    m = Stretches((fwd, back), (1, -1))
+    np.testing.assert_allclose(m.joins[0, 2:], [0.0, 0.0], atol=1e-12)  # no turn at the cusp
+    sc = sp.Scenario((0, 0, 4, 4), (1.0, 2.0), (1.4, 2.3), [sp.Circle((2.35, 2.55), 0.05)])
+    checker = CollisionChecker(sc)
+    cert = certify_stretches(m, checker, body)
+    poses = stretches_poses(m, start_yaw=None, goal_yaw=None, step=0.002, turn_step=0.002)
+    travel = back(back.duration, 1)
+    assert math.cos(poses[-1, 2] - math.atan2(travel[1], travel[0])) < -0.99  # it faces away from where it goes
+    oracle = oracle_distance(sc, poses, Footprint(body))
+    assert cert.collision_free
+    assert cert.min_clearance_lower <= oracle + 1e-9
+    assert oracle <= cert.min_clearance + 1e-3
+    turned = certify_stretches(Stretches((fwd, back), (1, 1)), checker, body)  # as if driven forward: turns 180
+    assert turned.min_clearance != pytest.approx(cert.min_clearance, abs=1e-3)

@@ -82,17 +82,17 @@ def _rest_of_drives(motion: Stretches, u: float, checker: Any, footprint: Any, g
     """The swept-area certificate of a motion of drives from its parameter ``u``: the rest of the drive
     ``u`` is on, then each later drive with the turn in place before it, the last with its turn to
     ``goal_yaw`` (:func:`~splinepath.verify.footprint.joined_certificate`)."""
-    from .verify.footprint import certify_footprint, joined_certificate, stretch_yaws
+    from .verify.footprint import certify_footprint, drive_footprint, joined_certificate, stretch_yaws
 
     idx, local = motion.locate(u)
     k = int(idx)
     yaws = stretch_yaws(motion, None, goal_yaw)
-    last = len(motion.curves) - 1
-    certs = [certify_footprint(_tail(motion.curves[k], float(local)), checker, footprint,
-                               goal_yaw=goal_yaw if k == last else None)]
-    certs += [certify_footprint(motion.curves[i], checker, footprint, start_yaw=yaws[i][0], goal_yaw=yaws[i][1])
-              for i in range(k + 1, last + 1)]
-    return joined_certificate(certs, [float(u)] + [float(v) for v in motion.offsets[k + 1:-1]])
+    dirs = motion.directions
+    certs = [certify_footprint(_tail(motion.curves[k], float(local)), checker, drive_footprint(footprint, dirs[k]),
+                               goal_yaw=yaws[k][1])]  # the tail's parameter is the drive's own, from u
+    certs += [certify_footprint(motion.curves[i], checker, drive_footprint(footprint, dirs[i]), start_yaw=yaws[i][0],
+                                goal_yaw=yaws[i][1]) for i in range(k + 1, len(motion.curves))]
+    return joined_certificate(certs, motion.offsets[k:-1], dirs[k:])
 
 
 def _nearest_param(spline: PathSpline | Stretches, point: FloatArray) -> tuple[float, float]:

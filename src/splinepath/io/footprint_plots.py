@@ -54,6 +54,11 @@ def plot_footprint_motion(scenario: Scenario, footprint: Any, poses: FloatArray,
         nose = pose[:2] + 0.6 * fp.radius * np.array([np.cos(pose[2]), np.sin(pose[2])])
         ax.plot([pose[0], nose[0]], [pose[1], nose[1]], color=BODY_COLOR, lw=0.6, zorder=3)
     ax.plot(p[:, 0], p[:, 1], color=PATH_COLOR, lw=1.2, zorder=4, label=label)
+    mid = turns[(np.hypot(*(p[turns, :2] - p[0, :2]).T) > 0) & (np.hypot(*(p[turns, :2] - p[-1, :2]).T) > 0)]
+    if mid.size:  # where the robot stops mid-path to turn on the spot
+        spots = np.unique(p[mid, :2], axis=0)
+        ax.plot(spots[:, 0], spots[:, 1], "D", color=PATH_COLOR, ms=6, mfc="white", mew=1.5, zorder=5,
+                label="turn in place")
     return ax
 
 
@@ -87,8 +92,9 @@ def figure_footprint_plan(result: PlanResult, *, height: float = 6.0, legend_wid
         ring = np.vstack([outline, outline[:1]])
         ax.plot(ring[:, 0], ring[:, 1], color="crimson", lw=1.4, zorder=6)
         ax.plot(w.point[0], w.point[1], "x", color="crimson", ms=9, mew=2, zorder=7, label="collision")
+    drives = f", {len(curve.curves)} drives" if isinstance(curve, Stretches) else ""
     ax.set_title(plan_title(result) + f"\n{length / foot.inscribed_length:.4f} x the inscribed disc's shortest "
-                 f"(a lower bound); route: {foot.route.replace('_', ' ')}; swept area "
+                 f"(a lower bound); route: {foot.route.replace('_', ' ')}{drives}; swept area "
                  f"{foot.certificate.status.value} (>= {foot.certificate.min_clearance_lower:.3g} m)", fontsize=9)
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     return fig

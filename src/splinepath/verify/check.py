@@ -385,15 +385,17 @@ def _curve(result: Mapping[str, Any]) -> tuple[Any, FloatArray]:
     return CubicSpline(params, knots, bc_type=bc), params
 
 
-def _curves(result: Mapping[str, Any]) -> list[tuple[Any, FloatArray]]:
+def _curves(result: Mapping[str, Any]) -> list[tuple[Any, FloatArray, int]]:
     """The plan's curve: one spline (:func:`_curve`), or with ``stretches`` (a motion of several drives)
-    each drive's own, in turn."""
+    each drive's own, in turn, with its direction (+1 forward, -1 reverse)."""
     parts = result.get("stretches")
     if parts is None:
-        return [_curve(result)]
+        return [(*_curve(result), 1)]
     if not isinstance(parts, list) or not parts or not all(isinstance(p, Mapping) for p in parts):
         raise CheckInputError("result 'stretches' must be a non-empty list of drives, each with its knots")
-    return [_curve(p) for p in parts]
+    if any(p.get("direction", 1) not in (1, -1) for p in parts):
+        raise CheckInputError("result 'stretches': each 'direction' must be 1 (forward) or -1 (reverse)")
+    return [(*_curve(p), int(p.get("direction", 1))) for p in parts]
 
 
 def _heading_at_end(spline: Any, params: FloatArray) -> float:
@@ -532,11 +534,11 @@ def check_result(
         if math.dist(pts[-1], world.goal) > END_TOL * diag:
             problems.append(f"the {label} does not end at the goal")
     for i in range(len(curves) - 1):
-        (a, pa), (b, pb) = curves[i], curves[i + 1]
+        (a, pa, _), (b, pb, _) = curves[i], curves[i + 1]
         if math.dist(a(pa[-1]), b(pb[0])) > END_TOL * diag:
             problems.append(f"drive {i + 1} does not start where drive {i} ends")
 
-    checked = [_check_curve(spline, params, dist, tol) for spline, params in curves]
+    checked = [_check_curve(spline, params, dist, tol) for spline, params, _ in curves]
     seen, lower = min(c[0] for c in checked), min(c[1] for c in checked)
     violation = next((c[2] for c in checked if c[2] is not None), None)
     n_int, decided = sum(c[3] for c in checked), all(c[4] for c in checked)
@@ -565,11 +567,14 @@ def check_result(
 
         verts = Footprint.parse(footprint).points
         sweeps = []
-        before = start_yaw
-        for i, (spline, params) in enumerate(curves):  # each drive with the turn in place before it
-            sweeps.append(check_swept_footprint(world, dist, spline, params, verts, start_yaw=before,
-                                                goal_yaw=goal_yaw if i == len(curves) - 1 else None))
-            before = _heading_at_end(spline, params)
+        before = start_yaw  # the robot's heading
+        for i, (spline, params, d) in enumerate(curves):  # each drive with the turn in place before it
+            flip = 0.0 if d > 0 else math.pi  # in reverse the robot heads the tangent turned by pi
+            last = i == len(curves) - 1
+            sweeps.append(check_swept_footprint(world, dist, spline, params, verts if d > 0 else -verts,
+                                                start_yaw=None if before is None else before - flip,
+                                                goal_yaw=None if goal_yaw is None or not last else goal_yaw - flip))
+            before = _heading_at_end(spline, params) + flip
         swept = dataclasses.replace(sweeps[0], ok=all(w.ok for w in sweeps),
                                     min_clearance=min(w.min_clearance for w in sweeps),
                                     violation=next((w.violation for w in sweeps if w.violation is not None), None),

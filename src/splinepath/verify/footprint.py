@@ -417,29 +417,57 @@ def certify_footprint(
                                 n_intervals=n_seen, tol=tol)
 
 
-# -- a motion of several drives (turns in place mid-path) --------------------------------------------
+# -- a motion of several drives (turns in place mid-path, or cusps) ---------------------------------
+#
+# A drive in reverse (direction -1) heads its tangent turned by pi: the footprint posed so is the
+# footprint turned by pi (every vertex negated) posed heading the tangent, so each drive is certified
+# as a forward one, in its curve's own frame, with that footprint.
+
+def _frame(direction: int) -> float:
+    """What the robot's heading exceeds the curve's tangent by on a drive of ``direction``."""
+    return 0.0 if direction > 0 else math.pi
+
+
+def drive_footprint(footprint: Any, direction: int) -> Footprint:
+    """The footprint as a drive of ``direction`` poses it heading the curve's tangent (in reverse: turned by pi)."""
+    fp = Footprint.parse(footprint)
+    return fp if direction > 0 else Footprint(tuple((-x, -y) for x, y in fp.vertices))
+
+
 def stretch_yaws(stretches: Stretches, start_yaw: float | None,
                  goal_yaw: float | None) -> list[tuple[float | None, float | None]]:
-    """The headings each drive of ``stretches`` turns from at its start and to at its end, in place:
-    the first from ``start_yaw``, each later one from the heading the drive before it arrived
-    with (the turn between two drives is the later one's), the last to ``goal_yaw``."""
+    """The headings each drive of ``stretches`` turns from at its start and to at its end, in place,
+    in the drive's own frame (its tangent's; the robot's heading less pi in reverse): the first from
+    ``start_yaw``, each later one from the heading the robot arrived with at the end of the drive
+    before it (the turn between two drives is the later one's; none at a cusp, where the heading
+    goes on), the last to ``goal_yaw``."""
     n = len(stretches.curves)
     joins = stretches.joins
-    return [(start_yaw if i == 0 else float(joins[i - 1, 2]), goal_yaw if i == n - 1 else None) for i in range(n)]
+    out = []
+    for i, d in enumerate(stretches.directions):
+        a = start_yaw if i == 0 else float(joins[i - 1, 2])
+        b = goal_yaw if i == n - 1 else None
+        out.append((None if a is None else a - _frame(d), None if b is None else b - _frame(d)))
+    return out
 
 
 def certify_stretches(stretches: Stretches, checker: CollisionChecker, footprint: Any, *,
                       start_yaw: float | None = None, goal_yaw: float | None = None) -> FootprintCertificate:
-    """:func:`certify_footprint` of a motion of several forward drives joined by turns in place
-    (each drive with the turn before it, the last with the turn to ``goal_yaw``): certified when
-    every drive is. A witness's ``s`` is the motion's parameter (:class:`Stretches`)."""
-    certs = [certify_footprint(c, checker, footprint, start_yaw=a, goal_yaw=b)
-             for c, (a, b) in zip(stretches.curves, stretch_yaws(stretches, start_yaw, goal_yaw))]
-    return joined_certificate(certs, stretches.offsets)
+    """:func:`certify_footprint` of a motion of several drives (each with the turn in place before
+    it, the last with the turn to ``goal_yaw``; a reverse drive with the footprint turned by pi):
+    certified when every drive is. A witness's ``s`` is the motion's parameter (:class:`Stretches`),
+    its ``yaw`` and ``body_point`` the robot's."""
+    certs = [certify_footprint(c, checker, drive_footprint(footprint, d), start_yaw=a, goal_yaw=b)
+             for c, d, (a, b) in zip(stretches.curves, stretches.directions,
+                                      stretch_yaws(stretches, start_yaw, goal_yaw))]
+    return joined_certificate(certs, stretches.offsets, stretches.directions)
 
 
-def joined_certificate(certs: list[FootprintCertificate], offsets: Any) -> FootprintCertificate:
-    """One certificate of a motion from its drives' (``offsets``: where each drive's parameter starts)."""
+def joined_certificate(certs: list[FootprintCertificate], offsets: Any,
+                       directions: Any = None) -> FootprintCertificate:
+    """One certificate of a motion from its drives' (``offsets``: where each drive's parameter starts;
+    ``directions``: each drive's, default forward: a reverse drive's witness is turned back into the
+    robot's frame)."""
     statuses = [c.status for c in certs]
     status = (CertificateStatus.COLLISION if CertificateStatus.COLLISION in statuses
               else CertificateStatus.CERTIFIED if all(s is CertificateStatus.CERTIFIED for s in statuses)
@@ -447,7 +475,12 @@ def joined_certificate(certs: list[FootprintCertificate], offsets: Any) -> Footp
     worst = min(range(len(certs)), key=lambda i: (certs[i].status is not CertificateStatus.COLLISION,
                                                    certs[i].min_clearance))
     w = certs[worst].witness
-    witness = None if w is None else dataclasses.replace(w, s=float(offsets[worst]) + w.s)
+    witness = None
+    if w is not None:
+        witness = dataclasses.replace(w, s=float(offsets[worst]) + w.s)
+        if directions is not None and int(directions[worst]) < 0:
+            witness = dataclasses.replace(witness, yaw=float(math.remainder(w.yaw + math.pi, 2.0 * math.pi)),
+                                          body_point=(-w.body_point[0], -w.body_point[1]))
     return FootprintCertificate(status=status, required_clearance=certs[0].required_clearance,
                                 min_clearance=min(c.min_clearance for c in certs),
                                 min_clearance_lower=min(c.min_clearance_lower for c in certs), witness=witness,
@@ -456,16 +489,19 @@ def joined_certificate(certs: list[FootprintCertificate], offsets: Any) -> Footp
 
 def stretch_turns(stretches: Stretches, start_yaw: float | None, goal_yaw: float | None) -> list[tuple[float, float]]:
     """Per drive, the signed turns in place before and after it (:func:`end_turns`; a turn between two
-    drives is the later one's start turn)."""
+    drives is the later one's start turn; 0 at a cusp)."""
     return [end_turns(c, a, b) for c, (a, b) in zip(stretches.curves, stretch_yaws(stretches, start_yaw, goal_yaw))]
 
 
 def stretches_poses(stretches: Stretches, *, start_yaw: float | None, goal_yaw: float | None, step: float,
                     turn_step: float) -> FloatArray:
-    """:func:`motion_poses` of every drive in turn, the turns in place between them included (each
-    join once), the yaw continuous through the whole motion."""
-    parts = [motion_poses(c, start_yaw=a, goal_yaw=b, params=c.sample_by_length(step).param, turn_step=turn_step)
-             for c, (a, b) in zip(stretches.curves, stretch_yaws(stretches, start_yaw, goal_yaw))]
+    """:func:`motion_poses` of every drive in turn, the robot's heading (in reverse, the tangent's turned
+    by pi), the turns in place between them included (each join once), the yaw continuous."""
+    parts = []
+    for c, d, (a, b) in zip(stretches.curves, stretches.directions, stretch_yaws(stretches, start_yaw, goal_yaw)):
+        poses = motion_poses(c, start_yaw=a, goal_yaw=b, params=c.sample_by_length(step).param, turn_step=turn_step)
+        poses[:, 2] += _frame(d)
+        parts.append(poses)
     out: FloatArray = np.vstack([parts[0]] + [p[1:] for p in parts[1:]])
     out[:, 2] = np.unwrap(out[:, 2])
     return out
@@ -474,7 +510,8 @@ def stretches_poses(stretches: Stretches, *, start_yaw: float | None, goal_yaw: 
 def stretches_params(stretches: Stretches, footprint: Any, *, max_move: float,
                      max_sag: float | None = None) -> FloatArray:
     """:func:`footprint_params` of every drive in turn, as the motion's parameters (each join once)."""
-    parts = [stretches.offsets[i] + footprint_params(c, footprint, max_move=max_move, max_sag=max_sag)
-             for i, c in enumerate(stretches.curves)]
+    parts = [stretches.offsets[i] + footprint_params(c, drive_footprint(footprint, d), max_move=max_move,
+                                                     max_sag=max_sag)
+             for i, (c, d) in enumerate(zip(stretches.curves, stretches.directions))]
     out: FloatArray = np.concatenate([parts[0]] + [p[1:] for p in parts[1:]])
     return out

@@ -253,7 +253,7 @@ def _drives(p: MethodInput, fe: FrontEnd, seeds: list[PathSpline], fp: Footprint
         certs.append(cert)
         before = float(curve.yaw(curve.duration))  # the heading it arrives with, the next turn's start
     motion = Stretches(tuple(curves))
-    cert = joined_certificate(certs, motion.offsets)
+    cert = joined_certificate(certs, motion.offsets, motion.directions)
     curvature = None
     if turn is not None:
         t0 = time.perf_counter()
