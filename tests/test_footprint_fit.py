@@ -10,6 +10,7 @@ import shapely
 from shapely.geometry import box
 
 import splinepath as sp
+from splinepath.curves.spline import PathSpline
 from splinepath.errors import SettingsError
 from splinepath.methods.certified.footprint_fit import (
     FitOutcome,
@@ -189,3 +190,34 @@ def test_bad_settings_are_refused_with_a_sentence() -> None:
         fit_footprint(seed, checker, RECT, max_rounds=0)
     with pytest.raises(SettingsError, match="PathSpline"):
         fit_footprint(np.zeros((3, 2)), checker, RECT)  # type: ignore[arg-type]
+
+
+def test_with_a_turn_radius_the_fit_brings_a_path_of_arcs_under_it() -> None:
+    """A C2 spline through samples of straight-arc-straight-arc (radius R) overshoots 1/R where the
+    curvature jumps; the fit with ``min_turn_radius`` ends certified under it, both ends' headings
+    kept, hardly longer."""
+    import math
+
+    from splinepath.curves.cubic import heading_tangent
+    from splinepath.planners.se2.pose_kernels import arc_poses
+    from splinepath.verify.curvature import certify_curvature
+
+    radius = 4.0
+    car = [[3.2, 0.9], [-0.8, 0.9], [-0.8, -0.9], [3.2, -0.9]]
+    pose, pts = (5.0, 5.0, 0.0), [(5.0, 5.0, 0.0)]
+    for kappa, length in ((0.0, 3.0), (1 / radius, radius * math.pi / 2), (0.0, 2.0), (-1 / radius, radius * math.pi / 3)):
+        arc = arc_poses(*pose, kappa, length, max(2, int(length / 0.1)))
+        pts += [tuple(q) for q in arc]
+        pose = tuple(arc[-1])
+    p = np.array(pts)
+    idx = np.unique(np.r_[np.arange(0, len(p), 4), len(p) - 1])
+    seed = PathSpline(p[idx, :2], start_tangent=heading_tangent(p[0, 2]), end_tangent=heading_tangent(p[-1, 2]))
+    assert not certify_curvature(seed, radius).met
+    checker = CollisionChecker(sp.Scenario((0, 0, 30, 30), tuple(p[0, :2]), tuple(p[-1, :2]), []))
+    fit = fit_footprint(seed, checker, car, start_yaw=float(p[0, 2]), goal_yaw=float(p[-1, 2]), snap=math.pi,
+                        min_turn_radius=radius)
+    assert fit.outcome is FitOutcome.FITTED and fit.collision_free
+    assert certify_curvature(fit.curve, radius).met
+    assert fit.length <= 1.01 * seed.length()
+    ends = fit.curve.yaw(np.array([0.0, fit.curve.duration]))
+    np.testing.assert_allclose(ends, [p[0, 2], math.remainder(p[-1, 2], 2 * math.pi)], atol=1e-9)

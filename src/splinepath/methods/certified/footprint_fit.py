@@ -55,6 +55,7 @@ import numpy as np
 from ...curves.cubic import SampleBasis, heading_tangent
 from ...curves.spline import PathSpline, chord_parameters
 from ...errors import SettingsError
+from ...verify.curvature import certify_curvature
 from ...verify.footprint import FootprintCertificate, certify_footprint, curve_heading
 from ...world.collision import CollisionChecker
 from ...motion.footprint import Footprint
@@ -160,7 +161,7 @@ class _FootprintObjective:
 
     def __init__(self, knots: FloatArray, t: FloatArray, checker: CollisionChecker, fp: Footprint, *,
                  samples: FloatArray, tangents: FloatArray, clamped: tuple[bool, bool], outline: FloatArray,
-                 corners: FloatArray, corner_tree: Any, target: float, mu: float) -> None:
+                 corners: FloatArray, corner_tree: Any, target: float, mu: float, radius: float = 0.0) -> None:
         self.start, self.goal = knots[0], knots[-1]
         self.n = samples.size
         self.n_knots = knots.shape[0]
@@ -179,6 +180,7 @@ class _FootprintObjective:
         self._kept: tuple[FloatArray, IntArray, IntArray, IntArray] | None = None
         self.target = target
         self.mu = mu
+        self.radius = radius  # curvature above 1 / radius is penalized (0: none)
         self.nfev = 0
 
     def knots(self, z: FloatArray) -> FloatArray:
@@ -206,7 +208,7 @@ class _FootprintObjective:
         n = self.n
         sd = self.basis @ np.vstack([self.knots(z), self.tangents])
         pos, d1, d2 = sd[:n], sd[n:2 * n], sd[2 * n:]
-        f, g0, g1, g2 = length_terms(pos, d1, d2, 0.0, 0.0, True)
+        f, g0, g1, g2 = length_terms(pos, d1, d2, self.mu, self.radius, True)
         theta = np.arctan2(d1[:, 1], d1[:, 0])
         c, s = np.cos(theta), np.sin(theta)
         g_theta = np.zeros(n)
@@ -290,6 +292,8 @@ def fit_footprint(
     ftol: float = 1e-5,
     gtol: float = 1e-5,
     tol: float | None = None,
+    min_turn_radius: float | None = None,
+    turn_margin: float = 0.03,
 ) -> FootprintFit:
     """Shorten ``seed`` for ``footprint`` (heading the tangent, turning in place from ``start_yaw``
     at the start and to ``goal_yaw`` at the goal), keeping the swept area off the obstacles; certified.
@@ -333,6 +337,15 @@ def fit_footprint(
         (1e-4 of the domain's diagonal) cost 5 x its time in the aisle. The proof is the same:
         CERTIFIED only when every interval keeps the clearance; ``min_clearance_lower`` is a
         proven bound, within ``tol`` of the smallest clearance seen.
+    min_turn_radius : float, metres, optional
+        A car's tightest turn: the objective also penalizes curvature above ``1 / (R (1 +
+        turn_margin))`` at its samples, and a fitted curve is kept only when
+        :func:`~splinepath.verify.curvature.certify_curvature` proves ``|kappa| <= 1 / R`` on the
+        whole of it, as well as its swept area. (A C2 curve through the samples of a path of arcs
+        and segments overshoots the arcs' curvature by about a quarter where the curvature jumps,
+        at any knot spacing: the fit is what brings it under the radius.)
+    turn_margin : float
+        The curvature penalty's aim below ``1 / R``, a fraction.
 
     Returns
     -------
@@ -355,6 +368,10 @@ def fit_footprint(
             raise SettingsError(f"{name} must be a finite number {'>= 0' if zero_ok else '> 0'}, got {value!r}")
     if int(max_rounds) < 1:
         raise SettingsError(f"max_rounds must be at least 1, got {max_rounds!r}")
+    for name, value in (("min_turn_radius", min_turn_radius), ("turn_margin", turn_margin)):
+        if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
+            raise SettingsError(f"{name} must be a finite number >= 0, got {value!r}")
+    radius = float(min_turn_radius or 0.0)
     seed_length = float(seed.length())
     if not seed_length > 0.0:
         raise SettingsError("the seed has no length: there is nothing to fit")
@@ -392,10 +409,11 @@ def fit_footprint(
             return
         t0 = time.perf_counter()
         cert = certify_footprint(curve, checker, fp, start_yaw=start_yaw, goal_yaw=goal_yaw, tol=tol)
+        turns = radius == 0.0 or not cert.collision_free or certify_curvature(curve, radius).met
         certify_s += time.perf_counter() - t0
         rounds += 1
         length = float(curve.length())
-        if cert.collision_free and (best is None or length < best[2]):
+        if cert.collision_free and turns and (best is None or length < best[2]):
             best = (curve, cert, length, m)
 
     def descend(knots: FloatArray, mus: tuple[float, ...], centre: FloatArray) -> FloatArray:
@@ -409,7 +427,8 @@ def fit_footprint(
                 obj = _FootprintObjective(knots, t, checker, fp, samples=sample_parameters(t, per_piece),
                                           tangents=tangents, clamped=clamped, outline=outline, corners=corners,
                                           corner_tree=tree, target=checker.clearance + target_margin,
-                                          mu=mu / checker.diagonal)
+                                          mu=mu / checker.diagonal,
+                                          radius=radius * (1.0 + float(turn_margin)) if radius else 0.0)
                 res = minimize(obj, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", bounds=bounds,
                                options={"maxiter": int(max_iter), "ftol": ftol, "gtol": gtol})
                 knots = obj.knots(res.x)
@@ -442,7 +461,8 @@ def fit_footprint(
     t0 = time.perf_counter()
     cert = certify_footprint(seed, checker, fp, start_yaw=start_yaw, goal_yaw=goal_yaw, tol=tol)
     certify_s += time.perf_counter() - t0
-    if best is not None and not cert.collision_free:  # a fitted curve, longer but certified: the better one
+    seed_turns = radius == 0.0 or not cert.collision_free or certify_curvature(seed, radius).met
+    if best is not None and not (cert.collision_free and seed_turns):  # a fitted curve, longer but certified
         curve, c_best, length, m = best
         return FootprintFit(curve, c_best, FitOutcome.FITTED, seed_length, length, m, rounds, nfev, fit_s,
                             certify_s, time.perf_counter() - t_start)

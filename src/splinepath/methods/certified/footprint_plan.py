@@ -17,8 +17,9 @@ the goal (to ``goal_yaw``). Stages:
 3. **The fit** (:func:`~.footprint_fit.fit_footprint`, ``footprint_fit``, default on): the search's
    curve, and the covering disc's where it is more than :data:`FIT_GAP` over the inscribed disc's
    length, shortened toward the shortest the body allows, its swept area kept off the obstacles;
-   certified, never longer than a certified seed (not with ``min_turn_radius``: the fit does not
-   keep a turn radius, so the search's curve, whose moves do, is kept as it is).
+   certified, never longer than a certified seed (with ``min_turn_radius`` it also brings the
+   curvature under ``1 / R``, proven on the whole curve: a spline through the search's arcs
+   overshoots it by about a quarter where they meet).
 4. **The certificate** of the whole motion, turns included
    (:func:`~splinepath.verify.footprint.certify_footprint`): every point of the footprint keeps
    the robot's ``padding`` from every obstacle and stays in the domain. The plan's
@@ -162,9 +163,9 @@ def _covering(p: MethodInput, cover_checker: Any, disc_run: Callable[[MethodInpu
 
 
 def _fits(p: MethodInput) -> bool:
-    """The curve is shortened for the body (``footprint_fit``; not with a turn radius, which the fit
-    does not keep: the search's curve, whose moves keep it, is certified as it is)."""
-    return bool(p.settings.footprint_fit) and not p.robot.min_turn_radius
+    """The curve is shortened for the body (``footprint_fit``; with a turn radius the fit also brings
+    the curvature under it, which a spline through the search's arcs overshoots where they meet)."""
+    return bool(p.settings.footprint_fit)
 
 
 def _fitted(p: MethodInput, fe: FrontEnd, seed_path: FloatArray, seed: PathSpline, fp: Footprint, yaws: Yaws,
@@ -173,7 +174,13 @@ def _fitted(p: MethodInput, fe: FrontEnd, seed_path: FloatArray, seed: PathSplin
     never longer than a certified seed, the seed with its own certificate when nothing fitted does)."""
     from .footprint_fit import fit_footprint
 
-    fit = fit_footprint(seed, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw)
+    turn = p.robot.min_turn_radius or None
+    fit = fit_footprint(seed, p.checker, fp, start_yaw=yaws.start_yaw, goal_yaw=yaws.goal_yaw, min_turn_radius=turn)
+    curvature = None
+    if turn is not None:
+        t0 = time.perf_counter()
+        curvature = certify_curvature(fit.curve, turn)
+        timings = {**timings, "verify_curvature": time.perf_counter() - t0}
     knots = np.asarray(fit.curve.knots, dtype=float)
     opt = OptimizeResult(x=knots[1:-1].ravel(), fun=fit.length / fe.length, nit=fit.rounds, nfev=fit.nfev,
                          history=np.array([fit.seed_length, fit.length]) / fe.length,
@@ -181,7 +188,7 @@ def _fitted(p: MethodInput, fe: FrontEnd, seed_path: FloatArray, seed: PathSplin
                          message=f"footprint fit: {fit.outcome.value}, swept-area certificate "
                                  f"{fit.certificate.status.value}")
     out = MethodOutput(front_end=fe, rrt=None, seed_path=seed_path, knots=knots, spline=fit.curve,
-                       certificate=summary(fit.certificate), optimization=opt, curvature=None, cr=None,
+                       certificate=summary(fit.certificate), optimization=opt, curvature=curvature, cr=None,
                        timings={**timings, "optimize_footprint": fit.fit_s, "verify_footprint": fit.certify_s})
     return out, fit.certificate
 
@@ -242,7 +249,7 @@ def _drives(p: MethodInput, fe: FrontEnd, seeds: list[PathSpline], fp: Footprint
     for i, seed in enumerate(seeds):
         goal_yaw = yaws.goal_yaw if i == len(seeds) - 1 else None
         if _fits(p):
-            fit = fit_footprint(seed, p.checker, fp, start_yaw=before, goal_yaw=goal_yaw)
+            fit = fit_footprint(seed, p.checker, fp, start_yaw=before, goal_yaw=goal_yaw, min_turn_radius=turn)
             curve, cert = fit.curve, fit.certificate
             t_fit, t_cert, rounds, nfev = t_fit + fit.fit_s, t_cert + fit.certify_s, rounds + fit.rounds, nfev + fit.nfev
         else:
