@@ -67,6 +67,8 @@ def one(name: str, sc: sp.Scenario, fp: list[list[float]], yaws: dict[str, Any],
     out.write_text(json.dumps(result_to_dict(res)))
     ends = {"start": list(sc.start), "goal": list(sc.goal)} if world is not None else {}
     report = check_files(source, out, **ends)
+    if res.curvature is not None:
+        row["curvature"] = f"{res.curvature.status.value} ({res.curvature.max_curvature * res.curvature.min_turn_radius:.3f} x 1/R)"
     row.update(status=res.status.value, route=foot.route, length=res.metrics.length, inscribed=foot.inscribed_length,
                covering=foot.covering_length, proven=foot.certificate.min_clearance_lower,
                independent=report.footprint.min_clearance if report.footprint is not None else math.nan,
@@ -79,6 +81,8 @@ def main() -> None:
     ap.add_argument("--depot-queries", type=int, default=12)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--min-turn-radius", type=float, default=0.0,
+                    help="every plan with this turn radius (m; 0: none), its curvature certified")
     args = ap.parse_args()
     from maps import random_queries
     from splinepath.world.maps import load_map, scenario_from_map
@@ -95,10 +99,11 @@ def main() -> None:
     depot_yaml = HERE.parent / "tests/data/maps/nav2-depot/depot.yaml"
     m = load_map(depot_yaml)
     queries = random_queries(m, sp.Footprint(DEPOT_FP).inscribed_radius + 0.01, args.depot_queries, args.seed)
-    base = scenario_from_map(m, queries[0][0], queries[0][1])
-    world = sp.prepare(base)
-    for k, (s, g) in enumerate(queries):
-        cases.append((f"depot {k + 1}", dataclasses.replace(base, start=s, goal=g), DEPOT_FP, {}, world))
+    if queries:
+        base = scenario_from_map(m, queries[0][0], queries[0][1])
+        world = sp.prepare(base)
+        for k, (s, g) in enumerate(queries):
+            cases.append((f"depot {k + 1}", dataclasses.replace(base, start=s, goal=g), DEPOT_FP, {}, world))
     sp.plan(slot(0.7), footprint=RECT, seed=0, start_yaw=0.0)  # every kernel compiled
     print(f"# {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; aisle centreline "
           f"{centreline:.3f} m; warm medians of {args.repeat}")
@@ -112,21 +117,22 @@ def main() -> None:
         if w is None:
             source = tmp / "scenario.json"
             source.write_text(json.dumps(sc.to_dict()))
-        row = one(name, sc, fp, yaws, args.repeat, w, source, tmp)
+        turn = {"min_turn_radius": args.min_turn_radius} if args.min_turn_radius else {}
+        row = one(name, sc, fp, {**yaws, **turn}, args.repeat, w, source, tmp)
         rows.append(row)
 
         def f(key: str, fmt: str) -> str:
             v = row.get(key)
             return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, fmt)
 
-        print(f"| {name} | {row['status']} | {row.get('route', '-')} | {row.get('expansions', '-')} | {f('wall_s', '.3f')} | "
+        print(f"| {name} | {row['status']}{' ' + str(row['curvature']) if 'curvature' in row else ''} | {row.get('route', '-')} | {row.get('expansions', '-')} | {f('wall_s', '.3f')} | "
               f"{f('length', '.3f')} | {f('inscribed', '.3f')} | {f('covering', '.3f')} | {f('proven', '.4f')} | "
               f"{row.get('check', '-')} ({f('independent', '.4f')}) |")
     done = [r for r in rows if r["status"] == "collision_free"]
     depot = [float(r["wall_s"]) for r in rows if str(r["world"]).startswith("depot") and "wall_s" in r]
     print(f"\ncertified {len(done)}/{len(rows)}; independent check failed on "
-          f"{sum(r.get('check') == 'FAIL' for r in rows)}; depot plan median {statistics.median(depot):.3f} s, "
-          f"max {max(depot):.3f} s")
+          f"{sum(r.get('check') == 'FAIL' for r in rows)}"
+          + (f"; depot plan median {statistics.median(depot):.3f} s, max {max(depot):.3f} s" if depot else ""))
 
 
 if __name__ == "__main__":
