@@ -1,6 +1,7 @@
 """The footprint fuzz through `plan`: the same seeded worlds, planned whole, every certified plan judged.
 
-    python benchmarks/footprint_plan_fuzz.py [--worlds 200] [--seed 0] [--budget 2000]
+    python benchmarks/footprint_plan_fuzz.py [--worlds 200] [--seed 0] [--budget 2000] [--turn-in-place anywhere]
+        [--rotation-penalty 1.0]
 
 `benchmarks/footprint_fuzz.py` fuzzes the stages (the search, its curve, the certificate); this
 runs `splinepath.plan(scenario, footprint=..., padding=clearance, start_yaw=..., goal_yaw=...)` on
@@ -34,13 +35,28 @@ from _footprint_worlds import fuzz_world  # noqa: E402
 from footprint_fuzz import Oracle, colliding, oracle_motion  # noqa: E402
 
 
-def one(seed: int, index: int, budget: int) -> dict[str, Any]:
+def _oracle_poses(res: Any, world: Any) -> np.ndarray:
+    """The certified motion as the oracle rebuilds it (scipy), drive by drive for a motion of several
+    (each with the turn in place from the heading the one before it arrived with)."""
+    curves = list(res.spline.curves) if isinstance(res.spline, sp.Stretches) else [res.spline]
+    parts, before = [], world.start_yaw
+    for i, c in enumerate(curves):
+        ends = tuple((2, np.zeros(2)) if t is None else (1, np.asarray(t, dtype=float))
+                     for t in (c.start_tangent, c.end_tangent))
+        poses, _ = oracle_motion(np.asarray(c.knots), np.asarray(c.breakpoints), world.footprint.radius, before,
+                                 world.goal_yaw if i == len(curves) - 1 else None, bc_type=ends)
+        parts.append(poses)
+        before = float(poses[-1, 2])
+    return np.vstack(parts)
+
+
+def one(seed: int, index: int, budget: int, turns: str = "ends", penalty: float = 1.0) -> dict[str, Any]:
     world = fuzz_world(seed, index)
     row: dict[str, Any] = {"index": index, "family": world.family, "kind": world.kind}
     t0 = time.perf_counter()
     try:
         res = sp.plan(world.scenario, footprint=world.footprint, padding=world.clearance, seed=0, pose_budget=budget,
-                      **world.yaws)
+                      turn_in_place=turns, rotation_penalty=penalty, **world.yaws)
     except NoPathExists:
         row["outcome"] = "no path (proven)"
     except NoPathFound as exc:
@@ -51,12 +67,10 @@ def one(seed: int, index: int, budget: int) -> dict[str, Any]:
         foot = res.footprint
         assert foot is not None
         row.update(outcome="certified" if res.certified else f"not certified ({res.status.value})", route=foot.route,
-                   length=res.metrics.length, inscribed=foot.inscribed_length)
+                   length=res.metrics.length, inscribed=foot.inscribed_length,
+                   drives=len(res.spline.curves) if isinstance(res.spline, sp.Stretches) else 1)
         if res.certified:
-            ends = tuple((2, np.zeros(2)) if t is None else (1, np.asarray(t, dtype=float))
-                         for t in (res.spline.start_tangent, res.spline.end_tangent))
-            poses, _ = oracle_motion(np.asarray(res.spline.knots), np.asarray(res.spline.breakpoints),
-                                     world.footprint.radius, world.start_yaw, world.goal_yaw, bc_type=ends)
+            poses = _oracle_poses(res, world)
             low, *_ = Oracle(world.scenario).motion_min(world.footprint.points, poses, world.clearance)
             row.update(oracle=low, proven=foot.certificate.min_clearance_lower, colliding=colliding(low, world.clearance))
     row["time_s"] = time.perf_counter() - t0
@@ -68,12 +82,15 @@ def main() -> None:
     ap.add_argument("--worlds", type=int, default=200)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--budget", type=int, default=2000, help="pose_budget: the search's expanded poses at most")
+    ap.add_argument("--turn-in-place", default="ends", choices=("ends", "anywhere"),
+                    help="where the robot may turn on the spot (anywhere: motions of several drives)")
+    ap.add_argument("--rotation-penalty", type=float, default=1.0, help="metres a radian turned on the spot mid-path")
     args = ap.parse_args()
     sp.plan(sp.Scenario((0, 0, 4, 4), (2.0, 0.8), (2.0, 3.2), [sp.Rectangle(0, 1.9, 1.6, 2.1)]),
             footprint=[[0.3, 0.2], [-0.3, 0.2], [-0.3, -0.2], [0.3, -0.2]], seed=0)  # kernels compiled
     print(f"# {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; seed {args.seed}, "
           f"{args.worlds} worlds, pose_budget {args.budget}", flush=True)
-    rows = [one(args.seed, k, args.budget) for k in range(args.worlds)]
+    rows = [one(args.seed, k, args.budget, args.turn_in_place, args.rotation_penalty) for k in range(args.worlds)]
     outcomes: dict[str, int] = {}
     for r in rows:
         outcomes[r["outcome"]] = outcomes.get(r["outcome"], 0) + 1
@@ -85,7 +102,8 @@ def main() -> None:
     routes = {r["route"]: sum(1 for q in done if q["route"] == r["route"]) for r in done}
     over = [r["length"] / r["inscribed"] for r in done if np.isfinite(r["inscribed"])]
     print(f"\ncertified {len(done)}/{len(rows)}; certified but colliding by the oracle: {len(bad)}"
-          f"{'' if not bad else ' ' + str([r['index'] for r in bad])}; routes {routes}")
+          f"{'' if not bad else ' ' + str([r['index'] for r in bad])}; routes {routes}; "
+          f"motions of several drives {sum(1 for r in done if r.get('drives', 1) > 1)}")
     if done:
         closest = min(done, key=lambda r: r["oracle"])
         print(f"length / inscribed disc's: median {statistics.median(over):.4f}, max {max(over):.4f}; closest certified "
