@@ -385,7 +385,8 @@ class CarPath:
         """The motion's poses (K, 3), the start and every segment's end included, consecutive ones
         at most ``step`` of arc length apart, and per pose the direction (+1/-1) of the segment
         it ends (the start: the first segment's). A cusp pose ends one segment and starts the next:
-        it is given once, with the direction of the segment it ends. The last pose is ``goal``."""
+        it is given once, with the direction of the segment it ends. The last pose is ``goal``, its
+        heading continuous with the motion's (``goal``'s up to a multiple of 2 pi)."""
         if not (step > 0 and math.isfinite(step)):
             raise ValueError(f"step must be a finite number > 0, got {step!r}")
         parts = [np.array([self.start], dtype=float)]
@@ -398,7 +399,8 @@ class CarPath:
             dirs.append(np.full(n, 1 if ln > 0 else -1, dtype=np.int64))
             x, y, th = (float(v) for v in p[-1])
         poses = np.vstack(parts)
-        poses[-1] = self.goal if self.lengths else poses[-1]
+        if self.lengths:  # the goal's position exactly, its heading continuous with the motion's
+            poses[-1] = (self.goal[0], self.goal[1], th + math.remainder(self.goal[2] - th, 2.0 * math.pi))
         return poses, np.concatenate(dirs)
 
 
