@@ -46,7 +46,8 @@ def free_distance(x: float, y: float, th: float, par: FloatArray, reverse: bool,
     total = 0.0
     for k in range(n):
         total += abs(lens[k])
-    return r * total
+    out: float = r * total
+    return out
 
 
 @jit
@@ -57,7 +58,8 @@ def heuristic(x: float, y: float, th: float, par: FloatArray, reverse: bool, fk:
     length of any clear motion to the goal)."""
     car = free_distance(x, y, th, par, reverse, fk, fl, fb)
     lat = max(math.hypot(x - par[P_GX], y - par[P_GY]), bound_one(x, y, bo[0], bo[1], bo[2], dist))
-    return par[P_WEIGHT] * par[P_HSCALE] * max(car, lat)
+    out: float = par[P_WEIGHT] * par[P_HSCALE] * max(car, lat)
+    return out
 
 
 @jit

@@ -44,7 +44,7 @@ _TWO_PI = 2.0 * math.pi
 @jit
 def _wrap(a: float) -> float:
     """``a`` modulo 2 pi, in [-pi, pi]."""
-    v = np.fmod(a, _TWO_PI)
+    v: float = np.fmod(a, _TWO_PI)
     if v < -_PI:
         v += _TWO_PI
     elif v > _PI:
@@ -195,7 +195,7 @@ def _rs_word(x: float, y: float, phi: float, fk: IntArray, fl: IntArray, fb: Any
 @jit
 def _mod(a: float) -> float:
     """``a`` modulo 2 pi, in [0, 2 pi)."""
-    v = np.fmod(a, _TWO_PI)
+    v: float = np.fmod(a, _TWO_PI)
     return v + _TWO_PI if v < 0.0 else v
 
 
@@ -409,7 +409,7 @@ def _word(start: Any, goal: Any, radius: float, reverse: bool) -> CarPath:
     if s.shape[0] != 1:
         raise ValueError("one start and one goal pose, each (x, y, heading)")
     r = _radius(radius)
-    x, y, phi = _relative(*s[0], *g[0], r)
+    x, y, phi = _relative(s[0, 0], s[0, 1], s[0, 2], g[0, 0], g[0, 1], g[0, 2], r)
     kinds = np.zeros(5, dtype=np.int64)
     lens = np.zeros(5)
     n = _rs_word(x, y, phi, _FAM_KINDS, _FAM_LENS, _FAM_BACK, kinds, lens) if reverse else \
