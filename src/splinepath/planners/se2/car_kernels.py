@@ -14,6 +14,8 @@ import math
 from typing import Any
 
 import numpy as np
+from numba import types
+from numba.typed import Dict
 
 from ..._jit import jit
 from ..._types import FloatArray, IntArray
@@ -165,3 +167,11 @@ def best_get(best: Any, key: int) -> float:
 @jit
 def best_set(best: Any, key: int, value: float) -> None:
     best[key] = value
+
+
+@jit
+def new_best() -> Any:
+    """An empty map from a cell (:func:`cell_key`) to the least cost that reached it, made in
+    compiled code (cached on disk: a typed dict made from Python compiles its constructor in
+    every process, ~0.6 s)."""
+    return Dict.empty(key_type=types.int64, value_type=types.float64)

@@ -211,20 +211,9 @@ def car_search(
             return answer(PlannerStatus.NO_PATH_AT_RESOLUTION,
                           f"no path at resolution {at_res}: the footprint at the {label} keeps {c:g} m but not the "
                           f"search's margin of {c + 0.5 * d_move:.4g} m (a finer resolution asks less)")
-    from ..exact.visibility import tangent_search
-
-    disc = tangent_search(inner, s[:2], g[:2]) if np.hypot(*(s[:2] - g[:2])) > 0 else None
-    if disc is not None and disc.status is PlannerStatus.NO_PATH:
-        return answer(PlannerStatus.NO_PATH, f"no path exists: the disc inscribed in the footprint (radius {r_in:.4g} m,"
-                                             f" clearance {c:g} m) has none ({disc.proof or 'proven by the exact search'})",
-                      inscribed=math.inf)
-    inscribed = disc.length if disc is not None and disc.status is PlannerStatus.FOUND else math.nan
-    from ..exact.lattice_bound import MAX_CELLS, goal_bound
     from .clearance_tiles import field_for, fill
-    from .pose_kernels import arc_poses, new_best
+    from .pose_kernels import arc_poses
 
-    bound = goal_bound(inner, MAX_CELLS, g[:2])
-    bo = np.array([bound.origin[0], bound.origin[1], bound.side])
     field = field_for(margin, FIELD_SIDE * dxy)
     world = margin.compiled()
     scratch = scratch_for(world)
@@ -240,7 +229,7 @@ def car_search(
     par = np.array([radius, float(reverse_penalty), float(cusp_penalty), dxy, dth, d_move, rho, r_in,
                     g[0], g[1], g[2], float(weight), min(1.0, float(reverse_penalty))])
     fpx, fpy = np.ascontiguousarray(fp.points[:, 0]), np.ascontiguousarray(fp.points[:, 1])
-    best = new_best()
+    best = ck.new_best()
     out = np.empty((kaps.size, 6))
     keys = np.empty(kaps.size, dtype=np.int64)
     kinds, lens, counts = np.zeros(5, dtype=np.int64), np.zeros(5), np.zeros(5, dtype=np.int64)
@@ -254,6 +243,32 @@ def car_search(
                 return r
             fill(margin, field, -1 - int(code))
 
+    # the shot from the start: clear, and as cheap as the free-space bound, it is the answer
+    arrival: tuple[float, int, tuple[int, ...], tuple[float, ...], tuple[int, ...]] | None = None
+    v, m, added = retry(ck.shot, float(s[0]), float(s[1]), float(s[2]), 0, par, reverse, *fam, fpx, fpy, field, world,
+                        scratch, True, kinds, lens, counts)
+    if v == 1:
+        arrival = (added, 0, tuple(int(k) for k in kinds[:m]), tuple(float(v) for v in lens[:m]),
+                   tuple(int(k) for k in counts[:m]))
+    direct = arrival is not None and arrival[0] <= (1.0 + slack) * par[ck.P_HSCALE] * free + 1e-12
+    inscribed = math.nan
+    if not direct:
+        from ..exact.visibility import tangent_search
+
+        disc = tangent_search(inner, s[:2], g[:2]) if np.hypot(*(s[:2] - g[:2])) > 0 else None
+        if disc is not None and disc.status is PlannerStatus.NO_PATH:
+            proof = disc.proof or "proven by the exact search"
+            return answer(PlannerStatus.NO_PATH, f"no path exists: the disc inscribed in the footprint (radius "
+                                                 f"{r_in:.4g} m, clearance {c:g} m) has none ({proof})",
+                          inscribed=math.inf)
+        inscribed = disc.length if disc is not None and disc.status is PlannerStatus.FOUND else math.nan
+
+        from ..exact.lattice_bound import MAX_CELLS, goal_bound
+
+        bound = goal_bound(inner, MAX_CELLS, g[:2])
+        bo, dist = np.array([bound.origin[0], bound.origin[1], bound.side]), bound.dist
+    else:
+        bo, dist = np.zeros(3), np.zeros((1, 1))
     # nodes: x, y, heading, direction, cost, parent, move
     nx_: list[float] = [float(s[0])]
     ny_: list[float] = [float(s[1])]
@@ -264,8 +279,7 @@ def car_search(
     nmove: list[int] = [-1]
     nkey: list[int] = [ck.cell_key(float(s[0]), float(s[1]), float(s[2]), 1, grid, dxy, dth)]
     ck.best_set(best, nkey[0], 0.0)
-    heap: list[tuple[float, int]] = [(0.0, 0)]
-    arrival: tuple[float, int, tuple[int, ...], tuple[float, ...], tuple[int, ...]] | None = None
+    heap: list[tuple[float, int]] = [] if direct else [(0.0, 0)]
     expansions = 0
     while heap:
         f_top, node = heap[0]
@@ -280,15 +294,15 @@ def car_search(
                           expansions=expansions - 1, inscribed=inscribed)
         x, y, th, dn, cost = nx_[node], ny_[node], nth[node], ndir[node], ncost[node]
         near = ck.free_distance(x, y, th, par, reverse, *fam) <= SHOT_REACH * radius
-        if node == 0 or near or expansions % SHOT_EVERY == 0:
+        if node > 0 and (near or expansions % SHOT_EVERY == 0):
             v, m, added = retry(ck.shot, x, y, th, dn, par, reverse, *fam, fpx, fpy, field, world, scratch, near,
                                 kinds, lens, counts)
             if v == 1 and (arrival is None or cost + added < arrival[0]):
                 arrival = (cost + added, node, tuple(int(k) for k in kinds[:m]), tuple(float(v) for v in lens[:m]),
                            tuple(int(k) for k in counts[:m]))
                 continue  # the arrival is taken from here on if nothing open can beat it
-        j = retry(ck.expand, x, y, th, dn, cost, kaps, steps, samples, par, grid, best, reverse, *fam, bo,
-                  bound.dist, fpx, fpy, field, world, scratch, out, keys)
+        j = retry(ck.expand, x, y, th, dn, cost, kaps, steps, samples, par, grid, best, reverse, *fam, bo, dist, fpx,
+                  fpy, field, world, scratch, out, keys)
         for k in range(j):
             q = len(nx_)
             move = int(out[k, 5])
