@@ -119,7 +119,7 @@ def park_table(gaps: list[float], repeat: int) -> None:
 def ompl_table(gaps: list[float], budget: float) -> None:
     from splinepath.planners.peers.ompl_car import ompl_car_bit_star
 
-    print(f"| world | OMPL BIT* {budget:g} s: length (m) | cusps | its first solution's time (s) | our length (m) | ours / OMPL |")
+    print(f"| world | OMPL BIT* {budget:g} s: length (m) | cusps | BIT* solve time (s) | our length (m) | ours / OMPL |")
     print("|---|---|---|---|---|---|")
     for gap in gaps:
         w = parking(gap=gap)
@@ -137,7 +137,7 @@ def ompl_table(gaps: list[float], budget: float) -> None:
             for d in reeds_shepp(p, q, w.radius).directions:
                 cusps += int(last != 0 and d != last)
                 last = d
-        print(f"| {w.name} | {r.length:.3f} | {cusps} | {r.info.get('solve_s', math.nan):.1f} (cap) | "
+        print(f"| {w.name} | {r.length:.3f} | {cusps} | {r.info.get('solve_s', math.nan):.1f} | "
               f"{ours.length:.3f} | {ours.length / r.length:.3f} |")
 
 

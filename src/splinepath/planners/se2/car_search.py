@@ -142,8 +142,8 @@ def car_search(
     cusp_penalty : float
         Cost in metres of each change of direction (>= 0).
     resolution : float, metres, optional
-        The cells' side (default: the inscribed disc's radius / 4, at most R / 16, at least 1e-3 x
-        the domain's diagonal).
+        The cells' side (default: the inscribed disc's radius / 4, at most a quarter of the moves'
+        length ``R dtheta``, at least 1e-3 x the domain's diagonal).
     heading_bins : int
         Heading cells in a full turn.
     max_expansions : int
@@ -171,11 +171,12 @@ def car_search(
         raise ValueError(f"heading_bins must be at least 8, got {heading_bins!r}")
     c = checker.clearance
     rho, r_in = fp.radius, fp.inscribed_radius
-    dxy = float(resolution) if resolution is not None else max(min(r_in / 4.0, radius / 16.0), 1e-3 * checker.diagonal)
+    dth = 2.0 * math.pi / int(heading_bins)
+    dxy = float(resolution) if resolution is not None else max(min(r_in / 4.0, radius * dth / 4.0),
+                                                               1e-3 * checker.diagonal)
     if not (dxy > 0 and math.isfinite(dxy)):
         raise ValueError(f"resolution must be a finite number > 0, got {resolution!r}")
     bins = int(heading_bins)
-    dth = 2.0 * math.pi / bins
     res = (dxy, dth)
     at_res = f"({dxy:.4g} m, {math.degrees(dth):.3g} deg)"
     from . import car_kernels as ck
