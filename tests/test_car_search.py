@@ -193,3 +193,16 @@ def test_the_independent_check_catches_a_motion_through_a_parked_car(worlds: Mod
                      r.free_length, r.inscribed_length, r.expansions, r.resolution, r.time_s)
     with pytest.raises(AssertionError):
         independent_check(w.scenario, fake, w.footprint, 0.0)
+
+
+def test_the_ompl_peer_on_the_parking_world(worlds: ModuleType) -> None:
+    pytest.importorskip("ompl.base")
+    from splinepath.planners.peers.ompl_car import ompl_car_bit_star
+
+    w = worlds.parking(gap=7.0)
+    checker = prepare(w.scenario).checker(0.0)
+    ours = car_search(checker, w.footprint, w.start, w.goal, min_turn_radius=w.radius)
+    peer = ompl_car_bit_star(checker, w.footprint, w.start, w.goal, min_turn_radius=w.radius, budget=2.0, rng=3)
+    if peer.found:  # BIT* may need longer: not a failure of ours
+        assert peer.length >= ours.free_length - 1e-9
+        assert np.allclose(peer.dense[0], w.start) and np.allclose(peer.dense[-1, :2], w.goal[:2])

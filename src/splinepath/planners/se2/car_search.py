@@ -46,6 +46,7 @@ from typing import Any
 
 import numpy as np
 
+from ...errors import SettingsError
 from ...world.collision import CollisionChecker, scratch_for
 from ...motion.footprint import Footprint
 from ..._types import FloatArray, IntArray
@@ -105,7 +106,7 @@ class CarSearch:
 def _pose(p: Any, label: str) -> FloatArray:
     a = np.asarray(p, dtype=float).reshape(-1)
     if a.shape != (3,) or not np.isfinite(a).all():
-        raise ValueError(f"{label} must be a finite pose (x, y, heading), got {p!r}")
+        raise SettingsError(f"{label} must be a finite pose (x, y, heading), got {p!r}")
     return a
 
 
@@ -160,22 +161,22 @@ def car_search(
     radius = float(min_turn_radius)
     for name, v, lo in (("min_turn_radius", radius, 0.0), ("reverse_penalty", float(reverse_penalty), 0.0)):
         if not (v > lo and math.isfinite(v)):
-            raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+            raise SettingsError(f"{name} must be a finite number > 0, got {v!r}")
     if not (cusp_penalty >= 0.0 and math.isfinite(cusp_penalty)):
-        raise ValueError(f"cusp_penalty must be a finite number >= 0, got {cusp_penalty!r}")
+        raise SettingsError(f"cusp_penalty must be a finite number >= 0, got {cusp_penalty!r}")
     if not (weight >= 1.0 and math.isfinite(weight)):
-        raise ValueError(f"weight must be a finite number >= 1, got {weight!r}")
+        raise SettingsError(f"weight must be a finite number >= 1, got {weight!r}")
     if not (slack >= 0.0 and math.isfinite(slack)):
-        raise ValueError(f"slack must be a finite number >= 0, got {slack!r}")
+        raise SettingsError(f"slack must be a finite number >= 0, got {slack!r}")
     if int(heading_bins) < 8:
-        raise ValueError(f"heading_bins must be at least 8, got {heading_bins!r}")
+        raise SettingsError(f"heading_bins must be at least 8, got {heading_bins!r}")
     c = checker.clearance
     rho, r_in = fp.radius, fp.inscribed_radius
     dth = 2.0 * math.pi / int(heading_bins)
     dxy = float(resolution) if resolution is not None else max(min(r_in / 4.0, radius * dth / 4.0),
                                                                1e-3 * checker.diagonal)
     if not (dxy > 0 and math.isfinite(dxy)):
-        raise ValueError(f"resolution must be a finite number > 0, got {resolution!r}")
+        raise SettingsError(f"resolution must be a finite number > 0, got {resolution!r}")
     bins = int(heading_bins)
     res = (dxy, dth)
     at_res = f"({dxy:.4g} m, {math.degrees(dth):.3g} deg)"

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from ..._jit import jit
+from ...errors import SettingsError
 from ..._types import FloatArray, IntArray
 
 __all__ = ["CarPath", "dubins", "dubins_lengths", "reeds_shepp", "reeds_shepp_lengths", "segment_poses"]
@@ -296,16 +297,16 @@ def _pairs(starts: Any, goals: Any) -> tuple[FloatArray, FloatArray]:
     g = np.asarray(goals, dtype=float)
     s, g = np.broadcast_arrays(np.atleast_2d(s), np.atleast_2d(g))
     if s.shape[-1] != 3:
-        raise ValueError(f"poses must be (x, y, heading) rows, got shape {s.shape}")
+        raise SettingsError(f"poses must be (x, y, heading) rows, got shape {s.shape}")
     if not (np.isfinite(s).all() and np.isfinite(g).all()):
-        raise ValueError("poses must be finite")
+        raise SettingsError("poses must be finite")
     return np.ascontiguousarray(s.reshape(-1, 3)), np.ascontiguousarray(g.reshape(-1, 3))
 
 
 def _radius(radius: float) -> float:
     r = float(radius)
     if not (r > 0.0 and math.isfinite(r)):
-        raise ValueError(f"the turn radius must be a finite number > 0, got {radius!r}")
+        raise SettingsError(f"the turn radius must be a finite number > 0, got {radius!r}")
     return r
 
 
@@ -388,7 +389,7 @@ class CarPath:
         it is given once, with the direction of the segment it ends. The last pose is ``goal``, its
         heading continuous with the motion's (``goal``'s up to a multiple of 2 pi)."""
         if not (step > 0 and math.isfinite(step)):
-            raise ValueError(f"step must be a finite number > 0, got {step!r}")
+            raise SettingsError(f"step must be a finite number > 0, got {step!r}")
         parts = [np.array([self.start], dtype=float)]
         dirs = [np.array([self.directions[0] if self.lengths else 1], dtype=np.int64)]
         x, y, th = self.start
@@ -407,7 +408,7 @@ class CarPath:
 def _word(start: Any, goal: Any, radius: float, reverse: bool) -> CarPath:
     s, g = _pairs(start, goal)
     if s.shape[0] != 1:
-        raise ValueError("one start and one goal pose, each (x, y, heading)")
+        raise SettingsError("one start and one goal pose, each (x, y, heading)")
     r = _radius(radius)
     x, y, phi = _relative(s[0, 0], s[0, 1], s[0, 2], g[0, 0], g[0, 1], g[0, 2], r)
     kinds = np.zeros(5, dtype=np.int64)
