@@ -45,10 +45,12 @@ Keys added since, in version 2:
 * ``knot_end_tangents``: ``[start, end]``, each the clamped first derivative ``[dx, dy]`` (per
   unit of ``knot_params``) of an end whose heading the plan fixed, or null for a natural end: the
   curve is the cubic spline through ``knots`` at ``knot_params`` with these end conditions;
-* ``stretches`` (a footprint robot that turns in place mid-path, ``turn_in_place="anywhere"``): the
-  motion is several drives, the robot at rest turning between them; per drive its ``direction``
-  (+1 forward), ``length``, ``knots``, ``knot_params`` (from 0), ``knot_end_tangents`` and
-  ``dense_path``. The top-level ``knots`` are theirs in turn (each join once), ``knot_params`` the
+* ``stretches`` (a footprint robot that turns in place mid-path, ``turn_in_place="anywhere"``, or a
+  car, ``model: car``): the motion is several drives, the robot at rest between them, turning in
+  place or changing direction (a cusp); per drive its ``direction`` (+1 forward, -1 reverse),
+  ``length``, ``knots``, ``knot_params`` (from 0), ``knot_end_tangents`` and ``dense_path``;
+  ``directions`` then gives each of ``poses`` its drive's direction (a cusp's pose twice, once
+  each way), and ``cusps`` the arc lengths where the direction changes. The top-level ``knots`` are theirs in turn (each join once), ``knot_params`` the
   motion's (each drive's own plus the durations before it): the curve is the drives' splines in
   turn, not one spline through all the knots;
 * ``footprint`` (a robot with a footprint, in place of ``clearance_profile``): ``vertices``
@@ -345,8 +347,10 @@ def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
         if result.energy is not None:
             out["energy"] = {"drive": dataclasses.asdict(result.trajectory.robot.drive),
                              **dataclasses.asdict(result.energy)}
-    if result.footprint is not None:  # the motion's poses, the turns in place included
-        out["poses"] = out["footprint"].pop("poses")
+    if result.footprint is not None:  # the motion's poses, the turns in place included (a car's: directions, cusps)
+        for key in ("poses", "directions", "cusps"):
+            if key in out["footprint"]:
+                out[key] = out["footprint"].pop(key)
     if result.motion_warning is not None:
         out["motion_warning"] = result.motion_warning
     return out
@@ -365,7 +369,7 @@ def footprint_dict(result: PlanResult) -> dict[str, Any]:
     from ..verify.footprint import motion_poses
 
     from ..curves.stretches import Stretches
-    from ..verify.footprint import stretches_poses
+    from ..verify.footprint import stretches_motion
 
     foot = result.footprint
     assert foot is not None
@@ -373,9 +377,13 @@ def footprint_dict(result: PlanResult) -> dict[str, Any]:
     w = cert.witness
     rho = foot.footprint.radius
     curve = result.spline
+    extra: dict[str, Any] = {}
     if isinstance(curve, Stretches):
-        poses = stretches_poses(curve, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw, step=POSE_STEP,
-                                turn_step=POSE_STEP / max(rho, 1e-9))
+        poses, directions = stretches_motion(curve, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw, step=POSE_STEP,
+                                             turn_step=POSE_STEP / max(rho, 1e-9))
+        change = [i + 1 for i in range(len(curve.directions) - 1) if curve.directions[i] != curve.directions[i + 1]]
+        extra = {"directions": [int(d) for d in directions],
+                 "cusps": [float(curve.length_offsets[i]) for i in change]}
     else:
         poses = motion_poses(curve, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw,
                              params=curve.sample_by_length(POSE_STEP).param, turn_step=POSE_STEP / max(rho, 1e-9))
@@ -399,6 +407,7 @@ def footprint_dict(result: PlanResult) -> dict[str, Any]:
             "tol": cert.tol,
         },
         "poses": [[float(x), float(y), float(t)] for x, y, t in poses],
+        **extra,
     }
 
 

@@ -21,6 +21,7 @@ if TYPE_CHECKING:
 SWEPT_COLOR = "#9ecae1"
 BODY_COLOR = "tab:blue"
 PATH_COLOR = "tab:red"
+REVERSE_COLOR = "tab:purple"
 
 
 def swept_area(footprint: Any, poses: FloatArray) -> Any:
@@ -86,6 +87,19 @@ def figure_footprint_plan(result: PlanResult, *, height: float = 6.0, legend_wid
     length = float(result.metrics.length)
     every = max(length / 12.0, 2.0 * foot.footprint.radius)
     plot_footprint_motion(result.scenario, foot.footprint, poses, ax, every=every, label="curve")
+    if isinstance(curve, Stretches) and min(curve.directions) < 0:  # a car: its reverse stretches, its cusps
+        first = True
+        for c, d in zip(curve.curves, curve.directions):
+            if d < 0:
+                xy = c.sample_by_length(0.02 * max(length, 1e-9)).xy
+                ax.plot(xy[:, 0], xy[:, 1], color=REVERSE_COLOR, lw=1.6, ls="--", zorder=5,
+                        label="reverse" if first else None)
+                first = False
+        cusps = np.array([c.knots[-1] for c, d, e in zip(curve.curves, curve.directions, curve.directions[1:])
+                          if d != e]).reshape(-1, 2)
+        if cusps.size:
+            ax.plot(cusps[:, 0], cusps[:, 1], "o", color=REVERSE_COLOR, ms=6, mfc="white", mew=1.5, zorder=6,
+                    label="cusp")
     w = foot.certificate.witness
     if w is not None:
         outline = foot.footprint.posed(w.x, w.y, w.yaw)[0]

@@ -61,6 +61,13 @@ ROBOT_FIELDS: dict[str, RobotField] = {
                             "footprint): its whole swept area is kept from obstacles and the border"),
     "min_turn_radius": RobotField("m", ">= 0", "robot",
                                   "tightest turn: curvature <= 1/R proven on the whole curve (0: none)"),
+    "model": RobotField("", "choice", "robot",
+                        "how it moves: 'differential' (default; forward, turning in place at the ends) or 'car' "
+                        "(no turns in place; forward and reverse with cusps; needs min_turn_radius, a footprint and "
+                        "both yaws)", ("differential", "car")),
+    "reverse": RobotField("", "bool", "robot", "a car may reverse (default true: Reeds-Shepp; false: Dubins)"),
+    "reverse_penalty": RobotField("", "> 0", "robot", "a car's cost factor on the length driven in reverse (default 1)"),
+    "cusp_penalty": RobotField("m", ">= 0", "robot", "a car's cost of each change of direction, metres (default 0)"),
     "track_width": RobotField("m", "> 0", "drive", "distance between the wheels of a differential drive"),
     "wheel_v_max": RobotField("m/s", "> 0", "drive", "wheel speed limit (needs track_width)"),
     "wheel_a_max": RobotField("m/s^2", "> 0", "drive", "wheel acceleration limit (needs track_width; TOPP-RA)"),
@@ -199,6 +206,22 @@ class RobotModel:
     min_turn_radius : float, m, optional
         Tightest turn the robot can make, ``|kappa| <= 1 / min_turn_radius``:
         proven on the plan's whole curve (0 or None: no bound).
+    model : {"differential", "car"}, optional
+        How the robot moves. ``"differential"`` (default): forward along the
+        curve, turning in place at the ends (and mid-path with
+        ``turn_in_place="anywhere"``). ``"car"``: it cannot turn in place; it
+        drives forward and (with ``reverse``) in reverse, changing direction
+        at cusps, each stretch a C2 curve of curvature at most
+        ``1 / min_turn_radius``. A car needs ``min_turn_radius``, a
+        ``footprint`` (its origin the point whose path keeps the radius: the
+        rear axle's centre) and both ``start_yaw`` and ``goal_yaw``.
+    reverse : bool, optional
+        A car may reverse (default true: Reeds–Shepp motion; false: forward
+        only, Dubins).
+    reverse_penalty : float, optional
+        A car's cost factor on the length it drives in reverse (default 1).
+    cusp_penalty : float, m, optional
+        A car's cost of each change of direction (default 0).
     track_width : float, m, optional
         Distance between the wheels of a differential drive; the wheel speeds
         are ``v -+ omega * track_width / 2``.
@@ -230,6 +253,10 @@ class RobotModel:
     radius: float = 0.0
     footprint: Footprint | None = None
     min_turn_radius: float | None = None
+    model: str | None = None
+    reverse: bool | None = None
+    reverse_penalty: float | None = None
+    cusp_penalty: float | None = None
     track_width: float | None = None
     wheel_v_max: float | None = None
     wheel_a_max: float | None = None
@@ -257,6 +284,7 @@ class RobotModel:
             if self.clearance_shape != "disc":
                 raise MotionError("a footprint keeps the Euclidean clearance (padding) from obstacles: "
                                   "clearance_shape 'square' is a disc robot's grid inflation")
+        self._check_car()
         if (self.wheel_v_max is not None or self.wheel_a_max is not None) and self.track_width is None:
             raise MotionError("robot wheel limits need a track_width (distance between the wheels, m)")
         for name in ("start_speed", "end_speed"):
@@ -267,6 +295,29 @@ class RobotModel:
                 raise MotionError(
                     f"robot {name} {speed:g} m/s is above wheel_v_max {self.wheel_v_max:g} m/s: no motion can meet both"
                 )
+
+    def _check_car(self) -> None:
+        """A car has what its motion needs; a car's fields only on a car."""
+        if not self.is_car:
+            given = [n for n in ("reverse", "reverse_penalty", "cusp_penalty") if getattr(self, n) is not None]
+            if given:
+                raise MotionError(f"robot {', '.join(given)}: a car's (model: car); this robot is a differential drive")
+            return
+        missing = [what for what, ok in (("min_turn_radius > 0", bool(self.min_turn_radius)),
+                                         ("a footprint", self.footprint is not None),
+                                         ("start_yaw", self.start_yaw is not None),
+                                         ("goal_yaw", self.goal_yaw is not None)) if not ok]
+        if missing:
+            raise MotionError(f"a car (model: car) cannot turn in place, so its plan needs {', '.join(missing)} "
+                              f"(its turn radius, its outline and the headings it starts and ends with)")
+        if self.start_speed > 0 or self.end_speed > 0:
+            raise MotionError("a car's plan starts and ends at rest (it may reverse at once): start_speed and "
+                              "end_speed are 0")
+
+    @property
+    def is_car(self) -> bool:
+        """The robot is a car (``model: car``): no turns in place; reverse stretches and cusps."""
+        return self.model == "car"
 
     @property
     def clearance(self) -> float:

@@ -35,9 +35,9 @@ class TrajectorySamples:
     s : ndarray, shape (N,), metres along the path
     xy : ndarray, shape (N, 2), metres
     yaw : ndarray, shape (N,), radians in (-pi, pi]
-    v : ndarray, shape (N,), m/s
-    omega : ndarray, shape (N,), rad/s (``v * curvature``)
-    a : ndarray, shape (N,), m/s^2 (tangential; at a grid point, the next interval's)
+    v : ndarray, shape (N,), m/s (signed: negative where a car drives in reverse)
+    omega : ndarray, shape (N,), rad/s (``|v| * curvature``)
+    a : ndarray, shape (N,), m/s^2 (tangential; at a grid point, the next interval's; in reverse, signed as ``v``)
     curvature : ndarray, shape (N,), 1/metres
     v_limit : ndarray, shape (N,), m/s, or None
         The speed zones' limit at each sample (``inf`` where they set none; see
@@ -168,8 +168,14 @@ class Trajectory:
         s = np.clip(p.s[i] + p.v[i] * tau + 0.5 * a * tau**2, p.s[i], p.s[i + 1])
         geo = self.spline.at_length(s)
         limit = None if self.speed_limit is None else self.speed_limit.at(geo.xy)
+        omega = v * geo.curvature  # the heading turns with the tangent, whichever way the robot drives
+        a = np.array(a)
+        if isinstance(self.spline, Stretches) and min(self.spline.directions) < 0:  # a car's reverse: v < 0
+            idx, _ = self.spline.locate(geo.param)
+            sign = np.asarray(self.spline.directions, dtype=float)[idx]
+            v, a = v * sign, a * sign
         return TrajectorySamples(
-            t=stamps, s=s, xy=np.array(geo.xy), yaw=np.array(geo.yaw), v=v, omega=v * geo.curvature, a=np.array(a),
+            t=stamps, s=s, xy=np.array(geo.xy), yaw=np.array(geo.yaw), v=v, omega=omega, a=a,
             curvature=np.array(geo.curvature), v_limit=limit,
         )
 
@@ -218,7 +224,7 @@ def trajectory_of(result_or_spline: _HasSpline | PathSpline | Stretches, robot: 
     from .turns import turn_in_place
 
     spline = result_or_spline if isinstance(result_or_spline, (PathSpline, Stretches)) else result_or_spline.spline
-    first, last = (float(v) for v in turns)
+    first, last = (_turn(float(v)) for v in turns)
     if first != 0.0 and robot.start_speed > 0.0:
         raise MotionError(f"the robot turns in place at the start ({first:.3g} rad), so it starts at rest: "
                           f"start_speed {robot.start_speed:g} m/s cannot be")
@@ -236,6 +242,16 @@ def trajectory_of(result_or_spline: _HasSpline | PathSpline | Stretches, robot: 
                       start, goal)
 
 
+#: a turn in place smaller than this (radians) is rounding, not a turn: none is made
+TURN_TOL = 1e-9
+
+
+def _turn(angle: float) -> float:
+    """The signed turn ``angle`` wrapped into (-pi, pi], or 0 when it is rounding (:data:`TURN_TOL`)."""
+    d = math.remainder(angle, 2.0 * math.pi)
+    return 0.0 if abs(d) <= TURN_TOL else d
+
+
 def _drives_profile(motion: Stretches, robot: RobotModel, ds: float,
                     speed_limit: LimitField | None) -> tuple[VelocityProfile, tuple[tuple[float, TurnInPlace], ...]]:
     """The profile of several drives (each from rest to rest, the first from the robot's start speed, the last
@@ -248,16 +264,17 @@ def _drives_profile(motion: Stretches, robot: RobotModel, ds: float,
         leg = robot.replace(start_speed=robot.start_speed if i == 0 else 0.0,
                             end_speed=robot.end_speed if i == n - 1 else 0.0)
         parts.append(velocity_profile(curve, leg, ds=ds, speed_limit=speed_limit))
-    turns = [turn_in_place((float(x), float(y)), float(a), math.remainder(float(b) - float(a), 2.0 * math.pi), robot)
+    turns = [turn_in_place((float(x), float(y)), float(a), _turn(float(b) - float(a)), robot)
              for x, y, a, b in motion.joins]
     cols: dict[str, list[FloatArray]] = {k: [] for k in ("s", "param", "v", "a", "t", "v_cap", "curvature")}
     mid: list[tuple[float, TurnInPlace]] = []
     t_at = 0.0
     s_starts = motion.length_offsets
     for i, p in enumerate(parts):
-        if i:  # the turn before this drive: a pause at the join
+        if i:  # the turn before this drive (none at a cusp): a pause at the join
             turn = turns[i - 1]
-            mid.append((t_at, turn))
+            if turn.angle != 0.0:
+                mid.append((t_at, turn))
             t_at += turn.duration
             for k, v in (("s", s_starts[i]), ("param", motion.offsets[i]), ("v", 0.0), ("t", t_at), ("v_cap", 0.0),
                          ("curvature", 0.0)):

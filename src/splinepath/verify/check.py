@@ -114,6 +114,8 @@ class CheckReport:
     n_intervals: int
     #: with a footprint: its swept hulls' check (:mod:`.check_footprint`), else None
     footprint: Any = None
+    #: with a turn radius or a car: the drives' check (:mod:`.check_motion`), else None
+    drives: Any = None
 
     def summary(self) -> str:
         """One line: verdict, figures, and the violation point if any."""
@@ -125,6 +127,9 @@ class CheckReport:
             f"{self.dense_min_clearance:.4g} | length {self.length:.4f} | {self.n_intervals} intervals"
             + ("" if self.footprint is None else f" | footprint swept min clearance {self.footprint.min_clearance:.4g} "
                f"({self.footprint.n_poses} poses, step {self.footprint.step:.2g} m)")
+            + ("" if self.drives is None else f" | {len(self.drives.directions)} drives, {len(self.drives.cusps)} cusps, "
+               f"max curvature {self.drives.max_curvature:.4g} 1/m"
+               + ("" if not self.drives.min_turn_radius else f" (1/R {1.0 / self.drives.min_turn_radius:.4g})"))
         )
 
 
@@ -555,9 +560,18 @@ def check_result(
         problems.append(f"the dense path {word} an obstacle or leaves the domain near ({dense_bad[0]:.6g}, {dense_bad[1]:.6g})")
         violation = violation or dense_bad
     swept = None
+    robot = result.get("request", {}).get("robot", {}) if isinstance(result.get("request"), Mapping) else {}
+    robot = robot if isinstance(robot, Mapping) else {}
+    drives = None
+    car = robot.get("model") == "car"
+    if car or robot.get("min_turn_radius"):  # the turn radius on every drive; a car's headings at joins and ends
+        from .check_motion import check_drives
+
+        drives = check_drives(curves, min_turn_radius=robot.get("min_turn_radius") or None, car=car,
+                              start_yaw=robot.get("start_yaw"), goal_yaw=robot.get("goal_yaw"))
+        problems.extend(drives.problems)
     if footprint is None:  # a footprint plan's own footprint and headings, from its request
-        robot = result.get("request", {}).get("robot", {}) if isinstance(result.get("request"), Mapping) else {}
-        if isinstance(robot, Mapping) and robot.get("footprint") is not None:
+        if robot.get("footprint") is not None:
             footprint = robot["footprint"]
             start_yaw = robot.get("start_yaw") if start_yaw is None else start_yaw
             goal_yaw = robot.get("goal_yaw") if goal_yaw is None else goal_yaw
@@ -596,6 +610,7 @@ def check_result(
         length=float(np.hypot(seg[:, 0], seg[:, 1]).sum()),
         n_intervals=n_int,
         footprint=swept,
+        drives=drives,
     )
 
 

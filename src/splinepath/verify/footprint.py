@@ -50,7 +50,7 @@ import numpy as np
 from ..curves.stretches import Stretches
 from ..world.collision import CollisionChecker
 from ..motion.footprint import Footprint
-from .._types import FloatArray
+from .._types import FloatArray, IntArray
 from .certificate import CertificateStatus, CubicCurve, Intervals, first_intervals, halved
 
 __all__ = ["FootprintCertificate", "FootprintWitness", "certify_footprint", "curve_heading", "end_turns",
@@ -497,14 +497,24 @@ def stretches_poses(stretches: Stretches, *, start_yaw: float | None, goal_yaw: 
                     turn_step: float) -> FloatArray:
     """:func:`motion_poses` of every drive in turn, the robot's heading (in reverse, the tangent's turned
     by pi), the turns in place between them included (each join once), the yaw continuous."""
-    parts = []
-    for c, d, (a, b) in zip(stretches.curves, stretches.directions, stretch_yaws(stretches, start_yaw, goal_yaw)):
+    return stretches_motion(stretches, start_yaw=start_yaw, goal_yaw=goal_yaw, step=step, turn_step=turn_step)[0]
+
+
+def stretches_motion(stretches: Stretches, *, start_yaw: float | None, goal_yaw: float | None, step: float,
+                     turn_step: float) -> tuple[FloatArray, IntArray]:
+    """:func:`stretches_poses` and each pose's direction (+1, -1; a cusp's pose twice, once each way)."""
+    parts, dirs = [], []
+    for i, (c, d, (a, b)) in enumerate(zip(stretches.curves, stretches.directions,
+                                           stretch_yaws(stretches, start_yaw, goal_yaw))):
         poses = motion_poses(c, start_yaw=a, goal_yaw=b, params=c.sample_by_length(step).param, turn_step=turn_step)
         poses[:, 2] += _frame(d)
-        parts.append(poses)
-    out: FloatArray = np.vstack([parts[0]] + [p[1:] for p in parts[1:]])
+        same = i > 0 and d == stretches.directions[i - 1]  # a join on one direction: its pose once
+        parts.append(poses[1:] if same else poses)
+        dirs.append(np.full(len(parts[-1]), int(d), dtype=np.int64))
+    out: FloatArray = np.vstack(parts)
     out[:, 2] = np.unwrap(out[:, 2])
-    return out
+    directions: IntArray = np.concatenate(dirs)
+    return out, directions
 
 
 def stretches_params(stretches: Stretches, footprint: Any, *, max_move: float,

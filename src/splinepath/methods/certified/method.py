@@ -14,7 +14,8 @@
    (:mod:`splinepath.verify.curvature`); the fit aims 5 % above the radius,
    and higher while the proof fails on a curve that keeps the clearance.
 
-A robot with a polygon ``footprint`` is planned by :mod:`.footprint_plan`: the
+A car (``model: car``) is planned by :mod:`.car_plan`; a robot with a polygon ``footprint`` by
+:mod:`.footprint_plan`: the
 covering disc's plan (this one's) or the search over poses, and the
 swept-area certificate.
 
@@ -68,6 +69,10 @@ TURN_TRIES = 3
 def run(p: MethodInput) -> MethodOutput:
     """The certified method on ``p`` (see the module's docstring); a polygon footprint's plan is
     :mod:`.footprint_plan`'s."""
+    if p.robot.is_car:
+        from .car_plan import run_car
+
+        return run_car(p)
     if p.robot.footprint is not None:
         from .footprint_plan import run_footprint
 

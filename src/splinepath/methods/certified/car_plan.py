@@ -1,0 +1,130 @@
+"""The certified method for a car (``model: car``): forward and reverse stretches joined at cusps.
+
+A car cannot turn in place. It reaches its goal pose by driving forward and (with ``reverse``) in
+reverse, its path's curvature at most ``1 / min_turn_radius``; where it changes direction (a cusp)
+it stops, and its heading goes on: the two stretches meet with the same tangent line and opposite
+directions. Stages:
+
+1. **The search** (:func:`~splinepath.planners.se2.car_search.car_search`): hybrid A* over (x, y,
+   heading, direction) for the footprint, Reeds–Shepp (Dubins) shots to the goal pose, every motion
+   proven clear through the checker; "no path exists" (exit 4) only by the inscribed disc's exact
+   proof, otherwise "no path at resolution" (exit 5).
+2. **The stretches**: each a C2 cubic spline through its poses, its end tangents clamped to the
+   search's headings there (so that at a cusp both sides share the tangent line), fitted
+   (:func:`~.footprint_fit.fit_footprint` with ``min_turn_radius``; in reverse with the footprint
+   turned by pi, the drive's own frame): a spline through the search's arcs overshoots their
+   curvature where they meet, and the fit brings it under ``1 / R`` while keeping the swept area
+   off the obstacles.
+3. **The certificates**, per stretch: the swept area
+   (:func:`~splinepath.verify.footprint.certify_stretches`) and the curvature
+   (:func:`~splinepath.verify.curvature.certify_curvature`); the plan's are theirs together.
+
+The motion is a :class:`~splinepath.curves.stretches.Stretches` with the stretches' directions; the
+trajectory stops at every cusp.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from ...curves.cubic import heading_tangent
+from ...curves.spline import PathSpline
+from ...curves.stretches import Stretches
+from ...errors import SettingsError
+from ...results import FootprintMotion, FrontEnd, OptimizeResult
+from ...verify.curvature import certify_curvature
+from ...verify.footprint import FootprintCertificate, certify_footprint, drive_footprint, joined_certificate
+from ..base import MethodInput, MethodOutput
+from .footprint_plan import _joined_curvature, _refuse, summary
+
+#: a stretch's spline passes through every this many of its search poses (its ends always)
+KNOT_EVERY = 4
+
+
+def run_car(p: MethodInput) -> MethodOutput:
+    """The plan of a car (see the module's docstring)."""
+    robot, cfg = p.robot, p.settings
+    fp = robot.footprint
+    assert fp is not None and robot.min_turn_radius and robot.start_yaw is not None and robot.goal_yaw is not None
+    if cfg.turn_in_place != "ends":
+        raise SettingsError("a car does not turn in place: turn_in_place is a differential drive's setting")
+    radius = float(robot.min_turn_radius)
+    s, g = p.scenario.start, p.scenario.goal
+    times: dict[str, float] = {}
+    from ...planners.se2.car_search import car_search
+
+    t0 = time.perf_counter()
+    found = car_search(p.checker, fp, (s[0], s[1], robot.start_yaw), (g[0], g[1], robot.goal_yaw),
+                       min_turn_radius=radius, reverse=robot.reverse is not False,
+                       reverse_penalty=1.0 if robot.reverse_penalty is None else float(robot.reverse_penalty),
+                       cusp_penalty=float(robot.cusp_penalty or 0.0), resolution=cfg.pose_resolution,
+                       heading_bins=cfg.heading_bins, max_expansions=cfg.pose_budget)
+    times["front_end"] = time.perf_counter() - t0
+    record: dict[str, Any] = {"status": found.status.value, "reason": found.reason, "expansions": found.expansions,
+                              "resolution": [float(v) for v in found.resolution], "length": found.length,
+                              "cost": found.cost, "free_length": found.free_length, "time_s": found.time_s,
+                              "cusps": [float(v) for v in found.cusps]}
+    if not found.found:
+        _refuse(found.status, found.reason)
+    curves, certs, turning, t_fit, t_cert, rounds, nfev = _stretches(p, found.stretches, fp, radius)
+    motion = Stretches(tuple(curves), tuple(int(d) for _, d in found.stretches))
+    cert = joined_certificate(certs, motion.offsets, motion.directions)
+    t0 = time.perf_counter()
+    curvature = _joined_curvature(turning, motion.offsets)
+    times["verify_curvature"] = time.perf_counter() - t0
+    seed = np.vstack([found.stretches[0][0][:, :2]] + [q[1:, :2] for q, _ in found.stretches[1:]])
+    fe = FrontEnd(planner="car_search", path=np.asarray(found.path, dtype=float), length=float(found.length),
+                  seed=seed, margin=0.0,
+                  info={"expansions": int(found.expansions), "resolution": [float(v) for v in found.resolution],
+                        "free_length": float(found.free_length), "inscribed_length": float(found.inscribed_length),
+                        "cost": float(found.cost), "stretches": len(curves)},
+                  time_s=float(found.time_s))
+    length = motion.length()
+    opt = OptimizeResult(x=motion.knots[1:-1].ravel(), fun=length / fe.length, nit=rounds, nfev=nfev,
+                         history=np.array([fe.length, length]) / fe.length, success=cert.collision_free,
+                         message=f"{len(curves)} stretches, {len(found.cusps)} cusps; swept area {cert.status.value}, "
+                                 f"curvature {curvature.status.value}")
+    foot = FootprintMotion(footprint=fp, start_yaw=robot.start_yaw, goal_yaw=robot.goal_yaw, certificate=cert,
+                           route="car_search", inscribed_length=float(found.inscribed_length),
+                           covering_length=math.nan, search=record)
+    return MethodOutput(front_end=fe, rrt=None, seed_path=seed, knots=motion.knots, spline=motion,
+                        certificate=summary(cert), optimization=opt, curvature=curvature, cr=None,
+                        timings={**times, "optimize_footprint": t_fit, "verify_footprint": t_cert}, footprint=foot)
+
+
+def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float) -> tuple[
+        list[PathSpline], list[FootprintCertificate], list[Any], float, float, int, int]:
+    """Each stretch's curve (fitted when ``footprint_fit``), its swept-area and curvature certificates,
+    and the fit's totals: seconds fitting, seconds certifying, rounds, objective evaluations."""
+    from .footprint_fit import fit_footprint
+
+    curves: list[PathSpline] = []
+    certs: list[FootprintCertificate] = []
+    turning: list[Any] = []
+    t_fit = t_cert = 0.0
+    rounds = nfev = 0
+    for poses, direction in stretches:
+        body = drive_footprint(fp, int(direction))
+        frame = 0.0 if direction > 0 else math.pi  # the robot heads the tangent turned by this
+        a, b = float(poses[0, 2]) - frame, float(poses[-1, 2]) - frame  # the tangent's headings at the ends
+        pts = np.asarray(poses[:, :2], dtype=float)
+        keep = np.concatenate([[True], np.hypot(*np.diff(pts, axis=0).T) > 1e-12])
+        pts = pts[keep]
+        idx = np.unique(np.concatenate([np.arange(0, len(pts), KNOT_EVERY), [len(pts) - 1]]))
+        seed = PathSpline(pts[idx], start_tangent=heading_tangent(a), end_tangent=heading_tangent(b))
+        if p.settings.footprint_fit:
+            fit = fit_footprint(seed, p.checker, body, start_yaw=a, goal_yaw=b, snap=math.pi, min_turn_radius=radius)
+            curve, cert = fit.curve, fit.certificate
+            t_fit, t_cert, rounds, nfev = t_fit + fit.fit_s, t_cert + fit.certify_s, rounds + fit.rounds, nfev + fit.nfev
+        else:
+            t0 = time.perf_counter()
+            curve, cert = seed, certify_footprint(seed, p.checker, body, start_yaw=a, goal_yaw=b)
+            t_cert += time.perf_counter() - t0
+        curves.append(curve)
+        certs.append(cert)
+        turning.append(certify_curvature(curve, radius))
+    return curves, certs, turning, t_fit, t_cert, rounds, nfev
