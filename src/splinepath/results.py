@@ -223,9 +223,10 @@ class FootprintMotion:
     certificate : FootprintCertificate
         The swept-area certificate of the whole motion, turns included
         (:func:`~splinepath.verify.footprint.certify_footprint`).
-    route : {"covering_disc", "pose_search"}
+    route : {"covering_disc", "pose_search", "car_search"}
         Where the curve came from: the exact shortest path of the disc that covers the footprint
-        (any heading is then clear), or the search over poses (x, y, heading).
+        (any heading is then clear), the search over poses (x, y, heading), or a car's search
+        (x, y, heading, direction: :mod:`splinepath.methods.certified.car_plan`).
     inscribed_length : float, metres
         The exact shortest length of the disc inscribed in the footprint: a lower bound on any
         path of the body.
@@ -244,6 +245,15 @@ class FootprintMotion:
     inscribed_length: float
     covering_length: float
     search: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def lower_bound(self) -> tuple[float, str]:
+        """The lower bound the plan's length is read against, and what it is: a car's free-space
+        Reeds–Shepp (Dubins) shortest length at its turn radius, else the inscribed disc's exact
+        shortest path (metres)."""
+        if self.route == "car_search":
+            return float(self.search.get("free_length", float("nan"))), "the free-space Reeds-Shepp shortest"
+        return float(self.inscribed_length), "the inscribed disc's shortest"
 
 
 def _clearance_profile(curve: PathSpline | Stretches, checker: CollisionChecker, prefer: float | None) -> ClearanceProfile:

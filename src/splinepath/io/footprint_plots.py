@@ -45,7 +45,8 @@ def plot_footprint_motion(scenario: Scenario, footprint: Any, poses: FloatArray,
     draw_geometry(ax, swept_area(fp, p), fc=SWEPT_COLOR, ec="none", alpha=0.6, zorder=2, label="swept area")
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p[:, :2], axis=0).T))])
     marks = np.searchsorted(s, np.arange(0.0, s[-1] + 1e-12, every))
-    turning = np.concatenate([[False], np.hypot(*np.diff(p[:, :2], axis=0).T) == 0.0])
+    turning = np.concatenate([[False], (np.hypot(*np.diff(p[:, :2], axis=0).T) == 0.0)
+                              & (np.abs(np.diff(p[:, 2])) > 1e-12)])  # in place, the heading changing (not a cusp)
     turns = np.flatnonzero(turning)
     picks = np.unique(np.concatenate([marks, turns[:: max(1, len(turns) // 6 or 1)], [0, len(p) - 1]]))
     for k, pose in enumerate(p[picks]):
@@ -85,7 +86,7 @@ def figure_footprint_plan(result: PlanResult, *, height: float = 6.0, legend_wid
         poses = motion_poses(curve, start_yaw=foot.start_yaw, goal_yaw=foot.goal_yaw,
                              params=footprint_params(curve, foot.footprint, max_move=step), turn_step=turn_step)
     length = float(result.metrics.length)
-    every = max(length / 12.0, 2.0 * foot.footprint.radius)
+    every = max(length / 12.0, min(2.0 * foot.footprint.radius, length / 4.0))
     plot_footprint_motion(result.scenario, foot.footprint, poses, ax, every=every, label="curve")
     if isinstance(curve, Stretches) and min(curve.directions) < 0:  # a car: its reverse stretches, its cusps
         first = True
@@ -106,9 +107,11 @@ def figure_footprint_plan(result: PlanResult, *, height: float = 6.0, legend_wid
         ring = np.vstack([outline, outline[:1]])
         ax.plot(ring[:, 0], ring[:, 1], color="crimson", lw=1.4, zorder=6)
         ax.plot(w.point[0], w.point[1], "x", color="crimson", ms=9, mew=2, zorder=7, label="collision")
-    drives = f", {len(curve.curves)} drives" if isinstance(curve, Stretches) else ""
-    ax.set_title(plan_title(result) + f"\n{length / foot.inscribed_length:.4f} x the inscribed disc's shortest "
-                 f"(a lower bound); route: {foot.route.replace('_', ' ')}{drives}; swept area "
+    n = len(curve.curves) if isinstance(curve, Stretches) else 1
+    drives = f", {n} drive{'s' if n > 1 else ''}" if isinstance(curve, Stretches) else ""
+    bound, of = foot.lower_bound
+    ax.set_title(plan_title(result) + f"\n{length / bound:.4f} x {of} (a lower bound); route: "
+                 f"{foot.route.replace('_', ' ')}{drives}; swept area "
                  f"{foot.certificate.status.value} (>= {foot.certificate.min_clearance_lower:.3g} m)", fontsize=9)
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     return fig

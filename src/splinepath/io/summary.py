@@ -29,12 +29,19 @@ def plan_summary(result: PlanResult) -> str:
         fe = result.front_end
         foot = result.footprint
         if foot is not None:  # a footprint: the inscribed disc's shortest length bounds any path of the body
-            route = "the covering disc's route" if foot.route == "covering_disc" else "the search over poses"
+            route = {"covering_disc": "the covering disc's route", "car_search": "the car's search"}.get(
+                foot.route, "the search over poses")
             drives = len(getattr(result.spline, "curves", ())) or 1
-            if drives > 1:
+            directions = getattr(result.spline, "directions", (1,))
+            cusps = sum(a != b for a, b in zip(directions, directions[1:]))
+            if foot.route == "car_search":
+                route += (f", {drives} stretch{'es' if drives > 1 else ''} ({sum(d < 0 for d in directions)} in "
+                          f"reverse), {cusps} cusp{'s' if cusps != 1 else ''}")
+            elif drives > 1:
                 route += f", {drives} drives turning in place between them"
-            ratio = (f" = {lengths['spline'] / foot.inscribed_length:.5f} x the inscribed disc's shortest path "
-                     f"({foot.inscribed_length:.4f} m, a lower bound), by {route}; the swept area "
+            bound, of = foot.lower_bound
+            ratio = (f" = {lengths['spline'] / bound:.5f} x {of} path "
+                     f"({bound:.4f} m, a lower bound), by {route}; the swept area "
                      f"{foot.certificate.status.value}")
             if foot.certificate.witness is not None:
                 w = foot.certificate.witness

@@ -9,6 +9,9 @@ directions. Stages:
    heading, direction) for the footprint, Reeds–Shepp (Dubins) shots to the goal pose, every motion
    proven clear through the checker; "no path exists" (exit 4) only by the inscribed disc's exact
    proof, otherwise "no path at resolution" (exit 5).
+   The search turns no tighter than ``R (1 + slack)`` (:data:`SEARCH_SLACK`, widened until every
+   stretch fits): its stretches are shortest between their end poses at that radius, so a curve
+   under ``1 / R`` joins them.
 2. **The stretches**: each a C2 cubic spline through its poses, its end tangents clamped to the
    search's headings there (so that at a cusp both sides share the tangent line), fitted
    (:func:`~.footprint_fit.fit_footprint` with ``min_turn_radius``; in reverse with the footprint
@@ -43,6 +46,17 @@ from .footprint_plan import _joined_curvature, _refuse, summary
 
 #: a stretch's spline passes through every this many of its search poses (its ends always)
 KNOT_EVERY = 4
+#: the search turns no tighter than R times 1 + each of these in turn, until every stretch fits under
+#: R: a stretch of the search's at R itself is the shortest between its end poses, so no curve
+#: under a smaller curvature joins them (the fit needs the slack)
+SEARCH_SLACK = (0.02, 0.05, 0.1)
+#: the fit's knots along a stretch, at most this many turn radii apart
+KNOT_SPACING = 1.0 / 16.0
+#: the fit's penalty weights (see :func:`~.footprint_fit.fit_footprint`): the last one makes the
+#: curvature's hinge hard against the length
+FIT_MU = (1e2, 1e4, 1e6)
+#: the fit's curvature aim below 1 / R
+FIT_TURN_MARGIN = 0.01
 
 
 def run_car(p: MethodInput) -> MethodOutput:
@@ -57,31 +71,41 @@ def run_car(p: MethodInput) -> MethodOutput:
     times: dict[str, float] = {}
     from ...planners.se2.car_search import car_search
 
-    t0 = time.perf_counter()
-    found = car_search(p.checker, fp, (s[0], s[1], robot.start_yaw), (g[0], g[1], robot.goal_yaw),
-                       min_turn_radius=radius, reverse=robot.reverse is not False,
-                       reverse_penalty=1.0 if robot.reverse_penalty is None else float(robot.reverse_penalty),
-                       cusp_penalty=float(robot.cusp_penalty or 0.0), resolution=cfg.pose_resolution,
-                       heading_bins=cfg.heading_bins, max_expansions=cfg.pose_budget)
-    times["front_end"] = time.perf_counter() - t0
+    from ...planners.se2.reeds_shepp import dubins_lengths, reeds_shepp_lengths
+
+    ends = np.array([[s[0], s[1], robot.start_yaw]]), np.array([[g[0], g[1], robot.goal_yaw]])
+    forward_only = robot.reverse is False
+    bound = float((dubins_lengths if forward_only else reeds_shepp_lengths)(*ends, radius)[0])
+    times["front_end"] = t_fit = t_cert = 0.0
+    rounds = nfev = 0
+    for slack in SEARCH_SLACK:  # the search a little wider than R, so that its stretches fit under R
+        t0 = time.perf_counter()
+        found = car_search(p.checker, fp, tuple(ends[0][0]), tuple(ends[1][0]), min_turn_radius=radius * (1.0 + slack),
+                           reverse=not forward_only,
+                           reverse_penalty=1.0 if robot.reverse_penalty is None else float(robot.reverse_penalty),
+                           cusp_penalty=float(robot.cusp_penalty or 0.0), resolution=cfg.pose_resolution,
+                           heading_bins=cfg.heading_bins, max_expansions=cfg.pose_budget)
+        times["front_end"] += time.perf_counter() - t0
+        if not found.found:
+            _refuse(found.status, found.reason)
+        curves, certs, turning, fitted = _stretches(p, found.stretches, fp, radius)
+        t_fit, t_cert, rounds, nfev = t_fit + fitted[0], t_cert + fitted[1], rounds + fitted[2], nfev + fitted[3]
+        motion = Stretches(tuple(curves), tuple(int(d) for _, d in found.stretches))
+        cert = joined_certificate(certs, motion.offsets, motion.directions)
+        curvature = _joined_curvature(turning, motion.offsets)
+        if cert.collision_free and curvature.met:
+            break
     record: dict[str, Any] = {"status": found.status.value, "reason": found.reason, "expansions": found.expansions,
                               "resolution": [float(v) for v in found.resolution], "length": found.length,
-                              "cost": found.cost, "free_length": found.free_length, "time_s": found.time_s,
-                              "cusps": [float(v) for v in found.cusps]}
-    if not found.found:
-        _refuse(found.status, found.reason)
-    curves, certs, turning, t_fit, t_cert, rounds, nfev = _stretches(p, found.stretches, fp, radius)
-    motion = Stretches(tuple(curves), tuple(int(d) for _, d in found.stretches))
-    cert = joined_certificate(certs, motion.offsets, motion.directions)
-    t0 = time.perf_counter()
-    curvature = _joined_curvature(turning, motion.offsets)
-    times["verify_curvature"] = time.perf_counter() - t0
+                              "cost": found.cost, "search_turn_radius": radius * (1.0 + slack),
+                              "free_length": bound, "time_s": found.time_s, "cusps": [float(v) for v in found.cusps]}
     seed = np.vstack([found.stretches[0][0][:, :2]] + [q[1:, :2] for q, _ in found.stretches[1:]])
     fe = FrontEnd(planner="car_search", path=np.asarray(found.path, dtype=float), length=float(found.length),
                   seed=seed, margin=0.0,
                   info={"expansions": int(found.expansions), "resolution": [float(v) for v in found.resolution],
-                        "free_length": float(found.free_length), "inscribed_length": float(found.inscribed_length),
-                        "cost": float(found.cost), "stretches": len(curves)},
+                        "free_length": bound, "inscribed_length": float(found.inscribed_length),
+                        "cost": float(found.cost), "stretches": len(curves),
+                        "search_turn_radius": radius * (1.0 + slack)},
                   time_s=float(found.time_s))
     length = motion.length()
     opt = OptimizeResult(x=motion.knots[1:-1].ravel(), fun=length / fe.length, nit=rounds, nfev=nfev,
@@ -97,7 +121,7 @@ def run_car(p: MethodInput) -> MethodOutput:
 
 
 def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float) -> tuple[
-        list[PathSpline], list[FootprintCertificate], list[Any], float, float, int, int]:
+        list[PathSpline], list[FootprintCertificate], list[Any], tuple[float, float, int, int]]:
     """Each stretch's curve (fitted when ``footprint_fit``), its swept-area and curvature certificates,
     and the fit's totals: seconds fitting, seconds certifying, rounds, objective evaluations."""
     from .footprint_fit import fit_footprint
@@ -117,7 +141,9 @@ def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float) -> tuple[
         idx = np.unique(np.concatenate([np.arange(0, len(pts), KNOT_EVERY), [len(pts) - 1]]))
         seed = PathSpline(pts[idx], start_tangent=heading_tangent(a), end_tangent=heading_tangent(b))
         if p.settings.footprint_fit:
-            fit = fit_footprint(seed, p.checker, body, start_yaw=a, goal_yaw=b, snap=math.pi, min_turn_radius=radius)
+            fit = fit_footprint(seed, p.checker, body, start_yaw=a, goal_yaw=b, snap=math.pi, min_turn_radius=radius,
+                                mu_schedule=FIT_MU, turn_margin=FIT_TURN_MARGIN,
+                                spacing=min(KNOT_SPACING * radius, max(fp.inscribed_radius, 0.15)))
             curve, cert = fit.curve, fit.certificate
             t_fit, t_cert, rounds, nfev = t_fit + fit.fit_s, t_cert + fit.certify_s, rounds + fit.rounds, nfev + fit.nfev
         else:
@@ -127,4 +153,4 @@ def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float) -> tuple[
         curves.append(curve)
         certs.append(cert)
         turning.append(certify_curvature(curve, radius))
-    return curves, certs, turning, t_fit, t_cert, rounds, nfev
+    return curves, certs, turning, (t_fit, t_cert, rounds, nfev)
