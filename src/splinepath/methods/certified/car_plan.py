@@ -103,7 +103,8 @@ def run_car(p: MethodInput) -> MethodOutput:
     fe = FrontEnd(planner="car_search", path=np.asarray(found.path, dtype=float), length=float(found.length),
                   seed=seed, margin=0.0,
                   info={"expansions": int(found.expansions), "resolution": [float(v) for v in found.resolution],
-                        "free_length": bound, "inscribed_length": float(found.inscribed_length),
+                        "free_length": bound,
+                        "inscribed_length": float(found.inscribed_length) if math.isfinite(found.inscribed_length) else None,
                         "cost": float(found.cost), "stretches": len(curves),
                         "search_turn_radius": radius * (1.0 + slack)},
                   time_s=float(found.time_s))
