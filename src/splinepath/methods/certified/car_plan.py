@@ -48,8 +48,8 @@ from .footprint_plan import _joined_curvature, _refuse, summary
 KNOT_EVERY = 4
 #: the search turns no tighter than R times 1 + each of these in turn, until every stretch fits under
 #: R: a stretch of the search's at R itself is the shortest between its end poses, so no curve
-#: under a smaller curvature joins them (the fit needs the slack)
-SEARCH_SLACK = (0.02, 0.05, 0.1)
+#: under a smaller curvature may join them (the fit needs the slack; the least that fits is kept)
+SEARCH_SLACK = (0.005, 0.01, 0.02, 0.05, 0.1)
 #: the fit's knots along a stretch, at most this many turn radii apart
 KNOT_SPACING = 1.0 / 16.0
 #: the fit's penalty weights (see :func:`~.footprint_fit.fit_footprint`): the last one makes the
