@@ -182,3 +182,32 @@ def test_the_allowance_is_said_only_of_a_curve_that_keeps_its_radius() -> None:
     violated = dataclasses.replace(result, curvature=dataclasses.replace(result.curvature, status=CurvatureStatus.VIOLATED))
     line = summary_line(violated)
     assert "x the shortest path" in line and "allowance" not in line
+
+
+def _random_rectangles(n: int, size: float, seed: int) -> sp.Scenario:
+    """``benchmarks/scale.py``'s random_world: ``n`` rectangles covering 12 % of a square, ends at opposite corners."""
+    rng = np.random.default_rng(seed)
+    side = math.sqrt(0.12 * size * size / n)
+    aspect = np.exp(rng.uniform(-math.log(3), math.log(3), n))
+    w, h = side * np.sqrt(aspect), side / np.sqrt(aspect)
+    x, y = rng.uniform(0, size, n) - w / 2, rng.uniform(0, size, n) - h / 2
+    start, goal = (0.05 * size, 0.05 * size), (0.95 * size, 0.95 * size)
+    keep = np.ones(n, dtype=bool)
+    for px, py in (start, goal):
+        keep &= ~((x - 0.02 * size <= px) & (px <= x + w + 0.02 * size) & (y - 0.02 * size <= py) & (py <= y + h + 0.02 * size))
+    rects = [sp.Rectangle(float(a), float(b), float(a + c), float(b + d)) for a, b, c, d in zip(x[keep], y[keep], w[keep], h[keep])]
+    return sp.Scenario((0.0, 0.0, size, size), start, goal, rects)
+
+
+def test_a_rounded_start_certified_with_a_tighter_bend_is_the_result_without_a_fit() -> None:
+    # 2 000 rectangles (seed 0): the rounded start certifies only with a bend rounded under the fit's
+    # radius, where the room is tight. It is the plan: the fit, over the whole curve, had cost 0.5 s
+    # there for a curve 0.05 % longer (on the navigation mesh's long queries, 0.4-2 s each).
+    sc = _random_rectangles(2000, 10.0, seed=0)
+    result = sp.plan(sc, seed=0)
+    assert result.collision_free and result.optimization.nfev == 0 and result.optimization.nit == 0
+    radius = 0.003 * sc.diagonal
+    assert result.metrics.max_curvature * radius > 1.0  # the case at hand: a bend tighter than the radius
+    assert result.metrics.length <= 1.0005 * (result.front_end.length + result.front_end.info["allowance"])
+    report = check_result(json.loads(json.dumps(sc.to_dict())), json.loads(json.dumps(result_to_dict(result))))
+    assert report.ok, report.problems

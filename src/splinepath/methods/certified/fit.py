@@ -313,11 +313,6 @@ def initial_knots(
     return out[keep]
 
 
-#: the fit's retries at most when the rounded start certified already (length objective, no radius
-#: to prove): see :func:`smooth_certified`
-RESCUE_RETRIES = 1
-
-
 def smooth_certified(
     polyline: FloatArray,
     checker: CollisionChecker,
@@ -374,7 +369,12 @@ def smooth_certified(
             m0 = min(m0, start_margin)
         rescue, full, verify_s = rounded_start(tangent, checker, margin=m0, spacing=spacing,
                                                min_turn_radius=min_turn_radius)
-        if rescue is not None and full and not timed:
+        if rescue is not None and not timed and (full or (not curvature_strict and soft_term is None)):
+            # Certified, for the length objective: the result. Where it certified only with some
+            # bends turning tighter than the fit's radius (a regularization, no bound to prove:
+            # the room beside them is tight), a fit would only trade length for a wider turn there,
+            # at the cost of an optimization over the whole curve (on long paths in big worlds,
+            # seconds; its curve was the longer one, when it certified at all).
             return rescue
     # A segment that runs along an obstacle (a wall's face, between two of its
     # corners) needs stiffer knots than one across open space, or the spline's
@@ -444,11 +444,6 @@ def smooth_certified(
     # 2 (clearance + margin / 4) no curve keeps a quarter of the margin, and the retries' wider
     # margins push the curve into the passage's other side; a certified curve is then the result.
     best: tuple[PathSpline, Certificate, float] | None = (spline, cert, target_margin) if cert.collision_free else None
-    # With a certified rounded start in hand, the length objective (no soft term) and no radius to
-    # prove, the fit only seeks a smoother curve: a retry, not the whole schedule of wider margins
-    # (on 10 000 rectangles its six retries had cost 9 s, and none certified)
-    if rescue is not None and not timed and not curvature_strict and soft_term is None:
-        max_retries = min(max_retries, RESCUE_RETRIES)
     for attempt in range(max_retries):
         if accepted(cert):
             break
@@ -471,9 +466,10 @@ def smooth_certified(
     if best is not None and not accepted(cert):
         spline, cert, target_margin = best
     if rescue is not None:
-        # The rounded start certified only with some bends turning tighter than the radius (or the
-        # objective is not the length): the fit's curve is kept when it is certified and, for the
-        # length objective unless the radius is to be proven, no more than 0.4 % longer.
+        # The rounded start certified, but the objective is not the length, a soft term joins it, or
+        # the radius is to be proven where some bends turn tighter: the fit's curve is kept when it
+        # is certified and, for the length objective unless the radius is to be proven, no more
+        # than 0.4 % longer.
         if not cert.collision_free or (not timed and not curvature_strict
                                        and spline.length() > 1.004 * rescue.spline.length()):
             return dataclasses.replace(rescue, n_rounds=rounds, nfev=nfev, verify_s=verify_s)
