@@ -104,8 +104,10 @@ class CertifiedSettings:
         costs about 0.1 % of length there); 0 gives the shortest curve, whose
         turns at obstacle corners are then as tight as tens of micrometres. A
         regularization of the fit, not a bound: the robot's ``min_turn_radius``
-        (metres) is the bound, proven on the curve. (Named ``min_turn_radius``
-        before version 0.2.)
+        (metres) is the bound, proven on the curve. The rounded start of an
+        exact path rounds its bends at it where the room beside them allows,
+        tighter where it does not; certified, it is the curve (no fit).
+        (Named ``min_turn_radius`` before version 0.2.)
     objective : {"length", "time", "energy", "weighted"}  (objective)
         What the fit minimizes: the length (default), or a smooth surrogate of
         the driving time under the robot's ``v_max``, ``a_lat_max``,
