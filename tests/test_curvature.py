@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import example, given
@@ -68,3 +70,25 @@ def test_a_bound_the_corridor_cannot_allow_is_never_passed_off_as_met() -> None:
     assert res.status is not PlanStatus.COLLISION_FREE
     if res.collision_free:
         assert res.status is PlanStatus.CURVATURE_NOT_MET and not res.curvature.met  # type: ignore[union-attr]
+
+
+def test_the_curvature_rate_of_a_clothoid_is_its_sharpness() -> None:
+    """A spline through a clothoid's points (kappa = s: d kappa / ds = 1 per m^2) reports about 1;
+    through an arc's, about 0."""
+    from scipy.special import fresnel
+
+    from splinepath.verify.curvature import max_curvature_rate
+
+    s = np.linspace(0.0, 2.0, 81)
+    sy, cx = fresnel(s / np.sqrt(np.pi))
+    from splinepath.curves.cubic import heading_tangent
+
+    # both ends clamped to the clothoid's headings (a natural end would force kappa to 0 there)
+    clothoid = PathSpline(np.sqrt(np.pi) * np.column_stack([cx, sy]), start_tangent=heading_tangent(0.0),
+                          end_tangent=heading_tangent(2.0))
+    assert max_curvature_rate(clothoid, samples=16) == pytest.approx(1.0, rel=0.25)
+    a = np.linspace(0.0, 1.0, 41) ** 2  # knots ever farther apart: the speed varies, the curvature does not
+    arc = PathSpline(np.column_stack([np.cos(a), np.sin(a)]), start_tangent=heading_tangent(math.pi / 2),
+                     end_tangent=heading_tangent(1.0 + math.pi / 2))
+    assert max_curvature_rate(arc) < 0.05
+    assert certify_curvature(clothoid, 0.4).max_curvature_rate == pytest.approx(max_curvature_rate(clothoid))

@@ -327,6 +327,7 @@ def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
             "status": cc.status.value,
             "min_turn_radius": cc.min_turn_radius,
             "max_curvature": cc.max_curvature,
+            "max_curvature_rate": _finite(cc.max_curvature_rate),
             "witness": None if cc.witness is None else dict(zip(("s", "x", "y"), cc.witness)),
             "n_intervals": cc.n_intervals,
         }

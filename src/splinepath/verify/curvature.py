@@ -53,6 +53,9 @@ class CurvatureCertificate:
     witness : tuple (s, x, y) or None
         A parameter and point turning tighter (VIOLATED only).
     n_intervals : int
+    max_curvature_rate : float, 1/metres^2
+        The largest ``|d kappa / ds|`` over dense samples (:func:`max_curvature_rate`): how fast
+        the steering must turn per metre driven (reported, not bounded).
     """
 
     status: CurvatureStatus
@@ -60,6 +63,7 @@ class CurvatureCertificate:
     max_curvature: float
     witness: tuple[float, float, float] | None
     n_intervals: int
+    max_curvature_rate: float = math.nan
 
     @property
     def met(self) -> bool:
@@ -90,6 +94,21 @@ def _halving_matrices(n: int) -> tuple[FloatArray, FloatArray]:
 
 _M = _bernstein_matrix(DEGREE)
 _L, _R = _halving_matrices(DEGREE)
+
+
+def max_curvature_rate(spline: Any, samples: int = 64) -> float:
+    """The largest ``|d kappa / ds|`` (1/m^2) of a C2 cubic curve over ``samples`` points a piece, its
+    ends included: ``(C' S - 3 C (x' x'' + y' y'')) / S^3`` with ``C = x' y'' - y' x''`` and
+    ``S = x'^2 + y'^2`` (a figure read off samples, not a bound)."""
+    t = np.asarray(spline.breakpoints, dtype=float)
+    frac = np.linspace(0.0, 1.0, int(samples) + 1)
+    u = np.unique((t[:-1, None] + np.diff(t)[:, None] * frac[None, :]).ravel())
+    d1, d2, d3 = spline(u, 1), spline(u, 2), spline(u, 3)
+    cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    rate = d1[:, 0] * d3[:, 1] - d1[:, 1] * d3[:, 0]  # C' (x'' y'' - y'' x'' vanishes)
+    speed2 = np.maximum(d1[:, 0] ** 2 + d1[:, 1] ** 2, 1e-300)
+    dot = d1[:, 0] * d2[:, 0] + d1[:, 1] * d2[:, 1]
+    return float(np.max(np.abs(rate * speed2 - 3.0 * cross * dot) / speed2**3))
 
 
 def certify_curvature(
@@ -126,7 +145,7 @@ def certify_curvature(
     if kappa[worst] * rho > 1.0 + 1e-12:
         p = spline(np.array([dense[worst]]))[0]
         return CurvatureCertificate(CurvatureStatus.VIOLATED, rho, float(kappa[worst]),
-                                    (float(dense[worst]), float(p[0]), float(p[1])), 0)
+                                    (float(dense[worst]), float(p[0]), float(p[1])), 0, max_curvature_rate(spline))
     for i in range(t.size - 1):
         h = float(t[i + 1] - t[i])
         fx = [P.polyder(coef[::-1, i, d]) for d in (0, 1)]  # x', y' (lowest power first)
@@ -168,4 +187,4 @@ def certify_curvature(
     kmax = float(np.abs(spline.curvature(samples)).max())
     if witness is not None:
         kmax = max(kmax, float(abs(spline.curvature(np.array([witness[0]]))[0])))
-    return CurvatureCertificate(status, rho, kmax, witness, n_seen)
+    return CurvatureCertificate(status, rho, kmax, witness, n_seen, max_curvature_rate(spline))

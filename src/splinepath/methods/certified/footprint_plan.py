@@ -291,4 +291,5 @@ def _joined_curvature(certs: list[Any], offsets: FloatArray) -> Any:
     status = next((s for s in (CurvatureStatus.VIOLATED, CurvatureStatus.UNDECIDED) if s in statuses), CurvatureStatus.MET)
     w = certs[worst].witness
     return dc.replace(certs[worst], status=status, n_intervals=sum(c.n_intervals for c in certs),
-                      witness=None if w is None else (float(offsets[worst]) + w[0], w[1], w[2]))
+                      witness=None if w is None else (float(offsets[worst]) + w[0], w[1], w[2]),
+                      max_curvature_rate=max(c.max_curvature_rate for c in certs))
