@@ -39,6 +39,8 @@ from ..geometry.world import (
     corners,
     tangent_circles,
 )
+from .burial import BURIED_STEP as BURIED_STEP
+from .burial import buried
 from .changes import ChangesSince, WorldChange, shape_key
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario, remember_checked
 from .shapes import Shape, as_obstacle
@@ -304,41 +306,9 @@ def prepare(scenario: Scenario) -> PreparedWorld:
     return PreparedWorld(scenario)
 
 
-#: angle between the samples that prove a tangent circle buried in other grown obstacles
-BURIED_STEP = math.pi / 32
 #: :meth:`CollisionChecker.blocked_cells` decides blocks of this many cells a side at once where it
 #: can, then the rest at the next, down to single cells
 BLOCKED_LEVELS = (16, 4, 1)
-
-
-def _buried(real: CollisionChecker, circ: Circles, clearance: float) -> BoolArray:
-    """Circles whose whole sector lies inside other obstacles grown by ``clearance``.
-
-    A point of a circle's sector lies ``clearance`` from the circle's own obstacle (a corner's
-    circle has that radius; a disc's, the disc's radius plus it)."""
-    out = np.zeros(circ.center.shape[0], dtype=bool)
-    cand = np.flatnonzero((circ.radius > 0.0) & (clearance > 0.0))
-    if not cand.size:
-        return out
-    n = np.ceil(circ.sweep[cand] / BURIED_STEP).astype(np.int64) + 1
-    arc = np.repeat(np.arange(cand.size), n)
-    frac = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(np.maximum(n - 1, 1), n)
-    ang = np.repeat(circ.a0[cand], n) + frac * np.repeat(circ.sweep[cand], n)
-    r = np.repeat(circ.radius[cand], n)
-    pts = np.repeat(circ.center[cand], n, axis=0) + r[:, None] * np.column_stack([np.cos(ang), np.sin(ang)])
-    step = circ.sweep[cand] / np.maximum(n - 1, 1)  # radians between samples
-    limit = clearance - 0.5 * r * np.repeat(step, n)
-    # each circle's middle sample first: a circle with one sample out is not buried (most are
-    # not), and the others' samples are not asked for (the same answer, about half the queries)
-    first = np.cumsum(n) - n + n // 2
-    all_in = real.clearance_of_points(pts[first]) < limit[first]
-    rest = all_in[arc]
-    rest[first] = False
-    inside = np.ones(arc.size, dtype=bool)
-    inside[rest] = real.clearance_of_points(pts[rest]) < limit[rest]
-    np.logical_and.at(all_in, arc, inside)
-    out[cand] = all_in
-    return out
 
 
 def _polygon_edges(polygons: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -579,7 +549,7 @@ class CollisionChecker:
         # the samples do too (distances are 1-Lipschitz). Ragged map walls lose most corners.
         # (Asked only of the circles the probe kept.)
         rest = ~covered
-        covered[rest] = _buried(real, _take(circ, rest), self.clearance)
+        covered[rest] = buried(real.clearance_of_points, real.diagonal, _take(circ, rest), self.clearance)
         return covered
 
     def _reused_flags(self, raw: Circles, owner_ids: IntArray, covered: BoolArray) -> BoolArray:
