@@ -3,6 +3,8 @@ give the answer asking every sample gives."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import pytest
 
@@ -12,7 +14,7 @@ from splinepath.world import burial
 from splinepath.world.collision import prepare
 
 
-def _every_sample(clearance_of: burial.ClearanceOf, circ: Circles, clearance: float) -> np.ndarray:
+def _every_sample(clearance_of: Callable[[np.ndarray], np.ndarray], circ: Circles, clearance: float) -> np.ndarray:
     """The reference: every sample of every circle asked."""
     out = np.zeros(circ.center.shape[0], dtype=bool)
     for c in range(circ.center.shape[0]):
@@ -47,7 +49,7 @@ def test_buried_equals_asking_every_sample(seed: int, clearance: float) -> None:
     checker = world.checker(clearance)
     real = checker.euclidean()
     raw = tangent_circles(checker.compiled(), world._builder.rings)
-    got = burial.buried(real.clearance_of_points, real.diagonal, raw, clearance)
+    got = burial.buried(real.clearance_below, real.diagonal, raw, clearance)
     want = _every_sample(real.clearance_of_points, raw, clearance)
     assert got.any() and not got.all()  # the worlds have both
     assert np.array_equal(got, want)
@@ -60,10 +62,21 @@ def test_buried_asks_fewer_points() -> None:
     raw = tangent_circles(checker.compiled(), world._builder.rings)
     asked = []
 
-    def counting(points: np.ndarray) -> np.ndarray:
+    def counting(points: np.ndarray, caps: np.ndarray) -> np.ndarray:
         asked.append(points.shape[0])
-        return real.clearance_of_points(points)
+        return real.clearance_below(points, caps)
 
     burial.buried(counting, real.diagonal, raw, 0.02)
     samples = int((np.ceil(raw.sweep[raw.radius > 0] / burial.BURIED_STEP) + 1).sum())
     assert sum(asked) < 0.6 * samples
+
+
+def test_clearance_below_is_the_clearance_under_the_cap() -> None:
+    world = prepare(_clutter(1))
+    real = world.checker(0.0)
+    pts = np.random.default_rng(3).uniform(0.0, 1.0, (2000, 2))
+    full = real.clearance_of_points(pts)
+    caps = np.random.default_rng(4).uniform(0.0, 0.1, 2000)
+    got = real.clearance_below(pts, caps)
+    assert np.array_equal(got, np.minimum(full, caps))
+    assert (full > caps).any() and (full < caps).any()

@@ -194,6 +194,18 @@ def clearance_of_points(points: FloatArray, w: World) -> FloatArray:
 
 
 @jit
+def clearance_below(points: FloatArray, caps: FloatArray, w: World) -> FloatArray:
+    """``min(clearance_of_points, caps)`` per point, shape (N,): exact below the cap, where the
+    ring search stops (a cap far below the distance to the border spares most of its rings)."""
+    out = np.empty(points.shape[0])
+    for i in range(points.shape[0]):
+        x = points[i, 0]
+        y = points[i, 1]
+        out[i] = _nearest_distance(x, y, min(_inner(x, y, w.domain), caps[i]), w)
+    return out
+
+
+@jit
 def clearance_of_segments(a: FloatArray, b: FloatArray, w: World) -> FloatArray:
     """Smallest clearance over every point of each segment, exact, shape (N,)."""
     out = np.empty(a.shape[0])

@@ -25,8 +25,9 @@ import numpy as np
 from ..geometry.world import Circles
 from .._types import BoolArray, FloatArray, IntArray
 
-#: the real obstacles' and the border's clearance of each point (N, 2) -> (N,)
-ClearanceOf = Callable[[FloatArray], FloatArray]
+#: the real obstacles' and the border's clearance of each point (N, 2), capped: ``min(clearance,
+#: caps)``, shape (N,) (:meth:`~splinepath.world.collision.CollisionChecker.clearance_below`)
+ClearanceOf = Callable[[FloatArray, FloatArray], FloatArray]
 
 #: angle between the samples that prove a tangent circle buried in other grown obstacles
 BURIED_STEP = math.pi / 32
@@ -37,9 +38,10 @@ ANCHOR_STRIDE = 4
 
 def buried(clearance_of: ClearanceOf, diagonal: float, circ: Circles, clearance: float) -> BoolArray:
     """Circles whose whole sector lies inside other obstacles grown by ``clearance`` (see the
-    module's notes; ``clearance_of`` is the world's clearance with none, e.g.
-    :meth:`~splinepath.world.collision.CollisionChecker.clearance_of_points` of its Euclidean
-    checker, and ``diagonal`` its domain's diagonal, the margin's scale).
+    module's notes; ``clearance_of`` is the world's clearance with none, capped, e.g.
+    :meth:`~splinepath.world.collision.CollisionChecker.clearance_below` of its Euclidean
+    checker: a sample is asked with its limit as the cap, since above it the circle is not
+    buried whatever the clearance is; ``diagonal`` is the domain's diagonal, the margin's scale).
 
     A point of a circle's sector lies ``clearance`` from the circle's own obstacle (a corner's
     circle has that radius; a disc's, the disc's radius plus it)."""
@@ -81,9 +83,10 @@ def buried(clearance_of: ClearanceOf, diagonal: float, circ: Circles, clearance:
 
 def _ask(clearance_of: ClearanceOf, idx: IntArray, pts: FloatArray, known: FloatArray, inside: BoolArray,
          limit: FloatArray) -> None:
-    """The clearance of samples ``idx``, asked: into ``known``, and ``inside`` where below the limit."""
+    """The clearance of samples ``idx``, asked (capped at their limit): into ``known``, and
+    ``inside`` where below the limit."""
     if idx.size:
-        known[idx] = clearance_of(pts[idx])
+        known[idx] = clearance_of(pts[idx], limit[idx])
         inside[idx] = known[idx] < limit[idx]
 
 

@@ -308,7 +308,7 @@ def prepare(scenario: Scenario) -> PreparedWorld:
 
 #: :meth:`CollisionChecker.blocked_cells` decides blocks of this many cells a side at once where it
 #: can, then the rest at the next, down to single cells
-BLOCKED_LEVELS = (16, 4, 1)
+BLOCKED_LEVELS = (16, 4, 2, 1)
 
 
 def _polygon_edges(polygons: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -433,6 +433,15 @@ class CollisionChecker:
         out: FloatArray = queries.clearance_of_points(_as_points(points), self._world)
         return out
 
+    def clearance_below(self, points: FloatArray, caps: FloatArray | float) -> FloatArray:
+        """``min(clearance, cap)`` of each point, shape (N,): exact where the clearance is below
+        the point's cap (``caps``, shape (N,) or one for all), cheaper than
+        :meth:`clearance_of_points` (the search for the nearest obstacle stops at the cap)."""
+        pts = _as_points(points)
+        cap = np.ascontiguousarray(np.broadcast_to(np.asarray(caps, dtype=float), (pts.shape[0],)))
+        out: FloatArray = queries.clearance_below(pts, cap, self._world)
+        return out
+
     def clearance_of_segments(self, a: FloatArray, b: FloatArray) -> FloatArray:
         """Smallest clearance over every point of each segment, exact, shape (N,)."""
         out: FloatArray = queries.clearance_of_segments(_as_points(a), _as_points(b), self._world)
@@ -549,7 +558,7 @@ class CollisionChecker:
         # the samples do too (distances are 1-Lipschitz). Ragged map walls lose most corners.
         # (Asked only of the circles the probe kept.)
         rest = ~covered
-        covered[rest] = buried(real.clearance_of_points, real.diagonal, _take(circ, rest), self.clearance)
+        covered[rest] = buried(real.clearance_below, real.diagonal, _take(circ, rest), self.clearance)
         return covered
 
     def _reused_flags(self, raw: Circles, owner_ids: IntArray, covered: BoolArray) -> BoolArray:
@@ -617,7 +626,9 @@ class CollisionChecker:
             # the block's centre and how far its cells' centres lie from it
             centres = np.asarray(origin) + side * (todo + 0.5 * b)
             reach = 0.5 * (b - 1) * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
-            depth = r - real.clearance_of_points(centres)
+            # (a centre's clearance above ``cap`` leaves its block shallow whatever it is: not sought)
+            cap = max(r + reach - half, reach) * (1.0 + 1e-9) + 1e-12 * self.diagonal
+            depth = r - real.clearance_below(centres, cap)
             deep = depth - reach > half
             shallow = (depth + reach < half) & (depth + reach < r)
             if deep.any():
