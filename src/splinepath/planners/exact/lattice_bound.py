@@ -275,8 +275,10 @@ KEPT_GOALS = 4
 #: a goal's Dijkstra for a query from a start stops this many times the start's key out, at first
 #: (the optimum is most often within 1.05 times it on the warehouse map); the search goes on
 #: (:func:`widened_bound`) by :data:`BOUND_GROW` at a time while the search's frontier nears its
-#: horizon (a search's states beyond the reach, whose bound is capped there, cost more than it)
-BOUND_REACH, BOUND_GROW = 1.05, 1.2
+#: horizon (a search's states beyond the reach, whose bound is capped there, cost more than it).
+#: 1.03 rather than 1.05: front-end CPU, 3 rounds A/B at load 3.5-4, warehouse median 96 -> 90 ms
+#: (25 queries; sums equal), 100by100_20 sum -2.5 % (30 queries); 1.01 slowed the warehouse
+BOUND_REACH, BOUND_GROW = 1.03, 1.2
 #: ... once the frontier is this close to the horizon, relatively (the shells' candidates ahead of
 #: it were ranked with the bound as it was)
 BOUND_EARLY = 0.01
