@@ -308,7 +308,7 @@ def prepare(scenario: Scenario) -> PreparedWorld:
 
 #: :meth:`CollisionChecker.blocked_cells` decides blocks of this many cells a side at once where it
 #: can, then the rest at the next, down to single cells
-BLOCKED_LEVELS = (16, 4, 2, 1)
+BLOCKED_LEVELS = (16, 4, 1)
 
 
 def _polygon_edges(polygons: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
