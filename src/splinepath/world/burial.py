@@ -2,8 +2,9 @@
 
 A circle's sector is sampled every :data:`BURIED_STEP`; the circle is buried when every sample
 lies closer than the clearance to the real obstacles or the border, by half the samples'
-spacing (clearance is 1-Lipschitz, so the points between the samples are inside too). Most
-circles of a map are (ragged walls lose most corners), so most samples would be asked for.
+spacing (clearance is 1-Lipschitz, so the points between the samples are inside too). On a map
+many circles have their middle sample inside (ragged walls lose most corners), and every sample
+of those was asked for.
 
 They are not all asked: the clearance is 1-Lipschitz, so a sample whose clearance ``c`` is known
 proves each sample ``d`` away inside whenever ``c + d`` is below that one's limit (with a margin
@@ -11,8 +12,8 @@ far above rounding). Each circle's middle sample is asked first (a circle with o
 not buried: most circles that are not, end there); then every :data:`ANCHOR_STRIDE`-th sample and
 the last; only the samples no asked one proves inside are asked then. The answer is the one
 every sample asked would give (a sample proven inside is, to far beyond the rounding of its own
-clearance), at a fraction of the queries: on the warehouse map, the first query on a new
-clearance asked 330 000 points, now about a third as many.
+clearance), at a fraction of the queries: on the warehouse map at 0.2 m, 124 000 points asked
+rather than 358 000.
 """
 
 from __future__ import annotations
