@@ -98,3 +98,23 @@ def test_a_car_needs_what_its_motion_needs() -> None:
         sp.plan(w.scenario, footprint=w.footprint, reverse=False)
     with pytest.raises(SettingsError, match="does not turn in place"):
         car_plan(w, turn_in_place="anywhere")
+
+
+def test_a_steering_rate_limit_is_kept_and_certified_or_reported_not_met() -> None:
+    w = sideways()
+    res = car_plan(w, max_curvature_rate=0.5)
+    c = res.curvature
+    assert res.certified and c is not None and c.met and c.rate_status is not None and c.rate_status.value == "met"
+    assert c.max_curvature_rate <= 0.5 + 1e-9
+    data = result_to_dict(res)
+    assert data["curvature"]["rate_limit"] == 0.5 and data["curvature"]["rate_status"] == "met"
+    report = check_result(w.scenario.to_dict(), data)
+    assert report.ok, report.problems
+    assert report.drives.max_curvature_rate <= 0.5 * (1 + 1e-6)
+    free = car_plan(w)  # without the limit the curve steers faster
+    assert free.curvature is not None and free.curvature.max_curvature_rate > 0.5
+    tight = car_plan(w, max_curvature_rate=0.1)  # too tight for these stretches: said so, not passed off
+    assert not tight.certified and tight.status.value == "curvature_bound_not_achieved"
+    bad = check_result(w.scenario.to_dict(), {**data, "request": {**data["request"], "robot": {
+        **data["request"]["robot"], "max_curvature_rate": 0.4}}})
+    assert not bad.ok and any("steers faster" in p for p in bad.problems)

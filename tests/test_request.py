@@ -27,13 +27,14 @@ VALUES: dict[str, Any] = {
     "end_speed": 0.1, "padding": 0.01, "clearance_shape": "square", "start_yaw": 0.3, "goal_yaw": -0.2, "mass": 2.0,
     "rolling_resistance": 0.02, "efficiency": 0.7, "regeneration": True,
     "footprint": [[0.05, 0.03], [-0.05, 0.03], [-0.05, -0.03], [0.05, -0.03]],
-    "model": "car", "reverse": False, "reverse_penalty": 2.0, "cusp_penalty": 0.5,
+    "model": "car", "reverse": False, "reverse_penalty": 2.0, "cusp_penalty": 0.5, "max_curvature_rate": 1000.0,
 }
 #: a car: what its plan needs (a turn radius, a footprint, both yaws)
-CAR = {"min_turn_radius": 0.2, "footprint": VALUES["footprint"], "start_yaw": 0.0, "goal_yaw": 0.0}
+CAR = {"min_turn_radius": 0.3, "footprint": VALUES["footprint"], "start_yaw": 0.0, "goal_yaw": 0.0}
 NEEDS: dict[str, dict[str, Any]] = {"wheel_v_max": {"track_width": 0.2}, "wheel_a_max": {"track_width": 0.2},
                                     "model": CAR, **{k: {**CAR, "model": "car"} for k in ("reverse", "reverse_penalty",
-                                                                                          "cusp_penalty")}}
+                                                                                          "cusp_penalty",
+                                                                                          "max_curvature_rate")}}
 
 
 def test_every_robot_field_has_a_value_here() -> None:

@@ -328,6 +328,9 @@ def result_to_dict(result: PlanResult, *, rate: float = 50.0) -> dict[str, Any]:
             "min_turn_radius": cc.min_turn_radius,
             "max_curvature": cc.max_curvature,
             "max_curvature_rate": _finite(cc.max_curvature_rate),
+            **({} if cc.rate_limit is None else {
+                "rate_limit": cc.rate_limit, "rate_status": None if cc.rate_status is None else cc.rate_status.value,
+                "rate_witness": None if cc.rate_witness is None else dict(zip(("s", "x", "y"), cc.rate_witness))}),
             "witness": None if cc.witness is None else dict(zip(("s", "x", "y"), cc.witness)),
             "n_intervals": cc.n_intervals,
         }

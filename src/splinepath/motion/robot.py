@@ -68,6 +68,8 @@ ROBOT_FIELDS: dict[str, RobotField] = {
     "reverse": RobotField("", "bool", "robot", "a car may reverse (default true: Reeds-Shepp; false: Dubins)"),
     "reverse_penalty": RobotField("", "> 0", "robot", "a car's cost factor on the length driven in reverse (default 1)"),
     "cusp_penalty": RobotField("m", ">= 0", "robot", "a car's cost of each change of direction, metres (default 0)"),
+    "max_curvature_rate": RobotField("1/m^2", "> 0", "robot",
+                                     "a car's steering rate limit, |dkappa/ds| <= it proven on every stretch"),
     "track_width": RobotField("m", "> 0", "drive", "distance between the wheels of a differential drive"),
     "wheel_v_max": RobotField("m/s", "> 0", "drive", "wheel speed limit (needs track_width)"),
     "wheel_a_max": RobotField("m/s^2", "> 0", "drive", "wheel acceleration limit (needs track_width; TOPP-RA)"),
@@ -222,6 +224,10 @@ class RobotModel:
         A car's cost factor on the length it drives in reverse (default 1).
     cusp_penalty : float, m, optional
         A car's cost of each change of direction (default 0).
+    max_curvature_rate : float, 1/m^2, optional
+        A car's steering rate limit: ``|d kappa / ds|`` at most this on every
+        stretch, proven (the curvature may jump at a cusp, where the car
+        stands still).
     track_width : float, m, optional
         Distance between the wheels of a differential drive; the wheel speeds
         are ``v -+ omega * track_width / 2``.
@@ -257,6 +263,7 @@ class RobotModel:
     reverse: bool | None = None
     reverse_penalty: float | None = None
     cusp_penalty: float | None = None
+    max_curvature_rate: float | None = None
     track_width: float | None = None
     wheel_v_max: float | None = None
     wheel_a_max: float | None = None
@@ -299,7 +306,8 @@ class RobotModel:
     def _check_car(self) -> None:
         """A car has what its motion needs; a car's fields only on a car."""
         if not self.is_car:
-            given = [n for n in ("reverse", "reverse_penalty", "cusp_penalty") if getattr(self, n) is not None]
+            given = [n for n in ("reverse", "reverse_penalty", "cusp_penalty", "max_curvature_rate")
+                     if getattr(self, n) is not None]
             if given:
                 raise MotionError(f"robot {', '.join(given)}: a car's (model: car); this robot is a differential drive")
             return

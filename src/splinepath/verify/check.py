@@ -568,7 +568,8 @@ def check_result(
         from .check_motion import check_drives
 
         drives = check_drives(curves, min_turn_radius=robot.get("min_turn_radius") or None, car=car,
-                              start_yaw=robot.get("start_yaw"), goal_yaw=robot.get("goal_yaw"))
+                              start_yaw=robot.get("start_yaw"), goal_yaw=robot.get("goal_yaw"),
+                              max_curvature_rate=robot.get("max_curvature_rate"))
         problems.extend(drives.problems)
     if footprint is None:  # a footprint plan's own footprint and headings, from its request
         if robot.get("footprint") is not None:

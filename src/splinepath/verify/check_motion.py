@@ -3,7 +3,8 @@
 ``splinepath check`` rebuilds each drive of a result (scipy's ``CubicSpline``, :func:`.check._curves`)
 and, for a robot with a turn radius or a car, checks here:
 
-* **curvature**: ``|kappa| <= 1 / min_turn_radius`` at dense samples of every drive (at least
+* **curvature** (and with ``max_curvature_rate`` the steering rate ``|d kappa / ds|``):
+  ``|kappa| <= 1 / min_turn_radius`` at dense samples of every drive (at least
   :data:`SAMPLES` a drive and one every millimetre of parameter; a check, not a proof: the proof is the plan's
   :func:`~splinepath.verify.curvature.certify_curvature`);
 * **a car's headings**: a car cannot turn in place, so where two drives meet (a cusp when the
@@ -40,6 +41,7 @@ class DrivesCheck:
     min_turn_radius: float | None
     directions: tuple[int, ...]
     cusps: tuple[int, ...]
+    max_curvature_rate: float = 0.0
 
 
 def _heading(spline: Any, t: float, direction: int) -> float:
@@ -52,10 +54,12 @@ def _gap(a: float, b: float) -> float:
 
 
 def check_drives(curves: Sequence[tuple[Any, FloatArray, int]], *, min_turn_radius: float | None, car: bool,
-                 start_yaw: float | None, goal_yaw: float | None) -> DrivesCheck:
-    """Check the drives ``curves`` (each ``(spline, knot parameters, direction)``) as the module says."""
+                 start_yaw: float | None, goal_yaw: float | None,
+                 max_curvature_rate: float | None = None) -> DrivesCheck:
+    """Check the drives ``curves`` (each ``(spline, knot parameters, direction)``) as the module says
+    (and, with ``max_curvature_rate``, ``|d kappa / ds|`` at the same samples)."""
     problems: list[str] = []
-    peak = 0.0
+    peak = peak_rate = 0.0
     for i, (spline, params, _) in enumerate(curves):
         n = max(SAMPLES, int(math.ceil((params[-1] - params[0]) / 1e-3)))
         t = np.linspace(params[0], params[-1], n)
@@ -63,6 +67,18 @@ def check_drives(curves: Sequence[tuple[Any, FloatArray, int]], *, min_turn_radi
         kappa = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.maximum(np.hypot(*d1.T) ** 3, 1e-300)
         k = int(np.argmax(kappa))
         peak = max(peak, float(kappa[k]))
+        if max_curvature_rate:
+            d3 = spline(t, 3)
+            speed2 = np.maximum(d1[:, 0] ** 2 + d1[:, 1] ** 2, 1e-300)
+            signed = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+            rate = np.abs((d1[:, 0] * d3[:, 1] - d1[:, 1] * d3[:, 0]) * speed2
+                          - 3.0 * signed * (d1[:, 0] * d2[:, 0] + d1[:, 1] * d2[:, 1])) / speed2**3
+            j = int(np.argmax(rate))
+            peak_rate = max(peak_rate, float(rate[j]))
+            if rate[j] > (1.0 + 1e-6) * max_curvature_rate:
+                x, y = spline(t[j])
+                problems.append(f"drive {i} steers faster than the rate limit {max_curvature_rate:g} 1/m^2 near "
+                                f"({x:.6g}, {y:.6g}) (|dkappa/ds| {rate[j]:.4g})")
         if min_turn_radius and kappa[k] > (1.0 + 1e-6) / min_turn_radius:
             x, y = spline(t[k])
             problems.append(f"drive {i} turns tighter than the turn radius {min_turn_radius:g} m near ({x:.6g}, {y:.6g}) "
@@ -82,4 +98,4 @@ def check_drives(curves: Sequence[tuple[Any, FloatArray, int]], *, min_turn_radi
                                     ("goal", goal_yaw, _heading(last, p1[-1], d1_))):
             if yaw is not None and _gap(float(yaw), heading) > HEADING_TOL:
                 problems.append(f"the car's heading at the {label} is {heading:.6g} rad, not its {label}_yaw {float(yaw):.6g}")
-    return DrivesCheck(tuple(problems), peak, min_turn_radius, dirs, cusps)
+    return DrivesCheck(tuple(problems), peak, min_turn_radius, dirs, cusps, peak_rate)

@@ -55,7 +55,12 @@ class CurvatureCertificate:
     n_intervals : int
     max_curvature_rate : float, 1/metres^2
         The largest ``|d kappa / ds|`` over dense samples (:func:`max_curvature_rate`): how fast
-        the steering must turn per metre driven (reported, not bounded).
+        the steering must turn per metre driven (a figure read off samples).
+    rate_limit : float, 1/metres^2, optional
+        A steering rate limit asked for, ``|d kappa / ds| <= rate_limit``
+        (:func:`certify_curvature_rate`); None when none was.
+    rate_status : CurvatureStatus, optional
+        Its certificate's word (None without a limit); ``rate_witness`` a point past it.
     """
 
     status: CurvatureStatus
@@ -64,10 +69,14 @@ class CurvatureCertificate:
     witness: tuple[float, float, float] | None
     n_intervals: int
     max_curvature_rate: float = math.nan
+    rate_limit: float | None = None
+    rate_status: CurvatureStatus | None = None
+    rate_witness: tuple[float, float, float] | None = None
 
     @property
     def met(self) -> bool:
-        return self.status is CurvatureStatus.MET
+        """The turn radius, and the rate limit when one was asked for, proven on the whole curve."""
+        return self.status is CurvatureStatus.MET and self.rate_status in (None, CurvatureStatus.MET)
 
 
 DEGREE = 12
@@ -188,3 +197,79 @@ def certify_curvature(
     if witness is not None:
         kmax = max(kmax, float(abs(spline.curvature(np.array([witness[0]]))[0])))
     return CurvatureCertificate(status, rho, kmax, witness, n_seen, max_curvature_rate(spline))
+
+
+def _nonnegative(bern: FloatArray, tol: float, max_depth: int, budget: int) -> tuple[str, float, int]:
+    """Is the polynomial of Bernstein coefficients ``bern`` (on [0, 1]) >= 0 there? ``("yes" | "no" |
+    "open", where, intervals)``: no with a point (its parameter in [0, 1]) where it is below
+    ``-tol``; open when halving ``max_depth`` times or ``budget`` intervals did not decide."""
+    stack = [(bern, 0.0, 1.0, 0)]
+    n = 0
+    verdict = "yes"
+    while stack:
+        b, a, c, depth = stack.pop()
+        n += 1
+        if (b >= tol).all():
+            continue
+        if min(b[0], b[-1]) < -tol:
+            return "no", (a if b[0] <= b[-1] else c), n
+        if depth >= max_depth or n >= budget:
+            verdict = "open"
+            continue
+        mid = 0.5 * (a + c)
+        stack.extend([(_L @ b, a, mid, depth + 1), (_R @ b, mid, c, depth + 1)])
+    return verdict, math.nan, n
+
+
+def certify_curvature_rate(spline: Any, rate_limit: float, *, max_depth: int = 30,
+                           max_intervals: int = 50_000) -> tuple[CurvatureStatus, tuple[float, float, float] | None, int]:
+    """Decide whether ``|d kappa / ds| <= rate_limit`` (1/m^2) on the whole curve.
+
+    On a cubic piece ``d kappa / ds = N / S^3`` with ``S = |c'|^2``, ``C = c' x c''`` and
+    ``N = (c' x c''') S - 3 C (c' . c'')`` (degree 6), so the bound is the two polynomial
+    inequalities ``sigma S^3 - N >= 0`` and ``sigma S^3 + N >= 0`` (degree 12), decided as
+    :func:`certify_curvature` decides its one: Bernstein coefficients above 1e-12 of the terms'
+    size, halving where undecided, a witness where one is negative at a point.
+
+    Returns
+    -------
+    (status, witness (s, x, y) or None, intervals examined)
+    """
+    sigma = float(rate_limit)
+    if not (math.isfinite(sigma) and sigma > 0):
+        raise ValueError(f"rate_limit must be a finite number > 0, got {rate_limit!r}")
+    t = np.asarray(spline.breakpoints, dtype=float)
+    coef = np.asarray(spline.coefficients, dtype=float)
+    n_seen = 0
+    status = CurvatureStatus.MET
+    for i in range(t.size - 1):
+        h = float(t[i + 1] - t[i])
+        d1: list[Any] = [P.polyder(coef[::-1, i, d]) for d in (0, 1)]
+        d2: list[Any] = [P.polyder(f) for f in d1]
+        d3: list[Any] = [P.polyder(f) for f in d2]
+        speed2: Any = P.polyadd(P.polymul(d1[0], d1[0]), P.polymul(d1[1], d1[1]))
+        cross = P.polysub(P.polymul(d1[0], d2[1]), P.polymul(d1[1], d2[0]))
+        turn = P.polysub(P.polymul(d1[0], d3[1]), P.polymul(d1[1], d3[0]))
+        dot = P.polyadd(P.polymul(d1[0], d2[0]), P.polymul(d1[1], d2[1]))
+        num = P.polysub(P.polymul(turn, speed2), 3.0 * P.polymul(cross, dot))
+        cube = sigma * P.polymul(P.polymul(speed2, speed2), speed2)
+
+        def in_t(poly: NDArray[np.floating[Any]]) -> FloatArray:  # coefficients in t = u / h, DEGREE + 1 of them
+            out = np.zeros(DEGREE + 1)
+            k = min(poly.size, DEGREE + 1)
+            out[:k] = poly[:k] * h ** np.arange(k)
+            return out
+
+        size = max(float(np.max(np.abs(in_t(cube)))), float(np.max(np.abs(in_t(num)))))
+        tol = 1e-12 * max(size, 1e-300)
+        for sign in (1.0, -1.0):
+            verdict, where, n = _nonnegative(_M @ (in_t(cube) - sign * in_t(num)), tol, max_depth,
+                                             max(1, max_intervals - n_seen))
+            n_seen += n
+            if verdict == "no":
+                u = float(t[i] + where * h)
+                p = spline(np.array([u]))[0]
+                return CurvatureStatus.VIOLATED, (u, float(p[0]), float(p[1])), n_seen
+            if verdict == "open":
+                status = CurvatureStatus.UNDECIDED
+    return status, None, n_seen

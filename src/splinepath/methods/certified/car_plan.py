@@ -127,6 +127,7 @@ def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float) -> tuple[
     and the fit's totals: seconds fitting, seconds certifying, rounds, objective evaluations."""
     from .footprint_fit import fit_footprint
 
+    rate = p.robot.max_curvature_rate
     curves: list[PathSpline] = []
     certs: list[FootprintCertificate] = []
     turning: list[Any] = []
@@ -143,7 +144,7 @@ def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float) -> tuple[
         seed = PathSpline(pts[idx], start_tangent=heading_tangent(a), end_tangent=heading_tangent(b))
         if p.settings.footprint_fit:
             fit = fit_footprint(seed, p.checker, body, start_yaw=a, goal_yaw=b, snap=math.pi, min_turn_radius=radius,
-                                mu_schedule=FIT_MU, turn_margin=FIT_TURN_MARGIN,
+                                mu_schedule=FIT_MU, turn_margin=FIT_TURN_MARGIN, max_curvature_rate=rate,
                                 spacing=min(KNOT_SPACING * radius, max(fp.inscribed_radius, 0.15)))
             curve, cert = fit.curve, fit.certificate
             t_fit, t_cert, rounds, nfev = t_fit + fit.fit_s, t_cert + fit.certify_s, rounds + fit.rounds, nfev + fit.nfev
@@ -153,5 +154,20 @@ def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float) -> tuple[
             t_cert += time.perf_counter() - t0
         curves.append(curve)
         certs.append(cert)
-        turning.append(certify_curvature(curve, radius))
+        turning.append(_steering(curve, radius, rate))
     return curves, certs, turning, (t_fit, t_cert, rounds, nfev)
+
+
+def _steering(curve: PathSpline, radius: float, rate: float | None) -> Any:
+    """The curvature certificate of a stretch: ``1 / radius``, and the steering rate limit ``rate``
+    (1/m^2) when one is asked for (:func:`~splinepath.verify.curvature.certify_curvature_rate`)."""
+    import dataclasses
+
+    from ...verify.curvature import certify_curvature_rate
+
+    cert = certify_curvature(curve, radius)
+    if rate is None:
+        return cert
+    status, witness, n = certify_curvature_rate(curve, rate)
+    return dataclasses.replace(cert, rate_limit=float(rate), rate_status=status, rate_witness=witness,
+                               n_intervals=cert.n_intervals + n)

@@ -55,7 +55,7 @@ import numpy as np
 from ...curves.cubic import SampleBasis, heading_tangent
 from ...curves.spline import PathSpline, chord_parameters
 from ...errors import SettingsError
-from ...verify.curvature import certify_curvature
+from ...verify.curvature import CurvatureStatus, certify_curvature, certify_curvature_rate
 from ...verify.footprint import FootprintCertificate, certify_footprint, curve_heading
 from ...world.collision import CollisionChecker
 from ...motion.footprint import Footprint
@@ -161,7 +161,8 @@ class _FootprintObjective:
 
     def __init__(self, knots: FloatArray, t: FloatArray, checker: CollisionChecker, fp: Footprint, *,
                  samples: FloatArray, tangents: FloatArray, clamped: tuple[bool, bool], outline: FloatArray,
-                 corners: FloatArray, corner_tree: Any, target: float, mu: float, radius: float = 0.0) -> None:
+                 corners: FloatArray, corner_tree: Any, target: float, mu: float, radius: float = 0.0,
+                 rate: float = 0.0) -> None:
         self.start, self.goal = knots[0], knots[-1]
         self.n = samples.size
         self.n_knots = knots.shape[0]
@@ -181,6 +182,8 @@ class _FootprintObjective:
         self.target = target
         self.mu = mu
         self.radius = radius  # curvature above 1 / radius is penalized (0: none)
+        self.rate = rate  # |d kappa / ds| above it is penalized (0: none)
+        self.u = samples
         self.nfev = 0
 
     def knots(self, z: FloatArray) -> FloatArray:
@@ -209,6 +212,8 @@ class _FootprintObjective:
         sd = self.basis @ np.vstack([self.knots(z), self.tangents])
         pos, d1, d2 = sd[:n], sd[n:2 * n], sd[2 * n:]
         f, g0, g1, g2 = length_terms(pos, d1, d2, self.mu, self.radius, True)
+        if self.rate > 0.0:
+            f += _add_rate_penalty(d1, d2, self.u, self.rate, self.mu, g1, g2)
         theta = np.arctan2(d1[:, 1], d1[:, 0])
         c, s = np.cos(theta), np.sin(theta)
         g_theta = np.zeros(n)
@@ -255,6 +260,42 @@ class _FootprintObjective:
         return float(f), gk[1:-1].ravel()
 
 
+def _add_rate_penalty(d1: FloatArray, d2: FloatArray, u: FloatArray, rate: float, mu: float, g1: FloatArray,
+                      g2: FloatArray) -> float:
+    """``mu sum max(0, (|dkappa/ds| / rate - 1) / sqrt(rate))^2`` over the samples (the third derivative
+    c3 from consecutive second derivatives: c2 is linear on a piece), its gradient added to ``g1``, ``g2``.
+
+    ``dkappa/ds = N / S^3`` with ``S = |c1|^2``, ``C = c1 x c2``, ``D = c1 x c3``, ``E = c1 . c2``,
+    ``N = D S - 3 C E`` (c1, c2, c3 the curve's derivatives in its parameter)."""
+    du = np.maximum(np.diff(u), 1e-300)
+    x1, y1, x2, y2 = d1[:-1, 0], d1[:-1, 1], d2[:-1, 0], d2[:-1, 1]
+    x3, y3 = (d2[1:, 0] - x2) / du, (d2[1:, 1] - y2) / du
+    S = np.maximum(x1 * x1 + y1 * y1, 1e-300)
+    C, D, E = x1 * y2 - y1 * x2, x1 * y3 - y1 * x3, x1 * x2 + y1 * y2
+    N = D * S - 3.0 * C * E
+    r = N / S**3
+    scale = 1.0 / math.sqrt(rate)
+    v = (np.abs(r) / rate - 1.0) * scale
+    on = v > 0.0
+    if not on.any():
+        return 0.0
+    v = np.where(on, v, 0.0)
+    dr = 2.0 * mu * v * np.sign(r) * scale / rate  # d f / d r
+    inv3, nS4 = 1.0 / S**3, 3.0 * N / S**4
+    dr_x1 = dr * ((y3 * S + 2.0 * x1 * D - 3.0 * (y2 * E + C * x2)) * inv3 - nS4 * 2.0 * x1)
+    dr_y1 = dr * ((-x3 * S + 2.0 * y1 * D - 3.0 * (-x2 * E + C * y2)) * inv3 - nS4 * 2.0 * y1)
+    dr_x2 = dr * (-3.0 * (-y1 * E + C * x1)) * inv3
+    dr_y2 = dr * (-3.0 * (x1 * E + C * y1)) * inv3
+    dr_x3, dr_y3 = dr * (-y1 * S) * inv3, dr * (x1 * S) * inv3
+    g1[:-1, 0] += dr_x1
+    g1[:-1, 1] += dr_y1
+    g2[:-1, 0] += dr_x2 - dr_x3 / du
+    g2[:-1, 1] += dr_y2 - dr_y3 / du
+    g2[1:, 0] += dr_x3 / du
+    g2[1:, 1] += dr_y3 / du
+    return float(mu * (v @ v))
+
+
 def _resampled_knots(seed: PathSpline, spacing: float) -> FloatArray:
     """Points of ``seed`` at equal arc-length steps of at most ``spacing``, ends exact."""
     total = seed.length()
@@ -294,6 +335,7 @@ def fit_footprint(
     tol: float | None = None,
     min_turn_radius: float | None = None,
     turn_margin: float = 0.03,
+    max_curvature_rate: float | None = None,
 ) -> FootprintFit:
     """Shorten ``seed`` for ``footprint`` (heading the tangent, turning in place from ``start_yaw``
     at the start and to ``goal_yaw`` at the goal), keeping the swept area off the obstacles; certified.
@@ -345,7 +387,11 @@ def fit_footprint(
         and segments overshoots the arcs' curvature by about a quarter where the curvature jumps,
         at any knot spacing: the fit is what brings it under the radius.)
     turn_margin : float
-        The curvature penalty's aim below ``1 / R``, a fraction.
+        The curvature penalty's aim below ``1 / R``, a fraction (the rate penalty's too).
+    max_curvature_rate : float, 1/metres^2, optional
+        A steering rate limit ``sigma``: the objective also penalizes ``|d kappa / ds|`` above
+        ``sigma (1 - turn_margin)`` at its samples, and a fitted curve is kept only when
+        :func:`~splinepath.verify.curvature.certify_curvature_rate` proves ``sigma`` on the whole of it.
 
     Returns
     -------
@@ -368,10 +414,17 @@ def fit_footprint(
             raise SettingsError(f"{name} must be a finite number {'>= 0' if zero_ok else '> 0'}, got {value!r}")
     if int(max_rounds) < 1:
         raise SettingsError(f"max_rounds must be at least 1, got {max_rounds!r}")
-    for name, value in (("min_turn_radius", min_turn_radius), ("turn_margin", turn_margin)):
+    for name, value in (("min_turn_radius", min_turn_radius), ("turn_margin", turn_margin),
+                        ("max_curvature_rate", max_curvature_rate)):
         if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
             raise SettingsError(f"{name} must be a finite number >= 0, got {value!r}")
     radius = float(min_turn_radius or 0.0)
+    rate = float(max_curvature_rate or 0.0)
+
+    def steers(curve: PathSpline) -> bool:
+        """The turn radius and the rate limit (those asked for) proven on ``curve``."""
+        return ((radius == 0.0 or certify_curvature(curve, radius).met)
+                and (rate == 0.0 or certify_curvature_rate(curve, rate)[0] is CurvatureStatus.MET))
     seed_length = float(seed.length())
     if not seed_length > 0.0:
         raise SettingsError("the seed has no length: there is nothing to fit")
@@ -409,7 +462,7 @@ def fit_footprint(
             return
         t0 = time.perf_counter()
         cert = certify_footprint(curve, checker, fp, start_yaw=start_yaw, goal_yaw=goal_yaw, tol=tol)
-        turns = radius == 0.0 or not cert.collision_free or certify_curvature(curve, radius).met
+        turns = not cert.collision_free or steers(curve)
         certify_s += time.perf_counter() - t0
         rounds += 1
         length = float(curve.length())
@@ -428,7 +481,8 @@ def fit_footprint(
                                           tangents=tangents, clamped=clamped, outline=outline, corners=corners,
                                           corner_tree=tree, target=checker.clearance + target_margin,
                                           mu=mu / checker.diagonal,
-                                          radius=radius * (1.0 + float(turn_margin)) if radius else 0.0)
+                                          radius=radius * (1.0 + float(turn_margin)) if radius else 0.0,
+                                          rate=rate * (1.0 - float(turn_margin)) if rate else 0.0)
                 res = minimize(obj, knots[1:-1].ravel(), jac=True, method="L-BFGS-B", bounds=bounds,
                                options={"maxiter": int(max_iter), "ftol": ftol, "gtol": gtol})
                 knots = obj.knots(res.x)
@@ -461,7 +515,7 @@ def fit_footprint(
     t0 = time.perf_counter()
     cert = certify_footprint(seed, checker, fp, start_yaw=start_yaw, goal_yaw=goal_yaw, tol=tol)
     certify_s += time.perf_counter() - t0
-    seed_turns = radius == 0.0 or not cert.collision_free or certify_curvature(seed, radius).met
+    seed_turns = not cert.collision_free or steers(seed)
     if best is not None and not (cert.collision_free and seed_turns):  # a fitted curve, longer but certified
         curve, c_best, length, m = best
         return FootprintFit(curve, c_best, FitOutcome.FITTED, seed_length, length, m, rounds, nfev, fit_s,

@@ -286,10 +286,17 @@ def _joined_curvature(certs: list[Any], offsets: FloatArray) -> Any:
 
     from ...verify.curvature import CurvatureStatus
 
+    def word(statuses: list[Any]) -> Any:
+        return next((s for s in (CurvatureStatus.VIOLATED, CurvatureStatus.UNDECIDED) if s in statuses),
+                    CurvatureStatus.MET)
+
+    def moved(w: Any, i: int) -> Any:
+        return None if w is None else (float(offsets[i]) + w[0], w[1], w[2])
+
     worst = max(range(len(certs)), key=lambda i: (not certs[i].met, certs[i].max_curvature))
-    statuses = [c.status for c in certs]
-    status = next((s for s in (CurvatureStatus.VIOLATED, CurvatureStatus.UNDECIDED) if s in statuses), CurvatureStatus.MET)
-    w = certs[worst].witness
-    return dc.replace(certs[worst], status=status, n_intervals=sum(c.n_intervals for c in certs),
-                      witness=None if w is None else (float(offsets[worst]) + w[0], w[1], w[2]),
-                      max_curvature_rate=max(c.max_curvature_rate for c in certs))
+    rates = [i for i, c in enumerate(certs) if c.rate_witness is not None]
+    rate_status = None if certs[0].rate_limit is None else word([c.rate_status for c in certs])
+    return dc.replace(certs[worst], status=word([c.status for c in certs]), n_intervals=sum(c.n_intervals for c in certs),
+                      witness=moved(certs[worst].witness, worst),
+                      max_curvature_rate=max(c.max_curvature_rate for c in certs), rate_status=rate_status,
+                      rate_witness=moved(certs[rates[0]].rate_witness, rates[0]) if rates else None)
