@@ -32,7 +32,9 @@ For each plan that says certified, every check is made from the result's JSON al
    ``start_yaw`` / ``goal_yaw``; the start and goal positions;
 5. the JSON's own bookkeeping: the top-level ``knot_params`` equal the drives' with the durations
    before them added (each join once), ``cusps`` the arc lengths where the direction changes,
-   ``directions`` one per pose, and every pose's heading the robot's heading at its position.
+   ``directions`` one per pose, and every pose's heading the robot's heading at its position;
+6. with ``--check``, ``splinepath check``'s own verdict (:func:`splinepath.verify.check.check_result`)
+   on the same JSON, which must be ok too.
 
 Reported: the outcomes (certified, certified but colliding, certified but over the curvature,
 other problems, no path proven / at resolution / budget, not certified), the length over the
@@ -311,7 +313,22 @@ def _bookkeeping(out: dict[str, Any], drives: list[dict[str, Any]], fp: np.ndarr
 
 
 # -- one world -------------------------------------------------------------------------------------------
-def run_world(seed: int, index: int, budget: int) -> dict[str, Any]:
+def scenario_mapping(sc: Any) -> dict[str, Any]:
+    """The scenario as ``splinepath check`` reads it (a scenario file's mapping)."""
+    import splinepath as sp
+
+    def one(o: Any) -> dict[str, Any]:
+        if isinstance(o, sp.Circle):
+            return {"type": "circle", "center": list(o.center), "radius": o.radius}
+        if isinstance(o, sp.Rectangle):
+            return {"type": "rectangle", "bounds": list(o.bounds)}
+        return {"type": "polygon", "vertices": [list(v) for v in o.vertices]}
+
+    return {"domain": list(sc.domain), "start": list(sc.start), "goal": list(sc.goal),
+            "obstacles": [one(o) for o in sc.obstacles]}
+
+
+def run_world(seed: int, index: int, budget: int, check: bool = False) -> dict[str, Any]:
     import splinepath as sp
     from splinepath.errors import GoalInCollision, NoPathExists, NoPathFound, StartInCollision
     from splinepath.planners.se2.reeds_shepp import dubins_lengths, reeds_shepp_lengths
@@ -340,6 +357,13 @@ def run_world(seed: int, index: int, budget: int) -> dict[str, Any]:
             t1 = time.perf_counter()
             row.update(judge(out, world))
             row["judge_s"] = time.perf_counter() - t1
+            if check:
+                import json
+
+                from splinepath.verify.check import check_result
+
+                rep = check_result(scenario_mapping(sc), json.loads(json.dumps(out)))
+                row["check_ok"], row["check_problems"] = bool(rep.ok), list(rep.problems)
             row["length"] = float(res.metrics.length)
             row["drives"] = len(out["stretches"])
             row["cusps"] = len(out.get("cusps", []))
@@ -360,9 +384,13 @@ def summarize(rows: list[dict[str, Any]]) -> str:
     other = [(r["index"], r["problems"]) for r in done if r["other"]]
     lines.append(f"\ncertified {len(done)}/{len(rows)}: certified but colliding {len(bad)} {bad or ''}; certified but "
                  f"over 1/R {len(curv)} {curv or ''}; other problems {len(other)} {other or ''}")
+    checked = [r for r in done if "check_ok" in r]
+    if checked:
+        refused = [(r["index"], r["check_problems"]) for r in checked if not r["check_ok"]]
+        lines.append(f"splinepath check on the same JSON: ok {len(checked) - len(refused)}/{len(checked)} {refused or ''}")
     if done:
         ratio = [r["length"] / r["bound"] for r in done if r["bound"] > 0]
-        lines.append(f"length / free-space {'Reeds-Shepp|Dubins'} bound: median {statistics.median(ratio):.4f}, "
+        lines.append(f"length / the free-space bound (Reeds-Shepp; Dubins when forward only): median {statistics.median(ratio):.4f}, "
                      f"max {max(ratio):.4f}; max |kappa| R: {max(r['max_curvature'] * (4.0 if r['robot'] == 'car' else 0.8) for r in done):.6f}; "
                      f"motions with cusps {sum(1 for r in done if r['cusps'])} (most {max(r['cusps'] for r in done)}); "
                      f"oracle poses median {statistics.median(r['oracle_poses'] for r in done):.0f}")
@@ -381,13 +409,14 @@ def main() -> None:
     ap.add_argument("--worlds", type=int, default=100)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--budget", type=int, default=3000, help="pose_budget: the search's expanded poses at most")
+    ap.add_argument("--check", action="store_true", help="also run splinepath check on every certified plan's JSON")
     ap.add_argument("--verbose", action="store_true")
     args = ap.parse_args()
     print(f"# {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; seed {args.seed}, "
           f"{args.worlds} worlds, pose_budget {args.budget}", flush=True)
     rows = []
     for k in range(args.worlds):
-        rows.append(run_world(args.seed, k, args.budget))
+        rows.append(run_world(args.seed, k, args.budget, args.check))
         if args.verbose:
             r = rows[-1]
             print(k, r["robot"], r["family"], r["reverse"], r["outcome"], f"{r['time_s']:.2f}s",

@@ -35,7 +35,7 @@ def fuzz() -> ModuleType:
 
 @pytest.fixture(scope="module")
 def rows(fuzz: ModuleType) -> list[dict[str, Any]]:
-    return [fuzz.run_world(0, k, 3000) for k in WORLDS]
+    return [fuzz.run_world(0, k, 3000, check=True) for k in WORLDS]
 
 
 def test_the_same_seed_gives_the_same_worlds(fuzz: ModuleType) -> None:
@@ -50,6 +50,7 @@ def test_no_certified_car_plan_collides_or_turns_tighter_than_r(rows: list[dict[
     assert any(r["cusps"] for r in rows)  # the joins are exercised
     for r in rows:
         assert not r["colliding"] and not r["over_curvature"] and not r["other"], (r["index"], r["problems"])
+        assert r["check_ok"], (r["index"], r["check_problems"])  # splinepath check agrees
         assert r["length"] >= r["bound"] * (1 - 1e-9)  # no car path beats the free-space Reeds-Shepp/Dubins bound
 
 
