@@ -290,25 +290,37 @@ def _bookkeeping(out: dict[str, Any], drives: list[dict[str, Any]], fp: np.ndarr
     if dirs.shape != (len(poses),):
         bad.append(f"{dirs.size} directions for {len(poses)} poses")
     else:
-        # each pose's heading against the rebuilt drive of its direction at the nearest point (poses sit on the curve)
-        for drive in drives:
+        # each pose's heading against the rebuilt drive it belongs to, at its nearest point (poses sit on the
+        # curve): the poses in runs of one direction, a run per drive when every join is a cusp, else each
+        # pose against the nearest drive of its direction
+        from scipy.spatial import cKDTree
+
+        cut = np.flatnonzero(np.diff(dirs) != 0) + 1
+        runs = np.split(np.arange(len(poses)), cut)
+        if len(runs) == len(drives):
+            owner = np.concatenate([np.full(len(r), i) for i, r in enumerate(runs)])
+        else:
+            owner = np.full(len(poses), -1)
+        worst, far = 0.0, np.full(len(poses), np.inf)
+        diffs = np.full(len(poses), np.inf)
+        for i, drive in enumerate(drives):
             spline, params = _spline(drive)
             flip = 0.0 if drive["direction"] > 0 else math.pi
             u = np.linspace(params[0], params[-1], 20000)
-            xy = spline(u)
-            mine = poses[dirs == drive["direction"]]
-            if not len(mine):
+            mine = np.flatnonzero((owner == i) if owner[0] >= 0 else dirs == drive["direction"])
+            if not mine.size:
                 continue
-            from scipy.spatial import cKDTree
-
-            dist, j = cKDTree(xy).query(mine[:, :2])
-            on = dist < 1e-4 * max(1.0, float(np.ptp(xy, axis=0).max()))
-            t = spline(u[j[on]], 1)
-            head = np.arctan2(t[:, 1], t[:, 0]) + flip
-            diff = np.abs(np.remainder(mine[on, 2] - head + math.pi, 2 * math.pi) - math.pi)
-            if diff.size and diff.max() > 1e-2:
-                bad.append(f"a pose's heading differs from the drive's by {diff.max():.3g} rad")
-                break
+            dist, j = cKDTree(spline(u)).query(poses[mine, :2])
+            t = spline(u[j], 1)
+            diff = np.abs(np.remainder(poses[mine, 2] - np.arctan2(t[:, 1], t[:, 0]) - flip + math.pi, 2 * math.pi) - math.pi)
+            take = dist < far[mine]
+            far[mine[take]], diffs[mine[take]] = dist[take], diff[take]
+        if np.isfinite(diffs).all():
+            worst = float(diffs.max())
+        if not np.isfinite(diffs).all() or far.max() > 1e-3:
+            bad.append(f"a pose lies {far.max():.3g} m off its drive")
+        elif worst > 1e-2:
+            bad.append(f"a pose's heading differs from its drive's by {worst:.3g} rad")
     return bad
 
 
