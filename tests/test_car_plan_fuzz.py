@@ -83,3 +83,30 @@ def test_the_judge_catches_a_tighter_turn_and_a_heading_jump(fuzz: ModuleType) -
     c, s = math.cos(0.05), math.sin(0.05)
     turned["stretches"][1]["knot_end_tangents"][0] = [c * t[0] - s * t[1], s * t[0] + c * t[1]]
     assert any("heading jumps" in p for p in fuzz.judge(turned, w)["problems"])
+
+
+def test_check_reports_a_reverse_drive_s_violation_with_the_car_s_heading(fuzz: ModuleType) -> None:
+    """A car backing 1 m into a box placed behind it after planning: ``splinepath check`` finds the
+    collision and reports the pose with the car's heading (0: it reverses facing +x), at which the body
+    does reach the box (it reported the tangent's heading, pi)."""
+    import json
+
+    import shapely
+
+    from splinepath.verify.check import check_result
+
+    sc = sp.Scenario((-4, -4, 4, 4), (0.0, 0.0), (-1.0, 0.0), [])
+    res = sp.plan(sc, model="car", footprint=fuzz.SMALL, min_turn_radius=fuzz.SMALL_RADIUS, start_yaw=0.0,
+                  goal_yaw=0.0, seed=0)
+    assert res.spline.directions == (-1,)
+    scd = fuzz.scenario_mapping(sc)
+    box = (-1.12, -0.05, -1.10, 0.05)  # behind the rear bumper at the goal (x = -1.15)
+    scd["obstacles"] = [{"type": "rectangle", "bounds": list(box)}]
+    rep = check_result(scd, json.loads(json.dumps(sp.result_to_dict(res))))
+    assert not rep.ok and rep.footprint.violation is not None
+    x, y, yaw = rep.footprint.violation
+    assert abs(math.remainder(yaw, 2 * math.pi)) < 1e-6
+    fp = np.asarray(fuzz.SMALL)
+    c, s = math.cos(yaw), math.sin(yaw)
+    body = shapely.Polygon(np.column_stack([x + c * fp[:, 0] - s * fp[:, 1], y + s * fp[:, 0] + c * fp[:, 1]]))
+    assert body.buffer(0.05).intersects(shapely.box(*box))

@@ -586,9 +586,13 @@ def check_result(
         for i, (spline, params, d) in enumerate(curves):  # each drive with the turn in place before it
             flip = 0.0 if d > 0 else math.pi  # in reverse the robot heads the tangent turned by pi
             last = i == len(curves) - 1
-            sweeps.append(check_swept_footprint(world, dist, spline, params, verts if d > 0 else -verts,
-                                                start_yaw=None if before is None else before - flip,
-                                                goal_yaw=None if goal_yaw is None or not last else goal_yaw - flip))
+            sweep = check_swept_footprint(world, dist, spline, params, verts if d > 0 else -verts,
+                                          start_yaw=None if before is None else before - flip,
+                                          goal_yaw=None if goal_yaw is None or not last else goal_yaw - flip)
+            if sweep.violation is not None and d < 0:  # the pose's yaw the robot's heading, not the tangent's
+                x, y, yaw = sweep.violation
+                sweep = dataclasses.replace(sweep, violation=(x, y, float(math.remainder(yaw + math.pi, 2.0 * math.pi))))
+            sweeps.append(sweep)
             before = _heading_at_end(spline, params) + flip
         swept = dataclasses.replace(sweeps[0], ok=all(w.ok for w in sweeps),
                                     min_clearance=min(w.min_clearance for w in sweeps),
