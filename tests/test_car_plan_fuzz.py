@@ -1,6 +1,6 @@
 """benchmarks/car_plan_fuzz.py on a handful of its worlds: every certified car plan, judged from its
 JSON alone (scipy's rebuild, shapely's posed body and sweeps, |kappa| against 1/R, the headings at
-cusps and ends, the JSON's bookkeeping), neither collides nor turns tighter than R; and the judge
+cusps and ends, the JSON's bookkeeping, splinepath check), neither collides nor turns tighter than R; the judge
 can fail (a plan moved into an obstacle, a radius it does not keep, a heading turned at a cusp)."""
 
 from __future__ import annotations
