@@ -118,3 +118,17 @@ def test_a_steering_rate_limit_is_kept_and_certified_or_reported_not_met() -> No
     bad = check_result(w.scenario.to_dict(), {**data, "request": {**data["request"], "robot": {
         **data["request"]["robot"], "max_curvature_rate": 0.4}}})
     assert not bad.ok and any("steers faster" in p for p in bad.problems)
+
+
+def test_just_after_a_cusp_the_speed_has_the_new_drive_s_sign() -> None:
+    """A sample a nanosecond past a cusp: the speed rounds to about 0, with the sign of the drive it
+    starts (the join's arc length belongs to the drive it ends)."""
+    w = sideways()
+    res = car_plan(w, v_max=1.0, a_max=0.5)
+    traj = res.trajectory
+    assert traj is not None and isinstance(res.spline, Stretches)
+    joins = res.spline.length_offsets[1:-1]
+    for k, s_join in enumerate(joins):
+        t_cusp = traj.profile.t[np.flatnonzero(traj.profile.s == s_join)[-1]]  # leaving the join
+        after = traj.at(np.array([t_cusp + 1e-9, t_cusp + 1e-3]))
+        assert np.all(np.sign(after.v[after.v != 0.0]) == res.spline.directions[k + 1])

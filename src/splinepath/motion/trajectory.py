@@ -171,7 +171,8 @@ class Trajectory:
         omega = v * geo.curvature  # the heading turns with the tangent, whichever way the robot drives
         a = np.array(a)
         if isinstance(self.spline, Stretches) and min(self.spline.directions) < 0:  # a car's reverse: v < 0
-            idx, _ = self.spline.locate(geo.param)
+            # the drive of the profile's interval (its middle: never a join, where s rounds to the drive it ends)
+            idx, _ = self.spline.locate(self.spline.param_at_length(0.5 * (p.s[i] + p.s[i + 1])))
             sign = np.asarray(self.spline.directions, dtype=float)[idx]
             v, a = v * sign, a * sign
         return TrajectorySamples(
