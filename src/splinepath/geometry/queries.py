@@ -194,6 +194,85 @@ def clearance_of_points(points: FloatArray, w: World) -> FloatArray:
 
 
 @jit
+def clearance_of_points_within(points: FloatArray, at_most: float, w: World) -> FloatArray:
+    """``min(at_most, clearance_of_points)`` per point, shape (N,): the ring search ends at ``at_most``."""
+    out = np.empty(points.shape[0])
+    for i in range(points.shape[0]):
+        x = points[i, 0]
+        y = points[i, 1]
+        out[i] = _nearest_distance(x, y, min(_inner(x, y, w.domain), at_most), w)
+    return out
+
+
+@jit
+def obstacles_within(points: FloatArray, within: float, w: World) -> BoolArray:
+    """Does an obstacle come nearer than ``within`` to each point (0 inside one)? Shape (N,)."""
+    out = np.zeros(points.shape[0], dtype=np.bool_)
+    if w.items.size == 0 or not within > 0.0:
+        return out
+    nx, ny, frame = w.nx, w.ny, w.frame
+    for i in range(points.shape[0]):
+        x, y = points[i, 0], points[i, 1]
+        # the cells the disc of radius ``within`` about the point meets (an item nearer lies in one)
+        ix0, ix1 = cell_x(x - within, frame, nx), cell_x(x + within, frame, nx)
+        iy0, iy1 = cell_y(y - within, frame, ny), cell_y(y + within, frame, ny)
+        found = False
+        for iy in range(iy0, iy1 + 1):
+            for ix in range(ix0, ix1 + 1):
+                c = iy * nx + ix
+                for q in range(w.start[c], w.start[c + 1]):
+                    if _point_distance(x, y, w.items[q], w) < within:
+                        found = True
+                        break
+                if found:
+                    break
+            if found:
+                break
+        out[i] = found
+    return out
+
+
+@jit
+def arcs_below(centers: FloatArray, radii: FloatArray, a0: FloatArray, sweep: FloatArray, limit: float,
+               min_step: FloatArray, w: World) -> BoolArray:
+    """Is every point of each arc (centre, radius, from angle ``a0`` through ``sweep`` >= 0) at a
+    clearance (as :func:`clearance_of_points`) below ``limit``? True only when proven, shape (N,).
+
+    A point at clearance ``d < limit`` holds every point within ``limit - d`` of it below ``limit``
+    (1-Lipschitz), so the arc within ``(limit - d) / r`` radians of it (an arc no shorter than its
+    chord). Walked from ``a0``: each next point as far past the part proven as the last one's
+    reach, halfway back while its reach falls short of that part; an arc whose points reach less
+    than ``min_step`` radians (per arc) is given up (False: not proven)."""
+    out = np.zeros(centers.shape[0], dtype=np.bool_)
+    for i in range(centers.shape[0]):
+        r = radii[i]
+        if not r > 0.0:
+            continue
+        cx, cy = centers[i, 0], centers[i, 1]
+        end = a0[i] + sweep[i]
+        done = a0[i]  # the arc from a0 to here is proven (nothing yet: the first point is a0)
+        a = a0[i]
+        ok = False
+        while True:
+            x, y = cx + r * math.cos(a), cy + r * math.sin(a)
+            inner = _inner(x, y, w.domain)
+            d = _nearest_distance(x, y, min(inner, limit), w)
+            reach = (limit - d) / r * (1.0 - 1e-9) - 1e-12
+            if not reach >= min_step[i]:
+                break
+            if a - reach > done and a > a0[i]:
+                a = done + 0.5 * (a - done)  # a gap behind it: nearer
+                continue
+            done = a + reach
+            if done >= end:
+                ok = True
+                break
+            a = min(done + reach, end)
+        out[i] = ok
+    return out
+
+
+@jit
 def clearance_of_segments(a: FloatArray, b: FloatArray, w: World) -> FloatArray:
     """Smallest clearance over every point of each segment, exact, shape (N,)."""
     out = np.empty(a.shape[0])

@@ -315,29 +315,19 @@ def _buried(real: CollisionChecker, circ: Circles, clearance: float) -> BoolArra
     """Circles whose whole sector lies inside other obstacles grown by ``clearance``.
 
     A point of a circle's sector lies ``clearance`` from the circle's own obstacle (a corner's
-    circle has that radius; a disc's, the disc's radius plus it)."""
+    circle has that radius; a disc's, the disc's radius plus it), so it lies inside another
+    one's grown obstacle when its clearance among the real obstacles is below ``clearance``
+    (:meth:`CollisionChecker.arcs_below`: points along the sector, each proving the sector's
+    points about it as far as its own clearance leaves room, at most :data:`BURIED_STEP` apart
+    at the last; most sectors of ragged walls take two or three)."""
     out = np.zeros(circ.center.shape[0], dtype=bool)
     cand = np.flatnonzero((circ.radius > 0.0) & (clearance > 0.0))
     if not cand.size:
         return out
     n = np.ceil(circ.sweep[cand] / BURIED_STEP).astype(np.int64) + 1
-    arc = np.repeat(np.arange(cand.size), n)
-    frac = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(np.maximum(n - 1, 1), n)
-    ang = np.repeat(circ.a0[cand], n) + frac * np.repeat(circ.sweep[cand], n)
-    r = np.repeat(circ.radius[cand], n)
-    pts = np.repeat(circ.center[cand], n, axis=0) + r[:, None] * np.column_stack([np.cos(ang), np.sin(ang)])
-    step = circ.sweep[cand] / np.maximum(n - 1, 1)  # radians between samples
-    limit = clearance - 0.5 * r * np.repeat(step, n)
-    # each circle's middle sample first: a circle with one sample out is not buried (most are
-    # not), and the others' samples are not asked for (the same answer, about half the queries)
-    first = np.cumsum(n) - n + n // 2
-    all_in = real.clearance_of_points(pts[first]) < limit[first]
-    rest = all_in[arc]
-    rest[first] = False
-    inside = np.ones(arc.size, dtype=bool)
-    inside[rest] = real.clearance_of_points(pts[rest]) < limit[rest]
-    np.logical_and.at(all_in, arc, inside)
-    out[cand] = all_in
+    half_step = 0.5 * circ.sweep[cand] / np.maximum(n - 1, 1)  # radians: half the spacing of the samples
+    out[cand] = real.arcs_below(circ.center[cand], circ.radius[cand], circ.a0[cand], circ.sweep[cand], clearance,
+                                half_step)
     return out
 
 
@@ -457,10 +447,31 @@ class CollisionChecker:
         return out
 
     # -- clearance --------------------------------------------------------
-    def clearance_of_points(self, points: FloatArray) -> FloatArray:
+    def clearance_of_points(self, points: FloatArray, at_most: float = math.inf) -> FloatArray:
         """Clearance of each point, shape (N,), metres: the smaller of the distance to the nearest
-        obstacle (0 inside one) and the signed distance to the domain's border (negative outside)."""
-        out: FloatArray = queries.clearance_of_points(_as_points(points), self._world)
+        obstacle (0 inside one) and the signed distance to the domain's border (negative outside);
+        ``at_most`` where that is more (a bounded search, quicker when most points are far)."""
+        if math.isinf(at_most):
+            out: FloatArray = queries.clearance_of_points(_as_points(points), self._world)
+        else:
+            out = queries.clearance_of_points_within(_as_points(points), float(at_most), self._world)
+        return out
+
+    def obstacles_within(self, points: FloatArray, within: float) -> BoolArray:
+        """Does an obstacle come nearer than ``within`` to each point (distance, not counting the
+        clearance; 0 inside one)? Shape (N,)."""
+        out: BoolArray = queries.obstacles_within(_as_points(points), float(within), self._world)
+        return out
+
+    def arcs_below(self, centers: FloatArray, radii: FloatArray, a0: FloatArray, sweep: FloatArray, limit: float,
+                   min_step: FloatArray) -> BoolArray:
+        """Is every point of each arc (``centers`` (N, 2), ``radii``, from angle ``a0`` through
+        ``sweep``) proven at a clearance below ``limit``? Shape (N,); False: not proven (points
+        along each arc, each proving those within ``limit`` minus its clearance; an arc whose
+        points prove less than ``min_step`` radians of it is given up)."""
+        f = np.ascontiguousarray
+        out: BoolArray = queries.arcs_below(_as_points(centers), f(radii, dtype=float), f(a0, dtype=float),
+                                            f(sweep, dtype=float), float(limit), f(min_step, dtype=float), self._world)
         return out
 
     def clearance_of_segments(self, a: FloatArray, b: FloatArray) -> FloatArray:
@@ -647,7 +658,8 @@ class CollisionChecker:
             # the block's centre and how far its cells' centres lie from it
             centres = np.asarray(origin) + side * (todo + 0.5 * b)
             reach = 0.5 * (b - 1) * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
-            depth = r - real.clearance_of_points(centres)
+            # (bounded: a centre farther than decides "shallow" needs no nearer look)
+            depth = r - real.clearance_of_points(centres, at_most=max(r + reach - half, reach) * (1.0 + 1e-9) + 1e-300)
             deep = depth - reach > half
             shallow = (depth + reach < half) & (depth + reach < r)
             if deep.any():
@@ -663,7 +675,11 @@ class CollisionChecker:
             step = 1 << 16  # a batch at a time: the queries' memory stays small
             for a in range(0, todo.shape[0], step):
                 c = centres[a:a + step]
-                deep_cells[a:a + step] = (disc.obstacle_penetration_max(c) > half) | (disc.domain_excess(c) > half)
+                if r > 2.0 * half:  # a centre nearer an obstacle than r - half is deeper than half inside it
+                    deep_obstacle = real.obstacles_within(c, r - half)
+                else:
+                    deep_obstacle = disc.obstacle_penetration_max(c) > half
+                deep_cells[a:a + step] = deep_obstacle | (disc.domain_excess(c) > half)
             out[todo[deep_cells, 0], todo[deep_cells, 1]] = True
         return out
 

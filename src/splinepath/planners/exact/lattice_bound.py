@@ -379,38 +379,45 @@ def _move_masks(blocked: BoolArray, moves: NDArray[np.int64], cells: NDArray[np.
     ``m`` of entry ``i (ny + 1) + j`` for move ``m``; a side move needs a kept cell on either side,
     any other every cell its segment crosses (``cells``, as :func:`_move_table` gives them).
 
-    Whole-array operations, one per move and cell it crosses: the kept cells padded by a ring of
-    blocked ones as wide as the longest move, so that a move off the lattice finds none."""
+    Whole-array operations, one per move and cell it crosses, the bits gathered a byte at a
+    time (on 2^20 cells 0.08 -> 0.03 s): the kept cells padded by a ring of blocked ones as wide
+    as the longest move, so that a move off the lattice finds none."""
     nx, ny = blocked.shape
     pad = int(np.abs(moves).max()) + 1
     free = np.zeros((nx + 2 * pad, ny + 2 * pad), dtype=bool)
     free[pad:pad + nx, pad:pad + ny] = ~blocked
-    out = np.zeros((nx + 1, ny + 1), dtype=np.int64)
 
     def kept(ci: int, cj: int) -> BoolArray:
         """Whether cell (i + ci, j + cj) is kept, for every lattice point (i, j)."""
         view: BoolArray = free[pad + ci:pad + ci + nx + 1, pad + cj:pad + cj + ny + 1]
         return view
 
-    inside_i = np.arange(nx + 1)[:, None]
-    inside_j = np.arange(ny + 1)[None, :]
+    # the bits a byte at a time (eight arrays of bytes, then read as one 64-bit word per point)
+    octets = np.zeros((8, nx + 1, ny + 1), dtype=np.uint8)
+    shifted = np.empty((nx + 1, ny + 1), dtype=np.uint8)
     for m in range(moves.shape[0]):
         di, dj = int(moves[m, 0]), int(moves[m, 1])
-        # the move's end on the lattice
-        ok = ((inside_i + di >= 0) & (inside_i + di <= nx)) & ((inside_j + dj >= 0) & (inside_j + dj <= ny))
         if dj == 0:
             i0 = min(0, di)
-            ok = ok & (kept(i0, 0) | kept(i0, -1))
+            ok = kept(i0, 0) | kept(i0, -1)
         elif di == 0:
             j0 = min(0, dj)
-            ok = ok & (kept(0, j0) | kept(-1, j0))
+            ok = kept(0, j0) | kept(-1, j0)
         else:
-            for k in range(cells.shape[1]):
+            ok = kept(int(cells[m, 0, 0]), int(cells[m, 0, 1])).copy()
+            for k in range(1, cells.shape[1]):
                 if cells[m, k, 0] == _NO_CELL:
                     break
-                ok = ok & kept(int(cells[m, k, 0]), int(cells[m, k, 1]))
-        out |= ok.astype(np.int64) << m
-    flat: NDArray[np.int64] = out.reshape(-1)
+                ok &= kept(int(cells[m, k, 0]), int(cells[m, k, 1]))
+        # the move's end on the lattice
+        ok[max(nx + 1 - di, 0):] = False
+        ok[:max(-di, 0)] = False
+        ok[:, max(ny + 1 - dj, 0):] = False
+        ok[:, :max(-dj, 0)] = False
+        np.left_shift(ok.view(np.uint8), m % 8, out=shifted)
+        np.bitwise_or(octets[m // 8], shifted, out=octets[m // 8])
+    words = np.ascontiguousarray(np.moveaxis(octets, 0, -1)).view("<i8")
+    flat: NDArray[np.int64] = words.reshape(-1).astype(np.int64, copy=False)
     return flat
 
 
@@ -502,16 +509,34 @@ def ray_field(checker: CollisionChecker, max_cells: int) -> FloatArray:
 
         lat = lattice(checker, max_cells)
         blocked = np.pad(lat.blocked, 1, constant_values=True)  # off the lattice: off the domain
-        inside = ndimage.distance_transform_edt(blocked)[1:-1, 1:-1]
-        outside = ndimage.distance_transform_edt(~blocked)[1:-1, 1:-1]
-        h = lat.side
-        rho = np.where(
-            lat.blocked,
-            np.maximum((inside - 0.5 * math.sqrt(2.0)) * h * (1.0 - 1e-9) - 1e-9 * h, 0.0),
-            -np.maximum((outside - math.sqrt(2.0)) * h * (1.0 - 1e-9), 0.0),
-        )
-        cached[max_cells] = np.ascontiguousarray(rho, dtype=float)
+        # the nearest kept cell of each cell and the nearest blocked one (feature transforms: the
+        # distances themselves, each cell's from its own transform, in one pass below)
+        near_kept = ndimage.distance_transform_edt(blocked, return_distances=False, return_indices=True)
+        near_blocked = ndimage.distance_transform_edt(~blocked, return_distances=False, return_indices=True)
+        cached[max_cells] = _ray_rho(blocked, np.asarray(near_kept, dtype=np.int32),
+                                     np.asarray(near_blocked, dtype=np.int32), lat.side)
     return cached[max_cells]
+
+
+@jit
+def _ray_rho(blocked: BoolArray, near_kept: NDArray[np.int32], near_blocked: NDArray[np.int32],
+             h: float) -> FloatArray:
+    """:func:`ray_field`'s values, shape (nx, ny), from the padded cells' feature transforms (the
+    distances as scipy's distance transform computes them from its own)."""
+    nx, ny = blocked.shape[0] - 2, blocked.shape[1] - 2
+    out = np.empty((nx, ny))
+    for i in range(nx):
+        for j in range(ny):
+            a, b = i + 1, j + 1
+            if blocked[a, b]:
+                di, dj = float(near_kept[0, a, b] - a), float(near_kept[1, a, b] - b)
+                e = math.sqrt(di * di + dj * dj)
+                out[i, j] = max((e - 0.5 * math.sqrt(2.0)) * h * (1.0 - 1e-9) - 1e-9 * h, 0.0)
+            else:
+                di, dj = float(near_blocked[0, a, b] - a), float(near_blocked[1, a, b] - b)
+                e = math.sqrt(di * di + dj * dj)
+                out[i, j] = -max((e - math.sqrt(2.0)) * h * (1.0 - 1e-9), 0.0)
+    return out
 
 
 @jit_inline
