@@ -498,10 +498,13 @@ def ray_field(checker: CollisionChecker, max_cells: int) -> FloatArray:
     > 0 where there is one; for a kept cell, minus a distance from any of its points to the nearest
     blocked cell (0 when it touches one). For :func:`ray_blocked_at`; computed once per checker.
 
-    From Euclidean distance transforms of the cells (scipy.ndimage): a blocked cell whose centre is
-    ``e`` cells from the nearest kept centre holds every point within ``(e - sqrt 2 / 2) h`` of its
-    centre (a kept cell's points are within ``h / sqrt 2`` of its centre); a kept cell ``e`` cells
-    from the nearest blocked centre is ``(e - sqrt 2) h`` from every blocked point.
+    From distance transforms of the cells (scipy.ndimage): a blocked cell whose centre is at least
+    ``e`` cells from every kept centre holds every point within ``(e - sqrt 2 / 2) h`` of its
+    centre (a kept cell's points are within ``h / sqrt 2`` of its centre); a kept cell at least
+    ``e`` cells from every blocked centre is ``(e - sqrt 2) h`` from every blocked point. ``e``:
+    the larger of the chessboard distance and the taxicab one over sqrt 2, each at most the
+    Euclidean one (and together within 8 % of it, 0.5 % at the median on the warehouse map):
+    four chamfer passes, 0.05 s on 2^20 cells where two Euclidean transforms took 0.11 s.
     """
     cached = _RAY_FIELDS.setdefault(checker, {})
     if max_cells not in cached:
@@ -509,32 +512,29 @@ def ray_field(checker: CollisionChecker, max_cells: int) -> FloatArray:
 
         lat = lattice(checker, max_cells)
         blocked = np.pad(lat.blocked, 1, constant_values=True)  # off the lattice: off the domain
-        # the nearest kept cell of each cell and the nearest blocked one (feature transforms: the
-        # distances themselves, each cell's from its own transform, in one pass below)
-        near_kept = ndimage.distance_transform_edt(blocked, return_distances=False, return_indices=True)
-        near_blocked = ndimage.distance_transform_edt(~blocked, return_distances=False, return_indices=True)
-        cached[max_cells] = _ray_rho(blocked, np.asarray(near_kept, dtype=np.int32),
-                                     np.asarray(near_blocked, dtype=np.int32), lat.side)
+        kept = ~blocked
+        fields = [np.asarray(ndimage.distance_transform_cdt(cells, metric=metric), dtype=np.int32)
+                  for cells in (blocked, kept) for metric in ("chessboard", "taxicab")]
+        cached[max_cells] = _ray_rho(blocked, *fields, lat.side)
     return cached[max_cells]
 
 
 @jit
-def _ray_rho(blocked: BoolArray, near_kept: NDArray[np.int32], near_blocked: NDArray[np.int32],
-             h: float) -> FloatArray:
-    """:func:`ray_field`'s values, shape (nx, ny), from the padded cells' feature transforms (the
-    distances as scipy's distance transform computes them from its own)."""
+def _ray_rho(blocked: BoolArray, in_board: NDArray[np.int32], in_taxi: NDArray[np.int32],
+             out_board: NDArray[np.int32], out_taxi: NDArray[np.int32], h: float) -> FloatArray:
+    """:func:`ray_field`'s values, shape (nx, ny), from the padded cells' chessboard and taxicab
+    distance transforms (of the blocked cells to the kept ones, and of the kept to the blocked)."""
     nx, ny = blocked.shape[0] - 2, blocked.shape[1] - 2
+    inv_root2 = 1.0 / math.sqrt(2.0)
     out = np.empty((nx, ny))
     for i in range(nx):
         for j in range(ny):
             a, b = i + 1, j + 1
             if blocked[a, b]:
-                di, dj = float(near_kept[0, a, b] - a), float(near_kept[1, a, b] - b)
-                e = math.sqrt(di * di + dj * dj)
+                e = max(float(in_board[a, b]), float(in_taxi[a, b]) * inv_root2)
                 out[i, j] = max((e - 0.5 * math.sqrt(2.0)) * h * (1.0 - 1e-9) - 1e-9 * h, 0.0)
             else:
-                di, dj = float(near_blocked[0, a, b] - a), float(near_blocked[1, a, b] - b)
-                e = math.sqrt(di * di + dj * dj)
+                e = max(float(out_board[a, b]), float(out_taxi[a, b]) * inv_root2)
                 out[i, j] = -max((e - math.sqrt(2.0)) * h * (1.0 - 1e-9), 0.0)
     return out
 
