@@ -662,12 +662,10 @@ class CollisionChecker:
             depth = r - real.clearance_of_points(centres, at_most=max(r + reach - half, reach) * (1.0 + 1e-9) + 1e-300)
             deep = depth - reach > half
             shallow = (depth + reach < half) & (depth + reach < r)
-            if deep.any():
-                ar = np.arange(b)
-                ii = np.broadcast_to(todo[deep, 0][:, None, None] + ar[None, :, None], (int(deep.sum()), b, b))
-                jj = np.broadcast_to(todo[deep, 1][:, None, None] + ar[None, None, :], ii.shape)
-                inside = (ii < nx) & (jj < ny)
-                out[ii[inside], jj[inside]] = True
+            if deep.any():  # the deep blocks' cells, by block (blocks of b cells from the origin)
+                grid = np.zeros((-(-nx // b), -(-ny // b)), dtype=bool)
+                grid[todo[deep, 0] // b, todo[deep, 1] // b] = True
+                out |= np.repeat(np.repeat(grid, b, axis=0), b, axis=1)[:nx, :ny]
             todo = todo[~(deep | shallow)]
         if todo.size:
             centres = np.asarray(origin) + side * (todo + 0.5)
