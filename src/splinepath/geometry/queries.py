@@ -153,6 +153,22 @@ def segments_valid(a: FloatArray, b: FloatArray, w: World) -> BoolArray:
 
 # -- clearance ---------------------------------------------------------------
 @jit
+def _cell_gap2(px: float, py: float, ix: int, iy: int, frame: FloatArray, nx: int, ny: int) -> float:
+    """The squared distance from (px, py) to cell (ix, iy) of the index (its border cells reaching
+    on outward without end: what lies off the frame is listed there). An item nearer than ``d``
+    to the point has its nearest point in a cell at most ``d`` away: farther cells can be passed."""
+    x0 = frame[0] + ix * frame[2]
+    y0 = frame[1] + iy * frame[3]
+    gx = max(x0 - px, 0.0) if ix > 0 else 0.0
+    if ix < nx - 1:
+        gx = max(gx, px - (x0 + frame[2]))
+    gy = max(y0 - py, 0.0) if iy > 0 else 0.0
+    if iy < ny - 1:
+        gy = max(gy, py - (y0 + frame[3]))
+    return gx * gx + gy * gy
+
+
+@jit
 def _nearest_distance(px: float, py: float, bound: float, w: World) -> float:
     """``min(bound, distance from (px, py) to the nearest obstacle)``, exact (ring search)."""
     best = bound
@@ -170,7 +186,7 @@ def _nearest_distance(px: float, py: float, bound: float, w: World) -> float:
             stride = 1 if ring else 2 * k
             ix = cx - k
             while ix <= cx + k:
-                if 0 <= ix < nx:
+                if 0 <= ix < nx and _cell_gap2(px, py, ix, iy, frame, nx, ny) <= best * best * (1.0 + 1e-9):
                     c = iy * nx + ix
                     for q in range(w.start[c], w.start[c + 1]):
                         d = _point_distance(px, py, w.items[q], w)

@@ -513,9 +513,10 @@ def ray_field(checker: CollisionChecker, max_cells: int) -> FloatArray:
         lat = lattice(checker, max_cells)
         blocked = np.pad(lat.blocked, 1, constant_values=True)  # off the lattice: off the domain
         kept = ~blocked
-        fields = [np.asarray(ndimage.distance_transform_cdt(cells, metric=metric), dtype=np.int32)
-                  for cells in (blocked, kept) for metric in ("chessboard", "taxicab")]
-        cached[max_cells] = _ray_rho(blocked, *fields, lat.side)
+        in_board, in_taxi, out_board, out_taxi = (
+            np.asarray(ndimage.distance_transform_cdt(cells, metric=metric), dtype=np.int32)
+            for cells in (blocked, kept) for metric in ("chessboard", "taxicab"))
+        cached[max_cells] = _ray_rho(blocked, in_board, in_taxi, out_board, out_taxi, lat.side)
     return cached[max_cells]
 
 
