@@ -27,7 +27,7 @@ def test_bounded_queries_agree_with_the_full_clearance(seed: int) -> None:
     pts = rng.uniform(-0.05, 1.05, (3000, 2))
     full = real.clearance_of_points(pts)
     for cap in (0.0, 0.01, 0.05, 0.3):
-        assert np.array_equal(real.clearance_of_points(pts, at_most=cap), np.minimum(full, cap))
+        assert np.array_equal(real.clearance_below(pts, cap), np.minimum(full, cap))
         assert np.array_equal(real.obstacles_within(pts, cap), full < cap)
     assert full.min() == 0.0 and (full > 0.05).any()  # both sides of the caps met
 

@@ -210,13 +210,14 @@ def clearance_of_points(points: FloatArray, w: World) -> FloatArray:
 
 
 @jit
-def clearance_of_points_within(points: FloatArray, at_most: float, w: World) -> FloatArray:
-    """``min(at_most, clearance_of_points)`` per point, shape (N,): the ring search ends at ``at_most``."""
+def clearance_below(points: FloatArray, caps: FloatArray, w: World) -> FloatArray:
+    """``min(clearance_of_points, caps)`` per point, shape (N,): exact below the cap, where the
+    ring search stops (a cap far below the distance to the border spares most of its rings)."""
     out = np.empty(points.shape[0])
     for i in range(points.shape[0]):
         x = points[i, 0]
         y = points[i, 1]
-        out[i] = _nearest_distance(x, y, min(_inner(x, y, w.domain), at_most), w)
+        out[i] = _nearest_distance(x, y, min(_inner(x, y, w.domain), caps[i]), w)
     return out
 
 

@@ -39,6 +39,8 @@ from ..geometry.world import (
     corners,
     tangent_circles,
 )
+from .burial import BURIED_STEP as BURIED_STEP
+from .burial import buried
 from .changes import ChangesSince, WorldChange, shape_key
 from .scenario import CLEARANCE_SHAPES, DEFAULT_CLEARANCE_SHAPE, Scenario, remember_checked
 from .shapes import Shape, as_obstacle
@@ -304,31 +306,9 @@ def prepare(scenario: Scenario) -> PreparedWorld:
     return PreparedWorld(scenario)
 
 
-#: angle between the samples that prove a tangent circle buried in other grown obstacles
-BURIED_STEP = math.pi / 32
 #: :meth:`CollisionChecker.blocked_cells` decides blocks of this many cells a side at once where it
 #: can, then the rest at the next, down to single cells
 BLOCKED_LEVELS = (16, 4, 1)
-
-
-def _buried(real: CollisionChecker, circ: Circles, clearance: float) -> BoolArray:
-    """Circles whose whole sector lies inside other obstacles grown by ``clearance``.
-
-    A point of a circle's sector lies ``clearance`` from the circle's own obstacle (a corner's
-    circle has that radius; a disc's, the disc's radius plus it), so it lies inside another
-    one's grown obstacle when its clearance among the real obstacles is below ``clearance``
-    (:meth:`CollisionChecker.arcs_below`: points along the sector, each proving the sector's
-    points about it as far as its own clearance leaves room, at most :data:`BURIED_STEP` apart
-    at the last; most sectors of ragged walls take two or three)."""
-    out = np.zeros(circ.center.shape[0], dtype=bool)
-    cand = np.flatnonzero((circ.radius > 0.0) & (clearance > 0.0))
-    if not cand.size:
-        return out
-    n = np.ceil(circ.sweep[cand] / BURIED_STEP).astype(np.int64) + 1
-    half_step = 0.5 * circ.sweep[cand] / np.maximum(n - 1, 1)  # radians: half the spacing of the samples
-    out[cand] = real.arcs_below(circ.center[cand], circ.radius[cand], circ.a0[cand], circ.sweep[cand], clearance,
-                                half_step)
-    return out
 
 
 def _polygon_edges(polygons: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -447,14 +427,10 @@ class CollisionChecker:
         return out
 
     # -- clearance --------------------------------------------------------
-    def clearance_of_points(self, points: FloatArray, at_most: float = math.inf) -> FloatArray:
+    def clearance_of_points(self, points: FloatArray) -> FloatArray:
         """Clearance of each point, shape (N,), metres: the smaller of the distance to the nearest
-        obstacle (0 inside one) and the signed distance to the domain's border (negative outside);
-        ``at_most`` where that is more (a bounded search, quicker when most points are far)."""
-        if math.isinf(at_most):
-            out: FloatArray = queries.clearance_of_points(_as_points(points), self._world)
-        else:
-            out = queries.clearance_of_points_within(_as_points(points), float(at_most), self._world)
+        obstacle (0 inside one) and the signed distance to the domain's border (negative outside)."""
+        out: FloatArray = queries.clearance_of_points(_as_points(points), self._world)
         return out
 
     def obstacles_within(self, points: FloatArray, within: float) -> BoolArray:
@@ -472,6 +448,15 @@ class CollisionChecker:
         f = np.ascontiguousarray
         out: BoolArray = queries.arcs_below(_as_points(centers), f(radii, dtype=float), f(a0, dtype=float),
                                             f(sweep, dtype=float), float(limit), f(min_step, dtype=float), self._world)
+        return out
+
+    def clearance_below(self, points: FloatArray, caps: FloatArray | float) -> FloatArray:
+        """``min(clearance, cap)`` of each point, shape (N,): exact where the clearance is below
+        the point's cap (``caps``, shape (N,) or one for all), cheaper than
+        :meth:`clearance_of_points` (the search for the nearest obstacle stops at the cap)."""
+        pts = _as_points(points)
+        cap = np.ascontiguousarray(np.broadcast_to(np.asarray(caps, dtype=float), (pts.shape[0],)))
+        out: FloatArray = queries.clearance_below(pts, cap, self._world)
         return out
 
     def clearance_of_segments(self, a: FloatArray, b: FloatArray) -> FloatArray:
@@ -590,7 +575,8 @@ class CollisionChecker:
         # the samples do too (distances are 1-Lipschitz). Ragged map walls lose most corners.
         # (Asked only of the circles the probe kept.)
         rest = ~covered
-        covered[rest] = _buried(real, _take(circ, rest), self.clearance)
+        covered[rest] = buried(real.clearance_below, real.diagonal, _take(circ, rest), self.clearance,
+                                real.arcs_below)
         return covered
 
     def _reused_flags(self, raw: Circles, owner_ids: IntArray, covered: BoolArray) -> BoolArray:
@@ -658,8 +644,9 @@ class CollisionChecker:
             # the block's centre and how far its cells' centres lie from it
             centres = np.asarray(origin) + side * (todo + 0.5 * b)
             reach = 0.5 * (b - 1) * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
-            # (bounded: a centre farther than decides "shallow" needs no nearer look)
-            depth = r - real.clearance_of_points(centres, at_most=max(r + reach - half, reach) * (1.0 + 1e-9) + 1e-300)
+            # (a centre's clearance above ``cap`` leaves its block shallow whatever it is: not sought)
+            cap = max(r + reach - half, reach) * (1.0 + 1e-9) + 1e-12 * self.diagonal
+            depth = r - real.clearance_below(centres, cap)
             deep = depth - reach > half
             shallow = (depth + reach < half) & (depth + reach < r)
             if deep.any():  # the deep blocks' cells, by block (blocks of b cells from the origin)
