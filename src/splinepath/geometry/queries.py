@@ -153,6 +153,22 @@ def segments_valid(a: FloatArray, b: FloatArray, w: World) -> BoolArray:
 
 # -- clearance ---------------------------------------------------------------
 @jit
+def _cell_gap2(px: float, py: float, ix: int, iy: int, frame: FloatArray, nx: int, ny: int) -> float:
+    """The squared distance from (px, py) to cell (ix, iy) of the index (its border cells reaching
+    on outward without end: what lies off the frame is listed there). An item nearer than ``d``
+    to the point has its nearest point in a cell at most ``d`` away: farther cells can be passed."""
+    x0 = frame[0] + ix * frame[2]
+    y0 = frame[1] + iy * frame[3]
+    gx = max(x0 - px, 0.0) if ix > 0 else 0.0
+    if ix < nx - 1:
+        gx = max(gx, px - (x0 + frame[2]))
+    gy = max(y0 - py, 0.0) if iy > 0 else 0.0
+    if iy < ny - 1:
+        gy = max(gy, py - (y0 + frame[3]))
+    return gx * gx + gy * gy
+
+
+@jit
 def _nearest_distance(px: float, py: float, bound: float, w: World) -> float:
     """``min(bound, distance from (px, py) to the nearest obstacle)``, exact (ring search)."""
     best = bound
@@ -170,7 +186,7 @@ def _nearest_distance(px: float, py: float, bound: float, w: World) -> float:
             stride = 1 if ring else 2 * k
             ix = cx - k
             while ix <= cx + k:
-                if 0 <= ix < nx:
+                if 0 <= ix < nx and _cell_gap2(px, py, ix, iy, frame, nx, ny) <= best * best * (1.0 + 1e-9):
                     c = iy * nx + ix
                     for q in range(w.start[c], w.start[c + 1]):
                         d = _point_distance(px, py, w.items[q], w)
@@ -202,6 +218,74 @@ def clearance_below(points: FloatArray, caps: FloatArray, w: World) -> FloatArra
         x = points[i, 0]
         y = points[i, 1]
         out[i] = _nearest_distance(x, y, min(_inner(x, y, w.domain), caps[i]), w)
+    return out
+
+
+@jit
+def obstacles_within(points: FloatArray, within: float, w: World) -> BoolArray:
+    """Does an obstacle come nearer than ``within`` to each point (0 inside one)? Shape (N,)."""
+    out = np.zeros(points.shape[0], dtype=np.bool_)
+    if w.items.size == 0 or not within > 0.0:
+        return out
+    nx, ny, frame = w.nx, w.ny, w.frame
+    for i in range(points.shape[0]):
+        x, y = points[i, 0], points[i, 1]
+        # the cells the disc of radius ``within`` about the point meets (an item nearer lies in one)
+        ix0, ix1 = cell_x(x - within, frame, nx), cell_x(x + within, frame, nx)
+        iy0, iy1 = cell_y(y - within, frame, ny), cell_y(y + within, frame, ny)
+        found = False
+        for iy in range(iy0, iy1 + 1):
+            for ix in range(ix0, ix1 + 1):
+                c = iy * nx + ix
+                for q in range(w.start[c], w.start[c + 1]):
+                    if _point_distance(x, y, w.items[q], w) < within:
+                        found = True
+                        break
+                if found:
+                    break
+            if found:
+                break
+        out[i] = found
+    return out
+
+
+@jit
+def arcs_below(centers: FloatArray, radii: FloatArray, a0: FloatArray, sweep: FloatArray, limit: float,
+               min_step: FloatArray, w: World) -> BoolArray:
+    """Is every point of each arc (centre, radius, from angle ``a0`` through ``sweep`` >= 0) at a
+    clearance (as :func:`clearance_of_points`) below ``limit``? True only when proven, shape (N,).
+
+    A point at clearance ``d < limit`` holds every point within ``limit - d`` of it below ``limit``
+    (1-Lipschitz), so the arc within ``(limit - d) / r`` radians of it (an arc no shorter than its
+    chord). Walked from ``a0``: each next point as far past the part proven as the last one's
+    reach, halfway back while its reach falls short of that part; an arc whose points reach less
+    than ``min_step`` radians (per arc) is given up (False: not proven)."""
+    out = np.zeros(centers.shape[0], dtype=np.bool_)
+    for i in range(centers.shape[0]):
+        r = radii[i]
+        if not r > 0.0:
+            continue
+        cx, cy = centers[i, 0], centers[i, 1]
+        end = a0[i] + sweep[i]
+        done = a0[i]  # the arc from a0 to here is proven (nothing yet: the first point is a0)
+        a = a0[i]
+        ok = False
+        while True:
+            x, y = cx + r * math.cos(a), cy + r * math.sin(a)
+            inner = _inner(x, y, w.domain)
+            d = _nearest_distance(x, y, min(inner, limit), w)
+            reach = (limit - d) / r * (1.0 - 1e-9) - 1e-12
+            if not reach >= min_step[i]:
+                break
+            if a - reach > done and a > a0[i]:
+                a = done + 0.5 * (a - done)  # a gap behind it: nearer
+                continue
+            done = a + reach
+            if done >= end:
+                ok = True
+                break
+            a = min(done + reach, end)
+        out[i] = ok
     return out
 
 

@@ -37,7 +37,13 @@ BURIED_STEP = math.pi / 32
 ANCHOR_STRIDE = 4
 
 
-def buried(clearance_of: ClearanceOf, diagonal: float, circ: Circles, clearance: float) -> BoolArray:
+#: whether each arc (centres (N, 2), radii, a0, sweep, the limit, the least step in radians) is
+#: proven below the limit (:meth:`~splinepath.world.collision.CollisionChecker.arcs_below`)
+ArcsBelow = Callable[[FloatArray, FloatArray, FloatArray, FloatArray, float, FloatArray], BoolArray]
+
+
+def buried(clearance_of: ClearanceOf, diagonal: float, circ: Circles, clearance: float,
+           arcs_below: ArcsBelow | None = None) -> BoolArray:
     """Circles whose whole sector lies inside other obstacles grown by ``clearance`` (see the
     module's notes; ``clearance_of`` is the world's clearance with none, capped, e.g.
     :meth:`~splinepath.world.collision.CollisionChecker.clearance_below` of its Euclidean
@@ -45,12 +51,26 @@ def buried(clearance_of: ClearanceOf, diagonal: float, circ: Circles, clearance:
     buried whatever the clearance is; ``diagonal`` is the domain's diagonal, the margin's scale).
 
     A point of a circle's sector lies ``clearance`` from the circle's own obstacle (a corner's
-    circle has that radius; a disc's, the disc's radius plus it)."""
+    circle has that radius; a disc's, the disc's radius plus it).
+
+    With ``arcs_below``, each sector is first walked by points that each prove the sector about
+    them as far as their own clearance leaves room (two or three a sector on ragged walls); the
+    samples are asked only of the sectors that leaves. Buried: every circle the samples alone
+    prove, and a few more (on the warehouse map at 0.2 m, 11 019 rather than 11 002; 0.10 ->
+    0.08 s; the walk alone, 0.03 s, would miss 52 of the samples' and find 17 they do not)."""
     out = np.zeros(circ.center.shape[0], dtype=bool)
     cand = np.flatnonzero((circ.radius > 0.0) & (clearance > 0.0))
     if not cand.size:
         return out
     n = np.ceil(circ.sweep[cand] / BURIED_STEP).astype(np.int64) + 1
+    if arcs_below is not None:
+        half_step = 0.5 * circ.sweep[cand] / np.maximum(n - 1, 1)  # radians: half the samples' spacing
+        walked = arcs_below(circ.center[cand], circ.radius[cand], circ.a0[cand], circ.sweep[cand], clearance,
+                            half_step)
+        out[cand[walked]] = True
+        cand, n = cand[~walked], n[~walked]
+        if not cand.size:
+            return out
     arc = np.repeat(np.arange(cand.size), n)
     first_of = np.cumsum(n) - n
     j = np.arange(int(n.sum())) - np.repeat(first_of, n)  # each sample's index on its circle

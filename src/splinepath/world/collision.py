@@ -433,6 +433,23 @@ class CollisionChecker:
         out: FloatArray = queries.clearance_of_points(_as_points(points), self._world)
         return out
 
+    def obstacles_within(self, points: FloatArray, within: float) -> BoolArray:
+        """Does an obstacle come nearer than ``within`` to each point (distance, not counting the
+        clearance; 0 inside one)? Shape (N,)."""
+        out: BoolArray = queries.obstacles_within(_as_points(points), float(within), self._world)
+        return out
+
+    def arcs_below(self, centers: FloatArray, radii: FloatArray, a0: FloatArray, sweep: FloatArray, limit: float,
+                   min_step: FloatArray) -> BoolArray:
+        """Is every point of each arc (``centers`` (N, 2), ``radii``, from angle ``a0`` through
+        ``sweep``) proven at a clearance below ``limit``? Shape (N,); False: not proven (points
+        along each arc, each proving those within ``limit`` minus its clearance; an arc whose
+        points prove less than ``min_step`` radians of it is given up)."""
+        f = np.ascontiguousarray
+        out: BoolArray = queries.arcs_below(_as_points(centers), f(radii, dtype=float), f(a0, dtype=float),
+                                            f(sweep, dtype=float), float(limit), f(min_step, dtype=float), self._world)
+        return out
+
     def clearance_below(self, points: FloatArray, caps: FloatArray | float) -> FloatArray:
         """``min(clearance, cap)`` of each point, shape (N,): exact where the clearance is below
         the point's cap (``caps``, shape (N,) or one for all), cheaper than
@@ -558,7 +575,8 @@ class CollisionChecker:
         # the samples do too (distances are 1-Lipschitz). Ragged map walls lose most corners.
         # (Asked only of the circles the probe kept.)
         rest = ~covered
-        covered[rest] = buried(real.clearance_below, real.diagonal, _take(circ, rest), self.clearance)
+        covered[rest] = buried(real.clearance_below, real.diagonal, _take(circ, rest), self.clearance,
+                                real.arcs_below)
         return covered
 
     def _reused_flags(self, raw: Circles, owner_ids: IntArray, covered: BoolArray) -> BoolArray:
@@ -631,12 +649,10 @@ class CollisionChecker:
             depth = r - real.clearance_below(centres, cap)
             deep = depth - reach > half
             shallow = (depth + reach < half) & (depth + reach < r)
-            if deep.any():
-                ar = np.arange(b)
-                ii = np.broadcast_to(todo[deep, 0][:, None, None] + ar[None, :, None], (int(deep.sum()), b, b))
-                jj = np.broadcast_to(todo[deep, 1][:, None, None] + ar[None, None, :], ii.shape)
-                inside = (ii < nx) & (jj < ny)
-                out[ii[inside], jj[inside]] = True
+            if deep.any():  # the deep blocks' cells, by block (blocks of b cells from the origin)
+                grid = np.zeros((-(-nx // b), -(-ny // b)), dtype=bool)
+                grid[todo[deep, 0] // b, todo[deep, 1] // b] = True
+                out |= np.repeat(np.repeat(grid, b, axis=0), b, axis=1)[:nx, :ny]
             todo = todo[~(deep | shallow)]
         if todo.size:
             centres = np.asarray(origin) + side * (todo + 0.5)
@@ -644,7 +660,11 @@ class CollisionChecker:
             step = 1 << 16  # a batch at a time: the queries' memory stays small
             for a in range(0, todo.shape[0], step):
                 c = centres[a:a + step]
-                deep_cells[a:a + step] = (disc.obstacle_penetration_max(c) > half) | (disc.domain_excess(c) > half)
+                if r > 2.0 * half:  # a centre nearer an obstacle than r - half is deeper than half inside it
+                    deep_obstacle = real.obstacles_within(c, r - half)
+                else:
+                    deep_obstacle = disc.obstacle_penetration_max(c) > half
+                deep_cells[a:a + step] = deep_obstacle | (disc.domain_excess(c) > half)
             out[todo[deep_cells, 0], todo[deep_cells, 1]] = True
         return out
 
