@@ -379,8 +379,6 @@ class PlanResult:
         ``below_prefer`` bounds the length closer than the preferred clearance, when one was asked for)."""
         profile = self.profile
         if profile is None:  # computed once, on first use (a cache: the result stays as it was made)
-            from .verify.clearance import clearance_profile
-
             prefer = None if self.preference is None else self.preference.prefer
             profile = _clearance_profile(self.spline, self.checker, prefer)
             object.__setattr__(self, "profile", profile)

@@ -86,8 +86,7 @@ class Stretches:
         """Where the robot stops between stretches: one row ``(x, y, yaw_in, yaw_out)`` per join,
         the headings it arrives with and leaves with (radians), shape (n - 1, 4)."""
         rows = []
-        for i in range(len(self.curves) - 1):
-            a, b = self.curves[i], self.curves[i + 1]
+        for i, a in enumerate(self.curves[:-1]):
             rows.append([*a.knots[-1], self._heading(i, a.duration), self._heading(i + 1, 0.0)])
         return np.array(rows, dtype=float).reshape(-1, 4)
 

@@ -134,22 +134,14 @@ class Trajectory:
         times = np.clip(times, 0.0, self.duration)
         first, _ = self.turn_durations
         drive = self._drive_at(np.clip(times - first, 0.0, p.duration), times)
-        for turn, rows in ((self.start_turn, times < first), (self.goal_turn, times > first + p.duration)):
+        # the turns in place, each from when it begins: the robot at rest on the spot, rotating
+        turns = [(0.0, self.start_turn, times < first), (first + p.duration, self.goal_turn, times > first + p.duration)]
+        turns += [(first + at, turn, (times >= first + at) & (times <= first + at + turn.duration))
+                  for at, turn in self.mid_turns]
+        for begin, turn, rows in turns:
             if turn is None or not rows.any():
                 continue
-            yaw, rate = turn.state(times[rows] - (0.0 if turn is self.start_turn else first + p.duration))
-            drive.xy[rows] = turn.xy
-            drive.yaw[rows] = np.arctan2(np.sin(yaw), np.cos(yaw))
-            drive.omega[rows] = rate
-            drive.v[rows] = 0.0
-            drive.a[rows] = 0.0
-            drive.curvature[rows] = 0.0
-        for at, turn in self.mid_turns:
-            tau = times - first - at
-            rows = (tau >= 0.0) & (tau <= turn.duration)
-            if not rows.any():
-                continue
-            yaw, rate = turn.state(tau[rows])
+            yaw, rate = turn.state(times[rows] - begin)
             drive.xy[rows] = turn.xy
             drive.yaw[rows] = np.arctan2(np.sin(yaw), np.cos(yaw))
             drive.omega[rows] = rate

@@ -20,11 +20,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Protocol
 
 import numpy as np
 
-from ..geometry.world import Circles
 from .._types import BoolArray, FloatArray, IntArray
+
+
+class Sectors(Protocol):
+    """The tangent circles' sectors, as arrays (the checker's circles are these): centres (N, 2),
+    radii, the sectors' first angles and their sweeps (radians)."""
+
+    @property
+    def center(self) -> FloatArray: ...
+    @property
+    def radius(self) -> FloatArray: ...
+    @property
+    def a0(self) -> FloatArray: ...
+    @property
+    def sweep(self) -> FloatArray: ...
 
 #: the real obstacles' and the border's clearance of each point (N, 2), capped: ``min(clearance,
 #: caps)``, shape (N,) (:meth:`~splinepath.world.collision.CollisionChecker.clearance_below`)
@@ -42,7 +56,7 @@ ANCHOR_STRIDE = 4
 ArcsBelow = Callable[[FloatArray, FloatArray, FloatArray, FloatArray, float, FloatArray], BoolArray]
 
 
-def buried(clearance_of: ClearanceOf, diagonal: float, circ: Circles, clearance: float,
+def buried(clearance_of: ClearanceOf, diagonal: float, circ: Sectors, clearance: float,
            arcs_below: ArcsBelow | None = None) -> BoolArray:
     """Circles whose whole sector lies inside other obstacles grown by ``clearance`` (see the
     module's notes; ``clearance_of`` is the world's clearance with none, capped, e.g.

@@ -40,9 +40,9 @@ from ...curves.stretches import Stretches
 from ...errors import SettingsError
 from ...results import FootprintMotion, FrontEnd, OptimizeResult
 from ...verify.curvature import certify_curvature
-from ...verify.footprint import FootprintCertificate, certify_footprint, drive_footprint, joined_certificate
+from ...verify.footprint import FootprintCertificate, drive_footprint, joined_certificate
 from ..base import MethodInput, MethodOutput
-from .footprint_plan import _joined_curvature, _refuse, summary
+from .footprint_plan import FitTally, _joined_curvature, _refuse, fit_or_certify, summary
 
 #: a stretch's spline passes through every this many of its search poses (its ends always)
 KNOT_EVERY = 4
@@ -76,8 +76,8 @@ def run_car(p: MethodInput) -> MethodOutput:
     ends = np.array([[s[0], s[1], robot.start_yaw]]), np.array([[g[0], g[1], robot.goal_yaw]])
     forward_only = robot.reverse is False
     bound = float((dubins_lengths if forward_only else reeds_shepp_lengths)(*ends, radius)[0])
-    times["front_end"] = t_fit = t_cert = 0.0
-    rounds = nfev = 0
+    times["front_end"] = 0.0
+    tally = FitTally()  # the fit's work, every search's stretches
     for slack in SEARCH_SLACK:  # the search a little wider than R, so that its stretches fit under R
         t0 = time.perf_counter()
         found = car_search(p.checker, fp, tuple(ends[0][0]), tuple(ends[1][0]), min_turn_radius=radius * (1.0 + slack),
@@ -88,8 +88,7 @@ def run_car(p: MethodInput) -> MethodOutput:
         times["front_end"] += time.perf_counter() - t0
         if not found.found:
             _refuse(found.status, found.reason)
-        curves, certs, turning, fitted = _stretches(p, found.stretches, fp, radius)
-        t_fit, t_cert, rounds, nfev = t_fit + fitted[0], t_cert + fitted[1], rounds + fitted[2], nfev + fitted[3]
+        curves, certs, turning = _stretches(p, found.stretches, fp, radius, tally)
         motion = Stretches(tuple(curves), tuple(int(d) for _, d in found.stretches))
         cert = joined_certificate(certs, motion.offsets, motion.directions)
         curvature = _joined_curvature(turning, motion.offsets)
@@ -109,7 +108,7 @@ def run_car(p: MethodInput) -> MethodOutput:
                         "search_turn_radius": radius * (1.0 + slack)},
                   time_s=float(found.time_s))
     length = motion.length()
-    opt = OptimizeResult(x=motion.knots[1:-1].ravel(), fun=length / fe.length, nit=rounds, nfev=nfev,
+    opt = OptimizeResult(x=motion.knots[1:-1].ravel(), fun=length / fe.length, nit=tally.rounds, nfev=tally.nfev,
                          history=np.array([fe.length, length]) / fe.length, success=cert.collision_free,
                          message=f"{len(curves)} stretches, {len(found.cusps)} cusps; swept area {cert.status.value}, "
                                  f"curvature {curvature.status.value}")
@@ -118,23 +117,19 @@ def run_car(p: MethodInput) -> MethodOutput:
                            covering_length=math.nan, search=record)
     return MethodOutput(front_end=fe, rrt=None, seed_path=seed, knots=motion.knots, spline=motion,
                         certificate=summary(cert), optimization=opt, curvature=curvature, cr=None,
-                        timings={**times, "optimize_footprint": t_fit, "verify_footprint": t_cert}, footprint=foot)
+                        timings={**times, "optimize_footprint": tally.fit_s,
+                                                "verify_footprint": tally.certify_s}, footprint=foot)
 
 
-def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float) -> tuple[
-        list[PathSpline], list[FootprintCertificate], list[Any], tuple[float, float, int, int]]:
-    """Each stretch's curve (fitted when ``footprint_fit``), its swept-area and curvature certificates,
-    and the fit's totals: seconds fitting, seconds certifying, rounds, objective evaluations."""
-    from .footprint_fit import fit_footprint
-
+def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float,
+               tally: FitTally) -> tuple[list[PathSpline], list[FootprintCertificate], list[Any]]:
+    """Each stretch's curve (fitted when ``footprint_fit``; the fit's work into ``tally``), its
+    swept-area and its curvature certificates."""
     rate = p.robot.max_curvature_rate
     curves: list[PathSpline] = []
     certs: list[FootprintCertificate] = []
     turning: list[Any] = []
-    t_fit = t_cert = 0.0
-    rounds = nfev = 0
     for poses, direction in stretches:
-        body = drive_footprint(fp, int(direction))
         frame = 0.0 if direction > 0 else math.pi  # the robot heads the tangent turned by this
         a, b = float(poses[0, 2]) - frame, float(poses[-1, 2]) - frame  # the tangent's headings at the ends
         pts = np.asarray(poses[:, :2], dtype=float)
@@ -142,20 +137,14 @@ def _stretches(p: MethodInput, stretches: Any, fp: Any, radius: float) -> tuple[
         pts = pts[keep]
         idx = np.unique(np.concatenate([np.arange(0, len(pts), KNOT_EVERY), [len(pts) - 1]]))
         seed = PathSpline(pts[idx], start_tangent=heading_tangent(a), end_tangent=heading_tangent(b))
-        if p.settings.footprint_fit:
-            fit = fit_footprint(seed, p.checker, body, start_yaw=a, goal_yaw=b, snap=math.pi, min_turn_radius=radius,
-                                mu_schedule=FIT_MU, turn_margin=FIT_TURN_MARGIN, max_curvature_rate=rate,
-                                spacing=min(KNOT_SPACING * radius, max(fp.inscribed_radius, 0.15)))
-            curve, cert = fit.curve, fit.certificate
-            t_fit, t_cert, rounds, nfev = t_fit + fit.fit_s, t_cert + fit.certify_s, rounds + fit.rounds, nfev + fit.nfev
-        else:
-            t0 = time.perf_counter()
-            curve, cert = seed, certify_footprint(seed, p.checker, body, start_yaw=a, goal_yaw=b)
-            t_cert += time.perf_counter() - t0
+        curve, cert = fit_or_certify(p, seed, drive_footprint(fp, int(direction)), tally, start_yaw=a, goal_yaw=b,
+                                     snap=math.pi, min_turn_radius=radius, mu_schedule=FIT_MU,
+                                     turn_margin=FIT_TURN_MARGIN, max_curvature_rate=rate,
+                                     spacing=min(KNOT_SPACING * radius, max(fp.inscribed_radius, 0.15)))
         curves.append(curve)
         certs.append(cert)
         turning.append(_steering(curve, radius, rate))
-    return curves, certs, turning, (t_fit, t_cert, rounds, nfev)
+    return curves, certs, turning
 
 
 def _steering(curve: PathSpline, radius: float, rate: float | None) -> Any:

@@ -231,6 +231,35 @@ def _searched(p: MethodInput, found: Any, fp: Footprint, yaws: Yaws,
     return out, cert, "pose_search"
 
 
+@dataclasses.dataclass
+class FitTally:
+    """The fit's work over several drives: seconds fitting and certifying, rounds, objective evaluations."""
+
+    fit_s: float = 0.0
+    certify_s: float = 0.0
+    rounds: int = 0
+    nfev: int = 0
+
+
+def fit_or_certify(p: MethodInput, seed: PathSpline, body: Footprint, tally: FitTally, *, start_yaw: float | None,
+                   goal_yaw: float | None, **fit: Any) -> tuple[PathSpline, FootprintCertificate]:
+    """``seed`` fitted for ``body`` (``footprint_fit``: :func:`~.footprint_fit.fit_footprint`, ``fit`` more
+    of its arguments) or certified as it is, with its turns in place; its work added to ``tally``."""
+    if p.settings.footprint_fit:
+        from .footprint_fit import fit_footprint
+
+        done = fit_footprint(seed, p.checker, body, start_yaw=start_yaw, goal_yaw=goal_yaw, **fit)
+        tally.fit_s += done.fit_s
+        tally.certify_s += done.certify_s
+        tally.rounds += done.rounds
+        tally.nfev += done.nfev
+        return done.curve, done.certificate
+    t0 = time.perf_counter()
+    cert = certify_footprint(seed, p.checker, body, start_yaw=start_yaw, goal_yaw=goal_yaw)
+    tally.certify_s += time.perf_counter() - t0
+    return seed, cert
+
+
 def _drives(p: MethodInput, fe: FrontEnd, seeds: list[PathSpline], fp: Footprint, yaws: Yaws,
             times: dict[str, float]) -> tuple[MethodOutput, FootprintCertificate]:
     """A route that turns in place mid-path: each drive fitted (or certified as it is) in turn, with the
@@ -238,24 +267,15 @@ def _drives(p: MethodInput, fe: FrontEnd, seeds: list[PathSpline], fp: Footprint
     together (:func:`~splinepath.verify.footprint.joined_certificate`)."""
     from ...curves.stretches import Stretches
     from ...verify.footprint import joined_certificate
-    from .footprint_fit import fit_footprint
 
     turn = p.robot.min_turn_radius or None
     curves: list[PathSpline] = []
     certs: list[FootprintCertificate] = []
-    t_fit = t_cert = 0.0
-    rounds = nfev = 0
+    tally = FitTally()
     before = yaws.start_yaw
     for i, seed in enumerate(seeds):
         goal_yaw = yaws.goal_yaw if i == len(seeds) - 1 else None
-        if _fits(p):
-            fit = fit_footprint(seed, p.checker, fp, start_yaw=before, goal_yaw=goal_yaw, min_turn_radius=turn)
-            curve, cert = fit.curve, fit.certificate
-            t_fit, t_cert, rounds, nfev = t_fit + fit.fit_s, t_cert + fit.certify_s, rounds + fit.rounds, nfev + fit.nfev
-        else:
-            t0 = time.perf_counter()
-            curve, cert = seed, certify_footprint(seed, p.checker, fp, start_yaw=before, goal_yaw=goal_yaw)
-            t_cert += time.perf_counter() - t0
+        curve, cert = fit_or_certify(p, seed, fp, tally, start_yaw=before, goal_yaw=goal_yaw, min_turn_radius=turn)
         curves.append(curve)
         certs.append(cert)
         before = float(curve.yaw(curve.duration))  # the heading it arrives with, the next turn's start
@@ -268,14 +288,14 @@ def _drives(p: MethodInput, fe: FrontEnd, seeds: list[PathSpline], fp: Footprint
         times["verify_curvature"] = time.perf_counter() - t0
     length = motion.length()
     seed_length = sum(c.length() for c in seeds)
-    opt = OptimizeResult(x=motion.knots[1:-1].ravel(), fun=length / fe.length, nit=rounds, nfev=nfev,
+    opt = OptimizeResult(x=motion.knots[1:-1].ravel(), fun=length / fe.length, nit=tally.rounds, nfev=tally.nfev,
                          history=np.array([seed_length, length]) / fe.length, success=cert.collision_free,
                          message=f"{len(curves)} drives, turning in place between them; swept-area certificate "
                                  f"{cert.status.value}")
     out = MethodOutput(front_end=fe, rrt=None, seed_path=fe.seed, knots=motion.knots, spline=motion,
                        certificate=summary(cert), optimization=opt, curvature=curvature, cr=None,
-                       timings={**times, **({"optimize_footprint": t_fit} if _fits(p) else {}),
-                                "verify_footprint": t_cert})
+                       timings={**times, **({"optimize_footprint": tally.fit_s} if _fits(p) else {}),
+                                "verify_footprint": tally.certify_s})
     return out, cert
 
 

@@ -76,6 +76,30 @@ def domain_bounds(ob: Any, domain: tuple[float, float, float, float]) -> Any:
     return bounds
 
 
+def se2_ends(space: Any, ends: Any) -> tuple[Any, Any]:
+    """Start and goal states ``(x, y, yaw)`` (``ends``, shape (2, 3)) of an SE(2)-like space (SE2,
+    Reeds–Shepp, Dubins), their yaws brought into the space's range."""
+    states = space.allocState(), space.allocState()
+    for st, row in zip(states, ends):
+        st.setXY(float(row[0]), float(row[1]))
+        st.setYaw(float(row[2]))
+        space.enforceBounds(st)  # SO(2)'s own range, [-pi, pi)
+    return states
+
+
+def solve_bit_star(ob: Any, og: Any, ss: Any, si: Any, validator: Any, budget: float) -> tuple[bool, dict[str, Any]]:
+    """BIT* on ``ss`` (start and goal set) minimizing path length, motions checked by ``validator``,
+    for ``budget`` seconds: (an exact solution found, the planner's record)."""
+    si.setMotionValidator(validator)
+    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    planner = og.BITstar(si)
+    ss.setPlanner(planner)
+    ss.solve(float(budget))
+    info: dict[str, Any] = {"solve_s": float(ss.getLastPlanComputationTime()),
+                            "iterations": int(planner.numIterations()), "batches": int(planner.numBatches())}
+    return bool(ss.haveExactSolutionPath()), info
+
+
 def seed_ompl(ou: Any, rng: Any) -> int | None:
     """Seed OMPL's process-wide generator from ``rng`` the first time (the seed returned); None
     once it is seeded (its stream continues)."""

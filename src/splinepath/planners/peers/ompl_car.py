@@ -29,7 +29,7 @@ from ...world.collision import CollisionChecker
 from ...motion.footprint import Footprint
 from ..._types import FloatArray
 from ..base import PlannerStatus
-from .ompl import domain_bounds, import_ompl, seed_ompl
+from .ompl import domain_bounds, import_ompl, se2_ends, seed_ompl, solve_bit_star
 
 __all__ = ["OmplCar", "ompl_car_bit_star"]
 
@@ -125,21 +125,9 @@ def ompl_car_bit_star(
             return bool(checker.polygons_valid(fp.posed(p[:, 0], p[:, 1], p[:, 2])).all())
 
     ss.setStateValidityChecker(valid)
-    a, b = space.allocState(), space.allocState()
-    for st, row in ((a, ends[0]), (b, ends[1])):
-        st.setXY(float(row[0]), float(row[1]))
-        st.setYaw(float(row[2]))
-        space.enforceBounds(st)
-    ss.setStartAndGoalStates(a, b)
-    validator = CarMotions()
-    si.setMotionValidator(validator)
-    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-    planner = og.BITstar(si)
-    ss.setPlanner(planner)
-    ss.solve(float(budget))
-    info: dict[str, Any] = {"solve_s": float(ss.getLastPlanComputationTime()),
-                            "iterations": int(planner.numIterations()), "batches": int(planner.numBatches())}
-    if not ss.haveExactSolutionPath():
+    ss.setStartAndGoalStates(*se2_ends(space, ends))
+    found, info = solve_bit_star(ob, og, ss, si, CarMotions(), budget)
+    if not found:
         info.update(counts)
         ss.clear()
         return answer(PlannerStatus.BUDGET_EXHAUSTED, f"OMPL BIT* found no path in {budget:g} s", info=info)

@@ -38,7 +38,7 @@ from ...world.collision import CollisionChecker
 from ...motion.footprint import Footprint
 from ..._types import FloatArray
 from ..base import PlannerStatus, as_point
-from .ompl import domain_bounds, import_ompl, seed_ompl
+from .ompl import domain_bounds, import_ompl, se2_ends, seed_ompl, solve_bit_star
 
 __all__ = ["OmplPoses", "ompl_se2_bit_star"]
 
@@ -172,24 +172,10 @@ def ompl_se2_bit_star(
         return bool(checker.polygons_valid(fp.posed(state.getX(), state.getY(), state.getYaw()))[0])
 
     ss.setStateValidityChecker(valid)
-    a, b = space.allocState(), space.allocState()
-    a.setXY(float(ends[0, 0]), float(ends[0, 1]))
-    a.setYaw(float(ends[0, 2]))
-    b.setXY(float(ends[1, 0]), float(ends[1, 1]))
-    b.setYaw(float(ends[1, 2]))
-    space.enforceBounds(a)  # SO(2)'s own range, [-pi, pi)
-    space.enforceBounds(b)
-    ss.setStartAndGoalStates(a, b)
+    ss.setStartAndGoalStates(*se2_ends(space, ends))
     si = ss.getSpaceInformation()
-    validator = _footprint_motions(ob, si, checker, fp, float(step), counts)
-    si.setMotionValidator(validator)
-    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-    planner = og.BITstar(si)
-    ss.setPlanner(planner)
-    ss.solve(float(budget))
-    info: dict[str, Any] = {"solve_s": float(ss.getLastPlanComputationTime()),
-                            "iterations": int(planner.numIterations()), "batches": int(planner.numBatches())}
-    if not ss.haveExactSolutionPath():
+    found, info = solve_bit_star(ob, og, ss, si, _footprint_motions(ob, si, checker, fp, float(step), counts), budget)
+    if not found:
         info.update(counts)
         ss.clear()
         return answer(PlannerStatus.BUDGET_EXHAUSTED, f"OMPL BIT* found no path in {budget:g} s", info=info)
