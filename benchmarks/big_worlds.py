@@ -13,8 +13,10 @@ Worlds:
   (0.005, 0.005) and goal (0.995, 0.995), the squares within 5 mm of either removed.
 
 Each world is planned by ``splinepath.plan(sc, seed=0)`` (the default
-certified method) in a new interpreter, after imports and a warm-up plan of a
-bundled scenario (so numba's compilation is not counted), capped at
+certified method) in a new interpreter, after imports and warm-up plans of a
+bundled scenario and of a small world of the same kind (:func:`warm_world`: so
+numba's compilation, the loading of its cached kernels and scipy's imports are
+not counted; ``--first-in-process`` leaves the second out), capped at
 ``--cap-s`` seconds of CPU and ``--cap-gb`` of address space
 (``resource.setrlimit``) so the machine survives. It prints the stages'
 times (``result.timings_s``), the length, whether certified, and the
@@ -70,8 +72,15 @@ def vm_hwm_mb() -> float:
     return float("nan")
 
 
-def child(name: str, cap_s: float, cap_gb: float, trace: bool, profile: bool) -> None:
-    """Plan ``name`` once in this process and print one JSON line."""
+def warm_world(name: str) -> str:
+    """A small world of ``name``'s kind (a tenth of its obstacles, at most 1 000), planned first so
+    that the kernels ``name`` runs are loaded (the same code paths: shells, occluders, free cells)."""
+    kind, count = name.rsplit("-", 1)
+    return f"{kind}-{min(int(count) // 10, 1000)}"
+
+
+def child(name: str, cap_s: float, cap_gb: float, trace: bool, profile: bool, first_in_process: bool = False) -> None:
+    """Plan ``name`` once in this process (after the warm-up plans) and print one JSON line."""
     import resource
 
     resource.setrlimit(resource.RLIMIT_AS, (int(cap_gb * 2**30), int(cap_gb * 2**30)))
@@ -81,7 +90,11 @@ def child(name: str, cap_s: float, cap_gb: float, trace: bool, profile: bool) ->
     threadpool_limits(limits=1)
     import splinepath as sp
 
-    sp.plan(sp.bundled("3"), seed=0)  # numba compiled, caches warm: what follows is the world's own cost
+    # numba's kernels compiled and loaded from its cache, scipy's modules imported: what follows is
+    # the world's own cost (a process's first plan of a large world pays ~0.1-0.5 s more, once)
+    sp.plan(sp.bundled("3"), seed=0)
+    if not first_in_process:
+        sp.plan(make_world(warm_world(name)), seed=0)
     t0 = time.perf_counter()
     sc = make_world(name)
     t_make = time.perf_counter() - t0
@@ -123,16 +136,20 @@ def main() -> int:
     ap.add_argument("--cap-gb", type=float, default=8.0, help="address space per run, GB")
     ap.add_argument("--tracemalloc", action="store_true", help="also the plan's peak of Python allocations")
     ap.add_argument("--profile", metavar="WORLD", help="cProfile one plan of WORLD (to stderr)")
+    ap.add_argument("--first-in-process", action="store_true",
+                    help="no warm-up on a small world of the kind: the plan also loads its kernels and imports")
     ap.add_argument("--child", metavar="WORLD", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
-        child(args.child, args.cap_s, args.cap_gb, args.tracemalloc, bool(args.profile))
+        child(args.child, args.cap_s, args.cap_gb, args.tracemalloc, bool(args.profile), args.first_in_process)
         return 0
     names = [args.profile] if args.profile else args.worlds.split(",")
     for name in names:
         cmd = [sys.executable, __file__, "--child", name, "--cap-s", str(args.cap_s), "--cap-gb", str(args.cap_gb)]
         if args.tracemalloc:
             cmd.append("--tracemalloc")
+        if args.first_in_process:
+            cmd.append("--first-in-process")
         if args.profile:
             cmd += ["--profile", name]
         t0 = time.perf_counter()

@@ -147,6 +147,22 @@ def test_free_cells_keep_the_threshold_and_never_link_a_sealed_room(seed: int) -
         assert tangent_search(checker, START, tuple(outside)).status is PlannerStatus.FOUND
 
 
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([(1, 1), (1, 37), (23, 1), (40, 53)]), st.floats(0.2, 0.8))
+def test_free_cells_labels_are_scipys(seed: int, shape: tuple[int, int], density: float) -> None:
+    """The compiled labelling numbers the 4-connected components as scipy.ndimage.label does."""
+    ndimage = pytest.importorskip("scipy.ndimage")
+    free = np.random.default_rng(seed).uniform(size=shape) < density
+    labels, n = free_cells._label4(free)
+    want, n_want = ndimage.label(free)
+    assert n == n_want
+    np.testing.assert_array_equal(labels, want)
+    merged = free_cells._merged(n, np.array([1, 3], dtype=np.int64)[: 2 * (n >= 3)],
+                                np.array([2, 1], dtype=np.int64)[: 2 * (n >= 3)])
+    assert merged[0] == 0 and (n < 3 or merged[1] == merged[2] == merged[3] == 1)
+    assert (merged[1:] > 0).all()
+
+
 def test_free_cells_after_updates_are_those_of_a_fresh_world() -> None:
     sc = _large_world(4)
     world = prepare(sc)

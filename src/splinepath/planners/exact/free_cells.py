@@ -12,8 +12,8 @@ A cell of a square lattice is *free* when its centre lies at least
 as much (``req`` the search's validity threshold, ``R + eps / 2``; ``h``
 the cell's side): distance is 1-Lipschitz, so every point of the closed
 cell then keeps ``req``. Two free cells that share a side form a connected
-free set; the connected components of the free cells (scipy.ndimage's
-labelling, 4-connected) are therefore each within one free region of the
+free set; the connected components of the free cells (4-connected, labelled by a
+compiled union-find) are therefore each within one free region of the
 search's space. An end *links* to a free cell when the segment from it to
 the cell's centre is valid at ``req`` (the checker's exact test), and two
 components joined by a valid segment between two of their cells (a passage
@@ -209,18 +209,73 @@ def _bridge_candidates(labels: NDArray[np.int64], ri: NDArray[np.int64], rj: NDA
     return a[:n], b[:n], la[:n], lb[:n], d2[:n]
 
 
+@jit
+def _find(parent: NDArray[np.int64], k: int) -> int:
+    """The root of ``k`` in the union-find forest ``parent`` (paths halved on the way)."""
+    while parent[k] != k:
+        parent[k] = parent[parent[k]]
+        k = parent[k]
+    return k
+
+
+@jit
+def _label4(free: BoolArray) -> tuple[NDArray[np.int64], int]:
+    """The 4-connected components of ``free`` (nx, ny): labels 1..n numbered in the order of each
+    component's first cell in row-major order (as scipy.ndimage.label numbers them), 0 elsewhere.
+
+    One pass joining each free cell to its free neighbours above and to the left (union-find),
+    one pass numbering the roots: O(cells), no import of scipy.ndimage (0.3 s a process)."""
+    nx, ny = free.shape
+    parent = np.arange(nx * ny)
+    for i in range(nx):
+        for j in range(ny):
+            if not free[i, j]:
+                continue
+            k = i * ny + j
+            if i > 0 and free[i - 1, j]:
+                a, b = _find(parent, k), _find(parent, k - ny)
+                if a != b:
+                    parent[max(a, b)] = min(a, b)
+            if j > 0 and free[i, j - 1]:
+                a, b = _find(parent, k), _find(parent, k - 1)
+                if a != b:
+                    parent[max(a, b)] = min(a, b)
+    labels = np.zeros((nx, ny), dtype=np.int64)
+    number = np.zeros(nx * ny, dtype=np.int64)
+    n = 0
+    for i in range(nx):
+        for j in range(ny):
+            if free[i, j]:
+                root = _find(parent, i * ny + j)
+                if number[root] == 0:  # the root is a component's first cell: it comes first
+                    n += 1
+                    number[root] = n
+                labels[i, j] = number[root]
+    return labels, n
+
+
+@jit
+def _merged(n: int, la: NDArray[np.int64], lb: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Labels ``0..n`` with each pair ``la[k]``, ``lb[k]`` joined: the least label of each group
+    (0 stays 0)."""
+    parent = np.arange(n + 1)
+    for k in range(la.shape[0]):
+        a, b = _find(parent, la[k]), _find(parent, lb[k])
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    out = np.empty(n + 1, dtype=np.int64)
+    for k in range(n + 1):
+        out[k] = _find(parent, k)
+    return out
+
+
 def _labelled(checker: CollisionChecker, req: float, origin: tuple[float, float], side: float,
               free: BoolArray) -> NDArray[np.int32]:
     """The components of the free cells (4-connected: cells that share a side), then those joined
     by a bridge merged: a valid segment at ``req`` between the centres of two free cells of
     different components within :data:`BRIDGE_CELLS` of each other (a passage too narrow for a
     free cell, say). Labels > 0, 0 for cells not free."""
-    from scipy import ndimage
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    labels, n = ndimage.label(free)
-    labels = np.asarray(labels, dtype=np.int64)
+    labels, n = _label4(np.ascontiguousarray(free))
     if n < 2:
         return labels.astype(np.int32)
     # cells on the rim (a side on a cell not free) of every component but the largest: bridges
@@ -228,7 +283,11 @@ def _labelled(checker: CollisionChecker, req: float, origin: tuple[float, float]
     # the rims of a map, is reached from the others)
     sizes = np.bincount(labels.ravel(), minlength=n + 1)
     sizes[0] = 0
-    inner = ndimage.binary_erosion(free, border_value=1)
+    inner = free.copy()  # free with its four neighbours free (off the lattice counts as free)
+    inner[1:, :] &= free[:-1, :]
+    inner[:-1, :] &= free[1:, :]
+    inner[:, 1:] &= free[:, :-1]
+    inner[:, :-1] &= free[:, 1:]
     ri, rj = (np.ascontiguousarray(v, dtype=np.int64)
               for v in np.nonzero(free & ~inner & (labels != int(np.argmax(sizes)))))
     a_cells, b_cells, la, lb, d2 = _bridge_candidates(labels, ri, rj, BRIDGE_CELLS)
@@ -245,11 +304,8 @@ def _labelled(checker: CollisionChecker, req: float, origin: tuple[float, float]
     pa = np.column_stack([ox + (a_cells[pick, 0] + 0.5) * side, oy + (a_cells[pick, 1] + 0.5) * side])
     pb = np.column_stack([ox + (b_cells[pick, 0] + 0.5) * side, oy + (b_cells[pick, 1] + 0.5) * side])
     ok = checker.with_clearance(req).segments_valid(pa, pb)
-    graph = coo_matrix((np.ones(int(ok.sum())), (la[pick][ok], lb[pick][ok])), shape=(n + 1, n + 1))
-    _, merged = connected_components(graph, directed=False)
-    out = merged[labels] + 1
-    out[labels == 0] = 0
-    return np.asarray(out, dtype=np.int32)
+    merged = _merged(n, np.ascontiguousarray(la[pick][ok]), np.ascontiguousarray(lb[pick][ok]))
+    return np.asarray(merged[labels], dtype=np.int32)  # 0 (not free) stays 0
 
 
 def free_cells(checker: CollisionChecker, req: float, max_cells: int = FREE_CELLS) -> FreeCells | None:
