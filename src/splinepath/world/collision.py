@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..geometry import queries
-from ..geometry.queries import segment_free, scratch_for
+from ..geometry.queries import point_valid, segment_free, scratch_for
 from ..geometry.inside import piece_points, polygons_hold_points
 from ..geometry.regions import Regions, Separation
 from ..geometry.world import (
@@ -49,7 +49,7 @@ from .._types import BoolArray, FloatArray, IntArray
 
 __all__ = [
     "ChangesSince", "Circles", "CollisionChecker", "ConvexPieces", "PreparedWorld", "Proximity", "Separation",
-    "WorldChange", "prepare", "scratch_for", "segment_free",
+    "WorldChange", "point_valid", "prepare", "scratch_for", "segment_free",
 ]
 
 
@@ -410,7 +410,7 @@ class CollisionChecker:
         return self.prepared.checker(0.0, DEFAULT_CLEARANCE_SHAPE)
 
     def compiled(self) -> World:
-        """The world for compiled planners: pass it, unread, to :func:`segment_free` (and
+        """The world for compiled planners: pass it, unread, to :func:`segment_free`, :func:`point_valid` (and
         :func:`scratch_for`), this module's compiled query — a planner sees the checker's
         answers, never obstacles."""
         return self._world

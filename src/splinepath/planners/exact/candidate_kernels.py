@@ -13,6 +13,7 @@ candidates that would be popped only to be dropped. The smaller kernels are inli
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,6 +23,7 @@ from .lattice_bound import (
     bound_one, crosses_blocked, fan_of_bin, pseudo_angle, ray_blocked_at, ray_proven_at,
 )
 from .occluders import box_occluded, circle_occluded, occluded_fans
+from ...world.collision import point_valid
 from ..._types import FloatArray, IntArray
 
 
@@ -503,3 +505,60 @@ def first_live(
             return k
         k += 1
     return k
+
+
+# -- the arcs' samples ---------------------------------------------------------
+@jit_inline
+def arc_free_at(theta: float, wind: float, delta: float, a0: float, full: bool, step_c: float, off: int, size: int,
+                prefix: IntArray, ang_tol: float) -> bool:
+    """Is the arc of a circle from ``theta`` turning ``delta`` (>= 0) in ``wind`` free: no blocked
+    sample inside it? The circle's sector starts at ``a0``; its samples ``step_c`` apart have their
+    prefix sums of blocked ones at ``prefix[off:off + size]`` (a full circle's over two turns)."""
+    u = (theta - a0) % TWO_PI
+    if not full and u > TWO_PI - ang_tol:
+        u -= TWO_PI
+    lo = u - delta if wind < 0 else u
+    if full:
+        lo %= TWO_PI
+    k1 = max(math.ceil(lo / step_c - 1e-9), 0)
+    k2 = min(math.floor((lo + delta) / step_c + 1e-9), size - 2)
+    return bool(k2 < k1 or prefix[off + k2 + 1] - prefix[off + k1] == 0)
+
+
+@jit
+def arcs_free(c: int, theta: float, wind: float, deltas: FloatArray, a0s: FloatArray, full: NDArray[np.bool_],
+              steps: FloatArray, offs: IntArray, sizes: IntArray, prefix: IntArray, ang_tol: float
+              ) -> NDArray[np.bool_]:
+    """:func:`arc_free_at` of circle ``c``'s arcs from ``theta`` turning each of ``deltas`` (its
+    samples taken: ``offs[c]`` >= 0)."""
+    out = np.empty(deltas.shape[0], dtype=np.bool_)
+    for k in range(deltas.shape[0]):
+        out[k] = arc_free_at(theta, wind, deltas[k], a0s[c], full[c], steps[c], offs[c], sizes[c], prefix, ang_tol)
+    return out
+
+
+@jit
+def arc_free_one(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, full: NDArray[np.bool_],
+                 steps: FloatArray, offs: IntArray, sizes: IntArray, prefix: IntArray, ang_tol: float) -> bool:
+    """:func:`arc_free_at` of one arc of circle ``c`` (its samples taken)."""
+    return arc_free_at(theta, wind, delta, a0s[c], full[c], steps[c], offs[c], sizes[c], prefix, ang_tol)
+
+
+@jit
+def sample_arc(cx: float, cy: float, r: float, a0: float, step_c: float, m: int, full: bool, w: Any,
+               prefix: IntArray, off: int) -> int:
+    """The ``m`` samples ``a0 + step_c j`` of the circle ``(cx, cy, r)`` checked in the world ``w``
+    (:meth:`~splinepath.world.collision.CollisionChecker.compiled`), the prefix sums of the blocked
+    ones written to ``prefix[off:]`` (``m + 1`` of them, a ``full`` circle's ``2 m + 1``, over two
+    turns). Returns the samples blocked."""
+    prefix[off] = 0
+    n = 0
+    for j in range(m):
+        ang = a0 + step_c * j
+        if not point_valid(cx + r * math.cos(ang), cy + r * math.sin(ang), w):
+            n += 1
+        prefix[off + j + 1] = n
+    if full:
+        for j in range(m):
+            prefix[off + m + j + 1] = n + prefix[off + j + 1]
+    return n

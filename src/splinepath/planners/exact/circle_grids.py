@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
-from .candidate_kernels import CONE_TOLERANCE, TWO_PI
+from .candidate_kernels import CONE_TOLERANCE, TWO_PI, arc_free_one, arcs_free, sample_arc
 from ..._types import FloatArray, IntArray
 
 
@@ -24,14 +24,30 @@ CircleCells = tuple[FloatArray, FloatArray, IntArray, IntArray, FloatArray, Floa
 #: cells of the circles' grid per side of a block (:func:`circle_cells`)
 BLOCK = 4
 
-#: one circle's arc samples: the step between them, prefix sums of the blocked ones, whether the
-#: circle is full (its samples then run over two turns)
-ArcGrid = tuple[float, IntArray, bool]
+class ArcStore:
+    """One checker's arc samples, every circle's in one flat table (filled as circles are first
+    asked about): circle ``c``'s prefix sums of blocked samples are ``prefix[offs[c]:offs[c] +
+    sizes[c]]`` (``offs[c]`` -1 while not sampled), ``steps[c]`` apart from its sector's start
+    (a full circle's over two turns); ``clear[c]`` 1 when no sample is blocked (every arc free),
+    0 when one is, -1 not sampled yet (the compiled kernels read it; a circle of radius 0 is never
+    sampled: its arcs are points)."""
 
-#: each checker's arc sample grids (circle -> :data:`ArcGrid`)
-ARC_GRIDS: weakref.WeakKeyDictionary[CollisionChecker, dict[int, ArcGrid]] = weakref.WeakKeyDictionary()
-#: ... and per circle whether its samples are all free (:attr:`ArcSamples.clear`)
-_CLEAR: weakref.WeakKeyDictionary[CollisionChecker, NDArray[np.int8]] = weakref.WeakKeyDictionary()
+    def __init__(self, circles: GrownCircles, step: float) -> None:
+        n = circles.n
+        self.n = n
+        self.full = np.ascontiguousarray(circles.sweeps >= TWO_PI - 1e-12)
+        k = np.maximum(np.ceil(circles.sweeps / step), 1).astype(np.int64)
+        self.steps = np.ascontiguousarray(circles.sweeps / k, dtype=float)
+        self.counts = np.where(self.full, k, k + 1)  # samples per circle
+        self.offs = np.full(n, -1, dtype=np.int64)
+        self.sizes = np.where(self.full, 2 * self.counts, self.counts) + 1
+        self.clear = np.full(n, -1, dtype=np.int8)
+        self.prefix = np.zeros(1 << 14, dtype=np.int64)
+        self.used = 0
+
+
+#: each checker's arc samples (:class:`ArcStore`)
+ARC_STORES: weakref.WeakKeyDictionary[CollisionChecker, ArcStore] = weakref.WeakKeyDictionary()
 
 
 @dataclass(frozen=True)
@@ -149,7 +165,8 @@ class ArcSamples:
     """Each circle's sector sampled once, lazily, every ``step`` at most: an arc is free when no
     sample inside it is blocked (prefix sums of the blocked samples; a full circle's over two
     turns, for arcs across its start angle). The samples are kept with the checker
-    (:data:`ARC_GRIDS`): they do not depend on the ends.
+    (:data:`ARC_STORES`, an :class:`ArcStore`): they do not depend on the ends. The tests are
+    compiled (:func:`~splinepath.planners.exact.candidate_kernels.arcs_free`).
 
     ``clear`` holds per circle 1 when no sample of its sector is blocked (every arc of it free),
     0 when one is, -1 not sampled yet (the compiled kernels read it).
@@ -157,84 +174,61 @@ class ArcSamples:
 
     def __init__(self, checker: CollisionChecker, strict: CollisionChecker, circles: GrownCircles, *, step: float,
                  ang_tol: float) -> None:
-        self._grids = ARC_GRIDS.setdefault(checker, {})
-        self._strict = strict
+        store = ARC_STORES.get(checker)
+        if store is None or store.n != circles.n:
+            store = ARC_STORES[checker] = ArcStore(circles, step)
+        self._store = store
+        self._world = strict.compiled()
         self._circles = circles
-        self._step = step
         self._ang_tol = ang_tol
-        # shared by the checker's queries (what it says does not depend on the ends)
-        clear = _CLEAR.get(checker)
-        if clear is None or clear.shape[0] != circles.n:
-            clear = np.full(circles.n, -1, dtype=np.int8)
-            for c_known, grid in self._grids.items():
-                clear[c_known] = 1 if grid[1][-1] == 0 else 0
-            _CLEAR[checker] = clear
-        self.clear = clear
+        self.clear = store.clear
 
-    def grid(self, c: int) -> ArcGrid:
-        """Circle ``c``'s samples, taken now if they were not yet."""
-        got = self._grids.get(c)
-        if got is None:
-            circles = self._circles
-            sweep = float(circles.sweeps[c])
-            full = sweep >= TWO_PI - 1e-12
-            k = max(int(math.ceil(sweep / self._step)), 1)
-            step_c = sweep / k
-            ang = float(circles.a0s[c]) + step_c * np.arange(k if full else k + 1)
-            pts = circles.centers[c] + float(circles.radii[c]) * np.column_stack([np.cos(ang), np.sin(ang)])
-            blocked = ~self._strict.points_valid(pts)
-            if full:
-                blocked = np.concatenate([blocked, blocked])
-            got = (step_c, np.concatenate([[0], np.cumsum(blocked)]).astype(np.int64), full)
-            self._grids[c] = got
-            self.clear[c] = 1 if got[1][-1] == 0 else 0
-        return got
-
-    def origin(self, c: int, theta: float) -> tuple[float, IntArray, bool, float] | None:
-        """Circle ``c``'s sample grid and the position of ``theta`` on its sector, or None when
-        every arc of it is free (radius 0, or no blocked sample)."""
-        if self._circles.radii_l[c] == 0.0:
-            return None
-        step_c, prefix, full = self.grid(c)
-        if prefix[-1] == 0:
-            return None
-        u = (theta - self._circles.a0s_l[c]) % TWO_PI
-        if not full and u > TWO_PI - self._ang_tol:
-            u -= TWO_PI
-        return step_c, prefix, full, u
+    def _sample(self, c: int) -> None:
+        """Take circle ``c``'s samples (once)."""
+        st = self._store
+        size = int(st.sizes[c])
+        if st.used + size > st.prefix.shape[0]:
+            grown = np.zeros(max(2 * st.prefix.shape[0], st.used + size), dtype=np.int64)
+            grown[: st.used] = st.prefix[: st.used]
+            st.prefix = grown
+        circles = self._circles
+        blocked = sample_arc(float(circles.centers[c, 0]), float(circles.centers[c, 1]), circles.radii_l[c],
+                             circles.a0s_l[c], float(st.steps[c]), int(st.counts[c]), bool(st.full[c]), self._world,
+                             st.prefix, st.used)
+        st.offs[c] = st.used
+        st.used += size
+        st.clear[c] = 1 if blocked == 0 else 0
 
     def free(self, c: int, theta: float, wind: float, delta: float) -> bool:
         """:meth:`all_free` of one arc, in plain floats (the dominance test's, once per arrival)."""
-        origin = self.origin(c, theta)
-        if origin is None:
+        st = self._store
+        if self._circles.radii_l[c] == 0.0:
             return True
-        step_c, prefix, full, u = origin
-        lo = u - delta if wind < 0 else u
-        if full:
-            lo %= TWO_PI
-        k1 = max(math.ceil(lo / step_c - 1e-9), 0)
-        k2 = min(math.floor((lo + delta) / step_c + 1e-9), prefix.size - 2)
-        return k2 < k1 or int(prefix[k2 + 1] - prefix[k1]) == 0
+        if st.clear[c] < 0:
+            self._sample(c)
+        if st.clear[c] == 1:
+            return True
+        return bool(arc_free_one(c, theta, wind, delta, self._circles.a0s, st.full, st.steps, st.offs, st.sizes,
+                                 st.prefix, self._ang_tol))
 
     def all_free(self, c: int, theta: float, wind: float, delta: FloatArray) -> NDArray[np.bool_]:
         """Are the arcs of circle ``c`` from ``theta`` turning ``delta`` (>= 0) in ``wind`` free?
         (No sample inside the arc is blocked.)"""
-        origin = self.origin(c, theta)
-        if origin is None:
+        st = self._store
+        if self._circles.radii_l[c] == 0.0:
             return np.ones(delta.shape, dtype=bool)
-        step_c, prefix, full, u = origin
-        lo = u - delta if wind < 0 else np.full(delta.shape, u)
-        if full:
-            lo = lo % TWO_PI
-        k1 = np.maximum(np.ceil(lo / step_c - 1e-9), 0).astype(np.int64)
-        k2 = np.minimum(np.floor((lo + delta) / step_c + 1e-9), prefix.size - 2).astype(np.int64)
-        n_blocked = np.where(k2 >= k1, prefix[np.maximum(k2, k1 - 1) + 1] - prefix[k1], 0)
-        return np.asarray(n_blocked == 0)
+        if st.clear[c] < 0:
+            self._sample(c)
+        if st.clear[c] == 1:
+            return np.ones(delta.shape, dtype=bool)
+        out: NDArray[np.bool_] = arcs_free(c, theta, wind, np.ascontiguousarray(delta, dtype=float), self._circles.a0s,
+                                           st.full, st.steps, st.offs, st.sizes, st.prefix, self._ang_tol)
+        return out
 
 
 def _world_changed(checker: CollisionChecker, change: WorldChange) -> None:
     """A prepared world's obstacles changed: its circles are new, so are their arcs' samples."""
-    for cache in (ARC_GRIDS, _CLEAR, _GROWN):
+    for cache in (ARC_STORES, _GROWN):
         cache.pop(checker, None)
 
 

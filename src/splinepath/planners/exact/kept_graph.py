@@ -42,7 +42,7 @@ from ...curves.arcs import Arc, Segment
 from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from ..._jit import jit, jit_inline
 from ..._types import FloatArray, IntArray
-from .candidate_kernels import TWO_PI, arc_delta_one
+from .candidate_kernels import TWO_PI, arc_delta_one, arc_free_at
 from .circle_grids import GrownCircles
 from .lattice_bound import DistanceBound, bound_one
 from .search_sides import TangentGraph
@@ -256,17 +256,8 @@ def arc_free(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, a
     :func:`arc_tables`."""
     if arc_clear[c] == 1:
         return True
-    step_c, full, off = arc_step[c], arc_full[c], arc_off[c]
-    size = arc_off[c + 1] - off
-    u = (theta - a0s[c]) % TWO_PI
-    if not full and u > TWO_PI - ang_tol:
-        u -= TWO_PI
-    lo = u - delta if wind < 0 else u
-    if full:
-        lo %= TWO_PI
-    k1 = max(math.ceil(lo / step_c - 1e-9), 0)
-    k2 = min(math.floor((lo + delta) / step_c + 1e-9), size - 2)
-    return bool(k2 < k1 or arc_prefix[off + k2 + 1] - arc_prefix[off + k1] == 0)
+    return arc_free_at(theta, wind, delta, a0s[c], arc_full[c], arc_step[c], arc_off[c], arc_off[c + 1] - arc_off[c],
+                       arc_prefix, ang_tol)
 
 
 def arc_tables(circles: GrownCircles, strict: CollisionChecker, step: float
