@@ -6,8 +6,10 @@ candidates dominated or found invalid, and the bounds and cones that skip circle
 (the broad phase over the circles' grid of
 :func:`~splinepath.planners.exact.circle_grids.circle_cells`, the cones of departure and
 arrival, the fans of rays proven blocked and the lattice's blocked cells, see
-:mod:`splinepath.planners.exact.visibility`); :func:`first_live` passes over a batch's
-candidates that would be popped only to be dropped. The smaller kernels are inlined into them.
+:mod:`splinepath.planners.exact.visibility`); :func:`advance` takes a batch's candidates in
+the heap's order, passing over those invalid or dominated, validating the rest a block at a time,
+up to the first to settle; :func:`sample_arc` and :func:`arcs_free` sample and test the arcs along
+the circles. The smaller kernels are inlined into them.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from .lattice_bound import (
     bound_one, crosses_blocked, fan_of_bin, pseudo_angle, ray_blocked_at, ray_proven_at,
 )
 from .occluders import box_occluded, circle_occluded, occluded_fans
-from ...world.collision import point_valid
+from ...world.collision import point_valid, segment_free
 from ..._types import FloatArray, IntArray
 
 
@@ -477,36 +479,6 @@ def _grown(rows: FloatArray, fs: FloatArray, ids: IntArray) -> tuple[FloatArray,
     return r2, f2, i2
 
 
-@jit
-def first_live(
-    ids: IntArray, payload: FloatArray, valid: NDArray[np.int8], cur: int, n: int, dom_g: FloatArray,
-    dom_angle: FloatArray, arc_clear: NDArray[np.int8], a0s: FloatArray, sweeps: FloatArray, radii: FloatArray,
-    eps: float, ang_tol: float,
-) -> int:
-    """The first candidate of a batch from ``cur`` on (``ids``, ``payload`` as :func:`shell`
-    returns them, ``valid`` as validated: 0 invalid) not known to be invalid, nor dominated by
-    the first arrival settled on its circle and winding by :func:`shell`'s test (``ids.size``
-    when none): those before it would be popped only to be dropped (arrivals only accumulate,
-    so they stay dominated)."""
-    k = cur
-    while k < ids.size:
-        if valid[k] == 0:
-            k += 1
-            continue
-        t = ids[k]
-        if t >= 2 * n:
-            return k
-        c = t % n
-        if dom_g[t] == math.inf or arc_clear[c] != 1:
-            return k
-        wind = 1.0 if t < n else -1.0
-        d_dom = arc_delta_one(dom_angle[t], payload[k, 2], wind, a0s[c], sweeps[c], ang_tol)
-        if not (d_dom == d_dom and dom_g[t] + radii[c] * d_dom <= payload[k, 0] + eps):
-            return k
-        k += 1
-    return k
-
-
 # -- the arcs' samples ---------------------------------------------------------
 @jit_inline
 def arc_free_at(theta: float, wind: float, delta: float, a0: float, full: bool, step_c: float, off: int, size: int,
@@ -562,3 +534,103 @@ def sample_arc(cx: float, cy: float, r: float, a0: float, step_c: float, m: int,
         for j in range(m):
             prefix[off + m + j + 1] = n + prefix[off + j + 1]
     return n
+
+
+# -- a batch's candidates taken in order -------------------------------------------
+#: :func:`advance`'s outcomes: a candidate to settle; the batch's next candidate waits on the heap
+#: behind another batch's; the batch's shell is used up; a circle's arcs must be sampled first; the
+#: search's best arrival is reached
+ADVANCE_TAKE, ADVANCE_WAIT, ADVANCE_END, ADVANCE_SAMPLE, ADVANCE_STOP = 0, 1, 2, 3, 4
+
+
+@jit
+def advance(
+    ids: IntArray, payload: FloatArray, fs: FloatArray, valid: NDArray[np.int8], cur: int, b: int,
+    top_f: float, top_b: int, top_cur: int, stop_f: float, n: int,
+    set_head: IntArray, set_next: IntArray, set_angle: FloatArray, set_g: FloatArray,
+    dom_g: FloatArray, dom_angle: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
+    eps: float, ang_tol: float, arc_clear: NDArray[np.int8], arc_full: NDArray[np.bool_], arc_steps: FloatArray,
+    arc_offs: IntArray, arc_sizes: IntArray, arc_prefix: IntArray,
+    parent_circle: int, parent_angle: float, parent_wind: float, block: int, validate_max: int, w: Any,
+    scratch: IntArray,
+) -> tuple[int, int, int, int, int]:
+    """Batch ``b``'s candidates from ``cur`` (``ids``, ``payload``, ``fs`` as :func:`shell` returns
+    them, ``valid`` -1 unchecked, 0 invalid, 1 valid), taken as the search's heap would give them
+    while each comes before the heap's least entry ``(top_f, top_b, top_cur)``: those found invalid
+    or dominated are passed over (whatever the heap holds: they stay so), and the first valid
+    undominated one is returned to be settled.
+
+    A candidate is dominated when an arrival settled on its circle in its winding (the list from
+    ``set_head[id]`` through ``set_next``, with ``set_angle``, ``set_g``) reaches its arrival angle
+    along a free arc at no more cost (within ``eps``). Unchecked candidates are validated ``block``
+    at a time from the one reached (the block doubling up to ``validate_max`` after each): the
+    segment exactly in ``w`` (the checker's compiled world at the validity threshold), the arc
+    left on the parent's circle (``parent_circle``, from ``parent_angle`` in ``parent_wind``, its
+    samples taken) by its samples.
+
+    Returns ``(outcome, k, block, checks, circle)``: :data:`ADVANCE_TAKE` (candidate ``k``),
+    :data:`ADVANCE_WAIT` (``k`` goes back on the heap), :data:`ADVANCE_END` (none left),
+    :data:`ADVANCE_SAMPLE` (circle ``circle``'s arcs must be sampled; call again from ``k``) or
+    :data:`ADVANCE_STOP` (``k``'s ``f`` reaches ``stop_f``), the block size now and the segments
+    checked."""
+    checks = 0
+    k = cur
+    size = ids.shape[0]
+    while k < size:
+        if valid[k] == 0:
+            k += 1
+            continue
+        t = ids[k]
+        g, arr = payload[k, 0], payload[k, 2]
+        if t < 2 * n:
+            c = t % n
+            wind = 1.0 if t < n else -1.0
+            # the first arrival settled, where every arc of the circle is free (the shell's test)
+            if dom_g[t] != math.inf and arc_clear[c] == 1:
+                d_dom = arc_delta_one(dom_angle[t], arr, wind, a0s[c], sweeps[c], ang_tol)
+                if d_dom == d_dom and dom_g[t] + radii[c] * d_dom <= g + eps:
+                    k += 1
+                    continue
+            q = set_head[t]
+            dominated = False
+            while q >= 0:
+                d = arc_delta_one(set_angle[q], arr, wind, a0s[c], sweeps[c], ang_tol)
+                if d == d and set_g[q] + radii[c] * d <= g + eps:
+                    if radii[c] == 0.0:
+                        dominated = True
+                        break
+                    if arc_clear[c] < 0:
+                        return ADVANCE_SAMPLE, k, block, checks, c
+                    if arc_clear[c] == 1 or arc_free_at(set_angle[q], wind, d, a0s[c], arc_full[c], arc_steps[c],
+                                                        arc_offs[c], arc_sizes[c], arc_prefix, ang_tol):
+                        dominated = True
+                        break
+                q = set_next[q]
+            if dominated:
+                k += 1
+                continue
+        # (a candidate dominated or invalid stays so: passed over whatever the heap holds; the rest
+        # is taken in the heap's order)
+        f = fs[k]
+        if k > cur and not (f < top_f or (f == top_f and (b < top_b or (b == top_b and k < top_cur)))):
+            return ADVANCE_WAIT, k, block, checks, -1
+        if f >= stop_f:
+            return ADVANCE_STOP, k, block, checks, -1
+        if valid[k] < 0:
+            last = min(k + block, size)
+            block = min(2 * block, validate_max)
+            for i in range(k, last):
+                if valid[i] >= 0:
+                    continue
+                ok = segment_free(payload[i, 3], payload[i, 4], payload[i, 5], payload[i, 6], w, scratch)
+                checks += 1
+                if ok and parent_circle >= 0 and radii[parent_circle] != 0.0 and arc_clear[parent_circle] != 1:
+                    ok = arc_free_at(parent_angle, parent_wind, payload[i, 7], a0s[parent_circle],
+                                     arc_full[parent_circle], arc_steps[parent_circle], arc_offs[parent_circle],
+                                     arc_sizes[parent_circle], arc_prefix, ang_tol)
+                valid[i] = 1 if ok else 0
+        if valid[k] == 0:
+            k += 1
+            continue
+        return ADVANCE_TAKE, k, block, checks, -1
+    return ADVANCE_END, k, block, checks, -1

@@ -183,6 +183,16 @@ class ArcSamples:
         self._ang_tol = ang_tol
         self.clear = store.clear
 
+    @property
+    def store(self) -> ArcStore:
+        """The checker's table of samples (the compiled search reads it)."""
+        return self._store
+
+    def ensure(self, c: int) -> None:
+        """Circle ``c``'s samples taken (when it has a radius and they were not yet)."""
+        if self._store.clear[c] < 0 and self._circles.radii_l[c] != 0.0:
+            self._sample(c)
+
     def _sample(self, c: int) -> None:
         """Take circle ``c``'s samples (once)."""
         st = self._store

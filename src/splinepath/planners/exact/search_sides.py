@@ -18,8 +18,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...curves.arcs import Arc, Segment
-from ...world.collision import CollisionChecker
-from .candidate_kernels import arc_delta_one, first_live, item_data, shell_cheapest
+from ...world.collision import CollisionChecker, scratch_for
+from .candidate_kernels import (
+    ADVANCE_END, ADVANCE_SAMPLE, ADVANCE_STOP, ADVANCE_TAKE, ADVANCE_WAIT, advance, item_data, shell_cheapest,
+)
 from .circle_grids import ArcSamples, GrownCircles
 from .lattice_bound import DistanceBound, bound_in_boxes, bound_one
 from .occluders import Occluders, no_occluders
@@ -135,7 +137,15 @@ class Side:
         self.states: list[State] = [State(-1, 1.0, 0.0, (float(root[0]), float(root[1])), 0.0, -1, None, None)]
         self.heap: list[tuple[float, int, int]] = []  # (f, batch, cursor); cursor -1: the next shell
         self.batches: list[Batch] = []
-        self.settled: dict[tuple[int, float], list[tuple[float, float]]] = {}
+        # the arrivals settled per candidate id (circle, + n when clockwise), as linked lists: the
+        # latest's entry set_head[id], each entry's next set_next, its angle and cost
+        self.set_head = np.full(2 * n_c, -1, dtype=np.int64)
+        self.set_next = np.zeros(64, dtype=np.int64)
+        self.set_angle = np.zeros(64)
+        self.set_g = np.zeros(64)
+        self.n_set = 0
+        self._world = graph.strict.compiled()
+        self._scratch = scratch_for(self._world)
         # the first arrival settled per candidate id (circle, + n when clockwise): g (inf: none), angle
         self.dom_g = np.full(2 * n_c, np.inf)
         self.dom_angle = np.zeros(2 * n_c)
@@ -255,47 +265,16 @@ class Side:
         if not batch.final:
             heapq.heappush(self.heap, (batch.hi, b, -1))
 
-    def dominated(self, circle: int, wind: float, angle: float, g: float) -> bool:
-        """Does an arrival settled on ``circle`` in ``wind`` reach ``angle`` along a free arc at no
-        more cost than ``g``?"""
-        settled = self.settled.get((circle, wind))
-        if not settled:
-            return False
-        graph = self.graph
-        circles = graph.circles
-        r, a0, sweep = circles.radii_l[circle], circles.a0s_l[circle], circles.sweeps_l[circle]
-        for ang_i, g_i in settled:
-            d = arc_delta_one(ang_i, angle, wind, a0, sweep, graph.ang_tol)
-            if d == d and g_i + r * d <= g + graph.eps:
-                # Only when the arc between the two arrivals is free: another obstacle
-                # overlapping the circle may block it (then both arrivals are needed).
-                if graph.arcs.free(circle, ang_i, wind, d):
-                    return True
-        return False
-
-    def validate(self, b: int, cur: int) -> None:
-        """Check the segments and arcs of the next candidates of batch ``b``, from ``cur``, at once.
-
-        They are still taken in order of cost; checking a few ahead only saves calls, and each
-        validation of a batch checks twice as many as the last (a pocket's states meet mostly
-        blocked candidates, and need them all checked)."""
-        batch = self.batches[b]
-        payload, valid = batch.payload, batch.valid
-        parent = self.states[batch.parent]
-        idx = np.arange(cur, min(cur + batch.block, valid.size))
-        batch.block = min(2 * batch.block, self.graph.validate_max)
-        idx = idx[valid[idx] < 0]
-        rows = payload[idx]
-        ok = self.graph.segments_ok(rows[:, 3:5], rows[:, 5:7])
-        if parent.circle >= 0:
-            ok &= self.graph.arcs.all_free(parent.circle, parent.angle, parent.wind, rows[:, 7])
-        valid[idx] = ok.astype(np.int8)
-
     def step(self) -> int | None:
-        """Pop one candidate; return the state index reaching the target, if this one does."""
+        """Pop one candidate; return the state index reaching the target, if this one does.
+
+        The candidates of the popped batch are taken in order (:func:`~splinepath.planners.exact.
+        candidate_kernels.advance`, compiled) while they come before the heap's next entry: those
+        invalid or dominated are passed over, the first valid one is settled and expanded."""
         graph = self.graph
         circles = graph.circles
         centers, radii, n_c = circles.centers, circles.radii, circles.n
+        arcs = graph.arcs
         while self.heap:
             f, b, cur = heapq.heappop(self.heap)
             if self.best is not None and f >= self.best[0] - graph.eps:
@@ -307,33 +286,45 @@ class Side:
                 batch.hi = batch.lo + batch.span
                 self.generate(b)
                 continue
-            # candidates found invalid by a validation of several, or dominated since they were
-            # generated, are passed over at once (each would be popped only to be dropped)
-            live = first_live(batch.ids, batch.payload, batch.valid, cur, n_c, self.dom_g, self.dom_angle,
-                              graph.arcs.clear, circles.a0s, circles.sweeps, radii, graph.eps, graph.ang_tol)
-            if live > cur:
-                if live < batch.ids.size:
-                    heapq.heappush(self.heap, (float(batch.f[live]), b, live))
-                else:
-                    self.next_shell(b)
+            k = batch.parent
+            parent = self.states[k]
+            if parent.circle >= 0:
+                arcs.ensure(parent.circle)
+            top_f, top_b, top_cur = self.heap[0] if self.heap else (math.inf, -1, -1)
+            stop_f = self.best[0] - graph.eps if self.best is not None else math.inf
+            while True:
+                st = arcs.store
+                outcome, cur, batch.block, checks, sample = advance(
+                    batch.ids, batch.payload, batch.f, batch.valid, cur, b, top_f, top_b, top_cur, stop_f, n_c,
+                    self.set_head, self.set_next, self.set_angle, self.set_g, self.dom_g, self.dom_angle, radii,
+                    circles.a0s, circles.sweeps, graph.eps, graph.ang_tol, st.clear, st.full, st.steps, st.offs,
+                    st.sizes, st.prefix, parent.circle, parent.angle, parent.wind, batch.block, graph.validate_max,
+                    self._world, self._scratch,
+                )
+                graph.checks += checks
+                if outcome != ADVANCE_SAMPLE:
+                    break
+                arcs.ensure(sample)
+            if outcome == ADVANCE_STOP:
+                self.heap.clear()
+                return None
+            if outcome == ADVANCE_WAIT:
+                heapq.heappush(self.heap, (float(batch.f[cur]), b, cur))
                 continue
+            if outcome == ADVANCE_END:
+                self.next_shell(b)
+                continue
+            assert outcome == ADVANCE_TAKE
+            f = float(batch.f[cur])
             if cur + 1 < batch.ids.size:
                 heapq.heappush(self.heap, (float(batch.f[cur + 1]), b, cur + 1))
             else:
                 self.next_shell(b)
             g, dep, arr, p1x, p1y, p2x, p2y, delta = batch.payload[cur].tolist()
             t = int(batch.ids[cur])
-            k = batch.parent
-            parent = self.states[k]
             to_target = t == 2 * n_c
             circle = -2 if to_target else t % n_c
             wind = 1.0 if to_target or t < n_c else -1.0
-            if not to_target and self.dominated(circle, wind, arr, g):
-                continue
-            if batch.valid[cur] < 0:
-                self.validate(b, cur)
-            if not batch.valid[cur]:
-                continue
             arc = None
             if parent.circle >= 0:
                 arc = Arc(
@@ -344,14 +335,24 @@ class Side:
             j = len(self.states) - 1
             if to_target:
                 return j
-            self.settled.setdefault((circle, wind), []).append((arr, g))
-            k_id = circle if wind > 0 else circle + n_c
-            if self.dom_g[k_id] == math.inf:
-                self.dom_g[k_id], self.dom_angle[k_id] = g, arr
+            self._settle(t, arr, g)
+            if self.dom_g[t] == math.inf:
+                self.dom_g[t], self.dom_angle[t] = g, arr
             self.expand(j, f)
             return None
         self.exhausted = True
         return None
+
+    def _settle(self, t: int, angle: float, g: float) -> None:
+        """An arrival settled for candidate id ``t``: on the front of its list."""
+        q = self.n_set
+        if q == self.set_next.shape[0]:
+            self.set_next = np.concatenate([self.set_next, np.zeros(q, dtype=np.int64)])
+            self.set_angle = np.concatenate([self.set_angle, np.zeros(q)])
+            self.set_g = np.concatenate([self.set_g, np.zeros(q)])
+        self.set_next[q], self.set_angle[q], self.set_g[q] = self.set_head[t], angle, g
+        self.set_head[t] = q
+        self.n_set = q + 1
 
     def g_of(self, k: int) -> float:
         """The cost of state ``k``'s arrival."""

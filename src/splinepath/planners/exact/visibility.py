@@ -32,10 +32,12 @@ at least the gap between the circles, heuristic at least the gap to the
 goal) lies beyond the shell, so a state sees the circles inside an ellipse
 about it and the goal, not the whole world. A batch is done only when no
 candidate was left beyond its last shell (neither a circle by that bound nor
-a candidate by its own ``f``). A popped candidate that a validation of
-several found invalid, or that its circle's first arrival dominates by now,
-is passed over with the others like it in one compiled scan
-(:func:`~splinepath.planners.exact.candidate_kernels.first_live`), not popped one by one.
+a candidate by its own ``f``). A popped batch's candidates are taken in
+one compiled loop (:func:`~splinepath.planners.exact.candidate_kernels.advance`)
+while they come before the heap's next entry: those found invalid, or
+dominated by an arrival settled on their circle, are passed over, the
+others validated a block at a time (segments exactly, arcs by their
+samples), and the first valid one is settled.
 
 Walls: a lattice
 ----------------
