@@ -545,7 +545,7 @@ ADVANCE_TAKE, ADVANCE_WAIT, ADVANCE_END, ADVANCE_SAMPLE, ADVANCE_STOP = 0, 1, 2,
 
 @jit
 def advance(
-    ids: IntArray, payload: FloatArray, fs: FloatArray, valid: NDArray[np.int8], cur: int, b: int,
+    ids: IntArray, payload: FloatArray, fs: FloatArray, valid: NDArray[np.int8], cur: int, popped: int, b: int,
     top_f: float, top_b: int, top_cur: int, stop_f: float, n: int,
     set_head: IntArray, set_next: IntArray, set_angle: FloatArray, set_g: FloatArray,
     dom_g: FloatArray, dom_angle: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
@@ -556,7 +556,8 @@ def advance(
 ) -> tuple[int, int, int, int, int]:
     """Batch ``b``'s candidates from ``cur`` (``ids``, ``payload``, ``fs`` as :func:`shell` returns
     them, ``valid`` -1 unchecked, 0 invalid, 1 valid), taken as the search's heap would give them
-    while each comes before the heap's least entry ``(top_f, top_b, top_cur)``: those found invalid
+    while each comes before the heap's least entry ``(top_f, top_b, top_cur)`` (``popped``, the one
+    the heap gave, comes first whatever it holds): those found invalid
     or dominated are passed over (whatever the heap holds: they stay so), and the first valid
     undominated one is returned to be settled.
 
@@ -612,7 +613,7 @@ def advance(
         # (a candidate dominated or invalid stays so: passed over whatever the heap holds; the rest
         # is taken in the heap's order)
         f = fs[k]
-        if k > cur and not (f < top_f or (f == top_f and (b < top_b or (b == top_b and k < top_cur)))):
+        if k != popped and not (f < top_f or (f == top_f and (b < top_b or (b == top_b and k < top_cur)))):
             return ADVANCE_WAIT, k, block, checks, -1
         if f >= stop_f:
             return ADVANCE_STOP, k, block, checks, -1

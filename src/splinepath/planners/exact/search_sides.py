@@ -292,10 +292,11 @@ class Side:
                 arcs.ensure(parent.circle)
             top_f, top_b, top_cur = self.heap[0] if self.heap else (math.inf, -1, -1)
             stop_f = self.best[0] - graph.eps if self.best is not None else math.inf
+            popped = cur
             while True:
                 st = arcs.store
                 outcome, cur, batch.block, checks, sample = advance(
-                    batch.ids, batch.payload, batch.f, batch.valid, cur, b, top_f, top_b, top_cur, stop_f, n_c,
+                    batch.ids, batch.payload, batch.f, batch.valid, cur, popped, b, top_f, top_b, top_cur, stop_f, n_c,
                     self.set_head, self.set_next, self.set_angle, self.set_g, self.dom_g, self.dom_angle, radii,
                     circles.a0s, circles.sweeps, graph.eps, graph.ang_tol, st.clear, st.full, st.steps, st.offs,
                     st.sizes, st.prefix, parent.circle, parent.angle, parent.wind, batch.block, graph.validate_max,
