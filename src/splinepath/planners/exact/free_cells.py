@@ -154,14 +154,14 @@ def _free_flags(checker: CollisionChecker, req: float, origin: tuple[float, floa
         if b == 1:
             break
         reach = 0.5 * (b - 1) * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * checker.diagonal
-        c = real.clearance_of_points(np.asarray(origin) + side * (todo + 0.5 * b))
+        # (a clearance above the cap frees the block whatever it is: not sought past it)
+        cap = (t + reach) * (1.0 + 1e-9) + 1e-12 * checker.diagonal
+        c = real.clearance_below(np.asarray(origin) + side * (todo + 0.5 * b), cap)
         free, none = c - reach > t, c + reach < t
-        if free.any():
-            ar = np.arange(b)
-            ii = np.broadcast_to(todo[free, 0][:, None, None] + ar[None, :, None], (int(free.sum()), b, b))
-            jj = np.broadcast_to(todo[free, 1][:, None, None] + ar[None, None, :], ii.shape)
-            inside = (ii < nx) & (jj < ny)
-            out[ii[inside], jj[inside]] = True
+        if free.any():  # the free blocks' cells, by block (blocks of b cells from the origin)
+            grid = np.zeros((-(-nx // b), -(-ny // b)), dtype=bool)
+            grid[todo[free, 0] // b, todo[free, 1] // b] = True
+            out |= np.repeat(np.repeat(grid, b, axis=0), b, axis=1)[:nx, :ny]
         todo = todo[~(free | none)]
     if todo.size:
         flags = _free_at(grown, np.asarray(origin) + side * (todo + 0.5))
