@@ -222,31 +222,114 @@ def clearance_below(points: FloatArray, caps: FloatArray, w: World) -> FloatArra
 
 
 @jit
+def _obstacle_within(x: float, y: float, within: float, w: World) -> bool:
+    """Does an obstacle come nearer than ``within`` to ``(x, y)`` (0 inside one)?"""
+    if w.items.size == 0 or not within > 0.0:
+        return False
+    nx, ny, frame = w.nx, w.ny, w.frame
+    # the cells the disc of radius ``within`` about the point meets (an item nearer lies in one)
+    ix0, ix1 = cell_x(x - within, frame, nx), cell_x(x + within, frame, nx)
+    iy0, iy1 = cell_y(y - within, frame, ny), cell_y(y + within, frame, ny)
+    for iy in range(iy0, iy1 + 1):
+        for ix in range(ix0, ix1 + 1):
+            c = iy * nx + ix
+            for q in range(w.start[c], w.start[c + 1]):
+                if _point_distance(x, y, w.items[q], w) < within:
+                    return True
+    return False
+
+
+@jit
 def obstacles_within(points: FloatArray, within: float, w: World) -> BoolArray:
     """Does an obstacle come nearer than ``within`` to each point (0 inside one)? Shape (N,)."""
     out = np.zeros(points.shape[0], dtype=np.bool_)
-    if w.items.size == 0 or not within > 0.0:
-        return out
-    nx, ny, frame = w.nx, w.ny, w.frame
     for i in range(points.shape[0]):
-        x, y = points[i, 0], points[i, 1]
-        # the cells the disc of radius ``within`` about the point meets (an item nearer lies in one)
-        ix0, ix1 = cell_x(x - within, frame, nx), cell_x(x + within, frame, nx)
-        iy0, iy1 = cell_y(y - within, frame, ny), cell_y(y + within, frame, ny)
-        found = False
-        for iy in range(iy0, iy1 + 1):
-            for ix in range(ix0, ix1 + 1):
-                c = iy * nx + ix
-                for q in range(w.start[c], w.start[c + 1]):
-                    if _point_distance(x, y, w.items[q], w) < within:
-                        found = True
-                        break
-                if found:
-                    break
-            if found:
-                break
-        out[i] = found
+        out[i] = _obstacle_within(points[i, 0], points[i, 1], within, w)
     return out
+
+
+@jit
+def blocked_cells(ox: float, oy: float, side: float, nx: int, ny: int, r: float, half: float, margin: float,
+                  levels: IntArray, within: bool, w: World) -> tuple[BoolArray, IntArray]:
+    """The cells of a lattice (``nx`` x ``ny`` of ``side`` from ``(ox, oy)``) proven wholly inside the
+    obstacles grown by ``r`` or off the domain shrunk by it, coarse to fine: ``w`` is the world at
+    clearance 0 (its clearance, the obstacles' and the border's, is 1-Lipschitz).
+
+    Blocks of ``levels[0]`` cells a side, then ``levels[1]``, ... (each dividing the last; the last
+    level 1): a block whose centre's clearance ``c`` proves every cell centre in it deep (``r - c``
+    above ``half``, the cells' half diagonal, by the block's reach) is blocked, one proving them all
+    shallow (``r - c`` below ``half`` by the reach, and ``c > 0``) is not, the others are split. A
+    single cell is blocked when its centre lies more than ``half`` off the shrunk domain or (with
+    ``within``) nearer an obstacle than ``r - half``; a cell whose block's centre clearance already
+    keeps it at least ``r - half`` from every obstacle is not asked. ``margin`` (1e-12 of the
+    domain's diagonal) lies past every rounding. Returns the blocked cells and, without ``within``,
+    the single cells left for the caller's test of depth (rows ``i, j``; the border's test done)."""
+    out = np.zeros((nx, ny), dtype=np.bool_)
+    b0 = levels[0]
+    cap_n = 1024
+    todo = np.empty((cap_n, 2), dtype=np.int64)
+    n_todo = 0
+    for i in range(0, nx, b0):
+        for j in range(0, ny, b0):
+            if n_todo == cap_n:
+                cap_n *= 2
+                grown = np.empty((cap_n, 2), dtype=np.int64)
+                grown[:n_todo] = todo[:n_todo]
+                todo = grown
+            todo[n_todo, 0], todo[n_todo, 1] = i, j
+            n_todo += 1
+    # each block's centre clearance, kept for its cells (exact: an undecided block's is below its cap)
+    known = np.full(n_todo, np.inf)
+    left = np.empty((0, 2), dtype=np.int64)
+    n_left = 0
+    for k in range(levels.shape[0]):
+        b = levels[k]
+        if b == 1:
+            break
+        reach = 0.5 * (b - 1) * math.sqrt(2.0) * side * (1.0 + 1e-9) + margin
+        cap = max(r + reach - half, reach) * (1.0 + 1e-9) + margin
+        sub = levels[k + 1]
+        per = (b // sub) * (b // sub)
+        nxt = np.empty((n_todo * per, 2), dtype=np.int64)
+        nxt_known = np.empty(n_todo * per)
+        n_next = 0
+        for t in range(n_todo):
+            i, j = todo[t, 0], todo[t, 1]
+            x, y = ox + side * (i + 0.5 * b), oy + side * (j + 0.5 * b)
+            c = _nearest_distance(x, y, min(_inner(x, y, w.domain), cap), w)
+            depth = r - c
+            if depth - reach > half:
+                for ii in range(i, min(i + b, nx)):
+                    for jj in range(j, min(j + b, ny)):
+                        out[ii, jj] = True
+                continue
+            if depth + reach < half and depth + reach < r:
+                continue
+            for di in range(0, b, sub):
+                for dj in range(0, b, sub):
+                    if i + di < nx and j + dj < ny:
+                        nxt[n_next, 0], nxt[n_next, 1] = i + di, j + dj
+                        # the sub-block's centre, nearer the obstacles by at most its offset
+                        off = math.hypot((di + 0.5 * sub - 0.5 * b) * side, (dj + 0.5 * sub - 0.5 * b) * side)
+                        nxt_known[n_next] = c - off
+                        n_next += 1
+        todo, known, n_todo = nxt, nxt_known, n_next
+    dom = w.domain
+    left = np.empty((n_todo, 2), dtype=np.int64)
+    for t in range(n_todo):
+        i, j = todo[t, 0], todo[t, 1]
+        x, y = ox + side * (i + 0.5), oy + side * (j + 0.5)
+        dx = max(max(dom[0] + r - x, x - (dom[2] - r)), 0.0)
+        dy = max(max(dom[1] + r - y, y - (dom[3] - r)), 0.0)
+        if math.hypot(dx, dy) > half:
+            out[i, j] = True
+            continue
+        if not within:
+            left[n_left, 0], left[n_left, 1] = i, j
+            n_left += 1
+        elif known[t] - margin < r - half and _obstacle_within(x, y, r - half, w):
+            out[i, j] = True
+    return out, left[:n_left]
 
 
 @jit

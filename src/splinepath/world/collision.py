@@ -618,54 +618,25 @@ class CollisionChecker:
         (the real obstacles' and the border's, 1-Lipschitz) proves every cell centre in it deep
         (``R - c`` above the half diagonal by the block's reach) or shallow (``R - c`` below it
         and ``c > 0``: no centre inside an obstacle) is decided at once; only the others are
-        looked at closer, the last level cell by cell as above: the same cells.
+        looked at closer, the last level cell by cell as above: the same cells (compiled:
+        :func:`~splinepath.geometry.queries.blocked_cells`; a cell whose block's centre already
+        keeps it far enough from the obstacles is not asked again).
         """
         nx, ny = shape
         disc = self if self.clearance_shape == "disc" else self.with_clearance(self.clearance, "disc")
         half = 0.5 * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
-        out: BoolArray = np.zeros((nx, ny), dtype=bool)
-        real = self.euclidean()
         r = disc.clearance
-        # blocks still undecided at the current level: their lower-left cells (i, j)
-        b0 = BLOCKED_LEVELS[0]
-        gi, gj = np.meshgrid(np.arange(0, nx, b0), np.arange(0, ny, b0), indexing="ij")
-        todo = np.column_stack([gi.ravel(), gj.ravel()]).astype(np.int64)
-        for k, b in enumerate(BLOCKED_LEVELS):
-            if not todo.size:
-                break
-            if k:  # the blocks left of the last level, split
-                prev = BLOCKED_LEVELS[k - 1]
-                sub = np.arange(0, prev, b)
-                si, sj = np.meshgrid(sub, sub, indexing="ij")
-                todo = (todo[:, None, :] + np.column_stack([si.ravel(), sj.ravel()])[None]).reshape(-1, 2)
-                todo = todo[(todo[:, 0] < nx) & (todo[:, 1] < ny)]
-            if b == 1:
-                break
-            # the block's centre and how far its cells' centres lie from it
-            centres = np.asarray(origin) + side * (todo + 0.5 * b)
-            reach = 0.5 * (b - 1) * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
-            # (a centre's clearance above ``cap`` leaves its block shallow whatever it is: not sought)
-            cap = max(r + reach - half, reach) * (1.0 + 1e-9) + 1e-12 * self.diagonal
-            depth = r - real.clearance_below(centres, cap)
-            deep = depth - reach > half
-            shallow = (depth + reach < half) & (depth + reach < r)
-            if deep.any():  # the deep blocks' cells, by block (blocks of b cells from the origin)
-                grid = np.zeros((-(-nx // b), -(-ny // b)), dtype=bool)
-                grid[todo[deep, 0] // b, todo[deep, 1] // b] = True
-                out |= np.repeat(np.repeat(grid, b, axis=0), b, axis=1)[:nx, :ny]
-            todo = todo[~(deep | shallow)]
-        if todo.size:
-            centres = np.asarray(origin) + side * (todo + 0.5)
-            deep_cells = np.zeros(todo.shape[0], dtype=bool)
-            step = 1 << 16  # a batch at a time: the queries' memory stays small
-            for a in range(0, todo.shape[0], step):
-                c = centres[a:a + step]
-                if r > 2.0 * half:  # a centre nearer an obstacle than r - half is deeper than half inside it
-                    deep_obstacle = real.obstacles_within(c, r - half)
-                else:
-                    deep_obstacle = disc.obstacle_penetration_max(c) > half
-                deep_cells[a:a + step] = deep_obstacle | (disc.domain_excess(c) > half)
-            out[todo[deep_cells, 0], todo[deep_cells, 1]] = True
+        # a centre nearer an obstacle than r - half is deeper than half inside it (when r > 2 half;
+        # else the depths are measured, below)
+        within = r > 2.0 * half
+        out, left = queries.blocked_cells(float(origin[0]), float(origin[1]), float(side), int(nx), int(ny), r, half,
+                                          1e-12 * self.diagonal, np.asarray(BLOCKED_LEVELS, dtype=np.int64), within,
+                                          self.euclidean().compiled())
+        step = 1 << 16  # a batch at a time: the queries' memory stays small
+        for a in range(0, left.shape[0], step):
+            cells = left[a:a + step]
+            deep = disc.obstacle_penetration_max(np.asarray(origin) + side * (cells + 0.5)) > half
+            out[cells[deep, 0], cells[deep, 1]] = True
         return out
 
     def components_ready(self, eps: float) -> bool:
