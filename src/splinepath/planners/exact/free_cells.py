@@ -62,38 +62,53 @@ class FreeCells:
     side: float
     req: float
     free: BoolArray
-    #: the labels, found when first asked for (a change of the world drops them)
+    #: the components (4-connected), found when first asked for (a change of the world drops them)
+    _raw: NDArray[np.int32] | None = None
+    #: ... and with the bridges merged, found when first needed
     _labels: NDArray[np.int32] | None = None
+
+    def components(self) -> NDArray[np.int32]:
+        """``components[i, j]`` > 0 for a free cell (its 4-connected component), 0 otherwise."""
+        if self._raw is None:
+            self._raw = _label4(np.ascontiguousarray(self.free))[0].astype(np.int32)
+        return self._raw
 
     def labels(self, checker: CollisionChecker) -> NDArray[np.int32]:
         """``labels[i, j]`` > 0 for a free cell (its component, bridges merged), 0 otherwise."""
         if self._labels is None:
-            self._labels = _labelled(checker, self.req, self.origin, self.side, self.free)
+            self._labels = _labelled(checker, self.req, self.origin, self.side, self.free, self.components())
         return self._labels
 
-    def label_of(self, checker: CollisionChecker, point: FloatArray) -> int:
-        """The label of a free cell near ``point`` that the segment from it to the cell's centre
-        reaches validly at the threshold (the nearest such one), or 0 when none is found."""
-        labels = self.labels(checker)
-        nx, ny = labels.shape
+    def cell_of(self, checker: CollisionChecker, point: FloatArray) -> tuple[int, int] | None:
+        """A free cell near ``point`` that the segment from it to the cell's centre reaches validly at
+        the threshold (the nearest such one), or None when none is found."""
+        free = self.free
+        nx, ny = free.shape
         (ox, oy), side = self.origin, self.side
         i = int(math.floor((float(point[0]) - ox) / side))
         j = int(math.floor((float(point[1]) - oy) / side))
         i0, i1 = max(i - LINK_CELLS, 0), min(i + LINK_CELLS + 1, nx)
         j0, j1 = max(j - LINK_CELLS, 0), min(j + LINK_CELLS + 1, ny)
         if i1 <= i0 or j1 <= j0:
-            return 0
-        window = labels[i0:i1, j0:j1]
-        ci, cj = np.nonzero(window)
+            return None
+        ci, cj = np.nonzero(free[i0:i1, j0:j1])
         if ci.size == 0:
-            return 0
+            return None
         centres = np.column_stack([ox + (ci + i0 + 0.5) * side, oy + (cj + j0 + 0.5) * side])
         order = np.argsort(np.hypot(centres[:, 0] - point[0], centres[:, 1] - point[1]), kind="stable")
-        centres, labs = centres[order], window[ci, cj][order]
+        centres = centres[order]
         ends = np.broadcast_to(np.asarray(point, dtype=float), centres.shape)
         ok = checker.with_clearance(self.req).segments_valid(np.ascontiguousarray(ends), centres)
         hit = np.flatnonzero(ok)
-        return int(labs[hit[0]]) if hit.size else 0
+        if not hit.size:
+            return None
+        k = int(order[hit[0]])
+        return int(ci[k]) + i0, int(cj[k]) + j0
+
+    def label_of(self, checker: CollisionChecker, point: FloatArray) -> int:
+        """The label (bridges merged) of :meth:`cell_of` ``point``, or 0 when none is found."""
+        cell = self.cell_of(checker, point)
+        return 0 if cell is None else int(self.labels(checker)[cell])
 
 
 _FREE: weakref.WeakKeyDictionary[CollisionChecker, dict[float, FreeCells]] = weakref.WeakKeyDictionary()
@@ -270,12 +285,13 @@ def _merged(n: int, la: NDArray[np.int64], lb: NDArray[np.int64]) -> NDArray[np.
 
 
 def _labelled(checker: CollisionChecker, req: float, origin: tuple[float, float], side: float,
-              free: BoolArray) -> NDArray[np.int32]:
-    """The components of the free cells (4-connected: cells that share a side), then those joined
-    by a bridge merged: a valid segment at ``req`` between the centres of two free cells of
-    different components within :data:`BRIDGE_CELLS` of each other (a passage too narrow for a
-    free cell, say). Labels > 0, 0 for cells not free."""
-    labels, n = _label4(np.ascontiguousarray(free))
+              free: BoolArray, components: NDArray[np.int32]) -> NDArray[np.int32]:
+    """The components of the free cells (``components``, 4-connected: cells that share a side),
+    those joined by a bridge merged: a valid segment at ``req`` between the centres of two free
+    cells of different components within :data:`BRIDGE_CELLS` of each other (a passage too narrow
+    for a free cell, say). Labels > 0, 0 for cells not free."""
+    labels = components.astype(np.int64)
+    n = int(labels.max(initial=0))
     if n < 2:
         return labels.astype(np.int32)
     # cells on the rim (a side on a cell not free) of every component but the largest: bridges
@@ -333,8 +349,11 @@ def linked(checker: CollisionChecker, req: float, start: FloatArray, goal: Float
     cells = free_cells(checker, req)
     if cells is None:
         return False
-    a = cells.label_of(checker, start)
-    return a > 0 and a == cells.label_of(checker, goal)
+    a, b = cells.cell_of(checker, start), cells.cell_of(checker, goal)
+    if a is None or b is None:
+        return False
+    # one component: linked without the bridges (they only merge components); else with them
+    return bool(cells.components()[a] == cells.components()[b] or cells.labels(checker)[a] == cells.labels(checker)[b])
 
 
 #: the boxes each checker's worlds have changed in since its free cells were last brought up to date
