@@ -4,7 +4,6 @@ with and without them."""
 
 from __future__ import annotations
 
-import inspect
 import math
 
 import numpy as np
@@ -13,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import splinepath as sp
-from splinepath.planners.exact import candidate_kernels, search_sides, visibility
+from splinepath.planners.exact import search_sides, visibility
 from splinepath.planners.exact import occluders as oc
 from splinepath.planners.exact.lattice_bound import pseudo_angle
 from splinepath.planners.exact.visibility import tangent_search
@@ -71,42 +70,42 @@ def test_a_bins_length_proves_its_segments_invalid(seed: int, clearance: float, 
 
 
 def test_the_shells_drop_only_invalid_candidates_and_the_length_stays(monkeypatch: pytest.MonkeyPatch) -> None:
-    """In a world below OCCLUDER_MIN_CIRCLES, forced on: every candidate a shell drops by the
-    occluders (against the same shell without them) is invalid by the exact check, some are
-    dropped, and the search's length is the same as without them; with a clearance too (there
-    the cones and the grown circles leave few to drop)."""
-    shell = candidate_kernels.shell_cheapest
-    names = list(inspect.signature(shell.py_func).parameters)
-    occ_at = names.index("occ_xy")
+    """In a world below OCCLUDER_MIN_CIRCLES, forced on: every candidate a state's shell drops by
+    the occluders (against the same shell without them, for every state the search settled) is
+    invalid by the exact check, some are dropped, and the search's length is the same as without
+    them; with a clearance too (there the cones and the grown circles leave few to drop)."""
     dropped_all = 0
     for seed, clearance in ((2, 0.0), (1, 0.003)):
         sc = _speckled(seed, 800)
         checker = CollisionChecker(sc, clearance=clearance)
         assert checker.points_valid(np.array([sc.start, sc.goal])).all()
         strict = checker.with_clearance(clearance + 0.5 * visibility.RELATIVE_TOLERANCE * checker.diagonal)
-        dropped = kept = 0
+        sides: list[search_sides.Side] = []
+        init = search_sides.Side.__init__
 
-        def both(*args: object) -> tuple:
-            nonlocal dropped, kept
-            out = shell(*args)
-            every = shell(*args[:occ_at], *oc.no_occluders())
-            ids = set(out[2].tolist())
-            lost = np.array([i not in ids for i in every[2].tolist()], dtype=bool)
-            rows = every[0][lost]
-            if rows.size:
-                assert not strict.segments_valid(rows[:, 3:5], rows[:, 5:7]).any()
-            dropped += int(lost.sum())
-            kept += out[2].size
-            return out
+        def keep_side(self: search_sides.Side, *args: object, **kw: object) -> None:
+            init(self, *args, **kw)  # type: ignore[arg-type]
+            sides.append(self)
 
         monkeypatch.setattr(visibility, "OCCLUDER_MIN_CIRCLES", 0)
-        monkeypatch.setattr(search_sides, "shell_cheapest", both)
+        monkeypatch.setattr(search_sides.Side, "__init__", keep_side)
         with_occ = tangent_search(checker, sc.start, sc.goal)
-        monkeypatch.setattr(search_sides, "shell_cheapest", shell)
+        monkeypatch.setattr(search_sides.Side, "__init__", init)
         monkeypatch.setattr(visibility, "OCCLUDER_MIN_CIRCLES", 10**9)
         without = tangent_search(CollisionChecker(sc, clearance=clearance), sc.start, sc.goal)
         assert with_occ.found and without.found
         assert with_occ.length == pytest.approx(without.length, rel=1e-12)
+        main = sides[0]
+        assert main.graph.occluders[0].size > 0
+        dropped = kept = 0
+        for k in range(main.n_states - 1):  # (the last reached the goal)
+            _, _, ids_o = main.shell(k)
+            every, _, ids = main.shell(k, occluders=oc.no_occluders())
+            lost = ~np.isin(ids, ids_o)
+            if lost.any():
+                assert not strict.segments_valid(every[lost, 3:5], every[lost, 5:7]).any()
+            dropped += int(lost.sum())
+            kept += ids_o.size
         assert kept > 0
         dropped_all += dropped
     assert dropped_all > 0

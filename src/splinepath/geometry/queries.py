@@ -15,7 +15,7 @@ import numpy as np
 
 from . import box, disc, edge
 from .._jit import jit
-from .index import cell_x, cell_y, column_span, segment_column, segment_columns
+from .index import cell_x, cell_y, column_span, segment_column
 from .world import World
 from .._types import BoolArray, FloatArray, IntArray
 

@@ -30,7 +30,6 @@ The kept answers (a few per checker, :data:`KEPT_ANSWERS`) are small: a path's p
 from __future__ import annotations
 
 import dataclasses
-import math
 import weakref
 from collections import OrderedDict
 from dataclasses import dataclass, field

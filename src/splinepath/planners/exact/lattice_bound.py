@@ -321,13 +321,21 @@ def detour_ratio(checker: CollisionChecker, max_cells: int, goal: FloatArray, st
     return float(bound.at(np.asarray(start, dtype=float)[None])[0]) / straight
 
 
+def widen_frontier(bound: DistanceBound, start: FloatArray) -> float:
+    """The least frontier (a search's least ``f``) from ``start`` at which :func:`widened_bound` goes
+    on (inf: never)."""
+    if bound.run is None:
+        return math.inf
+    return bound.horizon(start) * (1.0 - BOUND_EARLY)
+
+
 def widened_bound(checker: CollisionChecker, max_cells: int, goal: FloatArray, bound: DistanceBound,
                   start: FloatArray, frontier: float) -> DistanceBound | None:
     """``bound`` gone on (:meth:`DistanceBound.extend`, the same ``dist`` array) when a search from
     ``start`` has reached ``frontier`` (its least ``f``) within :data:`BOUND_EARLY` of its horizon
     (:meth:`DistanceBound.horizon`), by :data:`BOUND_GROW`, kept in its place; None when it need not or cannot go on (its values are lower
     bounds either way: the search stays exact, only slower beyond the reach)."""
-    if bound.run is None or frontier < bound.horizon(start) * (1.0 - BOUND_EARLY):
+    if bound.run is None or frontier < widen_frontier(bound, start):
         return None
     wider = bound.extend(BOUND_GROW * max(bound.reach, ALPHA * frontier + SLACK * bound.side))
     kept = _BOUNDS.get(checker)

@@ -1,6 +1,7 @@
 """One side of the tangent search, an A* from one end over the tangent-visibility graph: its
-states, the batches of candidates its expansions generate in shells of cost, and its step (pop
-a candidate, validate it lazily, settle its arrival and expand it).
+states, the batches of candidates its expansions generate in shells of cost, and its steps (pop
+candidates, validate them lazily, settle an arrival and expand it), run compiled many at a call
+(:mod:`~splinepath.planners.exact.search_kernel`).
 
 :class:`TangentGraph` holds what both sides of a query share: the grown circles and their grids,
 the lattice's blocked cells and the field of the fans' rays, the arcs' samples, the checker at
@@ -10,7 +11,6 @@ graph and runs the two sides, is :func:`splinepath.planners.exact.visibility.tan
 
 from __future__ import annotations
 
-import heapq
 import math
 from dataclasses import dataclass, field
 
@@ -19,13 +19,12 @@ from numpy.typing import NDArray
 
 from ...curves.arcs import Arc, Segment
 from ...world.collision import CollisionChecker, scratch_for
-from .candidate_kernels import (
-    ADVANCE_END, ADVANCE_SAMPLE, ADVANCE_STOP, ADVANCE_TAKE, ADVANCE_WAIT, advance, item_data, shell_cheapest,
-)
+from .candidate_kernels import item_data, shell_cheapest
+from .search_kernel import BATCH_COLUMNS, RUN_EXHAUSTED, RUN_HIT, STATE_COLUMNS, new_lists, side_run
 from .circle_grids import ArcSamples, GrownCircles
 from .lattice_bound import DistanceBound, bound_in_boxes, bound_one
 from .occluders import Occluders, no_occluders
-from ..._types import FloatArray
+from ..._types import FloatArray, IntArray
 
 
 #: a lattice's arguments to :func:`~splinepath.planners.exact.candidate_kernels.shell`: its blocked
@@ -84,46 +83,19 @@ class TangentGraph:
         return ok
 
 
-@dataclass
-class State:
-    """A point where the path arrives on a circle, with the winding it keeps about it."""
-
-    circle: int  # -1: the root point
-    wind: float
-    angle: float  # arrival angle on the circle
-    point: tuple[float, float]
-    g: float
-    parent: int
-    arc: Arc | None  # arc on the parent's circle before the segment
-    segment: Segment | None
-
-
 #: a shell keeps at most about this many candidates (its cheapest, found without computing the
 #: rest: :func:`~splinepath.planners.exact.candidate_kernels.shell_cheapest`); the rest wait for the next
 SHELL_MAX_CANDIDATES = 1024
 
 
-class Batch:
-    """The candidates of one expansion, generated in shells of cost: shell ``i`` holds, sorted, those
-    with ``f`` in ``(lo, hi]``; the next shell is generated when the search's frontier reaches ``hi``."""
-
-    __slots__ = ("parent", "payload", "f", "ids", "valid", "lo", "hi", "span", "final", "block")
-
-    def __init__(self, parent: int, lo: float, span: float, block: int) -> None:
-        self.parent = parent
-        self.payload = np.zeros((0, 8))
-        self.f = np.zeros(0)
-        self.ids = np.zeros(0, dtype=np.int64)
-        self.valid = np.zeros(0, dtype=np.int8)
-        self.lo = -math.inf
-        self.hi = lo + span
-        self.span = span
-        self.final = False
-        self.block = block  # candidates the next validation checks together
-
-
 class Side:
-    """One A* search: from ``root`` toward ``target`` (the other side only proves pockets)."""
+    """One A* search: from ``root`` toward ``target`` (the other side only proves pockets).
+
+    Its states, batches of candidates (one per expansion, generated in shells of cost: shell ``i``
+    holds, sorted, those with ``f`` in ``(lo, hi]``; the next shell is generated when the search's
+    frontier reaches ``hi``), heap and settled arrivals are arrays that the compiled
+    :func:`~splinepath.planners.exact.search_kernel.side_run` runs on (columns: ``STATE_COLUMNS``,
+    ``BATCH_COLUMNS`` there)."""
 
     def __init__(
         self, graph: TangentGraph, root: FloatArray, target: FloatArray, *, heuristic: bool,
@@ -131,12 +103,20 @@ class Side:
     ) -> None:
         self.graph = graph
         self.root = root
-        self.target = target
+        self.target = np.ascontiguousarray(target, dtype=float)
         self.heuristic = heuristic
         n_c = graph.circles.n
-        self.states: list[State] = [State(-1, 1.0, 0.0, (float(root[0]), float(root[1])), 0.0, -1, None, None)]
-        self.heap: list[tuple[float, int, int]] = []  # (f, batch, cursor); cursor -1: the next shell
-        self.batches: list[Batch] = []
+        self._S = np.zeros((64, STATE_COLUMNS))
+        self._S[0, :] = (-1.0, 1.0, 0.0, float(root[0]), float(root[1]), 0.0, -1.0, 0.0, 0.0, 0.0)
+        self._n_s = 1
+        self._B = np.zeros((64, BATCH_COLUMNS))
+        self._n_b = 0
+        rows, fs, ids, valid, heap = new_lists()
+        self._cand = (rows, fs, ids, valid)
+        #: (f, batch, cursor); cursor -1: the batch's next shell (read by the kernels only)
+        self._heap = heap
+        #: the heap's least f (inf: empty)
+        self.frontier = math.inf
         # the arrivals settled per candidate id (circle, + n when clockwise), as linked lists: the
         # latest's entry set_head[id], each entry's next set_next, its angle and cost
         self.set_head = np.full(2 * n_c, -1, dtype=np.int64)
@@ -203,173 +183,108 @@ class Side:
             d = max(d, bound_one(x, y, b.origin[0], b.origin[1], b.side, b.dist))
         return d
 
-    def expand(self, k: int, f_min: float | None = None) -> None:
-        """Expand state ``k``, whose ``f`` is ``f_min`` (its candidate's, as the shell computed it), or
-        computed here (the root)."""
-        st = self.states[k]
-        self.expansions += 1
-        if f_min is None:
-            f_min = st.g + self.h(st.point)
-        b = len(self.batches)
-        self.batches.append(Batch(k, f_min, self.graph.first_span, self.graph.validate_first))
-        self.generate(b)
+    def expand(self, k: int) -> None:
+        """Expand state ``k`` (the root: the first call)."""
+        assert k == 0 and self._n_b == 0, "the kernel expands the states it settles"
+        self._run(True, self.h((float(self._S[0, 3]), float(self._S[0, 4]))), 0, math.inf, False)
 
-    def generate(self, b: int) -> None:
-        """Shell ``(lo, hi]`` of batch ``b``'s candidates: sorted into the batch, its head on the heap."""
+    def step(self) -> int | None:
+        """Pop candidates until one is settled and expanded; return the state index reaching the
+        target, if this one does."""
+        return self.run(1)
+
+    def run(self, max_steps: int, f_stop: float = math.inf, check_first: bool = False) -> int | None:
+        """Up to ``max_steps`` steps (:meth:`step`), stopping before one when the heap's least ``f``
+        reaches ``f_stop`` (not before the first unless ``check_first``); return the state
+        index reaching the target, if one does."""
+        return self._run(False, 0.0, max_steps, f_stop, check_first)
+
+    def _run(self, expand_root: bool, root_f: float, max_steps: int, f_stop: float, check_first: bool) -> int | None:
         graph = self.graph
         circles = graph.circles
-        centers, radii, a0s, sweeps = circles.centers, circles.radii, circles.a0s, circles.sweeps
-        batch = self.batches[b]
-        st = self.states[batch.parent]
-        c1 = np.asarray(st.point) if st.circle < 0 else centers[st.circle]
-        r1 = 0.0 if st.circle < 0 else float(radii[st.circle])
-        hi = batch.hi
-        if self.best is not None:
-            hi = min(hi, self.best[0] - graph.eps)
-        cap = self.best[0] - graph.eps if self.best is not None else math.inf
-        on = st.circle
-        sb = self.bound
         blocked, blocked_ox, blocked_oy, blocked_side = graph.filtered
         ray_rho, ray_ox, ray_oy, ray_side = graph.rays
         occ_xy, occ_start, occ_frame, occ_gstart, occ_gitems = graph.occluders
-        rows, f, ids, everything, hi_used = shell_cheapest(
-            c1, r1, st.wind, st.g, on, st.angle, float(a0s[on]) if on >= 0 else 0.0,
-            float(sweeps[on]) if on >= 0 else 0.0, centers, radii, a0s, sweeps,
+        sb = self.bound
+        st = graph.arcs.store
+        rows, f_list, id_list, valid_list = self._cand
+        cell_box, cell_rmax, cell_start, cell_items, block_box, block_rmax, block_start = circles.cells
+        (outcome, _, expanded, hit, self._S, self._n_s, self._B, self._n_b, self.set_next, self.set_angle, self.set_g,
+         self.n_set, st.prefix, st.used, checks, self.frontier) = side_run(
+            expand_root, root_f, max_steps, f_stop, check_first,
+            self.best[0] if self.best is not None else math.inf,
+            self._S, self._n_s, self._B, self._n_b, rows, f_list, id_list, valid_list, self._heap,
+            self.set_head, self.set_next, self.set_angle, self.set_g, self.n_set, self.dom_g, self.dom_angle,
+            circles.centers, circles.radii, circles.a0s, circles.sweeps, graph.eps, graph.ang_tol,
+            graph.first_span, graph.validate_first, graph.validate_max,
+            cell_box, cell_rmax, cell_start, cell_items, block_box, block_rmax, block_start, circles.cones,
+            blocked, blocked_ox, blocked_oy, blocked_side, ray_rho, ray_ox, ray_oy, ray_side,
+            occ_xy, occ_start, occ_frame, occ_gstart, occ_gitems, self._world, self._scratch, SHELL_MAX_CANDIDATES,
             self.to_target if self.to_target is not None else self._no_bound, self.to_target is not None,
-            self.target, batch.lo, hi, cap, graph.ang_tol, *circles.cells,
+            self.target, sb.dist if sb is not None else self._no_grid,
+            *(sb.origin if sb is not None else (0.0, 0.0)), sb.side if sb is not None else 1.0,
+            self.cell_h if self.cell_h is not None else self._cell_zero,
+            self.block_h if self.block_h is not None else self._block_zero, self.item_d,
+            st.clear, st.full, st.steps, st.counts, st.offs, st.sizes, st.prefix, st.used,
+        )
+        self.expansions += expanded
+        graph.checks += checks
+        if outcome == RUN_EXHAUSTED:
+            self.exhausted = True
+        return hit if outcome == RUN_HIT else None
+
+    def shell(self, k: int, lo: float = -math.inf, hi: float = math.inf, *, keep: int = 0,
+              occluders: Occluders | None = None) -> tuple[FloatArray, FloatArray, IntArray]:
+        """State ``k``'s candidates with ``f`` in ``(lo, hi]`` as the search's shells find them
+        now (its cheapest ``keep`` only when > 0), with ``occluders`` (default the graph's): rows
+        (:func:`~splinepath.planners.exact.candidate_kernels.shell_cheapest`'s), ``f`` and ids."""
+        graph = self.graph
+        circles = graph.circles
+        on = int(self._S[k, 0])
+        c1 = self._S[k, 3:5].copy() if on < 0 else circles.centers[on]
+        sb = self.bound
+        blocked, blocked_ox, blocked_oy, blocked_side = graph.filtered
+        ray_rho, ray_ox, ray_oy, ray_side = graph.rays
+        occ_xy, occ_start, occ_frame, occ_gstart, occ_gitems = graph.occluders if occluders is None else occluders
+        rows, f, ids, _, _ = shell_cheapest(
+            c1, 0.0 if on < 0 else float(circles.radii[on]), float(self._S[k, 1]), float(self._S[k, 5]), on,
+            float(self._S[k, 2]), float(circles.a0s[on]) if on >= 0 else 0.0,
+            float(circles.sweeps[on]) if on >= 0 else 0.0, circles.centers, circles.radii, circles.a0s,
+            circles.sweeps, self.to_target if self.to_target is not None else self._no_bound,
+            self.to_target is not None, self.target, lo, hi, math.inf, graph.ang_tol, *circles.cells,
             sb.dist if sb is not None else self._no_grid, *(sb.origin if sb is not None else (0.0, 0.0)),
             sb.side if sb is not None else 1.0, blocked, blocked_ox, blocked_oy, blocked_side,
             self.cell_h if self.cell_h is not None else self._cell_zero,
             self.block_h if self.block_h is not None else self._block_zero, circles.cones, True,
-            self.dom_g, self.dom_angle, graph.arcs.clear, graph.eps, ray_rho, ray_ox, ray_oy, ray_side,
-            SHELL_MAX_CANDIDATES, self.item_d, occ_xy, occ_start, occ_frame, occ_gstart, occ_gitems,
+            self.dom_g, self.dom_angle, graph.arcs.clear, graph.eps, ray_rho, ray_ox, ray_oy, ray_side, keep,
+            self.item_d, occ_xy, occ_start, occ_frame, occ_gstart, occ_gitems,
         )
-        to_goal = st.g + max(float(np.hypot(*(self.target - c1))) - r1, 0.0)
-        batch.final = math.isinf(hi) or (everything and to_goal <= hi) or hi < batch.hi
-        if hi_used < hi:
-            # a dense world: the shell kept its cheapest only (ties kept together), so that what the
-            # search holds stays bounded; it ends at the last kept, the next starts there
-            batch.hi, batch.final = hi_used, False
-        batch.payload = rows
-        batch.f = f
-        batch.ids = ids
-        batch.valid = np.full(ids.size, -1, dtype=np.int8)
-        if ids.size:
-            heapq.heappush(self.heap, (float(batch.f[0]), b, 0))
-        else:
-            self.next_shell(b)
+        return rows, f, ids
 
-    def next_shell(self, b: int) -> None:
-        """Batch ``b``'s next shell on the heap, at the cost its frontier must reach (none when final)."""
-        batch = self.batches[b]
-        if not batch.final:
-            heapq.heappush(self.heap, (batch.hi, b, -1))
-
-    def step(self) -> int | None:
-        """Pop one candidate; return the state index reaching the target, if this one does.
-
-        The candidates of the popped batch are taken in order (:func:`~splinepath.planners.exact.
-        candidate_kernels.advance`, compiled) while they come before the heap's next entry: those
-        invalid or dominated are passed over, the first valid one is settled and expanded."""
-        graph = self.graph
-        circles = graph.circles
-        centers, radii, n_c = circles.centers, circles.radii, circles.n
-        arcs = graph.arcs
-        while self.heap:
-            f, b, cur = heapq.heappop(self.heap)
-            if self.best is not None and f >= self.best[0] - graph.eps:
-                self.heap.clear()
-                return None
-            batch = self.batches[b]
-            if cur < 0:  # the frontier reached the end of this batch's shell: generate the next
-                batch.lo, batch.span = batch.hi, 2.0 * batch.span
-                batch.hi = batch.lo + batch.span
-                self.generate(b)
-                continue
-            k = batch.parent
-            parent = self.states[k]
-            if parent.circle >= 0:
-                arcs.ensure(parent.circle)
-            top_f, top_b, top_cur = self.heap[0] if self.heap else (math.inf, -1, -1)
-            stop_f = self.best[0] - graph.eps if self.best is not None else math.inf
-            popped = cur
-            while True:
-                st = arcs.store
-                outcome, cur, batch.block, checks, sample = advance(
-                    batch.ids, batch.payload, batch.f, batch.valid, cur, popped, b, top_f, top_b, top_cur, stop_f, n_c,
-                    self.set_head, self.set_next, self.set_angle, self.set_g, self.dom_g, self.dom_angle, radii,
-                    circles.a0s, circles.sweeps, graph.eps, graph.ang_tol, st.clear, st.full, st.steps, st.offs,
-                    st.sizes, st.prefix, parent.circle, parent.angle, parent.wind, batch.block, graph.validate_max,
-                    self._world, self._scratch,
-                )
-                graph.checks += checks
-                if outcome != ADVANCE_SAMPLE:
-                    break
-                arcs.ensure(sample)
-            if outcome == ADVANCE_STOP:
-                self.heap.clear()
-                return None
-            if outcome == ADVANCE_WAIT:
-                heapq.heappush(self.heap, (float(batch.f[cur]), b, cur))
-                continue
-            if outcome == ADVANCE_END:
-                self.next_shell(b)
-                continue
-            assert outcome == ADVANCE_TAKE
-            f = float(batch.f[cur])
-            if cur + 1 < batch.ids.size:
-                heapq.heappush(self.heap, (float(batch.f[cur + 1]), b, cur + 1))
-            else:
-                self.next_shell(b)
-            g, dep, arr, p1x, p1y, p2x, p2y, delta = batch.payload[cur].tolist()
-            t = int(batch.ids[cur])
-            to_target = t == 2 * n_c
-            circle = -2 if to_target else t % n_c
-            wind = 1.0 if to_target or t < n_c else -1.0
-            arc = None
-            if parent.circle >= 0:
-                arc = Arc(
-                    (float(centers[parent.circle, 0]), float(centers[parent.circle, 1])),
-                    float(radii[parent.circle]), parent.angle, parent.wind * delta,
-                )
-            self.states.append(State(circle, wind, arr, (p2x, p2y), g, k, arc, ((p1x, p1y), (p2x, p2y))))
-            j = len(self.states) - 1
-            if to_target:
-                return j
-            self._settle(t, arr, g)
-            if self.dom_g[t] == math.inf:
-                self.dom_g[t], self.dom_angle[t] = g, arr
-            self.expand(j, f)
-            return None
-        self.exhausted = True
-        return None
-
-    def _settle(self, t: int, angle: float, g: float) -> None:
-        """An arrival settled for candidate id ``t``: on the front of its list."""
-        q = self.n_set
-        if q == self.set_next.shape[0]:
-            self.set_next = np.concatenate([self.set_next, np.zeros(q, dtype=np.int64)])
-            self.set_angle = np.concatenate([self.set_angle, np.zeros(q)])
-            self.set_g = np.concatenate([self.set_g, np.zeros(q)])
-        self.set_next[q], self.set_angle[q], self.set_g[q] = self.set_head[t], angle, g
-        self.set_head[t] = q
-        self.n_set = q + 1
+    @property
+    def n_states(self) -> int:
+        """The states so far (the root's is 0)."""
+        return self._n_s
 
     def g_of(self, k: int) -> float:
         """The cost of state ``k``'s arrival."""
-        return self.states[k].g
+        return float(self._S[k, 5])
 
     def pieces_to(self, k: int) -> list[Arc | Segment]:
         """The path from the root to state ``k``: alternating arcs (on the circles it leaves) and segments."""
         chain = []
         while k > 0:
-            chain.append(self.states[k])
-            k = self.states[k].parent
+            chain.append(k)
+            k = int(self._S[k, 6])
         chain.reverse()
+        circles = self.graph.circles
         pieces: list[Arc | Segment] = []
-        for st in chain:
-            if st.arc is not None:
-                pieces.append(st.arc)
-            assert st.segment is not None
-            pieces.append(st.segment)
+        for j in chain:
+            _, _, _, px, py, _, parent, delta, p1x, p1y = self._S[j].tolist()
+            pc = int(self._S[int(parent), 0])
+            if pc >= 0:
+                p_wind, p_angle = float(self._S[int(parent), 1]), float(self._S[int(parent), 2])
+                pieces.append(Arc((float(circles.centers[pc, 0]), float(circles.centers[pc, 1])),
+                                  float(circles.radii[pc]), p_angle, p_wind * delta))
+            pieces.append(((p1x, p1y), (px, py)))
         return pieces

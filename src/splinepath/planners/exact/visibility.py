@@ -169,7 +169,7 @@ from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
 from .kept_graph import RUN_CHUNK, KeptSide, kept_successors
 from .lattice_bound import (DistanceBound, Lattice, detour_ratio, goal_bound, lattice, move_masks, ray_field,
-                            widened_bound)
+                            widen_frontier, widened_bound)
 from .occluders import occluders
 from .search_sides import FilterArgs, RayArgs, Side, TangentGraph
 from ..._types import FloatArray
@@ -349,11 +349,20 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
             if wider is not None:
                 main.use_bound(wider)
 
+    def widen_at() -> tuple[float, int]:
+        """Until where the search runs before :func:`widen` has something to do: the frontier at
+        which it widens the bound, and the steps after which the deferred bound is due."""
+        if pending[0]:
+            return math.inf, max(BOUND_AFTER - main.expansions, 1)
+        if isinstance(main, Side) and main.bound is not None:
+            return widen_frontier(main.bound, s_arr), 1 << 62
+        return math.inf, 1 << 62
+
     # connected: no pocket to prove, the search from the start alone finds the path
     outcome, late = _bidirectional(main, back, connected=sep is not None and sep.verdict == "connected",
                                    max_expansions=max_expansions, decide=decide if large and sep is None else None,
                                    link=link if large and sep is None else None,
-                                   widen=widen if with_bound else None)
+                                   widen=widen if with_bound else None, widen_at=widen_at if with_bound else None)
     if large and sep is None:
         _GOAL_SIDES[checker] = _GOAL_SIDES.get(checker, 0) + back.expansions
     if late is not None and late.verdict == "separated":
@@ -494,14 +503,15 @@ def _connectivity(checker: CollisionChecker, start: FloatArray, goal: FloatArray
 def _bidirectional(
     main: Side | KeptSide, back: Side, *, connected: bool, max_expansions: int,
     decide: Callable[[], Separation] | None = None, link: Callable[[], bool] | None = None,
-    widen: Callable[[float], None] | None = None,
+    widen: Callable[[float], None] | None = None, widen_at: Callable[[], tuple[float, int]] | None = None,
 ) -> tuple[str, Separation | None]:
     """Run the search from the start (``main``) and, unless the ends are known ``connected``, the
     one from the goal (``back``) by turns, the latter only until it reaches the start (then the ends
     are connected) or runs out of states. After :data:`COMPONENTS_AFTER` expansions ``decide``
     (when given) decides connectivity from the components: separated ends end the search, connected
     ones stop the goal's side. ``widen`` (when given) sees the least ``f`` of the start's side
-    before each of its steps.
+    before each of its steps; ``widen_at`` says until where it has nothing to do (the frontier,
+    the steps), so that the start's side, once it runs alone, runs that far in one call.
 
     Returns ``"found"`` (``main.best`` then holds the arrival at the goal: its length and state),
     ``"start"`` or ``"goal"`` (that end's side ran out of states: it is sealed), ``"separated"``
@@ -526,13 +536,20 @@ def _bidirectional(
             if late.verdict == "separated":
                 return "separated", late
             connected = late.verdict == "connected"
-        if main.best is not None and not main.heap:
+        if main.best is not None and (not isinstance(main, Side) or main.frontier == math.inf):
             return "found", late
         if turn % 2 == 0 or back.exhausted or connected:
-            if widen is not None and isinstance(main, Side) and main.heap:
-                widen(main.heap[0][0])  # the goal's bound goes on as the search nears its reach
-            # (the kept search runs many expansions a call once it runs alone; by turns, one)
-            hit = main.step() if isinstance(main, Side) else main.step(RUN_CHUNK if back.exhausted or connected else 1)
+            if widen is not None and isinstance(main, Side) and main.frontier < math.inf:
+                widen(main.frontier)  # the goal's bound goes on as the search nears its reach
+            # (either search runs many expansions a call once it runs alone, up to the budget and what
+            # widen waits for; by turns, one)
+            alone = back.exhausted or connected
+            if isinstance(main, Side):
+                f_stop, due = widen_at() if widen_at is not None else (math.inf, 1 << 62)
+                left = max_expansions + 1 - (main.expansions + back.expansions)
+                hit = main.run(max(min(due, left), 1), f_stop) if alone else main.step()
+            else:
+                hit = main.step(RUN_CHUNK if alone else 1)
             if hit is not None:
                 main.best = (main.g_of(hit), hit)
                 return "found", late
