@@ -3,7 +3,6 @@ the segment pre-filter never drops a valid segment, and the search finds the sam
 
 from __future__ import annotations
 
-import inspect
 import math
 
 import numpy as np
@@ -332,43 +331,42 @@ def _shelves_and_speckles(seed: int) -> sp.Scenario:
 
 
 def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Every candidate shell drops by its fans (alone, and with its blocked-cell filter) is invalid by
-    the exact check, and the search's length is the same without them."""
+    """Every candidate a settled state's shell drops by its fans (alone, and with its blocked-cell
+    filter) is invalid by the exact check, and the search's length is the same without them."""
     sc = _shelves_and_speckles(3)
     checker = CollisionChecker(sc, clearance=0.06)
     assume_valid = checker.points_valid(np.array([sc.start, sc.goal]))
     assert assume_valid.all()
     strict = checker.with_clearance(checker.clearance + 0.5 * visibility.RELATIVE_TOLERANCE * checker.diagonal)
     monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 0)
-    shell = candidate_kernels.shell_cheapest
-    by_fans = kept = 0
-    no_rays = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
-    names = list(inspect.signature(shell.py_func).parameters)
-    blocked_at, rays_at = names.index("blocked"), names.index("ray_rho")
+    sides: list[search_sides.Side] = []
+    init = search_sides.Side.__init__
 
-    def both(*args: object) -> tuple:
-        nonlocal by_fans, kept
-        out = shell(*args)
-        no_filter = list(args)
-        no_filter[blocked_at] = np.zeros((0, 0), dtype=bool)
-        fans_only = shell(*no_filter)
-        every = shell(*no_filter[:rays_at], *no_rays, *no_filter[rays_at + 4:])
-        for got in (out, fans_only):
-            ids = set(got[2].tolist())
-            lost = np.array([i not in ids for i in every[2].tolist()], dtype=bool)
-            rows = every[0][lost]
-            if rows.size:
-                assert not strict.segments_valid(rows[:, 3:5], rows[:, 5:7]).any()
-        by_fans += every[2].size - fans_only[2].size
-        kept += out[2].size
-        return out
+    def keep_side(self: search_sides.Side, *args: object, **kw: object) -> None:
+        init(self, *args, **kw)  # type: ignore[arg-type]
+        sides.append(self)
 
-    monkeypatch.setattr(search_sides, "shell_cheapest", both)  # where the search looks it up
+    monkeypatch.setattr(search_sides.Side, "__init__", keep_side)
     with_fans = tangent_search(checker, sc.start, sc.goal, use_lattice=True, kept=False)  # (the shells' search)
-    monkeypatch.setattr(search_sides, "shell_cheapest", shell)
+    monkeypatch.setattr(search_sides.Side, "__init__", init)
     monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 10**9)
     without = tangent_search(checker, sc.start, sc.goal, use_lattice=True, kept=False)
     assert with_fans.found and with_fans.length == pytest.approx(without.length, rel=1e-12)
+    main = sides[0]
+    assert main.graph.rays[0].size > 0
+    no_filter = (np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0)
+    no_rays = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
+    by_fans = kept = 0
+    for k in range(main.n_states - 1):  # (the last reached the goal)
+        out = main.shell(k)
+        fans_only = main.shell(k, filtered=no_filter)
+        every = main.shell(k, filtered=no_filter, rays=no_rays)
+        for got in (out, fans_only):
+            lost = ~np.isin(every[2], got[2])
+            if lost.any():
+                assert not strict.segments_valid(every[0][lost, 3:5], every[0][lost, 5:7]).any()
+        by_fans += every[2].size - fans_only[2].size
+        kept += out[2].size
     assert by_fans > 0 and kept > 0, (by_fans, kept)
 
 

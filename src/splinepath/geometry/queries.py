@@ -278,8 +278,9 @@ def blocked_cells(ox: float, oy: float, side: float, nx: int, ny: int, r: float,
                 todo = grown
             todo[n_todo, 0], todo[n_todo, 1] = i, j
             n_todo += 1
-    # each block's centre clearance, kept for its cells (exact: an undecided block's is below its cap)
-    known = np.full(n_todo, np.inf)
+    # a lower bound on each block's centre clearance, from its parent block's centre (exact there: an
+    # undecided block's is below its cap)
+    known = np.full(n_todo, -np.inf)  # (nothing known yet: a first level of single cells asks each)
     left = np.empty((0, 2), dtype=np.int64)
     n_left = 0
     for k in range(levels.shape[0]):

@@ -234,17 +234,19 @@ class Side:
         return hit if outcome == RUN_HIT else None
 
     def shell(self, k: int, lo: float = -math.inf, hi: float = math.inf, *, keep: int = 0,
-              occluders: Occluders | None = None) -> tuple[FloatArray, FloatArray, IntArray]:
+              occluders: Occluders | None = None, filtered: FilterArgs | None = None, rays: RayArgs | None = None,
+              ) -> tuple[FloatArray, FloatArray, IntArray]:
         """State ``k``'s candidates with ``f`` in ``(lo, hi]`` as the search's shells find them
-        now (its cheapest ``keep`` only when > 0), with ``occluders`` (default the graph's): rows
+        now (its cheapest ``keep`` only when > 0), with ``occluders``, the lattice's ``filtered``
+        cells and the fans' ``rays`` (each by default the graph's): rows
         (:func:`~splinepath.planners.exact.candidate_kernels.shell_cheapest`'s), ``f`` and ids."""
         graph = self.graph
         circles = graph.circles
         on = int(self._S[k, 0])
         c1 = self._S[k, 3:5].copy() if on < 0 else circles.centers[on]
         sb = self.bound
-        blocked, blocked_ox, blocked_oy, blocked_side = graph.filtered
-        ray_rho, ray_ox, ray_oy, ray_side = graph.rays
+        blocked, blocked_ox, blocked_oy, blocked_side = graph.filtered if filtered is None else filtered
+        ray_rho, ray_ox, ray_oy, ray_side = graph.rays if rays is None else rays
         occ_xy, occ_start, occ_frame, occ_gstart, occ_gitems = graph.occluders if occluders is None else occluders
         rows, f, ids, _, _ = shell_cheapest(
             c1, 0.0 if on < 0 else float(circles.radii[on]), float(self._S[k, 1]), float(self._S[k, 5]), on,
