@@ -73,10 +73,10 @@ def vm_hwm_mb() -> float:
 
 
 def warm_world(name: str) -> str:
-    """A small world of ``name``'s kind (a tenth of its obstacles, at most 1 000), planned first so
+    """A small world of ``name``'s kind (a tenth of its obstacles, 10 to 1 000), planned first so
     that the kernels ``name`` runs are loaded (the same code paths: shells, occluders, free cells)."""
     kind, count = name.rsplit("-", 1)
-    return f"{kind}-{min(int(count) // 10, 1000)}"
+    return f"{kind}-{min(max(int(count) // 10, 10), 1000)}"
 
 
 def child(name: str, cap_s: float, cap_gb: float, trace: bool, profile: bool, first_in_process: bool = False) -> None:

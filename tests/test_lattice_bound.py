@@ -332,7 +332,8 @@ def _shelves_and_speckles(seed: int) -> sp.Scenario:
 
 def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPatch) -> None:
     """Every candidate a settled state's shell drops by its fans (alone, and with its blocked-cell
-    filter) is invalid by the exact check, and the search's length is the same without them."""
+    filter; every state of either side, as the search ends) is invalid by the exact check, and the
+    search's length is the same without them."""
     sc = _shelves_and_speckles(3)
     checker = CollisionChecker(sc, clearance=0.06)
     assume_valid = checker.points_valid(np.array([sc.start, sc.goal]))
@@ -352,21 +353,21 @@ def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPa
     monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 10**9)
     without = tangent_search(checker, sc.start, sc.goal, use_lattice=True, kept=False)
     assert with_fans.found and with_fans.length == pytest.approx(without.length, rel=1e-12)
-    main = sides[0]
-    assert main.graph.rays[0].size > 0
+    assert sides[0].graph.rays[0].size > 0
     no_filter = (np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0)
     no_rays = (np.zeros((0, 0)), 0.0, 0.0, 1.0)
     by_fans = kept = 0
-    for k in range(main.n_states - 1):  # (the last reached the goal)
-        out = main.shell(k)
-        fans_only = main.shell(k, filtered=no_filter)
-        every = main.shell(k, filtered=no_filter, rays=no_rays)
-        for got in (out, fans_only):
-            lost = ~np.isin(every[2], got[2])
-            if lost.any():
-                assert not strict.segments_valid(every[0][lost, 3:5], every[0][lost, 5:7]).any()
-        by_fans += every[2].size - fans_only[2].size
-        kept += out[2].size
+    for side in sides:  # the start's side and the goal's
+        for k in range(side.n_states):
+            out = side.shell(k)
+            fans_only = side.shell(k, filtered=no_filter)
+            every = side.shell(k, filtered=no_filter, rays=no_rays)
+            for got in (out, fans_only):
+                lost = ~np.isin(every[2], got[2])
+                if lost.any():
+                    assert not strict.segments_valid(every[0][lost, 3:5], every[0][lost, 5:7]).any()
+            by_fans += every[2].size - fans_only[2].size
+            kept += out[2].size
     assert by_fans > 0 and kept > 0, (by_fans, kept)
 
 

@@ -71,9 +71,10 @@ def test_a_bins_length_proves_its_segments_invalid(seed: int, clearance: float, 
 
 def test_the_shells_drop_only_invalid_candidates_and_the_length_stays(monkeypatch: pytest.MonkeyPatch) -> None:
     """In a world below OCCLUDER_MIN_CIRCLES, forced on: every candidate a state's shell drops by
-    the occluders (against the same shell without them, for every state the search settled) is
-    invalid by the exact check, some are dropped, and the search's length is the same as without
-    them; with a clearance too (there the cones and the grown circles leave few to drop)."""
+    the occluders (against the same shell without them, for every state either side settled, as
+    the search ends) is invalid by the exact check, some are dropped, and the search's length is
+    the same as without them; with a clearance too (there the cones and the grown circles leave
+    few to drop)."""
     dropped_all = 0
     for seed, clearance in ((2, 0.0), (1, 0.003)):
         sc = _speckled(seed, 800)
@@ -95,17 +96,17 @@ def test_the_shells_drop_only_invalid_candidates_and_the_length_stays(monkeypatc
         without = tangent_search(CollisionChecker(sc, clearance=clearance), sc.start, sc.goal)
         assert with_occ.found and without.found
         assert with_occ.length == pytest.approx(without.length, rel=1e-12)
-        main = sides[0]
-        assert main.graph.occluders[0].size > 0
+        assert sides[0].graph.occluders[0].size > 0
         dropped = kept = 0
-        for k in range(main.n_states - 1):  # (the last reached the goal)
-            _, _, ids_o = main.shell(k)
-            every, _, ids = main.shell(k, occluders=oc.no_occluders())
-            lost = ~np.isin(ids, ids_o)
-            if lost.any():
-                assert not strict.segments_valid(every[lost, 3:5], every[lost, 5:7]).any()
-            dropped += int(lost.sum())
-            kept += ids_o.size
+        for side in sides:  # the start's side and the goal's
+            for k in range(side.n_states):
+                _, _, ids_o = side.shell(k)
+                every, _, ids = side.shell(k, occluders=oc.no_occluders())
+                lost = ~np.isin(ids, ids_o)
+                if lost.any():
+                    assert not strict.segments_valid(every[lost, 3:5], every[lost, 5:7]).any()
+                dropped += int(lost.sum())
+                kept += ids_o.size
         assert kept > 0
         dropped_all += dropped
     assert dropped_all > 0

@@ -281,8 +281,6 @@ def blocked_cells(ox: float, oy: float, side: float, nx: int, ny: int, r: float,
     # a lower bound on each block's centre clearance, from its parent block's centre (exact there: an
     # undecided block's is below its cap)
     known = np.full(n_todo, -np.inf)  # (nothing known yet: a first level of single cells asks each)
-    left = np.empty((0, 2), dtype=np.int64)
-    n_left = 0
     for k in range(levels.shape[0]):
         b = levels[k]
         if b == 1:
@@ -317,6 +315,7 @@ def blocked_cells(ox: float, oy: float, side: float, nx: int, ny: int, r: float,
         todo, known, n_todo = nxt, nxt_known, n_next
     dom = w.domain
     left = np.empty((n_todo, 2), dtype=np.int64)
+    n_left = 0
     for t in range(n_todo):
         i, j = todo[t, 0], todo[t, 1]
         x, y = ox + side * (i + 0.5), oy + side * (j + 0.5)

@@ -8,8 +8,8 @@ candidates dominated or found invalid, and the bounds and cones that skip circle
 arrival, the fans of rays proven blocked and the lattice's blocked cells, see
 :mod:`splinepath.planners.exact.visibility`); :func:`advance` takes a batch's candidates in
 the heap's order, passing over those invalid or dominated, validating the rest a block at a time,
-up to the first to settle; :func:`sample_arc` and :func:`arcs_free` sample and test the arcs along
-the circles. The smaller kernels are inlined into them.
+up to the first to settle; :func:`sample_arc` samples the circles' sectors and :func:`arc_free_at`
+tests an arc along one by its samples. The smaller kernels are inlined into them.
 """
 
 from __future__ import annotations
@@ -495,25 +495,6 @@ def arc_free_at(theta: float, wind: float, delta: float, a0: float, full: bool, 
     k1 = max(math.ceil(lo / step_c - 1e-9), 0)
     k2 = min(math.floor((lo + delta) / step_c + 1e-9), size - 2)
     return bool(k2 < k1 or prefix[off + k2 + 1] - prefix[off + k1] == 0)
-
-
-@jit
-def arcs_free(c: int, theta: float, wind: float, deltas: FloatArray, a0s: FloatArray, full: NDArray[np.bool_],
-              steps: FloatArray, offs: IntArray, sizes: IntArray, prefix: IntArray, ang_tol: float
-              ) -> NDArray[np.bool_]:
-    """:func:`arc_free_at` of circle ``c``'s arcs from ``theta`` turning each of ``deltas`` (its
-    samples taken: ``offs[c]`` >= 0)."""
-    out = np.empty(deltas.shape[0], dtype=np.bool_)
-    for k in range(deltas.shape[0]):
-        out[k] = arc_free_at(theta, wind, deltas[k], a0s[c], full[c], steps[c], offs[c], sizes[c], prefix, ang_tol)
-    return out
-
-
-@jit
-def arc_free_one(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, full: NDArray[np.bool_],
-                 steps: FloatArray, offs: IntArray, sizes: IntArray, prefix: IntArray, ang_tol: float) -> bool:
-    """:func:`arc_free_at` of one arc of circle ``c`` (its samples taken)."""
-    return arc_free_at(theta, wind, delta, a0s[c], full[c], steps[c], offs[c], sizes[c], prefix, ang_tol)
 
 
 @jit

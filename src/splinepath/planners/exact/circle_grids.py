@@ -11,10 +11,9 @@ import weakref
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
-from .candidate_kernels import CONE_TOLERANCE, TWO_PI, arc_free_one, arcs_free, sample_arc
+from .candidate_kernels import CONE_TOLERANCE, TWO_PI
 from ..._types import FloatArray, IntArray
 
 
@@ -34,7 +33,7 @@ class ArcStore:
 
     def __init__(self, circles: GrownCircles, step: float) -> None:
         n = circles.n
-        self.n = n
+        self.circles = circles  # (a checker's grown circles are one object while they hold)
         self.full = np.ascontiguousarray(circles.sweeps >= TWO_PI - 1e-12)
         k = np.maximum(np.ceil(circles.sweeps / step), 1).astype(np.int64)
         self.steps = np.ascontiguousarray(circles.sweeps / k, dtype=float)
@@ -165,75 +164,25 @@ class ArcSamples:
     """Each circle's sector sampled once, lazily, every ``step`` at most: an arc is free when no
     sample inside it is blocked (prefix sums of the blocked samples; a full circle's over two
     turns, for arcs across its start angle). The samples are kept with the checker
-    (:data:`ARC_STORES`, an :class:`ArcStore`): they do not depend on the ends. The tests are
-    compiled (:func:`~splinepath.planners.exact.candidate_kernels.arcs_free`).
+    (:data:`ARC_STORES`, an :class:`ArcStore`): they do not depend on the ends. The compiled search
+    takes them as it first needs a circle's (:func:`~.search_kernel.side_run`) and tests arcs by
+    :func:`~.candidate_kernels.arc_free_at`.
 
     ``clear`` holds per circle 1 when no sample of its sector is blocked (every arc of it free),
     0 when one is, -1 not sampled yet (the compiled kernels read it).
     """
 
-    def __init__(self, checker: CollisionChecker, strict: CollisionChecker, circles: GrownCircles, *, step: float,
-                 ang_tol: float) -> None:
+    def __init__(self, checker: CollisionChecker, circles: GrownCircles, *, step: float) -> None:
         store = ARC_STORES.get(checker)
-        if store is None or store.n != circles.n:
+        if store is None or store.circles is not circles:
             store = ARC_STORES[checker] = ArcStore(circles, step)
         self._store = store
-        self._world = strict.compiled()
-        self._circles = circles
-        self._ang_tol = ang_tol
         self.clear = store.clear
 
     @property
     def store(self) -> ArcStore:
-        """The checker's table of samples (the compiled search reads it)."""
+        """The checker's table of samples (the compiled search reads and fills it)."""
         return self._store
-
-    def ensure(self, c: int) -> None:
-        """Circle ``c``'s samples taken (when it has a radius and they were not yet)."""
-        if self._store.clear[c] < 0 and self._circles.radii_l[c] != 0.0:
-            self._sample(c)
-
-    def _sample(self, c: int) -> None:
-        """Take circle ``c``'s samples (once)."""
-        st = self._store
-        size = int(st.sizes[c])
-        if st.used + size > st.prefix.shape[0]:
-            grown = np.zeros(max(2 * st.prefix.shape[0], st.used + size), dtype=np.int64)
-            grown[: st.used] = st.prefix[: st.used]
-            st.prefix = grown
-        circles = self._circles
-        blocked = sample_arc(float(circles.centers[c, 0]), float(circles.centers[c, 1]), circles.radii_l[c],
-                             circles.a0s_l[c], float(st.steps[c]), int(st.counts[c]), bool(st.full[c]), self._world,
-                             st.prefix, st.used)
-        st.offs[c] = st.used
-        st.used += size
-        st.clear[c] = 1 if blocked == 0 else 0
-
-    def free(self, c: int, theta: float, wind: float, delta: float) -> bool:
-        """:meth:`all_free` of one arc, in plain floats (the dominance test's, once per arrival)."""
-        st = self._store
-        if self._circles.radii_l[c] == 0.0:
-            return True
-        if st.clear[c] < 0:
-            self._sample(c)
-        if st.clear[c] == 1:
-            return True
-        return bool(arc_free_one(c, theta, wind, delta, self._circles.a0s, st.full, st.steps, st.offs, st.sizes,
-                                 st.prefix, self._ang_tol))
-
-    def all_free(self, c: int, theta: float, wind: float, delta: FloatArray) -> NDArray[np.bool_]:
-        """Are the arcs of circle ``c`` from ``theta`` turning ``delta`` (>= 0) in ``wind`` free?
-        (No sample inside the arc is blocked.)"""
-        st = self._store
-        if self._circles.radii_l[c] == 0.0:
-            return np.ones(delta.shape, dtype=bool)
-        if st.clear[c] < 0:
-            self._sample(c)
-        if st.clear[c] == 1:
-            return np.ones(delta.shape, dtype=bool)
-        out: NDArray[np.bool_] = arcs_free(c, theta, wind, np.ascontiguousarray(delta, dtype=float), self._circles.a0s,
-                                           st.full, st.steps, st.offs, st.sizes, st.prefix, self._ang_tol)
-        return out
 
 
 def _world_changed(checker: CollisionChecker, change: WorldChange) -> None:

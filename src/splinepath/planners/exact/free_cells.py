@@ -105,11 +105,6 @@ class FreeCells:
         k = int(order[hit[0]])
         return int(ci[k]) + i0, int(cj[k]) + j0
 
-    def label_of(self, checker: CollisionChecker, point: FloatArray) -> int:
-        """The label (bridges merged) of :meth:`cell_of` ``point``, or 0 when none is found."""
-        cell = self.cell_of(checker, point)
-        return 0 if cell is None else int(self.labels(checker)[cell])
-
 
 _FREE: weakref.WeakKeyDictionary[CollisionChecker, dict[float, FreeCells]] = weakref.WeakKeyDictionary()
 

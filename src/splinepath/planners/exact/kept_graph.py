@@ -34,6 +34,7 @@ from __future__ import annotations
 import math
 import weakref
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,7 +43,7 @@ from ...curves.arcs import Arc, Segment
 from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from ..._jit import jit, jit_inline
 from ..._types import FloatArray, IntArray
-from .candidate_kernels import TWO_PI, arc_delta_one, arc_free_at
+from .candidate_kernels import TWO_PI, arc_delta_one, arc_free_at, sample_arc
 from .circle_grids import GrownCircles
 from .lattice_bound import DistanceBound, bound_one
 from .search_sides import TangentGraph
@@ -252,43 +253,44 @@ def tangents_to(
 def arc_free(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, arc_clear: NDArray[np.int8],
              arc_step: FloatArray, arc_full: NDArray[np.bool_], arc_off: IntArray, arc_prefix: IntArray,
              ang_tol: float) -> bool:
-    """:meth:`~splinepath.planners.exact.circle_grids.ArcSamples.free`, on the flat tables of
-    :func:`arc_tables`."""
+    """Is the arc of circle ``c`` from ``theta`` turning ``delta`` in ``wind`` free? (:func:`arc_free_at`
+    on the flat tables of :func:`arc_tables`.)"""
     if arc_clear[c] == 1:
         return True
     return arc_free_at(theta, wind, delta, a0s[c], arc_full[c], arc_step[c], arc_off[c], arc_off[c + 1] - arc_off[c],
                        arc_prefix, ang_tol)
 
 
+@jit
+def _arc_prefixes(centers: FloatArray, radii: FloatArray, a0s: FloatArray, steps: FloatArray, counts: IntArray,
+                  full: NDArray[np.bool_], off: IntArray, w: Any) -> tuple[IntArray, IntArray]:
+    """Every circle's samples (:func:`~.candidate_kernels.sample_arc`) into one table of prefix sums
+    at ``off``; and each circle's blocked samples."""
+    prefix = np.zeros(off[-1], dtype=np.int64)
+    blocked = np.zeros(centers.shape[0], dtype=np.int64)
+    for c in range(centers.shape[0]):
+        blocked[c] = sample_arc(centers[c, 0], centers[c, 1], radii[c], a0s[c], steps[c], counts[c], full[c], w,
+                                prefix, off[c])
+    return prefix, blocked
+
+
 def arc_tables(circles: GrownCircles, strict: CollisionChecker, step: float
                ) -> tuple[NDArray[np.int8], FloatArray, NDArray[np.bool_], IntArray, IntArray]:
     """Every circle's arc samples (those of :class:`~splinepath.planners.exact.circle_grids.ArcSamples`,
-    the same points) as flat tables: whether all are free, the step, whether the circle is full,
-    the offsets of each circle's prefix sums of blocked samples, and the prefix sums."""
-    n = circles.n
-    sweeps, a0s = circles.sweeps, circles.a0s
-    full = sweeps >= TWO_PI - 1e-12
+    taken by the same kernel) as flat tables: whether all are free, the step, whether the circle is
+    full, the offsets of each circle's prefix sums of blocked samples, and the prefix sums."""
+    sweeps = circles.sweeps
+    full = np.ascontiguousarray(sweeps >= TWO_PI - 1e-12)
     k = np.maximum(np.ceil(sweeps / step), 1).astype(np.int64)
-    step_c = sweeps / k
+    step_c = np.ascontiguousarray(sweeps / k, dtype=float)
     m = np.where(full, k, k + 1)
-    owner = np.repeat(np.arange(n), m)
-    j = np.arange(owner.size) - np.repeat(np.cumsum(m) - m, m)
-    ang = a0s[owner] + step_c[owner] * j
-    pts = circles.centers[owner] + circles.radii[owner][:, None] * np.column_stack([np.cos(ang), np.sin(ang)])
-    blocked = ~strict.points_valid(pts) if pts.shape[0] else np.zeros(0, dtype=bool)
     sizes = np.where(full, 2 * m, m) + 1
     off = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
-    prefix = np.zeros(int(off[-1]), dtype=np.int64)
-    starts = np.cumsum(m) - m
-    clear = np.ones(n, dtype=np.int8)
-    for c in np.flatnonzero(np.add.reduceat(blocked, starts) > 0 if blocked.size else np.zeros(0, dtype=bool)):
-        b = blocked[starts[c]: starts[c] + m[c]]
-        if full[c]:
-            b = np.concatenate([b, b])
-        prefix[off[c]: off[c + 1]] = np.concatenate([[0], np.cumsum(b)])
-        clear[c] = 0
+    prefix, blocked = _arc_prefixes(circles.centers, circles.radii, circles.a0s, step_c, m, full, off,
+                                    strict.compiled())
+    clear = np.where(blocked > 0, 0, 1).astype(np.int8)
     clear[circles.radii == 0.0] = 1
-    return clear, np.ascontiguousarray(step_c, dtype=float), full, off, prefix
+    return clear, step_c, full, off, prefix
 
 
 class KeptSuccessors:

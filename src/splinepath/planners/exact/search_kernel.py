@@ -23,10 +23,10 @@ from numba import types
 from numba.typed import List
 
 from ..._jit import jit
+from ..._types import FloatArray, IntArray
 from .candidate_kernels import (
     ADVANCE_END, ADVANCE_SAMPLE, ADVANCE_STOP, ADVANCE_WAIT, advance, sample_arc, shell_cheapest,
 )
-from ..._types import FloatArray, IntArray
 
 #: a state's row: circle (-1 the root), winding, arrival angle, arrival x, y, cost, parent state,
 #: the arc's angle on the parent's circle before the segment, the segment's first point x, y
@@ -141,7 +141,7 @@ def _generate(
 
 @jit
 def side_run(
-    expand_root: bool, root_f: float, max_steps: int, f_stop: float, check_first: bool, best_len: float,
+    expand_root: bool, root_f: float, max_steps: int, f_stop: float, best_len: float,
     S: FloatArray, n_s: int, B: FloatArray, n_b: int, cand_rows: Any, cand_f: Any, cand_ids: Any, cand_valid: Any,
     heap: Any, set_head: IntArray, set_next: IntArray, set_angle: FloatArray, set_g: FloatArray, n_set: int,
     dom_g: FloatArray, dom_angle: FloatArray,
@@ -162,8 +162,9 @@ def side_run(
     """Expand the root (``expand_root``, its ``f`` ``root_f``), or run up to ``max_steps`` steps of
     the side (each: candidates popped until one is settled and expanded, or the target reached).
 
-    Before each step but the first when not ``check_first``, the run returns when the heap's least
-    ``f`` reaches ``f_stop`` (the caller widens the goal's bound there). ``best_len`` (inf: none) is
+    Before each step but the first, the run returns when the heap's least ``f`` reaches ``f_stop``
+    (the caller widens the goal's bound there; the first step goes on whatever it is, so that a
+    bound that cannot widen further does not stop the search). ``best_len`` (inf: none) is
     the best arrival at the target so far, which caps the shells.
 
     Returns ``(outcome, steps, expansions, hit, S, n_s, B, n_b, set_next, set_angle, set_g, n_set,
@@ -212,7 +213,7 @@ def side_run(
         if len(heap) == 0:
             outcome = RUN_EXHAUSTED
             break
-        if (steps > 0 or check_first) and heap[0][0] >= f_stop:
+        if steps > 0 and heap[0][0] >= f_stop:
             outcome = RUN_FRONTIER
             break
         taken = False

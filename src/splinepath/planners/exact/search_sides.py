@@ -186,20 +186,20 @@ class Side:
     def expand(self, k: int) -> None:
         """Expand state ``k`` (the root: the first call)."""
         assert k == 0 and self._n_b == 0, "the kernel expands the states it settles"
-        self._run(True, self.h((float(self._S[0, 3]), float(self._S[0, 4]))), 0, math.inf, False)
+        self._run(True, self.h((float(self._S[0, 3]), float(self._S[0, 4]))), 0, math.inf)
 
     def step(self) -> int | None:
         """Pop candidates until one is settled and expanded; return the state index reaching the
         target, if this one does."""
         return self.run(1)
 
-    def run(self, max_steps: int, f_stop: float = math.inf, check_first: bool = False) -> int | None:
-        """Up to ``max_steps`` steps (:meth:`step`), stopping before one when the heap's least ``f``
-        reaches ``f_stop`` (not before the first unless ``check_first``); return the state
-        index reaching the target, if one does."""
-        return self._run(False, 0.0, max_steps, f_stop, check_first)
+    def run(self, max_steps: int, f_stop: float = math.inf) -> int | None:
+        """Up to ``max_steps`` steps (:meth:`step`), stopping before one, but the first, when the
+        heap's least ``f`` reaches ``f_stop``; return the state index reaching the target, if
+        one does."""
+        return self._run(False, 0.0, max_steps, f_stop)
 
-    def _run(self, expand_root: bool, root_f: float, max_steps: int, f_stop: float, check_first: bool) -> int | None:
+    def _run(self, expand_root: bool, root_f: float, max_steps: int, f_stop: float) -> int | None:
         graph = self.graph
         circles = graph.circles
         blocked, blocked_ox, blocked_oy, blocked_side = graph.filtered
@@ -211,7 +211,7 @@ class Side:
         cell_box, cell_rmax, cell_start, cell_items, block_box, block_rmax, block_start = circles.cells
         (outcome, _, expanded, hit, self._S, self._n_s, self._B, self._n_b, self.set_next, self.set_angle, self.set_g,
          self.n_set, st.prefix, st.used, checks, self.frontier) = side_run(
-            expand_root, root_f, max_steps, f_stop, check_first,
+            expand_root, root_f, max_steps, f_stop,
             self.best[0] if self.best is not None else math.inf,
             self._S, self._n_s, self._B, self._n_b, rows, f_list, id_list, valid_list, self._heap,
             self.set_head, self.set_next, self.set_angle, self.set_g, self.n_set, self.dom_g, self.dom_angle,

@@ -398,7 +398,7 @@ def _prepare(
     req = checker.clearance + 0.5 * eps
     strict = checker.with_clearance(req)
     ang_tol = 1e-9
-    arcs = ArcSamples(checker, strict, circles, step=ARC_STEP, ang_tol=ang_tol)
+    arcs = ArcSamples(checker, circles, step=ARC_STEP)
     graph = TangentGraph(circles, strict, arcs, eps, ang_tol, first_span, VALIDATE_FIRST, VALIDATE_MAX, filtered, rays)
     if n_c > OCCLUDER_MIN_CIRCLES and not rays[0].size:  # dense worlds, not the maps' (their fans serve)
         graph.occluders = occluders(checker)
@@ -510,8 +510,10 @@ def _bidirectional(
     are connected) or runs out of states. After :data:`COMPONENTS_AFTER` expansions ``decide``
     (when given) decides connectivity from the components: separated ends end the search, connected
     ones stop the goal's side. ``widen`` (when given) sees the least ``f`` of the start's side
-    before each of its steps; ``widen_at`` says until where it has nothing to do (the frontier,
-    the steps), so that the start's side, once it runs alone, runs that far in one call.
+    before each call of its steps; ``widen_at`` says until where it has nothing to do (the
+    frontier, the steps), so that the start's side, once it runs alone, runs that far in one call
+    (by turns, one step a call): it sees the frontier whenever the search by single steps would
+    have found something to do.
 
     Returns ``"found"`` (``main.best`` then holds the arrival at the goal: its length and state),
     ``"start"`` or ``"goal"`` (that end's side ran out of states: it is sealed), ``"separated"``
