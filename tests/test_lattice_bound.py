@@ -330,6 +330,18 @@ def _shelves_and_speckles(seed: int) -> sp.Scenario:
     return sp.Scenario((0.0, 0.0, 10.0, 10.0), (0.3, 0.3), (9.6, 9.6), obs)
 
 
+@settings(max_examples=80, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([(1, 1), (1, 23), (17, 1), (31, 40)]), st.floats(0.0, 1.0))
+def test_the_chamfer_distances_are_scipys(seed: int, shape: tuple[int, int], density: float) -> None:
+    """lb.chamfer gives scipy.ndimage.distance_transform_cdt's chessboard and taxicab distances
+    (all cells set, none set, and everything between)."""
+    ndimage = pytest.importorskip("scipy.ndimage")
+    cells = np.random.default_rng(seed).uniform(size=shape) < density
+    board, taxi = lb.chamfer(cells)
+    np.testing.assert_array_equal(board, ndimage.distance_transform_cdt(cells, metric="chessboard"))
+    np.testing.assert_array_equal(taxi, ndimage.distance_transform_cdt(cells, metric="taxicab"))
+
+
 def test_the_fan_cull_drops_only_invalid_candidates(monkeypatch: pytest.MonkeyPatch) -> None:
     """Every candidate a settled state's shell drops by its fans (alone, and with its blocked-cell
     filter; every state of either side, as the search ends) is invalid by the exact check, and the

@@ -626,9 +626,9 @@ class CollisionChecker:
         disc = self if self.clearance_shape == "disc" else self.with_clearance(self.clearance, "disc")
         half = 0.5 * math.sqrt(2.0) * side * (1.0 + 1e-9) + 1e-12 * self.diagonal
         r = disc.clearance
-        # a centre nearer an obstacle than r - half is deeper than half inside it (when r > 2 half;
-        # else the depths are measured, below)
-        within = r > 2.0 * half
+        # a centre nearer an obstacle than r - half (> 0) is deeper than half inside it grown by r,
+        # and one deeper is nearer (inside it: at 0); else the depths are measured, below
+        within = r > half
         out, left = queries.blocked_cells(float(origin[0]), float(origin[1]), float(side), int(nx), int(ny), r, half,
                                           1e-12 * self.diagonal, np.asarray(BLOCKED_LEVELS, dtype=np.int64), within,
                                           self.euclidean().compiled())

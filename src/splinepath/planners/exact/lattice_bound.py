@@ -508,7 +508,7 @@ def ray_field(checker: CollisionChecker, max_cells: int) -> FloatArray:
     > 0 where there is one; for a kept cell, minus a distance from any of its points to the nearest
     blocked cell (0 when it touches one). For :func:`ray_blocked_at`; computed once per checker.
 
-    From distance transforms of the cells (scipy.ndimage): a blocked cell whose centre is at least
+    From distance transforms of the cells (:func:`chamfer`): a blocked cell whose centre is at least
     ``e`` cells from every kept centre holds every point within ``(e - sqrt 2 / 2) h`` of its
     centre (a kept cell's points are within ``h / sqrt 2`` of its centre); a kept cell at least
     ``e`` cells from every blocked centre is ``(e - sqrt 2) h`` from every blocked point. ``e``:
@@ -518,16 +518,63 @@ def ray_field(checker: CollisionChecker, max_cells: int) -> FloatArray:
     """
     cached = _RAY_FIELDS.setdefault(checker, {})
     if max_cells not in cached:
-        from scipy import ndimage
-
         lat = lattice(checker, max_cells)
         blocked = np.pad(lat.blocked, 1, constant_values=True)  # off the lattice: off the domain
-        kept = ~blocked
-        in_board, in_taxi, out_board, out_taxi = (
-            np.asarray(ndimage.distance_transform_cdt(cells, metric=metric), dtype=np.int32)
-            for cells in (blocked, kept) for metric in ("chessboard", "taxicab"))
+        in_board, in_taxi = chamfer(blocked)
+        out_board, out_taxi = chamfer(~blocked)
         cached[max_cells] = _ray_rho(blocked, in_board, in_taxi, out_board, out_taxi, lat.side)
     return cached[max_cells]
+
+
+@jit
+def chamfer(cells: BoolArray) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
+    """The chessboard and the taxicab distance of every ``cells`` cell to the nearest other one
+    (0 at those; -1 everywhere when there is none), as scipy.ndimage.distance_transform_cdt gives
+    them: two raster passes, each cell from its neighbours already passed (exact for both metrics),
+    both metrics in the same passes."""
+    nx, ny = cells.shape
+    board = np.zeros((nx, ny), dtype=np.int32)
+    taxi = np.zeros((nx, ny), dtype=np.int32)
+    far = nx + ny + 2
+    any_other = False
+    for i in range(nx):
+        for j in range(ny):
+            if not cells[i, j]:
+                any_other = True
+                continue
+            b = t = far
+            if i > 0:
+                b = min(b, board[i - 1, j] + 1)
+                t = min(t, taxi[i - 1, j] + 1)
+                if j > 0:
+                    b = min(b, board[i - 1, j - 1] + 1)
+                if j < ny - 1:
+                    b = min(b, board[i - 1, j + 1] + 1)
+            if j > 0:
+                b = min(b, board[i, j - 1] + 1)
+                t = min(t, taxi[i, j - 1] + 1)
+            board[i, j], taxi[i, j] = b, t
+    if not any_other:
+        board[:, :] = -1
+        taxi[:, :] = -1
+        return board, taxi
+    for i in range(nx - 1, -1, -1):
+        for j in range(ny - 1, -1, -1):
+            if not cells[i, j]:
+                continue
+            b, t = board[i, j], taxi[i, j]
+            if i < nx - 1:
+                b = min(b, board[i + 1, j] + 1)
+                t = min(t, taxi[i + 1, j] + 1)
+                if j > 0:
+                    b = min(b, board[i + 1, j - 1] + 1)
+                if j < ny - 1:
+                    b = min(b, board[i + 1, j + 1] + 1)
+            if j < ny - 1:
+                b = min(b, board[i, j + 1] + 1)
+                t = min(t, taxi[i, j + 1] + 1)
+            board[i, j], taxi[i, j] = b, t
+    return board, taxi
 
 
 @jit
