@@ -204,6 +204,7 @@ def shell_cheapest(
     blk_lb = np.empty(nblk)
     blk_id = np.empty(nblk, dtype=np.int64)
     n_live = 0
+    most = 0  # the most circles of a live block
     everything = True  # no circle left for a later shell
     for blk in range(nblk):
         if cell_start[block_start[blk]] == cell_start[block_start[blk + 1]]:
@@ -221,8 +222,9 @@ def shell_cheapest(
         blk_lb[n_live] = lb_blk
         blk_id[n_live] = blk
         n_live += 1
+        most = max(most, cell_start[block_start[blk + 1]] - cell_start[block_start[blk]])
     by_bound = np.argsort(blk_lb[:n_live]) if keep > 0 else np.arange(n_live)
-    pick = np.empty(cell_start[-1] if cell_start.size else 0, dtype=np.int64)
+    pick = np.empty(most, dtype=np.int64)  # a block's circles at a time (not the world's: 1 MB a shell)
     room = 64
     rows = np.empty((room, 8))
     fs = np.empty(room)
