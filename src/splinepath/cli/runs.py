@@ -51,6 +51,15 @@ def warmup() -> None:
         from ..planners.exact.visibility import tangent_search
 
         tangent_search(CollisionChecker(tiny, clearance=0.02), tiny.start, tiny.goal, use_lattice=True)
+        # what only large worlds reach: the free cells' labels, the fans' distance transforms
+        import numpy as np
+
+        from ..planners.exact.free_cells import _label4, _merged
+        from ..planners.exact.lattice_bound import chamfer
+
+        cells = np.eye(3, dtype=bool)
+        chamfer(cells)
+        _merged(_label4(cells)[1], np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
     took = time.perf_counter() - t0
     done = "compiled and cached" if notice.compiled else "were cached already; loaded"
     typer.echo(f"splinepath: kernels {done} for {', '.join(METHODS)} in {took:.1f} s")
