@@ -11,6 +11,7 @@ import weakref
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from .candidate_kernels import CONE_TOLERANCE, TWO_PI
@@ -22,31 +23,6 @@ CircleCells = tuple[FloatArray, FloatArray, IntArray, IntArray, FloatArray, Floa
 
 #: cells of the circles' grid per side of a block (:func:`circle_cells`)
 BLOCK = 4
-
-class ArcStore:
-    """One checker's arc samples, every circle's in one flat table (filled as circles are first
-    asked about): circle ``c``'s prefix sums of blocked samples are ``prefix[offs[c]:offs[c] +
-    sizes[c]]`` (``offs[c]`` -1 while not sampled), ``steps[c]`` apart from its sector's start
-    (a full circle's over two turns); ``clear[c]`` 1 when no sample is blocked (every arc free),
-    0 when one is, -1 not sampled yet (the compiled kernels read it; a circle of radius 0 is never
-    sampled: its arcs are points)."""
-
-    def __init__(self, circles: GrownCircles, step: float) -> None:
-        n = circles.n
-        self.circles = circles  # (a checker's grown circles are one object while they hold)
-        self.full = np.ascontiguousarray(circles.sweeps >= TWO_PI - 1e-12)
-        k = np.maximum(np.ceil(circles.sweeps / step), 1).astype(np.int64)
-        self.steps = np.ascontiguousarray(circles.sweeps / k, dtype=float)
-        self.counts = np.where(self.full, k, k + 1)  # samples per circle
-        self.offs = np.full(n, -1, dtype=np.int64)
-        self.sizes = np.where(self.full, 2 * self.counts, self.counts) + 1
-        self.clear = np.full(n, -1, dtype=np.int8)
-        self.prefix = np.zeros(1 << 14, dtype=np.int64)
-        self.used = 0
-
-
-#: each checker's arc samples (:class:`ArcStore`)
-ARC_STORES: weakref.WeakKeyDictionary[CollisionChecker, ArcStore] = weakref.WeakKeyDictionary()
 
 
 @dataclass(frozen=True)
@@ -160,29 +136,46 @@ def group_boxes(group: IntArray, lo: FloatArray, hi: FloatArray, radius: FloatAr
     return box, rmax
 
 
-class ArcSamples:
-    """Each circle's sector sampled once, lazily, every ``step`` at most: an arc is free when no
-    sample inside it is blocked (prefix sums of the blocked samples; a full circle's over two
-    turns, for arcs across its start angle). The samples are kept with the checker
-    (:data:`ARC_STORES`, an :class:`ArcStore`): they do not depend on the ends. The compiled search
-    takes them as it first needs a circle's (:func:`~.search_kernel.side_run`) and tests arcs by
-    :func:`~.candidate_kernels.arc_free_at`.
+def arc_layout(circles: GrownCircles, step: float) -> tuple[NDArray[np.bool_], FloatArray, IntArray, IntArray]:
+    """How each circle's sector is sampled, every ``step`` radians at most: whether the circle is
+    full, the step between its samples, their count, and the size of its prefix sums of blocked
+    samples (``count + 1``; a full circle's over two turns, ``2 count + 1``, for arcs across its
+    start angle)."""
+    full = np.ascontiguousarray(circles.sweeps >= TWO_PI - 1e-12)
+    k = np.maximum(np.ceil(circles.sweeps / step), 1).astype(np.int64)
+    counts = np.where(full, k, k + 1)
+    return full, np.ascontiguousarray(circles.sweeps / k, dtype=float), counts, np.where(full, 2 * counts, counts) + 1
 
-    ``clear`` holds per circle 1 when no sample of its sector is blocked (every arc of it free),
-    0 when one is, -1 not sampled yet (the compiled kernels read it).
-    """
 
-    def __init__(self, checker: CollisionChecker, circles: GrownCircles, *, step: float) -> None:
-        store = ARC_STORES.get(checker)
-        if store is None or store.circles is not circles:
-            store = ARC_STORES[checker] = ArcStore(circles, step)
-        self._store = store
-        self.clear = store.clear
+class ArcStore:
+    """One checker's arc samples (:func:`arc_layout`), every circle's in one flat table, filled as
+    the search first needs a circle's (:func:`~.search_kernel.side_run`; an arc is free when no
+    sample inside it is blocked, :func:`~.candidate_kernels.arc_free_at`): circle ``c``'s prefix
+    sums of blocked samples are ``prefix[offs[c]:offs[c] + sizes[c]]`` (``offs[c]`` -1 while not
+    sampled). ``clear[c]`` is 1 when no sample is blocked (every arc free), 0 when one is, -1 not
+    sampled yet (the compiled kernels read it; a circle of radius 0 is never sampled: its arcs are
+    points). The samples do not depend on the ends: they are kept with the checker
+    (:func:`arc_store`)."""
 
-    @property
-    def store(self) -> ArcStore:
-        """The checker's table of samples (the compiled search reads and fills it)."""
-        return self._store
+    def __init__(self, circles: GrownCircles, step: float) -> None:
+        self.circles = circles  # (a checker's grown circles are one object while they hold)
+        self.full, self.steps, self.counts, self.sizes = arc_layout(circles, step)
+        self.offs = np.full(circles.n, -1, dtype=np.int64)
+        self.clear = np.full(circles.n, -1, dtype=np.int8)
+        self.prefix = np.zeros(1 << 14, dtype=np.int64)
+        self.used = 0
+
+
+#: each checker's arc samples (:class:`ArcStore`)
+ARC_STORES: weakref.WeakKeyDictionary[CollisionChecker, ArcStore] = weakref.WeakKeyDictionary()
+
+
+def arc_store(checker: CollisionChecker, circles: GrownCircles, step: float) -> ArcStore:
+    """``checker``'s arc samples of ``circles`` (kept while its grown circles are the same object)."""
+    store = ARC_STORES.get(checker)
+    if store is None or store.circles is not circles:
+        store = ARC_STORES[checker] = ArcStore(circles, step)
+    return store
 
 
 def _world_changed(checker: CollisionChecker, change: WorldChange) -> None:

@@ -44,7 +44,7 @@ from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from ..._jit import jit, jit_inline
 from ..._types import FloatArray, IntArray
 from .candidate_kernels import TWO_PI, arc_delta_one, arc_free_at, sample_arc
-from .circle_grids import GrownCircles
+from .circle_grids import GrownCircles, arc_layout
 from .lattice_bound import DistanceBound, bound_one
 from .search_sides import TangentGraph
 
@@ -276,15 +276,10 @@ def _arc_prefixes(centers: FloatArray, radii: FloatArray, a0s: FloatArray, steps
 
 def arc_tables(circles: GrownCircles, strict: CollisionChecker, step: float
                ) -> tuple[NDArray[np.int8], FloatArray, NDArray[np.bool_], IntArray, IntArray]:
-    """Every circle's arc samples (those of :class:`~splinepath.planners.exact.circle_grids.ArcSamples`,
-    taken by the same kernel) as flat tables: whether all are free, the step, whether the circle is
-    full, the offsets of each circle's prefix sums of blocked samples, and the prefix sums."""
-    sweeps = circles.sweeps
-    full = np.ascontiguousarray(sweeps >= TWO_PI - 1e-12)
-    k = np.maximum(np.ceil(sweeps / step), 1).astype(np.int64)
-    step_c = np.ascontiguousarray(sweeps / k, dtype=float)
-    m = np.where(full, k, k + 1)
-    sizes = np.where(full, 2 * m, m) + 1
+    """Every circle's arc samples (:func:`~splinepath.planners.exact.circle_grids.arc_layout`, taken
+    by the same kernel as the search's) as flat tables: whether all are free, the step, whether the
+    circle is full, the offsets of each circle's prefix sums of blocked samples, and the prefix sums."""
+    full, step_c, m, sizes = arc_layout(circles, step)
     off = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
     prefix, blocked = _arc_prefixes(circles.centers, circles.radii, circles.a0s, step_c, m, full, off,
                                     strict.compiled())
@@ -360,7 +355,7 @@ KEPT: weakref.WeakKeyDictionary[CollisionChecker, dict[float, KeptSuccessors]] =
 
 def kept_successors(checker: CollisionChecker, graph: TangentGraph, arc_step: float) -> KeptSuccessors:
     """``checker``'s kept successors at ``graph``'s resolution step (new, empty, the first time;
-    ``arc_step``: the arcs' samples' step, see :class:`~splinepath.planners.exact.circle_grids.ArcSamples`)."""
+    ``arc_step``: the arcs' samples' step, see :func:`~splinepath.planners.exact.circle_grids.arc_layout`)."""
     per = KEPT.setdefault(checker, {})
     got = per.get(graph.eps)
     if got is None or got.n != graph.circles.n:

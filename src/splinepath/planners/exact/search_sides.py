@@ -21,7 +21,7 @@ from ...curves.arcs import Arc, Segment
 from ...world.collision import CollisionChecker, scratch_for
 from .candidate_kernels import item_data, shell_cheapest
 from .search_kernel import BATCH_COLUMNS, RUN_EXHAUSTED, RUN_HIT, STATE_COLUMNS, new_lists, side_run
-from .circle_grids import ArcSamples, GrownCircles
+from .circle_grids import ArcStore, GrownCircles
 from .lattice_bound import DistanceBound, bound_in_boxes, bound_one
 from .occluders import Occluders, no_occluders
 from ..._types import FloatArray, IntArray
@@ -45,7 +45,7 @@ class TangentGraph:
     circles : GrownCircles
     strict : CollisionChecker
         The world kept at the validity threshold ``R + eps / 2`` (exact tests, early exits).
-    arcs : ArcSamples
+    arcs : ArcStore
         The circles' arc samples (which arcs are free).
     eps, ang_tol : float
         The resolution step (metres) and the angular tolerance (radians).
@@ -65,7 +65,7 @@ class TangentGraph:
 
     circles: GrownCircles
     strict: CollisionChecker
-    arcs: ArcSamples
+    arcs: ArcStore
     eps: float
     ang_tol: float
     first_span: float
@@ -206,7 +206,7 @@ class Side:
         ray_rho, ray_ox, ray_oy, ray_side = graph.rays
         occ_xy, occ_start, occ_frame, occ_gstart, occ_gitems = graph.occluders
         sb = self.bound
-        st = graph.arcs.store
+        st = graph.arcs
         rows, f_list, id_list, valid_list = self._cand
         cell_box, cell_rmax, cell_start, cell_items, block_box, block_rmax, block_start = circles.cells
         (outcome, _, expanded, hit, self._S, self._n_s, self._B, self._n_b, self.set_next, self.set_angle, self.set_g,

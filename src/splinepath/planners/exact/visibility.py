@@ -163,7 +163,7 @@ from ..registry import PLANNERS
 from .candidate_kernels import CONE_TOLERANCE as CONE_TOLERANCE
 from .candidate_kernels import RAY_BINS as RAY_BINS
 from .candidate_kernels import TWO_PI
-from .circle_grids import ArcSamples, grown_circles
+from .circle_grids import arc_store, grown_circles
 from .answers import TangentPath as TangentPath
 from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
@@ -398,7 +398,7 @@ def _prepare(
     req = checker.clearance + 0.5 * eps
     strict = checker.with_clearance(req)
     ang_tol = 1e-9
-    arcs = ArcSamples(checker, circles, step=ARC_STEP)
+    arcs = arc_store(checker, circles, ARC_STEP)
     graph = TangentGraph(circles, strict, arcs, eps, ang_tol, first_span, VALIDATE_FIRST, VALIDATE_MAX, filtered, rays)
     if n_c > OCCLUDER_MIN_CIRCLES and not rays[0].size:  # dense worlds, not the maps' (their fans serve)
         graph.occluders = occluders(checker)
