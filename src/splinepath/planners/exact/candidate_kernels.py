@@ -37,6 +37,9 @@ CONE_TOLERANCE = 1e-6
 #: bins of departure directions whose fans :func:`shell` proves blocked (in worlds of more than
 #: :data:`~splinepath.planners.exact.visibility.RAY_MIN_CIRCLES` circles; compiled into the kernel)
 RAY_BINS = 2048
+#: fine bins per coarse bin: a whole block or cell of circles is skipped where every coarse fan its
+#: candidates' directions may take is proven blocked before their least length
+COARSE_BINS = 16
 
 
 @jit_inline
@@ -89,6 +92,178 @@ def box_off_cone(x0: float, y0: float, x1: float, y1: float, cx: float, cy: floa
         out1 = out1 and e1x * vy - e1y * vx < 0.0
         out2 = out2 and vx * e2y - vy * e2x < 0.0
     return out1 or out2
+
+
+@jit_inline
+def box_fans_blocked(x0: float, y0: float, x1: float, y1: float, rmax: float, cx: float, cy: float, r1: float,
+                     wind: float, cfan_t: FloatArray, cfan_reach: FloatArray, ray_rho: FloatArray, ray_ox: float,
+                     ray_oy: float, ray_side: float) -> bool:
+    """Is every candidate segment from the circle ``(cx, cy, r1)`` (departing in ``wind``) to a circle
+    centred in the box (radii at most ``rmax``) proven invalid by the coarse fans (``cfan_t``,
+    ``cfan_reach``: as :func:`shell_cheapest`'s fine ones, :data:`RAY_BINS` / :data:`COARSE_BINS`
+    bins, cast here as far as needed)? A candidate is at least ``sqrt(d^2 - (r1 + rmax)^2)`` long,
+    ``d`` the box's distance, and its direction lies within ``asin((r1 + rmax) / d)`` of the box's
+    angular span: each coarse fan over that span blocked before that length proves them all."""
+    bx = max(x0 - cx, 0.0, cx - x1)
+    by = max(y0 - cy, 0.0, cy - y1)
+    dmin = math.sqrt(bx * bx + by * by)
+    rr = r1 + rmax
+    if not dmin > 1.01 * rr or dmin == 0.0:
+        return False
+    lmin = math.sqrt(dmin * dmin - rr * rr)
+    widen = math.asin(rr / dmin) + CONE_TOLERANCE
+    a_mid = math.atan2(0.5 * (y0 + y1) - cy, 0.5 * (x0 + x1) - cx)
+    lo = hi = 0.0
+    for corner in range(4):
+        vx = (x0 if corner % 2 == 0 else x1) - cx
+        vy = (y0 if corner < 2 else y1) - cy
+        a = math.atan2(vy, vx) - a_mid
+        if a > math.pi:
+            a -= TWO_PI
+        elif a < -math.pi:
+            a += TWO_PI
+        lo = min(lo, a)
+        hi = max(hi, a)
+    if hi - lo + 2.0 * widen >= 0.5 * math.pi:
+        return False
+    nb = cfan_t.shape[0]
+    a_lo, a_hi = a_mid + lo - widen, a_mid + hi + widen
+    k0 = min(int(pseudo_angle(math.cos(a_lo), math.sin(a_lo)) * (0.25 * nb)), nb - 1)
+    k1 = min(int(pseudo_angle(math.cos(a_hi), math.sin(a_hi)) * (0.25 * nb)), nb - 1)
+    for q in range((k1 - k0) % nb + 1):
+        kb = (k0 + q) % nb
+        if cfan_t[kb] < lmin:
+            continue
+        if cfan_t[kb] < math.inf or cfan_reach[kb] >= lmin:  # proven only beyond, or searched and open
+            return False
+        reach = 0.0 if cfan_reach[kb] != cfan_reach[kb] else cfan_reach[kb]
+        mid, half = fan_of_bin(kb, nb)
+        ux, uy = math.cos(mid), math.sin(mid)
+        cfan_t[kb], cfan_reach[kb] = ray_blocked_at(cx + r1 * wind * uy, cy - r1 * wind * ux, ux, uy, half * r1, half,
+                                                    reach, max(lmin, 2.0 * reach), ray_rho, ray_ox, ray_oy, ray_side)
+        if not cfan_t[kb] < lmin:
+            return False
+    return True
+
+
+@jit_inline
+def circle_fans_blocked(dx: float, dy: float, dist: float, r1: float, r_c: float, wind: float, cx: float, cy: float,
+                        fan_t: FloatArray, fan_reach: FloatArray, fan_dir: FloatArray, fan_half: FloatArray,
+                        ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float) -> bool:
+    """Are both candidates from the circle ``(cx, cy, r1)`` (departing in ``wind``) to the circle of
+    radius ``r_c`` centred ``(dx, dy)`` away (``dist`` > ``r1 + r_c``), arriving in either winding,
+    proven invalid by the fans of departures (:data:`RAY_BINS` bins; ``fan_t`` where each is
+    proven blocked, inf: not yet; ``fan_reach`` how far it was searched, NaN: not cast)? Their
+    lengths are ``sqrt(dist^2 - delta^2)``, their directions the centre line turned by
+    ``atan2(delta, length)``: each is proven invalid when its fan is blocked before its length,
+    first where a neighbouring fan is (when one sample there proves it), else where a cast finds
+    it (as far as this circle needs, casts going on where the last stopped)."""
+    for s_arr in (1.0, -1.0):
+        dl = wind * r1 - s_arr * r_c
+        lc = math.sqrt(dist * dist - dl * dl)
+        kb = min(int(pseudo_angle(dx * lc - dy * dl, dy * lc + dx * dl) * (0.25 * RAY_BINS)), RAY_BINS - 1)
+        if fan_t[kb] == math.inf and not fan_reach[kb] >= lc:  # (NaN: not cast)
+            fresh = fan_reach[kb] != fan_reach[kb]
+            if fresh:  # not cast yet: the bin's middle ray and half-width
+                fan_dir[kb], fan_half[kb] = fan_of_bin(kb, RAY_BINS)
+                fan_reach[kb] = 0.0
+            ux, uy = math.cos(fan_dir[kb]), math.sin(fan_dir[kb])
+            px, py = cx + r1 * wind * uy, cy - r1 * wind * ux
+            if fresh:  # first where the neighbouring fans are proven blocked
+                for nbk in (kb - 1, kb + 1, kb - 2, kb + 2):
+                    tn = fan_t[nbk % RAY_BINS]
+                    if tn < lc and ray_proven_at(px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], tn, ray_rho, ray_ox,
+                                                 ray_oy, ray_side):
+                        fan_t[kb] = tn
+                        break
+            if fan_t[kb] == math.inf:
+                fan_t[kb], fan_reach[kb] = ray_blocked_at(px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], fan_reach[kb],
+                                                          max(lc, 2.0 * fan_reach[kb]), ray_rho, ray_ox, ray_oy, ray_side)
+        if not fan_t[kb] < lc:
+            return False
+    return True
+
+
+@jit
+def sector_picks(
+    cx: float, cy: float, r1: float, wind: float, circle_in: int, a0_in: float, sweep_in: float,
+    cell_box: FloatArray, cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray, block_box: FloatArray,
+    block_rmax: FloatArray, block_start: IntArray, item_d: FloatArray, ray_rho: FloatArray, ray_ox: float,
+    ray_oy: float, ray_side: float,
+) -> IntArray:
+    """The circles (ids, ascending) that the broad phase of :func:`shell_cheapest` keeps for every
+    departure of a node: the circle ``(cx, cy, r1)`` (``circle_in``; -1: a point, ``r1`` 0) left in
+    ``wind`` anywhere in its sector ``[a0_in, a0_in + sweep_in]``, with no bound on cost. Skipped:
+    circles outside the cone of departures, and those whose candidates the fans prove invalid
+    (whole blocks and cells by the coarse fans, circles by the fine ones). Every candidate of the
+    node to a circle not returned is invalid or leaves outside the sector."""
+    half = 0.5 * math.pi
+    dep_cone = circle_in >= 0 and sweep_in < TWO_PI - 1e-12
+    mx = my = dep_cos = dep_sin = dep_a = 0.0
+    if dep_cone:
+        dep_a = 0.5 * sweep_in + CONE_TOLERANCE
+        mid = a0_in + 0.5 * sweep_in + wind * half
+        mx, my = math.cos(mid), math.sin(mid)
+        dep_cos, dep_sin = math.cos(dep_a), math.sin(dep_a)
+        dep_cone = dep_a <= half
+    rmax_all = 0.0
+    for i in range(cell_rmax.shape[0]):
+        rmax_all = max(rmax_all, cell_rmax[i])
+    far = 8.0 * (r1 + rmax_all)
+    cell_cone = False
+    e1x = e1y = e2x = e2y = 0.0
+    if dep_cone:
+        wide = dep_a + math.asin(0.125)
+        if wide <= half:
+            cell_cone = True
+            mid_a = math.atan2(my, mx)
+            e1x, e1y = math.cos(mid_a - wide), math.sin(mid_a - wide)
+            e2x, e2y = math.cos(mid_a + wide), math.sin(mid_a + wide)
+    nb = RAY_BINS
+    fan_t = np.full(nb, math.inf)
+    fan_reach = np.full(nb, np.nan)
+    fan_dir = np.zeros(nb)
+    fan_half = np.zeros(nb)
+    cfan_t = np.full(nb // COARSE_BINS, math.inf)
+    cfan_reach = np.full(nb // COARSE_BINS, np.nan)
+    picks = np.empty(cell_items.shape[0], dtype=np.int64)
+    m = 0
+    for blk in range(block_rmax.shape[0]):
+        if cell_start[block_start[blk]] == cell_start[block_start[blk + 1]]:
+            continue
+        x0, y0, x1, y1 = block_box[blk, 0], block_box[blk, 1], block_box[blk, 2], block_box[blk, 3]
+        if cell_cone and box_off_cone(x0, y0, x1, y1, cx, cy, far, e1x, e1y, e2x, e2y):
+            continue
+        if box_fans_blocked(x0, y0, x1, y1, block_rmax[blk], cx, cy, r1, wind, cfan_t, cfan_reach, ray_rho, ray_ox,
+                            ray_oy, ray_side):
+            continue
+        for i in range(block_start[blk], block_start[blk + 1]):
+            a = cell_start[i]
+            b = cell_start[i + 1]
+            if a == b:
+                continue
+            x0, y0, x1, y1 = cell_box[i, 0], cell_box[i, 1], cell_box[i, 2], cell_box[i, 3]
+            if cell_cone and box_off_cone(x0, y0, x1, y1, cx, cy, far, e1x, e1y, e2x, e2y):
+                continue
+            if box_fans_blocked(x0, y0, x1, y1, cell_rmax[i], cx, cy, r1, wind, cfan_t, cfan_reach, ray_rho, ray_ox,
+                                ray_oy, ray_side):
+                continue
+            for q in range(a, b):
+                c = cell_items[q]
+                if c == circle_in:
+                    continue
+                dx, dy, r_c = item_d[q, 0] - cx, item_d[q, 1] - cy, item_d[q, 2]
+                dist = math.hypot(dx, dy)
+                if dep_cone and dist > 0.0:
+                    sn = min((r1 + r_c) / dist, 1.0)
+                    if (dx * mx + dy * my) / dist < dep_cos * math.sqrt(1.0 - sn * sn) - dep_sin * sn:
+                        continue
+                if dist > r1 + r_c and circle_fans_blocked(dx, dy, dist, r1, r_c, wind, cx, cy, fan_t, fan_reach,
+                                                           fan_dir, fan_half, ray_rho, ray_ox, ray_oy, ray_side):
+                    continue
+                picks[m] = c
+                m += 1
+    return np.sort(picks[:m])
 
 
 @jit
@@ -189,6 +364,8 @@ def shell_cheapest(
     fan_reach = np.full(nb, np.nan)  # how far it was searched (NaN: not cast)
     fan_dir = np.zeros(nb)
     fan_half = np.zeros(nb)
+    cfan_t = np.full(nb // COARSE_BINS, math.inf)  # the coarse fans, for whole blocks and cells
+    cfan_reach = np.full(nb // COARSE_BINS, np.nan)
     # The occluders' bins (:mod:`.occluders`, when given): lengths beyond which every departure in a
     # bin of directions crosses a piece of an obstacle; circles, cells and blocks whose candidates
     # all do are skipped before any tangent is computed (none of them is valid)
@@ -242,6 +419,10 @@ def shell_cheapest(
             if keep > 0 and blk_lb[by_bound[chunk - 1]] > hi_eff:
                 everything = False
                 break  # this block and those after it: beyond the keep-th least f
+            if cull and box_fans_blocked(block_box[blk, 0], block_box[blk, 1], block_box[blk, 2], block_box[blk, 3],
+                                         block_rmax[blk], c1[0], c1[1], r1, wind, cfan_t, cfan_reach, ray_rho, ray_ox,
+                                         ray_oy, ray_side):
+                continue  # every candidate to its circles is invalid
             for i in range(block_start[blk], block_start[blk + 1]):
                 a = cell_start[i]
                 b = cell_start[i + 1]
@@ -257,6 +438,9 @@ def shell_cheapest(
                 if cell_cone and box_off_cone(x0, y0, x1, y1, c1[0], c1[1], far, e1x, e1y, e2x, e2y):
                     continue
                 if occ_on and box_occluded(occ, x0, y0, x1, y1, cell_rmax[i], c1[0], c1[1], r1):
+                    continue
+                if cull and box_fans_blocked(x0, y0, x1, y1, cell_rmax[i], c1[0], c1[1], r1, wind, cfan_t, cfan_reach,
+                                             ray_rho, ray_ox, ray_oy, ray_side):
                     continue
                 for q in range(a, b):
                     c = cell_items[q]
@@ -275,40 +459,10 @@ def shell_cheapest(
                             continue
                     if occ_on and dist > r1 + r_c and circle_occluded(occ, dx, dy, dist, r1, wind, r_c):
                         continue
-                    if cull and dist > r1 + r_c:
-                        # the state's two candidates to this circle (arriving in either winding): lengths
-                        # sqrt(dist^2 - delta^2), directions the centre line turned by atan2(delta, length);
-                        # skipped when both fans are proven blocked before
-                        open_fan = False
-                        for s_arr in (1.0, -1.0):
-                            dl = wind * r1 - s_arr * r_c
-                            lc = math.sqrt(dist * dist - dl * dl)
-                            kb = min(int(pseudo_angle(dx * lc - dy * dl, dy * lc + dx * dl) * (0.25 * RAY_BINS)),
-                                     RAY_BINS - 1)
-                            if fan_t[kb] == math.inf and not fan_reach[kb] >= lc:  # (NaN: not cast)
-                                fresh = fan_reach[kb] != fan_reach[kb]
-                                if fresh:  # not cast yet: the bin's middle ray and half-width
-                                    fan_dir[kb], fan_half[kb] = fan_of_bin(kb, RAY_BINS)
-                                    fan_reach[kb] = 0.0
-                                ux, uy = math.cos(fan_dir[kb]), math.sin(fan_dir[kb])
-                                px, py = c1[0] + r1 * wind * uy, c1[1] - r1 * wind * ux
-                                if fresh:  # first where the neighbouring fans are proven blocked
-                                    for nbk in (kb - 1, kb + 1, kb - 2, kb + 2):
-                                        tn = fan_t[nbk % RAY_BINS]
-                                        if tn < lc and ray_proven_at(px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], tn,
-                                                                     ray_rho, ray_ox, ray_oy, ray_side):
-                                            fan_t[kb] = tn
-                                            break
-                                if fan_t[kb] == math.inf:
-                                    fan_t[kb], fan_reach[kb] = ray_blocked_at(
-                                        px, py, ux, uy, fan_half[kb] * r1, fan_half[kb], fan_reach[kb],
-                                        max(lc, 2.0 * fan_reach[kb]), ray_rho, ray_ox, ray_oy, ray_side,
-                                    )
-                            if not fan_t[kb] < lc:
-                                open_fan = True
-                                break
-                        if not open_fan:
-                            continue
+                    if cull and dist > r1 + r_c and circle_fans_blocked(
+                            dx, dy, dist, r1, r_c, wind, c1[0], c1[1], fan_t, fan_reach, fan_dir, fan_half, ray_rho,
+                            ray_ox, ray_oy, ray_side):
+                        continue
                     pick[m] = c
                     m += 1
         for w in range(2):

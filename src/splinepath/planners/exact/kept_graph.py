@@ -43,7 +43,7 @@ from ...curves.arcs import Arc, Segment
 from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from ..._jit import jit, jit_inline
 from ..._types import FloatArray, IntArray
-from .candidate_kernels import TWO_PI, arc_delta_one, arc_free_at, sample_arc
+from .candidate_kernels import TWO_PI, arc_delta_one, arc_free_at, item_data, sample_arc, sector_picks
 from .circle_grids import GrownCircles, arc_layout
 from .lattice_bound import DistanceBound, bound_one
 from .search_sides import TangentGraph
@@ -151,10 +151,12 @@ def _chessboard(blocked: NDArray[np.bool_]) -> FloatArray:
 def tangents_from(
     c1x: float, c1y: float, r1: float, wind: float, circle_in: int, a0_in: float, sweep_in: float,
     centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray, ang_tol: float,
-    blocked: NDArray[np.bool_], box: float, boy: float, bside: float, reach: FloatArray,
+    blocked: NDArray[np.bool_], box: float, boy: float, bside: float, reach: FloatArray, picks: IntArray,
+    use_picks: bool,
 ) -> tuple[IntArray, FloatArray]:
     """The tangent segments from the circle ``(c1, r1)`` (``circle_in``; -1: a point, ``r1`` 0)
-    leaving in ``wind`` to every other circle in both windings (ids ``c`` and ``c + n``), arriving
+    leaving in ``wind`` to every other circle (with ``use_picks``, to the circles ``picks``, in
+    ascending order: :func:`~.candidate_kernels.sector_picks`) in both windings (ids ``c`` and ``c + n``), arriving
     inside that circle's sector and (a circle) departing inside the sector ``[a0_in, a0_in +
     sweep_in]``, none with a point in a ``blocked`` cell (when not empty): their ids and rows
     ``(departure angle, arrival angle, departure x, y, arrival x, y, length)``. The geometry is
@@ -166,9 +168,11 @@ def tangents_from(
     ids = np.empty(2 * n, dtype=np.int64)
     rows = np.empty((2 * n, 7))
     k = 0
+    count = picks.shape[0] if use_picks else n
     for w in range(2):
         s2 = 1.0 if w == 0 else -1.0
-        for c in range(n):
+        for j in range(count):
+            c = picks[j] if use_picks else j
             if c == circle_in:
                 continue
             cx, cy, r2 = centers[c, 0], centers[c, 1], radii[c]
@@ -306,6 +310,8 @@ class KeptSuccessors:
         self.arcs = arc_tables(circles, graph.strict, arc_step)
         self._blocked: NDArray[np.bool_] | None = None
         self._reach = np.zeros((0, 0))
+        self._item_d: FloatArray | None = None
+        self._no_picks = np.zeros(0, dtype=np.int64)
 
     def reach(self, graph: TangentGraph) -> FloatArray:
         """:func:`free_reach` of ``graph``'s filtering lattice (kept while it is the same)."""
@@ -314,17 +320,31 @@ class KeptSuccessors:
             self._blocked, self._reach = blocked, (free_reach(blocked, side) if blocked.size else np.zeros((0, 0)))
         return self._reach
 
+    def picks(self, graph: TangentGraph, cx: float, cy: float, r1: float, wind: float, circle_in: int, a0: float,
+              sweep: float) -> tuple[IntArray, bool]:
+        """The circles a node's (or a root point's) successors may reach, by the broad phase of the
+        fans (:func:`~.candidate_kernels.sector_picks`), where the graph has their ray field; else
+        every circle (``use`` False)."""
+        ray_rho, ray_ox, ray_oy, ray_side = graph.rays
+        if not ray_rho.size:
+            return self._no_picks, False
+        if self._item_d is None:
+            circles = graph.circles
+            self._item_d = item_data(circles.centers, circles.radii, np.zeros(circles.n), circles.cells[3])
+        return sector_picks(cx, cy, r1, wind, circle_in, a0, sweep, *graph.circles.cells, self._item_d, ray_rho,
+                            ray_ox, ray_oy, ray_side), True
+
     def fill(self, graph: TangentGraph, u: int) -> None:
         """Find node ``u``'s free successors and keep them."""
         circles = graph.circles
         c = u % self.n
         wind = 1.0 if u < self.n else -1.0
         blocked, box, boy, bside = graph.filtered
-        ids, rows = tangents_from(
-            float(circles.centers[c, 0]), float(circles.centers[c, 1]), float(circles.radii[c]), wind, c,
-            float(circles.a0s[c]), float(circles.sweeps[c]), circles.centers, circles.radii, circles.a0s,
-            circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.reach(graph),
-        )
+        cx, cy, r1 = float(circles.centers[c, 0]), float(circles.centers[c, 1]), float(circles.radii[c])
+        a0, sweep = float(circles.a0s[c]), float(circles.sweeps[c])
+        picks, use = self.picks(graph, cx, cy, r1, wind, c, a0, sweep)
+        ids, rows = tangents_from(cx, cy, r1, wind, c, a0, sweep, circles.centers, circles.radii, circles.a0s,
+                                  circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.reach(graph), picks, use)
         if ids.size:
             ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
             ids, rows = ids[ok], rows[ok]
@@ -553,13 +573,14 @@ class KeptSide:
 
     def __init__(self, checker: CollisionChecker, graph: TangentGraph, root: FloatArray, target: FloatArray,
                  bound: DistanceBound | None, max_expansions: int, arc_step: float,
-                 later: Callable[[], DistanceBound] | None = None) -> None:
+                 later: Callable[[], DistanceBound] | None = None, bound_after: int = KEPT_BOUND_AFTER) -> None:
         self.graph = graph
         self.kept = kept_successors(checker, graph, arc_step)
         self.root = root
         self.target = target
         self.bound = bound
-        self.later = later  # the bound, computed once the search has run KEPT_BOUND_AFTER expansions
+        self.later = later  # the bound, computed once the search has run bound_after expansions
+        self.bound_after = bound_after
         self.max_expansions = max_expansions
         self._spent = 0  # expansions before a restart with the bound
         n = graph.circles.n
@@ -599,9 +620,11 @@ class KeptSide:
         assert k == 0
         graph, circles = self.graph, self.graph.circles
         blocked, box, boy, bside = graph.filtered
-        ids, rows = tangents_from(float(self.root[0]), float(self.root[1]), 0.0, 1.0, -1, 0.0, 0.0, circles.centers,
-                                  circles.radii, circles.a0s, circles.sweeps, graph.ang_tol, blocked, box, boy, bside,
-                                  self.kept.reach(graph))
+        rx, ry = float(self.root[0]), float(self.root[1])
+        picks, use = self.kept.picks(graph, rx, ry, 0.0, 1.0, -1, 0.0, TWO_PI)
+        ids, rows = tangents_from(rx, ry, 0.0, 1.0, -1, 0.0, 0.0, circles.centers, circles.radii, circles.a0s,
+                                  circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.kept.reach(graph), picks,
+                                  use)
         direct = np.array([[0.0, 0.0, self.root[0], self.root[1], self.target[0], self.target[1],
                             float(np.hypot(*(self.target - self.root)))]])
         ids = np.concatenate([ids, [2 * circles.n]])
@@ -634,7 +657,7 @@ class KeptSide:
         """Run up to ``chunk`` expansions (fewer near the budget); the goal's entry when the goal was
         popped (its arrival: the shortest path), else None (``exhausted`` when none is left)."""
         graph, circles, kept = self.graph, self.graph.circles, self.kept
-        if self.later is not None and self.meta[_M_EXP] >= KEPT_BOUND_AFTER:
+        if self.later is not None and self.meta[_M_EXP] >= self.bound_after:
             # a long search: start again with the lattice's bound (the kept successors stay)
             self.bound, self.later = self.later(), None
             self._spent += int(self.meta[_M_EXP])

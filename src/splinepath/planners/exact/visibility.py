@@ -167,7 +167,7 @@ from .circle_grids import arc_store, grown_circles
 from .answers import TangentPath as TangentPath
 from .answers import recall, remember
 from .free_cells import free_cells, free_cells_ready, linked
-from .kept_graph import RUN_CHUNK, KeptSide, kept_successors
+from .kept_graph import KEPT_BOUND_AFTER, RUN_CHUNK, KeptSide, kept_successors
 from .lattice_bound import (DistanceBound, Lattice, detour_ratio, goal_bound, lattice, move_masks, ray_field,
                             widen_frontier, widened_bound)
 from .occluders import occluders
@@ -199,6 +199,12 @@ SHELL_MIN_CIRCLES = 512
 #: checker's kept free bitangents (:mod:`.kept_graph`; a node's are found in one pass over every
 #: circle, so beyond, the shells' broad phase pays more)
 KEPT_MAX_CIRCLES = 8192
+#: ... and beyond, where the fans' ray field serves (maps), whose broad phase
+#: (:func:`~splinepath.planners.exact.candidate_kernels.sector_picks`) finds a node's successors
+#: among the circles its fans leave; there the goal's bound has at most this many cells (the kept
+#: search's expansions cost little, a finer bound's Dijkstra more than it saves: warehouse, 120
+#: queries, median CPU 2^20: 84 ms, 2^19: 76, 2^18: 58, 2^17: 63)
+KEPT_BOUND_CELLS = 1 << 18
 #: beyond, the first shell of an expansion's candidates spans this much cost past its lower bound,
 #: relative to the diagonal (each next shell twice the last)
 SHELL_FIRST_SPAN = 0.02
@@ -288,8 +294,9 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
     """The search of :func:`tangent_search` (its stages: prepare, connectivity, the two sides)."""
     graph, bound_for = _prepare(checker, g_arr, use_lattice, s_arr)
     n_c = graph.circles.n
+    _, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, use_lattice)
     if kept is None:
-        kept = SHELL_MIN_CIRCLES < n_c <= KEPT_MAX_CIRCLES
+        kept = _kept_search(n_c, ray_cells)
     # the kept successors' search takes the lattice's bound only once it has run long (or when asked)
     if graph.segments_ok(s_arr[None], g_arr[None])[0]:
         straight: list[Arc | Segment] = [((float(s_arr[0]), float(s_arr[1])), (float(g_arr[0]), float(g_arr[1])))]
@@ -315,7 +322,6 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
     def link() -> bool:
         return linked(checker, req, s_arr, g_arr)
 
-    _, with_bound, bound_cells, _ = _lattice_use(checker, n_c, use_lattice)
     deferred = False
     main: Side | KeptSide
     if kept:
@@ -324,9 +330,15 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
             assert got is not None  # asked only where the lattice serves a bound
             return got
 
-        early = bound_for() if with_bound and use_lattice is True else None
+        # beyond KEPT_MAX_CIRCLES (a map: walls), the shells' rule: the bound at once unless a coarse
+        # lattice finds no wall between the ends, else after BOUND_AFTER expansions
+        mapped = n_c > KEPT_MAX_CIRCLES
+        deferred = with_bound and mapped and detour_ratio(checker, PROBE_CELLS, g_arr, s_arr) < 1.0
+        early = bound_for() if with_bound and (use_lattice is True or (mapped and not deferred)) else None
         main = KeptSide(checker, graph, s_arr, g_arr, early, max_expansions, ARC_STEP,
-                        kept_bound if with_bound and early is None else None)
+                        kept_bound if with_bound and early is None else None,
+                        BOUND_AFTER if mapped else KEPT_BOUND_AFTER)
+        deferred = False
     else:
         # where a coarse lattice finds no wall between the ends, the goal's bound waits until the
         # straight line has not done within BOUND_AFTER expansions
@@ -452,7 +464,15 @@ def _lattice_use(checker: CollisionChecker, n_c: int, use_lattice: bool | None) 
     bound_cells = min(max(BOUND_CELLS_PER_CIRCLE * n_c, BOUND_CELLS_MIN), BOUND_CELLS_MAX)
     # the finer of the lattices in use proves fans of departures blocked (see the kernels' shell)
     ray_cells = (bound_cells if with_bound else FILTER_CELLS if fine is not None else 0) if n_c > RAY_MIN_CIRCLES else 0
+    if _kept_search(n_c, ray_cells):
+        bound_cells = min(bound_cells, KEPT_BOUND_CELLS)  # (its expansions cost little: a coarser bound pays)
     return fine, with_bound, bound_cells, ray_cells
+
+
+def _kept_search(n_c: int, ray_cells: int) -> bool:
+    """Does the search from the start run over the kept successors (see "Kept successors") in a world
+    of ``n_c`` circles whose fans are proven blocked on a lattice of ``ray_cells`` cells (0: none)?"""
+    return SHELL_MIN_CIRCLES < n_c <= KEPT_MAX_CIRCLES or (n_c > KEPT_MAX_CIRCLES and ray_cells > 0)
 
 
 def warm(checker: CollisionChecker, *, components: bool = True, successors: bool = True) -> float:
