@@ -136,11 +136,20 @@ def box_fans_blocked(x0: float, y0: float, x1: float, y1: float, rmax: float, cx
             continue
         if cfan_t[kb] < math.inf or cfan_reach[kb] >= lmin:  # proven only beyond, or searched and open
             return False
-        reach = 0.0 if cfan_reach[kb] != cfan_reach[kb] else cfan_reach[kb]
+        fresh = cfan_reach[kb] != cfan_reach[kb]
+        reach = 0.0 if fresh else cfan_reach[kb]
         mid, half = fan_of_bin(kb, nb)
         ux, uy = math.cos(mid), math.sin(mid)
-        cfan_t[kb], cfan_reach[kb] = ray_blocked_at(cx + r1 * wind * uy, cy - r1 * wind * ux, ux, uy, half * r1, half,
-                                                    reach, max(lmin, 2.0 * reach), ray_rho, ray_ox, ray_oy, ray_side)
+        px, py = cx + r1 * wind * uy, cy - r1 * wind * ux
+        if fresh:  # first where the neighbouring fans are proven blocked
+            for nbk in (kb - 1, kb + 1, kb - 2, kb + 2):
+                tn = cfan_t[nbk % nb]
+                if tn < lmin and ray_proven_at(px, py, ux, uy, half * r1, half, tn, ray_rho, ray_ox, ray_oy, ray_side):
+                    cfan_t[kb] = tn
+                    break
+        if cfan_t[kb] == math.inf:
+            cfan_t[kb], cfan_reach[kb] = ray_blocked_at(px, py, ux, uy, half * r1, half, reach, max(lmin, 2.0 * reach),
+                                                        ray_rho, ray_ox, ray_oy, ray_side)
         if not cfan_t[kb] < lmin:
             return False
     return True

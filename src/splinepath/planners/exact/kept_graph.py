@@ -50,6 +50,11 @@ from .search_sides import TangentGraph
 
 #: a checker keeps at most this many free successors (64 bytes each), and starts over past it
 KEPT_MAX_EDGES = 1 << 20
+#: in a world of more circles than the kept search serves outright, it serves only where a spread
+#: sample of PROBE_NODES nodes checks at most SPARSE_CHECKS candidates a node on average when their
+#: successors are found (warehouse map: 9, where the shells pay per expansion; Nav2's 100by100_20:
+#: 111, where long sight lines leave a node scores of candidates the lattice cannot drop)
+PROBE_NODES, SPARSE_CHECKS = 32, 32
 #: the search returns to Python after this many expansions (the budget's and connectivity's checks)
 RUN_CHUNK = 256
 #: a search still going after this many expansions with the straight line as its heuristic starts
@@ -312,6 +317,8 @@ class KeptSuccessors:
         self._reach = np.zeros((0, 0))
         self._item_d: FloatArray | None = None
         self._no_picks = np.zeros(0, dtype=np.int64)
+        self.checked = np.zeros(2 * self.n, dtype=np.int32)  # candidates checked exactly when each was found
+        self._sparse: bool | None = None
 
     def reach(self, graph: TangentGraph) -> FloatArray:
         """:func:`free_reach` of ``graph``'s filtering lattice (kept while it is the same)."""
@@ -345,6 +352,7 @@ class KeptSuccessors:
         picks, use = self.picks(graph, cx, cy, r1, wind, c, a0, sweep)
         ids, rows = tangents_from(cx, cy, r1, wind, c, a0, sweep, circles.centers, circles.radii, circles.a0s,
                                   circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.reach(graph), picks, use)
+        self.checked[u] = ids.size
         if ids.size:
             ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
             ids, rows = ids[ok], rows[ok]
@@ -362,6 +370,18 @@ class KeptSuccessors:
         self.start[u], self.count[u] = self.size, m
         self.size += m
 
+
+    def sparse(self, graph: TangentGraph) -> bool:
+        """Do the nodes check few candidates when their successors are found (at most
+        :data:`SPARSE_CHECKS` on average over :data:`PROBE_NODES` nodes spread over the ids, found
+        now and kept), so that the kept search pays in a large world? Decided once."""
+        if self._sparse is None:
+            nodes = np.unique(np.linspace(0, 2 * self.n - 1, PROBE_NODES).astype(np.int64))
+            for u in nodes.tolist():
+                if self.start[u] < 0:
+                    self.fill(graph, u)
+            self._sparse = bool(self.checked[nodes].mean() <= SPARSE_CHECKS)
+        return self._sparse
 
     def fill_all(self, graph: TangentGraph) -> None:
         """Find every node's free successors not found yet (a prepared world's warm-up)."""

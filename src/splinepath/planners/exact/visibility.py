@@ -294,9 +294,12 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
     """The search of :func:`tangent_search` (its stages: prepare, connectivity, the two sides)."""
     graph, bound_for = _prepare(checker, g_arr, use_lattice, s_arr)
     n_c = graph.circles.n
-    _, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, use_lattice)
     if kept is None:
-        kept = _kept_search(n_c, ray_cells)
+        kept = _kept_search(checker, graph)
+    _, with_bound, bound_cells, _ = _lattice_use(checker, n_c, use_lattice)
+    if kept and n_c > KEPT_MAX_CIRCLES and with_bound:  # (the search's own cells, once it is decided)
+        def bound_for() -> DistanceBound | None:
+            return goal_bound(checker, bound_cells, g_arr, s_arr)
     # the kept successors' search takes the lattice's bound only once it has run long (or when asked)
     if graph.segments_ok(s_arr[None], g_arr[None])[0]:
         straight: list[Arc | Segment] = [((float(s_arr[0]), float(s_arr[1])), (float(g_arr[0]), float(g_arr[1])))]
@@ -464,15 +467,28 @@ def _lattice_use(checker: CollisionChecker, n_c: int, use_lattice: bool | None) 
     bound_cells = min(max(BOUND_CELLS_PER_CIRCLE * n_c, BOUND_CELLS_MIN), BOUND_CELLS_MAX)
     # the finer of the lattices in use proves fans of departures blocked (see the kernels' shell)
     ray_cells = (bound_cells if with_bound else FILTER_CELLS if fine is not None else 0) if n_c > RAY_MIN_CIRCLES else 0
-    if _kept_search(n_c, ray_cells):
+    if n_c > KEPT_MAX_CIRCLES and _KEPT_LARGE.get(checker, False):
         bound_cells = min(bound_cells, KEPT_BOUND_CELLS)  # (its expansions cost little: a coarser bound pays)
     return fine, with_bound, bound_cells, ray_cells
 
 
-def _kept_search(n_c: int, ray_cells: int) -> bool:
-    """Does the search from the start run over the kept successors (see "Kept successors") in a world
-    of ``n_c`` circles whose fans are proven blocked on a lattice of ``ray_cells`` cells (0: none)?"""
-    return SHELL_MIN_CIRCLES < n_c <= KEPT_MAX_CIRCLES or (n_c > KEPT_MAX_CIRCLES and ray_cells > 0)
+#: per checker of more than KEPT_MAX_CIRCLES circles, whether the kept search serves it (decided once)
+_KEPT_LARGE: weakref.WeakKeyDictionary[CollisionChecker, bool] = weakref.WeakKeyDictionary()
+
+
+def _kept_search(checker: CollisionChecker, graph: TangentGraph) -> bool:
+    """Does the search from the start run over the kept successors (see "Kept successors")? In worlds
+    of more than ``SHELL_MIN_CIRCLES`` and at most ``KEPT_MAX_CIRCLES`` circles, yes; beyond, where
+    the fans' ray field serves and a sample of nodes finds their successors among few candidates
+    (:meth:`~splinepath.planners.exact.kept_graph.KeptSuccessors.sparse`, decided once per checker)."""
+    n_c = graph.circles.n
+    if n_c <= KEPT_MAX_CIRCLES:
+        return n_c > SHELL_MIN_CIRCLES
+    if not graph.rays[0].size:
+        return False
+    if checker not in _KEPT_LARGE:
+        _KEPT_LARGE[checker] = kept_successors(checker, graph, ARC_STEP).sparse(graph)
+    return _KEPT_LARGE[checker]
 
 
 def warm(checker: CollisionChecker, *, components: bool = True, successors: bool = True) -> float:
@@ -485,11 +501,15 @@ def warm(checker: CollisionChecker, *, components: bool = True, successors: bool
     t0 = time.perf_counter()
     eps = RELATIVE_TOLERANCE * checker.diagonal
     n_c = grown_circles(checker, eps).n
-    if successors and SHELL_MIN_CIRCLES < n_c <= KEPT_MAX_CIRCLES:
+    if n_c > SHELL_MIN_CIRCLES:
         x0, y0, x1, y1 = checker.domain
         mid = np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)])
         graph, _ = _prepare(checker, mid, None, mid)
-        kept_successors(checker, graph, ARC_STEP).fill_all(graph)
+        # whether the kept search serves (a large world: its sample of nodes, whose cells the bound
+        # then takes); in a world of at most KEPT_MAX_CIRCLES circles, every node's successors (a
+        # larger one finds them as its queries need them)
+        if _kept_search(checker, graph) and successors and n_c <= KEPT_MAX_CIRCLES:
+            kept_successors(checker, graph, ARC_STEP).fill_all(graph)
     _, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, None)
     if with_bound:
         move_masks(checker, bound_cells)
