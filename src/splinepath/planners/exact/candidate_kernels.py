@@ -8,7 +8,8 @@ candidates dominated or found invalid, and the bounds and cones that skip circle
 arrival, the fans of rays proven blocked and the lattice's blocked cells, see
 :mod:`splinepath.planners.exact.visibility`); :func:`advance` takes a batch's candidates in
 the heap's order, passing over those invalid or dominated, validating the rest a block at a time,
-up to the first to settle; :func:`sample_arc` samples the circles' sectors and :func:`arc_free_at`
+up to the first to settle; :func:`sector_picks` is the broad phase alone, for every departure of a
+node with no bound on cost (the kept search's successors); :func:`sample_arc` samples the circles' sectors and :func:`arc_free_at`
 tests an arc along one by its samples. The smaller kernels are inlined into them.
 """
 

@@ -4,8 +4,10 @@ A bitangent segment from circle ``c`` in winding ``w`` to circle ``c2`` in windi
 fixed by the two circles and windings: its tangent points, its length and whether it is free do
 not depend on the query. So the first time a search expands a state on the *node* ``(c, w)``
 (id ``c``, or ``c + n`` clockwise), the node's free successors are found once (every circle in
-both windings: the arrival inside the other circle's sector, the departure inside ``c``'s whole
-sector, the lattice's blocked cells dropping most, the checker's exact test on the rest) and
+both windings, or where the world has the fans' ray field those its fans leave,
+:func:`~splinepath.planners.exact.candidate_kernels.sector_picks`: the arrival inside the other
+circle's sector, the departure inside ``c``'s whole sector, the lattice's blocked cells dropping
+most, the checker's exact test on the rest) and
 kept (:class:`KeptSuccessors`, per checker); every later expansion of that node, by any query,
 reads them. What a query adds is its two ends: the start's tangents to every circle (found and
 checked at once), and every circle's tangent to the goal (found at once; walked over the

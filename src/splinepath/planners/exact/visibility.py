@@ -72,7 +72,12 @@ proves it (on the warehouse map the walks had taken a third of the shells'
 time), else the first such ``t`` a walk along the ray finds. A circle whose two candidates (a state's winding
 fixes their directions) leave in fans blocked before their lengths is
 skipped before any tangent is computed: on the warehouse map that is all but
-2 % of the circles a state's shell reaches.
+2 % of the circles a state's shell reaches. Whole blocks and cells of circles
+go first, by coarse fans (``COARSE_BINS`` bins each): a box is skipped when
+every coarse fan over its directions (widened by ``asin((r1 + rmax) / d)``)
+is blocked before its candidates' least length (``sqrt(d^2 - (r1 + rmax)^2)``,
+``d`` its distance). On the warehouse map 3 in 4 of the blocks a state's
+shells reach are skipped so (a search's CPU -17 %, the same states).
 
 Dense worlds: a shell keeps its ``SHELL_MAX_CANDIDATES`` cheapest, found by visiting the
 blocks of cells by their bound on ``f`` and bounding the rest by the last kept
@@ -103,6 +108,23 @@ Its heuristic is the straight line: the lattice's bound (a Dijkstra per
 goal, 10-20 ms on the mesh scene_mp_2p_01, where it saved no expansion)
 comes only once it has run ``KEPT_BOUND_AFTER`` expansions, and the search
 then starts again with it. A change of the world drops the kept successors.
+
+Beyond ``KEPT_MAX_CIRCLES``, where the fans' ray field serves (maps), a node's
+successors are found among the circles its fans leave
+(:func:`~splinepath.planners.exact.candidate_kernels.sector_picks`: whole
+blocks and cells of circles by coarse fans, then circles by the fine ones),
+and the kept search serves when a sample of nodes shows few candidates a node
+(:meth:`~splinepath.planners.exact.kept_graph.KeptSuccessors.sparse`, once per
+checker: the warehouse map checks 9 a node, Nav2's 100by100_20, whose sight
+lines are long, 66-111 and keeps the shells). There the bound follows the
+shells' rule (at once unless the probe finds no wall, else after
+``BOUND_AFTER`` expansions, the search then starting again with it), on a
+lattice of at most ``KEPT_BOUND_CELLS`` cells (a coarser bound costs expansions,
+which cost little here, and saves most of its Dijkstra). A node's successors
+cost about 0.26 ms to find on the warehouse map (35 600 nodes, 5 free
+successors each): a query on a checker that has found few pays them, later
+ones read them (warehouse, 120 random queries on one prepared world: the
+search's median 38 ms over the first 40, 14-17 ms over the next 80).
 
 Complete, and proven
 --------------------
