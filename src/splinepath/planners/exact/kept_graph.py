@@ -45,9 +45,9 @@ from ...curves.arcs import Arc, Segment
 from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
 from ..._jit import jit, jit_inline
 from ..._types import FloatArray, IntArray
-from .candidate_kernels import TWO_PI, arc_delta_one, arc_free_at, item_data, sample_arc, sector_picks
-from .circle_grids import GrownCircles, arc_layout
+from .candidate_kernels import TWO_PI, arc_delta_one, arc_free_at, item_data, sector_picks
 from .lattice_bound import DistanceBound, bound_one
+from .search_kernel import ensure_arcs
 from .search_sides import TangentGraph
 
 #: a checker keeps at most this many free successors (64 bytes each), and starts over past it
@@ -261,42 +261,25 @@ def tangents_to(
 
 
 @jit_inline
-def arc_free(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, arc_clear: NDArray[np.int8],
-             arc_step: FloatArray, arc_full: NDArray[np.bool_], arc_off: IntArray, arc_prefix: IntArray,
-             ang_tol: float) -> bool:
+def arc_free(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, radii: FloatArray,
+             arc_clear: NDArray[np.int8], arc_step: FloatArray, arc_full: NDArray[np.bool_], arc_off: IntArray,
+             arc_sizes: IntArray, arc_prefix: IntArray, ang_tol: float) -> bool:
     """Is the arc of circle ``c`` from ``theta`` turning ``delta`` in ``wind`` free? (:func:`arc_free_at`
-    on the flat tables of :func:`arc_tables`.)"""
-    if arc_clear[c] == 1:
+    on the checker's :class:`~splinepath.planners.exact.circle_grids.ArcStore`, whose circle ``c``
+    is sampled: :meth:`KeptSuccessors.fill` samples a node's circle and its successors' before a
+    search reads them; a circle of radius 0 has no arc.)"""
+    if arc_clear[c] == 1 or radii[c] == 0.0:
         return True
-    return arc_free_at(theta, wind, delta, a0s[c], arc_full[c], arc_step[c], arc_off[c], arc_off[c + 1] - arc_off[c],
-                       arc_prefix, ang_tol)
+    return arc_free_at(theta, wind, delta, a0s[c], arc_full[c], arc_step[c], arc_off[c], arc_sizes[c], arc_prefix,
+                       ang_tol)
 
 
-@jit
-def _arc_prefixes(centers: FloatArray, radii: FloatArray, a0s: FloatArray, steps: FloatArray, counts: IntArray,
-                  full: NDArray[np.bool_], off: IntArray, w: Any) -> tuple[IntArray, IntArray]:
-    """Every circle's samples (:func:`~.candidate_kernels.sample_arc`) into one table of prefix sums
-    at ``off``; and each circle's blocked samples."""
-    prefix = np.zeros(off[-1], dtype=np.int64)
-    blocked = np.zeros(centers.shape[0], dtype=np.int64)
-    for c in range(centers.shape[0]):
-        blocked[c] = sample_arc(centers[c, 0], centers[c, 1], radii[c], a0s[c], steps[c], counts[c], full[c], w,
-                                prefix, off[c])
-    return prefix, blocked
-
-
-def arc_tables(circles: GrownCircles, strict: CollisionChecker, step: float
-               ) -> tuple[NDArray[np.int8], FloatArray, NDArray[np.bool_], IntArray, IntArray]:
-    """Every circle's arc samples (:func:`~splinepath.planners.exact.circle_grids.arc_layout`, taken
-    by the same kernel as the search's) as flat tables: whether all are free, the step, whether the
-    circle is full, the offsets of each circle's prefix sums of blocked samples, and the prefix sums."""
-    full, step_c, m, sizes = arc_layout(circles, step)
-    off = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
-    prefix, blocked = _arc_prefixes(circles.centers, circles.radii, circles.a0s, step_c, m, full, off,
-                                    strict.compiled())
-    clear = np.where(blocked > 0, 0, 1).astype(np.int8)
-    clear[circles.radii == 0.0] = 1
-    return clear, step_c, full, off, prefix
+def sample_arcs(graph: TangentGraph, circles_of: IntArray) -> None:
+    """The arc samples of the circles ``circles_of`` (ids) in the graph's store, where not taken yet."""
+    st, circles = graph.arcs, graph.circles
+    st.prefix, st.used = ensure_arcs(np.ascontiguousarray(circles_of, dtype=np.int64), circles.centers, circles.radii,
+                                     circles.a0s, st.clear, st.full, st.steps, st.counts, st.offs, st.sizes, st.prefix,
+                                     st.used, graph.strict.compiled())
 
 
 class KeptSuccessors:
@@ -314,7 +297,6 @@ class KeptSuccessors:
         self.to = np.zeros(1024, dtype=np.int64)
         self.rows = np.zeros((1024, 7))
         self.size = 0
-        self.arcs = arc_tables(circles, graph.strict, arc_step)
         self._blocked: NDArray[np.bool_] | None = None
         self._reach = np.zeros((0, 0))
         self._item_d: FloatArray | None = None
@@ -359,6 +341,7 @@ class KeptSuccessors:
             ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
             ids, rows = ids[ok], rows[ok]
         m = ids.size
+        sample_arcs(graph, np.concatenate([[c], ids % self.n]))  # (the arcs a search then turns along)
         if self.size + m > KEPT_MAX_EDGES:  # the bound: start over (a search holds copies of what it took)
             self.start[:] = -1
             self.count[:] = 0
@@ -477,7 +460,7 @@ def run(
     goal_state: NDArray[np.int8], goal_rows: FloatArray, blocked: NDArray[np.bool_], box: float, boy: float,
     bside: float, reach: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
     arc_clear: NDArray[np.int8], arc_step: FloatArray, arc_full: NDArray[np.bool_], arc_off: IntArray,
-    arc_prefix: IntArray, settled: IntArray, dom_g: FloatArray, dom_angle: FloatArray,
+    arc_sizes: IntArray, arc_prefix: IntArray, settled: IntArray, dom_g: FloatArray, dom_angle: FloatArray,
     tx: float, ty: float, use_bound: bool, bound_dist: FloatArray, bound_ox: float, bound_oy: float,
     bound_side: float, eps: float, ang_tol: float,
 ) -> int:
@@ -518,7 +501,8 @@ def run(
         while k >= 0:
             d = arc_delta_one(ef[k, _EARR], arr, wind, a0s[c], sweeps[c], ang_tol)
             if d == d and ef[k, _G] + radii[c] * d <= g0 + eps and arc_free(
-                    c, ef[k, _EARR], wind, d, a0s, arc_clear, arc_step, arc_full, arc_off, arc_prefix, ang_tol):
+                    c, ef[k, _EARR], wind, d, a0s, radii, arc_clear, arc_step, arc_full, arc_off, arc_sizes, arc_prefix,
+                    ang_tol):
                 dominated = True
                 break
             k = ei[k, _NEXT]
@@ -562,13 +546,14 @@ def run(
             d_arc = arc_delta_one(arr, dep, wind, a0, sweep, ang_tol)
             if d_arc != d_arc:
                 continue
-            if not arc_free(c, arr, wind, d_arc, a0s, arc_clear, arc_step, arc_full, arc_off, arc_prefix, ang_tol):
+            if not arc_free(c, arr, wind, d_arc, a0s, radii, arc_clear, arc_step, arc_full, arc_off, arc_sizes,
+                            arc_prefix, ang_tol):
                 continue
             g = g0 + r1 * d_arc + length
             h = 0.0
             if v < 2 * n:
                 c2 = v % n
-                if dom_g[v] < math.inf and arc_clear[c2] == 1:
+                if dom_g[v] < math.inf and (arc_clear[c2] == 1 or radii[c2] == 0.0):
                     s2 = 1.0 if v < n else -1.0
                     d_dom = arc_delta_one(dom_angle[v], arr2, s2, a0s[c2], sweeps[c2], ang_tol)
                     if d_dom == d_dom and dom_g[v] + radii[c2] * d_dom <= g + eps:
@@ -653,6 +638,7 @@ class KeptSide:
         rows = np.vstack([rows, direct])
         ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
         self._root = ids[ok], rows[ok]
+        sample_arcs(graph, self._root[0][self._root[0] < 2 * circles.n] % circles.n)
         self._seed()
 
     def _seed(self) -> None:
@@ -689,12 +675,12 @@ class KeptSide:
             self._seed()
         b = self.bound
         stop = self.expansions + max(min(chunk, self.max_expansions + 1 - self.expansions), 1)
-        clear, step, full, off, prefix = kept.arcs
+        st = graph.arcs
         while True:
             code = run(
                 self.ef, self.ei, self.heap_, self.meta, stop - self.expansions, kept.start, kept.count, kept.to, kept.rows,
-                self.goal_state, self.goal_rows, *graph.filtered, kept.reach(graph), circles.radii, circles.a0s, circles.sweeps, clear, step, full, off,
-                prefix, self.settled, self.dom_g, self.dom_angle, float(self.target[0]), float(self.target[1]),
+                self.goal_state, self.goal_rows, *graph.filtered, kept.reach(graph), circles.radii, circles.a0s,
+                circles.sweeps, st.clear, st.steps, st.full, st.offs, st.sizes, st.prefix, self.settled, self.dom_g, self.dom_angle, float(self.target[0]), float(self.target[1]),
                 b is not None, b.dist if b is not None else self._no_grid, *(b.origin if b is not None else (0.0, 0.0)),
                 b.side if b is not None else 1.0, graph.eps, graph.ang_tol,
             )

@@ -83,6 +83,17 @@ def _ensure_arcs(c: int, centers: FloatArray, radii: FloatArray, a0s: FloatArray
 
 
 @jit
+def ensure_arcs(ids: IntArray, centers: FloatArray, radii: FloatArray, a0s: FloatArray, arc_clear: Any, arc_full: Any,
+                arc_steps: FloatArray, arc_counts: IntArray, arc_offs: IntArray, arc_sizes: IntArray,
+                arc_prefix: IntArray, arc_used: int, w: Any) -> tuple[IntArray, int]:
+    """:func:`_ensure_arcs` for each circle of ``ids``: the table of prefix sums and its size in use."""
+    for q in range(ids.shape[0]):
+        arc_prefix, arc_used = _ensure_arcs(ids[q], centers, radii, a0s, arc_clear, arc_full, arc_steps, arc_counts,
+                                            arc_offs, arc_sizes, arc_prefix, arc_used, w)
+    return arc_prefix, arc_used
+
+
+@jit
 def _generate(
     b: int, S: FloatArray, B: FloatArray, cand_rows: Any, cand_f: Any, cand_ids: Any, cand_valid: Any, heap: Any,
     best_len: float, dom_g: FloatArray, dom_angle: FloatArray,
