@@ -143,3 +143,60 @@ def test_the_free_reach_is_the_chessboard_distance_to_the_blocked_cells() -> Non
         want = ndimage.distance_transform_cdt(~blocked, metric="chessboard")
         np.testing.assert_array_equal(kept_graph._chessboard(blocked), want)
         np.testing.assert_allclose(kept_graph.free_reach(blocked, 0.5), np.maximum(want - 1.5, 0.0) * 0.5)
+
+
+def _large_with_fans(monkeypatch: pytest.MonkeyPatch, sparse_checks: int) -> None:
+    """Let a small world count as a large one whose fans' ray field serves (a map's case)."""
+    from splinepath.planners.exact import visibility
+
+    monkeypatch.setattr(visibility, "KEPT_MAX_CIRCLES", 100)
+    monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 0)
+    monkeypatch.setattr(kept_graph, "SPARSE_CHECKS", sparse_checks)
+
+
+@pytest.mark.parametrize("clearance", [0.0, 0.004])
+def test_the_kept_search_with_the_fans_gives_the_shells_lengths(monkeypatch: pytest.MonkeyPatch,
+                                                                clearance: float) -> None:
+    """Beyond KEPT_MAX_CIRCLES a node's successors are found among the circles its fans leave, the
+    bound follows the shells' rule on its own lattice, the arcs are sampled as needed: the lengths
+    are the shells' (and a checker whose sample shows many candidates a node keeps the shells)."""
+    _large_with_fans(monkeypatch, 10**9)
+    scenario = _world(11, 400, discs=0.2)
+    checker = CollisionChecker(scenario, clearance=clearance)
+    queries = _queries(checker, 12, 6)
+    for k, (s, g) in enumerate(queries):
+        _same(tangent_search(checker, s, g, max_expansions=10**6 + k),
+              tangent_search(checker, s, g, kept=False, max_expansions=2 * 10**6 + k))
+    kept = next(iter(kept_graph.KEPT[checker].values()))
+    assert (kept.start >= 0).sum() > kept_graph.PROBE_NODES  # the queries' nodes, past the sample's
+    _large_with_fans(monkeypatch, -1)
+    other = CollisionChecker(scenario, clearance=clearance)
+    for s, g in queries[:2]:
+        tangent_search(other, s, g)
+    probed = next(iter(kept_graph.KEPT[other].values()))
+    assert (probed.start >= 0).sum() <= kept_graph.PROBE_NODES  # the sample's only: the shells searched
+
+
+def test_the_fans_broad_phase_keeps_every_free_successor(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A node's successors found among the circles its fans leave (candidate_kernels.sector_picks)
+    are those found among every circle, to the bit, for every node of the world."""
+    import dataclasses
+
+    from splinepath.planners.exact import visibility
+
+    monkeypatch.setattr(visibility, "RAY_MIN_CIRCLES", 0)
+    checker = CollisionChecker(_world(13, 400, discs=0.2), clearance=0.003)
+    graph, _ = visibility._prepare(checker, np.array([0.5, 0.5]), None, np.array([0.1, 0.1]))
+    assert graph.rays[0].size  # the fans serve
+    plain = dataclasses.replace(graph, rays=(np.zeros((0, 0)), 0.0, 0.0, 1.0))
+    fans, every = kept_graph.KeptSuccessors(graph), kept_graph.KeptSuccessors(plain)
+    for u in range(2 * graph.circles.n):
+        fans.fill(graph, u)
+        every.fill(plain, u)
+        a, b = slice(fans.start[u], fans.start[u] + fans.count[u]), slice(every.start[u], every.start[u] + every.count[u])
+        np.testing.assert_array_equal(fans.to[a], every.to[b])
+        np.testing.assert_array_equal(fans.rows[a], every.rows[b])
+    circles = graph.circles
+    picked = [fans.picks(graph, float(circles.centers[c, 0]), float(circles.centers[c, 1]), float(circles.radii[c]),
+                         1.0, c, float(circles.a0s[c]), float(circles.sweeps[c]))[0].size for c in range(circles.n)]
+    assert sum(picked) < 0.5 * circles.n ** 2  # (the fans left fewer than half the circles to look at)

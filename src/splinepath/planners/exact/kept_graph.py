@@ -36,7 +36,6 @@ from __future__ import annotations
 import math
 import weakref
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -289,7 +288,7 @@ class KeptSuccessors:
     id) and ``rows`` (:func:`tangents_from`'s columns); ``start[u]`` is -1 while not found.
     """
 
-    def __init__(self, graph: TangentGraph, arc_step: float) -> None:
+    def __init__(self, graph: TangentGraph) -> None:
         circles = graph.circles
         self.n = circles.n
         self.start = np.full(2 * self.n, -1, dtype=np.int64)
@@ -378,13 +377,13 @@ class KeptSuccessors:
 KEPT: weakref.WeakKeyDictionary[CollisionChecker, dict[float, KeptSuccessors]] = weakref.WeakKeyDictionary()
 
 
-def kept_successors(checker: CollisionChecker, graph: TangentGraph, arc_step: float) -> KeptSuccessors:
-    """``checker``'s kept successors at ``graph``'s resolution step (new, empty, the first time;
-    ``arc_step``: the arcs' samples' step, see :func:`~splinepath.planners.exact.circle_grids.arc_layout`)."""
+def kept_successors(checker: CollisionChecker, graph: TangentGraph) -> KeptSuccessors:
+    """``checker``'s kept successors at ``graph``'s resolution step (new, empty, the first time; the
+    arcs they turn along are sampled in the graph's store, ``graph.arcs``)."""
     per = KEPT.setdefault(checker, {})
     got = per.get(graph.eps)
     if got is None or got.n != graph.circles.n:
-        got = per[graph.eps] = KeptSuccessors(graph, arc_step)
+        got = per[graph.eps] = KeptSuccessors(graph)
     return got
 
 
@@ -579,10 +578,10 @@ class KeptSide:
     the best arrival, the pieces of the path)."""
 
     def __init__(self, checker: CollisionChecker, graph: TangentGraph, root: FloatArray, target: FloatArray,
-                 bound: DistanceBound | None, max_expansions: int, arc_step: float,
+                 bound: DistanceBound | None, max_expansions: int,
                  later: Callable[[], DistanceBound] | None = None, bound_after: int = KEPT_BOUND_AFTER) -> None:
         self.graph = graph
-        self.kept = kept_successors(checker, graph, arc_step)
+        self.kept = kept_successors(checker, graph)
         self.root = root
         self.target = target
         self.bound = bound

@@ -360,7 +360,7 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
         mapped = n_c > KEPT_MAX_CIRCLES
         deferred = with_bound and mapped and detour_ratio(checker, PROBE_CELLS, g_arr, s_arr) < 1.0
         early = bound_for() if with_bound and (use_lattice is True or (mapped and not deferred)) else None
-        main = KeptSide(checker, graph, s_arr, g_arr, early, max_expansions, ARC_STEP,
+        main = KeptSide(checker, graph, s_arr, g_arr, early, max_expansions,
                         kept_bound if with_bound and early is None else None,
                         BOUND_AFTER if mapped else KEPT_BOUND_AFTER)
         deferred = False
@@ -509,7 +509,7 @@ def _kept_search(checker: CollisionChecker, graph: TangentGraph) -> bool:
     if not graph.rays[0].size:
         return False
     if checker not in _KEPT_LARGE:
-        _KEPT_LARGE[checker] = kept_successors(checker, graph, ARC_STEP).sparse(graph)
+        _KEPT_LARGE[checker] = kept_successors(checker, graph).sparse(graph)
     return _KEPT_LARGE[checker]
 
 
@@ -531,7 +531,7 @@ def warm(checker: CollisionChecker, *, components: bool = True, successors: bool
         # then takes); in a world of at most KEPT_MAX_CIRCLES circles, every node's successors (a
         # larger one finds them as its queries need them)
         if _kept_search(checker, graph) and successors and n_c <= KEPT_MAX_CIRCLES:
-            kept_successors(checker, graph, ARC_STEP).fill_all(graph)
+            kept_successors(checker, graph).fill_all(graph)
     _, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, None)
     if with_bound:
         move_masks(checker, bound_cells)
