@@ -609,3 +609,33 @@ def test_blocked_and_free_cells_coarse_to_fine_are_the_cells_one_by_one(
             if clearance_frac > 0 and cells > 1024:
                 assert blocked.any() and not free.all()
                 assert free.any() or clearance_frac > 0.01  # (narrow corridors hold none at 0.02)
+
+
+def test_a_coarser_lattice_takes_its_blocked_cells_from_a_finer_one_and_keeps_them_through_a_change() -> None:
+    """A lattice 2^k times coarser than one already made takes its cells from it (each blocked when
+    its fine cells all are): every cell proven directly is among them, none holds a valid point,
+    and after a change they are the cells a fresh world derives."""
+    import splinepath as sp
+    from splinepath.planners.exact import lattice_bound as lb
+    from splinepath.world.collision import prepare
+
+    rng = np.random.default_rng(3)
+    obstacles = [sp.Rectangle(float(x), float(y), float(x + w), float(y + h))
+                 for x, y, w, h in zip(rng.uniform(0, 9, 60), rng.uniform(0, 9, 60), rng.uniform(0.1, 1.5, 60),
+                                       rng.uniform(0.1, 1.5, 60))]
+    world = prepare(sp.Scenario((0.0, 0.0, 10.0, 10.0), (0.05, 0.05), (9.95, 9.95), obstacles))
+    checker = world.checker(0.15)
+    fine = lb.lattice(checker, 1 << 16)
+    for cells in (1 << 14, 1 << 12):
+        coarse = lb.lattice(checker, cells)
+        assert coarse.side == fine.side * (2 if cells == 1 << 14 else 4)
+        direct = checker.blocked_cells(coarse.origin, coarse.side, coarse.shape)
+        assert (direct <= coarse.blocked).all() and (coarse.blocked & ~direct).any()
+        i, j = np.nonzero(coarse.blocked)
+        pts = np.asarray(coarse.origin) + coarse.side * (np.column_stack([i, j]) + rng.random((i.size, 2)))
+        assert not checker.points_valid(pts).any()
+    world.update(add=[sp.Rectangle(4.0, 4.0, 4.6, 4.6)], remove=list(world.ids[:10]))
+    fresh = prepare(world.scenario).checker(0.15)
+    lb.lattice(fresh, 1 << 16)
+    for cells in (1 << 16, 1 << 14, 1 << 12):
+        np.testing.assert_array_equal(lb.lattice(checker, cells).blocked, lb.lattice(fresh, cells).blocked)

@@ -150,8 +150,39 @@ def lattice(checker: CollisionChecker, max_cells: int = MAX_CELLS) -> Lattice:
     cached = _LATTICES.setdefault(checker, {})
     if max_cells not in cached:
         origin, side, shape = lattice_grid(checker.domain, max_cells)
-        cached[max_cells] = Lattice(origin, side, checker.blocked_cells(origin, side, shape))
+        finer = [lat for lat in cached.values() if lat.origin == origin and lat.side < side
+                 and math.log2(side / lat.side).is_integer() and lat.side * 2 ** round(math.log2(side / lat.side)) == side]
+        if finer:  # the finest's cells, 2^k x 2^k to a cell
+            fine = min(finer, key=lambda lat: lat.side)
+            cached[max_cells] = Lattice(origin, side, coarsened(fine, side, shape))
+            _DERIVED.setdefault(checker, {})[max_cells] = next(k for k, lat in cached.items() if lat is fine)
+        else:
+            cached[max_cells] = Lattice(origin, side, checker.blocked_cells(origin, side, shape))
     return cached[max_cells]
+
+
+#: per checker, the lattices whose blocked cells come from a finer one's (its max_cells), which a
+#: change patches from the finer one's, so that they stay those a fresh world derives
+_DERIVED: weakref.WeakKeyDictionary[CollisionChecker, dict[int, int]] = weakref.WeakKeyDictionary()
+
+
+def coarsened(fine: Lattice, side: float, shape: tuple[int, int],
+              window: tuple[int, int, int, int] | None = None) -> BoolArray:
+    """The blocked cells of a lattice of the same origin and ``side`` (``2^k`` times ``fine``'s), shape
+    ``shape``: a cell is blocked when each of the fine cells it holds is (each wholly invalid, so is
+    their union; the fine cells' lattice covers the domain, so a part of a cell beyond it lies off
+    the domain, invalid too). A cell proven blocked directly (its centre deeper than its half
+    diagonal) is blocked here as well: each fine centre in it lies within the fine half diagonal
+    of its centre, so deeper than the fine half diagonal (depth is 1-Lipschitz). With ``window``
+    ``(i0, i1, j0, j1)``, those cells only."""
+    f = int(round(side / fine.side))
+    i0, i1, j0, j1 = window if window is not None else (0, shape[0], 0, shape[1])
+    nx, ny = i1 - i0, j1 - j0
+    padded = np.ones((nx * f, ny * f), dtype=bool)
+    part = fine.blocked[f * i0: f * i1, f * j0: f * j1]
+    padded[:part.shape[0], :part.shape[1]] = part
+    out: BoolArray = padded.reshape(nx, f, ny, f).all(axis=(1, 3))
+    return out
 
 
 @dataclass(frozen=True)
@@ -709,12 +740,17 @@ def _patch_lattices(checker: CollisionChecker) -> None:
     lats = _LATTICES.get(checker)
     if pending and lats:
         boxes = np.vstack(pending)
-        for max_cells, lat in list(lats.items()):
+        derived = _DERIVED.get(checker, {})
+        for max_cells, lat in sorted(lats.items(), key=lambda item: item[1].side):  # (the finer first)
             (ox, oy), side = lat.origin, lat.side
             blocked = lat.blocked.copy()
+            fine = lats.get(derived.get(max_cells, -1))
             for i0, i1, j0, j1 in box_windows(boxes, lat.origin, side, lat.shape, checker.clearance + 2.0 * side):
-                blocked[i0:i1, j0:j1] = checker.blocked_cells((ox + i0 * side, oy + j0 * side), side,
-                                                              (i1 - i0, j1 - j0))
+                if fine is not None:
+                    blocked[i0:i1, j0:j1] = coarsened(fine, side, lat.shape, (i0, i1, j0, j1))
+                else:
+                    blocked[i0:i1, j0:j1] = checker.blocked_cells((ox + i0 * side, oy + j0 * side), side,
+                                                                  (i1 - i0, j1 - j0))
             lats[max_cells] = Lattice(lat.origin, lat.side, blocked)
 
 

@@ -533,10 +533,10 @@ def warm(checker: CollisionChecker, *, components: bool = True, successors: bool
         if _kept_search(checker, graph) and successors and n_c <= KEPT_MAX_CIRCLES:
             kept_successors(checker, graph).fill_all(graph)
     _, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, None)
+    if ray_cells:  # (first, as a query does: a coarser lattice's blocked cells come from its)
+        ray_field(checker, ray_cells)
     if with_bound:
         move_masks(checker, bound_cells)
-    if ray_cells:
-        ray_field(checker, ray_cells)
     if n_c > SHELL_MIN_CIRCLES:
         free_cells(checker, checker.clearance + 0.5 * eps)
     if components and n_c > SHELL_MIN_CIRCLES:
