@@ -181,7 +181,7 @@ def coarsened(fine: Lattice, side: float, shape: tuple[int, int],
     padded = np.ones((nx * f, ny * f), dtype=bool)
     part = fine.blocked[f * i0: f * i1, f * j0: f * j1]
     padded[:part.shape[0], :part.shape[1]] = part
-    out: BoolArray = padded.reshape(nx, f, ny, f).all(axis=(1, 3))
+    out: BoolArray = np.asarray(padded.reshape(nx, f, ny, f).all(axis=(1, 3)), dtype=bool)
     return out
 
 
