@@ -226,7 +226,7 @@ KEPT_MAX_CIRCLES = 8192
 #: (:func:`~splinepath.planners.exact.candidate_kernels.sector_picks`) finds a node's successors
 #: among the circles its fans leave; there the goal's bound has at most this many cells (the kept
 #: search's expansions cost little, a finer bound's Dijkstra more than it saves: warehouse, 120
-#: queries, median CPU 2^20: 84 ms, 2^19: 76, 2^18: 58, 2^17: 63)
+#: queries with the straight line first, median CPU 2^20: 84 ms, 2^19: 76, 2^18: 58, 2^17: 63)
 KEPT_BOUND_CELLS = 1 << 18
 #: beyond, the first shell of an expansion's candidates spans this much cost past its lower bound,
 #: relative to the diagonal (each next shell twice the last)
