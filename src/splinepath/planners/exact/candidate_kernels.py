@@ -159,7 +159,7 @@ def box_fans_blocked(x0: float, y0: float, x1: float, y1: float, rmax: float, cx
 @jit_inline
 def circle_fans_blocked(dx: float, dy: float, dist: float, r1: float, r_c: float, wind: float, cx: float, cy: float,
                         fan_t: FloatArray, fan_reach: FloatArray, fan_dir: FloatArray, fan_half: FloatArray,
-                        ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float) -> bool:
+                        cfan_t: FloatArray, ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float) -> bool:
     """Are both candidates from the circle ``(cx, cy, r1)`` (departing in ``wind``) to the circle of
     radius ``r_c`` centred ``(dx, dy)`` away (``dist`` > ``r1 + r_c``), arriving in either winding,
     proven invalid by the fans of departures (:data:`RAY_BINS` bins; ``fan_t`` where each is
@@ -167,11 +167,14 @@ def circle_fans_blocked(dx: float, dy: float, dist: float, r1: float, r_c: float
     lengths are ``sqrt(dist^2 - delta^2)``, their directions the centre line turned by
     ``atan2(delta, length)``: each is proven invalid when its fan is blocked before its length,
     first where a neighbouring fan is (when one sample there proves it), else where a cast finds
-    it (as far as this circle needs, casts going on where the last stopped)."""
+    it (as far as this circle needs, casts going on where the last stopped). A coarse fan (``cfan_t``,
+    :func:`box_fans_blocked`'s) holding the bin and proven blocked before proves it first."""
     for s_arr in (1.0, -1.0):
         dl = wind * r1 - s_arr * r_c
         lc = math.sqrt(dist * dist - dl * dl)
         kb = min(int(pseudo_angle(dx * lc - dy * dl, dy * lc + dx * dl) * (0.25 * RAY_BINS)), RAY_BINS - 1)
+        if cfan_t[kb // COARSE_BINS] < lc:
+            continue
         if fan_t[kb] == math.inf and not fan_reach[kb] >= lc:  # (NaN: not cast)
             fresh = fan_reach[kb] != fan_reach[kb]
             if fresh:  # not cast yet: the bin's middle ray and half-width
@@ -269,7 +272,8 @@ def sector_picks(
                     if (dx * mx + dy * my) / dist < dep_cos * math.sqrt(1.0 - sn * sn) - dep_sin * sn:
                         continue
                 if dist > r1 + r_c and circle_fans_blocked(dx, dy, dist, r1, r_c, wind, cx, cy, fan_t, fan_reach,
-                                                           fan_dir, fan_half, ray_rho, ray_ox, ray_oy, ray_side):
+                                                           fan_dir, fan_half, cfan_t, ray_rho, ray_ox, ray_oy,
+                                                           ray_side):
                     continue
                 picks[m] = c
                 m += 1
@@ -470,8 +474,8 @@ def shell_cheapest(
                     if occ_on and dist > r1 + r_c and circle_occluded(occ, dx, dy, dist, r1, wind, r_c):
                         continue
                     if cull and dist > r1 + r_c and circle_fans_blocked(
-                            dx, dy, dist, r1, r_c, wind, c1[0], c1[1], fan_t, fan_reach, fan_dir, fan_half, ray_rho,
-                            ray_ox, ray_oy, ray_side):
+                            dx, dy, dist, r1, r_c, wind, c1[0], c1[1], fan_t, fan_reach, fan_dir, fan_half, cfan_t,
+                            ray_rho, ray_ox, ray_oy, ray_side):
                         continue
                     pick[m] = c
                     m += 1
