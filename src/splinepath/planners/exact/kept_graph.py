@@ -617,11 +617,6 @@ class KeptSide:
         return self._spent + int(self.meta[_M_EXP])
 
     @property
-    def frontier(self) -> float:
-        """The least ``f`` queued (inf: none)."""
-        return float(self.ef[int(self.heap_[0]), _EF]) if self.meta[_M_HEAP] > 0 else math.inf
-
-    @property
     def heap(self) -> int:
         """Entries waiting (0: none)."""
         return int(self.meta[_M_HEAP])

@@ -118,8 +118,7 @@ and the kept search serves when a sample of nodes shows few candidates a node
 checker: the warehouse map checks 9 a node, Nav2's 100by100_20, whose sight
 lines are long, 66-111 and keeps the shells). There the bound follows the
 shells' rule (at once unless the probe finds no wall, else after
-``BOUND_AFTER`` expansions, the search then starting again with it; it goes
-on as the search nears its reach, as the shells' does), on a
+``BOUND_AFTER`` expansions, the search then starting again with it), on a
 lattice of at most ``KEPT_BOUND_CELLS`` cells (a coarser bound costs expansions,
 which cost little here, and saves most of its Dijkstra). A node's successors
 cost about 0.26 ms to find on the warehouse map (35 600 nodes, 5 free
@@ -376,12 +375,8 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
     def widen(frontier: float) -> None:
         """The goal's bound, once the search has run :data:`BOUND_AFTER` expansions; gone on when
         the search nears its reach (see :func:`widened_bound`)."""
-        if not isinstance(main, Side):  # the kept search: its own restart takes the deferred bound
-            if main.bound is not None and n_c > KEPT_MAX_CIRCLES:
-                wider = widened_bound(checker, bound_cells, g_arr, main.bound, s_arr, frontier)
-                if wider is not None:
-                    main.bound = wider  # (its values grew in place: entries queued before keep lower f's)
-            return
+        if not isinstance(main, Side):
+            return  # the kept search takes its bound once (see "Kept successors")
         if pending[0]:
             if main.expansions >= BOUND_AFTER:
                 pending[0] = False
@@ -608,7 +603,7 @@ def _bidirectional(
         if main.best is not None and (not isinstance(main, Side) or main.frontier == math.inf):
             return "found", late
         if turn % 2 == 0 or back.exhausted or connected:
-            if widen is not None and main.frontier < math.inf:
+            if widen is not None and isinstance(main, Side) and main.frontier < math.inf:
                 widen(main.frontier)  # the goal's bound goes on as the search nears its reach
             # (either search runs many expansions a call once it runs alone, up to the budget and what
             # widen waits for; by turns, one)
