@@ -157,6 +157,38 @@ def box_fans_blocked(x0: float, y0: float, x1: float, y1: float, rmax: float, cx
 
 
 @jit_inline
+def far_cell_cone(dep_cone: bool, dep_a: float, mx: float, my: float, r1: float, cell_rmax: FloatArray
+                  ) -> tuple[float, bool, float, float, float, float]:
+    """Whole cells of centres at least ``far`` = 8 (r1 + the largest radius) away are tested against
+    the cone of departures (mid ``(mx, my)``, half-angle ``dep_a``) widened by asin(1 / 8): outside
+    one of its two sides, none of their circles is a candidate. Returns ``far``, whether the test
+    applies, and the widened cone's two sides ``e1``, ``e2``."""
+    rmax_all = 0.0
+    for i in range(cell_rmax.shape[0]):  # (not .max(): it would load numba's linear algebra, and scipy.linalg)
+        rmax_all = max(rmax_all, cell_rmax[i])
+    far = 8.0 * (r1 + rmax_all)
+    cell_cone = False
+    e1x = e1y = e2x = e2y = 0.0
+    if dep_cone:
+        wide = dep_a + math.asin(0.125)
+        if wide <= 0.5 * math.pi:
+            cell_cone = True
+            mid_a = math.atan2(my, mx)
+            e1x, e1y = math.cos(mid_a - wide), math.sin(mid_a - wide)
+            e2x, e2y = math.cos(mid_a + wide), math.sin(mid_a + wide)
+    return far, cell_cone, e1x, e1y, e2x, e2y
+
+
+@jit_inline
+def new_fans(nb: int) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """A state's (or node's) fans, none cast: the fine ones' ``fan_t`` (inf: not proven blocked),
+    ``fan_reach`` (NaN: not cast), middle directions and half-widths, and the coarse ones' ``t``
+    and reach (``nb`` fine bins, ``nb / COARSE_BINS`` coarse)."""
+    return (np.full(nb, math.inf), np.full(nb, np.nan), np.zeros(nb), np.zeros(nb),
+            np.full(nb // COARSE_BINS, math.inf), np.full(nb // COARSE_BINS, np.nan))
+
+
+@jit_inline
 def circle_fans_blocked(dx: float, dy: float, dist: float, r1: float, r_c: float, wind: float, cx: float, cy: float,
                         fan_t: FloatArray, fan_reach: FloatArray, fan_dir: FloatArray, fan_half: FloatArray,
                         cfan_t: FloatArray, ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float) -> bool:
@@ -197,6 +229,20 @@ def circle_fans_blocked(dx: float, dy: float, dist: float, r1: float, r_c: float
     return True
 
 
+@jit_inline
+def box_unseen(x0: float, y0: float, x1: float, y1: float, rmax: float, cx: float, cy: float, r1: float,
+               wind: float, cell_cone: bool, far: float, e1x: float, e1y: float, e2x: float, e2y: float,
+               cfan_t: FloatArray, cfan_reach: FloatArray, ray_rho: FloatArray, ray_ox: float, ray_oy: float,
+               ray_side: float) -> bool:
+    """Does a node see none of the circles centred in the box (radii at most ``rmax``): far and off
+    its cone of departures (:func:`box_off_cone`), or behind coarse fans blocked before
+    (:func:`box_fans_blocked`)?"""
+    if cell_cone and box_off_cone(x0, y0, x1, y1, cx, cy, far, e1x, e1y, e2x, e2y):
+        return True
+    return box_fans_blocked(x0, y0, x1, y1, rmax, cx, cy, r1, wind, cfan_t, cfan_reach, ray_rho, ray_ox, ray_oy,
+                            ray_side)
+
+
 @jit
 def sector_picks(
     cx: float, cy: float, r1: float, wind: float, circle_in: int, a0_in: float, sweep_in: float,
@@ -219,47 +265,23 @@ def sector_picks(
         mx, my = math.cos(mid), math.sin(mid)
         dep_cos, dep_sin = math.cos(dep_a), math.sin(dep_a)
         dep_cone = dep_a <= half
-    rmax_all = 0.0
-    for i in range(cell_rmax.shape[0]):
-        rmax_all = max(rmax_all, cell_rmax[i])
-    far = 8.0 * (r1 + rmax_all)
-    cell_cone = False
-    e1x = e1y = e2x = e2y = 0.0
-    if dep_cone:
-        wide = dep_a + math.asin(0.125)
-        if wide <= half:
-            cell_cone = True
-            mid_a = math.atan2(my, mx)
-            e1x, e1y = math.cos(mid_a - wide), math.sin(mid_a - wide)
-            e2x, e2y = math.cos(mid_a + wide), math.sin(mid_a + wide)
-    nb = RAY_BINS
-    fan_t = np.full(nb, math.inf)
-    fan_reach = np.full(nb, np.nan)
-    fan_dir = np.zeros(nb)
-    fan_half = np.zeros(nb)
-    cfan_t = np.full(nb // COARSE_BINS, math.inf)
-    cfan_reach = np.full(nb // COARSE_BINS, np.nan)
+    far, cell_cone, e1x, e1y, e2x, e2y = far_cell_cone(dep_cone, dep_a, mx, my, r1, cell_rmax)
+    fan_t, fan_reach, fan_dir, fan_half, cfan_t, cfan_reach = new_fans(RAY_BINS)
     picks = np.empty(cell_items.shape[0], dtype=np.int64)
     m = 0
     for blk in range(block_rmax.shape[0]):
         if cell_start[block_start[blk]] == cell_start[block_start[blk + 1]]:
             continue
-        x0, y0, x1, y1 = block_box[blk, 0], block_box[blk, 1], block_box[blk, 2], block_box[blk, 3]
-        if cell_cone and box_off_cone(x0, y0, x1, y1, cx, cy, far, e1x, e1y, e2x, e2y):
-            continue
-        if box_fans_blocked(x0, y0, x1, y1, block_rmax[blk], cx, cy, r1, wind, cfan_t, cfan_reach, ray_rho, ray_ox,
-                            ray_oy, ray_side):
+        if box_unseen(block_box[blk, 0], block_box[blk, 1], block_box[blk, 2], block_box[blk, 3], block_rmax[blk], cx,
+                      cy, r1, wind, cell_cone, far, e1x, e1y, e2x, e2y, cfan_t, cfan_reach, ray_rho, ray_ox, ray_oy,
+                      ray_side):
             continue
         for i in range(block_start[blk], block_start[blk + 1]):
             a = cell_start[i]
             b = cell_start[i + 1]
-            if a == b:
-                continue
-            x0, y0, x1, y1 = cell_box[i, 0], cell_box[i, 1], cell_box[i, 2], cell_box[i, 3]
-            if cell_cone and box_off_cone(x0, y0, x1, y1, cx, cy, far, e1x, e1y, e2x, e2y):
-                continue
-            if box_fans_blocked(x0, y0, x1, y1, cell_rmax[i], cx, cy, r1, wind, cfan_t, cfan_reach, ray_rho, ray_ox,
-                                ray_oy, ray_side):
+            if a == b or box_unseen(cell_box[i, 0], cell_box[i, 1], cell_box[i, 2], cell_box[i, 3], cell_rmax[i], cx,
+                                    cy, r1, wind, cell_cone, far, e1x, e1y, e2x, e2y, cfan_t, cfan_reach, ray_rho,
+                                    ray_ox, ray_oy, ray_side):
                 continue
             for q in range(a, b):
                 c = cell_items[q]
@@ -339,7 +361,7 @@ def shell_cheapest(
     # dep_a): a segment's direction differs from the centres' by asin(|delta| / dist) at most,
     # so a circle outside the cone widened by that is skipped before any trigonometry.
     dep_cone = prune and circle_in >= 0 and sweep_in < TWO_PI - 1e-12
-    mx = my = dep_cos = dep_sin = 0.0
+    mx = my = dep_cos = dep_sin = dep_a = 0.0
     if dep_cone:
         u_in = (theta_in - a0_in) % TWO_PI
         if u_in > TWO_PI - ang_tol:
@@ -350,21 +372,7 @@ def shell_cheapest(
         mx, my = math.cos(mid), math.sin(mid)
         dep_cos, dep_sin = math.cos(dep_a), math.sin(dep_a)
         dep_cone = dep_a <= half
-    # Whole cells of centres at least 8 (r1 + the largest radius) away are tested against the cone
-    # widened by asin(1 / 8): outside one of its two sides, none of their circles is a candidate.
-    rmax_all = 0.0
-    for i in range(cell_rmax.shape[0]):  # (not .max(): it would load numba's linear algebra, and scipy.linalg)
-        rmax_all = max(rmax_all, cell_rmax[i])
-    far = 8.0 * (r1 + rmax_all)
-    cell_cone = False
-    e1x = e1y = e2x = e2y = 0.0
-    if dep_cone:
-        wide = dep_a + math.asin(0.125)
-        if wide <= half:
-            cell_cone = True
-            mid_a = math.atan2(my, mx)
-            e1x, e1y = math.cos(mid_a - wide), math.sin(mid_a - wide)
-            e2x, e2y = math.cos(mid_a + wide), math.sin(mid_a + wide)
+    far, cell_cone, e1x, e1y, e2x, e2y = far_cell_cone(dep_cone, dep_a, mx, my, r1, cell_rmax)
     filtered = blocked.size > 0
     # Fans of departures: bin k of RAY_BINS holds the departures (rays tangent to the state's circle
     # in its winding) of directions of pseudo-angle in [4 k, 4 (k + 1)) / RAY_BINS; fan_t[k] a t at
@@ -374,12 +382,8 @@ def shell_cheapest(
     # lengths is skipped: both segments hold an invalid point.
     cull = ray_rho.size > 0
     nb = RAY_BINS if cull else 0
-    fan_t = np.full(nb, math.inf)  # where the fan is proven blocked (inf: not yet)
-    fan_reach = np.full(nb, np.nan)  # how far it was searched (NaN: not cast)
-    fan_dir = np.zeros(nb)
-    fan_half = np.zeros(nb)
-    cfan_t = np.full(nb // COARSE_BINS, math.inf)  # the coarse fans, for whole blocks and cells
-    cfan_reach = np.full(nb // COARSE_BINS, np.nan)
+    # (coarse ones for whole blocks and cells)
+    fan_t, fan_reach, fan_dir, fan_half, cfan_t, cfan_reach = new_fans(nb)
     # The occluders' bins (:mod:`.occluders`, when given): lengths beyond which every departure in a
     # bin of directions crosses a piece of an obstacle; circles, cells and blocks whose candidates
     # all do are skipped before any tangent is computed (none of them is valid)
