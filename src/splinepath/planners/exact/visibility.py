@@ -124,7 +124,7 @@ which cost little here, and saves most of its Dijkstra). A node's successors
 cost about 0.26 ms to find on the warehouse map (35 600 nodes, 5 free
 successors each): a query on a checker that has found few pays them, later
 ones read them (warehouse, 120 random queries on one prepared world: the
-search's median 38 ms over the first 40, 14-17 ms over the next 80).
+search's median 38 ms over the first 40, 17 and 13.5 ms over the next two).
 
 Complete, and proven
 --------------------
@@ -358,12 +358,11 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
         # beyond KEPT_MAX_CIRCLES (a map: walls), the shells' rule: the bound at once unless a coarse
         # lattice finds no wall between the ends, else after BOUND_AFTER expansions
         mapped = n_c > KEPT_MAX_CIRCLES
-        deferred = with_bound and mapped and detour_ratio(checker, PROBE_CELLS, g_arr, s_arr) < 1.0
-        early = bound_for() if with_bound and (use_lattice is True or (mapped and not deferred)) else None
+        wait = with_bound and mapped and detour_ratio(checker, PROBE_CELLS, g_arr, s_arr) < 1.0
+        early = bound_for() if with_bound and (use_lattice is True or (mapped and not wait)) else None
         main = KeptSide(checker, graph, s_arr, g_arr, early, max_expansions,
                         kept_bound if with_bound and early is None else None,
                         BOUND_AFTER if mapped else KEPT_BOUND_AFTER)
-        deferred = False
     else:
         # where a coarse lattice finds no wall between the ends, the goal's bound waits until the
         # straight line has not done within BOUND_AFTER expansions
