@@ -10,9 +10,9 @@ circle's sector, the departure inside ``c``'s whole sector, the lattice's blocke
 most, the checker's exact test on the rest) and
 kept (:class:`KeptSuccessors`, per checker); every later expansion of that node, by any query,
 reads them. What a query adds is its two ends: the start's tangents to every circle (found and
-checked at once), and every circle's tangent to the goal (found at once; walked over the
-lattice's blocked cells when its node is first expanded, and checked when it is popped, with
-all those walked since: most nodes are never expanded), :class:`KeptSide`.
+checked at once), and each node's tangent to the goal (found and walked over the lattice's
+blocked cells when the node is first expanded, and checked when it is popped, with all those
+walked since: most nodes are never expanded), :class:`KeptSide`.
 
 The search (:func:`run`, compiled and resumable) is the A* of
 :class:`~splinepath.planners.exact.search_sides.Side` over the kept successors: a state is an
@@ -73,8 +73,9 @@ _NODE, _PARENT, _NEXT = range(3)
 _M_USED, _M_HEAP, _M_EXP, _M_NEED = range(4)
 #: :func:`run`'s outcomes
 EXHAUSTED, FOUND, NEED_NODE, GROW, PAUSED, NEED_GOAL = range(6)
-#: a node's segment to the goal: none, found (not walked over the lattice), walked (not checked), free, not
-NO_GOAL, GOAL_FOUND, GOAL_WALKED, GOAL_FREE, GOAL_BLOCKED = range(5)
+#: a node's segment to the goal: none, found (not walked over the lattice), walked (not checked), free, not,
+#: not looked for yet (found when the node is first expanded)
+NO_GOAL, GOAL_FOUND, GOAL_WALKED, GOAL_FREE, GOAL_BLOCKED, GOAL_UNSEEN = range(6)
 
 
 @jit_inline
@@ -215,48 +216,33 @@ def tangents_from(
     return ids[:k].copy(), rows[:k].copy()
 
 
-@jit
-def tangents_to(
-    tx: float, ty: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
-    ang_tol: float, blocked: NDArray[np.bool_], box: float, boy: float, bside: float, reach: FloatArray,
-) -> tuple[IntArray, FloatArray]:
-    """The tangent segments from every circle in both windings (node ids) to the point ``(tx,
-    ty)``, departing inside the circle's sector, none with a point in a ``blocked`` cell: ids
-    and rows as :func:`tangents_from`'s (the arrival angle unused)."""
-    n = centers.shape[0]
+@jit_inline
+def tangent_to(c: int, wind: float, tx: float, ty: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray,
+               sweeps: FloatArray, ang_tol: float, row: FloatArray) -> bool:
+    """The tangent segment from circle ``c`` left in ``wind`` to the point ``(tx, ty)``, departing
+    inside the circle's sector, into ``row`` (:func:`tangents_from`'s columns, the arrival angle
+    unused): whether there is one."""
     half = 0.5 * math.pi
-    filtered = blocked.size > 0
-    ids = np.empty(2 * n, dtype=np.int64)
-    rows = np.empty((2 * n, 7))
-    k = 0
-    for w in range(2):
-        wind = 1.0 if w == 0 else -1.0
-        for c in range(n):
-            c1x, c1y, r1 = centers[c, 0], centers[c, 1], radii[c]
-            dx, dy = tx - c1x, ty - c1y
-            dist2 = dx * dx + dy * dy
-            delta = wind * r1
-            l2 = dist2 - delta * delta
-            if not l2 > 1e-24 * max(dist2, 1e-300):
-                continue
-            length = math.sqrt(l2)
-            cph = (dx * length - dy * delta) / dist2
-            sph = (dy * length + dx * delta) / dist2
-            dep = math.atan2(sph, cph) - wind * half
-            if sweeps[c] < TWO_PI - 1e-12:
-                u_out = (dep - a0s[c]) % TWO_PI
-                if u_out > TWO_PI - ang_tol:
-                    u_out -= TWO_PI
-                if u_out > sweeps[c] + ang_tol:
-                    continue
-            p1x, p1y = c1x + r1 * wind * sph, c1y - r1 * wind * cph
-            if filtered and crosses_blocked_traced(tx, ty, p1x, p1y, box, boy, bside, blocked, reach):  # (from the point)
-                continue
-            ids[k] = c if w == 0 else c + n
-            rows[k, _DEP], rows[k, _ARR], rows[k, _LEN] = dep, 0.0, length
-            rows[k, _P1X], rows[k, _P1Y], rows[k, _P2X], rows[k, _P2Y] = p1x, p1y, tx, ty
-            k += 1
-    return ids[:k].copy(), rows[:k].copy()
+    c1x, c1y, r1 = centers[c, 0], centers[c, 1], radii[c]
+    dx, dy = tx - c1x, ty - c1y
+    dist2 = dx * dx + dy * dy
+    delta = wind * r1
+    l2 = dist2 - delta * delta
+    if not l2 > 1e-24 * max(dist2, 1e-300):
+        return False
+    length = math.sqrt(l2)
+    cph = (dx * length - dy * delta) / dist2
+    sph = (dy * length + dx * delta) / dist2
+    dep = math.atan2(sph, cph) - wind * half
+    if sweeps[c] < TWO_PI - 1e-12:
+        u_out = (dep - a0s[c]) % TWO_PI
+        if u_out > TWO_PI - ang_tol:
+            u_out -= TWO_PI
+        if u_out > sweeps[c] + ang_tol:
+            return False
+    row[_DEP], row[_ARR], row[_LEN] = dep, 0.0, length
+    row[_P1X], row[_P1Y], row[_P2X], row[_P2Y] = c1x + r1 * wind * sph, c1y - r1 * wind * cph, tx, ty
+    return True
 
 
 @jit_inline
@@ -457,7 +443,7 @@ def run(
     ef: FloatArray, ei: IntArray, heap: IntArray, meta: IntArray, limit: int,
     s_start: IntArray, s_count: IntArray, s_to: IntArray, s_rows: FloatArray,
     goal_state: NDArray[np.int8], goal_rows: FloatArray, blocked: NDArray[np.bool_], box: float, boy: float,
-    bside: float, reach: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
+    bside: float, reach: FloatArray, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray,
     arc_clear: NDArray[np.int8], arc_step: FloatArray, arc_full: NDArray[np.bool_], arc_off: IntArray,
     arc_sizes: IntArray, arc_prefix: IntArray, settled: IntArray, dom_g: FloatArray, dom_angle: FloatArray,
     tx: float, ty: float, use_bound: bool, bound_dist: FloatArray, bound_ox: float, bound_oy: float,
@@ -471,9 +457,9 @@ def run(
     :data:`GOAL_WALKED` are to be checked). Resumable: call again with the same buffers (grown,
     the node's successors found, the segments checked) to go on.
 
-    A node's segment to the goal (``goal_rows``, :data:`GOAL_FOUND` in ``goal_state``) is walked
-    over the lattice's ``blocked`` cells when a state on the node is first expanded, and checked
-    when it is popped: most nodes are never expanded."""
+    A node's segment to the goal (``goal_rows``; :data:`GOAL_UNSEEN` in ``goal_state`` until then)
+    is found (:func:`tangent_to`) and walked over the lattice's ``blocked`` cells when a state on
+    the node is first expanded, and checked when it is popped: most nodes are never expanded."""
     n = radii.shape[0]
     filtered = blocked.size > 0
     done = 0
@@ -528,6 +514,9 @@ def run(
         r1, a0, sweep = radii[c], a0s[c], sweeps[c]
         for q in range(s_start[u], s_start[u] + s_count[u] + 1):
             if q == s_start[u] + s_count[u]:  # the segment to the goal, last
+                if goal_state[u] == GOAL_UNSEEN:
+                    found = tangent_to(c, wind, tx, ty, centers, radii, a0s, sweeps, ang_tol, goal_rows[u])
+                    goal_state[u] = GOAL_FOUND if found else NO_GOAL
                 if goal_state[u] == GOAL_FOUND:
                     blocked_cell = filtered and crosses_blocked_traced(
                         tx, ty, goal_rows[u, _P1X], goal_rows[u, _P1Y], box, boy, bside, blocked, reach)
@@ -601,16 +590,10 @@ class KeptSide:
         self.exhausted = False
         self.best: tuple[float, int] | None = None
         self._no_grid = np.zeros((1, 1))
-        # every node's segment to the goal, its departure in the node's sector (walked over the
+        # every node's segment to the goal, its departure in the node's sector (found, walked over the
         # lattice and checked only for the nodes expanded, see run)
-        circles = graph.circles
-        ids, rows = tangents_to(float(target[0]), float(target[1]), circles.centers, circles.radii, circles.a0s,
-                                circles.sweeps, graph.ang_tol, np.zeros((0, 0), dtype=np.bool_), 0.0, 0.0, 1.0,
-                                np.zeros((0, 0)))
-        self.goal_state = np.full(2 * n, NO_GOAL, dtype=np.int8)
-        self.goal_state[ids] = GOAL_FOUND
+        self.goal_state = np.full(2 * n, GOAL_UNSEEN, dtype=np.int8)
         self.goal_rows = np.zeros((2 * n, 7))
-        self.goal_rows[ids] = rows
 
     @property
     def expansions(self) -> int:
@@ -678,8 +661,9 @@ class KeptSide:
         while True:
             code = run(
                 self.ef, self.ei, self.heap_, self.meta, stop - self.expansions, kept.start, kept.count, kept.to, kept.rows,
-                self.goal_state, self.goal_rows, *graph.filtered, kept.reach(graph), circles.radii, circles.a0s,
-                circles.sweeps, st.clear, st.steps, st.full, st.offs, st.sizes, st.prefix, self.settled, self.dom_g, self.dom_angle, float(self.target[0]), float(self.target[1]),
+                self.goal_state, self.goal_rows, *graph.filtered, kept.reach(graph), circles.centers, circles.radii,
+                circles.a0s, circles.sweeps, st.clear, st.steps, st.full, st.offs, st.sizes, st.prefix, self.settled,
+                self.dom_g, self.dom_angle, float(self.target[0]), float(self.target[1]),
                 b is not None, b.dist if b is not None else self._no_grid, *(b.origin if b is not None else (0.0, 0.0)),
                 b.side if b is not None else 1.0, graph.eps, graph.ang_tol,
             )
