@@ -198,5 +198,5 @@ def test_the_fans_broad_phase_keeps_every_free_successor(monkeypatch: pytest.Mon
         np.testing.assert_array_equal(fans.rows[a], every.rows[b])
     circles = graph.circles
     picked = [fans.picks(graph, float(circles.centers[c, 0]), float(circles.centers[c, 1]), float(circles.radii[c]),
-                         1.0, c, float(circles.a0s[c]), float(circles.sweeps[c]))[0].size for c in range(circles.n)]
+                         1.0, c, float(circles.a0s[c]), float(circles.sweeps[c])).size for c in range(circles.n)]
     assert sum(picked) < 0.5 * circles.n ** 2  # (the fans left fewer than half the circles to look at)

@@ -159,11 +159,10 @@ def tangents_from(
     c1x: float, c1y: float, r1: float, wind: float, circle_in: int, a0_in: float, sweep_in: float,
     centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray, ang_tol: float,
     blocked: NDArray[np.bool_], box: float, boy: float, bside: float, reach: FloatArray, picks: IntArray,
-    use_picks: bool,
 ) -> tuple[IntArray, FloatArray]:
     """The tangent segments from the circle ``(c1, r1)`` (``circle_in``; -1: a point, ``r1`` 0)
-    leaving in ``wind`` to every other circle (with ``use_picks``, to the circles ``picks``, in
-    ascending order: :func:`~.candidate_kernels.sector_picks`) in both windings (ids ``c`` and ``c + n``), arriving
+    leaving in ``wind`` to the other circles ``picks`` (ascending: every circle, or those of
+    :func:`~.candidate_kernels.sector_picks`) in both windings (ids ``c`` and ``c + n``), arriving
     inside that circle's sector and (a circle) departing inside the sector ``[a0_in, a0_in +
     sweep_in]``, none with a point in a ``blocked`` cell (when not empty): their ids and rows
     ``(departure angle, arrival angle, departure x, y, arrival x, y, length)``. The geometry is
@@ -175,11 +174,10 @@ def tangents_from(
     ids = np.empty(2 * n, dtype=np.int64)
     rows = np.empty((2 * n, 7))
     k = 0
-    count = picks.shape[0] if use_picks else n
     for w in range(2):
         s2 = 1.0 if w == 0 else -1.0
-        for j in range(count):
-            c = picks[j] if use_picks else j
+        for j in range(picks.shape[0]):
+            c = picks[j]
             if c == circle_in:
                 continue
             cx, cy, r2 = centers[c, 0], centers[c, 1], radii[c]
@@ -285,7 +283,7 @@ class KeptSuccessors:
         self._blocked: NDArray[np.bool_] | None = None
         self._reach = np.zeros((0, 0))
         self._item_d: FloatArray | None = None
-        self._no_picks = np.zeros(0, dtype=np.int64)
+        self._every = np.arange(self.n, dtype=np.int64)
         self.checked = np.zeros(2 * self.n, dtype=np.int32)  # candidates checked exactly when each was found
         self._sparse: bool | None = None
 
@@ -297,18 +295,19 @@ class KeptSuccessors:
         return self._reach
 
     def picks(self, graph: TangentGraph, cx: float, cy: float, r1: float, wind: float, circle_in: int, a0: float,
-              sweep: float) -> tuple[IntArray, bool]:
-        """The circles a node's (or a root point's) successors may reach, by the broad phase of the
-        fans (:func:`~.candidate_kernels.sector_picks`), where the graph has their ray field; else
-        every circle (``use`` False)."""
+              sweep: float) -> IntArray:
+        """The circles a node's (or a root point's) successors may reach (ascending), by the broad
+        phase of the fans (:func:`~.candidate_kernels.sector_picks`), where the graph has their ray
+        field; else every circle."""
         ray_rho, ray_ox, ray_oy, ray_side = graph.rays
         if not ray_rho.size:
-            return self._no_picks, False
+            return self._every
         if self._item_d is None:
             circles = graph.circles
             self._item_d = item_data(circles.centers, circles.radii, np.zeros(circles.n), circles.cells[3])
-        return sector_picks(cx, cy, r1, wind, circle_in, a0, sweep, *graph.circles.cells, self._item_d, ray_rho,
-                            ray_ox, ray_oy, ray_side), True
+        picks: IntArray = sector_picks(cx, cy, r1, wind, circle_in, a0, sweep, *graph.circles.cells, self._item_d,
+                                       ray_rho, ray_ox, ray_oy, ray_side)
+        return picks
 
     def fill(self, graph: TangentGraph, u: int) -> None:
         """Find node ``u``'s free successors and keep them."""
@@ -318,9 +317,9 @@ class KeptSuccessors:
         blocked, box, boy, bside = graph.filtered
         cx, cy, r1 = float(circles.centers[c, 0]), float(circles.centers[c, 1]), float(circles.radii[c])
         a0, sweep = float(circles.a0s[c]), float(circles.sweeps[c])
-        picks, use = self.picks(graph, cx, cy, r1, wind, c, a0, sweep)
+        picks = self.picks(graph, cx, cy, r1, wind, c, a0, sweep)
         ids, rows = tangents_from(cx, cy, r1, wind, c, a0, sweep, circles.centers, circles.radii, circles.a0s,
-                                  circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.reach(graph), picks, use)
+                                  circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.reach(graph), picks)
         self.checked[u] = ids.size
         if ids.size:
             ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
@@ -610,10 +609,9 @@ class KeptSide:
         graph, circles = self.graph, self.graph.circles
         blocked, box, boy, bside = graph.filtered
         rx, ry = float(self.root[0]), float(self.root[1])
-        picks, use = self.kept.picks(graph, rx, ry, 0.0, 1.0, -1, 0.0, TWO_PI)
+        picks = self.kept.picks(graph, rx, ry, 0.0, 1.0, -1, 0.0, TWO_PI)
         ids, rows = tangents_from(rx, ry, 0.0, 1.0, -1, 0.0, 0.0, circles.centers, circles.radii, circles.a0s,
-                                  circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.kept.reach(graph), picks,
-                                  use)
+                                  circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.kept.reach(graph), picks)
         direct = np.array([[0.0, 0.0, self.root[0], self.root[1], self.target[0], self.target[1],
                             float(np.hypot(*(self.target - self.root)))]])
         ids = np.concatenate([ids, [2 * circles.n]])

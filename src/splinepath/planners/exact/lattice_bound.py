@@ -150,15 +150,20 @@ def lattice(checker: CollisionChecker, max_cells: int = MAX_CELLS) -> Lattice:
     cached = _LATTICES.setdefault(checker, {})
     if max_cells not in cached:
         origin, side, shape = lattice_grid(checker.domain, max_cells)
-        finer = [lat for lat in cached.values() if lat.origin == origin and lat.side < side
-                 and math.log2(side / lat.side).is_integer() and lat.side * 2 ** round(math.log2(side / lat.side)) == side]
+        finer = [(lat.side, k) for k, lat in cached.items() if lat.origin == origin and _coarser_by(side, lat.side)]
         if finer:  # the finest's cells, 2^k x 2^k to a cell
-            fine = min(finer, key=lambda lat: lat.side)
-            cached[max_cells] = Lattice(origin, side, coarsened(fine, side, shape))
-            _DERIVED.setdefault(checker, {})[max_cells] = next(k for k, lat in cached.items() if lat is fine)
+            fine = min(finer)[1]
+            cached[max_cells] = Lattice(origin, side, coarsened(cached[fine], side, shape))
+            _DERIVED.setdefault(checker, {})[max_cells] = fine
         else:
             cached[max_cells] = Lattice(origin, side, checker.blocked_cells(origin, side, shape))
     return cached[max_cells]
+
+
+def _coarser_by(side: float, fine_side: float) -> bool:
+    """Is ``side`` exactly ``2^k`` (k >= 1) times ``fine_side``?"""
+    f = round(side / fine_side)
+    return f >= 2 and f & (f - 1) == 0 and fine_side * f == side
 
 
 #: per checker, the lattices whose blocked cells come from a finer one's (its max_cells), which a

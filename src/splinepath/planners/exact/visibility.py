@@ -318,10 +318,7 @@ def _search(checker: CollisionChecker, s_arr: FloatArray, g_arr: FloatArray, max
     n_c = graph.circles.n
     if kept is None:
         kept = _kept_search(checker, graph)
-    _, with_bound, bound_cells, _ = _lattice_use(checker, n_c, use_lattice)
-    if kept and n_c > KEPT_MAX_CIRCLES and with_bound:  # (the search's own cells, once it is decided)
-        def bound_for() -> DistanceBound | None:
-            return goal_bound(checker, bound_cells, g_arr, s_arr)
+    _, with_bound, bound_cells, _ = _lattice_use(checker, n_c, use_lattice)  # (the cells, once the search is decided)
     # the kept successors' search takes the lattice's bound only once it has run long (or when asked)
     if graph.segments_ok(s_arr[None], g_arr[None])[0]:
         straight: list[Arc | Segment] = [((float(s_arr[0]), float(s_arr[1])), (float(g_arr[0]), float(g_arr[1])))]
@@ -458,10 +455,11 @@ def _lattices(
     blocked cells that drop candidates, what gives the bound on the distance to ``goal`` when
     called, and the distance transforms that prove fans of departures blocked (each empty, or
     None, where it is not used)."""
-    fine, with_bound, bound_cells, ray_cells = _lattice_use(checker, n_c, use_lattice)
+    fine, with_bound, _, ray_cells = _lattice_use(checker, n_c, use_lattice)
 
     def bound() -> DistanceBound | None:
-        return goal_bound(checker, bound_cells, goal, start) if with_bound else None
+        # (its cells read when called: they depend on whether the kept search serves, decided after)
+        return goal_bound(checker, _lattice_use(checker, n_c, use_lattice)[2], goal, start) if with_bound else None
 
     filtered: FilterArgs = (
         (fine.blocked, *fine.origin, fine.side) if fine is not None else (np.zeros((0, 0), dtype=bool), 0.0, 0.0, 1.0)
