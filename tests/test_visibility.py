@@ -76,7 +76,10 @@ def _degenerate(sc: sp.Scenario, clearance: float, gap: float = 1e-6) -> bool:
     for i in range(len(grown)):
         for j in range(i + 1, len(grown)):
             a, b = grown[i], grown[j]
-            if a.distance(b) < gap and a.intersection(b).buffer(-gap).is_empty:
+            try:
+                if a.distance(b) < gap and a.intersection(b).buffer(-gap).is_empty:
+                    return True
+            except shapely.errors.GEOSException:  # GEOS cannot node them (subnormal coordinates)
                 return True
     ends = CollisionChecker(sc, clearance=clearance).clearance_of_points(np.array([sc.start, sc.goal]))
     return bool((ends < clearance + gap).any())

@@ -165,6 +165,35 @@ def test_random_points_and_segments_agree_with_shapely(x: float, y: float, dx: f
 _HYPOTHESIS_WORLD = PreparedWorld(random_mixed_world(np.random.default_rng(11), 24))
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_segments_grazing_box_corners_match_every_box(seed: int) -> None:
+    """The kernels pass over boxes proven far from a segment's bounding box or line: segments that
+    graze a corner at the clearance (1 +- 1e-9 of it), long, short and axis-parallel, get the
+    answers of the exact distance to every box (numpy, no index)."""
+    from splinepath.geometry.box import segment_rect_distance
+
+    rng = np.random.default_rng(seed)
+    lo = rng.uniform(0.0, 0.95, (300, 2))
+    rects = np.hstack([lo, lo + rng.uniform(0.005, 0.05, (300, 2))])
+    sc = Scenario([0, 0, 1, 1], [0.01, 0.01], [0.99, 0.99],
+                  [{"type": "rectangle", "bounds": [float(v) for v in r]} for r in rects])
+    c = 0.02
+    ch = CollisionChecker(sc, clearance=c)
+    pick = rects[rng.integers(0, 300, 600)]
+    corner = np.column_stack([pick[np.arange(600), rng.integers(0, 2, 600) * 2],
+                              pick[np.arange(600), 1 + rng.integers(0, 2, 600) * 2]])  # any of the four
+    ang = rng.uniform(0.0, 2.0 * np.pi, 600)
+    ang[:100] = np.round(ang[:100] / (0.5 * np.pi)) * 0.5 * np.pi  # axis-parallel
+    u = np.column_stack([np.cos(ang), np.sin(ang)])
+    touch = corner + c * (1.0 + rng.choice([-1e-9, 1e-9], 600))[:, None] * np.column_stack([-u[:, 1], u[:, 0]])
+    span = rng.choice([0.001, 0.05, 0.6], 600)[:, None]
+    a, b = touch - span * rng.random((600, 1)) * u, touch + span * rng.random((600, 1)) * u
+    dist = segment_rect_distance(a, b, rects).min(axis=1)
+    inner = np.minimum(np.minimum(a, 1 - a).min(axis=1), np.minimum(b, 1 - b).min(axis=1))
+    np.testing.assert_array_equal(ch.segments_valid(a, b), (dist > c) & (inner >= c))
+    np.testing.assert_allclose(ch.clearance_of_segments(a, b), np.minimum(dist, inner), rtol=0, atol=1e-15)
+
+
 def test_square_clearance_grows_rectangles_into_rectangles_only() -> None:
     sc = Scenario([0, 0, 1, 1], [0.05, 0.05], [0.95, 0.95], [
         {"type": "rectangle", "bounds": [0.4, 0.4, 0.6, 0.6]},

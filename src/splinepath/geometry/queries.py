@@ -59,6 +59,26 @@ def _segment_distance(ax: float, ay: float, bx: float, by: float, p: int, w: Wor
 
 
 @jit
+def _box_gap(p: int, lo_x: float, hi_x: float, lo_y: float, hi_y: float, w: World) -> float:
+    """The distance from box ``p`` (stored, without ``box_pad``) to the rectangle ``[lo_x, hi_x] x
+    [lo_y, hi_y]``: a lower bound on its distance to any segment in it, the bounding box."""
+    gx = max(w.boxes[p, 0] - hi_x, lo_x - w.boxes[p, 2], 0.0)
+    gy = max(w.boxes[p, 1] - hi_y, lo_y - w.boxes[p, 3], 0.0)
+    return math.sqrt(gx * gx + gy * gy)
+
+
+@jit
+def _box_far(p: int, lo_x: float, hi_x: float, lo_y: float, hi_y: float, ax: float, ay: float, ux: float,
+             uy: float, w: World) -> float:
+    """A lower bound on the distance from box ``p`` (stored, without ``box_pad``) to a segment: the
+    larger of its distance to the segment's bounding box and to its line (through ``(ax, ay)``, unit
+    normal ``(ux, uy)``; 0, 0 for a point)."""
+    hx, hy = 0.5 * (w.boxes[p, 2] - w.boxes[p, 0]), 0.5 * (w.boxes[p, 3] - w.boxes[p, 1])
+    off = abs((w.boxes[p, 0] + hx - ax) * ux + (w.boxes[p, 1] + hy - ay) * uy) - hx * abs(ux) - hy * abs(uy)
+    return max(_box_gap(p, lo_x, hi_x, lo_y, hi_y, w), off)
+
+
+@jit
 def _segment_hits(ax: float, ay: float, bx: float, by: float, p: int, w: World) -> bool:
     """Does segment ``ab`` meet primitive ``p`` (clearance 0)?"""
     nb = w.boxes.shape[0]
@@ -124,6 +144,13 @@ def segment_free(ax: float, ay: float, bx: float, by: float, w: World, scratch: 
     # the segment's direction), each found as it is reached: a segment blocked near a is rejected
     # without the cells of the rest of it (in a dense world most candidates are).
     ix0, ix1 = column_span(ax, bx, w.frame, w.nx)
+    # Boxes proven farther than the clearance (by a margin past any rounding) from the segment's
+    # bounding box or its line are passed over without the exact distance (most, in a map).
+    nb = w.boxes.shape[0]
+    lo_x, hi_x, lo_y, hi_y = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
+    far = c + 1e-12 * (1.0 + abs(ax) + abs(ay) + abs(bx) + abs(by))
+    seg_len = math.hypot(bx - ax, by - ay)
+    ux, uy = (-(by - ay) / seg_len, (bx - ax) / seg_len) if seg_len > 0.0 else (0.0, 0.0)
     for t in range(ix1 - ix0 + 1):
         ix = ix0 + t if ax <= bx else ix1 - t
         iy_lo, iy_hi = segment_column(ix, ax, ay, bx, by, w.frame, w.nx, w.ny)
@@ -132,6 +159,8 @@ def segment_free(ax: float, ay: float, bx: float, by: float, w: World, scratch: 
             k = iy * w.nx + ix
             for q in range(w.start[k], w.start[k + 1]):
                 p = w.items[q]
+                if p < nb and c > 0.0 and _box_far(p, lo_x, hi_x, lo_y, hi_y, ax, ay, ux, uy, w) + w.box_pad > far:
+                    continue
                 if c == 0.0:
                     if _segment_hits(ax, ay, bx, by, p, w):
                         return False
@@ -385,17 +414,23 @@ def clearance_of_segments(a: FloatArray, b: FloatArray, w: World) -> FloatArray:
             # An upper bound from one end, then every cell within it of the segment.
             best = _nearest_distance(ax, ay, best, w)
             grow = best * (1.0 + 1e-9)
-            ix0 = cell_x(min(ax, bx) - grow, frame, nx)
-            ix1 = cell_x(max(ax, bx) + grow, frame, nx)
-            iy0 = cell_y(min(ay, by) - grow, frame, ny)
-            iy1 = cell_y(max(ay, by) + grow, frame, ny)
+            margin = 1e-12 * (1.0 + abs(ax) + abs(ay) + abs(bx) + abs(by))  # past any rounding
+            lo_x, hi_x, lo_y, hi_y = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
+            ix0 = cell_x(lo_x - grow, frame, nx)
+            ix1 = cell_x(hi_x + grow, frame, nx)
+            iy0 = cell_y(lo_y - grow, frame, ny)
+            iy1 = cell_y(hi_y + grow, frame, ny)
+            nb = w.boxes.shape[0]
             for iy in range(iy0, iy1 + 1):
                 for ix in range(ix0, ix1 + 1):
                     c = iy * nx + ix
                     for q in range(w.start[c], w.start[c + 1]):
                         if best <= 0.0:
                             break
-                        d = _segment_distance(ax, ay, bx, by, w.items[q], w)
+                        p = w.items[q]
+                        if p < nb and _box_gap(p, lo_x, hi_x, lo_y, hi_y, w) + w.box_pad > best + margin:
+                            continue  # farther than best from the segment's bounding box: it cannot lower it
+                        d = _segment_distance(ax, ay, bx, by, p, w)
                         if d < best:
                             best = d
         out[i] = best
