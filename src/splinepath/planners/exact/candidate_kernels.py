@@ -102,9 +102,11 @@ def box_fans_blocked(x0: float, y0: float, x1: float, y1: float, rmax: float, cx
     """Is every candidate segment from the circle ``(cx, cy, r1)`` (departing in ``wind``) to a circle
     centred in the box (radii at most ``rmax``) proven invalid by the coarse fans (``cfan_t``,
     ``cfan_reach``: as :func:`shell_cheapest`'s fine ones, :data:`RAY_BINS` / :data:`COARSE_BINS`
-    bins, cast here as far as needed)? A candidate is at least ``sqrt(d^2 - (r1 + rmax)^2)`` long,
-    ``d`` the box's distance, and its direction lies within ``asin((r1 + rmax) / d)`` of the box's
-    angular span: each coarse fan over that span blocked before that length proves them all."""
+    bins, cast here as far as needed)? A candidate is at least ``l = sqrt(d^2 - (r1 + rmax)^2)`` long,
+    ``d`` the box's distance, and its direction lies within ``asin((r1 + rmax) / d)`` (at most
+    ``(r1 + rmax) / l``) of the box's angular span: each coarse fan over that span blocked before
+    ``l`` proves them all. The span is taken in pseudo-angles (:func:`pseudo_angle`, no
+    trigonometry), which turn no faster than angles, so it is widened by that many units."""
     bx = max(x0 - cx, 0.0, cx - x1)
     by = max(y0 - cy, 0.0, cy - y1)
     dmin = math.sqrt(bx * bx + by * by)
@@ -112,25 +114,22 @@ def box_fans_blocked(x0: float, y0: float, x1: float, y1: float, rmax: float, cx
     if not dmin > 1.01 * rr or dmin == 0.0:
         return False
     lmin = math.sqrt(dmin * dmin - rr * rr)
-    widen = math.asin(rr / dmin) + CONE_TOLERANCE
-    a_mid = math.atan2(0.5 * (y0 + y1) - cy, 0.5 * (x0 + x1) - cx)
+    widen = rr / lmin + CONE_TOLERANCE
+    p_mid = pseudo_angle(0.5 * (x0 + x1) - cx, 0.5 * (y0 + y1) - cy)
     lo = hi = 0.0
     for corner in range(4):
-        vx = (x0 if corner % 2 == 0 else x1) - cx
-        vy = (y0 if corner < 2 else y1) - cy
-        a = math.atan2(vy, vx) - a_mid
-        if a > math.pi:
-            a -= TWO_PI
-        elif a < -math.pi:
-            a += TWO_PI
+        a = pseudo_angle((x0 if corner % 2 == 0 else x1) - cx, (y0 if corner < 2 else y1) - cy) - p_mid
+        if a > 2.0:
+            a -= 4.0
+        elif a < -2.0:
+            a += 4.0
         lo = min(lo, a)
         hi = max(hi, a)
-    if hi - lo + 2.0 * widen >= 0.5 * math.pi:
+    if hi - lo + 2.0 * widen >= 1.0:  # (a quarter turn or more)
         return False
     nb = cfan_t.shape[0]
-    a_lo, a_hi = a_mid + lo - widen, a_mid + hi + widen
-    k0 = min(int(pseudo_angle(math.cos(a_lo), math.sin(a_lo)) * (0.25 * nb)), nb - 1)
-    k1 = min(int(pseudo_angle(math.cos(a_hi), math.sin(a_hi)) * (0.25 * nb)), nb - 1)
+    k0 = int(((p_mid + lo - widen) % 4.0) * (0.25 * nb)) % nb
+    k1 = int(((p_mid + hi + widen) % 4.0) * (0.25 * nb)) % nb
     for q in range((k1 - k0) % nb + 1):
         kb = (k0 + q) % nb
         if cfan_t[kb] < lmin:
@@ -267,7 +266,7 @@ def sector_picks(
         dep_cone = dep_a <= half
     far, cell_cone, e1x, e1y, e2x, e2y = far_cell_cone(dep_cone, dep_a, mx, my, r1, cell_rmax)
     fan_t, fan_reach, fan_dir, fan_half, cfan_t, cfan_reach = new_fans(RAY_BINS)
-    picks = np.empty(cell_items.shape[0], dtype=np.int64)
+    picks = np.empty(64, dtype=np.int64)  # (grown as needed: a node sees few circles)
     m = 0
     for blk in range(block_rmax.shape[0]):
         if cell_start[block_start[blk]] == cell_start[block_start[blk + 1]]:
@@ -297,6 +296,10 @@ def sector_picks(
                                                            fan_dir, fan_half, cfan_t, ray_rho, ray_ox, ray_oy,
                                                            ray_side):
                     continue
+                if m == picks.shape[0]:
+                    grown = np.empty(2 * m, dtype=np.int64)
+                    grown[:m] = picks
+                    picks = grown
                 picks[m] = c
                 m += 1
     return np.sort(picks[:m])

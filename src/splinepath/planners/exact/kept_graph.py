@@ -36,17 +36,18 @@ from __future__ import annotations
 import math
 import weakref
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ...curves.arcs import Arc, Segment
-from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange
+from ...world.collision import CHANGE_HOOKS, CollisionChecker, WorldChange, segment_free
 from ..._jit import jit, jit_inline
 from ..._types import FloatArray, IntArray
 from .candidate_kernels import TWO_PI, arc_delta_one, arc_free_at, item_data, sector_picks
 from .lattice_bound import DistanceBound, bound_one
-from .search_kernel import ensure_arcs
+from .search_kernel import _ensure_arcs, ensure_arcs
 from .search_sides import TangentGraph
 
 #: a checker keeps at most this many free successors (64 bytes each), and starts over past it
@@ -171,8 +172,8 @@ def tangents_from(
     half = 0.5 * math.pi
     full_in = circle_in < 0 or sweep_in >= TWO_PI - 1e-12
     filtered = blocked.size > 0
-    ids = np.empty(2 * n, dtype=np.int64)
-    rows = np.empty((2 * n, 7))
+    ids = np.empty(2 * picks.shape[0], dtype=np.int64)
+    rows = np.empty((2 * picks.shape[0], 7))
     k = 0
     for w in range(2):
         s2 = 1.0 if w == 0 else -1.0
@@ -257,6 +258,73 @@ def arc_free(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, r
                        ang_tol)
 
 
+@jit
+def node_rows(
+    c: int, wind: float, centers: FloatArray, radii: FloatArray, a0s: FloatArray, sweeps: FloatArray, ang_tol: float,
+    blocked: NDArray[np.bool_], box: float, boy: float, bside: float, reach: FloatArray, cell_box: FloatArray,
+    cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray, block_box: FloatArray, block_rmax: FloatArray,
+    block_start: IntArray, item_d: FloatArray, ray_rho: FloatArray, ray_ox: float, ray_oy: float, ray_side: float,
+    every: IntArray, w: Any,
+) -> tuple[IntArray, FloatArray, int]:
+    """Node ``(c, wind)``'s free successors: :func:`tangents_from` to the circles its fans leave
+    (:func:`~.candidate_kernels.sector_picks`, where there is a ray field ``ray_rho``; else
+    ``every`` circle), each checked by the checker's exact test (``w``: its compiled world). Their
+    ids and rows, and how many candidates were checked."""
+    cx, cy, r1, a0, sweep = centers[c, 0], centers[c, 1], radii[c], a0s[c], sweeps[c]
+    picks = every
+    if ray_rho.size:
+        picks = sector_picks(cx, cy, r1, wind, c, a0, sweep, cell_box, cell_rmax, cell_start, cell_items, block_box,
+                             block_rmax, block_start, item_d, ray_rho, ray_ox, ray_oy, ray_side)
+    ids, rows = tangents_from(cx, cy, r1, wind, c, a0, sweep, centers, radii, a0s, sweeps, ang_tol, blocked, box, boy,
+                              bside, reach, picks)
+    scratch = np.empty((1, 3), dtype=np.int64)
+    m = 0
+    for q in range(ids.shape[0]):
+        if segment_free(rows[q, _P1X], rows[q, _P1Y], rows[q, _P2X], rows[q, _P2Y], w, scratch):
+            ids[m] = ids[q]
+            rows[m] = rows[q]
+            m += 1
+    return ids[:m], rows[:m], ids.shape[0]
+
+
+@jit_inline
+def _store(u: int, ids: IntArray, rows: FloatArray, n_checked: int, s_start: IntArray, s_count: IntArray,
+           s_to: IntArray, s_rows: FloatArray, checked: Any, kept_meta: IntArray, centers: FloatArray,
+           radii: FloatArray, a0s: FloatArray, arc_clear: Any, arc_full: Any, arc_steps: FloatArray,
+           arc_counts: IntArray, arc_offs: IntArray, arc_sizes: IntArray, arc_prefix: IntArray, arc_meta: IntArray,
+           w: Any) -> bool:
+    """Keep node ``u``'s successors (``ids``, ``rows``) in place and sample the arcs of its circle and
+    theirs, as :meth:`KeptSuccessors.fill` does, when the buffers have room (else False: nothing
+    changed, Python grows them). ``kept_meta``: successors kept, candidates checked, the most kept
+    (:data:`KEPT_MAX_EDGES`); ``arc_meta``: the arc table's size in use."""
+    n = radii.shape[0]
+    m = ids.shape[0]
+    size = kept_meta[0]
+    if size + m > s_to.shape[0] or size + m > kept_meta[2]:
+        return False
+    c = u % n
+    need = arc_sizes[c] if arc_clear[c] < 0 and radii[c] > 0.0 else 0
+    for q in range(m):
+        c2 = ids[q] % n
+        if arc_clear[c2] < 0 and radii[c2] > 0.0:
+            need += arc_sizes[c2]
+    if arc_meta[0] + need > arc_prefix.shape[0]:
+        return False
+    used = arc_meta[0]
+    for q in range(-1, m):
+        c2 = c if q < 0 else ids[q] % n
+        arc_prefix, used = _ensure_arcs(c2, centers, radii, a0s, arc_clear, arc_full, arc_steps, arc_counts, arc_offs,
+                                        arc_sizes, arc_prefix, used, w)
+    arc_meta[0] = used
+    s_to[size:size + m] = ids
+    s_rows[size:size + m] = rows
+    s_start[u], s_count[u] = size, m
+    kept_meta[0] = size + m
+    kept_meta[1] += n_checked
+    checked[u] = n_checked
+    return True
+
+
 def sample_arcs(graph: TangentGraph, circles_of: IntArray) -> None:
     """The arc samples of the circles ``circles_of`` (ids) in the graph's store, where not taken yet."""
     st, circles = graph.arcs, graph.circles
@@ -279,7 +347,7 @@ class KeptSuccessors:
         self.count = np.zeros(2 * self.n, dtype=np.int64)
         self.to = np.zeros(1024, dtype=np.int64)
         self.rows = np.zeros((1024, 7))
-        self.size = 0
+        self.meta = np.zeros(3, dtype=np.int64)  # successors kept; candidates checked by the search's kernel; the bound
         self._blocked: NDArray[np.bool_] | None = None
         self._reach = np.zeros((0, 0))
         self._item_d: FloatArray | None = None
@@ -287,12 +355,32 @@ class KeptSuccessors:
         self.checked = np.zeros(2 * self.n, dtype=np.int32)  # candidates checked exactly when each was found
         self._sparse: bool | None = None
 
+    @property
+    def size(self) -> int:
+        """Successors kept (rows of ``to`` and ``rows`` in use)."""
+        return int(self.meta[0])
+
     def reach(self, graph: TangentGraph) -> FloatArray:
         """:func:`free_reach` of ``graph``'s filtering lattice (kept while it is the same)."""
         blocked, _, _, side = graph.filtered
         if blocked is not self._blocked:
             self._blocked, self._reach = blocked, (free_reach(blocked, side) if blocked.size else np.zeros((0, 0)))
         return self._reach
+
+    def _items(self, graph: TangentGraph) -> FloatArray:
+        """The circles' rows for the fans' broad phase (:func:`~.candidate_kernels.item_data`, made once)."""
+        if self._item_d is None:
+            circles = graph.circles
+            self._item_d = item_data(circles.centers, circles.radii, np.zeros(circles.n), circles.cells[3])
+        return self._item_d
+
+    def node_args(self, graph: TangentGraph) -> tuple[Any, ...]:
+        """:func:`node_rows`' arguments after the node's circle and winding."""
+        circles = graph.circles
+        ray_rho = graph.rays[0]
+        return (circles.centers, circles.radii, circles.a0s, circles.sweeps, graph.ang_tol, *graph.filtered,
+                self.reach(graph), *circles.cells, self._items(graph) if ray_rho.size else np.zeros((0, 3)),
+                *graph.rays, self._every, graph.strict.compiled())
 
     def picks(self, graph: TangentGraph, cx: float, cy: float, r1: float, wind: float, circle_in: int, a0: float,
               sweep: float) -> IntArray:
@@ -302,43 +390,32 @@ class KeptSuccessors:
         ray_rho, ray_ox, ray_oy, ray_side = graph.rays
         if not ray_rho.size:
             return self._every
-        if self._item_d is None:
-            circles = graph.circles
-            self._item_d = item_data(circles.centers, circles.radii, np.zeros(circles.n), circles.cells[3])
-        picks: IntArray = sector_picks(cx, cy, r1, wind, circle_in, a0, sweep, *graph.circles.cells, self._item_d,
-                                       ray_rho, ray_ox, ray_oy, ray_side)
+        picks: IntArray = sector_picks(cx, cy, r1, wind, circle_in, a0, sweep, *graph.circles.cells,
+                                       self._items(graph), ray_rho, ray_ox, ray_oy, ray_side)
         return picks
 
     def fill(self, graph: TangentGraph, u: int) -> None:
-        """Find node ``u``'s free successors and keep them."""
-        circles = graph.circles
+        """Find node ``u``'s free successors and keep them (:func:`node_rows`; the search's kernel keeps
+        them itself while its buffers have room, :func:`run`)."""
         c = u % self.n
-        wind = 1.0 if u < self.n else -1.0
-        blocked, box, boy, bside = graph.filtered
-        cx, cy, r1 = float(circles.centers[c, 0]), float(circles.centers[c, 1]), float(circles.radii[c])
-        a0, sweep = float(circles.a0s[c]), float(circles.sweeps[c])
-        picks = self.picks(graph, cx, cy, r1, wind, c, a0, sweep)
-        ids, rows = tangents_from(cx, cy, r1, wind, c, a0, sweep, circles.centers, circles.radii, circles.a0s,
-                                  circles.sweeps, graph.ang_tol, blocked, box, boy, bside, self.reach(graph), picks)
-        self.checked[u] = ids.size
-        if ids.size:
-            ok = graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
-            ids, rows = ids[ok], rows[ok]
+        ids, rows, n_checked = node_rows(c, 1.0 if u < self.n else -1.0, *self.node_args(graph))
+        self.checked[u] = n_checked
+        graph.checks += n_checked
         m = ids.size
         sample_arcs(graph, np.concatenate([[c], ids % self.n]))  # (the arcs a search then turns along)
-        if self.size + m > KEPT_MAX_EDGES:  # the bound: start over (a search holds copies of what it took)
+        size = self.size
+        if size + m > KEPT_MAX_EDGES:  # the bound: start over (a search holds copies of what it took)
             self.start[:] = -1
             self.count[:] = 0
-            self.size = 0
-        if self.size + m > self.to.size:
-            cap = max(2 * self.to.size, self.size + m)
-            self.to = np.concatenate([self.to[: self.size], np.zeros(cap - self.size, dtype=np.int64)])
-            self.rows = np.concatenate([self.rows[: self.size], np.zeros((cap - self.size, 7))])
-        self.to[self.size: self.size + m] = ids
-        self.rows[self.size: self.size + m] = rows
-        self.start[u], self.count[u] = self.size, m
-        self.size += m
-
+            size = 0
+        if size + m > self.to.size:
+            cap = max(2 * self.to.size, size + m)
+            self.to = np.concatenate([self.to[:size], np.zeros(cap - size, dtype=np.int64)])
+            self.rows = np.concatenate([self.rows[:size], np.zeros((cap - size, 7))])
+        self.to[size: size + m] = ids
+        self.rows[size: size + m] = rows
+        self.start[u], self.count[u] = size, m
+        self.meta[0] = size + m
 
     def sparse(self, graph: TangentGraph) -> bool:
         """Do the nodes check few candidates when their successors are found (at most
@@ -446,11 +523,15 @@ def run(
     arc_clear: NDArray[np.int8], arc_step: FloatArray, arc_full: NDArray[np.bool_], arc_off: IntArray,
     arc_sizes: IntArray, arc_prefix: IntArray, settled: IntArray, dom_g: FloatArray, dom_angle: FloatArray,
     tx: float, ty: float, use_bound: bool, bound_dist: FloatArray, bound_ox: float, bound_oy: float,
-    bound_side: float, eps: float, ang_tol: float,
+    bound_side: float, eps: float, ang_tol: float, checked: Any, kept_meta: IntArray, arc_counts: IntArray,
+    arc_meta: IntArray, cell_box: FloatArray, cell_rmax: FloatArray, cell_start: IntArray, cell_items: IntArray,
+    block_box: FloatArray, block_rmax: FloatArray, block_start: IntArray, item_d: FloatArray, ray_rho: FloatArray,
+    ray_ox: float, ray_oy: float, ray_side: float, every: IntArray, w: Any,
 ) -> int:
     """Run the A* (see the module's notes) until the goal is popped (:data:`FOUND`, its entry in
-    ``meta[3]``), no entry is left (:data:`EXHAUSTED`), a node's successors are needed
-    (:data:`NEED_NODE`, the node in ``meta[3]``), an expansion may not fit the buffers
+    ``meta[3]``), no entry is left (:data:`EXHAUSTED`), a node's successors are needed and the
+    buffers have no room to keep them (:data:`NEED_NODE`, the node in ``meta[3]``; else they are
+    found here, :func:`node_rows`, and kept, :func:`_store`), an expansion may not fit the buffers
     (:data:`GROW`), ``limit`` more expansions were made (:data:`PAUSED`) or a segment to the
     goal popped is not checked yet (:data:`NEED_GOAL`: those of every node in ``goal_state``
     :data:`GOAL_WALKED` are to be checked). Resumable: call again with the same buffers (grown,
@@ -495,8 +576,13 @@ def run(
             meta[_M_HEAP] -= 1
             continue
         if s_start[u] < 0:
-            meta[_M_NEED] = u
-            return NEED_NODE
+            ids, rows, n_checked = node_rows(c, wind, centers, radii, a0s, sweeps, ang_tol, blocked, box, boy, bside,
+                                             reach, cell_box, cell_rmax, cell_start, cell_items, block_box, block_rmax,
+                                             block_start, item_d, ray_rho, ray_ox, ray_oy, ray_side, every, w)
+            if not _store(u, ids, rows, n_checked, s_start, s_count, s_to, s_rows, checked, kept_meta, centers, radii,
+                          a0s, arc_clear, arc_full, arc_step, arc_counts, arc_off, arc_sizes, arc_prefix, arc_meta, w):
+                meta[_M_NEED] = u
+                return NEED_NODE
         if meta[_M_USED] + s_count[u] + 1 > ef.shape[0]:
             return GROW
         if done >= limit:
@@ -656,15 +742,21 @@ class KeptSide:
         b = self.bound
         stop = self.expansions + max(min(chunk, self.max_expansions + 1 - self.expansions), 1)
         st = graph.arcs
+        node_args = kept.node_args(graph)[10:]  # (the cells, the fans' rows and ray field, every circle, the world)
+        checks = int(kept.meta[1])
+        kept.meta[2] = KEPT_MAX_EDGES
         while True:
+            arc_meta = np.array([st.used], dtype=np.int64)
             code = run(
                 self.ef, self.ei, self.heap_, self.meta, stop - self.expansions, kept.start, kept.count, kept.to, kept.rows,
                 self.goal_state, self.goal_rows, *graph.filtered, kept.reach(graph), circles.centers, circles.radii,
                 circles.a0s, circles.sweeps, st.clear, st.steps, st.full, st.offs, st.sizes, st.prefix, self.settled,
                 self.dom_g, self.dom_angle, float(self.target[0]), float(self.target[1]),
                 b is not None, b.dist if b is not None else self._no_grid, *(b.origin if b is not None else (0.0, 0.0)),
-                b.side if b is not None else 1.0, graph.eps, graph.ang_tol,
+                b.side if b is not None else 1.0, graph.eps, graph.ang_tol, kept.checked, kept.meta, st.counts, arc_meta,
+                *node_args,
             )
+            st.used = int(arc_meta[0])
             if code == NEED_NODE:
                 kept.fill(graph, int(self.meta[_M_NEED]))
                 continue
@@ -674,11 +766,14 @@ class KeptSide:
             if code == NEED_GOAL:
                 self._check_goal_segments()
                 continue
-            if code == FOUND:
-                return int(self.meta[_M_NEED])
-            if code == EXHAUSTED:
-                self.exhausted = True
-            return None
+            if code == FOUND or code == EXHAUSTED or code == PAUSED:
+                break
+        graph.checks += int(kept.meta[1]) - checks
+        if code == FOUND:
+            return int(self.meta[_M_NEED])
+        if code == EXHAUSTED:
+            self.exhausted = True
+        return None
 
     def _check_goal_segments(self) -> None:
         """Check the segments to the goal of every node expanded since the last check."""
