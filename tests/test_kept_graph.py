@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 import splinepath as sp
 from splinepath.planners.base import PlannerStatus
-from splinepath.planners.exact import kept_graph
+from splinepath.planners.exact import kept_graph, lattice_walk
 from splinepath.planners.exact.visibility import SHELL_MIN_CIRCLES, tangent_search
 from splinepath.world.collision import CollisionChecker, prepare
 
@@ -141,8 +141,8 @@ def test_the_free_reach_is_the_chessboard_distance_to_the_blocked_cells() -> Non
         blocked = rng.random((int(rng.integers(1, 30)), int(rng.integers(1, 30)))) < rng.uniform(0.01, 0.3)
         blocked[0, 0] = True
         want = ndimage.distance_transform_cdt(~blocked, metric="chessboard")
-        np.testing.assert_array_equal(kept_graph._chessboard(blocked), want)
-        np.testing.assert_allclose(kept_graph.free_reach(blocked, 0.5), np.maximum(want - 1.5, 0.0) * 0.5)
+        np.testing.assert_array_equal(lattice_walk._chessboard(blocked), want)
+        np.testing.assert_allclose(lattice_walk.free_reach(blocked, 0.5), np.maximum(want - 1.5, 0.0) * 0.5)
 
 
 def _large_with_fans(monkeypatch: pytest.MonkeyPatch, sparse_checks: int) -> None:

@@ -24,7 +24,8 @@ KERNEL_MODULES = (
     "planners/sampling/rrt.py", "planners/sampling/rrt_star.py", "planners/sampling/tree.py",
     "methods/certified/objectives.py", "curves/cubic.py", "curves/spline.py",
     "planners/exact/candidate_kernels.py", "planners/exact/free_cells.py", "planners/exact/lattice_dijkstra.py",
-    "planners/exact/kept_graph.py", "planners/exact/occluders.py", "planners/exact/search_kernel.py", "planners/se2/pose_kernels.py",
+    "planners/exact/kept_graph.py", "planners/exact/lattice_walk.py", "planners/exact/occluders.py",
+    "planners/exact/search_kernel.py", "planners/se2/pose_kernels.py",
     "planners/se2/reeds_shepp.py", "planners/se2/car_kernels.py",
 )
 
