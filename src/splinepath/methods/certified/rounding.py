@@ -676,9 +676,13 @@ def rounded_start(
     at most, and only then turn at half their rounding radius (in a dense world
     the margin alone pushes the path into obstacles it passes within a margin
     of); where the curve is certified too close, every margin is quartered.
-    Where it is certified with every bend at the radius but the spline's
-    sampled curvature overshoots ``1 / min_turn_radius`` (a short segment
-    between two roundings), the bends there are rounded wider by the excess.
+    Where every bend is at the radius but the spline's sampled curvature
+    overshoots ``1 / min_turn_radius`` (a short segment between two
+    roundings), the bends there are rounded wider by the excess at once: that
+    try is certified only if no later one meets the radius (then the first
+    certified of them is returned, or None if it is longer than its rounded
+    path, as above). (Earlier, each such try was certified first: the same
+    curves wherever it was certified, at a certificate and an arc length less.)
 
     Returns
     -------
@@ -713,8 +717,43 @@ def rounded_start(
         ms[idx[~done]] *= 0.25
         quartered[idx[~done]] += 1
 
-    kept: SmoothingResult | None = None  # certified, but turning tighter than the radius somewhere
     verify_s = 0.0
+    # Tries whose spline overshoots the radius with every bend at it are rounded wider at once, their
+    # certificate put off: it only decides which is kept (certified, but turning tighter than the
+    # radius somewhere) should no try meet the radius.
+    deferred: list[tuple[RoundedPath, PathSpline]] = []
+
+    def proven(built: RoundedPath, spline: PathSpline, cert: Certificate) -> bool:
+        return cert.collision_free and cert.min_clearance_lower - checker.clearance >= 0.25 * built.margin
+
+    def made(built: RoundedPath, spline: PathSpline, cert: Certificate) -> SmoothingResult:
+        return SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
+                               history=np.array([spline.length()]))
+
+    def keep_first(current: SmoothingResult | None) -> tuple[bool, SmoothingResult | None]:
+        # The first certified try in the order tried (a deferred one's, else ``current``), and
+        # whether to give up instead (that try is longer than its rounded path: the fit does better).
+        nonlocal verify_s
+        for built_d, spline_d in deferred:
+            cert_d, dt = certify_timed(spline_d, checker, initial_splits=2)
+            verify_s += dt
+            if proven(built_d, spline_d, cert_d):
+                deferred.clear()
+                first = made(built_d, spline_d, cert_d)
+                return float(first.history[0]) > built_d.length * (1.0 + 5e-4), first
+        deferred.clear()
+        return False, current
+
+    def widen(spline: PathSpline, built: RoundedPath, s: FloatArray, excess: FloatArray) -> None:
+        # Every bend at the radius, yet the spline overshoots it (a short segment between two
+        # roundings): those bends are rounded wider, by the excess.
+        over = np.flatnonzero(excess > 1.0)
+        piece = np.searchsorted(spline.breakpoints, s[over], side="right") - 1
+        for p in np.unique(piece):
+            worst = over[piece == p][int(np.argmax(excess[over[piece == p]]))]
+            near = list(built.near(spline(s[worst:worst + 1])[0]))
+            rhos[near] *= 1.02 * float(excess[worst])
+
     for _ in range(tries):
         tilts, rhos[:] = room_tilts(arcs, ms, rhos, room_in, room_out)
         built = rounded_or_faults(tangent, ms, rhos, tilts, apart)
@@ -727,35 +766,27 @@ def rounded_start(
         if knots.shape[0] < 2:
             return None, False, verify_s
         spline = PathSpline(knots)
-        cert, dt = certify_timed(spline, checker, initial_splits=2)
-        verify_s += dt
-        if cert.collision_free and cert.min_clearance_lower - checker.clearance >= 0.25 * built.margin:
-            length = spline.length()
-            if length > built.length * (1.0 + 5e-4):
-                return None, False, verify_s
-            result = SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
-                                     history=np.array([length]))
-            if min_turn_radius <= 0.0:
-                return replace(result, verify_s=verify_s), True, verify_s
+        at_radius = bool((rhos >= ROUNDING_OVERSHOOT * min_turn_radius).all())
+        if min_turn_radius > 0.0:
             s = sample_parameters(spline.breakpoints, 16)
             excess = np.abs(spline.curvature(s)) * min_turn_radius
-            at_radius = bool((rhos >= ROUNDING_OVERSHOOT * min_turn_radius).all())
-            if at_radius and float(excess.max()) <= 1.0:
+            if at_radius and float(excess.max()) > 1.0:
+                deferred.append((built, spline))
+                widen(spline, built, s, excess)
+                continue
+        cert, dt = certify_timed(spline, checker, initial_splits=2)
+        verify_s += dt
+        if proven(built, spline, cert):
+            result = made(built, spline, cert)
+            if float(result.history[0]) > built.length * (1.0 + 5e-4):
+                return None, False, verify_s
+            if min_turn_radius <= 0.0 or at_radius:  # (at the radius: it does not overshoot, see above)
                 return replace(result, verify_s=verify_s), True, verify_s
-            kept = kept or result
-            if not at_radius:
-                return (None if kept is None else replace(kept, verify_s=verify_s)), False, verify_s
-            # Every bend at the radius, yet the spline overshoots it (a short segment between two
-            # roundings): those bends are rounded wider, by the excess.
-            over = np.flatnonzero(excess > 1.0)
-            piece = np.searchsorted(spline.breakpoints, s[over], side="right") - 1
-            for p in np.unique(piece):
-                worst = over[piece == p][int(np.argmax(excess[over[piece == p]]))]
-                near = list(built.near(spline(s[worst:worst + 1])[0]))
-                rhos[near] *= 1.02 * float(excess[worst])
-            continue
+            stop, kept = keep_first(result)
+            return (None if stop else replace(kept, verify_s=verify_s) if kept else None), False, verify_s
         if cert.witness is not None and arcs:
             relax(list(built.near(np.array(cert.witness[1:]))))
         else:
             ms *= 0.25
-    return (None if kept is None else replace(kept, verify_s=verify_s)), False, verify_s
+    stop, kept = keep_first(None)
+    return (None if stop else replace(kept, verify_s=verify_s) if kept else None), False, verify_s
