@@ -55,6 +55,7 @@ from ...curves.spline import PathSpline
 from ...verify.certificate import Certificate, certify
 from ...world.collision import CollisionChecker
 from .objectives import sample_parameters
+from .rounding_kernels import farthest_center, graded_cuts
 from ..._types import FloatArray
 
 
@@ -135,34 +136,12 @@ def _tangent(d1: _Disc, d2: _Disc) -> tuple[FloatArray, FloatArray] | None:
 
 
 def _farthest_center(centers: FloatArray, room: FloatArray, u: FloatArray) -> FloatArray | None:
-    """The point ``c`` of largest ``c . u`` with ``|c - centers[i]| <= room[i]`` for all ``i``, or None.
-
-    The feasible set is an intersection of discs: its farthest point along ``u``
-    is one disc's own farthest point or a crossing of two of the circles.
-    """
-    if (room < 0.0).any():
-        return None
-    cand = [centers + room[:, None] * u[None, :]]
-    n = centers.shape[0]
-    for i in range(n):
-        for j in range(i + 1, n):
-            d = centers[j] - centers[i]
-            dist = math.hypot(d[0], d[1])
-            if dist == 0.0 or dist > room[i] + room[j] or dist < abs(room[i] - room[j]):
-                continue
-            a = (room[i] ** 2 - room[j] ** 2 + dist**2) / (2.0 * dist)
-            h = math.sqrt(max(room[i] ** 2 - a * a, 0.0))
-            base = centers[i] + a * d / dist
-            perp = np.array([-d[1], d[0]]) / dist
-            cand.append(np.vstack([base + h * perp, base - h * perp]))
-    pts = np.vstack(cand)
-    tol = 1e-12 * max(float(room.max()), 1e-300)
-    ok = (np.hypot(*(pts[:, None, :] - centers[None, :, :]).transpose(2, 0, 1)) <= room[None, :] + tol).all(axis=1)
-    if not ok.any():
-        return None
-    pts = pts[ok]
-    best: FloatArray = pts[int(np.argmax(pts @ u))]
-    return best
+    """The point ``c`` of largest ``c . u`` with ``|c - centers[i]| <= room[i]`` for all ``i``, or None
+    (:func:`~.rounding_kernels.farthest_center`: one disc's own farthest point or a crossing of
+    two of the circles)."""
+    found, x, y = farthest_center(np.ascontiguousarray(centers, dtype=float), np.ascontiguousarray(room, dtype=float),
+                                  float(u[0]), float(u[1]))
+    return np.array([x, y]) if found else None
 
 
 def rounded_path(
@@ -395,31 +374,11 @@ def _joined(
 
 def _graded(a: FloatArray, b: FloatArray, h_a: float, h_b: float, h_max: float, growth: float) -> FloatArray:
     """Points strictly inside segment ``a``-``b``: steps ``h_a`` at ``a`` and ``h_b`` at ``b`` growing by
-    ``growth`` toward the middle, at most ``h_max``."""
+    ``growth`` toward the middle, at most ``h_max`` (:func:`~.rounding_kernels.graded_cuts`)."""
     length = math.dist(a, b)
     if length <= 0.0:
         return np.zeros((0, 2))
-    steps_a: list[float] = []
-    steps_b: list[float] = []
-    sa, sb = h_a, h_b
-    pos_a, pos_b = 0.0, 0.0
-    while True:
-        if pos_a + pos_b + min(sa, sb) >= length:
-            break
-        if sa <= sb:
-            steps_a.append(sa)
-            pos_a += sa
-            sa = min(sa * growth, h_max)
-        else:
-            steps_b.append(sb)
-            pos_b += sb
-            sb = min(sb * growth, h_max)
-    rest = length - pos_a - pos_b  # < min(sa, sb): spread it over the middle step
-    cuts = np.cumsum(steps_a).tolist() + (length - np.cumsum(steps_b)[::-1]).tolist()
-    if rest < 0.5 * min(sa, sb) and cuts:
-        # Too short a middle step: drop the cut nearest the middle.
-        cuts.pop(len(steps_a) - 1 if steps_a else 0)
-    f = np.asarray(cuts) / length
+    f = graded_cuts(length, float(h_a), float(h_b), float(h_max), float(growth))
     out: FloatArray = a[None, :] + f[:, None] * (b - a)[None, :]
     return out
 
