@@ -178,6 +178,30 @@ def halved(iv: Intervals, keep: BoolArray) -> Intervals:
     return Intervals(np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.tile(piece, 2))
 
 
+def _end_values(checker: CollisionChecker, iv: Intervals, ends: FloatArray,
+                known: tuple[FloatArray, BoolArray] | None) -> tuple[FloatArray, BoolArray]:
+    """The clearance and validity of the intervals' ends (``ends``: their low ends, then their high
+    ends), asked of the checker once per point: an end shared by the next interval of the same piece
+    (the same parameter, so the same point) is asked once; after a halving (``known``: the halved
+    intervals' low- and high-end values, rows 0 and 1) only the middles are new."""
+    n = iv.lo.size
+    if known is None:
+        shared = np.zeros(n, dtype=bool)
+        shared[:-1] = (iv.piece[1:] == iv.piece[:-1]) & (iv.lo[1:] == iv.hi[:-1])  # hi[k] is lo[k + 1]
+        ask = np.concatenate([np.ones(n, dtype=bool), ~shared])
+        clear, ok = np.empty(2 * n), np.empty(2 * n, dtype=bool)
+        clear[ask], ok[ask] = checker.clearance_of_points(ends[ask]), checker.points_valid(ends[ask])
+        idx = np.flatnonzero(shared)
+        clear[n + idx], ok[n + idx] = clear[idx + 1], ok[idx + 1]
+        return clear, ok
+    half = n // 2  # (halved: the first halves [lo, mid], then the second halves [mid, hi])
+    mids = ends[n: n + half]
+    c_mid, ok_mid = checker.clearance_of_points(mids), checker.points_valid(mids)
+    clear = np.concatenate([known[0][0], c_mid, c_mid, known[0][1]])
+    ok = np.concatenate([known[1][0], ok_mid, ok_mid, known[1][1]])
+    return clear, ok
+
+
 #: skip the exact chord clearance where the ends' clearances already close the interval (see
 #: :func:`certify`; False only to test that the certificate is the same)
 CHEAP_CHORDS = True
@@ -227,13 +251,14 @@ def certify(
     witness: tuple[float, float, float] | None = None
     status = CertificateStatus.CERTIFIED
     exhausted = True
+    known: tuple[FloatArray, BoolArray] | None = None  # the ends' clearances and validity, kept from the last round
     for _ in range(max_rounds):
         n_seen += iv.lo.size
         p_lo, p_hi, err = chords(spline, iv)
         ends = np.vstack([p_lo, p_hi])
-        end_clear = checker.clearance_of_points(ends)
+        end_clear, ok_ends = _end_values(checker, iv, ends, known)
         best = min(best, float(end_clear.min()))
-        bad = ~checker.points_valid(ends)
+        bad = ~ok_ends
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             k = i % iv.lo.size
@@ -261,6 +286,7 @@ def certify(
             break
         if 2 * int(open_.sum()) > max_intervals:
             break
+        known = (end_clear.reshape(2, -1)[:, open_], ok_ends.reshape(2, -1)[:, open_])
         iv = halved(iv, open_)
     if exhausted and status is CertificateStatus.CERTIFIED:
         # Resolution or budget exhausted: what is still open keeps its last lower bound.
