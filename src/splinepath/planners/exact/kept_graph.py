@@ -21,9 +21,11 @@ each successor's departure (inside the sector left, the arc free by the circle's
 takes its segment; ``f`` adds the heuristic at the arrival point (the straight line to the
 goal, or the lattice's bound); an arrival that an arrival settled earlier on the node reaches
 along a free arc at no more cost is dominated (not expanded). The first goal popped is the
-shortest path. The kernel returns to Python when it needs a node's successors (found then,
-kept), when its buffers are full, or after a number of expansions; it then resumes where it
-stopped.
+shortest path. The kernel finds a node's successors itself when it first expands the node
+(:func:`node_rows`: the fans' broad phase, the tangents, the lattice's walk and the checker's
+exact test in one compiled call) and keeps them in place (:func:`_store`); it returns to Python
+when their buffers or the arcs' table have no room (Python grows them), when its own buffers are
+full, or after a number of expansions; it then resumes where it stopped.
 
 Memory: a kept successor is 64 bytes (its target id and seven floats); a checker keeps at most
 :data:`KEPT_MAX_EDGES` of them (64 MiB), and starts over (drops them all) past it. A change of
@@ -175,8 +177,8 @@ def arc_free(c: int, theta: float, wind: float, delta: float, a0s: FloatArray, r
              arc_sizes: IntArray, arc_prefix: IntArray, ang_tol: float) -> bool:
     """Is the arc of circle ``c`` from ``theta`` turning ``delta`` in ``wind`` free? (:func:`arc_free_at`
     on the checker's :class:`~splinepath.planners.exact.circle_grids.ArcStore`, whose circle ``c``
-    is sampled: :meth:`KeptSuccessors.fill` samples a node's circle and its successors' before a
-    search reads them; a circle of radius 0 has no arc.)"""
+    is sampled: a node's circle and its successors' are sampled when they are kept, :func:`_store`
+    or :meth:`KeptSuccessors.fill`, before a search reads them; a circle of radius 0 has no arc.)"""
     if arc_clear[c] == 1 or radii[c] == 0.0:
         return True
     return arc_free_at(theta, wind, delta, a0s[c], arc_full[c], arc_step[c], arc_off[c], arc_sizes[c], arc_prefix,
