@@ -637,11 +637,14 @@ def rounded_start(
     of); where the curve is certified too close, every margin is quartered.
     Where every bend is at the radius but the spline's sampled curvature
     overshoots ``1 / min_turn_radius`` (a short segment between two
-    roundings), the bends there are rounded wider by the excess at once: that
-    try is certified only if no later one meets the radius (then the first
-    certified of them is returned, or None if it is longer than its rounded
-    path, as above). (Earlier, each such try was certified first: the same
-    curves wherever it was certified, at a certificate and an arc length less.)
+    roundings), the bends there are rounded wider by the excess, at once: that
+    try is certified only when a later one fails, none is left or one turns
+    tighter, and where it is not certified the tries go back to it and on from
+    its failure, as they would have at its turn. So the curves are those of
+    certifying each try first, but where a try rounded wider is certified at
+    the radius while one put off before it would not have been (the wider one
+    is returned); most such tries are certified, and their certificate and
+    arc length are saved.
 
     Returns
     -------
@@ -677,31 +680,54 @@ def rounded_start(
         quartered[idx[~done]] += 1
 
     verify_s = 0.0
-    # Tries whose spline overshoots the radius with every bend at it are rounded wider at once, their
-    # certificate put off: it only decides which is kept (certified, but turning tighter than the
-    # radius somewhere) should no try meet the radius.
-    deferred: list[tuple[RoundedPath, PathSpline]] = []
+    kept: SmoothingResult | None = None  # certified, but turning tighter than the radius somewhere
+    # A try whose spline overshoots the radius with every bend at it is rounded wider at once, its
+    # certificate put off (``deferred``, with the radii before the widening): the tries go on as if
+    # it were certified, as it most often is. Where a later try fails (or no try is left, or one
+    # turns tighter), the deferred ones are certified in order, as they would have been at their
+    # turn (:func:`resolve`), and where one is not, the tries go back to it and on from its failure.
+    deferred: list[tuple[RoundedPath, PathSpline, FloatArray]] = []
+    left = tries
+    speculate = [True]  # (once the tries have gone back, each is certified first)
 
-    def proven(built: RoundedPath, spline: PathSpline, cert: Certificate) -> bool:
+    def proven(built: RoundedPath, cert: Certificate) -> bool:
         return cert.collision_free and cert.min_clearance_lower - checker.clearance >= 0.25 * built.margin
 
     def made(built: RoundedPath, spline: PathSpline, cert: Certificate) -> SmoothingResult:
         return SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
                                history=np.array([spline.length()]))
 
-    def keep_first(current: SmoothingResult | None) -> tuple[bool, SmoothingResult | None]:
-        # The first certified try in the order tried (a deferred one's, else ``current``), and
-        # whether to give up instead (that try is longer than its rounded path: the fit does better).
-        nonlocal verify_s
-        for built_d, spline_d in deferred:
+    def failed(built: RoundedPath, cert: Certificate) -> None:
+        # where the certificate found a collision, the bends nearest it keep less margin; else all
+        nonlocal ms
+        if cert.witness is not None and arcs:
+            relax(list(built.near(np.array(cert.witness[1:]))))
+        else:
+            ms *= 0.25
+
+    def resolve() -> str:
+        """The deferred tries certified in order: "ok" (each certified; the first kept), "stop" (one
+        certified but longer than its rounded path: give up, as at its turn), "back" (one not
+        certified: the radii back to its, relaxed at its failure, its later tries given back)."""
+        nonlocal kept, left, verify_s
+        for q, (built_d, spline_d, rhos_d) in enumerate(deferred):
             cert_d, dt = certify_timed(spline_d, checker, initial_splits=2)
             verify_s += dt
-            if proven(built_d, spline_d, cert_d):
-                deferred.clear()
+            if proven(built_d, cert_d):
                 first = made(built_d, spline_d, cert_d)
-                return float(first.history[0]) > built_d.length * (1.0 + 5e-4), first
+                if float(first.history[0]) > built_d.length * (1.0 + 5e-4):
+                    deferred.clear()
+                    return "stop"
+                kept = kept or first
+                continue
+            rhos[:] = rhos_d
+            left += len(deferred) - q
+            deferred.clear()
+            failed(built_d, cert_d)
+            speculate[0] = False
+            return "back"
         deferred.clear()
-        return False, current
+        return "ok"
 
     def widen(spline: PathSpline, built: RoundedPath, s: FloatArray, excess: FloatArray) -> None:
         # Every bend at the radius, yet the spline overshoots it (a short segment between two
@@ -713,13 +739,25 @@ def rounded_start(
             near = list(built.near(spline(s[worst:worst + 1])[0]))
             rhos[near] *= 1.02 * float(excess[worst])
 
-    for _ in range(tries):
+    while True:
+        if left == 0:
+            outcome = resolve()
+            if outcome == "back":
+                continue
+            if outcome == "stop":
+                return None, False, verify_s
+            break
+        left -= 1
         tilts, rhos[:] = room_tilts(arcs, ms, rhos, room_in, room_out)
         built = rounded_or_faults(tangent, ms, rhos, tilts, apart)
         if not isinstance(built, RoundedPath):
             if not built:
                 return None, False, verify_s
-            relax(list(built))  # no such path: the bends at fault keep less margin, then turn tighter
+            outcome = resolve()
+            if outcome == "stop":
+                return None, False, verify_s
+            if outcome == "ok":
+                relax(list(built))  # no such path: the bends at fault keep less margin, then turn tighter
             continue
         knots = rounded_knots(built, spacing=spacing, growth=2.0)
         if knots.shape[0] < 2:
@@ -729,23 +767,31 @@ def rounded_start(
         if min_turn_radius > 0.0:
             s = sample_parameters(spline.breakpoints, 16)
             excess = np.abs(spline.curvature(s)) * min_turn_radius
-            if at_radius and float(excess.max()) > 1.0:
-                deferred.append((built, spline))
+            if at_radius and float(excess.max()) > 1.0 and speculate[0]:
+                deferred.append((built, spline, rhos.copy()))
                 widen(spline, built, s, excess)
                 continue
         cert, dt = certify_timed(spline, checker, initial_splits=2)
         verify_s += dt
-        if proven(built, spline, cert):
+        if proven(built, cert):
             result = made(built, spline, cert)
             if float(result.history[0]) > built.length * (1.0 + 5e-4):
                 return None, False, verify_s
-            if min_turn_radius <= 0.0 or at_radius:  # (at the radius: it does not overshoot, see above)
+            if min_turn_radius <= 0.0 or (at_radius and float(excess.max()) <= 1.0):
                 return replace(result, verify_s=verify_s), True, verify_s
-            stop, kept = keep_first(result)
-            return (None if stop else replace(kept, verify_s=verify_s) if kept else None), False, verify_s
-        if cert.witness is not None and arcs:
-            relax(list(built.near(np.array(cert.witness[1:]))))
-        else:
-            ms *= 0.25
-    stop, kept = keep_first(None)
-    return (None if stop else replace(kept, verify_s=verify_s) if kept else None), False, verify_s
+            outcome = resolve()
+            if outcome == "back":
+                continue
+            if outcome == "stop":
+                return None, False, verify_s
+            kept = kept or result
+            if not at_radius:
+                return replace(kept, verify_s=verify_s), False, verify_s
+            widen(spline, built, s, excess)  # (the tries certify first now: this one was)
+            continue
+        outcome = resolve()
+        if outcome == "stop":
+            return None, False, verify_s
+        if outcome == "ok":
+            failed(built, cert)
+    return (None if kept is None else replace(kept, verify_s=verify_s)), False, verify_s

@@ -121,10 +121,12 @@ shells' rule (at once unless the probe finds no wall, else after
 ``BOUND_AFTER`` expansions, the search then starting again with it), on a
 lattice of at most ``KEPT_BOUND_CELLS`` cells (a coarser bound costs expansions,
 which cost little here, and saves most of its Dijkstra). A node's successors
-cost about 0.26 ms to find on the warehouse map (35 600 nodes, 5 free
-successors each): a query on a checker that has found few pays them, later
-ones read them (warehouse, 120 random queries on one prepared world: the
-search's median 38 ms over the first 40, 17 and 13.5 ms over the next two).
+cost about 0.16 ms to find on the warehouse map (35 600 nodes, 5 free
+successors each; found inside the search's kernel,
+:func:`~splinepath.planners.exact.kept_graph.node_rows`): a query on a checker
+that has found few pays them, later ones read them (warehouse, 40 random
+queries asked twice: 2.2 s of the search's kernel the first time, 0.08 s the
+second).
 
 Complete, and proven
 --------------------
