@@ -11,8 +11,8 @@ most, the checker's exact test on the rest) and
 kept (:class:`KeptSuccessors`, per checker); every later expansion of that node, by any query,
 reads them. What a query adds is its two ends: the start's tangents to every circle (found and
 checked at once), and each node's tangent to the goal (found and walked over the lattice's
-blocked cells when the node is first expanded, and checked when it is popped, with all those
-walked since: most nodes are never expanded), :class:`KeptSide`.
+blocked cells when the node is first expanded, and checked inside the kernel when the goal is
+first popped from it: most nodes are never expanded), :class:`KeptSide`.
 
 The search (:func:`run`, compiled and resumable) is the A* of
 :class:`~splinepath.planners.exact.search_sides.Side` over the kept successors: a state is an
@@ -76,7 +76,7 @@ _NODE, _PARENT, _NEXT = range(3)
 # meta: entries used, heap size, expansions, what is needed (a node, or the entry found)
 _M_USED, _M_HEAP, _M_EXP, _M_NEED = range(4)
 #: :func:`run`'s outcomes
-EXHAUSTED, FOUND, NEED_NODE, GROW, PAUSED, NEED_GOAL = range(6)
+EXHAUSTED, FOUND, NEED_NODE, GROW, PAUSED = range(5)
 #: a node's segment to the goal: none, found (not walked over the lattice), walked (not checked), free, not,
 #: not looked for yet (found when the node is first expanded)
 NO_GOAL, GOAL_FOUND, GOAL_WALKED, GOAL_FREE, GOAL_BLOCKED, GOAL_UNSEEN = range(6)
@@ -459,16 +459,16 @@ def run(
     ``meta[3]``), no entry is left (:data:`EXHAUSTED`), a node's successors are needed and the
     buffers have no room to keep them (:data:`NEED_NODE`, the node in ``meta[3]``; else they are
     found here, :func:`node_rows`, and kept, :func:`_store`), an expansion may not fit the buffers
-    (:data:`GROW`), ``limit`` more expansions were made (:data:`PAUSED`) or a segment to the
-    goal popped is not checked yet (:data:`NEED_GOAL`: those of every node in ``goal_state``
-    :data:`GOAL_WALKED` are to be checked). Resumable: call again with the same buffers (grown,
-    the node's successors found, the segments checked) to go on.
+    (:data:`GROW`) or ``limit`` more expansions were made (:data:`PAUSED`). Resumable: call again
+    with the same buffers (grown, the node's successors found) to go on.
 
     A node's segment to the goal (``goal_rows``; :data:`GOAL_UNSEEN` in ``goal_state`` until then)
     is found (:func:`tangent_to`) and walked over the lattice's ``blocked`` cells when a state on
-    the node is first expanded, and checked when it is popped: most nodes are never expanded."""
+    the node is first expanded, and checked (the checker's exact test, ``w``) when the goal is first
+    popped from it: most nodes are never expanded."""
     n = radii.shape[0]
     filtered = blocked.size > 0
+    scratch = np.empty((1, 3), dtype=np.int64)
     done = 0
     while meta[_M_HEAP] > 0:
         e = heap[0]
@@ -476,8 +476,12 @@ def run(
         if u == 2 * n:  # the goal: the first popped is the shortest path (once its segment is free)
             p = ei[e, _PARENT]
             state = GOAL_FREE if p < 0 else goal_state[ei[p, _NODE]]
-            if state == GOAL_WALKED:
-                return NEED_GOAL
+            if state == GOAL_WALKED:  # its segment checked now, by the checker's exact test
+                v = ei[p, _NODE]
+                free = segment_free(goal_rows[v, _P1X], goal_rows[v, _P1Y], goal_rows[v, _P2X], goal_rows[v, _P2Y], w,
+                                    scratch)
+                kept_meta[1] += 1
+                state = goal_state[v] = GOAL_FREE if free else GOAL_BLOCKED
             if state == GOAL_BLOCKED:
                 _pop(heap, ef, meta[_M_HEAP])
                 meta[_M_HEAP] -= 1
@@ -690,9 +694,6 @@ class KeptSide:
             if code == GROW:
                 self._grow(int(kept.count[int(self.ei[int(self.heap_[0]), _NODE])]) + 1)
                 continue
-            if code == NEED_GOAL:
-                self._check_goal_segments()
-                continue
             if code == FOUND or code == EXHAUSTED or code == PAUSED:
                 break
         graph.checks += int(kept.meta[1]) - checks
@@ -701,13 +702,6 @@ class KeptSide:
         if code == EXHAUSTED:
             self.exhausted = True
         return None
-
-    def _check_goal_segments(self) -> None:
-        """Check the segments to the goal of every node expanded since the last check."""
-        nodes = np.flatnonzero(self.goal_state == GOAL_WALKED)
-        rows = self.goal_rows[nodes]
-        ok = self.graph.segments_ok(np.ascontiguousarray(rows[:, 2:4]), np.ascontiguousarray(rows[:, 4:6]))
-        self.goal_state[nodes] = np.where(ok, GOAL_FREE, GOAL_BLOCKED)
 
     def g_of(self, k: int) -> float:
         """The cost of entry ``k``'s arrival."""
