@@ -184,17 +184,27 @@ def test_a_curve_running_exactly_at_the_clearance_is_undecided_within_the_budget
     assert not cert.collision_free
 
 
+#: the certificate's shortcuts, each undone: (the module's name, its plain value)
+_PLAIN = {
+    # chords whose ends' clearances already close their interval skip the exact query
+    "every chord exact": ("CHEAP_CHORDS", False),
+    # the ends shared by neighbouring intervals, and those kept over a halving, are asked once
+    "every end asked": ("_end_values", lambda checker, iv, ends, known: (checker.clearance_of_points(ends),
+                                                                          checker.points_valid(ends))),
+}
+
+
+@pytest.mark.parametrize("plain", list(_PLAIN))
 @settings(max_examples=40, deadline=None)
 @given(
     knots=st.lists(st.tuples(coord, coord), min_size=2, max_size=8, unique=True),
     clearance=st.sampled_from([0.0, 0.005, 0.02]),
     splits=st.sampled_from([2, 32]),
 )
-def test_the_ends_bound_that_skips_exact_chords_leaves_the_certificate_unchanged(
-        knots: list[tuple[float, float]], clearance: float, splits: int) -> None:
-    """Chords whose ends' clearances already close their interval skip the exact query: the
-    certificate is the one every chord's exact clearance gives (status, both bounds, witness,
-    intervals)."""
+def test_the_certificates_shortcuts_leave_it_unchanged(
+        plain: str, knots: list[tuple[float, float]], clearance: float, splits: int) -> None:
+    """Each of the certificate's shortcuts (``_PLAIN``) gives the certificate it gives without
+    (status, both bounds, witness, intervals)."""
     from splinepath.verify import certificate as cm
 
     k = np.array(knots)
@@ -203,38 +213,12 @@ def test_the_ends_bound_that_skips_exact_chords_leaves_the_certificate_unchanged
     sp = PathSpline(k)
     ck = CollisionChecker(WORLD, clearance=clearance)
     fast = certify(sp, ck, initial_splits=splits)
-    cm.CHEAP_CHORDS = False
+    name, value = _PLAIN[plain]
+    saved = getattr(cm, name)
+    setattr(cm, name, value)
     try:
         exact = certify(sp, ck, initial_splits=splits)
     finally:
-        cm.CHEAP_CHORDS = True
+        setattr(cm, name, saved)
     event(fast.status.value)
     assert fast == exact
-
-
-@settings(max_examples=40, deadline=None)
-@given(
-    knots=st.lists(st.tuples(coord, coord), min_size=2, max_size=8, unique=True),
-    clearance=st.sampled_from([0.0, 0.005, 0.02]),
-    splits=st.sampled_from([2, 32]),
-)
-def test_asking_each_end_once_leaves_the_certificate_unchanged(
-        knots: list[tuple[float, float]], clearance: float, splits: int) -> None:
-    """The ends shared by neighbouring intervals, and those kept over a halving, are asked of the
-    checker once: the certificate is the one asking every interval's two ends each round gives."""
-    from splinepath.verify import certificate as cm
-
-    k = np.array(knots)
-    if (np.hypot(*np.diff(k, axis=0).T) < 1e-3).any():
-        return
-    sp = PathSpline(k)
-    ck = CollisionChecker(WORLD, clearance=clearance)
-    once = certify(sp, ck, initial_splits=splits)
-    asked = cm._end_values
-    cm._end_values = lambda checker, iv, ends, known: (checker.clearance_of_points(ends), checker.points_valid(ends))
-    try:
-        every = certify(sp, ck, initial_splits=splits)
-    finally:
-        cm._end_values = asked
-    event(once.status.value)
-    assert once == every
