@@ -314,24 +314,48 @@ def evaluate_pieces(t: FloatArray, c: FloatArray, s: FloatArray, order: int = 0)
     """The ``order``-th derivative at ``s`` (shape (N,), within ``[t[0], t[-1]]``) of the piecewise
     cubic ``c`` (4, U-1, M) on breakpoints ``t``, shape (N, M); each point in the piece
     ``t[i] <= s < t[i+1]`` (the last piece closed), summed in increasing powers as scipy's
-    ``PPoly`` does."""
+    ``PPoly`` does (compiled, :func:`_evaluate_pieces`)."""
     if order < 0:
         raise ValueError(f"derivative order must be >= 0, got {order}")
-    idx = np.searchsorted(t, s, side="right")
-    idx -= 1
-    np.clip(idx, 0, t.size - 2, out=idx)
-    ds = (s - t.take(idx))[:, None]
-    res = np.zeros((s.size, c.shape[2]))
-    z: FloatArray | None = None  # ds ** (kp - order), built by products as scipy builds it
-    for kp in range(order, 4):
-        term = c[3 - kp].take(idx, axis=0)
-        if z is not None:
-            term *= z
-        if order:
-            term *= float(math.prod(range(kp, kp - order, -1)))
-        res += term
-        if kp < 3:
-            z = ds if z is None else z * ds
+    factors = np.array([float(math.prod(range(kp, kp - order, -1))) for kp in range(4)])
+    out: FloatArray = _evaluate_pieces(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(c, dtype=float),
+                                       np.ascontiguousarray(s, dtype=float), int(order), factors)
+    return out
+
+
+@jit
+def _evaluate_pieces(t: FloatArray, c: FloatArray, s: FloatArray, order: int, factors: FloatArray) -> FloatArray:
+    """:func:`evaluate_pieces`: per point, its piece's terms ``c[3 - k] ds^(k - order)`` (times the
+    derivative's factor ``factors[k]``) added in increasing ``k`` from 0, the powers of ``ds`` built
+    by products, as the numpy code did (to the bit)."""
+    last = t.shape[0] - 2
+    m = c.shape[2]
+    res = np.zeros((s.shape[0], m))
+    for i in range(s.shape[0]):
+        lo, hi = 0, t.shape[0]  # the first breakpoint past s[i] (np.searchsorted's "right": numba's
+        while lo < hi:          # would load its linear algebra, and scipy.linalg)
+            mid = (lo + hi) // 2
+            if t[mid] <= s[i]:
+                lo = mid + 1
+            else:
+                hi = mid
+        k = min(max(lo - 1, 0), last)
+        ds = s[i] - t[k]
+        for j in range(m):
+            acc = 0.0
+            z = 1.0
+            have_z = False
+            for kp in range(order, 4):
+                term = c[3 - kp, k, j]
+                if have_z:
+                    term = term * z
+                if order:
+                    term = term * factors[kp]
+                acc = acc + term
+                if kp < 3:
+                    z = z * ds if have_z else ds
+                    have_z = True
+            res[i, j] = acc
     return res
 
 
