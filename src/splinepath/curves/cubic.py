@@ -318,9 +318,15 @@ def evaluate_pieces(t: FloatArray, c: FloatArray, s: FloatArray, order: int = 0)
     if order < 0:
         raise ValueError(f"derivative order must be >= 0, got {order}")
     factors = np.array([float(math.prod(range(kp, kp - order, -1))) for kp in range(4)])
-    out: FloatArray = _evaluate_pieces(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(c, dtype=float),
-                                       np.ascontiguousarray(s, dtype=float), int(order), factors)
+    out: FloatArray = _evaluate_pieces(_writable(t), _writable(c), _writable(s), int(order), factors)
     return out
+
+
+def _writable(a: FloatArray) -> FloatArray:
+    """``a`` as a writable C-contiguous float array (a copy only where it is not one: a read-only
+    array is another numba type, and the kernel is compiled for one)."""
+    out = np.ascontiguousarray(a, dtype=float)
+    return out if out.flags.writeable else out.copy()
 
 
 @jit
