@@ -688,7 +688,7 @@ def rounded_start(
     # turn (:func:`resolve`), and where one is not, the tries go back to it and on from its failure.
     deferred: list[tuple[RoundedPath, PathSpline, FloatArray]] = []
     left = tries
-    speculate = [True]  # (once the tries have gone back, each is certified first)
+    speculate = True  # (once the tries have gone back, each is certified first)
 
     def proven(built: RoundedPath, cert: Certificate) -> bool:
         return cert.collision_free and cert.min_clearance_lower - checker.clearance >= 0.25 * built.margin
@@ -696,6 +696,9 @@ def rounded_start(
     def made(built: RoundedPath, spline: PathSpline, cert: Certificate) -> SmoothingResult:
         return SmoothingResult(spline=spline, certificate=cert, margin=built.margin, n_rounds=0, nfev=0,
                                history=np.array([spline.length()]))
+
+    def too_long(result: SmoothingResult, built: RoundedPath) -> bool:  # (the fit does better)
+        return float(result.history[0]) > built.length * (1.0 + 5e-4)
 
     def failed(built: RoundedPath, cert: Certificate) -> None:
         # where the certificate found a collision, the bends nearest it keep less margin; else all
@@ -709,13 +712,13 @@ def rounded_start(
         """The deferred tries certified in order: "ok" (each certified; the first kept), "stop" (one
         certified but longer than its rounded path: give up, as at its turn), "back" (one not
         certified: the radii back to its, relaxed at its failure, its later tries given back)."""
-        nonlocal kept, left, verify_s
+        nonlocal kept, left, verify_s, speculate
         for q, (built_d, spline_d, rhos_d) in enumerate(deferred):
             cert_d, dt = certify_timed(spline_d, checker, initial_splits=2)
             verify_s += dt
             if proven(built_d, cert_d):
                 first = made(built_d, spline_d, cert_d)
-                if float(first.history[0]) > built_d.length * (1.0 + 5e-4):
+                if too_long(first, built_d):
                     deferred.clear()
                     return "stop"
                 kept = kept or first
@@ -724,7 +727,7 @@ def rounded_start(
             left += len(deferred) - q
             deferred.clear()
             failed(built_d, cert_d)
-            speculate[0] = False
+            speculate = False
             return "back"
         deferred.clear()
         return "ok"
@@ -767,7 +770,7 @@ def rounded_start(
         if min_turn_radius > 0.0:
             s = sample_parameters(spline.breakpoints, 16)
             excess = np.abs(spline.curvature(s)) * min_turn_radius
-            if at_radius and float(excess.max()) > 1.0 and speculate[0]:
+            if at_radius and float(excess.max()) > 1.0 and speculate:
                 deferred.append((built, spline, rhos.copy()))
                 widen(spline, built, s, excess)
                 continue
@@ -775,7 +778,7 @@ def rounded_start(
         verify_s += dt
         if proven(built, cert):
             result = made(built, spline, cert)
-            if float(result.history[0]) > built.length * (1.0 + 5e-4):
+            if too_long(result, built):
                 return None, False, verify_s
             if min_turn_radius <= 0.0 or (at_radius and float(excess.max()) <= 1.0):
                 return replace(result, verify_s=verify_s), True, verify_s

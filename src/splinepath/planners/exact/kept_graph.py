@@ -304,10 +304,15 @@ class KeptSuccessors:
     def node_args(self, graph: TangentGraph) -> tuple[Any, ...]:
         """:func:`node_rows`' arguments after the node's circle and winding."""
         circles = graph.circles
-        ray_rho = graph.rays[0]
         return (circles.centers, circles.radii, circles.a0s, circles.sweeps, graph.ang_tol, *graph.filtered,
-                self.reach(graph), *circles.cells, self._items(graph) if ray_rho.size else np.zeros((0, 3)),
-                *graph.rays, self._every, graph.strict.compiled())
+                self.reach(graph), *self.broad_args(graph))
+
+    def broad_args(self, graph: TangentGraph) -> tuple[Any, ...]:
+        """The last of :func:`node_rows`' arguments, which :func:`run` passes on: the circles' cells,
+        the fans' rows and ray field, every circle, the checker's world."""
+        ray_rho = graph.rays[0]
+        return (*graph.circles.cells, self._items(graph) if ray_rho.size else np.zeros((0, 3)), *graph.rays,
+                self._every, graph.strict.compiled())
 
     def picks(self, graph: TangentGraph, cx: float, cy: float, r1: float, wind: float, circle_in: int, a0: float,
               sweep: float) -> IntArray:
@@ -673,7 +678,7 @@ class KeptSide:
         b = self.bound
         stop = self.expansions + max(min(chunk, self.max_expansions + 1 - self.expansions), 1)
         st = graph.arcs
-        node_args = kept.node_args(graph)[10:]  # (the cells, the fans' rows and ray field, every circle, the world)
+        broad_args = kept.broad_args(graph)
         checks = int(kept.meta[1])
         kept.meta[2] = KEPT_MAX_EDGES
         while True:
@@ -685,7 +690,7 @@ class KeptSide:
                 self.dom_g, self.dom_angle, float(self.target[0]), float(self.target[1]),
                 b is not None, b.dist if b is not None else self._no_grid, *(b.origin if b is not None else (0.0, 0.0)),
                 b.side if b is not None else 1.0, graph.eps, graph.ang_tol, kept.checked, kept.meta, st.counts, arc_meta,
-                *node_args,
+                *broad_args,
             )
             st.used = int(arc_meta[0])
             if code == NEED_NODE:
